@@ -1,0 +1,335 @@
+"""The Davies analysis at one configuration: ranks, idle and locked freedoms, self-stresses."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import qr
+
+from urdf_ext import ClosedLoopModel
+from urdf_ext._joint_types import orthonormal_pair
+
+from . import kinematics
+from .exceptions import IdentityError, PlanarityError
+from .graph import CouplingGraph, coupling_graph
+from .network import action, motion
+from .rank import DEFAULT_GAP_TOL, DEFAULT_RANK_TOL, Rank, null_space, rank
+from .screws import ScrewAxis, screw_axis
+
+__all__ = ["Counts", "IdleFreedom", "PoseResult", "Redundancy", "analyse_pose"]
+
+
+@dataclass(frozen=True)
+class Counts:
+    """The integers of a Davies analysis (names follow the report contract)."""
+
+    order: int
+    links: int
+    joints: int
+    loops: int
+    gross_freedom: int
+    gross_constraint: int
+    gruebler_mobility: int
+    motion_rank: int
+    action_rank: int
+    net_freedom: int
+    redundant_constraints: int
+    idle: int
+    mobility: int
+
+
+@dataclass(frozen=True)
+class IdleFreedom:
+    """A freedom that moves one body only (a rod spinning between two ball joints).
+
+    Attributes:
+        link: The body that moves.
+        freedoms: Freedoms taking part in the motion.
+        axis: Screw axis of the body's motion (direction, point [m], pitch [m/rad]).
+    """
+
+    link: str
+    freedoms: tuple[str, ...]
+    axis: ScrewAxis
+
+
+@dataclass(frozen=True)
+class Redundancy:
+    """One self-stress state: a redundant constraint.
+
+    Attributes:
+        joint: Joint whose constraint it relieves (where a freedom would remove it).
+        joints: Joints that carry the self-stress.
+        kind: ``force``, ``couple`` or ``wrench`` (force with a pitch).
+        axis: Poinsot axis of the wrench carried at ``joint`` [m, m/rad].
+    """
+
+    joint: str
+    joints: tuple[str, ...]
+    kind: str
+    axis: ScrewAxis
+
+
+@dataclass(frozen=True)
+class PoseResult:
+    """Result of the analysis at one configuration."""
+
+    counts: Counts
+    idle_freedoms: tuple[IdleFreedom, ...]
+    locked_freedoms: tuple[str, ...]
+    independent_freedoms: tuple[str, ...]
+    redundancies: tuple[Redundancy, ...]
+    motion_margin: Rank
+    action_margin: Rank
+
+    @property
+    def ambiguous(self) -> bool:
+        """Whether either rank decision has too small a margin to trust."""
+        return self.motion_margin.ambiguous or self.action_margin.ambiguous
+
+
+def _planar_basis(model: ClosedLoopModel, twists: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
+    """(3, 6) projection of spatial twists onto the plane's motions; raises if not planar."""
+    omegas = twists[:3]
+    norms = np.linalg.norm(omegas, axis=0)
+    normal: np.ndarray | None = None
+    if np.any(norms > 1e-9):
+        first = int(np.argmax(norms > 1e-9))
+        normal = omegas[:, first] / norms[first]
+    else:
+        vs = twists[3:]
+        for a in range(vs.shape[1]):
+            for b in range(a + 1, vs.shape[1]):
+                cross = np.cross(vs[:, a], vs[:, b])
+                if np.linalg.norm(cross) > 1e-6:
+                    normal = cross / np.linalg.norm(cross)
+                    break
+            if normal is not None:
+                break
+    if normal is None:
+        raise PlanarityError(model.source, names[0] if names else "-", "does not define a plane of motion")
+    u, w = orthonormal_pair(normal)
+    for f in range(twists.shape[1]):
+        t = twists[:, f]
+        off_plane = np.linalg.norm(t[:3] - (t[:3] @ normal) * normal) + abs(t[3:] @ normal)
+        if off_plane > 1e-7 * max(np.linalg.norm(t), 1e-300):
+            raise PlanarityError(
+                model.source, names[f],
+                f"moves out of the plane with normal ({normal[0]:.3g}, {normal[1]:.3g}, {normal[2]:.3g})",
+            )
+    basis = np.zeros((3, 6))
+    basis[0, :3] = normal
+    basis[1, 3:] = u
+    basis[2, 3:] = w
+    return basis
+
+
+def _rref_basis(null: np.ndarray, order: np.ndarray, tol: float = 1e-9) -> tuple[np.ndarray, list[int]]:
+    """Reduced basis of a null space: each column has 1 at its own pivot row, 0 at the others.
+
+    Rows are searched for pivots in the sequence ``order``.
+    """
+    basis = null.copy()
+    pivots: list[int] = []
+    for row in order:
+        if len(pivots) == basis.shape[1]:
+            break
+        free = [c for c in range(basis.shape[1]) if c >= len(pivots)]
+        values = basis[row, free]
+        if values.size == 0 or np.max(np.abs(values)) <= tol:
+            continue
+        c = free[int(np.argmax(np.abs(values)))]
+        k = len(pivots)
+        basis[:, [k, c]] = basis[:, [c, k]]
+        basis[:, k] /= basis[row, k]
+        for other in range(basis.shape[1]):
+            if other != k:
+                basis[:, other] -= basis[row, other] * basis[:, k]
+        pivots.append(row)
+    return basis, pivots
+
+
+def _canonical(wrenches: np.ndarray, owners: np.ndarray) -> np.ndarray:
+    """Per joint, rotate the constraint basis to reduced row form (axis-aligned where possible)."""
+    out = wrenches.copy()
+    for e in np.unique(owners):
+        cols = np.flatnonzero(owners == e)
+        block, _ = _rref_basis(wrenches[:, cols].copy(), np.arange(wrenches.shape[0]))
+        if block.shape[1] == len(cols):
+            out[:, cols] = block / np.linalg.norm(block, axis=0)
+    return out
+
+
+def _physical_wrench(w: np.ndarray, order: int, basis: np.ndarray | None, length: float) -> np.ndarray:
+    """Scaled wrench (λ) to a physical spatial wrench [f; m] at the origin."""
+    if order == 3:
+        assert basis is not None
+        normal, u, w_dir = basis[0, :3], basis[1, 3:], basis[2, 3:]
+        force = w[0] * u + w[1] * w_dir
+        moment = w[2] * normal * length
+        return np.concatenate([force, moment])
+    return np.concatenate([w[:3], w[3:] * length])
+
+
+def analyse_pose(
+    model: ClosedLoopModel,
+    q: np.ndarray,
+    order: int = 6,
+    graph: CouplingGraph | None = None,
+    rank_tol: float = DEFAULT_RANK_TOL,
+    gap_tol: float = DEFAULT_GAP_TOL,
+) -> PoseResult:
+    """Davies analysis of a closed configuration.
+
+    Args:
+        model: The mechanism.
+        q: A closed configuration.
+        order: λ, 6 (spatial) or 3 (planar).
+        graph: The coupling graph, when already built.
+        rank_tol: Relative singular-value threshold.
+        gap_tol: Largest dropped / smallest kept ratio beyond which a rank is ambiguous.
+
+    Raises:
+        PlanarityError: ``order == 3`` for a mechanism that is not planar.
+        IdentityError: Motion and action sides disagree (a bug).
+    """
+    graph = graph or coupling_graph(model)
+    js = kinematics.screws(model, q)
+    length = js.length
+    spatial = js.twists.copy()
+    spatial[3:] /= length
+    basis = None
+    if order == 3:
+        basis = _planar_basis(model, spatial, js.freedom_names)
+        twists = basis @ spatial
+    else:
+        twists = spatial
+    couplings = kinematics.coupling_matrix(model)
+    mn = motion(graph, twists, js.freedom_edge, couplings)
+    an = action(graph, twists, js.freedom_edge, couplings)
+    m_rank = rank(mn.M_N, rank_tol, gap_tol)
+    a_rank = rank(an.A_N, rank_tol, gap_tol)
+    n_free, n_edges = twists.shape[1], len(graph.edge_names)
+    n_c, loops = couplings.shape[0], graph.n_loops
+    c_n = order * loops + n_c - m_rank.rank
+    c_n_action = an.A_N.shape[1] - a_rank.rank
+    if c_n != c_n_action:
+        raise IdentityError(
+            f"{model.source}: C_N from the motion side ({c_n}) differs from the action side ({c_n_action})"
+        )
+    f_n = n_free - m_rank.rank
+    per_edge = np.bincount(js.freedom_edge, minlength=n_edges)
+    gross_c = int(np.sum(order - per_edge)) + n_c
+    n_links = len(graph.nodes)
+
+    # Null space of M_N: the mechanism's motions.
+    motions = null_space(mn.M_N, m_rank.rank)
+    idle, idle_count = _idle(graph, model, twists, js, motions, order, basis, length, rank_tol)
+    row_norms = np.linalg.norm(motions, axis=1) if motions.size else np.zeros(n_free)
+    locked = tuple(js.freedom_names[f] for f in range(n_free) if row_norms[f] < 1e-9)
+    independent = _independent(model, js.freedom_names, motions)
+
+    # Self-stress states from the null space of A_N, in reduced form.
+    wrenches = _canonical(an.A_D, an.constraint_edge[: an.A_D.shape[1]])
+    weights = graph.cutset[:, an.constraint_edge[: an.A_D.shape[1]]]
+    a_n = np.hstack([
+        (weights[:, None, :] * wrenches[None, :, :]).reshape(-1, wrenches.shape[1]),
+        an.A_N[:, wrenches.shape[1]:],
+    ])
+    stresses = null_space(a_n, a_n.shape[1] - c_n) if c_n else np.zeros((a_n.shape[1], 0))
+    owners = an.constraint_edge
+    search = np.concatenate([
+        np.flatnonzero(owners >= graph.n_tree), np.flatnonzero((owners < graph.n_tree) & (owners >= 0)),
+        np.flatnonzero(owners < 0),
+    ])
+    reduced, pivots = _rref_basis(stresses, search)
+    redundancies = []
+    for s, pivot in enumerate(pivots):
+        state = reduced[:, s]
+        carried = []
+        for e in range(n_edges):
+            cols = np.flatnonzero(owners == e)
+            if cols.size and np.linalg.norm(state[cols]) > 1e-8:
+                carried.append(graph.edge_names[e])
+        e_pivot = int(owners[pivot])
+        cols = np.flatnonzero(owners == e_pivot) if e_pivot >= 0 else np.array([], dtype=int)
+        w = wrenches[:, cols] @ state[cols] if cols.size else np.zeros(order)
+        phys = _physical_wrench(w, order, basis, length)
+        axis = screw_axis(phys[:3], phys[3:])
+        kind = "couple" if axis.point is None else ("force" if abs(axis.pitch) < 1e-9 else "wrench")
+        name = graph.edge_names[e_pivot] if e_pivot >= 0 else model.couplings[-1 - e_pivot].name
+        redundancies.append(Redundancy(name, tuple(carried), kind, axis))
+
+    counts = Counts(
+        order=order, links=n_links, joints=n_edges, loops=loops, gross_freedom=n_free,
+        gross_constraint=gross_c, gruebler_mobility=order * (n_links - n_edges - 1) + n_free - n_c,
+        motion_rank=m_rank.rank, action_rank=a_rank.rank, net_freedom=f_n,
+        redundant_constraints=c_n, idle=idle_count, mobility=f_n - idle_count,
+    )
+    return PoseResult(counts, idle, locked, independent, tuple(redundancies), m_rank, a_rank)
+
+
+def _node_velocity_maps(graph: CouplingGraph, twists: np.ndarray, freedom_edge: np.ndarray) -> np.ndarray:
+    """(n, λ, F): absolute twist of each body as a function of the freedom rates."""
+    n, order = len(graph.nodes), twists.shape[0]
+    maps = np.zeros((n, order, twists.shape[1]))
+    for node in range(1, n):
+        for e in graph.tree_path(node):
+            cols = freedom_edge == e
+            maps[node][:, cols] += twists[:, cols]
+    return maps
+
+
+def _idle(
+    graph: CouplingGraph,
+    model: ClosedLoopModel,
+    twists: np.ndarray,
+    js: kinematics.JointScrews,
+    motions: np.ndarray,
+    order: int,
+    basis: np.ndarray | None,
+    length: float,
+    tol: float,
+) -> tuple[tuple[IdleFreedom, ...], int]:
+    if motions.shape[1] == 0:
+        return (), 0
+    maps = _node_velocity_maps(graph, twists, js.freedom_edge)
+    moving = np.einsum("nlf,fk->nlk", maps, motions)  # (n, λ, F_N)
+    n = len(graph.nodes)
+    everything = moving[1:].reshape(-1, motions.shape[1])
+    internal = motions.shape[1] - rank(everything, tol).rank if everything.size else motions.shape[1]
+    found: list[IdleFreedom] = []
+    total = internal
+    for node in range(1, n):
+        others = np.delete(moving, [0, node], axis=0).reshape(-1, motions.shape[1])
+        r = rank(others, tol).rank if others.size else 0
+        alone = motions.shape[1] - r - internal
+        if alone <= 0:
+            continue
+        total += alone
+        sub = null_space(others, r) if others.size else np.eye(motions.shape[1])
+        for k in range(sub.shape[1]):
+            u = motions @ sub[:, k]
+            body_twist = moving[node] @ sub[:, k]
+            if np.linalg.norm(body_twist) < 1e-9:
+                continue
+            if order == 3:
+                assert basis is not None
+                spatial = basis.T @ body_twist
+            else:
+                spatial = body_twist
+            axis = screw_axis(spatial[:3], spatial[3:] * length)
+            involved = tuple(js.freedom_names[f] for f in np.flatnonzero(np.abs(u) > 1e-6 * np.abs(u).max()))
+            found.append(IdleFreedom(graph.node_names[node], involved, axis))
+    return tuple(found), total
+
+
+def _independent(model: ClosedLoopModel, names: tuple[str, ...], motions: np.ndarray) -> tuple[str, ...]:
+    """Freedoms whose rates determine every motion, declared independent joints first."""
+    if motions.shape[1] == 0:
+        return ()
+    weights = np.array([1e3 if model.independent.get(n.split(":")[0], False) else 1.0 for n in names])
+    _, _, perm = qr((motions * weights[:, None]).T, pivoting=True, mode="economic")
+    chosen = sorted(perm[: motions.shape[1]])
+    return tuple(names[f] for f in chosen)

@@ -1,0 +1,62 @@
+"""Finding models by name: the bundled mechanism library and example-robot-data."""
+
+from __future__ import annotations
+
+import site
+import sys
+from pathlib import Path
+
+from .exceptions import ModelNotFoundError
+
+DEFAULT_MODEL = "slider_crank_rrrp"
+_SUFFIXES = (".urdf", ".urdf.xacro", ".xacro")
+
+
+def models_dir() -> Path:
+    """Directory of the bundled models (installed copy first, then the source tree)."""
+    packaged = Path(__file__).parent / "models"
+    if packaged.is_dir():
+        return packaged
+    return Path(__file__).resolve().parent.parent / "models"
+
+
+def bundled_models() -> dict[str, Path]:
+    """Bundled model name → file."""
+    out: dict[str, Path] = {}
+    directory = models_dir()
+    if directory.is_dir():
+        for path in sorted(directory.iterdir()):
+            for suffix in _SUFFIXES:
+                if path.name.endswith(suffix):
+                    out[path.name[: -len(suffix)]] = path
+    return out
+
+
+def robots_dir() -> Path | None:
+    """example-robot-data's robots directory under the install prefix, if installed."""
+    candidates = [Path(p) for p in site.getsitepackages()] + [Path(p) for p in sys.path if p]
+    for base in candidates:
+        robots = base / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
+        if robots.is_dir():
+            return robots
+    return None
+
+
+def resolve(name: str) -> Path:
+    """File of a model given as a path, a bundled model name or an example-robot-data robot.
+
+    Raises:
+        ModelNotFoundError: Nothing of that name.
+    """
+    path = Path(name)
+    if path.exists():
+        return path
+    bundled = bundled_models()
+    if name in bundled:
+        return bundled[name]
+    robots = robots_dir()
+    if robots is not None:
+        for candidate in (robots / f"{name}_description" / "robots").glob("*.urdf"):
+            if candidate.stem == name:
+                return candidate
+    raise ModelNotFoundError(name, sorted(bundled))

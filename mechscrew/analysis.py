@@ -1,0 +1,135 @@
+"""The check: the Davies analysis at a configuration and at generic configurations nearby."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from urdf_ext import ClosedLoopModel
+
+from . import kinematics
+from ._pose import PoseResult, analyse_pose
+from .closure import CLOSURE_TOL, close, residual_norm
+from .exceptions import ClosureError, ConfigurationError
+from .graph import coupling_graph
+from .rank import DEFAULT_GAP_TOL, DEFAULT_RANK_TOL
+
+__all__ = ["Analysis", "analyse"]
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """Result of :func:`analyse`.
+
+    Attributes:
+        model: Model name.
+        source: File it was read from.
+        configuration: Joint → value [rad or m] of the analysed configuration.
+        closure_residual: Largest loop residual there (scaled) [-].
+        local: Analysis at that configuration.
+        generic: Analysis at the most generic nearby closed configuration.
+        singular: Local and generic results differ.
+    """
+
+    model: str
+    source: str
+    configuration: Mapping[str, float]
+    closure_residual: float
+    local: PoseResult
+    generic: PoseResult
+    singular: bool
+
+    @property
+    def ambiguous(self) -> bool:
+        """Whether any rank decision had too small a margin."""
+        return self.local.ambiguous or self.generic.ambiguous
+
+
+def _key(result: PoseResult) -> tuple[int, int, int]:
+    c = result.counts
+    return (c.net_freedom, c.redundant_constraints, c.idle)
+
+
+def analyse(
+    model: ClosedLoopModel,
+    q: Mapping[str, float] | np.ndarray | None = None,
+    order: int = 6,
+    samples: int = 3,
+    seed: int = 0,
+    close_reference: bool = False,
+    rank_tol: float = DEFAULT_RANK_TOL,
+    gap_tol: float = DEFAULT_GAP_TOL,
+) -> Analysis:
+    """Analyse a mechanism at a configuration and at generic closed configurations nearby.
+
+    Args:
+        model: The mechanism.
+        q: A full configuration, or joint → value overrides of the reference pose
+            (those joints are then held while the loops are closed), or ``None`` for
+            the reference pose.
+        order: λ, 6 or 3.
+        samples: Number of random nearby closed configurations for the generic result.
+        seed: Random seed of those samples.
+        close_reference: Close the loops when the reference pose does not close,
+            instead of refusing it.
+        rank_tol: Relative singular-value threshold.
+        gap_tol: Ambiguity threshold on the rank margin.
+
+    Raises:
+        ClosureError: The configuration does not close (or cannot be closed).
+        ConfigurationError: ``q`` names an unknown joint.
+        PlanarityError: ``order == 3`` for a non-planar mechanism.
+    """
+    if isinstance(q, np.ndarray):
+        start, fixed = np.asarray(q, dtype=float), {}
+    else:
+        fixed = dict(q or {})
+        for name in fixed:
+            if not model.tree.existJointName(name) or name == "universe":
+                known = [lp.name for lp in model.loops]
+                hint = " (a loop joint has no coordinate)" if name in known else ""
+                raise ConfigurationError(
+                    model.source, name, f"is not a joint of the tree{hint}",
+                    "name a <joint> of the file, for example "
+                    + ", ".join(list(kinematics.joint_values(model, model.q_ref))[:4]),
+                )
+        start = np.array(model.q_ref)
+    residual, loop = residual_norm(model, kinematics.set_joint_values(model, start, fixed))
+    if residual < CLOSURE_TOL:
+        q_closed = kinematics.set_joint_values(model, start, fixed)
+    elif fixed or close_reference:
+        q_closed = np.array(close(model, start, fixed).q)
+    else:
+        raise ClosureError(
+            model.source, loop, residual,
+            "fix the file's reference pose, or pass --close to solve closure from it",
+        )
+    residual, _ = residual_norm(model, q_closed)
+    graph = coupling_graph(model)
+    local = analyse_pose(model, q_closed, order, graph, rank_tol, gap_tol)
+    generic = local
+    rng = np.random.default_rng(seed)
+    if model.loops or model.couplings:
+        for _ in range(samples):
+            trial = kinematics.perturb(model, q_closed, rng, 0.05)
+            try:
+                nearby = close(model, trial).q
+            except ClosureError:
+                continue
+            result = analyse_pose(model, nearby, order, graph, rank_tol, gap_tol)
+            if result.counts.motion_rank > generic.counts.motion_rank or (
+                result.counts.motion_rank == generic.counts.motion_rank
+                and result.counts.idle < generic.counts.idle
+            ):
+                generic = result
+    return Analysis(
+        model=model.name,
+        source=model.source,
+        configuration=kinematics.joint_values(model, q_closed),
+        closure_residual=residual,
+        local=local,
+        generic=generic,
+        singular=_key(local) != _key(generic),
+    )

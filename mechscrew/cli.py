@@ -1,0 +1,126 @@
+"""Command line: ``mechscrew check MODEL``.
+
+Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import Sequence
+
+import urdf_ext
+
+from . import report
+from ._registry import DEFAULT_MODEL, bundled_models, resolve
+from .analysis import analyse
+from .exceptions import MechscrewError
+
+__all__ = ["main"]
+
+_EXPECT_FIELDS = {
+    "mobility": "mobility", "redundant": "redundant_constraints", "net_freedom": "net_freedom",
+    "idle": "idle", "loops": "loops", "gross_freedom": "gross_freedom",
+}
+
+
+class _BadInput(Exception):
+    pass
+
+
+def _parse_q(items: Sequence[str]) -> dict[str, float]:
+    values: dict[str, float] = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        try:
+            value = float(text)
+        except ValueError as err:
+            raise _BadInput(f"--q {item}: expected joint=value with a number [rad or m]") from err
+        if not sep or not name or not math.isfinite(value):
+            raise _BadInput(f"--q {item}: expected joint=value with a finite number [rad or m]")
+        values[name] = value
+    return values
+
+
+def _parse_expect(text: str | None) -> dict[str, int]:
+    if not text:
+        return {}
+    out: dict[str, int] = {}
+    for item in text.split(","):
+        key, _, value = item.partition("=")
+        key = key.strip()
+        if key not in _EXPECT_FIELDS:
+            raise _BadInput(f"--expect {item}: unknown field; use " + ", ".join(sorted(_EXPECT_FIELDS)))
+        try:
+            out[key] = int(value)
+        except ValueError as err:
+            raise _BadInput(f"--expect {item}: expected field=integer") from err
+    return out
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="mechscrew",
+        description="Overconstraint checker for robots and mechanisms (Davies method on Pinocchio screws).",
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+    check = sub.add_parser("check", help="analyse mobility, idle freedoms and redundant constraints")
+    check.add_argument("model", nargs="?", default=DEFAULT_MODEL,
+                       help=f"file (.urdf, .xacro) or model name (default: {DEFAULT_MODEL})")
+    check.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
+                       help="configuration overrides [rad or m]; loops are closed holding these joints")
+    check.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
+                       help="screw-system order: 6 spatial, 3 planar")
+    check.add_argument("--format", choices=("text", "json", "markdown"), default="text")
+    check.add_argument("--expect", metavar="FIELD=N,...",
+                       help="expected values (mobility, redundant, net_freedom, idle, loops, gross_freedom)")
+    check.add_argument("--close", action="store_true",
+                       help="solve loop closure when the file's reference pose does not close")
+    check.add_argument("--arg", nargs="+", action="extend", default=[], metavar="NAME:=VALUE",
+                       help="xacro arguments")
+    sub.add_parser("models", help="list the bundled mechanism models")
+    return parser
+
+
+def _check(args: argparse.Namespace) -> int:
+    q = _parse_q(args.q)
+    expect = _parse_expect(args.expect)
+    xacro_args = {}
+    for item in args.arg:
+        name, sep, value = item.partition(":=")
+        if not sep or not name:
+            raise _BadInput(f"--arg {item}: expected name:=value")
+        xacro_args[name] = value
+    path = resolve(args.model)
+    model = urdf_ext.load(path, **xacro_args)
+    analysis = analyse(model, q or None, order=args.order, close_reference=args.close)
+    text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](analysis)
+    for warning in model.warnings:
+        print(f"mechscrew: warning: {warning}", file=sys.stderr)
+    print(text)
+    counts = report.to_dict(analysis)
+    failed = [f"{k}={counts[_EXPECT_FIELDS[k]]} (expected {v})" for k, v in expect.items()
+              if counts[_EXPECT_FIELDS[k]] != v]
+    if failed:
+        print(f"mechscrew: expectation not met: {', '.join(failed)}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code."""
+    args = _parser().parse_args(argv)
+    try:
+        if args.command == "models":
+            for name, path in bundled_models().items():
+                print(f"{name:<34} {path}")
+            return 0
+        return _check(args)
+    except (_BadInput, MechscrewError, urdf_ext.UrdfExtError) as err:
+        print(f"mechscrew: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,66 @@
+"""Exceptions raised by the analysis.
+
+Every error carries the offending values so a front end can print one line.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "ClosureError",
+    "ConfigurationError",
+    "IdentityError",
+    "MechscrewError",
+    "ModelNotFoundError",
+    "PlanarityError",
+]
+
+
+class MechscrewError(Exception):
+    """Base class of every error raised by :mod:`mechscrew`."""
+
+
+class ModelNotFoundError(MechscrewError):
+    """A model name is neither a file, a bundled model nor a known robot."""
+
+    def __init__(self, name: str, known: list[str]) -> None:
+        self.name = name
+        self.known = known
+        shown = ", ".join(known[:12]) + (", ..." if len(known) > 12 else "")
+        super().__init__(f"{name}: no such file or model; give a file path or one of: {shown}")
+
+
+class ConfigurationError(MechscrewError):
+    """A configuration names an unknown joint or gives a bad value."""
+
+    def __init__(self, source: str, joint: str, problem: str, fix: str) -> None:
+        self.source = source
+        self.joint = joint
+        super().__init__(f"{source}: --q {joint}: {problem}; {fix}")
+
+
+class ClosureError(MechscrewError):
+    """A loop cannot be closed from the given configuration.
+
+    Attributes:
+        loop: Name of the loop (or coupling) with the largest residual.
+        residual: Its residual norm after the last iteration (scaled, [-]).
+    """
+
+    def __init__(self, source: str, loop: str, residual: float, fix: str) -> None:
+        self.source = source
+        self.loop = loop
+        self.residual = residual
+        super().__init__(f"{source}: loop {loop!r} does not close (residual {residual:.3g}); {fix}")
+
+
+class PlanarityError(MechscrewError):
+    """A planar analysis (λ = 3) was asked for a mechanism that is not planar."""
+
+    def __init__(self, source: str, joint: str, problem: str) -> None:
+        self.source = source
+        self.joint = joint
+        super().__init__(f"{source}: joint {joint!r} {problem}; analyse it with --lambda 6")
+
+
+class IdentityError(MechscrewError):
+    """The motion and action sides disagree on C_N: a bug in mechscrew, never a result."""

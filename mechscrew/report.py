@@ -1,0 +1,179 @@
+"""Reports of an analysis: the JSON contract (``mechscrew.report/1``), text and Markdown."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+from ._pose import Counts, PoseResult
+from .analysis import Analysis
+from .screws import ScrewAxis
+
+__all__ = ["SCHEMA", "to_dict", "to_json", "to_markdown", "to_text", "verdict"]
+
+SCHEMA = "mechscrew.report/1"
+
+
+def _counts(counts: Counts) -> dict[str, int]:
+    return {
+        "lambda": counts.order,
+        "links": counts.links,
+        "joints": counts.joints,
+        "loops": counts.loops,
+        "gross_freedom": counts.gross_freedom,
+        "gross_constraint": counts.gross_constraint,
+        "gruebler_mobility": counts.gruebler_mobility,
+        "motion_rank": counts.motion_rank,
+        "action_rank": counts.action_rank,
+        "net_freedom": counts.net_freedom,
+        "redundant_constraints": counts.redundant_constraints,
+        "idle": counts.idle,
+        "mobility": counts.mobility,
+    }
+
+
+def _axis(axis: ScrewAxis) -> dict[str, Any]:
+    return {
+        "direction": list(axis.direction),
+        "point": None if axis.point is None else list(axis.point),
+        "pitch": None if math.isinf(axis.pitch) else axis.pitch,
+    }
+
+
+def _lists(result: PoseResult) -> dict[str, Any]:
+    return {
+        "idle_freedoms": [
+            {"link": i.link, "freedoms": list(i.freedoms), "axis": _axis(i.axis)} for i in result.idle_freedoms
+        ],
+        "locked_freedoms": list(result.locked_freedoms),
+        "independent_freedoms": list(result.independent_freedoms),
+        "redundancies": [
+            {"joint": r.joint, "joints": list(r.joints), "kind": r.kind, "axis": _axis(r.axis)}
+            for r in result.redundancies
+        ],
+    }
+
+
+def to_dict(analysis: Analysis) -> dict[str, Any]:
+    """The report as plain data, following the ``mechscrew.report/1`` contract."""
+    local = analysis.local
+    out: dict[str, Any] = {"schema": SCHEMA, "model": analysis.model, "source": analysis.source}
+    out.update(_counts(local.counts))
+    out.update(_lists(local))
+    out["configuration"] = {k: round(v, 12) for k, v in analysis.configuration.items()}
+    out["closure_residual"] = analysis.closure_residual
+    out["rank_margin"] = {
+        "motion": {"smallest_kept": local.motion_margin.smallest_kept,
+                   "largest_dropped": local.motion_margin.largest_dropped},
+        "action": {"smallest_kept": local.action_margin.smallest_kept,
+                   "largest_dropped": local.action_margin.largest_dropped},
+    }
+    out["ambiguous"] = analysis.ambiguous
+    out["singular"] = analysis.singular
+    generic = _counts(analysis.generic.counts)
+    generic.update(_lists(analysis.generic))
+    out["generic"] = generic
+    return out
+
+
+def to_json(analysis: Analysis) -> str:
+    """The report as JSON text."""
+    return json.dumps(to_dict(analysis), indent=2)
+
+
+def _plural(n: int, word: str) -> str:
+    if n == 1:
+        return f"{n} {word}"
+    return f"{n} {word[:-1]}ies" if word.endswith("y") else f"{n} {word}s"
+
+
+def verdict(counts: Counts) -> str:
+    """One-line verdict in the dissertation's vocabulary."""
+    if counts.redundant_constraints > 0:
+        state = "over-constrained (RedCD)"
+    elif counts.mobility == 0:
+        state = "exactly constrained, rigid (MinCD)"
+    else:
+        state = "exactly constrained (MinCD), self-aligning"
+    text = f"{_plural(counts.mobility, 'mobility')}, {_plural(counts.redundant_constraints, 'redundant constraint')}"
+    if counts.idle:
+        text += f", {_plural(counts.idle, 'idle freedom')}"
+    return f"{text}: {state}"
+
+
+def _fmt_axis(axis: ScrewAxis) -> str:
+    d = ", ".join(f"{x:.4g}" for x in axis.direction)
+    if axis.point is None:
+        return f"about ({d})"
+    p = ", ".join(f"{x:.4g}" for x in axis.point)
+    pitch = "" if abs(axis.pitch) < 1e-9 else f", pitch {axis.pitch:.4g} m/rad"
+    return f"along ({d}) through ({p}){pitch}"
+
+
+def _table(result: PoseResult, markdown: bool) -> list[str]:
+    lines: list[str] = []
+    if result.redundancies:
+        lines.append("")
+        lines.append("Redundant constraints (self-stress states):" if not markdown else "**Redundant constraints**")
+        if markdown:
+            lines += ["", "| # | relieved at | kind | wrench axis | carried by |", "|---|---|---|---|---|"]
+        for i, r in enumerate(result.redundancies, 1):
+            carried = ", ".join(r.joints)
+            if markdown:
+                lines.append(f"| {i} | {r.joint} | {r.kind} | {_fmt_axis(r.axis)} | {carried} |")
+            else:
+                lines.append(f"  {i:>2}. {r.kind:<6} {_fmt_axis(r.axis)}  at {r.joint}; carried by {carried}")
+    if result.idle_freedoms:
+        lines.append("")
+        lines.append("Idle freedoms:" if not markdown else "**Idle freedoms**")
+        if markdown:
+            lines.append("")
+        for i in result.idle_freedoms:
+            lines.append(f"{'-' if markdown else ' '} {i.link} turns alone about {_fmt_axis(i.axis).replace('along ', '')}"
+                         f" ({', '.join(i.freedoms)})")
+    return lines
+
+
+def _body(analysis: Analysis, markdown: bool) -> str:
+    c = analysis.local.counts
+    lines = []
+    head = f"{analysis.model}: {verdict(c)}"
+    lines.append(f"**{head}**" if markdown else head)
+    if analysis.singular:
+        g = analysis.generic.counts
+        lines.append(
+            f"{'> ' if markdown else ''}Singular pose: this configuration has F_N = {c.net_freedom}, C_N = "
+            f"{c.redundant_constraints}; generic nearby configurations have F_N = {g.net_freedom}, "
+            f"C_N = {g.redundant_constraints} ({verdict(g)})."
+        )
+    if analysis.ambiguous:
+        lines.append(f"{'> ' if markdown else ''}Ambiguous: a rank margin is too small to trust the counts.")
+    lines.append("")
+    rows = [
+        ("λ", c.order), ("links n", c.links), ("joints j", c.joints), ("loops l", c.loops),
+        ("gross freedom F", c.gross_freedom), ("gross constraint C", c.gross_constraint),
+        ("Grübler M", c.gruebler_mobility), ("motion rank m", c.motion_rank), ("action rank a", c.action_rank),
+        ("net freedom F_N", c.net_freedom), ("redundant C_N", c.redundant_constraints),
+        ("idle", c.idle), ("mobility", c.mobility),
+    ]
+    if markdown:
+        lines += ["| quantity | value |", "|---|---|"] + [f"| {k} | {v} |" for k, v in rows]
+    else:
+        lines += [f"  {k:<20} {v}" for k, v in rows]
+    lines += _table(analysis.local, markdown)
+    if analysis.local.independent_freedoms:
+        lines.append("")
+        lines.append(f"Independent inputs: {', '.join(analysis.local.independent_freedoms)}")
+    lines.append(f"Closure residual: {analysis.closure_residual:.2e} (source {analysis.source})")
+    return "\n".join(lines)
+
+
+def to_text(analysis: Analysis) -> str:
+    """Report for a person at a terminal."""
+    return _body(analysis, markdown=False)
+
+
+def to_markdown(analysis: Analysis) -> str:
+    """Report as Markdown (for CI summaries and pull requests)."""
+    return _body(analysis, markdown=True)

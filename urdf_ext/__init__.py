@@ -1,0 +1,30 @@
+"""urdf_ext: robot descriptions with loop closures, read into a Pinocchio spanning tree.
+
+:func:`load` reads URDF+ (``<loop>``, ``<loop_constraint>``, ``<coupling>``) and xacro
+files into a :class:`ClosedLoopModel`. The package knows XML dialects and kinematic
+trees; it knows nothing of the Davies analysis.
+"""
+
+from ._joint_types import LOOP_TYPES, freedom_labels, local_freedoms
+from ._load import load
+from ._model import Body, ClosedLoopModel, Coupling, LoopJoint, TreeJoint
+from ._urdfplus import MECHSCREW_NS
+from .exceptions import DescriptionError, UnsafeXMLError, UrdfExtError
+
+__all__ = [
+    "LOOP_TYPES",
+    "MECHSCREW_NS",
+    "Body",
+    "ClosedLoopModel",
+    "Coupling",
+    "DescriptionError",
+    "LoopJoint",
+    "TreeJoint",
+    "UnsafeXMLError",
+    "UrdfExtError",
+    "freedom_labels",
+    "load",
+    "local_freedoms",
+]
+
+__version__ = "0.1.0"

@@ -1,0 +1,139 @@
+"""Folding of revolute/prismatic chains through massless, geometry-free links.
+
+Real URDFs build spherical, universal and cylindrical joints from chains of one-freedom
+joints through dummy links. Those links are joint internals: the chain becomes one edge
+of the coupling graph, with all the chain's freedoms.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pinocchio as pin
+from lxml import etree
+
+from ._model import TreeJoint
+
+_PINOCCHIO_FLOATING_LABELS = ("tx", "ty", "tz", "rx", "ry", "rz")
+_PINOCCHIO_PLANAR_LABELS = ("tx", "ty", "rz")
+
+
+def _massless(element: etree._Element) -> bool:
+    for sub in element:
+        tag = sub.tag if isinstance(sub.tag, str) else ""
+        if tag in ("visual", "collision"):
+            return False
+        if tag == "inertial":
+            mass = sub.find("mass")
+            if mass is not None and float(mass.get("value", "0") or 0.0) > 0.0:
+                return False
+    return True
+
+
+def _axis_line(twist_vw: np.ndarray) -> tuple[str, np.ndarray, np.ndarray]:
+    """Kind (``r`` or ``p``), direction and a point of a one-freedom Pinocchio column [v; ω]."""
+    v, w = twist_vw[:3], twist_vw[3:]
+    if np.linalg.norm(w) > 1e-9:
+        return "r", w / np.linalg.norm(w), np.cross(w, v) / (w @ w)
+    return "p", v / np.linalg.norm(v), np.zeros(3)
+
+
+def _concurrent(lines: list[tuple[np.ndarray, np.ndarray]], scale: float) -> bool:
+    """Whether the lines (direction, point) pass through one common point."""
+    rows, rhs = [], []
+    for direction, point in lines:
+        projector = np.eye(3) - np.outer(direction, direction)
+        rows.append(projector)
+        rhs.append(projector @ point)
+    a, b = np.vstack(rows), np.concatenate(rhs)
+    x, *_ = np.linalg.lstsq(a, b, rcond=None)
+    return bool(np.linalg.norm(a @ x - b) <= 1e-9 * max(scale, 1.0))
+
+
+def classify(columns: list[np.ndarray], scale: float) -> str:
+    """Name of the joint formed by a chain of one-freedom columns ([v; ω], world frame)."""
+    lines = [_axis_line(c) for c in columns]
+    kinds = "".join(k for k, _, _ in lines)
+    dirs = np.array([d for _, d, _ in lines])
+    independent = np.linalg.matrix_rank(dirs, tol=1e-9) == len(lines)
+    revolute_lines = [(d, p) for k, d, p in lines if k == "r"]
+    if kinds in ("rr", "rrr") and independent and _concurrent(revolute_lines, scale):
+        return "universal" if kinds == "rr" else "spherical"
+    if sorted(kinds) == ["p", "r"]:
+        (_, dr, pr), (_, dp, _) = sorted(lines, key=lambda line: line[0] != "r")
+        if abs(abs(dr @ dp) - 1.0) < 1e-9:
+            return "cylindrical"
+    return "compound"
+
+
+def _chain_name(names: list[str], taken: set[str]) -> str:
+    prefix = os.path.commonprefix(names).rstrip("_-.:/ ")
+    if prefix and prefix not in taken:
+        return prefix
+    return "+".join(names)
+
+
+def fold_tree(
+    tree: pin.Model,
+    data: pin.Data,
+    link_elements: dict[str, etree._Element],
+    body_links: dict[int, list[str]],
+    referenced: set[int],
+) -> tuple[TreeJoint, ...]:
+    """Tree edges with compound joints folded.
+
+    Args:
+        tree: Pinocchio model of the spanning tree.
+        data: Its data after forward kinematics at the reference configuration.
+        link_elements: URDF ``<link>`` elements by name.
+        body_links: URDF links of each body (by Pinocchio joint index).
+        referenced: Bodies that loops or couplings attach to (never folded away).
+    """
+    children: dict[int, list[int]] = {}
+    for j in range(1, tree.njoints):
+        children.setdefault(int(tree.parents[j]), []).append(j)
+
+    def one_freedom(j: int) -> bool:
+        return tree.joints[j].nv == 1 and tree.joints[j].nq == 1
+
+    def internal(body: int) -> bool:
+        if body == 0 or body in referenced or len(children.get(body, [])) != 1:
+            return False
+        if not one_freedom(body) or not one_freedom(children[body][0]):
+            return False
+        return all(_massless(link_elements[link]) for link in body_links.get(body, []))
+
+    q = pin.neutral(tree)
+    jacobian = pin.computeJointJacobians(tree, data, q)
+    centres = np.array([data.oMi[j].translation for j in range(tree.njoints)])
+    scale = float(np.sqrt(np.mean(np.sum((centres - centres.mean(0)) ** 2, axis=1)))) or 1.0
+    taken = set(tree.names)
+    edges: list[TreeJoint] = []
+    for j in range(1, tree.njoints):
+        if internal(j):
+            continue
+        chain = [j]
+        parent = int(tree.parents[j])
+        while parent != 0 and internal(parent):
+            chain.insert(0, parent)
+            parent = int(tree.parents[parent])
+        names = [tree.names[c] for c in chain]
+        if len(chain) == 1:
+            joint = tree.joints[j]
+            if joint.nv == 6:
+                kind = "floating"
+                labels = tuple(f"{names[0]}:{lab}" for lab in _PINOCCHIO_FLOATING_LABELS)
+            elif joint.nv == 3:
+                kind = "planar"
+                labels = tuple(f"{names[0]}:{lab}" for lab in _PINOCCHIO_PLANAR_LABELS)
+            else:
+                column = np.asarray(jacobian[:, joint.idx_v])
+                kind = "revolute" if _axis_line(column)[0] == "r" else "prismatic"
+                labels = (names[0],)
+            edges.append(TreeJoint(names[0], kind, (j,), parent, j, labels))
+            continue
+        columns = [np.asarray(jacobian[:, tree.joints[c].idx_v]) for c in chain]
+        kind = classify(columns, scale)
+        edges.append(TreeJoint(_chain_name(names, taken), kind, tuple(chain), parent, j, tuple(names)))
+    return tuple(edges)

@@ -1,0 +1,72 @@
+"""Entry point: read a description file (URDF+, xacro) into a ClosedLoopModel."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from . import _xml
+from ._model import ClosedLoopModel
+from ._urdfplus import parse_urdfplus
+from .exceptions import DescriptionError
+
+_XACRO_SUFFIXES = (".xacro", ".urdf.xacro")
+
+
+def _expand_xacro(path: Path, arguments: dict[str, str]) -> bytes:
+    import xacro  # imported lazily: only xacro files need it
+
+    data = path.read_bytes()
+    _xml.check_safe(data, str(path))
+    try:
+        document = xacro.process_file(str(path), mappings=dict(arguments))
+    except xacro.XacroException as err:
+        raise DescriptionError(
+            str(path), "xacro", f"xacro failed ({err})", "fix the macro or pass its arguments as name:=value",
+        ) from err
+    except Exception as err:  # xacro raises plain exceptions for XML and evaluation errors
+        raise DescriptionError(
+            str(path), "xacro", f"xacro failed ({type(err).__name__}: {err})",
+            "fix the macro or pass its arguments as name:=value",
+        ) from err
+    return document.toxml(encoding="utf-8")
+
+
+def load(path: str | Path, **xacro_args: str) -> ClosedLoopModel:
+    """Read a robot description with its loop closures.
+
+    Args:
+        path: A ``.urdf`` (URDF+) or ``.xacro`` / ``.urdf.xacro`` file.
+        xacro_args: xacro arguments (``name:=value`` on the command line).
+
+    Returns:
+        The closed-loop model, assembled at its reference configuration (q = 0).
+
+    Raises:
+        DescriptionError: The file is unreadable, malformed or inconsistent; the
+            message names the file, the element and the fix.
+    """
+    file = Path(path)
+    if not file.is_file():
+        raise DescriptionError(
+            str(path), "file", "does not exist or is not a file",
+            "give the path of a .urdf/.xacro file or the name of a bundled model",
+        )
+    name = file.name
+    if name.endswith(_XACRO_SUFFIXES):
+        try:
+            data = _expand_xacro(file, xacro_args)
+        except OSError as err:
+            raise DescriptionError(str(path), "file", f"cannot be read ({err})", "check the path") from err
+        root = _xml.parse_bytes(data, f"{path} (after xacro)")
+        source = str(path)
+    else:
+        if xacro_args:
+            raise DescriptionError(
+                str(path), "arguments", f"xacro arguments {sorted(xacro_args)} given for a non-xacro file",
+                "pass name:=value only with .xacro files",
+            )
+        root = _xml.parse_file(file)
+        source = str(path)
+    stem = name.split(".")[0]
+    model = parse_urdfplus(root, source, stem)
+    return model
