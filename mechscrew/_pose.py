@@ -43,6 +43,9 @@ class Counts:
 class IdleFreedom:
     """A freedom that moves one body only (a rod spinning between two ball joints).
 
+    The body must join at least two other bodies: a body that hangs from a single
+    neighbour (a shaft in its bearings, an end effector) moving alone is an output.
+
     Attributes:
         link: The body that moves.
         freedoms: Freedoms taking part in the motion.
@@ -301,7 +304,13 @@ def _idle(
     internal = motions.shape[1] - rank(everything, tol).rank if everything.size else motions.shape[1]
     found: list[IdleFreedom] = []
     total = internal
+    neighbours: dict[int, set[int]] = {}
+    for tail, head in graph.edges:
+        neighbours.setdefault(int(tail), set()).add(int(head))
+        neighbours.setdefault(int(head), set()).add(int(tail))
     for node in range(1, n):
+        if len(neighbours.get(node, set()) - {node}) < 2:
+            continue  # a body hanging from one neighbour moving alone is an output, not idle
         others = np.delete(moving, [0, node], axis=0).reshape(-1, motions.shape[1])
         r = rank(others, tol).rank if others.size else 0
         alone = motions.shape[1] - r - internal

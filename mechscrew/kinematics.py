@@ -82,7 +82,7 @@ def _kinematics(model: ClosedLoopModel, q: np.ndarray) -> tuple[pin.Data, np.nda
     data = model.tree.createData()
     jacobian = pin.computeJointJacobians(model.tree, data, np.asarray(q, dtype=float))
     pin.updateFramePlacements(model.tree, data)
-    return data, np.asarray(jacobian)
+    return data, np.asarray(jacobian).reshape(6, -1)
 
 
 @lru_cache(maxsize=256)

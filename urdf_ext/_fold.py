@@ -105,7 +105,7 @@ def fold_tree(
         return all(_massless(link_elements[link]) for link in body_links.get(body, []))
 
     q = pin.neutral(tree)
-    jacobian = pin.computeJointJacobians(tree, data, q)
+    jacobian = np.asarray(pin.computeJointJacobians(tree, data, q)).reshape(6, -1)
     centres = np.array([data.oMi[j].translation for j in range(tree.njoints)])
     scale = float(np.sqrt(np.mean(np.sum((centres - centres.mean(0)) ** 2, axis=1)))) or 1.0
     taken = set(tree.names)
