@@ -308,10 +308,13 @@ def _idle(
     for tail, head in graph.edges:
         neighbours.setdefault(int(tail), set()).add(int(head))
         neighbours.setdefault(int(head), set()).add(int(tail))
-    for node in range(1, n):
+    for node in range(n):
         if len(neighbours.get(node, set()) - {node}) < 2:
             continue  # a body hanging from one neighbour moving alone is an output, not idle
-        others = np.delete(moving, [0, node], axis=0).reshape(-1, motions.shape[1])
+        # Every other body (the ground included) stays still relative to the others.
+        rest = [k for k in range(n) if k != node]
+        relative = moving[rest] - moving[rest[0]][None]
+        others = relative[1:].reshape(-1, motions.shape[1])
         r = rank(others, tol).rank if others.size else 0
         alone = motions.shape[1] - r - internal
         if alone <= 0:
@@ -320,14 +323,10 @@ def _idle(
         sub = null_space(others, r) if others.size else np.eye(motions.shape[1])
         for k in range(sub.shape[1]):
             u = motions @ sub[:, k]
-            body_twist = moving[node] @ sub[:, k]
+            body_twist = (moving[node] - moving[rest[0]]) @ sub[:, k]
             if np.linalg.norm(body_twist) < 1e-9:
                 continue
-            if order == 3:
-                assert basis is not None
-                spatial = basis.T @ body_twist
-            else:
-                spatial = body_twist
+            spatial = basis.T @ body_twist if order == 3 and basis is not None else body_twist
             axis = screw_axis(spatial[:3], spatial[3:] * length)
             involved = tuple(js.freedom_names[f] for f in np.flatnonzero(np.abs(u) > 1e-6 * np.abs(u).max()))
             found.append(IdleFreedom(graph.node_names[node], involved, axis))

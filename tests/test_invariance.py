@@ -1,0 +1,96 @@
+"""Answers do not depend on units, world frame, names, element order or the tree's root."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import mechscrew
+import urdf_ext
+from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "models"))
+import _generate  # noqa: E402
+
+SPECS = {s.name: s for s in _generate.all_specs()}
+
+
+def _key(spec: MechanismSpec, tmp_path: Path, **kwargs) -> tuple[int, int, int, int]:
+    path = tmp_path / f"{spec.name}-{abs(hash(repr(sorted(kwargs.items(), key=str)))) % 10**8}.urdf"
+    path.write_text(to_urdfplus(spec, **kwargs))
+    analysis = mechscrew.analyse(urdf_ext.load(path))
+    c = analysis.local.counts
+    return c.net_freedom, c.redundant_constraints, c.idle, int(analysis.singular)
+
+
+def _rigid(seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    if np.linalg.det(q) < 0:
+        q[:, 0] *= -1
+    out = np.eye(4)
+    out[:3, :3], out[:3, 3] = q, rng.normal(scale=3.0, size=3)
+    return out
+
+
+NAMES = ["four_bar", "rssr", "bennett", "delta", "gough_stewart_6ups", "tsai_3upu", "tsai_3upu_base_plane",
+         "kelvin_six_contacts", "shaft_3r", "quadruped_point_feet", "parallelogram_flat", "watt_six_bar"]
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_invariance(name, tmp_path) -> None:
+    spec = SPECS[name]
+    reference = _key(spec, tmp_path)
+    assert _key(spec, tmp_path, scale=1000.0) == reference
+    assert _key(spec, tmp_path, transform=_rigid(1)) == reference
+    rename = {n: f"x_{i}" for i, n in enumerate([*spec.links, *(j.name for j in spec.joints)])}
+    assert _key(spec, tmp_path, rename=rename, shuffle=7) == reference
+    for root in spec.links[1:3]:
+        assert _key(spec, tmp_path, root=root, shuffle=3) == reference
+
+
+@st.composite
+def random_mechanisms(draw) -> MechanismSpec:
+    n_links = draw(st.integers(3, 6))
+    links = tuple(f"b{i}" for i in range(n_links))
+    joints = []
+    kinds = ["revolute", "prismatic", "spherical", "universal", "cylindrical"]
+    chord_kinds = [*kinds, "sphere_cylinder", "point_contact", "planar", "fixed"]
+
+    def vec():
+        return tuple(draw(st.floats(-1.0, 1.0, allow_nan=False)) for _ in range(3))
+
+    def axis():
+        v = np.array(vec()) + np.array([0.0, 0.0, 1.5])
+        return tuple(v / np.linalg.norm(v))
+
+    def joint(i, kind, a, b):
+        ax = axis()
+        ax2 = None
+        if kind == "universal":
+            perp = np.cross(ax, [1.0, 0.3, 0.1])
+            ax2 = tuple(perp / np.linalg.norm(perp))
+        return JointSpec(f"j{i}", kind, a, b, vec(), ax, ax2)
+
+    for i in range(1, n_links):
+        parent = links[draw(st.integers(0, i - 1))]
+        joints.append(joint(len(joints), draw(st.sampled_from(kinds)), parent, links[i]))
+    for _ in range(draw(st.integers(1, 3))):
+        a, b = draw(st.lists(st.sampled_from(links), min_size=2, max_size=2, unique=True))
+        joints.append(joint(len(joints), draw(st.sampled_from(chord_kinds)), a, b))
+    return MechanismSpec("random", links, tuple(joints))
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(spec=random_mechanisms(), seed=st.integers(0, 10**6))
+def test_random_mechanisms_invariant(spec, seed, tmp_path) -> None:
+    chords = [j.name for j in spec.joints[len(spec.links) - 1 :]]
+    reference = _key(spec, tmp_path, chords=chords)
+    assert _key(spec, tmp_path, chords=chords, scale=1000.0) == reference
+    assert _key(spec, tmp_path, chords=chords, transform=_rigid(seed)) == reference
+    assert _key(spec, tmp_path, chords=chords, shuffle=seed) == reference
