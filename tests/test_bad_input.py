@@ -1,0 +1,95 @@
+"""Bad input: one line naming file, element and fix; exit code 2; no traceback; no output."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from mechscrew.cli import main
+
+from .conftest import MODELS
+
+GOOD = (MODELS / "four_bar.urdf").read_text()
+LOOP = GOOD[GOOD.index("  <loop"):GOOD.index("</loop>") + len("</loop>")]
+
+
+def _variant(tmp_path: Path, text: str, name: str = "bad.urdf") -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def _loop_with(**replacements: str) -> str:
+    loop = LOOP
+    for old, new in replacements.items():
+        loop = loop.replace(old, new)
+    return GOOD.replace(LOOP, loop)
+
+
+CASES = {
+    "malformed": (GOOD[:-20], "malformed XML"),
+    "unknown_loop_link": (_loop_with(**{'successor link="rocker"': 'successor link="nowhere"'}), "unknown link"),
+    "self_loop": (_loop_with(**{'successor link="rocker"': 'successor link="coupler"'}), "to itself"),
+    "unknown_type": (_loop_with(**{'type="revolute"': 'type="hinge"'}), "does not exist"),
+    "zero_axis": (_loop_with(**{'<axis xyz="0 0 1.0"/>': '<axis xyz="0 0 0"/>'}), "zero length"),
+    "nan_origin": (_loop_with(**{'<origin xyz="3.6': '<origin xyz="nan 3.6'}).replace('nan 3.631675632008827 1.6765834616485056', 'nan 1.6765834616485056'), "NaN"),
+    "inf_origin": (_loop_with(**{'rpy="0 0 0"/></predecessor>': 'rpy="0 inf 0"/></predecessor>'}), "NaN or inf"),
+    "universal_without_axis2": (_loop_with(**{'type="revolute"': 'type="universal"'}), "axis2"),
+    "disconnected": (GOOD.replace("</robot>", '<link name="island"/></robot>'), "not one tree"),
+    "unknown_mechscrew_element": (GOOD.replace("</robot>", "<mechscrew:widget/></robot>"), "mechscrew namespace"),
+    "entity_expansion": ('<?xml version="1.0"?><!DOCTYPE r [<!ENTITY a "aaaa"><!ENTITY b "&a;&a;&a;">]>'
+                         "<robot name='x'>&b;</robot>", "DTD"),
+    "external_entity": ('<?xml version="1.0"?><!DOCTYPE r [<!ENTITY x SYSTEM "file:///etc/passwd">]>'
+                        "<robot name='x'>&x;</robot>", "DTD"),
+    "not_closing": (_loop_with(**{'<successor link="rocker"><origin': '<successor link="rocker"><origin xyz="9 9 9" '
+                                  'rpy="0 0 0"/><dummy'}), "does not close"),
+}
+
+
+def test_cases_really_differ_from_the_good_file() -> None:
+    for name, (text, _) in CASES.items():
+        assert text != GOOD, name
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_bad_file_one_line_exit_2(case, tmp_path, capsys) -> None:
+    text, needle = CASES[case]
+    path = _variant(tmp_path, text)
+    assert main(["check", str(path)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1, captured.err
+    assert str(path) in lines[0] and needle in lines[0], lines[0]
+    assert "Traceback" not in captured.err
+
+
+def test_unknown_configuration_joint(capsys) -> None:
+    assert main(["check", str(MODELS / "four_bar.urdf"), "--q", "elbow=0.3"]) == 2
+    err = capsys.readouterr().err
+    assert "elbow" in err and err.count("\n") == 1
+
+
+def test_configuration_naming_a_loop_joint(capsys) -> None:
+    assert main(["check", str(MODELS / "four_bar.urdf"), "--q", "B=0.3"]) == 2
+    assert "loop joint" in capsys.readouterr().err
+
+
+def test_missing_file_and_unknown_model(capsys) -> None:
+    assert main(["check", "no/such/file.urdf"]) == 2
+    assert "no such file or model" in capsys.readouterr().err
+
+
+def test_billion_laughs_refused_fast(tmp_path) -> None:
+    entities = "".join(f'<!ENTITY l{i} "{"&l%d;" % (i - 1) * 10 if i else "lol"}">' for i in range(10))
+    path = _variant(tmp_path, f'<?xml version="1.0"?><!DOCTYPE r [{entities}]><robot name="x">&l9;</robot>')
+    start = time.perf_counter()
+    result = subprocess.run([sys.executable, "-m", "mechscrew.cli", "check", str(path)], capture_output=True,
+                            text=True, check=False)
+    assert result.returncode == 2
+    assert time.perf_counter() - start < 60
+    assert result.stdout == "" and "DTD" in result.stderr and "Traceback" not in result.stderr
