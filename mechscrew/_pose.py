@@ -116,7 +116,7 @@ def _planar_basis(model: ClosedLoopModel, twists: np.ndarray, names: tuple[str, 
     for f in range(twists.shape[1]):
         t = twists[:, f]
         off_plane = np.linalg.norm(t[:3] - (t[:3] @ normal) * normal) + abs(t[3:] @ normal)
-        if off_plane > 1e-7 * max(np.linalg.norm(t), 1e-300):
+        if off_plane > 1e-7 * max(float(np.linalg.norm(t)), 1e-300):
             raise PlanarityError(
                 model.source, names[f],
                 f"moves out of the plane with normal ({normal[0]:.3g}, {normal[1]:.3g}, {normal[2]:.3g})",

@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from typing import Sequence
+from collections.abc import Sequence
 
 import urdf_ext
 
@@ -25,7 +25,7 @@ _EXPECT_FIELDS = {
 }
 
 
-class _BadInput(Exception):
+class _BadInputError(Exception):
     pass
 
 
@@ -36,9 +36,9 @@ def _parse_q(items: Sequence[str]) -> dict[str, float]:
         try:
             value = float(text)
         except ValueError as err:
-            raise _BadInput(f"--q {item}: expected joint=value with a number [rad or m]") from err
+            raise _BadInputError(f"--q {item}: expected joint=value with a number [rad or m]") from err
         if not sep or not name or not math.isfinite(value):
-            raise _BadInput(f"--q {item}: expected joint=value with a finite number [rad or m]")
+            raise _BadInputError(f"--q {item}: expected joint=value with a finite number [rad or m]")
         values[name] = value
     return values
 
@@ -51,11 +51,11 @@ def _parse_expect(text: str | None) -> dict[str, int]:
         key, _, value = item.partition("=")
         key = key.strip()
         if key not in _EXPECT_FIELDS:
-            raise _BadInput(f"--expect {item}: unknown field; use " + ", ".join(sorted(_EXPECT_FIELDS)))
+            raise _BadInputError(f"--expect {item}: unknown field; use " + ", ".join(sorted(_EXPECT_FIELDS)))
         try:
             out[key] = int(value)
         except ValueError as err:
-            raise _BadInput(f"--expect {item}: expected field=integer") from err
+            raise _BadInputError(f"--expect {item}: expected field=integer") from err
     return out
 
 
@@ -90,7 +90,7 @@ def _check(args: argparse.Namespace) -> int:
     for item in args.arg:
         name, sep, value = item.partition(":=")
         if not sep or not name:
-            raise _BadInput(f"--arg {item}: expected name:=value")
+            raise _BadInputError(f"--arg {item}: expected name:=value")
         xacro_args[name] = value
     path = resolve(args.model)
     model = urdf_ext.load(path, **xacro_args)
@@ -117,7 +117,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(f"{name:<34} {path}")
             return 0
         return _check(args)
-    except (_BadInput, MechscrewError, urdf_ext.UrdfExtError) as err:
+    except (_BadInputError, MechscrewError, urdf_ext.UrdfExtError) as err:
         print(f"mechscrew: error: {err}", file=sys.stderr)
         return 2
 

@@ -111,14 +111,16 @@ def screws(model: ClosedLoopModel, q: np.ndarray) -> JointScrews:
     """
     data, jacobian = _kinematics(model, q)
     tree = model.tree
-    columns, edges, names = [], [], []
+    columns: list[np.ndarray] = []
+    edges: list[int] = []
+    names: list[str] = []
     for e, tj in enumerate(model.tree_joints):
         for j in tj.joints:
             joint = tree.joints[j]
             columns.append(_swap(jacobian[:, joint.idx_v : joint.idx_v + joint.nv]))
             edges.extend([e] * joint.nv)
         names.extend(tj.freedom_names)
-    for i, (loop, (frame, _)) in enumerate(zip(model.loops, _loop_frames(model, data))):
+    for i, (loop, (frame, _)) in enumerate(zip(model.loops, _loop_frames(model, data), strict=False)):
         local = loop.local_freedoms
         columns.append(_world_twists(frame, local))
         edges.extend([len(model.tree_joints) + i] * local.shape[1])
@@ -164,7 +166,7 @@ class LoopResiduals:
     def per_owner(self) -> dict[str, float]:
         """Residual norm of each loop and coupling."""
         out: dict[str, float] = {}
-        for name, value in zip(self.owner, self.residual):
+        for name, value in zip(self.owner, self.residual, strict=False):
             out[name] = float(np.hypot(out.get(name, 0.0), value))
         return out
 
@@ -188,7 +190,7 @@ def loop_residuals(model: ClosedLoopModel, q: np.ndarray) -> LoopResiduals:
     length = characteristic_length(model)
     rows, jac_rows, owner = [], [], []
     scale = np.diag([1 / length] * 3 + [1.0] * 3)
-    for loop, (o_m_p, o_m_s) in zip(model.loops, _loop_frames(model, data)):
+    for loop, (o_m_p, o_m_s) in zip(model.loops, _loop_frames(model, data), strict=False):
         j_p = pin.getJointJacobian(tree, data, loop.predecessor_body, pin.ReferenceFrame.WORLD)
         j_s = pin.getJointJacobian(tree, data, loop.successor_body, pin.ReferenceFrame.WORLD)
         s_inv = pin.SE3(o_m_s).inverse()

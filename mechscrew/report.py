@@ -129,9 +129,10 @@ def _table(result: PoseResult, markdown: bool) -> list[str]:
         lines.append("Idle freedoms:" if not markdown else "**Idle freedoms**")
         if markdown:
             lines.append("")
-        for i in result.idle_freedoms:
-            lines.append(f"{'-' if markdown else ' '} {i.link} turns alone about {_fmt_axis(i.axis).replace('along ', '')}"
-                         f" ({', '.join(i.freedoms)})")
+        for idle in result.idle_freedoms:
+            about = _fmt_axis(idle.axis).replace("along ", "")
+            bullet = "-" if markdown else " "
+            lines.append(f"{bullet} {idle.link} turns alone about {about} ({', '.join(idle.freedoms)})")
     return lines
 
 

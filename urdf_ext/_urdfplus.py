@@ -281,10 +281,9 @@ def parse_urdfplus(root: etree._Element, path: str, name_hint: str = "") -> Clos
     frame_body: dict[str, int] = {}
     body_links: dict[int, list[str]] = {}
     for frame in tree.frames:
-        if frame.type == pin.FrameType.BODY or frame.name == tree.frames[0].name:
-            if frame.name in links:
-                frame_body[frame.name] = int(frame.parentJoint)
-                body_links.setdefault(int(frame.parentJoint), []).append(frame.name)
+        if (frame.type == pin.FrameType.BODY or frame.name == tree.frames[0].name) and frame.name in links:
+            frame_body[frame.name] = int(frame.parentJoint)
+            body_links.setdefault(int(frame.parentJoint), []).append(frame.name)
     missing = links - set(frame_body)
     if missing:
         link = sorted(missing)[0]

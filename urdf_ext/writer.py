@@ -11,8 +11,8 @@ elsewhere, which the tests use to prove that answers do not depend on those choi
 from __future__ import annotations
 
 import random
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Mapping, Sequence
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
@@ -95,7 +95,7 @@ def _num(x: float) -> str:
     return repr(float(x)) if x != 0 else "0"
 
 
-def _xyz(v: Sequence[float]) -> str:
+def _xyz(v: Sequence[float] | np.ndarray) -> str:
     return " ".join(_num(x) for x in v)
 
 
