@@ -99,3 +99,22 @@ def test_xacro_with_arguments(tmp_path: Path, capsys) -> None:
     # A shaft on two coaxial bearings: 1 mobility, 5 redundant constraints.
     assert (analysis.local.counts.mobility, analysis.local.counts.redundant_constraints) == (1, 5)
     assert main(["check", str(path), "--arg", "length:=2.5", "--expect", "mobility=1,redundant=5"]) == 0
+
+
+def test_loop_constraint_form_matches_loop_form(tmp_path: Path) -> None:
+    text = (MODELS / "four_bar.urdf").read_text()
+    start, end = text.index("  <loop "), text.index("</loop>") + len("</loop>")
+    loop = text[start:end]
+    pred = loop[loop.index("<origin", loop.index("<predecessor")):loop.index("</predecessor>")]
+    succ = loop[loop.index("<origin", loop.index("<successor")):loop.index("</successor>")]
+    old = (
+        '  <loop_constraint name="B" type="revolute"><parent link="coupler"/><child link="rocker"/>'
+        f"{pred.replace('<origin', '<parent_origin')}{succ.replace('<origin', '<child_origin')}"
+        '<axis xyz="0 0 1"/></loop_constraint>'
+    )
+    path = tmp_path / "four_bar_old_form.urdf"
+    path.write_text(text[:start] + old + text[end:])
+    model = urdf_ext.load(path)
+    assert [lp.name for lp in model.loops] == ["B"]
+    counts = mechscrew.analyse(model).local.counts
+    assert (counts.net_freedom, counts.redundant_constraints) == (1, 3)
