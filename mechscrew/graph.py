@@ -95,11 +95,6 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
     ).toarray()
     # Fundamental circuits: chord (tail → head) then the tree path head → tail.
     parent_edge = {head: e for e, (_, head) in enumerate(ends[:k])}
-    depth = {0: 0}
-    for e in range(k):  # tree edges come parent-first (Pinocchio order)
-        tail, head = ends[e]
-        depth[head] = depth[tail] + 1
-
     def path_to_root(node: int) -> list[tuple[int, int]]:
         steps = []
         while node != 0:

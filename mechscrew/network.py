@@ -65,11 +65,9 @@ def motion(
         freedom_edge: (F,) edge position of each freedom.
         couplings: (c, F) coupling equations on the freedom rates.
     """
-    order = twists.shape[0]
     weights = graph.circuit[:, freedom_edge]  # (l, F)
     blocks = weights[:, None, :] * twists[None, :, :]  # (l, λ, F)
     m_n = np.vstack([blocks.reshape(-1, twists.shape[1]), couplings.reshape(-1, twists.shape[1])])
-    del order
     return MotionNetwork(
         _readonly(np.array(twists)), _readonly(m_n), _readonly(np.array(freedom_edge))
     )
