@@ -14,7 +14,7 @@ from . import kinematics
 from .exceptions import IdentityError, PlanarityError
 from .graph import CouplingGraph, coupling_graph
 from .network import action, motion
-from .rank import DEFAULT_GAP_TOL, DEFAULT_RANK_TOL, Rank, null_space, rank
+from .rank import DEFAULT_GAP_TOL, DEFAULT_RANK_TOL, Rank, null_space, rank, rank_and_null_space
 from .screws import ScrewAxis, screw_axis
 
 __all__ = ["Counts", "IdleFreedom", "PoseResult", "Redundancy", "analyse_pose"]
@@ -211,7 +211,7 @@ def analyse_pose(
     couplings = kinematics.coupling_matrix(model)
     mn = motion(graph, twists, js.freedom_edge, couplings)
     an = action(graph, twists, js.freedom_edge, couplings)
-    m_rank = rank(mn.M_N, rank_tol, gap_tol)
+    m_rank, motions = rank_and_null_space(mn.M_N, rank_tol, gap_tol)  # motions: the null space of M_N
     a_rank = rank(an.A_N, rank_tol, gap_tol)
     n_free, n_edges = twists.shape[1], len(graph.edge_names)
     n_c, loops = couplings.shape[0], graph.n_loops
@@ -226,14 +226,14 @@ def analyse_pose(
     gross_c = int(np.sum(order - per_edge)) + n_c
     n_links = len(graph.nodes)
 
-    # Null space of M_N: the mechanism's motions.
-    motions = null_space(mn.M_N, m_rank.rank)
     idle, idle_count = _idle(graph, model, twists, js, motions, order, basis, length, rank_tol)
     row_norms = np.linalg.norm(motions, axis=1) if motions.size else np.zeros(n_free)
     locked = tuple(js.freedom_names[f] for f in range(n_free) if row_norms[f] < 1e-9)
     independent = _independent(model, js.freedom_names, motions)
 
-    # Self-stress states from the null space of A_N, in reduced form.
+    # Self-stress states from the null space of A_N, in reduced form. The rank above is
+    # decided on orthonormal per-joint bases (better conditioned); the states are read on
+    # axis-aligned ones, so the null space is taken again on that second matrix.
     wrenches = _canonical(an.A_D, an.constraint_edge[: an.A_D.shape[1]])
     weights = graph.cutset[:, an.constraint_edge[: an.A_D.shape[1]]]
     a_n = np.hstack([
@@ -315,7 +315,7 @@ def _idle(
         rest = [k for k in range(n) if k != node]
         relative = moving[rest] - moving[rest[0]][None]
         others = relative[1:].reshape(-1, motions.shape[1])
-        r = rank(others, tol).rank if others.size else 0
+        r = rank(others, tol).rank if others.size else 0  # singular values only: most bodies stop here
         alone = motions.shape[1] - r - internal
         if alone <= 0:
             continue

@@ -96,9 +96,10 @@ def analyse(
                     + ", ".join(list(kinematics.joint_values(model, model.q_ref))[:4]),
                 )
         start = np.array(model.q_ref)
-    residual, loop = residual_norm(model, kinematics.set_joint_values(model, start, fixed))
+    q_start = kinematics.set_joint_values(model, start, fixed)
+    residual, loop = residual_norm(model, q_start)
     if residual < CLOSURE_TOL:
-        q_closed = kinematics.set_joint_values(model, start, fixed)
+        q_closed = q_start
     elif fixed or close_reference:
         q_closed = np.array(close(model, start, fixed).q)
     else:

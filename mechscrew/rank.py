@@ -6,7 +6,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["DEFAULT_GAP_TOL", "DEFAULT_RANK_TOL", "Rank", "null_space", "rank", "ranks"]
+__all__ = [
+    "DEFAULT_GAP_TOL",
+    "DEFAULT_RANK_TOL",
+    "Rank",
+    "null_space",
+    "rank",
+    "rank_and_null_space",
+    "ranks",
+]
 
 #: Singular values below this fraction of the largest are zero.
 DEFAULT_RANK_TOL = 1e-8
@@ -69,3 +77,16 @@ def null_space(matrix: np.ndarray, rank_value: int) -> np.ndarray:
         return np.eye(cols)
     _, _, vt = np.linalg.svd(matrix)
     return np.ascontiguousarray(vt[rank_value:].T)
+
+
+def rank_and_null_space(
+    matrix: np.ndarray, rank_tol: float = DEFAULT_RANK_TOL, gap_tol: float = DEFAULT_GAP_TOL
+) -> tuple[Rank, np.ndarray]:
+    """Rank of a matrix and an orthonormal basis of its right null space, from one SVD."""
+    cols = matrix.shape[1]
+    if matrix.size == 0:
+        return Rank(0, 1.0, 0.0, False), np.eye(cols)
+    _, sigma, vt = np.linalg.svd(matrix)
+    result = _from_sigma(sigma, rank_tol, gap_tol)
+    return result, np.ascontiguousarray(vt[result.rank :].T)
+
