@@ -68,12 +68,18 @@ def _world_twists(placement: np.ndarray, local_wv: np.ndarray) -> np.ndarray:
     return np.vstack([omega, v])
 
 
+def _link_pose(tree: pin.Model, data: pin.Data, link: str) -> np.ndarray:
+    if link == "universe":
+        return np.eye(4)
+    return np.asarray(data.oMf[tree.getFrameId(link, pin.FrameType.BODY)].homogeneous)
+
+
 def _loop_frames(model: ClosedLoopModel, data: pin.Data) -> list[tuple[np.ndarray, np.ndarray]]:
     tree = model.tree
     out = []
     for loop in model.loops:
-        pred = data.oMf[tree.getFrameId(loop.predecessor, pin.FrameType.BODY)].homogeneous
-        succ = data.oMf[tree.getFrameId(loop.successor, pin.FrameType.BODY)].homogeneous
+        pred = _link_pose(tree, data, loop.predecessor)
+        succ = _link_pose(tree, data, loop.successor)
         out.append((pred @ loop.predecessor_frame, succ @ loop.successor_frame))
     return out
 

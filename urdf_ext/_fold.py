@@ -8,6 +8,7 @@ of the coupling graph, with all the chain's freedoms.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
@@ -19,7 +20,8 @@ _PINOCCHIO_FLOATING_LABELS = ("tx", "ty", "tz", "rx", "ry", "rz")
 _PINOCCHIO_PLANAR_LABELS = ("tx", "ty", "rz")
 
 
-def _massless(element: etree._Element) -> bool:
+def massless_link(element: etree._Element) -> bool:
+    """Whether a URDF ``<link>`` has neither mass nor visual/collision geometry."""
     for sub in element:
         tag = sub.tag if isinstance(sub.tag, str) else ""
         if tag in ("visual", "collision"):
@@ -77,7 +79,7 @@ def _chain_name(names: list[str], taken: set[str]) -> str:
 def fold_tree(
     tree: pin.Model,
     data: pin.Data,
-    link_elements: dict[str, etree._Element],
+    massless: Callable[[str], bool],
     body_links: dict[int, list[str]],
     referenced: set[int],
 ) -> tuple[TreeJoint, ...]:
@@ -86,7 +88,7 @@ def fold_tree(
     Args:
         tree: Pinocchio model of the spanning tree.
         data: Its data after forward kinematics at the reference configuration.
-        link_elements: URDF ``<link>`` elements by name.
+        massless: Whether a link (by name) is massless and geometry-free.
         body_links: URDF links of each body (by Pinocchio joint index).
         referenced: Bodies that loops or couplings attach to (never folded away).
     """
@@ -102,7 +104,7 @@ def fold_tree(
             return False
         if not one_freedom(body) or not one_freedom(children[body][0]):
             return False
-        return all(_massless(link_elements[link]) for link in body_links.get(body, []))
+        return all(massless(link) for link in body_links.get(body, []))
 
     q = pin.neutral(tree)
     jacobian = np.asarray(pin.computeJointJacobians(tree, data, q)).reshape(6, -1)

@@ -79,6 +79,8 @@ class LoopJoint:
         axis2: Second unit axis (universal), else ``None``.
         pitch: Helical pitch [m/rad].
         line: Source line of the element, if known.
+        role: ``loop`` for a loop joint, ``contact`` for a ground contact (its loop
+            frame has z along the contact normal).
     """
 
     name: str
@@ -93,6 +95,7 @@ class LoopJoint:
     axis2: np.ndarray | None = None
     pitch: float = 0.0
     line: int | None = None
+    role: str = "loop"
 
     @property
     def local_freedoms(self) -> np.ndarray:

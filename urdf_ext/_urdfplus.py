@@ -2,17 +2,16 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from types import MappingProxyType
-
 import numpy as np
 import pinocchio as pin
 from lxml import etree
 
 from . import _xml
-from ._fold import fold_tree
+from ._assemble import Collected, RawCoupling, RawLoop, assemble
+from ._dialects import DRAKE_NS, drake_ball_constraint, gazebo_joints, isaac_loop_joint
+from ._fold import massless_link
 from ._joint_types import LOOP_TYPES
-from ._model import Body, ClosedLoopModel, Coupling, LoopJoint, readonly
+from ._model import ClosedLoopModel
 from .exceptions import DescriptionError
 
 #: Namespace of mechscrew's own elements (``xmlns:mechscrew="urn:mechscrew"``).
@@ -26,20 +25,6 @@ _EXPECT_KEYS = {
     "mobility", "redundant_constraints", "singular", "generic_net_freedom",
     "generic_redundant_constraints", "note",
 }
-
-
-@dataclass(frozen=True)
-class _RawLoop:
-    name: str
-    kind: str
-    predecessor: str
-    successor: str
-    predecessor_frame: np.ndarray
-    successor_frame: np.ndarray | None
-    axis: np.ndarray
-    axis2: np.ndarray | None
-    pitch: float
-    element: etree._Element
 
 
 def _bool(text: str, path: str, element: etree._Element, what: str) -> bool:
@@ -77,7 +62,7 @@ def _required_link(element: etree._Element, tag: str, path: str, links: set[str]
     return name
 
 
-def _parse_loop(element: etree._Element, path: str, links: set[str]) -> _RawLoop:
+def _parse_loop(element: etree._Element, path: str, links: set[str]) -> RawLoop:
     tag = _xml.local_name(element)
     name = element.get("name")
     if not name:
@@ -134,9 +119,9 @@ def _parse_loop(element: etree._Element, path: str, links: set[str]) -> _RawLoop
         pitch_text = element.get("pitch") or (axis_el.get("pitch") if axis_el is not None else None)
         pitch = float(_xml.floats(pitch_text, 1, path, element, "pitch")[0])
     succ_frame = _xml.origin(succ_origin, path) if succ_origin is not None else None
-    return _RawLoop(
+    return RawLoop(
         name, kind, pred, succ, _xml.origin(pred_origin, path), succ_frame, axis, axis2, pitch,
-        element,
+        _xml.describe(element), element.sourceline, source=path,
     )
 
 
@@ -216,8 +201,46 @@ def _validate_tree(root: etree._Element, path: str) -> tuple[set[str], dict[str,
     return set(links), links
 
 
-def parse_urdfplus(root: etree._Element, path: str, name_hint: str = "") -> ClosedLoopModel:
+def _coupling(element: etree._Element, path: str, links: set[str]) -> RawCoupling:
+    name = element.get("name") or "coupling"
+    ends = [_required_link(element, tag, path, links) for tag in ("predecessor", "successor")]
+    ratio_el = _child(element, "ratio")
+    ratio_text = ratio_el.get("value") if ratio_el is not None else element.get("ratio")
+    ratio = float(_xml.floats(ratio_text, 1, path, element, "ratio value")[0])
+    return RawCoupling(name, ends[0], ends[1], ratio, False, _xml.describe(element), element.sourceline)
+
+
+def _mimic(joint: etree._Element, mimic: etree._Element, path: str, joints: set[str]) -> RawCoupling:
+    leader = mimic.get("joint")
+    if not leader or leader not in joints:
+        raise DescriptionError(
+            path, _xml.describe(joint), f"<mimic joint={leader!r}> names no joint of this robot",
+            "name the joint this one follows", mimic.sourceline,
+        )
+    ratio = float(_xml.floats(mimic.get("multiplier"), 1, path, mimic, "multiplier", (1.0,))[0])
+    name = f"{joint.get('name')}:mimic"
+    return RawCoupling(name, leader, str(joint.get("name")), ratio, True, _xml.describe(joint), mimic.sourceline)
+
+
+def _transmission_joints(element: etree._Element) -> list[str]:
+    return [str(sub.get("name")) for sub in element if _xml.local_name(sub) == "joint" and sub.get("name")]
+
+
+def parse_urdfplus(
+    root: etree._Element,
+    path: str,
+    name_hint: str = "",
+    floating: bool = False,
+    extra: Collected | None = None,
+) -> ClosedLoopModel:
     """Build a :class:`ClosedLoopModel` from a parsed URDF+ document.
+
+    Args:
+        root: The ``<robot>`` element (modified: loop elements are removed).
+        path: File name for messages.
+        name_hint: Robot name when the file gives none.
+        floating: Give the root link a free-flyer joint to the ground.
+        extra: Loops, contacts and flags from a sidecar file.
 
     Raises:
         DescriptionError: Any inconsistency, naming the element and the fix.
@@ -228,12 +251,9 @@ def parse_urdfplus(root: etree._Element, path: str, name_hint: str = "") -> Clos
             "a URDF file starts with <robot name=...>", root.sourceline,
         )
     links, link_elements = _validate_tree(root, path)
-    warnings: list[str] = []
-    raw_loops: list[_RawLoop] = []
-    coupling_elements: list[etree._Element] = []
-    expectations: list[dict[str, str]] = []
-    independent: dict[str, bool] = {}
-    loop_names: set[str] = set()
+    joint_names = {str(e.get("name")) for e in root if _xml.local_name(e) == "joint" and _xml.namespace(e) is None}
+    collected = Collected()
+    actuated: list[str] = []
     for element in list(root):
         tag, ns = _xml.local_name(element), _xml.namespace(element)
         if ns == MECHSCREW_NS:
@@ -248,119 +268,57 @@ def parse_urdfplus(root: etree._Element, path: str, name_hint: str = "") -> Clos
                     path, "<mechscrew:expect>", f"unknown attribute {sorted(unknown)[0]!r}",
                     "use " + ", ".join(sorted(_EXPECT_KEYS)), element.sourceline,
                 )
-            expectations.append(dict(element.attrib))
+            collected.expectations.append(dict(element.attrib))
             root.remove(element)
-        elif tag in _LOOP_TAGS and ns is None:
+        elif ns == DRAKE_NS and tag == "ball_constraint":
+            collected.loops.append(drake_ball_constraint(element, path, len(collected.loops)))
+            root.remove(element)
+        elif ns is None and tag in _LOOP_TAGS:
             if tag == "coupling":
-                coupling_elements.append(element)
+                collected.couplings.append(_coupling(element, path, links))
             else:
-                loop = _parse_loop(element, path, links)
-                if loop.name in loop_names:
-                    raise DescriptionError(
-                        path, _xml.describe(element), "duplicate loop name",
-                        "give every loop a unique name", element.sourceline,
-                    )
-                loop_names.add(loop.name)
-                raw_loops.append(loop)
+                collected.loops.append(_parse_loop(element, path, links))
             root.remove(element)
+        elif ns is None and tag == "loop_joint":
+            collected.loops.append(isaac_loop_joint(element, path))
+            root.remove(element)
+        elif ns is None and tag == "gazebo":
+            found = gazebo_joints(element, path)
+            collected.loops.extend(found)
+            if found:
+                root.remove(element)
+        elif ns is None and tag == "transmission":
+            actuated.extend(_transmission_joints(element))
         elif tag == "joint" and ns is None:
             flag = element.get("independent")
             if flag is not None:
-                independent[element.get("name", "")] = _bool(flag, path, element, "independent")
+                collected.independent[element.get("name", "")] = _bool(flag, path, element, "independent")
                 del element.attrib["independent"]
+            mimic = _child(element, "mimic")
+            if mimic is not None:
+                collected.couplings.append(_mimic(element, mimic, path, joint_names))
         elif tag not in _KNOWN_ROBOT_CHILDREN or ns is not None:
-            warnings.append(f"{path}:{element.sourceline}: ignored unknown element <{tag}>")
+            collected.warnings.append(f"{path}:{element.sourceline}: ignored unknown element <{tag}>")
+    for joint in actuated:
+        if joint not in joint_names:
+            collected.warnings.append(f"{path}: <transmission> names unknown joint {joint!r}; ignored")
+        else:
+            collected.independent.setdefault(joint, True)
+    if extra is not None:
+        collected.loops.extend(extra.loops)
+        collected.couplings.extend(extra.couplings)
+        collected.independent.update(extra.independent)
+        collected.warnings.extend(extra.warnings)
+    text = etree.tostring(root, encoding="unicode")
     try:
-        tree = pin.buildModelFromXML(etree.tostring(root, encoding="unicode"))
+        tree = pin.buildModelFromXML(text, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromXML(text)
     except (RuntimeError, ValueError) as err:
         raise DescriptionError(
             path, "<robot>", f"Pinocchio cannot build the tree ({str(err).splitlines()[0]})",
             "fix the URDF tree", root.sourceline,
         ) from err
-
-    frame_body: dict[str, int] = {}
-    body_links: dict[int, list[str]] = {}
-    for frame in tree.frames:
-        if (frame.type == pin.FrameType.BODY or frame.name == tree.frames[0].name) and frame.name in links:
-            frame_body[frame.name] = int(frame.parentJoint)
-            body_links.setdefault(int(frame.parentJoint), []).append(frame.name)
-    missing = links - set(frame_body)
-    if missing:
-        link = sorted(missing)[0]
-        raise DescriptionError(
-            path, f'<link name="{link}">', "did not reach the Pinocchio model",
-            "check the joint that attaches this link", link_elements[link].sourceline,
-        )
-
-    q_ref = pin.neutral(tree)
-    data = tree.createData()
-    pin.forwardKinematics(tree, data, q_ref)
-    pin.updateFramePlacements(tree, data)
-
-    def link_pose(link: str) -> np.ndarray:
-        return np.asarray(data.oMf[tree.getFrameId(link, pin.FrameType.BODY)].homogeneous)
-
-    loops: list[LoopJoint] = []
-    for raw in raw_loops:
-        pred_body, succ_body = frame_body[raw.predecessor], frame_body[raw.successor]
-        if pred_body == succ_body:
-            raise DescriptionError(
-                path, _xml.describe(raw.element),
-                f"joins links {raw.predecessor!r} and {raw.successor!r}, which are welded into one body",
-                "join links that can move relative to each other", raw.element.sourceline,
-            )
-        succ_frame = raw.successor_frame
-        if succ_frame is None:
-            world = link_pose(raw.predecessor) @ raw.predecessor_frame
-            succ_frame = np.linalg.solve(link_pose(raw.successor), world)
-        loops.append(LoopJoint(
-            raw.name, "spherical" if raw.kind == "ball" else raw.kind, raw.predecessor, raw.successor,
-            pred_body, succ_body, readonly(raw.predecessor_frame), readonly(succ_frame),
-            readonly(raw.axis), None if raw.axis2 is None else readonly(raw.axis2), raw.pitch,
-            raw.element.sourceline,
-        ))
-
-    couplings: list[Coupling] = []
-    for element in coupling_elements:
-        cname = element.get("name") or "coupling"
-        joints = []
-        for tag in ("predecessor", "successor"):
-            link = _required_link(element, tag, path, links)
-            body = frame_body[link]
-            if body == 0 or tree.joints[body].nv != 1:
-                raise DescriptionError(
-                    path, _xml.describe(element), f"{tag} link {link!r} is not moved by a one-freedom joint",
-                    "couple links whose parent joints are revolute or prismatic", element.sourceline,
-                )
-            joints.append(body)
-        ratio_el = _child(element, "ratio")
-        ratio_text = ratio_el.get("value") if ratio_el is not None else element.get("ratio")
-        ratio = float(_xml.floats(ratio_text, 1, path, element, "ratio value")[0])
-        if joints[0] == joints[1]:
-            raise DescriptionError(
-                path, _xml.describe(element), "couples a joint with itself",
-                "couple two different joints", element.sourceline,
-            )
-        couplings.append(Coupling(cname, joints[0], joints[1], ratio))
-
-    referenced = {lp.predecessor_body for lp in loops} | {lp.successor_body for lp in loops}
-    referenced |= {c.predecessor_joint for c in couplings} | {c.successor_joint for c in couplings}
-    tree_joints = fold_tree(tree, data, link_elements, body_links, referenced)
-    nodes = [0, *(tj.child for tj in tree_joints)]
-    bodies = tuple(
-        Body(index, body_links.get(index, [tree.names[index]])[0], tuple(body_links.get(index, ())))
-        for index in nodes
-    )
-    return ClosedLoopModel(
-        name=root.get("name") or name_hint,
-        source=path,
-        tree=tree,
-        bodies=bodies,
-        tree_joints=tree_joints,
-        loops=tuple(loops),
-        couplings=tuple(couplings),
-        independent=MappingProxyType(independent),
-        q_ref=readonly(q_ref),
-        expectations=tuple(MappingProxyType(e) for e in expectations),
-        warnings=tuple(warnings),
+    return assemble(
+        tree, path, root.get("name") or name_hint,
+        {name: link_elements[name].sourceline for name in links}, collected,
+        lambda link: massless_link(link_elements[link]),
     )
