@@ -17,7 +17,7 @@ from .network import action, motion
 from .rank import DEFAULT_GAP_TOL, DEFAULT_RANK_TOL, Rank, null_space, rank, rank_and_null_space
 from .screws import ScrewAxis, screw_axis
 
-__all__ = ["Counts", "IdleFreedom", "PoseResult", "Redundancy", "analyse_pose"]
+__all__ = ["Counts", "IdleFreedom", "PoseResult", "Redundancy", "analyse_pose", "idle_motions", "scaled_twists"]
 
 
 @dataclass(frozen=True)
@@ -66,12 +66,16 @@ class Redundancy:
         joints: Joints that carry the self-stress.
         kind: ``force``, ``couple`` or ``wrench`` (force with a pitch).
         axis: Poinsot axis of the wrench carried at ``joint`` [m, m/rad].
+        description: For self-stresses through ground contacts, the contact forces
+            that the model cannot determine ("contact FL normal force ↔ contact HR
+            normal force"); empty otherwise.
     """
 
     joint: str
     joints: tuple[str, ...]
     kind: str
     axis: ScrewAxis
+    description: str = ""
 
 
 @dataclass(frozen=True)
@@ -126,6 +130,24 @@ def _planar_basis(model: ClosedLoopModel, twists: np.ndarray, names: tuple[str, 
     basis[1, 3:] = u
     basis[2, 3:] = w
     return basis
+
+
+def scaled_twists(
+    model: ClosedLoopModel, q: np.ndarray, order: int
+) -> tuple[kinematics.JointScrews, np.ndarray, np.ndarray | None]:
+    """Joint screws at ``q``, their (λ, F) twists with lengths divided by the model's
+    characteristic length, and the planar projection (3, 6) when ``order == 3``.
+
+    Raises:
+        PlanarityError: ``order == 3`` for a mechanism that is not planar.
+    """
+    js = kinematics.screws(model, q)
+    spatial = js.twists.copy()
+    spatial[3:] /= js.length
+    if order == 3:
+        basis = _planar_basis(model, spatial, js.freedom_names)
+        return js, basis @ spatial, basis
+    return js, spatial, None
 
 
 def _rref_basis(null: np.ndarray, order: np.ndarray, tol: float = 1e-9) -> tuple[np.ndarray, list[int]]:
@@ -198,16 +220,8 @@ def analyse_pose(
         IdentityError: Motion and action sides disagree (a bug).
     """
     graph = graph or coupling_graph(model)
-    js = kinematics.screws(model, q)
+    js, twists, basis = scaled_twists(model, q, order)
     length = js.length
-    spatial = js.twists.copy()
-    spatial[3:] /= length
-    basis = None
-    if order == 3:
-        basis = _planar_basis(model, spatial, js.freedom_names)
-        twists = basis @ spatial
-    else:
-        twists = spatial
     couplings = kinematics.coupling_matrix(model)
     mn = motion(graph, twists, js.freedom_edge, couplings)
     an = action(graph, twists, js.freedom_edge, couplings)
@@ -226,7 +240,7 @@ def analyse_pose(
     gross_c = int(np.sum(order - per_edge)) + n_c
     n_links = len(graph.nodes)
 
-    idle, idle_count = _idle(graph, model, twists, js, motions, order, basis, length, rank_tol)
+    idle, idle_count = idle_motions(graph, model, twists, js, motions, order, basis, length, rank_tol)
     row_norms = np.linalg.norm(motions, axis=1) if motions.size else np.zeros(n_free)
     locked = tuple(js.freedom_names[f] for f in range(n_free) if row_norms[f] < 1e-9)
     independent = _independent(model, js.freedom_names, motions)
@@ -262,7 +276,8 @@ def analyse_pose(
         axis = screw_axis(phys[:3], phys[3:])
         kind = "couple" if axis.point is None else ("force" if abs(axis.pitch) < 1e-9 else "wrench")
         name = graph.edge_names[e_pivot] if e_pivot >= 0 else model.couplings[-1 - e_pivot].name
-        redundancies.append(Redundancy(name, tuple(carried), kind, axis))
+        text = _contact_text(model, graph, js, state, owners, wrenches, order, basis, length)
+        redundancies.append(Redundancy(name, tuple(carried), kind, axis, text))
 
     counts = Counts(
         order=order, links=n_links, joints=n_edges, loops=loops, gross_freedom=n_free,
@@ -271,6 +286,40 @@ def analyse_pose(
         redundant_constraints=c_n, idle=idle_count, mobility=f_n - idle_count,
     )
     return PoseResult(counts, idle, locked, independent, tuple(redundancies), m_rank, a_rank)
+
+
+def _contact_text(
+    model: ClosedLoopModel,
+    graph: CouplingGraph,
+    js: kinematics.JointScrews,
+    state: np.ndarray,
+    owners: np.ndarray,
+    wrenches: np.ndarray,
+    order: int,
+    basis: np.ndarray | None,
+    length: float,
+) -> str:
+    """The contact forces a self-stress state sets against each other, in words."""
+    parts = []
+    for k, loop in enumerate(model.loops):
+        if loop.role != "contact":
+            continue
+        cols = np.flatnonzero(owners == graph.n_tree + k)
+        if not cols.size or np.linalg.norm(state[cols]) < 1e-8:
+            continue
+        phys = _physical_wrench(wrenches[:, cols] @ state[cols], order, basis, length)
+        force, moment = phys[:3], phys[3:]
+        point = js.centres[graph.n_tree + k]
+        normal = js.frames[k][:3, 2] if js.frames else np.array([0.0, 0.0, 1.0])
+        moment_at = moment - np.cross(point, force)
+        f_n = abs(float(force @ normal))
+        f_t = float(np.linalg.norm(force - (force @ normal) * normal))
+        m_c = float(np.linalg.norm(moment_at)) / length
+        big = max(f_n, f_t, m_c)
+        what = [label for label, value in (("normal force", f_n), ("tangential force", f_t), ("moment", m_c))
+                if value > 1e-6 * big]
+        parts.append(f"contact {loop.name} {' + '.join(what)}")
+    return " ↔ ".join(parts)
 
 
 def _node_velocity_maps(graph: CouplingGraph, twists: np.ndarray, freedom_edge: np.ndarray) -> np.ndarray:
@@ -284,7 +333,7 @@ def _node_velocity_maps(graph: CouplingGraph, twists: np.ndarray, freedom_edge: 
     return maps
 
 
-def _idle(
+def idle_motions(
     graph: CouplingGraph,
     model: ClosedLoopModel,
     twists: np.ndarray,

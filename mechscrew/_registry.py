@@ -6,7 +6,10 @@ import site
 import sys
 from pathlib import Path
 
+from ._robots import ROBOTS, Robot
 from .exceptions import ModelNotFoundError
+
+__all__ = ["DEFAULT_MODEL", "bundled_models", "installed_robots", "models_dir", "resolve", "robots_dir"]
 
 DEFAULT_MODEL = "slider_crank_rrrp"
 _SUFFIXES = (".urdf", ".urdf.xacro", ".xacro")
@@ -42,21 +45,32 @@ def robots_dir() -> Path | None:
     return None
 
 
-def resolve(name: str) -> Path:
+def installed_robots() -> dict[str, tuple[Robot, Path]]:
+    """example-robot-data robots whose file is installed: name → (entry, file)."""
+    robots = robots_dir()
+    if robots is None:
+        return {}
+    return {name: (robot, robot.file(robots)) for name, robot in ROBOTS.items() if robot.file(robots).is_file()}
+
+
+def resolve(name: str) -> tuple[Path, bool]:
     """File of a model given as a path, a bundled model name or an example-robot-data robot.
+
+    Returns:
+        The file, and whether it is a robot that example-robot-data loads with a
+        free-flyer root.
 
     Raises:
         ModelNotFoundError: Nothing of that name.
     """
     path = Path(name)
     if path.exists():
-        return path
+        return path, False
     bundled = bundled_models()
     if name in bundled:
-        return bundled[name]
-    robots = robots_dir()
-    if robots is not None:
-        for candidate in (robots / f"{name}_description" / "robots").glob("*.urdf"):
-            if candidate.stem == name:
-                return candidate
-    raise ModelNotFoundError(name, sorted(bundled))
+        return bundled[name], False
+    robots = installed_robots()
+    if name in robots:
+        robot, file = robots[name]
+        return file, robot.floating
+    raise ModelNotFoundError(name, sorted(bundled) + sorted(robots))

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import numpy as np
 
@@ -11,6 +13,7 @@ from urdf_ext import ClosedLoopModel
 
 from . import kinematics
 from ._pose import PoseResult, analyse_pose
+from .actuation import Actuation, check_actuation, declared_actuated
 from .closure import CLOSURE_TOL, close, residual_norm
 from .exceptions import ClosureError, ConfigurationError
 from .graph import coupling_graph
@@ -31,6 +34,10 @@ class Analysis:
         local: Analysis at that configuration.
         generic: Analysis at the most generic nearby closed configuration.
         singular: Local and generic results differ.
+        closure: Residual of every loop and coupling at the analysed configuration [-].
+        reference_closure: The same at the file's reference configuration [-].
+        actuation: The actuation check of the declared or given actuated joints, or
+            ``None`` when there are none.
     """
 
     model: str
@@ -40,6 +47,9 @@ class Analysis:
     local: PoseResult
     generic: PoseResult
     singular: bool
+    closure: Mapping[str, float] = field(default_factory=dict)
+    reference_closure: Mapping[str, float] = field(default_factory=dict)
+    actuation: Actuation | None = None
 
     @property
     def ambiguous(self) -> bool:
@@ -61,6 +71,7 @@ def analyse(
     close_reference: bool = False,
     rank_tol: float = DEFAULT_RANK_TOL,
     gap_tol: float = DEFAULT_GAP_TOL,
+    actuated: Sequence[str] | None = None,
 ) -> Analysis:
     """Analyse a mechanism at a configuration and at generic closed configurations nearby.
 
@@ -76,6 +87,8 @@ def analyse(
             instead of refusing it.
         rank_tol: Relative singular-value threshold.
         gap_tol: Ambiguity threshold on the rank margin.
+        actuated: Actuated joints to check; ``None`` checks the ones the file
+            declares (``independent``, ``<actuator>``, ``<transmission>``).
 
     Raises:
         ClosureError: The configuration does not close (or cannot be closed).
@@ -108,6 +121,8 @@ def analyse(
             "fix the file's reference pose, or pass --close to solve closure from it",
         )
     residual, _ = residual_norm(model, q_closed)
+    closure = kinematics.loop_residuals(model, q_closed).per_owner()
+    reference = kinematics.loop_residuals(model, model.q_ref).per_owner()
     graph = coupling_graph(model)
     local = analyse_pose(model, q_closed, order, graph, rank_tol, gap_tol)
     generic = local
@@ -125,6 +140,8 @@ def analyse(
                 and result.counts.idle < generic.counts.idle
             ):
                 generic = result
+    chosen = tuple(actuated) if actuated is not None else declared_actuated(model)
+    actuation = check_actuation(model, q_closed, chosen, order, graph, rank_tol, gap_tol) if chosen else None
     return Analysis(
         model=model.name,
         source=model.source,
@@ -133,4 +150,7 @@ def analyse(
         local=local,
         generic=generic,
         singular=_key(local) != _key(generic),
+        closure=MappingProxyType(closure),
+        reference_closure=MappingProxyType(reference),
+        actuation=actuation,
     )

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 import urdf_ext
 
 from . import report
-from ._registry import DEFAULT_MODEL, bundled_models, resolve
+from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, resolve
 from .analysis import analyse
 from .exceptions import MechscrewError
 
@@ -67,7 +67,8 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     check = sub.add_parser("check", help="analyse mobility, idle freedoms and redundant constraints")
     check.add_argument("model", nargs="?", default=DEFAULT_MODEL,
-                       help=f"file (.urdf, .xacro) or model name (default: {DEFAULT_MODEL})")
+                       help=f"file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot "
+                       f"(default: {DEFAULT_MODEL})")
     check.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
                        help="configuration overrides [rad or m]; loops are closed holding these joints")
     check.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
@@ -79,7 +80,16 @@ def _parser() -> argparse.ArgumentParser:
                        help="solve loop closure when the file's reference pose does not close")
     check.add_argument("--arg", nargs="+", action="extend", default=[], metavar="NAME:=VALUE",
                        help="xacro arguments")
+    check.add_argument("--contacts", metavar="FILE.toml",
+                       help="sidecar file of ground contacts, loops and actuated joints")
+    check.add_argument("--actuated", metavar="J1,J2,...",
+                       help="actuated joints to check (default: those the file declares)")
+    base = check.add_mutually_exclusive_group()
+    base.add_argument("--floating", dest="floating", action="store_true", default=None,
+                      help="give the root link a free-flyer joint (default for floating robots by name)")
+    base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
     sub.add_parser("models", help="list the bundled mechanism models")
+    sub.add_parser("robots", help="list example-robot-data's robots with their loop counts")
     return parser
 
 
@@ -92,9 +102,16 @@ def _check(args: argparse.Namespace) -> int:
         if not sep or not name:
             raise _BadInputError(f"--arg {item}: expected name:=value")
         xacro_args[name] = value
-    path = resolve(args.model)
-    model = urdf_ext.load(path, **xacro_args)
-    analysis = analyse(model, q or None, order=args.order, close_reference=args.close)
+    path, floating = resolve(args.model)
+    if args.floating is not None:
+        floating = args.floating
+    model = urdf_ext.load(path, floating=floating, sidecar=args.contacts, **xacro_args)
+    actuated = None
+    if args.actuated is not None:
+        actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
+        if not actuated:
+            raise _BadInputError("--actuated: give joint names separated by commas")
+    analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
     text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](analysis)
     for warning in model.warnings:
         print(f"mechscrew: warning: {warning}", file=sys.stderr)
@@ -108,6 +125,25 @@ def _check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _robots() -> int:
+    robots = installed_robots()
+    if not robots:
+        print("mechscrew: error: example-robot-data is not installed; pip install example-robot-data",
+              file=sys.stderr)
+        return 2
+    print(f"{'robot':<28} {'base':<9} {'joints':>6} {'F':>4} {'loops':>5} {'couplings':>9}  file")
+    for name, (robot, file) in robots.items():
+        try:
+            model = urdf_ext.load(file, floating=robot.floating)
+        except urdf_ext.UrdfExtError as err:
+            print(f"{name:<28} error: {err}")
+            continue
+        print(f"{name:<28} {'floating' if robot.floating else 'fixed':<9} {len(model.tree_joints):>6} "
+              f"{model.tree.nv + sum(lp.local_freedoms.shape[1] for lp in model.loops):>4} {len(model.loops):>5} "
+              f"{len(model.couplings):>9}  {file.relative_to(file.parents[2])}")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
     args = _parser().parse_args(argv)
@@ -116,6 +152,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             for name, path in bundled_models().items():
                 print(f"{name:<34} {path}")
             return 0
+        if args.command == "robots":
+            return _robots()
         return _check(args)
     except (_BadInputError, MechscrewError, urdf_ext.UrdfExtError) as err:
         print(f"mechscrew: error: {err}", file=sys.stderr)

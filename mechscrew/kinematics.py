@@ -47,6 +47,7 @@ class JointScrews:
         freedom_names: Name of each freedom.
         centres: (E, 3) a point of each joint [m].
         length: Characteristic length of the model [m].
+        frames: World placement (4×4) of each loop's frame on its predecessor side [m].
     """
 
     twists: np.ndarray
@@ -54,6 +55,7 @@ class JointScrews:
     freedom_names: tuple[str, ...]
     centres: np.ndarray
     length: float
+    frames: tuple[np.ndarray, ...] = ()
 
 
 def _swap(motion_vw: np.ndarray) -> np.ndarray:
@@ -126,7 +128,8 @@ def screws(model: ClosedLoopModel, q: np.ndarray) -> JointScrews:
             columns.append(_swap(jacobian[:, joint.idx_v : joint.idx_v + joint.nv]))
             edges.extend([e] * joint.nv)
         names.extend(tj.freedom_names)
-    for i, (loop, (frame, _)) in enumerate(zip(model.loops, _loop_frames(model, data), strict=False)):
+    loop_frames = _loop_frames(model, data)
+    for i, (loop, (frame, _)) in enumerate(zip(model.loops, loop_frames, strict=False)):
         local = loop.local_freedoms
         columns.append(_world_twists(frame, local))
         edges.extend([len(model.tree_joints) + i] * local.shape[1])
@@ -134,7 +137,7 @@ def screws(model: ClosedLoopModel, q: np.ndarray) -> JointScrews:
     twists = np.hstack(columns) if columns else np.zeros((6, 0))
     return JointScrews(
         _readonly(twists), np.array(edges, dtype=int), tuple(names), _readonly(_centres(model, data)),
-        characteristic_length(model),
+        characteristic_length(model), tuple(_readonly(f) for f, _ in loop_frames),
     )
 
 

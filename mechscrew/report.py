@@ -7,10 +7,11 @@ import math
 from typing import Any
 
 from ._pose import Counts, PoseResult
+from .actuation import Actuation
 from .analysis import Analysis
 from .screws import ScrewAxis
 
-__all__ = ["SCHEMA", "to_dict", "to_json", "to_markdown", "to_text", "verdict"]
+__all__ = ["SCHEMA", "actuation_line", "to_dict", "to_json", "to_markdown", "to_text", "verdict"]
 
 SCHEMA = "mechscrew.report/1"
 
@@ -49,7 +50,8 @@ def _lists(result: PoseResult) -> dict[str, Any]:
         "locked_freedoms": list(result.locked_freedoms),
         "independent_freedoms": list(result.independent_freedoms),
         "redundancies": [
-            {"joint": r.joint, "joints": list(r.joints), "kind": r.kind, "axis": _axis(r.axis)}
+            {"joint": r.joint, "joints": list(r.joints), "kind": r.kind, "axis": _axis(r.axis),
+             "description": r.description}
             for r in result.redundancies
         ],
     }
@@ -74,7 +76,36 @@ def to_dict(analysis: Analysis) -> dict[str, Any]:
     generic = _counts(analysis.generic.counts)
     generic.update(_lists(analysis.generic))
     out["generic"] = generic
+    out["closure"] = {"analysed": dict(analysis.closure), "reference": dict(analysis.reference_closure)}
+    out["actuation"] = _actuation(analysis.actuation)
     return out
+
+
+def _actuation(actuation: Actuation | None) -> dict[str, Any] | None:
+    if actuation is None:
+        return None
+    return {
+        "actuated": list(actuation.actuated),
+        "status": actuation.status,
+        "remaining": actuation.remaining,
+        "remaining_motions": [list(m) for m in actuation.remaining_motions],
+        "redundant": actuation.redundant,
+        "fighting": [list(g) for g in actuation.fighting],
+    }
+
+
+def actuation_line(actuation: Actuation) -> str:
+    """``actuation: determinate | under-actuated (...) | redundant (...)``."""
+    details = []
+    if actuation.remaining:
+        shown = "; ".join(", ".join(m[:6]) + (", ..." if len(m) > 6 else "") for m in actuation.remaining_motions[:4])
+        details.append(f"under-actuated: {actuation.remaining} motion(s) remain with the actuators locked ({shown})")
+    if actuation.redundant:
+        shown = "; ".join(" ↔ ".join(g) for g in actuation.fighting[:4])
+        details.append(f"redundant: {actuation.redundant} actuator(s) fight the others ({shown})")
+    if not details:
+        return f"actuation: determinate ({len(actuation.actuated)} actuated joints lock every motion)"
+    return "actuation: " + "; ".join(details)
 
 
 def to_json(analysis: Analysis) -> str:
@@ -120,6 +151,8 @@ def _table(result: PoseResult, markdown: bool) -> list[str]:
             lines += ["", "| # | relieved at | kind | wrench axis | carried by |", "|---|---|---|---|---|"]
         for i, r in enumerate(result.redundancies, 1):
             carried = ", ".join(r.joints)
+            if r.description:
+                carried = r.description
             if markdown:
                 lines.append(f"| {i} | {r.joint} | {r.kind} | {_fmt_axis(r.axis)} | {carried} |")
             else:
@@ -166,7 +199,14 @@ def _body(analysis: Analysis, markdown: bool) -> str:
     if analysis.local.independent_freedoms:
         lines.append("")
         lines.append(f"Independent inputs: {', '.join(analysis.local.independent_freedoms)}")
-    lines.append(f"Closure residual: {analysis.closure_residual:.2e} (source {analysis.source})")
+    if analysis.actuation is not None:
+        lines.append(actuation_line(analysis.actuation))
+    if analysis.reference_closure:
+        worst = max(analysis.reference_closure, key=lambda k: analysis.reference_closure[k])
+        lines.append(f"Closure residual: {analysis.closure_residual:.2e} here; at the file's reference pose "
+                     f"{analysis.reference_closure[worst]:.2e} (worst: {worst}) (source {analysis.source})")
+    else:
+        lines.append(f"Closure residual: {analysis.closure_residual:.2e} (source {analysis.source})")
     return "\n".join(lines)
 
 

@@ -123,16 +123,22 @@ def fold_tree(
         names = [tree.names[c] for c in chain]
         if len(chain) == 1:
             joint = tree.joints[j]
-            if joint.nv == 6:
-                kind = "floating"
-                labels = tuple(f"{names[0]}:{lab}" for lab in _PINOCCHIO_FLOATING_LABELS)
-            elif joint.nv == 3:
-                kind = "planar"
-                labels = tuple(f"{names[0]}:{lab}" for lab in _PINOCCHIO_PLANAR_LABELS)
-            else:
+            short = joint.shortname()
+            if "FreeFlyer" in short:
+                kind, labels = "floating", tuple(f"{names[0]}:{lab}" for lab in _PINOCCHIO_FLOATING_LABELS)
+            elif "Planar" in short:
+                kind, labels = "planar", tuple(f"{names[0]}:{lab}" for lab in _PINOCCHIO_PLANAR_LABELS)
+            elif "Spherical" in short:
+                kind, labels = "spherical", tuple(f"{names[0]}:{lab}" for lab in ("rx", "ry", "rz"))
+            elif joint.nv == 1:
                 column = np.asarray(jacobian[:, joint.idx_v])
                 kind = "revolute" if _axis_line(column)[0] == "r" else "prismatic"
                 labels = (names[0],)
+            else:
+                parts = names[0].split("+")
+                kind = "compound"
+                labels = tuple(parts) if len(parts) == joint.nv else tuple(
+                    f"{names[0]}:{k + 1}" for k in range(joint.nv))
             edges.append(TreeJoint(names[0], kind, (j,), parent, j, labels))
             continue
         columns = [np.asarray(jacobian[:, tree.joints[c].idx_v]) for c in chain]

@@ -6,6 +6,9 @@ from pathlib import Path
 
 from . import _xml
 from ._model import ClosedLoopModel
+from ._mjcf import parse_mjcf
+from ._sdf import parse_sdf
+from ._sidecar import read_sidecar
 from ._urdfplus import parse_urdfplus
 from .exceptions import DescriptionError
 
@@ -31,11 +34,21 @@ def _expand_xacro(path: Path, arguments: dict[str, str]) -> bytes:
     return document.toxml(encoding="utf-8")
 
 
-def load(path: str | Path, **xacro_args: str) -> ClosedLoopModel:
+def load(
+    path: str | Path,
+    *,
+    floating: bool = False,
+    sidecar: str | Path | None = None,
+    **xacro_args: str,
+) -> ClosedLoopModel:
     """Read a robot description with its loop closures.
 
     Args:
-        path: A ``.urdf`` (URDF+) or ``.xacro`` / ``.urdf.xacro`` file.
+        path: A URDF+ (``.urdf``), xacro (``.xacro``, ``.urdf.xacro``), SDFormat
+            (``.sdf``) or MJCF (``.xml``, ``.mjcf``) file.
+        floating: Give the root link a free-flyer joint to the ground (floating base).
+        sidecar: TOML file adding loops, ground contacts and actuated joints to a
+            description that must not be edited (see :mod:`urdf_ext._sidecar`).
         xacro_args: xacro arguments (``name:=value`` on the command line).
 
     Returns:
@@ -52,6 +65,14 @@ def load(path: str | Path, **xacro_args: str) -> ClosedLoopModel:
             "give the path of a .urdf/.xacro file or the name of a bundled model",
         )
     name = file.name
+    extra = None
+    mjcf_floating = floating
+    if sidecar is not None:
+        extra = read_sidecar(sidecar)
+        has_contacts = any(loop.role == "contact" for loop in extra.loops)
+        mjcf_floating = floating or bool(extra.floating)
+        floating = floating or (extra.floating if extra.floating is not None else has_contacts)
+    stem = name.split(".")[0]
     if name.endswith(_XACRO_SUFFIXES):
         try:
             data = _expand_xacro(file, xacro_args)
@@ -67,6 +88,9 @@ def load(path: str | Path, **xacro_args: str) -> ClosedLoopModel:
             )
         root = _xml.parse_file(file)
         source = str(path)
-    stem = name.split(".")[0]
-    model = parse_urdfplus(root, source, stem)
-    return model
+        tag = _xml.local_name(root)
+        if tag == "sdf":
+            return parse_sdf(root, source, stem, floating, extra)
+        if tag == "mujoco":
+            return parse_mjcf(root, file, stem, mjcf_floating, extra)
+    return parse_urdfplus(root, source, stem, floating, extra)

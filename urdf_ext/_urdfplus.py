@@ -178,7 +178,7 @@ def _validate_tree(root: etree._Element, path: str) -> tuple[set[str], dict[str,
         parent_of[child] = parent
         _xml.origin(_child(element, "origin"), path)
         axis = _child(element, "axis")
-        if axis is not None:
+        if axis is not None and kind not in ("fixed", "floating"):  # fixed joints often carry xyz="0 0 0"
             _xml.unit_axis(axis, path)
     roots = [name for name in links if name not in parent_of]
     if len(roots) != 1:
@@ -210,13 +210,19 @@ def _coupling(element: etree._Element, path: str, links: set[str]) -> RawCouplin
     return RawCoupling(name, ends[0], ends[1], ratio, False, _xml.describe(element), element.sourceline)
 
 
-def _mimic(joint: etree._Element, mimic: etree._Element, path: str, joints: set[str]) -> RawCoupling:
+def _mimic(
+    joint: etree._Element, mimic: etree._Element, path: str, joints: dict[str, str], warnings: list[str]
+) -> RawCoupling | None:
     leader = mimic.get("joint")
+    if joint.get("type") in ("fixed", "floating", "planar") or joints.get(str(leader)) in ("fixed", "floating", "planar"):
+        warnings.append(f"{path}:{mimic.sourceline}: {_xml.describe(joint)}: <mimic> between a "
+                        f"{joint.get('type')} joint and a {joints.get(str(leader), 'missing')} joint; ignored")
+        return None
     if not leader or leader not in joints:
-        raise DescriptionError(
-            path, _xml.describe(joint), f"<mimic joint={leader!r}> names no joint of this robot",
-            "name the joint this one follows", mimic.sourceline,
-        )
+        # Robot files in the wild carry such mimics; simulators ignore them, and so do we, aloud.
+        warnings.append(f"{path}:{mimic.sourceline}: {_xml.describe(joint)}: <mimic joint={leader!r}> names no "
+                        "joint of this robot; the coupling is ignored")
+        return None
     ratio = float(_xml.floats(mimic.get("multiplier"), 1, path, mimic, "multiplier", (1.0,))[0])
     name = f"{joint.get('name')}:mimic"
     return RawCoupling(name, leader, str(joint.get("name")), ratio, True, _xml.describe(joint), mimic.sourceline)
@@ -251,7 +257,8 @@ def parse_urdfplus(
             "a URDF file starts with <robot name=...>", root.sourceline,
         )
     links, link_elements = _validate_tree(root, path)
-    joint_names = {str(e.get("name")) for e in root if _xml.local_name(e) == "joint" and _xml.namespace(e) is None}
+    joint_names = {str(e.get("name")): str(e.get("type")) for e in root
+                   if _xml.local_name(e) == "joint" and _xml.namespace(e) is None}
     collected = Collected()
     actuated: list[str] = []
     for element in list(root):
@@ -295,8 +302,9 @@ def parse_urdfplus(
                 collected.independent[element.get("name", "")] = _bool(flag, path, element, "independent")
                 del element.attrib["independent"]
             mimic = _child(element, "mimic")
-            if mimic is not None:
-                collected.couplings.append(_mimic(element, mimic, path, joint_names))
+            coupling = _mimic(element, mimic, path, joint_names, collected.warnings) if mimic is not None else None
+            if coupling is not None:
+                collected.couplings.append(coupling)
         elif tag not in _KNOWN_ROBOT_CHILDREN or ns is not None:
             collected.warnings.append(f"{path}:{element.sourceline}: ignored unknown element <{tag}>")
     for joint in actuated:

@@ -1,0 +1,238 @@
+"""MJCF reader through Pinocchio 4's ``buildModelAndConstraintsFromMJCF``.
+
+``<equality><connect>`` becomes a spherical loop, ``<weld>`` a fixed loop, ``<joint>``
+a coupling (the linear term of its polynomial), ``<actuator>`` elements the actuated set.
+
+Pinocchio 4.1's MJCF parser keeps only the first body under ``<worldbody>`` and drops
+the others without a word (then fails on equalities that name them). This reader wraps
+every top-level body in one massless root body before parsing, points equalities to the
+world at that root, and checks afterwards that every MJCF body and every joint freedom
+reached the model.
+"""
+
+from __future__ import annotations
+
+import copy
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+from lxml import etree
+
+from . import _xml
+from ._assemble import Collected, RawCoupling, RawLoop, assemble
+from ._model import ClosedLoopModel
+from .exceptions import DescriptionError
+
+__all__ = ["ROOT_BODY", "parse_mjcf"]
+
+#: Name of the massless body that holds every top-level MJCF body (fixed to the world).
+ROOT_BODY = "mechscrew_root"
+_DOFS = {"hinge": 1, "slide": 1, "ball": 3, "free": 6}
+_ACTUATOR_TAGS = {"motor", "position", "velocity", "general", "intvelocity", "damper", "cylinder", "muscle"}
+_MAX_INCLUDE_DEPTH = 8
+
+
+def _expand_includes(root: etree._Element, directory: Path, path: str, depth: int = 0) -> None:
+    for include in list(root.iter("include")):
+        name = include.get("file")
+        if not name:
+            raise DescriptionError(path, "<include>", "has no file", 'write <include file="..."/>', include.sourceline)
+        if depth >= _MAX_INCLUDE_DEPTH:
+            raise DescriptionError(path, "<include>", "includes nest too deeply", "flatten the includes",
+                                   include.sourceline)
+        target = directory / name
+        sub = _xml.parse_file(target)
+        _expand_includes(sub, target.parent, str(target), depth + 1)
+        parent = include.getparent()
+        assert parent is not None
+        position = list(parent).index(include)
+        parent.remove(include)
+        children = list(sub) if _xml.local_name(sub) == "mujoco" else [sub]
+        for offset, child in enumerate(children):
+            parent.insert(position + offset, child)
+
+
+def _absolute_dirs(root: etree._Element, directory: Path) -> None:
+    compilers = root.findall("compiler")
+    if not compilers:
+        compilers = [etree.SubElement(root, "compiler")]
+        root.insert(0, compilers[0])
+    for compiler in compilers:
+        for key in ("meshdir", "texturedir", "assetdir"):
+            value = compiler.get(key)
+            if value is not None and not Path(value).is_absolute():
+                compiler.set(key, str((directory / value).resolve()))
+            elif value is None and key == "meshdir":
+                compiler.set(key, str(directory.resolve()))
+
+
+def _dofs(worldbody: etree._Element) -> tuple[int, list[etree._Element]]:
+    total, bodies = 0, []
+    for body in worldbody.iter("body"):
+        bodies.append(body)
+        for joint in body:
+            if joint.tag == "freejoint":
+                total += 6
+            elif joint.tag == "joint":
+                total += _DOFS.get(joint.get("type", "hinge"), 0)
+    return total, bodies
+
+
+def parse_mjcf(
+    root: etree._Element, file: Path, name_hint: str = "", floating: bool = False, extra: Collected | None = None
+) -> ClosedLoopModel:
+    """Read an MJCF document into a :class:`ClosedLoopModel`.
+
+    Args:
+        root: The ``<mujoco>`` element.
+        file: The file (its directory resolves includes and asset directories).
+        name_hint: Name when the model has none.
+        floating: Refused: MJCF floats a body with ``<freejoint/>``.
+        extra: Loops, contacts and flags from a sidecar file.
+
+    Raises:
+        DescriptionError: An equality names an unknown body or joint, Pinocchio cannot
+            build the model, or a body or joint did not reach it.
+    """
+    path = str(file)
+    if floating:
+        raise DescriptionError(path, "<mujoco>", "a floating base was asked for",
+                               "MJCF floats a body with <freejoint/>: add one (or floating_base = false)")
+    document = copy.deepcopy(root)
+    _expand_includes(document, file.parent, path)
+    worldbody = document.find("worldbody")
+    if worldbody is None:
+        raise DescriptionError(path, "<mujoco>", "has no <worldbody>", "describe the bodies in <worldbody>",
+                               root.sourceline)
+    n_dofs, bodies = _dofs(worldbody)
+    body_names = [b.get("name") for b in bodies]
+    named = {n for n in body_names if n}
+    if ROOT_BODY in named:
+        raise DescriptionError(path, f'<body name="{ROOT_BODY}">', "uses a name mechscrew reserves",
+                               "rename the body")
+    joints_xml = {j.get("name") for j in worldbody.iter("joint", "freejoint") if j.get("name")}
+    wrapper = etree.Element("body", name=ROOT_BODY)
+    for body in [b for b in worldbody if b.tag == "body"]:
+        worldbody.remove(body)
+        wrapper.append(body)
+    worldbody.append(wrapper)
+
+    collected = Collected()
+    equality = document.find("equality")
+    points: list[etree._Element] = []
+    welds: list[etree._Element] = []
+    for element in list(equality) if equality is not None else []:
+        if not isinstance(element.tag, str):
+            continue
+        where = _xml.describe(element)
+        if element.tag in ("connect", "weld"):
+            if element.get("site1") or element.get("site2"):
+                raise DescriptionError(path, where, "site-based equalities are not supported",
+                                       "write body1/body2 with anchor (connect) or relpose (weld)", element.sourceline)
+            for key in ("body1", "body2"):
+                body = element.get(key)
+                if key == "body2" and (body is None or body == "world"):
+                    element.set(key, ROOT_BODY)
+                elif body not in named:
+                    raise DescriptionError(path, where, f"{key}={body!r} is not a body of this model",
+                                           "name a <body> of the <worldbody>", element.sourceline)
+            if element.get("body1") == "world":
+                raise DescriptionError(path, where, "body1 is the world", "put the moving body in body1",
+                                       element.sourceline)
+            (points if element.tag == "connect" else welds).append(element)
+        elif element.tag == "joint":
+            j1, j2 = element.get("joint1"), element.get("joint2")
+            for key, joint in (("joint1", j1), ("joint2", j2)):
+                if joint is None and key == "joint2":
+                    raise DescriptionError(path, where, "has no joint2 (a locked joint)",
+                                           "couple two joints, or make the locked joint part of its body",
+                                           element.sourceline)
+                if joint not in joints_xml:
+                    raise DescriptionError(path, where, f"{key}={joint!r} is not a joint of this model",
+                                           "name a <joint> of the <worldbody>", element.sourceline)
+            coef = _xml.floats(element.get("polycoef"), 5, path, element, "polycoef", (0.0, 1.0, 0.0, 0.0, 0.0))
+            name = element.get("name") or f"{j1}={j2}"
+            assert j1 is not None and j2 is not None
+            collected.couplings.append(RawCoupling(name, j2, j1, float(coef[1]), True, where, element.sourceline))
+            equality.remove(element)  # type: ignore[union-attr]
+        else:
+            collected.warnings.append(f"{path}:{element.sourceline}: ignored <equality><{element.tag}>")
+    for actuator in document.iter("actuator"):
+        for element in actuator:
+            if not isinstance(element.tag, str):
+                continue
+            joint = element.get("joint")
+            if element.tag in _ACTUATOR_TAGS and joint:
+                if joint not in joints_xml:
+                    raise DescriptionError(path, _xml.describe(element), f"joint={joint!r} is not a joint of this model",
+                                           "name a <joint> of the <worldbody>", element.sourceline)
+                collected.independent[joint] = True
+            else:
+                collected.warnings.append(
+                    f"{path}:{element.sourceline}: actuator <{element.tag}> drives no joint directly; ignored")
+    _absolute_dirs(document, file.parent)
+
+    with tempfile.TemporaryDirectory(prefix="mechscrew-") as scratch:
+        target = Path(scratch) / "model.xml"
+        target.write_bytes(etree.tostring(document))
+        try:
+            tree, point_models, frame_models = pin.buildModelAndConstraintsFromMJCF(str(target))
+        except (RuntimeError, ValueError, IndexError) as err:
+            raise DescriptionError(path, "<mujoco>", f"Pinocchio cannot build the model ({str(err).splitlines()[0]})",
+                                   "fix the MJCF file", root.sourceline) from err
+    body_frames = [f for f in tree.frames if f.type == pin.FrameType.BODY and f.name != ROOT_BODY]
+    lost = sorted(named - {f.name for f in body_frames})
+    if lost or len(body_frames) != len(bodies) or tree.nv != n_dofs:
+        what = f'<body name="{lost[0]}">' if lost else "<worldbody>"
+        raise DescriptionError(
+            path, what, f"did not reach the Pinocchio model ({len(body_frames)} of {len(bodies)} bodies, "
+            f"{tree.nv} of {n_dofs} joint freedoms)", "report this file; mechscrew will not analyse a partial model",
+            root.sourceline,
+        )
+    if len(point_models) != len(points) or len(frame_models) != len(welds):
+        raise DescriptionError(
+            path, "<equality>", f"Pinocchio returned {len(point_models)} connect and {len(frame_models)} weld "
+            f"constraints for {len(points)} and {len(welds)}", "report this file", root.sourceline,
+        )
+    _rename_composites(tree, worldbody)
+    for kind, elements, models in (("spherical", points, point_models), ("fixed", welds, frame_models)):
+        for k, (element, constraint) in enumerate(zip(elements, models, strict=True)):
+            frames = []
+            for key, joint_id, placement in (
+                ("body1", constraint.joint1_id, constraint.joint1_placement),
+                ("body2", constraint.joint2_id, constraint.joint2_placement),
+            ):
+                body = str(element.get(key))
+                frame = tree.frames[tree.getFrameId(body, pin.FrameType.BODY)]
+                if int(frame.parentJoint) != int(joint_id):
+                    raise DescriptionError(path, _xml.describe(element), f"Pinocchio attached {key} to another joint",
+                                           "report this file", element.sourceline)
+                frames.append(np.linalg.solve(np.asarray(frame.placement.homogeneous), np.asarray(placement.homogeneous)))
+            name = element.get("name") or f"{element.tag}_{k}"
+            collected.loops.append(RawLoop(
+                name, kind, str(element.get("body1")), str(element.get("body2")), frames[0], frames[1],
+                np.array([1.0, 0.0, 0.0]), element=_xml.describe(element), line=element.sourceline, source=path,
+            ))
+    if extra is not None:
+        collected.loops.extend(extra.loops)
+        collected.couplings.extend(extra.couplings)
+        collected.independent.update(extra.independent)
+        collected.warnings.extend(extra.warnings)
+    links = {str(f.name): None for f in tree.frames if f.type == pin.FrameType.BODY}
+    return assemble(tree, path, document.get("model") or name_hint, links, collected, lambda _link: False)
+
+
+def _rename_composites(tree: pin.Model, worldbody: etree._Element) -> None:
+    """Name Pinocchio's composite joints (several MJCF joints in one body) after their parts."""
+    for j in range(1, tree.njoints):
+        if tree.joints[j].shortname() != "JointModelComposite":
+            continue
+        frame_names = [f.name for f in tree.frames if f.type == pin.FrameType.BODY and int(f.parentJoint) == j]
+        for body in worldbody.iter("body"):
+            if body.get("name") in frame_names:
+                parts = [sub.get("name") or f"{body.get('name')}:joint{k}"
+                         for k, sub in enumerate(s for s in body if s.tag in ("joint", "freejoint"))]
+                tree.names[j] = "+".join(parts)
+                break
