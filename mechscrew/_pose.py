@@ -357,7 +357,11 @@ def idle_motions(
     for tail, head in graph.edges:
         neighbours.setdefault(int(tail), set()).add(int(head))
         neighbours.setdefault(int(head), set()).add(int(tail))
-    for node in range(n):
+    # With ground contacts or a floating base the ground is the world, not a link of the
+    # mechanism: the robot moving rigidly over it is mobility, never an idle freedom.
+    world = any(loop.role == "contact" for loop in model.loops) or any(
+        tj.kind == "floating" and tj.parent == 0 for tj in model.tree_joints)
+    for node in range(1 if world else 0, n):
         if len(neighbours.get(node, set()) - {node}) < 2:
             continue  # a body hanging from one neighbour moving alone is an output, not idle
         # Every other body (the ground included) stays still relative to the others.
