@@ -351,6 +351,9 @@ def idle_motions(
     n = len(graph.nodes)
     everything = moving[1:].reshape(-1, motions.shape[1])
     internal = motions.shape[1] - rank(everything, tol).rank if everything.size else motions.shape[1]
+    # Ranks below are decided against the size of the whole motion, not of the part that
+    # is left: when only one body moves, the rest is numerical noise, not a motion.
+    floor = tol * (float(np.linalg.norm(everything, 2)) if everything.size else 0.0)
     found: list[IdleFreedom] = []
     total = internal
     neighbours: dict[int, set[int]] = {}
@@ -368,7 +371,7 @@ def idle_motions(
         rest = [k for k in range(n) if k != node]
         relative = moving[rest] - moving[rest[0]][None]
         others = relative[1:].reshape(-1, motions.shape[1])
-        r = rank(others, tol).rank if others.size else 0  # singular values only: most bodies stop here
+        r = int(np.sum(np.linalg.svd(others, compute_uv=False) > floor)) if others.size else 0
         alone = motions.shape[1] - r - internal
         if alone <= 0:
             continue

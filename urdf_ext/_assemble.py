@@ -127,6 +127,7 @@ def assemble(
     links: Mapping[str, int | None],
     collected: Collected,
     massless: Callable[[str], bool],
+    q_ref: np.ndarray | None = None,
 ) -> ClosedLoopModel:
     """Resolve loops and couplings on the tree, fold joint chains, build the model.
 
@@ -137,6 +138,7 @@ def assemble(
         links: Every link of the description → its source line (all must reach the tree).
         collected: Loops, contacts, couplings, flags and remarks read by the parser.
         massless: Whether a link is massless and geometry-free (a joint internal).
+        q_ref: Reference configuration (default: Pinocchio's neutral one).
 
     Raises:
         DescriptionError: A link is lost, a loop joins a body to itself, a coupling
@@ -149,7 +151,7 @@ def assemble(
             path, f'<link name="{missing[0]}">', "did not reach the Pinocchio model",
             "check the joint that attaches this link", links[missing[0]],
         )
-    q_ref = pin.neutral(tree)
+    q_ref = np.asarray(pin.neutral(tree) if q_ref is None else q_ref, dtype=float)
     data = tree.createData()
     pin.forwardKinematics(tree, data, q_ref)
     pin.updateFramePlacements(tree, data)

@@ -2,6 +2,9 @@
 
 ``<equality><connect>`` becomes a spherical loop, ``<weld>`` a fixed loop, ``<joint>``
 a coupling (the linear term of its polynomial), ``<actuator>`` elements the actuated set.
+As in MuJoCo, the anchor on body2 (and a weld's relative pose, unless ``relpose`` gives
+one) is taken from the reference configuration ``qpos0``; the joints that Pinocchio's
+constraint models attach are checked against the file's.
 
 Pinocchio 4.1's MJCF parser keeps only the first body under ``<worldbody>`` and drops
 the others without a word (then fails on equalities that name them). This reader wraps
@@ -197,22 +200,34 @@ def parse_mjcf(
             f"constraints for {len(points)} and {len(welds)}", "report this file", root.sourceline,
         )
     _rename_composites(tree, worldbody)
-    for kind, elements, models in (("spherical", points, point_models), ("fixed", welds, frame_models)):
-        for k, (element, constraint) in enumerate(zip(elements, models, strict=True)):
-            frames = []
-            for key, joint_id, placement in (
-                ("body1", constraint.joint1_id, constraint.joint1_placement),
-                ("body2", constraint.joint2_id, constraint.joint2_placement),
-            ):
-                body = str(element.get(key))
-                frame = tree.frames[tree.getFrameId(body, pin.FrameType.BODY)]
-                if int(frame.parentJoint) != int(joint_id):
-                    raise DescriptionError(path, _xml.describe(element), f"Pinocchio attached {key} to another joint",
-                                           "report this file", element.sourceline)
-                frames.append(np.linalg.solve(np.asarray(frame.placement.homogeneous), np.asarray(placement.homogeneous)))
+    q_ref = _qpos0(tree)
+
+    def joint_of(body: str) -> int:
+        return int(tree.frames[tree.getFrameId(body, pin.FrameType.BODY)].parentJoint)
+
+    ours = sorted((joint_of(str(e.get("body1"))), joint_of(str(e.get("body2")))) for e in points + welds)
+    theirs = sorted((int(c.joint1_id), int(c.joint2_id)) for c in [*point_models, *frame_models])
+    if ours != theirs:
+        raise DescriptionError(path, "<equality>", "Pinocchio attached the equalities to other joints than the file",
+                               "report this file", equality.sourceline if equality is not None else None)
+    for kind, elements in (("spherical", points), ("fixed", welds)):
+        for k, element in enumerate(elements):
+            first = np.eye(4)
+            second = None
+            if kind == "spherical":
+                first[:3, 3] = _xml.floats(element.get("anchor"), 3, path, element, "anchor", (0.0, 0.0, 0.0))
+            else:
+                relpose = _xml.floats(element.get("relpose"), 7, path, element, "relpose",
+                                      (0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+                if np.linalg.norm(relpose[3:]) > 0:  # MuJoCo: a zero quaternion means "from qpos0"
+                    w, x, y, z = relpose[3:] / np.linalg.norm(relpose[3:])
+                    body2_in_body1 = np.eye(4)
+                    body2_in_body1[:3, :3] = pin.Quaternion(w, x, y, z).toRotationMatrix()
+                    body2_in_body1[:3, 3] = relpose[:3]
+                    second = np.linalg.inv(body2_in_body1)
             name = element.get("name") or f"{element.tag}_{k}"
             collected.loops.append(RawLoop(
-                name, kind, str(element.get("body1")), str(element.get("body2")), frames[0], frames[1],
+                name, kind, str(element.get("body1")), str(element.get("body2")), first, second,
                 np.array([1.0, 0.0, 0.0]), element=_xml.describe(element), line=element.sourceline, source=path,
             ))
     if extra is not None:
@@ -221,7 +236,15 @@ def parse_mjcf(
         collected.independent.update(extra.independent)
         collected.warnings.extend(extra.warnings)
     links = {str(f.name): None for f in tree.frames if f.type == pin.FrameType.BODY}
-    return assemble(tree, path, document.get("model") or name_hint, links, collected, lambda _link: False)
+    return assemble(tree, path, document.get("model") or name_hint, links, collected, lambda _link: False, q_ref)
+
+
+def _qpos0(tree: pin.Model) -> np.ndarray:
+    """MuJoCo's reference configuration (free joints keep their bodies' poses there)."""
+    for item in tree.referenceConfigurations:
+        if item.key() == "qpos0":
+            return np.array(item.data(), dtype=float)
+    return np.asarray(pin.neutral(tree), dtype=float)
 
 
 def _rename_composites(tree: pin.Model, worldbody: etree._Element) -> None:
