@@ -1,5 +1,7 @@
 """mechscrew: overconstraint checker for robots and mechanisms (Davies method)."""
 
+from ._registry import ROBOTS, Robot, bundled_models, installed_robots, load, robots_dir
+from .actuation import Actuation, check_actuation
 from .analysis import Analysis, analyse
 from .closure import Closure, close
 from .exceptions import (
@@ -13,6 +15,8 @@ from .exceptions import (
 from .graph import CouplingGraph, coupling_graph
 
 __all__ = [
+    "ROBOTS",
+    "Actuation",
     "Analysis",
     "Closure",
     "ClosureError",
@@ -22,9 +26,15 @@ __all__ = [
     "MechscrewError",
     "ModelNotFoundError",
     "PlanarityError",
+    "Robot",
     "analyse",
+    "bundled_models",
+    "check_actuation",
     "close",
     "coupling_graph",
+    "installed_robots",
+    "load",
+    "robots_dir",
 ]
 
 __version__ = "0.1.0"

@@ -251,7 +251,7 @@ def analyse_pose(
     wrenches = _canonical(an.A_D, an.constraint_edge[: an.A_D.shape[1]])
     weights = graph.cutset[:, an.constraint_edge[: an.A_D.shape[1]]]
     a_n = np.hstack([
-        (weights[:, None, :] * wrenches[None, :, :]).reshape(-1, wrenches.shape[1]),
+        (weights[:, None, :] * wrenches[None, :, :]).reshape(weights.shape[0] * order, wrenches.shape[1]),
         an.A_N[:, wrenches.shape[1]:],
     ])
     stresses = null_space(a_n, a_n.shape[1] - c_n) if c_n else np.zeros((a_n.shape[1], 0))

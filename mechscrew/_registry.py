@@ -6,10 +6,14 @@ import site
 import sys
 from pathlib import Path
 
+import urdf_ext
+from urdf_ext import ClosedLoopModel
+
 from ._robots import ROBOTS, Robot
 from .exceptions import ModelNotFoundError
 
-__all__ = ["DEFAULT_MODEL", "bundled_models", "installed_robots", "models_dir", "resolve", "robots_dir"]
+__all__ = ["DEFAULT_MODEL", "ROBOTS", "Robot", "bundled_models", "installed_robots", "load", "models_dir", "resolve",
+           "robots_dir"]
 
 DEFAULT_MODEL = "slider_crank_rrrp"
 _SUFFIXES = (".urdf", ".urdf.xacro", ".xacro")
@@ -74,3 +78,39 @@ def resolve(name: str) -> tuple[Path, bool]:
         robot, file = robots[name]
         return file, robot.floating
     raise ModelNotFoundError(name, sorted(bundled) + sorted(robots))
+
+
+def load(
+    model: str | Path,
+    *,
+    contacts: str | Path | None = None,
+    floating: bool | None = None,
+    **xacro_args: str,
+) -> ClosedLoopModel:
+    """Read a model given as a file, a bundled model name or an example-robot-data robot.
+
+    Args:
+        model: Path, bundled model name (``four_bar``) or robot name (``cassie``).
+        contacts: Sidecar TOML file of contacts and loops; a bare name is looked up in
+            the bundled ``models/contacts`` directory too.
+        floating: Free-flyer root; ``None`` follows example-robot-data for robots by
+            name and the file otherwise.
+        xacro_args: xacro arguments.
+
+    Raises:
+        ModelNotFoundError: Nothing of that name.
+        urdf_ext.DescriptionError: The file is malformed or inconsistent.
+    """
+    path, default_floating = resolve(str(model))
+    sidecar = None
+    if contacts is not None:
+        sidecar = Path(contacts)
+        if not sidecar.exists():
+            bundled = models_dir() / "contacts" / sidecar.name
+            for candidate in (bundled, bundled.with_name(bundled.name + ".toml")):
+                if candidate.is_file():
+                    sidecar = candidate
+                    break
+    return urdf_ext.load(
+        path, floating=default_floating if floating is None else floating, sidecar=sidecar, **xacro_args
+    )

@@ -48,8 +48,14 @@ class Actuation:
 
 
 def declared_actuated(model: ClosedLoopModel) -> tuple[str, ...]:
-    """Joints the description declares actuated (``independent``, actuators, transmissions)."""
-    return tuple(name for name, flag in model.independent.items() if flag)
+    """Joints the description declares actuated (``independent``, actuators, transmissions).
+
+    Declared joints without a freedom in the model (a transmission on a fixed joint)
+    are left out.
+    """
+    names = {f for tj in model.tree_joints for f in tj.freedom_names} | {tj.name for tj in model.tree_joints}
+    names |= {f for loop in model.loops for f in loop.freedom_names} | {loop.name for loop in model.loops}
+    return tuple(name for name, flag in model.independent.items() if flag and name in names)
 
 
 def actuated_freedoms(model: ClosedLoopModel, names: Sequence[str], freedom_names: Sequence[str]) -> list[int]:
@@ -69,6 +75,7 @@ def actuated_freedoms(model: ClosedLoopModel, names: Sequence[str], freedom_name
             raise ConfigurationError(
                 model.source, name, "is not a joint of the model",
                 "name actuated joints as the file does, for example " + ", ".join(list(freedom_names)[:4]),
+                option="--actuated",
             )
         out.extend(f for f in found if f not in out)
     return out
@@ -80,7 +87,7 @@ def _groups(vectors: np.ndarray, names: Sequence[str]) -> tuple[tuple[str, ...],
         v = vectors[:, k]
         scale = float(np.abs(v).max()) if v.size else 0.0
         if scale > 0:
-            groups.append(tuple(names[i] for i in np.flatnonzero(np.abs(v) > 1e-6 * scale)))
+            groups.append(tuple(names[int(i)] for i in np.flatnonzero(np.abs(v) > 1e-6 * scale)))
     return tuple(groups)
 
 

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 import urdf_ext
 
 from . import report
-from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, resolve
+from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
 from .analysis import analyse
 from .exceptions import MechscrewError
 
@@ -102,10 +102,7 @@ def _check(args: argparse.Namespace) -> int:
         if not sep or not name:
             raise _BadInputError(f"--arg {item}: expected name:=value")
         xacro_args[name] = value
-    path, floating = resolve(args.model)
-    if args.floating is not None:
-        floating = args.floating
-    model = urdf_ext.load(path, floating=floating, sidecar=args.contacts, **xacro_args)
+    model = load(args.model, contacts=args.contacts, floating=args.floating, **xacro_args)
     actuated = None
     if args.actuated is not None:
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]

@@ -32,10 +32,10 @@ class ModelNotFoundError(MechscrewError):
 class ConfigurationError(MechscrewError):
     """A configuration names an unknown joint or gives a bad value."""
 
-    def __init__(self, source: str, joint: str, problem: str, fix: str) -> None:
+    def __init__(self, source: str, joint: str, problem: str, fix: str, option: str = "--q") -> None:
         self.source = source
         self.joint = joint
-        super().__init__(f"{source}: --q {joint}: {problem}; {fix}")
+        super().__init__(f"{source}: {option} {joint}: {problem}; {fix}")
 
 
 class ClosureError(MechscrewError):

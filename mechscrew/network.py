@@ -67,7 +67,8 @@ def motion(
     """
     weights = graph.circuit[:, freedom_edge]  # (l, F)
     blocks = weights[:, None, :] * twists[None, :, :]  # (l, λ, F)
-    m_n = np.vstack([blocks.reshape(-1, twists.shape[1]), couplings.reshape(-1, twists.shape[1])])
+    order, n_free = twists.shape
+    m_n = np.vstack([blocks.reshape(weights.shape[0] * order, n_free), couplings.reshape(couplings.shape[0], n_free)])
     return MotionNetwork(
         _readonly(np.array(twists)), _readonly(m_n), _readonly(np.array(freedom_edge))
     )
@@ -108,7 +109,7 @@ def action(
     order = twists.shape[0]
     wrenches, owners = constraint_wrenches(twists, freedom_edge, len(graph.edge_names))
     weights = graph.cutset[:, owners]  # (k, C)
-    a_n = (weights[:, None, :] * wrenches[None, :, :]).reshape(-1, wrenches.shape[1])
+    a_n = (weights[:, None, :] * wrenches[None, :, :]).reshape(weights.shape[0] * order, wrenches.shape[1])
     if couplings.shape[0]:
         # Generalized force of each freedom as a wrench: G with twistᵀ P G = I per joint.
         p = reciprocity(order)

@@ -118,7 +118,7 @@ def bennett():
     def chain(theta2):
         thetas = (theta1, theta2, -theta1, -theta2)
         frames = [np.eye(4)]
-        for th, ai, al in zip(thetas, a, alpha):
+        for th, ai, al in zip(thetas, a, alpha, strict=True):
             frames.append(frames[-1] @ _dh(th, ai, al))
         return frames
 
@@ -160,7 +160,8 @@ def rrr3():
     for i, phi in enumerate((90, 210, 330)):
         f = math.radians(phi)
         a = 2 * np.array([math.cos(f), math.sin(f), 0])
-        b = np.array([0.1, 0.2, 0]) + 0.5 * np.array([math.cos(f + math.radians(10)), math.sin(f + math.radians(10)), 0])
+        g = f + math.radians(10)
+        b = np.array([0.1, 0.2, 0]) + 0.5 * np.array([math.cos(g), math.sin(g), 0])
         u = (b - a) / np.linalg.norm(b - a)
         e = (a + b) / 2 + 0.6 * np.cross(Z, u)
         links += [f"proximal{i}", f"distal{i}"]
@@ -181,13 +182,13 @@ def delta():
         a = e.copy()
         b = centre + 0.3 * e
 
-        def arm_end(theta):
+        def arm_end(theta, a=a, e=e):
             return a + math.cos(theta) * e + math.sin(theta) * np.array([0, 0, 1.0])
 
         grid = np.linspace(-math.pi / 2, math.pi / 2, 721)
         values = [np.linalg.norm(arm_end(g) - b) - 2.2 for g in grid]
         k = next(k for k in range(len(grid) - 1) if values[k] * values[k + 1] <= 0)
-        theta = brentq(lambda g: np.linalg.norm(arm_end(g) - b) - 2.2, grid[k], grid[k + 1], xtol=1e-15)
+        theta = brentq(lambda g, b=b: np.linalg.norm(arm_end(g) - b) - 2.2, grid[k], grid[k + 1], xtol=1e-15)
         end = arm_end(theta)
         links += [f"arm{i}", f"rod{i}a", f"rod{i}b"]
         joints.append(JointSpec(f"A{i}", "revolute", "ground", f"arm{i}", t(a), t(u)))
@@ -207,7 +208,7 @@ def gough_stewart():
     rot = _rot(Z, math.radians(5)) @ _rot(X, math.radians(3))
     tr = np.array([0.05, -0.03, 1.2])
     links, joints = ["ground", "platform"], []
-    for i, (beta, pi_) in enumerate(zip((10, 110, 130, 230, 250, 350), (50, 70, 170, 190, 290, 310))):
+    for i, (beta, pi_) in enumerate(zip((10, 110, 130, 230, 250, 350), (50, 70, 170, 190, 290, 310), strict=True)):
         b = np.array([math.cos(math.radians(beta)), math.sin(math.radians(beta)), 0])
         p = tr + rot @ (0.6 * np.array([math.cos(math.radians(pi_)), math.sin(math.radians(pi_)), 0]))
         d = (p - b) / np.linalg.norm(p - b)
@@ -295,7 +296,8 @@ def quadruped():
             links += [f"{leg}_hip", f"{leg}_thigh", f"{leg}_shank"]
             joints += [
                 JointSpec(f"{leg}_HAA", "revolute", "trunk", f"{leg}_hip", (0.4 * sx, 0.2 * sy, 0.5), X),
-                JointSpec(f"{leg}_HFE", "revolute", f"{leg}_hip", f"{leg}_thigh", (0.4 * sx, 0.25 * sy, 0.5), (0, 1, 0)),
+                JointSpec(f"{leg}_HFE", "revolute", f"{leg}_hip", f"{leg}_thigh", (0.4 * sx, 0.25 * sy, 0.5),
+                          (0, 1, 0)),
                 JointSpec(f"{leg}_KFE", "revolute", f"{leg}_thigh", f"{leg}_shank",
                           (0.4 * sx + 0.08, 0.25 * sy, 0.25), (0, 1, 0)),
                 JointSpec(f"{leg}_foot", "spherical", f"{leg}_shank", "ground", (0.4 * sx - 0.02, 0.25 * sy, 0.0)),

@@ -36,7 +36,8 @@ CASES = {
     "self_loop": (_loop_with(**{'successor link="rocker"': 'successor link="coupler"'}), "to itself"),
     "unknown_type": (_loop_with(**{'type="revolute"': 'type="hinge"'}), "does not exist"),
     "zero_axis": (_loop_with(**{'<axis xyz="0 0 1.0"/>': '<axis xyz="0 0 0"/>'}), "zero length"),
-    "nan_origin": (_loop_with(**{'<origin xyz="3.6': '<origin xyz="nan 3.6'}).replace('nan 3.631675632008827 1.6765834616485056', 'nan 1.6765834616485056'), "NaN"),
+    "nan_origin": (_loop_with(**{'<origin xyz="3.6': '<origin xyz="nan 3.6'}).replace(
+        "nan 3.631675632008827 1.6765834616485056", "nan 1.6765834616485056"), "NaN"),
     "inf_origin": (_loop_with(**{'rpy="0 0 0"/></predecessor>': 'rpy="0 inf 0"/></predecessor>'}), "NaN or inf"),
     "universal_without_axis2": (_loop_with(**{'type="revolute"': 'type="universal"'}), "axis2"),
     "disconnected": (GOOD.replace("</robot>", '<link name="island"/></robot>'), "not one tree"),
@@ -85,7 +86,7 @@ def test_missing_file_and_unknown_model(capsys) -> None:
 
 
 def test_billion_laughs_refused_fast(tmp_path) -> None:
-    entities = "".join(f'<!ENTITY l{i} "{"&l%d;" % (i - 1) * 10 if i else "lol"}">' for i in range(10))
+    entities = "".join(f'<!ENTITY l{i} "{f"&l{i - 1};" * 10 if i else "lol"}">' for i in range(10))
     path = _variant(tmp_path, f'<?xml version="1.0"?><!DOCTYPE r [{entities}]><robot name="x">&l9;</robot>')
     start = time.perf_counter()
     result = subprocess.run([sys.executable, "-m", "mechscrew.cli", "check", str(path)], capture_output=True,

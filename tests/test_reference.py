@@ -72,7 +72,7 @@ def test_idle_rod_spin_is_about_the_rod_axis() -> None:
     direction = idle.axis.direction
     rod = (3.0, 1.2, 2.0)
     norm = sum(x * x for x in rod) ** 0.5
-    assert abs(abs(sum(a * b / norm for a, b in zip(direction, rod))) - 1.0) < 1e-9
+    assert abs(abs(sum(a * b / norm for a, b in zip(direction, rod, strict=True))) - 1.0) < 1e-9
 
 
 def test_delta_idle_rods() -> None:

@@ -197,9 +197,10 @@ def assemble(
             pred_frame = np.linalg.solve(link_pose(raw.predecessor), link_pose(raw.successor) @ succ_frame)
         else:
             pred_frame = raw.predecessor_frame
-            succ_frame = raw.successor_frame
-            if succ_frame is None:
+            if raw.successor_frame is None:
                 succ_frame = np.linalg.solve(link_pose(raw.successor), link_pose(raw.predecessor) @ pred_frame)
+            else:
+                succ_frame = raw.successor_frame
         loops.append(LoopJoint(
             raw.name, "spherical" if raw.kind == "ball" else raw.kind, raw.predecessor, raw.successor,
             pred_body, succ_body, readonly(pred_frame), readonly(succ_frame), readonly(axis),

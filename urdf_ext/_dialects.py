@@ -139,7 +139,7 @@ def gazebo_joints(gazebo: etree._Element, path: str) -> list[RawLoop]:
         pose_el = _child(element, "pose")
         frame = sdf_pose(pose_el.text if pose_el is not None else None, path, pose_el if pose_el is not None
                          else element)
-        axes = []
+        axes: list[np.ndarray | None] = []
         for tag in ("axis", "axis2"):
             sub = _child(element, tag)
             xyz = _child(sub, "xyz") if sub is not None else None

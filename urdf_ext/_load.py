@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from . import _xml
-from ._model import ClosedLoopModel
 from ._mjcf import parse_mjcf
+from ._model import ClosedLoopModel
 from ._sdf import parse_sdf
 from ._sidecar import read_sidecar
 from ._urdfplus import parse_urdfplus

@@ -46,6 +46,9 @@ def _expand_includes(root: etree._Element, directory: Path, path: str, depth: in
             raise DescriptionError(path, "<include>", "includes nest too deeply", "flatten the includes",
                                    include.sourceline)
         target = directory / name
+        if not target.is_file():
+            raise DescriptionError(path, f'<include file="{name}">', f"{target} does not exist",
+                                   "give the included file's path relative to this file", include.sourceline)
         sub = _xml.parse_file(target)
         _expand_includes(sub, target.parent, str(target), depth + 1)
         parent = include.getparent()
@@ -169,7 +172,8 @@ def parse_mjcf(
             joint = element.get("joint")
             if element.tag in _ACTUATOR_TAGS and joint:
                 if joint not in joints_xml:
-                    raise DescriptionError(path, _xml.describe(element), f"joint={joint!r} is not a joint of this model",
+                    raise DescriptionError(path, _xml.describe(element),
+                                           f"joint={joint!r} is not a joint of this model",
                                            "name a <joint> of the <worldbody>", element.sourceline)
                 collected.independent[joint] = True
             else:

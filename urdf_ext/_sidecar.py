@@ -113,7 +113,8 @@ def _contact(table: dict[str, Any], path: str, index: int) -> RawLoop:
     if CONTACT_TYPES[kind] == "revolute":
         edge = _vector(table, "edge", path, where, None, unit=True)
         if np.linalg.norm(edge - (edge @ normal) * normal) < 1e-6:
-            raise DescriptionError(path, where, "edge is along the normal", "give an edge direction in the ground plane")
+            raise DescriptionError(path, where, "edge is along the normal",
+                                   "give an edge direction in the ground plane")
     return RawLoop(name, CONTACT_TYPES[kind], GROUND, link, None, point, edge, element=where, role="contact",
                    normal=normal, source=path)
 

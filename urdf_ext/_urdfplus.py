@@ -214,7 +214,8 @@ def _mimic(
     joint: etree._Element, mimic: etree._Element, path: str, joints: dict[str, str], warnings: list[str]
 ) -> RawCoupling | None:
     leader = mimic.get("joint")
-    if joint.get("type") in ("fixed", "floating", "planar") or joints.get(str(leader)) in ("fixed", "floating", "planar"):
+    still = ("fixed", "floating", "planar")
+    if joint.get("type") in still or joints.get(str(leader)) in still:
         warnings.append(f"{path}:{mimic.sourceline}: {_xml.describe(joint)}: <mimic> between a "
                         f"{joint.get('type')} joint and a {joints.get(str(leader), 'missing')} joint; ignored")
         return None
