@@ -11,10 +11,11 @@ from urdf_ext import ClosedLoopModel
 from urdf_ext._joint_types import orthonormal_pair
 
 from . import kinematics
+from .decompose import decompose, rank_blocks
 from .exceptions import IdentityError, PlanarityError
 from .graph import CouplingGraph, coupling_graph
 from .network import action, motion
-from .rank import DEFAULT_GAP_TOL, DEFAULT_RANK_TOL, Rank, null_space, rank, rank_and_null_space
+from .rank import DEFAULT_GAP_TOL, DEFAULT_RANK_TOL, Rank, null_space, rank
 from .screws import ScrewAxis, screw_axis
 
 __all__ = ["Counts", "IdleFreedom", "PoseResult", "Redundancy", "analyse_pose", "idle_motions", "scaled_twists"]
@@ -225,7 +226,8 @@ def analyse_pose(
     couplings = kinematics.coupling_matrix(model)
     mn = motion(graph, twists, js.freedom_edge, couplings)
     an = action(graph, twists, js.freedom_edge, couplings)
-    m_rank, motions = rank_and_null_space(mn.M_N, rank_tol, gap_tol)  # motions: the null space of M_N
+    blocks = decompose(graph, js.freedom_edge, couplings, order)
+    m_rank, motions, block_ranks = rank_blocks(mn.M_N, blocks, rank_tol, gap_tol)  # motions: null space of M_N
     a_rank = rank(an.A_N, rank_tol, gap_tol)
     n_free, n_edges = twists.shape[1], len(graph.edge_names)
     n_c, loops = couplings.shape[0], graph.n_loops
@@ -254,30 +256,39 @@ def analyse_pose(
         (weights[:, None, :] * wrenches[None, :, :]).reshape(weights.shape[0] * order, wrenches.shape[1]),
         an.A_N[:, wrenches.shape[1]:],
     ])
-    stresses = null_space(a_n, a_n.shape[1] - c_n) if c_n else np.zeros((a_n.shape[1], 0))
     owners = an.constraint_edge
-    search = np.concatenate([
-        np.flatnonzero(owners >= graph.n_tree), np.flatnonzero((owners < graph.n_tree) & (owners >= 0)),
-        np.flatnonzero(owners < 0),
-    ])
-    reduced, pivots = _rref_basis(stresses, search)
+    n_wrench = wrenches.shape[1]
     redundancies = []
-    for s, pivot in enumerate(pivots):
-        state = reduced[:, s]
-        carried = []
-        for e in range(n_edges):
-            cols = np.flatnonzero(owners == e)
-            if cols.size and np.linalg.norm(state[cols]) > 1e-8:
-                carried.append(graph.edge_names[e])
-        e_pivot = int(owners[pivot])
-        cols = np.flatnonzero(owners == e_pivot) if e_pivot >= 0 else np.array([], dtype=int)
-        w = wrenches[:, cols] @ state[cols] if cols.size else np.zeros(order)
-        phys = _physical_wrench(w, order, basis, length)
-        axis = screw_axis(phys[:3], phys[3:])
-        kind = "couple" if axis.point is None else ("force" if abs(axis.pitch) < 1e-9 else "wrench")
-        name = graph.edge_names[e_pivot] if e_pivot >= 0 else model.couplings[-1 - e_pivot].name
-        text = _contact_text(model, graph, js, state, owners, wrenches, order, basis, length)
-        redundancies.append(Redundancy(name, tuple(carried), kind, axis, text))
+    for block, block_rank in zip(blocks.blocks, block_ranks, strict=True):
+        block_c_n = order * len(block.loops) + len(block.couplings) - block_rank
+        if block_c_n == 0:
+            continue
+        # The block's self-stresses live on its own joints' constraints and couplings.
+        cols = np.concatenate([np.flatnonzero(np.isin(owners[:n_wrench], block.edges)),
+                               n_wrench + np.array(block.couplings, dtype=int)])
+        stresses = np.zeros((a_n.shape[1], block_c_n))
+        stresses[cols] = null_space(a_n[:, cols], cols.size - block_c_n)
+        search = np.concatenate([
+            cols[owners[cols] >= graph.n_tree], cols[(owners[cols] < graph.n_tree) & (owners[cols] >= 0)],
+            cols[owners[cols] < 0],
+        ])
+        reduced, pivots = _rref_basis(stresses, search)
+        for s, pivot in enumerate(pivots):
+            state = reduced[:, s]
+            carried = []
+            for e in block.edges:
+                e_cols = np.flatnonzero(owners == e)
+                if e_cols.size and np.linalg.norm(state[e_cols]) > 1e-8:
+                    carried.append(graph.edge_names[e])
+            e_pivot = int(owners[pivot])
+            p_cols = np.flatnonzero(owners == e_pivot) if e_pivot >= 0 else np.array([], dtype=int)
+            w = wrenches[:, p_cols] @ state[p_cols] if p_cols.size else np.zeros(order)
+            phys = _physical_wrench(w, order, basis, length)
+            axis = screw_axis(phys[:3], phys[3:])
+            kind = "couple" if axis.point is None else ("force" if abs(axis.pitch) < 1e-9 else "wrench")
+            name = graph.edge_names[e_pivot] if e_pivot >= 0 else model.couplings[pivot - n_wrench].name
+            text = _contact_text(model, graph, js, state, owners, wrenches, order, basis, length)
+            redundancies.append(Redundancy(name, tuple(carried), kind, axis, text))
 
     counts = Counts(
         order=order, links=n_links, joints=n_edges, loops=loops, gross_freedom=n_free,

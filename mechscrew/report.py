@@ -94,19 +94,26 @@ def _actuation(actuation: Actuation | None) -> dict[str, Any] | None:
     }
 
 
+def _names(groups: tuple[tuple[str, ...], ...], joiner: str) -> str:
+    """Groups of names in words: each group when few and short, else their union."""
+    if len(groups) <= 2 and all(len(g) <= 6 for g in groups):
+        return "; ".join(joiner.join(g) for g in groups)
+    union = list(dict.fromkeys(name for g in groups for name in g))
+    return "among " + ", ".join(union[:8]) + (f", ... ({len(union)} in all)" if len(union) > 8 else "")
+
+
 def actuation_line(actuation: Actuation) -> str:
     """``actuation: determinate | under-actuated (...) | redundant (...)``."""
     details = []
     if actuation.remaining:
-        shown = "; ".join(", ".join(m[:6]) + (", ..." if len(m) > 6 else "") for m in actuation.remaining_motions[:4])
-        details.append(f"under-actuated: {actuation.remaining} motion(s) remain with the actuators locked ({shown})")
+        details.append(f"under-actuated, {actuation.remaining} motion(s) remain with the actuators locked "
+                       f"({_names(actuation.remaining_motions, ', ')})")
     if actuation.redundant:
-        shown = "; ".join(" ↔ ".join(g) for g in actuation.fighting[:4])
-        details.append(f"redundant: {actuation.redundant} actuator(s) fight the others ({shown})")
+        details.append(f"redundant, {actuation.redundant} of {len(actuation.actuated)} actuators only load the "
+                       f"mechanism internally ({_names(actuation.fighting, ' ↔ ')})")
     if not details:
         return f"actuation: determinate ({len(actuation.actuated)} actuated joints lock every motion)"
     return "actuation: " + "; ".join(details)
-
 
 def to_json(analysis: Analysis) -> str:
     """The report as JSON text."""

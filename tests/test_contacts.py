@@ -60,7 +60,7 @@ def test_solo12_cli(capsys) -> None:
     _robots()
     assert main(["check", "solo12", "--contacts", str(CONTACTS / "solo12_stance.toml"),
                  "--expect", "net_freedom=6,redundant=0"]) == 0
-    assert "actuation: redundant" in capsys.readouterr().out
+    assert "actuation: redundant, 6 of 12 actuators" in capsys.readouterr().out
 
 
 def test_humanoid_double_support() -> None:
