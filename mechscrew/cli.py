@@ -1,4 +1,4 @@
-"""Command line: ``mechscrew check MODEL``.
+"""Command line: ``mechscrew check MODEL``, ``sweep``, ``robots``, ``models``.
 
 Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad input.
 """
@@ -9,13 +9,17 @@ import argparse
 import math
 import sys
 from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
 
 import urdf_ext
 
-from . import report
+from . import report, sweep_report
 from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
 from .analysis import analyse
 from .exceptions import MechscrewError
+from .sweep import read_trajectory, sweep
 
 __all__ = ["main"]
 
@@ -88,6 +92,24 @@ def _parser() -> argparse.ArgumentParser:
     base.add_argument("--floating", dest="floating", action="store_true", default=None,
                       help="give the root link a free-flyer joint (default for floating robots by name)")
     base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
+    sweep = sub.add_parser("sweep", help="the state of constraint along a motion, transitions located")
+    sweep.add_argument("model", help="file, bundled model or example-robot-data robot")
+    source = sweep.add_mutually_exclusive_group(required=True)
+    source.add_argument("--drive", action="append", default=[], metavar="JOINT=START:STOP:COUNT",
+                        help="drive a joint over COUNT values [rad or m]; several drives move together")
+    source.add_argument("--trajectory", metavar="FILE", help="CSV with a header of joint names, or .npy (N, nq)")
+    sweep.add_argument("--format", choices=("text", "json", "csv"), default="text")
+    sweep.add_argument("--plot", metavar="OUT.png|OUT.svg", help="plot F_N, C_N and the rank margin")
+    sweep.add_argument("--no-close", dest="close", action="store_false",
+                       help="analyse the samples as given (no continuation closure)")
+    sweep.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation test "
+                       "(default: the driven joints)")
+    sweep.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6)
+    sweep.add_argument("--tol", type=float, default=1e-7, help="location tolerance in the driven coordinate")
+    sweep.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
+    sweep_base = sweep.add_mutually_exclusive_group()
+    sweep_base.add_argument("--floating", dest="floating", action="store_true", default=None)
+    sweep_base.add_argument("--fixed", dest="floating", action="store_false")
     sub.add_parser("models", help="list the bundled mechanism models")
     sub.add_parser("robots", help="list example-robot-data's robots with their loop counts")
     return parser
@@ -122,6 +144,58 @@ def _check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parse_drive(items: Sequence[str]) -> dict[str, np.ndarray]:
+    drives: dict[str, np.ndarray] = {}
+    for item in items:
+        name, sep, spec = item.partition("=")
+        parts = spec.split(":")
+        if not sep or not name or len(parts) != 3:
+            raise _BadInputError(f"--drive {item}: expected JOINT=START:STOP:COUNT")
+        try:
+            start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+        except ValueError as err:
+            raise _BadInputError(f"--drive {item}: START and STOP are numbers [rad or m], COUNT an integer") from err
+        if not (math.isfinite(start) and math.isfinite(stop)):
+            raise _BadInputError(f"--drive {item}: START and STOP must be finite")
+        if count < 2:
+            raise _BadInputError(f"--drive {item}: COUNT must be at least 2")
+        if name in drives:
+            raise _BadInputError(f"--drive {item}: {name} is driven twice")
+        drives[name] = np.linspace(start, stop, count)
+    if len({v.size for v in drives.values()}) > 1:
+        raise _BadInputError("--drive: drives move together and need the same COUNT")
+    return drives
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg"):
+        raise _BadInputError(f"--plot {args.plot}: write the plot as .png or .svg")
+    if not math.isfinite(args.tol) or args.tol <= 0:
+        raise _BadInputError(f"--tol {args.tol}: give a positive tolerance [rad or m]")
+    drives = _parse_drive(args.drive) if args.drive else None
+    model = load(args.model, contacts=args.contacts, floating=args.floating)
+    qs = drives if drives is not None else read_trajectory(args.trajectory, model)
+    actuated = None
+    if args.actuated is not None:
+        actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
+    total = len(next(iter(qs.values()))) if isinstance(qs, dict) else len(qs)
+    from tqdm import tqdm
+
+    with tqdm(total=total, disable=not sys.stderr.isatty() or total < 50, file=sys.stderr, unit="pose",
+              leave=False) as bar:
+        def advance(done: int) -> None:
+            bar.update(done - bar.n)
+
+        result = sweep(model, qs, close=args.close, order=args.order, actuated=actuated, tol=args.tol,
+                       progress=advance)
+    text = {"json": sweep_report.to_json, "csv": sweep_report.to_csv, "text": sweep_report.to_text}[args.format](
+        result)
+    if args.plot:
+        sweep_report.plot(result, args.plot)
+    print(text, end="" if args.format == "csv" else "\n")
+    return 0
+
+
 def _robots() -> int:
     robots = installed_robots()
     if not robots:
@@ -151,6 +225,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 0
         if args.command == "robots":
             return _robots()
+        if args.command == "sweep":
+            return _sweep(args)
         return _check(args)
     except (_BadInputError, MechscrewError, urdf_ext.UrdfExtError) as err:
         print(f"mechscrew: error: {err}", file=sys.stderr)

@@ -12,6 +12,7 @@ __all__ = [
     "MechscrewError",
     "ModelNotFoundError",
     "PlanarityError",
+    "TrajectoryError",
 ]
 
 
@@ -64,3 +65,18 @@ class PlanarityError(MechscrewError):
 
 class IdentityError(MechscrewError):
     """The motion and action sides disagree on C_N: a bug in mechscrew, never a result."""
+
+
+class TrajectoryError(MechscrewError):
+    """A trajectory file or a drive specification is malformed.
+
+    Attributes:
+        source: File (or option) at fault.
+        line: Line number in the file, when known.
+    """
+
+    def __init__(self, source: str, line: int | None, problem: str, fix: str) -> None:
+        self.source = source
+        self.line = line
+        where = f"{source}:{line}" if line else source
+        super().__init__(f"{where}: {problem}; {fix}")

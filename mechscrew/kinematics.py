@@ -20,7 +20,9 @@ __all__ = [
     "LoopResiduals",
     "characteristic_length",
     "coupling_matrix",
+    "difference",
     "integrate",
+    "interpolate",
     "joint_values",
     "loop_residuals",
     "perturb",
@@ -129,9 +131,13 @@ def screws(model: ClosedLoopModel, q: np.ndarray) -> JointScrews:
             edges.extend([e] * joint.nv)
         names.extend(tj.freedom_names)
     loop_frames = _loop_frames(model, data)
-    for i, (loop, (frame, _)) in enumerate(zip(model.loops, loop_frames, strict=False)):
+    for i, (loop, (frame, successor)) in enumerate(zip(model.loops, loop_frames, strict=False)):
         local = loop.local_freedoms
-        columns.append(_world_twists(frame, local))
+        world = _world_twists(frame, local)
+        if loop.kind == "universal":
+            # The cross's second axis is fixed in the successor, not in the loop frame.
+            world[:, 1:] = _world_twists(successor, local[:, 1:])
+        columns.append(world)
         edges.extend([len(model.tree_joints) + i] * local.shape[1])
         names.extend(loop.freedom_names)
     twists = np.hstack(columns) if columns else np.zeros((6, 0))
@@ -246,6 +252,16 @@ def loop_residuals(model: ClosedLoopModel, q: np.ndarray) -> LoopResiduals:
 def integrate(model: ClosedLoopModel, q: np.ndarray, dv: np.ndarray) -> np.ndarray:
     """Configuration reached from ``q`` by the velocity increment ``dv`` (Pinocchio's integrate)."""
     return np.asarray(pin.integrate(model.tree, np.asarray(q, dtype=float), np.asarray(dv, dtype=float)))
+
+
+def difference(model: ClosedLoopModel, q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
+    """Velocity that takes ``q0`` to ``q1`` in unit time (Pinocchio's difference)."""
+    return np.asarray(pin.difference(model.tree, np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)))
+
+
+def interpolate(model: ClosedLoopModel, q0: np.ndarray, q1: np.ndarray, s: float) -> np.ndarray:
+    """Configuration a fraction ``s`` of the way from ``q0`` to ``q1`` (Pinocchio's interpolate)."""
+    return np.asarray(pin.interpolate(model.tree, np.asarray(q0, dtype=float), np.asarray(q1, dtype=float), s))
 
 
 def perturb(model: ClosedLoopModel, q: np.ndarray, rng: np.random.Generator, size: float) -> np.ndarray:

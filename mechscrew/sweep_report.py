@@ -1,0 +1,175 @@
+"""Reports of a sweep: the JSON contract (``mechscrew.sweep/1``), CSV, text and a plot."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .sweep import SCHEMA, Sweep, Transition
+
+__all__ = ["plot", "to_csv", "to_dict", "to_json", "to_text"]
+
+_SHORT = {"constraint singularity": "constraint", "actuation singularity": "actuation", "idle change": "idle",
+          "closure lost": "closure lost"}
+
+
+def _number(x: float) -> float | None:
+    return None if not math.isfinite(float(x)) else float(x)
+
+
+def _sample_at(sweep: Sweep, k: int) -> dict[str, float]:
+    if sweep.driven:
+        return {j: float(v) for j, v in zip(sweep.driven, sweep.values[k], strict=True)}
+    return {"sample": float(k)}
+
+
+def _transition(tr: Transition) -> dict[str, Any]:
+    return {
+        "at": dict(tr.at), "parameter": tr.parameter, "kind": tr.kind, "before": dict(tr.before),
+        "after": dict(tr.after), "singular": dict(tr.singular), "finite": tr.finite, "limit": tr.limit,
+        "margin": _number(tr.margin),
+    }
+
+
+def to_dict(sweep: Sweep) -> dict[str, Any]:
+    """The sweep as plain data, following the ``mechscrew.sweep/1`` contract."""
+    samples = []
+    for k in range(len(sweep)):
+        samples.append({
+            "at": _sample_at(sweep, k), "closed": bool(sweep.closed[k]),
+            "net_freedom": int(sweep.net_freedom[k]), "redundant_constraints": int(sweep.redundant_constraints[k]),
+            "idle": int(sweep.idle[k]), "locked_remaining": int(sweep.locked_remaining[k]),
+            "rank_margin": _number(sweep.margin[k]), "closure_residual": _number(sweep.residual[k]),
+            "singular": bool(sweep.singular[k]),
+        })
+    return {
+        "schema": SCHEMA, "model": sweep.model, "source": sweep.source, "driven": list(sweep.driven),
+        "actuated": list(sweep.actuated), "samples": samples,
+        "transitions": [_transition(tr) for tr in sweep.transitions],
+    }
+
+
+def to_json(sweep: Sweep) -> str:
+    """The sweep as JSON text."""
+    return json.dumps(to_dict(sweep), indent=2)
+
+
+def to_csv(sweep: Sweep) -> str:
+    """One row per sample: the driven values, then the counts, margin and residual."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    head = list(sweep.driven) or ["sample"]
+    writer.writerow([*head, "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining",
+                     "rank_margin", "closure_residual", "singular"])
+    for k in range(len(sweep)):
+        at = _sample_at(sweep, k)
+        writer.writerow([*(f"{at[h]:.12g}" for h in head), int(sweep.closed[k]), int(sweep.net_freedom[k]),
+                         int(sweep.redundant_constraints[k]), int(sweep.idle[k]), int(sweep.locked_remaining[k]),
+                         f"{sweep.margin[k]:.6g}", f"{sweep.residual[k]:.3g}", int(sweep.singular[k])])
+    return buffer.getvalue()
+
+
+def _fmt_at(at: dict[str, float] | Any) -> str:
+    items = list(dict(at).items())
+    shown = ", ".join(f"{k}={v:.6g}" for k, v in items[:3])
+    return shown + (f", ... ({len(items)} joints)" if len(items) > 3 else "")
+
+
+def to_text(sweep: Sweep) -> str:
+    """Summary for a person at a terminal: runs of equal counts, then the transitions."""
+    lines = []
+    n, closed = len(sweep), int(np.sum(sweep.closed))
+    what = ", ".join(sweep.driven) if sweep.driven else "the trajectory"
+    lines.append(f"{sweep.model}: {n} samples along {what} ({closed} closed), {len(sweep.transitions)} transition(s)")
+    if sweep.actuated:
+        shown = ", ".join(sweep.actuated[:6]) + (", ..." if len(sweep.actuated) > 6 else "")
+        lines.append(f"actuated (locked for the actuation test): {shown}")
+    lines.append("")
+    lines.append("  samples        F_N  C_N  idle  locked  closed")
+    start = 0
+    for k in range(1, n + 1):
+        if k == n or (sweep.net_freedom[k], sweep.redundant_constraints[k], sweep.idle[k], sweep.locked_remaining[k],
+                      sweep.closed[k]) != (sweep.net_freedom[start], sweep.redundant_constraints[start],
+                                           sweep.idle[start], sweep.locked_remaining[start], sweep.closed[start]):
+            span = f"{start}–{k - 1}" if k - 1 > start else f"{start}"
+            if sweep.closed[start]:
+                lines.append(f"  {span:<13} {sweep.net_freedom[start]:>4} {sweep.redundant_constraints[start]:>4} "
+                             f"{sweep.idle[start]:>5} {sweep.locked_remaining[start]:>7}  yes")
+            else:
+                lines.append(f"  {span:<13}    -    -     -       -  no (closure fails)")
+            start = k
+    if sweep.transitions:
+        lines.append("")
+        lines.append("Transitions:")
+        for tr in sweep.transitions:
+            s = dict(tr.singular)
+            finite = {True: "finite", False: "instantaneous", None: "-"}[tr.finite]
+            limit = ", end of range" if tr.limit else ""
+            lines.append(f"  {tr.kind} at {_fmt_at(tr.at)}{limit}: F_N {s['net_freedom']}, C_N "
+                         f"{s['redundant_constraints']}, idle {s['idle']}, locked {s['locked_remaining']} "
+                         f"(around: F_N {tr.before['net_freedom']}, C_N {tr.before['redundant_constraints']}); "
+                         f"extra freedom {finite}")
+    return "\n".join(lines)
+
+
+def plot(sweep: Sweep, path: str | Path) -> None:
+    """F_N, C_N and the rank margin against the driven coordinate, transitions marked.
+
+    Raises:
+        ValueError: The file suffix is not .png or .svg.
+    """
+    target = Path(path)
+    if target.suffix.lower() not in (".png", ".svg"):
+        raise ValueError(f"{path}: plots are written as .png or .svg")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    x = sweep.values[:, 0] if sweep.driven else np.arange(len(sweep), dtype=float)
+    label = sweep.driven[0] + (" (and the other driven joints)" if len(sweep.driven) > 1 else "") \
+        if sweep.driven else "sample"
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 5.5), height_ratios=(3, 2))
+    ok = sweep.closed
+    for values, name, colour in ((sweep.net_freedom, "F_N (net freedom)", "tab:blue"),
+                                 (sweep.redundant_constraints, "C_N (redundant constraints)", "tab:red"),
+                                 (sweep.locked_remaining, "motions left with the actuators locked", "tab:green")):
+        y = np.where(ok, values, np.nan).astype(float)
+        top.step(x, y, where="mid", color=colour, lw=1.8)
+        last = np.flatnonzero(ok)
+        if last.size:
+            top.annotate(name, (x[last[-1]], y[last[-1]]), xytext=(4, 3), textcoords="offset points",
+                         color=colour, fontsize=8, ha="right", va="bottom")
+    top.set_ylabel("count (○ at a located singular pose)")
+    top.margins(y=0.15)
+    top.grid(alpha=0.3)
+    bottom.semilogy(x, np.where(ok, sweep.margin, np.nan), color="tab:purple", lw=1.2)
+    bottom.semilogy(x, np.where(ok, sweep.locked_margin, np.nan), color="tab:green", lw=1.0, ls="--")
+    bottom.annotate("rank margin of M_N", (0.01, 0.92), xycoords="axes fraction", color="tab:purple", fontsize=8,
+                    va="top")
+    bottom.annotate("rank margin, actuators locked (dashed)", (0.01, 0.80), xycoords="axes fraction",
+                    color="tab:green", fontsize=8, va="top")
+    bottom.set_ylabel("smallest kept σ / largest")
+    bottom.set_xlabel(label + (" [rad or m]" if sweep.driven else ""))
+    bottom.grid(alpha=0.3, which="both")
+    for tr in sweep.transitions:
+        at = float(np.interp(tr.parameter, np.arange(len(sweep)), x))
+        for axis in (top, bottom):
+            axis.axvline(at, color="0.3", ls=":", lw=1)
+        # The counts at the singular pose itself, which the samples on either side do not show.
+        for key, colour in (("net_freedom", "tab:blue"), ("redundant_constraints", "tab:red"),
+                            ("locked_remaining", "tab:green")):
+            top.plot([at], [tr.singular[key]], marker="o", ms=6, mfc="white", mec=colour, mew=1.6, zorder=5)
+        finite = {True: "finite", False: "instant.", None: ""}[tr.finite]
+        top.annotate(f"{_SHORT[tr.kind]} {finite}\n{at:.4g}", (at, 0.5), xycoords=("data", "axes fraction"),
+                     xytext=(3, 0), textcoords="offset points", fontsize=7, va="center", color="0.2")
+    fig.suptitle(f"{sweep.model}: state of constraint along {label}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(target)
+    plt.close(fig)

@@ -1,0 +1,83 @@
+"""Mechanisms built for the sweep tests (not part of the reference table)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+import urdf_ext
+from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
+
+Z = (0.0, 0.0, 1.0)
+
+
+def _tuple(v: np.ndarray) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+def four_bar(path: Path, crank: float, coupler: float, rocker: float, ground: float, theta: float,
+             name: str = "four_bar") -> urdf_ext.ClosedLoopModel:
+    """Planar four-bar O-A-B-D (pins along z) assembled at crank angle ``theta`` [rad], open branch."""
+    o, d = np.zeros(3), np.array([ground, 0.0, 0.0])
+    a = np.array([crank * math.cos(theta), crank * math.sin(theta), 0.0])
+    ad = d - a
+    dist = float(np.linalg.norm(ad))
+    x = (coupler ** 2 - rocker ** 2 + dist ** 2) / (2 * dist)
+    h = math.sqrt(coupler ** 2 - x ** 2)
+    e = ad / dist
+    b = a + x * e + h * np.array([-e[1], e[0], 0.0])
+    spec = MechanismSpec(name, ("ground", "crank", "coupler", "rocker"), (
+        JointSpec("O", "revolute", "ground", "crank", _tuple(o), Z),
+        JointSpec("A", "revolute", "crank", "coupler", _tuple(a), Z),
+        JointSpec("B", "revolute", "coupler", "rocker", _tuple(b), Z),
+        JointSpec("D", "revolute", "rocker", "ground", _tuple(d), Z),
+    ))
+    path.write_text(to_urdfplus(spec, chords=("B",)))
+    return urdf_ext.load(path)
+
+
+def fichter_platform(path: Path) -> urdf_ext.ClosedLoopModel:
+    """6-UPS with the reference geometry, the platform centred at height 1.2 on a vertical
+    slide ``lift`` and a vertical revolute ``turn``: Fichter's singular orientations are at
+    ±90°, where the six legs cannot resist a screw about the vertical axis."""
+    height = np.array([0.0, 0.0, 1.2])
+    links = ["ground", "carriage", "platform"]
+    joints = [JointSpec("lift", "prismatic", "ground", "carriage", _tuple(height), Z),
+              JointSpec("turn", "revolute", "carriage", "platform", _tuple(height), Z)]
+    for i, (beta, pi_) in enumerate(zip((10, 110, 130, 230, 250, 350), (50, 70, 170, 190, 290, 310), strict=True)):
+        b = np.array([math.cos(math.radians(beta)), math.sin(math.radians(beta)), 0.0])
+        p = height + 0.6 * np.array([math.cos(math.radians(pi_)), math.sin(math.radians(pi_)), 0.0])
+        d = (p - b) / np.linalg.norm(p - b)
+        a1 = np.cross(Z, d)
+        a1 /= np.linalg.norm(a1)
+        a2 = np.cross(d, a1)
+        links += [f"lower{i}", f"upper{i}"]
+        joints += [JointSpec(f"U{i}", "universal", "ground", f"lower{i}", _tuple(b), _tuple(a1), _tuple(a2)),
+                   JointSpec(f"P{i}", "prismatic", f"lower{i}", f"upper{i}", _tuple((b + p) / 2), _tuple(d)),
+                   JointSpec(f"S{i}", "spherical", f"upper{i}", "platform", _tuple(p))]
+    spec = MechanismSpec("fichter_6ups", tuple(links), tuple(joints))
+    path.write_text(to_urdfplus(spec, chords=tuple(f"S{i}" for i in range(6))))
+    return urdf_ext.load(path)
+
+
+def tsai_symmetric(path: Path, height: float = 1.0) -> urdf_ext.ClosedLoopModel:
+    """3-UPU (Tsai) with the reference geometry and the platform centred above the base."""
+    c = np.array([0.0, 0.0, height])
+    links, joints = ["ground", "platform"], []
+    for i, phi in enumerate((0, 120, 240)):
+        f = math.radians(phi)
+        radial = np.array([math.cos(f), math.sin(f), 0.0])
+        a, b = radial, c + 0.5 * radial
+        s1 = np.array([-math.sin(f), math.cos(f), 0.0])
+        d = (b - a) / np.linalg.norm(b - a)
+        s2 = np.cross(d, s1)
+        s2 /= np.linalg.norm(s2)
+        links += [f"lower{i}", f"upper{i}"]
+        joints += [JointSpec(f"UA{i}", "universal", "ground", f"lower{i}", _tuple(a), _tuple(s1), _tuple(s2)),
+                   JointSpec(f"P{i}", "prismatic", f"lower{i}", f"upper{i}", _tuple((a + b) / 2), _tuple(d)),
+                   JointSpec(f"UB{i}", "universal", f"upper{i}", "platform", _tuple(b), _tuple(s2), _tuple(s1))]
+    spec = MechanismSpec("tsai_symmetric", tuple(links), tuple(joints))
+    path.write_text(to_urdfplus(spec))
+    return urdf_ext.load(path)
