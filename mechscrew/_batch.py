@@ -17,10 +17,9 @@ import pinocchio as pin
 from urdf_ext import ClosedLoopModel
 
 from . import kinematics
-from .decompose import Decomposition, decompose, rank_blocks_batched
+from .decompose import BatchedRanks, Decomposition, decompose, rank_blocks_batched
 from .exceptions import PlanarityError
 from .graph import CouplingGraph, coupling_graph
-from .rank import Rank
 
 __all__ = ["BatchResult", "Batcher"]
 
@@ -52,8 +51,8 @@ class BatchResult:
         residual: Largest loop-closure residual (scaled) [-].
     """
 
-    motion: list[Rank]
-    locked: list[Rank]
+    motion: BatchedRanks
+    locked: BatchedRanks
     net_freedom: np.ndarray
     redundant_constraints: np.ndarray
     idle: np.ndarray
@@ -108,12 +107,65 @@ class Batcher:
         self.weights = self.graph.circuit[:, self.freedom_edge]
         self.basis: np.ndarray | None = None
         self._idle_setup()
+        self._reduction_setup()
+
+    def _reduction_setup(self) -> None:
+        """The reduced network: each loop's rows projected off its own joint's freedoms.
+
+        ``M_N`` = [tree columns | one diagonal block of loop-joint columns per loop], so its
+        rank is Σ f_loop plus the rank of the tree columns projected, in each loop's frame,
+        onto the complement of that loop joint's freedoms: the loop-closure constraint
+        Jacobian, (Σ (λ − f_loop) + couplings) × F_tree, much smaller than ``M_N``.
+        """
+        n_tree = self.tree_columns.size
+        self.reduced = self.order == 6 and bool(self.model.loops) and not np.any(self.actuated >= n_tree)
+        if not self.reduced:
+            return
+        complements, ranks = [], []
+        for local in self.loop_local:
+            scaled = np.array(local)
+            scaled[3:] /= self.length
+            if scaled.shape[1]:
+                u, sigma, _ = np.linalg.svd(scaled, full_matrices=True)
+                r = int(np.sum(sigma > 1e-9 * sigma.max()))
+            else:
+                u, r = np.eye(6), 0
+            complements.append(u[:, r:])
+            ranks.append(r)
+        self.complements, self.loop_ranks = complements, ranks
+        self.tree_weights = self.weights[:, :n_tree]
+        tree_edges = self.freedom_edge[:n_tree]
+        couplings = self.couplings[:, :n_tree]
+        rows = [c.shape[1] for c in complements]
+        self.reduced_decomposition = decompose(self.graph, tree_edges, couplings, self.order, rows)
+        keep = np.setdiff1d(np.arange(n_tree), self.actuated)
+        self.reduced_unlocked = keep
+        self.reduced_locked_decomposition = decompose(
+            self.graph, tree_edges[keep], couplings[:, keep], self.order, rows) if self.actuated.size else \
+            self.reduced_decomposition
+
+    def reduced_stack(self, twists: np.ndarray, pred: np.ndarray) -> np.ndarray:
+        """(N, Σ(λ − f_loop) + c, F_tree) loop-closure constraint Jacobians (scaled units)."""
+        n, n_tree = twists.shape[0], self.tree_columns.size
+        tree = twists[:, :, :n_tree]
+        parts = []
+        for i, complement in enumerate(self.complements):
+            if complement.shape[1] == 0:
+                continue
+            rows = tree * self.tree_weights[i][None, None, :]  # (N, 6, F_tree): the loop's twist sum
+            rotation, position = pred[:, i, :3, :3], pred[:, i, :3, 3] / self.length
+            omega = np.swapaxes(rotation, 1, 2) @ rows[:, :3]
+            v = np.swapaxes(rotation, 1, 2) @ (rows[:, 3:] - np.cross(position[:, :, None], rows[:, :3], axis=1))
+            parts.append(np.einsum("rk,nrf->nkf", complement, np.concatenate([omega, v], axis=1)))
+        if self.couplings.shape[0]:
+            parts.append(np.broadcast_to(self.couplings[:, :n_tree], (n, self.couplings.shape[0], n_tree)))
+        return np.concatenate(parts, axis=1)
 
     # -- kinematics ---------------------------------------------------------------------
     def kinematics(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Tree Jacobians (N, 6, nv) [v; ω] and loop frames (N, L, 4, 4) on both sides."""
         tree = self.model.tree
-        data = tree.createData()
+        data = kinematics.workspace(self.model)
         n, n_loops = qs.shape[0], len(self.loop_frames)
         jac = np.empty((n, 6, tree.nv))
         pred = np.empty((n, n_loops, 4, 4))
@@ -185,64 +237,132 @@ class Batcher:
         return m_n
 
     def _idle_setup(self) -> None:
-        """Candidate bodies for idle freedoms and the columns of the joints around each."""
+        """Candidate bodies for idle freedoms and the joints around each."""
         graph, model = self.graph, self.model
-        neighbours: dict[int, set[int]] = {}
-        for tail, head in graph.edges:
-            neighbours.setdefault(int(tail), set()).add(int(head))
-            neighbours.setdefault(int(head), set()).add(int(tail))
+        around: dict[int, list[int]] = {}
+        for e, (tail, head) in enumerate(graph.edges):
+            if tail != head:
+                around.setdefault(int(tail), []).append(e)
+                around.setdefault(int(head), []).append(e)
         world = any(loop.role == "contact" for loop in model.loops) or any(
             tj.kind == "floating" and tj.parent == 0 for tj in model.tree_joints)
-        paths = [np.zeros(self.n_free, dtype=bool) for _ in graph.nodes]
-        for node in range(1, len(graph.nodes)):
-            for e in graph.tree_path(node):
-                paths[node] |= self.freedom_edge == e
-        self.paths = paths
-        self.candidates = []
+        self._jobs: dict[tuple[int, ...], tuple[list[list[np.ndarray]], list[tuple[bool, bool]]]] = {}
+        self.candidates: list[tuple[int, list[int]]] = []
         for node in range(1 if world else 0, len(graph.nodes)):
-            others = neighbours.get(node, set()) - {node}
-            if len(others) < 2:
-                continue
-            incident = np.flatnonzero([node in graph.edges[e] for e in self.freedom_edge])
-            self.candidates.append((node, sorted(others), incident))
+            edges = around.get(node, [])
+            neighbours = {int(graph.edges[e, 0]) if int(graph.edges[e, 1]) == node else int(graph.edges[e, 1])
+                          for e in edges}
+            if len(neighbours) >= 2:
+                self.candidates.append((node, edges))
 
-    def _body_map(self, twists: np.ndarray, node: int, cols: np.ndarray) -> np.ndarray:
-        """(N, λ, len(cols)) absolute twist of a body as a function of the given freedoms."""
-        mask = self.paths[node][cols]
-        return twists[:, :, cols] * mask[None, None, :]
+    def idle_counts(self, twists: np.ndarray, locked: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(N,) idle freedoms, and the same with the ``locked`` freedoms held.
 
-    def idle_counts(self, twists: np.ndarray, m_n: np.ndarray, free_columns: np.ndarray | None = None) -> np.ndarray:
-        """(N,) idle freedoms: motions of one body alone, the rest (ground included) still.
-
-        Such a motion uses only the freedoms of the joints around the body, and leaves its
-        neighbours still; the count is the nullity of ``M_N`` restricted to those freedoms
-        and stacked with the neighbours' twists, less the motions in which the body does
-        not move either. ``free_columns`` restricts the motions to unlocked freedoms.
+        An idle freedom is a motion of one body alone, the rest (ground included) still.
+        With every other body still, the body's twist must be one that each of its joints
+        can produce on its own: the idle freedoms of a body are the dimension of the
+        intersection of the twist spaces of the joints around it (a rod between two ball
+        joints: rotations about the line through both centres). Any such twist closes
+        every loop, so it is a motion of the mechanism (couplings permitting). Locking
+        changes only the bodies next to a locked joint, so only those are computed twice.
         """
         n = twists.shape[0]
-        total = np.zeros(n, dtype=int)
-        allowed = np.ones(self.n_free, dtype=bool) if free_columns is None else np.isin(
-            np.arange(self.n_free), free_columns)
-        scale = np.linalg.norm(twists.reshape(n, -1), axis=1)[:, None] + 1e-300
-        for node, others, incident in self.candidates:
-            cols = incident[allowed[incident]]
-            if cols.size == 0:
-                continue
-            rows = [m_n[:, :, cols]]
-            first = self._body_map(twists, others[0], cols)
-            if node == 0:  # the rest moves as one rigid group over a still ground body
-                rows += [self._body_map(twists, k, cols) - first for k in others[1:]]
-            else:
-                rows += [self._body_map(twists, k, cols) for k in others]
-            stacked = np.concatenate(rows, axis=1)
-            sigma = np.linalg.svd(stacked, compute_uv=False)
-            nullity = cols.size - np.sum(sigma > self.rank_tol * scale, axis=1)
+        scale = np.linalg.norm(twists.reshape(n, -1), axis=1) + 1e-300
+        threshold = self.rank_tol * scale
+        key = tuple(np.asarray(locked if locked is not None else [], dtype=int).tolist())
+        if key not in self._jobs:
+            self._jobs[key] = self._idle_jobs(np.asarray(key, dtype=int))
+        jobs, owners = self._jobs[key]
+        idle, idle_locked = np.zeros(n, dtype=int), np.zeros(n, dtype=int)
+        for counts, (unlocked_side, locked_side) in zip(self._intersections(twists, jobs, threshold), owners,
+                                                         strict=True):
+            if unlocked_side:
+                idle += counts
+            if locked_side:
+                idle_locked += counts
+        return idle, idle_locked
+
+    def _idle_jobs(self, locked: np.ndarray) -> tuple[list[list[np.ndarray]], list[tuple[bool, bool]]]:
+        """Joint spaces to intersect for each candidate body, unlocked and locked."""
+        free = np.ones(self.n_free, dtype=bool)
+        held = np.zeros(self.n_free, dtype=bool)
+        held[locked] = True
+        by_edge = {int(e): np.flatnonzero(self.freedom_edge == e) for e in np.unique(self.freedom_edge)}
+        jobs: list[list[np.ndarray]] = []
+        owners: list[tuple[bool, bool]] = []  # whether a job counts for (unlocked, locked)
+        for _node, edges in self.candidates:
+            touched = any(bool(np.any(held[by_edge.get(e, np.zeros(0, dtype=int))])) for e in edges)
+            for allowed, which in ((free, (True, not touched)), (~held, (False, True))):
+                if which == (False, True) and not touched:
+                    continue
+                spans = sorted((by_edge.get(e, np.zeros(0, dtype=int)) for e in edges), key=len)
+                spans = [span[allowed[span]] for span in spans]
+                spans.sort(key=len)
+                if spans[0].size:
+                    jobs.append(spans)
+                    owners.append(which)
+        return jobs, owners
+
+    def _intersections(self, twists: np.ndarray, jobs: list[list[np.ndarray]], threshold: np.ndarray
+                       ) -> list[np.ndarray]:
+        """Dimension of the intersection of each job's joint spaces, per configuration."""
+        n, order = twists.shape[0], self.order
+        out: list[np.ndarray] = [np.zeros(n, dtype=int) for _ in jobs]
+        # Screen every body with its two smallest joints at once: the intersection of all
+        # joint spaces lies in the intersection of any two, which is nearly always {0}.
+        screened = [i for i, spans in enumerate(jobs)
+                    if not (self.couplings.shape[0] and np.any(self.couplings[:, np.concatenate(spans)]))]
+        chosen = set(screened)
+        full = [i for i in range(len(jobs)) if i not in chosen]
+        if screened:
+            width = max(jobs[i][0].size + jobs[i][1].size for i in screened)
+            pairs = np.zeros((n, len(screened), order, width))
+            for c, i in enumerate(screened):
+                a, b = jobs[i][0], jobs[i][1]
+                pairs[:, c, :, :a.size] = twists[:, :, a]
+                pairs[:, c, :, a.size:a.size + b.size] = twists[:, :, b]
+            sigma = np.linalg.svd(pairs, compute_uv=False)
+            sizes = np.array([jobs[i][0].size + jobs[i][1].size for i in screened])
+            shared = sizes[None, :] - (sigma > threshold[:, None, None]).sum(axis=2)  # (N, C)
+            for c in np.flatnonzero(np.any(shared > 0, axis=0)):
+                if len(jobs[screened[c]]) == 2:
+                    out[screened[c]] = shared[:, c]
+                else:
+                    full.append(screened[c])
+        for i in full:
+            out[i] = self._full_idle(twists, jobs[i], threshold)
+        return out
+
+    def _full_idle(self, twists: np.ndarray, spans: list[np.ndarray], threshold: np.ndarray) -> np.ndarray:
+        """Idle count of one body from its joints: T_1 x_1 = ... = T_k x_k (and C x = 0).
+
+        Joints are added one at a time and the search stops as soon as the intersection
+        is {0} everywhere: the intersection only shrinks as joints are added.
+        """
+        n, order = twists.shape[0], self.order
+        nullity = np.zeros(n, dtype=int)
+        for k in range(2, len(spans) + 1):
+            part = spans[:k]
+            columns = np.concatenate(part)
+            exact = k == len(spans)
+            coupled = np.zeros((0, columns.size))
+            if self.couplings.shape[0]:
+                rows = np.any(self.couplings[:, columns] != 0, axis=1)
+                if exact:
+                    coupled = self.couplings[:, columns][rows]
+            matrix = np.zeros((n, order * (k - 1) + coupled.shape[0], columns.size))
+            matrix[:, order * (k - 1):] = coupled[None]
+            offset = part[0].size
+            for r, other in enumerate(part[1:]):
+                block = slice(r * order, (r + 1) * order)
+                matrix[:, block, :part[0].size] = twists[:, :, part[0]]
+                matrix[:, block, offset:offset + other.size] = -twists[:, :, other]
+                offset += other.size
+            sigma = np.linalg.svd(matrix, compute_uv=False)
+            nullity = columns.size - (sigma > threshold[:, None]).sum(axis=1)
             if not np.any(nullity):
-                continue
-            body = self._body_map(twists, node, cols) if node else -first
-            still = np.linalg.svd(np.concatenate([stacked, body], axis=1), compute_uv=False)
-            total += nullity - (cols.size - np.sum(still > self.rank_tol * scale, axis=1))
-        return total
+                break
+        return nullity
 
     def evaluate(self, qs: np.ndarray, rank_tol: float | None = None) -> BatchResult:
         """Ranks, counts, margins and residuals at each configuration (N, nq).
@@ -275,23 +395,33 @@ class Batcher:
     def _evaluate(self, qs: np.ndarray) -> BatchResult:
         jac, pred, succ = self.kinematics(qs)
         twists = self.twists(jac, pred, succ)
-        m_n = self.motion_stack(twists)
-        motion = rank_blocks_batched(m_n, self.decomposition, self.rank_tol, self.gap_tol)
-        m = np.array([r.rank for r in motion])
-        net = self.n_free - m
-        redundant = self.order * self.graph.n_loops + self.couplings.shape[0] - m
-        idle = self.idle_counts(twists, m_n)
-        if self.actuated.size:
+        if self.reduced:
+            jac_c = self.reduced_stack(twists, pred)
+            motion = rank_blocks_batched(jac_c, self.reduced_decomposition, self.rank_tol, self.gap_tol)
+            offset = sum(self.loop_ranks)
+            motion = BatchedRanks(motion.rank + offset, motion.smallest_kept, motion.largest_dropped,
+                                  motion.ambiguous)
+        else:
+            m_n = self.motion_stack(twists)
+            motion = rank_blocks_batched(m_n, self.decomposition, self.rank_tol, self.gap_tol)
+        net = self.n_free - motion.rank
+        redundant = self.order * self.graph.n_loops + self.couplings.shape[0] - motion.rank
+        idle, idle_locked = self.idle_counts(twists, self.actuated)
+        if self.actuated.size and self.reduced:
+            locked = rank_blocks_batched(jac_c[:, :, self.reduced_unlocked], self.reduced_locked_decomposition,
+                                         self.rank_tol, self.gap_tol)
+            locked = BatchedRanks(locked.rank + offset, locked.smallest_kept, locked.largest_dropped,
+                                  locked.ambiguous)
+            remaining = self.unlocked.size - locked.rank - idle_locked
+        elif self.actuated.size:
             locked = rank_blocks_batched(m_n[:, :, self.unlocked], self.locked_decomposition, self.rank_tol,
                                          self.gap_tol)
-            remaining = self.unlocked.size - np.array([r.rank for r in locked])
-            locked_idle = self.idle_counts(twists, m_n, self.unlocked)
-            remaining = remaining - locked_idle
+            remaining = self.unlocked.size - locked.rank - idle_locked
         else:
             locked, remaining = motion, net - idle
         return BatchResult(
             motion=motion, locked=locked, net_freedom=net, redundant_constraints=redundant, idle=idle,
-            locked_remaining=remaining, margin=np.array([r.smallest_kept for r in motion]),
-            locked_margin=np.array([r.smallest_kept for r in locked]), residual=self.residuals(pred, succ),
+            locked_remaining=remaining, margin=motion.smallest_kept, locked_margin=locked.smallest_kept,
+            residual=self.residuals(pred, succ),
         )
 

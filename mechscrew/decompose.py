@@ -20,7 +20,7 @@ from scipy.sparse.csgraph import connected_components
 from .graph import CouplingGraph
 from .rank import Rank
 
-__all__ = ["Block", "Decomposition", "decompose", "rank_blocks", "rank_blocks_batched"]
+__all__ = ["BatchedRanks", "Block", "Decomposition", "decompose", "rank_blocks", "rank_blocks_batched"]
 
 
 def _readonly(array: np.ndarray) -> np.ndarray:
@@ -62,7 +62,10 @@ class Decomposition:
         return max((b.freedoms.size for b in self.blocks), default=0)
 
 
-def decompose(graph: CouplingGraph, freedom_edge: np.ndarray, couplings: np.ndarray, order: int) -> Decomposition:
+def decompose(
+    graph: CouplingGraph, freedom_edge: np.ndarray, couplings: np.ndarray, order: int,
+    loop_rows: list[int] | None = None,
+) -> Decomposition:
     """Connected components of the loop/coupling–freedom incidence.
 
     Args:
@@ -70,6 +73,7 @@ def decompose(graph: CouplingGraph, freedom_edge: np.ndarray, couplings: np.ndar
         freedom_edge: (F,) edge of each freedom.
         couplings: (c, F) coupling equations.
         order: λ.
+        loop_rows: Rows of each loop when they are not λ (a reduced network).
     """
     n_free = int(freedom_edge.size)
     loops, n_c = graph.n_loops, couplings.shape[0]
@@ -91,8 +95,10 @@ def decompose(graph: CouplingGraph, freedom_edge: np.ndarray, couplings: np.ndar
         block_couplings = tuple(int(g - loops) for g in members if g >= loops)
         freedoms = np.flatnonzero(labels[groups:] == label)
         used[freedoms] = True
-        rows = [np.arange(k * order, (k + 1) * order) for k in block_loops]
-        rows += [np.array([loops * order + c]) for c in block_couplings]
+        counts = loop_rows if loop_rows is not None else [order] * loops
+        starts = np.concatenate([[0], np.cumsum(counts)]).astype(int)
+        rows = [np.arange(starts[k], starts[k + 1]) for k in block_loops]
+        rows += [np.array([starts[-1] + c]) for c in block_couplings]
         edges = set(np.flatnonzero(np.any(np.abs(graph.circuit[list(block_loops)]) > 0, axis=0)).tolist()) \
             if block_loops else set()
         edges |= set(freedom_edge[freedoms].tolist())
@@ -139,12 +145,50 @@ def rank_blocks(
     return result, null, ranks
 
 
+@dataclass(frozen=True)
+class BatchedRanks:
+    """Ranks of stacked matrices with their margins, as arrays (one entry per matrix).
+
+    Attributes:
+        rank: Number of singular values kept.
+        smallest_kept: Smallest kept singular value relative to the largest (1 when none).
+        largest_dropped: Largest dropped one relative to the largest (0 when none).
+        ambiguous: The gap between kept and dropped values is too small to trust.
+    """
+
+    rank: np.ndarray
+    smallest_kept: np.ndarray
+    largest_dropped: np.ndarray
+    ambiguous: np.ndarray
+
+
 def rank_blocks_batched(
     stack: np.ndarray, decomposition: Decomposition, rank_tol: float, gap_tol: float
-) -> list[Rank]:
-    """Ranks of stacked ``M_N`` matrices (N, rows, F): one batched SVD per block."""
-    per_block = []
+) -> BatchedRanks:
+    """Ranks of stacked ``M_N`` matrices (N, rows, F): one batched SVD per block.
+
+    Blocks of the same shape are stacked into one SVD call.
+    """
+    n = stack.shape[0]
+    groups: dict[tuple[int, int], list[Block]] = {}
     for block in decomposition.blocks:
-        sub = stack[:, block.rows][:, :, block.freedoms]
-        per_block.append(np.linalg.svd(sub, compute_uv=False) if sub.size else np.zeros((stack.shape[0], 0)))
-    return [_decide([s[i] for s in per_block], rank_tol, gap_tol)[0] for i in range(stack.shape[0])]
+        if block.rows.size and block.freedoms.size:
+            groups.setdefault((block.rows.size, block.freedoms.size), []).append(block)
+    sigmas = []
+    for blocks in groups.values():
+        rows = np.stack([b.rows for b in blocks])  # (B, r)
+        cols = np.stack([b.freedoms for b in blocks])  # (B, c)
+        sub = stack[:, rows[:, :, None], cols[:, None, :]]  # (N, B, r, c)
+        sigmas.append(np.linalg.svd(sub, compute_uv=False).reshape(n, -1))
+    if not sigmas:
+        ones = np.ones(n)
+        return BatchedRanks(np.zeros(n, dtype=int), ones, np.zeros(n), np.zeros(n, dtype=bool))
+    sigma = np.concatenate(sigmas, axis=1)  # (N, all singular values)
+    peak = sigma.max(axis=1, keepdims=True)
+    relative = np.where(peak > 0, sigma / np.where(peak > 0, peak, 1.0), 0.0)
+    kept = relative > rank_tol
+    rank_ = kept.sum(axis=1)
+    smallest = np.where(kept, relative, np.inf).min(axis=1)
+    smallest = np.where(np.isfinite(smallest), smallest, 1.0)
+    largest = np.where(kept, 0.0, relative).max(axis=1)
+    return BatchedRanks(rank_, smallest, largest, largest > gap_tol * smallest)

@@ -28,6 +28,8 @@ __all__ = [
     "perturb",
     "screws",
     "set_joint_values",
+    "velocity_indices",
+    "workspace",
 ]
 
 _SUBGROUP = {"fixed", "revolute", "continuous", "prismatic", "helical", "cylindrical", "spherical", "planar"}
@@ -88,17 +90,26 @@ def _loop_frames(model: ClosedLoopModel, data: pin.Data) -> list[tuple[np.ndarra
     return out
 
 
+@lru_cache(maxsize=64)
+def workspace(model: ClosedLoopModel) -> pin.Data:
+    """A Pinocchio ``Data`` of the model's tree, made once: ``createData`` costs O(n²) (0.2 s
+    for 200 joints), far more than the kinematics themselves. Not for concurrent use."""
+    return model.tree.createData()
+
+
 def _kinematics(model: ClosedLoopModel, q: np.ndarray) -> tuple[pin.Data, np.ndarray]:
-    data = model.tree.createData()
+    data = workspace(model)
     jacobian = pin.computeJointJacobians(model.tree, data, np.asarray(q, dtype=float))
     pin.updateFramePlacements(model.tree, data)
-    return data, np.asarray(jacobian).reshape(6, -1)
+    return data, np.array(jacobian).reshape(6, -1)
 
 
 @lru_cache(maxsize=256)
 def characteristic_length(model: ClosedLoopModel) -> float:
     """RMS distance of the joint centres from their centroid at the reference pose [m]."""
-    data, _ = _kinematics(model, model.q_ref)
+    data = model.tree.createData()  # its own: callers hold the shared workspace mid-computation
+    pin.forwardKinematics(model.tree, data, np.asarray(model.q_ref, dtype=float))
+    pin.updateFramePlacements(model.tree, data)
     centres = _centres(model, data)
     if centres.shape[0] < 2:
         return 1.0

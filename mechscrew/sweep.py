@@ -289,7 +289,7 @@ def sweep(
                          | (arrays["locked_remaining"] > generic["locked_remaining"]))
     if result is not None:
         ambiguous = np.zeros(n, dtype=bool)
-        ambiguous[closed] = [r.ambiguous for r in result.motion]
+        ambiguous[closed] = result.motion.ambiguous
         singular |= ambiguous
     transitions = _transitions(runner, values, q, closed, arrays, margin, locked_margin, full)
     return Sweep(
@@ -480,6 +480,11 @@ def _transitions(
             if not (counts(k - 1) == counts(k) == counts(k + 1)):
                 continue
             if not (series[k] <= series[k - 1] and series[k] <= series[k + 1]):
+                continue
+            # A margin that goes to zero between samples is V-shaped: the lowest sample is at
+            # most half the higher neighbour. Smooth minima and the kinks of a minimum over
+            # blocks are not, and are not searched.
+            if not series[k] <= 0.5 * max(series[k - 1], series[k + 1]):
                 continue
             q_from = q[k]
             best: dict[float, np.ndarray] = {}

@@ -1,0 +1,216 @@
+"""Sweeps: singular poses found, located against closed forms, classified; batching is exact."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import mechscrew
+import urdf_ext
+from mechscrew._batch import Batcher
+from mechscrew._pose import analyse_pose
+from mechscrew.cli import main
+from mechscrew.decompose import decompose, rank_blocks
+from mechscrew.graph import coupling_graph
+from mechscrew.network import motion
+from mechscrew.rank import rank
+
+from ._builders import fichter_platform, four_bar, tsai_symmetric
+from .conftest import MODELS
+
+LOCATION = 1e-6  # [rad]: transitions are located to 1e-7 in the driven coordinate
+
+
+def test_four_bar_rocker_dead_centres() -> None:
+    """Crank-rocker (crank 1.5, coupler 4, rocker 3, ground 4) driven by its rocker D: at the
+    two ends of its range crank and coupler are collinear (|OB| = 5.5 or 2.5), and with D
+    locked the crank and coupler can fold: actuation singularities, instantaneous."""
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    result = mechscrew.sweep(model, {"D": np.linspace(-0.2, 1.1, 131)})
+    phi0 = math.atan2(2.9756215673251636, 0.38167563200882704)
+    expected = sorted(math.pi - math.acos((16 + 9 - r * r) / 24) - phi0 for r in (5.5, 2.5))
+    found = [tr for tr in result.transitions if tr.kind == "actuation singularity"]
+    assert len(found) == 2 and all(tr.limit for tr in found)
+    for tr, angle in zip(found, expected, strict=True):
+        assert abs(tr.at["D"] - angle) < LOCATION
+        assert tr.singular["locked_remaining"] == 1 and tr.singular["net_freedom"] == 1
+        assert tr.finite is False
+    assert not result.closed[0] and not result.closed[-1]  # beyond the range nothing closes
+
+
+def test_change_point_four_bar_collinear_pose(tmp_path: Path) -> None:
+    """Grashof equality (1 + 3.5 = 3 + 1.5): at crank angle 0 all four pins are collinear and
+    F_N rises from 1 to 2 (the bifurcation of the change-point mechanism)."""
+    model = four_bar(tmp_path / "cp.urdf", 1.0, 3.5, 1.5, 3.0, math.radians(60), "change_point")
+    result = mechscrew.sweep(model, {"O": np.linspace(0.0, 2 * math.pi, 361)})
+    (tr,) = result.transitions
+    assert tr.kind == "constraint singularity"
+    assert abs(tr.at["O"] - (2 * math.pi - math.radians(60))) < LOCATION
+    assert (tr.before["net_freedom"], tr.singular["net_freedom"]) == (1, 2)
+    assert tr.finite is False
+
+
+def test_parallelogram_flat_poses() -> None:
+    """The parallelogram (crank at 60°) is flat at crank increments of 120° and 300°."""
+    model = urdf_ext.load(MODELS / "parallelogram.urdf")
+    result = mechscrew.sweep(model, {"O": np.linspace(0.0, 6.283, 720)})
+    assert [tr.kind for tr in result.transitions] == ["constraint singularity"] * 2
+    for tr, angle in zip(result.transitions, (2 * math.pi / 3, 5 * math.pi / 3), strict=True):
+        assert abs(tr.at["O"] - angle) < LOCATION
+        assert (tr.singular["net_freedom"], tr.singular["redundant_constraints"]) == (2, 4)
+        assert tr.finite is False  # the extra freedom beyond the branch it bifurcates to
+
+
+def test_tsai_passes_the_base_plane(tmp_path: Path) -> None:
+    """3-UPU with the three base universals driven together: the platform reaches the base
+    plane when the legs are horizontal (elevation atan(1 / 0.5)): F_N 3 → 4, C_N 0 → 1."""
+    model = tsai_symmetric(tmp_path / "tsai.urdf")
+    angles = np.linspace(0.0, -1.4, 141)
+    result = mechscrew.sweep(model, {f"UA{i}_r0": angles for i in range(3)})
+    (tr,) = result.transitions
+    assert tr.kind == "constraint singularity"
+    assert abs(tr.at["UA0_r0"] + math.atan2(1.0, 0.5)) < LOCATION
+    assert (tr.before["net_freedom"], tr.before["redundant_constraints"]) == (3, 0)
+    assert (tr.singular["net_freedom"], tr.singular["redundant_constraints"]) == (4, 1)
+    assert tr.finite is not None
+
+
+def test_gough_stewart_fichter_singularity(tmp_path: Path) -> None:
+    """6-UPS turned about its vertical axis: at ±90° the six legs cannot resist a screw about
+    that axis (Fichter 1986); with the legs locked the platform gains an instantaneous freedom."""
+    model = fichter_platform(tmp_path / "fichter.urdf")
+    angles = np.radians(np.linspace(-120.0, 120.0, 241))
+    result = mechscrew.sweep(model, {"turn": angles, "lift": np.zeros_like(angles)},
+                             actuated=[f"P{i}" for i in range(6)])
+    kinds = [tr.kind for tr in result.transitions]
+    assert kinds == ["actuation singularity"] * 2
+    for tr, angle in zip(result.transitions, (-math.pi / 2, math.pi / 2), strict=True):
+        assert abs(tr.at["turn"] - angle) < LOCATION
+        assert tr.singular["locked_remaining"] == 1 and tr.before["locked_remaining"] == 0
+        assert tr.finite is False
+
+
+@pytest.mark.parametrize("name", ["four_bar", "delta", "gough_stewart_6ups", "tsai_3upu", "rssr", "watt_six_bar"])
+def test_batched_and_one_by_one_agree(name: str) -> None:
+    model = urdf_ext.load(MODELS / f"{name}.urdf")
+    first = model.tree_joints[0]
+    joint = model.tree.names[first.joints[0]]
+    result = mechscrew.sweep(model, {joint: np.linspace(0.0, 0.3, 7)})
+    assert result.closed.all()
+    for k in range(len(result)):
+        counts = analyse_pose(model, result.q[k]).counts
+        assert (result.net_freedom[k], result.redundant_constraints[k], result.idle[k]) == (
+            counts.net_freedom, counts.redundant_constraints, counts.idle)
+
+
+def test_unclosed_sweep_of_closed_poses_gives_the_same_counts() -> None:
+    model = urdf_ext.load(MODELS / "delta.urdf")
+    joint = model.tree.names[model.tree_joints[0].joints[0]]
+    closed = mechscrew.sweep(model, {joint: np.linspace(-0.2, 0.2, 9)})
+    again = mechscrew.sweep(model, np.array(closed.q), close=False)
+    for key in ("net_freedom", "redundant_constraints", "idle"):
+        assert np.array_equal(getattr(closed, key), getattr(again, key))
+    assert np.nanmax(again.residual) < 1e-8
+
+
+def _corpus_and_models(urdfplus: Path | None) -> list[Path]:
+    files = sorted(MODELS.glob("*.urdf"))
+    if urdfplus is not None and urdfplus.is_dir():
+        files += sorted(urdfplus.glob("**/*.urdf"))
+    return files
+
+
+def test_decomposed_and_whole_ranks_agree(urdfplus_dir: Path) -> None:
+    rng = np.random.default_rng(3)
+    for path in _corpus_and_models(urdfplus_dir):
+        model = urdf_ext.load(path)
+        graph = coupling_graph(model)
+        batcher = Batcher(model, 6, [], 1e-8, 1e-6)
+        q = mechscrew.kinematics.perturb(model, model.q_ref, rng, 0.3)  # any pose: ranks, not closure
+        jac, pred, succ = batcher.kinematics(q[None])
+        twists = batcher.twists(jac, pred, succ)[0]
+        m_n = motion(graph, twists, batcher.freedom_edge, batcher.couplings).M_N
+        blocks = decompose(graph, batcher.freedom_edge, batcher.couplings, 6)
+        whole = rank(m_n)
+        parts, null, _ = rank_blocks(m_n, blocks, 1e-8, 1e-6)
+        assert parts.rank == whole.rank, path.name
+        assert null.shape[1] == m_n.shape[1] - whole.rank
+        assert np.linalg.norm(m_n @ null) < 1e-8 * max(1.0, np.linalg.norm(m_n)), path.name
+
+
+def test_chain_of_four_bars_decomposes_into_one_block_per_loop(urdfplus_dir: Path) -> None:
+    model = urdf_ext.load(urdfplus_dir / "four_bar_chains" / "four_bar_branch_1_10.urdf")
+    graph = coupling_graph(model)
+    batcher = Batcher(model, 6, [], 1e-8, 1e-6)
+    blocks = decompose(graph, batcher.freedom_edge, batcher.couplings, 6)
+    assert len(blocks.blocks) == 10 and blocks.largest == 4
+
+
+def test_cli_sweep_json_csv_and_plot(tmp_path: Path, capsys) -> None:
+    plot = tmp_path / "fold.png"
+    args = ["sweep", str(MODELS / "parallelogram.urdf"), "--drive", "O=0:6.283:120"]
+    assert main([*args, "--format", "json", "--plot", str(plot)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["schema"] == "mechscrew.sweep/1" and len(data["samples"]) == 120
+    assert {tr["kind"] for tr in data["transitions"]} == {"constraint singularity"}
+    assert all(set(tr["at"]) == {"O"} and tr["finite"] is False for tr in data["transitions"])
+    assert plot.stat().st_size > 10_000
+    assert main([*args, "--format", "csv"]) == 0
+    rows = capsys.readouterr().out.strip().splitlines()
+    assert rows[0].startswith("O,closed,net_freedom") and len(rows) == 121
+
+
+def test_cli_trajectory_file(tmp_path: Path, capsys) -> None:
+    trajectory = tmp_path / "traj.csv"
+    trajectory.write_text("O\n" + "\n".join(f"{v:.6f}" for v in np.linspace(1.9, 2.3, 41)) + "\n")
+    assert main(["sweep", str(MODELS / "parallelogram.urdf"), "--trajectory", str(trajectory)]) == 0
+    assert "constraint singularity at O=2.0944" in capsys.readouterr().out
+
+
+BAD_TRAJECTORIES = {
+    "unknown_joint": ("elbow\n0.1\n0.2\n", "elbow"),
+    "column_count": ("O,D\n0.1,0.2\n0.3\n", "3: has 1 cells for 2 columns"),
+    "not_a_number": ("O\n0.1\nabc\n", "3: cell 'abc'"),
+    "too_short": ("O\n0.1\n", "fewer than two samples"),
+    "loop_joint": ("B\n0.1\n0.2\n", "'B' is not a joint"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_TRAJECTORIES))
+def test_bad_trajectory(case: str, tmp_path: Path, capsys) -> None:
+    text, needle = BAD_TRAJECTORIES[case]
+    trajectory = tmp_path / "traj.csv"
+    trajectory.write_text(text)
+    plot = tmp_path / "out.png"
+    code = main(["sweep", str(MODELS / "four_bar.urdf"), "--trajectory", str(trajectory), "--plot", str(plot)])
+    captured = capsys.readouterr()
+    assert code == 2 and captured.out == "" and not plot.exists()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and str(trajectory) in lines[0] and needle in lines[0], captured.err
+
+
+@pytest.mark.parametrize(("drive", "needle"), [
+    (["O=0:1:1"], "COUNT must be at least 2"),
+    (["O=0:1"], "JOINT=START:STOP:COUNT"),
+    (["O=0:x:5"], "numbers"),
+    (["O=0:1:5", "D=0:1:6"], "same COUNT"),
+    (["B=0:1:5"], "--drive B"),
+])
+def test_bad_drive(drive: list[str], needle: str, tmp_path: Path, capsys) -> None:
+    plot = tmp_path / "out.svg"
+    args = ["sweep", str(MODELS / "four_bar.urdf"), "--plot", str(plot)]
+    for item in drive:
+        args += ["--drive", item]
+    assert main(args) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and not plot.exists()
+    assert captured.err.count("\n") == 1 and needle in captured.err, captured.err
+
+
+def test_bad_plot_suffix(capsys) -> None:
+    assert main(["sweep", str(MODELS / "four_bar.urdf"), "--drive", "O=0:1:5", "--plot", "out.pdf"]) == 2
+    assert ".png or .svg" in capsys.readouterr().err
