@@ -57,7 +57,8 @@ def four_bar_chain(n: int) -> MechanismSpec:
                                                                           0.0), (x + 4.0, 0.0, 0.0)
         crank, coupler, rocker = f"crank{k}", f"coupler{k}", f"rocker{k}"
         links += [crank, coupler, rocker]
-        joints += [JointSpec(f"O{k}", "revolute", base, crank, o, Z), JointSpec(f"A{k}", "revolute", crank, coupler, a, Z),
+        joints += [JointSpec(f"O{k}", "revolute", base, crank, o, Z),
+                   JointSpec(f"A{k}", "revolute", crank, coupler, a, Z),
                    JointSpec(f"B{k}", "revolute", coupler, rocker, b, Z),
                    JointSpec(f"D{k}", "revolute", rocker, base, d, Z)]
         base = crank

@@ -324,7 +324,7 @@ class Batcher:
             sigma = np.linalg.svd(pairs, compute_uv=False)
             sizes = np.array([jobs[i][0].size + jobs[i][1].size for i in screened])
             shared = sizes[None, :] - (sigma > threshold[:, None, None]).sum(axis=2)  # (N, C)
-            for c in np.flatnonzero(np.any(shared > 0, axis=0)):
+            for c in (int(x) for x in np.flatnonzero(np.any(shared > 0, axis=0))):
                 if len(jobs[screened[c]]) == 2:
                     out[screened[c]] = shared[:, c]
                 else:
