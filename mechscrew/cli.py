@@ -110,6 +110,19 @@ def _parser() -> argparse.ArgumentParser:
     sweep_base = sweep.add_mutually_exclusive_group()
     sweep_base.add_argument("--floating", dest="floating", action="store_true", default=None)
     sweep_base.add_argument("--fixed", dest="floating", action="store_false")
+    sug = sub.add_parser("suggest", help="joint changes that make the mechanism self-aligning")
+    sug.add_argument("model", help="file, bundled model or example-robot-data robot")
+    sug.add_argument("--max-changes", type=int, default=3, help="most joints changed in one suggestion")
+    sug.add_argument("--allow", metavar="KIND,...", help="kinds joints may become (default: all upgrades and "
+                     "'removed')")
+    sug.add_argument("--accept-idle", action="store_true", help="accept suggestions that add idle freedoms")
+    sug.add_argument("--limit", type=int, default=10, help="most alternatives shown")
+    sug.add_argument("--write", metavar="DIR", help="write each alternative as a URDF+ file in DIR")
+    sug.add_argument("--format", choices=("text", "json"), default="text")
+    sug.add_argument("--close", action="store_true", help="solve closure when the file's pose does not close")
+    exp = sub.add_parser("export", help="minimal closure constraints for simulators")
+    exp.add_argument("model", help="file, bundled model or example-robot-data robot")
+    exp.add_argument("--to", choices=("pinocchio", "mjcf", "urdfplus"), required=True)
     sub.add_parser("models", help="list the bundled mechanism models")
     sub.add_parser("robots", help="list example-robot-data's robots with their loop counts")
     return parser
@@ -196,6 +209,38 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _suggest(args: argparse.Namespace) -> int:
+    from . import suggest_report
+    from .reshetov import reshetov
+    from .suggest import FREEDOMS, suggest
+
+    if args.max_changes < 1 or args.limit < 1:
+        raise _BadInputError("--max-changes and --limit must be at least 1")
+    allowed = None
+    if args.allow:
+        allowed = [a.strip() for a in args.allow.split(",") if a.strip()]
+        unknown = [a for a in allowed if a not in FREEDOMS]
+        if unknown:
+            raise _BadInputError(f"--allow {unknown[0]}: not a joint kind; use " + ", ".join(sorted(FREEDOMS)))
+    model = load(args.model)
+    result = suggest(model, max_changes=args.max_changes, allowed=allowed, accept_idle=args.accept_idle,
+                     limit=args.limit, write=args.write)
+    table = reshetov(model)
+    text = suggest_report.to_json(result, table) if args.format == "json" else suggest_report.to_text(result, table)
+    print(text)
+    return 0
+
+
+def _export(args: argparse.Namespace) -> int:
+    from .export import minimal_constraints, to_mjcf, to_pinocchio, to_urdfplus_text
+
+    model = load(args.model)
+    rows = minimal_constraints(model)
+    writer = {"pinocchio": to_pinocchio, "mjcf": to_mjcf, "urdfplus": to_urdfplus_text}[args.to]
+    print(writer(model, rows))
+    return 0
+
+
 def _robots() -> int:
     robots = installed_robots()
     if not robots:
@@ -227,6 +272,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _robots()
         if args.command == "sweep":
             return _sweep(args)
+        if args.command == "suggest":
+            return _suggest(args)
+        if args.command == "export":
+            return _export(args)
         return _check(args)
     except (_BadInputError, MechscrewError, urdf_ext.UrdfExtError) as err:
         print(f"mechscrew: error: {err}", file=sys.stderr)

@@ -1,0 +1,269 @@
+"""Minimal closure constraints for simulators: the independent rows of every loop.
+
+A loop joint constrains λ − f components of the relative motion of its two frames
+(expressed in the loop frame: ``tx ty tz rx ry rz``). The redundant constraints of the
+mechanism make some of those rows dependent on the others, and a simulator then faces a
+rank-deficient constraint Jacobian. :func:`minimal_constraints` keeps, loop by loop, the
+rows that add rank at a generic closed pose and drops the others. The result is written
+as Pinocchio constraint models (a 3D point anchor, a 6D frame anchor, and the rows to
+keep), as MJCF ``<equality>`` elements, or as URDF+ loops of the type whose constraints
+are exactly the kept rows (a planar four-bar's closing pin becomes a sphere-in-cylinder).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from typing import Any
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+import pinocchio as pin
+
+from urdf_ext import ClosedLoopModel
+from urdf_ext.writer import to_urdfplus
+
+from . import kinematics
+from .closure import close
+from .exceptions import ClosureError
+from .suggest import Change, _edges, _spec
+
+__all__ = ["LoopRows", "minimal_constraints", "pinocchio_constraints", "to_mjcf", "to_pinocchio", "to_urdfplus_text"]
+
+LABELS = ("tx", "ty", "tz", "rx", "ry", "rz")
+# Kept rows (in the loop frame, up to the free axis) → the URDF+ loop type constraining exactly them.
+_TYPES = {
+    frozenset(LABELS): ("fixed", None),
+    frozenset(("tx", "ty", "tz")): ("spherical", None),
+}
+
+
+@dataclass(frozen=True)
+class LoopRows:
+    """The constraint rows of one loop.
+
+    Attributes:
+        loop: Loop name.
+        kind: Its loop type.
+        rows: Every constrained component (labels in the loop frame).
+        kept: The independent ones, kept.
+        dropped: The redundant ones, dropped.
+    """
+
+    loop: str
+    kind: str
+    rows: tuple[str, ...]
+    kept: tuple[str, ...]
+    dropped: tuple[str, ...]
+
+
+def _rows_of(local: np.ndarray, length: float) -> tuple[list[str], np.ndarray]:
+    """Constrained components of a loop joint: frame-axis labels when they fit, else a basis."""
+    scaled = np.vstack([local[3:] / length, local[:3]]) if local.size else np.zeros((6, 0))  # [v; ω]
+    labels, basis = [], []
+    for i, label in enumerate(LABELS):
+        e = np.zeros(6)
+        e[i] = 1.0
+        if scaled.shape[1] == 0 or np.linalg.norm(scaled.T @ e) < 1e-9:
+            labels.append(label)
+            basis.append(e)
+    needed = 6 - (np.linalg.matrix_rank(scaled) if scaled.size else 0)
+    if len(labels) != needed:
+        u, _, _ = np.linalg.svd(scaled, full_matrices=True)
+        complement = u[:, 6 - needed:]
+        return [f"c{k + 1}" for k in range(needed)], complement.T
+    return labels, np.array(basis).reshape(-1, 6)
+
+
+def _jacobian(model: ClosedLoopModel, q: np.ndarray, bases: list[np.ndarray]) -> list[np.ndarray]:
+    """Each loop's constrained relative velocity (rows × nv), loop frame, lengths scaled."""
+    tree = model.tree
+    data = kinematics.workspace(model)
+    pin.computeJointJacobians(tree, data, q)
+    pin.updateFramePlacements(tree, data)
+    length = kinematics.characteristic_length(model)
+    out = []
+    for loop, basis in zip(model.loops, bases, strict=True):
+        j_p = pin.getJointJacobian(tree, data, loop.predecessor_body, pin.ReferenceFrame.WORLD) \
+            if loop.predecessor_body else np.zeros((6, tree.nv))
+        j_s = pin.getJointJacobian(tree, data, loop.successor_body, pin.ReferenceFrame.WORLD) \
+            if loop.successor_body else np.zeros((6, tree.nv))
+        pred = kinematics._link_pose(tree, data, loop.predecessor) @ loop.predecessor_frame
+        frame = pin.SE3(pred)
+        relative = frame.inverse().action @ (j_s - j_p)  # [v; ω] in the loop frame at its origin
+        relative[:3] /= length
+        out.append(basis @ relative)
+    return out
+
+
+def minimal_constraints(model: ClosedLoopModel, q: np.ndarray | None = None, seed: int = 0) -> tuple[LoopRows, ...]:
+    """Independent constraint rows of every loop, chosen at a generic closed pose near ``q``.
+
+    Rows are kept in loop order, translations before rotations: a row is kept when it
+    adds rank to the rows kept before it.
+    """
+    q0 = np.array(model.q_ref if q is None else q, dtype=float)
+    rng = np.random.default_rng(seed)
+    pose = q0
+    for _ in range(5):
+        try:
+            pose = np.array(close(model, kinematics.perturb(model, q0, rng, 0.05)).q)
+            break
+        except ClosureError:
+            continue
+    length = kinematics.characteristic_length(model)
+    labelled = [_rows_of(loop.local_freedoms, length) for loop in model.loops]
+    blocks = _jacobian(model, pose, [basis for _, basis in labelled])
+    kept_rows: list[np.ndarray] = []
+    out = []
+    scale = max((float(np.abs(b).max()) for b in blocks if b.size), default=1.0)
+    for loop, (labels, _), block in zip(model.loops, labelled, blocks, strict=True):
+        kept, dropped = [], []
+        for label, row in zip(labels, block, strict=True):
+            trial = np.vstack([*kept_rows, row])
+            sigma = np.linalg.svd(trial, compute_uv=False)
+            if int(np.sum(sigma > 1e-8 * scale)) == trial.shape[0]:
+                kept_rows.append(row)
+                kept.append(label)
+            else:
+                dropped.append(label)
+        out.append(LoopRows(loop.name, loop.kind, tuple(labels), tuple(kept), tuple(dropped)))
+    return tuple(out)
+
+
+def pinocchio_constraints(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None = None
+                          ) -> list[tuple[Any, list[int]]]:
+    """Pinocchio constraint models with the rows to keep of each.
+
+    Returns:
+        (``pin.PointAnchorConstraintModel`` or ``pin.FrameAnchorConstraintModel``, row
+        indices) per loop with kept rows: a point anchor when only translations are
+        kept, a frame anchor otherwise (rows in Pinocchio's ``[v; ω]`` order).
+    """
+    rows = rows if rows is not None else minimal_constraints(model)
+    tree = model.tree
+    out = []
+    for loop, entry in zip(model.loops, rows, strict=True):
+        if not entry.kept:
+            continue
+        if any(label.startswith("c") for label in entry.kept):
+            raise ValueError(f"loop {loop.name}: constraint rows are not aligned with the loop frame axes")
+
+        def anchor(link: str, body: int, frame: np.ndarray) -> tuple[int, pin.SE3]:
+            if link == "universe" or body == 0 and not tree.existFrame(link):
+                return 0, pin.SE3(frame)
+            f = tree.frames[tree.getFrameId(link, pin.FrameType.BODY)]
+            return int(f.parentJoint), f.placement * pin.SE3(frame)
+
+        j1, m1 = anchor(loop.predecessor, loop.predecessor_body, loop.predecessor_frame)
+        j2, m2 = anchor(loop.successor, loop.successor_body, loop.successor_frame)
+        if set(entry.kept) <= {"tx", "ty", "tz"}:
+            constraint = pin.PointAnchorConstraintModel(tree, j1, m1, j2, m2)
+            indices = [LABELS.index(label) for label in entry.kept]
+        else:
+            constraint = pin.FrameAnchorConstraintModel(tree, j1, m1, j2, m2)
+            indices = [LABELS.index(label) for label in entry.kept]
+        constraint.name = loop.name
+        out.append((constraint, indices))
+    return out
+
+
+def to_pinocchio(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None = None) -> str:
+    """The Pinocchio constraint models as JSON: type, joints, placements, rows to keep."""
+    rows = rows if rows is not None else minimal_constraints(model)
+    items = []
+    for (constraint, indices), entry in zip(pinocchio_constraints(model, rows), (r for r in rows if r.kept),
+                                           strict=True):
+        items.append({
+            "loop": entry.loop, "type": type(constraint).__name__,
+            "joint1": model.tree.names[constraint.joint1_id], "joint1_placement": constraint.joint1_placement
+            .homogeneous.tolist(), "joint2": model.tree.names[constraint.joint2_id],
+            "joint2_placement": constraint.joint2_placement.homogeneous.tolist(), "rows": indices,
+            "kept": list(entry.kept), "dropped": list(entry.dropped),
+        })
+    couplings = [{"name": c.name, "joint": model.tree.names[c.successor_joint],
+                  "follows": model.tree.names[c.predecessor_joint], "ratio": c.ratio} for c in model.couplings]
+    return json.dumps({"schema": "mechscrew.export/1", "format": "pinocchio", "model": model.name,
+                       "constraints": items, "couplings": couplings}, indent=2)
+
+
+def to_mjcf(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None = None) -> str:
+    """MJCF ``<equality>`` elements: ``connect`` when only translations are kept, else ``weld``.
+
+    MuJoCo imposes every row of an equality; where it must impose more rows than the
+    independent ones, a comment says which are redundant.
+    """
+    rows = rows if rows is not None else minimal_constraints(model)
+    lines = ["<equality>"]
+    for loop, entry in zip(model.loops, rows, strict=True):
+        if not entry.kept:
+            lines.append(f"  <!-- {loop.name}: every row is redundant; no equality needed -->")
+            continue
+        body1 = quoteattr(loop.predecessor)
+        body2 = "" if loop.successor == "universe" else f" body2={quoteattr(loop.successor)}"
+        anchor = " ".join(f"{x:.9g}" for x in loop.predecessor_frame[:3, 3])
+        if set(entry.kept) <= {"tx", "ty", "tz"}:
+            lines.append(f"  <connect name={quoteattr(loop.name)} body1={body1}{body2} anchor=\"{anchor}\"/>")
+            extra = sorted({"tx", "ty", "tz"} - set(entry.kept))
+        else:
+            lines.append(f"  <weld name={quoteattr(loop.name)} body1={body1}{body2}/>")
+            extra = sorted(set(LABELS) - set(entry.kept))
+        if extra:
+            lines.append(f"  <!-- {loop.name}: independent rows {', '.join(entry.kept)}; MuJoCo also imposes "
+                         f"{', '.join(extra)}, which repeat what the other constraints impose (redundant) -->")
+    lines.append("</equality>")
+    return "\n".join(lines)
+
+
+def _loop_type(kept: set[str]) -> tuple[str, int | None] | None:
+    """URDF+ loop type (and the loop-frame axis it needs) whose constraints are exactly ``kept``."""
+    t = {a for a in "xyz" if f"t{a}" in kept}
+    r = {a for a in "xyz" if f"r{a}" in kept}
+    axes = "xyz"
+    if len(t) == 3 and len(r) == 3:
+        return "fixed", None
+    if len(t) == 3 and not r:
+        return "spherical", None
+    if len(t) == 3 and len(r) == 2:
+        return "revolute", axes.index(next(iter(set(axes) - r)))
+    if len(t) == 2 and len(r) == 2 and set(axes) - t == set(axes) - r:
+        return "cylindrical", axes.index(next(iter(set(axes) - t)))
+    if len(t) == 2 and not r:
+        return "sphere_cylinder", axes.index(next(iter(set(axes) - t)))
+    if len(t) == 1 and not r:
+        return "point_contact", axes.index(next(iter(t)))
+    if len(t) == 1 and len(r) == 2 and t.isdisjoint(set(axes) - r) is False:
+        normal = next(iter(t))
+        if set(axes) - r == {normal}:
+            return "planar", axes.index(normal)
+    return None
+
+
+def to_urdfplus_text(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None = None) -> str:
+    """The mechanism as URDF+ with each loop replaced by the type that keeps only its independent rows.
+
+    Raises:
+        ValueError: A loop's kept rows match no loop type (its joint keeps its own type).
+    """
+    rows = rows if rows is not None else minimal_constraints(model)
+    pose = np.array(model.q_ref)
+    js = kinematics.screws(model, pose)
+    edges = _edges(model, pose, js)
+    changes = []
+    for k, (loop, entry) in enumerate(zip(model.loops, rows, strict=True)):
+        if not entry.dropped:
+            continue
+        found = _loop_type(set(entry.kept)) if entry.kept else ("removed", None)
+        if found is None:
+            continue
+        kind, axis_index = found
+        frame = js.frames[k]
+        axis = frame[:3, :3][:, axis_index] if axis_index is not None else frame[:3, 0]
+        point = frame[:3, 3]
+        changes.append(Change(loop.name, loop.kind, kind, (float(axis[0]), float(axis[1]), float(axis[2])), None,
+                              (float(point[0]), float(point[1]), float(point[2]))))
+    counts = (-1, 0, -1)
+    spec = _spec(model, edges, changes, counts)
+    expectation = {k: v for k, v in spec.expectations[0].items() if k in ("lambda", "redundant_constraints", "note")}
+    spec = type(spec)(spec.name.replace("_self_aligned", "_minimal"), spec.links, spec.joints, (expectation,))
+    return to_urdfplus(spec)

@@ -1,0 +1,478 @@
+"""Self-aligning design suggestions: joint changes that remove every redundant constraint.
+
+Reshetov's rule: add a freedom where it removes a redundant constraint, never where it
+gives local mobility. :func:`suggest` searches joint upgrades (each joint to a pair
+with more freedoms that contains its own: R → C, U, S; P → C; C → sphere-in-cylinder;
+U → S; S → sphere-in-cylinder; a weld → R, P, S; any support removed altogether) for
+the smallest sets of changes (fewest added freedoms, then fewest joints) that bring C_N
+to 0 while keeping the mobility (F_N − idle) and adding no idle freedom. Only joints
+that carry a self-stress can relieve one, so only they are changed, and new axes are
+taken from the wrenches they carry. Candidates are screened on the joint screws at the
+pose (ranks only), then the best are rebuilt as mechanisms and checked by the full
+analysis, locally and at generic nearby poses.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from urdf_ext import ClosedLoopModel
+from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
+
+from . import kinematics
+from ._pose import PoseResult
+from .analysis import Analysis, analyse
+from .exceptions import ConfigurationError
+from .graph import coupling_graph
+from .network import motion
+
+__all__ = ["Change", "Suggestion", "Suggestions", "suggest"]
+
+#: Upgrades of each joint kind (kinds of :data:`urdf_ext.LOOP_TYPES`, plus ``removed``).
+UPGRADES: dict[str, tuple[str, ...]] = {
+    "revolute": ("cylindrical", "universal", "spherical", "sphere_cylinder"),
+    "continuous": ("cylindrical", "universal", "spherical", "sphere_cylinder"),
+    "prismatic": ("cylindrical",),
+    "cylindrical": ("sphere_cylinder",),
+    "universal": ("spherical",),
+    "spherical": ("sphere_cylinder",),
+    "fixed": ("revolute", "prismatic", "spherical"),
+    "sphere_cylinder": ("point_contact",),
+    "point_contact": (),
+    "planar": (),
+}
+FREEDOMS = {"fixed": 0, "revolute": 1, "continuous": 1, "prismatic": 1, "cylindrical": 2, "universal": 2,
+            "spherical": 3, "planar": 3, "sphere_cylinder": 4, "point_contact": 5, "removed": 6}
+
+
+@dataclass(frozen=True)
+class Change:
+    """One joint change.
+
+    Attributes:
+        joint: Joint name.
+        before: Its kind now.
+        after: The new kind (``removed`` for a support taken away).
+        axis: Axis of the new pair, world frame at the analysed pose (``None`` if it
+            needs none).
+        axis2: Second axis (universal).
+        point: Joint centre [m].
+    """
+
+    joint: str
+    before: str
+    after: str
+    axis: tuple[float, float, float] | None
+    axis2: tuple[float, float, float] | None
+    point: tuple[float, float, float]
+
+    @property
+    def added_freedoms(self) -> int:
+        """Freedoms the change adds."""
+        return FREEDOMS[self.after] - FREEDOMS[self.before]
+
+
+@dataclass(frozen=True)
+class Suggestion:
+    """A set of changes with the analysis of the changed mechanism.
+
+    Attributes:
+        changes: The joint changes.
+        after: Full analysis of the changed mechanism (local and generic).
+        self_aligning: C_N = 0 with the mobility unchanged and no new idle freedom.
+        added_motion: For a compromise, the freedoms of the motion it adds.
+        document: The changed mechanism as URDF+ text.
+        file: Where it was written, when it was.
+    """
+
+    changes: tuple[Change, ...]
+    after: Analysis
+    self_aligning: bool
+    added_motion: tuple[str, ...]
+    document: str
+    file: str | None = None
+
+    @property
+    def added_freedoms(self) -> int:
+        """Total freedoms added."""
+        return sum(c.added_freedoms for c in self.changes)
+
+
+@dataclass(frozen=True)
+class Suggestions:
+    """Result of :func:`suggest`.
+
+    Attributes:
+        before: Analysis of the mechanism as it is.
+        suggestions: Self-aligning alternatives, best first.
+        idle_adding: Sets that remove the redundancy and keep the mobility but add idle
+            freedoms (a rod that can spin), offered only as such.
+        compromises: When there are no alternatives: the best sets that remove the
+            redundancy but add mobility (the motion they add is named).
+        searched: Number of change sets screened.
+    """
+
+    before: Analysis
+    suggestions: tuple[Suggestion, ...]
+    idle_adding: tuple[Suggestion, ...]
+    compromises: tuple[Suggestion, ...]
+    searched: int
+
+
+@dataclass(frozen=True)
+class _Edge:
+    name: str
+    kind: str
+    parent: str
+    child: str
+    point: np.ndarray
+    axis: np.ndarray
+    axis2: np.ndarray | None
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+def _rot(a: np.ndarray, p: np.ndarray) -> np.ndarray:
+    return np.concatenate([a, np.cross(p, a)])
+
+
+def _tra(d: np.ndarray) -> np.ndarray:
+    return np.concatenate([np.zeros(3), d])
+
+
+def _edges(model: ClosedLoopModel, q: np.ndarray, js: kinematics.JointScrews) -> list[_Edge]:
+    """Every joint's kind, bodies and world geometry at ``q``."""
+    out = []
+    names = {b.index: b.name for b in model.bodies}
+    for e, tj in enumerate(model.tree_joints):
+        cols = np.flatnonzero(js.freedom_edge == e)
+        twists = js.twists[:, cols]
+        point = np.array(js.centres[e])
+        kind = tj.kind
+        if kind == "compound":
+            kind, point, normal = _compound(twists, point)
+            if kind != "compound":
+                out.append(_Edge(tj.name, kind, names[tj.parent], names[tj.child], point, normal, None))
+                continue
+        if kind in ("floating", "planar", "compound"):
+            raise ConfigurationError(model.source, tj.name, f"is a {kind} joint, which suggestions cannot rewrite",
+                                     "suggest works on mechanisms of R, P, C, U, S joints, loops and contacts",
+                                     option="joint")
+        w = twists[:3, 0]
+        if kind == "prismatic":
+            axis = _unit(twists[3:, 0])
+        else:
+            axis = _unit(w)
+            if kind in ("revolute", "cylindrical"):
+                point = np.cross(w, twists[3:, 0]) / (w @ w)
+        axis2 = _unit(twists[:3, 1]) if kind == "universal" else None
+        out.append(_Edge(tj.name, kind, names[tj.parent], names[tj.child], point, axis, axis2))
+    for k, loop in enumerate(model.loops):
+        frame = js.frames[k]
+        rotation = frame[:3, :3]
+        axis2 = rotation @ loop.axis2 if loop.axis2 is not None else None
+        if loop.kind == "universal":
+            cols = np.flatnonzero(js.freedom_edge == len(model.tree_joints) + k)
+            axis2 = _unit(js.twists[:3, cols[1]])
+        out.append(_Edge(loop.name, loop.kind, names[loop.predecessor_body], names[loop.successor_body],
+                         frame[:3, 3].copy(), rotation @ loop.axis, axis2))
+    return out
+
+
+def _compound(twists: np.ndarray, point: np.ndarray) -> tuple[str, np.ndarray, np.ndarray]:
+    """A folded chain as a pair: 3 concurrent rotations with 1 or 2 translations."""
+    omegas, vs = twists[:3], twists[3:]
+    rotations = np.flatnonzero(np.linalg.norm(omegas, axis=0) > 1e-9)
+    translations = np.flatnonzero(np.linalg.norm(omegas, axis=0) <= 1e-9)
+    if rotations.size == 3 and np.linalg.matrix_rank(omegas[:, rotations], 1e-9) == 3:
+        # The centre: the point where every rotation's moment vanishes.
+        a = np.vstack([-_skew(omegas[:, r]) for r in rotations])
+        b = np.concatenate([vs[:, r] for r in rotations])
+        centre, *_ = np.linalg.lstsq(a, b, rcond=None)
+        if np.linalg.norm(a @ centre - b) < 1e-9 * max(1.0, float(np.linalg.norm(b))):
+            if translations.size == 1:
+                return "sphere_cylinder", centre, _unit(vs[:, translations[0]])
+            if translations.size == 2:
+                return "point_contact", centre, _unit(np.cross(vs[:, translations[0]], vs[:, translations[1]]))
+    return "compound", point, np.array([0.0, 0.0, 1.0])
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _freedoms(kind: str, point: np.ndarray, axis: np.ndarray | None, axis2: np.ndarray | None) -> np.ndarray:
+    """(6, f) world twists [ω; v] of a pair."""
+    eye = np.eye(3)
+    if kind == "removed":
+        return np.eye(6)
+    assert axis is not None
+    cols = {
+        "revolute": [_rot(axis, point)],
+        "prismatic": [_tra(axis)],
+        "cylindrical": [_rot(axis, point), _tra(axis)],
+        "universal": [_rot(axis, point), _rot(axis2 if axis2 is not None else axis, point)],
+        "spherical": [_rot(e, point) for e in eye],
+        "sphere_cylinder": [*(_rot(e, point) for e in eye), _tra(axis)],
+        "point_contact": [*(_rot(e, point) for e in eye), *(_tra(d) for d in _perpendicular(axis))],
+    }[kind]
+    return np.stack(cols, axis=1)
+
+
+def _perpendicular(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    helper = np.eye(3)[int(np.argmin(np.abs(a)))]
+    u = _unit(np.cross(a, helper))
+    return u, np.cross(a, u)
+
+
+def _directions(result: PoseResult, joint: str) -> list[np.ndarray]:
+    """Directions of the wrenches a joint carries (couple axes and force lines), then x, y, z."""
+    out: list[np.ndarray] = []
+    for r in result.redundancies:
+        if joint in r.joints:
+            out.append(np.asarray(r.axis.direction, dtype=float))
+    out += list(np.eye(3))
+    unique: list[np.ndarray] = []
+    for d in out:
+        d = _unit(d)
+        if all(abs(abs(float(d @ u)) - 1.0) > 1e-6 for u in unique):
+            unique.append(d)
+    return unique
+
+
+def _options(edge: _Edge, result: PoseResult, allow_removal: bool) -> list[Change]:
+    out = []
+    directions = _directions(result, edge.name)
+    for kind in UPGRADES.get(edge.kind, ()):
+        if kind == "universal":
+            for d in directions:
+                second = d - (d @ edge.axis) * edge.axis
+                if np.linalg.norm(second) > 1e-6:
+                    out.append(Change(edge.name, edge.kind, kind, _t(edge.axis), _t(_unit(second)), _t(edge.point)))
+                    break
+        elif (kind == "sphere_cylinder" and edge.kind == "spherical") or (
+                kind in ("revolute", "prismatic") and edge.kind == "fixed"):
+            out += [Change(edge.name, edge.kind, kind, _t(d), None, _t(edge.point)) for d in directions[:3]]
+        else:
+            out.append(Change(edge.name, edge.kind, kind, _t(edge.axis), None, _t(edge.point)))
+    if allow_removal:
+        out.append(Change(edge.name, edge.kind, "removed", None, None, _t(edge.point)))
+    return out
+
+
+def _t(v: np.ndarray) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+class _Screen:
+    """Counts of the mechanism with some joints' freedoms replaced, at the same pose."""
+
+    def __init__(self, model: ClosedLoopModel, js: kinematics.JointScrews, order: int) -> None:
+        self.model, self.js, self.order = model, js, order
+        self.graph = coupling_graph(model)
+        self.length = js.length
+        self.couplings = kinematics.coupling_matrix(model)
+        world = any(lp.role == "contact" for lp in model.loops) or any(
+            tj.kind == "floating" and tj.parent == 0 for tj in model.tree_joints)
+        around: dict[int, list[int]] = {}
+        for e, (tail, head) in enumerate(self.graph.edges):
+            around.setdefault(int(tail), []).append(e)
+            around.setdefault(int(head), []).append(e)
+        self.around = {node: edges for node, edges in around.items()
+                       if (node > 0 or not world) and len({int(x) for e in edges for x in self.graph.edges[e]}) > 2}
+
+    def counts(self, replaced: dict[int, np.ndarray]) -> tuple[int, int, int]:
+        """(F_N, C_N, idle) with edge → (6, f) world twists replaced."""
+        columns, edges, coupling_cols = [], [], []
+        for e in range(len(self.graph.edge_names)):
+            if e in replaced:
+                twists = replaced[e]
+                coupling_cols.append(np.zeros((self.couplings.shape[0], twists.shape[1])))
+            else:
+                cols = np.flatnonzero(self.js.freedom_edge == e)
+                twists = self.js.twists[:, cols]
+                coupling_cols.append(self.couplings[:, cols])
+            columns.append(twists)
+            edges += [e] * twists.shape[1]
+        twists = np.hstack(columns)
+        twists = np.vstack([twists[:3], twists[3:] / self.length])
+        couplings = np.hstack(coupling_cols) if coupling_cols else np.zeros((0, 0))
+        freedom_edge = np.array(edges, dtype=int)
+        m_n = motion(self.graph, twists, freedom_edge, couplings).M_N
+        sigma = np.linalg.svd(m_n, compute_uv=False) if m_n.size else np.zeros(0)
+        rank = int(np.sum(sigma > 1e-8 * sigma[0])) if sigma.size and sigma[0] > 0 else 0
+        idle = 0
+        for around in self.around.values():
+            spans = [twists[:, freedom_edge == e] for e in around]
+            if any(s.shape[1] == 0 for s in spans):
+                continue
+            width = sum(s.shape[1] for s in spans)
+            matrix = np.zeros((6 * (len(spans) - 1), width))
+            offset = spans[0].shape[1]
+            for r, other in enumerate(spans[1:]):
+                matrix[6 * r:6 * r + 6, :spans[0].shape[1]] = spans[0]
+                matrix[6 * r:6 * r + 6, offset:offset + other.shape[1]] = -other
+                offset += other.shape[1]
+            s = np.linalg.svd(matrix, compute_uv=False)
+            idle += width - int(np.sum(s > 1e-8 * max(float(np.abs(twists).max()), 1e-300)))
+        f_n = twists.shape[1] - rank
+        c_n = 6 * self.graph.n_loops + self.couplings.shape[0] - rank
+        return f_n, c_n, idle
+
+
+def _spec(model: ClosedLoopModel, edges: list[_Edge], changes: Sequence[Change], counts: tuple[int, int, int]
+          ) -> MechanismSpec:
+    changed = {c.joint: c for c in changes}
+    joints = []
+    for edge in edges:
+        change = changed.get(edge.name)
+        kind, axis, axis2 = edge.kind, edge.axis, edge.axis2
+        if change is not None:
+            if change.after == "removed":
+                continue
+            kind = change.after
+            axis = np.array(change.axis) if change.axis is not None else axis
+            axis2 = np.array(change.axis2) if change.axis2 is not None else None
+        joints.append(JointSpec(edge.name, kind, edge.parent, edge.child, _t(edge.point), _t(axis),
+                                None if axis2 is None else _t(axis2)))
+    note = "; ".join(f"{c.joint}: {c.before} -> {c.after}" for c in changes) or "unchanged"
+    expectation = {"lambda": "6", "net_freedom": str(counts[0]), "redundant_constraints": str(counts[1]),
+                   "idle": str(counts[2]), "note": f"mechscrew suggest: {note}"}
+    return MechanismSpec(model.name + ("_self_aligned" if changes else ""), tuple(b.name for b in model.bodies),
+                         tuple(joints), (expectation,))
+
+
+def suggest(
+    model: ClosedLoopModel,
+    q: np.ndarray | None = None,
+    *,
+    max_changes: int = 3,
+    allowed: Sequence[str] | None = None,
+    accept_idle: bool = False,
+    limit: int = 5,
+    write: str | Path | None = None,
+) -> Suggestions:
+    """Search the smallest joint changes that make a mechanism self-aligning.
+
+    Args:
+        model: The mechanism (R, P, C, U, S joints, loops and contacts).
+        q: A closed configuration (default: the reference pose).
+        max_changes: Most joints changed in one suggestion.
+        allowed: Kinds the joints may become (default: every upgrade and removal).
+        accept_idle: Accept suggestions that add idle freedoms.
+        limit: Most alternatives returned.
+        write: Directory where each alternative is written as URDF+ (created if needed).
+
+    Raises:
+        ConfigurationError: The model has joints suggestions cannot rewrite (floating,
+            planar or compound tree joints).
+    """
+    before = analyse(model, q, close_reference=True)
+    q_pose = kinematics.set_joint_values(model, model.q_ref, dict(before.configuration))
+    js = kinematics.screws(model, q_pose)
+    edges = _edges(model, q_pose, js)
+    screen = _Screen(model, js, 6)
+    base = screen.counts({})
+    local = before.local.counts
+    target_mobility = local.mobility
+    allow_removal = allowed is None or "removed" in allowed
+    carriers = {j for r in before.local.redundancies for j in r.joints}
+    coupled = {model.tree.names[j] for c in model.couplings for j in (c.predecessor_joint, c.successor_joint)}
+    options: list[list[Change]] = []
+    for edge in edges:
+        if edge.name not in carriers or edge.name in coupled:
+            continue
+        choices = [c for c in _options(edge, before.local, allow_removal) if allowed is None or c.after in allowed]
+        if choices:
+            options.append(choices)
+    index = {edge.name: e for e, edge in enumerate(edges)}
+    found: list[tuple[int, int, tuple[Change, ...], tuple[int, int, int]]] = []
+    with_idle: list[tuple[int, int, tuple[Change, ...], tuple[int, int, int]]] = []
+    compromises: list[tuple[int, int, tuple[Change, ...], tuple[int, int, int]]] = []
+    searched = 0
+    c_n0 = base[1]
+    for size in range(1, max_changes + 1):
+        for joints in itertools.combinations(range(len(options)), size):
+            for combo in itertools.product(*(options[j] for j in joints)):
+                added = sum(c.added_freedoms for c in combo)
+                if added < c_n0:
+                    continue
+                searched += 1
+                replaced = {index[c.joint]: _freedoms(c.after, np.array(c.point),
+                                                      None if c.axis is None else np.array(c.axis),
+                                                      None if c.axis2 is None else np.array(c.axis2))
+                            for c in combo}
+                f_n, c_n, idle = screen.counts(replaced)
+                if c_n != 0:
+                    continue
+                entry = (added, size, combo, (f_n, c_n, idle))
+                if f_n - idle == target_mobility and (accept_idle or idle <= local.idle):
+                    found.append(entry)
+                elif f_n - idle == target_mobility:
+                    with_idle.append(entry)
+                else:
+                    compromises.append(entry)
+    for entries in (found, with_idle):
+        entries.sort(key=lambda e: (e[0], e[1], sum(c.after == "removed" for c in e[2]), [c.joint for c in e[2]]))
+    compromises.sort(key=lambda e: (e[3][0] - e[3][2] - target_mobility, e[3][2], e[0], e[1]))
+    out_dir = Path(write) if write is not None else None
+    if out_dir is not None:
+        out_dir.mkdir(parents=True, exist_ok=True)
+
+    def verify(entry: tuple[int, int, tuple[Change, ...], tuple[int, int, int]], k: int, good: bool,
+               kind: str = "suggestion") -> Suggestion | None:
+        _, _, combo, counts = entry
+        try:
+            document = to_urdfplus(_spec(model, edges, combo, counts))
+        except (KeyError, ValueError):
+            return None  # a removal that disconnects a body
+        from urdf_ext._urdfplus import parse_urdfplus
+        from urdf_ext._xml import parse_bytes
+
+        changed = parse_urdfplus(parse_bytes(document.encode(), f"{model.name} suggestion"),
+                                 f"{model.name} suggestion {k}", model.name)
+        after = analyse(changed, close_reference=True)
+        c = after.local.counts
+        g = after.generic.counts
+        aligned = (c.redundant_constraints == 0 and g.redundant_constraints == 0 and c.mobility == target_mobility
+                   and (accept_idle or c.idle <= local.idle))
+        if good and not aligned:
+            return None
+        if kind == "idle" and not (c.redundant_constraints == 0 and c.mobility == target_mobility):
+            return None
+        motion_names: tuple[str, ...] = ()
+        if not aligned:
+            motion_names = tuple(after.local.independent_freedoms)
+        file = None
+        if out_dir is not None:
+            path = out_dir / f"{model.name}_{kind}_{k}.urdf"
+            path.write_text(document)
+            file = str(path)
+        return Suggestion(combo, after, aligned, motion_names, document, file)
+
+    suggestions: list[Suggestion] = []
+    for entry in found:
+        if len(suggestions) >= limit:
+            break
+        result = verify(entry, len(suggestions) + 1, True)
+        if result is not None:
+            suggestions.append(result)
+    idle_adding: list[Suggestion] = []
+    for entry in with_idle[:limit]:
+        result = verify(entry, len(idle_adding) + 1, False, "idle")
+        if result is not None:
+            idle_adding.append(result)
+    best_compromises: list[Suggestion] = []
+    if not suggestions:
+        for entry in compromises[:limit]:
+            result = verify(entry, len(best_compromises) + 1, False, "compromise")
+            if result is not None:
+                best_compromises.append(result)
+    return Suggestions(before, tuple(suggestions), tuple(idle_adding), tuple(best_compromises), searched)
