@@ -15,21 +15,29 @@ from .exceptions import (
     TrajectoryError,
 )
 from .graph import CouplingGraph, coupling_graph
+from .export import LoopRows, minimal_constraints, pinocchio_constraints
+from .reshetov import ReshetovResult, reshetov
+from .suggest import Change, Suggestion, Suggestions, suggest
 from .sweep import Sweep, Transition, read_trajectory, sweep
 
 __all__ = [
-    "ROBOTS",
     "Actuation",
     "Analysis",
+    "Change",
     "Closure",
     "ClosureError",
     "ConfigurationError",
     "CouplingGraph",
     "IdentityError",
+    "LoopRows",
     "MechscrewError",
     "ModelNotFoundError",
     "PlanarityError",
+    "ROBOTS",
+    "ReshetovResult",
     "Robot",
+    "Suggestion",
+    "Suggestions",
     "Sweep",
     "TrajectoryError",
     "Transition",
@@ -41,8 +49,12 @@ __all__ = [
     "installed_robots",
     "kinematics",
     "load",
+    "minimal_constraints",
+    "pinocchio_constraints",
     "read_trajectory",
+    "reshetov",
     "robots_dir",
+    "suggest",
     "sweep",
 ]
 

@@ -356,7 +356,7 @@ def suggest(
     max_changes: int = 3,
     allowed: Sequence[str] | None = None,
     accept_idle: bool = False,
-    limit: int = 5,
+    limit: int = 10,
     write: str | Path | None = None,
 ) -> Suggestions:
     """Search the smallest joint changes that make a mechanism self-aligning.
