@@ -14,8 +14,8 @@ from .exceptions import (
     PlanarityError,
     TrajectoryError,
 )
-from .graph import CouplingGraph, coupling_graph
 from .export import LoopRows, minimal_constraints, pinocchio_constraints
+from .graph import CouplingGraph, coupling_graph
 from .reshetov import ReshetovResult, reshetov
 from .suggest import Change, Suggestion, Suggestions, suggest
 from .sweep import Sweep, Transition, read_trajectory, sweep

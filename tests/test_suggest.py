@@ -197,7 +197,7 @@ def test_four_bar_minimal_rows_and_other_formats() -> None:
     mjcf = to_mjcf(model)
     assert '<connect name="B" body1="coupler" body2="rocker"' in mjcf and "redundant" in mjcf
     text = to_urdfplus_text(model)
-    assert "B: revolute -> sphere_cylinder" in text  # the pin keeps only its in-plane rows
+    assert "B: revolute -&gt; sphere_cylinder" in text  # the pin keeps only its in-plane rows
 
 
 def test_cli_export_urdfplus_is_exactly_constrained(tmp_path: Path, capsys) -> None:
