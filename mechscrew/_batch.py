@@ -17,7 +17,7 @@ import pinocchio as pin
 from urdf_ext import ClosedLoopModel
 
 from . import kinematics
-from .decompose import BatchedRanks, Decomposition, decompose, rank_blocks_batched
+from .decompose import BatchedRanks, Decomposition, decompose, rank_blocks_batched, rank_matrices
 from .exceptions import PlanarityError
 from .graph import CouplingGraph, coupling_graph
 
@@ -97,17 +97,32 @@ class Batcher:
         ]
         self.projectors = [kinematics._constrained_rows(lp, 1.0) for lp in model.loops]
         self.couplings = kinematics.coupling_matrix(model)
-        self.decomposition: Decomposition = decompose(self.graph, self.freedom_edge, self.couplings, order)
         keep = np.setdiff1d(np.arange(self.n_free), np.asarray(actuated, dtype=int))
         self.actuated = np.asarray(actuated, dtype=int)
         self.unlocked = keep
-        self.locked_decomposition = decompose(
-            self.graph, self.freedom_edge[keep], self.couplings[:, keep], order
-        ) if self.actuated.size else self.decomposition
+        self._decompositions: dict[str, Decomposition] = {}
         self.weights = self.graph.circuit[:, self.freedom_edge]
         self.basis: np.ndarray | None = None
         self._idle_setup()
         self._reduction_setup()
+
+    @property
+    def decomposition(self) -> Decomposition:
+        """Blocks of ``M_N`` (made on first use)."""
+        if "full" not in self._decompositions:
+            self._decompositions["full"] = decompose(self.graph, self.freedom_edge, self.couplings, self.order)
+        return self._decompositions["full"]
+
+    @property
+    def locked_decomposition(self) -> Decomposition:
+        """Blocks of ``M_N`` with the actuated freedoms locked (made on first use)."""
+        if not self.actuated.size:
+            return self.decomposition
+        if "locked" not in self._decompositions:
+            keep = self.unlocked
+            self._decompositions["locked"] = decompose(self.graph, self.freedom_edge[keep], self.couplings[:, keep],
+                                                       self.order)
+        return self._decompositions["locked"]
 
     def _reduction_setup(self) -> None:
         """The reduced network: each loop's rows projected off its own joint's freedoms.
@@ -143,6 +158,37 @@ class Batcher:
         self.reduced_locked_decomposition = decompose(
             self.graph, tree_edges[keep], couplings[:, keep], self.order, rows) if self.actuated.size else \
             self.reduced_decomposition
+
+    def reduced_blocks(self, twists: np.ndarray, pred: np.ndarray, decomposition: Decomposition,
+                       columns: np.ndarray) -> list[np.ndarray]:
+        """The reduced network block by block, (N, rows, freedoms) each: never the whole matrix.
+
+        ``columns`` maps the decomposition's freedom indices to tree freedoms.
+        """
+        n = twists.shape[0]
+        out = []
+        for block in decomposition.blocks:
+            cols = columns[block.freedoms]
+            if cols.size == 0:
+                continue
+            tree = twists[:, :, cols]
+            parts = []
+            for i in block.loops:
+                complement = self.complements[i]
+                if complement.shape[1] == 0:
+                    continue
+                rows = tree * self.tree_weights[i][cols][None, None, :]
+                rotation, position = pred[:, i, :3, :3], pred[:, i, :3, 3] / self.length
+                rt = np.swapaxes(rotation, 1, 2)
+                omega = rt @ rows[:, :3]
+                v = rt @ (rows[:, 3:] - np.cross(position[:, :, None], rows[:, :3], axis=1))
+                parts.append(np.einsum("rk,nrf->nkf", complement, np.concatenate([omega, v], axis=1)))
+            if block.couplings:
+                chosen = self.couplings[list(block.couplings)][:, cols]
+                parts.append(np.broadcast_to(chosen, (n, *chosen.shape)))
+            if parts:
+                out.append(np.concatenate(parts, axis=1))
+        return out
 
     def reduced_stack(self, twists: np.ndarray, pred: np.ndarray) -> np.ndarray:
         """(N, Σ(λ − f_loop) + c, F_tree) loop-closure constraint Jacobians (scaled units)."""
@@ -314,21 +360,37 @@ class Batcher:
                     if not (self.couplings.shape[0] and np.any(self.couplings[:, np.concatenate(spans)]))]
         chosen = set(screened)
         full = [i for i in range(len(jobs)) if i not in chosen]
-        if screened:
-            width = max(jobs[i][0].size + jobs[i][1].size for i in screened)
-            pairs = np.zeros((n, len(screened), order, width))
-            for c, i in enumerate(screened):
+        by_width: dict[int, list[int]] = {}
+        for i in screened:
+            width = jobs[i][0].size + jobs[i][1].size
+            if width > order:
+                full.append(i)  # more freedoms than λ: the two joints always share a motion
+            else:
+                by_width.setdefault(width, []).append(i)
+        for width, members in by_width.items():
+            pairs = np.empty((n, len(members), order, width))
+            for c, i in enumerate(members):
                 a, b = jobs[i][0], jobs[i][1]
                 pairs[:, c, :, :a.size] = twists[:, :, a]
-                pairs[:, c, :, a.size:a.size + b.size] = twists[:, :, b]
-            sigma = np.linalg.svd(pairs, compute_uv=False)
-            sizes = np.array([jobs[i][0].size + jobs[i][1].size for i in screened])
-            shared = sizes[None, :] - (sigma > threshold[:, None, None]).sum(axis=2)  # (N, C)
-            for c in (int(x) for x in np.flatnonzero(np.any(shared > 0, axis=0))):
-                if len(jobs[screened[c]]) == 2:
-                    out[screened[c]] = shared[:, c]
+                pairs[:, c, :, a.size:] = twists[:, :, b]
+            # Cheap test first: σ_min² ≥ det(MᵀM) / ‖M‖_F^(2(w−1)); clearly full rank means {0}.
+            gram = np.einsum("ncrw,ncrv->ncwv", pairs, pairs)
+            det = np.linalg.det(gram)
+            frobenius = np.einsum("ncww->nc", gram)
+            bound = det / np.maximum(frobenius, 1e-300) ** (width - 1)
+            doubtful = np.flatnonzero(np.any(bound <= (1e3 * threshold[:, None]) ** 2, axis=0))
+            if doubtful.size == 0:
+                continue
+            sigma = np.linalg.svd(pairs[:, doubtful], compute_uv=False)
+            shared = width - (sigma > threshold[:, None, None]).sum(axis=2)  # (N, doubtful)
+            for c, d in enumerate(doubtful):
+                i = members[int(d)]
+                if not np.any(shared[:, c] > 0):
+                    continue
+                if len(jobs[i]) == 2:
+                    out[i] = shared[:, c]
                 else:
-                    full.append(screened[c])
+                    full.append(i)
         for i in full:
             out[i] = self._full_idle(twists, jobs[i], threshold)
         return out
@@ -395,9 +457,11 @@ class Batcher:
     def _evaluate(self, qs: np.ndarray) -> BatchResult:
         jac, pred, succ = self.kinematics(qs)
         twists = self.twists(jac, pred, succ)
+        n = qs.shape[0]
         if self.reduced:
-            jac_c = self.reduced_stack(twists, pred)
-            motion = rank_blocks_batched(jac_c, self.reduced_decomposition, self.rank_tol, self.gap_tol)
+            tree_all = np.arange(self.tree_columns.size)
+            motion = rank_matrices(self.reduced_blocks(twists, pred, self.reduced_decomposition, tree_all), n,
+                                   self.rank_tol, self.gap_tol)
             offset = sum(self.loop_ranks)
             motion = BatchedRanks(motion.rank + offset, motion.smallest_kept, motion.largest_dropped,
                                   motion.ambiguous)
@@ -408,8 +472,8 @@ class Batcher:
         redundant = self.order * self.graph.n_loops + self.couplings.shape[0] - motion.rank
         idle, idle_locked = self.idle_counts(twists, self.actuated)
         if self.actuated.size and self.reduced:
-            locked = rank_blocks_batched(jac_c[:, :, self.reduced_unlocked], self.reduced_locked_decomposition,
-                                         self.rank_tol, self.gap_tol)
+            locked = rank_matrices(self.reduced_blocks(twists, pred, self.reduced_locked_decomposition,
+                                                       self.reduced_unlocked), n, self.rank_tol, self.gap_tol)
             locked = BatchedRanks(locked.rank + offset, locked.smallest_kept, locked.largest_dropped,
                                   locked.ambiguous)
             remaining = self.unlocked.size - locked.rank - idle_locked

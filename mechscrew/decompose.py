@@ -20,7 +20,8 @@ from scipy.sparse.csgraph import connected_components
 from .graph import CouplingGraph
 from .rank import Rank
 
-__all__ = ["BatchedRanks", "Block", "Decomposition", "decompose", "rank_blocks", "rank_blocks_batched"]
+__all__ = ["BatchedRanks", "Block", "Decomposition", "decompose", "rank_blocks", "rank_blocks_batched",
+           "rank_matrices"]
 
 
 def _readonly(array: np.ndarray) -> np.ndarray:
@@ -162,27 +163,19 @@ class BatchedRanks:
     ambiguous: np.ndarray
 
 
-def rank_blocks_batched(
-    stack: np.ndarray, decomposition: Decomposition, rank_tol: float, gap_tol: float
-) -> BatchedRanks:
-    """Ranks of stacked ``M_N`` matrices (N, rows, F): one batched SVD per block.
+def rank_matrices(matrices: list[np.ndarray], n: int, rank_tol: float, gap_tol: float) -> BatchedRanks:
+    """Rank of block-diagonal matrices given by their stacked blocks (N, r_b, c_b), per matrix.
 
-    Blocks of the same shape are stacked into one SVD call.
+    Blocks of the same shape go through one SVD call; the rank is decided against the
+    largest singular value of the whole matrix, as for the undecomposed matrix.
     """
-    n = stack.shape[0]
-    groups: dict[tuple[int, int], list[Block]] = {}
-    for block in decomposition.blocks:
-        if block.rows.size and block.freedoms.size:
-            groups.setdefault((block.rows.size, block.freedoms.size), []).append(block)
-    sigmas = []
-    for blocks in groups.values():
-        rows = np.stack([b.rows for b in blocks])  # (B, r)
-        cols = np.stack([b.freedoms for b in blocks])  # (B, c)
-        sub = stack[:, rows[:, :, None], cols[:, None, :]]  # (N, B, r, c)
-        sigmas.append(np.linalg.svd(sub, compute_uv=False).reshape(n, -1))
+    groups: dict[tuple[int, int], list[np.ndarray]] = {}
+    for m in matrices:
+        if m.shape[1] and m.shape[2]:
+            groups.setdefault(m.shape[1:], []).append(m)
+    sigmas = [np.linalg.svd(np.stack(ms, axis=1), compute_uv=False).reshape(n, -1) for ms in groups.values()]
     if not sigmas:
-        ones = np.ones(n)
-        return BatchedRanks(np.zeros(n, dtype=int), ones, np.zeros(n), np.zeros(n, dtype=bool))
+        return BatchedRanks(np.zeros(n, dtype=int), np.ones(n), np.zeros(n), np.zeros(n, dtype=bool))
     sigma = np.concatenate(sigmas, axis=1)  # (N, all singular values)
     peak = sigma.max(axis=1, keepdims=True)
     relative = np.where(peak > 0, sigma / np.where(peak > 0, peak, 1.0), 0.0)
@@ -192,3 +185,11 @@ def rank_blocks_batched(
     smallest = np.where(np.isfinite(smallest), smallest, 1.0)
     largest = np.where(kept, 0.0, relative).max(axis=1)
     return BatchedRanks(rank_, smallest, largest, largest > gap_tol * smallest)
+
+
+def rank_blocks_batched(
+    stack: np.ndarray, decomposition: Decomposition, rank_tol: float, gap_tol: float
+) -> BatchedRanks:
+    """Ranks of stacked ``M_N`` matrices (N, rows, F): one batched SVD per block shape."""
+    blocks = [stack[:, b.rows][:, :, b.freedoms] for b in decomposition.blocks if b.rows.size and b.freedoms.size]
+    return rank_matrices(blocks, stack.shape[0], rank_tol, gap_tol)

@@ -268,8 +268,17 @@ def sweep(
     previous = np.array(model.q_ref)
     for k in range(n):
         target = None if full is None else full[k]
+        start = previous
+        if close and driven and k >= 2 and closed[k - 1] and closed[k - 2]:
+            # Secant predictor: continue the last step, so Gauss–Newton starts on the curve.
+            start = kinematics.integrate(model, q[k - 1], kinematics.difference(model, q[k - 2], q[k - 1]))
         try:
-            q[k] = runner.configure(previous, values[k] if driven else None, target)
+            try:
+                q[k] = runner.configure(start, values[k] if driven else None, target)
+            except ClosureError:
+                if start is previous:
+                    raise
+                q[k] = runner.configure(previous, values[k] if driven else None, target)
             closed[k] = True
             previous = q[k]
         except ClosureError:
@@ -426,8 +435,19 @@ def _transitions(
             finite=finite, limit=limit, margin=m,
         ))
 
+    keys = np.stack([arrays[key] for key in _KEYS], axis=1)
+    same = np.all(keys[1:] == keys[:-1], axis=1)  # (n - 1,) sample k and k + 1 agree
+    both = closed[1:] & closed[:-1]
+    interesting = np.flatnonzero((both & ~same) | (closed[1:] != closed[:-1])).tolist()
     k = 0
-    while k < n - 1:
+    pending = iter(interesting)
+    while True:
+        k_next = next(pending, None)
+        if k_next is None:
+            break
+        if k_next < k:
+            continue
+        k = k_next
         if closed[k] and closed[k + 1] and counts(k) != counts(k + 1):
             # An isolated singular sample: the rank changes at k + 1 and back at k + 2.
             if k + 2 < n and closed[k + 2] and counts(k + 2) == counts(k):
@@ -474,18 +494,16 @@ def _transitions(
 
     # Isolated singular poses between samples: a margin dips towards zero and comes back.
     for series, name in ((margin, "margin"), (locked_margin, "locked_margin")):
-        for k in range(1, n - 1):
-            if not (closed[k - 1] and closed[k] and closed[k + 1]):
-                continue
-            if not (counts(k - 1) == counts(k) == counts(k + 1)):
-                continue
-            if not (series[k] <= series[k - 1] and series[k] <= series[k + 1]):
-                continue
-            # A margin that goes to zero between samples is V-shaped: the lowest sample is at
-            # most half the higher neighbour. Smooth minima and the kinks of a minimum over
-            # blocks are not, and are not searched.
-            if not series[k] <= 0.5 * max(series[k - 1], series[k + 1]):
-                continue
+        if n < 3:
+            break
+        mid, left, right = series[1:-1], series[:-2], series[2:]
+        # A margin that goes to zero between samples is V-shaped: the lowest sample is at
+        # most half the higher neighbour. Smooth minima and the kinks of a minimum over
+        # blocks are not, and are not searched.
+        with np.errstate(invalid="ignore"):
+            dips = (closed[:-2] & closed[1:-1] & closed[2:] & same[:-1] & same[1:] & (mid <= left) & (mid <= right)
+                    & (mid <= 0.5 * np.maximum(left, right)))
+        for k in (int(i) + 1 for i in np.flatnonzero(dips)):
             q_from = q[k]
             best: dict[float, np.ndarray] = {}
 
