@@ -496,13 +496,13 @@ def _transitions(
     for series, name in ((margin, "margin"), (locked_margin, "locked_margin")):
         if n < 3:
             break
-        mid, left, right = series[1:-1], series[:-2], series[2:]
+        inner, left, right = series[1:-1], series[:-2], series[2:]
         # A margin that goes to zero between samples is V-shaped: the lowest sample is at
         # most half the higher neighbour. Smooth minima and the kinks of a minimum over
         # blocks are not, and are not searched.
         with np.errstate(invalid="ignore"):
-            dips = (closed[:-2] & closed[1:-1] & closed[2:] & same[:-1] & same[1:] & (mid <= left) & (mid <= right)
-                    & (mid <= 0.5 * np.maximum(left, right)))
+            dips = (closed[:-2] & closed[1:-1] & closed[2:] & same[:-1] & same[1:] & (inner <= left)
+                    & (inner <= right) & (inner <= 0.5 * np.maximum(left, right)))
         for k in (int(i) + 1 for i in np.flatnonzero(dips)):
             q_from = q[k]
             best: dict[float, np.ndarray] = {}
