@@ -142,8 +142,8 @@ class Naive:
 
 
 def measure(name: str, model: urdf_ext.ClosedLoopModel, joint: str, span: float, samples: int,
-            closure_samples: int, naive_closure_samples: int) -> dict[str, Any]:
-    values = np.linspace(0.0, span, samples)
+            closure_samples: int, naive_closure_samples: int, start: float = 0.0) -> dict[str, Any]:
+    values = np.linspace(start, start + span, samples)
     closed = mechscrew.sweep(model, {joint: values})
     qs = np.array(closed.q)
     assert closed.closed.all(), name
@@ -160,7 +160,7 @@ def measure(name: str, model: urdf_ext.ClosedLoopModel, joint: str, span: float,
     t_close = _best(lambda: mechscrew.sweep(model, few), repeat=1)
 
     def naive_closed() -> None:
-        q = np.array(model.q_ref)
+        q = np.array(closed.q[0])
         for v in values[:naive_closure_samples]:
             q = naive.close(q, joint, float(v))
             naive.ranks(q)
@@ -200,11 +200,13 @@ def main() -> int:
         for stem in ("four_bar_branch_1_1", "four_bar_branch_1_5", "four_bar_branch_1_10"):
             path = CORPUS / f"{stem}.urdf"
             if path.exists():
-                cases.append((f"corpus/{stem}", urdf_ext.load(path), "base_to_link_2", 0.3, 400, 40, 5))
-        for name, model, joint, span, samples, closure_samples, naive_samples in cases:
+                # The corpus chains are assembled at q = 0 with every pin collinear (singular):
+                # sweep them from 0.2 rad, away from that pose.
+                cases.append((f"corpus/{stem}", urdf_ext.load(path), "base_to_link_2", 0.3, 400, 40, 5, 0.2))
+        for name, model, joint, span, samples, closure_samples, naive_samples, *start in cases:
             if joint is None:
                 joint = model.tree.names[model.tree_joints[0].joints[0]]
-            result = measure(name, model, joint, span, samples, closure_samples, naive_samples)
+            result = measure(name, model, joint, span, samples, closure_samples, naive_samples, *start)
             runs.append(result)
             per, ratios = result["configurations_per_second"], result["ratios"]
             before = previous.get(name, {}).get("configurations_per_second", {}).get("sweep_no_closure")

@@ -358,8 +358,15 @@ class Batcher:
         # joint spaces lies in the intersection of any two, which is nearly always {0}.
         screened = [i for i, spans in enumerate(jobs)
                     if not (self.couplings.shape[0] and np.any(self.couplings[:, np.concatenate(spans)]))]
+        # Bodies held by ball joints only (rods, platforms): the intersection of rotations about
+        # several centres is known in closed form — every rotation if the centres coincide,
+        # those about their line if they are collinear, none otherwise.
+        balls = [i for i in screened if all(self._is_ball(span) for span in jobs[i])]
+        for i in balls:
+            out[i] = self._ball_intersection(twists, jobs[i])
         chosen = set(screened)
-        full = [i for i in range(len(jobs)) if i not in chosen]
+        full = [i for i in range(len(jobs)) if i not in chosen]  # coupled bodies
+        screened = [i for i in screened if i not in set(balls)]
         by_width: dict[int, list[int]] = {}
         for i in screened:
             width = jobs[i][0].size + jobs[i][1].size
@@ -394,6 +401,40 @@ class Batcher:
         for i in full:
             out[i] = self._full_idle(twists, jobs[i], threshold)
         return out
+
+    def _is_ball(self, span: np.ndarray) -> bool:
+        """Whether these freedoms are a whole ball joint (three rotations about one centre)."""
+        if span.size != 3:
+            return False
+        edge = int(self.freedom_edge[span[0]])
+        n_tree = len(self.model.tree_joints)
+        if edge < n_tree:
+            kind = self.model.tree_joints[edge].kind
+        else:
+            kind = self.model.loops[edge - n_tree].kind
+        return kind == "spherical" and int(np.sum(self.freedom_edge == edge)) == 3
+
+    def _ball_intersection(self, twists: np.ndarray, spans: list[np.ndarray]) -> np.ndarray:
+        """Dimension of the rotations common to several ball joints, per configuration."""
+        centres = []
+        for span in spans:
+            omega, v = twists[:, :3, span], twists[:, 3:, span]  # (N, 3, 3): axes through the centre
+            # Feet of the first two axis lines; the centre is where the lines meet.
+            d1, d2 = omega[:, :, 0], omega[:, :, 1]
+            a1 = np.cross(d1, v[:, :, 0]) / np.einsum("ni,ni->n", d1, d1)[:, None]
+            a2 = np.cross(d2, v[:, :, 1]) / np.einsum("ni,ni->n", d2, d2)[:, None]
+            n12 = np.cross(d1, d2)
+            t = np.einsum("ni,ni->n", np.cross(a2 - a1, d2), n12) / np.einsum("ni,ni->n", n12, n12)
+            centres.append(a1 + t[:, None] * d1)
+        points = np.stack(centres, axis=1)  # (N, k, 3), lengths scaled
+        offsets = points[:, 1:] - points[:, :1]
+        tol = 1e-9
+        lengths = np.linalg.norm(offsets, axis=2)
+        far = np.argmax(lengths, axis=1)
+        reach = lengths[np.arange(points.shape[0]), far]
+        direction = offsets[np.arange(points.shape[0]), far] / np.maximum(reach, 1e-300)[:, None]
+        off_line = np.linalg.norm(np.cross(offsets, direction[:, None, :]), axis=2).max(axis=1)
+        return np.where(reach <= tol, 3, np.where(off_line <= tol, 1, 0)).astype(int)
 
     def _full_idle(self, twists: np.ndarray, spans: list[np.ndarray], threshold: np.ndarray) -> np.ndarray:
         """Idle count of one body from its joints: T_1 x_1 = ... = T_k x_k (and C x = 0).
