@@ -408,10 +408,7 @@ class Batcher:
             return False
         edge = int(self.freedom_edge[span[0]])
         n_tree = len(self.model.tree_joints)
-        if edge < n_tree:
-            kind = self.model.tree_joints[edge].kind
-        else:
-            kind = self.model.loops[edge - n_tree].kind
+        kind = self.model.tree_joints[edge].kind if edge < n_tree else self.model.loops[edge - n_tree].kind
         return kind == "spherical" and int(np.sum(self.freedom_edge == edge)) == 3
 
     def _ball_intersection(self, twists: np.ndarray, spans: list[np.ndarray]) -> np.ndarray:

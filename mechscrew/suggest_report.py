@@ -50,7 +50,7 @@ def to_json(result: Suggestions, reshetov: ReshetovResult | None = None) -> str:
 
 
 def _fmt(v: tuple[float, float, float] | None) -> str:
-    return "" if v is None else "(" + ", ".join(f"{x:.4g}" for x in v) + ")"
+    return "" if v is None else "(" + ", ".join(f"{x + 0.0:.4g}" for x in v) + ")"
 
 
 def _describe(c: Change) -> str:
@@ -81,7 +81,10 @@ def _block(title: str, items: tuple[Suggestion, ...], before: Any) -> list[str]:
                      + (f" — written to {s.file}" if s.file else ""))
         lines += [f"     {_describe(c)}" for c in s.changes]
         lines += _table(before, s.after)
-        if s.added_motion and not s.self_aligning:
+        extra_idle = s.after.local.idle_freedoms[len(before.local.idle_freedoms):]
+        for idle in extra_idle:
+            lines.append(f"      adds an idle freedom: {idle.link} turns alone ({', '.join(idle.freedoms[:6])})")
+        if s.added_motion and not s.self_aligning and not extra_idle:
             lines.append(f"      adds motion through: {', '.join(s.added_motion[:8])}")
     return lines
 
