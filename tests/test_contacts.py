@@ -88,3 +88,17 @@ def test_line_contact_rolls_about_its_edge(tmp_path: Path) -> None:
     sidecar.write_text('[[contact]]\nlink = "leg_FL"\ntype = "line"\npoint = [0, 0, -0.7]\nedge = [1, 0, 0]\n')
     c = mechscrew.analyse(mechscrew.load(DATA / "table.urdf", contacts=sidecar)).local.counts
     assert (c.net_freedom, c.redundant_constraints) == (1, 0)
+
+
+def test_sidecar_loop_closes_a_tree(tmp_path: Path) -> None:
+    """A loop given in a sidecar file gives the same analysis as the same loop in the file."""
+    text = (MODELS / "four_bar.urdf").read_text()
+    start, end = text.index("  <loop"), text.index("</loop>") + len("</loop>")
+    tree = tmp_path / "open_four_bar.urdf"
+    tree.write_text(text[:start] + text[end:])
+    sidecar = tmp_path / "loop.toml"
+    sidecar.write_text('[[loop]]\nname = "B"\ntype = "revolute"\npredecessor = "coupler"\nsuccessor = "rocker"\n'
+                       "xyz = [3.631675632008827, 1.6765834616485056, 0.0]\naxis = [0.0, 0.0, 1.0]\n")
+    a = mechscrew.analyse(mechscrew.load(tree, contacts=sidecar)).local.counts
+    b = mechscrew.analyse(mechscrew.load(MODELS / "four_bar.urdf")).local.counts
+    assert a == b
