@@ -37,6 +37,8 @@ class Analysis:
         reference_closure: The same at the file's reference configuration [-].
         actuation: The actuation check of the declared or given actuated joints, or
             ``None`` when there are none.
+        generic_actuation: The same check at the generic nearby pose (it differs from
+            ``actuation`` when the analysed pose is singular).
     """
 
     model: str
@@ -49,6 +51,7 @@ class Analysis:
     closure: Mapping[str, float] = field(default_factory=dict)
     reference_closure: Mapping[str, float] = field(default_factory=dict)
     actuation: Actuation | None = None
+    generic_actuation: Actuation | None = None
 
     @property
     def ambiguous(self) -> bool:
@@ -125,6 +128,7 @@ def analyse(
     graph = coupling_graph(model)
     local = analyse_pose(model, q_closed, order, graph, rank_tol, gap_tol)
     generic = local
+    generic_q = q_closed
     rng = np.random.default_rng(seed)
     if model.loops or model.couplings:
         for _ in range(samples):
@@ -139,8 +143,12 @@ def analyse(
                 and result.counts.idle < generic.counts.idle
             ):
                 generic = result
+                generic_q = np.array(nearby)
     chosen = tuple(actuated) if actuated is not None else declared_actuated(model)
     actuation = check_actuation(model, q_closed, chosen, order, graph, rank_tol, gap_tol) if chosen else None
+    generic_actuation = actuation
+    if chosen and generic is not local:
+        generic_actuation = check_actuation(model, generic_q, chosen, order, graph, rank_tol, gap_tol)
     return Analysis(
         model=model.name,
         source=model.source,
@@ -152,4 +160,5 @@ def analyse(
         closure=MappingProxyType(closure),
         reference_closure=MappingProxyType(reference),
         actuation=actuation,
+        generic_actuation=generic_actuation,
     )

@@ -78,6 +78,7 @@ def to_dict(analysis: Analysis) -> dict[str, Any]:
     out["generic"] = generic
     out["closure"] = {"analysed": dict(analysis.closure), "reference": dict(analysis.reference_closure)}
     out["actuation"] = _actuation(analysis.actuation)
+    out["generic"]["actuation"] = _actuation(analysis.generic_actuation)
     return out
 
 
@@ -208,6 +209,10 @@ def _body(analysis: Analysis, markdown: bool) -> str:
         lines.append(f"Independent inputs: {', '.join(analysis.local.independent_freedoms)}")
     if analysis.actuation is not None:
         lines.append(actuation_line(analysis.actuation))
+        nearby = analysis.generic_actuation
+        if nearby is not None and (nearby.status, nearby.remaining, nearby.redundant) != (
+                analysis.actuation.status, analysis.actuation.remaining, analysis.actuation.redundant):
+            lines.append("  at generic nearby poses, " + actuation_line(nearby))
     if analysis.reference_closure:
         worst = max(analysis.reference_closure, key=lambda k: analysis.reference_closure[k])
         lines.append(f"Closure residual: {analysis.closure_residual:.2e} here; at the file's reference pose "
