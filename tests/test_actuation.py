@@ -62,3 +62,12 @@ def test_corpus_planar_leg_linkage_declared_inputs_leave_motion(urdfplus_dir) ->
     assert analysis.actuation is not None
     assert analysis.actuation.status == "under-actuated"
     assert analysis.actuation.remaining == analysis.local.counts.mobility - len(analysis.actuation.actuated)
+
+
+def test_actuation_at_a_singular_pose_and_nearby(urdfplus_dir) -> None:
+    """The shared four-bar is assembled with its pins collinear: its declared input does not
+    drive it there, but does at every generic pose nearby; both are reported."""
+    analysis = mechscrew.analyse(urdf_ext.load(urdfplus_dir / "four_bar.urdf"))
+    assert analysis.singular
+    assert analysis.actuation is not None and analysis.actuation.status == "under-actuated"
+    assert analysis.generic_actuation is not None and analysis.generic_actuation.status == "determinate"
