@@ -21,7 +21,7 @@ from .decompose import BatchedRanks, Decomposition, decompose, rank_blocks_batch
 from .exceptions import PlanarityError
 from .graph import CouplingGraph, coupling_graph
 
-__all__ = ["BatchResult", "Batcher"]
+__all__ = ["BatchResult", "Batcher", "intersection_matrix"]
 
 
 def _skew_vector(rotations: np.ndarray) -> np.ndarray:
@@ -33,6 +33,24 @@ def _skew_vector(rotations: np.ndarray) -> np.ndarray:
     sin = np.sin(angle)
     factor = np.where(sin > 1e-9, angle / np.maximum(2.0 * sin, 1e-300), 0.5)
     return axis * factor[..., None]
+
+
+def intersection_matrix(spans: list[np.ndarray]) -> np.ndarray:
+    """(N, λ(k − 1), Σ f_i) matrix of T_1 x_1 = T_2 x_2 = … = T_k x_k for stacked joint spaces.
+
+    Its nullity is the dimension of the intersection of the k joints' twist spaces (less
+    the joints' own dependent freedoms, when a joint is at a singular pose).
+    """
+    n, order = spans[0].shape[0], spans[0].shape[1]
+    widths = [s.shape[2] for s in spans]
+    matrix = np.zeros((n, order * (len(spans) - 1), sum(widths)))
+    offset = widths[0]
+    for r, other in enumerate(spans[1:]):
+        rows = slice(r * order, (r + 1) * order)
+        matrix[:, rows, :widths[0]] = spans[0]
+        matrix[:, rows, offset:offset + other.shape[2]] = -other
+        offset += other.shape[2]
+    return matrix
 
 
 @dataclass(frozen=True)
@@ -189,23 +207,6 @@ class Batcher:
             if parts:
                 out.append(np.concatenate(parts, axis=1))
         return out
-
-    def reduced_stack(self, twists: np.ndarray, pred: np.ndarray) -> np.ndarray:
-        """(N, Σ(λ − f_loop) + c, F_tree) loop-closure constraint Jacobians (scaled units)."""
-        n, n_tree = twists.shape[0], self.tree_columns.size
-        tree = twists[:, :, :n_tree]
-        parts = []
-        for i, complement in enumerate(self.complements):
-            if complement.shape[1] == 0:
-                continue
-            rows = tree * self.tree_weights[i][None, None, :]  # (N, 6, F_tree): the loop's twist sum
-            rotation, position = pred[:, i, :3, :3], pred[:, i, :3, 3] / self.length
-            omega = np.swapaxes(rotation, 1, 2) @ rows[:, :3]
-            v = np.swapaxes(rotation, 1, 2) @ (rows[:, 3:] - np.cross(position[:, :, None], rows[:, :3], axis=1))
-            parts.append(np.einsum("rk,nrf->nkf", complement, np.concatenate([omega, v], axis=1)))
-        if self.couplings.shape[0]:
-            parts.append(np.broadcast_to(self.couplings[:, :n_tree], (n, self.couplings.shape[0], n_tree)))
-        return np.concatenate(parts, axis=1)
 
     # -- kinematics ---------------------------------------------------------------------
     def kinematics(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -439,7 +440,7 @@ class Batcher:
         Joints are added one at a time and the search stops as soon as the intersection
         is {0} everywhere: the intersection only shrinks as joints are added.
         """
-        n, order = twists.shape[0], self.order
+        n = twists.shape[0]
         nullity = np.zeros(n, dtype=int)
         for k in range(2, len(spans) + 1):
             part = spans[:k]
@@ -450,14 +451,8 @@ class Batcher:
                 rows = np.any(self.couplings[:, columns] != 0, axis=1)
                 if exact:
                     coupled = self.couplings[:, columns][rows]
-            matrix = np.zeros((n, order * (k - 1) + coupled.shape[0], columns.size))
-            matrix[:, order * (k - 1):] = coupled[None]
-            offset = part[0].size
-            for r, other in enumerate(part[1:]):
-                block = slice(r * order, (r + 1) * order)
-                matrix[:, block, :part[0].size] = twists[:, :, part[0]]
-                matrix[:, block, offset:offset + other.size] = -twists[:, :, other]
-                offset += other.size
+            matrix = np.concatenate([intersection_matrix([twists[:, :, span] for span in part]),
+                                     np.broadcast_to(coupled, (n, *coupled.shape))], axis=1)
             sigma = np.linalg.svd(matrix, compute_uv=False)
             nullity = columns.size - (sigma > threshold[:, None]).sum(axis=1)
             if not np.any(nullity):

@@ -25,6 +25,7 @@ from urdf_ext import ClosedLoopModel
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
 from . import kinematics
+from ._batch import intersection_matrix
 from ._pose import PoseResult
 from .analysis import Analysis, analyse
 from .exceptions import ConfigurationError
@@ -314,13 +315,7 @@ class _Screen:
             if any(s.shape[1] == 0 for s in spans):
                 continue
             width = sum(s.shape[1] for s in spans)
-            matrix = np.zeros((6 * (len(spans) - 1), width))
-            offset = spans[0].shape[1]
-            for r, other in enumerate(spans[1:]):
-                matrix[6 * r:6 * r + 6, :spans[0].shape[1]] = spans[0]
-                matrix[6 * r:6 * r + 6, offset:offset + other.shape[1]] = -other
-                offset += other.shape[1]
-            s = np.linalg.svd(matrix, compute_uv=False)
+            s = np.linalg.svd(intersection_matrix([span[None] for span in spans])[0], compute_uv=False)
             idle += width - int(np.sum(s > 1e-8 * max(float(np.abs(twists).max()), 1e-300)))
         f_n = twists.shape[1] - rank
         c_n = 6 * self.graph.n_loops + self.couplings.shape[0] - rank

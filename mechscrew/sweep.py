@@ -470,26 +470,18 @@ def _transitions(
                     hi = mid
             q_star = point(k, hi, q_lo) if hi < 1.0 else q[k + 1]
             record(k, hi, q_star, counts(k), counts(k + 1), False, q[k])
-        elif closed[k] and not closed[k + 1]:
-            lo, hi, q_lo = 0.0, 1.0, q[k]
+        elif closed[k] != closed[k + 1]:
+            # Closure is lost between the samples: bisect from the closed side to the edge.
+            inside = k if closed[k] else k + 1
+            good, bad, q_good = float(inside - k), float(k + 1 - inside), q[inside]
             tol_s = runner.tol / max(_span(values, full, k), 1e-300)
-            while hi - lo > tol_s:
-                mid = 0.5 * (lo + hi)
+            while abs(bad - good) > tol_s:
+                mid = 0.5 * (good + bad)
                 try:
-                    q_lo, lo = point(k, mid, q_lo), mid
+                    q_good, good = point(k, mid, q_good), mid
                 except ClosureError:
-                    hi = mid
-            record(k, lo, q_lo, counts(k), counts(k), True, q[k])
-        elif not closed[k] and closed[k + 1]:
-            lo, hi, q_hi = 0.0, 1.0, q[k + 1]
-            tol_s = runner.tol / max(_span(values, full, k), 1e-300)
-            while hi - lo > tol_s:
-                mid = 0.5 * (lo + hi)
-                try:
-                    q_hi, hi = point(k, mid, q_hi), mid
-                except ClosureError:
-                    lo = mid
-            record(k, hi, q_hi, counts(k + 1), counts(k + 1), True, q[k + 1])
+                    bad = mid
+            record(k, good, q_good, counts(inside), counts(inside), True, q[inside])
         k += 1
 
     # Isolated singular poses between samples: a margin dips towards zero and comes back.
