@@ -222,8 +222,9 @@ def gough_stewart():
     return MechanismSpec("gough_stewart_6ups", tuple(links), tuple(joints), (expect(6, 5, 36, 6, 6, 0, 0),))
 
 
-def tsai(singular: bool):
-    c = np.zeros(3) if singular else np.array([0.1, 0.05, 1.0])
+def tsai(singular: bool, centre=None, name=None):
+    c = np.asarray(centre, dtype=float) if centre is not None else (
+        np.zeros(3) if singular else np.array([0.1, 0.05, 1.0]))
     links, joints = ["ground", "platform"], []
     for i, phi in enumerate((0, 120, 240)):
         f = math.radians(phi)
@@ -238,7 +239,8 @@ def tsai(singular: bool):
                    JointSpec(f"P{i}", "prismatic", f"lower{i}", f"upper{i}", t((a + b) / 2), t(d)),
                    JointSpec(f"UB{i}", "universal", f"upper{i}", "platform", t(b), t(s2), t(s1))]
     exp = expect(6, 2, 15, 3, 4, 0, 1, (3, 0)) if singular else expect(6, 2, 15, 3, 3, 0, 0)
-    return MechanismSpec("tsai_3upu_base_plane" if singular else "tsai_3upu", tuple(links), tuple(joints), (exp,))
+    default = "tsai_3upu_base_plane" if singular else "tsai_3upu"
+    return MechanismSpec(name or default, tuple(links), tuple(joints), (exp,) if centre is None else ())
 
 
 def kelvin(lumped: bool):

@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
 
 import urdf_ext
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "models"))
+import _generate  # noqa: E402  (the reference mechanisms' generator)
 
 Z = (0.0, 0.0, 1.0)
 
@@ -64,20 +68,6 @@ def fichter_platform(path: Path) -> urdf_ext.ClosedLoopModel:
 
 def tsai_symmetric(path: Path, height: float = 1.0) -> urdf_ext.ClosedLoopModel:
     """3-UPU (Tsai) with the reference geometry and the platform centred above the base."""
-    c = np.array([0.0, 0.0, height])
-    links, joints = ["ground", "platform"], []
-    for i, phi in enumerate((0, 120, 240)):
-        f = math.radians(phi)
-        radial = np.array([math.cos(f), math.sin(f), 0.0])
-        a, b = radial, c + 0.5 * radial
-        s1 = np.array([-math.sin(f), math.cos(f), 0.0])
-        d = (b - a) / np.linalg.norm(b - a)
-        s2 = np.cross(d, s1)
-        s2 /= np.linalg.norm(s2)
-        links += [f"lower{i}", f"upper{i}"]
-        joints += [JointSpec(f"UA{i}", "universal", "ground", f"lower{i}", _tuple(a), _tuple(s1), _tuple(s2)),
-                   JointSpec(f"P{i}", "prismatic", f"lower{i}", f"upper{i}", _tuple((a + b) / 2), _tuple(d)),
-                   JointSpec(f"UB{i}", "universal", f"upper{i}", "platform", _tuple(b), _tuple(s2), _tuple(s1))]
-    spec = MechanismSpec("tsai_symmetric", tuple(links), tuple(joints))
+    spec = _generate.tsai(False, centre=(0.0, 0.0, height), name="tsai_symmetric")
     path.write_text(to_urdfplus(spec))
     return urdf_ext.load(path)
