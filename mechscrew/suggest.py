@@ -163,8 +163,9 @@ def _edges(model: ClosedLoopModel, q: np.ndarray, js: kinematics.JointScrews) ->
                 out.append(_Edge(tj.name, kind, names[tj.parent], names[tj.child], point, normal, None))
                 continue
         if kind in ("floating", "planar", "compound"):
-            raise ConfigurationError(model.source, tj.name, f"is a {kind} joint, which suggestions cannot rewrite",
-                                     "suggest works on mechanisms of R, P, C, U, S joints, loops and contacts",
+            raise ConfigurationError(model.source, tj.name, f"is a {kind} joint, which cannot be rewritten",
+                                     "suggest and export --to urdfplus work on mechanisms of R, P, C, U, S joints, "
+                                     "loops and contacts (export --to pinocchio or mjcf works on any)",
                                      option="joint")
         w = twists[:3, 0]
         if kind == "prismatic":
