@@ -114,6 +114,19 @@ class Batcher:
             for lp in model.loops
         ]
         self.projectors = [kinematics._constrained_rows(lp, 1.0) for lp in model.loops]
+        # Each loop frame as (joint, constant offset from the joint's frame) on both sides.
+        self._loop_joints: list[tuple[int, int]] = []
+        self._loop_offsets: list[tuple[np.ndarray, np.ndarray]] = []
+        for (p, pf, s, sf) in self.loop_frames:
+            sides = []
+            for frame_id, offset in ((p, pf), (s, sf)):
+                if frame_id < 0:
+                    sides.append((0, offset))
+                else:
+                    frame = tree.frames[frame_id]
+                    sides.append((int(frame.parentJoint), np.asarray(frame.placement.homogeneous) @ offset))
+            self._loop_joints.append((sides[0][0], sides[1][0]))
+            self._loop_offsets.append((sides[0][1], sides[1][1]))
         self.couplings = kinematics.coupling_matrix(model)
         keep = np.setdiff1d(np.arange(self.n_free), np.asarray(actuated, dtype=int))
         self.actuated = np.asarray(actuated, dtype=int)
@@ -200,7 +213,7 @@ class Batcher:
                 rt = np.swapaxes(rotation, 1, 2)
                 omega = rt @ rows[:, :3]
                 v = rt @ (rows[:, 3:] - np.cross(position[:, :, None], rows[:, :3], axis=1))
-                parts.append(np.einsum("rk,nrf->nkf", complement, np.concatenate([omega, v], axis=1)))
+                parts.append(complement.T @ np.concatenate([omega, v], axis=1))
             if block.couplings:
                 chosen = self.couplings[list(block.couplings)][:, cols]
                 parts.append(np.broadcast_to(chosen, (n, *chosen.shape)))
@@ -217,18 +230,22 @@ class Batcher:
         jac = np.empty((n, 6, tree.nv))
         pred = np.empty((n, n_loops, 4, 4))
         succ = np.empty((n, n_loops, 4, 4))
-        ids = [(p, s) for p, _, s, _ in self.loop_frames]
-        eye = np.eye(4)
+        # Loop frames ride on joints: read the joints' placements (computed with the
+        # Jacobians) and apply the constant frame offsets afterwards, all samples at once.
+        joints = sorted({j for pair in self._loop_joints for j in pair if j > 0})
+        where = {j: i for i, j in enumerate(joints)}
+        placements = np.empty((n, len(joints), 4, 4))
+        flat = tree.nv == 1
         for k in range(n):
-            jac[k] = np.asarray(pin.computeJointJacobians(tree, data, qs[k])).reshape(6, -1)
-            pin.updateFramePlacements(tree, data)
-            frames = data.oMf
-            for i, (p, s) in enumerate(ids):
-                pred[k, i] = frames[p].homogeneous if p >= 0 else eye
-                succ[k, i] = frames[s].homogeneous if s >= 0 else eye
-        if n_loops:
-            pred = pred @ np.stack([f for _, f, _, _ in self.loop_frames])[None]
-            succ = succ @ np.stack([f for _, _, _, f in self.loop_frames])[None]
+            j = pin.computeJointJacobians(tree, data, qs[k])
+            jac[k] = j.reshape(6, 1) if flat else j
+            o_mi = data.oMi
+            for i, joint in enumerate(joints):
+                placements[k, i] = o_mi[joint].homogeneous
+        eye = np.broadcast_to(np.eye(4), (n, 4, 4))
+        for i, ((jp, js), (cp, cs)) in enumerate(zip(self._loop_joints, self._loop_offsets, strict=True)):
+            pred[:, i] = (placements[:, where[jp]] if jp > 0 else eye) @ cp
+            succ[:, i] = (placements[:, where[js]] if js > 0 else eye) @ cs
         return jac, pred, succ
 
     def twists(self, jac: np.ndarray, pred: np.ndarray, succ: np.ndarray) -> np.ndarray:
@@ -267,8 +284,10 @@ class Batcher:
         """(N,) largest loop residual (first order: position / L and rotation vector) [-]."""
         if not self.loop_frames:
             return np.zeros(pred.shape[0])
-        rel = np.linalg.solve(pred, succ)  # (N, L, 4, 4)
-        error = np.concatenate([rel[..., :3, 3] / self.length, _skew_vector(rel[..., :3, :3])], axis=-1)
+        rotation_t = np.swapaxes(pred[..., :3, :3], -1, -2)  # rigid inverse of the predecessor side
+        rel_rotation = rotation_t @ succ[..., :3, :3]
+        rel_position = np.einsum("nlij,nlj->nli", rotation_t, succ[..., :3, 3] - pred[..., :3, 3])
+        error = np.concatenate([rel_position / self.length, _skew_vector(rel_rotation)], axis=-1)
         values = np.stack([np.linalg.norm(error[:, i] @ self.projectors[i].T, axis=-1)
                            for i in range(len(self.projectors))], axis=1)
         return values.max(axis=1)

@@ -266,7 +266,11 @@ def sweep(
     q = np.empty((n, model.tree.nq))
     closed = np.zeros(n, dtype=bool)
     previous = np.array(model.q_ref)
-    for k in range(n):
+    if full is not None and not close:  # configurations analysed as given: nothing to do per sample
+        q[:], closed[:] = full, True
+        if progress is not None:
+            progress(n)
+    for k in range(n if (full is None or close) else 0):
         target = None if full is None else full[k]
         start = previous
         if close and driven and k >= 2 and closed[k - 1] and closed[k - 2]:
