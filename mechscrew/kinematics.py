@@ -209,14 +209,22 @@ def _constrained_rows(loop: LoopJoint, length: float) -> np.ndarray:
     return u[:, r:].T
 
 
+@lru_cache(maxsize=64)
+def _projectors(model: ClosedLoopModel) -> tuple[np.ndarray, ...]:
+    """Each loop's constrained-row projector (scaled), made once per model."""
+    length = characteristic_length(model)
+    scale = np.diag([1 / length] * 3 + [1.0] * 3)
+    return tuple(_constrained_rows(loop, length) @ scale for loop in model.loops)
+
+
 def loop_residuals(model: ClosedLoopModel, q: np.ndarray) -> LoopResiduals:
     """Residuals of every loop (relative placement of its two frames) and coupling."""
     tree = model.tree
     data, _ = _kinematics(model, q)
     length = characteristic_length(model)
+    projectors = _projectors(model)
     rows, jac_rows, owner = [], [], []
-    scale = np.diag([1 / length] * 3 + [1.0] * 3)
-    for loop, (o_m_p, o_m_s) in zip(model.loops, _loop_frames(model, data), strict=False):
+    for k, (loop, (o_m_p, o_m_s)) in enumerate(zip(model.loops, _loop_frames(model, data), strict=False)):
         j_p = pin.getJointJacobian(tree, data, loop.predecessor_body, pin.ReferenceFrame.WORLD)
         j_s = pin.getJointJacobian(tree, data, loop.successor_body, pin.ReferenceFrame.WORLD)
         s_inv = pin.SE3(o_m_s).inverse()
@@ -225,7 +233,7 @@ def loop_residuals(model: ClosedLoopModel, q: np.ndarray) -> LoopResiduals:
         rotation, position = rel[:3, :3], rel[:3, 3]
         if loop.kind in _SUBGROUP:
             rel_se3 = pin.SE3(rotation, position)
-            projector = _constrained_rows(loop, length) @ scale
+            projector = projectors[k]
             rows.append(projector @ pin.log6(rel_se3).vector)
             jac_rows.append(projector @ pin.Jlog6(rel_se3) @ delta)
         else:
