@@ -31,11 +31,6 @@ from .suggest import Change, _edges, _spec
 __all__ = ["LoopRows", "minimal_constraints", "pinocchio_constraints", "to_mjcf", "to_pinocchio", "to_urdfplus_text"]
 
 LABELS = ("tx", "ty", "tz", "rx", "ry", "rz")
-# Kept rows (in the loop frame, up to the free axis) → the URDF+ loop type constraining exactly them.
-_TYPES = {
-    frozenset(LABELS): ("fixed", None),
-    frozenset(("tx", "ty", "tz")): ("spherical", None),
-}
 
 
 @dataclass(frozen=True)
@@ -157,12 +152,10 @@ def pinocchio_constraints(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | N
 
         j1, m1 = anchor(loop.predecessor, loop.predecessor_body, loop.predecessor_frame)
         j2, m2 = anchor(loop.successor, loop.successor_body, loop.successor_frame)
-        if set(entry.kept) <= {"tx", "ty", "tz"}:
-            constraint = pin.PointAnchorConstraintModel(tree, j1, m1, j2, m2)
-            indices = [LABELS.index(label) for label in entry.kept]
-        else:
-            constraint = pin.FrameAnchorConstraintModel(tree, j1, m1, j2, m2)
-            indices = [LABELS.index(label) for label in entry.kept]
+        anchor_type = pin.PointAnchorConstraintModel if set(entry.kept) <= {"tx", "ty", "tz"} \
+            else pin.FrameAnchorConstraintModel
+        constraint = anchor_type(tree, j1, m1, j2, m2)
+        indices = [LABELS.index(label) for label in entry.kept]
         constraint.name = loop.name
         out.append((constraint, indices))
     return out

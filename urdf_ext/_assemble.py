@@ -88,6 +88,15 @@ class Collected:
     expectations: list[dict[str, str]] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
 
+    def merge(self, extra: Collected | None) -> None:
+        """Add what a sidecar file collected (loops, contacts, couplings, flags, remarks)."""
+        if extra is None:
+            return
+        self.loops.extend(extra.loops)
+        self.couplings.extend(extra.couplings)
+        self.independent.update(extra.independent)
+        self.warnings.extend(extra.warnings)
+
 
 def _body_frames(tree: pin.Model, links: Iterable[str]) -> tuple[dict[str, int], dict[int, list[str]]]:
     wanted = set(links)

@@ -234,11 +234,7 @@ def parse_mjcf(
                 name, kind, str(element.get("body1")), str(element.get("body2")), first, second,
                 np.array([1.0, 0.0, 0.0]), element=_xml.describe(element), line=element.sourceline, source=path,
             ))
-    if extra is not None:
-        collected.loops.extend(extra.loops)
-        collected.couplings.extend(extra.couplings)
-        collected.independent.update(extra.independent)
-        collected.warnings.extend(extra.warnings)
+    collected.merge(extra)
     links = {str(f.name): None for f in tree.frames if f.type == pin.FrameType.BODY}
     return assemble(tree, path, document.get("model") or name_hint, links, collected, lambda _link: False, q_ref)
 

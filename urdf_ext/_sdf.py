@@ -358,17 +358,8 @@ def parse_sdf(
             lines.append(_gearbox(joint, parent_of, path))
     lines.append("</robot>")
     document = _xml.parse_bytes("\n".join(lines).encode(), f"{path} (as URDF)")
-    model = parse_urdfplus(document, path, name_hint, floating, _merge(collected, extra))
-    return model
-
-
-def _merge(collected: Collected, extra: Collected | None) -> Collected:
-    if extra is not None:
-        collected.loops.extend(extra.loops)
-        collected.couplings.extend(extra.couplings)
-        collected.independent.update(extra.independent)
-        collected.warnings.extend(extra.warnings)
-    return collected
+    collected.merge(extra)
+    return parse_urdfplus(document, path, name_hint, floating, collected)
 
 
 def _rpy(rotation: np.ndarray) -> np.ndarray:

@@ -313,11 +313,7 @@ def parse_urdfplus(
             collected.warnings.append(f"{path}: <transmission> names unknown joint {joint!r}; ignored")
         else:
             collected.independent.setdefault(joint, True)
-    if extra is not None:
-        collected.loops.extend(extra.loops)
-        collected.couplings.extend(extra.couplings)
-        collected.independent.update(extra.independent)
-        collected.warnings.extend(extra.warnings)
+    collected.merge(extra)
     text = etree.tostring(root, encoding="unicode")
     try:
         tree = pin.buildModelFromXML(text, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromXML(text)
