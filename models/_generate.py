@@ -204,9 +204,11 @@ def _rot(axis, angle):
     return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
 
 
-def gough_stewart():
-    rot = _rot(Z, math.radians(5)) @ _rot(X, math.radians(3))
-    tr = np.array([0.05, -0.03, 1.2])
+def gough_stewart(rot=None, tr=None):
+    """6-UPS at the reference pose, or with the platform at another pose (rot, tr): no expectation then."""
+    reference = rot is None and tr is None
+    rot = _rot(Z, math.radians(5)) @ _rot(X, math.radians(3)) if rot is None else np.asarray(rot, dtype=float)
+    tr = np.array([0.05, -0.03, 1.2]) if tr is None else np.asarray(tr, dtype=float)
     links, joints = ["ground", "platform"], []
     for i, (beta, pi_) in enumerate(zip((10, 110, 130, 230, 250, 350), (50, 70, 170, 190, 290, 310), strict=True)):
         b = np.array([math.cos(math.radians(beta)), math.sin(math.radians(beta)), 0])
@@ -219,7 +221,8 @@ def gough_stewart():
         joints += [JointSpec(f"U{i}", "universal", "ground", f"lower{i}", t(b), t(a1), t(a2)),
                    JointSpec(f"P{i}", "prismatic", f"lower{i}", f"upper{i}", t((b + p) / 2), t(d)),
                    JointSpec(f"S{i}", "spherical", f"upper{i}", "platform", t(p))]
-    return MechanismSpec("gough_stewart_6ups", tuple(links), tuple(joints), (expect(6, 5, 36, 6, 6, 0, 0),))
+    return MechanismSpec("gough_stewart_6ups", tuple(links), tuple(joints),
+                         (expect(6, 5, 36, 6, 6, 0, 0),) if reference else ())
 
 
 def tsai(singular: bool, centre=None, name=None):

@@ -47,21 +47,11 @@ def fichter_platform(path: Path) -> urdf_ext.ClosedLoopModel:
     slide ``lift`` and a vertical revolute ``turn``: Fichter's singular orientations are at
     ±90°, where the six legs cannot resist a screw about the vertical axis."""
     height = np.array([0.0, 0.0, 1.2])
-    links = ["ground", "carriage", "platform"]
-    joints = [JointSpec("lift", "prismatic", "ground", "carriage", _tuple(height), Z),
-              JointSpec("turn", "revolute", "carriage", "platform", _tuple(height), Z)]
-    for i, (beta, pi_) in enumerate(zip((10, 110, 130, 230, 250, 350), (50, 70, 170, 190, 290, 310), strict=True)):
-        b = np.array([math.cos(math.radians(beta)), math.sin(math.radians(beta)), 0.0])
-        p = height + 0.6 * np.array([math.cos(math.radians(pi_)), math.sin(math.radians(pi_)), 0.0])
-        d = (p - b) / np.linalg.norm(p - b)
-        a1 = np.cross(Z, d)
-        a1 /= np.linalg.norm(a1)
-        a2 = np.cross(d, a1)
-        links += [f"lower{i}", f"upper{i}"]
-        joints += [JointSpec(f"U{i}", "universal", "ground", f"lower{i}", _tuple(b), _tuple(a1), _tuple(a2)),
-                   JointSpec(f"P{i}", "prismatic", f"lower{i}", f"upper{i}", _tuple((b + p) / 2), _tuple(d)),
-                   JointSpec(f"S{i}", "spherical", f"upper{i}", "platform", _tuple(p))]
-    spec = MechanismSpec("fichter_6ups", tuple(links), tuple(joints))
+    legs = _generate.gough_stewart(np.eye(3), height)
+    links = ("ground", "carriage", *legs.links[1:])
+    joints = (JointSpec("lift", "prismatic", "ground", "carriage", _tuple(height), Z),
+              JointSpec("turn", "revolute", "carriage", "platform", _tuple(height), Z), *legs.joints)
+    spec = MechanismSpec("fichter_6ups", links, joints)
     path.write_text(to_urdfplus(spec, chords=tuple(f"S{i}" for i in range(6))))
     return urdf_ext.load(path)
 
