@@ -1,6 +1,11 @@
-"""mechscrew: overconstraint checker for robots and mechanisms (Davies method)."""
+"""mechscrew: overconstraint checker for robots and mechanisms (Davies method).
 
-from . import kinematics
+``analyse`` checks one configuration (and generic ones nearby), ``sample`` analyses
+independent configurations, ``sweep`` follows a path and locates its transitions,
+``suggest`` proposes self-aligning joint changes. All of them run the one
+:class:`Pipeline`; thresholds come in one :class:`Tolerances` value.
+"""
+
 from ._registry import ROBOTS, Robot, bundled_models, installed_robots, load, robots_dir
 from .actuation import Actuation, check_actuation
 from .analysis import Analysis, analyse
@@ -16,29 +21,47 @@ from .exceptions import (
 )
 from .export import LoopRows, minimal_constraints, pinocchio_constraints
 from .graph import CouplingGraph, coupling_graph
+from .kinematics import JointScrews, screws
+from .pipeline import Pipeline, StackResult
+from .rank import Rank
 from .reshetov import ReshetovResult, reshetov
+from .result import Counts, IdleFreedom, PoseResult, Redundancy
+from .sample import Samples, sample
+from .screws import ScrewAxis
 from .suggest import Change, Suggestion, Suggestions, suggest
 from .sweep import Sweep, Transition, read_trajectory, sweep
+from .utils import Tolerances
 
 __all__ = [
+    "ROBOTS",
     "Actuation",
     "Analysis",
     "Change",
     "Closure",
     "ClosureError",
     "ConfigurationError",
+    "Counts",
     "CouplingGraph",
     "IdentityError",
+    "IdleFreedom",
+    "JointScrews",
     "LoopRows",
     "MechscrewError",
     "ModelNotFoundError",
+    "Pipeline",
     "PlanarityError",
-    "ROBOTS",
+    "PoseResult",
+    "Rank",
+    "Redundancy",
     "ReshetovResult",
     "Robot",
+    "Samples",
+    "ScrewAxis",
+    "StackResult",
     "Suggestion",
     "Suggestions",
     "Sweep",
+    "Tolerances",
     "TrajectoryError",
     "Transition",
     "analyse",
@@ -47,13 +70,14 @@ __all__ = [
     "close",
     "coupling_graph",
     "installed_robots",
-    "kinematics",
     "load",
     "minimal_constraints",
     "pinocchio_constraints",
     "read_trajectory",
     "reshetov",
     "robots_dir",
+    "sample",
+    "screws",
     "suggest",
     "sweep",
 ]

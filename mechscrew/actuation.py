@@ -16,11 +16,11 @@ import numpy as np
 from urdf_ext import ClosedLoopModel
 
 from . import kinematics
-from ._pose import idle_motions, scaled_twists
 from .exceptions import ConfigurationError
-from .graph import CouplingGraph, coupling_graph
 from .network import motion
-from .rank import DEFAULT_GAP_TOL, DEFAULT_RANK_TOL, rank, rank_and_null_space
+from .pipeline import Pipeline
+from .rank import rank_and_null_space
+from .utils import DEFAULT, Tolerances
 
 __all__ = ["Actuation", "actuated_freedoms", "check_actuation", "declared_actuated"]
 
@@ -96,9 +96,7 @@ def check_actuation(
     q: np.ndarray,
     actuated: Sequence[str],
     order: int = 6,
-    graph: CouplingGraph | None = None,
-    rank_tol: float = DEFAULT_RANK_TOL,
-    gap_tol: float = DEFAULT_GAP_TOL,
+    tol: Tolerances = DEFAULT,
 ) -> Actuation:
     """Check an actuated set at a closed configuration.
 
@@ -107,36 +105,37 @@ def check_actuation(
         q: A closed configuration.
         actuated: Names of the actuated joints.
         order: λ, 6 or 3.
-        graph: The coupling graph, when already built.
-        rank_tol: Relative singular-value threshold.
-        gap_tol: Ambiguity threshold on the rank margin.
+        tol: Rank thresholds.
 
     Raises:
         ConfigurationError: An actuated name is not a joint of the model.
     """
-    graph = graph or coupling_graph(model)
-    js, twists, basis = scaled_twists(model, q, order)
-    freedoms = actuated_freedoms(model, actuated, js.freedom_names)
-    m_n = motion(graph, twists, js.freedom_edge, kinematics.coupling_matrix(model)).M_N
+    probe = Pipeline(model, order, tol)
+    freedoms = actuated_freedoms(model, actuated, probe.names)
+    pipeline = Pipeline(model, order, tol, freedoms)
+    js = kinematics.screws(model, q)
+    result = pipeline.evaluate(js)
+    n_remaining = int(result.locked_remaining[0])
+    twists = pipeline.scaled(js)[0]
+    m_n = motion(pipeline.graph, twists, pipeline.freedom_edge, pipeline.couplings).M_N
     locks = np.zeros((len(freedoms), twists.shape[1]))
     locks[np.arange(len(freedoms)), freedoms] = 1.0
     stacked = np.vstack([m_n, locks])
-    base = rank(m_n, rank_tol, gap_tol).rank
-    locked_rank, remaining = rank_and_null_space(stacked, rank_tol, gap_tol)
-    _, idle = idle_motions(graph, model, twists, js, remaining, order, basis, js.length, rank_tol)
-    n_remaining = remaining.shape[1] - idle
-    redundant = len(freedoms) - (locked_rank.rank - base)
+    base = int(result.motion.rank[0])
+    locked_rank = int(pipeline.evaluate_locked_rank(js)[0])
+    redundant = base - locked_rank
     fighting: tuple[tuple[str, ...], ...] = ()
     if redundant > 0:
         # Left null space of the stacked rows, read on the actuator rows.
-        _, left = rank_and_null_space(stacked.T, rank_tol, gap_tol)
+        _, left = rank_and_null_space(stacked.T, tol)
         on_actuators = left[m_n.shape[0]:]
         u, sigma, _ = np.linalg.svd(on_actuators, full_matrices=False)
         keep = u[:, : int(np.sum(sigma > 1e-9 * max(float(sigma.max(initial=0.0)), 1e-300)))]
-        fighting = _groups(keep, [js.freedom_names[f] for f in freedoms])
+        fighting = _groups(keep, [probe.names[f] for f in freedoms])
     motions: tuple[tuple[str, ...], ...] = ()
     if n_remaining > 0:
-        motions = _groups(remaining, js.freedom_names)[:n_remaining]
+        remaining = pipeline.null_space(q, locked=True)
+        motions = _groups(remaining, probe.names)[:n_remaining]
     parts = []
     if n_remaining > 0:
         parts.append("under-actuated")

@@ -11,12 +11,12 @@ import numpy as np
 from urdf_ext import ClosedLoopModel
 
 from . import kinematics
-from ._pose import PoseResult, analyse_pose
 from .actuation import Actuation, check_actuation, declared_actuated
 from .closure import CLOSURE_TOL, close, residual_norm
 from .exceptions import ClosureError, ConfigurationError
-from .graph import coupling_graph
-from .rank import DEFAULT_GAP_TOL, DEFAULT_RANK_TOL
+from .pipeline import Pipeline
+from .result import PoseResult
+from .utils import DEFAULT, Tolerances, one_thread
 
 __all__ = ["Analysis", "analyse"]
 
@@ -71,8 +71,7 @@ def analyse(
     samples: int = 3,
     seed: int = 0,
     close_reference: bool = False,
-    rank_tol: float = DEFAULT_RANK_TOL,
-    gap_tol: float = DEFAULT_GAP_TOL,
+    tol: Tolerances = DEFAULT,
     actuated: Sequence[str] | None = None,
 ) -> Analysis:
     """Analyse a mechanism at a configuration and at generic closed configurations nearby.
@@ -87,8 +86,7 @@ def analyse(
         seed: Random seed of those samples.
         close_reference: Close the loops when the reference pose does not close,
             instead of refusing it.
-        rank_tol: Relative singular-value threshold.
-        gap_tol: Ambiguity threshold on the rank margin.
+        tol: Rank thresholds.
         actuated: Actuated joints to check; ``None`` checks the ones the file
             declares (``independent``, ``<actuator>``, ``<transmission>``).
 
@@ -97,12 +95,26 @@ def analyse(
         ConfigurationError: ``q`` names an unknown joint.
         PlanarityError: ``order == 3`` for a non-planar mechanism.
     """
+    with one_thread():
+        return _analyse(model, q, order, samples, seed, close_reference, tol, actuated)
+
+
+def _analyse(
+    model: ClosedLoopModel,
+    q: Mapping[str, float] | np.ndarray | None,
+    order: int,
+    samples: int,
+    seed: int,
+    close_reference: bool,
+    tol: Tolerances,
+    actuated: Sequence[str] | None,
+) -> Analysis:
     if isinstance(q, np.ndarray):
         start, fixed = np.asarray(q, dtype=float), {}
     else:
         fixed = dict(q or {})
         for name in fixed:
-            if not model.tree.existJointName(name) or name == "universe":
+            if not kinematics.is_joint(model, name):
                 known = [lp.name for lp in model.loops]
                 hint = " (a loop joint has no coordinate)" if name in known else ""
                 raise ConfigurationError(
@@ -125,30 +137,32 @@ def analyse(
     residual, _ = residual_norm(model, q_closed)
     closure = kinematics.loop_residuals(model, q_closed).per_owner()
     reference = kinematics.loop_residuals(model, model.q_ref).per_owner()
-    graph = coupling_graph(model)
-    local = analyse_pose(model, q_closed, order, graph, rank_tol, gap_tol)
+    pipeline = Pipeline(model, order, tol)
+    local = pipeline.pose(q_closed)
     generic = local
     generic_q = q_closed
     rng = np.random.default_rng(seed)
     if model.loops or model.couplings:
+        nearby = []
         for _ in range(samples):
             trial = kinematics.perturb(model, q_closed, rng, 0.05)
             try:
-                nearby = close(model, trial).q
+                nearby.append(np.array(close(model, trial).q))
             except ClosureError:
                 continue
-            result = analyse_pose(model, nearby, order, graph, rank_tol, gap_tol)
-            if result.counts.motion_rank > generic.counts.motion_rank or (
-                result.counts.motion_rank == generic.counts.motion_rank
-                and result.counts.idle < generic.counts.idle
-            ):
-                generic = result
-                generic_q = np.array(nearby)
+        if nearby:
+            # Counts of every nearby pose in one stack; the named results only at the most generic.
+            stack = pipeline.evaluate(np.stack(nearby))
+            best = min(range(len(nearby)), key=lambda k: (-int(stack.motion.rank[k]), int(stack.idle[k])))
+            c = local.counts
+            if (int(stack.motion.rank[best]), -int(stack.idle[best])) > (c.motion_rank, -c.idle):
+                generic_q = nearby[best]
+                generic = pipeline.pose(generic_q)
     chosen = tuple(actuated) if actuated is not None else declared_actuated(model)
-    actuation = check_actuation(model, q_closed, chosen, order, graph, rank_tol, gap_tol) if chosen else None
+    actuation = check_actuation(model, q_closed, chosen, order, tol) if chosen else None
     generic_actuation = actuation
     if chosen and generic is not local:
-        generic_actuation = check_actuation(model, generic_q, chosen, order, graph, rank_tol, gap_tol)
+        generic_actuation = check_actuation(model, generic_q, chosen, order, tol)
     return Analysis(
         model=model.name,
         source=model.source,

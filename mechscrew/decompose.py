@@ -18,16 +18,9 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from .graph import CouplingGraph
-from .rank import Rank
+from .utils import readonly
 
-__all__ = ["BatchedRanks", "Block", "Decomposition", "decompose", "rank_blocks", "rank_blocks_batched",
-           "rank_matrices"]
-
-
-def _readonly(array: np.ndarray) -> np.ndarray:
-    array = np.ascontiguousarray(array)
-    array.setflags(write=False)
-    return array
+__all__ = ["Block", "Decomposition", "decompose"]
 
 
 @dataclass(frozen=True)
@@ -104,92 +97,7 @@ def decompose(
             if block_loops else set()
         edges |= set(freedom_edge[freedoms].tolist())
         blocks.append(Block(
-            block_loops, block_couplings, _readonly(np.concatenate(rows) if rows else np.zeros(0, dtype=int)),
-            _readonly(freedoms), _readonly(np.array(sorted(edges), dtype=int)),
+            block_loops, block_couplings, readonly(np.concatenate(rows) if rows else np.zeros(0, dtype=int), int),
+            readonly(freedoms, int), readonly(np.array(sorted(edges), dtype=int), int),
         ))
-    return Decomposition(tuple(blocks), _readonly(np.flatnonzero(~used)), n_free)
-
-
-def _decide(sigmas: list[np.ndarray], rank_tol: float, gap_tol: float) -> tuple[Rank, list[int]]:
-    peak = max((float(s[0]) for s in sigmas if s.size), default=0.0)
-    if peak <= 0.0:
-        return Rank(0, 1.0, 0.0, False), [0] * len(sigmas)
-    ranks = [int(np.sum(s / peak > rank_tol)) for s in sigmas]
-    kept = [float(s[r - 1]) / peak for s, r in zip(sigmas, ranks, strict=True) if r > 0]
-    dropped = [float(s[r]) / peak for s, r in zip(sigmas, ranks, strict=True) if r < s.size]
-    smallest = min(kept, default=1.0)
-    largest = max(dropped, default=0.0)
-    return Rank(sum(ranks), smallest, largest, largest > gap_tol * smallest), ranks
-
-
-def rank_blocks(
-    m_n: np.ndarray, decomposition: Decomposition, rank_tol: float, gap_tol: float
-) -> tuple[Rank, np.ndarray, list[int]]:
-    """Rank of ``M_N``, an orthonormal basis (F, F − m) of its null space, and each block's rank."""
-    sigmas, bases = [], []
-    for block in decomposition.blocks:
-        sub = m_n[np.ix_(block.rows, block.freedoms)]
-        if sub.size:
-            _, sigma, vt = np.linalg.svd(sub)
-        else:
-            sigma, vt = np.zeros(0), np.eye(block.freedoms.size)
-        sigmas.append(sigma)
-        bases.append(vt)
-    result, ranks = _decide(sigmas, rank_tol, gap_tol)
-    null = np.zeros((decomposition.n_freedoms, decomposition.n_freedoms - result.rank))
-    column = 0
-    for block, vt, r in zip(decomposition.blocks, bases, ranks, strict=True):
-        part = vt[r:].T
-        null[block.freedoms, column:column + part.shape[1]] = part
-        column += part.shape[1]
-    null[decomposition.free, column:column + decomposition.free.size] = np.eye(decomposition.free.size)
-    return result, null, ranks
-
-
-@dataclass(frozen=True)
-class BatchedRanks:
-    """Ranks of stacked matrices with their margins, as arrays (one entry per matrix).
-
-    Attributes:
-        rank: Number of singular values kept.
-        smallest_kept: Smallest kept singular value relative to the largest (1 when none).
-        largest_dropped: Largest dropped one relative to the largest (0 when none).
-        ambiguous: The gap between kept and dropped values is too small to trust.
-    """
-
-    rank: np.ndarray
-    smallest_kept: np.ndarray
-    largest_dropped: np.ndarray
-    ambiguous: np.ndarray
-
-
-def rank_matrices(matrices: list[np.ndarray], n: int, rank_tol: float, gap_tol: float) -> BatchedRanks:
-    """Rank of block-diagonal matrices given by their stacked blocks (N, r_b, c_b), per matrix.
-
-    Blocks of the same shape go through one SVD call; the rank is decided against the
-    largest singular value of the whole matrix, as for the undecomposed matrix.
-    """
-    groups: dict[tuple[int, int], list[np.ndarray]] = {}
-    for m in matrices:
-        if m.shape[1] and m.shape[2]:
-            groups.setdefault(m.shape[1:], []).append(m)
-    sigmas = [np.linalg.svd(np.stack(ms, axis=1), compute_uv=False).reshape(n, -1) for ms in groups.values()]
-    if not sigmas:
-        return BatchedRanks(np.zeros(n, dtype=int), np.ones(n), np.zeros(n), np.zeros(n, dtype=bool))
-    sigma = np.concatenate(sigmas, axis=1)  # (N, all singular values)
-    peak = sigma.max(axis=1, keepdims=True)
-    relative = np.where(peak > 0, sigma / np.where(peak > 0, peak, 1.0), 0.0)
-    kept = relative > rank_tol
-    rank_ = kept.sum(axis=1)
-    smallest = np.where(kept, relative, np.inf).min(axis=1)
-    smallest = np.where(np.isfinite(smallest), smallest, 1.0)
-    largest = np.where(kept, 0.0, relative).max(axis=1)
-    return BatchedRanks(rank_, smallest, largest, largest > gap_tol * smallest)
-
-
-def rank_blocks_batched(
-    stack: np.ndarray, decomposition: Decomposition, rank_tol: float, gap_tol: float
-) -> BatchedRanks:
-    """Ranks of stacked ``M_N`` matrices (N, rows, F): one batched SVD per block shape."""
-    blocks = [stack[:, b.rows][:, :, b.freedoms] for b in decomposition.blocks if b.rows.size and b.freedoms.size]
-    return rank_matrices(blocks, stack.shape[0], rank_tol, gap_tol)
+    return Decomposition(tuple(blocks), readonly(np.flatnonzero(~used), int), n_free)

@@ -240,7 +240,7 @@ def to_urdfplus_text(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None =
     """
     rows = rows if rows is not None else minimal_constraints(model)
     pose = np.array(model.q_ref)
-    js = kinematics.screws(model, pose)
+    js = kinematics.screws(model, pose, centres=True)
     edges = _edges(model, pose, js)
     changes = []
     for k, (loop, entry) in enumerate(zip(model.loops, rows, strict=True)):
@@ -250,7 +250,7 @@ def to_urdfplus_text(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None =
         if found is None:
             continue
         kind, axis_index = found
-        frame = js.frames[k]
+        frame = js.predecessor_frames[0][k]
         axis = frame[:3, :3][:, axis_index] if axis_index is not None else frame[:3, 0]
         point = frame[:3, 3]
         changes.append(Change(loop.name, loop.kind, kind, (float(axis[0]), float(axis[1]), float(axis[2])), None,

@@ -12,8 +12,9 @@ from functools import lru_cache
 import numpy as np
 import pinocchio as pin
 
-from urdf_ext import ClosedLoopModel, LoopJoint
-from urdf_ext._joint_types import orthonormal_pair
+from urdf_ext import ClosedLoopModel, LoopJoint, orthonormal_pair
+
+from .utils import readonly
 
 __all__ = [
     "JointScrews",
@@ -23,11 +24,19 @@ __all__ = [
     "difference",
     "integrate",
     "interpolate",
+    "is_joint",
+    "is_revolute",
+    "joint_freedoms",
+    "joint_name",
     "joint_values",
+    "loop_errors",
     "loop_residuals",
     "perturb",
+    "scaled_step",
     "screws",
     "set_joint_values",
+    "sizes",
+    "tree_columns",
     "velocity_indices",
     "workspace",
 ]
@@ -35,43 +44,108 @@ __all__ = [
 _SUBGROUP = {"fixed", "revolute", "continuous", "prismatic", "helical", "cylindrical", "spherical", "planar"}
 
 
-def _readonly(array: np.ndarray) -> np.ndarray:
-    array = np.ascontiguousarray(array, dtype=float)
-    array.setflags(write=False)
-    return array
-
-
 @dataclass(frozen=True)
 class JointScrews:
-    """Unit twists of every freedom at one configuration, world frame, ``[ω; v]``.
+    """Unit twists of every freedom at N configurations, world frame, ``[ω; v]``.
+
+    A single configuration is N = 1; :meth:`at` takes one pose out of a stack.
 
     Attributes:
-        twists: (6, F) twists in physical units (v in [m/s] per unit rate).
+        twists: (N, 6, F) twists in physical units (v in [m/s] per unit rate, at the world origin).
         freedom_edge: (F,) edge position (tree joints then loops) of each freedom.
         freedom_names: Name of each freedom.
-        centres: (E, 3) a point of each joint [m].
         length: Characteristic length of the model [m].
-        frames: World placement (4×4) of each loop's frame on its predecessor side [m].
+        predecessor_frames: (N, L, 4, 4) world placement of each loop's frame on its predecessor side [m].
+        successor_frames: (N, L, 4, 4) the same on the successor side [m].
+        centres: (N, E, 3) a point of each joint [m], when asked for (else (N, 0, 3)).
     """
 
     twists: np.ndarray
     freedom_edge: np.ndarray
     freedom_names: tuple[str, ...]
-    centres: np.ndarray
     length: float
-    frames: tuple[np.ndarray, ...] = ()
+    predecessor_frames: np.ndarray
+    successor_frames: np.ndarray
+    centres: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.twists.shape[0])
+
+    def at(self, k: int) -> JointScrews:
+        """The screws of pose ``k`` alone, as a stack of one."""
+        pick = slice(k, k + 1)
+        return JointScrews(
+            self.twists[pick], self.freedom_edge, self.freedom_names, self.length,
+            self.predecessor_frames[pick], self.successor_frames[pick], self.centres[pick],
+        )
 
 
-def _swap(motion_vw: np.ndarray) -> np.ndarray:
-    return np.concatenate([motion_vw[3:], motion_vw[:3]], axis=0)
+@dataclass(frozen=True, eq=False)
+class _Layout:
+    """Index maps of one model, computed once: where each freedom's column and each loop frame come from."""
+
+    tree_columns: np.ndarray  # (F_tree,) velocity index of each tree freedom
+    loop_joints: tuple[tuple[int, int], ...]  # (predecessor joint, successor joint) per loop, 0 = universe
+    loop_offsets: tuple[tuple[np.ndarray, np.ndarray], ...]  # constant placement of each side in its joint
+    placement_joints: np.ndarray  # joints whose world placement is read per pose
+    centre_joints: np.ndarray  # joint whose origin is each tree edge's centre
+    freedom_edge: np.ndarray
+    freedom_names: tuple[str, ...]
+    loop_local: tuple[np.ndarray, ...]
+    universal: tuple[bool, ...]
 
 
-def _world_twists(placement: np.ndarray, local_wv: np.ndarray) -> np.ndarray:
-    """Transform local ``[ω; v]`` twists at a frame to the world origin."""
-    rotation, position = placement[:3, :3], placement[:3, 3]
-    omega = rotation @ local_wv[:3]
-    v = rotation @ local_wv[3:] + np.cross(position, omega, axis=0)
-    return np.vstack([omega, v])
+def _layout_of(model: ClosedLoopModel) -> _Layout:
+    tree = model.tree
+    columns: list[int] = []
+    edges: list[int] = []
+    names: list[str] = []
+    for e, tj in enumerate(model.tree_joints):
+        for j in tj.joints:
+            joint = tree.joints[j]
+            columns.extend(range(joint.idx_v, joint.idx_v + joint.nv))
+            edges.extend([e] * joint.nv)
+        names.extend(tj.freedom_names)
+    loop_joints, offsets = [], []
+    for i, loop in enumerate(model.loops):
+        sides = []
+        for link, offset in ((loop.predecessor, loop.predecessor_frame), (loop.successor, loop.successor_frame)):
+            if link == "universe":
+                sides.append((0, np.asarray(offset, dtype=float)))
+            else:
+                frame = tree.frames[tree.getFrameId(link, pin.FrameType.BODY)]
+                sides.append((int(frame.parentJoint), np.asarray(frame.placement.homogeneous) @ offset))
+        loop_joints.append((sides[0][0], sides[1][0]))
+        offsets.append((readonly(sides[0][1]), readonly(sides[1][1])))
+        edges.extend([len(model.tree_joints) + i] * loop.local_freedoms.shape[1])
+        names.extend(loop.freedom_names)
+    centre = np.array([tj.joints[-1] for tj in model.tree_joints], dtype=int)
+    placed = sorted({j for pair in loop_joints for j in pair if j > 0})
+    return _Layout(
+        readonly(np.array(columns, dtype=int), int), tuple(loop_joints), tuple(offsets),
+        readonly(np.array(placed, dtype=int), int), readonly(centre, int), readonly(np.array(edges, dtype=int), int),
+        tuple(names), tuple(readonly(lp.local_freedoms) for lp in model.loops),
+        tuple(lp.kind == "universal" for lp in model.loops),
+    )
+
+
+@lru_cache(maxsize=64)
+def _layout(model: ClosedLoopModel) -> _Layout:
+    return _layout_of(model)
+
+
+@lru_cache(maxsize=64)
+def workspace(model: ClosedLoopModel) -> pin.Data:
+    """A Pinocchio ``Data`` of the model's tree, made once: ``createData`` costs O(n²) (0.2 s
+    for 200 joints), far more than the kinematics themselves. Not for concurrent use."""
+    return model.tree.createData()
+
+
+def _kinematics(model: ClosedLoopModel, q: np.ndarray) -> tuple[pin.Data, np.ndarray]:
+    data = workspace(model)
+    jacobian = pin.computeJointJacobians(model.tree, data, np.asarray(q, dtype=float))
+    pin.updateFramePlacements(model.tree, data)
+    return data, np.array(jacobian).reshape(6, -1)
 
 
 def _link_pose(tree: pin.Model, data: pin.Data, link: str) -> np.ndarray:
@@ -90,72 +164,108 @@ def _loop_frames(model: ClosedLoopModel, data: pin.Data) -> list[tuple[np.ndarra
     return out
 
 
-@lru_cache(maxsize=64)
-def workspace(model: ClosedLoopModel) -> pin.Data:
-    """A Pinocchio ``Data`` of the model's tree, made once: ``createData`` costs O(n²) (0.2 s
-    for 200 joints), far more than the kinematics themselves. Not for concurrent use."""
-    return model.tree.createData()
-
-
-def _kinematics(model: ClosedLoopModel, q: np.ndarray) -> tuple[pin.Data, np.ndarray]:
-    data = workspace(model)
-    jacobian = pin.computeJointJacobians(model.tree, data, np.asarray(q, dtype=float))
-    pin.updateFramePlacements(model.tree, data)
-    return data, np.array(jacobian).reshape(6, -1)
-
-
 @lru_cache(maxsize=256)
 def characteristic_length(model: ClosedLoopModel) -> float:
     """RMS distance of the joint centres from their centroid at the reference pose [m]."""
-    data = model.tree.createData()  # its own: callers hold the shared workspace mid-computation
-    pin.forwardKinematics(model.tree, data, np.asarray(model.q_ref, dtype=float))
-    pin.updateFramePlacements(model.tree, data)
-    centres = _centres(model, data)
+    centres = _stack(model, np.asarray(model.q_ref, dtype=float)[None, :], True, 1.0).centres[0]
     if centres.shape[0] < 2:
         return 1.0
     rms = float(np.sqrt(np.mean(np.sum((centres - centres.mean(axis=0)) ** 2, axis=1))))
     return rms if rms > 1e-12 else 1.0
 
 
-def _centres(model: ClosedLoopModel, data: pin.Data) -> np.ndarray:
-    points = [np.asarray(data.oMi[tj.joints[-1]].translation) for tj in model.tree_joints]
-    points += [frames[0][:3, 3] for frames in _loop_frames(model, data)]
-    return np.array(points).reshape(-1, 3)
+def _stack(model: ClosedLoopModel, qs: np.ndarray, with_centres: bool, length: float) -> JointScrews:
+    """Twists, loop frames and (optionally) joint centres at each configuration: one Pinocchio call per pose."""
+    tree, layout = model.tree, _layout(model)
+    data = workspace(model)
+    n, n_loops = qs.shape[0], len(layout.loop_joints)
+    jac = np.empty((n, 6, tree.nv))
+    placed = layout.placement_joints
+    centre_joints = layout.centre_joints if with_centres else np.zeros(0, dtype=int)
+    placements = np.empty((n, placed.size, 4, 4))
+    centres = np.empty((n, centre_joints.size, 3))
+    flat = tree.nv == 1
+    for k in range(n):
+        j = pin.computeJointJacobians(tree, data, qs[k])
+        jac[k] = j.reshape(6, 1) if flat else j
+        o_mi = data.oMi
+        for i, joint in enumerate(placed):
+            placements[k, i] = o_mi[int(joint)].homogeneous
+        for i, joint in enumerate(centre_joints):
+            centres[k, i] = o_mi[int(joint)].translation
+    where = {int(j): i for i, j in enumerate(placed)}
+    eye = np.broadcast_to(np.eye(4), (n, 4, 4))
+    pred = np.empty((n, n_loops, 4, 4))
+    succ = np.empty((n, n_loops, 4, 4))
+    for i, ((jp, js), (cp, cs)) in enumerate(zip(layout.loop_joints, layout.loop_offsets, strict=True)):
+        pred[:, i] = (placements[:, where[jp]] if jp > 0 else eye) @ cp
+        succ[:, i] = (placements[:, where[js]] if js > 0 else eye) @ cs
+    tree_tw = jac[:, :, layout.tree_columns]
+    parts = [np.concatenate([tree_tw[:, 3:], tree_tw[:, :3]], axis=1)]
+    for i, local in enumerate(layout.loop_local):
+        if local.shape[1] == 0:
+            continue
+        rotation, position = pred[:, i, :3, :3], pred[:, i, :3, 3]
+        omega = rotation @ local[:3]
+        v = rotation @ local[3:] + np.cross(position[:, :, None], omega, axis=1)
+        if layout.universal[i]:  # the cross's second axis is fixed in the successor, not in the loop frame
+            omega[:, :, 1] = succ[:, i, :3, :3] @ local[:3, 1]
+            v[:, :, 1] = np.cross(succ[:, i, :3, 3], omega[:, :, 1])
+        parts.append(np.concatenate([omega, v], axis=1))
+    twists = np.concatenate(parts, axis=2)
+    centres = np.concatenate([centres, pred[:, :, :3, 3]], axis=1) if with_centres else np.zeros((n, 0, 3))
+    return JointScrews(readonly(twists), layout.freedom_edge, layout.freedom_names, length, readonly(pred),
+                       readonly(succ), readonly(centres))
 
 
-def screws(model: ClosedLoopModel, q: np.ndarray) -> JointScrews:
-    """Unit twists of all freedoms (tree joints from Pinocchio's Jacobian, loops from their frames).
+def screws(model: ClosedLoopModel, qs: np.ndarray, *, centres: bool = False) -> JointScrews:
+    """Unit twists of all freedoms at N configurations (tree joints from Pinocchio's Jacobian,
+    loop joints from their frames), one Pinocchio call per configuration.
 
     Args:
         model: The mechanism.
-        q: Configuration (Pinocchio ``nq`` vector).
+        qs: (N, nq) configurations, or one (nq,) configuration (then N = 1).
+        centres: Also return a point of every joint (for reports).
     """
-    data, jacobian = _kinematics(model, q)
-    tree = model.tree
-    columns: list[np.ndarray] = []
-    edges: list[int] = []
-    names: list[str] = []
-    for e, tj in enumerate(model.tree_joints):
-        for j in tj.joints:
-            joint = tree.joints[j]
-            columns.append(_swap(jacobian[:, joint.idx_v : joint.idx_v + joint.nv]))
-            edges.extend([e] * joint.nv)
-        names.extend(tj.freedom_names)
-    loop_frames = _loop_frames(model, data)
-    for i, (loop, (frame, successor)) in enumerate(zip(model.loops, loop_frames, strict=False)):
-        local = loop.local_freedoms
-        world = _world_twists(frame, local)
-        if loop.kind == "universal":
-            # The cross's second axis is fixed in the successor, not in the loop frame.
-            world[:, 1:] = _world_twists(successor, local[:, 1:])
-        columns.append(world)
-        edges.extend([len(model.tree_joints) + i] * local.shape[1])
-        names.extend(loop.freedom_names)
-    twists = np.hstack(columns) if columns else np.zeros((6, 0))
-    return JointScrews(
-        _readonly(twists), np.array(edges, dtype=int), tuple(names), _readonly(_centres(model, data)),
-        characteristic_length(model), tuple(_readonly(f) for f, _ in loop_frames),
-    )
+    stack = np.atleast_2d(np.asarray(qs, dtype=float))
+    if stack.shape[1] != model.tree.nq:
+        raise ValueError(f"configurations have {stack.shape[1]} coordinates, the model {model.tree.nq}")
+    return _stack(model, stack, centres, characteristic_length(model))
+
+
+def loop_errors(model: ClosedLoopModel, js: JointScrews) -> np.ndarray:
+    """(N, L) first-order closure error of each loop: the constrained part of its frames'
+    relative placement (position / L and rotation vector) [-]."""
+    pred, succ = js.predecessor_frames, js.successor_frames
+    if pred.shape[1] == 0:
+        return np.zeros((pred.shape[0], 0))
+    rotation_t = np.swapaxes(pred[..., :3, :3], -1, -2)  # rigid inverse of the predecessor side
+    rel_rotation = rotation_t @ succ[..., :3, :3]
+    rel_position = np.einsum("nlij,nlj->nli", rotation_t, succ[..., :3, 3] - pred[..., :3, 3])
+    error = np.concatenate([rel_position / js.length, _rotation_vector(rel_rotation)], axis=-1)
+    rows = _unit_projectors(model)
+    return np.stack([np.linalg.norm(error[:, i] @ rows[i].T, axis=-1) for i in range(len(rows))], axis=1)
+
+
+def _rotation_vector(rotations: np.ndarray) -> np.ndarray:
+    """Rotation vectors (…, 3) of rotation matrices (…, 3, 3) [rad]."""
+    cos = np.clip((np.trace(rotations, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
+    angle = np.arccos(cos)
+    axis = np.stack([rotations[..., 2, 1] - rotations[..., 1, 2], rotations[..., 0, 2] - rotations[..., 2, 0],
+                     rotations[..., 1, 0] - rotations[..., 0, 1]], axis=-1)
+    sin = np.sin(angle)
+    factor = np.where(sin > 1e-9, angle / np.maximum(2.0 * sin, 1e-300), 0.5)
+    return axis * factor[..., None]
+
+
+@lru_cache(maxsize=64)
+def _unit_projectors(model: ClosedLoopModel) -> tuple[np.ndarray, ...]:
+    """Each loop's constrained rows in ``[p; θ]`` order, made once per model."""
+    out = []
+    for loop in model.loops:
+        rows = _constrained_rows(loop, 1.0)  # [v; ω] order, matching [p; θ]
+        out.append(rows)
+    return tuple(out)
 
 
 def coupling_matrix(model: ClosedLoopModel) -> np.ndarray:
@@ -241,7 +351,7 @@ def loop_residuals(model: ClosedLoopModel, q: np.ndarray) -> LoopResiduals:
             if loop.kind == "universal":
                 assert loop.axis2 is not None
                 a1, a2 = loop.axis, loop.axis2
-                rows.append(np.concatenate([position / length, [a1 @ rotation @ a2]]))
+                rows.append(np.concatenate([position / length, [a1 @ rotation @ a2 - a1 @ a2]]))
                 d_ang = np.cross(a2, rotation.T @ a1) @ delta[3:]
                 jac_rows.append(np.vstack([d_pos, d_ang[None, :]]))
             elif loop.kind == "sphere_cylinder":
@@ -342,3 +452,60 @@ def velocity_indices(model: ClosedLoopModel, names: list[str]) -> list[int]:
         nv = model.tree.joints[model.tree.getJointId(name)].nv
         out.extend(range(idx_v, idx_v + nv))
     return out
+
+
+def sizes(model: ClosedLoopModel) -> tuple[int, int]:
+    """(nq, nv): configuration and velocity sizes of the model's tree."""
+    return int(model.tree.nq), int(model.tree.nv)
+
+
+def is_joint(model: ClosedLoopModel, name: str) -> bool:
+    """Whether ``name`` is a joint of the tree (the universe is not)."""
+    return name != "universe" and bool(model.tree.existJointName(name))
+
+
+def joint_freedoms(model: ClosedLoopModel, name: str) -> int:
+    """Number of freedoms (nv) of the named tree joint.
+
+    Raises:
+        KeyError: Unknown joint name.
+    """
+    if not is_joint(model, name):
+        raise KeyError(name)
+    return int(model.tree.joints[model.tree.getJointId(name)].nv)
+
+
+def joint_name(model: ClosedLoopModel, index: int) -> str:
+    """Name of the tree's Pinocchio joint ``index`` (as couplings refer to joints)."""
+    return str(model.tree.names[index])
+
+
+def tree_columns(model: ClosedLoopModel) -> np.ndarray:
+    """(F_tree,) velocity index of each tree freedom, in freedom order."""
+    return _layout(model).tree_columns
+
+
+def scaled_step(model: ClosedLoopModel, q0: np.ndarray, q1: np.ndarray, length: float) -> float:
+    """Size of the step from ``q0`` to ``q1``: the largest joint motion [rad], translations
+    divided by ``length`` [m]."""
+    dv = difference(model, q0, q1)
+    scale = _translational(model) / length + ~_translational(model)
+    return float(np.max(np.abs(dv) * scale)) if dv.size else 0.0
+
+
+@lru_cache(maxsize=64)
+def _translational_cached(model: ClosedLoopModel) -> np.ndarray:
+    jacobian = _kinematics(model, model.q_ref)[1]
+    return readonly(np.linalg.norm(jacobian[3:], axis=0) < 1e-12, bool)
+
+
+def _translational(model: ClosedLoopModel) -> np.ndarray:
+    """(nv,) whether each velocity coordinate is a translation (no rotation at the reference pose)."""
+    return _translational_cached(model)
+
+
+def is_revolute(model: ClosedLoopModel, name: str) -> bool:
+    """Whether the named one-freedom tree joint turns (its coordinate is an angle [rad])."""
+    index = model.tree.getJointId(name)
+    joint = model.tree.joints[index]
+    return not bool(_translational(model)[joint.idx_v])

@@ -13,10 +13,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .decompose import Decomposition, decompose
 from .graph import CouplingGraph
 from .screws import reciprocal_basis, reciprocity
+from .utils import readonly
 
-__all__ = ["ActionNetwork", "MotionNetwork", "action", "constraint_wrenches", "motion"]
+__all__ = ["ActionNetwork", "MotionNetwork", "ReducedNetwork", "action", "constraint_wrenches", "motion",
+           "motion_stack"]
 
 
 @dataclass(frozen=True)
@@ -49,11 +52,6 @@ class ActionNetwork:
     constraint_edge: np.ndarray
 
 
-def _readonly(array: np.ndarray) -> np.ndarray:
-    array.setflags(write=False)
-    return array
-
-
 def motion(
     graph: CouplingGraph, twists: np.ndarray, freedom_edge: np.ndarray, couplings: np.ndarray
 ) -> MotionNetwork:
@@ -70,7 +68,7 @@ def motion(
     order, n_free = twists.shape
     m_n = np.vstack([blocks.reshape(weights.shape[0] * order, n_free), couplings.reshape(couplings.shape[0], n_free)])
     return MotionNetwork(
-        _readonly(np.array(twists)), _readonly(m_n), _readonly(np.array(freedom_edge))
+        readonly(twists), readonly(m_n), readonly(freedom_edge, int)
     )
 
 
@@ -122,4 +120,94 @@ def action(
         columns = np.einsum("kf,lf,cf->klc", per_cut, forces, couplings).reshape(-1, couplings.shape[0])
         a_n = np.hstack([a_n, columns])
         owners = np.concatenate([owners, -np.ones(couplings.shape[0], dtype=int)])
-    return ActionNetwork(_readonly(wrenches), _readonly(a_n), _readonly(owners))
+    return ActionNetwork(readonly(wrenches), readonly(a_n), readonly(owners, int))
+
+
+def motion_stack(graph: CouplingGraph, twists: np.ndarray, freedom_edge: np.ndarray, couplings: np.ndarray
+                 ) -> np.ndarray:
+    """(N, λl + c, F) stacked ``M_N`` of stacked twists (N, λ, F)."""
+    n, order, n_free = twists.shape
+    weights = graph.circuit[:, freedom_edge]
+    m_n = (weights[None, :, None, :] * twists[:, None, :, :]).reshape(n, graph.n_loops * order, n_free)
+    if couplings.shape[0]:
+        m_n = np.concatenate([m_n, np.broadcast_to(couplings, (n, *couplings.shape))], axis=1)
+    return m_n
+
+
+class ReducedNetwork:
+    """``M_N`` with each loop's rows projected off its own loop joint's freedoms.
+
+    ``M_N`` = [tree columns | one diagonal block of loop-joint columns per loop], so its
+    rank is Σ f_loop plus the rank of the tree columns expressed in each loop's frame and
+    projected onto the complement of that loop joint's freedoms: the loop-closure
+    constraint Jacobian, (Σ (λ − f_loop) + couplings) × F_tree, much smaller than ``M_N``
+    and assembled block by block (never as a whole), so its cost is linear in the loops.
+
+    Args:
+        graph: Coupling graph.
+        freedom_edge: (F,) edge of each freedom (tree freedoms first).
+        couplings: (c, F) coupling equations (they touch tree freedoms only).
+        loop_local: Each loop joint's local unit twists (6, f) in its own frame, lengths scaled.
+        n_tree: Number of tree freedoms.
+        removed: Tree freedoms taken out (locked), if any.
+    """
+
+    def __init__(self, graph: CouplingGraph, freedom_edge: np.ndarray, couplings: np.ndarray,
+                 loop_local: list[np.ndarray], n_tree: int, removed: np.ndarray | None = None) -> None:
+        complements, ranks = [], []
+        peak = 0.0
+        for local in loop_local:
+            if local.shape[1]:
+                u, sigma, _ = np.linalg.svd(local, full_matrices=True)
+                r = int(np.sum(sigma > 1e-9 * sigma.max()))
+                peak = max(peak, float(sigma.max()))
+            else:
+                u, r = np.eye(6), 0
+            complements.append(np.ascontiguousarray(u[:, r:].T))
+            ranks.append(r)
+        self.complements = tuple(complements)
+        #: Rank of each loop joint's own freedoms (their columns are independent of the rest), and their sum.
+        self.loop_ranks = tuple(ranks)
+        self.loop_rank = int(sum(ranks))
+        #: Largest singular value of the eliminated loop-joint columns: ranks are decided against it too.
+        self.scale = peak
+        self.columns = np.setdiff1d(np.arange(n_tree), removed if removed is not None else [])
+        self.weights = graph.circuit[:, freedom_edge[self.columns]]
+        self.couplings = couplings[:, self.columns]
+        #: Blocks of loops that share no tree freedom, by position in ``columns``.
+        self.decomposition: Decomposition = decompose(
+            graph, freedom_edge[self.columns], self.couplings, 6, [c.shape[0] for c in complements])
+
+    def blocks(self, twists: np.ndarray, predecessor: np.ndarray, length: float) -> list[np.ndarray]:
+        """The reduced network block by block, (N, rows, freedoms) each, one per block of
+        :attr:`decomposition` (empty where a block has no rows or no freedoms).
+
+        Args:
+            twists: (N, 6, F) scaled twists (tree freedoms first).
+            predecessor: (N, L, 4, 4) world placement of each loop frame [m].
+            length: Characteristic length the twists are scaled by [m].
+        """
+        n = twists.shape[0]
+        out = []
+        for block in self.decomposition.blocks:
+            cols = self.columns[block.freedoms]
+            if cols.size == 0:
+                out.append(np.zeros((n, 0, 0)))
+                continue
+            tree = twists[:, :, cols]
+            parts = []
+            for i in block.loops:
+                complement = self.complements[i]
+                if complement.shape[0] == 0:
+                    continue
+                rows = tree * self.weights[i][block.freedoms][None, None, :]
+                rotation, position = predecessor[:, i, :3, :3], predecessor[:, i, :3, 3] / length
+                rt = np.swapaxes(rotation, 1, 2)
+                omega = rt @ rows[:, :3]
+                v = rt @ (rows[:, 3:] - np.cross(position[:, :, None], rows[:, :3], axis=1))
+                parts.append(complement @ np.concatenate([omega, v], axis=1))
+            if block.couplings:
+                chosen = self.couplings[list(block.couplings)][:, block.freedoms]
+                parts.append(np.broadcast_to(chosen, (n, *chosen.shape)))
+            out.append(np.concatenate(parts, axis=1) if parts else np.zeros((n, 0, cols.size)))
+        return out

@@ -3,23 +3,25 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .utils import DEFAULT, Tolerances
+
+if TYPE_CHECKING:
+    from .decompose import Decomposition
+
 __all__ = [
-    "DEFAULT_GAP_TOL",
-    "DEFAULT_RANK_TOL",
+    "BatchedRanks",
     "Rank",
     "null_space",
     "rank",
     "rank_and_null_space",
-    "ranks",
+    "rank_blocks",
+    "rank_blocks_batched",
+    "rank_matrices",
 ]
-
-#: Singular values below this fraction of the largest are zero.
-DEFAULT_RANK_TOL = 1e-8
-#: A result is ambiguous when largest dropped / smallest kept exceeds this ratio.
-DEFAULT_GAP_TOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -49,25 +51,11 @@ def _from_sigma(sigma: np.ndarray, rank_tol: float, gap_tol: float) -> Rank:
     return Rank(r, kept, dropped, dropped > gap_tol * kept)
 
 
-def rank(
-    matrix: np.ndarray, rank_tol: float = DEFAULT_RANK_TOL, gap_tol: float = DEFAULT_GAP_TOL
-) -> Rank:
+def rank(matrix: np.ndarray, tol: Tolerances = DEFAULT) -> Rank:
     """Rank of one matrix, decided on its singular values."""
     if matrix.size == 0:
         return Rank(0, 1.0, 0.0, False)
-    return _from_sigma(np.linalg.svd(matrix, compute_uv=False), rank_tol, gap_tol)
-
-
-def ranks(
-    stack: np.ndarray, rank_tol: float = DEFAULT_RANK_TOL, gap_tol: float = DEFAULT_GAP_TOL
-) -> list[Rank]:
-    """Ranks of stacked matrices (N, rows, cols) in one batched SVD."""
-    if stack.shape[0] == 0:
-        return []
-    if stack.shape[1] == 0 or stack.shape[2] == 0:
-        return [Rank(0, 1.0, 0.0, False) for _ in range(stack.shape[0])]
-    sigma = np.linalg.svd(stack, compute_uv=False)
-    return [_from_sigma(s, rank_tol, gap_tol) for s in sigma]
+    return _from_sigma(np.linalg.svd(matrix, compute_uv=False), tol.rank, tol.gap)
 
 
 def null_space(matrix: np.ndarray, rank_value: int) -> np.ndarray:
@@ -79,14 +67,108 @@ def null_space(matrix: np.ndarray, rank_value: int) -> np.ndarray:
     return np.ascontiguousarray(vt[rank_value:].T)
 
 
-def rank_and_null_space(
-    matrix: np.ndarray, rank_tol: float = DEFAULT_RANK_TOL, gap_tol: float = DEFAULT_GAP_TOL
-) -> tuple[Rank, np.ndarray]:
+def rank_and_null_space(matrix: np.ndarray, tol: Tolerances = DEFAULT) -> tuple[Rank, np.ndarray]:
     """Rank of a matrix and an orthonormal basis of its right null space, from one SVD."""
     cols = matrix.shape[1]
     if matrix.size == 0:
         return Rank(0, 1.0, 0.0, False), np.eye(cols)
     _, sigma, vt = np.linalg.svd(matrix)
-    result = _from_sigma(sigma, rank_tol, gap_tol)
+    result = _from_sigma(sigma, tol.rank, tol.gap)
     return result, np.ascontiguousarray(vt[result.rank :].T)
 
+
+def _decide(sigmas: list[np.ndarray], rank_tol: float, gap_tol: float) -> tuple[Rank, list[int]]:
+    peak = max((float(s[0]) for s in sigmas if s.size), default=0.0)
+    if peak <= 0.0:
+        return Rank(0, 1.0, 0.0, False), [0] * len(sigmas)
+    ranks = [int(np.sum(s / peak > rank_tol)) for s in sigmas]
+    kept = [float(s[r - 1]) / peak for s, r in zip(sigmas, ranks, strict=True) if r > 0]
+    dropped = [float(s[r]) / peak for s, r in zip(sigmas, ranks, strict=True) if r < s.size]
+    smallest = min(kept, default=1.0)
+    largest = max(dropped, default=0.0)
+    return Rank(sum(ranks), smallest, largest, largest > gap_tol * smallest), ranks
+
+
+def rank_blocks(
+    m_n: np.ndarray, decomposition: Decomposition, tol: Tolerances
+) -> tuple[Rank, np.ndarray, list[int]]:
+    """Rank of ``M_N``, an orthonormal basis (F, F − m) of its null space, and each block's rank."""
+    sigmas, bases = [], []
+    for block in decomposition.blocks:
+        sub = m_n[np.ix_(block.rows, block.freedoms)]
+        if sub.size:
+            _, sigma, vt = np.linalg.svd(sub)
+        else:
+            sigma, vt = np.zeros(0), np.eye(block.freedoms.size)
+        sigmas.append(sigma)
+        bases.append(vt)
+    result, ranks = _decide(sigmas, tol.rank, tol.gap)
+    null = np.zeros((decomposition.n_freedoms, decomposition.n_freedoms - result.rank))
+    column = 0
+    for block, vt, r in zip(decomposition.blocks, bases, ranks, strict=True):
+        part = vt[r:].T
+        null[block.freedoms, column:column + part.shape[1]] = part
+        column += part.shape[1]
+    null[decomposition.free, column:column + decomposition.free.size] = np.eye(decomposition.free.size)
+    return result, null, ranks
+
+
+@dataclass(frozen=True)
+class BatchedRanks:
+    """Ranks of stacked matrices with their margins, as arrays (one entry per matrix).
+
+    Attributes:
+        rank: Number of singular values kept.
+        smallest_kept: Smallest kept singular value relative to the largest (1 when none).
+        largest_dropped: Largest dropped one relative to the largest (0 when none).
+        ambiguous: The gap between kept and dropped values is too small to trust.
+        blocks: (N, B) rank of each block of the block-diagonal matrix.
+    """
+
+    rank: np.ndarray
+    smallest_kept: np.ndarray
+    largest_dropped: np.ndarray
+    ambiguous: np.ndarray
+    blocks: np.ndarray
+
+    def at(self, k: int) -> Rank:
+        """The rank decision of matrix ``k``."""
+        return Rank(int(self.rank[k]), float(self.smallest_kept[k]), float(self.largest_dropped[k]),
+                    bool(self.ambiguous[k]))
+
+
+def rank_matrices(matrices: list[np.ndarray], n: int, tol: Tolerances, floor: float = 0.0) -> BatchedRanks:
+    """Rank of block-diagonal matrices given by their stacked blocks (N, r_b, c_b), per matrix.
+
+    Blocks of the same shape go through one SVD call; the rank is decided against the
+    largest singular value of the whole matrix, as for the undecomposed matrix, or against
+    ``floor`` when that is larger (the size of columns eliminated before ranking).
+    """
+    groups: dict[tuple[int, int], list[int]] = {}
+    for b, m in enumerate(matrices):
+        if m.shape[1] and m.shape[2]:
+            groups.setdefault(m.shape[1:], []).append(b)
+    per_block = np.zeros((n, len(matrices)), dtype=int)
+    if not groups:
+        return BatchedRanks(np.zeros(n, dtype=int), np.ones(n), np.zeros(n), np.zeros(n, dtype=bool), per_block)
+    sigmas = {shape: np.linalg.svd(np.stack([matrices[b] for b in members], axis=1), compute_uv=False)
+              for shape, members in groups.items()}  # (N, m, k) each
+    peak = np.maximum(np.max([s.max(axis=(1, 2)) for s in sigmas.values()], axis=0), floor)  # (N,)
+    scale = np.where(peak > 0, peak, 1.0)
+    smallest, largest = np.ones(n), np.zeros(n)
+    for shape, members in groups.items():
+        relative = np.where(peak[:, None, None] > 0, sigmas[shape] / scale[:, None, None], 0.0)
+        kept = relative > tol.rank
+        per_block[:, members] = kept.sum(axis=2)
+        smallest = np.minimum(smallest, np.where(kept, relative, np.inf).min(axis=(1, 2)))
+        largest = np.maximum(largest, np.where(kept, 0.0, relative).max(axis=(1, 2)))
+    rank_ = per_block.sum(axis=1)
+    return BatchedRanks(rank_, smallest, largest, largest > tol.gap * smallest, per_block)
+
+
+def rank_blocks_batched(
+    stack: np.ndarray, decomposition: Decomposition, tol: Tolerances
+) -> BatchedRanks:
+    """Ranks of stacked ``M_N`` matrices (N, rows, F): one batched SVD per block shape."""
+    blocks = [stack[:, b.rows][:, :, b.freedoms] for b in decomposition.blocks]
+    return rank_matrices(blocks, stack.shape[0], tol)

@@ -6,9 +6,9 @@ import json
 import math
 from typing import Any
 
-from ._pose import Counts, PoseResult
 from .actuation import Actuation
 from .analysis import Analysis
+from .result import Counts, PoseResult
 from .screws import ScrewAxis
 
 __all__ = ["SCHEMA", "actuation_line", "to_dict", "to_json", "to_markdown", "to_text", "verdict"]

@@ -117,7 +117,7 @@ def reshetov(model: ClosedLoopModel, q: np.ndarray | None = None) -> ReshetovRes
     for e in range(n_edges):
         rot, tra = [0, 0, 0], [0, 0, 0]
         for f in np.flatnonzero(js.freedom_edge == e):
-            twist = js.twists[:, f]
+            twist = js.twists[0][:, f]
             omega = twist[:3]
             if np.linalg.norm(omega) > 1e-9:
                 axis = _axis_index(omega)

@@ -25,12 +25,13 @@ from urdf_ext import ClosedLoopModel
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
 from . import kinematics
-from ._batch import intersection_matrix
-from ._pose import PoseResult
 from .analysis import Analysis, analyse
 from .exceptions import ConfigurationError
 from .graph import coupling_graph
+from .idle import IdleSearch
 from .network import motion
+from .rank import rank
+from .result import PoseResult
 
 __all__ = ["Change", "Suggestion", "Suggestions", "suggest"]
 
@@ -154,8 +155,8 @@ def _edges(model: ClosedLoopModel, q: np.ndarray, js: kinematics.JointScrews) ->
     names = {b.index: b.name for b in model.bodies}
     for e, tj in enumerate(model.tree_joints):
         cols = np.flatnonzero(js.freedom_edge == e)
-        twists = js.twists[:, cols]
-        point = np.array(js.centres[e])
+        twists = js.twists[0][:, cols]
+        point = np.array(js.centres[0][e])
         kind = tj.kind
         if kind == "compound":
             kind, point, normal = _compound(twists, point)
@@ -177,12 +178,12 @@ def _edges(model: ClosedLoopModel, q: np.ndarray, js: kinematics.JointScrews) ->
         axis2 = _unit(twists[:3, 1]) if kind == "universal" else None
         out.append(_Edge(tj.name, kind, names[tj.parent], names[tj.child], point, axis, axis2))
     for k, loop in enumerate(model.loops):
-        frame = js.frames[k]
+        frame = js.predecessor_frames[0][k]
         rotation = frame[:3, :3]
         axis2 = rotation @ loop.axis2 if loop.axis2 is not None else None
         if loop.kind == "universal":
             cols = np.flatnonzero(js.freedom_edge == len(model.tree_joints) + k)
-            axis2 = _unit(js.twists[:3, cols[1]])
+            axis2 = _unit(js.twists[0][:3, cols[1]])
         out.append(_Edge(loop.name, loop.kind, names[loop.predecessor_body], names[loop.successor_body],
                          frame[:3, 3].copy(), rotation @ loop.axis, axis2))
     return out
@@ -274,32 +275,31 @@ def _t(v: np.ndarray) -> tuple[float, float, float]:
 
 
 class _Screen:
-    """Counts of the mechanism with some joints' freedoms replaced, at the same pose."""
+    """Counts of the mechanism with some joints' freedoms replaced, at the same pose.
+
+    The same definitions as the analysis itself: ``M_N`` ranked by SVD, and idle freedoms
+    by :class:`~mechscrew.idle.IdleSearch` on the modified joints.
+    """
 
     def __init__(self, model: ClosedLoopModel, js: kinematics.JointScrews, order: int) -> None:
         self.model, self.js, self.order = model, js, order
         self.graph = coupling_graph(model)
         self.length = js.length
         self.couplings = kinematics.coupling_matrix(model)
-        world = any(lp.role == "contact" for lp in model.loops) or any(
-            tj.kind == "floating" and tj.parent == 0 for tj in model.tree_joints)
-        around: dict[int, list[int]] = {}
-        for e, (tail, head) in enumerate(self.graph.edges):
-            around.setdefault(int(tail), []).append(e)
-            around.setdefault(int(head), []).append(e)
-        self.around = {node: edges for node, edges in around.items()
-                       if (node > 0 or not world) and len({int(x) for e in edges for x in self.graph.edges[e]}) > 2}
+        self.kinds = [tj.kind for tj in model.tree_joints] + [lp.kind for lp in model.loops]
 
     def counts(self, replaced: dict[int, np.ndarray]) -> tuple[int, int, int]:
         """(F_N, C_N, idle) with edge → (6, f) world twists replaced."""
         columns, edges, coupling_cols = [], [], []
+        kinds = list(self.kinds)
         for e in range(len(self.graph.edge_names)):
             if e in replaced:
                 twists = replaced[e]
                 coupling_cols.append(np.zeros((self.couplings.shape[0], twists.shape[1])))
+                kinds[e] = "changed"
             else:
                 cols = np.flatnonzero(self.js.freedom_edge == e)
-                twists = self.js.twists[:, cols]
+                twists = self.js.twists[0][:, cols]
                 coupling_cols.append(self.couplings[:, cols])
             columns.append(twists)
             edges += [e] * twists.shape[1]
@@ -308,18 +308,10 @@ class _Screen:
         couplings = np.hstack(coupling_cols) if coupling_cols else np.zeros((0, 0))
         freedom_edge = np.array(edges, dtype=int)
         m_n = motion(self.graph, twists, freedom_edge, couplings).M_N
-        sigma = np.linalg.svd(m_n, compute_uv=False) if m_n.size else np.zeros(0)
-        rank = int(np.sum(sigma > 1e-8 * sigma[0])) if sigma.size and sigma[0] > 0 else 0
-        idle = 0
-        for around in self.around.values():
-            spans = [twists[:, freedom_edge == e] for e in around]
-            if any(s.shape[1] == 0 for s in spans):
-                continue
-            width = sum(s.shape[1] for s in spans)
-            s = np.linalg.svd(intersection_matrix([span[None] for span in spans])[0], compute_uv=False)
-            idle += width - int(np.sum(s > 1e-8 * max(float(np.abs(twists).max()), 1e-300)))
-        f_n = twists.shape[1] - rank
-        c_n = 6 * self.graph.n_loops + self.couplings.shape[0] - rank
+        m = rank(m_n).rank
+        idle = int(IdleSearch(self.graph, freedom_edge, couplings, kinds).counts(twists[None])[0])
+        f_n = twists.shape[1] - m
+        c_n = 6 * self.graph.n_loops + self.couplings.shape[0] - m
         return f_n, c_n, idle
 
 
@@ -372,7 +364,7 @@ def suggest(
     """
     before = analyse(model, q, close_reference=True)
     q_pose = kinematics.set_joint_values(model, model.q_ref, dict(before.configuration))
-    js = kinematics.screws(model, q_pose)
+    js = kinematics.screws(model, q_pose, centres=True)
     edges = _edges(model, q_pose, js)
     screen = _Screen(model, js, 6)
     base = screen.counts({})

@@ -1,8 +1,9 @@
 """Configuration sweeps and trajectories: the state of constraint along a motion.
 
-:func:`sweep` analyses many configurations at once (one batched SVD per block of
-``M_N``), closes each from the previous one when asked (continuation, the driven joints
-held), and locates the **transitions**: where a rank changes between two samples
+:func:`sweep` treats its samples as a **path**: it analyses them through the one
+pipeline (:class:`~mechscrew.pipeline.Pipeline`), closes each from the previous one when
+asked (continuation, the driven joints held), and locates the **transitions** between
+neighbours (:mod:`mechscrew.transitions`): where a rank changes between two samples
 (bisection), where a rank margin dips to zero between samples (an isolated singular
 pose: golden-section search on the smallest kept singular value), and where closure is
 lost (the end of the driven joint's range, by bisection). Each is classified:
@@ -18,71 +19,37 @@ and re-closing keeps the rank (a continuous motion exists), **instantaneous** ot
 
 from __future__ import annotations
 
-import csv
-import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from types import MappingProxyType
 
 import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
 from . import kinematics
-from ._batch import Batcher, BatchResult
 from .actuation import actuated_freedoms, declared_actuated
-from .closure import CLOSURE_TOL, close
 from .exceptions import ClosureError, ConfigurationError, TrajectoryError
-from .rank import DEFAULT_GAP_TOL, DEFAULT_RANK_TOL
+from .pipeline import Pipeline
+from .trajectory import read_trajectory
+from .transitions import KEYS, Runner, Transition, locate
+from .utils import DEFAULT, Tolerances, one_thread, readonly
 
-__all__ = ["SCHEMA", "Sweep", "Transition", "read_trajectory", "sweep"]
+__all__ = ["PATH_STEP", "SCHEMA", "Sweep", "Transition", "read_trajectory", "sweep"]
 
 SCHEMA = "mechscrew.sweep/1"
-_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
-_DIP = 1e-2  # a margin that falls below this fraction of its neighbours' is a singular pose
-_LOCAL_TOL = 1e-4  # rank threshold at a located singular pose, at most [-]
-_REFINE_TOL = 1e-12  # closure tolerance of the refinement points [-]
-_SAME = 1e-3  # two transitions closer than this fraction of a sample apart are one
-_KEYS = ("net_freedom", "redundant_constraints", "idle", "locked_remaining")
-
-
-@dataclass(frozen=True)
-class Transition:
-    """A located change of the state of constraint.
-
-    Attributes:
-        at: Driven joint → value at the located pose [rad or m] (every one-freedom
-            joint for trajectories without driven joints).
-        parameter: Fractional sample index of the located pose.
-        kind: ``constraint singularity``, ``actuation singularity``, ``idle change``
-            or ``closure lost``.
-        before: Counts on the side of the lower sample.
-        after: Counts on the side of the higher sample.
-        singular: Counts at the located pose itself (an isolated singular pose has
-            ``before == after``).
-        finite: Whether the extra freedom at the pose is a finite motion (``None``
-            when there is no extra freedom).
-        limit: The driven joints cannot go further (closure is lost beyond).
-        margin: Smallest kept singular value there, relative [-].
-    """
-
-    at: Mapping[str, float]
-    parameter: float
-    kind: str
-    before: Mapping[str, int]
-    after: Mapping[str, int]
-    singular: Mapping[str, int]
-    finite: bool | None
-    limit: bool
-    margin: float
+#: Largest step between neighbouring samples of a path [rad, lengths scaled by the model's size].
+PATH_STEP = 0.5
 
 
 @dataclass(frozen=True)
 class Sweep:
     """Result of :func:`sweep`: arrays with one entry per sample, and the transitions.
 
-    Counts of samples that could not be closed are −1, their margins NaN.
+    Counts of samples that could not be closed are −1, their margins NaN. ``gaps`` lists
+    the samples k whose successor k + 1 is too far away (more than :data:`PATH_STEP` rad,
+    lengths scaled by the model's size) for the samples to be a path: no transition is
+    searched between them (analyse independent configurations with :func:`mechscrew.sample`).
     """
 
     model: str
@@ -101,101 +68,34 @@ class Sweep:
     residual: np.ndarray
     singular: np.ndarray
     transitions: tuple[Transition, ...]
+    gaps: tuple[int, ...] = ()
+
+    @property
+    def is_path(self) -> bool:
+        """Whether every pair of neighbouring samples is close enough to search between."""
+        return not self.gaps
 
     def __len__(self) -> int:
         return int(self.q.shape[0])
 
 
-def _readonly(array: np.ndarray) -> np.ndarray:
-    array = np.array(array)
-    array.setflags(write=False)
-    return array
+def _gaps(model: ClosedLoopModel, q: np.ndarray, closed: np.ndarray, driven: tuple[str, ...], values: np.ndarray,
+          length: float) -> np.ndarray:
+    """(N − 1,) whether sample k + 1 is too far from sample k for the two to be a path.
 
-
-def read_trajectory(path: str | Path, model: ClosedLoopModel) -> dict[str, np.ndarray] | np.ndarray:
-    """Read a trajectory: CSV with a header of joint names (driven values), or .npy (N, nq).
-
-    Raises:
-        TrajectoryError: Unreadable file, unknown joint, wrong column count, a
-            non-numeric or non-finite cell, fewer than two samples; names file and line.
+    Driven sweeps are measured in the driven values, given configurations in the joint
+    motion between them (samples that did not close are measured by their driven values
+    only, so the end of the closed range is still searched).
     """
-    file = Path(path)
-    name = str(path)
-    if file.suffix == ".npy":
-        try:
-            array = np.load(file, allow_pickle=False)
-        except (OSError, ValueError) as err:
-            raise TrajectoryError(name, None, f"cannot be read as .npy ({err})", "save an (N, nq) float array") from err
-        if array.ndim != 2 or array.shape[1] != model.tree.nq or array.shape[0] < 2:
-            raise TrajectoryError(name, None, f"has shape {array.shape}",
-                                  f"give an (N, {model.tree.nq}) array of configurations with N ≥ 2")
-        if not np.all(np.isfinite(array)):
-            raise TrajectoryError(name, None, "contains NaN or inf", "give finite configurations")
-        return np.asarray(array, dtype=float)
-    try:
-        with file.open(newline="", encoding="utf-8") as handle:
-            rows = list(csv.reader(handle))
-    except (OSError, UnicodeDecodeError) as err:
-        raise TrajectoryError(name, None, f"cannot be read ({err})", "give a CSV file with a header row") from err
-    rows = [r for r in rows if r and any(c.strip() for c in r)]
-    if len(rows) < 3:
-        raise TrajectoryError(name, None, "has fewer than two samples", "give a header and at least two rows")
-    header = [c.strip() for c in rows[0]]
-    for joint in header:
-        if not model.tree.existJointName(joint) or joint == "universe":
-            raise TrajectoryError(name, 1, f"column {joint!r} is not a joint of the model",
-                                  "name one-freedom joints of the file in the header")
-        if model.tree.joints[model.tree.getJointId(joint)].nv != 1:
-            raise TrajectoryError(name, 1, f"column {joint!r} is not a one-freedom joint",
-                                  "drive revolute or prismatic joints")
-    if len(set(header)) != len(header):
-        raise TrajectoryError(name, 1, "a joint appears twice in the header", "give each joint one column")
-    values = np.empty((len(rows) - 1, len(header)))
-    for i, row in enumerate(rows[1:], start=2):
-        if len(row) != len(header):
-            raise TrajectoryError(name, i, f"has {len(row)} cells for {len(header)} columns",
-                                  "give one value per header column")
-        for j, cell in enumerate(row):
-            try:
-                value = float(cell)
-            except ValueError as err:
-                raise TrajectoryError(name, i, f"cell {cell.strip()!r} in column {header[j]!r} is not a number",
-                                      "write values in rad or m") from err
-            if not math.isfinite(value):
-                raise TrajectoryError(name, i, f"cell {cell.strip()!r} is not finite", "write finite values")
-            values[i - 2, j] = value
-    return {joint: values[:, j] for j, joint in enumerate(header)}
-
-
-def _counts(result: BatchResult, k: int) -> dict[str, int]:
-    return {key: int(getattr(result, key)[k]) for key in _KEYS}
-
-
-class _Runner:
-    """State shared by the sweep and the refinement of its transitions."""
-
-    def __init__(self, model: ClosedLoopModel, driven: tuple[str, ...], actuated: Sequence[str], batcher: Batcher,
-                 tol: float, do_close: bool) -> None:
-        self.model, self.driven, self.batcher, self.tol, self.do_close = model, driven, batcher, tol, do_close
-        self.actuated = tuple(actuated)
-
-    def configure(self, q_from: np.ndarray, values: np.ndarray | None, q_target: np.ndarray | None,
-                  tol: float = CLOSURE_TOL) -> np.ndarray:
-        """A configuration with the driven values (or near ``q_target``), closed if asked.
-
-        Raises:
-            ClosureError: The loops cannot be closed there.
-        """
-        if values is not None:
-            fixed = dict(zip(self.driven, (float(v) for v in values), strict=True))
-            guess = kinematics.set_joint_values(self.model, q_from, fixed)
-            if not self.do_close:
-                return guess
-            return np.array(close(self.model, guess, fixed, tol=tol, restarts=0, max_iterations=100).q)
-        assert q_target is not None
-        if not self.do_close:
-            return q_target
-        return np.array(close(self.model, q_target, tol=tol, restarts=0, max_iterations=100).q)
+    out = np.zeros(max(q.shape[0] - 1, 0), dtype=bool)
+    if driven:
+        scale = np.array([1.0 if kinematics.is_revolute(model, j) else 1.0 / length for j in driven])
+        steps = np.max(np.abs(np.diff(values, axis=0)) * scale, axis=1) if out.size else np.zeros(0)
+        return steps > PATH_STEP
+    for k in range(out.size):
+        if closed[k] and closed[k + 1]:
+            out[k] = kinematics.scaled_step(model, q[k], q[k + 1], length) > PATH_STEP
+    return out
 
 
 def sweep(
@@ -206,8 +106,7 @@ def sweep(
     order: int = 6,
     actuated: Sequence[str] | None = None,
     tol: float = 1e-7,
-    rank_tol: float = DEFAULT_RANK_TOL,
-    gap_tol: float = DEFAULT_GAP_TOL,
+    thresholds: Tolerances = DEFAULT,
     progress: Callable[[int], None] | None = None,
 ) -> Sweep:
     """Analyse a mechanism along a motion and locate its transitions.
@@ -224,8 +123,7 @@ def sweep(
             or the joints the file declares actuated for full configurations).
         tol: Location tolerance of transitions in the driven coordinate [rad or m]
             (in the fractional sample index for full configurations).
-        rank_tol: Relative singular-value threshold.
-        gap_tol: Ambiguity threshold on the rank margin.
+        thresholds: Rank thresholds.
         progress: Called with the number of samples done, when given.
 
     Raises:
@@ -233,8 +131,23 @@ def sweep(
         ConfigurationError: A joint name is unknown.
         PlanarityError: ``order == 3`` for a mechanism that is not planar.
     """
+    with one_thread():
+        return _sweep(model, qs, close, order, actuated, tol, thresholds, progress)
+
+
+def _sweep(
+    model: ClosedLoopModel,
+    qs: np.ndarray | str | Path | Mapping[str, Sequence[float]] | Mapping[str, np.ndarray],
+    close: bool,
+    order: int,
+    actuated: Sequence[str] | None,
+    tol: float,
+    thresholds: Tolerances,
+    progress: Callable[[int], None] | None,
+) -> Sweep:
     if isinstance(qs, (str, Path)):
         qs = read_trajectory(qs, model)  # type: ignore[assignment]
+    nq, _ = kinematics.sizes(model)
     driven: tuple[str, ...] = ()
     values: np.ndarray
     full: np.ndarray | None = None
@@ -245,25 +158,25 @@ def sweep(
             raise TrajectoryError("drive", None, "driven joints need the same number (≥ 2) of values",
                                   "give every --drive the same count, at least 2")
         for joint in driven:
-            if not model.tree.existJointName(joint) or model.tree.joints[model.tree.getJointId(joint)].nv != 1:
+            if not kinematics.is_joint(model, joint) or kinematics.joint_freedoms(model, joint) != 1:
                 raise ConfigurationError(model.source, joint, "is not a one-freedom joint of the tree",
                                          "drive a revolute or prismatic <joint> of the file", option="--drive")
         values = np.stack(columns, axis=1)
     else:
         full = np.atleast_2d(np.asarray(qs, dtype=float))
-        if full.shape[1] != model.tree.nq or full.shape[0] < 2:
+        if full.shape[1] != nq or full.shape[0] < 2:
             raise TrajectoryError("configurations", None, f"have shape {full.shape}",
-                                  f"give an (N, {model.tree.nq}) array with N ≥ 2")
+                                  f"give an (N, {nq}) array with N ≥ 2")
         values = np.arange(full.shape[0], dtype=float)[:, None]
     if actuated is None:
         actuated = list(driven) if driven else list(declared_actuated(model))
-    batcher_probe = kinematics.screws(model, model.q_ref)
-    locked = actuated_freedoms(model, actuated, batcher_probe.freedom_names) if actuated else []
-    batcher = Batcher(model, order, locked, rank_tol, gap_tol)
-    runner = _Runner(model, driven, actuated, batcher, tol, close)
+    names = kinematics.screws(model, model.q_ref).freedom_names
+    locked = actuated_freedoms(model, actuated, names) if actuated else []
+    pipeline = Pipeline(model, order, thresholds, locked)
+    runner = Runner(model, driven, actuated, pipeline, tol, close)
 
     n = values.shape[0]
-    q = np.empty((n, model.tree.nq))
+    q = np.empty((n, nq))
     closed = np.zeros(n, dtype=bool)
     previous = np.array(model.q_ref)
     if full is not None and not close:  # configurations analysed as given: nothing to do per sample
@@ -290,234 +203,27 @@ def sweep(
                 if target is None else target
         if progress is not None:
             progress(k + 1)
-    result = batcher.evaluate(q[closed]) if closed.any() else None
-    arrays = {key: np.full(n, -1, dtype=int) for key in _KEYS}
+    result = pipeline.evaluate(q[closed]) if closed.any() else None
+    arrays = {key: np.full(n, -1, dtype=int) for key in KEYS}
     margin, locked_margin, residual = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
     if result is not None:
-        for key in _KEYS:
+        for key in KEYS:
             arrays[key][closed] = getattr(result, key)
         margin[closed], locked_margin[closed], residual[closed] = result.margin, result.locked_margin, result.residual
-    generic = {key: int(arrays[key][closed].min()) if closed.any() else -1 for key in _KEYS}
+    generic = {key: int(arrays[key][closed].min()) if closed.any() else -1 for key in KEYS}
     singular = closed & ((arrays["net_freedom"] > generic["net_freedom"])
                          | (arrays["locked_remaining"] > generic["locked_remaining"]))
     if result is not None:
         ambiguous = np.zeros(n, dtype=bool)
-        ambiguous[closed] = result.motion.ambiguous
+        ambiguous[closed] = result.ambiguous
         singular |= ambiguous
-    transitions = _transitions(runner, values, q, closed, arrays, margin, locked_margin, full)
+    gaps = _gaps(model, q, closed, driven, values, pipeline.length)
+    transitions = locate(runner, values, q, closed, arrays, margin, locked_margin, full, gaps)
     return Sweep(
-        model=model.name, source=model.source, driven=driven, actuated=tuple(actuated), values=_readonly(values),
-        q=_readonly(q), closed=_readonly(closed), net_freedom=_readonly(arrays["net_freedom"]),
-        redundant_constraints=_readonly(arrays["redundant_constraints"]), idle=_readonly(arrays["idle"]),
-        locked_remaining=_readonly(arrays["locked_remaining"]), margin=_readonly(margin),
-        locked_margin=_readonly(locked_margin), residual=_readonly(residual), singular=_readonly(singular),
-        transitions=tuple(transitions),
+        model=model.name, source=model.source, driven=driven, actuated=tuple(actuated), values=readonly(values),
+        q=readonly(q), closed=readonly(closed, bool), net_freedom=readonly(arrays["net_freedom"], int),
+        redundant_constraints=readonly(arrays["redundant_constraints"], int), idle=readonly(arrays["idle"], int),
+        locked_remaining=readonly(arrays["locked_remaining"], int), margin=readonly(margin),
+        locked_margin=readonly(locked_margin), residual=readonly(residual), singular=readonly(singular, bool),
+        transitions=tuple(transitions), gaps=tuple(int(k) for k in np.flatnonzero(gaps)),
     )
-
-
-# -- transitions ----------------------------------------------------------------------------
-
-def _interpolate(values: np.ndarray, full: np.ndarray | None, model: ClosedLoopModel, k: int, s: float
-                 ) -> tuple[np.ndarray | None, np.ndarray | None]:
-    """Driven values (or a full configuration) at fractional position k + s."""
-    if full is None:
-        return values[k] + s * (values[k + 1] - values[k]), None
-    return None, kinematics.interpolate(model, full[k], full[k + 1], s)
-
-
-def _at(runner: _Runner, values: np.ndarray, full: np.ndarray | None, k: int, s: float, q: np.ndarray
-        ) -> dict[str, float]:
-    if full is None:
-        v = values[k] + s * (values[k + 1] - values[k])
-        return {j: float(x) for j, x in zip(runner.driven, v, strict=True)}
-    return kinematics.joint_values(runner.model, q)
-
-
-def _span(values: np.ndarray, full: np.ndarray | None, k: int) -> float:
-    if full is None:
-        return float(np.max(np.abs(values[k + 1] - values[k])))
-    return 1.0
-
-
-def _key(result: BatchResult) -> tuple[int, ...]:
-    return tuple(int(getattr(result, key)[0]) for key in _KEYS)
-
-
-def _classify(reference: Mapping[str, int], other: Mapping[str, int]) -> str:
-    if reference["net_freedom"] != other["net_freedom"] or \
-            reference["redundant_constraints"] != other["redundant_constraints"]:
-        return "constraint singularity"
-    if reference["locked_remaining"] != other["locked_remaining"]:
-        return "actuation singularity"
-    return "idle change"
-
-
-def _finite(runner: _Runner, q_star: np.ndarray, q_generic: np.ndarray, kind: str, rank_tol: float) -> bool | None:
-    """Step along the extra freedom at a singular pose, re-close, and see whether it stays."""
-    batcher, model = runner.batcher, runner.model
-    locked = kind == "actuation singularity"
-    here = batcher.null_space(q_star, rank_tol, locked)
-    there = batcher.null_space(q_generic, batcher.rank_tol, locked)
-    extra = here - there @ (there.T @ here)
-    u, sigma, _ = np.linalg.svd(extra, full_matrices=False)
-    count = int(np.sum(sigma > 0.5))
-    if count == 0:
-        return None
-    reference = batcher.evaluate(q_star, rank_tol)
-    base = _key(reference)
-    n_tree = batcher.tree_columns.size
-    values = kinematics.joint_values(model, q_star)
-    held = {j: values[j] for j in runner.actuated if j in values} if locked else {}
-    step = 0.02  # [rad], lengths scaled by the characteristic length
-    for k in range(count):
-        dv = np.zeros(model.tree.nv)
-        dv[batcher.tree_columns] = u[:n_tree, k]
-        norm = float(np.linalg.norm(dv))
-        if norm < 1e-9:
-            continue
-        unit = dv / norm
-        try:
-            q_new = np.array(close(model, kinematics.integrate(model, q_star, step * unit), held, restarts=0).q)
-        except ClosureError:
-            continue
-        along = float(unit @ kinematics.difference(model, q_star, q_new))
-        if along > 0.5 * step and _key(batcher.evaluate(q_new)) == base:
-            return True
-    return False
-
-
-def _golden(f: Callable[[float], float], lo: float, hi: float, tol: float) -> tuple[float, float]:
-    a, b = lo, hi
-    c, d = b - _GOLDEN * (b - a), a + _GOLDEN * (b - a)
-    fc, fd = f(c), f(d)
-    while b - a > tol:
-        if fc < fd:
-            b, d, fd = d, c, fc
-            c = b - _GOLDEN * (b - a)
-            fc = f(c)
-        else:
-            a, c, fc = c, d, fd
-            d = a + _GOLDEN * (b - a)
-            fd = f(d)
-    return (c, fc) if fc < fd else (d, fd)
-
-
-def _transitions(
-    runner: _Runner, values: np.ndarray, q: np.ndarray, closed: np.ndarray, arrays: Mapping[str, np.ndarray],
-    margin: np.ndarray, locked_margin: np.ndarray, full: np.ndarray | None,
-) -> list[Transition]:
-    n = values.shape[0]
-    batcher = runner.batcher
-    out: list[Transition] = []
-
-    def counts(k: int) -> dict[str, int]:
-        return {key: int(arrays[key][k]) for key in _KEYS}
-
-    def point(k: int, s: float, q_from: np.ndarray) -> np.ndarray:
-        v, target = _interpolate(values, full, runner.model, k, s)
-        return runner.configure(q_from, v, target, _REFINE_TOL)
-
-    def record(k: int, s: float, q_star: np.ndarray, before: dict[str, int], after: dict[str, int], limit: bool,
-               q_generic: np.ndarray, dip: float | None = None) -> None:
-        if any(abs(tr.parameter - (k + s)) < _SAME for tr in out):
-            return
-        evaluated = batcher.evaluate(q_star)
-        m = min(float(evaluated.margin[0]), float(evaluated.locked_margin[0]))
-        # A located singular pose is within the location tolerance of the exact one: its
-        # vanishing singular value is small, not zero. Decide its rank just above it.
-        small = dip if dip is not None else (m if limit else 0.0)
-        local_tol = max(batcher.rank_tol, min(_LOCAL_TOL, 100.0 * small))
-        at_pose = _counts(batcher.evaluate(q_star, local_tol), 0)
-        kind = _classify(before, at_pose) if at_pose != before else _classify(before, after)
-        if limit and kind == "idle change" and at_pose == before:
-            kind = "closure lost"
-        finite = None if kind in ("idle change", "closure lost") else _finite(runner, q_star, q_generic, kind,
-                                                                              local_tol)
-        out.append(Transition(
-            at=MappingProxyType(_at(runner, values, full, k, s, q_star)), parameter=k + s, kind=kind,
-            before=MappingProxyType(before), after=MappingProxyType(after), singular=MappingProxyType(at_pose),
-            finite=finite, limit=limit, margin=m,
-        ))
-
-    keys = np.stack([arrays[key] for key in _KEYS], axis=1)
-    same = np.all(keys[1:] == keys[:-1], axis=1)  # (n - 1,) sample k and k + 1 agree
-    both = closed[1:] & closed[:-1]
-    interesting = np.flatnonzero((both & ~same) | (closed[1:] != closed[:-1])).tolist()
-    k = 0
-    pending = iter(interesting)
-    while True:
-        k_next = next(pending, None)
-        if k_next is None:
-            break
-        if k_next < k:
-            continue
-        k = k_next
-        if closed[k] and closed[k + 1] and counts(k) != counts(k + 1):
-            # An isolated singular sample: the rank changes at k + 1 and back at k + 2.
-            if k + 2 < n and closed[k + 2] and counts(k + 2) == counts(k):
-                record(k + 1, 0.0, q[k + 1], counts(k), counts(k + 2), False, q[k]) if k + 1 < n - 1 else None
-                k += 2
-                continue
-            lo, hi, q_lo = 0.0, 1.0, q[k]
-            tol_s = runner.tol / max(_span(values, full, k), 1e-300)
-            target = counts(k)
-            while hi - lo > tol_s:
-                mid = 0.5 * (lo + hi)
-                try:
-                    q_mid = point(k, mid, q_lo)
-                except ClosureError:
-                    hi = mid
-                    continue
-                if _counts(batcher.evaluate(q_mid), 0) == target:
-                    lo, q_lo = mid, q_mid
-                else:
-                    hi = mid
-            q_star = point(k, hi, q_lo) if hi < 1.0 else q[k + 1]
-            record(k, hi, q_star, counts(k), counts(k + 1), False, q[k])
-        elif closed[k] != closed[k + 1]:
-            # Closure is lost between the samples: bisect from the closed side to the edge.
-            inside = k if closed[k] else k + 1
-            good, bad, q_good = float(inside - k), float(k + 1 - inside), q[inside]
-            tol_s = runner.tol / max(_span(values, full, k), 1e-300)
-            while abs(bad - good) > tol_s:
-                mid = 0.5 * (good + bad)
-                try:
-                    q_good, good = point(k, mid, q_good), mid
-                except ClosureError:
-                    bad = mid
-            record(k, good, q_good, counts(inside), counts(inside), True, q[inside])
-        k += 1
-
-    # Isolated singular poses between samples: a margin dips towards zero and comes back.
-    for series, name in ((margin, "margin"), (locked_margin, "locked_margin")):
-        if n < 3:
-            break
-        inner, left, right = series[1:-1], series[:-2], series[2:]
-        # A margin that goes to zero between samples is V-shaped: the lowest sample is at
-        # most half the higher neighbour. Smooth minima and the kinks of a minimum over
-        # blocks are not, and are not searched.
-        with np.errstate(invalid="ignore"):
-            dips = (closed[:-2] & closed[1:-1] & closed[2:] & same[:-1] & same[1:] & (inner <= left)
-                    & (inner <= right) & (inner <= 0.5 * np.maximum(left, right)))
-        for k in (int(i) + 1 for i in np.flatnonzero(dips)):
-            q_from = q[k]
-            best: dict[float, np.ndarray] = {}
-
-            def dip(t: float, k: int = k, name: str = name, best: dict[float, np.ndarray] = best) -> float:
-                nonlocal q_from
-                base, s = (k - 1, t) if t < 1.0 else (k, t - 1.0)
-                try:
-                    q_t = point(base, s, q_from)
-                except ClosureError:
-                    return math.inf
-                q_from = best[t] = q_t
-                return float(getattr(batcher.evaluate(q_t), name)[0])
-
-            span = max(_span(values, full, k - 1), _span(values, full, k))
-            t_star, value = _golden(dip, 0.0, 2.0, runner.tol / max(span, 1e-300))
-            if not value < _DIP * min(series[k - 1], series[k + 1]):
-                continue
-            base, s = (k - 1, t_star) if t_star < 1.0 else (k, t_star - 1.0)
-            record(base, s, best[t_star], counts(k), counts(k), False, q[k], value)
-    out.sort(key=lambda tr: tr.parameter)
-    return out

@@ -61,8 +61,9 @@ def test_six_bar_needs_close(urdfplus_dir: Path, capsys) -> None:
     assert main(["check", path]) == 2
     assert "does not close" in capsys.readouterr().err
     # Both chains start at the origin: besides the 2 shape freedoms of the closed chain, the whole
-    # linkage spins rigidly about the shared pivot, which is counted as idle (one rigid group moving).
-    assert main(["check", path, "--close", "--lambda", "3", "--expect", "net_freedom=3,idle=1,redundant=0"]) == 0
+    # linkage turns rigidly about the shared pivot. Everything but the ground moves, jointed to
+    # the ground alone: an output, so mobility 3 and no idle freedom.
+    assert main(["check", path, "--close", "--lambda", "3", "--expect", "net_freedom=3,idle=0,redundant=0"]) == 0
 
 
 def test_q_override_closes_holding_the_joint() -> None:

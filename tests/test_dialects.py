@@ -113,7 +113,7 @@ def test_cassie_by_name(capsys) -> None:
     assert {"left-knee-shin-joint", "right-knee-shin-joint"} <= set(analysis.local.locked_freedoms)
     assert 1e-8 < analysis.local.motion_margin.smallest_kept < 1e-6
     # With a tolerance coarser than the file's rounding, the spring triangles move.
-    loose = mechscrew.analyse(model, rank_tol=1e-5, gap_tol=1.0).local.counts
+    loose = mechscrew.analyse(model, tol=mechscrew.Tolerances(rank=1e-5, gap=0.999)).local.counts
     assert (loose.net_freedom, loose.redundant_constraints) == (18, 10)
 
 

@@ -11,13 +11,7 @@ import pytest
 
 import mechscrew
 import urdf_ext
-from mechscrew._batch import Batcher
-from mechscrew._pose import analyse_pose
 from mechscrew.cli import main
-from mechscrew.decompose import decompose, rank_blocks
-from mechscrew.graph import coupling_graph
-from mechscrew.network import motion
-from mechscrew.rank import rank
 
 from ._builders import fichter_platform, four_bar, tsai_symmetric
 from .conftest import MODELS
@@ -94,19 +88,6 @@ def test_gough_stewart_fichter_singularity(tmp_path: Path) -> None:
         assert tr.finite is False
 
 
-@pytest.mark.parametrize("name", ["four_bar", "delta", "gough_stewart_6ups", "tsai_3upu", "rssr", "watt_six_bar"])
-def test_batched_and_one_by_one_agree(name: str) -> None:
-    model = urdf_ext.load(MODELS / f"{name}.urdf")
-    first = model.tree_joints[0]
-    joint = model.tree.names[first.joints[0]]
-    result = mechscrew.sweep(model, {joint: np.linspace(0.0, 0.3, 7)})
-    assert result.closed.all()
-    for k in range(len(result)):
-        counts = analyse_pose(model, result.q[k]).counts
-        assert (result.net_freedom[k], result.redundant_constraints[k], result.idle[k]) == (
-            counts.net_freedom, counts.redundant_constraints, counts.idle)
-
-
 def test_unclosed_sweep_of_closed_poses_gives_the_same_counts() -> None:
     model = urdf_ext.load(MODELS / "delta.urdf")
     joint = model.tree.names[model.tree_joints[0].joints[0]]
@@ -115,39 +96,6 @@ def test_unclosed_sweep_of_closed_poses_gives_the_same_counts() -> None:
     for key in ("net_freedom", "redundant_constraints", "idle"):
         assert np.array_equal(getattr(closed, key), getattr(again, key))
     assert np.nanmax(again.residual) < 1e-8
-
-
-def _corpus_and_models(urdfplus: Path | None) -> list[Path]:
-    files = sorted(MODELS.glob("*.urdf"))
-    if urdfplus is not None and urdfplus.is_dir():
-        files += sorted(urdfplus.glob("**/*.urdf"))
-    return files
-
-
-def test_decomposed_and_whole_ranks_agree(urdfplus_dir: Path) -> None:
-    rng = np.random.default_rng(3)
-    for path in _corpus_and_models(urdfplus_dir):
-        model = urdf_ext.load(path)
-        graph = coupling_graph(model)
-        batcher = Batcher(model, 6, [], 1e-8, 1e-6)
-        q = mechscrew.kinematics.perturb(model, model.q_ref, rng, 0.3)  # any pose: ranks, not closure
-        jac, pred, succ = batcher.kinematics(q[None])
-        twists = batcher.twists(jac, pred, succ)[0]
-        m_n = motion(graph, twists, batcher.freedom_edge, batcher.couplings).M_N
-        blocks = decompose(graph, batcher.freedom_edge, batcher.couplings, 6)
-        whole = rank(m_n)
-        parts, null, _ = rank_blocks(m_n, blocks, 1e-8, 1e-6)
-        assert parts.rank == whole.rank, path.name
-        assert null.shape[1] == m_n.shape[1] - whole.rank
-        assert np.linalg.norm(m_n @ null) < 1e-8 * max(1.0, np.linalg.norm(m_n)), path.name
-
-
-def test_chain_of_four_bars_decomposes_into_one_block_per_loop(urdfplus_dir: Path) -> None:
-    model = urdf_ext.load(urdfplus_dir / "four_bar_chains" / "four_bar_branch_1_10.urdf")
-    graph = coupling_graph(model)
-    batcher = Batcher(model, 6, [], 1e-8, 1e-6)
-    blocks = decompose(graph, batcher.freedom_edge, batcher.couplings, 6)
-    assert len(blocks.blocks) == 10 and blocks.largest == 4
 
 
 def test_cli_sweep_json_csv_and_plot(tmp_path: Path, capsys) -> None:

@@ -5,7 +5,7 @@ files into a :class:`ClosedLoopModel`. The package knows XML dialects and kinema
 trees; it knows nothing of the Davies analysis.
 """
 
-from ._joint_types import LOOP_TYPES, freedom_labels, local_freedoms
+from ._joint_types import LOOP_TYPES, freedom_labels, local_freedoms, orthonormal_pair
 from ._load import load
 from ._model import Body, ClosedLoopModel, Coupling, LoopJoint, TreeJoint
 from ._urdfplus import MECHSCREW_NS
@@ -25,6 +25,7 @@ __all__ = [
     "freedom_labels",
     "load",
     "local_freedoms",
+    "orthonormal_pair",
 ]
 
 __version__ = "0.1.0"

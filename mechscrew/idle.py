@@ -1,0 +1,281 @@
+"""Idle freedoms: a group of links turning on its own while everything else stands still.
+
+**Definition.** An *idle freedom* is a motion in the null space of ``M_N`` in which one
+connected group G of links moves as a single rigid body (every joint inside G is still),
+every link outside G is still, the ground (Pinocchio's universe: the root link, or the
+world when the base floats or stands on contacts) is never in G, and G is jointed to at
+least two distinct links outside G. A group jointed to one link only (a shaft in its
+bearings, a stool on the floor, an end effector) moves as an *output*: its motion is
+mobility. The idle count is the dimension of the span of all such motions, and
+mobility = F_N − idle.
+
+**Computation.** With everything outside G still, G's twist t must be one that each
+joint on G's boundary produces on its own, so the idle motions of G are the solutions of
+``s_1 T_1 x_1 = s_2 T_2 x_2 = … = s_k T_k x_k`` (``T_i`` the boundary joints' unit
+twists, ``s_i = ±1`` their orientation, couplings on those freedoms holding): the
+intersection of the boundary joints' twist spaces. Any such motion closes every loop,
+so it lies in the null space of ``M_N``; no null space is needed to count it. Ball-jointed
+groups (rods, legs between two spherical joints) have a closed form: every rotation if
+the centres coincide, those about their line if they are collinear, none otherwise.
+
+Candidate groups are every link but the ground, and the runs of consecutive links along
+chains (links with exactly two neighbours: the cylinder and piston of an S–P–S leg) up
+to :data:`MAX_GROUP` links; their number, and the cost, is linear in the links.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .graph import CouplingGraph
+from .utils import DEFAULT, Tolerances, ground_node
+
+__all__ = ["MAX_GROUP", "IdleGroup", "IdleSearch", "intersection_matrix"]
+
+#: Longest run of chain links tried as one group.
+MAX_GROUP = 4
+
+
+@dataclass(frozen=True)
+class IdleGroup:
+    """A candidate group of links and the joints on its boundary.
+
+    Attributes:
+        nodes: Node positions of the links in the group.
+        edges: Edge positions of the boundary joints.
+        signs: +1 where the group is the joint's successor (head), −1 where it is the predecessor.
+        spans: Freedom indices of each boundary joint (taking part in the search).
+        balls: Every boundary joint is a whole ball joint (closed form applies).
+    """
+
+    nodes: tuple[int, ...]
+    edges: tuple[int, ...]
+    signs: tuple[float, ...]
+    spans: tuple[np.ndarray, ...]
+    balls: bool
+
+    @property
+    def freedoms(self) -> np.ndarray:
+        """All freedom indices of the boundary joints."""
+        return np.concatenate(self.spans)
+
+
+def intersection_matrix(spans: Sequence[np.ndarray]) -> np.ndarray:
+    """(N, λ(k − 1), Σ f_i) matrix of ``T_1 x_1 = T_2 x_2 = … = T_k x_k`` for stacked joint spaces.
+
+    Its nullity is the dimension of the intersection of the k joints' twist spaces (plus
+    the joints' own dependent freedoms, when a joint is at a singular pose).
+    """
+    n, order = spans[0].shape[0], spans[0].shape[1]
+    widths = [s.shape[2] for s in spans]
+    matrix = np.zeros((n, order * (len(spans) - 1), sum(widths)))
+    offset = widths[0]
+    for r, other in enumerate(spans[1:]):
+        rows = slice(r * order, (r + 1) * order)
+        matrix[:, rows, :widths[0]] = spans[0]
+        matrix[:, rows, offset:offset + other.shape[2]] = -other
+        offset += other.shape[2]
+    return matrix
+
+
+def _chains(neighbours: dict[int, set[int]], ground: int) -> list[list[int]]:
+    """Maximal paths of links with exactly two distinct neighbours (the ground excluded)."""
+    inner = {v for v, ns in neighbours.items() if v != ground and len(ns) == 2}
+    seen: set[int] = set()
+    out = []
+    for start in sorted(inner):
+        if start in seen:
+            continue
+        # Walk to one end of the chain, then collect it from there.
+        end = _walk(neighbours, inner, start)[-1]
+        chain = _walk(neighbours, inner, end)
+        seen.update(chain)
+        out.append(chain)
+    return out
+
+
+def _walk(neighbours: dict[int, set[int]], inner: set[int], start: int) -> list[int]:
+    """Links reached from ``start`` along the chain, in order, until it ends or closes."""
+    path, visited, node = [start], {start}, start
+    while True:
+        step = [v for v in neighbours[node] if v in inner and v not in visited]
+        if not step:
+            return path
+        node = min(step)
+        path.append(node)
+        visited.add(node)
+
+
+class IdleSearch:
+    """The idle freedoms of one model, counted on stacks of poses.
+
+    Args:
+        graph: Coupling graph.
+        freedom_edge: (F,) edge of each freedom.
+        couplings: (c, F) coupling equations.
+        joint_kinds: Kind of each edge (``spherical`` marks ball joints).
+        locked: Freedoms held still (an actuation test); they take part in no motion.
+        tol: Thresholds.
+    """
+
+    def __init__(self, graph: CouplingGraph, freedom_edge: np.ndarray, couplings: np.ndarray,
+                 joint_kinds: Sequence[str], locked: Sequence[int] | np.ndarray = (),
+                 tol: Tolerances = DEFAULT) -> None:
+        self.tol = tol
+        self.n_free = int(freedom_edge.size)
+        self.couplings = couplings
+        held = np.zeros(self.n_free, dtype=bool)
+        held[np.asarray(locked, dtype=int)] = True
+        by_edge = {int(e): np.flatnonzero(freedom_edge == e) for e in range(len(graph.edge_names))}
+        ground = ground_node()
+        neighbours: dict[int, set[int]] = {v: set() for v in range(len(graph.nodes))}
+        around: dict[int, list[int]] = {v: [] for v in range(len(graph.nodes))}
+        for e, (tail, head) in enumerate(graph.edges):
+            tail, head = int(tail), int(head)
+            if tail == head:
+                continue
+            neighbours[tail].add(head)
+            neighbours[head].add(tail)
+            around[tail].append(e)
+            around[head].append(e)
+        candidates: list[tuple[int, ...]] = [(v,) for v in range(len(graph.nodes)) if v != ground]
+        for chain in _chains(neighbours, ground):
+            for size in range(2, min(MAX_GROUP, len(chain)) + 1):
+                candidates += [tuple(chain[i:i + size]) for i in range(len(chain) - size + 1)]
+        groups = []
+        for nodes in candidates:
+            members = set(nodes)
+            boundary = sorted({e for v in nodes for e in around[v]
+                               if (int(graph.edges[e, 0]) in members) != (int(graph.edges[e, 1]) in members)})
+            outside = {int(graph.edges[e, 0]) if int(graph.edges[e, 1]) in members else int(graph.edges[e, 1])
+                       for e in boundary}
+            if len(outside) < 2:
+                continue  # jointed to one link only: an output, not idle
+            spans = tuple(by_edge[e][~held[by_edge[e]]] for e in boundary)
+            if any(span.size == 0 for span in spans):
+                continue  # a boundary joint that cannot move holds the group
+            signs = tuple(1.0 if int(graph.edges[e, 1]) in members else -1.0 for e in boundary)
+            balls = all(joint_kinds[e] == "spherical" and span.size == 3 == by_edge[e].size
+                        for e, span in zip(boundary, spans, strict=True))
+            if balls and couplings.shape[0] and np.any(couplings[:, np.concatenate(spans)]):
+                balls = False
+            groups.append(IdleGroup(tuple(nodes), tuple(boundary), signs, spans, balls))
+        self.groups: tuple[IdleGroup, ...] = tuple(groups)
+        # Groups of the same shape are decided in one batched SVD.
+        shapes: dict[tuple[int, ...], list[int]] = {}
+        for i, group in enumerate(self.groups):
+            if not group.balls:
+                shapes.setdefault(tuple(span.size for span in group.spans), []).append(i)
+        self._shapes = shapes
+        self._balls = [i for i, g in enumerate(self.groups) if g.balls]
+        self._coupled = [self._coupling_rows(g) for g in self.groups]
+
+    def _coupling_rows(self, group: IdleGroup) -> np.ndarray:
+        """Coupling equations restricted to the group's boundary freedoms (the others are still)."""
+        if not self.couplings.shape[0]:
+            return np.zeros((0, group.freedoms.size))
+        rows = self.couplings[:, group.freedoms]
+        return rows[np.any(rows != 0, axis=1)]
+
+    def _matrices(self, twists: np.ndarray, members: list[int]) -> np.ndarray:
+        """(N, m, rows, cols) intersection matrices (signed, couplings appended) of same-shape groups."""
+        n = twists.shape[0]
+        out = []
+        for i in members:
+            g = self.groups[i]
+            spans = [s * twists[:, :, span] for s, span in zip(g.signs, g.spans, strict=True)]
+            matrix = intersection_matrix(spans)
+            coupled = self._coupled[i]
+            if coupled.shape[0]:
+                matrix = np.concatenate([matrix, np.broadcast_to(coupled, (n, *coupled.shape))], axis=1)
+            out.append(matrix)
+        rows = max(m.shape[1] for m in out)
+        padded = [np.pad(m, ((0, 0), (0, rows - m.shape[1]), (0, 0))) for m in out]
+        return np.stack(padded, axis=1)
+
+    def nullities(self, twists: np.ndarray, tol: Tolerances | None = None) -> np.ndarray:
+        """(N, groups) dimension of each group's idle motions, on scaled twists (N, λ, F)."""
+        tol = tol or self.tol
+        n = twists.shape[0]
+        out = np.zeros((n, len(self.groups)), dtype=int)
+        if not self.groups:
+            return out
+        scale = np.linalg.norm(twists.reshape(n, -1), axis=1) + 1e-300
+        threshold = tol.rank * scale
+        for i in self._balls:
+            out[:, i] = _ball_intersection(twists, self.groups[i].spans, tol.joint)
+        for widths, members in self._shapes.items():
+            matrices = self._matrices(twists, members)
+            sigma = np.linalg.svd(matrices, compute_uv=False)  # (N, m, k)
+            out[:, members] = sum(widths) - (sigma > threshold[:, None, None]).sum(axis=2)
+        return out
+
+    def counts(self, twists: np.ndarray, tol: Tolerances | None = None) -> np.ndarray:
+        """(N,) idle freedoms: the dimension of the span of every group's idle motions."""
+        nullity = self.nullities(twists, tol)
+        total = nullity.sum(axis=1)
+        # Groups that share a boundary freedom may share motions ({a}, {b} and {a, b} on
+        # three coaxial joints): where two such groups both move, take the span's rank.
+        active = nullity > 0
+        for k in np.flatnonzero(active.sum(axis=1) > 1):
+            chosen = np.flatnonzero(active[k])
+            freedoms = [set(self.groups[i].freedoms.tolist()) for i in chosen]
+            if all(freedoms[a].isdisjoint(freedoms[b]) for a in range(len(chosen)) for b in range(a)):
+                continue
+            total[k] = self.basis(twists[k], nullity[k]).shape[1]
+        return total
+
+    def motions(self, twists: np.ndarray, nullity: np.ndarray | None = None
+                ) -> list[tuple[IdleGroup, np.ndarray, np.ndarray]]:
+        """Each moving group with an orthonormal basis (F, d) of its idle motions and their
+        twists (λ, d), at one pose (scaled twists (λ, F))."""
+        if nullity is None:
+            nullity = self.nullities(twists[None])[0]
+        out = []
+        for i in np.flatnonzero(nullity > 0):
+            g = self.groups[int(i)]
+            matrix = self._matrices(twists[None], [int(i)])[0, 0]
+            _, _, vt = np.linalg.svd(matrix)
+            basis = vt[matrix.shape[1] - int(nullity[i]):].T  # (Σ f, d)
+            full = np.zeros((self.n_free, basis.shape[1]))
+            full[g.freedoms] = basis
+            first = g.spans[0]
+            body = g.signs[0] * twists[:, first] @ basis[:first.size]
+            keep = np.linalg.norm(body, axis=0) > 1e-9
+            if np.any(keep):
+                out.append((g, full[:, keep], body[:, keep]))
+        return out
+
+    def basis(self, twists: np.ndarray, nullity: np.ndarray | None = None) -> np.ndarray:
+        """Orthonormal basis (F, idle) of the span of all idle motions at one pose."""
+        found = self.motions(twists, nullity)
+        if not found:
+            return np.zeros((self.n_free, 0))
+        stacked = np.hstack([m for _, m, _ in found])
+        u, sigma, _ = np.linalg.svd(stacked, full_matrices=False)
+        return u[:, : int(np.sum(sigma > 1e-6 * sigma[0]))]
+
+
+def _ball_intersection(twists: np.ndarray, spans: Sequence[np.ndarray], tol: float) -> np.ndarray:
+    """Dimension of the rotations common to several ball joints, per configuration."""
+    centres = []
+    for span in spans:
+        omega, v = twists[:, :3, span], twists[:, 3:, span]  # (N, 3, 3): axes through the centre
+        # The centre c of a ball joint satisfies v_i = c × ω_i for its three axes: solve by least squares.
+        d1, d2 = omega[:, :, 0], omega[:, :, 1]
+        a1 = np.cross(d1, v[:, :, 0]) / np.einsum("ni,ni->n", d1, d1)[:, None]
+        a2 = np.cross(d2, v[:, :, 1]) / np.einsum("ni,ni->n", d2, d2)[:, None]
+        n12 = np.cross(d1, d2)
+        t = np.einsum("ni,ni->n", np.cross(a2 - a1, d2), n12) / np.einsum("ni,ni->n", n12, n12)
+        centres.append(a1 + t[:, None] * d1)
+    points = np.stack(centres, axis=1)  # (N, k, 3), lengths scaled
+    offsets = points[:, 1:] - points[:, :1]
+    lengths = np.linalg.norm(offsets, axis=2)
+    far = np.argmax(lengths, axis=1)
+    reach = lengths[np.arange(points.shape[0]), far]
+    direction = offsets[np.arange(points.shape[0]), far] / np.maximum(reach, 1e-300)[:, None]
+    off_line = np.linalg.norm(np.cross(offsets, direction[:, None, :]), axis=2).max(axis=1)
+    return np.where(reach <= tol, 3, np.where(off_line <= tol, 1, 0)).astype(int)

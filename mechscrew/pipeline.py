@@ -1,0 +1,341 @@
+"""The one analysis pipeline: stacks of poses in, Davies counts out.
+
+:class:`Pipeline` holds everything that depends on the model alone (coupling graph,
+coupling equations, block structure of ``M_N``, the reduced network, the idle groups,
+the actuated freedoms, the plane of motion), made once. :meth:`Pipeline.evaluate` runs a
+stack of N configurations through it; :meth:`Pipeline.pose` is the same evaluation at
+one configuration (N = 1) plus the named details a report needs: idle motions, locked
+freedoms, independent inputs, self-stress states. ``check``, ``sample``, ``sweep``,
+``suggest`` and the actuation check all go through it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from urdf_ext import ClosedLoopModel, orthonormal_pair
+
+from . import kinematics
+from .decompose import Decomposition, decompose
+from .exceptions import IdentityError, PlanarityError
+from .graph import CouplingGraph, coupling_graph
+from .idle import IdleSearch
+from .inputs import independent_inputs
+from .network import ReducedNetwork, action, motion, motion_stack
+from .rank import BatchedRanks, Rank, rank, rank_blocks_batched, rank_matrices
+from .result import Counts, IdleFreedom, PoseResult
+from .screws import screw_axis
+from .stresses import self_stresses
+from .utils import DEFAULT, Tolerances, ground_node, readonly
+
+__all__ = ["Pipeline", "StackResult"]
+
+
+@dataclass(frozen=True)
+class StackResult:
+    """Counts at each of N configurations (arrays of length N).
+
+    Attributes:
+        motion: Rank of ``M_N`` with its margin, per configuration.
+        net_freedom: F_N = F − m.
+        redundant_constraints: C_N = λl + couplings − m.
+        idle: Idle freedoms.
+        mobility: F_N − idle.
+        locked_remaining: Non-idle motions left with the actuated freedoms locked
+            (equal to ``mobility`` when nothing is actuated).
+        margin: Smallest kept singular value of the ranked network, relative [-].
+        locked_margin: The same with the actuated freedoms locked [-].
+        residual: Largest first-order loop-closure error (scaled) [-].
+        ambiguous: A rank decision had too small a gap to trust.
+    """
+
+    motion: BatchedRanks
+    net_freedom: np.ndarray
+    redundant_constraints: np.ndarray
+    idle: np.ndarray
+    mobility: np.ndarray
+    locked_remaining: np.ndarray
+    margin: np.ndarray
+    locked_margin: np.ndarray
+    residual: np.ndarray
+    ambiguous: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.net_freedom.shape[0])
+
+    def counts(self, k: int) -> dict[str, int]:
+        """The integer results of configuration ``k`` by name."""
+        return {"net_freedom": int(self.net_freedom[k]), "redundant_constraints": int(self.redundant_constraints[k]),
+                "idle": int(self.idle[k]), "locked_remaining": int(self.locked_remaining[k])}
+
+
+def _plane(model: ClosedLoopModel, twists: np.ndarray, names: Sequence[str]) -> np.ndarray:
+    """(3, 6) projection of spatial twists (6, F) onto the plane's motions; raises if not planar."""
+    omegas = twists[:3]
+    norms = np.linalg.norm(omegas, axis=0)
+    normal: np.ndarray | None = None
+    if np.any(norms > 1e-9):
+        first = int(np.argmax(norms > 1e-9))
+        normal = omegas[:, first] / norms[first]
+    else:
+        vs = twists[3:]
+        for a in range(vs.shape[1]):
+            for b in range(a + 1, vs.shape[1]):
+                cross = np.cross(vs[:, a], vs[:, b])
+                if np.linalg.norm(cross) > 1e-6:
+                    normal = cross / np.linalg.norm(cross)
+                    break
+            if normal is not None:
+                break
+    if normal is None:
+        raise PlanarityError(model.source, names[0] if names else "-", "does not define a plane of motion")
+    u, w = orthonormal_pair(normal)
+    basis = np.zeros((3, 6))
+    basis[0, :3] = normal
+    basis[1, 3:] = u
+    basis[2, 3:] = w
+    return basis
+
+
+class Pipeline:
+    """The Davies analysis of one model, set up once and run on stacks of configurations.
+
+    Args:
+        model: The mechanism.
+        order: λ, 6 (spatial) or 3 (planar).
+        tol: Rank thresholds.
+        actuated: Freedom indices locked for the actuation test (none by default).
+
+    Raises:
+        PlanarityError: ``order == 3`` for a mechanism whose joints do not share a plane.
+    """
+
+    def __init__(self, model: ClosedLoopModel, order: int = 6, tol: Tolerances = DEFAULT,
+                 actuated: Sequence[int] = ()) -> None:
+        if order not in (3, 6):
+            raise ValueError(f"order must be 6 or 3, not {order}")
+        self.model, self.order, self.tol = model, order, tol
+        self.graph: CouplingGraph = coupling_graph(model)
+        probe = kinematics.screws(model, model.q_ref)
+        self.freedom_edge: np.ndarray = probe.freedom_edge
+        self.names: tuple[str, ...] = probe.freedom_names
+        self.length: float = probe.length
+        self.n_free = int(self.freedom_edge.size)
+        self.n_tree = int(np.sum(self.freedom_edge < self.graph.n_tree))
+        self.tree_columns = kinematics.tree_columns(model)
+        self.couplings = readonly(kinematics.coupling_matrix(model))
+        self.kinds = tuple(tj.kind for tj in model.tree_joints) + tuple(lp.kind for lp in model.loops)
+        self.actuated = readonly(np.array(sorted(set(actuated)), dtype=int), int)
+        self.unlocked = readonly(np.setdiff1d(np.arange(self.n_free), self.actuated), int)
+        self.basis: np.ndarray | None = None
+        if order == 3:
+            spatial = self._spatial(probe.twists)[0]
+            self.basis = _plane(model, spatial, self.names)
+        self.idle = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol)
+        self.idle_locked = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, self.actuated, tol) \
+            if self.actuated.size else self.idle
+        self.decomposition: Decomposition = decompose(self.graph, self.freedom_edge, self.couplings, order)
+        self.locked_decomposition: Decomposition = decompose(
+            self.graph, self.freedom_edge[self.unlocked], self.couplings[:, self.unlocked], order) \
+            if self.actuated.size else self.decomposition
+        # The reduced network needs every loop freedom free (they are eliminated exactly).
+        self.reduced: ReducedNetwork | None = None
+        self.reduced_locked: ReducedNetwork | None = None
+        if order == 6 and model.loops and not np.any(self.actuated >= self.n_tree):
+            local = []
+            for loop in model.loops:
+                scaled = np.array(loop.local_freedoms, dtype=float)
+                scaled[3:] /= self.length
+                local.append(scaled)
+            self.reduced = ReducedNetwork(self.graph, self.freedom_edge, self.couplings, local, self.n_tree)
+            self.reduced_locked = ReducedNetwork(self.graph, self.freedom_edge, self.couplings, local, self.n_tree,
+                                                 self.actuated) if self.actuated.size else self.reduced
+        for reduced, full in ((self.reduced, self.decomposition), (self.reduced_locked, self.locked_decomposition)):
+            if reduced is not None and [(b.loops, b.couplings) for b in reduced.decomposition.blocks] != [
+                    (b.loops, b.couplings) for b in full.blocks]:
+                raise AssertionError("reduced and full blocks of M_N differ")  # a bug, never bad input
+        neighbours_ground = {e for e, (t, h) in enumerate(self.graph.edges) if ground_node() in (int(t), int(h))}
+        weights = []
+        for f, name in enumerate(self.names):
+            w = 1.0
+            if model.independent.get(name.split(":")[0], False) or model.independent.get(name, False):
+                w = 1e3
+            elif int(self.freedom_edge[f]) in neighbours_ground:
+                w = 10.0
+            weights.append(w)
+        self.preference = readonly(np.array(weights))
+
+    # -- twists ---------------------------------------------------------------------------
+    def _spatial(self, twists: np.ndarray) -> np.ndarray:
+        out = np.array(twists, dtype=float)
+        out[:, 3:] /= self.length
+        return out
+
+    def scaled(self, js: kinematics.JointScrews) -> np.ndarray:
+        """(N, λ, F) twists with lengths divided by the characteristic length (planar: projected).
+
+        Raises:
+            PlanarityError: A freedom leaves the plane of motion (λ = 3).
+        """
+        spatial = self._spatial(js.twists)
+        if self.basis is None:
+            return spatial
+        normal = self.basis[0, :3]
+        off = np.linalg.norm(spatial[:, :3] - normal[None, :, None] * np.einsum("i,nif->nf", normal,
+                                                                                 spatial[:, :3])[:, None, :], axis=1)
+        off += np.abs(np.einsum("i,nif->nf", normal, spatial[:, 3:]))
+        bad = off > 1e-7 * np.maximum(np.linalg.norm(spatial, axis=1), 1e-300)
+        if np.any(bad):
+            f = int(np.flatnonzero(bad.any(axis=0))[0])
+            raise PlanarityError(
+                self.model.source, self.names[f],
+                f"moves out of the plane with normal ({normal[0]:.3g}, {normal[1]:.3g}, {normal[2]:.3g})",
+            )
+        return np.einsum("ij,njf->nif", self.basis, spatial)
+
+    # -- stacks ---------------------------------------------------------------------------
+    def _motion_ranks(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool,
+                      tol: Tolerances | None = None) -> BatchedRanks:
+        """Rank of ``M_N`` (actuated freedoms removed when ``locked``) at each configuration,
+        with the rank of each block of the full ``M_N``."""
+        tol = tol or self.tol
+        reduced = self.reduced_locked if locked else self.reduced
+        n = twists.shape[0]
+        if reduced is not None:
+            ranks = rank_matrices(reduced.blocks(twists, js.predecessor_frames, self.length), n, tol, reduced.scale)
+            offsets = np.array([sum(reduced.loop_ranks[i] for i in block.loops)
+                                for block in reduced.decomposition.blocks], dtype=int)
+            return BatchedRanks(ranks.rank + reduced.loop_rank, ranks.smallest_kept, ranks.largest_dropped,
+                                ranks.ambiguous, ranks.blocks + offsets[None, :])
+        columns = self.unlocked if locked else np.arange(self.n_free)
+        m_n = motion_stack(self.graph, twists[:, :, columns], self.freedom_edge[columns],
+                           self.couplings[:, columns])
+        return rank_blocks_batched(m_n, self.locked_decomposition if locked else self.decomposition, tol)
+
+    def evaluate_locked_rank(self, qs: np.ndarray | kinematics.JointScrews) -> np.ndarray:
+        """(N,) rank of ``M_N`` with the actuated freedoms locked (their columns removed)."""
+        js = qs if isinstance(qs, kinematics.JointScrews) else kinematics.screws(self.model, qs)
+        return np.asarray(self._motion_ranks(js, self.scaled(js), locked=bool(self.actuated.size)).rank)
+
+    def evaluate(self, qs: np.ndarray | kinematics.JointScrews, tol: Tolerances | None = None) -> StackResult:
+        """Counts at each configuration of an (N, nq) stack (or of screws already taken).
+
+        Args:
+            qs: Configurations, or their screws.
+            tol: Thresholds for this call (default: the pipeline's).
+        """
+        js = qs if isinstance(qs, kinematics.JointScrews) else kinematics.screws(self.model, qs)
+        twists = self.scaled(js)
+        return self._evaluate(js, twists, tol or self.tol)
+
+    def _evaluate(self, js: kinematics.JointScrews, twists: np.ndarray, tol: Tolerances | None = None
+                  ) -> StackResult:
+        tol = tol or self.tol
+        motion_ranks = self._motion_ranks(js, twists, False, tol)
+        net = self.n_free - motion_ranks.rank
+        redundant = self.order * self.graph.n_loops + self.couplings.shape[0] - motion_ranks.rank
+        idle = self.idle.counts(twists, tol)
+        if self.actuated.size:
+            locked = self._motion_ranks(js, twists, True, tol)
+            idle_locked = self.idle_locked.counts(twists, tol)
+            remaining = self.unlocked.size - locked.rank - idle_locked
+        else:
+            locked, remaining = motion_ranks, net - idle
+        errors = kinematics.loop_errors(self.model, js)
+        residual = errors.max(axis=1) if errors.shape[1] else np.zeros(len(js))
+        return StackResult(
+            motion=motion_ranks, net_freedom=net, redundant_constraints=redundant, idle=idle, mobility=net - idle,
+            locked_remaining=remaining, margin=motion_ranks.smallest_kept, locked_margin=locked.smallest_kept,
+            residual=residual, ambiguous=motion_ranks.ambiguous | locked.ambiguous,
+        )
+
+    def tree_velocity(self, rates: np.ndarray) -> np.ndarray:
+        """Tree velocity (nv,) of freedom rates (F,): the loop joints' rates are dropped."""
+        _, nv = kinematics.sizes(self.model)
+        out = np.zeros(nv)
+        out[self.tree_columns] = rates[: self.n_tree]
+        return out
+
+    # -- one pose -------------------------------------------------------------------------
+    def null_space(self, q: np.ndarray, locked: bool = False, tol: Tolerances | None = None) -> np.ndarray:
+        """Orthonormal basis (F, d) of the null space of ``M_N`` at one configuration, its rank
+        decided as :meth:`evaluate` decides it (actuated freedoms locked when ``locked``)."""
+        js = kinematics.screws(self.model, q)
+        return self._null_space(js, self.scaled(js), locked, tol or self.tol)
+
+    def _null_space(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances
+                    ) -> np.ndarray:
+        ranks = self._motion_ranks(js, twists, locked, tol)
+        columns = self.unlocked if locked else np.arange(self.n_free)
+        decomposition = self.locked_decomposition if locked else self.decomposition
+        m_n = motion(self.graph, twists[0][:, columns], self.freedom_edge[columns], self.couplings[:, columns]).M_N
+        parts = []
+        for b, block in enumerate(decomposition.blocks):
+            sub = m_n[np.ix_(block.rows, block.freedoms)]
+            r = int(ranks.blocks[0, b])
+            vt = np.linalg.svd(sub)[2] if sub.size else np.eye(block.freedoms.size)
+            part = np.zeros((columns.size, block.freedoms.size - r))
+            part[block.freedoms] = vt[r:].T
+            parts.append(part)
+        free = np.zeros((columns.size, decomposition.free.size))
+        free[decomposition.free, np.arange(decomposition.free.size)] = 1.0
+        parts.append(free)
+        null = np.hstack(parts)
+        out = np.zeros((self.n_free, null.shape[1]))
+        out[columns] = null
+        return out
+
+    def pose(self, q: np.ndarray) -> PoseResult:
+        """The analysis at one closed configuration, with every named result.
+
+        Raises:
+            IdentityError: Motion and action sides disagree (a bug).
+        """
+        js = kinematics.screws(self.model, q, centres=True)
+        twists = self.scaled(js)
+        stack = self._evaluate(js, twists)
+        t = twists[0]
+        graph, order = self.graph, self.order
+        an = action(graph, t, self.freedom_edge, self.couplings)
+        a_rank = rank(an.A_N, self.tol)
+        m = int(stack.motion.rank[0])
+        c_n = int(stack.redundant_constraints[0])
+        c_n_action = an.A_N.shape[1] - a_rank.rank
+        if c_n != c_n_action:
+            raise IdentityError(
+                f"{self.model.source}: C_N from the motion side ({c_n}) differs from the action side ({c_n_action})"
+            )
+        motions = self._null_space(js, twists, False, self.tol)
+        idle_found = self.idle.motions(t)
+        idle_basis = self.idle.basis(t)
+        idle_count = int(stack.idle[0])
+        idle = []
+        for group, basis, body in idle_found:
+            for k in range(basis.shape[1]):
+                u = basis[:, k]
+                spatial = self.basis.T @ body[:, k] if self.basis is not None else body[:, k]
+                axis = screw_axis(spatial[:3], spatial[3:] * self.length)
+                involved = tuple(self.names[f] for f in np.flatnonzero(np.abs(u) > self.tol.support * np.abs(u).max()))
+                idle.append(IdleFreedom("+".join(graph.node_names[v] for v in group.nodes), involved, axis))
+        row_norms = np.linalg.norm(motions, axis=1) if motions.size else np.zeros(self.n_free)
+        locked = tuple(self.names[f] for f in range(self.n_free) if row_norms[f] < 1e-9)
+        inputs = independent_inputs(motions, idle_basis, np.asarray(self.preference), self.names)
+        blocks_c_n = [order * len(b.loops) + len(b.couplings) - int(stack.motion.blocks[0, i])
+                      for i, b in enumerate(self.decomposition.blocks)]
+        redundancies = self_stresses(self.model, graph, an, self.decomposition, blocks_c_n, order, self.basis,
+                                     self.length, js.centres[0], js.predecessor_frames[0])
+        n_edges = len(graph.edge_names)
+        per_edge = np.bincount(self.freedom_edge, minlength=n_edges)
+        n_c, n_links = self.couplings.shape[0], len(graph.nodes)
+        counts = Counts(
+            order=order, links=n_links, joints=n_edges, loops=graph.n_loops, gross_freedom=self.n_free,
+            gross_constraint=int(np.sum(order - per_edge)) + n_c,
+            gruebler_mobility=order * (n_links - n_edges - 1) + self.n_free - n_c,
+            motion_rank=m, action_rank=a_rank.rank, net_freedom=int(stack.net_freedom[0]),
+            redundant_constraints=c_n, idle=idle_count, mobility=int(stack.mobility[0]),
+        )
+        margin: Rank = stack.motion.at(0)
+        return PoseResult(counts, tuple(idle), locked, inputs, tuple(redundancies), margin, a_rank)

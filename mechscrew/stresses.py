@@ -1,0 +1,174 @@
+"""Self-stress states: the redundant constraints, where they act and which joints carry them.
+
+Each state is a vector of the left null space of ``M_N``, read on the action side: a
+null vector of ``A_N`` (the joints' constraint wrenches placed by the cutset matrix),
+brought to reduced form so that each state is relieved at one joint (its pivot) and
+named by the Poinsot axis of the wrench it carries there.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from urdf_ext import ClosedLoopModel
+
+from .decompose import Decomposition
+from .graph import CouplingGraph
+from .network import ActionNetwork
+from .rank import null_space
+from .result import Redundancy
+from .screws import screw_axis
+
+__all__ = ["physical_wrench", "self_stresses"]
+
+
+def _rref_basis(null: np.ndarray, order: np.ndarray, tol: float = 1e-9) -> tuple[np.ndarray, list[int]]:
+    """Reduced basis of a null space: each column has 1 at its own pivot row, 0 at the others.
+
+    Rows are searched for pivots in the sequence ``order``.
+    """
+    basis = null.copy()
+    pivots: list[int] = []
+    for row in order:
+        if len(pivots) == basis.shape[1]:
+            break
+        free = [c for c in range(basis.shape[1]) if c >= len(pivots)]
+        values = basis[row, free]
+        if values.size == 0 or np.max(np.abs(values)) <= tol:
+            continue
+        c = free[int(np.argmax(np.abs(values)))]
+        k = len(pivots)
+        basis[:, [k, c]] = basis[:, [c, k]]
+        basis[:, k] /= basis[row, k]
+        for other in range(basis.shape[1]):
+            if other != k:
+                basis[:, other] -= basis[row, other] * basis[:, k]
+        pivots.append(row)
+    return basis, pivots
+
+
+def _canonical(wrenches: np.ndarray, owners: np.ndarray) -> np.ndarray:
+    """Per joint, rotate the constraint basis to reduced row form (axis-aligned where possible)."""
+    out = wrenches.copy()
+    for e in np.unique(owners):
+        cols = np.flatnonzero(owners == e)
+        block, _ = _rref_basis(wrenches[:, cols].copy(), np.arange(wrenches.shape[0]))
+        if block.shape[1] == len(cols):
+            out[:, cols] = block / np.linalg.norm(block, axis=0)
+    return out
+
+
+def physical_wrench(w: np.ndarray, order: int, basis: np.ndarray | None, length: float) -> np.ndarray:
+    """Scaled wrench (λ) to a physical spatial wrench [f; m] at the origin."""
+    if order == 3:
+        assert basis is not None
+        normal, u, w_dir = basis[0, :3], basis[1, 3:], basis[2, 3:]
+        force = w[0] * u + w[1] * w_dir
+        moment = w[2] * normal * length
+        return np.concatenate([force, moment])
+    return np.concatenate([w[:3], w[3:] * length])
+
+
+def self_stresses(
+    model: ClosedLoopModel,
+    graph: CouplingGraph,
+    an: ActionNetwork,
+    blocks: Decomposition,
+    redundant: list[int],
+    order: int,
+    basis: np.ndarray | None,
+    length: float,
+    centres: np.ndarray,
+    frames: np.ndarray,
+) -> tuple[Redundancy, ...]:
+    """One :class:`Redundancy` per redundant constraint, block by block of ``M_N``.
+
+    Args:
+        model: The mechanism.
+        graph: Its coupling graph.
+        an: The action network at the pose.
+        blocks: Blocks of ``M_N`` (loops sharing freedoms), ``redundant`` the C_N of each.
+        order: λ.
+        basis: Planar projection (3, 6) when ``order == 3``.
+        length: Characteristic length the wrenches are scaled by [m].
+        centres: (E, 3) a point of each joint [m].
+        frames: (L, 4, 4) each loop's predecessor frame [m].
+    """
+    # Self-stress states from the null space of A_N, in reduced form. The rank above is
+    # decided on orthonormal per-joint bases (better conditioned); the states are read on
+    # axis-aligned ones, so the null space is taken again on that second matrix.
+    wrenches = _canonical(an.A_D, an.constraint_edge[: an.A_D.shape[1]])
+    weights = graph.cutset[:, an.constraint_edge[: an.A_D.shape[1]]]
+    a_n = np.hstack([
+        (weights[:, None, :] * wrenches[None, :, :]).reshape(weights.shape[0] * order, wrenches.shape[1]),
+        an.A_N[:, wrenches.shape[1]:],
+    ])
+    owners = an.constraint_edge
+    n_wrench = wrenches.shape[1]
+    redundancies: list[Redundancy] = []
+    for block, block_c_n in zip(blocks.blocks, redundant, strict=True):
+        if block_c_n <= 0:
+            continue
+        # The block's self-stresses live on its own joints' constraints and couplings.
+        cols = np.concatenate([np.flatnonzero(np.isin(owners[:n_wrench], block.edges)),
+                               n_wrench + np.array(block.couplings, dtype=int)])
+        stresses = np.zeros((a_n.shape[1], block_c_n))
+        stresses[cols] = null_space(a_n[:, cols], cols.size - block_c_n)
+        search = np.concatenate([
+            cols[owners[cols] >= graph.n_tree], cols[(owners[cols] < graph.n_tree) & (owners[cols] >= 0)],
+            cols[owners[cols] < 0],
+        ])
+        reduced, pivots = _rref_basis(stresses, search)
+        for s, pivot in enumerate(pivots):
+            state = reduced[:, s]
+            carried = []
+            for e in block.edges:
+                e_cols = np.flatnonzero(owners == e)
+                if e_cols.size and np.linalg.norm(state[e_cols]) > 1e-8:
+                    carried.append(graph.edge_names[e])
+            e_pivot = int(owners[pivot])
+            p_cols = np.flatnonzero(owners == e_pivot) if e_pivot >= 0 else np.array([], dtype=int)
+            w = wrenches[:, p_cols] @ state[p_cols] if p_cols.size else np.zeros(order)
+            phys = physical_wrench(w, order, basis, length)
+            axis = screw_axis(phys[:3], phys[3:])
+            kind = "couple" if axis.point is None else ("force" if abs(axis.pitch) < 1e-9 else "wrench")
+            name = graph.edge_names[e_pivot] if e_pivot >= 0 else model.couplings[pivot - n_wrench].name
+            text = _contact_text(model, graph, centres, frames, state, owners, wrenches, order, basis, length)
+            redundancies.append(Redundancy(name, tuple(carried), kind, axis, text))
+
+    return tuple(redundancies)
+
+
+def _contact_text(
+    model: ClosedLoopModel,
+    graph: CouplingGraph,
+    centres: np.ndarray,
+    frames: np.ndarray,
+    state: np.ndarray,
+    owners: np.ndarray,
+    wrenches: np.ndarray,
+    order: int,
+    basis: np.ndarray | None,
+    length: float,
+) -> str:
+    """The contact forces a self-stress state sets against each other, in words."""
+    parts = []
+    for k, loop in enumerate(model.loops):
+        if loop.role != "contact":
+            continue
+        cols = np.flatnonzero(owners == graph.n_tree + k)
+        if not cols.size or np.linalg.norm(state[cols]) < 1e-8:
+            continue
+        phys = physical_wrench(wrenches[:, cols] @ state[cols], order, basis, length)
+        force, moment = phys[:3], phys[3:]
+        point = centres[graph.n_tree + k]
+        normal = frames[k][:3, 2]
+        moment_at = moment - np.cross(point, force)
+        f_n = abs(float(force @ normal))
+        f_t = float(np.linalg.norm(force - (force @ normal) * normal))
+        m_c = float(np.linalg.norm(moment_at)) / length
+        big = max(f_n, f_t, m_c)
+        what = [label for label, value in (("normal force", f_n), ("tangential force", f_t), ("moment", m_c))
+                if value > 1e-6 * big]
+        parts.append(f"contact {loop.name} {' + '.join(what)}")
+    return " ↔ ".join(parts)

@@ -1,0 +1,33 @@
+"""Coupling graph: circuit and cutset matrices."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import urdf_ext
+from mechscrew.graph import coupling_graph
+
+from .conftest import MODELS
+
+MODEL_FILES = sorted(MODELS.glob("*.urdf"))
+
+
+@pytest.mark.parametrize("path", MODEL_FILES, ids=[p.stem for p in MODEL_FILES])
+def test_circuit_cutset_orthogonal_and_incidence(path) -> None:
+    graph = coupling_graph(urdf_ext.load(path))
+    assert np.allclose(graph.circuit @ graph.cutset.T, 0.0)
+    # Fundamental cutsets are the reduced incidence matrix normalised by its tree block.
+    reduced = graph.incidence[1:]
+    tree_block = reduced[:, : graph.n_tree]
+    assert np.allclose(np.linalg.solve(tree_block, reduced), graph.cutset)
+    assert graph.n_loops == len(graph.edge_names) - len(graph.nodes) + 1
+
+
+def test_four_bar_circuit_by_hand() -> None:
+    graph = coupling_graph(urdf_ext.load(MODELS / "four_bar.urdf"))
+    # One loop through all four joints; the chord's row has 1 at the chord itself.
+    assert graph.n_loops == 1
+    chord = graph.n_tree
+    assert graph.circuit[0, chord] == 1.0
+    assert np.count_nonzero(graph.circuit[0]) == 4

@@ -1,0 +1,58 @@
+"""The Pinocchio bridge: stacked world twists, loop frames, residuals."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import urdf_ext
+from mechscrew import kinematics
+
+from .conftest import MODELS
+
+
+def test_stacked_screws_shape_and_units() -> None:
+    model = urdf_ext.load(MODELS / "gough_stewart_6ups.urdf")
+    js = kinematics.screws(model, model.q_ref)
+    assert js.twists.shape == (1, 6, 36) and len(js) == 1
+    # Revolute-like freedoms have unit angular parts; the twists are read-only.
+    assert np.allclose(np.linalg.norm(js.twists[0, :3, :2], axis=0), 1.0)
+    assert not js.twists.flags.writeable
+
+
+def test_stack_equals_pose_by_pose() -> None:
+    model = urdf_ext.load(MODELS / "delta.urdf")
+    rng = np.random.default_rng(4)
+    qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.2) for _ in range(4)])
+    stack = kinematics.screws(model, qs)
+    for k in range(4):
+        one = kinematics.screws(model, qs[k])
+        assert np.allclose(stack.twists[k], one.twists[0])
+        assert np.allclose(stack.predecessor_frames[k], one.predecessor_frames[0])
+
+
+def test_revolute_twists_are_axis_and_moment() -> None:
+    # Every pin of the planar four-bar: ω = z and v = p × ω for its centre p (v at the world origin).
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    js = kinematics.screws(model, model.q_ref, centres=True)
+    assert js.centres.shape == (1, 4, 3)
+    for f in range(4):
+        omega, v = js.twists[0, :3, f], js.twists[0, 3:, f]
+        assert np.allclose(omega, [0, 0, 1])
+        assert np.allclose(v, np.cross(js.centres[0, js.freedom_edge[f]], omega))
+    assert {tuple(np.round(c, 6)) for c in js.centres[0]} >= {(0.0, 0.0, 0.0), (4.0, 0.0, 0.0)}
+
+
+def test_loop_errors_vanish_when_closed_and_not_otherwise() -> None:
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    closed = kinematics.loop_errors(model, kinematics.screws(model, model.q_ref))
+    assert closed.shape == (1, 1) and closed[0, 0] < 1e-9
+    moved = kinematics.set_joint_values(model, model.q_ref, {"O": 0.3})
+    assert kinematics.loop_errors(model, kinematics.screws(model, moved))[0, 0] > 1e-3
+
+
+def test_characteristic_length_scales_with_units(tmp_path) -> None:
+    text = (MODELS / "four_bar.urdf").read_text()
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    assert kinematics.characteristic_length(model) > 0
+    assert kinematics.scaled_step(model, model.q_ref, model.q_ref, 1.0) == 0.0
+    assert "<loop" in text
