@@ -24,9 +24,11 @@ X = (1.0, 0.0, 0.0)
 
 def expect(order: int, loops: int, freedom: int, gruebler: int, net: int, idle: int, redundant: int,
            generic: tuple[int, int] | None = None) -> dict[str, str]:
+    """Declared results; ``mobility`` is F_N − idle."""
     out = {"lambda": str(order), "loops": str(loops), "gross_freedom": str(freedom),
            "gruebler_mobility": str(gruebler), "net_freedom": str(net), "idle": str(idle),
-           "redundant_constraints": str(redundant), "singular": "true" if generic else "false"}
+           "mobility": str(net - idle), "redundant_constraints": str(redundant),
+           "singular": "true" if generic else "false"}
     if generic:
         out["generic_net_freedom"], out["generic_redundant_constraints"] = str(generic[0]), str(generic[1])
     return out
@@ -204,16 +206,56 @@ def _rot(axis, angle):
     return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
 
 
+def _gough_stewart_points(rot, tr):
+    """Base point b, platform point p and leg direction d of the six legs (the reference table's geometry)."""
+    for beta, pi_ in zip((10, 110, 130, 230, 250, 350), (50, 70, 170, 190, 290, 310), strict=True):
+        b = np.array([math.cos(math.radians(beta)), math.sin(math.radians(beta)), 0])
+        p = tr + rot @ (0.6 * np.array([math.cos(math.radians(pi_)), math.sin(math.radians(pi_)), 0]))
+        yield b, p, (p - b) / np.linalg.norm(p - b)
+
+
+def _gough_stewart_pose(rot, tr):
+    rot = _rot(Z, math.radians(5)) @ _rot(X, math.radians(3)) if rot is None else np.asarray(rot, dtype=float)
+    tr = np.array([0.05, -0.03, 1.2]) if tr is None else np.asarray(tr, dtype=float)
+    return rot, tr
+
+
+def gough_stewart_sps(rot=None, tr=None):
+    """6-SPS Gough–Stewart platform: the 6-UPS geometry with spherical joints in place of the universals.
+
+    Each leg is two bodies, a cylinder (``lower{i}``) on a base S at b and a piston (``upper{i}``)
+    on a platform S at p, joined by a prismatic pair along d. Spanning tree as the 6-UPS: every
+    base S, every P and leg 0's platform S are tree joints (the S's written as three revolutes
+    through massless links, folded back into S); the platform S of legs 1–5 are spherical loops.
+
+    Counts: n = 2 + 6·2 = 14 links, j = 6·3 = 18 joints, l = j − n + 1 = 5, F = 6·(3 + 1 + 3) = 42,
+    Grübler M = 6(14 − 18 − 1) + 42 = 12. Each leg imposes only the distance |p − b| = its
+    length, which the prismatic absorbs, so the platform has 6 freedoms; and each leg's two
+    bodies turn together about the leg axis b–p (the P still, both S's turning about a line
+    through their centres) with everything else still: one idle freedom per leg, jointed to
+    the ground and the platform (two links). F_N = 6 + 6 = 12 = M, so m = F − F_N = 30 = 6l
+    and C_N = 0. idle 6, mobility 6. No single body can spin alone (a cylinder's only
+    rotation relative to its piston is none), and no larger group is jointed to two links
+    except through rotations that would have to pass through three non-collinear S centres.
+    """
+    reference = rot is None and tr is None
+    rot, tr = _gough_stewart_pose(rot, tr)
+    links, joints = ["ground", "platform"], []
+    for i, (b, p, d) in enumerate(_gough_stewart_points(rot, tr)):
+        links += [f"lower{i}", f"upper{i}"]
+        joints += [JointSpec(f"SB{i}", "spherical", "ground", f"lower{i}", t(b)),
+                   JointSpec(f"P{i}", "prismatic", f"lower{i}", f"upper{i}", t((b + p) / 2), t(d)),
+                   JointSpec(f"S{i}", "spherical", f"upper{i}", "platform", t(p))]
+    return MechanismSpec("gough_stewart_6sps", tuple(links), tuple(joints),
+                         (expect(6, 5, 42, 12, 12, 6, 0),) if reference else ())
+
+
 def gough_stewart(rot=None, tr=None):
     """6-UPS at the reference pose, or with the platform at another pose (rot, tr): no expectation then."""
     reference = rot is None and tr is None
-    rot = _rot(Z, math.radians(5)) @ _rot(X, math.radians(3)) if rot is None else np.asarray(rot, dtype=float)
-    tr = np.array([0.05, -0.03, 1.2]) if tr is None else np.asarray(tr, dtype=float)
+    rot, tr = _gough_stewart_pose(rot, tr)
     links, joints = ["ground", "platform"], []
-    for i, (beta, pi_) in enumerate(zip((10, 110, 130, 230, 250, 350), (50, 70, 170, 190, 290, 310), strict=True)):
-        b = np.array([math.cos(math.radians(beta)), math.sin(math.radians(beta)), 0])
-        p = tr + rot @ (0.6 * np.array([math.cos(math.radians(pi_)), math.sin(math.radians(pi_)), 0]))
-        d = (p - b) / np.linalg.norm(p - b)
+    for i, (b, p, d) in enumerate(_gough_stewart_points(rot, tr)):
         a1 = np.cross(Z, d)
         a1 /= np.linalg.norm(a1)
         a2 = np.cross(d, a1)
@@ -333,7 +375,7 @@ def all_specs() -> list[MechanismSpec]:
         four_bar(), slider_crank("rrrp"), slider_crank("rsrc"), rssr(), parallelogram(False), parallelogram(True),
         bennett(), five_bar(), watt(), rrr3(), delta(), gough_stewart(), tsai(False), tsai(True), kelvin(False),
         kelvin(True), shaft("revolute", 3), shaft("revolute", 2), shaft("spherical_sc", 2), shaft("cylindrical", 3),
-        table(False), table(True), quadruped(), humanoid(),
+        table(False), table(True), quadruped(), humanoid(), gough_stewart_sps(),
     ]
 
 

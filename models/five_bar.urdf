@@ -1,6 +1,6 @@
 <robot name="five_bar" xmlns:mechscrew="urn:mechscrew">
-  <mechscrew:expect lambda="6" loops="1" gross_freedom="5" gruebler_mobility="-1" net_freedom="2" idle="0" redundant_constraints="3" singular="false"/>
-  <mechscrew:expect lambda="3" loops="1" gross_freedom="5" gruebler_mobility="2" net_freedom="2" idle="0" redundant_constraints="0" singular="false"/>
+  <mechscrew:expect lambda="6" loops="1" gross_freedom="5" gruebler_mobility="-1" net_freedom="2" idle="0" mobility="2" redundant_constraints="3" singular="false"/>
+  <mechscrew:expect lambda="3" loops="1" gross_freedom="5" gruebler_mobility="2" net_freedom="2" idle="0" mobility="2" redundant_constraints="0" singular="false"/>
   <link name="ground"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="l1"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="l2"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>

@@ -1,5 +1,5 @@
 <robot name="kelvin_six_contacts" xmlns:mechscrew="urn:mechscrew">
-  <mechscrew:expect lambda="6" loops="5" gross_freedom="30" gruebler_mobility="0" net_freedom="0" idle="0" redundant_constraints="0" singular="false"/>
+  <mechscrew:expect lambda="6" loops="5" gross_freedom="30" gruebler_mobility="0" net_freedom="0" idle="0" mobility="0" redundant_constraints="0" singular="false"/>
   <link name="ground"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="platform"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="contact0__0"/>

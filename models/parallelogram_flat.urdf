@@ -1,6 +1,6 @@
 <robot name="parallelogram_flat" xmlns:mechscrew="urn:mechscrew">
-  <mechscrew:expect lambda="6" loops="1" gross_freedom="4" gruebler_mobility="-2" net_freedom="2" idle="0" redundant_constraints="4" singular="true" generic_net_freedom="1" generic_redundant_constraints="3"/>
-  <mechscrew:expect lambda="3" loops="1" gross_freedom="4" gruebler_mobility="1" net_freedom="2" idle="0" redundant_constraints="1" singular="true" generic_net_freedom="1" generic_redundant_constraints="0"/>
+  <mechscrew:expect lambda="6" loops="1" gross_freedom="4" gruebler_mobility="-2" net_freedom="2" idle="0" mobility="2" redundant_constraints="4" singular="true" generic_net_freedom="1" generic_redundant_constraints="3"/>
+  <mechscrew:expect lambda="3" loops="1" gross_freedom="4" gruebler_mobility="1" net_freedom="2" idle="0" mobility="2" redundant_constraints="1" singular="true" generic_net_freedom="1" generic_redundant_constraints="0"/>
   <link name="ground"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="crank"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="coupler"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>

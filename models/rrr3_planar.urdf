@@ -1,6 +1,6 @@
 <robot name="rrr3_planar" xmlns:mechscrew="urn:mechscrew">
-  <mechscrew:expect lambda="6" loops="2" gross_freedom="9" gruebler_mobility="-3" net_freedom="3" idle="0" redundant_constraints="6" singular="false"/>
-  <mechscrew:expect lambda="3" loops="2" gross_freedom="9" gruebler_mobility="3" net_freedom="3" idle="0" redundant_constraints="0" singular="false"/>
+  <mechscrew:expect lambda="6" loops="2" gross_freedom="9" gruebler_mobility="-3" net_freedom="3" idle="0" mobility="3" redundant_constraints="6" singular="false"/>
+  <mechscrew:expect lambda="3" loops="2" gross_freedom="9" gruebler_mobility="3" net_freedom="3" idle="0" mobility="3" redundant_constraints="0" singular="false"/>
   <link name="ground"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="platform"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="proximal0"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>

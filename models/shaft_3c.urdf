@@ -1,5 +1,5 @@
 <robot name="shaft_3c" xmlns:mechscrew="urn:mechscrew">
-  <mechscrew:expect lambda="6" loops="2" gross_freedom="6" gruebler_mobility="-6" net_freedom="2" idle="0" redundant_constraints="8" singular="false"/>
+  <mechscrew:expect lambda="6" loops="2" gross_freedom="6" gruebler_mobility="-6" net_freedom="2" idle="0" mobility="2" redundant_constraints="8" singular="false"/>
   <link name="ground"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="shaft"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="bearing0__0"/>

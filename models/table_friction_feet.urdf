@@ -1,5 +1,5 @@
 <robot name="table_friction_feet" xmlns:mechscrew="urn:mechscrew">
-  <mechscrew:expect lambda="6" loops="3" gross_freedom="12" gruebler_mobility="-6" net_freedom="0" idle="0" redundant_constraints="6" singular="false"/>
+  <mechscrew:expect lambda="6" loops="3" gross_freedom="12" gruebler_mobility="-6" net_freedom="0" idle="0" mobility="0" redundant_constraints="6" singular="false"/>
   <link name="ground"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="top"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="foot0__0"/>

@@ -1,5 +1,5 @@
 <robot name="table_point_feet" xmlns:mechscrew="urn:mechscrew">
-  <mechscrew:expect lambda="6" loops="3" gross_freedom="20" gruebler_mobility="2" net_freedom="3" idle="0" redundant_constraints="1" singular="false"/>
+  <mechscrew:expect lambda="6" loops="3" gross_freedom="20" gruebler_mobility="2" net_freedom="3" idle="0" mobility="3" redundant_constraints="1" singular="false"/>
   <link name="ground"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="top"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="foot0__0"/>

@@ -1,5 +1,5 @@
 <robot name="tsai_3upu" xmlns:mechscrew="urn:mechscrew">
-  <mechscrew:expect lambda="6" loops="2" gross_freedom="15" gruebler_mobility="3" net_freedom="3" idle="0" redundant_constraints="0" singular="false"/>
+  <mechscrew:expect lambda="6" loops="2" gross_freedom="15" gruebler_mobility="3" net_freedom="3" idle="0" mobility="3" redundant_constraints="0" singular="false"/>
   <link name="ground"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="platform"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="lower0"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
