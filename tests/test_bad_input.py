@@ -40,6 +40,12 @@ CASES = {
         "nan 3.631675632008827 1.6765834616485056", "nan 1.6765834616485056"), "NaN"),
     "inf_origin": (_loop_with(**{'rpy="0 0 0"/></predecessor>': 'rpy="0 inf 0"/></predecessor>'}), "NaN or inf"),
     "universal_without_axis2": (_loop_with(**{'type="revolute"': 'type="universal"'}), "axis2"),
+    "universal_parallel_axes": (_loop_with(**{'type="revolute"': 'type="universal"',
+                                              '<axis xyz="0 0 1.0"/>': '<axis xyz="0 0 1.0"/><axis2 xyz="0 0 -2"/>'}),
+                                "parallel"),
+    "universal_zero_axis2": (_loop_with(**{'type="revolute"': 'type="universal"',
+                                           '<axis xyz="0 0 1.0"/>': '<axis xyz="0 0 1.0"/><axis2 xyz="0 0 0"/>'}),
+                             "zero length"),
     "disconnected": (GOOD.replace("</robot>", '<link name="island"/></robot>'), "not one tree"),
     "unknown_mechscrew_element": (GOOD.replace("</robot>", "<mechscrew:widget/></robot>"), "mechscrew namespace"),
     "entity_expansion": ('<?xml version="1.0"?><!DOCTYPE r [<!ENTITY a "aaaa"><!ENTITY b "&a;&a;&a;">]>'

@@ -13,6 +13,7 @@ from lxml import etree
 
 from . import _xml
 from ._assemble import RawLoop
+from ._joint_types import universal_axes_problem
 from .exceptions import DescriptionError
 
 __all__ = ["DRAKE_NS", "drake_ball_constraint", "gazebo_joints", "isaac_loop_joint", "sdf_pose"]
@@ -163,6 +164,10 @@ def gazebo_joints(gazebo: etree._Element, path: str) -> list[RawLoop]:
             raise DescriptionError(path, where, "universal joint has no <axis2>", "add <axis2><xyz>..</xyz></axis2>",
                                    element.sourceline)
         axis = axes[0] if axes[0] is not None else np.array([1.0, 0.0, 0.0])
+        problem = universal_axes_problem(axis, axes[1]) if kind == "universal" and axes[1] is not None else None
+        if problem:
+            raise DescriptionError(path, where, problem,
+                                   "give <axis2> at an angle to <axis> (any angle but 0° or 180°)", element.sourceline)
         out.append(RawLoop(name, kind, ends[0], ends[1], None, frame, axis, axes[1], element=where,
                            line=element.sourceline, source=path))
     return out

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["LOOP_TYPES", "freedom_labels", "local_freedoms", "orthonormal_pair"]
+__all__ = ["LOOP_TYPES", "freedom_labels", "local_freedoms", "orthonormal_pair", "universal_axes_problem"]
 
 #: Loop types and their number of freedoms.
 LOOP_TYPES: dict[str, int] = {
@@ -27,6 +27,30 @@ LOOP_TYPES: dict[str, int] = {
 }
 
 _EYE = np.eye(3)
+
+#: Smallest sine of the angle between a universal joint's two axes.
+_PARALLEL_SINE = 1e-6
+
+
+def universal_axes_problem(axis: np.ndarray, axis2: np.ndarray) -> str | None:
+    """What is wrong with the two axes of a universal (Hooke's) joint, or ``None``.
+
+    The axes of a universal joint's cross meet at its centre and need not be perpendicular
+    (a skewed cross is a real part); they must not be parallel, which would make the joint
+    a revolute with a redundant second freedom.
+
+    Args:
+        axis: First axis (any length; zero is a fault).
+        axis2: Second axis.
+    """
+    a, b = np.asarray(axis, dtype=float), np.asarray(axis2, dtype=float)
+    na, nb = float(np.linalg.norm(a)), float(np.linalg.norm(b))
+    if na < 1e-12 or nb < 1e-12:
+        return "universal joint axis has zero length"
+    sine = float(np.linalg.norm(np.cross(a / na, b / nb)))
+    if sine < _PARALLEL_SINE:
+        return f"universal joint axes are parallel (sine of the angle between them {sine:.1e})"
+    return None
 
 
 def orthonormal_pair(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -22,6 +22,7 @@ from lxml import etree
 from . import _xml
 from ._assemble import Collected
 from ._dialects import DRAKE_NS, drake_ball_constraint, sdf_pose
+from ._joint_types import universal_axes_problem
 from ._model import ClosedLoopModel
 from ._urdfplus import parse_urdfplus
 from .exceptions import DescriptionError
@@ -344,9 +345,11 @@ def parse_sdf(
             axis_xml = f"<axis xyz=\"{_fmt(local[0])}\"/>"
         if kind == "universal":
             assert local[0] is not None and local[1] is not None
-            if abs(float(local[0] @ local[1])) > 1e-6:
-                raise DescriptionError(path, _xml.describe(joint.element), "two-axis joint with non-perpendicular axes",
-                                       "give perpendicular <axis> and <axis2>", joint.element.sourceline)
+            problem = universal_axes_problem(local[0], local[1])
+            if problem:
+                raise DescriptionError(path, _xml.describe(joint.element), problem,
+                                       "give <axis2> at an angle to <axis> (any angle but 0° or 180°)",
+                                       joint.element.sourceline)
             axis_xml += f"<axis2 xyz=\"{_fmt(local[1])}\"/>"
         lines.append(
             f"<loop name={quoteattr(joint.name)} type=\"{kind}\"><predecessor link={quoteattr(joint.parent)}>"

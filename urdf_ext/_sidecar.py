@@ -36,7 +36,7 @@ import numpy as np
 
 from . import _xml
 from ._assemble import CONTACT_TYPES, GROUND, Collected, RawLoop
-from ._joint_types import LOOP_TYPES
+from ._joint_types import LOOP_TYPES, universal_axes_problem
 from .exceptions import DescriptionError
 
 __all__ = ["Sidecar", "read_sidecar"]
@@ -134,8 +134,9 @@ def _loop(table: dict[str, Any], path: str, index: int) -> RawLoop:
     needs_axis = kind not in ("fixed", "spherical", "ball")
     axis = _vector(table, "axis", path, where, None if needs_axis else (1.0, 0.0, 0.0), unit=True)
     axis2 = _vector(table, "axis2", path, where, None, unit=True) if kind == "universal" else None
-    if axis2 is not None and abs(float(axis @ axis2)) > 1e-6:
-        raise DescriptionError(path, where, "universal loop axes are not perpendicular", "give axis2 ⟂ axis")
+    problem = universal_axes_problem(axis, axis2) if axis2 is not None else None
+    if problem:
+        raise DescriptionError(path, where, problem, "give axis2 at an angle to axis (any angle but 0° or 180°)")
     pitch = float(table.get("pitch", 0.0))
     return RawLoop(name, kind, _string(table, "predecessor", path, where), _string(table, "successor", path, where),
                    frame, None, axis, axis2, pitch, element=where, source=path)

@@ -10,7 +10,7 @@ from . import _xml
 from ._assemble import Collected, RawCoupling, RawLoop, assemble
 from ._dialects import DRAKE_NS, drake_ball_constraint, gazebo_joints, isaac_loop_joint
 from ._fold import massless_link
-from ._joint_types import LOOP_TYPES
+from ._joint_types import LOOP_TYPES, universal_axes_problem
 from ._model import ClosedLoopModel
 from .exceptions import DescriptionError
 
@@ -106,13 +106,14 @@ def _parse_loop(element: etree._Element, path: str, links: set[str]) -> RawLoop:
         if axis2_el is None:
             raise DescriptionError(
                 path, _xml.describe(element), "universal loop has no <axis2>",
-                'add <axis2 xyz="x y z"/>, perpendicular to <axis>', element.sourceline,
+                'add <axis2 xyz="x y z"/>, at an angle to <axis>', element.sourceline,
             )
         axis2 = _xml.unit_axis(axis2_el, path)
-        if abs(float(axis @ axis2)) > 1e-6:
+        problem = universal_axes_problem(axis, axis2)
+        if problem:
             raise DescriptionError(
-                path, _xml.describe(element), "universal loop axes are not perpendicular",
-                "give <axis2> perpendicular to <axis>", axis2_el.sourceline,
+                path, _xml.describe(element), problem, "give <axis2> at an angle to <axis> (any angle but 0° or 180°)",
+                axis2_el.sourceline,
             )
     pitch = 0.0
     if kind == "helical":
