@@ -99,12 +99,44 @@ def slider_crank(kind: str):
 
 
 def rssr():
+    """R–S–S–R (Hunt 1978). n 4, j 4, l 1, F 1+3+3+1 = 8, M = 6(4−4−1)+8 = 2; F_N 2 (the crank's
+    motion and the coupler's spin), C_N = 6 − (8 − 2) = 0. idle 1: the coupler, jointed to
+    crank and rocker (two links), turns about the line S1–S2 with everything else still;
+    mobility 1."""
     joints = (JointSpec("R1", "revolute", "ground", "crank", (0, 0, 0), Z),
               JointSpec("S1", "spherical", "crank", "coupler", (1, 0, 0)),
               JointSpec("S2", "spherical", "coupler", "rocker", (4, 1.2, 2)),
               JointSpec("R2", "revolute", "rocker", "ground", (4, 0, 2), X))
     return MechanismSpec("rssr", ("ground", "crank", "coupler", "rocker"), joints,
                          (expect(6, 1, 8, 2, 2, 1, 0),))
+
+
+def rssp():
+    """R–S–S–P spatial slider-crank: crank R_z at O, crank pin S1 at A, coupler of length 3, S2 at
+    the slider B, slider P along x on the offset line y = 0.4, z = 0.9.
+
+    Spanning tree from the ground: R (ground–crank), P (slider–ground), S1 (crank–coupler);
+    S2 (coupler–slider) is the spherical loop. The writer puts the tree S1 in the file as three
+    revolutes (S1_rx, S1_ry, S1_rz) through the massless, geometry-free links ``S1__0`` and
+    ``S1__1``; their axes meet at A and are independent, so ``urdf_ext`` folds them back into
+    one spherical joint (``_fold.classify`` → ``spherical``): the file is one that it folds.
+
+    Counts: n 4, j 4, l 1, F = 1 + 3 + 3 + 1 = 8, M = 6(4 − 4 − 1) + 8 = 2. The two S's span
+    the five twists reciprocal to the force along AB; R adds the sixth (its axis does not meet
+    AB) and so does P (x is not ⊥ AB), so m = 6, F_N = 2, C_N = 6 − 6 = 0. idle 1: the coupler
+    (jointed to crank and slider) turns about AB with everything else still; mobility 1, the
+    crank. No other group: the crank's R axis misses A, the slider's P allows no rotation.
+    """
+    a = np.array([0.5, math.sqrt(3) / 2, 0.0])
+    offset = np.array([0.0, 0.4, 0.9])
+    dy, dz = offset[1] - a[1], offset[2] - a[2]
+    b = np.array([a[0] + math.sqrt(9.0 - dy**2 - dz**2), offset[1], offset[2]])
+    assert abs(np.linalg.norm(b - a) - 3.0) < 1e-12
+    joints = (JointSpec("R", "revolute", "ground", "crank", (0, 0, 0), Z),
+              JointSpec("S1", "spherical", "crank", "coupler", t(a)),
+              JointSpec("S2", "spherical", "coupler", "slider", t(b)),
+              JointSpec("P", "prismatic", "slider", "ground", t(b), X))
+    return MechanismSpec("rssp", ("ground", "crank", "coupler", "slider"), joints, (expect(6, 1, 8, 2, 2, 1, 0),))
 
 
 def _dh(theta, a, alpha):
@@ -175,6 +207,16 @@ def rrr3():
 
 
 def delta():
+    """Delta (Clavel) with 4S parallelograms: each forearm two rods, a spherical joint at each of
+    the four corners (this is the issue's "Delta with 4S parallelograms"; no second file).
+
+    Spanning tree from the ground: A_i (ground–arm_i), E_ia/E_ib (arm_i–rods) and B0a
+    (rod0a–platform) are tree joints, the five other B's spherical loops.
+    Counts: n = 2 + 3·3 = 11, j = 3 + 12 = 15, l = 5, F = 3 + 12·3 = 39,
+    M = 6(11 − 15 − 1) + 39 = 9. Generic: the platform translates (3) and each of the six rods
+    turns about its own axis E–B with everything else still (each rod is jointed to its arm and
+    to the platform: idle), so F_N = 9 = M, m = 30 = 6l, C_N = 0; idle 6, mobility 3.
+    """
     links, joints = ["ground", "platform"], []
     centre = np.array([0.15, -0.1, -1.8])
     for i, phi in enumerate((0, 120, 240)):
@@ -250,6 +292,64 @@ def gough_stewart_sps(rot=None, tr=None):
                          (expect(6, 5, 42, 12, 12, 6, 0),) if reference else ())
 
 
+def srs_legs():
+    """A platform on six S–R–S legs, on the 6-UPS base and platform points.
+
+    Leg i: thigh on a base S at b, shank on a platform S at p, joined at the knee
+    K = (b + p)/2 + 0.3 n by a revolute about e = d × n (n = unit(z × d), d = unit(p − b)): the
+    knee axis is normal to the leg's plane (b, K, p). Tree as the 6-SPS: base S's, knees and
+    leg 0's platform S; platform S of legs 1–5 are loops.
+
+    Counts: n = 14, j = 18, l = 5, F = 6·(3 + 1 + 3) = 42, M = 6(14 − 18 − 1) + 42 = 12. The knee
+    only changes the distance |p − b|, so the platform keeps 6 freedoms; each leg's two links
+    turn together, knee still, about the line b–p through its two S centres, jointed to the
+    ground and the platform: one idle freedom per leg. F_N = 12, C_N = 30 − 30 = 0, idle 6,
+    mobility 6.
+
+    When is the S–S spin the only idle motion of an S–R–S leg, and when is it idle at all? It
+    always exists: with the R still the leg is one rigid group jointed to two links, and a
+    rotation about the line through both S centres is allowed by both. It is the only one
+    unless the knee axis passes through an S centre (that link alone can then spin about the
+    knee axis: a second idle freedom) or meets the line b–p (straight or folded leg, or a knee
+    axis in the leg's plane: the knee then moves at first order with the platform still, a
+    singular leg). Here the knee axis is at distance 0.3 from line b–p and misses both centres.
+    """
+    rot, tr = _gough_stewart_pose(None, None)
+    links, joints = ["ground", "platform"], []
+    for i, (b, p, d) in enumerate(_gough_stewart_points(rot, tr)):
+        n = np.cross(Z, d)
+        n /= np.linalg.norm(n)
+        knee = (b + p) / 2 + 0.3 * n
+        links += [f"thigh{i}", f"shank{i}"]
+        joints += [JointSpec(f"SB{i}", "spherical", "ground", f"thigh{i}", t(b)),
+                   JointSpec(f"R{i}", "revolute", f"thigh{i}", f"shank{i}", t(knee), t(np.cross(d, n))),
+                   JointSpec(f"S{i}", "spherical", f"shank{i}", "platform", t(p))]
+    return MechanismSpec("srs_legs", tuple(links), tuple(joints), (expect(6, 5, 42, 12, 12, 6, 0),))
+
+
+def hooke_skew():
+    """Hooke's coupling with a skewed cross: shafts on revolutes about a = x and b (30° from a in
+    the xy plane) through O, joined by a universal loop whose axes u1 = z (fixed in yoke 1, ⊥ a)
+    and u2 ⊥ b (fixed in yoke 2) make 75°, not 90°: u2 = cos 75° z + sin 75° (z × b).
+
+    Spanning tree: both shaft revolutes; the universal is the loop (``<axis>`` u1, ``<axis2>``
+    u2 in the loop frame). A spherical four-bar (every axis through O): n 3, j 3, l 1,
+    F = 1 + 2 + 1 = 4, M = 6(3 − 3 − 1) + 4 = −2. The four rotation axes span R³, so m = 3,
+    F_N = 1 (the shafts turn together), C_N = 6 − 3 = 3 (the three force components at O).
+    idle 0: a yoke alone would need its shaft axis in the span of the cross axes (x ∉ span(z, u2),
+    b ∉ span(z, u2)); the two yokes together are jointed to the ground only (an output).
+    mobility 1.
+    """
+    a = np.array(X)
+    b = np.array([math.cos(math.radians(30)), math.sin(math.radians(30)), 0.0])
+    u1 = np.array(Z)
+    u2 = math.cos(math.radians(75)) * u1 + math.sin(math.radians(75)) * np.cross(u1, b)
+    joints = (JointSpec("Ra", "revolute", "ground", "yoke1", (0, 0, 0), t(a)),
+              JointSpec("U", "universal", "yoke1", "yoke2", (0, 0, 0), t(u1), t(u2)),
+              JointSpec("Rb", "revolute", "yoke2", "ground", (0, 0, 0), t(b)))
+    return MechanismSpec("hooke_skew", ("ground", "yoke1", "yoke2"), joints, (expect(6, 1, 4, -2, 1, 0, 3),))
+
+
 def gough_stewart(rot=None, tr=None):
     """6-UPS at the reference pose, or with the platform at another pose (rot, tr): no expectation then."""
     reference = rot is None and tr is None
@@ -311,11 +411,44 @@ def kelvin(lumped: bool):
                          tuple(joints), (exp,))
 
 
+def kinematic_coupling_parallel_vees():
+    """Three balls (radius 0.1, centres on the unit circle at 0/120/240°) each in a vee, all
+    three vees parallel to x: six point contacts with normals (0, ±√½, √½) through the centres.
+
+    n 2, j 6, l 5, F = 6·5 = 30, M = 6(2 − 6 − 1) + 30 = 0. Every normal is ⊥ x, so the body
+    slides along x. Contact wrenches: per ball, the sum of its pair is (f_z = 1, m_x = c_y,
+    m_y = −c_x) and the difference (f_y = 1, m_z = c_x); three non-collinear centres give rank 3
+    for the first kind, but the second lives in the 2-D (f_y, m_z) space: rank 2. a = 5 of C = 6,
+    C_N = 1 (a self-stress of the three vees' lateral forces); F_N = 30 − (30 − 1) = 1: the
+    slide. idle 0 (one body jointed to the ground only), mobility 1.
+    """
+    centres = [np.array([math.cos(math.radians(a)), math.sin(math.radians(a)), 0]) for a in (0, 120, 240)]
+    s = math.sqrt(0.5)
+    joints = []
+    for k, c in enumerate(centres):
+        for side, sign in (("l", 1.0), ("r", -1.0)):
+            n = np.array([0.0, sign * s, s])
+            joints.append(JointSpec(f"vee{k}{side}", "point_contact", "ground", "platform", t(c - 0.1 * n), t(n)))
+    return MechanismSpec("kinematic_coupling_parallel_vees", ("ground", "platform"), tuple(joints),
+                         (expect(6, 5, 30, 0, 1, 0, 1),))
+
+
 def shaft(kind: str, count: int):
     if kind == "spherical_sc":
         joints = (JointSpec("bearing0", "spherical", "ground", "shaft", (0, 0, 0)),
                   JointSpec("bearing1", "sphere_cylinder", "ground", "shaft", (1, 0, 0), X))
         return MechanismSpec("shaft_s_sc", ("ground", "shaft"), joints, (expect(6, 1, 7, 1, 1, 0, 0),))
+    if kind == "spherical":
+        # S bearings at x = 0, 1(, 2). The shaft's twist must be a rotation about every centre:
+        # only the turn about x, so F_N = 1 (each S's rates follow uniquely). F = 3·count,
+        # l = count − 1, m = F − 1, C_N = 6l − m: 2S → 6 − 5 = 1 (the axial force between the
+        # balls), 3S → 12 − 8 = 4 (action side: C = 9, forces through points of the x axis span
+        # 5). idle 0: the shaft is jointed to the ground only, its turn is mobility 1.
+        joints = tuple(JointSpec(f"bearing{i}", "spherical", "ground", "shaft", (float(i), 0, 0))
+                       for i in range(count))
+        f = 3 * count
+        return MechanismSpec(f"shaft_{count}s", ("ground", "shaft"), joints,
+                             (expect(6, count - 1, f, 6 * (2 - count - 1) + f, 1, 0, 6 * (count - 1) - (f - 1)),))
     joints = tuple(JointSpec(f"bearing{i}", kind, "ground", "shaft", (float(i), 0, 0), X) for i in range(count))
     f = count * (1 if kind == "revolute" else 2)
     m = 6 * (2 - count - 1) + f
@@ -333,6 +466,47 @@ def table(friction: bool):
                    for i, (x, y) in enumerate(feet))
     exp = expect(6, 3, 12, -6, 0, 0, 6) if friction else expect(6, 3, 20, 2, 3, 0, 1)
     return MechanismSpec("table_friction_feet" if friction else "table_point_feet", ("ground", "top"), joints, (exp,))
+
+
+def stool():
+    """Three-legged stool (one rigid seat) on three frictionless point contacts, normal z, feet at
+    radius 0.5 at 90/210/330°. n 2, j 3, l 2, F = 15, M = 6(2 − 3 − 1) + 15 = 3. Three normal
+    constraints at non-collinear feet leave the seat x, y slides and the z spin: F_N = 3,
+    m = 12 = 6l, C_N = 0. idle 0 (the seat is jointed to the ground only: its motion is
+    output), mobility 3."""
+    joints = tuple(JointSpec(f"foot{i}", "point_contact", "ground", "seat",
+                             (0.5 * math.cos(math.radians(a)), 0.5 * math.sin(math.radians(a)), 0.0), Z)
+                   for i, a in enumerate((90, 210, 330)))
+    return MechanismSpec("stool_point_feet", ("ground", "seat"), joints, (expect(6, 2, 15, 3, 3, 0, 0),))
+
+
+def human_shoulder():
+    """A human arm whose hand holds a fixed handle; the upper arm sits between two coaxial
+    revolutes, as in example-robot-data's ``human`` model (its shoulder's last revolute turns
+    about the humerus, coaxial with the next revolute down the arm).
+
+    Shoulder S at O (in the tree: three revolutes x, y, z through massless links, folded back
+    into S; the last, z, is fixed in the upper arm and runs along the humerus O–E,
+    E = (0, 0, −0.3)); humeral rotation R_z at E (upper arm–sleeve), coaxial with it; elbow
+    flexion R_x at E (sleeve–forearm; the loop joint); the hand grips the ground at
+    W = E + (0, 0.25, 0.1) by a spherical joint.
+
+    Counts: n 4, j 4, l 1, F = 3 + 1 + 1 + 3 = 8, M = 6(4 − 4 − 1) + 8 = 2. S(O) and S(W) span
+    the five twists reciprocal to the force along OW; the elbow axis (x through E) misses line
+    OW, so m = 6, F_N = 2, C_N = 0. idle 1: the upper arm, jointed to the ground and the sleeve,
+    turns about O–E (the shoulder's z and the humeral R) with everything else still. The other
+    freedom is the whole arm turning about the line shoulder–hand O–W: that group is jointed
+    to the ground only, so it is mobility (1). No other group: the sleeve's two axes differ,
+    the forearm's elbow axis misses W, the sleeve + forearm's humeral axis misses W.
+    """
+    e = np.array([0.0, 0.0, -0.3])
+    w = e + np.array([0.0, 0.25, 0.1])
+    joints = (JointSpec("shoulder", "spherical", "ground", "upperarm", (0, 0, 0)),
+              JointSpec("humeral", "revolute", "upperarm", "sleeve", t(e), Z),
+              JointSpec("elbow", "revolute", "sleeve", "forearm", t(e), X),
+              JointSpec("grip", "spherical", "forearm", "ground", t(w)))
+    return MechanismSpec("human_shoulder", ("ground", "upperarm", "sleeve", "forearm"), joints,
+                         (expect(6, 1, 8, 2, 2, 1, 0),))
 
 
 def quadruped():
@@ -353,6 +527,20 @@ def quadruped():
 
 
 def humanoid():
+    """Humanoid in double support: two 6R legs from a pelvis, both soles welded to the ground.
+
+    n = 2 + 12 = 14, j = 12 + 2 = 14, l = 1, F = 12, M = 6(14 − 14 − 1) + 12 = 6; the pelvis keeps
+    its 6 freedoms: F_N = 6, m = 6, C_N = 0.
+
+    Idle, by the definition: in this symmetric stance the two legs' pitch axes are coaxial in
+    pairs: hip pitch on the line y through (0, 0, 0.9), knee on y through (0.04, 0, 0.5), ankle
+    on y through (0, 0, 0.1). So the group pelvis + both hip yaw and roll links turns about the
+    hip-pitch line with both thighs (two distinct links) and everything else still; likewise
+    that group + both thighs about the knee line (jointed to the two shanks), and + both shanks
+    about the ankle line (jointed to the two ankle links). idle 3, mobility 3 here. Off this
+    pose (a leg yawed or rolled) the lines separate and nothing turns alone: generic idle 0, so
+    the pose is singular (local and generic results differ), with generic F_N 6 and C_N 0.
+    """
     links, joints = ["ground", "pelvis"], []
     for sy, side in ((1, "L"), (-1, "R")):
         names = [f"{side}_hip_yaw_link", f"{side}_hip_roll_link", f"{side}_thigh", f"{side}_shank",
@@ -366,7 +554,7 @@ def humanoid():
         for k, (name, pos, axis) in enumerate(specs):
             joints.append(JointSpec(name, "revolute", chain[k], chain[k + 1], t(pos), t(axis)))
         joints.append(JointSpec(f"{side}_sole", "fixed", f"{side}_foot", "ground", (0, 0.1 * sy, 0.0)))
-    return MechanismSpec("humanoid_double_support", tuple(links), tuple(joints), (expect(6, 1, 12, 6, 6, 0, 0),))
+    return MechanismSpec("humanoid_double_support", tuple(links), tuple(joints), (expect(6, 1, 12, 6, 6, 3, 0, (6, 0)),))
 
 
 def all_specs() -> list[MechanismSpec]:
@@ -375,7 +563,9 @@ def all_specs() -> list[MechanismSpec]:
         four_bar(), slider_crank("rrrp"), slider_crank("rsrc"), rssr(), parallelogram(False), parallelogram(True),
         bennett(), five_bar(), watt(), rrr3(), delta(), gough_stewart(), tsai(False), tsai(True), kelvin(False),
         kelvin(True), shaft("revolute", 3), shaft("revolute", 2), shaft("spherical_sc", 2), shaft("cylindrical", 3),
-        table(False), table(True), quadruped(), humanoid(), gough_stewart_sps(),
+        table(False), table(True), quadruped(), humanoid(), gough_stewart_sps(), rssp(), srs_legs(),
+        shaft("spherical", 2), shaft("spherical", 3), stool(), kinematic_coupling_parallel_vees(), human_shoulder(),
+        hooke_skew(),
     ]
 
 

@@ -50,8 +50,12 @@ def test_invariance(name, tmp_path) -> None:
     assert _key(spec, tmp_path, transform=_rigid(1)) == reference
     rename = {n: f"x_{i}" for i, n in enumerate([*spec.links, *(j.name for j in spec.joints)])}
     assert _key(spec, tmp_path, rename=rename, shuffle=7) == reference
+    # Another root is another fixed link (a kinematic inversion): F_N and C_N do not change, but
+    # idle can, because the ground is never in an idle group (the RSSR rooted at its coupler
+    # has no idle freedom: crank, ground and rocker turn together about S1-S2 as an output;
+    # tests/test_idle_models.py checks inversions with their own counts).
     for root in spec.links[1:3]:
-        assert _key(spec, tmp_path, root=root, shuffle=3) == reference
+        assert _key(spec, tmp_path, root=root, shuffle=3)[:2] == reference[:2]
 
 
 @st.composite

@@ -19,7 +19,7 @@ CASES = [
     for path in sorted(MODELS.glob("*.urdf"))
     for expectation in urdf_ext.load(path).expectations
 ]
-FIELDS = ("loops", "gross_freedom", "gruebler_mobility", "net_freedom", "idle", "redundant_constraints")
+FIELDS = ("loops", "gross_freedom", "gruebler_mobility", "net_freedom", "idle", "mobility", "redundant_constraints")
 
 
 def test_every_model_declares_expectations() -> None:
