@@ -554,7 +554,8 @@ def humanoid():
         for k, (name, pos, axis) in enumerate(specs):
             joints.append(JointSpec(name, "revolute", chain[k], chain[k + 1], t(pos), t(axis)))
         joints.append(JointSpec(f"{side}_sole", "fixed", f"{side}_foot", "ground", (0, 0.1 * sy, 0.0)))
-    return MechanismSpec("humanoid_double_support", tuple(links), tuple(joints), (expect(6, 1, 12, 6, 6, 3, 0, (6, 0)),))
+    return MechanismSpec("humanoid_double_support", tuple(links), tuple(joints),
+                         (expect(6, 1, 12, 6, 6, 3, 0, (6, 0)),))
 
 
 def all_specs() -> list[MechanismSpec]:
