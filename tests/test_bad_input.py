@@ -9,7 +9,9 @@ from pathlib import Path
 
 import pytest
 
+import urdf_ext
 from mechscrew.cli import main
+from urdf_ext.exceptions import DescriptionError
 
 from .conftest import MODELS
 
@@ -100,3 +102,20 @@ def test_billion_laughs_refused_fast(tmp_path) -> None:
     assert result.returncode == 2
     assert time.perf_counter() - start < 60
     assert result.stdout == "" and "DTD" in result.stderr and "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize(("axis2", "needle"), [("[0.0, 0.0, -3.0]", "parallel"), ("[0.0, 0.0, 0.0]", "zero length")])
+def test_sidecar_universal_axes_refused(axis2: str, needle: str, tmp_path: Path) -> None:
+    """A sidecar universal loop: parallel or zero axes are refused in one line; a skewed cross reads."""
+    text = GOOD.replace(LOOP, "")
+    tree = _variant(tmp_path, text, "open_four_bar.urdf")
+    loop = ('[[loop]]\nname = "B"\ntype = "universal"\npredecessor = "coupler"\nsuccessor = "rocker"\n'
+            "xyz = [3.631675632008827, 1.6765834616485056, 0.0]\naxis = [0.0, 0.0, 1.0]\n")
+    sidecar = tmp_path / "loop.toml"
+    sidecar.write_text(loop + f"axis2 = {axis2}\n")
+    with pytest.raises(DescriptionError) as err:
+        urdf_ext.load(tree, sidecar=sidecar)
+    assert needle in str(err.value) and "\n" not in str(err.value)
+    sidecar.write_text(loop + "axis2 = [0.9659258262890683, 0.0, 0.25881904510252074]\n")  # 75° from axis
+    (universal,) = urdf_ext.load(tree, sidecar=sidecar).loops
+    assert universal.kind == "universal"
