@@ -18,9 +18,13 @@ so it lies in the null space of ``M_N``; no null space is needed to count it. Ba
 groups (rods, legs between two spherical joints) have a closed form: every rotation if
 the centres coincide, those about their line if they are collinear, none otherwise.
 
-Candidate groups are every link but the ground, and the runs of consecutive links along
-chains (links with exactly two neighbours: the cylinder and piston of an S–P–S leg) up
-to :data:`MAX_GROUP` links; their number, and the cost, is linear in the links.
+Candidate groups are every link but the ground on its own (a platform on several legs),
+and every group that two joints cut off from the ground: the cylinder and piston of an
+S–P–S leg, a rod between two ball joints, a humanoid's pelvis between its coaxial hip
+pitches, a robot's upper body between two ball joints of its spine. Two joints do that
+when they lie on exactly the same loops; joints on no loop (a tree's) do when one is
+below the other, taken up to :data:`REACH` joints apart. Their number is linear in the
+links for a bounded reach and loop size.
 """
 
 from __future__ import annotations
@@ -33,10 +37,10 @@ import numpy as np
 from .graph import CouplingGraph
 from .utils import DEFAULT, Tolerances, ground_node
 
-__all__ = ["MAX_GROUP", "IdleGroup", "IdleSearch", "intersection_matrix"]
+__all__ = ["REACH", "IdleGroup", "IdleSearch", "intersection_matrix"]
 
-#: Longest run of chain links tried as one group.
-MAX_GROUP = 4
+#: Bridge pairs (joints on no loop) are tried up to this many tree joints apart.
+REACH = 8
 
 
 @dataclass(frozen=True)
@@ -81,32 +85,90 @@ def intersection_matrix(spans: Sequence[np.ndarray]) -> np.ndarray:
     return matrix
 
 
-def _chains(neighbours: dict[int, set[int]], ground: int) -> list[list[int]]:
-    """Maximal paths of links with exactly two distinct neighbours (the ground excluded)."""
-    inner = {v for v, ns in neighbours.items() if v != ground and len(ns) == 2}
-    seen: set[int] = set()
-    out = []
-    for start in sorted(inner):
-        if start in seen:
+def _cut_groups(graph: CouplingGraph, ground: int, reach: int) -> list[tuple[int, ...]]:
+    """Groups of links cut off from the ground by exactly two joints.
+
+    Two joints that lie on exactly the same loops (equal columns of the circuit matrix,
+    up to sign) cut the graph in two; the side without the ground is a group. Two joints
+    on no loop (bridges), one below the other in the tree, cut off the links between them.
+    Bridge pairs are taken up to ``reach`` tree joints apart.
+    """
+    n_nodes, n_tree = len(graph.nodes), graph.n_tree
+    adjacency: list[list[tuple[int, int]]] = [[] for _ in range(n_nodes)]
+    for e, (tail, head) in enumerate(graph.edges):
+        if int(tail) != int(head):
+            adjacency[int(tail)].append((int(head), e))
+            adjacency[int(head)].append((int(tail), e))
+    support = np.abs(graph.circuit) > 0
+    classes: dict[tuple[int, ...], list[int]] = {}
+    bridges = []
+    for e in range(len(graph.edge_names)):
+        tail, head = int(graph.edges[e, 0]), int(graph.edges[e, 1])
+        if tail == head:
             continue
-        # Walk to one end of the chain, then collect it from there.
-        end = _walk(neighbours, inner, start)[-1]
-        chain = _walk(neighbours, inner, end)
-        seen.update(chain)
-        out.append(chain)
+        key = tuple(np.flatnonzero(support[:, e]).tolist())
+        if key:
+            classes.setdefault(key, []).append(e)
+        else:
+            bridges.append(e)
+    out: list[tuple[int, ...]] = []
+
+    def side(start: int, removed: tuple[int, int]) -> set[int] | None:
+        """Links reached from ``start`` without the removed joints; None if the ground is among them."""
+        seen, stack = {start}, [start]
+        while stack:
+            node = stack.pop()
+            if node == ground:
+                return None
+            for other, e in adjacency[node]:
+                if e not in removed and other not in seen:
+                    seen.add(other)
+                    stack.append(other)
+        return seen
+
+    for members in classes.values():
+        for i, e1 in enumerate(members):
+            for e2 in members[i + 1:]:
+                removed = (e1, e2)
+                for start in (int(graph.edges[e1, 0]), int(graph.edges[e1, 1])):
+                    found = side(start, removed)
+                    if found is not None:
+                        out.append(tuple(sorted(found)))
+                        break
+    # Bridges: the tree below each, as an Euler-tour interval, so groups are read without a search.
+    children: list[list[int]] = [[] for _ in range(n_nodes)]
+    parent_edge = {int(graph.edges[e, 1]): e for e in range(n_tree)}
+    for e in range(n_tree):
+        children[int(graph.edges[e, 0])].append(int(graph.edges[e, 1]))
+    order: list[int] = []
+    first = np.zeros(n_nodes, dtype=int)
+    last = np.zeros(n_nodes, dtype=int)
+    stack: list[tuple[int, bool]] = [(ground, False)]
+    while stack:
+        node, done = stack.pop()
+        if done:
+            last[node] = len(order)
+            continue
+        first[node] = len(order)
+        order.append(node)
+        stack.append((node, True))
+        stack.extend((child, False) for child in reversed(children[node]))
+    is_bridge = np.zeros(len(graph.edge_names), dtype=bool)
+    is_bridge[bridges] = True
+    for b in bridges:
+        if b >= n_tree:
+            continue
+        below = int(graph.edges[b, 1])
+        node, steps = int(graph.edges[b, 0]), 0
+        while node != ground and steps < reach:
+            a = parent_edge[node]
+            steps += 1
+            if is_bridge[a]:
+                top = int(graph.edges[a, 1])
+                inner = set(order[first[top]:last[top]]) - set(order[first[below]:last[below]])
+                out.append(tuple(sorted(inner)))
+            node = int(graph.edges[a, 0])
     return out
-
-
-def _walk(neighbours: dict[int, set[int]], inner: set[int], start: int) -> list[int]:
-    """Links reached from ``start`` along the chain, in order, until it ends or closes."""
-    path, visited, node = [start], {start}, start
-    while True:
-        step = [v for v in neighbours[node] if v in inner and v not in visited]
-        if not step:
-            return path
-        node = min(step)
-        path.append(node)
-        visited.add(node)
 
 
 class IdleSearch:
@@ -119,11 +181,12 @@ class IdleSearch:
         joint_kinds: Kind of each edge (``spherical`` marks ball joints).
         locked: Freedoms held still (an actuation test); they take part in no motion.
         tol: Thresholds.
+        order: λ (a joint with λ freedoms constrains nothing).
     """
 
     def __init__(self, graph: CouplingGraph, freedom_edge: np.ndarray, couplings: np.ndarray,
                  joint_kinds: Sequence[str], locked: Sequence[int] | np.ndarray = (),
-                 tol: Tolerances = DEFAULT) -> None:
+                 tol: Tolerances = DEFAULT, order: int = 6) -> None:
         self.tol = tol
         self.n_free = int(freedom_edge.size)
         self.couplings = couplings
@@ -131,27 +194,24 @@ class IdleSearch:
         held[np.asarray(locked, dtype=int)] = True
         by_edge = {int(e): np.flatnonzero(freedom_edge == e) for e in range(len(graph.edge_names))}
         ground = ground_node()
-        neighbours: dict[int, set[int]] = {v: set() for v in range(len(graph.nodes))}
         around: dict[int, list[int]] = {v: [] for v in range(len(graph.nodes))}
         for e, (tail, head) in enumerate(graph.edges):
             tail, head = int(tail), int(head)
             if tail == head:
                 continue
-            neighbours[tail].add(head)
-            neighbours[head].add(tail)
             around[tail].append(e)
             around[head].append(e)
         candidates: list[tuple[int, ...]] = [(v,) for v in range(len(graph.nodes)) if v != ground]
-        for chain in _chains(neighbours, ground):
-            for size in range(2, min(MAX_GROUP, len(chain)) + 1):
-                candidates += [tuple(chain[i:i + size]) for i in range(len(chain) - size + 1)]
+        candidates += _cut_groups(graph, ground, REACH)
         groups = []
-        for nodes in candidates:
+        for nodes in dict.fromkeys(candidates):
             members = set(nodes)
             boundary = sorted({e for v in nodes for e in around[v]
                                if (int(graph.edges[e, 0]) in members) != (int(graph.edges[e, 1]) in members)})
+            # A free joint (a floating base's) constrains nothing: the world it reaches is not a
+            # link the group is jointed to, so a torso between it and one hip is an output.
             outside = {int(graph.edges[e, 0]) if int(graph.edges[e, 1]) in members else int(graph.edges[e, 1])
-                       for e in boundary}
+                       for e in boundary if by_edge[e].size < order}
             if len(outside) < 2:
                 continue  # jointed to one link only: an output, not idle
             spans = tuple(by_edge[e][~held[by_edge[e]]] for e in boundary)

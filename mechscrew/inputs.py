@@ -56,8 +56,10 @@ def independent_inputs(
     in_idle = np.linalg.norm(idle, axis=1) > 1e-6 if idle.size else np.zeros(motions.shape[0], dtype=bool)
     for allowed in (~in_idle, np.ones(motions.shape[0], dtype=bool)):
         candidates = np.flatnonzero(allowed)
+        if candidates.size < mobility:
+            continue
         weighted = (quotient[candidates] * preference[candidates, None]).T  # (mobility, candidates)
         picked = [int(candidates[i]) for i in _pivots(weighted, mobility)]
         if len(picked) == mobility and np.linalg.matrix_rank(quotient[picked], tol=1e-9) == mobility:
             return tuple(names[f] for f in sorted(picked))
-    return tuple(names[f] for f in sorted(picked))
+    raise AssertionError("no set of freedoms drives the non-idle motions")  # the null space spans them

@@ -134,8 +134,9 @@ class Pipeline:
         if order == 3:
             spatial = self._spatial(probe.twists)[0]
             self.basis = _plane(model, spatial, self.names)
-        self.idle = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol)
-        self.idle_locked = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, self.actuated, tol) \
+        self.idle = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol, order)
+        self.idle_locked = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, self.actuated, tol,
+                                      order) \
             if self.actuated.size else self.idle
         self.decomposition: Decomposition = decompose(self.graph, self.freedom_edge, self.couplings, order)
         self.locked_decomposition: Decomposition = decompose(
