@@ -14,8 +14,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
 from .graph import CouplingGraph
 from .utils import readonly
@@ -56,6 +54,24 @@ class Decomposition:
         return max((b.freedoms.size for b in self.blocks), default=0)
 
 
+def _components(size: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Connected component of each of ``size`` nodes joined by edges (a_i, b_i): union–find,
+    each component labelled by its smallest node."""
+    parent = list(range(size))
+
+    def find(x: int) -> int:
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    for x, y in zip(a.tolist(), b.tolist(), strict=True):
+        rx, ry = find(x), find(y)
+        if rx != ry:
+            parent[max(rx, ry)] = min(rx, ry)
+    return np.array([find(x) for x in range(size)], dtype=int)
+
+
 def decompose(
     graph: CouplingGraph, freedom_edge: np.ndarray, couplings: np.ndarray, order: int,
     loop_rows: list[int] | None = None,
@@ -77,10 +93,9 @@ def decompose(
     in_coupling = np.abs(couplings) > 0  # (c, F)
     incidence = np.vstack([in_loop, in_coupling]) if groups else np.zeros((0, n_free), dtype=bool)
     g_idx, f_idx = np.nonzero(incidence)
-    # Bipartite graph: nodes 0..groups-1 are row groups, then freedoms.
-    size = groups + n_free
-    adjacency = coo_matrix((np.ones(g_idx.size), (g_idx, groups + f_idx)), shape=(size, size))
-    _, labels = connected_components(adjacency, directed=False)
+    # Bipartite graph: nodes 0..groups-1 are row groups, then freedoms; label each component
+    # by its smallest node, so blocks come in the order of their first loop or coupling.
+    labels = _components(groups + n_free, g_idx, groups + f_idx)
     used = np.zeros(n_free, dtype=bool)
     blocks = []
     for label in sorted(set(labels[:groups].tolist())):

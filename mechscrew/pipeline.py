@@ -134,6 +134,7 @@ class Pipeline:
         if order == 3:
             spatial = self._spatial(probe.twists)[0]
             self.basis = _plane(model, spatial, self.names)
+            self.scaled(probe)  # every freedom in that plane, or PlanarityError
         self.idle = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol, order)
         self.idle_locked = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, self.actuated, tol,
                                       order) \

@@ -1,0 +1,76 @@
+"""The one pipeline: a stack of poses gives, pose by pose, what the check gives."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import mechscrew
+import urdf_ext
+from mechscrew import Pipeline, Tolerances, kinematics
+from mechscrew.exceptions import PlanarityError
+
+from .conftest import MODELS
+
+
+@pytest.mark.parametrize("name", ["four_bar", "delta", "gough_stewart_6ups", "gough_stewart_6sps", "tsai_3upu",
+                                  "rssr", "watt_six_bar"])
+def test_a_stack_gives_pose_by_pose_what_check_gives(name: str) -> None:
+    model = urdf_ext.load(MODELS / f"{name}.urdf")
+    joint = model.tree_joints[0].freedom_names[0]
+    result = mechscrew.sweep(model, {joint: np.linspace(0.0, 0.3, 7)})
+    assert result.closed.all()
+    stack = Pipeline(model).evaluate(np.array(result.q))
+    for k in range(len(result)):
+        counts = mechscrew.analyse(model, np.array(result.q[k]), samples=0).local.counts
+        assert (result.net_freedom[k], result.redundant_constraints[k], result.idle[k]) == (
+            counts.net_freedom, counts.redundant_constraints, counts.idle)
+        assert (stack.net_freedom[k], stack.idle[k], stack.mobility[k]) == (
+            counts.net_freedom, counts.idle, counts.mobility)
+
+
+def test_reduced_and_full_networks_decide_the_same_ranks(urdfplus_dir) -> None:
+    """The spatial pipeline ranks the reduced network; with an actuated loop freedom it must
+    rank M_N itself. Both routes give the same counts on every corpus chain."""
+    rng = np.random.default_rng(5)
+    for path in [*sorted((urdfplus_dir / "four_bar_chains").glob("*.urdf"))[:3], MODELS / "delta.urdf",
+                 MODELS / "gough_stewart_6sps.urdf"]:
+        model = urdf_ext.load(path)
+        reduced = Pipeline(model)
+        assert reduced.reduced is not None
+        loop_freedom = [f for f in range(reduced.n_free) if f >= reduced.n_tree][:1]
+        full = Pipeline(model, actuated=loop_freedom)
+        assert full.reduced is None
+        qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.2) for _ in range(3)])
+        a, b = reduced.evaluate(qs), full.evaluate(qs)
+        assert np.array_equal(a.net_freedom, b.net_freedom) and np.array_equal(a.idle, b.idle), path.name
+
+
+def test_thresholds_are_passed_down_not_swapped() -> None:
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    pipeline = Pipeline(model)
+    q = kinematics.set_joint_values(model, model.q_ref, {"O": 0.0})
+    loose = replace(pipeline.tol, rank=0.5)
+    strict = pipeline.evaluate(q[None])
+    relaxed = pipeline.evaluate(q[None], loose)
+    assert pipeline.tol == Tolerances()  # unchanged by the call
+    assert int(relaxed.net_freedom[0]) >= int(strict.net_freedom[0])
+
+
+def test_planar_pipeline_projects_and_refuses_spatial_motion() -> None:
+    planar = Pipeline(urdf_ext.load(MODELS / "four_bar.urdf"), order=3)
+    assert planar.basis is not None and planar.basis.shape == (3, 6)
+    result = planar.pose(planar.model.q_ref)
+    assert (result.counts.net_freedom, result.counts.redundant_constraints) == (1, 0)
+    with pytest.raises(PlanarityError):
+        Pipeline(urdf_ext.load(MODELS / "bennett.urdf"), order=3)
+
+
+def test_pose_result_names_locked_freedoms_and_inputs() -> None:
+    model = urdf_ext.load(MODELS / "shaft_3r.urdf")
+    result = Pipeline(model).pose(model.q_ref)
+    assert result.counts.mobility == 1 and len(result.independent_freedoms) == 1
+    assert result.locked_freedoms == ()
+    assert len(result.redundancies) == result.counts.redundant_constraints == 10
