@@ -3,29 +3,26 @@
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 
 import numpy as np
 from lxml import etree
 
+from . import _guard
 from .exceptions import DescriptionError, UnsafeXMLError
 
 #: Documents larger than this are refused before parsing [bytes].
 MAX_DOCUMENT_BYTES = 64 * 1024 * 1024
 
-_DTD = re.compile(rb"<!DOCTYPE|<!ENTITY", re.IGNORECASE)
-
 
 def check_safe(data: bytes, path: str) -> None:
-    """Refuse documents that declare a DTD or entities, or that are too large.
+    """Refuse documents that are too large to parse (DTDs are refused on the parsed tree).
 
     Args:
         data: Raw document bytes.
         path: File name used in error messages.
 
     Raises:
-        UnsafeXMLError: The document declares a DTD or entities.
         DescriptionError: The document is larger than :data:`MAX_DOCUMENT_BYTES`.
     """
     if len(data) > MAX_DOCUMENT_BYTES:
@@ -33,20 +30,24 @@ def check_safe(data: bytes, path: str) -> None:
             path, "document", f"{len(data)} bytes is larger than the limit",
             f"keep descriptions under {MAX_DOCUMENT_BYTES} bytes",
         )
-    match = _DTD.search(data)
-    if match is not None:
-        line = data.count(b"\n", 0, match.start()) + 1
+
+
+def check_tree(root: etree._Element, path: str) -> None:
+    """Refuse a parsed document that declares a DTD or holds entity references.
+
+    Decided on the parsed tree (lxml's ``docinfo`` and entity nodes), so the encoding of
+    the file (UTF-16 included) does not matter.
+
+    Raises:
+        UnsafeXMLError: A DOCTYPE (internal or external subset) or an entity reference.
+    """
+    try:
+        _guard.refuse_dtd(root)
+    except _guard.DtdRefused as err:
         raise UnsafeXMLError(
-            path, "<!DOCTYPE>", "document declares a DTD or entities, which are never expanded",
-            "remove the DOCTYPE/ENTITY declarations and write the values out", line,
-        )
-
-
-def _parser() -> etree.XMLParser:
-    return etree.XMLParser(
-        resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
-        huge_tree=False, remove_comments=False, recover=False,
-    )
+            path, err.what, "document declares a DTD or entities, which are never expanded",
+            "remove the DOCTYPE/ENTITY declarations and write the values out", err.line,
+        ) from None
 
 
 def parse_bytes(data: bytes, path: str) -> etree._Element:
@@ -58,27 +59,34 @@ def parse_bytes(data: bytes, path: str) -> etree._Element:
     """
     check_safe(data, path)
     try:
-        return etree.fromstring(data, _parser())
+        root = etree.fromstring(data, _guard.safe_parser())
     except etree.XMLSyntaxError as err:
         line = err.lineno if err.lineno else None
+        message = str(err.msg)
+        if any(word in message.lower() for word in ("entity", "entities", "dtd", "doctype")):
+            # libxml2 stops inside the DTD (an entity bomb): refuse it as a DTD
+            raise UnsafeXMLError(
+                path, "<!DOCTYPE>", f"document declares a DTD or entities, which are never expanded ({message})",
+                "remove the DOCTYPE/ENTITY declarations and write the values out", line,
+            ) from None
         raise DescriptionError(
-            path, "document", f"malformed XML ({err.msg})", "fix the XML syntax", line,
+            path, "document", f"malformed XML ({message})", "fix the XML syntax", line,
         ) from err
+    check_tree(root, path)
+    return root
 
 
 def parse_file(path: str | Path) -> etree._Element:
-    """Read and parse a file safely.
+    """Read and parse a file safely (regular files only: never a FIFO or a device).
 
     Raises:
-        DescriptionError: The file cannot be read or is not well-formed XML.
+        DescriptionError: The file cannot be read, is not a regular file or is not
+            well-formed XML.
     """
     try:
-        data = Path(path).read_bytes()
-    except OSError as err:
-        raise DescriptionError(
-            str(path), "file", f"cannot be read ({err.strerror or err})",
-            "check the path and permissions",
-        ) from err
+        data = _guard.read_confined(path, ["/"], MAX_DOCUMENT_BYTES)
+    except _guard.FileRefused as err:
+        raise DescriptionError(str(path), "file", err.reason, err.fix) from err
     return parse_bytes(data, str(path))
 
 
