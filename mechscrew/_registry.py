@@ -85,6 +85,7 @@ def load(
     *,
     contacts: str | Path | None = None,
     floating: bool | None = None,
+    policy: urdf_ext.InputPolicy | None = None,
     **xacro_args: str,
 ) -> ClosedLoopModel:
     """Read a model given as a file, a bundled model name or an example-robot-data robot.
@@ -95,6 +96,7 @@ def load(
             the bundled ``models/contacts`` directory too.
         floating: Free-flyer root; ``None`` follows example-robot-data for robots by
             name and the file otherwise.
+        policy: xacro trust and package folders (default: safe mode).
         xacro_args: xacro arguments.
 
     Raises:
@@ -112,5 +114,6 @@ def load(
                     sidecar = candidate
                     break
     return urdf_ext.load(
-        path, floating=default_floating if floating is None else floating, sidecar=sidecar, **xacro_args
+        path, floating=default_floating if floating is None else floating, sidecar=sidecar, policy=policy,
+        **xacro_args,
     )

@@ -9,7 +9,8 @@ from ._joint_types import LOOP_TYPES, freedom_labels, local_freedoms
 from ._load import load
 from ._model import Body, ClosedLoopModel, Coupling, LoopJoint, TreeJoint
 from ._urdfplus import MECHSCREW_NS
-from .exceptions import DescriptionError, UnsafeXMLError, UrdfExtError
+from ._xacro import InputPolicy
+from .exceptions import DescriptionError, UnsafeXacroError, UnsafeXMLError, UrdfExtError
 
 __all__ = [
     "LOOP_TYPES",
@@ -18,9 +19,11 @@ __all__ = [
     "ClosedLoopModel",
     "Coupling",
     "DescriptionError",
+    "InputPolicy",
     "LoopJoint",
     "TreeJoint",
     "UnsafeXMLError",
+    "UnsafeXacroError",
     "UrdfExtError",
     "freedom_labels",
     "load",

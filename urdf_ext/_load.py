@@ -10,28 +10,10 @@ from ._model import ClosedLoopModel
 from ._sdf import parse_sdf
 from ._sidecar import read_sidecar
 from ._urdfplus import parse_urdfplus
+from ._xacro import InputPolicy, expand
 from .exceptions import DescriptionError
 
 _XACRO_SUFFIXES = (".xacro", ".urdf.xacro")
-
-
-def _expand_xacro(path: Path, arguments: dict[str, str]) -> bytes:
-    import xacro  # imported lazily: only xacro files need it
-
-    data = path.read_bytes()
-    _xml.check_safe(data, str(path))
-    try:
-        document = xacro.process_file(str(path), mappings=dict(arguments))
-    except xacro.XacroException as err:
-        raise DescriptionError(
-            str(path), "xacro", f"xacro failed ({err})", "fix the macro or pass its arguments as name:=value",
-        ) from err
-    except Exception as err:  # xacro raises plain exceptions for XML and evaluation errors
-        raise DescriptionError(
-            str(path), "xacro", f"xacro failed ({type(err).__name__}: {err})",
-            "fix the macro or pass its arguments as name:=value",
-        ) from err
-    return document.toxml(encoding="utf-8")
 
 
 def load(
@@ -39,6 +21,7 @@ def load(
     *,
     floating: bool = False,
     sidecar: str | Path | None = None,
+    policy: InputPolicy | None = None,
     **xacro_args: str,
 ) -> ClosedLoopModel:
     """Read a robot description with its loop closures.
@@ -49,6 +32,9 @@ def load(
         floating: Give the root link a free-flyer joint to the ground (floating base).
         sidecar: TOML file adding loops, ground contacts and actuated joints to a
             description that must not be edited (see :mod:`urdf_ext._sidecar`).
+        policy: What the file may reach: xacro trust and the package folders that
+            ``$(find)``, ``xacro:include`` and MJCF ``<include>`` may read (default: safe
+            mode, the model's folder and ``ROS_PACKAGE_PATH``).
         xacro_args: xacro arguments (``name:=value`` on the command line).
 
     Returns:
@@ -75,7 +61,7 @@ def load(
     stem = name.split(".")[0]
     if name.endswith(_XACRO_SUFFIXES):
         try:
-            data = _expand_xacro(file, xacro_args)
+            data = expand(file, xacro_args, policy)
         except OSError as err:
             raise DescriptionError(str(path), "file", f"cannot be read ({err})", "check the path") from err
         root = _xml.parse_bytes(data, f"{path} (after xacro)")
@@ -92,5 +78,6 @@ def load(
         if tag == "sdf":
             return parse_sdf(root, source, stem, floating, extra)
         if tag == "mujoco":
-            return parse_mjcf(root, file, stem, mjcf_floating, extra)
+            return parse_mjcf(root, file, stem, mjcf_floating, extra,
+                              roots=(policy or InputPolicy()).roots(file))
     return parse_urdfplus(root, source, stem, floating, extra)

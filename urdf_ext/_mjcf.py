@@ -17,13 +17,14 @@ from __future__ import annotations
 
 import copy
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 from lxml import etree
 
-from . import _xml
+from . import _guard, _xml
 from ._assemble import Collected, RawCoupling, RawLoop, assemble
 from ._model import ClosedLoopModel
 from .exceptions import DescriptionError
@@ -37,27 +38,70 @@ _ACTUATOR_TAGS = {"motor", "position", "velocity", "general", "intvelocity", "da
 _MAX_INCLUDE_DEPTH = 8
 
 
-def _expand_includes(root: etree._Element, directory: Path, path: str, depth: int = 0) -> None:
+#: Most ``<include>`` elements expanded in one model.
+MAX_INCLUDES = 1000
+#: Most elements of the model once its includes are expanded.
+MAX_EXPANDED_ELEMENTS = 200_000
+
+
+class _Budget:
+    """Counts of one expansion: includes, elements, bytes read."""
+
+    def __init__(self) -> None:
+        self.includes = 0
+        self.elements = 0
+        self.bytes = 0
+
+
+def _expand_includes(
+    root: etree._Element, directory: Path, path: str, roots: Sequence[str | Path], budget: _Budget | None = None,
+    depth: int = 0,
+) -> None:
+    """Replace every ``<include file>`` by the included file's children, in place.
+
+    Included files must resolve (symbolic links followed) under ``roots``, be regular
+    files and declare no DTD; the number of includes, the expanded element count and
+    the bytes read are bounded.
+    """
+    budget = budget or _Budget()
+    if depth == 0:
+        budget.elements = sum(1 for _ in root.iter())
     for include in list(root.iter("include")):
         name = include.get("file")
         if not name:
             raise DescriptionError(path, "<include>", "has no file", 'write <include file="..."/>', include.sourceline)
+        where = f'<include file="{name}">'
         if depth >= _MAX_INCLUDE_DEPTH:
-            raise DescriptionError(path, "<include>", "includes nest too deeply", "flatten the includes",
+            raise DescriptionError(path, where, "includes nest too deeply", "flatten the includes",
                                    include.sourceline)
+        budget.includes += 1
+        if budget.includes > MAX_INCLUDES:
+            raise DescriptionError(path, where, f"is include number {budget.includes}; at most {MAX_INCLUDES} "
+                                   "are expanded", "include fewer files", include.sourceline)
         target = directory / name
-        if not target.is_file():
-            raise DescriptionError(path, f'<include file="{name}">', f"{target} does not exist",
-                                   "give the included file's path relative to this file", include.sourceline)
-        sub = _xml.parse_file(target)
-        _expand_includes(sub, target.parent, str(target), depth + 1)
+        try:
+            data = _guard.read_confined(target, roots, _xml.MAX_DOCUMENT_BYTES, "included file")
+        except _guard.MissingFile as err:
+            raise DescriptionError(path, where, f"{target} does not exist ({err.reason})",
+                                   "give the included file's path relative to this file", include.sourceline) from err
+        except _guard.FileRefused as err:
+            raise DescriptionError(path, where, err.reason, err.fix, include.sourceline) from err
+        budget.bytes += len(data)
+        if budget.bytes > _xml.MAX_DOCUMENT_BYTES:
+            raise DescriptionError(path, where, f"brings the included files over {_xml.MAX_DOCUMENT_BYTES} bytes",
+                                   "include less", include.sourceline)
+        sub = _xml.parse_bytes(data, str(target))
+        budget.elements += sum(1 for _ in sub.iter())
+        if budget.elements > MAX_EXPANDED_ELEMENTS:
+            raise DescriptionError(path, where, f"expands the model to more than {MAX_EXPANDED_ELEMENTS:,} "
+                                   "elements", "include less", include.sourceline)
+        _expand_includes(sub, target.parent, str(target), roots, budget, depth + 1)
         parent = include.getparent()
         assert parent is not None
-        position = list(parent).index(include)
-        parent.remove(include)
         children = list(sub) if _xml.local_name(sub) == "mujoco" else [sub]
-        for offset, child in enumerate(children):
-            parent.insert(position + offset, child)
+        for child in children:
+            include.addprevious(child)
+        parent.remove(include)
 
 
 def _absolute_dirs(root: etree._Element, directory: Path) -> None:
@@ -87,7 +131,8 @@ def _dofs(worldbody: etree._Element) -> tuple[int, list[etree._Element]]:
 
 
 def parse_mjcf(
-    root: etree._Element, file: Path, name_hint: str = "", floating: bool = False, extra: Collected | None = None
+    root: etree._Element, file: Path, name_hint: str = "", floating: bool = False, extra: Collected | None = None,
+    *, roots: Sequence[str | Path] | None = None,
 ) -> ClosedLoopModel:
     """Read an MJCF document into a :class:`ClosedLoopModel`.
 
@@ -97,6 +142,7 @@ def parse_mjcf(
         name_hint: Name when the model has none.
         floating: Refused: MJCF floats a body with ``<freejoint/>``.
         extra: Loops, contacts and flags from a sidecar file.
+        roots: Folders ``<include>`` may read from (default: the file's folder).
 
     Raises:
         DescriptionError: An equality names an unknown body or joint, Pinocchio cannot
@@ -107,7 +153,7 @@ def parse_mjcf(
         raise DescriptionError(path, "<mujoco>", "a floating base was asked for",
                                "MJCF floats a body with <freejoint/>: add one (or floating_base = false)")
     document = copy.deepcopy(root)
-    _expand_includes(document, file.parent, path)
+    _expand_includes(document, file.parent, path, roots if roots is not None else [file.resolve().parent])
     worldbody = document.find("worldbody")
     if worldbody is None:
         raise DescriptionError(path, "<mujoco>", "has no <worldbody>", "describe the bodies in <worldbody>",

@@ -9,6 +9,7 @@ from __future__ import annotations
 __all__ = [
     "DescriptionError",
     "UnsafeXMLError",
+    "UnsafeXacroError",
     "UrdfExtError",
 ]
 
@@ -47,3 +48,8 @@ class DescriptionError(UrdfExtError):
 
 class UnsafeXMLError(DescriptionError):
     """A document declares a DTD with entities (external entities, entity expansion)."""
+
+
+class UnsafeXacroError(DescriptionError):
+    """Safe mode refused a xacro expression, an environment lookup or a file access, or the
+    expansion exceeded its limits (``--trust-xacro`` lifts these for trusted files)."""

@@ -1,0 +1,143 @@
+"""xacro expansion: safe by default (a limited child process), full xacro when trusted.
+
+A robot file from a pull request is untrusted input, and xacro evaluates its expressions
+with Python. By default :func:`expand` runs xacro in a child process
+(:mod:`urdf_ext._xacro_sandbox`) with an empty environment and limits on CPU time,
+address space and wall time, where expressions go through a bounded interpreter and
+files are read only under the model's folder and the package folders the user gave.
+With :attr:`InputPolicy.trust_xacro` xacro runs as xacro does, in this process, with
+the caller's environment: for the user's own files only.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import _xml
+from .exceptions import DescriptionError, UnsafeXacroError
+
+__all__ = ["InputPolicy", "expand"]
+
+_SANDBOX = Path(__file__).with_name("_xacro_sandbox.py")
+
+
+@dataclass(frozen=True)
+class InputPolicy:
+    """What a description file may reach beyond its own folder.
+
+    Attributes:
+        trust_xacro: Run full xacro (Python evaluation, environment, any file) in this
+            process. Only for files you trust.
+        package_paths: Package name → folder: ``$(find NAME)`` resolves there, and files
+            under it may be included (xacro and MJCF).
+        ros_package_path: Also search the folders of ``ROS_PACKAGE_PATH`` for packages.
+        cpu_seconds: CPU-time limit of the xacro child process [s].
+        wall_seconds: Wall-time limit of the xacro child process [s].
+        memory_bytes: Address-space limit of the xacro child process [bytes].
+    """
+
+    trust_xacro: bool = False
+    package_paths: Mapping[str, str] = field(default_factory=dict)
+    ros_package_path: bool = True
+    cpu_seconds: int = 4
+    wall_seconds: float = 6.0
+    memory_bytes: int = 768 * 1024 * 1024
+
+    def search_path(self) -> list[str]:
+        """Folders of ``ROS_PACKAGE_PATH`` (when used), absolute."""
+        if not self.ros_package_path:
+            return []
+        text = os.environ.get("ROS_PACKAGE_PATH", "")
+        return [str(Path(p).resolve()) for p in text.split(os.pathsep) if p.strip()]
+
+    def roots(self, model: Path) -> list[str]:
+        """Folders a model's included files may come from: its own, the packages', ROS_PACKAGE_PATH's."""
+        folders = [str(model.resolve().parent)]
+        folders += [str(Path(d).resolve()) for d in self.package_paths.values()]
+        folders += self.search_path()
+        return list(dict.fromkeys(folders))
+
+
+def _trusted(path: Path, arguments: Mapping[str, str]) -> bytes:
+    import xacro  # imported lazily: only xacro files need it
+
+    try:
+        document = xacro.process_file(str(path), mappings=dict(arguments))
+    except xacro.XacroException as err:
+        raise DescriptionError(
+            str(path), "xacro", f"xacro failed ({' '.join(str(err).split())})",
+            "fix the macro or pass its arguments as name:=value",
+        ) from err
+    except Exception as err:  # xacro raises plain exceptions for XML and evaluation errors
+        raise DescriptionError(
+            str(path), "xacro", f"xacro failed ({type(err).__name__}: {' '.join(str(err).split())})",
+            "fix the macro or pass its arguments as name:=value",
+        ) from err
+    return bytes(document.toxml(encoding="utf-8"))
+
+
+def _shown(text: str, limit: int = 80) -> str:
+    """An expression for a one-line message: control characters escaped, length bounded."""
+    escaped = text.encode("unicode_escape").decode("ascii")
+    return escaped if len(escaped) <= limit else escaped[: limit - 3] + "..."
+
+
+def expand(path: Path, arguments: Mapping[str, str], policy: InputPolicy | None = None) -> bytes:
+    """Expand a xacro file into URDF bytes.
+
+    Args:
+        path: The xacro file.
+        arguments: xacro arguments (``name:=value``).
+        policy: File access and trust (default: safe mode, the model's folder and
+            ``ROS_PACKAGE_PATH``).
+
+    Raises:
+        UnsafeXacroError: Safe mode refused an expression, an environment lookup or a file,
+            or the expansion exceeded a limit.
+        DescriptionError: xacro failed on the file.
+    """
+    policy = policy or InputPolicy()
+    _xml.parse_file(path)  # the main file itself: regular, no DTD, well-formed
+    if policy.trust_xacro:
+        return _trusted(path, arguments)
+    request = {
+        "path": str(path.resolve()), "mappings": dict(arguments), "roots": policy.roots(path),
+        "packages": {k: str(Path(v).resolve()) for k, v in policy.package_paths.items()},
+        "package_path": policy.search_path(), "cpu_seconds": policy.cpu_seconds,
+        "memory_bytes": policy.memory_bytes,
+    }
+    try:
+        result = subprocess.run(
+            [sys.executable, "-I", "-B", str(_SANDBOX)], input=json.dumps(request).encode(), capture_output=True,
+            env={}, timeout=policy.wall_seconds, check=False, cwd=str(path.resolve().parent),
+        )
+    except subprocess.TimeoutExpired as err:
+        raise UnsafeXacroError(str(path), "xacro", f"expansion did not finish within {policy.wall_seconds:g} s",
+                               "expand fewer macros (or run with --trust-xacro for a file you trust)") from err
+    if result.returncode != 0 or not result.stdout:
+        code = result.returncode
+        if code < 0 or code in (128 + 24, 128 + 9):
+            problem = (f"expansion was stopped by its limits ({policy.cpu_seconds} s of CPU time, "
+                       f"{policy.memory_bytes // (1024 * 1024)} MiB of memory)")
+        else:
+            last = (result.stderr.decode("utf-8", "replace").strip().splitlines() or ["no message"])[-1]
+            problem = f"the xacro sandbox failed (exit {code}: {_shown(last, 160)})"
+        raise UnsafeXacroError(str(path), "xacro", problem, "expand fewer macros (or run with --trust-xacro "
+                               "for a file you trust)")
+    answer = json.loads(result.stdout.decode("utf-8"))
+    if "xml" in answer:
+        return str(answer["xml"]).encode("utf-8")
+    error = answer["error"]
+    kind = error["kind"]
+    if kind == "xacro":
+        raise DescriptionError(error["path"], "xacro", _shown(error["problem"], 300), error["fix"])
+    if kind == "file":
+        raise UnsafeXacroError(_shown(error["path"], 200), "file", error["problem"], error["fix"])
+    element = f"expression {_shown(error['element'])}" if kind == "refused" else error["element"]
+    raise UnsafeXacroError(_shown(error["path"], 200), element, _shown(error["problem"], 200), error["fix"])

@@ -1,0 +1,389 @@
+"""The xacro sandbox: expands one xacro file in a child process, in safe mode.
+
+Run as a script (``python -I -B _xacro_sandbox.py``) with an empty environment by
+:mod:`urdf_ext._xacro`. It reads a JSON request on stdin and writes one JSON answer on
+stdout: ``{"xml": ...}`` or ``{"error": {...}}``. Before importing xacro it limits its own
+CPU time, address space and file writes, then replaces xacro's evaluation with
+:mod:`urdf_ext._safe_eval` and its file access with :func:`urdf_ext._guard.read_confined`:
+
+* ``${...}`` and ``$(eval ...)``: evaluated by the safe interpreter (arithmetic, math
+  functions, properties, arguments); anything else is refused, one refusal one line.
+* ``$(env ...)``, ``$(optenv ...)``, ``$(cwd)``: refused (and the environment is empty).
+* ``$(find PKG)``: the package folders given with ``--package-path`` or found in
+  ``ROS_PACKAGE_PATH``; nothing else.
+* ``xacro:include``, ``xacro.load_yaml``: regular files under the allowed folders only,
+  each included document parsed by lxml and refused if it declares a DTD; YAML alias
+  bombs refused by the expanded size.
+* Bounds: elements evaluated, files read, bytes read, length of every evaluated value,
+  size of the output.
+
+Only the standard library, lxml, PyYAML and xacro are imported here.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+from collections.abc import Callable, Mapping
+from typing import Any
+
+try:
+    from . import _guard, _safe_eval
+except ImportError:  # run as a script inside the sandbox: the package is not imported
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import _guard  # type: ignore[no-redef]
+    import _safe_eval  # type: ignore[no-redef]
+
+__all__ = ["LIMITS", "FileRefusal", "Sandbox", "main", "run", "set_limits"]
+
+#: Bounds of one expansion.
+LIMITS = {
+    "elements": 100_000,  # elements evaluated (macro bodies counted each time they expand)
+    "moved": 100_000,  # elements moved into place by macro, block and include expansion
+    "files": 1_000,  # included and YAML files read
+    "bytes": 64 * 1024 * 1024,  # bytes read from all files together
+    "depth": 50,  # include nesting
+    "output": 64 * 1024 * 1024,  # characters of the expanded document
+}
+
+Refused = _safe_eval.Refused
+
+
+class FileRefusal(Refused):
+    """A file that safe mode refuses to read (outside the folders, not regular, a DTD)."""
+
+
+def set_limits(cpu_seconds: int, memory_bytes: int) -> None:
+    """Limit this process: CPU time, address space, no core file, no file written, no fork."""
+    import resource
+    import signal
+
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a file write fails instead of killing us
+    limits = [
+        (resource.RLIMIT_CPU, (cpu_seconds, cpu_seconds + 1)),
+        (resource.RLIMIT_AS, (memory_bytes, memory_bytes)),
+        (resource.RLIMIT_CORE, (0, 0)),
+        (resource.RLIMIT_FSIZE, (0, 0)),
+        (resource.RLIMIT_NPROC, (0, 0)),
+    ]
+    for which, value in limits:
+        try:
+            resource.setrlimit(which, value)
+        except (ValueError, OSError):  # a limit the platform does not support
+            continue
+
+
+class Sandbox:
+    """xacro with safe evaluation and confined file access (patches the xacro module).
+
+    Args:
+        main: The xacro file expanded (absolute).
+        roots: Folders files may be read from.
+        packages: Package name → folder, for ``$(find PKG)``.
+        package_path: Folders searched for packages (``ROS_PACKAGE_PATH``).
+    """
+
+    def __init__(self, main: str, roots: list[str], packages: Mapping[str, str], package_path: list[str]) -> None:
+        self.main = main
+        self.roots = roots
+        self.packages = dict(packages)
+        self.package_path = package_path
+        self.elements = 0
+        self.moved = 0
+        self.files = 0
+        self.bytes = 0
+        import xacro
+        import xacro.substitution_args as substitution
+
+        self.xacro = xacro
+        self.substitution = substitution
+        self.functions = _safe_eval.safe_functions()
+        load_yaml = _safe_eval.SafeFunction("load_yaml", self.load_yaml)
+        arg = _safe_eval.SafeFunction("arg", lambda name: substitution.convert_value(
+            xacro.substitution_args_context["arg"][name], "auto"))
+        self.functions["load_yaml"] = load_yaml
+        self.functions["xacro"] = _safe_eval.SafeNamespace("xacro", {"load_yaml": load_yaml, "arg": arg})
+        self.eval_functions = {k: v for k, v in _safe_eval.safe_functions().items() if k != "None"}
+        self.eval_functions.update({"true": True, "false": False, "arg": arg})
+
+    def current_file(self) -> str:
+        """The file being expanded (the main file, an included file or a YAML file)."""
+        stack = getattr(self.xacro, "filestack", None) or [self.main]
+        return str(stack[-1] or self.main)
+
+    # --- evaluation -------------------------------------------------------------------
+
+    def _is_property(self, table: Any, name: str) -> bool:
+        while isinstance(table, self.xacro.Table):
+            if dict.__contains__(table, name):
+                return True
+            table = table.parent
+        return False
+
+    def safe_eval(self, expression: str, symbols: Any, local: Any = None) -> Any:
+        """Replacement of ``xacro.safe_eval`` for ``${...}``."""
+
+        def lookup(name: str) -> Any:
+            if self._is_property(symbols, name):
+                return symbols[name]
+            if name in self.functions:
+                return self.functions[name]
+            if name == "python":
+                raise Refused(expression, "uses python.*, which safe mode refuses")
+            raise Refused(expression, f"uses the name {name!r}, which is neither a property nor an allowed function")
+
+        return self._evaluate(expression, f"${{{expression.strip()}}}", lookup)
+
+    def eval_argument_expression(self, expression: str, context: dict[str, Any]) -> str:
+        """Replacement of xacro's ``$(eval ...)`` evaluation."""
+        arguments = context.get("arg", {})
+
+        def lookup(name: str) -> Any:
+            if name in self.eval_functions:
+                return self.eval_functions[name]
+            if name in arguments:
+                return self.substitution.convert_value(arguments[name], "auto")
+            raise Refused(expression, f"uses the name {name!r}, which is neither an argument nor an allowed function")
+
+        return str(self._evaluate(expression, f"$(eval {expression.strip()})", lookup))
+
+    def _evaluate(self, expression: str, label: str, lookup: Callable[[str], Any]) -> Any:
+        try:
+            return _safe_eval.evaluate(expression, lookup, self.attribute)
+        except Refused as refusal:
+            raise Refused(label, refusal.reason, refusal.fix) from None
+
+    def attribute(self, value: Any, name: str) -> Any:
+        """``value.name`` for property namespaces and YAML dictionaries."""
+        if isinstance(value, self.xacro.NameSpace):
+            return value[name]
+        if isinstance(value, self.xacro.YamlDictWrapper):
+            return self.xacro.YamlListWrapper.wrap(dict.__getitem__(value, name))
+        raise Refused(name, f"accesses attribute {name!r} of a {type(value).__name__}, which safe mode refuses")
+
+    def eval_text(self, original: Callable[[Any, Any], Any]) -> Callable[[Any, Any], Any]:
+        """Wrap ``xacro.eval_text``: bound the length of every evaluated value."""
+
+        def wrapper(text: Any, symbols: Any) -> Any:
+            result = original(text, symbols)
+            if isinstance(result, str) and len(result) > _safe_eval.MAX_WEIGHT:
+                shown = str(text)[:60]
+                raise Refused(shown, f"expands to more than {_safe_eval.MAX_WEIGHT:,} characters",
+                              "do not double properties into huge strings")
+            return result
+
+        return wrapper
+
+    def eval_all(self, original: Callable[..., Any]) -> Callable[..., Any]:
+        """Wrap ``xacro.eval_all``: bound the number of elements evaluated."""
+
+        def wrapper(node: Any, macros: Any, symbols: Any) -> Any:
+            self.elements += 1
+            if self.elements > LIMITS["elements"]:
+                name = getattr(node, "tagName", "element")
+                raise Refused(f"<{name}>", f"expansion evaluates more than {LIMITS['elements']:,} elements "
+                              "(a macro bomb?)", "expand fewer macros")
+            return original(node, macros, symbols)
+
+        return wrapper
+
+    def replace_node(self, original: Callable[..., Any]) -> Callable[..., Any]:
+        """Wrap ``xacro.replace_node``: bound the elements macro expansion moves into place.
+
+        minidom inserts a node by searching its parent's children, so expanding a body of
+        n elements costs n²: the bound keeps macro bombs (2^30 expansions) short.
+        """
+
+        def wrapper(node: Any, by: Any, content_only: bool = False) -> Any:
+            if by is not None:
+                for doc in by if isinstance(by, list) else [by]:
+                    children = doc.childNodes if content_only else [doc]
+                    self.moved += sum(1 for c in children if c.nodeType == c.ELEMENT_NODE)
+                if self.moved > LIMITS["moved"]:
+                    name = getattr(node, "tagName", "element")
+                    raise Refused(f"<{name}>", f"expansion produces more than {LIMITS['moved']:,} elements "
+                                  "(a macro bomb?)", "expand fewer macros")
+            return original(node, by, content_only)
+
+        return wrapper
+
+    def eval_extension(self, original: Callable[[str], Any]) -> Callable[[str], Any]:
+        """Wrap ``xacro.eval_extension``: refuse ``$(cwd)``."""
+
+        def wrapper(text: str) -> Any:
+            if text.strip() == "$(cwd)":
+                raise Refused("$(cwd)", "reads the working directory, which safe mode refuses",
+                              "use $(dirname) or a path relative to the file")
+            return original(text)
+
+        return wrapper
+
+    @staticmethod
+    def refuse_env(name: str, default: str = "") -> str:
+        """Replacement of ``$(env NAME)`` and ``$(optenv NAME ...)``."""
+        raise Refused(f"$(env {name})", "reads an environment variable, which safe mode refuses",
+                      f"pass the value as a xacro argument (--arg {name}:=VALUE)")
+
+    def find(self, package: str) -> str:
+        """Replacement of ``$(find PKG)``: only the folders the user gave."""
+        if package in self.packages:
+            return self.packages[package]
+        for root in self.package_path:
+            candidate = os.path.join(root, package)
+            if os.path.isdir(candidate):
+                return candidate
+            if os.path.basename(os.path.normpath(root)) == package and os.path.isdir(root):
+                return root
+        raise Refused(f"$(find {package})", "names a package mechscrew was not given",
+                      f"pass --package-path {package}=DIR (or set ROS_PACKAGE_PATH)")
+
+    # --- files --------------------------------------------------------------------------
+
+    def read(self, name: str, what: str) -> bytes:
+        """Read an included or YAML file under the allowed folders, within the bounds."""
+        self.files += 1
+        if self.files > LIMITS["files"]:
+            raise FileRefusal(name, f"is file number {self.files}; at most {LIMITS['files']} files are read",
+                          "include fewer files")
+        try:
+            data = _guard.read_confined(name, self.roots, LIMITS["bytes"], what)
+        except _guard.MissingFile:
+            raise
+        except _guard.FileRefused as err:
+            raise FileRefusal(name, err.reason, err.fix) from None
+        self.bytes += len(data)
+        if self.bytes > LIMITS["bytes"]:
+            raise FileRefusal(name, f"brings the files read to more than {LIMITS['bytes']} bytes", "include less")
+        return data
+
+    def parse(self, original: Callable[..., Any]) -> Callable[..., Any]:
+        """Wrap ``xacro.parse``: confined, regular files only, DTDs refused by lxml."""
+
+        def wrapper(inp: Any, filename: Any = None) -> Any:
+            if inp is not None:
+                return original(inp, filename)
+            import xml.dom.minidom
+
+            from lxml import etree
+
+            full = os.path.join(self.xacro.root_dir, filename)
+            if len(self.xacro.filestack) > LIMITS["depth"]:
+                raise FileRefusal(full, f"includes nest deeper than {LIMITS['depth']} files", "flatten the includes")
+            try:
+                data = self.read(full, "included file" if full != self.main else "file")
+            except _guard.MissingFile as err:
+                self.xacro.filestack.pop()
+                error = FileNotFoundError(2, err.reason, full)
+                raise self.xacro.XacroException(f"{err.reason}: {full}", exc=error) from None
+            try:
+                root = etree.fromstring(data, _guard.safe_parser())
+            except etree.XMLSyntaxError as err:
+                message = str(err.msg)
+                if any(w in message.lower() for w in ("entity", "entities", "dtd", "doctype")):
+                    raise FileRefusal(full, f"document declares a DTD or entities ({message})",
+                                  "remove the DOCTYPE/ENTITY declarations") from None
+                raise self.xacro.XacroException(f"malformed XML in {full} ({message})") from None
+            try:
+                _guard.refuse_dtd(root)
+            except _guard.DtdRefused as err:
+                raise FileRefusal(full, f"document declares a DTD or entities ({err.what}), which are never expanded",
+                              "remove the DOCTYPE/ENTITY declarations and write the values out") from None
+            return xml.dom.minidom.parseString(data)
+
+        return wrapper
+
+    def load_yaml(self, filename: Any) -> Any:
+        """``xacro.load_yaml`` under the allowed folders, alias bombs refused."""
+        import yaml
+
+        if not isinstance(filename, str):
+            raise Refused(f"xacro.load_yaml({filename!r})", "needs a file name")
+        full = self.xacro.abs_filename_spec(filename)
+        for unit in self.xacro.ConstructUnits:
+            yaml.SafeLoader.add_constructor(unit.value.tag, unit.constructor)
+        label = f"xacro.load_yaml({filename!r})"
+        try:
+            data = self.read(full, "YAML file")
+        except _guard.MissingFile as err:
+            raise Refused(label, err.reason, "give a YAML file next to the model") from None
+        self.xacro.filestack.append(full)
+        try:
+            document = yaml.safe_load(data)
+        finally:
+            self.xacro.filestack.pop()
+        if _safe_eval.weight(document) > _safe_eval.MAX_WEIGHT:
+            raise Refused(label, f"expands to more than {_safe_eval.MAX_WEIGHT:,} items (a YAML alias bomb?)",
+                          "write the YAML out without nested aliases")
+        return self.xacro.YamlListWrapper.wrap(document)
+
+    def install(self) -> None:
+        """Patch the xacro module (this process only)."""
+        x, s = self.xacro, self.substitution
+        x.safe_eval = self.safe_eval
+        x.eval_text = self.eval_text(x.eval_text)
+        x.eval_all = self.eval_all(x.eval_all)
+        x.eval_extension = self.eval_extension(x.eval_extension)
+        x.replace_node = self.replace_node(x.replace_node)
+        x.parse = self.parse(x.parse)
+        x.load_yaml = self.load_yaml
+        s._eval = self.eval_argument_expression
+        s._eval_env = self.refuse_env
+        s._eval_optenv = self.refuse_env
+        s._eval_find = self.find
+
+    def expand(self, mappings: Mapping[str, str]) -> str:
+        """Expand the main file; returns the document as XML text."""
+        document = self.xacro.process_file(self.main, mappings=dict(mappings))
+        text = document.toxml()
+        if len(text) > LIMITS["output"]:
+            raise Refused(self.main, f"expands to more than {LIMITS['output']} characters", "expand less")
+        return str(text)
+
+
+def _error(kind: str, path: str, element: str, problem: str, fix: str) -> dict[str, Any]:
+    return {"error": {"kind": kind, "path": path, "element": element, "problem": problem, "fix": fix}}
+
+
+def run(request: Mapping[str, Any]) -> dict[str, Any]:
+    """Expand the file of a request (in this process; :func:`main` adds the limits)."""
+    main_file = str(request["path"])
+    sandbox = None
+    try:
+        sandbox = Sandbox(main_file, list(request["roots"]), request.get("packages", {}),
+                          list(request.get("package_path", [])))
+        sandbox.install()
+        return {"xml": sandbox.expand(request.get("mappings", {}))}
+    except Refused as refusal:
+        where = sandbox.current_file() if sandbox is not None else main_file
+        if isinstance(refusal, FileRefusal):
+            return _error("file", refusal.expression, "file", refusal.reason, refusal.fix)
+        return _error("refused", where, refusal.expression, refusal.reason, refusal.fix)
+    except MemoryError:
+        return _error("limit", main_file, "xacro", "expansion exceeded the memory limit", "expand less")
+    except RecursionError:
+        return _error("xacro", main_file, "xacro", "expansion recursed too deeply (a macro or include calling "
+                      "itself?)", "fix the macro")
+    except Exception as err:  # noqa: BLE001 - every xacro failure becomes one line
+        where = sandbox.current_file() if sandbox is not None else main_file
+        message = " ".join(str(err).split()) or type(err).__name__
+        cause = getattr(err, "exc", None)
+        if cause is not None and str(cause) not in message:
+            message = f"{message} ({type(cause).__name__}: {' '.join(str(cause).split())})"
+        return _error("xacro", where, "xacro", f"xacro failed ({message})",
+                      "fix the macro or pass its arguments as name:=value")
+
+
+def main() -> None:
+    """Sandbox entry point: limits, one JSON request on stdin, one JSON answer on stdout."""
+    request = json.loads(sys.stdin.buffer.read().decode("utf-8"))
+    set_limits(int(request.get("cpu_seconds", 5)), int(request.get("memory_bytes", 768 * 1024 * 1024)))
+    out = sys.stdout
+    sys.stdout = sys.stderr  # anything xacro prints goes to stderr, never into the answer
+    answer = run(request)
+    out.write(json.dumps(answer))
+    out.flush()
+
+
+if __name__ == "__main__":
+    main()
