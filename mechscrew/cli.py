@@ -17,6 +17,7 @@ import urdf_ext
 
 from . import report, sweep_report
 from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
+from ._text import escape_controls
 from .analysis import analyse
 from .exceptions import MechscrewError
 from .sweep import read_trajectory, sweep
@@ -63,6 +64,28 @@ def _parse_expect(text: str | None) -> dict[str, int]:
     return out
 
 
+def _input_options(parser: argparse.ArgumentParser) -> None:
+    """Options of every command that reads a model: xacro trust and package folders."""
+    parser.add_argument("--package-path", action="append", default=[], metavar="NAME=DIR",
+                        help="package folder for $(find NAME) and for files included by xacro or MJCF "
+                        "(repeatable; ROS_PACKAGE_PATH is searched too)")
+    parser.add_argument("--trust-xacro", action="store_true",
+                        help="run full xacro (Python expressions, environment, any file) for a file you trust; "
+                        "by default xacro runs in a limited sandbox")
+
+
+def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
+    packages: dict[str, str] = {}
+    for item in args.package_path:
+        name, sep, folder = item.partition("=")
+        if not sep or not name or not folder:
+            raise _BadInputError(f"--package-path {escape_controls(item)}: expected NAME=DIR")
+        if not Path(folder).is_dir():
+            raise _BadInputError(f"--package-path {escape_controls(item)}: {escape_controls(folder)} is not a folder")
+        packages[name] = str(Path(folder).resolve())
+    return urdf_ext.InputPolicy(trust_xacro=args.trust_xacro, package_paths=packages)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="mechscrew",
@@ -88,6 +111,7 @@ def _parser() -> argparse.ArgumentParser:
                        help="sidecar file of ground contacts, loops and actuated joints")
     check.add_argument("--actuated", metavar="J1,J2,...",
                        help="actuated joints to check (default: those the file declares)")
+    _input_options(check)
     base = check.add_mutually_exclusive_group()
     base.add_argument("--floating", dest="floating", action="store_true", default=None,
                       help="give the root link a free-flyer joint (default for floating robots by name)")
@@ -107,6 +131,7 @@ def _parser() -> argparse.ArgumentParser:
     sweep.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6)
     sweep.add_argument("--tol", type=float, default=1e-7, help="location tolerance in the driven coordinate")
     sweep.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
+    _input_options(sweep)
     sweep_base = sweep.add_mutually_exclusive_group()
     sweep_base.add_argument("--floating", dest="floating", action="store_true", default=None)
     sweep_base.add_argument("--fixed", dest="floating", action="store_false")
@@ -118,11 +143,14 @@ def _parser() -> argparse.ArgumentParser:
     sug.add_argument("--accept-idle", action="store_true", help="accept suggestions that add idle freedoms")
     sug.add_argument("--limit", type=int, default=10, help="most alternatives shown")
     sug.add_argument("--write", metavar="DIR", help="write each alternative as a URDF+ file in DIR")
+    sug.add_argument("--force", action="store_true", help="with --write, overwrite files that exist")
     sug.add_argument("--format", choices=("text", "json"), default="text")
     sug.add_argument("--close", action="store_true", help="solve closure when the file's pose does not close")
+    _input_options(sug)
     exp = sub.add_parser("export", help="minimal closure constraints for simulators")
     exp.add_argument("model", help="file, bundled model or example-robot-data robot")
     exp.add_argument("--to", choices=("pinocchio", "mjcf", "urdfplus"), required=True)
+    _input_options(exp)
     sub.add_parser("models", help="list the bundled mechanism models")
     sub.add_parser("robots", help="list example-robot-data's robots with their loop counts")
     return parser
@@ -137,7 +165,7 @@ def _check(args: argparse.Namespace) -> int:
         if not sep or not name:
             raise _BadInputError(f"--arg {item}: expected name:=value")
         xacro_args[name] = value
-    model = load(args.model, contacts=args.contacts, floating=args.floating, **xacro_args)
+    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args), **xacro_args)
     actuated = None
     if args.actuated is not None:
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
@@ -146,7 +174,7 @@ def _check(args: argparse.Namespace) -> int:
     analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
     text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](analysis)
     for warning in model.warnings:
-        print(f"mechscrew: warning: {warning}", file=sys.stderr)
+        print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
     print(text)
     counts = report.to_dict(analysis)
     failed = [f"{k}={counts[_EXPECT_FIELDS[k]]} (expected {v})" for k, v in expect.items()
@@ -186,7 +214,7 @@ def _sweep(args: argparse.Namespace) -> int:
     if not math.isfinite(args.tol) or args.tol <= 0:
         raise _BadInputError(f"--tol {args.tol}: give a positive tolerance [rad or m]")
     drives = _parse_drive(args.drive) if args.drive else None
-    model = load(args.model, contacts=args.contacts, floating=args.floating)
+    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args))
     qs = drives if drives is not None else read_trajectory(args.trajectory, model)
     actuated = None
     if args.actuated is not None:
@@ -222,9 +250,9 @@ def _suggest(args: argparse.Namespace) -> int:
         unknown = [a for a in allowed if a not in FREEDOMS]
         if unknown:
             raise _BadInputError(f"--allow {unknown[0]}: not a joint kind; use " + ", ".join(sorted(FREEDOMS)))
-    model = load(args.model)
+    model = load(args.model, policy=_policy(args))
     result = suggest(model, max_changes=args.max_changes, allowed=allowed, accept_idle=args.accept_idle,
-                     limit=args.limit, write=args.write)
+                     limit=args.limit, write=args.write, force=args.force)
     table = reshetov(model)
     text = suggest_report.to_json(result, table) if args.format == "json" else suggest_report.to_text(result, table)
     print(text)
@@ -234,7 +262,7 @@ def _suggest(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     from .export import minimal_constraints, to_mjcf, to_pinocchio, to_urdfplus_text
 
-    model = load(args.model)
+    model = load(args.model, policy=_policy(args))
     rows = minimal_constraints(model)
     writer = {"pinocchio": to_pinocchio, "mjcf": to_mjcf, "urdfplus": to_urdfplus_text}[args.to]
     print(writer(model, rows))
@@ -252,7 +280,7 @@ def _robots() -> int:
         try:
             model = urdf_ext.load(file, floating=robot.floating)
         except urdf_ext.UrdfExtError as err:
-            print(f"{name:<28} error: {err}")
+            print(f"{name:<28} error: {escape_controls(str(err))}")
             continue
         print(f"{name:<28} {'floating' if robot.floating else 'fixed':<9} {len(model.tree_joints):>6} "
               f"{model.tree.nv + sum(lp.local_freedoms.shape[1] for lp in model.loops):>4} {len(model.loops):>5} "

@@ -11,6 +11,7 @@ __all__ = [
     "IdentityError",
     "MechscrewError",
     "ModelNotFoundError",
+    "OutputError",
     "PlanarityError",
     "TrajectoryError",
 ]
@@ -80,3 +81,15 @@ class TrajectoryError(MechscrewError):
         self.line = line
         where = f"{source}:{line}" if line else source
         super().__init__(f"{where}: {problem}; {fix}")
+
+
+class OutputError(MechscrewError):
+    """A file mechscrew was asked to write is refused (outside the folder, a link, exists).
+
+    Attributes:
+        path: The file at fault.
+    """
+
+    def __init__(self, path: str, problem: str, fix: str) -> None:
+        self.path = path
+        super().__init__(f"{path}: {problem}; {fix}")

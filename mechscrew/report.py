@@ -7,6 +7,7 @@ import math
 from typing import Any
 
 from ._pose import Counts, PoseResult
+from ._text import join_lines
 from .actuation import Actuation
 from .analysis import Analysis
 from .screws import ScrewAxis
@@ -219,7 +220,7 @@ def _body(analysis: Analysis, markdown: bool) -> str:
                      f"{analysis.reference_closure[worst]:.2e} (worst: {worst}) (source {analysis.source})")
     else:
         lines.append(f"Closure residual: {analysis.closure_residual:.2e} (source {analysis.source})")
-    return "\n".join(lines)
+    return join_lines(lines)  # names escaped: a control character cannot add a line
 
 
 def to_text(analysis: Analysis) -> str:

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +26,7 @@ from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
 from . import kinematics
 from ._batch import intersection_matrix
+from ._output import plan, safe_stem, write_all
 from ._pose import PoseResult
 from .analysis import Analysis, analyse
 from .exceptions import ConfigurationError
@@ -354,6 +355,7 @@ def suggest(
     accept_idle: bool = False,
     limit: int = 10,
     write: str | Path | None = None,
+    force: bool = False,
 ) -> Suggestions:
     """Search the smallest joint changes that make a mechanism self-aligning.
 
@@ -364,11 +366,15 @@ def suggest(
         allowed: Kinds the joints may become (default: every upgrade and removal).
         accept_idle: Accept suggestions that add idle freedoms.
         limit: Most alternatives returned.
-        write: Directory where each alternative is written as URDF+ (created if needed).
+        write: Directory where each alternative is written as URDF+ (created if needed),
+            under a sanitised file name; nothing is written outside it or through a link.
+        force: Overwrite files that already exist in ``write``.
 
     Raises:
         ConfigurationError: The model has joints suggestions cannot rewrite (floating,
             planar or compound tree joints).
+        OutputError: A file to write exists (without ``force``), is a link or cannot be
+            written; then nothing is written.
     """
     before = analyse(model, q, close_reference=True)
     q_pose = kinematics.set_joint_values(model, model.q_ref, dict(before.configuration))
@@ -419,8 +425,7 @@ def suggest(
         entries.sort(key=lambda e: (e[0], e[1], sum(c.after == "removed" for c in e[2]), [c.joint for c in e[2]]))
     compromises.sort(key=lambda e: (e[3][0] - e[3][2] - target_mobility, e[3][2], e[0], e[1]))
     out_dir = Path(write) if write is not None else None
-    if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
+    stem = safe_stem(model.name)
 
     def verify(entry: tuple[int, int, tuple[Change, ...], tuple[int, int, int]], k: int, good: bool,
                kind: str = "suggestion") -> Suggestion | None:
@@ -448,9 +453,7 @@ def suggest(
             motion_names = tuple(after.local.independent_freedoms)
         file = None
         if out_dir is not None:
-            path = out_dir / f"{model.name}_{kind}_{k}.urdf"
-            path.write_text(document)
-            file = str(path)
+            file = f"{stem}_{kind}_{k}.urdf"  # a sanitised name, placed in out_dir when all are known
         return Suggestion(combo, after, aligned, motion_names, document, file)
 
     suggestions: list[Suggestion] = []
@@ -471,4 +474,10 @@ def suggest(
             result = verify(entry, len(best_compromises) + 1, False, "compromise")
             if result is not None:
                 best_compromises.append(result)
-    return Suggestions(before, tuple(suggestions), tuple(idle_adding), tuple(best_compromises), searched)
+    groups = [suggestions, idle_adding, best_compromises]
+    if out_dir is not None:
+        names = [str(item.file) for group in groups for item in group]
+        targets = iter(plan(out_dir, names, force))  # every target checked before anything is written
+        groups = [[replace(item, file=str(next(targets))) for item in group] for group in groups]
+        write_all([(Path(str(item.file)), item.document) for group in groups for item in group], force)
+    return Suggestions(before, tuple(groups[0]), tuple(groups[1]), tuple(groups[2]), searched)

@@ -6,6 +6,7 @@ import json
 from typing import Any
 
 from . import report
+from ._text import join_lines
 from .reshetov import ReshetovResult
 from .suggest import Change, Suggestion, Suggestions
 
@@ -127,4 +128,4 @@ def to_text(result: Suggestions, reshetov: ReshetovResult | None = None) -> str:
                 repl = ", ".join(f"{r}→{m}" for r, m in t.replaced) or "none"
                 lines.append(f"  loop {k} ({', '.join(t.joints)}): {rot}  {tra}; replaced {repl}; missing "
                              f"{', '.join(t.missing) or 'none'}; mobility {t.mobility}")
-    return "\n".join(lines)
+    return join_lines(lines)  # names escaped: a control character cannot add a line

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from ._text import join_lines
 from .sweep import SCHEMA, Sweep, Transition
 
 __all__ = ["plot", "to_csv", "to_dict", "to_json", "to_text"]
@@ -115,7 +116,7 @@ def to_text(sweep: Sweep) -> str:
                          f"{s['redundant_constraints']}, idle {s['idle']}, locked {s['locked_remaining']} "
                          f"(around: F_N {tr.before['net_freedom']}, C_N {tr.before['redundant_constraints']}); "
                          f"extra freedom {finite}")
-    return "\n".join(lines)
+    return join_lines(lines)  # names escaped: a control character cannot add a line
 
 
 def plot(sweep: Sweep, path: str | Path) -> None:
