@@ -9,12 +9,15 @@ edge's tail, +1 at its head.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
-import networkx as nx
 import numpy as np
 
 from urdf_ext import ClosedLoopModel
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = ["CouplingGraph", "coupling_graph"]
 
@@ -47,6 +50,13 @@ class CouplingGraph:
     incidence: np.ndarray
     circuit: np.ndarray
     cutset: np.ndarray
+    _parent_edge: np.ndarray = field(init=False, repr=False, compare=False)
+    _depth: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        parent_edge, depth = _tree_maps(self.edges, self.n_tree, len(self.nodes))
+        object.__setattr__(self, "_parent_edge", parent_edge)
+        object.__setattr__(self, "_depth", depth)
 
     @property
     def n_loops(self) -> int:
@@ -54,17 +64,26 @@ class CouplingGraph:
         return int(self.circuit.shape[0])
 
     def tree_path(self, node: int) -> list[int]:
-        """Tree edges (positions) from the ground to node position ``node``, ground side first."""
-        parent_edge = {int(self.edges[e, 1]): e for e in range(self.n_tree)}
+        """Tree edges (positions) from the ground to node position ``node``, ground side first.
+
+        O(depth of ``node``): the parent edge of every node is found once, with the graph.
+        """
         path: list[int] = []
+        parent_edge, edges = self._parent_edge, self.edges
         while node != 0:
-            edge = parent_edge[node]
+            edge = int(parent_edge[node])
             path.append(edge)
-            node = int(self.edges[edge, 0])
+            node = int(edges[edge, 0])
         return path[::-1]
+
+    def tree_depth(self) -> int:
+        """Number of tree edges on the longest path from the ground."""
+        return int(self._depth.max()) if self._depth.size else 0
 
     def to_networkx(self) -> nx.MultiDiGraph:
         """The graph as a networkx MultiDiGraph, edges keyed by joint name."""
+        import networkx as nx  # imported lazily: only this conversion needs it
+
         graph = nx.MultiDiGraph()
         graph.add_nodes_from(range(len(self.nodes)))
         for e, (tail, head) in enumerate(self.edges):
@@ -72,8 +91,44 @@ class CouplingGraph:
         return graph
 
 
+def _tree_maps(edges: np.ndarray, k: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Parent edge (−1 at the ground) and depth of every node, from the k tree edges.
+
+    Raises:
+        ValueError: The tree edges do not form a spanning tree rooted at node 0.
+    """
+    parent_edge = np.full(n, -1, dtype=int)
+    heads = edges[:k, 1] if k else np.zeros(0, dtype=int)
+    if k and (np.any(heads == 0) or np.unique(heads).size != k):
+        raise ValueError("tree edges give a node two parents, or the ground a parent: not a spanning tree")
+    parent_edge[heads] = np.arange(k)
+    tails = edges[:k, 0] if k else np.zeros(0, dtype=int)
+    depth = np.full(n, -1, dtype=int)
+    depth[0] = 0
+    # Depths by rounds from the ground: each round settles the children of settled nodes.
+    # A node never settled is not reached from the ground.
+    children: dict[int, list[int]] = {}
+    for e in range(k):
+        children.setdefault(int(tails[e]), []).append(int(heads[e]))
+    frontier = [0]
+    while frontier:
+        following = []
+        for node in frontier:
+            for child in children.get(node, ()):
+                depth[child] = depth[node] + 1
+                following.append(child)
+        frontier = following
+    if np.any(depth < 0):
+        raise ValueError("tree edges do not reach every body from the ground: not a spanning tree")
+    return parent_edge, depth
+
+
 def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
     """Build the coupling graph of a closed-loop model.
+
+    Costs O(E) plus, for the circuits, the total length of the fundamental circuits (each
+    chord's tree path is walked up to the common ancestor of its ends only), besides
+    filling the dense (n, E), (l, E) and (k, E) matrices.
 
     Raises:
         ValueError: The tree part is not a spanning tree of the bodies (a bug in the reader).
@@ -85,37 +140,31 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
     n, n_edges, k = len(model.bodies), len(ends), len(model.tree_joints)
     if k != n - 1:
         raise ValueError(f"{k} tree edges for {n} bodies: not a spanning tree")
-    graph = nx.MultiDiGraph()
-    graph.add_nodes_from(range(n))
-    for e, (tail, head) in enumerate(ends):
-        graph.add_edge(tail, head, key=e)
-    incidence = nx.incidence_matrix(
-        graph, nodelist=list(range(n)), edgelist=[(t, h, e) for e, (t, h) in enumerate(ends)],
-        oriented=True,
-    ).toarray()
-    # Fundamental circuits: chord (tail → head) then the tree path head → tail.
-    parent_edge = {head: e for e, (_, head) in enumerate(ends[:k])}
-    def path_to_root(node: int) -> list[tuple[int, int]]:
-        steps = []
-        while node != 0:
-            e = parent_edge[node]
-            steps.append((e, node))
-            node = ends[e][0]
-        return steps
-
+    parent_edge, depth = _tree_maps(edges, k, n)
+    # Oriented incidence, networkx's incidence_matrix(oriented=True): −1 at the tail, +1 at the head.
+    incidence = np.zeros((n, n_edges))
+    columns = np.arange(n_edges)
+    incidence[edges[:, 0], columns] -= 1.0
+    incidence[edges[:, 1], columns] += 1.0
+    # Fundamental circuits: chord (tail → head) then the tree path head → tail. Going from
+    # head up to the common ancestor traverses tree edges against their orientation (−1);
+    # from the ancestor down to tail, along it (+1). Edges above the ancestor cancel and are
+    # never visited.
     circuit = np.zeros((n_edges - k, n_edges))
     for c in range(n_edges - k):
         chord = k + c
-        tail, head = ends[chord]
+        tail, head = int(edges[chord, 0]), int(edges[chord, 1])
         circuit[c, chord] = 1.0
-        # Going from head up to the root traverses tree edges against their orientation;
-        # from the root down to tail, along it. Common ancestors cancel.
-        up = path_to_root(head)
-        down = path_to_root(tail)
-        for e, _ in up:
-            circuit[c, e] -= 1.0
-        for e, _ in down:
-            circuit[c, e] += 1.0
+        up, down = head, tail
+        while up != down:
+            if depth[up] >= depth[down]:
+                e = int(parent_edge[up])
+                circuit[c, e] -= 1.0
+                up = int(edges[e, 0])
+            else:
+                e = int(parent_edge[down])
+                circuit[c, e] += 1.0
+                down = int(edges[e, 0])
     cutset = np.zeros((k, n_edges))
     cutset[:, :k] = np.eye(k)
     cutset[:, k:] = -circuit[:, :k].T

@@ -15,9 +15,11 @@ from types import MappingProxyType
 import numpy as np
 import pinocchio as pin
 
+from ._checks import check_assembled
 from ._fold import fold_tree
 from ._joint_types import orthonormal_pair
 from ._model import Body, ClosedLoopModel, Coupling, LoopJoint, readonly
+from ._tree import adopt, kinematics_data
 from .exceptions import DescriptionError
 
 __all__ = ["CONTACT_TYPES", "GROUND", "RawCoupling", "RawLoop", "assemble"]
@@ -153,6 +155,8 @@ def assemble(
         DescriptionError: A link is lost, a loop joins a body to itself, a coupling
             names a joint with more than one freedom.
     """
+    tree = adopt(tree)  # createData stays linear in size (see urdf_ext._tree)
+    check_assembled(tree, path, collected.loops, collected.couplings)
     frame_body, body_links = _body_frames(tree, links)
     missing = [link for link in links if link not in frame_body]
     if missing:
@@ -161,7 +165,7 @@ def assemble(
             "check the joint that attaches this link", links[missing[0]],
         )
     q_ref = np.asarray(pin.neutral(tree) if q_ref is None else q_ref, dtype=float)
-    data = tree.createData()
+    data = kinematics_data(tree)
     pin.forwardKinematics(tree, data, q_ref)
     pin.updateFramePlacements(tree, data)
 

@@ -24,7 +24,7 @@ import numpy as np
 import pinocchio as pin
 from lxml import etree
 
-from . import _guard, _xml
+from . import _checks, _guard, _native, _xml
 from ._assemble import Collected, RawCoupling, RawLoop, assemble
 from ._model import ClosedLoopModel
 from .exceptions import DescriptionError
@@ -36,6 +36,9 @@ ROOT_BODY = "mechscrew_root"
 _DOFS = {"hinge": 1, "slide": 1, "ball": 3, "free": 6}
 _ACTUATOR_TAGS = {"motor", "position", "velocity", "general", "intvelocity", "damper", "cylinder", "muscle"}
 _MAX_INCLUDE_DEPTH = 8
+#: Most joint freedoms read from MJCF: Pinocchio 4.1's MJCF reader makes a full ``Data``
+#: (four nv × nv × nv tensors, copied once: 32·nv³ bytes) whatever the tree.
+MAX_MJCF_FREEDOMS = 256
 
 
 #: Most ``<include>`` elements expanded in one model.
@@ -158,7 +161,14 @@ def parse_mjcf(
     if worldbody is None:
         raise DescriptionError(path, "<mujoco>", "has no <worldbody>", "describe the bodies in <worldbody>",
                                root.sourceline)
+    _checks.check_mjcf(document, path)
     n_dofs, bodies = _dofs(worldbody)
+    if n_dofs > MAX_MJCF_FREEDOMS:
+        raise DescriptionError(
+            path, "<worldbody>", f"has {n_dofs} joint freedoms; Pinocchio's MJCF reader allocates memory as their "
+            f"cube (0.5 GB at 250), so at most {MAX_MJCF_FREEDOMS} are read",
+            "describe the model as URDF, or split it", worldbody.sourceline,
+        )
     body_names = [b.get("name") for b in bodies]
     named = {n for n in body_names if n}
     if ROOT_BODY in named:
@@ -231,7 +241,8 @@ def parse_mjcf(
         target = Path(scratch) / "model.xml"
         target.write_bytes(etree.tostring(document))
         try:
-            tree, point_models, frame_models = pin.buildModelAndConstraintsFromMJCF(str(target))
+            with _native.quiet_stderr(path, collected.warnings):
+                tree, point_models, frame_models = pin.buildModelAndConstraintsFromMJCF(str(target))
         except (RuntimeError, ValueError, IndexError) as err:
             raise DescriptionError(path, "<mujoco>", f"Pinocchio cannot build the model ({str(err).splitlines()[0]})",
                                    "fix the MJCF file", root.sourceline) from err

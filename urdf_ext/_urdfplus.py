@@ -6,12 +6,13 @@ import numpy as np
 import pinocchio as pin
 from lxml import etree
 
-from . import _xml
+from . import _checks, _native, _xml
 from ._assemble import Collected, RawCoupling, RawLoop, assemble
 from ._dialects import DRAKE_NS, drake_ball_constraint, gazebo_joints, isaac_loop_joint
 from ._fold import massless_link
 from ._joint_types import LOOP_TYPES
 from ._model import ClosedLoopModel
+from ._tree import MAX_TREE_DEPTH, MAX_TREE_LINKS, SpanningTree, on_big_stack
 from .exceptions import DescriptionError
 
 #: Namespace of mechscrew's own elements (``xmlns:mechscrew="urn:mechscrew"``).
@@ -187,18 +188,41 @@ def _validate_tree(root: etree._Element, path: str) -> tuple[set[str], dict[str,
             path, "<robot>", f"the joint graph is not one tree (root links: {shown})",
             "connect every link to the tree with a <joint>, closing cycles with <loop>", root.sourceline,
         )
-    for link in links:  # detect cycles among parent links
-        seen: set[str] = set()
+    depth: dict[str, int] = {roots[0]: 0}
+    for link in links:  # depth of every link, cycles detected: each link is walked once
+        trail: list[str] = []
+        on_trail: set[str] = set()
         node = link
-        while node in parent_of:
-            if node in seen:
+        while node not in depth:
+            if node in on_trail:
                 raise DescriptionError(
                     path, f'<link name="{node}">', "joints form a cycle",
                     "close cycles with a <loop> element", links[node].sourceline,
                 )
-            seen.add(node)
+            trail.append(node)
+            on_trail.add(node)
             node = parent_of[node]
+        for level, step in enumerate(reversed(trail), start=depth[node] + 1):
+            depth[step] = level
+    _check_size(path, links, depth)
     return set(links), links
+
+
+def _check_size(path: str, links: dict[str, etree._Element], depth: dict[str, int]) -> None:
+    """Refuse, before Pinocchio sees it, a tree bigger or deeper than :mod:`urdf_ext._tree` bounds."""
+    if len(links) > MAX_TREE_LINKS:
+        raise DescriptionError(
+            path, "<robot>", f"has {len(links)} links; at most {MAX_TREE_LINKS} are read "
+            "(Pinocchio's model grows as the square of the link count)",
+            "split the description, or merge links joined by fixed joints", None,
+        )
+    deepest = max(depth, key=depth.__getitem__)
+    if depth[deepest] > MAX_TREE_DEPTH:
+        raise DescriptionError(
+            path, f'<link name="{deepest}">', f"is {depth[deepest]} joints below the root; at most "
+            f"{MAX_TREE_DEPTH} levels are read (Pinocchio's model grows as the square of the depth)",
+            "shorten the chain, or merge links joined by fixed joints", links[deepest].sourceline,
+        )
 
 
 def _coupling(element: etree._Element, path: str, links: set[str]) -> RawCoupling:
@@ -258,6 +282,7 @@ def parse_urdfplus(
             "a URDF file starts with <robot name=...>", root.sourceline,
         )
     links, link_elements = _validate_tree(root, path)
+    _checks.check_urdf(root, path)
     joint_names = {str(e.get("name")): str(e.get("type")) for e in root
                    if _xml.local_name(e) == "joint" and _xml.namespace(e) is None}
     collected = Collected()
@@ -315,13 +340,22 @@ def parse_urdfplus(
             collected.independent.setdefault(joint, True)
     collected.merge(extra)
     text = etree.tostring(root, encoding="unicode")
-    try:
-        tree = pin.buildModelFromXML(text, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromXML(text)
-    except (RuntimeError, ValueError) as err:
-        raise DescriptionError(
-            path, "<robot>", f"Pinocchio cannot build the tree ({str(err).splitlines()[0]})",
-            "fix the URDF tree", root.sourceline,
-        ) from err
+    tree = SpanningTree()
+
+    def build() -> None:  # into ``tree``; the copy Pinocchio returns is dropped at once
+        if floating:
+            pin.buildModelFromXML(text, pin.JointModelFreeFlyer(), tree)
+        else:
+            pin.buildModelFromXML(text, tree)
+
+    with _native.urdfdom_messages(path, root, collected.warnings):  # urdfdom prints on the C-level stderr
+        try:
+            on_big_stack(build)  # the builder recurses once per tree level
+        except (RuntimeError, ValueError) as err:
+            raise DescriptionError(
+                path, "<robot>", f"Pinocchio cannot build the tree ({str(err).splitlines()[0]})",
+                "fix the URDF tree", root.sourceline,
+            ) from err
     return assemble(
         tree, path, root.get("name") or name_hint,
         {name: link_elements[name].sourceline for name in links}, collected,
