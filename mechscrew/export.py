@@ -13,19 +13,20 @@ are exactly the kept rows (a planar four-bar's closing pin becomes a sphere-in-c
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import dataclass
 from typing import Any
-from xml.sax.saxutils import quoteattr
 
 import numpy as np
 import pinocchio as pin
+from lxml import etree
 
 from urdf_ext import ClosedLoopModel
 from urdf_ext.writer import to_urdfplus
 
 from . import kinematics
 from .closure import close
-from .exceptions import ClosureError
+from .exceptions import ClosureError, OutputError
 from .suggest import Change, _edges, _spec
 
 __all__ = ["LoopRows", "minimal_constraints", "pinocchio_constraints", "to_mjcf", "to_pinocchio", "to_urdfplus_text"]
@@ -180,32 +181,60 @@ def to_pinocchio(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None = Non
                        "constraints": items, "couplings": couplings}, indent=2)
 
 
+def _comment_name(name: str) -> str:
+    """A loop name as it may appear inside an XML comment: quoted when it is not plain.
+
+    Comments cannot hold ``--`` nor end with ``-``; a name with a dash, a space or any
+    character outside ``[A-Za-z0-9_.]`` is shown as a Python string literal with dashes
+    as ``\\x2d``, so no name can close the comment or add an element.
+    """
+    if re.fullmatch(r"[A-Za-z0-9_.]+", name):
+        return name
+    literal = name.encode("unicode_escape").decode("ascii").replace("-", "\\x2d").replace("'", "\\'")
+    return f"'{literal}'"
+
+
 def to_mjcf(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None = None) -> str:
     """MJCF ``<equality>`` elements: ``connect`` when only translations are kept, else ``weld``.
 
     MuJoCo imposes every row of an equality; where it must impose more rows than the
-    independent ones, a comment says which are redundant.
+    independent ones, a comment says which are redundant. The document is built with
+    lxml: names are attribute values, escaped, and shown in comments only quoted.
+
+    Raises:
+        OutputError: A name holds characters XML cannot carry.
     """
     rows = rows if rows is not None else minimal_constraints(model)
-    lines = ["<equality>"]
-    for loop, entry in zip(model.loops, rows, strict=True):
-        if not entry.kept:
-            lines.append(f"  <!-- {loop.name}: every row is redundant; no equality needed -->")
-            continue
-        body1 = quoteattr(loop.predecessor)
-        body2 = "" if loop.successor == "universe" else f" body2={quoteattr(loop.successor)}"
-        anchor = " ".join(f"{x:.9g}" for x in loop.predecessor_frame[:3, 3])
-        if set(entry.kept) <= {"tx", "ty", "tz"}:
-            lines.append(f"  <connect name={quoteattr(loop.name)} body1={body1}{body2} anchor=\"{anchor}\"/>")
-            extra = sorted({"tx", "ty", "tz"} - set(entry.kept))
-        else:
-            lines.append(f"  <weld name={quoteattr(loop.name)} body1={body1}{body2}/>")
-            extra = sorted(set(LABELS) - set(entry.kept))
-        if extra:
-            lines.append(f"  <!-- {loop.name}: independent rows {', '.join(entry.kept)}; MuJoCo also imposes "
-                         f"{', '.join(extra)}, which repeat what the other constraints impose (redundant) -->")
-    lines.append("</equality>")
-    return "\n".join(lines)
+    equality = etree.Element("equality")
+    items: list[etree._Element] = []
+    try:
+        for loop, entry in zip(model.loops, rows, strict=True):
+            shown = _comment_name(loop.name)
+            if not entry.kept:
+                items.append(etree.Comment(f" {shown}: every row is redundant; no equality needed "))
+                continue
+            attributes = {"name": loop.name, "body1": loop.predecessor}
+            if loop.successor != "universe":
+                attributes["body2"] = loop.successor
+            if set(entry.kept) <= {"tx", "ty", "tz"}:
+                attributes["anchor"] = " ".join(f"{x:.9g}" for x in loop.predecessor_frame[:3, 3])
+                items.append(etree.Element("connect", attributes))
+                extra = sorted({"tx", "ty", "tz"} - set(entry.kept))
+            else:
+                items.append(etree.Element("weld", attributes))
+                extra = sorted(set(LABELS) - set(entry.kept))
+            if extra:
+                items.append(etree.Comment(
+                    f" {shown}: independent rows {', '.join(entry.kept)}; MuJoCo also imposes {', '.join(extra)}, "
+                    "which repeat what the other constraints impose (redundant) "))
+    except ValueError as err:
+        raise OutputError(model.name, f"a loop or body name cannot be written as XML ({err})",
+                          "rename it with printable characters") from err
+    equality.text = "\n  " if items else None
+    for k, item in enumerate(items):
+        equality.append(item)
+        item.tail = "\n  " if k < len(items) - 1 else "\n"
+    return str(etree.tostring(equality, encoding="unicode"))
 
 
 def _loop_type(kept: set[str]) -> tuple[str, int | None] | None:
@@ -259,4 +288,8 @@ def to_urdfplus_text(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None =
     spec = _spec(model, edges, changes, counts)
     expectation = {k: v for k, v in spec.expectations[0].items() if k in ("lambda", "redundant_constraints", "note")}
     spec = type(spec)(spec.name.replace("_self_aligned", "_minimal"), spec.links, spec.joints, (expectation,))
-    return to_urdfplus(spec)
+    try:
+        return to_urdfplus(spec)
+    except ValueError as err:
+        raise OutputError(model.name, f"the mechanism cannot be written as URDF+ ({err})",
+                          "rename links and joints with printable characters") from err

@@ -13,9 +13,9 @@ from __future__ import annotations
 import random
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from xml.sax.saxutils import quoteattr
 
 import numpy as np
+from lxml import etree
 
 from ._joint_types import LOOP_TYPES, orthonormal_pair
 from ._urdfplus import MECHSCREW_NS
@@ -109,8 +109,27 @@ def _rpy(rotation: np.ndarray) -> str:
     return _xyz((roll, pitch, yaw))
 
 
-def _origin(transform: np.ndarray) -> str:
-    return f'<origin xyz="{_xyz(transform[:3, 3])}" rpy="{_rpy(transform[:3, :3])}"/>'
+def _origin(transform: np.ndarray) -> etree._Element:
+    return etree.Element("origin", xyz=_xyz(transform[:3, 3]), rpy=_rpy(transform[:3, :3]))
+
+
+def _element(tag: str, *children: etree._Element, **attributes: str) -> etree._Element:
+    """An element with attributes and children (names are escaped by lxml, never formatted in)."""
+    try:
+        element = etree.Element(tag, {k.rstrip("_"): v for k, v in attributes.items()})
+    except ValueError as err:
+        raise ValueError(f"<{tag}>: a name holds characters XML cannot carry ({err})") from err
+    element.extend(children)
+    return element
+
+
+def _inertial() -> etree._Element:
+    inertia = dict(ixx="0.01", ixy="0", ixz="0", iyy="0.01", iyz="0", izz="0.01")
+    return _element("inertial", _element("mass", value="1"), _element("inertia", **inertia))
+
+
+def _limit() -> etree._Element:
+    return _element("limit", lower="-10", upper="10", effort="1", velocity="1")
 
 
 def to_urdfplus(
@@ -135,7 +154,12 @@ def to_urdfplus(
         chords: Joints that must be loops (not tree joints).
 
     Returns:
-        The URDF+ document.
+        The URDF+ document, written with lxml: every name is escaped, none can add an
+        element.
+
+    Raises:
+        ValueError: A joint kind is unknown, the links are not connected, or a name
+            holds characters XML cannot carry.
     """
     names = dict(rename or {})
 
@@ -188,20 +212,19 @@ def to_urdfplus(
                 link_frame[link] = frame(joint.position)
                 order.append(link)
 
-    lines = [f'<robot name={quoteattr(spec.name)} xmlns:mechscrew="{MECHSCREW_NS}">']
+    try:
+        robot = etree.Element("robot", name=spec.name, nsmap={"mechscrew": MECHSCREW_NS})
+    except ValueError as err:
+        raise ValueError(f"<robot>: the name holds characters XML cannot carry ({err})") from err
+    head: list[etree._Element] = []
     for expectation in spec.expectations:
-        attrs = " ".join(f"{k}={quoteattr(str(v))}" for k, v in expectation.items())
-        lines.append(f"  <mechscrew:expect {attrs}/>")
-    body = []
+        head.append(_element(f"{{{MECHSCREW_NS}}}expect", **{k: str(v) for k, v in expectation.items()}))
+    body: list[etree._Element] = []
     link_order = list(spec.links)
     if rng is not None:
         rng.shuffle(link_order)
-    inertial = (
-        '<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/>'
-        "</inertial>"
-    )
     for link in link_order:
-        body.append(f"  <link name={quoteattr(n(link))}>{inertial}</link>")
+        body.append(_element("link", _inertial(), name=n(link)))
     for link in order[1:]:
         joint, parent = parent_of[link]
         chain = _chain(joint)
@@ -210,10 +233,10 @@ def to_urdfplus(
         previous, previous_frame = parent, link_frame[parent]
         joint_frame = link_frame[link]
         if not chain:
-            body.append(
-                f"  <joint name={quoteattr(n(joint.name))} type=\"fixed\"><parent link={quoteattr(n(parent))}/>"
-                f"<child link={quoteattr(n(link))}/>{_origin(np.linalg.solve(previous_frame, joint_frame))}</joint>"
-            )
+            body.append(_element(
+                "joint", _element("parent", link=n(parent)), _element("child", link=n(link)),
+                _origin(np.linalg.solve(previous_frame, joint_frame)), name=n(joint.name), type="fixed",
+            ))
             continue
         labels = "xyz"
         for i, (kind, axis) in enumerate(chain):
@@ -221,14 +244,13 @@ def to_urdfplus(
             suffix = "" if len(chain) == 1 else f"_{kind}{labels[i % 3] if joint.kind in ('spherical', 'ball') else i}"
             child = n(link) if last else f"{n(joint.name)}__{i}"
             if not last:
-                body.append(f"  <link name={quoteattr(child)}/>")
+                body.append(_element("link", name=child))
             kind_name = "revolute" if kind == "r" else "prismatic"
-            limit = '<limit lower="-10" upper="10" effort="1" velocity="1"/>'
-            body.append(
-                f"  <joint name={quoteattr(n(joint.name) + suffix)} type=\"{kind_name}\">"
-                f"<parent link={quoteattr(previous if i else n(previous))}/><child link={quoteattr(child)}/>"
-                f"{_origin(np.linalg.solve(previous_frame, joint_frame))}<axis xyz=\"{_xyz(axis)}\"/>{limit}</joint>"
-            )
+            body.append(_element(
+                "joint", _element("parent", link=previous if i else n(previous)), _element("child", link=child),
+                _origin(np.linalg.solve(previous_frame, joint_frame)), _element("axis", xyz=_xyz(axis)), _limit(),
+                name=n(joint.name) + suffix, type=kind_name,
+            ))
             previous, previous_frame = child, joint_frame
     for joint in joints:
         if joint.name in tree:
@@ -236,16 +258,21 @@ def to_urdfplus(
         joint_frame = frame(joint.position)
         pred = np.linalg.solve(link_frame[joint.parent], joint_frame)
         succ = np.linalg.solve(link_frame[joint.child], joint_frame)
-        extra = f' pitch="{_num(joint.pitch * scale)}"' if joint.kind == "helical" else ""
-        axis2 = f'<axis2 xyz="{_xyz(_unit(joint.axis2))}"/>' if joint.axis2 is not None else ""
-        body.append(
-            f"  <loop name={quoteattr(n(joint.name))} type=\"{joint.kind}\"{extra}>"
-            f"<predecessor link={quoteattr(n(joint.parent))}>{_origin(pred)}</predecessor>"
-            f"<successor link={quoteattr(n(joint.child))}>{_origin(succ)}</successor>"
-            f"<axis xyz=\"{_xyz(_unit(joint.axis))}\"/>{axis2}</loop>"
+        loop = _element(
+            "loop", _element("predecessor", _origin(pred), link=n(joint.parent)),
+            _element("successor", _origin(succ), link=n(joint.child)), _element("axis", xyz=_xyz(_unit(joint.axis))),
+            name=n(joint.name), type=joint.kind,
         )
+        if joint.kind == "helical":
+            loop.set("pitch", _num(joint.pitch * scale))
+        if joint.axis2 is not None:
+            loop.append(_element("axis2", xyz=_xyz(_unit(joint.axis2))))
+        body.append(loop)
     if rng is not None:
         rng.shuffle(body)
-    lines += body
-    lines.append("</robot>")
-    return "\n".join(lines) + "\n"
+    children = head + body
+    robot.text = "\n  " if children else "\n"
+    for k, child in enumerate(children):
+        robot.append(child)
+        child.tail = "\n  " if k < len(children) - 1 else "\n"
+    return etree.tostring(robot, encoding="unicode") + "\n"
