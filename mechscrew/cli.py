@@ -10,12 +10,13 @@ import math
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
 import urdf_ext
 
-from . import report, sweep_report
+from . import report, sweep_report, validate
 from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
 from ._text import escape_controls
 from .analysis import analyse
@@ -42,8 +43,9 @@ def _parse_q(items: Sequence[str]) -> dict[str, float]:
             value = float(text)
         except ValueError as err:
             raise _BadInputError(f"--q {item}: expected joint=value with a number [rad or m]") from err
-        if not sep or not name or not math.isfinite(value):
-            raise _BadInputError(f"--q {item}: expected joint=value with a finite number [rad or m]")
+        if not sep or not name or not math.isfinite(value) or abs(value) > validate.MAX_VALUE:
+            raise _BadInputError(f"--q {item}: expected joint=value with a finite number within "
+                                 f"±{validate.MAX_VALUE:g} [rad or m]")
         values[name] = value
     return values
 
@@ -62,6 +64,13 @@ def _parse_expect(text: str | None) -> dict[str, int]:
         except ValueError as err:
             raise _BadInputError(f"--expect {item}: expected field=integer") from err
     return out
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors on one line (no usage block), exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"mechscrew: error: {validate.one_line(message)}; see {self.prog} --help\n")
 
 
 def _input_options(parser: argparse.ArgumentParser) -> None:
@@ -87,11 +96,11 @@ def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="mechscrew",
         description="Overconstraint checker for robots and mechanisms (Davies method on Pinocchio screws).",
     )
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     check = sub.add_parser("check", help="analyse mobility, idle freedoms and redundant constraints")
     check.add_argument("model", nargs="?", default=DEFAULT_MODEL,
                        help=f"file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot "
@@ -156,6 +165,15 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _writable(target: str, option: str) -> None:
+    """Refuse, before any work, an output file that cannot be created."""
+    path = Path(target)
+    parent = path.parent if str(path.parent) else Path(".")
+    if path.is_dir() or not parent.is_dir():
+        raise _BadInputError(f"{option} {target}: cannot be written there (a directory, or its folder does not "
+                             "exist); give a file in an existing folder")
+
+
 def _check(args: argparse.Namespace) -> int:
     q = _parse_q(args.q)
     expect = _parse_expect(args.expect)
@@ -196,10 +214,12 @@ def _parse_drive(items: Sequence[str]) -> dict[str, np.ndarray]:
             start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
         except ValueError as err:
             raise _BadInputError(f"--drive {item}: START and STOP are numbers [rad or m], COUNT an integer") from err
-        if not (math.isfinite(start) and math.isfinite(stop)):
-            raise _BadInputError(f"--drive {item}: START and STOP must be finite")
+        if not (math.isfinite(start) and math.isfinite(stop)) or max(abs(start), abs(stop)) > validate.MAX_VALUE:
+            raise _BadInputError(f"--drive {item}: START and STOP must be finite, within ±{validate.MAX_VALUE:g}")
         if count < 2:
             raise _BadInputError(f"--drive {item}: COUNT must be at least 2")
+        if count > validate.MAX_SAMPLES:
+            raise _BadInputError(f"--drive {item}: COUNT must be at most {validate.MAX_SAMPLES}; split the sweep")
         if name in drives:
             raise _BadInputError(f"--drive {item}: {name} is driven twice")
         drives[name] = np.linspace(start, stop, count)
@@ -211,6 +231,8 @@ def _parse_drive(items: Sequence[str]) -> dict[str, np.ndarray]:
 def _sweep(args: argparse.Namespace) -> int:
     if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg"):
         raise _BadInputError(f"--plot {args.plot}: write the plot as .png or .svg")
+    if args.plot:
+        _writable(args.plot, "--plot")
     if not math.isfinite(args.tol) or args.tol <= 0:
         raise _BadInputError(f"--tol {args.tol}: give a positive tolerance [rad or m]")
     drives = _parse_drive(args.drive) if args.drive else None
@@ -232,7 +254,10 @@ def _sweep(args: argparse.Namespace) -> int:
     text = {"json": sweep_report.to_json, "csv": sweep_report.to_csv, "text": sweep_report.to_text}[args.format](
         result)
     if args.plot:
-        sweep_report.plot(result, args.plot)
+        try:
+            sweep_report.plot(result, args.plot)
+        except OSError as err:
+            raise _BadInputError(f"--plot {args.plot}: cannot be written ({err.strerror or err})") from err
     print(text, end="" if args.format == "csv" else "\n")
     return 0
 
@@ -251,8 +276,14 @@ def _suggest(args: argparse.Namespace) -> int:
         if unknown:
             raise _BadInputError(f"--allow {unknown[0]}: not a joint kind; use " + ", ".join(sorted(FREEDOMS)))
     model = load(args.model, policy=_policy(args))
-    result = suggest(model, max_changes=args.max_changes, allowed=allowed, accept_idle=args.accept_idle,
-                     limit=args.limit, write=args.write, force=args.force)
+    if args.write and Path(args.write).exists() and not Path(args.write).is_dir():
+        raise _BadInputError(f"--write {args.write}: is a file, not a directory; give a directory for the files")
+    try:
+        result = suggest(model, max_changes=args.max_changes, allowed=allowed, accept_idle=args.accept_idle,
+                         limit=args.limit, write=args.write, force=args.force)
+    except OSError as err:
+        raise _BadInputError(f"--write {args.write}: cannot be written ({err.strerror or err}: "
+                             f"{err.filename or args.write})") from err
     table = reshetov(model)
     text = suggest_report.to_json(result, table) if args.format == "json" else suggest_report.to_text(result, table)
     print(text)
@@ -306,7 +337,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _export(args)
         return _check(args)
     except (_BadInputError, MechscrewError, urdf_ext.UrdfExtError) as err:
-        print(f"mechscrew: error: {err}", file=sys.stderr)
+        print(f"mechscrew: error: {validate.one_line(str(err))}", file=sys.stderr)
         return 2
 
 

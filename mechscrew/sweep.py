@@ -18,7 +18,6 @@ and re-closing keeps the rank (a continuous motion exists), **instantaneous** ot
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -29,7 +28,7 @@ import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
-from . import kinematics
+from . import kinematics, validate
 from ._batch import Batcher, BatchResult
 from .actuation import actuated_freedoms, declared_actuated
 from .closure import CLOSURE_TOL, close
@@ -122,22 +121,8 @@ def read_trajectory(path: str | Path, model: ClosedLoopModel) -> dict[str, np.nd
     file = Path(path)
     name = str(path)
     if file.suffix == ".npy":
-        try:
-            array = np.load(file, allow_pickle=False)
-        except (OSError, ValueError) as err:
-            raise TrajectoryError(name, None, f"cannot be read as .npy ({err})", "save an (N, nq) float array") from err
-        if array.ndim != 2 or array.shape[1] != model.tree.nq or array.shape[0] < 2:
-            raise TrajectoryError(name, None, f"has shape {array.shape}",
-                                  f"give an (N, {model.tree.nq}) array of configurations with N ≥ 2")
-        if not np.all(np.isfinite(array)):
-            raise TrajectoryError(name, None, "contains NaN or inf", "give finite configurations")
-        return np.asarray(array, dtype=float)
-    try:
-        with file.open(newline="", encoding="utf-8") as handle:
-            rows = list(csv.reader(handle))
-    except (OSError, UnicodeDecodeError) as err:
-        raise TrajectoryError(name, None, f"cannot be read ({err})", "give a CSV file with a header row") from err
-    rows = [r for r in rows if r and any(c.strip() for c in r)]
+        return validate.npy_trajectory(file, model.tree.nq, name)
+    rows = validate.csv_rows(file, name)
     if len(rows) < 3:
         raise TrajectoryError(name, None, "has fewer than two samples", "give a header and at least two rows")
     header = [c.strip() for c in rows[0]]
@@ -159,10 +144,11 @@ def read_trajectory(path: str | Path, model: ClosedLoopModel) -> dict[str, np.nd
             try:
                 value = float(cell)
             except ValueError as err:
-                raise TrajectoryError(name, i, f"cell {cell.strip()!r} in column {header[j]!r} is not a number",
+                raise TrajectoryError(name, i, f"cell {cell.strip()[:40]!r} in column {header[j]!r} is not a number",
                                       "write values in rad or m") from err
-            if not math.isfinite(value):
-                raise TrajectoryError(name, i, f"cell {cell.strip()!r} is not finite", "write finite values")
+            if not math.isfinite(value) or abs(value) > validate.MAX_VALUE:
+                raise TrajectoryError(name, i, f"cell {cell.strip()[:40]!r} is not a finite joint value within "
+                                      f"±{validate.MAX_VALUE:g}", "write finite values [rad or m]")
             values[i - 2, j] = value
     return {joint: values[:, j] for j, joint in enumerate(header)}
 
@@ -248,9 +234,9 @@ def sweep(
             if not model.tree.existJointName(joint) or model.tree.joints[model.tree.getJointId(joint)].nv != 1:
                 raise ConfigurationError(model.source, joint, "is not a one-freedom joint of the tree",
                                          "drive a revolute or prismatic <joint> of the file", option="--drive")
-        values = np.stack(columns, axis=1)
+        values = validate.samples(np.stack(columns, axis=1), "drive", "driven values")
     else:
-        full = np.atleast_2d(np.asarray(qs, dtype=float))
+        full = validate.samples(np.atleast_2d(np.asarray(qs, dtype=float)), "configurations")
         if full.shape[1] != model.tree.nq or full.shape[0] < 2:
             raise TrajectoryError("configurations", None, f"have shape {full.shape}",
                                   f"give an (N, {model.tree.nq}) array with N ≥ 2")
@@ -459,7 +445,7 @@ def _transitions(
                 k += 2
                 continue
             lo, hi, q_lo = 0.0, 1.0, q[k]
-            tol_s = runner.tol / max(_span(values, full, k), 1e-300)
+            tol_s = validate.location_tol(runner.tol, _span(values, full, k), values)
             target = counts(k)
             while hi - lo > tol_s:
                 mid = 0.5 * (lo + hi)
@@ -478,7 +464,7 @@ def _transitions(
             # Closure is lost between the samples: bisect from the closed side to the edge.
             inside = k if closed[k] else k + 1
             good, bad, q_good = float(inside - k), float(k + 1 - inside), q[inside]
-            tol_s = runner.tol / max(_span(values, full, k), 1e-300)
+            tol_s = validate.location_tol(runner.tol, _span(values, full, k), values)
             while abs(bad - good) > tol_s:
                 mid = 0.5 * (good + bad)
                 try:
@@ -514,7 +500,7 @@ def _transitions(
                 return float(getattr(batcher.evaluate(q_t), name)[0])
 
             span = max(_span(values, full, k - 1), _span(values, full, k))
-            t_star, value = _golden(dip, 0.0, 2.0, runner.tol / max(span, 1e-300))
+            t_star, value = _golden(dip, 0.0, 2.0, validate.location_tol(runner.tol, span, values))
             if not value < _DIP * min(series[k - 1], series[k + 1]):
                 continue
             base, s = (k - 1, t_star) if t_star < 1.0 else (k, t_star - 1.0)

@@ -15,6 +15,7 @@ from types import MappingProxyType
 import numpy as np
 import pinocchio as pin
 
+from ._checks import check_assembled
 from ._fold import fold_tree
 from ._joint_types import orthonormal_pair
 from ._model import Body, ClosedLoopModel, Coupling, LoopJoint, readonly
@@ -155,6 +156,7 @@ def assemble(
             names a joint with more than one freedom.
     """
     tree = adopt(tree)  # createData stays linear in size (see urdf_ext._tree)
+    check_assembled(tree, path, collected.loops, collected.couplings)
     frame_body, body_links = _body_frames(tree, links)
     missing = [link for link in links if link not in frame_body]
     if missing:

@@ -24,7 +24,7 @@ import numpy as np
 import pinocchio as pin
 from lxml import etree
 
-from . import _guard, _xml
+from . import _checks, _guard, _native, _xml
 from ._assemble import Collected, RawCoupling, RawLoop, assemble
 from ._model import ClosedLoopModel
 from .exceptions import DescriptionError
@@ -161,6 +161,7 @@ def parse_mjcf(
     if worldbody is None:
         raise DescriptionError(path, "<mujoco>", "has no <worldbody>", "describe the bodies in <worldbody>",
                                root.sourceline)
+    _checks.check_mjcf(document, path)
     n_dofs, bodies = _dofs(worldbody)
     if n_dofs > MAX_MJCF_FREEDOMS:
         raise DescriptionError(
@@ -240,7 +241,8 @@ def parse_mjcf(
         target = Path(scratch) / "model.xml"
         target.write_bytes(etree.tostring(document))
         try:
-            tree, point_models, frame_models = pin.buildModelAndConstraintsFromMJCF(str(target))
+            with _native.quiet_stderr(path, collected.warnings):
+                tree, point_models, frame_models = pin.buildModelAndConstraintsFromMJCF(str(target))
         except (RuntimeError, ValueError, IndexError) as err:
             raise DescriptionError(path, "<mujoco>", f"Pinocchio cannot build the model ({str(err).splitlines()[0]})",
                                    "fix the MJCF file", root.sourceline) from err

@@ -74,30 +74,46 @@ class _Frames:
         self.relative[name] = (relative_to, pose, element)
         self.attached[name] = attached
 
-    def pose(self, name: str, trail: tuple[str, ...] = ()) -> np.ndarray:
+    def pose(self, name: str) -> np.ndarray:
+        """Pose of a link, joint or frame in the model frame (chains of any length, no recursion).
+
+        Raises:
+            KeyError: ``name`` is no frame of the model.
+            DescriptionError: A ``relative_to`` chain is a cycle or ends at an unknown frame.
+        """
         if name in self.resolved:
             return self.resolved[name]
         if name not in self.relative:
             raise KeyError(name)
-        if name in trail:
-            element = self.relative[name][2]
-            raise DescriptionError(self.path, _xml.describe(element), "poses are relative to each other in a cycle",
-                                   "make relative_to end at a link or the model frame", element.sourceline)
-        base, pose, element = self.relative[name]
-        try:
-            out = self.pose(base, (*trail, name)) @ pose
-        except KeyError as err:
-            raise DescriptionError(self.path, _xml.describe(element), f"pose is relative to unknown frame {base!r}",
-                                   "name a link, joint or frame of this model", element.sourceline) from err
-        self.resolved[name] = out
-        return out
+        chain: list[str] = []
+        on_chain: set[str] = set()
+        node = name
+        while node not in self.resolved:
+            if node in on_chain:
+                element = self.relative[node][2]
+                raise DescriptionError(self.path, _xml.describe(element), "poses are relative to each other in a "
+                                       "cycle", "make relative_to end at a link or the model frame", element.sourceline)
+            base, _, element = self.relative[node]
+            if base not in self.relative and base not in self.resolved:
+                raise DescriptionError(self.path, _xml.describe(element), f"pose is relative to unknown frame "
+                                       f"{base!r}", "name a link, joint or frame of this model", element.sourceline)
+            chain.append(node)
+            on_chain.add(node)
+            node = base
+        for step in reversed(chain):
+            base, pose, _ = self.relative[step]
+            self.resolved[step] = self.resolved[base] @ pose
+        return self.resolved[name]
 
-    def link_of(self, name: str, trail: tuple[str, ...] = ()) -> str:
+    def link_of(self, name: str) -> str:
         """The link a frame is attached to (a link is attached to itself)."""
-        target = self.attached.get(name, name)
-        if target == name or target in (_WORLD, _MODEL) or name in trail:
-            return target
-        return self.link_of(target, (*trail, name))
+        seen: set[str] = set()
+        while True:
+            target = self.attached.get(name, name)
+            if target == name or target in (_WORLD, _MODEL) or name in seen:
+                return target
+            seen.add(name)
+            name = target
 
 
 def _pose_of(element: etree._Element, path: str, default: str) -> tuple[str, np.ndarray]:
@@ -108,15 +124,18 @@ def _pose_of(element: etree._Element, path: str, default: str) -> tuple[str, np.
     return base, sdf_pose(pose_el.text, path, pose_el)
 
 
-def _mass(link: etree._Element) -> float:
+def _mass(link: etree._Element, path: str) -> float:
     inertial = _child(link, "inertial")
     if inertial is None:
         return 1.0  # SDFormat's default inertial is a unit mass
     mass = _child(inertial, "mass")
-    try:
-        return float(_text(mass)) if mass is not None else 1.0
-    except ValueError:
+    if mass is None or not _text(mass):
         return 1.0
+    value = float(_xml.floats(_text(mass), 1, path, mass, "mass")[0])
+    if value < 0:
+        raise DescriptionError(path, _xml.describe(link), f"mass {value:g} is negative", "give a mass ≥ 0 [kg]",
+                               mass.sourceline)
+    return value
 
 
 def _find_model(root: etree._Element, path: str) -> etree._Element:
@@ -299,13 +318,13 @@ def parse_sdf(
         return f"<origin xyz=\"{_fmt(transform[:3, 3])}\" rpy=\"{_fmt(_rpy(transform[:3, :3]))}\"/>"
 
     limit = '<limit lower="-1e3" upper="1e3" effort="1" velocity="1"/>'
-    lines.append(link_xml(root_link, 0.0 if root_link == _WORLD else _mass(links[root_link])))
+    lines.append(link_xml(root_link, 0.0 if root_link == _WORLD else _mass(links[root_link], path)))
     for link in nx.bfs_tree(tree, root_link):
         if link == root_link:
             continue
         parent, joint = parent_of[link]
         assert joint.pose is not None
-        lines.append(link_xml(link, _mass(links[link])))
+        lines.append(link_xml(link, _mass(links[link], path)))
         if joint.kind == "fixed":
             lines.append(f"<joint name={quoteattr(joint.name)} type=\"fixed\"><parent link={quoteattr(parent)}/>"
                          f"<child link={quoteattr(link)}/>{origin_xml(np.linalg.solve(world[parent], world[link]))}"

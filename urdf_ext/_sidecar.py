@@ -39,7 +39,12 @@ from ._assemble import CONTACT_TYPES, GROUND, Collected, RawLoop
 from ._joint_types import LOOP_TYPES
 from .exceptions import DescriptionError
 
-__all__ = ["Sidecar", "read_sidecar"]
+__all__ = ["MAX_SIDECAR_BYTES", "MAX_SIDECAR_ENTRIES", "Sidecar", "read_sidecar"]
+
+#: Largest sidecar file read [bytes].
+MAX_SIDECAR_BYTES = 1024 * 1024
+#: Most contacts (and, separately, loops and actuated joints) in one sidecar file.
+MAX_SIDECAR_ENTRIES = 256
 
 _TOP_KEYS = {"floating_base", "actuated", "contact", "loop"}
 _CONTACT_KEYS = {"link", "type", "name", "point", "normal", "edge"}
@@ -64,11 +69,12 @@ def _vector(table: dict[str, Any], key: str, path: str, where: str, default: tup
         if default is None:
             raise DescriptionError(path, where, f"has no {key}", f"add {key} = [x, y, z]")
         return np.array(default, dtype=float)
-    if not isinstance(value, list) or len(value) != 3 or not all(
-        isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value
-    ):
-        raise DescriptionError(path, where, f"{key} = {value!r} is not three finite numbers",
+    if not isinstance(value, list) or len(value) != 3 or not all(_number(v) for v in value):
+        raise DescriptionError(path, where, f"{key} = {_xml.clip(repr(value))} is not three finite numbers",
                                f"write {key} = [x, y, z]")
+    if any(abs(v) > _xml.MAX_MAGNITUDE for v in value):
+        raise DescriptionError(path, where, f"{key} = {_xml.clip(repr(value))} is not physical",
+                               f"give {key} within ±{_xml.MAX_MAGNITUDE:g} (m, rad)")
     vector = np.array(value, dtype=float)
     if unit:
         norm = float(np.linalg.norm(vector))
@@ -76,6 +82,10 @@ def _vector(table: dict[str, Any], key: str, path: str, where: str, default: tup
             raise DescriptionError(path, where, f"{key} has zero length", f"give a non-zero {key}")
         vector /= norm
     return vector
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def _string(table: dict[str, Any], key: str, path: str, where: str) -> str:
@@ -136,9 +146,12 @@ def _loop(table: dict[str, Any], path: str, index: int) -> RawLoop:
     axis2 = _vector(table, "axis2", path, where, None, unit=True) if kind == "universal" else None
     if axis2 is not None and abs(float(axis @ axis2)) > 1e-6:
         raise DescriptionError(path, where, "universal loop axes are not perpendicular", "give axis2 ⟂ axis")
-    pitch = float(table.get("pitch", 0.0))
+    pitch = table.get("pitch", 0.0)
+    if not _number(pitch) or abs(pitch) > _xml.MAX_MAGNITUDE:
+        raise DescriptionError(path, where, f"pitch = {_xml.clip(repr(pitch))} is not a physical number",
+                               f"write pitch = NUMBER [m/rad], within ±{_xml.MAX_MAGNITUDE:g}")
     return RawLoop(name, kind, _string(table, "predecessor", path, where), _string(table, "successor", path, where),
-                   frame, None, axis, axis2, pitch, element=where, source=path)
+                   frame, None, axis, axis2, float(pitch), element=where, source=path)
 
 
 def read_sidecar(path: str | Path) -> Sidecar:
@@ -150,20 +163,35 @@ def read_sidecar(path: str | Path) -> Sidecar:
     """
     name = str(path)
     try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+        with Path(path).open("rb") as handle:
+            raw = handle.read(MAX_SIDECAR_BYTES + 1)
     except OSError as err:
         raise DescriptionError(name, "file", f"cannot be read ({err.strerror or err})", "check the path") from err
+    if len(raw) > MAX_SIDECAR_BYTES:
+        raise DescriptionError(name, "file", f"is larger than {MAX_SIDECAR_BYTES} bytes",
+                               "keep sidecar files to loops, contacts and actuated joints")
+    try:
+        data = tomllib.loads(raw.decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
-        raise DescriptionError(name, "document", f"is not valid TOML ({err})", "fix the TOML syntax") from err
+        message = " ".join(str(err).split())
+        raise DescriptionError(name, "document", f"is not valid TOML ({_xml.clip(message, 120)})",
+                               "fix the TOML syntax") from err
+    except RecursionError as err:
+        raise DescriptionError(name, "document", "nests arrays or tables too deeply",
+                               "write flat tables of numbers and strings") from err
     data = _check_keys(data, _TOP_KEYS, name, "top level")
     out = Sidecar()
     for key, builder in (("contact", _contact), ("loop", _loop)):
         items = data.get(key, [])
         if not isinstance(items, list):
             raise DescriptionError(name, key, "is not an array of tables", f"write each as [[{key}]]")
+        if len(items) > MAX_SIDECAR_ENTRIES:
+            raise DescriptionError(name, f"[[{key}]]", f"{len(items)} entries; at most {MAX_SIDECAR_ENTRIES} are read",
+                                   "describe fewer contacts and loops")
         out.loops.extend(builder(item, name, k) for k, item in enumerate(items))
     actuated = data.get("actuated", [])
-    if not isinstance(actuated, list) or not all(isinstance(j, str) for j in actuated):
+    if not isinstance(actuated, list) or len(actuated) > MAX_SIDECAR_ENTRIES or not all(
+            isinstance(j, str) and j for j in actuated):
         raise DescriptionError(name, "actuated", "is not a list of joint names", 'write actuated = ["j1", "j2"]')
     out.independent.update({j: True for j in actuated})
     floating = data.get("floating_base")

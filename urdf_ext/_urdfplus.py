@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 from lxml import etree
 
-from . import _xml
+from . import _checks, _native, _xml
 from ._assemble import Collected, RawCoupling, RawLoop, assemble
 from ._dialects import DRAKE_NS, drake_ball_constraint, gazebo_joints, isaac_loop_joint
 from ._fold import massless_link
@@ -282,6 +282,7 @@ def parse_urdfplus(
             "a URDF file starts with <robot name=...>", root.sourceline,
         )
     links, link_elements = _validate_tree(root, path)
+    _checks.check_urdf(root, path)
     joint_names = {str(e.get("name")): str(e.get("type")) for e in root
                    if _xml.local_name(e) == "joint" and _xml.namespace(e) is None}
     collected = Collected()
@@ -347,13 +348,14 @@ def parse_urdfplus(
         else:
             pin.buildModelFromXML(text, tree)
 
-    try:
-        on_big_stack(build)  # the builder recurses once per tree level
-    except (RuntimeError, ValueError) as err:
-        raise DescriptionError(
-            path, "<robot>", f"Pinocchio cannot build the tree ({str(err).splitlines()[0]})",
-            "fix the URDF tree", root.sourceline,
-        ) from err
+    with _native.urdfdom_messages(path, root, collected.warnings):  # urdfdom prints on the C-level stderr
+        try:
+            on_big_stack(build)  # the builder recurses once per tree level
+        except (RuntimeError, ValueError) as err:
+            raise DescriptionError(
+                path, "<robot>", f"Pinocchio cannot build the tree ({str(err).splitlines()[0]})",
+                "fix the URDF tree", root.sourceline,
+            ) from err
     return assemble(
         tree, path, root.get("name") or name_hint,
         {name: link_elements[name].sourceline for name in links}, collected,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -110,7 +111,64 @@ def describe(element: etree._Element) -> str:
     """Short description of an element for messages: ``<loop name="B">``."""
     name = element.get("name")
     tag = local_name(element)
+    if name and len(name) > 60:
+        name = f"{name[:60]}... ({len(name)} characters)"
     return f'<{tag} name="{name}">' if name else f"<{tag}>"
+
+
+#: Largest magnitude accepted for any number of a description: lengths [m], angles [rad],
+#: masses [kg], ratios [-], pitches [m/rad]. Larger values are not physical, and squared
+#: or multiplied together they overflow the analysis.
+MAX_MAGNITUDE = 1e6
+
+# A decimal number as URDF, SDFormat and MJCF parsers read it (no "1_000", "0x10", "infinity").
+_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+_NON_FINITE = {"nan", "+nan", "-nan", "inf", "+inf", "-inf", "infinity", "+infinity", "-infinity"}
+
+
+def clip(text: str, limit: int = 60) -> str:
+    """``text`` cut to about ``limit`` characters, for one-line messages."""
+    return text if len(text) <= limit else text[:limit] + f"... ({len(text)} characters)"
+
+
+def shorten(text: str, limit: int = 60) -> str:
+    """``repr`` of ``text`` cut to about ``limit`` characters, for one-line messages."""
+    return repr(text) if len(text) <= limit else repr(text[:limit]) + f"... ({len(text)} characters)"
+
+
+def numbers(text: str, path: str, element: etree._Element, what: str, bound: float = MAX_MAGNITUDE) -> list[float]:
+    """Parse whitespace-separated decimal numbers, each finite and within ``±bound``.
+
+    Raises:
+        DescriptionError: A part is not a decimal number, is NaN or inf, or exceeds the bound.
+    """
+    parts = text.split()
+    values = []
+    for part in parts:
+        if _NUMBER.fullmatch(part) is None:
+            if part.lower() in _NON_FINITE:
+                raise DescriptionError(
+                    path, describe(element), f"{what}={shorten(text)} contains NaN or inf",
+                    f"give finite numbers in {what}", element.sourceline,
+                )
+            kind = "a number" if len(parts) == 1 else "a list of numbers"
+            raise DescriptionError(
+                path, describe(element), f"{what}={shorten(text)} is not {kind}",
+                f"give {what} as decimal numbers separated by spaces", element.sourceline,
+            )
+        value = float(part)
+        if not math.isfinite(value):
+            raise DescriptionError(
+                path, describe(element), f"{what}={shorten(text)} contains NaN or inf (overflow)",
+                f"give finite numbers in {what}", element.sourceline,
+            )
+        if abs(value) > bound:
+            raise DescriptionError(
+                path, describe(element), f"{what}={shorten(text)}: {part} is not a physical value",
+                f"give {what} within ±{bound:g} (SI units: m, rad, kg)", element.sourceline,
+            )
+        values.append(value)
+    return values
 
 
 def floats(
@@ -121,10 +179,11 @@ def floats(
     what: str,
     default: tuple[float, ...] | None = None,
 ) -> np.ndarray:
-    """Parse ``count`` finite floats from an attribute value.
+    """Parse ``count`` finite floats, each within ±:data:`MAX_MAGNITUDE`, from an attribute value.
 
     Raises:
-        DescriptionError: Missing (without default), wrong count, not a number, NaN or inf.
+        DescriptionError: Missing (without default), wrong count, not a number, NaN or
+            inf, or beyond ±:data:`MAX_MAGNITUDE`.
     """
     if text is None:
         if default is None:
@@ -133,23 +192,11 @@ def floats(
                 element.sourceline,
             )
         return np.array(default, dtype=float)
-    parts = text.split()
-    try:
-        values = [float(p) for p in parts]
-    except ValueError as err:
-        raise DescriptionError(
-            path, describe(element), f"{what}={text!r} is not a list of numbers",
-            f"give {what} as {count} numbers separated by spaces", element.sourceline,
-        ) from err
+    values = numbers(text, path, element, what)
     if len(values) != count:
         raise DescriptionError(
-            path, describe(element), f"{what}={text!r} has {len(values)} numbers",
+            path, describe(element), f"{what}={shorten(text)} has {len(values)} numbers",
             f"give {what} exactly {count} numbers", element.sourceline,
-        )
-    if not all(math.isfinite(v) for v in values):
-        raise DescriptionError(
-            path, describe(element), f"{what}={text!r} contains NaN or inf",
-            f"give finite numbers in {what}", element.sourceline,
         )
     return np.array(values, dtype=float)
 
@@ -187,7 +234,7 @@ def unit_axis(element: etree._Element, path: str, attribute: str = "xyz") -> np.
     norm = float(np.linalg.norm(vector))
     if norm < 1e-12:
         raise DescriptionError(
-            path, describe(element), f"axis {attribute}={element.get(attribute)!r} has zero length",
+            path, describe(element), f"axis {attribute}={shorten(str(element.get(attribute)))} has zero length",
             "give a non-zero direction", element.sourceline,
         )
     return vector / norm
