@@ -11,9 +11,10 @@ Writes to a temporary directory
 - ``nested_N.xml``: an MJCF chain of N bodies nested in each other, one hinge each;
 
 runs ``python -m mechscrew.cli check FILE --format json`` on each in a subprocess with an
-address-space cap and a wall-time limit, and prints one JSON record per run: wall time
-[s], peak RSS [MB] (``wait4``'s ``ru_maxrss`` of that child alone), exit code, the first
-stderr line and the report's counts. The figures are written to
+address-space cap and a wall-time limit, and prints one JSON record per run: wall and CPU
+time [s] (CPU time is the fairer figure on a shared machine), peak RSS [MB] (``wait4``'s
+``ru_maxrss`` of that child alone), exit code, the first stderr line and the report's
+counts. The figures are written to
 ``benchmarks/big_results.json``.
 
 Run: ``python benchmarks/big_trees.py`` (a few minutes on two cores); ``--quick`` runs
@@ -159,6 +160,7 @@ def measure(case: str, directory: Path) -> dict[str, Any]:
     code = os.waitstatus_to_exitcode(status)
     record: dict[str, Any] = {
         "case": case, "file_bytes": path.stat().st_size, "wall_s": round(wall, 2),
+        "cpu_s": round(usage.ru_utime + usage.ru_stime, 2),
         "peak_rss_mb": round(usage.ru_maxrss / 1024, 1), "exit": code, "timed_out": timed_out,
         "stderr": next((line for line in stderr.splitlines() if line.strip()), ""),
     }
