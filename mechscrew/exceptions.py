@@ -11,6 +11,7 @@ __all__ = [
     "IdentityError",
     "MechscrewError",
     "ModelNotFoundError",
+    "ModelSizeError",
     "OutputError",
     "PlanarityError",
     "TrajectoryError",
@@ -29,6 +30,18 @@ class ModelNotFoundError(MechscrewError):
         self.known = known
         shown = ", ".join(known[:12]) + (", ..." if len(known) > 12 else "")
         super().__init__(f"{name}: no such file or model; give a file path or one of: {shown}")
+
+
+class ModelSizeError(MechscrewError):
+    """A model is too big for the analysis to hold in bounded memory.
+
+    Attributes:
+        source: File the model was read from.
+    """
+
+    def __init__(self, source: str, problem: str, fix: str) -> None:
+        self.source = source
+        super().__init__(f"{source}: {problem}; {fix}")
 
 
 class ConfigurationError(MechscrewError):

@@ -10,16 +10,24 @@ edge's tail, +1 at its head.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from urdf_ext import ClosedLoopModel
+from urdf_ext import LOOP_TYPES, ClosedLoopModel
+
+from .exceptions import ModelSizeError
 
 if TYPE_CHECKING:
     import networkx as nx
 
-__all__ = ["CouplingGraph", "coupling_graph"]
+__all__ = ["MAX_NETWORK_BYTES", "CouplingGraph", "coupling_graph"]
+
+#: Largest dense action network A_N (6·k × C doubles) a model may need. The analysis
+#: assembles it (and two arrays of its size) densely and ranks it by SVD, so a bigger
+#: model is refused when its graph is built: 0.5 GB is about 1,500 revolute joints in a tree.
+MAX_NETWORK_BYTES = 512 * 2**20
 
 
 def _readonly(array: np.ndarray) -> np.ndarray:
@@ -37,7 +45,7 @@ class CouplingGraph:
         edges: (E, 2) node positions (tail, head) of each edge.
         edge_names: Joint names, tree edges first then chords.
         n_tree: Number of tree edges (k = n − 1).
-        incidence: (n, E) oriented incidence matrix.
+        incidence: (n, E) oriented incidence matrix (made on first use).
         circuit: B, (l, E): row c is the fundamental circuit of chord c, oriented along it.
         cutset: Q, (k, E): row i is the fundamental cutset of tree edge i, oriented along it.
     """
@@ -47,7 +55,6 @@ class CouplingGraph:
     edges: np.ndarray
     edge_names: tuple[str, ...]
     n_tree: int
-    incidence: np.ndarray
     circuit: np.ndarray
     cutset: np.ndarray
     _parent_edge: np.ndarray = field(init=False, repr=False, compare=False)
@@ -57,6 +64,16 @@ class CouplingGraph:
         parent_edge, depth = _tree_maps(self.edges, self.n_tree, len(self.nodes))
         object.__setattr__(self, "_parent_edge", parent_edge)
         object.__setattr__(self, "_depth", depth)
+
+    @cached_property
+    def incidence(self) -> np.ndarray:
+        """(n, E) oriented incidence matrix, networkx's ``incidence_matrix(oriented=True)``:
+        −1 at an edge's tail, +1 at its head."""
+        incidence = np.zeros((len(self.nodes), self.edges.shape[0]))
+        columns = np.arange(self.edges.shape[0])
+        incidence[self.edges[:, 0], columns] -= 1.0
+        incidence[self.edges[:, 1], columns] += 1.0
+        return _readonly(incidence)
 
     @property
     def n_loops(self) -> int:
@@ -128,9 +145,11 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
 
     Costs O(E) plus, for the circuits, the total length of the fundamental circuits (each
     chord's tree path is walked up to the common ancestor of its ends only), besides
-    filling the dense (n, E), (l, E) and (k, E) matrices.
+    filling the dense (l, E) and (k, E) matrices.
 
     Raises:
+        ModelSizeError: The model would need a dense action network larger than
+            :data:`MAX_NETWORK_BYTES`.
         ValueError: The tree part is not a spanning tree of the bodies (a bug in the reader).
     """
     position = {body.index: i for i, body in enumerate(model.bodies)}
@@ -140,12 +159,17 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
     n, n_edges, k = len(model.bodies), len(ends), len(model.tree_joints)
     if k != n - 1:
         raise ValueError(f"{k} tree edges for {n} bodies: not a spanning tree")
+    n_constraints = sum(6 - len(tj.freedom_names) for tj in model.tree_joints)
+    n_constraints += sum(6 - LOOP_TYPES[lp.kind] for lp in model.loops)
+    network_bytes = 8 * 6 * k * n_constraints
+    if network_bytes > MAX_NETWORK_BYTES:
+        raise ModelSizeError(
+            model.source, f"{n_edges} joints ({n} links, {n_edges - k} loops) need a dense action network of "
+            f"{6 * k} × {n_constraints} ({network_bytes / 2**30:.1f} GB); at most "
+            f"{MAX_NETWORK_BYTES / 2**30:.1f} GB is assembled",
+            "analyse a smaller model, or a part of it",
+        )
     parent_edge, depth = _tree_maps(edges, k, n)
-    # Oriented incidence, networkx's incidence_matrix(oriented=True): −1 at the tail, +1 at the head.
-    incidence = np.zeros((n, n_edges))
-    columns = np.arange(n_edges)
-    incidence[edges[:, 0], columns] -= 1.0
-    incidence[edges[:, 1], columns] += 1.0
     # Fundamental circuits: chord (tail → head) then the tree path head → tail. Going from
     # head up to the common ancestor traverses tree edges against their orientation (−1);
     # from the ancestor down to tail, along it (+1). Edges above the ancestor cancel and are
@@ -166,7 +190,7 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
                 circuit[c, e] += 1.0
                 down = int(edges[e, 0])
     cutset = np.zeros((k, n_edges))
-    cutset[:, :k] = np.eye(k)
+    np.fill_diagonal(cutset[:, :k], 1.0)
     cutset[:, k:] = -circuit[:, :k].T
     names = tuple(model.joint_names)
     return CouplingGraph(
@@ -175,7 +199,6 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
         edges=_readonly(edges),
         edge_names=names,
         n_tree=k,
-        incidence=_readonly(incidence),
         circuit=_readonly(circuit),
         cutset=_readonly(cutset),
     )

@@ -168,3 +168,17 @@ def test_mjcf_freedoms_bounded(tmp_path, monkeypatch, capsys) -> None:
     path.write_text(f'<mujoco model="nested"><worldbody>{bodies}</worldbody></mujoco>')
     err = _refused(capsys, ["check", str(path)])
     assert str(path) in err and "<worldbody>" in err and "12 joint freedoms" in err
+
+
+def test_network_too_big_for_the_dense_analysis_refused(tmp_path, monkeypatch, capsys) -> None:
+    """The analysis assembles A_N (6·k × C) densely: a model needing more than the bound is refused in one line."""
+    from mechscrew import graph as graph_module
+
+    path = tmp_path / "chain_50.urdf"
+    path.write_text(_tree_urdf(50))
+    needed = 8 * 6 * 50 * (50 * 5)  # k = 50 tree joints, 5 constraints each
+    monkeypatch.setattr(graph_module, "MAX_NETWORK_BYTES", needed)
+    assert coupling_graph(urdf_ext.load(path)).n_tree == 50  # exactly at the bound: built
+    monkeypatch.setattr(graph_module, "MAX_NETWORK_BYTES", needed - 1)
+    err = _refused(capsys, ["check", str(path)])
+    assert str(path) in err and "300 × 250" in err and "50 joints" in err
