@@ -41,6 +41,7 @@ __all__ = ["LIMITS", "FileRefusal", "Sandbox", "main", "run", "set_limits"]
 LIMITS = {
     "elements": 100_000,  # elements evaluated (macro bodies counted each time they expand)
     "moved": 100_000,  # elements moved into place by macro, block and include expansion
+    "work": 50_000_000,  # minidom's sibling searches while nodes are moved (n² for n siblings)
     "files": 1_000,  # included and YAML files read
     "bytes": 64 * 1024 * 1024,  # bytes read from all files together
     "depth": 50,  # include nesting
@@ -91,6 +92,7 @@ class Sandbox:
         self.package_path = package_path
         self.elements = 0
         self.moved = 0
+        self.work = 0
         self.files = 0
         self.bytes = 0
         import xacro
@@ -131,7 +133,8 @@ class Sandbox:
                 return self.functions[name]
             if name == "python":
                 raise Refused(expression, "uses python.*, which safe mode refuses")
-            raise Refused(expression, f"uses the name {name!r}, which is neither a property nor an allowed function")
+            raise Refused(expression, f"uses the name {name!r}, which safe mode refuses (neither a property nor an "
+                          "allowed function)")
 
         return self._evaluate(expression, f"${{{expression.strip()}}}", lookup)
 
@@ -144,7 +147,8 @@ class Sandbox:
                 return self.eval_functions[name]
             if name in arguments:
                 return self.substitution.convert_value(arguments[name], "auto")
-            raise Refused(expression, f"uses the name {name!r}, which is neither an argument nor an allowed function")
+            raise Refused(expression, f"uses the name {name!r}, which safe mode refuses (neither an argument nor an "
+                          "allowed function)")
 
         return str(self._evaluate(expression, f"$(eval {expression.strip()})", lookup))
 
@@ -197,10 +201,13 @@ class Sandbox:
 
         def wrapper(node: Any, by: Any, content_only: bool = False) -> Any:
             if by is not None:
+                siblings = len(node.parentNode.childNodes) if node.parentNode is not None else 0
                 for doc in by if isinstance(by, list) else [by]:
                     children = doc.childNodes if content_only else [doc]
-                    self.moved += sum(1 for c in children if c.nodeType == c.ELEMENT_NODE)
-                if self.moved > LIMITS["moved"]:
+                    moved = sum(1 for c in children if c.nodeType == c.ELEMENT_NODE)
+                    self.moved += moved
+                    self.work += len(children) * (siblings + len(children))
+                if self.moved > LIMITS["moved"] or self.work > LIMITS["work"]:
                     name = getattr(node, "tagName", "element")
                     raise Refused(f"<{name}>", f"expansion produces more than {LIMITS['moved']:,} elements "
                                   "(a macro bomb?)", "expand fewer macros")
