@@ -10,13 +10,15 @@ import math
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
 import urdf_ext
 
-from . import report, sweep_report
+from . import report, sweep_report, validate
 from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
+from ._text import escape_controls
 from .analysis import analyse
 from .exceptions import MechscrewError
 from .sweep import read_trajectory, sweep
@@ -41,8 +43,9 @@ def _parse_q(items: Sequence[str]) -> dict[str, float]:
             value = float(text)
         except ValueError as err:
             raise _BadInputError(f"--q {item}: expected joint=value with a number [rad or m]") from err
-        if not sep or not name or not math.isfinite(value):
-            raise _BadInputError(f"--q {item}: expected joint=value with a finite number [rad or m]")
+        if not sep or not name or not math.isfinite(value) or abs(value) > validate.MAX_VALUE:
+            raise _BadInputError(f"--q {item}: expected joint=value with a finite number within "
+                                 f"±{validate.MAX_VALUE:g} [rad or m]")
         values[name] = value
     return values
 
@@ -63,12 +66,41 @@ def _parse_expect(text: str | None) -> dict[str, int]:
     return out
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors on one line (no usage block), exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"mechscrew: error: {validate.one_line(message)}; see {self.prog} --help\n")
+
+
+def _input_options(parser: argparse.ArgumentParser) -> None:
+    """Options of every command that reads a model: xacro trust and package folders."""
+    parser.add_argument("--package-path", action="append", default=[], metavar="NAME=DIR",
+                        help="package folder for $(find NAME) and for files included by xacro or MJCF "
+                        "(repeatable; ROS_PACKAGE_PATH is searched too)")
+    parser.add_argument("--trust-xacro", action="store_true",
+                        help="run full xacro (Python expressions, environment, any file) for a file you trust; "
+                        "by default xacro runs in a limited sandbox")
+
+
+def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
+    packages: dict[str, str] = {}
+    for item in args.package_path:
+        name, sep, folder = item.partition("=")
+        if not sep or not name or not folder:
+            raise _BadInputError(f"--package-path {escape_controls(item)}: expected NAME=DIR")
+        if not Path(folder).is_dir():
+            raise _BadInputError(f"--package-path {escape_controls(item)}: {escape_controls(folder)} is not a folder")
+        packages[name] = str(Path(folder).resolve())
+    return urdf_ext.InputPolicy(trust_xacro=args.trust_xacro, package_paths=packages)
+
+
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="mechscrew",
         description="Overconstraint checker for robots and mechanisms (Davies method on Pinocchio screws).",
     )
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     check = sub.add_parser("check", help="analyse mobility, idle freedoms and redundant constraints")
     check.add_argument("model", nargs="?", default=DEFAULT_MODEL,
                        help=f"file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot "
@@ -88,6 +120,7 @@ def _parser() -> argparse.ArgumentParser:
                        help="sidecar file of ground contacts, loops and actuated joints")
     check.add_argument("--actuated", metavar="J1,J2,...",
                        help="actuated joints to check (default: those the file declares)")
+    _input_options(check)
     base = check.add_mutually_exclusive_group()
     base.add_argument("--floating", dest="floating", action="store_true", default=None,
                       help="give the root link a free-flyer joint (default for floating robots by name)")
@@ -107,6 +140,7 @@ def _parser() -> argparse.ArgumentParser:
     sweep.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6)
     sweep.add_argument("--tol", type=float, default=1e-7, help="location tolerance in the driven coordinate")
     sweep.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
+    _input_options(sweep)
     sweep_base = sweep.add_mutually_exclusive_group()
     sweep_base.add_argument("--floating", dest="floating", action="store_true", default=None)
     sweep_base.add_argument("--fixed", dest="floating", action="store_false")
@@ -118,14 +152,26 @@ def _parser() -> argparse.ArgumentParser:
     sug.add_argument("--accept-idle", action="store_true", help="accept suggestions that add idle freedoms")
     sug.add_argument("--limit", type=int, default=10, help="most alternatives shown")
     sug.add_argument("--write", metavar="DIR", help="write each alternative as a URDF+ file in DIR")
+    sug.add_argument("--force", action="store_true", help="with --write, overwrite files that exist")
     sug.add_argument("--format", choices=("text", "json"), default="text")
     sug.add_argument("--close", action="store_true", help="solve closure when the file's pose does not close")
+    _input_options(sug)
     exp = sub.add_parser("export", help="minimal closure constraints for simulators")
     exp.add_argument("model", help="file, bundled model or example-robot-data robot")
     exp.add_argument("--to", choices=("pinocchio", "mjcf", "urdfplus"), required=True)
+    _input_options(exp)
     sub.add_parser("models", help="list the bundled mechanism models")
     sub.add_parser("robots", help="list example-robot-data's robots with their loop counts")
     return parser
+
+
+def _writable(target: str, option: str) -> None:
+    """Refuse, before any work, an output file that cannot be created."""
+    path = Path(target)
+    parent = path.parent if str(path.parent) else Path(".")
+    if path.is_dir() or not parent.is_dir():
+        raise _BadInputError(f"{option} {target}: cannot be written there (a directory, or its folder does not "
+                             "exist); give a file in an existing folder")
 
 
 def _check(args: argparse.Namespace) -> int:
@@ -137,7 +183,7 @@ def _check(args: argparse.Namespace) -> int:
         if not sep or not name:
             raise _BadInputError(f"--arg {item}: expected name:=value")
         xacro_args[name] = value
-    model = load(args.model, contacts=args.contacts, floating=args.floating, **xacro_args)
+    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args), **xacro_args)
     actuated = None
     if args.actuated is not None:
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
@@ -146,7 +192,7 @@ def _check(args: argparse.Namespace) -> int:
     analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
     text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](analysis)
     for warning in model.warnings:
-        print(f"mechscrew: warning: {warning}", file=sys.stderr)
+        print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
     print(text)
     counts = report.to_dict(analysis)
     failed = [f"{k}={counts[_EXPECT_FIELDS[k]]} (expected {v})" for k, v in expect.items()
@@ -168,10 +214,12 @@ def _parse_drive(items: Sequence[str]) -> dict[str, np.ndarray]:
             start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
         except ValueError as err:
             raise _BadInputError(f"--drive {item}: START and STOP are numbers [rad or m], COUNT an integer") from err
-        if not (math.isfinite(start) and math.isfinite(stop)):
-            raise _BadInputError(f"--drive {item}: START and STOP must be finite")
+        if not (math.isfinite(start) and math.isfinite(stop)) or max(abs(start), abs(stop)) > validate.MAX_VALUE:
+            raise _BadInputError(f"--drive {item}: START and STOP must be finite, within ±{validate.MAX_VALUE:g}")
         if count < 2:
             raise _BadInputError(f"--drive {item}: COUNT must be at least 2")
+        if count > validate.MAX_SAMPLES:
+            raise _BadInputError(f"--drive {item}: COUNT must be at most {validate.MAX_SAMPLES}; split the sweep")
         if name in drives:
             raise _BadInputError(f"--drive {item}: {name} is driven twice")
         drives[name] = np.linspace(start, stop, count)
@@ -183,10 +231,12 @@ def _parse_drive(items: Sequence[str]) -> dict[str, np.ndarray]:
 def _sweep(args: argparse.Namespace) -> int:
     if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg"):
         raise _BadInputError(f"--plot {args.plot}: write the plot as .png or .svg")
+    if args.plot:
+        _writable(args.plot, "--plot")
     if not math.isfinite(args.tol) or args.tol <= 0:
         raise _BadInputError(f"--tol {args.tol}: give a positive tolerance [rad or m]")
     drives = _parse_drive(args.drive) if args.drive else None
-    model = load(args.model, contacts=args.contacts, floating=args.floating)
+    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args))
     qs = drives if drives is not None else read_trajectory(args.trajectory, model)
     actuated = None
     if args.actuated is not None:
@@ -204,7 +254,10 @@ def _sweep(args: argparse.Namespace) -> int:
     text = {"json": sweep_report.to_json, "csv": sweep_report.to_csv, "text": sweep_report.to_text}[args.format](
         result)
     if args.plot:
-        sweep_report.plot(result, args.plot)
+        try:
+            sweep_report.plot(result, args.plot)
+        except OSError as err:
+            raise _BadInputError(f"--plot {args.plot}: cannot be written ({err.strerror or err})") from err
     print(text, end="" if args.format == "csv" else "\n")
     return 0
 
@@ -222,9 +275,15 @@ def _suggest(args: argparse.Namespace) -> int:
         unknown = [a for a in allowed if a not in FREEDOMS]
         if unknown:
             raise _BadInputError(f"--allow {unknown[0]}: not a joint kind; use " + ", ".join(sorted(FREEDOMS)))
-    model = load(args.model)
-    result = suggest(model, max_changes=args.max_changes, allowed=allowed, accept_idle=args.accept_idle,
-                     limit=args.limit, write=args.write)
+    model = load(args.model, policy=_policy(args))
+    if args.write and Path(args.write).exists() and not Path(args.write).is_dir():
+        raise _BadInputError(f"--write {args.write}: is a file, not a directory; give a directory for the files")
+    try:
+        result = suggest(model, max_changes=args.max_changes, allowed=allowed, accept_idle=args.accept_idle,
+                         limit=args.limit, write=args.write, force=args.force)
+    except OSError as err:
+        raise _BadInputError(f"--write {args.write}: cannot be written ({err.strerror or err}: "
+                             f"{err.filename or args.write})") from err
     table = reshetov(model)
     text = suggest_report.to_json(result, table) if args.format == "json" else suggest_report.to_text(result, table)
     print(text)
@@ -234,7 +293,7 @@ def _suggest(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     from .export import minimal_constraints, to_mjcf, to_pinocchio, to_urdfplus_text
 
-    model = load(args.model)
+    model = load(args.model, policy=_policy(args))
     rows = minimal_constraints(model)
     writer = {"pinocchio": to_pinocchio, "mjcf": to_mjcf, "urdfplus": to_urdfplus_text}[args.to]
     print(writer(model, rows))
@@ -252,7 +311,7 @@ def _robots() -> int:
         try:
             model = urdf_ext.load(file, floating=robot.floating)
         except urdf_ext.UrdfExtError as err:
-            print(f"{name:<28} error: {err}")
+            print(f"{name:<28} error: {escape_controls(str(err))}")
             continue
         print(f"{name:<28} {'floating' if robot.floating else 'fixed':<9} {len(model.tree_joints):>6} "
               f"{model.tree.nv + sum(lp.local_freedoms.shape[1] for lp in model.loops):>4} {len(model.loops):>5} "
@@ -278,7 +337,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _export(args)
         return _check(args)
     except (_BadInputError, MechscrewError, urdf_ext.UrdfExtError) as err:
-        print(f"mechscrew: error: {err}", file=sys.stderr)
+        print(f"mechscrew: error: {validate.one_line(str(err))}", file=sys.stderr)
         return 2
 
 

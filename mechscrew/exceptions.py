@@ -11,6 +11,8 @@ __all__ = [
     "IdentityError",
     "MechscrewError",
     "ModelNotFoundError",
+    "ModelSizeError",
+    "OutputError",
     "PlanarityError",
     "TrajectoryError",
 ]
@@ -28,6 +30,18 @@ class ModelNotFoundError(MechscrewError):
         self.known = known
         shown = ", ".join(known[:12]) + (", ..." if len(known) > 12 else "")
         super().__init__(f"{name}: no such file or model; give a file path or one of: {shown}")
+
+
+class ModelSizeError(MechscrewError):
+    """A model is too big for the analysis to hold in bounded memory.
+
+    Attributes:
+        source: File the model was read from.
+    """
+
+    def __init__(self, source: str, problem: str, fix: str) -> None:
+        self.source = source
+        super().__init__(f"{source}: {problem}; {fix}")
 
 
 class ConfigurationError(MechscrewError):
@@ -80,3 +94,15 @@ class TrajectoryError(MechscrewError):
         self.line = line
         where = f"{source}:{line}" if line else source
         super().__init__(f"{where}: {problem}; {fix}")
+
+
+class OutputError(MechscrewError):
+    """A file mechscrew was asked to write is refused (outside the folder, a link, exists).
+
+    Attributes:
+        path: The file at fault.
+    """
+
+    def __init__(self, path: str, problem: str, fix: str) -> None:
+        self.path = path
+        super().__init__(f"{path}: {problem}; {fix}")

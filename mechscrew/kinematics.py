@@ -8,13 +8,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pinocchio as pin
 
-from urdf_ext import ClosedLoopModel, LoopJoint, orthonormal_pair
+from urdf_ext import ClosedLoopModel, LoopJoint, lazy_module, orthonormal_pair
 
 from .utils import readonly
+
+if TYPE_CHECKING:
+    import pinocchio as pin
+else:
+    pin = lazy_module("pinocchio")
 
 __all__ = [
     "JointScrews",

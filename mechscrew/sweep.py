@@ -27,7 +27,7 @@ import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
-from . import kinematics
+from . import kinematics, validate
 from .actuation import actuated_freedoms, declared_actuated
 from .exceptions import ClosureError, ConfigurationError, TrajectoryError
 from .pipeline import Pipeline
@@ -161,9 +161,9 @@ def _sweep(
             if not kinematics.is_joint(model, joint) or kinematics.joint_freedoms(model, joint) != 1:
                 raise ConfigurationError(model.source, joint, "is not a one-freedom joint of the tree",
                                          "drive a revolute or prismatic <joint> of the file", option="--drive")
-        values = np.stack(columns, axis=1)
+        values = validate.samples(np.stack(columns, axis=1), "drive", "driven values")
     else:
-        full = np.atleast_2d(np.asarray(qs, dtype=float))
+        full = validate.samples(np.atleast_2d(np.asarray(qs, dtype=float)), "configurations")
         if full.shape[1] != nq or full.shape[0] < 2:
             raise TrajectoryError("configurations", None, f"have shape {full.shape}",
                                   f"give an (N, {nq}) array with N ≥ 2")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import math
 from pathlib import Path
 
@@ -10,7 +9,7 @@ import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
-from . import kinematics
+from . import kinematics, validate
 from .exceptions import TrajectoryError
 
 __all__ = ["read_trajectory"]
@@ -27,22 +26,8 @@ def read_trajectory(path: str | Path, model: ClosedLoopModel) -> dict[str, np.nd
     name = str(path)
     nq, _ = kinematics.sizes(model)
     if file.suffix == ".npy":
-        try:
-            array = np.load(file, allow_pickle=False)
-        except (OSError, ValueError) as err:
-            raise TrajectoryError(name, None, f"cannot be read as .npy ({err})", "save an (N, nq) float array") from err
-        if array.ndim != 2 or array.shape[1] != nq or array.shape[0] < 2:
-            raise TrajectoryError(name, None, f"has shape {array.shape}",
-                                  f"give an (N, {nq}) array of configurations with N ≥ 2")
-        if not np.all(np.isfinite(array)):
-            raise TrajectoryError(name, None, "contains NaN or inf", "give finite configurations")
-        return np.asarray(array, dtype=float)
-    try:
-        with file.open(newline="", encoding="utf-8") as handle:
-            rows = list(csv.reader(handle))
-    except (OSError, UnicodeDecodeError) as err:
-        raise TrajectoryError(name, None, f"cannot be read ({err})", "give a CSV file with a header row") from err
-    rows = [r for r in rows if r and any(c.strip() for c in r)]
+        return validate.npy_trajectory(file, nq, name)
+    rows = validate.csv_rows(file, name)
     if len(rows) < 3:
         raise TrajectoryError(name, None, "has fewer than two samples", "give a header and at least two rows")
     header = [c.strip() for c in rows[0]]
@@ -64,9 +49,10 @@ def read_trajectory(path: str | Path, model: ClosedLoopModel) -> dict[str, np.nd
             try:
                 value = float(cell)
             except ValueError as err:
-                raise TrajectoryError(name, i, f"cell {cell.strip()!r} in column {header[j]!r} is not a number",
+                raise TrajectoryError(name, i, f"cell {cell.strip()[:40]!r} in column {header[j]!r} is not a number",
                                       "write values in rad or m") from err
-            if not math.isfinite(value):
-                raise TrajectoryError(name, i, f"cell {cell.strip()!r} is not finite", "write finite values")
+            if not math.isfinite(value) or abs(value) > validate.MAX_VALUE:
+                raise TrajectoryError(name, i, f"cell {cell.strip()[:40]!r} is not a finite joint value within "
+                                      f"±{validate.MAX_VALUE:g}", "write finite values [rad or m]")
             values[i - 2, j] = value
     return {joint: values[:, j] for j, joint in enumerate(header)}

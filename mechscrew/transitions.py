@@ -19,7 +19,7 @@ import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
-from . import kinematics
+from . import kinematics, validate
 from .closure import CLOSURE_TOL, close
 from .exceptions import ClosureError
 from .pipeline import Pipeline, StackResult
@@ -247,7 +247,7 @@ def locate(
                 k += 2
                 continue
             lo, hi, q_lo = 0.0, 1.0, q[k]
-            tol_s = runner.tol / max(_span(values, full, k), 1e-300)
+            tol_s = validate.location_tol(runner.tol, _span(values, full, k), values)
             target = counts(k)
             while hi - lo > tol_s:
                 mid = 0.5 * (lo + hi)
@@ -266,7 +266,7 @@ def locate(
             # Closure is lost between the samples: bisect from the closed side to the edge.
             inside = k if closed[k] else k + 1
             good, bad, q_good = float(inside - k), float(k + 1 - inside), q[inside]
-            tol_s = runner.tol / max(_span(values, full, k), 1e-300)
+            tol_s = validate.location_tol(runner.tol, _span(values, full, k), values)
             while abs(bad - good) > tol_s:
                 mid = 0.5 * (good + bad)
                 try:
@@ -303,7 +303,7 @@ def locate(
                 return float(getattr(pipeline.evaluate(q_t[None]), name)[0])
 
             span = max(_span(values, full, k - 1), _span(values, full, k))
-            t_star, value = _golden(dip, 0.0, 2.0, runner.tol / max(span, 1e-300))
+            t_star, value = _golden(dip, 0.0, 2.0, validate.location_tol(runner.tol, span, values))
             if not value < _DIP * min(series[k - 1], series[k + 1]):
                 continue
             base, s = (k - 1, t_star) if t_star < 1.0 else (k, t_star - 1.0)

@@ -6,10 +6,12 @@ trees; it knows nothing of the Davies analysis.
 """
 
 from ._joint_types import LOOP_TYPES, freedom_labels, local_freedoms, orthonormal_pair
+from ._lazy import lazy_module
 from ._load import load
 from ._model import Body, ClosedLoopModel, Coupling, LoopJoint, TreeJoint
 from ._urdfplus import MECHSCREW_NS
-from .exceptions import DescriptionError, UnsafeXMLError, UrdfExtError
+from ._xacro import InputPolicy
+from .exceptions import DescriptionError, UnsafeXacroError, UnsafeXMLError, UrdfExtError
 
 __all__ = [
     "LOOP_TYPES",
@@ -18,11 +20,14 @@ __all__ = [
     "ClosedLoopModel",
     "Coupling",
     "DescriptionError",
+    "InputPolicy",
     "LoopJoint",
     "TreeJoint",
     "UnsafeXMLError",
+    "UnsafeXacroError",
     "UrdfExtError",
     "freedom_labels",
+    "lazy_module",
     "load",
     "local_freedoms",
     "orthonormal_pair",

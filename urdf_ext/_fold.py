@@ -9,12 +9,18 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pinocchio as pin
 from lxml import etree
 
+from ._lazy import lazy_module
 from ._model import TreeJoint
+
+if TYPE_CHECKING:
+    import pinocchio as pin
+else:
+    pin = lazy_module("pinocchio")
 
 _PINOCCHIO_FLOATING_LABELS = ("tx", "ty", "tz", "rx", "ry", "rz")
 _PINOCCHIO_PLANAR_LABELS = ("tx", "ty", "rz")

@@ -9,23 +9,21 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
+from . import _guard
 from .exceptions import DescriptionError, UnsafeXMLError
 
 #: Documents larger than this are refused before parsing [bytes].
 MAX_DOCUMENT_BYTES = 64 * 1024 * 1024
 
-_DTD = re.compile(rb"<!DOCTYPE|<!ENTITY", re.IGNORECASE)
-
 
 def check_safe(data: bytes, path: str) -> None:
-    """Refuse documents that declare a DTD or entities, or that are too large.
+    """Refuse documents that are too large to parse (DTDs are refused on the parsed tree).
 
     Args:
         data: Raw document bytes.
         path: File name used in error messages.
 
     Raises:
-        UnsafeXMLError: The document declares a DTD or entities.
         DescriptionError: The document is larger than :data:`MAX_DOCUMENT_BYTES`.
     """
     if len(data) > MAX_DOCUMENT_BYTES:
@@ -33,20 +31,24 @@ def check_safe(data: bytes, path: str) -> None:
             path, "document", f"{len(data)} bytes is larger than the limit",
             f"keep descriptions under {MAX_DOCUMENT_BYTES} bytes",
         )
-    match = _DTD.search(data)
-    if match is not None:
-        line = data.count(b"\n", 0, match.start()) + 1
+
+
+def check_tree(root: etree._Element, path: str) -> None:
+    """Refuse a parsed document that declares a DTD or holds entity references.
+
+    Decided on the parsed tree (lxml's ``docinfo`` and entity nodes), so the encoding of
+    the file (UTF-16 included) does not matter.
+
+    Raises:
+        UnsafeXMLError: A DOCTYPE (internal or external subset) or an entity reference.
+    """
+    try:
+        _guard.refuse_dtd(root)
+    except _guard.DtdRefused as err:
         raise UnsafeXMLError(
-            path, "<!DOCTYPE>", "document declares a DTD or entities, which are never expanded",
-            "remove the DOCTYPE/ENTITY declarations and write the values out", line,
-        )
-
-
-def _parser() -> etree.XMLParser:
-    return etree.XMLParser(
-        resolve_entities=False, no_network=True, load_dtd=False, dtd_validation=False,
-        huge_tree=False, remove_comments=False, recover=False,
-    )
+            path, err.what, "document declares a DTD or entities, which are never expanded",
+            "remove the DOCTYPE/ENTITY declarations and write the values out", err.line,
+        ) from None
 
 
 def parse_bytes(data: bytes, path: str) -> etree._Element:
@@ -58,27 +60,34 @@ def parse_bytes(data: bytes, path: str) -> etree._Element:
     """
     check_safe(data, path)
     try:
-        return etree.fromstring(data, _parser())
+        root = etree.fromstring(data, _guard.safe_parser())
     except etree.XMLSyntaxError as err:
         line = err.lineno if err.lineno else None
+        message = str(err.msg)
+        if any(word in message.lower() for word in ("entity", "entities", "dtd", "doctype")):
+            # libxml2 stops inside the DTD (an entity bomb): refuse it as a DTD
+            raise UnsafeXMLError(
+                path, "<!DOCTYPE>", f"document declares a DTD or entities, which are never expanded ({message})",
+                "remove the DOCTYPE/ENTITY declarations and write the values out", line,
+            ) from None
         raise DescriptionError(
-            path, "document", f"malformed XML ({err.msg})", "fix the XML syntax", line,
+            path, "document", f"malformed XML ({message})", "fix the XML syntax", line,
         ) from err
+    check_tree(root, path)
+    return root
 
 
 def parse_file(path: str | Path) -> etree._Element:
-    """Read and parse a file safely.
+    """Read and parse a file safely (regular files only: never a FIFO or a device).
 
     Raises:
-        DescriptionError: The file cannot be read or is not well-formed XML.
+        DescriptionError: The file cannot be read, is not a regular file or is not
+            well-formed XML.
     """
     try:
-        data = Path(path).read_bytes()
-    except OSError as err:
-        raise DescriptionError(
-            str(path), "file", f"cannot be read ({err.strerror or err})",
-            "check the path and permissions",
-        ) from err
+        data = _guard.read_confined(path, ["/"], MAX_DOCUMENT_BYTES)
+    except _guard.FileRefused as err:
+        raise DescriptionError(str(path), "file", err.reason, err.fix) from err
     return parse_bytes(data, str(path))
 
 
@@ -102,7 +111,64 @@ def describe(element: etree._Element) -> str:
     """Short description of an element for messages: ``<loop name="B">``."""
     name = element.get("name")
     tag = local_name(element)
+    if name and len(name) > 60:
+        name = f"{name[:60]}... ({len(name)} characters)"
     return f'<{tag} name="{name}">' if name else f"<{tag}>"
+
+
+#: Largest magnitude accepted for any number of a description: lengths [m], angles [rad],
+#: masses [kg], ratios [-], pitches [m/rad]. Larger values are not physical, and squared
+#: or multiplied together they overflow the analysis.
+MAX_MAGNITUDE = 1e6
+
+# A decimal number as URDF, SDFormat and MJCF parsers read it (no "1_000", "0x10", "infinity").
+_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+_NON_FINITE = {"nan", "+nan", "-nan", "inf", "+inf", "-inf", "infinity", "+infinity", "-infinity"}
+
+
+def clip(text: str, limit: int = 60) -> str:
+    """``text`` cut to about ``limit`` characters, for one-line messages."""
+    return text if len(text) <= limit else text[:limit] + f"... ({len(text)} characters)"
+
+
+def shorten(text: str, limit: int = 60) -> str:
+    """``repr`` of ``text`` cut to about ``limit`` characters, for one-line messages."""
+    return repr(text) if len(text) <= limit else repr(text[:limit]) + f"... ({len(text)} characters)"
+
+
+def numbers(text: str, path: str, element: etree._Element, what: str, bound: float = MAX_MAGNITUDE) -> list[float]:
+    """Parse whitespace-separated decimal numbers, each finite and within ``±bound``.
+
+    Raises:
+        DescriptionError: A part is not a decimal number, is NaN or inf, or exceeds the bound.
+    """
+    parts = text.split()
+    values = []
+    for part in parts:
+        if _NUMBER.fullmatch(part) is None:
+            if part.lower() in _NON_FINITE:
+                raise DescriptionError(
+                    path, describe(element), f"{what}={shorten(text)} contains NaN or inf",
+                    f"give finite numbers in {what}", element.sourceline,
+                )
+            kind = "a number" if len(parts) == 1 else "a list of numbers"
+            raise DescriptionError(
+                path, describe(element), f"{what}={shorten(text)} is not {kind}",
+                f"give {what} as decimal numbers separated by spaces", element.sourceline,
+            )
+        value = float(part)
+        if not math.isfinite(value):
+            raise DescriptionError(
+                path, describe(element), f"{what}={shorten(text)} contains NaN or inf (overflow)",
+                f"give finite numbers in {what}", element.sourceline,
+            )
+        if abs(value) > bound:
+            raise DescriptionError(
+                path, describe(element), f"{what}={shorten(text)}: {part} is not a physical value",
+                f"give {what} within ±{bound:g} (SI units: m, rad, kg)", element.sourceline,
+            )
+        values.append(value)
+    return values
 
 
 def floats(
@@ -113,10 +179,11 @@ def floats(
     what: str,
     default: tuple[float, ...] | None = None,
 ) -> np.ndarray:
-    """Parse ``count`` finite floats from an attribute value.
+    """Parse ``count`` finite floats, each within ±:data:`MAX_MAGNITUDE`, from an attribute value.
 
     Raises:
-        DescriptionError: Missing (without default), wrong count, not a number, NaN or inf.
+        DescriptionError: Missing (without default), wrong count, not a number, NaN or
+            inf, or beyond ±:data:`MAX_MAGNITUDE`.
     """
     if text is None:
         if default is None:
@@ -125,23 +192,11 @@ def floats(
                 element.sourceline,
             )
         return np.array(default, dtype=float)
-    parts = text.split()
-    try:
-        values = [float(p) for p in parts]
-    except ValueError as err:
-        raise DescriptionError(
-            path, describe(element), f"{what}={text!r} is not a list of numbers",
-            f"give {what} as {count} numbers separated by spaces", element.sourceline,
-        ) from err
+    values = numbers(text, path, element, what)
     if len(values) != count:
         raise DescriptionError(
-            path, describe(element), f"{what}={text!r} has {len(values)} numbers",
+            path, describe(element), f"{what}={shorten(text)} has {len(values)} numbers",
             f"give {what} exactly {count} numbers", element.sourceline,
-        )
-    if not all(math.isfinite(v) for v in values):
-        raise DescriptionError(
-            path, describe(element), f"{what}={text!r} contains NaN or inf",
-            f"give finite numbers in {what}", element.sourceline,
         )
     return np.array(values, dtype=float)
 
@@ -179,7 +234,7 @@ def unit_axis(element: etree._Element, path: str, attribute: str = "xyz") -> np.
     norm = float(np.linalg.norm(vector))
     if norm < 1e-12:
         raise DescriptionError(
-            path, describe(element), f"axis {attribute}={element.get(attribute)!r} has zero length",
+            path, describe(element), f"axis {attribute}={shorten(str(element.get(attribute)))} has zero length",
             "give a non-zero direction", element.sourceline,
         )
     return vector / norm
