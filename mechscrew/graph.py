@@ -15,19 +15,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from urdf_ext import LOOP_TYPES, ClosedLoopModel
-
-from .exceptions import ModelSizeError
+from urdf_ext import ClosedLoopModel
 
 if TYPE_CHECKING:
     import networkx as nx
 
-__all__ = ["MAX_NETWORK_BYTES", "CouplingGraph", "coupling_graph"]
+__all__ = ["CouplingGraph", "coupling_graph"]
 
-#: Largest dense action network A_N (6·k × C doubles) a model may need. The analysis
-#: assembles it (and two arrays of its size) densely and ranks it by SVD, so a bigger
-#: model is refused when its graph is built: 0.5 GB is about 1,500 revolute joints in a tree.
-MAX_NETWORK_BYTES = 512 * 2**20
 
 
 def _readonly(array: np.ndarray) -> np.ndarray:
@@ -47,7 +41,8 @@ class CouplingGraph:
         n_tree: Number of tree edges (k = n − 1).
         incidence: (n, E) oriented incidence matrix (made on first use).
         circuit: B, (l, E): row c is the fundamental circuit of chord c, oriented along it.
-        cutset: Q, (k, E): row i is the fundamental cutset of tree edge i, oriented along it.
+        cutset: Q, (k, E): row i is the fundamental cutset of tree edge i, oriented along it
+            (made on first use: the analysis reads it block by block, :meth:`cut_weights`).
     """
 
     nodes: tuple[int, ...]
@@ -56,7 +51,6 @@ class CouplingGraph:
     edge_names: tuple[str, ...]
     n_tree: int
     circuit: np.ndarray
-    cutset: np.ndarray
     _parent_edge: np.ndarray = field(init=False, repr=False, compare=False)
     _depth: np.ndarray = field(init=False, repr=False, compare=False)
 
@@ -64,6 +58,21 @@ class CouplingGraph:
         parent_edge, depth = _tree_maps(self.edges, self.n_tree, len(self.nodes))
         object.__setattr__(self, "_parent_edge", parent_edge)
         object.__setattr__(self, "_depth", depth)
+
+    @cached_property
+    def cutset(self) -> np.ndarray:
+        """Q, (k, E): the identity on tree edges, minus the circuits' transpose on chords."""
+        return _readonly(self.cut_weights(np.arange(self.n_tree), np.arange(self.edges.shape[0])))
+
+    def cut_weights(self, tree_edges: np.ndarray, edges: np.ndarray) -> np.ndarray:
+        """Rows ``tree_edges`` and columns ``edges`` of the cutset matrix Q, without forming Q."""
+        tree_edges, edges = np.asarray(tree_edges, dtype=int), np.asarray(edges, dtype=int)
+        out = np.zeros((tree_edges.size, edges.size))
+        is_tree = edges < self.n_tree
+        out[:, is_tree] = (tree_edges[:, None] == edges[is_tree][None, :]).astype(float)
+        chords = edges[~is_tree] - self.n_tree
+        out[:, ~is_tree] = -self.circuit[np.ix_(chords, tree_edges)].T
+        return out
 
     @cached_property
     def incidence(self) -> np.ndarray:
@@ -148,8 +157,6 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
     filling the dense (l, E) and (k, E) matrices.
 
     Raises:
-        ModelSizeError: The model would need a dense action network larger than
-            :data:`MAX_NETWORK_BYTES`.
         ValueError: The tree part is not a spanning tree of the bodies (a bug in the reader).
     """
     position = {body.index: i for i, body in enumerate(model.bodies)}
@@ -159,16 +166,6 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
     n, n_edges, k = len(model.bodies), len(ends), len(model.tree_joints)
     if k != n - 1:
         raise ValueError(f"{k} tree edges for {n} bodies: not a spanning tree")
-    n_constraints = sum(6 - len(tj.freedom_names) for tj in model.tree_joints)
-    n_constraints += sum(6 - LOOP_TYPES[lp.kind] for lp in model.loops)
-    network_bytes = 8 * 6 * k * n_constraints
-    if network_bytes > MAX_NETWORK_BYTES:
-        raise ModelSizeError(
-            model.source, f"{n_edges} joints ({n} links, {n_edges - k} loops) need a dense action network of "
-            f"{6 * k} × {n_constraints} ({network_bytes / 2**30:.1f} GB); at most "
-            f"{MAX_NETWORK_BYTES / 2**30:.1f} GB is assembled",
-            "analyse a smaller model, or a part of it",
-        )
     parent_edge, depth = _tree_maps(edges, k, n)
     # Fundamental circuits: chord (tail → head) then the tree path head → tail. Going from
     # head up to the common ancestor traverses tree edges against their orientation (−1);
@@ -189,9 +186,6 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
                 e = int(parent_edge[down])
                 circuit[c, e] += 1.0
                 down = int(edges[e, 0])
-    cutset = np.zeros((k, n_edges))
-    np.fill_diagonal(cutset[:, :k], 1.0)
-    cutset[:, k:] = -circuit[:, :k].T
     names = tuple(model.joint_names)
     return CouplingGraph(
         nodes=tuple(b.index for b in model.bodies),
@@ -200,5 +194,4 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
         edge_names=names,
         n_tree=k,
         circuit=_readonly(circuit),
-        cutset=_readonly(cutset),
     )

@@ -20,18 +20,22 @@ from urdf_ext import ClosedLoopModel, orthonormal_pair
 
 from . import kinematics
 from .decompose import Decomposition, decompose
-from .exceptions import IdentityError, PlanarityError
+from .exceptions import IdentityError, ModelSizeError, PlanarityError
 from .graph import CouplingGraph, coupling_graph
 from .idle import IdleSearch
 from .inputs import independent_inputs
 from .network import ReducedNetwork, action, motion, motion_stack
-from .rank import BatchedRanks, Rank, rank, rank_blocks_batched, rank_matrices
+from .rank import BatchedRanks, Rank, rank_blocks_batched, rank_matrices
 from .result import Counts, IdleFreedom, PoseResult
 from .screws import screw_axis
 from .stresses import self_stresses
 from .utils import DEFAULT, Tolerances, ground_node, readonly
 
-__all__ = ["Pipeline", "StackResult"]
+__all__ = ["MAX_BLOCK_BYTES", "Pipeline", "StackResult"]
+
+#: Largest block of a network assembled densely [bytes]: loops that share joints are one
+#: block (a chain of independent loops is many small ones, a plain tree none).
+MAX_BLOCK_BYTES = 512 * 2**20
 
 
 @dataclass(frozen=True)
@@ -301,11 +305,17 @@ class Pipeline:
         stack = self._evaluate(js, twists)
         t = twists[0]
         graph, order = self.graph, self.order
-        an = action(graph, t, self.freedom_edge, self.couplings)
-        a_rank = rank(an.A_N, self.tol)
+        self._check_block_sizes()
+        an = action(graph, t, self.freedom_edge, self.couplings,
+                    [(b.edges, b.couplings) for b in self.decomposition.blocks])
+        # Joints alone in their cutsets have orthonormal (independent) constraint columns.
+        ranked = rank_matrices([b.matrix[None] for b in an.blocks], 1, self.tol, 1.0 if an.alone else 0.0)
+        action_margin = ranked.at(0)
+        a_rank = Rank(action_margin.rank + an.alone, action_margin.smallest_kept, action_margin.largest_dropped,
+                      action_margin.ambiguous)
         m = int(stack.motion.rank[0])
         c_n = int(stack.redundant_constraints[0])
-        c_n_action = an.A_N.shape[1] - a_rank.rank
+        c_n_action = an.n_columns - a_rank.rank
         if c_n != c_n_action:
             raise IdentityError(
                 f"{self.model.source}: C_N from the motion side ({c_n}) differs from the action side ({c_n_action})"
@@ -341,3 +351,22 @@ class Pipeline:
         )
         margin: Rank = stack.motion.at(0)
         return PoseResult(counts, tuple(idle), locked, inputs, tuple(redundancies), margin, a_rank)
+
+    def _check_block_sizes(self) -> None:
+        """Refuse, before assembling it, a block of ``A_N`` larger than :data:`MAX_BLOCK_BYTES`.
+
+        Raises:
+            ModelSizeError: The largest block of loops sharing joints is too big.
+        """
+        per_edge = np.bincount(self.freedom_edge, minlength=len(self.graph.edge_names))
+        for block in self.decomposition.blocks:
+            rows = self.order * int(np.sum(block.edges < self.graph.n_tree))
+            columns = int(np.sum(self.order - per_edge[block.edges])) + len(block.couplings)
+            if 8 * rows * columns > MAX_BLOCK_BYTES:
+                raise ModelSizeError(
+                    self.model.source,
+                    f"{len(block.loops)} loops share joints in one block of {block.edges.size} joints, whose action "
+                    f"network is {rows} × {columns} ({8 * rows * columns / 2**30:.1f} GB); at most "
+                    f"{MAX_BLOCK_BYTES / 2**30:.1f} GB is assembled",
+                    "analyse a smaller model, or a part of it",
+                )

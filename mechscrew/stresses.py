@@ -87,7 +87,8 @@ def self_stresses(
         model: The mechanism.
         graph: Its coupling graph.
         an: The action network at the pose.
-        blocks: Blocks of ``M_N`` (loops sharing freedoms), ``redundant`` the C_N of each.
+        blocks: Blocks of ``M_N`` (loops sharing freedoms), ``redundant`` the C_N of each;
+            ``an`` holds the matching blocks of ``A_N``, in the same order.
         order: λ.
         basis: Planar projection (3, 6) when ``order == 3``.
         length: Characteristic length the wrenches are scaled by [m].
@@ -98,22 +99,23 @@ def self_stresses(
     # decided on orthonormal per-joint bases (better conditioned); the states are read on
     # axis-aligned ones, so the null space is taken again on that second matrix.
     wrenches = _canonical(an.A_D, an.constraint_edge[: an.A_D.shape[1]])
-    weights = graph.cutset[:, an.constraint_edge[: an.A_D.shape[1]]]
-    a_n = np.hstack([
-        (weights[:, None, :] * wrenches[None, :, :]).reshape(weights.shape[0] * order, wrenches.shape[1]),
-        an.A_N[:, wrenches.shape[1]:],
-    ])
     owners = an.constraint_edge
     n_wrench = wrenches.shape[1]
     redundancies: list[Redundancy] = []
-    for block, block_c_n in zip(blocks.blocks, redundant, strict=True):
+    for block, action_block, block_c_n in zip(blocks.blocks, an.blocks, redundant, strict=True):
         if block_c_n <= 0:
             continue
-        # The block's self-stresses live on its own joints' constraints and couplings.
-        cols = np.concatenate([np.flatnonzero(np.isin(owners[:n_wrench], block.edges)),
-                               n_wrench + np.array(block.couplings, dtype=int)])
-        stresses = np.zeros((a_n.shape[1], block_c_n))
-        stresses[cols] = null_space(a_n[:, cols], cols.size - block_c_n)
+        # The block's self-stresses live on its own joints' constraints and couplings: the
+        # block of A_N, with the joints' wrenches in their axis-aligned form.
+        cols = np.asarray(action_block.columns)
+        constraint = cols[cols < n_wrench]
+        weights = graph.cut_weights(action_block.tree_edges, owners[constraint])
+        matrix = np.hstack([
+            (weights[:, None, :] * wrenches[:, constraint][None, :, :]).reshape(-1, constraint.size),
+            action_block.matrix[:, constraint.size:],
+        ])
+        stresses = np.zeros((owners.size, block_c_n))
+        stresses[cols] = null_space(matrix, cols.size - block_c_n)
         search = np.concatenate([
             cols[owners[cols] >= graph.n_tree], cols[(owners[cols] < graph.n_tree) & (owners[cols] >= 0)],
             cols[owners[cols] < 0],

@@ -18,6 +18,8 @@ from mechscrew.graph import coupling_graph
 from urdf_ext import _mjcf, _tree, _urdfplus
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
+from .conftest import MODELS
+
 _AXES = ("0 0 1", "0 1 0", "1 0 0")
 _INERTIAL = '<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>'
 
@@ -170,15 +172,19 @@ def test_mjcf_freedoms_bounded(tmp_path, monkeypatch, capsys) -> None:
     assert str(path) in err and "<worldbody>" in err and "12 joint freedoms" in err
 
 
-def test_network_too_big_for_the_dense_analysis_refused(tmp_path, monkeypatch, capsys) -> None:
-    """The analysis assembles A_N (6·k × C) densely: a model needing more than the bound is refused in one line."""
-    from mechscrew import graph as graph_module
+def test_network_block_too_big_is_refused(tmp_path, monkeypatch, capsys) -> None:
+    """A_N is assembled block by block (loops sharing joints); a block above the bound is
+    refused in one line, and a plain tree has no block at all."""
+    from mechscrew import pipeline as pipeline_module
 
-    path = tmp_path / "chain_50.urdf"
-    path.write_text(_tree_urdf(50))
-    needed = 8 * 6 * 50 * (50 * 5)  # k = 50 tree joints, 5 constraints each
-    monkeypatch.setattr(graph_module, "MAX_NETWORK_BYTES", needed)
-    assert coupling_graph(urdf_ext.load(path)).n_tree == 50  # exactly at the bound: built
-    monkeypatch.setattr(graph_module, "MAX_NETWORK_BYTES", needed - 1)
-    err = _refused(capsys, ["check", str(path)])
-    assert str(path) in err and "300 × 250" in err and "50 joints" in err
+    tree = tmp_path / "chain_50.urdf"
+    tree.write_text(_tree_urdf(50))
+    monkeypatch.setattr(pipeline_module, "MAX_BLOCK_BYTES", 1)
+    assert cli.main(["check", str(tree)]) == 0  # no loop: nothing assembled densely
+    capsys.readouterr()
+    # The four-bar: one block of 3 tree joints (18 rows) and 4 joints' constraints (20 columns).
+    monkeypatch.setattr(pipeline_module, "MAX_BLOCK_BYTES", 8 * 18 * 20 - 1)
+    err = _refused(capsys, ["check", str(MODELS / "four_bar.urdf")])
+    assert "18 × 20" in err and "1 loops share joints" in err
+    monkeypatch.setattr(pipeline_module, "MAX_BLOCK_BYTES", 8 * 18 * 20)
+    assert cli.main(["check", str(MODELS / "four_bar.urdf")]) == 0
