@@ -165,7 +165,8 @@ def _cut_groups(graph: CouplingGraph, ground: int, reach: int) -> list[tuple[int
             steps += 1
             if is_bridge[a]:
                 top = int(graph.edges[a, 1])
-                inner = set(order[first[top]:last[top]]) - set(order[first[below]:last[below]])
+                # Pre-order: the tree below ``below`` is one run inside the tree below ``top``.
+                inner = order[first[top]:first[below]] + order[last[below]:last[top]]
                 out.append(tuple(sorted(inner)))
             node = int(graph.edges[a, 0])
     return out
@@ -242,19 +243,36 @@ class IdleSearch:
 
     def _matrices(self, twists: np.ndarray, members: list[int]) -> np.ndarray:
         """(N, m, rows, cols) intersection matrices (signed, couplings appended) of same-shape groups."""
-        n = twists.shape[0]
-        out = []
-        for i in members:
-            g = self.groups[i]
-            spans = [s * twists[:, :, span] for s, span in zip(g.signs, g.spans, strict=True)]
-            matrix = intersection_matrix(spans)
-            coupled = self._coupled[i]
-            if coupled.shape[0]:
-                matrix = np.concatenate([matrix, np.broadcast_to(coupled, (n, *coupled.shape))], axis=1)
-            out.append(matrix)
-        rows = max(m.shape[1] for m in out)
-        padded = [np.pad(m, ((0, 0), (0, rows - m.shape[1]), (0, 0))) for m in out]
-        return np.stack(padded, axis=1)
+        n, order = twists.shape[0], twists.shape[1]
+        if any(self._coupled[i].shape[0] for i in members):
+            out = []
+            for i in members:
+                g = self.groups[i]
+                matrix = intersection_matrix([s * twists[:, :, span] for s, span in zip(g.signs, g.spans, strict=True)])
+                coupled = self._coupled[i]
+                if coupled.shape[0]:
+                    matrix = np.concatenate([matrix, np.broadcast_to(coupled, (n, *coupled.shape))], axis=1)
+                out.append(matrix)
+            rows = max(m.shape[1] for m in out)
+            return np.stack([np.pad(m, ((0, 0), (0, rows - m.shape[1]), (0, 0))) for m in out], axis=1)
+        # Same widths, no couplings: gather every group's joints at once.
+        first = self.groups[members[0]]
+        widths = [span.size for span in first.spans]
+        k = len(widths)
+        matrix = np.zeros((n, len(members), order * (k - 1), sum(widths)))
+        parts = []
+        for j in range(k):
+            index = np.stack([self.groups[i].spans[j] for i in members])  # (m, w_j)
+            signs = np.array([self.groups[i].signs[j] for i in members])
+            part = np.moveaxis(twists[:, :, index], 1, 2) * signs[None, :, None, None]  # (N, m, λ, w_j)
+            parts.append(part)
+        offset = widths[0]
+        for r in range(1, k):
+            rows = slice((r - 1) * order, r * order)
+            matrix[:, :, rows, :widths[0]] = parts[0]
+            matrix[:, :, rows, offset:offset + widths[r]] = -parts[r]
+            offset += widths[r]
+        return matrix
 
     def nullities(self, twists: np.ndarray, tol: Tolerances | None = None) -> np.ndarray:
         """(N, groups) dimension of each group's idle motions, on scaled twists (N, λ, F)."""

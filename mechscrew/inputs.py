@@ -16,29 +16,30 @@ __all__ = ["independent_inputs"]
 
 
 def _pivots(matrix: np.ndarray, count: int) -> list[int]:
-    """Greedy column pivoting: ``count`` columns of ``matrix`` (d, m), the largest residual norm first."""
-    residual = np.array(matrix, dtype=float)
-    chosen: list[int] = []
-    for _ in range(count):
-        norms = np.linalg.norm(residual, axis=0)
-        if chosen:
-            norms[chosen] = -1.0
-        best = int(np.argmax(norms))
-        if norms[best] <= 1e-9:
-            break
-        chosen.append(best)
-        direction = residual[:, best] / norms[best]
-        residual -= np.outer(direction, direction @ residual)
-    return chosen
+    """``count`` columns of ``matrix`` (d, m) by column-pivoted QR: the largest residual norm first."""
+    if count == 0 or matrix.size == 0:
+        return []
+    from scipy.linalg import qr  # imported on first use: a plain tree never needs it
+
+    _, r, perm = qr(matrix, mode="economic", pivoting=True)
+    diagonal = np.abs(np.diag(r))
+    kept = int(np.sum(diagonal > 1e-9 * max(float(diagonal.max(initial=0.0)), 1e-300)))
+    return [int(p) for p in perm[: min(count, kept)]]
 
 
 def independent_inputs(
-    motions: np.ndarray, idle: np.ndarray, preference: np.ndarray, names: Sequence[str]
+    blocks: Sequence[tuple[np.ndarray, np.ndarray]],
+    free: np.ndarray,
+    idle: np.ndarray,
+    preference: np.ndarray,
+    names: Sequence[str],
 ) -> tuple[str, ...]:
     """Freedoms whose rates determine every non-idle motion.
 
     Args:
-        motions: (F, F_N) orthonormal basis of the null space of ``M_N``.
+        blocks: The null space of ``M_N`` block by block: (freedom indices, orthonormal basis
+            (f_b, d_b)) of each block of loops sharing freedoms.
+        free: Freedoms in no loop or coupling (each a motion of its own).
         idle: (F, idle) orthonormal basis of the idle motions (inside that null space).
         preference: (F,) weight of each freedom (larger is chosen first).
         names: Name of each freedom.
@@ -46,12 +47,36 @@ def independent_inputs(
     Returns:
         ``mobility = F_N − idle`` freedom names, in freedom order.
     """
+    in_idle = np.linalg.norm(idle, axis=1) > 1e-6 if idle.size else np.zeros(len(names), dtype=bool)
+    free = np.asarray(free, dtype=int)
+    # A free freedom outside every idle motion drives its own motion: an input, nothing to decide.
+    chosen = [int(f) for f in free if not in_idle[f]]
+    rows = np.unique(np.concatenate([*(np.asarray(f, dtype=int) for f, _ in blocks), free[in_idle[free]]])) \
+        if blocks or np.any(in_idle[free]) else np.zeros(0, dtype=int)
+    where = {int(f): i for i, f in enumerate(rows)}
+    columns = [np.zeros((rows.size, 0))]
+    for freedoms, basis in blocks:
+        part = np.zeros((rows.size, basis.shape[1]))
+        part[[where[int(f)] for f in freedoms]] = basis
+        columns.append(part)
+    for f in free[in_idle[free]]:
+        unit = np.zeros((rows.size, 1))
+        unit[where[int(f)], 0] = 1.0
+        columns.append(unit)
+    motions = np.hstack(columns)
+    picked = _reduced(motions, idle[rows] if idle.size else np.zeros((rows.size, 0)), preference[rows])
+    chosen += [int(rows[i]) for i in picked]
+    return tuple(names[f] for f in sorted(chosen))
+
+
+def _reduced(motions: np.ndarray, idle: np.ndarray, preference: np.ndarray) -> list[int]:
+    """Rows of ``motions`` (F, d) that determine it modulo ``idle`` (F, i)."""
     mobility = motions.shape[1] - idle.shape[1]
     if mobility <= 0:
-        return ()
+        return []
     # The non-idle motions: the part of the null space orthogonal to the idle span.
     rest = motions - idle @ (idle.T @ motions) if idle.size else motions
-    u, sigma, _ = np.linalg.svd(rest, full_matrices=False)
+    u, _, _ = np.linalg.svd(rest, full_matrices=False)
     quotient = u[:, :mobility]  # (F, mobility)
     in_idle = np.linalg.norm(idle, axis=1) > 1e-6 if idle.size else np.zeros(motions.shape[0], dtype=bool)
     for allowed in (~in_idle, np.ones(motions.shape[0], dtype=bool)):
@@ -61,5 +86,5 @@ def independent_inputs(
         weighted = (quotient[candidates] * preference[candidates, None]).T  # (mobility, candidates)
         picked = [int(candidates[i]) for i in _pivots(weighted, mobility)]
         if len(picked) == mobility and np.linalg.matrix_rank(quotient[picked], tol=1e-9) == mobility:
-            return tuple(names[f] for f in sorted(picked))
+            return picked
     raise AssertionError("no set of freedoms drives the non-idle motions")  # the null space spans them

@@ -19,12 +19,12 @@ import numpy as np
 from urdf_ext import ClosedLoopModel, orthonormal_pair
 
 from . import kinematics
-from .decompose import Decomposition, decompose
+from .decompose import Block, Decomposition, decompose
 from .exceptions import IdentityError, ModelSizeError, PlanarityError
 from .graph import CouplingGraph, coupling_graph
 from .idle import IdleSearch
 from .inputs import independent_inputs
-from .network import ReducedNetwork, action, motion, motion_stack
+from .network import ReducedNetwork, action, motion_stack
 from .rank import BatchedRanks, Rank, rank_blocks_batched, rank_matrices
 from .result import Counts, IdleFreedom, PoseResult
 from .screws import screw_axis
@@ -272,26 +272,36 @@ class Pipeline:
         js = kinematics.screws(self.model, q)
         return self._null_space(js, self.scaled(js), locked, tol or self.tol)
 
-    def _null_space(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances
-                    ) -> np.ndarray:
+    def _block_null_spaces(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances
+                           ) -> list[tuple[np.ndarray, np.ndarray]]:
+        """The null space of ``M_N`` at one pose, block by block: (freedom indices, orthonormal
+        basis) of each block, with each block's rank as :meth:`evaluate` decides it."""
         ranks = self._motion_ranks(js, twists, locked, tol)
         columns = self.unlocked if locked else np.arange(self.n_free)
         decomposition = self.locked_decomposition if locked else self.decomposition
-        m_n = motion(self.graph, twists[0][:, columns], self.freedom_edge[columns], self.couplings[:, columns]).M_N
-        parts = []
+        t = twists[0][:, columns]
+        edges, couplings = self.freedom_edge[columns], self.couplings[:, columns]
+        out = []
         for b, block in enumerate(decomposition.blocks):
-            sub = m_n[np.ix_(block.rows, block.freedoms)]
+            sub = _block_rows(self.graph, t, edges, couplings, block, self.order)
             r = int(ranks.blocks[0, b])
             vt = np.linalg.svd(sub)[2] if sub.size else np.eye(block.freedoms.size)
-            part = np.zeros((columns.size, block.freedoms.size - r))
-            part[block.freedoms] = vt[r:].T
-            parts.append(part)
-        free = np.zeros((columns.size, decomposition.free.size))
-        free[decomposition.free, np.arange(decomposition.free.size)] = 1.0
-        parts.append(free)
-        null = np.hstack(parts)
-        out = np.zeros((self.n_free, null.shape[1]))
-        out[columns] = null
+            out.append((columns[block.freedoms], np.ascontiguousarray(vt[r:].T)))
+        return out
+
+    def _null_space(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances
+                    ) -> np.ndarray:
+        blocks = self._block_null_spaces(js, twists, locked, tol)
+        columns = self.unlocked if locked else np.arange(self.n_free)
+        decomposition = self.locked_decomposition if locked else self.decomposition
+        free = columns[decomposition.free]
+        width = sum(basis.shape[1] for _, basis in blocks) + free.size
+        out = np.zeros((self.n_free, width))
+        c = 0
+        for freedoms, basis in blocks:
+            out[freedoms, c:c + basis.shape[1]] = basis
+            c += basis.shape[1]
+        out[free, np.arange(c, width)] = 1.0
         return out
 
     def pose(self, q: np.ndarray) -> PoseResult:
@@ -320,7 +330,7 @@ class Pipeline:
             raise IdentityError(
                 f"{self.model.source}: C_N from the motion side ({c_n}) differs from the action side ({c_n_action})"
             )
-        motions = self._null_space(js, twists, False, self.tol)
+        null_blocks = self._block_null_spaces(js, twists, False, self.tol)
         idle_found = self.idle.motions(t)
         idle_basis = self.idle.basis(t)
         idle_count = int(stack.idle[0])
@@ -332,9 +342,10 @@ class Pipeline:
                 axis = screw_axis(spatial[:3], spatial[3:] * self.length)
                 involved = tuple(self.names[f] for f in np.flatnonzero(np.abs(u) > self.tol.support * np.abs(u).max()))
                 idle.append(IdleFreedom("+".join(graph.node_names[v] for v in group.nodes), involved, axis))
-        row_norms = np.linalg.norm(motions, axis=1) if motions.size else np.zeros(self.n_free)
-        locked = tuple(self.names[f] for f in range(self.n_free) if row_norms[f] < 1e-9)
-        inputs = independent_inputs(motions, idle_basis, np.asarray(self.preference), self.names)
+        locked = tuple(self.names[int(f)] for freedoms, basis in null_blocks
+                       for f, norm in zip(freedoms, np.linalg.norm(basis, axis=1), strict=True) if norm < 1e-9)
+        inputs = independent_inputs(null_blocks, self.decomposition.free, idle_basis, np.asarray(self.preference),
+                                    self.names)
         blocks_c_n = [order * len(b.loops) + len(b.couplings) - int(stack.motion.blocks[0, i])
                       for i, b in enumerate(self.decomposition.blocks)]
         redundancies = self_stresses(self.model, graph, an, self.decomposition, blocks_c_n, order, self.basis,
@@ -370,3 +381,14 @@ class Pipeline:
                     f"{MAX_BLOCK_BYTES / 2**30:.1f} GB is assembled",
                     "analyse a smaller model, or a part of it",
                 )
+
+
+def _block_rows(graph: CouplingGraph, twists: np.ndarray, freedom_edge: np.ndarray, couplings: np.ndarray,
+                block: Block, order: int) -> np.ndarray:
+    """One block of ``M_N`` (its loops' and couplings' rows, its freedoms' columns), assembled alone."""
+    t = twists[:, block.freedoms]
+    weights = graph.circuit[np.ix_(np.array(block.loops, dtype=int), freedom_edge[block.freedoms])]  # (l_b, f_b)
+    rows = (weights[:, None, :] * t[None, :, :]).reshape(len(block.loops) * order, block.freedoms.size)
+    if block.couplings:
+        rows = np.vstack([rows, couplings[np.ix_(np.array(block.couplings, dtype=int), block.freedoms)]])
+    return rows

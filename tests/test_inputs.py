@@ -37,7 +37,11 @@ def test_a_structure_has_no_inputs() -> None:
 def test_preference_and_idle_exclusion_on_plain_arrays() -> None:
     # Three freedoms, one motion x0 = x1 (x2 an idle spin): freedom 2 is never chosen, and
     # the preferred of the two others is.
-    motions = np.array([[1.0, 0.0], [1.0, 0.0], [0.0, 1.0]]) / np.array([np.sqrt(2.0), 1.0])
+    block = (np.array([0, 1]), np.array([[1.0], [1.0]]) / np.sqrt(2.0))
     idle = np.array([[0.0], [0.0], [1.0]])
-    assert independent_inputs(motions, idle, np.array([1.0, 10.0, 1e3]), ("a", "b", "c")) == ("b",)
-    assert independent_inputs(motions, idle, np.array([10.0, 1.0, 1e3]), ("a", "b", "c")) == ("a",)
+    free = np.array([2])
+    names = ("a", "b", "c")
+    assert independent_inputs([block], free, idle, np.array([1.0, 10.0, 1e3]), names) == ("b",)
+    assert independent_inputs([block], free, idle, np.array([10.0, 1.0, 1e3]), names) == ("a",)
+    # Without the idle spin, freedom c is a free motion of its own: an input without any choice.
+    assert independent_inputs([block], free, np.zeros((3, 0)), np.array([10.0, 1.0, 1.0]), names) == ("a", "c")
