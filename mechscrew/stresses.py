@@ -98,8 +98,17 @@ def self_stresses(
     # Self-stress states from the null space of A_N, in reduced form. The rank above is
     # decided on orthonormal per-joint bases (better conditioned); the states are read on
     # axis-aligned ones, so the null space is taken again on that second matrix.
-    wrenches = _canonical(an.A_D, an.constraint_edge[: an.A_D.shape[1]])
     owners = an.constraint_edge
+    if all(c_n <= 0 for c_n in redundant):
+        return ()
+    # Axis-aligned wrenches only where a block carries a self-stress.
+    needed = np.zeros(an.A_D.shape[1], dtype=bool)
+    for action_block, block_c_n in zip(an.blocks, redundant, strict=True):
+        if block_c_n > 0:
+            cols = np.asarray(action_block.columns)
+            needed[cols[cols < an.A_D.shape[1]]] = True
+    wrenches = np.array(an.A_D)
+    wrenches[:, needed] = _canonical(an.A_D[:, needed], owners[: an.A_D.shape[1]][needed])
     n_wrench = wrenches.shape[1]
     redundancies: list[Redundancy] = []
     for block, action_block, block_c_n in zip(blocks.blocks, an.blocks, redundant, strict=True):
