@@ -16,7 +16,7 @@ import numpy as np
 
 import urdf_ext
 
-from . import report, sweep_report, validate
+from . import kinematics, report, sweep_report, validate
 from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
 from ._text import escape_controls
 from .analysis import analyse
@@ -265,7 +265,8 @@ def _sweep(args: argparse.Namespace) -> int:
 def _suggest(args: argparse.Namespace) -> int:
     from . import suggest_report
     from .reshetov import reshetov
-    from .suggest import FREEDOMS, suggest
+    from .rewrite import FREEDOMS
+    from .suggest import suggest
 
     if args.max_changes < 1 or args.limit < 1:
         raise _BadInputError("--max-changes and --limit must be at least 1")
@@ -314,7 +315,8 @@ def _robots() -> int:
             print(f"{name:<28} error: {escape_controls(str(err))}")
             continue
         print(f"{name:<28} {'floating' if robot.floating else 'fixed':<9} {len(model.tree_joints):>6} "
-              f"{model.tree.nv + sum(lp.local_freedoms.shape[1] for lp in model.loops):>4} {len(model.loops):>5} "
+              f"{kinematics.sizes(model)[1] + sum(lp.local_freedoms.shape[1] for lp in model.loops):>4} "
+              f"{len(model.loops):>5} "
               f"{len(model.couplings):>9}  {file.relative_to(file.parents[2])}")
     return 0
 

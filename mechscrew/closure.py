@@ -97,7 +97,8 @@ def _close_once(
             model.source, str(err).strip("'"), "is not a one-freedom joint of the tree",
             "name a revolute or prismatic <joint> of the file",
         ) from err
-    free = np.array([i for i in range(model.tree.nv) if i not in held], dtype=int)
+    _, nv = kinematics.sizes(model)
+    free = np.array([i for i in range(nv) if i not in held], dtype=int)
     result = kinematics.loop_residuals(model, q)
     norm = float(np.linalg.norm(result.residual)) if result.residual.size else 0.0
     for iteration in range(max_iterations + 1):
@@ -109,7 +110,7 @@ def _close_once(
             break
         jacobian = result.jacobian[:, free]
         step, *_ = np.linalg.lstsq(jacobian, -result.residual, rcond=1e-12)
-        dv = np.zeros(model.tree.nv)
+        dv = np.zeros(nv)
         accepted = False
         for _ in range(30):  # backtracking on the residual norm
             dv[free] = step

@@ -15,23 +15,18 @@ from __future__ import annotations
 import json
 import re
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from lxml import etree
 
-from urdf_ext import ClosedLoopModel, lazy_module
+from urdf_ext import ClosedLoopModel
 from urdf_ext.writer import to_urdfplus
 
 from . import kinematics
 from .closure import close
 from .exceptions import ClosureError, OutputError
-from .suggest import Change, _edges, _spec
-
-if TYPE_CHECKING:
-    import pinocchio as pin
-else:
-    pin = lazy_module("pinocchio")
+from .rewrite import Change, joint_geometry, rewritten_spec
 
 __all__ = ["LoopRows", "minimal_constraints", "pinocchio_constraints", "to_mjcf", "to_pinocchio", "to_urdfplus_text"]
 
@@ -77,23 +72,7 @@ def _rows_of(local: np.ndarray, length: float) -> tuple[list[str], np.ndarray]:
 
 def _jacobian(model: ClosedLoopModel, q: np.ndarray, bases: list[np.ndarray]) -> list[np.ndarray]:
     """Each loop's constrained relative velocity (rows × nv), loop frame, lengths scaled."""
-    tree = model.tree
-    data = kinematics.workspace(model)
-    pin.computeJointJacobians(tree, data, q)
-    pin.updateFramePlacements(tree, data)
-    length = kinematics.characteristic_length(model)
-    out = []
-    for loop, basis in zip(model.loops, bases, strict=True):
-        j_p = pin.getJointJacobian(tree, data, loop.predecessor_body, pin.ReferenceFrame.WORLD) \
-            if loop.predecessor_body else np.zeros((6, tree.nv))
-        j_s = pin.getJointJacobian(tree, data, loop.successor_body, pin.ReferenceFrame.WORLD) \
-            if loop.successor_body else np.zeros((6, tree.nv))
-        pred = kinematics._link_pose(tree, data, loop.predecessor) @ loop.predecessor_frame
-        frame = pin.SE3(pred)
-        relative = frame.inverse().action @ (j_s - j_p)  # [v; ω] in the loop frame at its origin
-        relative[:3] /= length
-        out.append(basis @ relative)
-    return out
+    return [basis @ relative for basis, relative in zip(bases, kinematics.loop_velocities(model, q), strict=True)]
 
 
 def minimal_constraints(model: ClosedLoopModel, q: np.ndarray | None = None, seed: int = 0) -> tuple[LoopRows, ...]:
@@ -136,12 +115,11 @@ def pinocchio_constraints(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | N
     """Pinocchio constraint models with the rows to keep of each.
 
     Returns:
-        (``pin.PointAnchorConstraintModel`` or ``pin.FrameAnchorConstraintModel``, row
+        (Pinocchio's ``PointAnchorConstraintModel`` or ``FrameAnchorConstraintModel``, row
         indices) per loop with kept rows: a point anchor when only translations are
         kept, a frame anchor otherwise (rows in Pinocchio's ``[v; ω]`` order).
     """
     rows = rows if rows is not None else minimal_constraints(model)
-    tree = model.tree
     out = []
     for loop, entry in zip(model.loops, rows, strict=True):
         if not entry.kept:
@@ -149,17 +127,7 @@ def pinocchio_constraints(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | N
         if any(label.startswith("c") for label in entry.kept):
             raise ValueError(f"loop {loop.name}: constraint rows are not aligned with the loop frame axes")
 
-        def anchor(link: str, body: int, frame: np.ndarray) -> tuple[int, pin.SE3]:
-            if link == "universe" or body == 0 and not tree.existFrame(link):
-                return 0, pin.SE3(frame)
-            f = tree.frames[tree.getFrameId(link, pin.FrameType.BODY)]
-            return int(f.parentJoint), f.placement * pin.SE3(frame)
-
-        j1, m1 = anchor(loop.predecessor, loop.predecessor_body, loop.predecessor_frame)
-        j2, m2 = anchor(loop.successor, loop.successor_body, loop.successor_frame)
-        anchor_type = pin.PointAnchorConstraintModel if set(entry.kept) <= {"tx", "ty", "tz"} \
-            else pin.FrameAnchorConstraintModel
-        constraint = anchor_type(tree, j1, m1, j2, m2)
+        constraint = kinematics.anchor_constraint(model, loop, point=set(entry.kept) <= {"tx", "ty", "tz"})
         indices = [LABELS.index(label) for label in entry.kept]
         constraint.name = loop.name
         out.append((constraint, indices))
@@ -174,13 +142,15 @@ def to_pinocchio(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None = Non
                                            strict=True):
         items.append({
             "loop": entry.loop, "type": type(constraint).__name__,
-            "joint1": model.tree.names[constraint.joint1_id], "joint1_placement": constraint.joint1_placement
-            .homogeneous.tolist(), "joint2": model.tree.names[constraint.joint2_id],
+            "joint1": kinematics.joint_name(model, constraint.joint1_id),
+            "joint1_placement": constraint.joint1_placement.homogeneous.tolist(),
+            "joint2": kinematics.joint_name(model, constraint.joint2_id),
             "joint2_placement": constraint.joint2_placement.homogeneous.tolist(), "rows": indices,
             "kept": list(entry.kept), "dropped": list(entry.dropped),
         })
-    couplings = [{"name": c.name, "joint": model.tree.names[c.successor_joint],
-                  "follows": model.tree.names[c.predecessor_joint], "ratio": c.ratio} for c in model.couplings]
+    couplings = [{"name": c.name, "joint": kinematics.joint_name(model, c.successor_joint),
+                  "follows": kinematics.joint_name(model, c.predecessor_joint), "ratio": c.ratio}
+                 for c in model.couplings]
     return json.dumps({"schema": "mechscrew.export/1", "format": "pinocchio", "model": model.name,
                        "constraints": items, "couplings": couplings}, indent=2)
 
@@ -274,7 +244,7 @@ def to_urdfplus_text(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None =
     rows = rows if rows is not None else minimal_constraints(model)
     pose = np.array(model.q_ref)
     js = kinematics.screws(model, pose, centres=True)
-    edges = _edges(model, pose, js)
+    edges = joint_geometry(model, pose, js)
     changes = []
     for k, (loop, entry) in enumerate(zip(model.loops, rows, strict=True)):
         if not entry.dropped:
@@ -289,7 +259,7 @@ def to_urdfplus_text(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None =
         changes.append(Change(loop.name, loop.kind, kind, (float(axis[0]), float(axis[1]), float(axis[2])), None,
                               (float(point[0]), float(point[1]), float(point[2]))))
     counts = (-1, 0, -1)
-    spec = _spec(model, edges, changes, counts)
+    spec = rewritten_spec(model, edges, changes, counts)
     expectation = {k: v for k, v in spec.expectations[0].items() if k in ("lambda", "redundant_constraints", "note")}
     spec = type(spec)(spec.name.replace("_self_aligned", "_minimal"), spec.links, spec.joints, (expectation,))
     try:

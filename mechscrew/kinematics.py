@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -23,6 +23,7 @@ else:
 
 __all__ = [
     "JointScrews",
+    "anchor_constraint",
     "LoopResiduals",
     "characteristic_length",
     "coupling_matrix",
@@ -36,6 +37,7 @@ __all__ = [
     "joint_values",
     "loop_errors",
     "loop_residuals",
+    "loop_velocities",
     "perturb",
     "scaled_step",
     "screws",
@@ -514,3 +516,41 @@ def is_revolute(model: ClosedLoopModel, name: str) -> bool:
     index = model.tree.getJointId(name)
     joint = model.tree.joints[index]
     return not bool(_translational(model)[joint.idx_v])
+
+
+def loop_velocities(model: ClosedLoopModel, q: np.ndarray) -> list[np.ndarray]:
+    """Each loop's relative velocity of successor to predecessor, (6, nv) per loop, ``[v/L; ω]``
+    in the loop frame at its origin (L the characteristic length)."""
+    tree = model.tree
+    data, _ = _kinematics(model, q)
+    length = characteristic_length(model)
+    out = []
+    for loop in model.loops:
+        j_p = pin.getJointJacobian(tree, data, loop.predecessor_body, pin.ReferenceFrame.WORLD) \
+            if loop.predecessor_body else np.zeros((6, tree.nv))
+        j_s = pin.getJointJacobian(tree, data, loop.successor_body, pin.ReferenceFrame.WORLD) \
+            if loop.successor_body else np.zeros((6, tree.nv))
+        frame = pin.SE3(_link_pose(tree, data, loop.predecessor) @ loop.predecessor_frame)
+        relative = frame.inverse().action @ (j_s - j_p)
+        relative[:3] /= length
+        out.append(relative)
+    return out
+
+
+def anchor_constraint(model: ClosedLoopModel, loop: LoopJoint, point: bool) -> Any:
+    """Pinocchio's constraint model of one loop: a point anchor (translations only) or a frame anchor.
+
+    Its rows are Pinocchio's ``[v; ω]`` of the successor frame relative to the predecessor's.
+    """
+    tree = model.tree
+
+    def anchor(link: str, body: int, frame: np.ndarray) -> tuple[int, pin.SE3]:
+        if link == "universe" or body == 0 and not tree.existFrame(link):
+            return 0, pin.SE3(frame)
+        f = tree.frames[tree.getFrameId(link, pin.FrameType.BODY)]
+        return int(f.parentJoint), f.placement * pin.SE3(frame)
+
+    j1, m1 = anchor(loop.predecessor, loop.predecessor_body, loop.predecessor_frame)
+    j2, m2 = anchor(loop.successor, loop.successor_body, loop.successor_frame)
+    kind = pin.PointAnchorConstraintModel if point else pin.FrameAnchorConstraintModel
+    return kind(tree, j1, m1, j2, m2)

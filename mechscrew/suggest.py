@@ -22,17 +22,17 @@ from pathlib import Path
 import numpy as np
 
 from urdf_ext import ClosedLoopModel
-from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
+from urdf_ext.writer import to_urdfplus
 
 from . import kinematics
 from ._output import plan, safe_stem, write_all
 from .analysis import Analysis, analyse
-from .exceptions import ConfigurationError
 from .graph import coupling_graph
 from .idle import IdleSearch
 from .network import motion
 from .rank import rank
 from .result import PoseResult
+from .rewrite import Change, JointGeometry, as_tuple, joint_geometry, rewritten_spec, unit
 
 __all__ = ["Change", "Suggestion", "Suggestions", "suggest"]
 
@@ -49,35 +49,6 @@ UPGRADES: dict[str, tuple[str, ...]] = {
     "point_contact": (),
     "planar": (),
 }
-FREEDOMS = {"fixed": 0, "revolute": 1, "continuous": 1, "prismatic": 1, "cylindrical": 2, "universal": 2,
-            "spherical": 3, "planar": 3, "sphere_cylinder": 4, "point_contact": 5, "removed": 6}
-
-
-@dataclass(frozen=True)
-class Change:
-    """One joint change.
-
-    Attributes:
-        joint: Joint name.
-        before: Its kind now.
-        after: The new kind (``removed`` for a support taken away).
-        axis: Axis of the new pair, world frame at the analysed pose (``None`` if it
-            needs none).
-        axis2: Second axis (universal).
-        point: Joint centre [m].
-    """
-
-    joint: str
-    before: str
-    after: str
-    axis: tuple[float, float, float] | None
-    axis2: tuple[float, float, float] | None
-    point: tuple[float, float, float]
-
-    @property
-    def added_freedoms(self) -> int:
-        """Freedoms the change adds."""
-        return FREEDOMS[self.after] - FREEDOMS[self.before]
 
 
 @dataclass(frozen=True)
@@ -127,89 +98,12 @@ class Suggestions:
     searched: int
 
 
-@dataclass(frozen=True)
-class _Edge:
-    name: str
-    kind: str
-    parent: str
-    child: str
-    point: np.ndarray
-    axis: np.ndarray
-    axis2: np.ndarray | None
-
-
-def _unit(v: np.ndarray) -> np.ndarray:
-    return v / np.linalg.norm(v)
-
-
 def _rot(a: np.ndarray, p: np.ndarray) -> np.ndarray:
     return np.concatenate([a, np.cross(p, a)])
 
 
 def _tra(d: np.ndarray) -> np.ndarray:
     return np.concatenate([np.zeros(3), d])
-
-
-def _edges(model: ClosedLoopModel, q: np.ndarray, js: kinematics.JointScrews) -> list[_Edge]:
-    """Every joint's kind, bodies and world geometry at ``q``."""
-    out = []
-    names = {b.index: b.name for b in model.bodies}
-    for e, tj in enumerate(model.tree_joints):
-        cols = np.flatnonzero(js.freedom_edge == e)
-        twists = js.twists[0][:, cols]
-        point = np.array(js.centres[0][e])
-        kind = tj.kind
-        if kind == "compound":
-            kind, point, normal = _compound(twists, point)
-            if kind != "compound":
-                out.append(_Edge(tj.name, kind, names[tj.parent], names[tj.child], point, normal, None))
-                continue
-        if kind in ("floating", "planar", "compound"):
-            raise ConfigurationError(model.source, tj.name, f"is a {kind} joint, which cannot be rewritten",
-                                     "suggest and export --to urdfplus work on mechanisms of R, P, C, U, S joints, "
-                                     "loops and contacts (export --to pinocchio or mjcf works on any)",
-                                     option="joint")
-        w = twists[:3, 0]
-        if kind == "prismatic":
-            axis = _unit(twists[3:, 0])
-        else:
-            axis = _unit(w)
-            if kind in ("revolute", "cylindrical"):
-                point = np.cross(w, twists[3:, 0]) / (w @ w)
-        axis2 = _unit(twists[:3, 1]) if kind == "universal" else None
-        out.append(_Edge(tj.name, kind, names[tj.parent], names[tj.child], point, axis, axis2))
-    for k, loop in enumerate(model.loops):
-        frame = js.predecessor_frames[0][k]
-        rotation = frame[:3, :3]
-        axis2 = rotation @ loop.axis2 if loop.axis2 is not None else None
-        if loop.kind == "universal":
-            cols = np.flatnonzero(js.freedom_edge == len(model.tree_joints) + k)
-            axis2 = _unit(js.twists[0][:3, cols[1]])
-        out.append(_Edge(loop.name, loop.kind, names[loop.predecessor_body], names[loop.successor_body],
-                         frame[:3, 3].copy(), rotation @ loop.axis, axis2))
-    return out
-
-
-def _compound(twists: np.ndarray, point: np.ndarray) -> tuple[str, np.ndarray, np.ndarray]:
-    """A folded chain as a pair: 3 concurrent rotations with 1 or 2 translations."""
-    omegas, vs = twists[:3], twists[3:]
-    rotations = np.flatnonzero(np.linalg.norm(omegas, axis=0) > 1e-9)
-    translations = np.flatnonzero(np.linalg.norm(omegas, axis=0) <= 1e-9)
-    if rotations.size == 3 and np.linalg.matrix_rank(omegas[:, rotations], 1e-9) == 3:
-        # The centre: the point where every rotation's moment vanishes.
-        a = np.vstack([-_skew(omegas[:, r]) for r in rotations])
-        b = np.concatenate([vs[:, r] for r in rotations])
-        centre, *_ = np.linalg.lstsq(a, b, rcond=None)
-        if np.linalg.norm(a @ centre - b) < 1e-9 * max(1.0, float(np.linalg.norm(b))):
-            if translations.size == 1:
-                return "sphere_cylinder", centre, _unit(vs[:, translations[0]])
-            if translations.size == 2:
-                return "point_contact", centre, _unit(np.cross(vs[:, translations[0]], vs[:, translations[1]]))
-    return "compound", point, np.array([0.0, 0.0, 1.0])
-
-
-def _skew(v: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
 def _freedoms(kind: str, point: np.ndarray, axis: np.ndarray | None, axis2: np.ndarray | None) -> np.ndarray:
@@ -232,7 +126,7 @@ def _freedoms(kind: str, point: np.ndarray, axis: np.ndarray | None, axis2: np.n
 
 def _perpendicular(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     helper = np.eye(3)[int(np.argmin(np.abs(a)))]
-    u = _unit(np.cross(a, helper))
+    u = unit(np.cross(a, helper))
     return u, np.cross(a, u)
 
 
@@ -245,13 +139,13 @@ def _directions(result: PoseResult, joint: str) -> list[np.ndarray]:
     out += list(np.eye(3))
     unique: list[np.ndarray] = []
     for d in out:
-        d = _unit(d)
+        d = unit(d)
         if all(abs(abs(float(d @ u)) - 1.0) > 1e-6 for u in unique):
             unique.append(d)
     return unique
 
 
-def _options(edge: _Edge, result: PoseResult, allow_removal: bool) -> list[Change]:
+def _options(edge: JointGeometry, result: PoseResult, allow_removal: bool) -> list[Change]:
     out = []
     directions = _directions(result, edge.name)
     for kind in UPGRADES.get(edge.kind, ()):
@@ -259,20 +153,17 @@ def _options(edge: _Edge, result: PoseResult, allow_removal: bool) -> list[Chang
             for d in directions:
                 second = d - (d @ edge.axis) * edge.axis
                 if np.linalg.norm(second) > 1e-6:
-                    out.append(Change(edge.name, edge.kind, kind, _t(edge.axis), _t(_unit(second)), _t(edge.point)))
+                    out.append(Change(edge.name, edge.kind, kind, as_tuple(edge.axis), as_tuple(unit(second)),
+                                      as_tuple(edge.point)))
                     break
         elif (kind == "sphere_cylinder" and edge.kind == "spherical") or (
                 kind in ("revolute", "prismatic") and edge.kind == "fixed"):
-            out += [Change(edge.name, edge.kind, kind, _t(d), None, _t(edge.point)) for d in directions[:3]]
+            out += [Change(edge.name, edge.kind, kind, as_tuple(d), None, as_tuple(edge.point)) for d in directions[:3]]
         else:
-            out.append(Change(edge.name, edge.kind, kind, _t(edge.axis), None, _t(edge.point)))
+            out.append(Change(edge.name, edge.kind, kind, as_tuple(edge.axis), None, as_tuple(edge.point)))
     if allow_removal:
-        out.append(Change(edge.name, edge.kind, "removed", None, None, _t(edge.point)))
+        out.append(Change(edge.name, edge.kind, "removed", None, None, as_tuple(edge.point)))
     return out
-
-
-def _t(v: np.ndarray) -> tuple[float, float, float]:
-    return (float(v[0]), float(v[1]), float(v[2]))
 
 
 class _Screen:
@@ -316,28 +207,6 @@ class _Screen:
         return f_n, c_n, idle
 
 
-def _spec(model: ClosedLoopModel, edges: list[_Edge], changes: Sequence[Change], counts: tuple[int, int, int]
-          ) -> MechanismSpec:
-    changed = {c.joint: c for c in changes}
-    joints = []
-    for edge in edges:
-        change = changed.get(edge.name)
-        kind, axis, axis2 = edge.kind, edge.axis, edge.axis2
-        if change is not None:
-            if change.after == "removed":
-                continue
-            kind = change.after
-            axis = np.array(change.axis) if change.axis is not None else axis
-            axis2 = np.array(change.axis2) if change.axis2 is not None else None
-        joints.append(JointSpec(edge.name, kind, edge.parent, edge.child, _t(edge.point), _t(axis),
-                                None if axis2 is None else _t(axis2)))
-    note = "; ".join(f"{c.joint}: {c.before} -> {c.after}" for c in changes) or "unchanged"
-    expectation = {"lambda": "6", "net_freedom": str(counts[0]), "redundant_constraints": str(counts[1]),
-                   "idle": str(counts[2]), "note": f"mechscrew suggest: {note}"}
-    return MechanismSpec(model.name + ("_self_aligned" if changes else ""), tuple(b.name for b in model.bodies),
-                         tuple(joints), (expectation,))
-
-
 def suggest(
     model: ClosedLoopModel,
     q: np.ndarray | None = None,
@@ -371,14 +240,15 @@ def suggest(
     before = analyse(model, q, close_reference=True)
     q_pose = kinematics.set_joint_values(model, model.q_ref, dict(before.configuration))
     js = kinematics.screws(model, q_pose, centres=True)
-    edges = _edges(model, q_pose, js)
+    edges = joint_geometry(model, q_pose, js)
     screen = _Screen(model, js, 6)
     base = screen.counts({})
     local = before.local.counts
     target_mobility = local.mobility
     allow_removal = allowed is None or "removed" in allowed
     carriers = {j for r in before.local.redundancies for j in r.joints}
-    coupled = {model.tree.names[j] for c in model.couplings for j in (c.predecessor_joint, c.successor_joint)}
+    coupled = {kinematics.joint_name(model, j) for c in model.couplings
+               for j in (c.predecessor_joint, c.successor_joint)}
     options: list[list[Change]] = []
     for edge in edges:
         if edge.name not in carriers or edge.name in coupled:
@@ -423,7 +293,7 @@ def suggest(
                kind: str = "suggestion") -> Suggestion | None:
         _, _, combo, counts = entry
         try:
-            document = to_urdfplus(_spec(model, edges, combo, counts))
+            document = to_urdfplus(rewritten_spec(model, edges, combo, counts))
         except (KeyError, ValueError):
             return None  # a removal that disconnects a body
         from urdf_ext._urdfplus import parse_urdfplus
