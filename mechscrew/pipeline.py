@@ -339,6 +339,10 @@ class Pipeline:
             for k in range(basis.shape[1]):
                 u = basis[:, k]
                 spatial = self.basis.T @ body[:, k] if self.basis is not None else body[:, k]
+                # One sign for the axis: the largest component of ω (of v for a translation) positive.
+                part = spatial[:3] if np.linalg.norm(spatial[:3]) > 1e-9 else spatial[3:]
+                if part[int(np.argmax(np.abs(part)))] < 0:
+                    spatial, u = -spatial, -u
                 axis = screw_axis(spatial[:3], spatial[3:] * self.length)
                 involved = tuple(self.names[f] for f in np.flatnonzero(np.abs(u) > self.tol.support * np.abs(u).max()))
                 idle.append(IdleFreedom("+".join(graph.node_names[v] for v in group.nodes), involved, axis))

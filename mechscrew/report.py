@@ -174,7 +174,9 @@ def _table(result: PoseResult, markdown: bool) -> list[str]:
         for idle in result.idle_freedoms:
             about = _fmt_axis(idle.axis).replace("along ", "")
             bullet = "-" if markdown else " "
-            lines.append(f"{bullet} {idle.link} turns alone about {about} ({', '.join(idle.freedoms)})")
+            who = " + ".join(idle.link.split("+"))
+            verb = "turn together, alone," if "+" in idle.link else "turns alone"
+            lines.append(f"{bullet} {who} {verb} about {about} ({', '.join(idle.freedoms)})")
     return lines
 
 
