@@ -1,52 +1,73 @@
-"""Sweep speed against the naive approach and against the linear-algebra floor, in one run.
+"""mechscrew against its peers, the careful naive loop and its own floor, in one process.
 
-For the 6-UPS platform, the Delta robot and chains of N = 1, 4, 16, 64 four-bars (each
-mounted on the crank of the previous one, like the URDF+ four-bar chains of the shared
-corpus, which are measured too), this script measures
+Models: chains of N = 1, 4, 16, 64 four-bars (each mounted on the crank of the previous),
+the 6-UPS and 6-SPS Gough–Stewart platforms and the Delta robot (its parallelograms are
+four ball joints each: the Delta with 4S parallelograms). Routes, all on the same closed
+poses (random configurations near the reference closed once with ``mechscrew.close``):
 
-(a) ``mechscrew.sweep`` throughput without closure (the samples given closed) and with
-    closure (continuation, one driven joint held),
-(b) the same work done the naive way a user would write it: a Python loop per sample
-    with Pinocchio Jacobians, M_N assembled joint by joint, ``numpy.linalg.matrix_rank``
-    of M_N and of M_N with the driven joint locked, and, with closure,
-    ``scipy.optimize.least_squares`` on the loop residuals with a finite-difference
-    Jacobian,
-(c) the floor: one batched SVD (singular values only) of the stacked M_N matrices,
+* mechscrew (:func:`mechscrew_route`, idle detection included),
+* MuJoCo and Pinocchio's own constraint Jacobians (``benchmarks/peers.py``),
+* the careful naive loop (``benchmarks/naive.py``),
+* the floor: the batched SVDs (singular values only) of the reduced blocks that
+  mechscrew itself ranks.
 
-prints configurations per second and the ratios, and writes them to
-``benchmarks/results.json`` (the previous run's figures are printed alongside).
+With closure, mechscrew and the naive loop start from the same unclosed guesses. The
+``sample`` measurement analyses 2,000 random configurations near neutral, not closed,
+on the 6-SPS and the Delta. Every route's net freedom and redundant constraints are
+checked equal pose by pose; a disagreement stops the run. Times are CPU time per pose
+(``time.process_time``), best of a few repeats, BLAS limited to one thread. Start-up is
+the wall time of ``mechscrew --help`` and ``mechscrew check`` in a subprocess.
 
-Run: ``python benchmarks/run.py`` (about two minutes on two cores).
+Run: ``nice python benchmarks/run.py`` (about four minutes on two cores) writes
+``benchmarks/results.json``; ``--markdown`` prints the README table of the last results;
+``--profile`` profiles the mechscrew route on the 6-UPS and the 64-loop chain.
 """
 
 from __future__ import annotations
 
+import argparse
+import cProfile
+import importlib.util
+import io
 import json
 import os
 import platform
+import pstats
+import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+import mujoco
 import numpy as np
 import pinocchio as pin
-import scipy.optimize
+from threadpoolctl import threadpool_limits
 
 import mechscrew
 import urdf_ext
 from mechscrew import kinematics
-from mechscrew._batch import Batcher
-from mechscrew.graph import coupling_graph
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-CORPUS = ROOT.parent / "shared" / "data" / "urdfplus" / "four_bar_chains"
+sys.path.insert(0, str(HERE))
+
+from naive import Naive  # noqa: E402
+from peers import RANK_TOL, MujocoRoute, PinocchioRoute  # noqa: E402
+
+SHARED = ROOT.parent / "shared" if (ROOT.parent / "shared").exists() else Path("/work/shared")
+CORPUS_40 = SHARED / "data" / "urdfplus" / "four_bar_chains" / "four_bar_branch_6_10.urdf"
+GAP_TOL = 1e-6
 Z = (0.0, 0.0, 1.0)
+SAMPLES = 2000
+SPREAD = 0.05  # random configurations: rotations by ~0.05 rad, translations by ~0.05 L
 
 
+# -- models ---------------------------------------------------------------------------------
 def four_bar_chain(n: int) -> MechanismSpec:
     """N four-bars, each mounted on the crank of the previous (the first on the ground)."""
     links, joints = ["ground"], []
@@ -65,187 +86,400 @@ def four_bar_chain(n: int) -> MechanismSpec:
     return MechanismSpec(f"four_bar_chain_{n}", tuple(links), tuple(joints))
 
 
-def _load_spec(spec: MechanismSpec, directory: Path) -> urdf_ext.ClosedLoopModel:
+def _load_spec(spec: MechanismSpec, directory: Path, chords: tuple[str, ...] = ()) -> urdf_ext.ClosedLoopModel:
     path = directory / f"{spec.name}.urdf"
-    path.write_text(to_urdfplus(spec, chords=tuple(j.name for j in spec.joints if j.name.startswith("B"))))
+    path.write_text(to_urdfplus(spec, chords=chords))
     return urdf_ext.load(path)
 
 
-def _best(function: Any, repeat: int = 3) -> float:
-    """Best wall time of ``repeat`` runs [s]."""
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
+def six_sps(directory: Path) -> tuple[urdf_ext.ClosedLoopModel, str]:
+    """The 6-SPS: from the ``idle-models`` branch when committed there, else the 6-UPS with S for U."""
+    try:
+        text = subprocess.run(["git", "-C", str(ROOT), "show", "idle-models:models/gough_stewart_6sps.urdf"],
+                              capture_output=True, text=True, check=True).stdout
+        path = directory / "gough_stewart_6sps.urdf"
+        path.write_text(text)
+        return urdf_ext.load(path), "idle-models:models/gough_stewart_6sps.urdf"
+    except (subprocess.CalledProcessError, OSError):
+        pass
+    generate = importlib.util.spec_from_file_location("_generate", ROOT / "models" / "_generate.py")
+    assert generate is not None and generate.loader is not None
+    module = importlib.util.module_from_spec(generate)
+    generate.loader.exec_module(module)
+    ups = module.gough_stewart()
+    joints = tuple(replace(j, name="B" + j.name[1:], kind="spherical", axis2=None) if j.name.startswith("U") else j
+                   for j in ups.joints)
+    spec = MechanismSpec("gough_stewart_6sps", ups.links, joints, (module.expect(6, 5, 42, 12, 12, 6, 0),))
+    return _load_spec(spec, directory), "generated here from models/_generate.py gough_stewart() (U → S)"
 
 
-class Naive:
-    """What a user would write: per sample, Jacobians, M_N joint by joint, matrix_rank."""
-
-    def __init__(self, model: urdf_ext.ClosedLoopModel, locked_freedom: int) -> None:
-        self.model = model
-        self.graph = coupling_graph(model)
-        self.data = model.tree.createData()
-        self.locked = locked_freedom
-
-    def ranks(self, q: np.ndarray) -> tuple[int, int]:
-        model, tree, data = self.model, self.model.tree, self.data
-        jac = pin.computeJointJacobians(tree, data, q)
-        pin.updateFramePlacements(tree, data)
-        columns, edges = [], []
-        for e, tj in enumerate(model.tree_joints):
-            for j in tj.joints:
-                joint = tree.joints[j]
-                for c in range(joint.idx_v, joint.idx_v + joint.nv):
-                    columns.append(np.concatenate([jac[3:, c], jac[:3, c]]))
-                    edges.append(e)
-        for i, loop in enumerate(model.loops):
-            frame = data.oMf[tree.getFrameId(loop.predecessor, pin.FrameType.BODY)].homogeneous @ \
-                loop.predecessor_frame
-            local = loop.local_freedoms
-            for c in range(local.shape[1]):
-                w = frame[:3, :3] @ local[:3, c]
-                v = frame[:3, :3] @ local[3:, c] + np.cross(frame[:3, 3], w)
-                columns.append(np.concatenate([w, v]))
-                edges.append(len(model.tree_joints) + i)
-        length = kinematics.characteristic_length(model)
-        m_d = np.array(columns).T
-        m_d[3:] /= length
-        rows = []
-        for c in range(self.graph.n_loops):
-            block = np.zeros((6, m_d.shape[1]))
-            for f, e in enumerate(edges):
-                block[:, f] = self.graph.circuit[c, e] * m_d[:, f]
-            rows.append(block)
-        m_n = np.vstack(rows)
-        locked = np.delete(m_n, self.locked, axis=1)
-        return int(np.linalg.matrix_rank(m_n)), int(np.linalg.matrix_rank(locked))
-
-    def close(self, q_guess: np.ndarray, joint: str, value: float) -> np.ndarray:
-        model = self.model
-        q0 = kinematics.set_joint_values(model, q_guess, {joint: value})
-        held = kinematics.velocity_indices(model, [joint])[0]
-        free = [i for i in range(model.tree.nv) if i != held]
-
-        def residual(x: np.ndarray) -> np.ndarray:
-            dv = np.zeros(model.tree.nv)
-            dv[free] = x
-            return kinematics.loop_residuals(model, kinematics.integrate(model, q0, dv)).residual
-
-        solution = scipy.optimize.least_squares(residual, np.zeros(len(free)), jac="2-point", xtol=1e-12,
-                                                ftol=1e-12, gtol=1e-12)
-        dv = np.zeros(model.tree.nv)
-        dv[free] = solution.x
-        return kinematics.integrate(model, q0, dv)
+def delta_4s(directory: Path) -> tuple[urdf_ext.ClosedLoopModel, str]:
+    """The Delta with 4S parallelograms: ``idle-models`` if it has one, else ``models/delta.urdf`` (which is one)."""
+    for name in ("delta_4s.urdf", "delta_4s_parallelograms.urdf"):
+        try:
+            text = subprocess.run(["git", "-C", str(ROOT), "show", f"idle-models:models/{name}"],
+                                  capture_output=True, text=True, check=True).stdout
+        except (subprocess.CalledProcessError, OSError):
+            continue
+        path = directory / name
+        path.write_text(text)
+        return urdf_ext.load(path), f"idle-models:models/{name}"
+    return urdf_ext.load(ROOT / "models" / "delta.urdf"), "models/delta.urdf"
 
 
-def measure(name: str, model: urdf_ext.ClosedLoopModel, joint: str, span: float, samples: int,
-            closure_samples: int, naive_closure_samples: int, start: float = 0.0) -> dict[str, Any]:
-    values = np.linspace(start, start + span, samples)
-    closed = mechscrew.sweep(model, {joint: values})
-    qs = np.array(closed.q)
-    assert closed.closed.all(), name
-    batcher = Batcher(model, 6, [kinematics.velocity_indices(model, [joint])[0]], 1e-8, 1e-6)
+def expected_idle(model: urdf_ext.ClosedLoopModel) -> int | None:
+    """The idle count the file declares (``mechscrew:expect idle=``), if any."""
+    for e in model.expectations:
+        if "idle" in e and e.get("singular", "false") == "false":
+            return int(e["idle"])
+    return None
+
+
+# -- the mechscrew route ----------------------------------------------------------------------
+def mechscrew_route(model: urdf_ext.ClosedLoopModel, qs: np.ndarray, close: bool) -> dict[str, np.ndarray]:
+    """mechscrew on independent poses: net freedom, redundant constraints, idle, mobility per pose.
+
+    ``mechscrew.sample`` when it exists; today's batched analysis otherwise (each pose
+    closed first with ``mechscrew.close`` when ``close``).
+    """
+    if hasattr(mechscrew, "sample"):
+        result = mechscrew.sample(model, qs, close=close)
+
+        def get(name: str) -> np.ndarray:
+            return np.asarray(result[name] if isinstance(result, dict) else getattr(result, name))
+
+        return {k: get(k) for k in ("net_freedom", "redundant_constraints", "idle", "mobility")}
+    from mechscrew._batch import Batcher  # the one private name: until mechscrew.sample lands
+
+    if close:
+        qs = np.array([mechscrew.close(model, q).q for q in qs])
+    result = Batcher(model, 6, [], RANK_TOL, GAP_TOL).evaluate(qs)
+    return {"net_freedom": np.asarray(result.net_freedom), "redundant_constraints":
+            np.asarray(result.redundant_constraints), "idle": np.asarray(result.idle),
+            "mobility": np.asarray(result.net_freedom - result.idle)}
+
+
+def floor_route(model: urdf_ext.ClosedLoopModel, qs: np.ndarray) -> Callable[[], None]:
+    """The floor: the batched SVDs (singular values only) of the reduced blocks mechscrew ranks.
+
+    Returns the timed part only (the blocks are made beforehand).
+    """
+    from mechscrew._batch import Batcher  # the blocks of today's analysis
+
+    batcher = Batcher(model, 6, [], RANK_TOL, GAP_TOL)
     jac, pred, succ = batcher.kinematics(qs)
-    stack = batcher.motion_stack(batcher.twists(jac, pred, succ))
-    freedom = list(kinematics.screws(model, model.q_ref).freedom_names).index(joint)
-    naive = Naive(model, freedom)
+    twists = batcher.twists(jac, pred, succ)
+    blocks = batcher.reduced_blocks(twists, pred, batcher.reduced_decomposition, np.arange(batcher.tree_columns.size))
+    groups: dict[tuple[int, int], list[np.ndarray]] = {}
+    for m in blocks:
+        if m.shape[1] and m.shape[2]:
+            groups.setdefault(m.shape[1:], []).append(m)
+    stacks = [np.ascontiguousarray(np.stack(ms, axis=1)) for ms in groups.values()]
 
-    t_sweep = _best(lambda: mechscrew.sweep(model, qs, close=False, actuated=[joint]))
-    t_floor = _best(lambda: np.linalg.svd(stack, compute_uv=False))
-    t_naive = _best(lambda: [naive.ranks(q) for q in qs], repeat=1)
-    few = {joint: values[:closure_samples]}
-    t_close = _best(lambda: mechscrew.sweep(model, few), repeat=1)
+    def run() -> None:
+        for s in stacks:
+            np.linalg.svd(s, compute_uv=False)
 
-    def naive_closed() -> None:
-        q = np.array(closed.q[0])
-        for v in values[:naive_closure_samples]:
-            q = naive.close(q, joint, float(v))
-            naive.ranks(q)
+    return run
 
-    t_naive_close = _best(naive_closed, repeat=1)
-    per = {
-        "sweep_no_closure": samples / t_sweep, "naive_no_closure": samples / t_naive, "svd_floor": samples / t_floor,
-        "sweep_closure": closure_samples / t_close, "naive_closure": naive_closure_samples / t_naive_close,
-    }
-    return {
-        "model": name, "freedoms": int(stack.shape[2]), "rows": int(stack.shape[1]), "loops": len(model.loops),
-        "blocks": len(batcher.decomposition.blocks), "samples": samples, "configurations_per_second": per,
+
+# -- measuring --------------------------------------------------------------------------------
+def cpu(function: Callable[[], Any], repeat: int = 3) -> tuple[float, Any]:
+    """Best CPU time of ``repeat`` runs [s] and the last result."""
+    best, out = float("inf"), None
+    for _ in range(repeat):
+        start = time.process_time()
+        out = function()
+        best = min(best, time.process_time() - start)
+    return best, out
+
+
+def random_poses(model: urdf_ext.ClosedLoopModel, n: int, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    return np.array([kinematics.perturb(model, model.q_ref, rng, SPREAD) for _ in range(n)])
+
+
+def closed_poses(model: urdf_ext.ClosedLoopModel, n: int, seed: int) -> np.ndarray:
+    return np.array([mechscrew.close(model, q).q for q in random_poses(model, n, seed)])
+
+
+def agree(name: str, what: str, answers: dict[str, tuple[np.ndarray, np.ndarray]]) -> None:
+    """Stop the run unless every route gives the same (net freedom, redundant) at every pose."""
+    reference_name, (net, redundant) = next(iter(answers.items()))
+    for route, (n, r) in answers.items():
+        if not (np.array_equal(net, n) and np.array_equal(redundant, r)):
+            bad = np.flatnonzero((net != n) | (redundant != r))
+            raise SystemExit(f"ANSWERS DISAGREE on {name} ({what}): {route} vs {reference_name} at poses "
+                             f"{bad[:10].tolist()}: net freedom {n[bad[:5]].tolist()} vs {net[bad[:5]].tolist()}, "
+                             f"redundant {r[bad[:5]].tolist()} vs {redundant[bad[:5]].tolist()}")
+
+
+def values(a: np.ndarray) -> list[int]:
+    return sorted({int(x) for x in a})
+
+
+def measure(name: str, model: urdf_ext.ClosedLoopModel, source: str, n_poses: int, n_closure: int,
+            n_sample: int) -> dict[str, Any]:
+    """Every route on one model; per-pose CPU times [s] and the answers."""
+    setup_start = time.process_time()
+    qs = closed_poses(model, n_poses, seed=1)
+    guesses = random_poses(model, n_closure, seed=2)
+    length = kinematics.characteristic_length(model)
+    naive = Naive(model, length)
+    mj, pr = MujocoRoute(model), PinocchioRoute(model)
+    floor = floor_route(model, qs)
+    setup = time.process_time() - setup_start
+    repeat = 3 if model.tree.nv < 100 else 2
+    per: dict[str, float] = {}
+    t, ms = cpu(lambda: mechscrew_route(model, qs, close=False), repeat)
+    per["mechscrew"] = t / n_poses
+    t, mj_rank = cpu(lambda: mj.ranks(qs), repeat)
+    per["mujoco"] = t / n_poses
+    t, pin_rank = cpu(lambda: pr.ranks(qs), repeat)
+    per["pinocchio"] = t / n_poses
+    t, nv_answers = cpu(lambda: naive.ranks(qs), repeat)
+    per["naive"] = t / n_poses
+    t, _ = cpu(floor, repeat)
+    per["floor"] = t / n_poses
+    agree(name, "closed poses", {
+        "mechscrew": (ms["net_freedom"], ms["redundant_constraints"]),
+        "mujoco": (mj.nv - mj_rank, mj.rows - mj_rank),
+        "pinocchio": (pr.nv - pin_rank, pr.rows - pin_rank),
+        "naive": nv_answers,
+    })
+    t, ms_closed = cpu(lambda: mechscrew_route(model, guesses, close=True), 1)
+    per["mechscrew_closure"] = t / n_closure
+    t, nv_closed = cpu(lambda: naive.ranks(np.array([naive.close(q) for q in guesses])), 1)
+    per["naive_closure"] = t / n_closure
+    agree(name, "with closure", {"mechscrew": (ms_closed["net_freedom"], ms_closed["redundant_constraints"]),
+                                 "naive": nv_closed})
+    result: dict[str, Any] = {
+        "model": name, "source": source, "loops": len(model.loops), "nv": int(model.tree.nv),
+        "freedoms": int(naive.n_free), "constraint_rows": int(pr.rows), "poses": n_poses,
+        "closure_poses": n_closure, "setup_seconds": setup,
+        "answers": {"net_freedom": values(ms["net_freedom"]), "redundant_constraints":
+                    values(ms["redundant_constraints"]), "idle": values(ms["idle"]),
+                    "mobility": values(ms["mobility"]), "idle_expected": expected_idle(model)},
+        "seconds_per_pose": per,
         "ratios": {
-            "speedup_vs_naive_no_closure": per["sweep_no_closure"] / per["naive_no_closure"],
-            "speedup_vs_naive_closure": per["sweep_closure"] / per["naive_closure"],
-            "time_vs_svd_floor": per["svd_floor"] / per["sweep_no_closure"],
+            "vs_mujoco": per["mujoco"] / per["mechscrew"],
+            "vs_pinocchio": per["pinocchio"] / per["mechscrew"],
+            "vs_naive_no_closure": per["naive"] / per["mechscrew"],
+            "vs_naive_closure": per["naive_closure"] / per["mechscrew_closure"],
+            "time_vs_floor": per["mechscrew"] / per["floor"],
         },
-        "seconds_per_sample_no_closure": t_sweep / samples,
     }
+    if n_sample:
+        samples = random_poses(model, n_sample, seed=3)
+        t, ms_sample = cpu(lambda: mechscrew_route(model, samples, close=False), 1)
+        t_naive, nv_sample = cpu(lambda: naive.ranks(samples), 1)
+        agree(name, "sample", {"mechscrew": (ms_sample["net_freedom"], ms_sample["redundant_constraints"]),
+                               "naive": nv_sample})
+        result["sample"] = {"configurations": n_sample, "mechscrew_seconds_per_sample": t / n_sample,
+                            "naive_seconds_per_sample": t_naive / n_sample, "vs_naive": t_naive / t,
+                            "idle": values(ms_sample["idle"]), "mobility": values(ms_sample["mobility"])}
+    return result
 
 
-def main() -> int:
-    previous = {}
-    results_path = HERE / "results.json"
-    if results_path.exists():
-        previous = {r["model"]: r for r in json.loads(results_path.read_text()).get("results", [])}
-    runs = []
-    with tempfile.TemporaryDirectory() as scratch:
-        directory = Path(scratch)
-        cases = [
-            ("gough_stewart_6ups", urdf_ext.load(ROOT / "models" / "gough_stewart_6ups.urdf"), "P0", 0.05, 400, 40, 10),
-            ("delta", urdf_ext.load(ROOT / "models" / "delta.urdf"), None, 0.2, 400, 40, 10),
-        ]
-        for n in (1, 4, 16, 64):
-            cases.append((f"four_bar_chain_{n}", _load_spec(four_bar_chain(n), directory), "O0", 0.5,
-                          400 if n < 64 else 200, 40, 10 if n < 16 else 3))
-        for stem in ("four_bar_branch_1_1", "four_bar_branch_1_5", "four_bar_branch_1_10"):
-            path = CORPUS / f"{stem}.urdf"
-            if path.exists():
-                # The corpus chains are assembled at q = 0 with every pin collinear (singular):
-                # sweep them from 0.2 rad, away from that pose.
-                cases.append((f"corpus/{stem}", urdf_ext.load(path), "base_to_link_2", 0.3, 400, 40, 5, 0.2))
-        for name, model, joint, span, samples, closure_samples, naive_samples, *start in cases:
-            if joint is None:
-                joint = model.tree.names[model.tree_joints[0].joints[0]]
-            result = measure(name, model, joint, span, samples, closure_samples, naive_samples, *start)
-            runs.append(result)
-            per, ratios = result["configurations_per_second"], result["ratios"]
-            before = previous.get(name, {}).get("configurations_per_second", {}).get("sweep_no_closure")
-            change = f" (last run {before:,.0f})" if before else ""
-            print(f"{name:<32} F={result['freedoms']:>4} blocks={result['blocks']:>3}  "
-                  f"sweep {per['sweep_no_closure']:>9,.0f}/s{change}  naive {per['naive_no_closure']:>7,.0f}/s  "
-                  f"floor {per['svd_floor']:>9,.0f}/s  | closure: sweep {per['sweep_closure']:>6,.0f}/s "
-                  f"naive {per['naive_closure']:>6,.1f}/s  | ×naive {ratios['speedup_vs_naive_no_closure']:.1f} "
-                  f"×naive(closure) {ratios['speedup_vs_naive_closure']:.1f} vs floor "
-                  f"{ratios['time_vs_svd_floor']:.2f}", flush=True)
-    chains = {r["model"]: r for r in runs if r["model"].startswith("four_bar_chain_")}
-    costs = [(int(name.rsplit("_", 1)[1]), r["seconds_per_sample_no_closure"]) for name, r in chains.items()]
-    costs.sort()
-    exponent = float(np.polyfit(np.log([n for n, _ in costs]), np.log([c for _, c in costs]), 1)[0])
-    targets = {
-        "speedup_vs_naive_no_closure_min": min(r["ratios"]["speedup_vs_naive_no_closure"] for r in runs),
-        "speedup_vs_naive_closure_min": min(r["ratios"]["speedup_vs_naive_closure"] for r in runs),
-        "time_vs_svd_floor_max": max(r["ratios"]["time_vs_svd_floor"] for r in runs),
+def startup() -> dict[str, Any]:
+    """Wall time of the command line in a subprocess [s]: ``--help``, and ``check`` of a few models."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    command = [sys.executable, "-c", "import sys; from mechscrew.cli import main_entry; "
+               "sys.argv[0] = 'mechscrew'; sys.exit(main_entry())"]
+
+    def wall(args: list[str], repeat: int, timeout: float) -> dict[str, Any]:
+        best, code = float("inf"), None
+        for _ in range(repeat):
+            start = time.perf_counter()
+            try:
+                done = subprocess.run(command + args, env=env, cwd=ROOT, capture_output=True, timeout=timeout)
+            except subprocess.TimeoutExpired:
+                return {"command": "mechscrew " + " ".join(args), "seconds": None, "timed_out_after": timeout}
+            best, code = min(best, time.perf_counter() - start), done.returncode
+        return {"command": "mechscrew " + " ".join(args), "seconds": best, "exit": code, "runs": repeat}
+
+    out = {"help": wall(["--help"], 5, 60), "check_four_bar": wall(["check", "models/four_bar.urdf"], 5, 60)}
+    if CORPUS_40.exists():
+        out["check_corpus_40_loops"] = wall(["check", str(CORPUS_40)], 1, 90)
+    out["check_romeo"] = wall(["check", "romeo"], 3, 60)
+    out["check_tiago_dual"] = wall(["check", "tiago_dual"], 3, 60)
+    return out
+
+
+# -- reporting ---------------------------------------------------------------------------------
+def _us(seconds: float) -> str:
+    return f"{seconds * 1e6:,.1f}" if seconds < 1e-3 else f"{seconds * 1e6:,.0f}"
+
+
+def table(document: dict[str, Any], markdown: bool) -> str:
+    """The per-model figures as a markdown or a plain-text table."""
+    head = ["model", "loops", "nv", "mechscrew [µs/pose]", "MuJoCo", "Pinocchio", "naive", "floor", "× MuJoCo",
+            "× Pinocchio", "× naive", "÷ floor", "closure: mechscrew", "naive", "×"]
+    rows = []
+    for r in document["results"]:
+        p, x = r["seconds_per_pose"], r["ratios"]
+        rows.append([r["model"], str(r["loops"]), str(r["nv"]), _us(p["mechscrew"]), _us(p["mujoco"]),
+                     _us(p["pinocchio"]), _us(p["naive"]), _us(p["floor"]), f"{x['vs_mujoco']:.2f}",
+                     f"{x['vs_pinocchio']:.2f}", f"{x['vs_naive_no_closure']:.1f}", f"{x['time_vs_floor']:.2f}",
+                     _us(p["mechscrew_closure"]), _us(p["naive_closure"]), f"{x['vs_naive_closure']:.1f}"])
+    if markdown:
+        lines = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
+        lines += ["| " + " | ".join(row) + " |" for row in rows]
+    else:
+        widths = [max(len(h), *(len(row[i]) for row in rows)) for i, h in enumerate(head)]
+        lines = ["  ".join(h.rjust(w) if i else h.ljust(w) for i, (h, w) in enumerate(zip(head, widths, strict=True)))]
+        lines += ["  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(row, widths, strict=True)))
+                  for row in rows]
+    samples = [r for r in document["results"] if "sample" in r]
+    if samples:
+        lines.append("")
+        if markdown:
+            lines += ["| `sample`, 2,000 random configurations | mechscrew [µs/sample] | naive [µs/sample] | × naive |",
+                      "|---|---:|---:|---:|"]
+        for r in samples:
+            s = r["sample"]
+            cells = [r["model"], _us(s["mechscrew_seconds_per_sample"]), _us(s["naive_seconds_per_sample"]),
+                     f"{s['vs_naive']:.1f}"]
+            lines.append("| " + " | ".join(cells) + " |" if markdown else
+                         f"sample {cells[0]:<24} mechscrew {cells[1]:>9} µs  naive {cells[2]:>9} µs  × {cells[3]}")
+    start = document.get("startup", {})
+    if start:
+        lines.append("")
+        if markdown:
+            lines += ["| command | wall time [s] |", "|---|---:|"]
+        for entry in start.values():
+            seconds = "timed out" if entry.get("seconds") is None else f"{entry['seconds']:.2f}"
+            lines.append(f"| `{entry['command']}` | {seconds} |" if markdown else f"{entry['command']:<70} {seconds}")
+    return "\n".join(lines)
+
+
+def evaluate_targets(runs: list[dict[str, Any]], start: dict[str, Any]) -> tuple[dict[str, Any], dict[str, bool]]:
+    chains = sorted((r["loops"], r["seconds_per_pose"]["mechscrew"]) for r in runs
+                    if r["model"].startswith("four_bar_chain_"))
+    exponent = float(np.polyfit(np.log([n for n, _ in chains]), np.log([c for _, c in chains]), 1)[0])
+    samples = [r for r in runs if "sample" in r]
+    targets: dict[str, Any] = {
+        "vs_mujoco_min": min(r["ratios"]["vs_mujoco"] for r in runs),
+        "vs_pinocchio_min": min(r["ratios"]["vs_pinocchio"] for r in runs),
+        "time_vs_floor_max": max(r["ratios"]["time_vs_floor"] for r in runs),
+        "vs_naive_no_closure_min": min(r["ratios"]["vs_naive_no_closure"] for r in runs),
+        "vs_naive_closure_min": min(r["ratios"]["vs_naive_closure"] for r in runs),
+        "sample_vs_naive_min": min((r["sample"]["vs_naive"] for r in samples), default=None),
         "chain_cost_exponent": exponent,
-        "chain_cost_64_over_1": costs[-1][1] / costs[0][1],
+        "chain_cost_64_over_1": chains[-1][1] / chains[0][1],
     }
+
+    def seconds(key: str) -> float:
+        entry = start.get(key)
+        if entry is None:
+            return float("nan")
+        return float("inf") if entry.get("seconds") is None else float(entry["seconds"])
+
     met = {
-        "≥ 10× naive without closure": targets["speedup_vs_naive_no_closure_min"] >= 10,
-        "≥ 5× naive with closure": targets["speedup_vs_naive_closure_min"] >= 5,
-        "within 3× of the SVD floor": targets["time_vs_svd_floor_max"] <= 3,
-        "per-sample cost at most linear in N": exponent <= 1.05,
+        "≥ 1.5× MuJoCo on every model (idle included)": targets["vs_mujoco_min"] >= 1.5,
+        "≥ 1.5× Pinocchio on every model (idle included)": targets["vs_pinocchio_min"] >= 1.5,
+        "within 2× of the floor": targets["time_vs_floor_max"] <= 2,
+        "≥ 10× naive without closure": targets["vs_naive_no_closure_min"] >= 10,
+        "≥ 5× naive with closure": targets["vs_naive_closure_min"] >= 5,
+        "sample ≥ 10× naive on 6-SPS and Delta-4S": targets["sample_vs_naive_min"] is not None
+        and targets["sample_vs_naive_min"] >= 10,
+        "per-sample cost linear in loops": exponent <= 1.05,
     }
-    print(f"\nchain cost exponent (per-sample time ∝ N^k): k = {exponent:.2f}; "
-          f"cost(64)/cost(1) = {targets['chain_cost_64_over_1']:.1f}")
-    for what, ok in met.items():
-        print(f"  {'met ' if ok else 'MISSED'} {what}")
+    if start:
+        targets["startup_seconds"] = {k: v.get("seconds") for k, v in start.items()}
+        met["mechscrew --help under 0.3 s"] = seconds("help") < 0.3
+        met["check of a bundled model under 0.6 s"] = seconds("check_four_bar") < 0.6
+        met["check of the 40-loop corpus chain, romeo, tiago_dual each under 5 s"] = all(
+            seconds(k) < 5 for k in ("check_corpus_40_loops", "check_romeo", "check_tiago_dual"))
+    return targets, met
+
+
+def profile() -> None:
+    """cProfile of the mechscrew route on the 6-UPS and on the 64-loop chain."""
+    with tempfile.TemporaryDirectory() as scratch, threadpool_limits(1):
+        cases = [("gough_stewart_6ups", urdf_ext.load(ROOT / "models" / "gough_stewart_6ups.urdf"), 400),
+                 ("four_bar_chain_64", _load_spec(four_bar_chain(64), Path(scratch), _chords(64)), 100)]
+        for name, model, n in cases:
+            qs = closed_poses(model, n, seed=1)
+            mechscrew_route(model, qs[:2], close=False)  # warm caches
+            profiler = cProfile.Profile()
+            profiler.enable()
+            mechscrew_route(model, qs, close=False)
+            profiler.disable()
+            stream = io.StringIO()
+            stats = pstats.Stats(profiler, stream=stream)
+            stats.sort_stats("tottime").print_stats(18)
+            stats.sort_stats("cumulative").print_stats(18)
+            print(f"== {name}: {n} poses\n{stream.getvalue()}")
+
+
+def _chords(n: int) -> tuple[str, ...]:
+    return tuple(f"B{k}" for k in range(n))
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--markdown", action="store_true", help="print the README table of the last results")
+    parser.add_argument("--profile", action="store_true", help="profile the mechscrew route (6-UPS, 64 loops)")
+    parser.add_argument("--no-startup", action="store_true", help="skip the command-line start-up times")
+    args = parser.parse_args(argv)
+    results_path = HERE / "results.json"
+    if args.markdown:
+        print(table(json.loads(results_path.read_text()), markdown=True))
+        return 0
+    if args.profile:
+        profile()
+        return 0
+    wall_start = time.perf_counter()
+    runs = []
+    with tempfile.TemporaryDirectory() as scratch, threadpool_limits(1):
+        directory = Path(scratch)
+        sps, sps_source = six_sps(directory)
+        delta, delta_source = delta_4s(directory)
+        cases: list[tuple[str, urdf_ext.ClosedLoopModel, str, int, int, int]] = []
+        for n, poses, closure in ((1, 400, 40), (4, 400, 40), (16, 200, 20), (64, 60, 6)):
+            cases.append((f"four_bar_chain_{n}", _load_spec(four_bar_chain(n), directory, _chords(n)),
+                          "benchmarks/run.py four_bar_chain", poses, closure, 0))
+        cases += [
+            ("gough_stewart_6ups", urdf_ext.load(ROOT / "models" / "gough_stewart_6ups.urdf"),
+             "models/gough_stewart_6ups.urdf", 400, 40, 0),
+            ("gough_stewart_6sps", sps, sps_source, 400, 40, SAMPLES),
+            ("delta_4s", delta, delta_source, 400, 40, SAMPLES),
+        ]
+        for name, model, source, poses, closure, n_sample in cases:
+            result = measure(name, model, source, poses, closure, n_sample)
+            runs.append(result)
+            p, x = result["seconds_per_pose"], result["ratios"]
+            idle = result["answers"]
+            note = "" if idle["idle_expected"] is None or idle["idle"] == [idle["idle_expected"]] else \
+                f"  IDLE WRONG: {idle['idle']} (file expects {idle['idle_expected']})"
+            print(f"{name:<20} mechscrew {_us(p['mechscrew']):>8} µs  MuJoCo ×{x['vs_mujoco']:.2f}  "
+                  f"Pinocchio ×{x['vs_pinocchio']:.2f}  naive ×{x['vs_naive_no_closure']:.1f}  "
+                  f"÷floor {x['time_vs_floor']:.2f}  closure ×{x['vs_naive_closure']:.1f}{note}", flush=True)
+    start = {} if args.no_startup else startup()
+    targets, met = evaluate_targets(runs, start)
     document = {
-        "schema": "mechscrew.benchmark/1",
+        "schema": "mechscrew.benchmark/2",
         "date": time.strftime("%Y-%m-%d"),
         "machine": {"cpus": os.cpu_count(), "platform": platform.platform(), "python": sys.version.split()[0],
-                    "numpy": np.__version__, "pinocchio": pin.__version__},
-        "results": runs, "targets": targets, "met": met,
+                    "numpy": np.__version__, "pinocchio": pin.__version__, "mujoco": mujoco.__version__,
+                    "blas_threads": 1, "load_average": list(os.getloadavg())},
+        "method": "CPU time per pose (time.process_time), best of 2–3 repeats, BLAS one thread, one process; "
+                  "the same closed poses for every route; start-up is subprocess wall time",
+        "mechscrew_route": "mechscrew.sample" if hasattr(mechscrew, "sample") else "mechscrew._batch.Batcher",
+        "results": runs, "startup": start, "targets": targets, "met": met,
+        "run_seconds": time.perf_counter() - wall_start,
     }
-    results_path.write_text(json.dumps(document, indent=2) + "\n")
+    print()
+    print(table(document, markdown=False))
+    print(f"\nchain cost exponent (per-pose time ∝ N^k): k = {targets['chain_cost_exponent']:.2f}")
+    for what, ok in met.items():
+        print(f"  {'met   ' if ok else 'MISSED'} {what}")
+    if args.no_startup and results_path.exists():
+        document["startup"] = json.loads(results_path.read_text()).get("startup", {})
+        document["startup_note"] = "start-up not re-measured in this run (--no-startup): previous figures"
+    results_path.write_text(json.dumps(document, indent=2, ensure_ascii=False) + "\n")
+    print(f"\n{time.perf_counter() - wall_start:.0f} s")
     return 0 if all(met.values()) else 1
 
 
