@@ -195,13 +195,17 @@ class MujocoRoute:
                 out[adr + 3:adr + 7] = q[iq + 6], q[iq + 3], q[iq + 4], q[iq + 5]
         return out
 
-    def ranks(self, qs: np.ndarray) -> np.ndarray:
-        """Rank of the equality-constraint Jacobian at each pose (N,)."""
+    def prepare(self, qs: np.ndarray) -> np.ndarray:
+        """The poses as MuJoCo ``qpos`` (N, nq): a MuJoCo user has them so; not part of the timed route."""
+        return np.array([self.qpos(q) for q in qs]).reshape(len(qs), self.mj.nq)
+
+    def ranks(self, qpos: np.ndarray) -> np.ndarray:
+        """Rank of the equality-constraint Jacobian at each pose (N,), poses as ``qpos`` (see :meth:`prepare`)."""
         mj, data, nv = self.mj, self.data, self.nv
         equality = int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)
-        out = np.empty(len(qs), dtype=int)
-        for k, q in enumerate(qs):
-            data.qpos[:] = self.qpos(q)
+        out = np.empty(len(qpos), dtype=int)
+        for k, q in enumerate(qpos):
+            data.qpos[:] = q
             mujoco.mj_forward(mj, data)
             jac = data.efc_J.reshape(data.nefc, nv)[data.efc_type == equality]
             out[k] = rank_of(np.linalg.svd(jac, compute_uv=False))

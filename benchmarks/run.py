@@ -33,6 +33,7 @@ import json
 import os
 import platform
 import pstats
+import resource
 import subprocess
 import sys
 import tempfile
@@ -229,11 +230,13 @@ def measure(name: str, model: urdf_ext.ClosedLoopModel, source: str, n_poses: in
     mj, pr = MujocoRoute(model), PinocchioRoute(model)
     floor = floor_route(model, qs)
     setup = time.process_time() - setup_start
-    repeat = 3 if model.tree.nv < 100 else 2
+    repeat = 5 if model.tree.nv < 100 else 3
     per: dict[str, float] = {}
     t, ms = cpu(lambda: mechscrew_route(model, qs, close=False), repeat)
     per["mechscrew"] = t / n_poses
-    t, mj_rank = cpu(lambda: mj.ranks(qs), repeat)
+    per["mechscrew_one_pose_call"] = cpu(lambda: mechscrew_route(model, qs[:1], close=False), repeat)[0]
+    qpos = mj.prepare(qs)
+    t, mj_rank = cpu(lambda: mj.ranks(qpos), repeat)
     per["mujoco"] = t / n_poses
     t, pin_rank = cpu(lambda: pr.ranks(qs), repeat)
     per["pinocchio"] = t / n_poses
@@ -282,27 +285,42 @@ def measure(name: str, model: urdf_ext.ClosedLoopModel, source: str, n_poses: in
 
 
 def startup() -> dict[str, Any]:
-    """Wall time of the command line in a subprocess [s]: ``--help``, and ``check`` of a few models."""
-    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    """The command line in a subprocess: wall time [s] (best of a few) and the child's CPU time [s].
+
+    As a user runs it (BLAS threads as they come), and, for the heavy checks, once more with
+    ``OPENBLAS_NUM_THREADS=1`` to separate thread contention from the work itself.
+    """
+    base = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    single = dict(base, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
     command = [sys.executable, "-c", "import sys; from mechscrew.cli import main_entry; "
                "sys.argv[0] = 'mechscrew'; sys.exit(main_entry())"]
 
-    def wall(args: list[str], repeat: int, timeout: float) -> dict[str, Any]:
-        best, code = float("inf"), None
+    def wall(args: list[str], repeat: int, timeout: float, env: dict[str, str] = base) -> dict[str, Any]:
+        entry: dict[str, Any] = {"command": "mechscrew " + " ".join(args), "runs": repeat,
+                                 "blas_threads": "1" if env is single else "default"}
+        best, best_cpu, code = float("inf"), float("inf"), None
         for _ in range(repeat):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
             start = time.perf_counter()
             try:
                 done = subprocess.run(command + args, env=env, cwd=ROOT, capture_output=True, timeout=timeout)
             except subprocess.TimeoutExpired:
-                return {"command": "mechscrew " + " ".join(args), "seconds": None, "timed_out_after": timeout}
-            best, code = min(best, time.perf_counter() - start), done.returncode
-        return {"command": "mechscrew " + " ".join(args), "seconds": best, "exit": code, "runs": repeat}
+                return {**entry, "seconds": None, "timed_out_after": timeout}
+            elapsed = time.perf_counter() - start
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu_time = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+            best, best_cpu, code = min(best, elapsed), min(best_cpu, cpu_time), done.returncode
+        return {**entry, "seconds": best, "cpu_seconds": best_cpu, "exit": code, "load_average": os.getloadavg()[0]}
 
     out = {"help": wall(["--help"], 5, 60), "check_four_bar": wall(["check", "models/four_bar.urdf"], 5, 60)}
     if CORPUS_40.exists():
-        out["check_corpus_40_loops"] = wall(["check", str(CORPUS_40)], 1, 90)
-    out["check_romeo"] = wall(["check", "romeo"], 3, 60)
-    out["check_tiago_dual"] = wall(["check", "tiago_dual"], 3, 60)
+        out["check_corpus_40_loops"] = wall(["check", str(CORPUS_40)], 1, 60)
+    out["check_romeo"] = wall(["check", "romeo"], 2, 60)
+    out["check_tiago_dual"] = wall(["check", "tiago_dual"], 2, 60)
+    if CORPUS_40.exists():
+        out["check_corpus_40_loops_one_thread"] = wall(["check", str(CORPUS_40)], 1, 60, single)
+    out["check_romeo_one_thread"] = wall(["check", "romeo"], 1, 60, single)
+    out["check_tiago_dual_one_thread"] = wall(["check", "tiago_dual"], 1, 60, single)
     return out
 
 
@@ -346,10 +364,15 @@ def table(document: dict[str, Any], markdown: bool) -> str:
     if start:
         lines.append("")
         if markdown:
-            lines += ["| command | wall time [s] |", "|---|---:|"]
+            lines += ["| command | BLAS threads | wall time [s] | CPU time [s] |", "|---|---|---:|---:|"]
         for entry in start.values():
-            seconds = "timed out" if entry.get("seconds") is None else f"{entry['seconds']:.2f}"
-            lines.append(f"| `{entry['command']}` | {seconds} |" if markdown else f"{entry['command']:<70} {seconds}")
+            if entry.get("seconds") is None:
+                seconds, cpu_time = f"over {entry['timed_out_after']:.0f}", "–"
+            else:
+                seconds, cpu_time = f"{entry['seconds']:.2f}", f"{entry['cpu_seconds']:.2f}"
+            threads = entry.get("blas_threads", "default")
+            lines.append(f"| `{entry['command']}` | {threads} | {seconds} | {cpu_time} |" if markdown else
+                         f"{entry['command']:<72} threads {threads:<7} wall {seconds:>8}  cpu {cpu_time:>6}")
     return "\n".join(lines)
 
 
@@ -394,23 +417,58 @@ def evaluate_targets(runs: list[dict[str, Any]], start: dict[str, Any]) -> tuple
     return targets, met
 
 
+def stages(model: urdf_ext.ClosedLoopModel, qs: np.ndarray, repeat: int = 5) -> dict[str, float]:
+    """CPU time of each stage of today's batched analysis [s per pose] (construction: per call)."""
+    from mechscrew._batch import Batcher  # today's stages, to say where the route's time goes
+    from mechscrew.decompose import rank_matrices
+
+    n = len(qs)
+    tree, data = model.tree, kinematics.workspace(model)
+    out: dict[str, float] = {}
+    t, batcher = cpu(lambda: Batcher(model, 6, [], RANK_TOL, GAP_TOL), repeat)
+    out["construction (per call, not per pose)"] = t
+    t, (jac, pred, succ) = cpu(lambda: batcher.kinematics(qs), repeat)
+    out["kinematics (Pinocchio loop + placements)"] = t / n
+    t, _ = cpu(lambda: [pin.computeJointJacobians(tree, data, q) for q in qs], repeat)
+    out["  of which computeJointJacobians alone"] = t / n
+    t, twists = cpu(lambda: batcher.twists(jac, pred, succ), repeat)
+    out["twists"] = t / n
+    columns = np.arange(batcher.tree_columns.size)
+    t, blocks = cpu(lambda: batcher.reduced_blocks(twists, pred, batcher.reduced_decomposition, columns), repeat)
+    out["reduced blocks"] = t / n
+    t, _ = cpu(lambda: rank_matrices(blocks, n, RANK_TOL, GAP_TOL), repeat)
+    out["rank (grouping + batched SVD + decision)"] = t / n
+    out["  of which the SVDs (the floor)"] = cpu(floor_route(model, qs), repeat)[0] / n
+    t, _ = cpu(lambda: batcher.idle_counts(twists, batcher.actuated), repeat)
+    out["idle"] = t / n
+    t, _ = cpu(lambda: batcher.residuals(pred, succ), repeat)
+    out["closure residuals"] = t / n
+    t, _ = cpu(lambda: mechscrew_route(model, qs, close=False), repeat)
+    out["whole route (per pose, construction included)"] = t / n
+    return out
+
+
 def profile() -> None:
-    """cProfile of the mechscrew route on the 6-UPS and on the 64-loop chain."""
+    """Where the mechscrew route's time goes: stage by stage, then cProfile (6-UPS, 64-loop chain)."""
     with tempfile.TemporaryDirectory() as scratch, threadpool_limits(1):
         cases = [("gough_stewart_6ups", urdf_ext.load(ROOT / "models" / "gough_stewart_6ups.urdf"), 400),
-                 ("four_bar_chain_64", _load_spec(four_bar_chain(64), Path(scratch), _chords(64)), 100)]
+                 ("four_bar_chain_64", _load_spec(four_bar_chain(64), Path(scratch), _chords(64)), 200)]
         for name, model, n in cases:
             qs = closed_poses(model, n, seed=1)
             mechscrew_route(model, qs[:2], close=False)  # warm caches
+            print(f"== {name}: {n} poses, CPU time per pose [µs]")
+            if not hasattr(mechscrew, "sample"):
+                for stage, seconds in stages(model, qs).items():
+                    print(f"  {stage:<48} {seconds * 1e6:>10,.1f}")
             profiler = cProfile.Profile()
             profiler.enable()
             mechscrew_route(model, qs, close=False)
             profiler.disable()
             stream = io.StringIO()
             stats = pstats.Stats(profiler, stream=stream)
-            stats.sort_stats("tottime").print_stats(18)
-            stats.sort_stats("cumulative").print_stats(18)
-            print(f"== {name}: {n} poses\n{stream.getvalue()}")
+            stats.sort_stats("tottime").print_stats(20)
+            stats.sort_stats("cumulative").print_stats(25)
+            print(stream.getvalue())
 
 
 def _chords(n: int) -> tuple[str, ...]:
@@ -437,7 +495,7 @@ def main(argv: list[str] | None = None) -> int:
         sps, sps_source = six_sps(directory)
         delta, delta_source = delta_4s(directory)
         cases: list[tuple[str, urdf_ext.ClosedLoopModel, str, int, int, int]] = []
-        for n, poses, closure in ((1, 400, 40), (4, 400, 40), (16, 200, 20), (64, 60, 6)):
+        for n, poses, closure in ((1, 400, 40), (4, 400, 40), (16, 400, 20), (64, 200, 6)):
             cases.append((f"four_bar_chain_{n}", _load_spec(four_bar_chain(n), directory, _chords(n)),
                           "benchmarks/run.py four_bar_chain", poses, closure, 0))
         cases += [
@@ -464,7 +522,7 @@ def main(argv: list[str] | None = None) -> int:
         "machine": {"cpus": os.cpu_count(), "platform": platform.platform(), "python": sys.version.split()[0],
                     "numpy": np.__version__, "pinocchio": pin.__version__, "mujoco": mujoco.__version__,
                     "blas_threads": 1, "load_average": list(os.getloadavg())},
-        "method": "CPU time per pose (time.process_time), best of 2–3 repeats, BLAS one thread, one process; "
+        "method": "CPU time per pose (time.process_time), best of 3–5 repeats, BLAS one thread, one process; "
                   "the same closed poses for every route; start-up is subprocess wall time",
         "mechscrew_route": "mechscrew.sample" if hasattr(mechscrew, "sample") else "mechscrew._batch.Batcher",
         "results": runs, "startup": start, "targets": targets, "met": met,
