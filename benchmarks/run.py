@@ -115,8 +115,8 @@ def six_sps(directory: Path) -> tuple[urdf_ext.ClosedLoopModel, str]:
 
 
 def delta_4s(directory: Path) -> tuple[urdf_ext.ClosedLoopModel, str]:
-    """The Delta with 4S parallelograms: ``idle-models`` if it has one, else ``models/delta.urdf`` (which is one)."""
-    for name in ("delta_4s.urdf", "delta_4s_parallelograms.urdf"):
+    """The Delta with 4S parallelograms (``models/delta.urdf`` is one), from ``idle-models`` when there."""
+    for name in ("delta_4s.urdf", "delta.urdf"):
         try:
             text = subprocess.run(["git", "-C", str(ROOT), "show", f"idle-models:models/{name}"],
                                   capture_output=True, text=True, check=True).stdout
@@ -128,11 +128,11 @@ def delta_4s(directory: Path) -> tuple[urdf_ext.ClosedLoopModel, str]:
     return urdf_ext.load(ROOT / "models" / "delta.urdf"), "models/delta.urdf"
 
 
-def expected_idle(model: urdf_ext.ClosedLoopModel) -> int | None:
-    """The idle count the file declares (``mechscrew:expect idle=``), if any."""
+def expected(model: urdf_ext.ClosedLoopModel, key: str) -> int | None:
+    """A count the file declares at a regular pose (``mechscrew:expect idle=…``), if any."""
     for e in model.expectations:
-        if "idle" in e and e.get("singular", "false") == "false":
-            return int(e["idle"])
+        if key in e and e.get("singular", "false") == "false":
+            return int(e[key])
     return None
 
 
@@ -262,7 +262,8 @@ def measure(name: str, model: urdf_ext.ClosedLoopModel, source: str, n_poses: in
         "closure_poses": n_closure, "setup_seconds": setup,
         "answers": {"net_freedom": values(ms["net_freedom"]), "redundant_constraints":
                     values(ms["redundant_constraints"]), "idle": values(ms["idle"]),
-                    "mobility": values(ms["mobility"]), "idle_expected": expected_idle(model)},
+                    "mobility": values(ms["mobility"]), "idle_expected": expected(model, "idle"),
+                    "mobility_expected": expected(model, "mobility")},
         "seconds_per_pose": per,
         "ratios": {
             "vs_mujoco": per["mujoco"] / per["mechscrew"],
@@ -525,6 +526,25 @@ def main(argv: list[str] | None = None) -> int:
         "method": "CPU time per pose (time.process_time), best of 3–5 repeats, BLAS one thread, one process; "
                   "the same closed poses for every route; start-up is subprocess wall time",
         "mechscrew_route": "mechscrew.sample" if hasattr(mechscrew, "sample") else "mechscrew._batch.Batcher",
+        "routes": {
+            "mechscrew": "mechscrew_route(model, qs, close): mechscrew.sample when it exists, else "
+                         "Batcher(model, 6, [], 1e-8, 1e-6).evaluate(qs) (construction included, idle included)",
+            "mujoco": "MJCF written from the Pinocchio tree (benchmarks/peers.py); mj_forward, equality rows of the "
+                      "dense efc_J, one SVD per pose; a spherical loop is one connect, a revolute loop two connects "
+                      "on its axis (6 rows, 5 constraints)",
+            "pinocchio": "RigidConstraintModel per loop (CONTACT_3D for spherical, else CONTACT_6D with the "
+                         "constrained rows selected), computeJointJacobians, getConstraintsJacobian, one SVD per pose",
+            "naive": "benchmarks/naive.py: per pose computeJointJacobians, cached loop-frame joints, M_N assembled "
+                     "with whole-array operations, one numpy.linalg.svd; closure by Gauss-Newton with the analytic "
+                     "loop Jacobian",
+            "floor": "batched SVDs (singular values only) of the reduced blocks mechscrew ranks "
+                     "(Batcher.reduced_blocks)",
+        },
+        "answers_checked": "net freedom and redundant constraints equal pose by pose across every route (the run "
+                           "stops otherwise)",
+        "idle_mismatches": {r["model"]: {"reported": r["answers"]["idle"], "expected": r["answers"]["idle_expected"]}
+                            for r in runs if r["answers"]["idle_expected"] is not None
+                            and r["answers"]["idle"] != [r["answers"]["idle_expected"]]},
         "results": runs, "startup": start, "targets": targets, "met": met,
         "run_seconds": time.perf_counter() - wall_start,
     }
