@@ -237,6 +237,7 @@ class PinocchioRoute:
             constraint.name = loop.name
             self.constraints.append(constraint)
             selections.append(np.eye(3) if spherical else rows)
+        self.row_counts = [s.shape[0] for s in selections]
         self.datas = pin.StdVec_RigidConstraintData()
         for constraint in self.constraints:
             self.datas.append(constraint.createData())

@@ -160,17 +160,8 @@ def mechscrew_route(model: urdf_ext.ClosedLoopModel, qs: np.ndarray, close: bool
             "mobility": np.asarray(result.net_freedom - result.idle)}
 
 
-def floor_route(model: urdf_ext.ClosedLoopModel, qs: np.ndarray) -> Callable[[], None]:
-    """The floor: the batched SVDs (singular values only) of the reduced blocks mechscrew ranks.
-
-    Returns the timed part only (the blocks are made beforehand).
-    """
-    from mechscrew._batch import Batcher  # the blocks of today's analysis
-
-    batcher = Batcher(model, 6, [], RANK_TOL, GAP_TOL)
-    jac, pred, succ = batcher.kinematics(qs)
-    twists = batcher.twists(jac, pred, succ)
-    blocks = batcher.reduced_blocks(twists, pred, batcher.reduced_decomposition, np.arange(batcher.tree_columns.size))
+def _svds(blocks: list[np.ndarray]) -> Callable[[], None]:
+    """Batched SVDs (values only) of stacked blocks (N, r, c), blocks of one shape in one call."""
     groups: dict[tuple[int, int], list[np.ndarray]] = {}
     for m in blocks:
         if m.shape[1] and m.shape[2]:
@@ -182,6 +173,67 @@ def floor_route(model: urdf_ext.ClosedLoopModel, qs: np.ndarray) -> Callable[[],
             np.linalg.svd(s, compute_uv=False)
 
     return run
+
+
+def constraint_blocks(model: urdf_ext.ClosedLoopModel, qs: np.ndarray) -> list[np.ndarray]:
+    """The loop-closure constraint Jacobian split into independent blocks, (N, rows, freedoms) each.
+
+    Loops that share no tree freedom are independent (connected components of the
+    loop–freedom incidence); freedoms in no loop are left out. These are the matrices
+    mechscrew's reduced network ranks, made here from Pinocchio's constraint Jacobian.
+    """
+    route = PinocchioRoute(model)
+    jacobians = np.array([_pinocchio_jacobian(route, q) for q in qs])  # (N, rows, nv)
+    incidence = np.abs(Naive(model, 1.0).weights) > 0  # (l, nv)
+    rows_of = np.cumsum([0, *route.row_counts])
+    label = list(range(len(model.loops)))
+
+    def find(i: int) -> int:
+        while label[i] != i:
+            label[i] = label[label[i]]
+            i = label[i]
+        return i
+
+    for column in incidence.T:
+        loops = np.flatnonzero(column)
+        for other in loops[1:]:
+            label[find(int(other))] = find(int(loops[0]))
+    blocks = []
+    for root in sorted({find(i) for i in range(len(model.loops))}):
+        members = [i for i in range(len(model.loops)) if find(i) == root]
+        rows = np.concatenate([np.arange(rows_of[i], rows_of[i + 1]) for i in members])
+        columns = np.flatnonzero(incidence[members].any(axis=0))
+        blocks.append(jacobians[:, rows][:, :, columns])
+    return blocks
+
+
+def _pinocchio_jacobian(route: PinocchioRoute, q: np.ndarray) -> np.ndarray:
+    tree = route.model.tree
+    pin.computeJointJacobians(tree, route.data, q)
+    jac = pin.getConstraintsJacobian(tree, route.data, route.constraints, route.datas)
+    return np.asarray(jac if route.identity else route.selection @ jac)
+
+
+def floor_route(model: urdf_ext.ClosedLoopModel, qs: np.ndarray) -> tuple[Callable[[], None], str]:
+    """The floor: the batched SVDs (singular values only) of the reduced blocks mechscrew ranks.
+
+    Today's blocks (``Batcher.reduced_blocks``) while ``mechscrew._batch`` exists, else the
+    same-shaped blocks of the constraint Jacobian (:func:`constraint_blocks`). Returns the
+    timed part only (the blocks are made beforehand) and which blocks were used.
+    """
+    try:
+        from mechscrew._batch import Batcher  # the blocks of today's analysis
+    except ImportError:
+        return _svds(constraint_blocks(model, qs)), "constraint_blocks"
+    batcher = Batcher(model, 6, [], RANK_TOL, GAP_TOL)
+    jac, pred, succ = batcher.kinematics(qs)
+    twists = batcher.twists(jac, pred, succ)
+    blocks = batcher.reduced_blocks(twists, pred, batcher.reduced_decomposition, np.arange(batcher.tree_columns.size))
+    ours = sorted(b.shape for b in constraint_blocks(model, qs[:1]))
+    theirs = sorted((1, *b.shape[1:]) for b in blocks)
+    if ours != theirs:
+        raise SystemExit(f"{model.name}: the floor's blocks differ from the constraint Jacobian's: {theirs} vs {ours}")
+    return _svds(blocks), "Batcher.reduced_blocks"
 
 
 # -- measuring --------------------------------------------------------------------------------
@@ -228,7 +280,7 @@ def measure(name: str, model: urdf_ext.ClosedLoopModel, source: str, n_poses: in
     length = kinematics.characteristic_length(model)
     naive = Naive(model, length)
     mj, pr = MujocoRoute(model), PinocchioRoute(model)
-    floor = floor_route(model, qs)
+    floor, floor_source = floor_route(model, qs)
     setup = time.process_time() - setup_start
     repeat = 5 if model.tree.nv < 100 else 3
     per: dict[str, float] = {}
@@ -259,7 +311,7 @@ def measure(name: str, model: urdf_ext.ClosedLoopModel, source: str, n_poses: in
     result: dict[str, Any] = {
         "model": name, "source": source, "loops": len(model.loops), "nv": int(model.tree.nv),
         "freedoms": int(naive.n_free), "constraint_rows": int(pr.rows), "poses": n_poses,
-        "closure_poses": n_closure, "setup_seconds": setup,
+        "closure_poses": n_closure, "setup_seconds": setup, "floor_blocks": floor_source,
         "answers": {"net_freedom": values(ms["net_freedom"]), "redundant_constraints":
                     values(ms["redundant_constraints"]), "idle": values(ms["idle"]),
                     "mobility": values(ms["mobility"]), "idle_expected": expected(model, "idle"),
@@ -439,7 +491,7 @@ def stages(model: urdf_ext.ClosedLoopModel, qs: np.ndarray, repeat: int = 5) -> 
     out["reduced blocks"] = t / n
     t, _ = cpu(lambda: rank_matrices(blocks, n, RANK_TOL, GAP_TOL), repeat)
     out["rank (grouping + batched SVD + decision)"] = t / n
-    out["  of which the SVDs (the floor)"] = cpu(floor_route(model, qs), repeat)[0] / n
+    out["  of which the SVDs (the floor)"] = cpu(floor_route(model, qs)[0], repeat)[0] / n
     t, _ = cpu(lambda: batcher.idle_counts(twists, batcher.actuated), repeat)
     out["idle"] = t / n
     t, _ = cpu(lambda: batcher.residuals(pred, succ), repeat)
