@@ -283,28 +283,31 @@ def measure(name: str, model: urdf_ext.ClosedLoopModel, source: str, n_poses: in
     floor, floor_source = floor_route(model, qs)
     setup = time.process_time() - setup_start
     repeat = 5 if model.tree.nv < 100 else 3
-    per: dict[str, float] = {}
-    t, ms = cpu(lambda: mechscrew_route(model, qs, close=False), repeat)
-    per["mechscrew"] = t / n_poses
-    per["mechscrew_one_pose_call"] = cpu(lambda: mechscrew_route(model, qs[:1], close=False), repeat)[0]
     qpos = mj.prepare(qs)
-    t, mj_rank = cpu(lambda: mj.ranks(qpos), repeat)
-    per["mujoco"] = t / n_poses
-    t, pin_rank = cpu(lambda: pr.ranks(qs), repeat)
-    per["pinocchio"] = t / n_poses
-    t, nv_answers = cpu(lambda: naive.ranks(qs), repeat)
-    per["naive"] = t / n_poses
-    t, _ = cpu(floor, repeat)
-    per["floor"] = t / n_poses
+    routes: dict[str, Callable[[], Any]] = {
+        "mechscrew": lambda: mechscrew_route(model, qs, close=False),
+        "mechscrew_one_pose_call": lambda: mechscrew_route(model, qs[:1], close=False),
+        "mujoco": lambda: mj.ranks(qpos), "pinocchio": lambda: pr.ranks(qs), "naive": lambda: naive.ranks(qs),
+        "floor": floor,
+    }
+    # Repeats interleaved, so that every route sees the same machine load; the best of each is kept.
+    best = dict.fromkeys(routes, float("inf"))
+    outputs: dict[str, Any] = {}
+    for _ in range(repeat):
+        for key, function in routes.items():
+            t, outputs[key] = cpu(function, 1)
+            best[key] = min(best[key], t)
+    per: dict[str, float] = {k: v if k == "mechscrew_one_pose_call" else v / n_poses for k, v in best.items()}
+    ms, mj_rank, pin_rank, nv_answers = outputs["mechscrew"], outputs["mujoco"], outputs["pinocchio"], outputs["naive"]
     agree(name, "closed poses", {
         "mechscrew": (ms["net_freedom"], ms["redundant_constraints"]),
         "mujoco": (mj.nv - mj_rank, mj.rows - mj_rank),
         "pinocchio": (pr.nv - pin_rank, pr.rows - pin_rank),
         "naive": nv_answers,
     })
-    t, ms_closed = cpu(lambda: mechscrew_route(model, guesses, close=True), 1)
+    t, ms_closed = cpu(lambda: mechscrew_route(model, guesses, close=True), 2)
     per["mechscrew_closure"] = t / n_closure
-    t, nv_closed = cpu(lambda: naive.ranks(np.array([naive.close(q) for q in guesses])), 1)
+    t, nv_closed = cpu(lambda: naive.ranks(np.array([naive.close(q) for q in guesses])), 2)
     per["naive_closure"] = t / n_closure
     agree(name, "with closure", {"mechscrew": (ms_closed["net_freedom"], ms_closed["redundant_constraints"]),
                                  "naive": nv_closed})
