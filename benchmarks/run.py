@@ -94,7 +94,9 @@ def _load_spec(spec: MechanismSpec, directory: Path, chords: tuple[str, ...] = (
 
 
 def six_sps(directory: Path) -> tuple[urdf_ext.ClosedLoopModel, str]:
-    """The 6-SPS: from the ``idle-models`` branch when committed there, else the 6-UPS with S for U."""
+    """The 6-SPS: ``models/`` once merged, else the ``idle-models`` branch, else the 6-UPS with S for U."""
+    if (ROOT / "models" / "gough_stewart_6sps.urdf").exists():
+        return urdf_ext.load(ROOT / "models" / "gough_stewart_6sps.urdf"), "models/gough_stewart_6sps.urdf"
     try:
         text = subprocess.run(["git", "-C", str(ROOT), "show", "idle-models:models/gough_stewart_6sps.urdf"],
                               capture_output=True, text=True, check=True).stdout
@@ -116,6 +118,8 @@ def six_sps(directory: Path) -> tuple[urdf_ext.ClosedLoopModel, str]:
 
 def delta_4s(directory: Path) -> tuple[urdf_ext.ClosedLoopModel, str]:
     """The Delta with 4S parallelograms (``models/delta.urdf`` is one), from ``idle-models`` when there."""
+    if (ROOT / "models" / "delta_4s.urdf").exists():
+        return urdf_ext.load(ROOT / "models" / "delta_4s.urdf"), "models/delta_4s.urdf"
     for name in ("delta_4s.urdf", "delta.urdf"):
         try:
             text = subprocess.run(["git", "-C", str(ROOT), "show", f"idle-models:models/{name}"],
