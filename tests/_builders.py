@@ -61,3 +61,14 @@ def tsai_symmetric(path: Path, height: float = 1.0) -> urdf_ext.ClosedLoopModel:
     spec = _generate.tsai(False, centre=(0.0, 0.0, height), name="tsai_symmetric")
     path.write_text(to_urdfplus(spec))
     return urdf_ext.load(path)
+
+
+def rigid_motion(seed: int) -> np.ndarray:
+    """A random rigid placement (4 × 4): a proper rotation and a translation of a few metres."""
+    rng = np.random.default_rng(seed)
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    if np.linalg.det(q) < 0:
+        q[:, 0] *= -1
+    out = np.eye(4)
+    out[:3, :3], out[:3, 3] = q, rng.normal(scale=3.0, size=3)
+    return out

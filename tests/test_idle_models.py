@@ -28,6 +28,7 @@ import mechscrew
 import urdf_ext
 from urdf_ext.writer import MechanismSpec, to_urdfplus
 
+from ._builders import rigid_motion
 from .conftest import MODELS
 
 sys.path.insert(0, str(MODELS))
@@ -97,14 +98,6 @@ def _counts(path: Path) -> tuple[int, int, int, int]:
     return c.net_freedom, c.redundant_constraints, c.idle, c.mobility
 
 
-def _rigid(seed: int) -> np.ndarray:
-    rng = np.random.default_rng(seed)
-    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
-    if np.linalg.det(q) < 0:
-        q[:, 0] *= -1
-    out = np.eye(4)
-    out[:3, :3], out[:3, 3] = q, rng.normal(scale=3.0, size=3)
-    return out
 
 
 def _renamed(spec: MechanismSpec) -> dict[str, str]:
@@ -114,8 +107,8 @@ def _renamed(spec: MechanismSpec) -> dict[str, str]:
 def _variant(spec: MechanismSpec, variant: str) -> dict:
     return {
         "mm": {"scale": 1000.0},
-        "frame": {"transform": _rigid(5)},
-        "mm_and_frame": {"scale": 1000.0, "transform": _rigid(6)},
+        "frame": {"transform": rigid_motion(5)},
+        "mm_and_frame": {"scale": 1000.0, "transform": rigid_motion(6)},
         "names": {"rename": _renamed(spec)},
         "order": {"shuffle": 11},
         "tree": {"chords": CHORDS[spec.name]},

@@ -17,6 +17,8 @@ from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "models"))
 import _generate  # noqa: E402
 
+from ._builders import rigid_motion  # noqa: E402
+
 SPECS = {s.name: s for s in _generate.all_specs()}
 
 
@@ -28,14 +30,6 @@ def _key(spec: MechanismSpec, tmp_path: Path, **kwargs) -> tuple[int, int, int, 
     return c.net_freedom, c.redundant_constraints, c.idle, int(analysis.singular)
 
 
-def _rigid(seed: int) -> np.ndarray:
-    rng = np.random.default_rng(seed)
-    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
-    if np.linalg.det(q) < 0:
-        q[:, 0] *= -1
-    out = np.eye(4)
-    out[:3, :3], out[:3, 3] = q, rng.normal(scale=3.0, size=3)
-    return out
 
 
 NAMES = ["four_bar", "rssr", "bennett", "delta", "gough_stewart_6ups", "tsai_3upu", "tsai_3upu_base_plane",
@@ -47,7 +41,7 @@ def test_invariance(name, tmp_path) -> None:
     spec = SPECS[name]
     reference = _key(spec, tmp_path)
     assert _key(spec, tmp_path, scale=1000.0) == reference
-    assert _key(spec, tmp_path, transform=_rigid(1)) == reference
+    assert _key(spec, tmp_path, transform=rigid_motion(1)) == reference
     rename = {n: f"x_{i}" for i, n in enumerate([*spec.links, *(j.name for j in spec.joints)])}
     assert _key(spec, tmp_path, rename=rename, shuffle=7) == reference
     # Another root is another fixed link (a kinematic inversion): F_N and C_N do not change, but
@@ -96,5 +90,5 @@ def test_random_mechanisms_invariant(spec, seed, tmp_path) -> None:
     chords = [j.name for j in spec.joints[len(spec.links) - 1 :]]
     reference = _key(spec, tmp_path, chords=chords)
     assert _key(spec, tmp_path, chords=chords, scale=1000.0) == reference
-    assert _key(spec, tmp_path, chords=chords, transform=_rigid(seed)) == reference
+    assert _key(spec, tmp_path, chords=chords, transform=rigid_motion(seed)) == reference
     assert _key(spec, tmp_path, chords=chords, shuffle=seed) == reference
