@@ -18,7 +18,7 @@ from urdf_ext import ClosedLoopModel
 from . import kinematics
 from .exceptions import ConfigurationError
 from .network import motion
-from .pipeline import Pipeline
+from .pipeline import pipeline_for
 from .rank import rank_and_null_space
 from .utils import DEFAULT, Tolerances
 
@@ -110,9 +110,9 @@ def check_actuation(
     Raises:
         ConfigurationError: An actuated name is not a joint of the model.
     """
-    probe = Pipeline(model, order, tol)
+    probe = pipeline_for(model, order, tol)
     freedoms = actuated_freedoms(model, actuated, probe.names)
-    pipeline = Pipeline(model, order, tol, freedoms)
+    pipeline = pipeline_for(model, order, tol, tuple(freedoms))
     js = kinematics.screws(model, q)
     result = pipeline.evaluate(js)
     n_remaining = int(result.locked_remaining[0])

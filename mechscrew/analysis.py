@@ -14,7 +14,7 @@ from . import kinematics
 from .actuation import Actuation, check_actuation, declared_actuated
 from .closure import CLOSURE_TOL, close, residual_norm
 from .exceptions import ClosureError, ConfigurationError
-from .pipeline import Pipeline
+from .pipeline import pipeline_for
 from .result import PoseResult
 from .utils import DEFAULT, Tolerances, one_thread
 
@@ -137,7 +137,7 @@ def _analyse(
     residual, _ = residual_norm(model, q_closed)
     closure = kinematics.loop_residuals(model, q_closed).per_owner()
     reference = kinematics.loop_residuals(model, model.q_ref).per_owner()
-    pipeline = Pipeline(model, order, tol)
+    pipeline = pipeline_for(model, order, tol)
     local = pipeline.pose(q_closed)
     generic = local
     generic_q = q_closed

@@ -286,9 +286,20 @@ class IdleSearch:
         for i in self._balls:
             out[:, i] = _ball_intersection(twists, self.groups[i].spans, tol.joint)
         for widths, members in self._shapes.items():
-            matrices = self._matrices(twists, members)
-            sigma = np.linalg.svd(matrices, compute_uv=False)  # (N, m, k)
-            out[:, members] = sum(widths) - (sigma > threshold[:, None, None]).sum(axis=2)
+            matrices = self._matrices(twists, members)  # (N, m, rows, w)
+            width = sum(widths)
+            columns = np.asarray(members)
+            if width <= matrices.shape[2]:
+                # Cheap certificate first: σ_min² ≥ det(MᵀM) / ‖M‖_F^(2(w − 1)). A group whose bound
+                # is clearly above the threshold shares no motion (nearly every group, nearly always).
+                gram = np.einsum("nmrw,nmrv->nmwv", matrices, matrices)
+                bound = np.linalg.det(gram) / np.maximum(np.einsum("nmww->nm", gram), 1e-300) ** (width - 1)
+                pose, group = np.nonzero(bound <= (1e3 * threshold[:, None]) ** 2)
+            else:  # more freedoms than λ: the joints always share a motion
+                pose, group = np.nonzero(np.ones(matrices.shape[:2], dtype=bool))
+            if pose.size:
+                sigma = np.linalg.svd(matrices[pose, group], compute_uv=False)  # (k, min(rows, w))
+                out[pose, columns[group]] = width - (sigma > threshold[pose, None]).sum(axis=1)
         return out
 
     def counts(self, twists: np.ndarray, tol: Tolerances | None = None) -> np.ndarray:

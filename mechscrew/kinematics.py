@@ -25,6 +25,7 @@ __all__ = [
     "JointScrews",
     "anchor_constraint",
     "LoopResiduals",
+    "characteristic_centre",
     "characteristic_length",
     "coupling_matrix",
     "difference",
@@ -172,13 +173,24 @@ def _loop_frames(model: ClosedLoopModel, data: pin.Data) -> list[tuple[np.ndarra
 
 
 @lru_cache(maxsize=256)
+def _size(model: ClosedLoopModel) -> tuple[float, np.ndarray]:
+    centres = _stack(model, np.asarray(model.q_ref, dtype=float)[None, :], True, 1.0).centres[0]
+    if centres.shape[0] < 1:
+        return 1.0, readonly(np.zeros(3))
+    centroid = centres.mean(axis=0)
+    rms = float(np.sqrt(np.mean(np.sum((centres - centroid) ** 2, axis=1))))
+    return (rms if rms > 1e-12 else 1.0), readonly(centroid)
+
+
 def characteristic_length(model: ClosedLoopModel) -> float:
     """RMS distance of the joint centres from their centroid at the reference pose [m]."""
-    centres = _stack(model, np.asarray(model.q_ref, dtype=float)[None, :], True, 1.0).centres[0]
-    if centres.shape[0] < 2:
-        return 1.0
-    rms = float(np.sqrt(np.mean(np.sum((centres - centres.mean(axis=0)) ** 2, axis=1))))
-    return rms if rms > 1e-12 else 1.0
+    return _size(model)[0]
+
+
+def characteristic_centre(model: ClosedLoopModel) -> np.ndarray:
+    """Centroid of the joint centres at the reference pose [m]: the origin twists are ranked at,
+    so that moving the world frame changes no decision."""
+    return _size(model)[1]
 
 
 def _stack(model: ClosedLoopModel, qs: np.ndarray, with_centres: bool, length: float) -> JointScrews:

@@ -248,14 +248,16 @@ class ReducedNetwork:
         self.decomposition: Decomposition = decompose(
             graph, freedom_edge[self.columns], self.couplings, 6, [c.shape[0] for c in complements])
 
-    def blocks(self, twists: np.ndarray, predecessor: np.ndarray, length: float) -> list[np.ndarray]:
+    def blocks(self, twists: np.ndarray, predecessor: np.ndarray, length: float,
+               origin: np.ndarray | None = None) -> list[np.ndarray]:
         """The reduced network block by block, (N, rows, freedoms) each, one per block of
         :attr:`decomposition` (empty where a block has no rows or no freedoms).
 
         Args:
-            twists: (N, 6, F) scaled twists (tree freedoms first).
+            twists: (N, 6, F) scaled twists (tree freedoms first), linear parts at ``origin``.
             predecessor: (N, L, 4, 4) world placement of each loop frame [m].
             length: Characteristic length the twists are scaled by [m].
+            origin: Point the twists' linear parts refer to [m] (default the world origin).
         """
         n = twists.shape[0]
         out = []
@@ -271,7 +273,8 @@ class ReducedNetwork:
                 if complement.shape[0] == 0:
                     continue
                 rows = tree * self.weights[i][block.freedoms][None, None, :]
-                rotation, position = predecessor[:, i, :3, :3], predecessor[:, i, :3, 3] / length
+                rotation = predecessor[:, i, :3, :3]
+                position = (predecessor[:, i, :3, 3] - (0.0 if origin is None else origin)) / length
                 rt = np.swapaxes(rotation, 1, 2)
                 omega = rt @ rows[:, :3]
                 v = rt @ (rows[:, 3:] - np.cross(position[:, :, None], rows[:, :3], axis=1))

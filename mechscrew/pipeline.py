@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -31,7 +32,7 @@ from .screws import screw_axis
 from .stresses import self_stresses
 from .utils import DEFAULT, Tolerances, ground_node, readonly
 
-__all__ = ["MAX_BLOCK_BYTES", "Pipeline", "StackResult"]
+__all__ = ["MAX_BLOCK_BYTES", "Pipeline", "StackResult", "pipeline_for"]
 
 #: Largest block of a network assembled densely [bytes]: loops that share joints are one
 #: block (a chain of independent loops is many small ones, a plain tree none).
@@ -104,6 +105,14 @@ def _plane(model: ClosedLoopModel, twists: np.ndarray, names: Sequence[str]) -> 
     return basis
 
 
+@lru_cache(maxsize=32)
+def pipeline_for(model: ClosedLoopModel, order: int = 6, tol: Tolerances = DEFAULT,
+                 actuated: tuple[int, ...] = ()) -> Pipeline:
+    """The pipeline of a model, made once per (model, λ, thresholds, actuated freedoms):
+    models are immutable, so ``check``, ``sample`` and ``sweep`` calls on one model share it."""
+    return Pipeline(model, order, tol, actuated)
+
+
 class Pipeline:
     """The Davies analysis of one model, set up once and run on stacks of configurations.
 
@@ -127,10 +136,15 @@ class Pipeline:
         self.freedom_edge: np.ndarray = probe.freedom_edge
         self.names: tuple[str, ...] = probe.freedom_names
         self.length: float = probe.length
+        self.centre: np.ndarray = kinematics.characteristic_centre(model)
+        # Translation freedoms (no rotation at the reference pose) are ranked with unit
+        # columns: their rates are lengths per second, whose size depends on the units.
+        translational = np.linalg.norm(probe.twists[0, :3], axis=0) < 1e-12
+        self.column_scale = readonly(np.where(translational, self.length, 1.0))
         self.n_free = int(self.freedom_edge.size)
         self.n_tree = int(np.sum(self.freedom_edge < self.graph.n_tree))
         self.tree_columns = kinematics.tree_columns(model)
-        self.couplings = readonly(kinematics.coupling_matrix(model))
+        self.couplings = readonly(kinematics.coupling_matrix(model) * self.column_scale[None, :])
         self.kinds = tuple(tj.kind for tj in model.tree_joints) + tuple(lp.kind for lp in model.loops)
         self.actuated = readonly(np.array(sorted(set(actuated)), dtype=int), int)
         self.unlocked = readonly(np.setdiff1d(np.arange(self.n_free), self.actuated), int)
@@ -155,6 +169,7 @@ class Pipeline:
             for loop in model.loops:
                 scaled = np.array(loop.local_freedoms, dtype=float)
                 scaled[3:] /= self.length
+                scaled[:, np.linalg.norm(scaled[:3], axis=0) < 1e-12] *= self.length
                 local.append(scaled)
             self.reduced = ReducedNetwork(self.graph, self.freedom_edge, self.couplings, local, self.n_tree)
             self.reduced_locked = ReducedNetwork(self.graph, self.freedom_edge, self.couplings, local, self.n_tree,
@@ -176,8 +191,11 @@ class Pipeline:
 
     # -- twists ---------------------------------------------------------------------------
     def _spatial(self, twists: np.ndarray) -> np.ndarray:
+        """Twists at the model's centroid, lengths divided by its size, translation columns unit."""
         out = np.array(twists, dtype=float)
+        out[:, 3:] += np.cross(out[:, :3], self.centre[None, :, None], axis=1)
         out[:, 3:] /= self.length
+        out *= self.column_scale[None, None, :]
         return out
 
     def scaled(self, js: kinematics.JointScrews) -> np.ndarray:
@@ -211,7 +229,8 @@ class Pipeline:
         reduced = self.reduced_locked if locked else self.reduced
         n = twists.shape[0]
         if reduced is not None:
-            ranks = rank_matrices(reduced.blocks(twists, js.predecessor_frames, self.length), n, tol, reduced.scale)
+            ranks = rank_matrices(reduced.blocks(twists, js.predecessor_frames, self.length, self.centre), n, tol,
+                                  reduced.scale)
             offsets = np.array([sum(reduced.loop_ranks[i] for i in block.loops)
                                 for block in reduced.decomposition.blocks], dtype=int)
             return BatchedRanks(ranks.rank + reduced.loop_rank, ranks.smallest_kept, ranks.largest_dropped,
@@ -267,10 +286,12 @@ class Pipeline:
 
     # -- one pose -------------------------------------------------------------------------
     def null_space(self, q: np.ndarray, locked: bool = False, tol: Tolerances | None = None) -> np.ndarray:
-        """Orthonormal basis (F, d) of the null space of ``M_N`` at one configuration, its rank
-        decided as :meth:`evaluate` decides it (actuated freedoms locked when ``locked``)."""
+        """Orthonormal basis (F, d) of the null space of ``M_N`` at one configuration, in the
+        joints' own rates [rad/s or m/s], its rank decided as :meth:`evaluate` decides it
+        (actuated freedoms locked when ``locked``)."""
         js = kinematics.screws(self.model, q)
-        return self._null_space(js, self.scaled(js), locked, tol or self.tol)
+        rates = self._null_space(js, self.scaled(js), locked, tol or self.tol) * self.column_scale[:, None]
+        return np.linalg.qr(rates)[0] if rates.size else rates  # orthonormal, in the joints' own rates
 
     def _block_null_spaces(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances
                            ) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -343,7 +364,8 @@ class Pipeline:
                 part = spatial[:3] if np.linalg.norm(spatial[:3]) > 1e-9 else spatial[3:]
                 if part[int(np.argmax(np.abs(part)))] < 0:
                     spatial, u = -spatial, -u
-                axis = screw_axis(spatial[:3], spatial[3:] * self.length)
+                omega = spatial[:3]
+                axis = screw_axis(omega, spatial[3:] * self.length - np.cross(omega, self.centre))
                 involved = tuple(self.names[f] for f in np.flatnonzero(np.abs(u) > self.tol.support * np.abs(u).max()))
                 idle.append(IdleFreedom("+".join(graph.node_names[v] for v in group.nodes), involved, axis))
         locked = tuple(self.names[int(f)] for freedoms, basis in null_blocks
@@ -353,7 +375,7 @@ class Pipeline:
         blocks_c_n = [order * len(b.loops) + len(b.couplings) - int(stack.motion.blocks[0, i])
                       for i, b in enumerate(self.decomposition.blocks)]
         redundancies = self_stresses(self.model, graph, an, self.decomposition, blocks_c_n, order, self.basis,
-                                     self.length, js.centres[0], js.predecessor_frames[0])
+                                     self.length, js.centres[0], js.predecessor_frames[0], self.centre)
         n_edges = len(graph.edge_names)
         per_edge = np.bincount(self.freedom_edge, minlength=n_edges)
         n_c, n_links = self.couplings.shape[0], len(graph.nodes)

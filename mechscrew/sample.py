@@ -19,7 +19,7 @@ from . import kinematics
 from .actuation import actuated_freedoms
 from .closure import close as close_loops
 from .exceptions import ClosureError, TrajectoryError
-from .pipeline import Pipeline
+from .pipeline import pipeline_for
 from .utils import DEFAULT, Tolerances, one_thread, readonly
 
 __all__ = ["CHUNK", "Samples", "sample"]
@@ -101,7 +101,7 @@ def sample(
     with one_thread():
         names = kinematics.screws(model, model.q_ref).freedom_names
         locked = actuated_freedoms(model, actuated, names) if actuated else []
-        pipeline = Pipeline(model, order, thresholds, locked)
+        pipeline = pipeline_for(model, order, thresholds, tuple(locked))
         n = stack.shape[0]
         q = np.array(stack)
         closed = np.ones(n, dtype=bool)

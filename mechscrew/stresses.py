@@ -58,15 +58,20 @@ def _canonical(wrenches: np.ndarray, owners: np.ndarray) -> np.ndarray:
     return out
 
 
-def physical_wrench(w: np.ndarray, order: int, basis: np.ndarray | None, length: float) -> np.ndarray:
-    """Scaled wrench (λ) to a physical spatial wrench [f; m] at the origin."""
+def physical_wrench(w: np.ndarray, order: int, basis: np.ndarray | None, length: float,
+                    origin: np.ndarray | None = None) -> np.ndarray:
+    """Scaled wrench (λ; moment about ``origin``, divided by ``length``) to a physical spatial
+    wrench [f; m] with the moment about the world origin [N, N·m]."""
     if order == 3:
         assert basis is not None
         normal, u, w_dir = basis[0, :3], basis[1, 3:], basis[2, 3:]
         force = w[0] * u + w[1] * w_dir
         moment = w[2] * normal * length
-        return np.concatenate([force, moment])
-    return np.concatenate([w[:3], w[3:] * length])
+    else:
+        force, moment = w[:3], w[3:] * length
+    if origin is not None:
+        moment = moment + np.cross(origin, force)
+    return np.concatenate([force, moment])
 
 
 def self_stresses(
@@ -80,6 +85,7 @@ def self_stresses(
     length: float,
     centres: np.ndarray,
     frames: np.ndarray,
+    origin: np.ndarray | None = None,
 ) -> tuple[Redundancy, ...]:
     """One :class:`Redundancy` per redundant constraint, block by block of ``M_N``.
 
@@ -94,6 +100,7 @@ def self_stresses(
         length: Characteristic length the wrenches are scaled by [m].
         centres: (E, 3) a point of each joint [m].
         frames: (L, 4, 4) each loop's predecessor frame [m].
+        origin: Point the scaled wrenches' moments refer to [m] (default the world origin).
     """
     # Self-stress states from the null space of A_N, in reduced form. The rank above is
     # decided on orthonormal per-joint bases (better conditioned); the states are read on
@@ -140,11 +147,11 @@ def self_stresses(
             e_pivot = int(owners[pivot])
             p_cols = np.flatnonzero(owners == e_pivot) if e_pivot >= 0 else np.array([], dtype=int)
             w = wrenches[:, p_cols] @ state[p_cols] if p_cols.size else np.zeros(order)
-            phys = physical_wrench(w, order, basis, length)
+            phys = physical_wrench(w, order, basis, length, origin)
             axis = screw_axis(phys[:3], phys[3:])
             kind = "couple" if axis.point is None else ("force" if abs(axis.pitch) < 1e-9 else "wrench")
             name = graph.edge_names[e_pivot] if e_pivot >= 0 else model.couplings[pivot - n_wrench].name
-            text = _contact_text(model, graph, centres, frames, state, owners, wrenches, order, basis, length)
+            text = _contact_text(model, graph, centres, frames, state, owners, wrenches, order, basis, length, origin)
             redundancies.append(Redundancy(name, tuple(carried), kind, axis, text))
 
     return tuple(redundancies)
@@ -161,6 +168,7 @@ def _contact_text(
     order: int,
     basis: np.ndarray | None,
     length: float,
+    origin: np.ndarray | None,
 ) -> str:
     """The contact forces a self-stress state sets against each other, in words."""
     parts = []
@@ -170,7 +178,7 @@ def _contact_text(
         cols = np.flatnonzero(owners == graph.n_tree + k)
         if not cols.size or np.linalg.norm(state[cols]) < 1e-8:
             continue
-        phys = physical_wrench(wrenches[:, cols] @ state[cols], order, basis, length)
+        phys = physical_wrench(wrenches[:, cols] @ state[cols], order, basis, length, origin)
         force, moment = phys[:3], phys[3:]
         point = centres[graph.n_tree + k]
         normal = frames[k][:3, 2]

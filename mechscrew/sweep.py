@@ -30,7 +30,7 @@ from urdf_ext import ClosedLoopModel
 from . import kinematics, validate
 from .actuation import actuated_freedoms, declared_actuated
 from .exceptions import ClosureError, ConfigurationError, TrajectoryError
-from .pipeline import Pipeline
+from .pipeline import pipeline_for
 from .trajectory import read_trajectory
 from .transitions import KEYS, Runner, Transition, locate
 from .utils import DEFAULT, Tolerances, one_thread, readonly
@@ -172,7 +172,7 @@ def _sweep(
         actuated = list(driven) if driven else list(declared_actuated(model))
     names = kinematics.screws(model, model.q_ref).freedom_names
     locked = actuated_freedoms(model, actuated, names) if actuated else []
-    pipeline = Pipeline(model, order, thresholds, locked)
+    pipeline = pipeline_for(model, order, thresholds, tuple(locked))
     runner = Runner(model, driven, actuated, pipeline, tol, close)
 
     n = values.shape[0]

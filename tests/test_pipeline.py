@@ -74,3 +74,27 @@ def test_pose_result_names_locked_freedoms_and_inputs() -> None:
     assert result.counts.mobility == 1 and len(result.independent_freedoms) == 1
     assert result.locked_freedoms == ()
     assert len(result.redundancies) == result.counts.redundant_constraints == 10
+
+
+@pytest.mark.parametrize("name", ["gough_stewart_6ups", "tsai_3upu", "slider_crank_rrrp"])
+def test_rank_margins_do_not_depend_on_units_or_world_frame(name: str, tmp_path) -> None:
+    """Twists are ranked at the model's centroid, lengths divided by its size and translation
+    columns of unit size, so the singular values themselves (not only the ranks) are invariant."""
+    import sys
+
+    from urdf_ext.writer import to_urdfplus
+
+    from ._builders import rigid_motion
+
+    sys.path.insert(0, str(MODELS))
+    import _generate
+
+    spec = {s.name: s for s in _generate.all_specs()}[name]
+    margins = []
+    for k, variant in enumerate(({}, {"scale": 1000.0}, {"transform": rigid_motion(3)})):
+        path = tmp_path / f"{name}_{k}.urdf"
+        path.write_text(to_urdfplus(spec, **variant))
+        model = urdf_ext.load(path)
+        margins.append(Pipeline(model).pose(model.q_ref).motion_margin.smallest_kept)
+    assert margins[1] == pytest.approx(margins[0], rel=1e-6)
+    assert margins[2] == pytest.approx(margins[0], rel=1e-6)
