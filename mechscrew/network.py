@@ -13,12 +13,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .decompose import Decomposition, decompose
+from .decompose import Block, Decomposition, decompose
 from .graph import CouplingGraph
+from .rank import BatchedRanks
 from .screws import reciprocal_basis, reciprocity
-from .utils import readonly
+from .utils import Tolerances, readonly
 
-__all__ = ["ActionBlock", "ActionNetwork", "MotionNetwork", "ReducedNetwork", "action", "constraint_wrenches",
+__all__ = ["BAND", "ActionBlock", "ActionNetwork", "MotionNetwork", "ReducedNetwork", "action", "constraint_wrenches",
            "motion", "motion_stack"]
 
 
@@ -204,6 +205,10 @@ def motion_stack(graph: CouplingGraph, twists: np.ndarray, freedom_edge: np.ndar
     return m_n
 
 
+#: A singular value within this factor of the rank threshold is decided by a plain SVD.
+BAND = 1e4
+
+
 class ReducedNetwork:
     """``M_N`` with each loop's rows projected off its own loop joint's freedoms.
 
@@ -247,6 +252,102 @@ class ReducedNetwork:
         #: Blocks of loops that share no tree freedom, by position in ``columns``.
         self.decomposition: Decomposition = decompose(
             graph, freedom_edge[self.columns], self.couplings, 6, [c.shape[0] for c in complements])
+        self._plans = [self._plan(block) for block in self.decomposition.blocks]
+
+    def _plan(self, block: Block) -> tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice]:
+        """Row range and private columns of each loop of a block, the shared columns, the coupling rows.
+
+        A column is private to a loop when its joint is on that loop only and in no coupling.
+        """
+        f = block.freedoms
+        loops = np.array(block.loops, dtype=int)
+        on = np.abs(self.weights[np.ix_(loops, f)]) > 0 if loops.size else np.zeros((0, f.size), dtype=bool)
+        coupled = np.any(np.abs(self.couplings[np.ix_(np.array(block.couplings, dtype=int), f)]) > 0, axis=0) \
+            if block.couplings else np.zeros(f.size, dtype=bool)
+        private = (on.sum(axis=0) == 1) & ~coupled
+        owner = np.argmax(on, axis=0) if loops.size else np.zeros(f.size, dtype=int)
+        groups, row = [], 0
+        for k, i in enumerate(loops.tolist()):
+            count = self.complements[i].shape[0]
+            groups.append((slice(row, row + count), np.flatnonzero(private & (owner == k))))
+            row += count
+        return groups, np.flatnonzero(~private), slice(row, row + len(block.couplings))
+
+    def ranks(self, twists: np.ndarray, predecessor: np.ndarray, length: float, origin: np.ndarray | None,
+              tol: Tolerances) -> BatchedRanks:
+        """Rank of the reduced network at each pose, by block, each loop's private columns eliminated first.
+
+        In a block, the rows of loop i are [A_i | B_i] with A_i on the freedoms of joints on
+        that loop alone (a leg of a platform) and B_i on the shared ones. The rows of A_i's
+        range are independent of every other row (their pivots are in A_i's own columns), so
+        rank = Σ rank A_i + rank of the rest: each B_i read on A_i's left null space, stacked
+        with the coupling rows. Small SVDs of the legs replace one SVD of the whole block.
+        Where a singular value of either stage falls within a factor :data:`BAND` of the
+        threshold, that pose's block is ranked by one SVD of the whole block instead, so
+        near-singular decisions are those of the plain SVD.
+        """
+        matrices = self.blocks(twists, predecessor, length, origin)
+        n = twists.shape[0]
+        per_block = np.zeros((n, len(matrices)), dtype=int)
+        smallest = np.ones((n, len(matrices)))
+        largest = np.zeros((n, len(matrices)))
+        for b, (matrix, plan) in enumerate(zip(matrices, self._plans, strict=True)):
+            if matrix.size == 0:
+                continue
+            peak = np.maximum(np.linalg.norm(matrix, axis=1).max(axis=1), self.scale)  # (N,)
+            peak = np.where(peak > 0, peak, 1.0)
+            sigmas = self._eliminated(matrix, plan, tol.rank * peak)
+            relative = np.concatenate(sigmas, axis=1) / peak[:, None] if sigmas else np.zeros((n, 0))
+            near = np.any((relative > tol.rank / BAND) & (relative < tol.rank * BAND), axis=1)
+            if np.any(near):
+                plain = np.linalg.svd(matrix[near], compute_uv=False)
+                padded = np.zeros((n, max(relative.shape[1], plain.shape[1])))
+                padded[:, :relative.shape[1]] = relative
+                padded[near] = 0.0
+                padded[near, :plain.shape[1]] = plain / np.maximum(plain[:, :1], peak[near, None])
+                relative = padded
+            kept = relative > tol.rank
+            per_block[:, b] = kept.sum(axis=1)
+            smallest[:, b] = np.where(kept, relative, np.inf).min(axis=1, initial=np.inf)
+            largest[:, b] = np.where(kept, 0.0, relative).max(axis=1, initial=0.0)
+        small = smallest.min(axis=1, initial=1.0)
+        small = np.where(np.isfinite(small), small, 1.0)
+        large = largest.max(axis=1, initial=0.0)
+        return BatchedRanks(per_block.sum(axis=1), small, large, large > tol.gap * small, per_block)
+
+    def _eliminated(self, matrix: np.ndarray, plan: tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice],
+                    threshold: np.ndarray) -> list[np.ndarray]:
+        """Singular values of a block, loops' private columns eliminated first: (N, k) arrays."""
+        groups, shared, coupling_rows = plan
+        n = matrix.shape[0]
+        out = []
+        residual = [matrix[:, coupling_rows][:, :, shared]]
+        by_shape: dict[tuple[int, int], list[int]] = {}
+        for g, (rows, private) in enumerate(groups):
+            by_shape.setdefault((rows.stop - rows.start, private.size), []).append(g)
+        for (r, p), members in by_shape.items():
+            if r == 0:
+                continue
+            if p == 0:
+                residual += [matrix[:, groups[g][0]][:, :, shared] for g in members]
+                continue
+            a = np.stack([matrix[:, groups[g][0]][:, :, groups[g][1]] for g in members], axis=1)  # (N, m, r, p)
+            if shared.size:
+                u, sigma, _ = np.linalg.svd(a, full_matrices=True)
+                kept = sigma > threshold[:, None, None]
+                # Rows of A_i's range drop out; the others (its left null space) keep B_i.
+                mask = np.ones((n, len(members), r))
+                mask[:, :, : kept.shape[2]] = ~kept
+                b_rows = np.stack([matrix[:, groups[g][0]][:, :, shared] for g in members], axis=1)
+                projected = mask[..., None] * (np.swapaxes(u, -1, -2) @ b_rows)  # (N, m, r, s)
+                residual.append(projected.reshape(n, len(members) * r, shared.size))
+            else:
+                sigma = np.linalg.svd(a, compute_uv=False)
+            out.append(sigma.reshape(n, -1))
+        rest = np.concatenate(residual, axis=1) if shared.size else np.zeros((n, 0, 0))
+        if rest.size:
+            out.append(np.linalg.svd(rest, compute_uv=False))
+        return out
 
     def blocks(self, twists: np.ndarray, predecessor: np.ndarray, length: float,
                origin: np.ndarray | None = None) -> list[np.ndarray]:

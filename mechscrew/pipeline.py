@@ -227,10 +227,8 @@ class Pipeline:
         with the rank of each block of the full ``M_N``."""
         tol = tol or self.tol
         reduced = self.reduced_locked if locked else self.reduced
-        n = twists.shape[0]
         if reduced is not None:
-            ranks = rank_matrices(reduced.blocks(twists, js.predecessor_frames, self.length, self.centre), n, tol,
-                                  reduced.scale)
+            ranks = reduced.ranks(twists, js.predecessor_frames, self.length, self.centre, tol)
             offsets = np.array([sum(reduced.loop_ranks[i] for i in block.loops)
                                 for block in reduced.decomposition.blocks], dtype=int)
             return BatchedRanks(ranks.rank + reduced.loop_rank, ranks.smallest_kept, ranks.largest_dropped,

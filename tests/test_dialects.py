@@ -111,7 +111,9 @@ def test_cassie_by_name(capsys) -> None:
     assert {"left-shin-spring-joint", "right-shin-spring-joint", "left-plantar-foot-joint",
             "right-plantar-foot-joint"} <= carried
     assert {"left-knee-shin-joint", "right-knee-shin-joint"} <= set(analysis.local.locked_freedoms)
-    assert 1e-8 < analysis.local.motion_margin.smallest_kept < 1e-6
+    # The triangle's near-singularity shows in the margin (the smallest kept singular value of
+    # the ranked network, each leg's own columns eliminated first), far above the 1e-8 threshold.
+    assert 1e-8 < analysis.local.motion_margin.smallest_kept < 1e-5
     # With a tolerance coarser than the file's rounding, the spring triangles move.
     loose = mechscrew.analyse(model, tol=mechscrew.Tolerances(rank=1e-5, gap=0.999)).local.counts
     assert (loose.net_freedom, loose.redundant_constraints) == (18, 10)

@@ -21,6 +21,7 @@ refused before Pinocchio sees them.
 
 from __future__ import annotations
 
+import functools
 import threading
 import warnings
 from collections.abc import Callable
@@ -35,7 +36,7 @@ if TYPE_CHECKING:
 else:
     pin = lazy_module("pinocchio")
 
-__all__ = ["LEAN_DATA_NV", "MAX_TREE_DEPTH", "MAX_TREE_LINKS", "SpanningTree", "kinematics_data", "on_big_stack"]
+__all__ = ["LEAN_DATA_NV", "MAX_TREE_DEPTH", "MAX_TREE_LINKS", "kinematics_data", "on_big_stack", "spanning_tree"]
 
 #: Above this many freedoms ``SpanningTree.createData`` gives a kinematics-only Data.
 LEAN_DATA_NV = 96
@@ -53,21 +54,39 @@ BUILDER_STACK = 512 * 2**20
 _T = TypeVar("_T")
 
 
-class SpanningTree(pin.Model):  # type: ignore[misc]
-    """A ``pin.Model`` whose ``createData`` stays linear in size on big trees (see the module)."""
+@functools.cache
+def _spanning_tree_class() -> type:
+    """``SpanningTree``, made on first use: subclassing ``pin.Model`` imports Pinocchio."""
 
-    def createData(self) -> pin.Data:  # noqa: N802 - Pinocchio's name
-        """Pinocchio's Data up to :data:`LEAN_DATA_NV` freedoms, a kinematics-only Data above."""
-        if self.nv <= LEAN_DATA_NV:
-            return pin.Model.createData(self)
-        return kinematics_data(self)
+    class SpanningTree(pin.Model):  # type: ignore[misc, name-defined]
+        """A ``pin.Model`` whose ``createData`` stays linear in size on big trees (see the module)."""
+
+        def createData(self) -> pin.Data:  # noqa: N802 - Pinocchio's name
+            """Pinocchio's Data up to :data:`LEAN_DATA_NV` freedoms, a kinematics-only Data above."""
+            if self.nv <= LEAN_DATA_NV:
+                return pin.Model.createData(self)
+            return kinematics_data(self)
+
+    return SpanningTree
 
 
-def adopt(model: pin.Model) -> SpanningTree:
-    """The same tree as a :class:`SpanningTree` (one copy of ``model``)."""
-    if isinstance(model, SpanningTree):
+def spanning_tree(model: pin.Model | None = None) -> Any:
+    """A new (empty, or a copy of ``model``) ``SpanningTree``."""
+    cls = _spanning_tree_class()
+    return cls() if model is None else cls(model)
+
+
+def __getattr__(name: str) -> Any:
+    if name == "SpanningTree":
+        return _spanning_tree_class()
+    raise AttributeError(name)
+
+
+def adopt(model: pin.Model) -> Any:
+    """The same tree as a ``SpanningTree`` (one copy of ``model``)."""
+    if isinstance(model, _spanning_tree_class()):
         return model
-    return SpanningTree(model)
+    return spanning_tree(model)
 
 
 def _filled(template: Any, value: Any, count: int) -> Any:

@@ -16,7 +16,7 @@ from ._joint_types import LOOP_TYPES, universal_axes_problem
 #: Namespace of mechscrew's own elements (``xmlns:mechscrew="urn:mechscrew"``).
 from ._lazy import lazy_module
 from ._model import ClosedLoopModel
-from ._tree import MAX_TREE_DEPTH, MAX_TREE_LINKS, SpanningTree, on_big_stack
+from ._tree import MAX_TREE_DEPTH, MAX_TREE_LINKS, on_big_stack, spanning_tree
 from .exceptions import DescriptionError
 
 if TYPE_CHECKING:
@@ -349,7 +349,7 @@ def parse_urdfplus(
             collected.independent.setdefault(joint, True)
     collected.merge(extra)
     text = etree.tostring(root, encoding="unicode")
-    tree = SpanningTree()
+    tree = spanning_tree()
 
     def build() -> None:  # into ``tree``; the copy Pinocchio returns is dropped at once
         if floating:
