@@ -39,6 +39,11 @@ from .utils import DEFAULT, Tolerances, ground_node
 
 __all__ = ["REACH", "IdleGroup", "IdleSearch", "intersection_matrix"]
 
+#: Joints whose every motion is a translation, and joints whose every motion is a rotation
+#: about an axis through a fixed point (zero pitch): a group bounded by one of each never moves.
+_TRANSLATING = frozenset({"prismatic"})
+_TURNING = frozenset({"revolute", "continuous", "spherical", "universal"})
+
 #: Bridge pairs (joints on no loop) are tried up to this many tree joints apart.
 REACH = 8
 
@@ -218,6 +223,9 @@ class IdleSearch:
             spans = tuple(by_edge[e][~held[by_edge[e]]] for e in boundary)
             if any(span.size == 0 for span in spans):
                 continue  # a boundary joint that cannot move holds the group
+            kinds = {joint_kinds[e] for e in boundary}
+            if kinds & _TRANSLATING and kinds & _TURNING:
+                continue  # a pure translation is never a rotation: the intersection is {0} at every pose
             signs = tuple(1.0 if int(graph.edges[e, 1]) in members else -1.0 for e in boundary)
             balls = all(joint_kinds[e] == "spherical" and span.size == 3 == by_edge[e].size
                         for e, span in zip(boundary, spans, strict=True))
@@ -233,6 +241,14 @@ class IdleSearch:
         self._shapes = shapes
         self._balls = [i for i, g in enumerate(self.groups) if g.balls]
         self._coupled = [self._coupling_rows(g) for g in self.groups]
+        # Pairs of groups that share a boundary freedom (their motions may be dependent).
+        holders: dict[int, list[int]] = {}
+        for i, g in enumerate(self.groups):
+            for f in g.freedoms.tolist():
+                holders.setdefault(f, []).append(i)
+        pairs = {(a, b) for held_by in holders.values() for k, a in enumerate(held_by) for b in held_by[k + 1:]}
+        ordered = sorted(pairs)
+        self._pairs = (np.array([a for a, _ in ordered], dtype=int), np.array([b for _, b in ordered], dtype=int))
 
     def _coupling_rows(self, group: IdleGroup) -> np.ndarray:
         """Coupling equations restricted to the group's boundary freedoms (the others are still)."""
@@ -309,11 +325,9 @@ class IdleSearch:
         # Groups that share a boundary freedom may share motions ({a}, {b} and {a, b} on
         # three coaxial joints): where two such groups both move, take the span's rank.
         active = nullity > 0
-        for k in np.flatnonzero(active.sum(axis=1) > 1):
-            chosen = np.flatnonzero(active[k])
-            freedoms = [set(self.groups[i].freedoms.tolist()) for i in chosen]
-            if all(freedoms[a].isdisjoint(freedoms[b]) for a in range(len(chosen)) for b in range(a)):
-                continue
+        first, second = self._pairs
+        clash = np.any(active[:, first] & active[:, second], axis=1) if first.size else np.zeros(len(total), bool)
+        for k in np.flatnonzero(clash):
             total[k] = self.basis(twists[k], nullity[k]).shape[1]
         return total
 

@@ -204,14 +204,18 @@ def _stack(model: ClosedLoopModel, qs: np.ndarray, with_centres: bool, length: f
     placements = np.empty((n, placed.size, 4, 4))
     centres = np.empty((n, centre_joints.size, 3))
     flat = tree.nv == 1
+    placed_list = [int(j) for j in placed]
+    centre_list = [int(j) for j in centre_joints]
+    compute = pin.computeJointJacobians
     for k in range(n):
-        j = pin.computeJointJacobians(tree, data, qs[k])
+        j = compute(tree, data, qs[k])
         jac[k] = j.reshape(6, 1) if flat else j
-        o_mi = data.oMi
-        for i, joint in enumerate(placed):
-            placements[k, i] = o_mi[int(joint)].homogeneous
-        for i, joint in enumerate(centre_joints):
-            centres[k, i] = o_mi[int(joint)].translation
+        if placed_list:
+            o_mi = data.oMi
+            placements[k] = [o_mi[joint].homogeneous for joint in placed_list]
+        if centre_list:
+            o_mi = data.oMi
+            centres[k] = [o_mi[joint].translation for joint in centre_list]
     where = {int(j): i for i, j in enumerate(placed)}
     eye = np.broadcast_to(np.eye(4), (n, 4, 4))
     pred = np.empty((n, n_loops, 4, 4))
