@@ -332,20 +332,21 @@ class ReducedNetwork:
                 residual += [matrix[:, groups[g][0]][:, :, shared] for g in members]
                 continue
             a = np.stack([matrix[:, groups[g][0]][:, :, groups[g][1]] for g in members], axis=1)  # (N, m, r, p)
-            if shared.size:
-                u, sigma, _ = np.linalg.svd(a, full_matrices=True)
-                kept = sigma > threshold[:, None, None]
-                # Rows of A_i's range drop out; the others (its left null space) keep B_i.
+            sigma = np.linalg.svd(a, compute_uv=False)
+            kept = sigma > threshold[:, None, None]
+            # Where A_i has full row rank its rows pivot on its own columns and leave nothing
+            # behind (a platform's legs at a generic pose); otherwise the rows of its left
+            # null space carry B_i on to the shared rest.
+            if shared.size and not (r <= p and kept.all()):
+                u = np.linalg.svd(a, full_matrices=True)[0]
                 mask = np.ones((n, len(members), r))
                 mask[:, :, : kept.shape[2]] = ~kept
                 b_rows = np.stack([matrix[:, groups[g][0]][:, :, shared] for g in members], axis=1)
                 projected = mask[..., None] * (np.swapaxes(u, -1, -2) @ b_rows)  # (N, m, r, s)
                 residual.append(projected.reshape(n, len(members) * r, shared.size))
-            else:
-                sigma = np.linalg.svd(a, compute_uv=False)
             out.append(sigma.reshape(n, -1))
         rest = np.concatenate(residual, axis=1) if shared.size else np.zeros((n, 0, 0))
-        if rest.size:
+        if rest.size and rest.shape[1]:
             out.append(np.linalg.svd(rest, compute_uv=False))
         return out
 
