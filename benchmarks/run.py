@@ -27,19 +27,15 @@ from __future__ import annotations
 
 import argparse
 import cProfile
-import importlib.util
 import io
 import json
 import os
 import platform
 import pstats
-import resource
-import subprocess
 import sys
 import tempfile
 import time
 from collections.abc import Callable
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -51,93 +47,20 @@ from threadpoolctl import threadpool_limits
 import mechscrew
 import urdf_ext
 from mechscrew import kinematics
-from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
+from mechanisms import chords, delta_4s, expected, four_bar_chain, load_spec, six_sps  # noqa: E402
 from naive import Naive  # noqa: E402
 from peers import RANK_TOL, MujocoRoute, PinocchioRoute  # noqa: E402
+from report import evaluate_targets, table, us  # noqa: E402
+from startup import startup  # noqa: E402
 
-SHARED = ROOT.parent / "shared" if (ROOT.parent / "shared").exists() else Path("/work/shared")
-CORPUS_40 = SHARED / "data" / "urdfplus" / "four_bar_chains" / "four_bar_branch_6_10.urdf"
 GAP_TOL = 1e-6
-Z = (0.0, 0.0, 1.0)
 SAMPLES = 2000
 SPREAD = 0.05  # random configurations: rotations by ~0.05 rad, translations by ~0.05 L
-
-
-# -- models ---------------------------------------------------------------------------------
-def four_bar_chain(n: int) -> MechanismSpec:
-    """N four-bars, each mounted on the crank of the previous (the first on the ground)."""
-    links, joints = ["ground"], []
-    base = "ground"
-    for k in range(n):
-        x = 5.0 * k
-        o, a, b, d = (x, 0.0, 0.0), (x + 0.75, 1.299038105676658, 0.0), (x + 4.381675632008827, 2.9756215673251636,
-                                                                          0.0), (x + 4.0, 0.0, 0.0)
-        crank, coupler, rocker = f"crank{k}", f"coupler{k}", f"rocker{k}"
-        links += [crank, coupler, rocker]
-        joints += [JointSpec(f"O{k}", "revolute", base, crank, o, Z),
-                   JointSpec(f"A{k}", "revolute", crank, coupler, a, Z),
-                   JointSpec(f"B{k}", "revolute", coupler, rocker, b, Z),
-                   JointSpec(f"D{k}", "revolute", rocker, base, d, Z)]
-        base = crank
-    return MechanismSpec(f"four_bar_chain_{n}", tuple(links), tuple(joints))
-
-
-def _load_spec(spec: MechanismSpec, directory: Path, chords: tuple[str, ...] = ()) -> urdf_ext.ClosedLoopModel:
-    path = directory / f"{spec.name}.urdf"
-    path.write_text(to_urdfplus(spec, chords=chords))
-    return urdf_ext.load(path)
-
-
-def six_sps(directory: Path) -> tuple[urdf_ext.ClosedLoopModel, str]:
-    """The 6-SPS: ``models/`` once merged, else the ``idle-models`` branch, else the 6-UPS with S for U."""
-    if (ROOT / "models" / "gough_stewart_6sps.urdf").exists():
-        return urdf_ext.load(ROOT / "models" / "gough_stewart_6sps.urdf"), "models/gough_stewart_6sps.urdf"
-    try:
-        text = subprocess.run(["git", "-C", str(ROOT), "show", "idle-models:models/gough_stewart_6sps.urdf"],
-                              capture_output=True, text=True, check=True).stdout
-        path = directory / "gough_stewart_6sps.urdf"
-        path.write_text(text)
-        return urdf_ext.load(path), "idle-models:models/gough_stewart_6sps.urdf"
-    except (subprocess.CalledProcessError, OSError):
-        pass
-    generate = importlib.util.spec_from_file_location("_generate", ROOT / "models" / "_generate.py")
-    assert generate is not None and generate.loader is not None
-    module = importlib.util.module_from_spec(generate)
-    generate.loader.exec_module(module)
-    ups = module.gough_stewart()
-    joints = tuple(replace(j, name="B" + j.name[1:], kind="spherical", axis2=None) if j.name.startswith("U") else j
-                   for j in ups.joints)
-    spec = MechanismSpec("gough_stewart_6sps", ups.links, joints, (module.expect(6, 5, 42, 12, 12, 6, 0),))
-    return _load_spec(spec, directory), "generated here from models/_generate.py gough_stewart() (U → S)"
-
-
-def delta_4s(directory: Path) -> tuple[urdf_ext.ClosedLoopModel, str]:
-    """The Delta with 4S parallelograms (``models/delta.urdf`` is one), from ``idle-models`` when there."""
-    if (ROOT / "models" / "delta_4s.urdf").exists():
-        return urdf_ext.load(ROOT / "models" / "delta_4s.urdf"), "models/delta_4s.urdf"
-    for name in ("delta_4s.urdf", "delta.urdf"):
-        try:
-            text = subprocess.run(["git", "-C", str(ROOT), "show", f"idle-models:models/{name}"],
-                                  capture_output=True, text=True, check=True).stdout
-        except (subprocess.CalledProcessError, OSError):
-            continue
-        path = directory / name
-        path.write_text(text)
-        return urdf_ext.load(path), f"idle-models:models/{name}"
-    return urdf_ext.load(ROOT / "models" / "delta.urdf"), "models/delta.urdf"
-
-
-def expected(model: urdf_ext.ClosedLoopModel, key: str) -> int | None:
-    """A count the file declares at a regular pose (``mechscrew:expect idle=…``), if any."""
-    for e in model.expectations:
-        if key in e and e.get("singular", "false") == "false":
-            return int(e[key])
-    return None
 
 
 # -- the mechscrew route ----------------------------------------------------------------------
@@ -344,139 +267,6 @@ def measure(name: str, model: urdf_ext.ClosedLoopModel, source: str, n_poses: in
     return result
 
 
-def startup() -> dict[str, Any]:
-    """The command line in a subprocess: wall time [s] (best of a few) and the child's CPU time [s].
-
-    As a user runs it (BLAS threads as they come), and, for the heavy checks, once more with
-    ``OPENBLAS_NUM_THREADS=1`` to separate thread contention from the work itself.
-    """
-    base = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    single = dict(base, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
-    command = [sys.executable, "-c", "import sys; from mechscrew.cli import main_entry; "
-               "sys.argv[0] = 'mechscrew'; sys.exit(main_entry())"]
-
-    def wall(args: list[str], repeat: int, timeout: float, env: dict[str, str] = base) -> dict[str, Any]:
-        entry: dict[str, Any] = {"command": "mechscrew " + " ".join(args), "runs": repeat,
-                                 "blas_threads": "1" if env is single else "default"}
-        best, best_cpu, code = float("inf"), float("inf"), None
-        for _ in range(repeat):
-            before = resource.getrusage(resource.RUSAGE_CHILDREN)
-            start = time.perf_counter()
-            try:
-                done = subprocess.run(command + args, env=env, cwd=ROOT, capture_output=True, timeout=timeout)
-            except subprocess.TimeoutExpired:
-                return {**entry, "seconds": None, "timed_out_after": timeout}
-            elapsed = time.perf_counter() - start
-            after = resource.getrusage(resource.RUSAGE_CHILDREN)
-            cpu_time = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
-            best, best_cpu, code = min(best, elapsed), min(best_cpu, cpu_time), done.returncode
-        return {**entry, "seconds": best, "cpu_seconds": best_cpu, "exit": code, "load_average": os.getloadavg()[0]}
-
-    out = {"help": wall(["--help"], 5, 60), "check_four_bar": wall(["check", "models/four_bar.urdf"], 5, 60)}
-    if CORPUS_40.exists():
-        out["check_corpus_40_loops"] = wall(["check", str(CORPUS_40)], 1, 60)
-    out["check_romeo"] = wall(["check", "romeo"], 2, 60)
-    out["check_tiago_dual"] = wall(["check", "tiago_dual"], 2, 60)
-    if CORPUS_40.exists():
-        out["check_corpus_40_loops_one_thread"] = wall(["check", str(CORPUS_40)], 1, 60, single)
-    out["check_romeo_one_thread"] = wall(["check", "romeo"], 1, 60, single)
-    out["check_tiago_dual_one_thread"] = wall(["check", "tiago_dual"], 1, 60, single)
-    return out
-
-
-# -- reporting ---------------------------------------------------------------------------------
-def _us(seconds: float) -> str:
-    return f"{seconds * 1e6:,.1f}" if seconds < 1e-3 else f"{seconds * 1e6:,.0f}"
-
-
-def table(document: dict[str, Any], markdown: bool) -> str:
-    """The per-model figures as a markdown or a plain-text table."""
-    head = ["model", "loops", "nv", "mechscrew [µs/pose]", "MuJoCo", "Pinocchio", "naive", "floor", "× MuJoCo",
-            "× Pinocchio", "× naive", "÷ floor", "closure: mechscrew", "naive", "×"]
-    rows = []
-    for r in document["results"]:
-        p, x = r["seconds_per_pose"], r["ratios"]
-        rows.append([r["model"], str(r["loops"]), str(r["nv"]), _us(p["mechscrew"]), _us(p["mujoco"]),
-                     _us(p["pinocchio"]), _us(p["naive"]), _us(p["floor"]), f"{x['vs_mujoco']:.2f}",
-                     f"{x['vs_pinocchio']:.2f}", f"{x['vs_naive_no_closure']:.1f}", f"{x['time_vs_floor']:.2f}",
-                     _us(p["mechscrew_closure"]), _us(p["naive_closure"]), f"{x['vs_naive_closure']:.1f}"])
-    if markdown:
-        lines = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
-        lines += ["| " + " | ".join(row) + " |" for row in rows]
-    else:
-        widths = [max(len(h), *(len(row[i]) for row in rows)) for i, h in enumerate(head)]
-        lines = ["  ".join(h.rjust(w) if i else h.ljust(w) for i, (h, w) in enumerate(zip(head, widths, strict=True)))]
-        lines += ["  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(row, widths, strict=True)))
-                  for row in rows]
-    samples = [r for r in document["results"] if "sample" in r]
-    if samples:
-        lines.append("")
-        if markdown:
-            lines += ["| `sample`, 2,000 random configurations | mechscrew [µs/sample] | naive [µs/sample] | × naive |",
-                      "|---|---:|---:|---:|"]
-        for r in samples:
-            s = r["sample"]
-            cells = [r["model"], _us(s["mechscrew_seconds_per_sample"]), _us(s["naive_seconds_per_sample"]),
-                     f"{s['vs_naive']:.1f}"]
-            lines.append("| " + " | ".join(cells) + " |" if markdown else
-                         f"sample {cells[0]:<24} mechscrew {cells[1]:>9} µs  naive {cells[2]:>9} µs  × {cells[3]}")
-    start = document.get("startup", {})
-    if start:
-        lines.append("")
-        if markdown:
-            lines += ["| command | BLAS threads | wall time [s] | CPU time [s] |", "|---|---|---:|---:|"]
-        for entry in start.values():
-            if entry.get("seconds") is None:
-                seconds, cpu_time = f"over {entry['timed_out_after']:.0f}", "–"
-            else:
-                seconds, cpu_time = f"{entry['seconds']:.2f}", f"{entry['cpu_seconds']:.2f}"
-            threads = entry.get("blas_threads", "default")
-            lines.append(f"| `{entry['command']}` | {threads} | {seconds} | {cpu_time} |" if markdown else
-                         f"{entry['command']:<72} threads {threads:<7} wall {seconds:>8}  cpu {cpu_time:>6}")
-    return "\n".join(lines)
-
-
-def evaluate_targets(runs: list[dict[str, Any]], start: dict[str, Any]) -> tuple[dict[str, Any], dict[str, bool]]:
-    chains = sorted((r["loops"], r["seconds_per_pose"]["mechscrew"]) for r in runs
-                    if r["model"].startswith("four_bar_chain_"))
-    exponent = float(np.polyfit(np.log([n for n, _ in chains]), np.log([c for _, c in chains]), 1)[0])
-    samples = [r for r in runs if "sample" in r]
-    targets: dict[str, Any] = {
-        "vs_mujoco_min": min(r["ratios"]["vs_mujoco"] for r in runs),
-        "vs_pinocchio_min": min(r["ratios"]["vs_pinocchio"] for r in runs),
-        "time_vs_floor_max": max(r["ratios"]["time_vs_floor"] for r in runs),
-        "vs_naive_no_closure_min": min(r["ratios"]["vs_naive_no_closure"] for r in runs),
-        "vs_naive_closure_min": min(r["ratios"]["vs_naive_closure"] for r in runs),
-        "sample_vs_naive_min": min((r["sample"]["vs_naive"] for r in samples), default=None),
-        "chain_cost_exponent": exponent,
-        "chain_cost_64_over_1": chains[-1][1] / chains[0][1],
-    }
-
-    def seconds(key: str) -> float:
-        entry = start.get(key)
-        if entry is None:
-            return float("nan")
-        return float("inf") if entry.get("seconds") is None else float(entry["seconds"])
-
-    met = {
-        "≥ 1.5× MuJoCo on every model (idle included)": targets["vs_mujoco_min"] >= 1.5,
-        "≥ 1.5× Pinocchio on every model (idle included)": targets["vs_pinocchio_min"] >= 1.5,
-        "within 2× of the floor": targets["time_vs_floor_max"] <= 2,
-        "≥ 10× naive without closure": targets["vs_naive_no_closure_min"] >= 10,
-        "≥ 5× naive with closure": targets["vs_naive_closure_min"] >= 5,
-        "sample ≥ 10× naive on 6-SPS and Delta-4S": targets["sample_vs_naive_min"] is not None
-        and targets["sample_vs_naive_min"] >= 10,
-        "per-sample cost linear in loops": exponent <= 1.05,
-    }
-    if start:
-        targets["startup_seconds"] = {k: v.get("seconds") for k, v in start.items()}
-        met["mechscrew --help under 0.3 s"] = seconds("help") < 0.3
-        met["check of a bundled model under 0.6 s"] = seconds("check_four_bar") < 0.6
-        met["check of the 40-loop corpus chain, romeo, tiago_dual each under 5 s"] = all(
-            seconds(k) < 5 for k in ("check_corpus_40_loops", "check_romeo", "check_tiago_dual"))
-    return targets, met
-
-
 def stages(model: urdf_ext.ClosedLoopModel, qs: np.ndarray, repeat: int = 5) -> dict[str, float]:
     """CPU time of each stage of today's batched analysis [s per pose] (construction: per call)."""
     from mechscrew._batch import Batcher  # today's stages, to say where the route's time goes
@@ -512,7 +302,7 @@ def profile() -> None:
     """Where the mechscrew route's time goes: stage by stage, then cProfile (6-UPS, 64-loop chain)."""
     with tempfile.TemporaryDirectory() as scratch, threadpool_limits(1):
         cases = [("gough_stewart_6ups", urdf_ext.load(ROOT / "models" / "gough_stewart_6ups.urdf"), 400),
-                 ("four_bar_chain_64", _load_spec(four_bar_chain(64), Path(scratch), _chords(64)), 200)]
+                 ("four_bar_chain_64", load_spec(four_bar_chain(64), Path(scratch), chords(64)), 200)]
         for name, model, n in cases:
             qs = closed_poses(model, n, seed=1)
             mechscrew_route(model, qs[:2], close=False)  # warm caches
@@ -529,10 +319,6 @@ def profile() -> None:
             stats.sort_stats("tottime").print_stats(20)
             stats.sort_stats("cumulative").print_stats(25)
             print(stream.getvalue())
-
-
-def _chords(n: int) -> tuple[str, ...]:
-    return tuple(f"B{k}" for k in range(n))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -556,7 +342,7 @@ def main(argv: list[str] | None = None) -> int:
         delta, delta_source = delta_4s(directory)
         cases: list[tuple[str, urdf_ext.ClosedLoopModel, str, int, int, int]] = []
         for n, poses, closure in ((1, 400, 40), (4, 400, 40), (16, 400, 20), (64, 200, 6)):
-            cases.append((f"four_bar_chain_{n}", _load_spec(four_bar_chain(n), directory, _chords(n)),
+            cases.append((f"four_bar_chain_{n}", load_spec(four_bar_chain(n), directory, chords(n)),
                           "benchmarks/run.py four_bar_chain", poses, closure, 0))
         cases += [
             ("gough_stewart_6ups", urdf_ext.load(ROOT / "models" / "gough_stewart_6ups.urdf"),
@@ -571,7 +357,7 @@ def main(argv: list[str] | None = None) -> int:
             idle = result["answers"]
             note = "" if idle["idle_expected"] is None or idle["idle"] == [idle["idle_expected"]] else \
                 f"  IDLE WRONG: {idle['idle']} (file expects {idle['idle_expected']})"
-            print(f"{name:<20} mechscrew {_us(p['mechscrew']):>8} µs  MuJoCo ×{x['vs_mujoco']:.2f}  "
+            print(f"{name:<20} mechscrew {us(p['mechscrew']):>8} µs  MuJoCo ×{x['vs_mujoco']:.2f}  "
                   f"Pinocchio ×{x['vs_pinocchio']:.2f}  naive ×{x['vs_naive_no_closure']:.1f}  "
                   f"÷floor {x['time_vs_floor']:.2f}  closure ×{x['vs_naive_closure']:.1f}{note}", flush=True)
     start = {} if args.no_startup else startup()
