@@ -135,6 +135,9 @@ def pinocchio_constraints(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | N
         (``pin.PointAnchorConstraintModel`` or ``pin.FrameAnchorConstraintModel``, row
         indices) per loop with kept rows: a point anchor when only translations are
         kept, a frame anchor otherwise (rows in Pinocchio's ``[v; ω]`` order).
+
+    Raises:
+        OutputError: A loop's independent rows are not along its frame axes.
     """
     rows = rows if rows is not None else minimal_constraints(model)
     tree = model.tree
@@ -143,7 +146,9 @@ def pinocchio_constraints(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | N
         if not entry.kept:
             continue
         if any(label.startswith("c") for label in entry.kept):
-            raise ValueError(f"loop {loop.name}: constraint rows are not aligned with the loop frame axes")
+            raise OutputError(model.source, f"loop {loop.name!r}: its independent constraint rows are not along the "
+                              "loop frame axes, which Pinocchio's anchor constraints need",
+                              "export it --to mjcf or --to urdfplus")
 
         def anchor(link: str, body: int, frame: np.ndarray) -> tuple[int, pin.SE3]:
             if link == "universe" or body == 0 and not tree.existFrame(link):

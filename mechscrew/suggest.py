@@ -168,13 +168,15 @@ def _edges(model: ClosedLoopModel, q: np.ndarray, js: kinematics.JointScrews) ->
                                      "suggest and export --to urdfplus work on mechanisms of R, P, C, U, S joints, "
                                      "loops and contacts (export --to pinocchio or mjcf works on any)",
                                      option="joint")
-        w = twists[:3, 0]
+        # The rotation column (a folded cylindrical pair may list its translation first).
+        c = int(np.argmax(np.linalg.norm(twists[:3], axis=0))) if kind != "prismatic" else 0
+        w = twists[:3, c]
         if kind == "prismatic":
             axis = _unit(twists[3:, 0])
         else:
             axis = _unit(w)
             if kind in ("revolute", "cylindrical"):
-                point = np.cross(w, twists[3:, 0]) / (w @ w)
+                point = np.cross(w, twists[3:, c]) / (w @ w)
         axis2 = _unit(twists[:3, 1]) if kind == "universal" else None
         out.append(_Edge(tj.name, kind, names[tj.parent], names[tj.child], point, axis, axis2))
     for k, loop in enumerate(model.loops):
@@ -304,7 +306,7 @@ class _Screen:
                 coupling_cols.append(self.couplings[:, cols])
             columns.append(twists)
             edges += [e] * twists.shape[1]
-        twists = np.hstack(columns)
+        twists = np.hstack(columns) if columns else np.zeros((6, 0))
         twists = np.vstack([twists[:3], twists[3:] / self.length])
         couplings = np.hstack(coupling_cols) if coupling_cols else np.zeros((0, 0))
         freedom_edge = np.array(edges, dtype=int)

@@ -20,14 +20,15 @@ from __future__ import annotations
 import csv
 import math
 import re
+import tokenize
 from pathlib import Path
 
 import numpy as np
 
 from .exceptions import TrajectoryError
 
-__all__ = ["MAX_SAMPLES", "MAX_TRAJECTORY_BYTES", "MAX_VALUE", "csv_rows", "location_tol", "npy_trajectory",
-           "one_line", "samples", "value"]
+__all__ = ["MAX_MESSAGE", "MAX_SAMPLES", "MAX_TRAJECTORY_BYTES", "MAX_VALUE", "csv_rows", "location_tol",
+           "npy_trajectory", "one_line", "samples", "value"]
 
 #: Most samples in one sweep (trajectory rows or ``--drive`` COUNT).
 MAX_SAMPLES = 100_000
@@ -39,9 +40,18 @@ MAX_TRAJECTORY_BYTES = 256 * 1024 * 1024
 _CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f\u2028\u2029]")
 
 
+#: Longest message printed; the middle of a longer one (a huge name) is cut [characters].
+MAX_MESSAGE = 1000
+
+
 def one_line(text: str) -> str:
-    """``text`` with line breaks and control characters escaped, so it prints as one line."""
-    return _CONTROL.sub(lambda m: m.group().encode("unicode_escape").decode("ascii"), text)
+    """``text`` with line breaks and control characters escaped and its middle cut when
+    longer than :data:`MAX_MESSAGE`, so it prints as one readable line."""
+    text = _CONTROL.sub(lambda m: m.group().encode("unicode_escape").decode("ascii"), text)
+    if len(text) > MAX_MESSAGE:
+        cut = len(text) - MAX_MESSAGE + 40
+        text = f"{text[:600]} [... {cut} characters ...] {text[600 + cut:]}"
+    return text
 
 
 def value(number: float, source: str, what: str, fix: str = "give finite values within ±1e6 [rad or m]") -> float:
@@ -119,7 +129,7 @@ def npy_trajectory(file: Path, nq: int, source: str) -> np.ndarray:
         size = file.stat().st_size
     except OSError as err:
         raise TrajectoryError(source, None, f"cannot be read ({err.strerror or err})", fix) from err
-    except (ValueError, SyntaxError) as err:
+    except (ValueError, SyntaxError, TypeError, KeyError, RecursionError, tokenize.TokenError) as err:
         raise TrajectoryError(source, None, "has a malformed .npy header", fix) from err
     if dtype.hasobject or dtype.fields is not None or dtype.shape != () or dtype.kind not in "fiu":
         raise TrajectoryError(source, None, f"holds {dtype.str} values, not real numbers", fix)

@@ -17,3 +17,9 @@ def urdfplus_dir() -> Path:
     if not URDFPLUS.is_dir():
         pytest.skip(f"shared URDF+ corpus not found at {URDFPLUS}")
     return URDFPLUS
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    """``--fuzz-budget N``: fuzz cases run by tests/fuzz (default 300, or MECHSCREW_FUZZ_BUDGET)."""
+    parser.addoption("--fuzz-budget", type=int, default=None,
+                     help="number of fuzz cases tests/fuzz runs (default 300; 10000 for the long run)")

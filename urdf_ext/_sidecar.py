@@ -110,8 +110,8 @@ def _contact(table: dict[str, Any], path: str, index: int) -> RawLoop:
     link = _string(table, "link", path, where)
     where = f"[[contact]] #{index + 1} (link {link!r})"
     kind = table.get("type", "point_friction")
-    if kind not in CONTACT_TYPES:
-        raise DescriptionError(path, where, f"contact type {kind!r} does not exist",
+    if not isinstance(kind, str) or kind not in CONTACT_TYPES:
+        raise DescriptionError(path, where, f"contact type {_xml.clip(repr(kind))} does not exist",
                                "use one of " + ", ".join(sorted(CONTACT_TYPES)))
     name = table.get("name", link)
     if not isinstance(name, str) or not name:

@@ -15,6 +15,7 @@ import signal
 import sys
 import tempfile
 import time
+import traceback
 import warnings
 from collections import Counter
 from collections.abc import Callable, Iterator
@@ -269,6 +270,8 @@ def run_case(case: Case, directory: Path, time_limit: float = DEFAULT_TIME_LIMIT
             if isinstance(exc, KeyboardInterrupt):
                 raise
             reason = f"uncaught {type(exc).__name__}: {str(exc).splitlines()[0][:200] if str(exc) else ''}"
+            where = traceback.extract_tb(exc.__traceback__)[-3:]
+            reason += " at " + " < ".join(f"{Path(f.filename).name}:{f.lineno}" for f in reversed(where))
         finally:
             signal.setitimer(signal.ITIMER_REAL, 0)
             signal.signal(signal.SIGALRM, previous)

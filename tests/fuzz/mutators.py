@@ -6,6 +6,7 @@ the clock or global state, so a case is reproduced from its seed alone.
 
 from __future__ import annotations
 
+import copy
 import io
 import random
 import re
@@ -165,7 +166,7 @@ def _structure(root: etree._Element, rng: random.Random) -> None:
 
 
 def _copy(element: etree._Element) -> etree._Element:
-    return etree.fromstring(etree.tostring(element))
+    return copy.deepcopy(element)
 
 
 def mutate_xml(data: bytes, rng: random.Random) -> bytes:
