@@ -21,6 +21,7 @@ from mechscrew._output import safe_stem
 from mechscrew._text import escape_controls
 from mechscrew.cli import main
 from urdf_ext import _safe_eval
+from urdf_ext._xacro import expand
 
 from ._hostile import (
     FOUR_BAR,
@@ -36,7 +37,7 @@ from ._hostile import (
     xacro_robot,
     yaml_anchor_bomb,
 )
-from .conftest import MODELS
+from .conftest import MODELS, SHARED
 
 ONE_GB = 1 << 30
 
@@ -402,3 +403,21 @@ def test_control_characters_in_error_lines(tmp_path: Path, capsys: pytest.Captur
     path = write(tmp_path / "bad.urdf", text)
     assert main(["check", str(path)]) == 2
     assert "\\n" in one_error_line(capsys.readouterr().err)
+
+
+def _body(document: bytes) -> str:
+    """xacro's output without its banner (which names the file as given)."""
+    return document.decode().split("-->")[-1]
+
+
+@pytest.mark.parametrize("name", ["xacro_idioms", "Strandbeest", "StrandbeestConstraints.urdf"])
+def test_safe_mode_expands_like_xacro(name: str) -> None:
+    """Usual xacro (macros, blocks, arguments, $(eval), conditionals, includes) expands as xacro does."""
+    if name == "xacro_idioms":
+        path = Path(__file__).parent / "data" / "xacro_idioms.urdf.xacro"
+    else:
+        path = SHARED / "data" / "external" / "drake_strandbeest" / f"{name}.xacro"
+        if not path.is_file():
+            pytest.skip(f"{path} not found")
+    safe = expand(path, {"l": "3"})
+    assert _body(safe) == _body(expand(path, {"l": "3"}, urdf_ext.InputPolicy(trust_xacro=True)))

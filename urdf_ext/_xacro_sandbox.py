@@ -102,10 +102,12 @@ class Sandbox:
         self.substitution = substitution
         self.functions = _safe_eval.safe_functions()
         load_yaml = _safe_eval.SafeFunction("load_yaml", self.load_yaml)
+        # as in xacro: xacro.arg() gives the argument's text, $(eval arg()) its converted value
+        raw_arg = _safe_eval.SafeFunction("arg", lambda name: xacro.substitution_args_context["arg"][name])
         arg = _safe_eval.SafeFunction("arg", lambda name: substitution.convert_value(
             xacro.substitution_args_context["arg"][name], "auto"))
         self.functions["load_yaml"] = load_yaml
-        self.functions["xacro"] = _safe_eval.SafeNamespace("xacro", {"load_yaml": load_yaml, "arg": arg})
+        self.functions["xacro"] = _safe_eval.SafeNamespace("xacro", {"load_yaml": load_yaml, "arg": raw_arg})
         self.eval_functions = {k: v for k, v in _safe_eval.safe_functions().items() if k != "None"}
         self.eval_functions.update({"true": True, "false": False, "arg": arg})
 
