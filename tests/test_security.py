@@ -421,3 +421,21 @@ def test_safe_mode_expands_like_xacro(name: str) -> None:
             pytest.skip(f"{path} not found")
     safe = expand(path, {"l": "3"})
     assert _body(safe) == _body(expand(path, {"l": "3"}, urdf_ext.InputPolicy(trust_xacro=True)))
+
+
+def test_xacro_namespaces_and_include_patterns_stay_confined(tmp_path: Path,
+                                                             capsys: pytest.CaptureFixture[str]) -> None:
+    write(tmp_path / "inc.xacro", f'<robot {XACRO_NS}><xacro:property name="v" value="7"/></robot>')
+    for body, needle in (
+        ('<xacro:include filename="inc.xacro" ns="n"/><link name="${n.python}"/>', "not a property"),
+        ("<xacro:include filename=\"inc.xacro\" ns=\"n\"/><link name=\"${n['load_yaml']}\"/>", "not a property"),
+        ('<xacro:include filename="/etc/*"/>', "outside the allowed folders"),
+        ('<xacro:include filename="../*/*"/>', "outside the allowed folders"),
+    ):
+        path = write(tmp_path / "m.urdf.xacro", xacro_robot(body))
+        assert main(["check", str(path)]) == 2, body
+        assert needle in one_error_line(capsys.readouterr().err), body
+    ok = write(tmp_path / "ok.urdf.xacro", xacro_robot(
+        '<xacro:include filename="inc.xacro" ns="n"/><xacro:include filename="in*.xacro"/>'
+        "<link name=\"l${n.v}${n['v']}${v}\"/>"))
+    assert b'<link name="l777"/>' in expand(ok, {})

@@ -181,10 +181,12 @@ _COMPARE: dict[type, Callable[[Any, Any], Any]] = {
 
 
 class _Interpreter:
-    def __init__(self, text: str, lookup: Callable[[str], Any], attribute: Callable[[Any, str], Any]) -> None:
+    def __init__(self, text: str, lookup: Callable[[str], Any], attribute: Callable[[Any, str], Any],
+                 subscript: Callable[[Any, Any], Any]) -> None:
         self.text = text
         self.lookup = lookup
         self.attribute = attribute
+        self.subscript = subscript
 
     def refuse(self, reason: str) -> Refused:
         return Refused(self.text, reason)
@@ -226,7 +228,7 @@ class _Interpreter:
         if isinstance(value, Mapping):
             if not isinstance(index, str | int | float | bool):
                 raise self.refuse("indexes a dictionary with a non-scalar key")
-            return value[index]
+            return self.subscript(value, index)
         if not isinstance(value, str | list | tuple):
             raise self.refuse(f"subscripts a {type(value).__name__}; only strings, lists and dictionaries")
         if not isinstance(index, int | slice):
@@ -332,6 +334,7 @@ def evaluate(
     text: str,
     lookup: Callable[[str], Any],
     attribute: Callable[[Any, str], Any] | None = None,
+    subscript: Callable[[Any, Any], Any] | None = None,
 ) -> Any:
     """Evaluate one expression under the safe-mode rules.
 
@@ -341,6 +344,7 @@ def evaluate(
             raises :class:`Refused` for a name outside the allow-list.
         attribute: Resolves ``value.name`` for values other than allowed namespaces
             (property namespaces, YAML dictionaries); refuses by default.
+        subscript: Resolves ``mapping[key]`` (default: plain indexing).
 
     Raises:
         Refused: The expression uses something safe mode refuses, or builds a value
@@ -356,4 +360,4 @@ def evaluate(
     def no_attribute(value: Any, name: str) -> Any:
         raise Refused(text, f"accesses attribute {name!r} of a {type(value).__name__}, which safe mode refuses")
 
-    return _Interpreter(text, lookup, attribute or no_attribute).run(tree)
+    return _Interpreter(text, lookup, attribute or no_attribute, subscript or operator.getitem).run(tree)

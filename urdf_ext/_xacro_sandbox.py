@@ -25,13 +25,15 @@ from __future__ import annotations
 import json
 import os
 import sys
+import types
 from collections.abc import Callable, Mapping
+from pathlib import Path
 from typing import Any
 
 try:
     from . import _guard, _safe_eval
 except ImportError:  # run as a script inside the sandbox: the package is not imported
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    sys.path.append(os.path.dirname(os.path.abspath(__file__)))  # last: never shadows a library
     import _guard  # type: ignore[no-redef]
     import _safe_eval  # type: ignore[no-redef]
 
@@ -57,8 +59,12 @@ class FileRefusal(Refused):
 
 def set_limits(cpu_seconds: int, memory_bytes: int) -> None:
     """Limit this process: CPU time, address space, no core file, no file written, no fork."""
-    import resource
     import signal
+
+    try:
+        import resource
+    except ImportError:  # not a POSIX system: the parent's wall-time limit still holds
+        return
 
     signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a file write fails instead of killing us
     limits = [
@@ -156,17 +162,25 @@ class Sandbox:
 
     def _evaluate(self, expression: str, label: str, lookup: Callable[[str], Any]) -> Any:
         try:
-            return _safe_eval.evaluate(expression, lookup, self.attribute)
+            return _safe_eval.evaluate(expression, lookup, self.attribute, self.subscript)
         except Refused as refusal:
             raise Refused(label, refusal.reason, refusal.fix) from None
 
     def attribute(self, value: Any, name: str) -> Any:
-        """``value.name`` for property namespaces and YAML dictionaries."""
-        if isinstance(value, self.xacro.NameSpace):
-            return value[name]
-        if isinstance(value, self.xacro.YamlDictWrapper):
-            return self.xacro.YamlListWrapper.wrap(dict.__getitem__(value, name))
+        """``value.name`` for property namespaces (their properties only) and YAML dictionaries."""
+        if isinstance(value, self.xacro.Table | self.xacro.YamlDictWrapper):
+            return self.subscript(value, name)
         raise Refused(name, f"accesses attribute {name!r} of a {type(value).__name__}, which safe mode refuses")
+
+    def subscript(self, value: Any, key: Any) -> Any:
+        """``value[key]``: a property namespace gives its properties only, never xacro's globals."""
+        if isinstance(value, self.xacro.Table):
+            if not (isinstance(key, str) and self._is_property(value, key)):
+                raise Refused(str(key), f"{key!r} is not a property of this namespace")
+            return value[key]
+        if isinstance(value, self.xacro.YamlDictWrapper):
+            return self.xacro.YamlListWrapper.wrap(dict.__getitem__(value, key))
+        return value[key]
 
     def eval_text(self, original: Callable[[Any, Any], Any]) -> Callable[[Any, Any], Any]:
         """Wrap ``xacro.eval_text``: bound the length of every evaluated value."""
@@ -266,6 +280,28 @@ class Sandbox:
             raise FileRefusal(name, f"brings the files read to more than {LIMITS['bytes']} bytes", "include less")
         return data
 
+    def glob(self, pattern: str) -> list[str]:
+        """``glob.glob`` for ``xacro:include`` patterns: only under the allowed folders, bounded."""
+        import glob as _glob
+
+        fixed = pattern
+        for index, char in enumerate(pattern):
+            if char in "*?[":
+                fixed = pattern[:index]
+                break
+        folder = os.path.dirname(fixed) or "."
+        if not _guard.inside(Path(os.path.abspath(folder)).resolve(), self.roots):
+            raise FileRefusal(pattern, "include pattern looks outside the allowed folders",
+                              "keep included files under the model's folder, or allow a folder with "
+                              "--package-path NAME=DIR")
+        matches = []
+        for match in _glob.iglob(pattern):
+            matches.append(match)
+            if len(matches) > LIMITS["files"]:
+                raise FileRefusal(pattern, f"include pattern matches more than {LIMITS['files']} files",
+                                  "include fewer files")
+        return sorted(matches)
+
     def parse(self, original: Callable[..., Any]) -> Callable[..., Any]:
         """Wrap ``xacro.parse``: confined, regular files only, DTDs refused by lxml."""
 
@@ -334,6 +370,7 @@ class Sandbox:
         x.eval_all = self.eval_all(x.eval_all)
         x.eval_extension = self.eval_extension(x.eval_extension)
         x.replace_node = self.replace_node(x.replace_node)
+        x.glob = types.SimpleNamespace(glob=self.glob)  # xacro calls glob.glob(pattern) for its includes
         x.parse = self.parse(x.parse)
         x.load_yaml = self.load_yaml
         s._eval = self.eval_argument_expression
