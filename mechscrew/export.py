@@ -80,9 +80,9 @@ def _jacobian(model: ClosedLoopModel, q: np.ndarray, bases: list[np.ndarray]) ->
     length = kinematics.characteristic_length(model)
     out = []
     for loop, basis in zip(model.loops, bases, strict=True):
-        j_p = pin.getJointJacobian(tree, data, loop.predecessor_body, pin.ReferenceFrame.WORLD) \
-            if loop.predecessor_body else np.zeros((6, tree.nv))
-        j_s = pin.getJointJacobian(tree, data, loop.successor_body, pin.ReferenceFrame.WORLD) \
+        j_p = np.reshape(pin.getJointJacobian(tree, data, loop.predecessor_body, pin.ReferenceFrame.WORLD), (6, -1)) \
+            if loop.predecessor_body else np.zeros((6, tree.nv))  # (6, nv) also when nv = 1
+        j_s = np.reshape(pin.getJointJacobian(tree, data, loop.successor_body, pin.ReferenceFrame.WORLD), (6, -1)) \
             if loop.successor_body else np.zeros((6, tree.nv))
         pred = kinematics._link_pose(tree, data, loop.predecessor) @ loop.predecessor_frame
         frame = pin.SE3(pred)

@@ -225,8 +225,9 @@ def loop_residuals(model: ClosedLoopModel, q: np.ndarray) -> LoopResiduals:
     projectors = _projectors(model)
     rows, jac_rows, owner = [], [], []
     for k, (loop, (o_m_p, o_m_s)) in enumerate(zip(model.loops, _loop_frames(model, data), strict=False)):
-        j_p = pin.getJointJacobian(tree, data, loop.predecessor_body, pin.ReferenceFrame.WORLD)
-        j_s = pin.getJointJacobian(tree, data, loop.successor_body, pin.ReferenceFrame.WORLD)
+        # (6, nv) also when nv = 1 (the binding then returns a vector)
+        j_p = np.reshape(pin.getJointJacobian(tree, data, loop.predecessor_body, pin.ReferenceFrame.WORLD), (6, -1))
+        j_s = np.reshape(pin.getJointJacobian(tree, data, loop.successor_body, pin.ReferenceFrame.WORLD), (6, -1))
         s_inv = pin.SE3(o_m_s).inverse()
         delta = s_inv.action @ (j_s - j_p)  # (6, nv) right perturbation of rel, [v; ω]
         rel = np.linalg.solve(o_m_p, o_m_s)

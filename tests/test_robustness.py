@@ -337,3 +337,22 @@ def test_suggest_on_a_rigid_body_without_joints(tmp_path: Path, capfd: pytest.Ca
     path.write_text(TABLE.read_text())
     assert main(["suggest", str(path), "--max-changes", "1", "--limit", "1"]) == 0
     assert "no redundant constraint" in capfd.readouterr().out
+
+
+def test_one_freedom_model_whose_loop_needs_closing(tmp_path: Path, capfd: pytest.CaptureFixture[str]) -> None:
+    # Pinocchio returns a (6,) Jacobian when nv = 1; closure used it as a row.
+    text = (MODELS / "shaft_2r.urdf").read_text().replace('<axis xyz="1.0 0 0"/></loop>',
+                                                           '<axis xyz="1.0 0 1"/></loop>')
+    path = tmp_path / "skew.urdf"
+    path.write_text(text)
+    assert main(["check", str(path)]) == 0
+    assert main(["suggest", str(path), "--max-changes", "1", "--limit", "1"]) == 0
+    captured = capfd.readouterr()
+    assert "Traceback" not in captured.err and "mechscrew: error" not in captured.err
+
+
+def test_several_worldbody_sections_refused(tmp_path: Path, capfd: pytest.CaptureFixture[str]) -> None:
+    body = MJCF[MJCF.index("<worldbody>"):MJCF.index("</worldbody>") + len("</worldbody>")]
+    code, path = _check(tmp_path, MJCF.replace(body, body * 300), "many.xml")
+    assert code == 2
+    _one_line_error(capfd, path, "<worldbody>", "300 times")

@@ -291,13 +291,15 @@ def run_many(budget: int, seed_value: int = 0, time_limit: float = DEFAULT_TIME_
     counts: Counter[str] = Counter()
     unclean: list[dict[str, object]] = []
     slowest = 0.0
+    slowest_case: dict[str, object] = {}
     began = time.perf_counter()
     for index in range(start, start + budget):
         case = make_case(seed_value, index, seeds)
         with tempfile.TemporaryDirectory(prefix="mechscrew-fuzz-") as scratch:
             outcome = run_case(case, Path(scratch), time_limit)
         counts[outcome.kind] += 1
-        slowest = max(slowest, outcome.seconds)
+        if outcome.seconds > slowest:
+            slowest, slowest_case = outcome.seconds, {"index": index, "seed": case.seed, "argv": case.argv}
         if outcome.kind == "unclean":
             record = {"index": index, "seed": case.seed, "operator": case.operator, "argv": case.argv,
                       "reason": outcome.reason, "code": outcome.code, "stderr": outcome.stderr[-1500:],
@@ -315,5 +317,6 @@ def run_many(budget: int, seed_value: int = 0, time_limit: float = DEFAULT_TIME_
         "inputs": budget, "seed": seed_value, "first_index": start,
         "exit_0": counts["exit 0"], "exit_1": counts["exit 1"], "exit_2_one_line": counts["exit 2 one line"],
         "unclean": counts["unclean"], "time_limit_s": time_limit, "slowest_case_s": round(slowest, 2),
+        "slowest_case": slowest_case,
         "seconds": round(time.perf_counter() - began, 1), "failures": unclean,
     }

@@ -20,7 +20,9 @@ __all__ = ["SPECIAL_NUMBERS", "SPECIAL_TEXT", "mutate_bytes", "mutate_csv", "mut
 
 #: Values that break naive number handling.
 SPECIAL_NUMBERS = ("nan", "NaN", "inf", "-inf", "1e308", "-1e308", "1e155", "1e201", "1e-320", "-0", "0", "0.0",
-                   "1e6", "1e7", "-1e6", "5e-324", "1e-30", "0x10", "1_000", "+1", "1e", ".", "-")
+                   "1e6", "1e7", "-1e6", "5e-324", "1e-30", "0x10", "1_000", "+1", "1e", ".", "-",
+                   # in range, but numerically hard: huge and tiny lengths, near-zero axes, ratios
+                   "1e5", "-1e5", "999999", "1e-11", "1e-13", "1e-300", "1e-6", "0.5", "-1", "3.141592653589793")
 #: Text values that break naive string handling.
 SPECIAL_TEXT = ("", " ", "abc", "\u00e9\u2603\U0001d54f", "..", "../escaped", "/abs", "a b", "\u202e", "universe",
                 "world", "B", "O", "A", "root_joint", "true", "false", "-1", "2", "0 0 0", "0 0 0 0", "1 2",
