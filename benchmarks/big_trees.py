@@ -128,7 +128,7 @@ def _limit() -> None:
     resource.setrlimit(resource.RLIMIT_AS, (CAP_BYTES, CAP_BYTES))
 
 
-def measure(case: str, directory: Path) -> dict[str, Any]:
+def measure(case: str, directory: Path, timeout: float = TIMEOUT) -> dict[str, Any]:
     """Write one case and time ``mechscrew check`` on it in a capped subprocess."""
     kind, _, size = case.partition(":")
     writer, suffix = CASES[kind]
@@ -142,7 +142,7 @@ def measure(case: str, directory: Path) -> dict[str, Any]:
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         process = subprocess.Popen(command, stdout=out, stderr=err, env=env, preexec_fn=_limit)
         timed_out = False
-        deadline = start + TIMEOUT
+        deadline = start + timeout
         while True:
             pid, status, usage = os.wait4(process.pid, os.WNOHANG)
             if pid:
@@ -179,12 +179,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="the smaller sizes only")
     parser.add_argument("--case", action="append", help="KIND:N (chain, branched, four_bar_chain, nested)")
     parser.add_argument("--no-write", action="store_true", help="do not update big_results.json")
+    parser.add_argument("--timeout", type=float, default=TIMEOUT, help=f"wall-time limit of each run [s] ({TIMEOUT:g})")
     args = parser.parse_args(argv)
     cases = args.case or (QUICK if args.quick else FULL)
     records = []
     with tempfile.TemporaryDirectory(prefix="mechscrew-big-") as scratch:
         for case in cases:
-            record = measure(case, Path(scratch))
+            record = measure(case, Path(scratch), args.timeout)
             print(json.dumps(record), flush=True)
             records.append(record)
     if not args.no_write:
@@ -195,7 +196,7 @@ def main(argv: list[str] | None = None) -> int:
         result = {
             "machine": f"{platform.machine()} {os.cpu_count()} cores, {platform.python_implementation()} "
                        f"{platform.python_version()}",
-            "cap_bytes": CAP_BYTES, "timeout_s": TIMEOUT,
+            "cap_bytes": CAP_BYTES, "timeout_s": args.timeout,
             "targets": {"plain tree of 5,000 links": "under 10 s and 1 GB", "256 four-bars": "under 4 GB"},
             "runs": [runs[c] for c in sorted(runs)],
         }

@@ -8,12 +8,16 @@ trees; it knows nothing of the Davies analysis.
 from ._joint_types import LOOP_TYPES, freedom_labels, local_freedoms
 from ._load import load
 from ._model import Body, ClosedLoopModel, Coupling, LoopJoint, TreeJoint
+from ._tree import LEAN_DATA_NV, MAX_TREE_DEPTH, MAX_TREE_LINKS, SpanningTree, kinematics_data
 from ._urdfplus import MECHSCREW_NS
 from ._xacro import InputPolicy
 from .exceptions import DescriptionError, UnsafeXacroError, UnsafeXMLError, UrdfExtError
 
 __all__ = [
+    "LEAN_DATA_NV",
     "LOOP_TYPES",
+    "MAX_TREE_DEPTH",
+    "MAX_TREE_LINKS",
     "MECHSCREW_NS",
     "Body",
     "ClosedLoopModel",
@@ -21,11 +25,13 @@ __all__ = [
     "DescriptionError",
     "InputPolicy",
     "LoopJoint",
+    "SpanningTree",
     "TreeJoint",
     "UnsafeXMLError",
     "UnsafeXacroError",
     "UrdfExtError",
     "freedom_labels",
+    "kinematics_data",
     "load",
     "local_freedoms",
 ]

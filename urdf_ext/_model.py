@@ -135,7 +135,9 @@ class ClosedLoopModel:
     Attributes:
         name: Robot name.
         source: File the model was read from.
-        tree: Pinocchio model of the spanning tree (loops removed).
+        tree: Pinocchio model of the spanning tree (loops removed), a
+            :class:`~urdf_ext.SpanningTree`: its ``createData`` is kinematics-only above
+            :data:`~urdf_ext.LEAN_DATA_NV` freedoms (Pinocchio's own Data is nv³ in size).
         bodies: Nodes of the coupling graph; ``bodies[0]`` is the ground.
         tree_joints: Tree edges, compound joints folded.
         loops: Loop joints (chords).
