@@ -138,6 +138,7 @@ def expand(path: Path, arguments: Mapping[str, str], policy: InputPolicy | None 
     if kind == "xacro":
         raise DescriptionError(error["path"], "xacro", _shown(error["problem"], 300), error["fix"])
     if kind == "file":
-        raise UnsafeXacroError(_shown(error["path"], 200), "file", error["problem"], error["fix"])
+        raise UnsafeXacroError(_shown(error["path"], 200), _shown(error["element"], 200), error["problem"],
+                               error["fix"])
     element = f"expression {_shown(error['element'])}" if kind == "refused" else error["element"]
     raise UnsafeXacroError(_shown(error["path"], 200), element, _shown(error["problem"], 200), error["fix"])

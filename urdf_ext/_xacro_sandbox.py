@@ -54,7 +54,13 @@ Refused = _safe_eval.Refused
 
 
 class FileRefusal(Refused):
-    """A file that safe mode refuses to read (outside the folders, not regular, a DTD)."""
+    """A file that safe mode refuses to read (outside the folders, not regular, a DTD).
+
+    Attributes:
+        source: The file that includes the refused one, once known.
+    """
+
+    source: str | None = None
 
 
 def set_limits(cpu_seconds: int, memory_bytes: int) -> None:
@@ -291,9 +297,11 @@ class Sandbox:
                 break
         folder = os.path.dirname(fixed) or "."
         if not _guard.inside(Path(os.path.abspath(folder)).resolve(), self.roots):
-            raise FileRefusal(pattern, "include pattern looks outside the allowed folders",
-                              "keep included files under the model's folder, or allow a folder with "
-                              "--package-path NAME=DIR")
+            refusal = FileRefusal(pattern, "include pattern looks outside the allowed folders",
+                                  "keep included files under the model's folder, or allow a folder with "
+                                  "--package-path NAME=DIR")
+            refusal.source = self.current_file()
+            raise refusal
         matches = []
         for match in _glob.iglob(pattern):
             matches.append(match)
@@ -308,6 +316,15 @@ class Sandbox:
         def wrapper(inp: Any, filename: Any = None) -> Any:
             if inp is not None:
                 return original(inp, filename)
+            stack = self.xacro.filestack
+            try:
+                return confined(filename)
+            except FileRefusal as refusal:
+                if refusal.source is None and len(stack) >= 2:
+                    refusal.source = str(stack[-2])  # xacro pushed the included file before parsing it
+                raise
+
+        def confined(filename: str) -> Any:
             import xml.dom.minidom
 
             from lxml import etree
@@ -403,6 +420,9 @@ def run(request: Mapping[str, Any]) -> dict[str, Any]:
     except Refused as refusal:
         where = sandbox.current_file() if sandbox is not None else main_file
         if isinstance(refusal, FileRefusal):
+            if refusal.source is not None:
+                return _error("file", refusal.source, f"<xacro:include> of {refusal.expression}", refusal.reason,
+                              refusal.fix)
             return _error("file", refusal.expression, "file", refusal.reason, refusal.fix)
         return _error("refused", where, refusal.expression, refusal.reason, refusal.fix)
     except MemoryError:
