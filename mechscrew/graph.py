@@ -26,8 +26,9 @@ __all__ = ["MAX_NETWORK_BYTES", "CouplingGraph", "coupling_graph"]
 
 #: Largest dense action network A_N (6·k × C doubles) a model may need. The analysis
 #: assembles it (and two arrays of its size) densely and ranks it by SVD, so a bigger
-#: model is refused when its graph is built: 0.5 GB is about 1,500 revolute joints in a tree.
-MAX_NETWORK_BYTES = 512 * 2**20
+#: model is refused when its graph is built: 0.25 GB is about 1,000 revolute joints in a
+#: tree; 256 four-bars in a chain need 0.18 GB.
+MAX_NETWORK_BYTES = 256 * 2**20
 
 
 def _readonly(array: np.ndarray) -> np.ndarray:
@@ -166,7 +167,7 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
         raise ModelSizeError(
             model.source, f"{n_edges} joints ({n} links, {n_edges - k} loops) need a dense action network of "
             f"{6 * k} × {n_constraints} ({network_bytes / 2**30:.1f} GB); at most "
-            f"{MAX_NETWORK_BYTES / 2**30:.1f} GB is assembled",
+            f"{MAX_NETWORK_BYTES / 2**30:.2f} GB is assembled",
             "analyse a smaller model, or a part of it",
         )
     parent_edge, depth = _tree_maps(edges, k, n)
