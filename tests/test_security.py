@@ -21,7 +21,7 @@ from mechscrew._output import safe_stem
 from mechscrew._text import escape_controls
 from mechscrew.cli import main
 from urdf_ext import _safe_eval
-from urdf_ext._xacro import expand
+from urdf_ext._xacro import _sandbox_environment, expand
 
 from ._hostile import (
     FOUR_BAR,
@@ -439,3 +439,9 @@ def test_xacro_namespaces_and_include_patterns_stay_confined(tmp_path: Path,
         '<xacro:include filename="inc.xacro" ns="n"/><xacro:include filename="in*.xacro"/>'
         "<link name=\"l${n.v}${n['v']}${v}\"/>"))
     assert b'<link name="l777"/>' in expand(ok, {})
+
+
+def test_sandbox_environment_is_empty(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("AWS_SECRET_ACCESS_KEY", "secret")
+    monkeypatch.setenv("LD_LIBRARY_PATH", "/opt/lib")
+    assert _sandbox_environment() == {"LD_LIBRARY_PATH": "/opt/lib"}

@@ -88,6 +88,16 @@ def _shown(text: str, limit: int = 80) -> str:
     return escaped if len(escaped) <= limit else escaped[: limit - 3] + "..."
 
 
+#: The only variables the sandbox inherits: where the dynamic linker finds Python's own
+#: libraries (a Python built with a shared libpython may need them to start).
+_LINKER_VARIABLES = ("LD_LIBRARY_PATH", "DYLD_LIBRARY_PATH")
+
+
+def _sandbox_environment() -> dict[str, str]:
+    """The sandbox's environment: empty but for the dynamic linker's library path."""
+    return {k: os.environ[k] for k in _LINKER_VARIABLES if k in os.environ}
+
+
 def expand(path: Path, arguments: Mapping[str, str], policy: InputPolicy | None = None) -> bytes:
     """Expand a xacro file into URDF bytes.
 
@@ -115,7 +125,7 @@ def expand(path: Path, arguments: Mapping[str, str], policy: InputPolicy | None 
     try:
         result = subprocess.run(
             [sys.executable, "-I", "-B", str(_SANDBOX)], input=json.dumps(request).encode(), capture_output=True,
-            env={}, timeout=policy.wall_seconds, check=False, cwd=str(path.resolve().parent),
+            env=_sandbox_environment(), timeout=policy.wall_seconds, check=False, cwd=str(path.resolve().parent),
         )
     except subprocess.TimeoutExpired as err:
         raise UnsafeXacroError(str(path), "xacro", f"expansion did not finish within {policy.wall_seconds:g} s",
