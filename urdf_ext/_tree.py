@@ -14,9 +14,9 @@ placements work on it; dynamics algorithms (CRBA, ABA, RNEA and their derivative
 regressors, constrained dynamics) must not be called with it.
 
 Pinocchio's URDF builder recurses once per tree level on the calling thread's stack and
-crashes (a segmentation fault) past about 3,500 levels on an 8 MB stack; it runs here
-on a thread with a larger stack, and trees deeper or bigger than the limits below are
-refused before Pinocchio sees them.
+crashes (a segmentation fault) between 3,000 and 4,000 levels on an 8 MB stack; it runs
+here on a thread with a larger stack, and trees deeper or bigger than the limits below
+are refused before Pinocchio sees them.
 """
 
 from __future__ import annotations
@@ -40,9 +40,10 @@ MAX_TREE_DEPTH = 5_000
 #: Most links read. Pinocchio keeps an njoints × nv sparsity pattern and resizes all of
 #: it on every joint added: O(n²) memory and time.
 MAX_TREE_LINKS = 10_000
-#: Stack of the thread that runs Pinocchio's recursive builders [bytes] (virtual: only
-#: the pages used are committed).
-BUILDER_STACK = 512 * 2**20
+#: Stack of the thread that runs Pinocchio's recursive builders [bytes]: about 2.5 kB per
+#: tree level are used (8 MB crash between 3,000 and 4,000 levels), so :data:`MAX_TREE_DEPTH`
+#: levels fit five times over. Only the pages used are committed.
+BUILDER_STACK = 64 * 2**20
 
 _T = TypeVar("_T")
 
