@@ -14,11 +14,13 @@ runs ``python -m mechscrew.cli check FILE --format json`` on each in a subproces
 address-space cap and a wall-time limit, and prints one JSON record per run: wall and CPU
 time [s] (CPU time is the fairer figure on a shared machine), peak RSS [MB] (``wait4``'s
 ``ru_maxrss`` of that child alone), exit code, the first stderr line and the report's
-counts. The figures are written to
-``benchmarks/big_results.json``.
+counts. The figures are merged into the ``after`` runs of ``benchmarks/big_results.json``
+(which also keeps the figures from before the big-tree work, Pinocchio's own memory
+figures and a CPU profile of the analysis stages).
 
-Run: ``python benchmarks/big_trees.py`` (a few minutes on two cores); ``--quick`` runs
-the smaller sizes only; ``--case chain:5000`` runs one case.
+Run: ``python benchmarks/big_trees.py`` (the 128 and 256 four-bars take most of it, tens
+of minutes: the analysis is still superlinear in loops); ``--quick`` skips them (a minute
+or two of CPU); ``--case chain:5000`` runs one case; ``--timeout`` bounds each run.
 """
 
 from __future__ import annotations
@@ -119,9 +121,9 @@ CASES: dict[str, tuple[Callable[[int], str], str]] = {
     "four_bar_chain": (four_bar_chain, "urdf"),
     "nested": (nested_mjcf, "xml"),
 }
-FULL = ["chain:200", "chain:1000", "chain:5000", "branched:5000", "four_bar_chain:64", "four_bar_chain:128",
+FULL = ["chain:200", "chain:400", "chain:5000", "branched:5000", "four_bar_chain:64", "four_bar_chain:128",
         "four_bar_chain:256", "nested:250"]
-QUICK = ["chain:200", "branched:500", "four_bar_chain:64", "nested:250"]
+QUICK = ["chain:200", "chain:5000", "branched:5000", "four_bar_chain:64", "nested:250"]
 
 
 def _limit() -> None:
@@ -188,20 +190,14 @@ def main(argv: list[str] | None = None) -> int:
             record = measure(case, Path(scratch), args.timeout)
             print(json.dumps(record), flush=True)
             records.append(record)
-    if not args.no_write:
+    if not args.no_write:  # merged into the "after" runs; the other records of the file are kept
         target = HERE / "big_results.json"
-        previous = json.loads(target.read_text()) if target.exists() else {}
-        runs = {r["case"]: r for r in previous.get("runs", [])}
+        result = json.loads(target.read_text()) if target.exists() else {}
+        runs = {r["case"]: r for r in result.get("after", [])}
         runs.update({r["case"]: r for r in records})
-        result = {
-            "machine": f"{platform.machine()} {os.cpu_count()} cores, {platform.python_implementation()} "
-                       f"{platform.python_version()}",
-            "cap_bytes": CAP_BYTES, "timeout_s": args.timeout,
-            "targets": {"plain tree of 5,000 links": "under 10 s and 1 GB", "256 four-bars": "under 4 GB"},
-            "runs": [runs[c] for c in sorted(runs)],
-        }
-        if "baseline" in previous:
-            result["baseline"] = previous["baseline"]
+        result["after"] = [runs[c] for c in sorted(runs)]
+        machine = f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
+        result.setdefault("machine", machine)
         target.write_text(json.dumps(result, indent=1) + "\n")
     return 0
 
