@@ -20,6 +20,7 @@ from __future__ import annotations
 import csv
 import math
 import re
+import stat
 import tokenize
 from pathlib import Path
 
@@ -28,7 +29,7 @@ import numpy as np
 from .exceptions import TrajectoryError
 
 __all__ = ["MAX_MESSAGE", "MAX_SAMPLES", "MAX_TRAJECTORY_BYTES", "MAX_VALUE", "csv_rows", "location_tol",
-           "npy_trajectory", "one_line", "samples", "value"]
+           "npy_trajectory", "one_line", "regular_file", "samples", "value"]
 
 #: Most samples in one sweep (trajectory rows or ``--drive`` COUNT).
 MAX_SAMPLES = 100_000
@@ -102,6 +103,21 @@ def location_tol(tol: float, span: float, values: np.ndarray | None = None) -> f
     return min(1.0, max(tol / span, floor))
 
 
+def regular_file(file: Path, source: str) -> None:
+    """Refuse anything but an existing regular file (a FIFO would block the read, a device never end).
+
+    Raises:
+        TrajectoryError: Missing, a directory, a FIFO or a device.
+    """
+    try:
+        mode = file.stat().st_mode
+    except OSError as err:
+        raise TrajectoryError(source, None, f"cannot be read ({err.strerror or err})", "check the path") from err
+    if not stat.S_ISREG(mode):
+        raise TrajectoryError(source, None, "is not a regular file (a directory, FIFO or device)",
+                              "give a .csv or .npy file")
+
+
 def npy_trajectory(file: Path, nq: int, source: str) -> np.ndarray:
     """Read an ``(N, nq)`` float ``.npy`` file, its header checked before any data is read.
 
@@ -112,6 +128,7 @@ def npy_trajectory(file: Path, nq: int, source: str) -> np.ndarray:
             its header says, NaN, inf or values beyond ±:data:`MAX_VALUE`.
     """
     fix = f"save an (N, {nq}) float array with numpy.save"
+    regular_file(file, source)
     try:
         with file.open("rb") as handle:
             try:
@@ -159,6 +176,7 @@ def csv_rows(file: Path, source: str) -> list[list[str]]:
     """
     rows: list[list[str]] = []
     reader = None
+    regular_file(file, source)
     try:
         if file.stat().st_size > MAX_TRAJECTORY_BYTES:
             raise TrajectoryError(source, None, f"is larger than {MAX_TRAJECTORY_BYTES} bytes",

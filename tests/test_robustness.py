@@ -356,3 +356,21 @@ def test_several_worldbody_sections_refused(tmp_path: Path, capfd: pytest.Captur
     code, path = _check(tmp_path, MJCF.replace(body, body * 300), "many.xml")
     assert code == 2
     _one_line_error(capfd, path, "<worldbody>", "300 times")
+
+
+@pytest.mark.parametrize("kind", ["fifo", "directory"])
+def test_trajectory_and_sidecar_that_are_not_regular_files(kind: str, tmp_path: Path,
+                                                          capfd: pytest.CaptureFixture[str]) -> None:
+    import os
+
+    for name, argv in (("trajectory.csv", ["sweep", str(MODELS / "four_bar.urdf"), "--trajectory"]),
+                       ("contacts.toml", ["check", str(TABLE), "--contacts"])):
+        target = tmp_path / name
+        if kind == "fifo":
+            os.mkfifo(target)
+        else:
+            target.mkdir()
+        start = time.perf_counter()
+        assert main([*argv, str(target)]) == 2
+        assert time.perf_counter() - start < 10
+        _one_line_error(capfd, str(target), "regular file")

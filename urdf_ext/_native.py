@@ -118,10 +118,11 @@ def urdfdom_messages(path: str, root: etree._Element, warnings: list[str]) -> It
             failure = err
     text = said()
     lines = {f"{local_name(e)} {e.get('name')}": e.sourceline for e in root if isinstance(e.tag, str)}
-    refused = urdfdom_error(text, path, lines, "<robot>", root.sourceline,
-                            failure.problem if failure is not None else None)
+    refused = urdfdom_error(text, path, lines, "<robot>", root.sourceline)
     if refused is not None:
         raise refused from failure
+    if failure is not None:
+        raise failure
     warnings.extend(urdfdom_warnings(text, path))
 
 

@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _xml
+from . import _guard, _xml
 from ._assemble import CONTACT_TYPES, GROUND, Collected, RawLoop
 from ._joint_types import LOOP_TYPES
 from .exceptions import DescriptionError
@@ -162,14 +162,10 @@ def read_sidecar(path: str | Path) -> Sidecar:
             bad values; the message names the table and the fix.
     """
     name = str(path)
-    try:
-        with Path(path).open("rb") as handle:
-            raw = handle.read(MAX_SIDECAR_BYTES + 1)
-    except OSError as err:
-        raise DescriptionError(name, "file", f"cannot be read ({err.strerror or err})", "check the path") from err
-    if len(raw) > MAX_SIDECAR_BYTES:
-        raise DescriptionError(name, "file", f"is larger than {MAX_SIDECAR_BYTES} bytes",
-                               "keep sidecar files to loops, contacts and actuated joints")
+    try:  # a regular file only (a FIFO would block), bounded in size
+        raw = _guard.read_confined(path, ["/"], MAX_SIDECAR_BYTES, "sidecar file")
+    except _guard.FileRefused as err:
+        raise DescriptionError(name, "file", err.reason, err.fix) from err
     try:
         data = tomllib.loads(raw.decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:

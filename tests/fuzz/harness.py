@@ -214,6 +214,10 @@ def _fd_capture(fd: int) -> Iterator[Callable[[], str]]:
             text.append(sink.read().decode("utf-8", "replace"))
 
 
+# Messages of errors that are mechscrew's bugs, never the input's (IdentityError).
+_BUG_MARKERS = ("differs from the action side",)
+
+
 def _classify(code: int | None, out: str, err: str, c_out: str, c_err: str) -> tuple[str, str]:
     lines = [line for line in err.splitlines() if line.strip()]
     errors = [line for line in lines if not line.startswith("mechscrew: warning:")]
@@ -228,6 +232,8 @@ def _classify(code: int | None, out: str, err: str, c_out: str, c_err: str) -> t
             return "exit 1", ""
         return "unclean", f"exit 1 with {len(errors)} stderr line(s)"
     if code == 2:
+        if any(marker in err for marker in _BUG_MARKERS):
+            return "unclean", "a bug reported as bad input: " + lines[0][:200]
         if len(lines) == 1 and lines[0].startswith("mechscrew: error:") and not out.strip():
             return "exit 2 one line", ""
         if out.strip():

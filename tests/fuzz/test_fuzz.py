@@ -45,6 +45,7 @@ def test_corpus_holds_every_bundled_model_and_dialect() -> None:
     (2, "Traceback (most recent call last):\n", "unclean"),
     (0, "RuntimeWarning: overflow\n", "unclean"),
     (3, "mechscrew: internal error\n", "unclean"),
+    (2, "mechscrew: error: x.urdf: C_N from the motion side (6) differs from the action side (20)\n", "unclean"),
 ])
 def test_outcomes_are_classified(code: int, err: str, kind: str) -> None:
     assert _classify(code, "" if code == 2 else "out", err, "", "")[0] == kind
