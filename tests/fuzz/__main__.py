@@ -7,6 +7,7 @@ import datetime
 import faulthandler
 import json
 import resource
+import subprocess
 import sys
 from pathlib import Path
 
@@ -41,6 +42,9 @@ def main() -> int:
 
     result = run_many(args.budget, args.seed, args.time_limit, args.start, args.save, progress)
     result["date"] = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%MZ")
+    described = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True,
+                               check=False, cwd=Path(__file__).parent)
+    result["commit"] = described.stdout.strip() or "unknown"
     summary = {k: v for k, v in result.items() if k != "failures"}
     log.write(json.dumps(summary) + "\n")
     if args.out is not None:
