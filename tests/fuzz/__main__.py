@@ -40,11 +40,12 @@ def main() -> int:
             log.write(f"case {index} ({outcome.seconds:.2f} s)\n")
         log.flush()
 
-    result = run_many(args.budget, args.seed, args.time_limit, args.start, args.save, progress)
-    result["date"] = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%MZ")
     described = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True,
                                check=False, cwd=Path(__file__).parent)
-    result["commit"] = described.stdout.strip() or "unknown"
+    commit = described.stdout.strip() or "unknown"  # the code the run imports, at its start
+    result = run_many(args.budget, args.seed, args.time_limit, args.start, args.save, progress)
+    result["date"] = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%MZ")
+    result["commit"] = commit
     summary = {k: v for k, v in result.items() if k != "failures"}
     log.write(json.dumps(summary) + "\n")
     if args.out is not None:
