@@ -374,3 +374,28 @@ def test_trajectory_and_sidecar_that_are_not_regular_files(kind: str, tmp_path: 
         assert main([*argv, str(target)]) == 2
         assert time.perf_counter() - start < 10
         _one_line_error(capfd, str(target), "regular file")
+
+
+def test_npy_header_that_breaks_numpys_tokenizer(tmp_path: Path, capfd: pytest.CaptureFixture[str]) -> None:
+    header = b"{'descr': '<f8', 'fortran_order': False, 'shape': (4, 3"
+    header += b" " * (117 - len(header)) + b"\n"
+    path = tmp_path / "trajectory.npy"
+    path.write_bytes(b"\x93NUMPY\x01\x00" + len(header).to_bytes(2, "little") + header + bytes(96))
+    assert _sweep("--trajectory", str(path)) == 2
+    _one_line_error(capfd, str(path), "malformed .npy header")
+
+
+def test_folded_cylindrical_pair_listing_its_translation_first(tmp_path: Path, capfd: pytest.CaptureFixture[str]
+                                                              ) -> None:
+    # Without the origin of A_ry the fold lists a translation first; its axis point was 0/0.
+    text = (MODELS / "slider_crank_rsrc.urdf").read_text().replace(
+        '<child link="A__1"/><origin xyz="0 0 0" rpy="0 0 0"/>', '<child link="A__1"/>')
+    path = tmp_path / "rsrc.urdf"
+    path.write_text(text)
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert main(["export", str(path), "--to", "urdfplus"]) == 0
+    captured = capfd.readouterr()
+    assert captured.err == "" and "nan" not in captured.out.lower()
