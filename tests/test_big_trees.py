@@ -182,3 +182,17 @@ def test_network_too_big_for_the_dense_analysis_refused(tmp_path, monkeypatch, c
     monkeypatch.setattr(graph_module, "MAX_NETWORK_BYTES", needed - 1)
     err = _refused(capsys, ["check", str(path)])
     assert str(path) in err and "300 × 250" in err and "50 joints" in err
+
+
+def test_cycle_among_links_still_refused(tmp_path, capsys) -> None:
+    """The linear depth walk keeps refusing joints that form a cycle (a, b, c each the parent of the next)."""
+    joints = "".join(
+        f'<joint name="j{p}{c}" type="revolute"><parent link="{p}"/><child link="{c}"/><axis xyz="0 0 1"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        for p, c in (("a", "b"), ("b", "c"), ("c", "a"))
+    )
+    links = "".join(f'<link name="{name}">{_INERTIAL}</link>' for name in ("base", "a", "b", "c"))
+    path = tmp_path / "cycle.urdf"
+    path.write_text(f'<robot name="cycle">{links}{joints}</robot>')
+    err = _refused(capsys, ["check", str(path)])
+    assert "joints form a cycle" in err and str(path) in err
