@@ -22,6 +22,7 @@ import math
 import re
 import stat
 import tokenize
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -129,6 +130,12 @@ def npy_trajectory(file: Path, nq: int, source: str) -> np.ndarray:
     """
     fix = f"save an (N, {nq}) float array with numpy.save"
     regular_file(file, source)
+    with warnings.catch_warnings():  # numpy warns on headers it must repair: refused as malformed
+        warnings.simplefilter("error")
+        return _npy(file, nq, source, fix)
+
+
+def _npy(file: Path, nq: int, source: str, fix: str) -> np.ndarray:
     try:
         with file.open("rb") as handle:
             try:
@@ -146,7 +153,7 @@ def npy_trajectory(file: Path, nq: int, source: str) -> np.ndarray:
         size = file.stat().st_size
     except OSError as err:
         raise TrajectoryError(source, None, f"cannot be read ({err.strerror or err})", fix) from err
-    except (ValueError, SyntaxError, TypeError, KeyError, RecursionError, tokenize.TokenError) as err:
+    except (ValueError, SyntaxError, TypeError, KeyError, RecursionError, tokenize.TokenError, Warning) as err:
         raise TrajectoryError(source, None, "has a malformed .npy header", fix) from err
     if dtype.hasobject or dtype.fields is not None or dtype.shape != () or dtype.kind not in "fiu":
         raise TrajectoryError(source, None, f"holds {dtype.str} values, not real numbers", fix)
@@ -162,7 +169,7 @@ def npy_trajectory(file: Path, nq: int, source: str) -> np.ndarray:
     try:
         array = np.load(file, allow_pickle=False, mmap_mode="r")
         data = np.array(array, dtype=float)
-    except (OSError, ValueError) as err:
+    except (OSError, ValueError, Warning) as err:
         raise TrajectoryError(source, None, "cannot be read as .npy", fix) from err
     return samples(data, source)
 

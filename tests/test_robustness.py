@@ -399,3 +399,15 @@ def test_folded_cylindrical_pair_listing_its_translation_first(tmp_path: Path, c
         assert main(["export", str(path), "--to", "urdfplus"]) == 0
     captured = capfd.readouterr()
     assert captured.err == "" and "nan" not in captured.out.lower()
+
+
+def test_npy_header_numpy_would_repair_with_a_warning(tmp_path: Path, capfd: pytest.CaptureFixture[str]) -> None:
+    import io
+
+    buffer = io.BytesIO()
+    np.save(buffer, np.zeros((4, 3)))
+    raw = buffer.getvalue()
+    path = tmp_path / "trajectory.npy"
+    path.write_bytes(raw[:123] + b"\n\n\n" + raw[123:])  # newlines in the header padding
+    assert _sweep("--trajectory", str(path)) == 2
+    _one_line_error(capfd, str(path), "malformed .npy header")

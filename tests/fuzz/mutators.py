@@ -167,6 +167,31 @@ def _structure(root: etree._Element, rng: random.Random) -> None:
         parent.replace(element, inner)
 
 
+_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar", "spherical", "ball", "universal",
+          "cylindrical", "helical", "sphere_cylinder", "point_contact", "hinge", "slide", "free", "revolute2",
+          "gearbox", "screw")
+_REFERENCES = ("link", "parent", "child", "body1", "body2", "joint", "joint1", "joint2", "relative_to",
+               "expressed_in", "attached_to", "canonical_link")
+
+
+def _semantic(root: etree._Element, rng: random.Random) -> None:
+    """Valid-looking changes that reach the analysis: another joint type, another link."""
+    elements = _elements(root)
+    names = sorted({str(e.get("name")) for e in elements if e.get("name")} | {"world", "universe"})
+    typed = [e for e in elements if e.get("type") is not None]
+    referring = [(e, key) for e in elements for key in _REFERENCES if e.get(key) is not None]
+    texts = [e for e in elements if str(e.tag) in ("parent", "child") and e.text and e.text.strip()]
+    for _ in range(rng.choice((1, 1, 2, 3))):
+        roll = rng.random()
+        if roll < 0.5 and typed:
+            rng.choice(typed).set("type", rng.choice(_TYPES))
+        elif roll < 0.85 and referring:
+            element, key = rng.choice(referring)
+            element.set(key, rng.choice(names))
+        elif texts:
+            rng.choice(texts).text = rng.choice(names)
+
+
 def _copy(element: etree._Element) -> etree._Element:
     return copy.deepcopy(element)
 
@@ -176,7 +201,7 @@ def mutate_xml(data: bytes, rng: random.Random) -> bytes:
     parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=True)
     root = etree.fromstring(data, parser)
     for _ in range(rng.choice((1, 1, 1, 2, 3))):
-        rng.choice((_attribute, _attribute, _attribute, _text, _structure, _structure))(root, rng)
+        rng.choice((_attribute, _attribute, _attribute, _text, _structure, _structure, _semantic, _semantic))(root, rng)
     try:
         return etree.tostring(root, encoding="utf-8", xml_declaration=rng.random() < 0.5)
     except ValueError:
