@@ -66,6 +66,8 @@ URDF_CASES = {
                                      ('<loop name="A">', "name of a tree joint")),
     "number_with_underscore": (FOUR_BAR.replace('<origin xyz="4.0 0 0"', '<origin xyz="1_000 0 0"'),
                                ("'1_000 0 0'",)),
+    "unicode_digit": (FOUR_BAR.replace('<origin xyz="4.0 0 0"', '<origin xyz="\u0664 0 0"'),
+                      ("not a list of numbers",)),
     "hexadecimal_inertia": (FOUR_BAR.replace('ixx="0.01"', 'ixx="0x10"', 1), ("<inertia>", "ixx")),
     "inertial_without_mass": (FOUR_BAR.replace('<mass value="1"/>', "", 1), ("<inertial>", "has no <mass>")),
     "negative_mass": (FOUR_BAR.replace('<mass value="1"/>', '<mass value="-1"/>', 1), ("negative",)),

@@ -122,7 +122,7 @@ def describe(element: etree._Element) -> str:
 MAX_MAGNITUDE = 1e6
 
 # A decimal number as URDF, SDFormat and MJCF parsers read it (no "1_000", "0x10", "infinity").
-_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
 _NON_FINITE = {"nan", "+nan", "-nan", "inf", "+inf", "-inf", "infinity", "+infinity", "-infinity"}
 
 
