@@ -22,7 +22,6 @@ are refused before Pinocchio sees them.
 from __future__ import annotations
 
 import threading
-import warnings
 from collections.abc import Callable
 from typing import Any, TypeVar
 
@@ -152,7 +151,7 @@ def on_big_stack(function: Callable[[], _T]) -> _T:
         except BaseException as err:  # re-raised on the calling thread
             error.append(err)
 
-    with warnings.catch_warnings(), _STACK_LOCK:
+    with _STACK_LOCK:  # the stack size is process-wide: set it for this thread only
         previous = threading.stack_size(BUILDER_STACK)
         try:
             thread = threading.Thread(target=run, name="pinocchio-builder")
