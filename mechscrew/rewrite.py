@@ -90,13 +90,15 @@ def joint_geometry(model: ClosedLoopModel, q: np.ndarray, js: kinematics.JointSc
                                      "suggest and export --to urdfplus work on mechanisms of R, P, C, U, S joints, "
                                      "loops and contacts (export --to pinocchio or mjcf works on any)",
                                      option="joint")
-        w = twists[:3, 0]
+        # The rotation column (a folded cylindrical pair may list its translation first).
+        c = int(np.argmax(np.linalg.norm(twists[:3], axis=0))) if kind != "prismatic" else 0
+        w = twists[:3, c]
         if kind == "prismatic":
             axis = unit(twists[3:, 0])
         else:
             axis = unit(w)
             if kind in ("revolute", "cylindrical"):
-                point = np.cross(w, twists[3:, 0]) / (w @ w)
+                point = np.cross(w, twists[3:, c]) / (w @ w)
         axis2 = unit(twists[:3, 1]) if kind == "universal" else None
         out.append(JointGeometry(tj.name, kind, names[tj.parent], names[tj.child], point, axis, axis2))
     for k, loop in enumerate(model.loops):

@@ -195,7 +195,7 @@ class _Screen:
                 coupling_cols.append(self.couplings[:, cols])
             columns.append(twists)
             edges += [e] * twists.shape[1]
-        twists = np.hstack(columns)
+        twists = np.hstack(columns) if columns else np.zeros((6, 0))
         twists = np.vstack([twists[:3], twists[3:] / self.length])
         couplings = np.hstack(coupling_cols) if coupling_cols else np.zeros((0, 0))
         freedom_edge = np.array(edges, dtype=int)

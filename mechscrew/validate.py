@@ -20,14 +20,17 @@ from __future__ import annotations
 import csv
 import math
 import re
+import stat
+import tokenize
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from .exceptions import TrajectoryError
 
-__all__ = ["MAX_SAMPLES", "MAX_TRAJECTORY_BYTES", "MAX_VALUE", "csv_rows", "location_tol", "npy_trajectory",
-           "one_line", "samples", "value"]
+__all__ = ["MAX_MESSAGE", "MAX_SAMPLES", "MAX_TRAJECTORY_BYTES", "MAX_VALUE", "csv_rows", "location_tol",
+           "npy_trajectory", "one_line", "regular_file", "samples", "value"]
 
 #: Most samples in one sweep (trajectory rows or ``--drive`` COUNT).
 MAX_SAMPLES = 100_000
@@ -39,9 +42,18 @@ MAX_TRAJECTORY_BYTES = 256 * 1024 * 1024
 _CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f\u2028\u2029]")
 
 
+#: Longest message printed; the middle of a longer one (a huge name) is cut [characters].
+MAX_MESSAGE = 1000
+
+
 def one_line(text: str) -> str:
-    """``text`` with line breaks and control characters escaped, so it prints as one line."""
-    return _CONTROL.sub(lambda m: m.group().encode("unicode_escape").decode("ascii"), text)
+    """``text`` with line breaks and control characters escaped and its middle cut when
+    longer than :data:`MAX_MESSAGE`, so it prints as one readable line."""
+    text = _CONTROL.sub(lambda m: m.group().encode("unicode_escape").decode("ascii"), text)
+    if len(text) > MAX_MESSAGE:
+        cut = len(text) - MAX_MESSAGE + 40
+        text = f"{text[:600]} [... {cut} characters ...] {text[600 + cut:]}"
+    return text
 
 
 def value(number: float, source: str, what: str, fix: str = "give finite values within ±1e6 [rad or m]") -> float:
@@ -92,6 +104,21 @@ def location_tol(tol: float, span: float, values: np.ndarray | None = None) -> f
     return min(1.0, max(tol / span, floor))
 
 
+def regular_file(file: Path, source: str) -> None:
+    """Refuse anything but an existing regular file (a FIFO would block the read, a device never end).
+
+    Raises:
+        TrajectoryError: Missing, a directory, a FIFO or a device.
+    """
+    try:
+        mode = file.stat().st_mode
+    except OSError as err:
+        raise TrajectoryError(source, None, f"cannot be read ({err.strerror or err})", "check the path") from err
+    if not stat.S_ISREG(mode):
+        raise TrajectoryError(source, None, "is not a regular file (a directory, FIFO or device)",
+                              "give a .csv or .npy file")
+
+
 def npy_trajectory(file: Path, nq: int, source: str) -> np.ndarray:
     """Read an ``(N, nq)`` float ``.npy`` file, its header checked before any data is read.
 
@@ -102,6 +129,13 @@ def npy_trajectory(file: Path, nq: int, source: str) -> np.ndarray:
             its header says, NaN, inf or values beyond ±:data:`MAX_VALUE`.
     """
     fix = f"save an (N, {nq}) float array with numpy.save"
+    regular_file(file, source)
+    with warnings.catch_warnings():  # numpy warns on headers it must repair: refused as malformed
+        warnings.simplefilter("error")
+        return _npy(file, nq, source, fix)
+
+
+def _npy(file: Path, nq: int, source: str, fix: str) -> np.ndarray:
     try:
         with file.open("rb") as handle:
             try:
@@ -119,7 +153,7 @@ def npy_trajectory(file: Path, nq: int, source: str) -> np.ndarray:
         size = file.stat().st_size
     except OSError as err:
         raise TrajectoryError(source, None, f"cannot be read ({err.strerror or err})", fix) from err
-    except (ValueError, SyntaxError) as err:
+    except (ValueError, SyntaxError, TypeError, KeyError, RecursionError, tokenize.TokenError, Warning) as err:
         raise TrajectoryError(source, None, "has a malformed .npy header", fix) from err
     if dtype.hasobject or dtype.fields is not None or dtype.shape != () or dtype.kind not in "fiu":
         raise TrajectoryError(source, None, f"holds {dtype.str} values, not real numbers", fix)
@@ -135,7 +169,7 @@ def npy_trajectory(file: Path, nq: int, source: str) -> np.ndarray:
     try:
         array = np.load(file, allow_pickle=False, mmap_mode="r")
         data = np.array(array, dtype=float)
-    except (OSError, ValueError) as err:
+    except (OSError, ValueError, Warning) as err:
         raise TrajectoryError(source, None, "cannot be read as .npy", fix) from err
     return samples(data, source)
 
@@ -149,6 +183,7 @@ def csv_rows(file: Path, source: str) -> list[list[str]]:
     """
     rows: list[list[str]] = []
     reader = None
+    regular_file(file, source)
     try:
         if file.stat().st_size > MAX_TRAJECTORY_BYTES:
             raise TrajectoryError(source, None, f"is larger than {MAX_TRAJECTORY_BYTES} bytes",

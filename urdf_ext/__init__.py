@@ -9,12 +9,16 @@ from ._joint_types import LOOP_TYPES, freedom_labels, local_freedoms, orthonorma
 from ._lazy import lazy_module
 from ._load import load
 from ._model import Body, ClosedLoopModel, Coupling, LoopJoint, TreeJoint
+from ._tree import LEAN_DATA_NV, MAX_TREE_DEPTH, MAX_TREE_LINKS, kinematics_data
 from ._urdfplus import MECHSCREW_NS
 from ._xacro import InputPolicy
 from .exceptions import DescriptionError, UnsafeXacroError, UnsafeXMLError, UrdfExtError
 
 __all__ = [
+    "LEAN_DATA_NV",
     "LOOP_TYPES",
+    "MAX_TREE_DEPTH",
+    "MAX_TREE_LINKS",
     "MECHSCREW_NS",
     "Body",
     "ClosedLoopModel",
@@ -27,6 +31,7 @@ __all__ = [
     "UnsafeXacroError",
     "UrdfExtError",
     "freedom_labels",
+    "kinematics_data",
     "lazy_module",
     "load",
     "local_freedoms",
@@ -34,3 +39,13 @@ __all__ = [
 ]
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str) -> object:
+    # ``SpanningTree`` subclasses Pinocchio's Model: made on first use, so importing
+    # urdf_ext (``mechscrew --help``) does not import Pinocchio.
+    if name == "SpanningTree":
+        from . import _tree
+
+        return _tree.SpanningTree
+    raise AttributeError(f"module 'urdf_ext' has no attribute {name!r}")

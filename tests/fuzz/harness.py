@@ -15,6 +15,7 @@ import signal
 import sys
 import tempfile
 import time
+import traceback
 import warnings
 from collections import Counter
 from collections.abc import Callable, Iterator
@@ -213,6 +214,10 @@ def _fd_capture(fd: int) -> Iterator[Callable[[], str]]:
             text.append(sink.read().decode("utf-8", "replace"))
 
 
+# Messages of errors that are mechscrew's bugs, never the input's (IdentityError).
+_BUG_MARKERS = ("differs from the action side",)
+
+
 def _classify(code: int | None, out: str, err: str, c_out: str, c_err: str) -> tuple[str, str]:
     lines = [line for line in err.splitlines() if line.strip()]
     errors = [line for line in lines if not line.startswith("mechscrew: warning:")]
@@ -227,6 +232,8 @@ def _classify(code: int | None, out: str, err: str, c_out: str, c_err: str) -> t
             return "exit 1", ""
         return "unclean", f"exit 1 with {len(errors)} stderr line(s)"
     if code == 2:
+        if any(marker in err for marker in _BUG_MARKERS):
+            return "unclean", "a bug reported as bad input: " + lines[0][:200]
         if len(lines) == 1 and lines[0].startswith("mechscrew: error:") and not out.strip():
             return "exit 2 one line", ""
         if out.strip():
@@ -269,6 +276,8 @@ def run_case(case: Case, directory: Path, time_limit: float = DEFAULT_TIME_LIMIT
             if isinstance(exc, KeyboardInterrupt):
                 raise
             reason = f"uncaught {type(exc).__name__}: {str(exc).splitlines()[0][:200] if str(exc) else ''}"
+            where = traceback.extract_tb(exc.__traceback__)[-3:]
+            reason += " at " + " < ".join(f"{Path(f.filename).name}:{f.lineno}" for f in reversed(where))
         finally:
             signal.setitimer(signal.ITIMER_REAL, 0)
             signal.signal(signal.SIGALRM, previous)
@@ -288,13 +297,15 @@ def run_many(budget: int, seed_value: int = 0, time_limit: float = DEFAULT_TIME_
     counts: Counter[str] = Counter()
     unclean: list[dict[str, object]] = []
     slowest = 0.0
+    slowest_case: dict[str, object] = {}
     began = time.perf_counter()
     for index in range(start, start + budget):
         case = make_case(seed_value, index, seeds)
         with tempfile.TemporaryDirectory(prefix="mechscrew-fuzz-") as scratch:
             outcome = run_case(case, Path(scratch), time_limit)
         counts[outcome.kind] += 1
-        slowest = max(slowest, outcome.seconds)
+        if outcome.seconds > slowest:
+            slowest, slowest_case = outcome.seconds, {"index": index, "seed": case.seed, "argv": case.argv}
         if outcome.kind == "unclean":
             record = {"index": index, "seed": case.seed, "operator": case.operator, "argv": case.argv,
                       "reason": outcome.reason, "code": outcome.code, "stderr": outcome.stderr[-1500:],
@@ -312,5 +323,6 @@ def run_many(budget: int, seed_value: int = 0, time_limit: float = DEFAULT_TIME_
         "inputs": budget, "seed": seed_value, "first_index": start,
         "exit_0": counts["exit 0"], "exit_1": counts["exit 1"], "exit_2_one_line": counts["exit 2 one line"],
         "unclean": counts["unclean"], "time_limit_s": time_limit, "slowest_case_s": round(slowest, 2),
+        "slowest_case": slowest_case,
         "seconds": round(time.perf_counter() - began, 1), "failures": unclean,
     }

@@ -6,6 +6,7 @@ the clock or global state, so a case is reproduced from its seed alone.
 
 from __future__ import annotations
 
+import copy
 import io
 import random
 import re
@@ -19,7 +20,9 @@ __all__ = ["SPECIAL_NUMBERS", "SPECIAL_TEXT", "mutate_bytes", "mutate_csv", "mut
 
 #: Values that break naive number handling.
 SPECIAL_NUMBERS = ("nan", "NaN", "inf", "-inf", "1e308", "-1e308", "1e155", "1e201", "1e-320", "-0", "0", "0.0",
-                   "1e6", "1e7", "-1e6", "5e-324", "1e-30", "0x10", "1_000", "+1", "1e", ".", "-")
+                   "1e6", "1e7", "-1e6", "5e-324", "1e-30", "0x10", "1_000", "+1", "1e", ".", "-",
+                   # in range, but numerically hard: huge and tiny lengths, near-zero axes, ratios
+                   "1e5", "-1e5", "999999", "1e-11", "1e-13", "1e-300", "1e-6", "0.5", "-1", "3.141592653589793")
 #: Text values that break naive string handling.
 SPECIAL_TEXT = ("", " ", "abc", "\u00e9\u2603\U0001d54f", "..", "../escaped", "/abs", "a b", "\u202e", "universe",
                 "world", "B", "O", "A", "root_joint", "true", "false", "-1", "2", "0 0 0", "0 0 0 0", "1 2",
@@ -164,8 +167,33 @@ def _structure(root: etree._Element, rng: random.Random) -> None:
         parent.replace(element, inner)
 
 
+_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar", "spherical", "ball", "universal",
+          "cylindrical", "helical", "sphere_cylinder", "point_contact", "hinge", "slide", "free", "revolute2",
+          "gearbox", "screw")
+_REFERENCES = ("link", "parent", "child", "body1", "body2", "joint", "joint1", "joint2", "relative_to",
+               "expressed_in", "attached_to", "canonical_link")
+
+
+def _semantic(root: etree._Element, rng: random.Random) -> None:
+    """Valid-looking changes that reach the analysis: another joint type, another link."""
+    elements = _elements(root)
+    names = sorted({str(e.get("name")) for e in elements if e.get("name")} | {"world", "universe"})
+    typed = [e for e in elements if e.get("type") is not None]
+    referring = [(e, key) for e in elements for key in _REFERENCES if e.get(key) is not None]
+    texts = [e for e in elements if str(e.tag) in ("parent", "child") and e.text and e.text.strip()]
+    for _ in range(rng.choice((1, 1, 2, 3))):
+        roll = rng.random()
+        if roll < 0.5 and typed:
+            rng.choice(typed).set("type", rng.choice(_TYPES))
+        elif roll < 0.85 and referring:
+            element, key = rng.choice(referring)
+            element.set(key, rng.choice(names))
+        elif texts:
+            rng.choice(texts).text = rng.choice(names)
+
+
 def _copy(element: etree._Element) -> etree._Element:
-    return etree.fromstring(etree.tostring(element))
+    return copy.deepcopy(element)
 
 
 def mutate_xml(data: bytes, rng: random.Random) -> bytes:
@@ -173,7 +201,7 @@ def mutate_xml(data: bytes, rng: random.Random) -> bytes:
     parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=True)
     root = etree.fromstring(data, parser)
     for _ in range(rng.choice((1, 1, 1, 2, 3))):
-        rng.choice((_attribute, _attribute, _attribute, _text, _structure, _structure))(root, rng)
+        rng.choice((_attribute, _attribute, _attribute, _text, _structure, _structure, _semantic, _semantic))(root, rng)
     try:
         return etree.tostring(root, encoding="utf-8", xml_declaration=rng.random() < 0.5)
     except ValueError:
