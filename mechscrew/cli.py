@@ -259,6 +259,9 @@ def _sweep(args: argparse.Namespace) -> int:
         except OSError as err:
             raise _BadInputError(f"--plot {args.plot}: cannot be written ({err.strerror or err})") from err
     print(text, end="" if args.format == "csv" else "\n")
+    note = sweep_report.gap_note(result)
+    if note:
+        print(f"mechscrew: note: {note}", file=sys.stderr)
     return 0
 
 

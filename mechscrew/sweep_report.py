@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from ._text import join_lines
-from .sweep import SCHEMA, Sweep, Transition
+from .sweep import PATH_STEP, SCHEMA, Sweep, Transition
 
 __all__ = ["plot", "to_csv", "to_dict", "to_json", "to_text"]
 
@@ -53,7 +53,18 @@ def to_dict(sweep: Sweep) -> dict[str, Any]:
         "schema": SCHEMA, "model": sweep.model, "source": sweep.source, "driven": list(sweep.driven),
         "actuated": list(sweep.actuated), "samples": samples,
         "transitions": [_transition(tr) for tr in sweep.transitions],
+        "path": sweep.is_path, "gaps": list(sweep.gaps),
     }
+
+
+def gap_note(sweep: Sweep) -> str | None:
+    """One line saying that the samples are not a path, or ``None`` when they are."""
+    if sweep.is_path:
+        return None
+    k = sweep.gaps[0]
+    return (f"{len(sweep.gaps)} neighbouring sample pair(s) are more than {PATH_STEP:g} rad apart (first samples {k} "
+            f"and {k + 1}): not a path, so no transition is searched between them; use mechscrew.sample for "
+            "independent configurations")
 
 
 def to_json(sweep: Sweep) -> str:

@@ -50,3 +50,21 @@ def test_sweep_over_unrelated_samples_says_they_are_not_a_path() -> None:
     result = mechscrew.sweep(model, qs, close=False)
     assert not result.is_path and len(result.gaps) >= 1
     assert all(int(tr.parameter) not in result.gaps for tr in result.transitions)
+
+
+def test_cli_sweep_notes_a_trajectory_that_is_not_a_path(tmp_path, capsys) -> None:
+    from mechscrew.cli import main
+
+    model = urdf_ext.load(MODELS / "delta.urdf")
+    rng = np.random.default_rng(2)
+    path = tmp_path / "scattered.npy"
+    np.save(path, np.stack([kinematics.perturb(model, model.q_ref, rng, 1.0) for _ in range(4)]))
+    assert main(["sweep", str(MODELS / "delta.urdf"), "--trajectory", str(path), "--no-close",
+                 "--format", "json"]) == 0
+    captured = capsys.readouterr()
+    import json
+
+    report = json.loads(captured.out)
+    assert report["path"] is False and report["gaps"]
+    (line,) = captured.err.strip().splitlines()
+    assert line.startswith("mechscrew: note:") and "not a path" in line
