@@ -144,6 +144,20 @@ def _parser() -> argparse.ArgumentParser:
     sweep_base = sweep.add_mutually_exclusive_group()
     sweep_base.add_argument("--floating", dest="floating", action="store_true", default=None)
     sweep_base.add_argument("--fixed", dest="floating", action="store_false")
+    smp = sub.add_parser("sample", help="independent configurations (random poses or a file), no path search")
+    smp.add_argument("model", help="file, bundled model or example-robot-data robot")
+    given = smp.add_mutually_exclusive_group(required=True)
+    given.add_argument("--random", type=int, metavar="N", help="N random configurations near the reference pose")
+    given.add_argument("--configurations", metavar="FILE.npy", help="an (N, nq) array of configurations")
+    smp.add_argument("--spread", type=float, default=0.05,
+                     help="size of the random perturbation [rad; lengths scaled by the model's size]")
+    smp.add_argument("--seed", type=int, default=0)
+    smp.add_argument("--close", action="store_true", help="close each configuration's loops first")
+    smp.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6)
+    smp.add_argument("--format", choices=("text", "json", "csv"), default="text")
+    smp.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
+    _input_options(smp)
+    smp.set_defaults(floating=None)
     sug = sub.add_parser("suggest", help="joint changes that make the mechanism self-aligning")
     sug.add_argument("model", help="file, bundled model or example-robot-data robot")
     sug.add_argument("--max-changes", type=int, default=3, help="most joints changed in one suggestion")
@@ -265,6 +279,26 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sample(args: argparse.Namespace) -> int:
+    from . import kinematics, sample_report
+    from .sample import sample
+
+    if args.random is not None and not 1 <= args.random <= validate.MAX_SAMPLES:
+        raise _BadInputError(f"--random {args.random}: give a count from 1 to {validate.MAX_SAMPLES:,}")
+    if not (math.isfinite(args.spread) and 0 <= args.spread <= 3.2):
+        raise _BadInputError(f"--spread {args.spread}: give a perturbation from 0 to 3.2 rad")
+    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args))
+    if args.random is not None:
+        rng = np.random.default_rng(args.seed)
+        qs = np.stack([kinematics.perturb(model, model.q_ref, rng, args.spread) for _ in range(args.random)])
+    else:
+        qs = validate.npy_trajectory(Path(args.configurations), kinematics.sizes(model)[0], args.configurations)
+    result = sample(model, qs, close=args.close, order=args.order)
+    print({"json": sample_report.to_json, "csv": sample_report.to_csv, "text": sample_report.to_text}[args.format](
+        result), end="" if args.format == "csv" else "\n")
+    return 0
+
+
 def _suggest(args: argparse.Namespace) -> int:
     from . import suggest_report
     from .reshetov import reshetov
@@ -338,6 +372,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _sweep(args)
         if args.command == "suggest":
             return _suggest(args)
+        if args.command == "sample":
+            return _sample(args)
         if args.command == "export":
             return _export(args)
         return _check(args)

@@ -1,0 +1,41 @@
+"""`mechscrew sample`: random or given configurations, reported by state of constraint."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+import urdf_ext
+from mechscrew import kinematics
+from mechscrew.cli import main
+
+from .conftest import MODELS
+
+
+def test_random_sample_of_the_6sps_is_one_state(capsys) -> None:
+    assert main(["sample", str(MODELS / "gough_stewart_6sps.urdf"), "--random", "30", "--format", "json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["schema"] == "mechscrew.sample/1" and report["configurations"] == 30
+    assert report["states"] == [{"net_freedom": 12, "redundant_constraints": 0, "idle": 6, "mobility": 6,
+                                 "count": 30}]
+
+
+def test_given_configurations_split_into_states(tmp_path, capsys) -> None:
+    """The planar four-bar, closed: generic poses have F_N 1; the flat (collinear) pose of the
+    parallelogram-like fold is not reached here, so every closed pose is one state."""
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    qs = np.stack([kinematics.set_joint_values(model, model.q_ref, {"O": a}) for a in (0.1, 0.4, 0.8)])
+    path = tmp_path / "poses.npy"
+    np.save(path, qs)
+    assert main(["sample", str(MODELS / "four_bar.urdf"), "--configurations", str(path), "--close",
+                 "--format", "csv"]) == 0
+    rows = capsys.readouterr().out.strip().splitlines()
+    assert rows[0].startswith("closed,net_freedom") and len(rows) == 4
+    assert all(r.split(",")[:5] == ["1", "1", "3", "0", "1"] for r in rows[1:])
+
+
+def test_bad_counts_are_one_line(capsys) -> None:
+    assert main(["sample", str(MODELS / "four_bar.urdf"), "--random", "0"]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert line.startswith("mechscrew: error: --random 0")
