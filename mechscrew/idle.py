@@ -302,6 +302,9 @@ class IdleSearch:
         for i in self._balls:
             out[:, i] = _ball_intersection(twists, self.groups[i].spans, tol.joint)
         for widths, members in self._shapes.items():
+            if all(w == 1 for w in widths) and not any(self._coupled[i].shape[0] for i in members):
+                out[:, members] = self._lines(twists, members, threshold)
+                continue
             matrices = self._matrices(twists, members)  # (N, m, rows, w)
             width = sum(widths)
             columns = np.asarray(members)
@@ -317,6 +320,21 @@ class IdleSearch:
                 sigma = np.linalg.svd(matrices[pose, group], compute_uv=False)  # (k, min(rows, w))
                 out[pose, columns[group]] = width - (sigma > threshold[pose, None]).sum(axis=1)
         return out
+
+    def _lines(self, twists: np.ndarray, members: list[int], threshold: np.ndarray) -> np.ndarray:
+        """(N, m) idle count of groups bounded by one-freedom joints only: 1 where all their twists
+        lie on one screw (coaxial revolutes), 0 otherwise. ``‖u_i ∓ u_1‖`` of the unit twists is
+        the angle between them, accurate to rounding (1 − cos would square it)."""
+        index = np.array([[int(span[0]) for span in self.groups[i].spans] for i in members])  # (m, k)
+        lines = np.moveaxis(twists[:, :, index], 1, -1)  # (N, m, k, λ)
+        norms = np.linalg.norm(lines, axis=-1, keepdims=True)
+        units = lines / np.maximum(norms, 1e-300)
+        first = units[:, :, :1]
+        sign = np.sign(np.sum(units * first, axis=-1, keepdims=True))
+        apart = np.linalg.norm(units - np.where(sign == 0, 1.0, sign) * first, axis=-1).max(axis=2)  # (N, m)
+        # [t_1, −t_2] has σ_min ≈ ‖t‖ · angle / √2: the angle that the rank threshold allows.
+        shortest = np.maximum(norms[..., 0].min(axis=2), 1e-300)
+        return (apart * shortest <= np.sqrt(2.0) * threshold[:, None]).astype(int)
 
     def counts(self, twists: np.ndarray, tol: Tolerances | None = None) -> np.ndarray:
         """(N,) idle freedoms: the dimension of the span of every group's idle motions."""

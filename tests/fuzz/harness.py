@@ -220,7 +220,7 @@ _BUG_MARKERS = ("differs from the action side",)
 
 def _classify(code: int | None, out: str, err: str, c_out: str, c_err: str) -> tuple[str, str]:
     lines = [line for line in err.splitlines() if line.strip()]
-    errors = [line for line in lines if not line.startswith("mechscrew: warning:")]
+    errors = [line for line in lines if not line.startswith(("mechscrew: warning:", "mechscrew: note:"))]
     if c_out.strip() or c_err.strip():
         return "unclean", "C-level output: " + (c_out.strip() or c_err.strip()).splitlines()[0][:200]
     if any("Traceback" in line for line in lines):
