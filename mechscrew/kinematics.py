@@ -22,6 +22,7 @@ else:
     pin = lazy_module("pinocchio")
 
 __all__ = [
+    "SUBGROUP",
     "JointScrews",
     "anchor_constraint",
     "LoopResiduals",
@@ -40,6 +41,7 @@ __all__ = [
     "loop_residuals",
     "loop_velocities",
     "perturb",
+    "rotation_vector",
     "scaled_step",
     "screws",
     "set_joint_values",
@@ -49,7 +51,10 @@ __all__ = [
     "workspace",
 ]
 
-_SUBGROUP = {"fixed", "revolute", "continuous", "prismatic", "helical", "cylindrical", "spherical", "planar"}
+#: Loop kinds whose relative motions form a subgroup: closed exactly where log6 of the
+#: relative placement lies in their freedoms.
+SUBGROUP = frozenset({"fixed", "revolute", "continuous", "prismatic", "helical", "cylindrical", "spherical",
+                      "planar"})
 
 
 @dataclass(frozen=True)
@@ -265,12 +270,12 @@ def loop_errors(model: ClosedLoopModel, js: JointScrews) -> np.ndarray:
     rotation_t = np.swapaxes(pred[..., :3, :3], -1, -2)  # rigid inverse of the predecessor side
     rel_rotation = rotation_t @ succ[..., :3, :3]
     rel_position = np.einsum("nlij,nlj->nli", rotation_t, succ[..., :3, 3] - pred[..., :3, 3])
-    error = np.concatenate([rel_position / js.length, _rotation_vector(rel_rotation)], axis=-1)
+    error = np.concatenate([rel_position / js.length, rotation_vector(rel_rotation)], axis=-1)
     rows = _unit_projectors(model)
     return np.stack([np.linalg.norm(error[:, i] @ rows[i].T, axis=-1) for i in range(len(rows))], axis=1)
 
 
-def _rotation_vector(rotations: np.ndarray) -> np.ndarray:
+def rotation_vector(rotations: np.ndarray) -> np.ndarray:
     """Rotation vectors (…, 3) of rotation matrices (…, 3, 3) [rad]."""
     cos = np.clip((np.trace(rotations, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
     angle = np.arccos(cos)
@@ -365,7 +370,7 @@ def loop_residuals(model: ClosedLoopModel, q: np.ndarray) -> LoopResiduals:
         delta = s_inv.action @ (j_s - j_p)  # (6, nv) right perturbation of rel, [v; ω]
         rel = np.linalg.solve(o_m_p, o_m_s)
         rotation, position = rel[:3, :3], rel[:3, 3]
-        if loop.kind in _SUBGROUP:
+        if loop.kind in SUBGROUP:
             rel_se3 = pin.SE3(rotation, position)
             projector = projectors[k]
             rows.append(projector @ pin.log6(rel_se3).vector)

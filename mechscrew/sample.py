@@ -20,6 +20,7 @@ from .actuation import actuated_freedoms
 from .closure import close as close_loops
 from .exceptions import ClosureError, TrajectoryError
 from .pipeline import pipeline_for
+from .stack_closure import close_stack
 from .utils import DEFAULT, Tolerances, one_thread, readonly
 
 __all__ = ["CHUNK", "Samples", "sample"]
@@ -106,9 +107,12 @@ def sample(
         q = np.array(stack)
         closed = np.ones(n, dtype=bool)
         if close and (model.loops or model.couplings):
-            for k in range(n):
+            # All at once first; whatever that leaves open, one by one (damped).
+            q, closed = close_stack(pipeline, stack)
+            for k in np.flatnonzero(~closed):
                 try:
                     q[k] = close_loops(model, stack[k], restarts=0).q
+                    closed[k] = True
                 except ClosureError:
                     closed[k] = False
         ints = {key: np.full(n, -1, dtype=int) for key in

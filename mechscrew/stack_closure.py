@@ -1,0 +1,83 @@
+"""Loop closure of many independent configurations at once: Gauss–Newton on stacks.
+
+Each iteration takes the screws of every configuration still open in one stack, and solves
+the linearised closure equations block by block of loops that share joints, with the rows
+the pipeline ranks (each loop's constrained relative velocity in its own frame): the
+reduced network is the loop-closure Jacobian. Configurations that do not converge here are
+left to :func:`mechscrew.close` (damped, with restarts), one by one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import kinematics
+from .closure import CLOSURE_TOL
+from .pipeline import Pipeline
+
+__all__ = ["close_stack"]
+
+
+def _errors(pipeline: Pipeline, js: kinematics.JointScrews) -> list[np.ndarray]:
+    """Each loop's constrained placement error (N, r_i), in the rows of the reduced network."""
+    assert pipeline.reduced is not None
+    pred, succ = js.predecessor_frames, js.successor_frames
+    rotation_t = np.swapaxes(pred[..., :3, :3], -1, -2)
+    relative = rotation_t @ succ[..., :3, :3]
+    position = np.einsum("nlij,nlj->nli", rotation_t, succ[..., :3, 3] - pred[..., :3, 3]) / pipeline.length
+    angle = kinematics.rotation_vector(relative)
+    error = np.concatenate([angle, position], axis=-1)  # [θ; p/L], the order of the twists' [ω; v/L]
+    return [error[:, i] @ complement.T for i, complement in enumerate(pipeline.reduced.complements)]
+
+
+def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, max_iterations: int = 25
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Close the loops of every configuration of an (N, nq) stack from itself.
+
+    Args:
+        pipeline: The model's pipeline (spatial, no actuated loop freedom, no couplings,
+            loop joints of the subgroup kinds; otherwise nothing is closed here).
+        qs: Starting configurations.
+        tol: Closure tolerance on the largest scaled loop error [-].
+        max_iterations: Gauss–Newton iterations at most.
+
+    Returns:
+        The configurations reached (N, nq) and whether each closed (N,).
+    """
+    model, reduced = pipeline.model, pipeline.reduced
+    q = np.array(qs, dtype=float)
+    closed = np.zeros(q.shape[0], dtype=bool)
+    # The error read on the loop's constrained rows vanishes exactly when a subgroup joint
+    # (R, P, C, S, planar, helical, weld) closes; the other kinds are left to mechscrew.close.
+    if reduced is None or model.couplings or any(loop.kind not in kinematics.SUBGROUP for loop in model.loops):
+        return q, closed
+    open_ = np.arange(q.shape[0])
+    _, nv = kinematics.sizes(model)
+    scale = pipeline.column_scale[reduced.columns]
+    for _ in range(max_iterations + 1):
+        if open_.size == 0:
+            break
+        js = kinematics.screws(model, q[open_])
+        errors = _errors(pipeline, js)
+        worst = np.max([np.abs(e).max(axis=1) for e in errors], axis=0) if errors else np.zeros(open_.size)
+        done = worst < 0.1 * tol  # a first-order error: a margin below the exact residual's tolerance
+        closed[open_[done]] = True
+        if np.all(done):
+            break
+        keep = ~done
+        twists = pipeline.scaled(js)[keep]
+        blocks = reduced.blocks(twists, js.predecessor_frames[keep], pipeline.length, pipeline.centre)
+        step = np.zeros((int(keep.sum()), reduced.columns.size))
+        for block, rows in zip(reduced.decomposition.blocks, blocks, strict=True):
+            if rows.size == 0:
+                continue
+            rhs = np.concatenate([errors[i][keep] for i in block.loops if reduced.complements[i].shape[0]], axis=1)
+            # The rows are the tree's part of each circuit: minus the loop joint's relative velocity.
+            step[:, block.freedoms] = np.einsum("nfr,nr->nf", np.linalg.pinv(rows, rcond=1e-10), rhs)
+        dv = np.zeros((step.shape[0], nv))
+        dv[:, pipeline.tree_columns[reduced.columns]] = step * scale[None, :]
+        moving = open_[keep]
+        for k, index in enumerate(moving):
+            q[index] = kinematics.integrate(model, q[index], dv[k])
+        open_ = moving
+    return q, closed
