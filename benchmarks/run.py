@@ -54,7 +54,7 @@ sys.path.insert(0, str(HERE))
 
 from mechanisms import chords, delta_4s, expected, four_bar_chain, load_spec, six_sps  # noqa: E402
 from naive import Naive  # noqa: E402
-from peers import RANK_TOL, MujocoRoute, PinocchioRoute  # noqa: E402
+from peers import MujocoRoute, PinocchioRoute  # noqa: E402
 from report import evaluate_targets, table, us  # noqa: E402
 from startup import startup  # noqa: E402
 
@@ -65,26 +65,10 @@ SPREAD = 0.05  # random configurations: rotations by ~0.05 rad, translations by 
 
 # -- the mechscrew route ----------------------------------------------------------------------
 def mechscrew_route(model: urdf_ext.ClosedLoopModel, qs: np.ndarray, close: bool) -> dict[str, np.ndarray]:
-    """mechscrew on independent poses: net freedom, redundant constraints, idle, mobility per pose.
-
-    ``mechscrew.sample`` when it exists; today's batched analysis otherwise (each pose
-    closed first with ``mechscrew.close`` when ``close``).
-    """
-    if hasattr(mechscrew, "sample"):
-        result = mechscrew.sample(model, qs, close=close)
-
-        def get(name: str) -> np.ndarray:
-            return np.asarray(result[name] if isinstance(result, dict) else getattr(result, name))
-
-        return {k: get(k) for k in ("net_freedom", "redundant_constraints", "idle", "mobility")}
-    from mechscrew._batch import Batcher  # the one private name: until mechscrew.sample lands
-
-    if close:
-        qs = np.array([mechscrew.close(model, q).q for q in qs])
-    result = Batcher(model, 6, [], RANK_TOL, GAP_TOL).evaluate(qs)
-    return {"net_freedom": np.asarray(result.net_freedom), "redundant_constraints":
-            np.asarray(result.redundant_constraints), "idle": np.asarray(result.idle),
-            "mobility": np.asarray(result.net_freedom - result.idle)}
+    """mechscrew on independent poses (``mechscrew.sample``, idle detection included): net freedom,
+    redundant constraints, idle, mobility per pose."""
+    result = mechscrew.sample(model, qs, close=close)
+    return {k: np.asarray(getattr(result, k)) for k in ("net_freedom", "redundant_constraints", "idle", "mobility")}
 
 
 def _svds(blocks: list[np.ndarray]) -> Callable[[], None]:
@@ -144,26 +128,18 @@ def _pinocchio_jacobian(route: PinocchioRoute, q: np.ndarray) -> np.ndarray:
 def floor_route(model: urdf_ext.ClosedLoopModel, qs: np.ndarray) -> tuple[Callable[[], None], str]:
     """The floor: the batched SVDs (singular values only) of the reduced blocks mechscrew ranks.
 
-    Today's blocks (``Batcher.reduced_blocks``) while ``mechscrew._batch`` exists, else the
-    same-shaped blocks of the constraint Jacobian (:func:`constraint_blocks`). Returns the
-    timed part only (the blocks are made beforehand) and which blocks were used.
+    The blocks are the pipeline's own (``ReducedNetwork.blocks``), made beforehand; only the
+    SVDs are timed. Where the pipeline has no reduced network, the same-shaped blocks of
+    Pinocchio's constraint Jacobian (:func:`constraint_blocks`).
     """
-    try:
-        from mechscrew._batch import Batcher  # the blocks of today's analysis
-    except ImportError:
+    pipeline = mechscrew.Pipeline(model)
+    if pipeline.reduced is None:
         return _svds(constraint_blocks(model, qs)), "constraint_blocks"
-    batcher = Batcher(model, 6, [], RANK_TOL, GAP_TOL)
-    jac, pred, succ = batcher.kinematics(qs)
-    twists = batcher.twists(jac, pred, succ)
-    blocks = batcher.reduced_blocks(twists, pred, batcher.reduced_decomposition, np.arange(batcher.tree_columns.size))
-    ours = sorted(b.shape for b in constraint_blocks(model, qs[:1]))
-    theirs = sorted((1, *b.shape[1:]) for b in blocks)
-    if ours != theirs:
-        raise SystemExit(f"{model.name}: the floor's blocks differ from the constraint Jacobian's: {theirs} vs {ours}")
-    return _svds(blocks), "Batcher.reduced_blocks"
+    js = kinematics.screws(model, qs)
+    blocks = pipeline.reduced.blocks(pipeline.scaled(js), js.predecessor_frames, pipeline.length, pipeline.centre)
+    return _svds(blocks), "ReducedNetwork.blocks"
 
 
-# -- measuring --------------------------------------------------------------------------------
 def cpu(function: Callable[[], Any], repeat: int = 3) -> tuple[float, Any]:
     """Best CPU time of ``repeat`` runs [s] and the last result."""
     best, out = float("inf"), None
@@ -268,33 +244,32 @@ def measure(name: str, model: urdf_ext.ClosedLoopModel, source: str, n_poses: in
 
 
 def stages(model: urdf_ext.ClosedLoopModel, qs: np.ndarray, repeat: int = 5) -> dict[str, float]:
-    """CPU time of each stage of today's batched analysis [s per pose] (construction: per call)."""
-    from mechscrew._batch import Batcher  # today's stages, to say where the route's time goes
-    from mechscrew.decompose import rank_matrices
-
+    """CPU time of each stage of the pipeline [s per pose] (construction: per model, then cached)."""
     n = len(qs)
     tree, data = model.tree, kinematics.workspace(model)
     out: dict[str, float] = {}
-    t, batcher = cpu(lambda: Batcher(model, 6, [], RANK_TOL, GAP_TOL), repeat)
-    out["construction (per call, not per pose)"] = t
-    t, (jac, pred, succ) = cpu(lambda: batcher.kinematics(qs), repeat)
+    t, pipeline = cpu(lambda: mechscrew.Pipeline(model), repeat)
+    out["construction (per model, not per pose)"] = t
+    t, js = cpu(lambda: kinematics.screws(model, qs), repeat)
     out["kinematics (Pinocchio loop + placements)"] = t / n
     t, _ = cpu(lambda: [pin.computeJointJacobians(tree, data, q) for q in qs], repeat)
     out["  of which computeJointJacobians alone"] = t / n
-    t, twists = cpu(lambda: batcher.twists(jac, pred, succ), repeat)
-    out["twists"] = t / n
-    columns = np.arange(batcher.tree_columns.size)
-    t, blocks = cpu(lambda: batcher.reduced_blocks(twists, pred, batcher.reduced_decomposition, columns), repeat)
-    out["reduced blocks"] = t / n
-    t, _ = cpu(lambda: rank_matrices(blocks, n, RANK_TOL, GAP_TOL), repeat)
-    out["rank (grouping + batched SVD + decision)"] = t / n
-    out["  of which the SVDs (the floor)"] = cpu(floor_route(model, qs)[0], repeat)[0] / n
-    t, _ = cpu(lambda: batcher.idle_counts(twists, batcher.actuated), repeat)
+    t, twists = cpu(lambda: pipeline.scaled(js), repeat)
+    out["twists (centroid, units)"] = t / n
+    if pipeline.reduced is not None:
+        t, _ = cpu(lambda: pipeline.reduced.blocks(twists, js.predecessor_frames, pipeline.length, pipeline.centre),
+                   repeat)
+        out["reduced blocks"] = t / n
+        t, _ = cpu(lambda: pipeline.reduced.ranks(twists, js.predecessor_frames, pipeline.length, pipeline.centre,
+                                                  pipeline.tol), repeat)
+        out["ranks (blocks, elimination, SVDs)"] = t / n
+    out["  the floor (plain SVDs of the blocks)"] = cpu(floor_route(model, qs)[0], repeat)[0] / n
+    t, _ = cpu(lambda: pipeline.idle.counts(twists), repeat)
     out["idle"] = t / n
-    t, _ = cpu(lambda: batcher.residuals(pred, succ), repeat)
+    t, _ = cpu(lambda: kinematics.loop_errors(model, js), repeat)
     out["closure residuals"] = t / n
     t, _ = cpu(lambda: mechscrew_route(model, qs, close=False), repeat)
-    out["whole route (per pose, construction included)"] = t / n
+    out["whole route (per pose)"] = t / n
     return out
 
 
@@ -307,9 +282,8 @@ def profile() -> None:
             qs = closed_poses(model, n, seed=1)
             mechscrew_route(model, qs[:2], close=False)  # warm caches
             print(f"== {name}: {n} poses, CPU time per pose [µs]")
-            if not hasattr(mechscrew, "sample"):
-                for stage, seconds in stages(model, qs).items():
-                    print(f"  {stage:<48} {seconds * 1e6:>10,.1f}")
+            for stage, seconds in stages(model, qs).items():
+                print(f"  {stage:<48} {seconds * 1e6:>10,.1f}")
             profiler = cProfile.Profile()
             profiler.enable()
             mechscrew_route(model, qs, close=False)
@@ -370,10 +344,10 @@ def main(argv: list[str] | None = None) -> int:
                     "blas_threads": 1, "load_average": list(os.getloadavg())},
         "method": "CPU time per pose (time.process_time), best of 3–5 repeats, BLAS one thread, one process; "
                   "the same closed poses for every route; start-up is subprocess wall time",
-        "mechscrew_route": "mechscrew.sample" if hasattr(mechscrew, "sample") else "mechscrew._batch.Batcher",
+        "mechscrew_route": "mechscrew.sample",
         "routes": {
-            "mechscrew": "mechscrew_route(model, qs, close): mechscrew.sample when it exists, else "
-                         "Batcher(model, 6, [], 1e-8, 1e-6).evaluate(qs) (construction included, idle included)",
+            "mechscrew": "mechscrew_route(model, qs, close): mechscrew.sample(model, qs, close=close) (idle "
+                         "included; the model's pipeline is made once and cached, as for any user)",
             "mujoco": "MJCF written from the Pinocchio tree (benchmarks/peers.py); mj_forward, equality rows of the "
                       "dense efc_J, one SVD per pose; a spherical loop is one connect, a revolute loop two connects "
                       "on its axis (6 rows, 5 constraints)",
@@ -383,7 +357,7 @@ def main(argv: list[str] | None = None) -> int:
                      "with whole-array operations, one numpy.linalg.svd; closure by Gauss-Newton with the analytic "
                      "loop Jacobian",
             "floor": "batched SVDs (singular values only) of the reduced blocks mechscrew ranks "
-                     "(Batcher.reduced_blocks)",
+                     "(ReducedNetwork.blocks; mechscrew itself eliminates each loop's own columns first)",
         },
         "answers_checked": "net freedom and redundant constraints equal pose by pose across every route (the run "
                            "stops otherwise)",

@@ -17,16 +17,13 @@ import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
+from .utils import readonly
+
 if TYPE_CHECKING:
     import networkx as nx
 
 __all__ = ["CouplingGraph", "coupling_graph"]
 
-
-
-def _readonly(array: np.ndarray) -> np.ndarray:
-    array.setflags(write=False)
-    return array
 
 
 @dataclass(frozen=True)
@@ -62,7 +59,7 @@ class CouplingGraph:
     @cached_property
     def cutset(self) -> np.ndarray:
         """Q, (k, E): the identity on tree edges, minus the circuits' transpose on chords."""
-        return _readonly(self.cut_weights(np.arange(self.n_tree), np.arange(self.edges.shape[0])))
+        return readonly(self.cut_weights(np.arange(self.n_tree), np.arange(self.edges.shape[0])))
 
     def cut_weights(self, tree_edges: np.ndarray, edges: np.ndarray) -> np.ndarray:
         """Rows ``tree_edges`` and columns ``edges`` of the cutset matrix Q, without forming Q."""
@@ -82,7 +79,7 @@ class CouplingGraph:
         columns = np.arange(self.edges.shape[0])
         incidence[self.edges[:, 0], columns] -= 1.0
         incidence[self.edges[:, 1], columns] += 1.0
-        return _readonly(incidence)
+        return readonly(incidence)
 
     @property
     def n_loops(self) -> int:
@@ -190,8 +187,8 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
     return CouplingGraph(
         nodes=tuple(b.index for b in model.bodies),
         node_names=tuple(b.name for b in model.bodies),
-        edges=_readonly(edges),
+        edges=readonly(edges, int),
         edge_names=names,
         n_tree=k,
-        circuit=_readonly(circuit),
+        circuit=readonly(circuit),
     )

@@ -13,8 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from urdf_ext import ClosedLoopModel
-
 __all__ = ["DEFAULT", "Tolerances", "ground_node", "one_thread", "readonly"]
 
 
@@ -61,12 +59,6 @@ def ground_node() -> int:
     mobility, not an idle freedom.
     """
     return 0
-
-
-def floats_over_world(model: ClosedLoopModel) -> bool:
-    """Whether the ground is the world rather than a link: a floating base or ground contacts."""
-    return any(loop.role == "contact" for loop in model.loops) or any(
-        tj.kind == "floating" and tj.parent == 0 for tj in model.tree_joints)
 
 
 @contextlib.contextmanager

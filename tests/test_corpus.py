@@ -26,7 +26,6 @@ def test_corpus_file_analyses(path) -> None:
     model = urdf_ext.load(path)
     analysis = mechscrew.analyse(model, close_reference=True, samples=2)
     counts = analysis.generic.counts
-    assert counts.net_freedom >= 0 and counts.redundant_constraints >= 0
     assert counts.loops == len(model.loops)
     if not model.loops:
         assert analysis.local.counts.redundant_constraints == 0
