@@ -42,7 +42,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
 
-from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus  # noqa: E402
+from urdf_ext.writer import to_urdfplus  # noqa: E402
 
 #: Address-space cap of each run [bytes]: far above the targets, far below the machine.
 CAP_BYTES = 8 * 2**30
@@ -86,22 +86,11 @@ def branched_tree(n: int, fanout: int = 3) -> str:
 
 def four_bar_chain(n: int) -> str:
     """URDF+ of ``n`` four-bars, each on the crank of the previous; rocker joints B are the loops."""
-    z = (0.0, 0.0, 1.0)
-    links, joints = ["ground"], []
-    base = "ground"
-    for k in range(n):
-        x = 5.0 * k
-        o, a, b, d = ((x, 0.0, 0.0), (x + 0.75, 1.299038105676658, 0.0),
-                      (x + 4.381675632008827, 2.9756215673251636, 0.0), (x + 4.0, 0.0, 0.0))
-        crank, coupler, rocker = f"crank{k}", f"coupler{k}", f"rocker{k}"
-        links += [crank, coupler, rocker]
-        joints += [JointSpec(f"O{k}", "revolute", base, crank, o, z),
-                   JointSpec(f"A{k}", "revolute", crank, coupler, a, z),
-                   JointSpec(f"B{k}", "revolute", coupler, rocker, b, z),
-                   JointSpec(f"D{k}", "revolute", rocker, base, d, z)]
-        base = crank
-    spec = MechanismSpec(f"four_bar_chain_{n}", tuple(links), tuple(joints))
-    return to_urdfplus(spec, chords=tuple(j.name for j in spec.joints if j.name.startswith("B")))
+    sys.path.insert(0, str(ROOT / "models"))
+    from _generate import four_bar_chain as chain
+    from _generate import four_bar_chain_chords
+
+    return to_urdfplus(chain(n), chords=four_bar_chain_chords(n))
 
 
 def nested_mjcf(n: int) -> str:

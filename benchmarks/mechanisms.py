@@ -4,34 +4,21 @@ from __future__ import annotations
 
 import importlib.util
 import subprocess
+import sys
 from dataclasses import replace
 from pathlib import Path
 
 import urdf_ext
-from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
+from urdf_ext.writer import MechanismSpec, to_urdfplus
 
 ROOT = Path(__file__).resolve().parent.parent
 Z = (0.0, 0.0, 1.0)
 
 __all__ = ["chords", "delta_4s", "expected", "four_bar_chain", "load_spec", "six_sps"]
 
-
-def four_bar_chain(n: int) -> MechanismSpec:
-    """N four-bars, each mounted on the crank of the previous (the first on the ground)."""
-    links, joints = ["ground"], []
-    base = "ground"
-    for k in range(n):
-        x = 5.0 * k
-        o, a, b, d = (x, 0.0, 0.0), (x + 0.75, 1.299038105676658, 0.0), (x + 4.381675632008827, 2.9756215673251636,
-                                                                          0.0), (x + 4.0, 0.0, 0.0)
-        crank, coupler, rocker = f"crank{k}", f"coupler{k}", f"rocker{k}"
-        links += [crank, coupler, rocker]
-        joints += [JointSpec(f"O{k}", "revolute", base, crank, o, Z),
-                   JointSpec(f"A{k}", "revolute", crank, coupler, a, Z),
-                   JointSpec(f"B{k}", "revolute", coupler, rocker, b, Z),
-                   JointSpec(f"D{k}", "revolute", rocker, base, d, Z)]
-        base = crank
-    return MechanismSpec(f"four_bar_chain_{n}", tuple(links), tuple(joints))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "models"))
+from _generate import four_bar_chain  # noqa: E402  (the one generator of the chain)
+from _generate import four_bar_chain_chords as chords  # noqa: E402
 
 
 def load_spec(spec: MechanismSpec, directory: Path, chords: tuple[str, ...] = ()) -> urdf_ext.ClosedLoopModel:
@@ -87,5 +74,3 @@ def expected(model: urdf_ext.ClosedLoopModel, key: str) -> int | None:
     return None
 
 
-def chords(n: int) -> tuple[str, ...]:
-    return tuple(f"B{k}" for k in range(n))

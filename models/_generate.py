@@ -558,6 +558,31 @@ def humanoid():
                          (expect(6, 1, 12, 6, 6, 3, 0, (6, 0)),))
 
 
+def four_bar_chain(n: int) -> MechanismSpec:
+    """``n`` planar four-bars, each mounted on the crank of the previous (the first on the
+    ground): the benchmark and big-model chain. Write it with the rocker pins ``B{k}`` as
+    the loops (``chords=four_bar_chain_chords(n)``)."""
+    links, joints = ["ground"], []
+    base = "ground"
+    for k in range(n):
+        x = 5.0 * k
+        o, a, b, d = ((x, 0.0, 0.0), (x + 0.75, 1.299038105676658, 0.0),
+                      (x + 4.381675632008827, 2.9756215673251636, 0.0), (x + 4.0, 0.0, 0.0))
+        crank, coupler, rocker = f"crank{k}", f"coupler{k}", f"rocker{k}"
+        links += [crank, coupler, rocker]
+        joints += [JointSpec(f"O{k}", "revolute", base, crank, o, Z),
+                   JointSpec(f"A{k}", "revolute", crank, coupler, a, Z),
+                   JointSpec(f"B{k}", "revolute", coupler, rocker, b, Z),
+                   JointSpec(f"D{k}", "revolute", rocker, base, d, Z)]
+        base = crank
+    return MechanismSpec(f"four_bar_chain_{n}", tuple(links), tuple(joints))
+
+
+def four_bar_chain_chords(n: int) -> tuple[str, ...]:
+    """The loop joints of :func:`four_bar_chain`: every rocker pin."""
+    return tuple(f"B{k}" for k in range(n))
+
+
 def all_specs() -> list[MechanismSpec]:
     """Every reference mechanism."""
     return [

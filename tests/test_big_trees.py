@@ -8,6 +8,8 @@ line before Pinocchio is called. Figures (time, memory) are in ``benchmarks/big_
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -16,7 +18,7 @@ import urdf_ext
 from mechscrew import cli, kinematics
 from mechscrew.graph import coupling_graph
 from urdf_ext import _mjcf, _tree, _urdfplus
-from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
+from urdf_ext.writer import to_urdfplus
 
 from .conftest import MODELS
 
@@ -41,19 +43,10 @@ def _tree_urdf(n: int, fanout: int | None = None) -> str:
 
 def _four_bar_chain(n: int) -> str:
     """n four-bars, each on the crank of the previous; the rocker joints B are the loops."""
-    z = (0.0, 0.0, 1.0)
-    links, joints, base = ["ground"], [], "ground"
-    for k in range(n):
-        x = 5.0 * k
-        links += [f"crank{k}", f"coupler{k}", f"rocker{k}"]
-        joints += [JointSpec(f"O{k}", "revolute", base, f"crank{k}", (x, 0.0, 0.0), z),
-                   JointSpec(f"A{k}", "revolute", f"crank{k}", f"coupler{k}", (x + 0.75, 1.299038105676658, 0.0), z),
-                   JointSpec(f"B{k}", "revolute", f"coupler{k}", f"rocker{k}",
-                             (x + 4.381675632008827, 2.9756215673251636, 0.0), z),
-                   JointSpec(f"D{k}", "revolute", f"rocker{k}", base, (x + 4.0, 0.0, 0.0), z)]
-        base = f"crank{k}"
-    spec = MechanismSpec(f"four_bar_chain_{n}", tuple(links), tuple(joints))
-    return to_urdfplus(spec, chords=tuple(j.name for j in joints if j.name.startswith("B")))
+    sys.path.insert(0, str(MODELS))
+    from _generate import four_bar_chain, four_bar_chain_chords
+
+    return to_urdfplus(four_bar_chain(n), chords=four_bar_chain_chords(n))
 
 
 def _assert_lean(data: pin.Data, tree: pin.Model) -> None:
