@@ -53,11 +53,14 @@ class IdleGroup:
     """A candidate group of links and the joints on its boundary.
 
     Attributes:
-        nodes: Node positions of the links in the group.
+        nodes: Node positions of the links in the group (empty for a group between two tree
+            joints, read with :meth:`IdleSearch.links` when it is reported).
         edges: Edge positions of the boundary joints.
         signs: +1 where the group is the joint's successor (head), −1 where it is the predecessor.
         spans: Freedom indices of each boundary joint (taking part in the search).
         balls: Every boundary joint is a whole ball joint (closed form applies).
+        between: (top, below) for a group between two tree joints: the links below ``top``
+            and not below ``below``.
     """
 
     nodes: tuple[int, ...]
@@ -65,6 +68,7 @@ class IdleGroup:
     signs: tuple[float, ...]
     spans: tuple[np.ndarray, ...]
     balls: bool
+    between: tuple[int, int] | None = None
 
     @property
     def freedoms(self) -> np.ndarray:
@@ -90,12 +94,52 @@ def intersection_matrix(spans: Sequence[np.ndarray]) -> np.ndarray:
     return matrix
 
 
-def _cut_groups(graph: CouplingGraph, ground: int, reach: int) -> list[tuple[int, ...]]:
+@dataclass(frozen=True)
+class _Cut:
+    """A group cut off from the ground by exactly two joints."""
+
+    edges: tuple[int, int]
+    signs: tuple[float, float]
+    outside: tuple[int, int]
+    nodes: tuple[int, ...] = ()
+    between: tuple[int, int] | None = None
+
+
+class _Tree:
+    """The spanning tree in pre-order: the links below any link are one run of :attr:`order`."""
+
+    def __init__(self, graph: CouplingGraph, ground: int) -> None:
+        n_nodes = len(graph.nodes)
+        children: list[list[int]] = [[] for _ in range(n_nodes)]
+        for e in range(graph.n_tree):
+            children[int(graph.edges[e, 0])].append(int(graph.edges[e, 1]))
+        self.order: list[int] = []
+        self.first = np.zeros(n_nodes, dtype=int)
+        self.last = np.zeros(n_nodes, dtype=int)
+        stack: list[tuple[int, bool]] = [(ground, False)]
+        while stack:
+            node, done = stack.pop()
+            if done:
+                self.last[node] = len(self.order)
+                continue
+            self.first[node] = len(self.order)
+            self.order.append(node)
+            stack.append((node, True))
+            stack.extend((child, False) for child in reversed(children[node]))
+
+    def between(self, top: int, below: int) -> tuple[int, ...]:
+        """Links below ``top`` (itself included) and not below ``below``."""
+        f, last = self.first, self.last
+        return tuple(sorted(self.order[f[top]:f[below]] + self.order[last[below]:last[top]]))
+
+
+def _cut_groups(graph: CouplingGraph, ground: int, reach: int) -> list[_Cut]:
     """Groups of links cut off from the ground by exactly two joints.
 
     Two joints that lie on exactly the same loops (equal columns of the circuit matrix,
     up to sign) cut the graph in two; the side without the ground is a group. Two joints
-    on no loop (bridges), one below the other in the tree, cut off the links between them.
+    on no loop (bridges), one below the other in the tree, cut off the links between them:
+    those are described by the two joints alone (their links are read only for reports).
     Bridge pairs are taken up to ``reach`` tree joints apart.
     """
     n_nodes, n_tree = len(graph.nodes), graph.n_tree
@@ -116,7 +160,7 @@ def _cut_groups(graph: CouplingGraph, ground: int, reach: int) -> list[tuple[int
             classes.setdefault(key, []).append(e)
         else:
             bridges.append(e)
-    out: list[tuple[int, ...]] = []
+    out: list[_Cut] = []
 
     def side(start: int, removed: tuple[int, int]) -> set[int] | None:
         """Links reached from ``start`` without the removed joints; None if the ground is among them."""
@@ -131,33 +175,25 @@ def _cut_groups(graph: CouplingGraph, ground: int, reach: int) -> list[tuple[int
                     stack.append(other)
         return seen
 
+    def cut(e1: int, e2: int, members: set[int], nodes: tuple[int, ...] = (),
+            between: tuple[int, int] | None = None) -> _Cut:
+        signs, outside = [], []
+        for e in (e1, e2):
+            tail, head = int(graph.edges[e, 0]), int(graph.edges[e, 1])
+            inside_head = head in members if members else e == e1
+            signs.append(1.0 if inside_head else -1.0)
+            outside.append(tail if inside_head else head)
+        return _Cut((e1, e2), (signs[0], signs[1]), (outside[0], outside[1]), nodes, between)
+
     for members in classes.values():
         for i, e1 in enumerate(members):
             for e2 in members[i + 1:]:
-                removed = (e1, e2)
                 for start in (int(graph.edges[e1, 0]), int(graph.edges[e1, 1])):
-                    found = side(start, removed)
+                    found = side(start, (e1, e2))
                     if found is not None:
-                        out.append(tuple(sorted(found)))
+                        out.append(cut(e1, e2, found, tuple(sorted(found))))
                         break
-    # Bridges: the tree below each, as an Euler-tour interval, so groups are read without a search.
-    children: list[list[int]] = [[] for _ in range(n_nodes)]
     parent_edge = {int(graph.edges[e, 1]): e for e in range(n_tree)}
-    for e in range(n_tree):
-        children[int(graph.edges[e, 0])].append(int(graph.edges[e, 1]))
-    order: list[int] = []
-    first = np.zeros(n_nodes, dtype=int)
-    last = np.zeros(n_nodes, dtype=int)
-    stack: list[tuple[int, bool]] = [(ground, False)]
-    while stack:
-        node, done = stack.pop()
-        if done:
-            last[node] = len(order)
-            continue
-        first[node] = len(order)
-        order.append(node)
-        stack.append((node, True))
-        stack.extend((child, False) for child in reversed(children[node]))
     is_bridge = np.zeros(len(graph.edge_names), dtype=bool)
     is_bridge[bridges] = True
     for b in bridges:
@@ -169,10 +205,8 @@ def _cut_groups(graph: CouplingGraph, ground: int, reach: int) -> list[tuple[int
             a = parent_edge[node]
             steps += 1
             if is_bridge[a]:
-                top = int(graph.edges[a, 1])
-                # Pre-order: the tree below ``below`` is one run inside the tree below ``top``.
-                inner = order[first[top]:first[below]] + order[last[below]:last[top]]
-                out.append(tuple(sorted(inner)))
+                # The group holds a's head (top) and b's tail: sign +1 on a, −1 on b.
+                out.append(cut(a, b, set(), between=(int(graph.edges[a, 1]), below)))
             node = int(graph.edges[a, 0])
     return out
 
@@ -207,17 +241,25 @@ class IdleSearch:
                 continue
             around[tail].append(e)
             around[head].append(e)
-        candidates: list[tuple[int, ...]] = [(v,) for v in range(len(graph.nodes)) if v != ground]
-        candidates += _cut_groups(graph, ground, REACH)
+        self._tree = _Tree(graph, ground)
+        # Candidates: (boundary, signs, outside links, nodes, between), one per boundary.
+        candidates: dict[tuple[int, ...], tuple[tuple[int, ...], tuple[float, ...], set[int], tuple[int, ...],
+                                                 tuple[int, int] | None]] = {}
+        for v in range(len(graph.nodes)):
+            if v == ground:
+                continue
+            boundary = tuple(sorted({e for e in around[v] if int(graph.edges[e, 0]) != int(graph.edges[e, 1])}))
+            signs = tuple(1.0 if int(graph.edges[e, 1]) == v else -1.0 for e in boundary)
+            outside = {int(graph.edges[e, 0]) if int(graph.edges[e, 1]) == v else int(graph.edges[e, 1])
+                       for e in boundary if by_edge[e].size < order}
+            candidates.setdefault(boundary, (boundary, signs, outside, (v,), None))
+        for c in _cut_groups(graph, ground, REACH):
+            outside = {o for e, o in zip(c.edges, c.outside, strict=True) if by_edge[e].size < order}
+            candidates.setdefault(tuple(sorted(c.edges)), (c.edges, c.signs, outside, c.nodes, c.between))
         groups = []
-        for nodes in dict.fromkeys(candidates):
-            members = set(nodes)
-            boundary = sorted({e for v in nodes for e in around[v]
-                               if (int(graph.edges[e, 0]) in members) != (int(graph.edges[e, 1]) in members)})
+        for boundary, signs, outside, nodes, between in candidates.values():
             # A free joint (a floating base's) constrains nothing: the world it reaches is not a
             # link the group is jointed to, so a torso between it and one hip is an output.
-            outside = {int(graph.edges[e, 0]) if int(graph.edges[e, 1]) in members else int(graph.edges[e, 1])
-                       for e in boundary if by_edge[e].size < order}
             if len(outside) < 2:
                 continue  # jointed to one link only: an output, not idle
             spans = tuple(by_edge[e][~held[by_edge[e]]] for e in boundary)
@@ -226,12 +268,11 @@ class IdleSearch:
             kinds = {joint_kinds[e] for e in boundary}
             if kinds & _TRANSLATING and kinds & _TURNING:
                 continue  # a pure translation is never a rotation: the intersection is {0} at every pose
-            signs = tuple(1.0 if int(graph.edges[e, 1]) in members else -1.0 for e in boundary)
             balls = all(joint_kinds[e] == "spherical" and span.size == 3 == by_edge[e].size
                         for e, span in zip(boundary, spans, strict=True))
             if balls and couplings.shape[0] and np.any(couplings[:, np.concatenate(spans)]):
                 balls = False
-            groups.append(IdleGroup(tuple(nodes), tuple(boundary), signs, spans, balls))
+            groups.append(IdleGroup(tuple(nodes), tuple(boundary), tuple(signs), spans, balls, between))
         self.groups: tuple[IdleGroup, ...] = tuple(groups)
         # Groups of the same shape are decided in one batched SVD.
         shapes: dict[tuple[int, ...], list[int]] = {}
@@ -249,6 +290,12 @@ class IdleSearch:
         pairs = {(a, b) for held_by in holders.values() for k, a in enumerate(held_by) for b in held_by[k + 1:]}
         ordered = sorted(pairs)
         self._pairs = (np.array([a for a, _ in ordered], dtype=int), np.array([b for _, b in ordered], dtype=int))
+
+    def links(self, group: IdleGroup) -> tuple[int, ...]:
+        """Node positions of the links of a group."""
+        if group.nodes or group.between is None:
+            return group.nodes
+        return self._tree.between(*group.between)
 
     def _coupling_rows(self, group: IdleGroup) -> np.ndarray:
         """Coupling equations restricted to the group's boundary freedoms (the others are still)."""

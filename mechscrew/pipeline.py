@@ -365,7 +365,7 @@ class Pipeline:
                 omega = spatial[:3]
                 axis = screw_axis(omega, spatial[3:] * self.length - np.cross(omega, self.centre))
                 involved = tuple(self.names[f] for f in np.flatnonzero(np.abs(u) > self.tol.support * np.abs(u).max()))
-                idle.append(IdleFreedom("+".join(graph.node_names[v] for v in group.nodes), involved, axis))
+                idle.append(IdleFreedom("+".join(graph.node_names[v] for v in self.idle.links(group)), involved, axis))
         locked = tuple(self.names[int(f)] for freedoms, basis in null_blocks
                        for f, norm in zip(freedoms, np.linalg.norm(basis, axis=1), strict=True) if norm < 1e-9)
         inputs = independent_inputs(null_blocks, self.decomposition.free, idle_basis, np.asarray(self.preference),

@@ -36,8 +36,8 @@ def test_six_sps_legs_are_groups_of_two_links() -> None:
     pipeline, twists = _pipeline("gough_stewart_6sps")
     nullity = pipeline.idle.nullities(twists)[0]
     moving = [pipeline.idle.groups[i] for i in np.flatnonzero(nullity)]
-    assert len(moving) == 6 and all(len(g.nodes) == 2 and len(g.edges) == 2 for g in moving)
-    names = {"+".join(sorted(pipeline.graph.node_names[v] for v in g.nodes)) for g in moving}
+    assert len(moving) == 6 and all(len(pipeline.idle.links(g)) == 2 and len(g.edges) == 2 for g in moving)
+    names = {"+".join(sorted(pipeline.graph.node_names[v] for v in pipeline.idle.links(g))) for g in moving}
     assert names == {f"lower{k}+upper{k}" for k in range(6)}
     # Each spin is about the leg's line: the group's twist has no pitch and passes through both ball centres.
     assert int(pipeline.idle.counts(twists)[0]) == 6
@@ -57,7 +57,7 @@ def test_ball_closed_form_agrees_with_the_intersection() -> None:
 def test_ground_is_never_in_a_group_and_outputs_are_not_idle() -> None:
     for name in ("shaft_3s", "stool_point_feet", "shaft_2s"):
         pipeline, twists = _pipeline(name)
-        assert all(0 not in g.nodes for g in pipeline.idle.groups)
+        assert all(0 not in pipeline.idle.links(g) for g in pipeline.idle.groups)
         assert int(pipeline.idle.counts(twists)[0]) == 0, name
 
 
