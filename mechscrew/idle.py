@@ -282,14 +282,11 @@ class IdleSearch:
         self._shapes = shapes
         self._balls = [i for i, g in enumerate(self.groups) if g.balls]
         self._coupled = [self._coupling_rows(g) for g in self.groups]
-        # Pairs of groups that share a boundary freedom (their motions may be dependent).
-        holders: dict[int, list[int]] = {}
-        for i, g in enumerate(self.groups):
-            for f in g.freedoms.tolist():
-                holders.setdefault(f, []).append(i)
-        pairs = {(a, b) for held_by in holders.values() for k, a in enumerate(held_by) for b in held_by[k + 1:]}
-        ordered = sorted(pairs)
-        self._pairs = (np.array([a for a, _ in ordered], dtype=int), np.array([b for _, b in ordered], dtype=int))
+        # Which freedoms each group moves: two moving groups that share one may share motions.
+        sizes = [g.freedoms.size for g in self.groups]
+        self._member_group = np.repeat(np.arange(len(self.groups)), sizes).astype(int)
+        self._member_freedom = np.concatenate([g.freedoms for g in self.groups]).astype(int) \
+            if self.groups else np.zeros(0, dtype=int)
 
     def links(self, group: IdleGroup) -> tuple[int, ...]:
         """Node positions of the links of a group."""
@@ -390,8 +387,13 @@ class IdleSearch:
         # Groups that share a boundary freedom may share motions ({a}, {b} and {a, b} on
         # three coaxial joints): where two such groups both move, take the span's rank.
         active = nullity > 0
-        first, second = self._pairs
-        clash = np.any(active[:, first] & active[:, second], axis=1) if first.size else np.zeros(len(total), bool)
+        clash = np.zeros(len(total), dtype=bool)
+        several = np.flatnonzero(active.sum(axis=1) > 1)
+        if several.size:
+            holders = np.zeros((several.size, self.n_free), dtype=int)
+            np.add.at(holders, (np.arange(several.size)[:, None], self._member_freedom[None, :]),
+                      active[several][:, self._member_group].astype(int))
+            clash[several] = np.any(holders > 1, axis=1)
         for k in np.flatnonzero(clash):
             total[k] = self.basis(twists[k], nullity[k]).shape[1]
         return total
