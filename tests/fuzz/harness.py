@@ -168,6 +168,8 @@ def make_case(seed_value: int, index: int, seeds: list[Seed]) -> Case:
             operator, mutated = "bytes", mutators.mutate_bytes(data, rng)
         else:
             operator, mutated = "xml", mutators.mutate_xml(data, rng)
+            if rng.random() < 0.15:  # stacked: the mutated tree, then its bytes
+                operator, mutated = "xml+bytes", mutators.mutate_bytes(mutated, rng)
         name = "fuzz" + seed.path.suffix
         files[name] = mutated
         return Case(index, str(seed.path.relative_to(ROOT)), operator, files, _model_args(rng, seed, name))
@@ -178,8 +180,12 @@ def make_case(seed_value: int, index: int, seeds: list[Seed]) -> Case:
         else:
             operator, mutated = "toml", mutators.mutate_toml(data, rng)
         files["contacts.toml"] = mutated
+        model = seed.model
+        if model.endswith(".urdf") and rng.random() < 0.15:  # the description mutated too
+            operator, model = operator + "+xml", "model.urdf"
+            files[model] = mutators.mutate_xml(Path(seed.model).read_bytes(), rng)
         return Case(index, str(seed.path.relative_to(ROOT)), operator, files,
-                    ["check", seed.model, "--contacts", "contacts.toml"])
+                    ["check", model, "--contacts", "contacts.toml"])
     if seed.kind == "csv":
         mutated = mutators.mutate_csv(_trajectory_csv(), rng) if rng.random() < 0.8 else \
             mutators.mutate_bytes(_trajectory_csv(), rng)
