@@ -295,6 +295,16 @@ def profile() -> None:
             print(stream.getvalue())
 
 
+def _summary(record: dict[str, Any]) -> dict[str, Any]:
+    """The headline figures of a fuzz or big-model record (its long lists left in its own file)."""
+    keep = ("inputs", "seed", "exit_0", "exit_1", "exit_2_one_line", "unclean", "slowest_case_s", "commit", "date")
+    if "inputs" in record:
+        return {k: record[k] for k in keep if k in record}
+    runs = record.get("after", record.get("runs", []))
+    return {"runs": [{k: r.get(k) for k in ("case", "wall_s", "cpu_s", "peak_rss_mb", "exit")} for r in runs
+                     if isinstance(r, dict)]}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--markdown", action="store_true", help="print the README table of the last results")
@@ -367,6 +377,12 @@ def main(argv: list[str] | None = None) -> int:
         "results": runs, "startup": start, "targets": targets, "met": met,
         "run_seconds": time.perf_counter() - wall_start,
     }
+    # The other measurements of the project, kept beside these: the fuzzer's outcome counts
+    # (tests/fuzz, run with its own budget) and the big-model runs (benchmarks/big_trees.py).
+    for key, name in (("fuzz", "fuzz_results.json"), ("big_models", "big_results.json")):
+        other = HERE / name
+        if other.exists():
+            document[key] = {"file": f"benchmarks/{name}", **_summary(json.loads(other.read_text()))}
     print()
     print(table(document, markdown=False))
     print(f"\nchain cost exponent (per-pose time ∝ N^k): k = {targets['chain_cost_exponent']:.2f}")
