@@ -354,9 +354,16 @@ class Pipeline:
         idle_basis = self.idle.basis(t)
         idle_count = int(stack.idle[0])
         idle = []
+        kept: list[np.ndarray] = []
         for group, basis, body in idle_found:
             for k in range(basis.shape[1]):
                 u = basis[:, k]
+                # Overlapping groups ({a}, {b}, {a, b} on coaxial joints) can repeat a motion:
+                # name only those that add to the span, as many as the idle count.
+                trial = np.column_stack([*kept, u])
+                if np.linalg.matrix_rank(trial, tol=1e-6) < trial.shape[1]:
+                    continue
+                kept.append(u)
                 spatial = self.basis.T @ body[:, k] if self.basis is not None else body[:, k]
                 # One sign for the axis: the largest component of ω (of v for a translation) positive.
                 part = spatial[:3] if np.linalg.norm(spatial[:3]) > 1e-9 else spatial[3:]

@@ -102,3 +102,16 @@ def test_spin_axis_of_the_rssr_coupler() -> None:
     line = (s2 - s1) / np.linalg.norm(s2 - s1)
     assert abs(abs(float(np.dot(idle.axis.direction, line))) - 1.0) < 1e-9
     assert idle.axis.pitch == 0.0 or abs(idle.axis.pitch) < 1e-9
+
+
+def test_overlapping_groups_are_named_once_each(tmp_path: Path) -> None:
+    spec = MechanismSpec("coaxial3", ("ground", "a", "b"), (
+        JointSpec("R1", "revolute", "ground", "a", (0.0, 0.0, 0.0), X),
+        JointSpec("R2", "revolute", "a", "b", (1.0, 0.0, 0.0), X),
+        JointSpec("R3", "revolute", "b", "ground", (2.0, 0.0, 0.0), X),
+    ))
+    path = tmp_path / "coaxial3.urdf"
+    path.write_text(to_urdfplus(spec, chords=("R3",)))
+    model = urdf_ext.load(path)
+    result = Pipeline(model).pose(model.q_ref)
+    assert len(result.idle_freedoms) == result.counts.idle == 2

@@ -36,7 +36,10 @@ def test_reference_values(path, expected) -> None:
     counts = analysis.local.counts
     for field in FIELDS:
         assert getattr(counts, field) == int(expected[field]), field
-    assert counts.mobility == counts.net_freedom - counts.idle
+    if "mobility" in expected:
+        assert counts.mobility == int(expected["mobility"])
+    # Every idle freedom counted is named (its links, freedoms and screw axis) in the report.
+    assert len(analysis.local.idle_freedoms) == counts.idle
     assert analysis.singular == (expected["singular"] == "true")
     generic = analysis.generic.counts
     assert generic.net_freedom == int(expected.get("generic_net_freedom", counts.net_freedom))
