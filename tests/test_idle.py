@@ -70,9 +70,8 @@ def test_locked_spin_is_not_idle() -> None:
     assert int(pipeline.idle.counts(twists)[0]) == 1 and int(held.counts(twists)[0]) == 0
 
 
-def test_overlapping_groups_count_their_span(tmp_path: Path) -> None:
-    """Three coaxial revolutes in series between two fixed ends (ground … ground): links a and b
-    turn alone ({a}, {b}) and together ({a, b}); the three motions span 2 dimensions, not 3."""
+def _coaxial3(tmp_path: Path) -> urdf_ext.ClosedLoopModel:
+    """Three coaxial revolutes in series between two fixed ends: ground – a – b – ground."""
     spec = MechanismSpec("coaxial3", ("ground", "a", "b"), (
         JointSpec("R1", "revolute", "ground", "a", (0.0, 0.0, 0.0), X),
         JointSpec("R2", "revolute", "a", "b", (1.0, 0.0, 0.0), X),
@@ -80,7 +79,13 @@ def test_overlapping_groups_count_their_span(tmp_path: Path) -> None:
     ))
     path = tmp_path / "coaxial3.urdf"
     path.write_text(to_urdfplus(spec, chords=("R3",)))
-    model = urdf_ext.load(path)
+    return urdf_ext.load(path)
+
+
+def test_overlapping_groups_count_their_span(tmp_path: Path) -> None:
+    """Three coaxial revolutes in series between two fixed ends (ground … ground): links a and b
+    turn alone ({a}, {b}) and together ({a, b}); the three motions span 2 dimensions, not 3."""
+    model = _coaxial3(tmp_path)
     pipeline = Pipeline(model)
     twists = pipeline.scaled(kinematics.screws(model, model.q_ref))
     nullity = pipeline.idle.nullities(twists)[0]
@@ -105,13 +110,6 @@ def test_spin_axis_of_the_rssr_coupler() -> None:
 
 
 def test_overlapping_groups_are_named_once_each(tmp_path: Path) -> None:
-    spec = MechanismSpec("coaxial3", ("ground", "a", "b"), (
-        JointSpec("R1", "revolute", "ground", "a", (0.0, 0.0, 0.0), X),
-        JointSpec("R2", "revolute", "a", "b", (1.0, 0.0, 0.0), X),
-        JointSpec("R3", "revolute", "b", "ground", (2.0, 0.0, 0.0), X),
-    ))
-    path = tmp_path / "coaxial3.urdf"
-    path.write_text(to_urdfplus(spec, chords=("R3",)))
-    model = urdf_ext.load(path)
+    model = _coaxial3(tmp_path)
     result = Pipeline(model).pose(model.q_ref)
     assert len(result.idle_freedoms) == result.counts.idle == 2
