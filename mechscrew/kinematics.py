@@ -262,17 +262,32 @@ def screws(model: ClosedLoopModel, qs: np.ndarray, *, centres: bool = False) -> 
 
 
 def loop_errors(model: ClosedLoopModel, js: JointScrews) -> np.ndarray:
-    """(N, L) first-order closure error of each loop: the constrained part of its frames'
-    relative placement (position / L and rotation vector) [-]."""
+    """(N, L) closure error of each loop [-]: for the subgroup kinds the constrained part of its
+    frames' relative placement (position / L and rotation vector), for the others their own
+    conditions (as :func:`loop_residuals`)."""
     pred, succ = js.predecessor_frames, js.successor_frames
     if pred.shape[1] == 0:
         return np.zeros((pred.shape[0], 0))
     rotation_t = np.swapaxes(pred[..., :3, :3], -1, -2)  # rigid inverse of the predecessor side
     rel_rotation = rotation_t @ succ[..., :3, :3]
     rel_position = np.einsum("nlij,nlj->nli", rotation_t, succ[..., :3, 3] - pred[..., :3, 3])
-    error = np.concatenate([rel_position / js.length, rotation_vector(rel_rotation)], axis=-1)
+    position = rel_position / js.length
+    error = np.concatenate([position, rotation_vector(rel_rotation)], axis=-1)
     rows = _unit_projectors(model)
-    return np.stack([np.linalg.norm(error[:, i] @ rows[i].T, axis=-1) for i in range(len(rows))], axis=1)
+    out = []
+    for i, loop in enumerate(model.loops):
+        if loop.kind in SUBGROUP:
+            out.append(np.linalg.norm(error[:, i] @ rows[i].T, axis=-1))
+        elif loop.kind == "universal":  # the centres meet and the cross keeps its angle
+            assert loop.axis2 is not None
+            angle = np.einsum("i,nij,j->n", loop.axis, rel_rotation[:, i], loop.axis2) - loop.axis @ loop.axis2
+            out.append(np.hypot(np.linalg.norm(position[:, i], axis=-1), angle))
+        elif loop.kind == "sphere_cylinder":  # the centre stays on the axis
+            u, w = orthonormal_pair(loop.axis)
+            out.append(np.linalg.norm(position[:, i] @ np.stack([u, w]).T, axis=-1))
+        else:  # point_contact: the sphere centre stays on the plane
+            out.append(np.abs(position[:, i] @ loop.axis))
+    return np.stack(out, axis=1)
 
 
 def rotation_vector(rotations: np.ndarray) -> np.ndarray:

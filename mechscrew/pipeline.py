@@ -164,7 +164,10 @@ class Pipeline:
         # The reduced network needs every loop freedom free (they are eliminated exactly).
         self.reduced: ReducedNetwork | None = None
         self.reduced_locked: ReducedNetwork | None = None
-        if order == 6 and model.loops and not np.any(self.actuated >= self.n_tree):
+        # (A universal loop joint's second axis turns with its successor, so its constrained rows
+        # are not fixed in the loop frame: such models rank M_N itself.)
+        if order == 6 and model.loops and not np.any(self.actuated >= self.n_tree) and \
+                all(loop.kind != "universal" for loop in model.loops):
             local = []
             for loop in model.loops:
                 scaled = np.array(loop.local_freedoms, dtype=float)

@@ -98,3 +98,24 @@ def test_rank_margins_do_not_depend_on_units_or_world_frame(name: str, tmp_path)
         margins.append(Pipeline(model).pose(model.q_ref).motion_margin.smallest_kept)
     assert margins[1] == pytest.approx(margins[0], rel=1e-6)
     assert margins[2] == pytest.approx(margins[0], rel=1e-6)
+
+
+def test_universal_loop_away_from_its_reference_pose() -> None:
+    """R0 (x) and R1 (z) closed by a universal loop to the ground (axes z, then x, fixed in the
+    ground): the cross turns with R1, so the loop's constrained rows move with it. Every R1
+    closes and leaves the two freedoms (F_N 2) — a fixed complement would see F_N 1 away from 0."""
+    model = urdf_ext.load(MODELS.parent / "tests" / "data" / "universal_loop.urdf")
+    result = mechscrew.sweep(model, {"R1": np.linspace(0.0, 1.0, 5)})
+    assert result.closed.all() and list(result.net_freedom) == [2] * 5 and not result.transitions
+    assert float(np.nanmax(result.residual)) < 1e-9
+    q = kinematics.set_joint_values(model, model.q_ref, {"R1": 1.0})
+    counts = mechscrew.analyse(model, q, samples=0).local.counts
+    assert (counts.net_freedom, counts.redundant_constraints) == (2, 4)
+
+
+def test_closed_universal_loops_report_no_residual() -> None:
+    model = urdf_ext.load(MODELS / "tsai_3upu.urdf")
+    rng = np.random.default_rng(3)
+    qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.05) for _ in range(4)])
+    result = mechscrew.sample(model, qs, close=True)
+    assert result.closed.all() and float(result.residual.max()) < 1e-9

@@ -1,0 +1,6 @@
+<robot name="uloop" xmlns:mechscrew="urn:mechscrew">
+<link name="ground"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link><link name="l1"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link><link name="l2"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+<joint name="R0" type="revolute"><parent link="ground"/><child link="l1"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="1 0 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+<joint name="R1" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+<loop name="U" type="universal"><predecessor link="l2"><origin xyz="0 0 0" rpy="0 0 0"/></predecessor><successor link="ground"><origin xyz="0 0 0" rpy="0 0 0"/></successor><axis xyz="0 0 1"/><axis2 xyz="1 0 0"/></loop>
+</robot>
