@@ -341,15 +341,16 @@ class IdleSearch:
         out = np.zeros((n, len(self.groups)), dtype=int)
         if not self.groups:
             return out
-        scale = np.linalg.norm(twists.reshape(n, -1), axis=1) + 1e-300
-        threshold = tol.rank * scale
+        # Each group's rank is decided against the size of its own joints' twists, so that
+        # links elsewhere in the model change no decision.
         for i in self._balls:
             out[:, i] = _ball_intersection(twists, self.groups[i].spans, tol.joint)
         for widths, members in self._shapes.items():
             if all(w == 1 for w in widths) and not any(self._coupled[i].shape[0] for i in members):
-                out[:, members] = self._lines(twists, members, threshold)
+                out[:, members] = self._lines(twists, members, tol.rank)
                 continue
             matrices = self._matrices(twists, members)  # (N, m, rows, w)
+            threshold = tol.rank * np.maximum(np.linalg.norm(matrices, axis=2).max(axis=2), 1e-300)  # (N, m)
             width = sum(widths)
             columns = np.asarray(members)
             if width <= matrices.shape[2]:
@@ -357,15 +358,15 @@ class IdleSearch:
                 # is clearly above the threshold shares no motion (nearly every group, nearly always).
                 gram = np.einsum("nmrw,nmrv->nmwv", matrices, matrices)
                 bound = np.linalg.det(gram) / np.maximum(np.einsum("nmww->nm", gram), 1e-300) ** (width - 1)
-                pose, group = np.nonzero(bound <= (1e3 * threshold[:, None]) ** 2)
+                pose, group = np.nonzero(bound <= (1e3 * threshold) ** 2)
             else:  # more freedoms than λ: the joints always share a motion
                 pose, group = np.nonzero(np.ones(matrices.shape[:2], dtype=bool))
             if pose.size:
                 sigma = np.linalg.svd(matrices[pose, group], compute_uv=False)  # (k, min(rows, w))
-                out[pose, columns[group]] = width - (sigma > threshold[pose, None]).sum(axis=1)
+                out[pose, columns[group]] = width - (sigma > threshold[pose, group][:, None]).sum(axis=1)
         return out
 
-    def _lines(self, twists: np.ndarray, members: list[int], threshold: np.ndarray) -> np.ndarray:
+    def _lines(self, twists: np.ndarray, members: list[int], rank_tol: float) -> np.ndarray:
         """(N, m) idle count of groups bounded by one-freedom joints only: 1 where all their twists
         lie on one screw (coaxial revolutes), 0 otherwise. ``‖u_i ∓ u_1‖`` of the unit twists is
         the angle between them, accurate to rounding (1 − cos would square it)."""
@@ -376,9 +377,11 @@ class IdleSearch:
         first = units[:, :, :1]
         sign = np.sign(np.sum(units * first, axis=-1, keepdims=True))
         apart = np.linalg.norm(units - np.where(sign == 0, 1.0, sign) * first, axis=-1).max(axis=2)  # (N, m)
-        # [t_1, −t_2] has σ_min ≈ ‖t‖ · angle / √2: the angle that the rank threshold allows.
+        # [t_1, −t_2] has σ_min ≈ ‖t‖ · angle / √2: the angle that the rank threshold (relative to
+        # the group's largest twist) allows.
         shortest = np.maximum(norms[..., 0].min(axis=2), 1e-300)
-        return (apart * shortest <= np.sqrt(2.0) * threshold[:, None]).astype(int)
+        largest = norms[..., 0].max(axis=2)
+        return (apart * shortest <= np.sqrt(2.0) * rank_tol * largest).astype(int)
 
     def counts(self, twists: np.ndarray, tol: Tolerances | None = None) -> np.ndarray:
         """(N,) idle freedoms: the dimension of the span of every group's idle motions."""
