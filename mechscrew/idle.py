@@ -116,6 +116,10 @@ class _Tree:
         self.order: list[int] = []
         self.first = np.zeros(n_nodes, dtype=int)
         self.last = np.zeros(n_nodes, dtype=int)
+        self.depth = np.zeros(n_nodes, dtype=int)
+        self.parent = np.full(n_nodes, -1, dtype=int)
+        for e in range(graph.n_tree):
+            self.parent[int(graph.edges[e, 1])] = int(graph.edges[e, 0])
         stack: list[tuple[int, bool]] = [(ground, False)]
         while stack:
             node, done = stack.pop()
@@ -125,7 +129,33 @@ class _Tree:
             self.first[node] = len(self.order)
             self.order.append(node)
             stack.append((node, True))
-            stack.extend((child, False) for child in reversed(children[node]))
+            for child in reversed(children[node]):
+                self.depth[child] = self.depth[node] + 1
+                stack.append((child, False))
+
+    def below(self, top: int, node: int) -> bool:
+        """Whether ``node`` is ``top`` or a link below it."""
+        return bool(self.first[top] <= self.first[node] < self.last[top])
+
+    def distance(self, x: int, y: int, reach: int) -> int | None:
+        """Tree joints between links ``x`` and ``y``, or None when more than ``reach``."""
+        if abs(int(self.depth[x]) - int(self.depth[y])) > reach:
+            return None
+        steps = 0
+        while x != y:
+            if self.depth[x] >= self.depth[y]:
+                x = int(self.parent[x])
+            else:
+                y = int(self.parent[y])
+            steps += 1
+            if steps > reach:
+                return None
+        return steps
+
+    def union(self, x: int, y: int) -> tuple[int, ...]:
+        """Links below ``x`` or below ``y`` (neither below the other)."""
+        f, last = self.first, self.last
+        return tuple(sorted(self.order[f[x]:last[x]] + self.order[f[y]:last[y]]))
 
     def between(self, top: int, below: int) -> tuple[int, ...]:
         """Links below ``top`` (itself included) and not below ``below``."""
@@ -133,21 +163,16 @@ class _Tree:
         return tuple(sorted(self.order[f[top]:f[below]] + self.order[last[below]:last[top]]))
 
 
-def _cut_groups(graph: CouplingGraph, ground: int, reach: int) -> list[_Cut]:
+def _cut_groups(graph: CouplingGraph, ground: int, reach: int, tree: _Tree) -> list[_Cut]:
     """Groups of links cut off from the ground by exactly two joints.
 
     Two joints that lie on exactly the same loops (equal columns of the circuit matrix,
     up to sign) cut the graph in two; the side without the ground is a group. Two joints
-    on no loop (bridges), one below the other in the tree, cut off the links between them:
-    those are described by the two joints alone (their links are read only for reports).
-    Bridge pairs are taken up to ``reach`` tree joints apart.
+    on no loop (bridges), one below the other in the tree, cut off the links between them.
+    Each side is read from the tree's pre-order runs, never searched. Pairs are taken up to
+    ``reach`` tree joints apart, so their number is linear in the joints.
     """
-    n_nodes, n_tree = len(graph.nodes), graph.n_tree
-    adjacency: list[list[tuple[int, int]]] = [[] for _ in range(n_nodes)]
-    for e, (tail, head) in enumerate(graph.edges):
-        if int(tail) != int(head):
-            adjacency[int(tail)].append((int(head), e))
-            adjacency[int(head)].append((int(tail), e))
+    n_tree = graph.n_tree
     support = np.abs(graph.circuit) > 0
     classes: dict[tuple[int, ...], list[int]] = {}
     bridges = []
@@ -162,19 +187,6 @@ def _cut_groups(graph: CouplingGraph, ground: int, reach: int) -> list[_Cut]:
             bridges.append(e)
     out: list[_Cut] = []
 
-    def side(start: int, removed: tuple[int, int]) -> set[int] | None:
-        """Links reached from ``start`` without the removed joints; None if the ground is among them."""
-        seen, stack = {start}, [start]
-        while stack:
-            node = stack.pop()
-            if node == ground:
-                return None
-            for other, e in adjacency[node]:
-                if e not in removed and other not in seen:
-                    seen.add(other)
-                    stack.append(other)
-        return seen
-
     def cut(e1: int, e2: int, members: set[int], nodes: tuple[int, ...] = (),
             between: tuple[int, int] | None = None) -> _Cut:
         signs, outside = [], []
@@ -186,13 +198,28 @@ def _cut_groups(graph: CouplingGraph, ground: int, reach: int) -> list[_Cut]:
         return _Cut((e1, e2), (signs[0], signs[1]), (outside[0], outside[1]), nodes, between)
 
     for members in classes.values():
-        for i, e1 in enumerate(members):
-            for e2 in members[i + 1:]:
-                for start in (int(graph.edges[e1, 0]), int(graph.edges[e1, 1])):
-                    found = side(start, (e1, e2))
-                    if found is not None:
-                        out.append(cut(e1, e2, found, tuple(sorted(found))))
-                        break
+        trees = [e for e in members if e < n_tree]
+        chords = [e for e in members if e >= n_tree]
+        for i, a in enumerate(trees):
+            x = int(graph.edges[a, 1])
+            for b in trees[i + 1:]:
+                y = int(graph.edges[b, 1])
+                if tree.distance(x, y, reach) is None:
+                    continue
+                if tree.below(x, y):  # a above b: the links between them
+                    out.append(cut(a, b, set(), between=(x, y)))
+                elif tree.below(y, x):
+                    out.append(cut(b, a, set(), between=(y, x)))
+                else:  # side by side: both trees below, joined by the loops' chords
+                    members_ = set(tree.union(x, y))
+                    out.append(cut(a, b, members_, tree.union(x, y)))
+            for c in chords:  # a chord and a tree joint of its loop: the tree below the joint
+                tail, head = int(graph.edges[c, 0]), int(graph.edges[c, 1])
+                inside = head if tree.below(x, head) else tail
+                if tree.distance(x, inside, reach) is None:
+                    continue
+                subtree = tree.order[tree.first[x]:tree.last[x]]
+                out.append(cut(a, c, set(subtree), tuple(sorted(subtree))))
     parent_edge = {int(graph.edges[e, 1]): e for e in range(n_tree)}
     is_bridge = np.zeros(len(graph.edge_names), dtype=bool)
     is_bridge[bridges] = True
@@ -253,7 +280,7 @@ class IdleSearch:
             outside = {int(graph.edges[e, 0]) if int(graph.edges[e, 1]) == v else int(graph.edges[e, 1])
                        for e in boundary if by_edge[e].size < order}
             candidates.setdefault(boundary, (boundary, signs, outside, (v,), None))
-        for c in _cut_groups(graph, ground, REACH):
+        for c in _cut_groups(graph, ground, REACH, self._tree):
             outside = {o for e, o in zip(c.edges, c.outside, strict=True) if by_edge[e].size < order}
             candidates.setdefault(tuple(sorted(c.edges)), (c.edges, c.signs, outside, c.nodes, c.between))
         groups = []
