@@ -420,10 +420,12 @@ class IdleSearch:
         clash = np.zeros(len(total), dtype=bool)
         several = np.flatnonzero(active.sum(axis=1) > 1)
         if several.size:
-            holders = np.zeros((several.size, self.n_free), dtype=int)
-            np.add.at(holders, (np.arange(several.size)[:, None], self._member_freedom[None, :]),
-                      active[several][:, self._member_group].astype(int))
-            clash[several] = np.any(holders > 1, axis=1)
+            for start in range(0, several.size, 256):  # bounded memory: 256 poses × F at a time
+                rows = several[start:start + 256]
+                holders = np.zeros((rows.size, self.n_free), dtype=np.int32)
+                np.add.at(holders, (np.arange(rows.size)[:, None], self._member_freedom[None, :]),
+                          active[rows][:, self._member_group].astype(np.int32))
+                clash[rows] = np.any(holders > 1, axis=1)
         for k in np.flatnonzero(clash):
             total[k] = self.basis(twists[k], nullity[k]).shape[1]
         return total
@@ -449,9 +451,11 @@ class IdleSearch:
                 out.append((g, full[:, keep], body[:, keep]))
         return out
 
-    def basis(self, twists: np.ndarray, nullity: np.ndarray | None = None) -> np.ndarray:
-        """Orthonormal basis (F, idle) of the span of all idle motions at one pose."""
-        found = self.motions(twists, nullity)
+    def basis(self, twists: np.ndarray, nullity: np.ndarray | None = None,
+              found: list[tuple[IdleGroup, np.ndarray, np.ndarray]] | None = None) -> np.ndarray:
+        """Orthonormal basis (F, idle) of the span of all idle motions at one pose (of ``found``,
+        the groups' motions, when they are already known)."""
+        found = self.motions(twists, nullity) if found is None else found
         if not found:
             return np.zeros((self.n_free, 0))
         stacked = np.hstack([m for _, m, _ in found])

@@ -354,7 +354,7 @@ class Pipeline:
             )
         null_blocks = self._block_null_spaces(js, twists, False, self.tol)
         idle_found = self.idle.motions(t)
-        idle_basis = self.idle.basis(t)
+        idle_basis = self.idle.basis(t, found=idle_found)
         idle_count = int(stack.idle[0])
         idle = []
         kept: list[np.ndarray] = []
