@@ -371,7 +371,13 @@ class IdleSearch:
         # Each group's rank is decided against the size of its own joints' twists, so that
         # links elsewhere in the model change no decision.
         for i in self._balls:
-            out[:, i] = _ball_intersection(twists, self.groups[i].spans, tol.joint)
+            out[:, i], valid = _ball_intersection(twists, self.groups[i].spans, tol.joint)
+            if not valid.all():  # a folded ball at gimbal lock: the intersection, less its own dependence
+                poses = np.flatnonzero(~valid)
+                matrix = self._matrices(twists[poses], [i])[:, 0]
+                own = sum(span.size - np.linalg.matrix_rank(twists[poses][:, :, span], tol=tol.joint)
+                          for span in self.groups[i].spans)
+                out[poses, i] = matrix.shape[2] - np.linalg.matrix_rank(matrix, tol=tol.joint) - own
         for widths, members in self._shapes.items():
             if all(w == 1 for w in widths) and not any(self._coupled[i].shape[0] for i in members):
                 out[:, members] = self._lines(twists, members, tol.rank)
@@ -463,18 +469,21 @@ class IdleSearch:
         return u[:, : int(np.sum(sigma > 1e-6 * sigma[0]))]
 
 
-def _ball_intersection(twists: np.ndarray, spans: Sequence[np.ndarray], tol: float) -> np.ndarray:
-    """Dimension of the rotations common to several ball joints, per configuration."""
-    centres = []
+def _ball_intersection(twists: np.ndarray, spans: Sequence[np.ndarray], tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """Dimension of the rotations common to several ball joints, per configuration, and
+    whether the closed form holds there (each joint's three axes independent: a ball folded
+    from three revolutes may be at gimbal lock)."""
+    centres, valid = [], np.ones(twists.shape[0], dtype=bool)
     for span in spans:
         omega, v = twists[:, :3, span], twists[:, 3:, span]  # (N, 3, 3): axes through the centre
-        # The centre c of a ball joint satisfies v_i = c × ω_i for its three axes: solve by least squares.
-        d1, d2 = omega[:, :, 0], omega[:, :, 1]
-        a1 = np.cross(d1, v[:, :, 0]) / np.einsum("ni,ni->n", d1, d1)[:, None]
-        a2 = np.cross(d2, v[:, :, 1]) / np.einsum("ni,ni->n", d2, d2)[:, None]
-        n12 = np.cross(d1, d2)
-        t = np.einsum("ni,ni->n", np.cross(a2 - a1, d2), n12) / np.einsum("ni,ni->n", n12, n12)
-        centres.append(a1 + t[:, None] * d1)
+        # The centre c satisfies v_i = c × ω_i for every axis: Σ(|ω_i|² I − ω_i ω_iᵀ) c = Σ ω_i × v_i.
+        normal = np.einsum("nik,nik->n", omega, omega)[:, None, None] * np.eye(3) \
+            - np.einsum("nik,njk->nij", omega, omega)
+        rhs = np.cross(omega, v, axis=1).sum(axis=2)
+        independent = np.abs(np.linalg.det(omega)) > 1e-6
+        valid &= independent
+        safe = np.where(independent[:, None, None], normal, np.eye(3))
+        centres.append(np.linalg.solve(safe, rhs[..., None])[..., 0])
     points = np.stack(centres, axis=1)  # (N, k, 3), lengths scaled
     offsets = points[:, 1:] - points[:, :1]
     lengths = np.linalg.norm(offsets, axis=2)
@@ -482,4 +491,4 @@ def _ball_intersection(twists: np.ndarray, spans: Sequence[np.ndarray], tol: flo
     reach = lengths[np.arange(points.shape[0]), far]
     direction = offsets[np.arange(points.shape[0]), far] / np.maximum(reach, 1e-300)[:, None]
     off_line = np.linalg.norm(np.cross(offsets, direction[:, None, :]), axis=2).max(axis=1)
-    return np.where(reach <= tol, 3, np.where(off_line <= tol, 1, 0)).astype(int)
+    return np.where(reach <= tol, 3, np.where(off_line <= tol, 1, 0)).astype(int), valid
