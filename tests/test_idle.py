@@ -113,3 +113,41 @@ def test_overlapping_groups_are_named_once_each(tmp_path: Path) -> None:
     model = _coaxial3(tmp_path)
     result = Pipeline(model).pose(model.q_ref)
     assert len(result.idle_freedoms) == result.counts.idle == 2
+
+
+def test_a_group_is_decided_on_its_own_joints(tmp_path: Path) -> None:
+    """Links elsewhere in the model do not move the threshold: the coaxial chain with its middle
+    axis tilted by 3e-7 rad gives the same idle counts with 10,000 unrelated columns appended."""
+    tilt = 3e-7
+    spec = MechanismSpec("tilted", ("ground", "a", "b"), (
+        JointSpec("R1", "revolute", "ground", "a", (0.0, 0.0, 0.0), X),
+        JointSpec("R2", "revolute", "a", "b", (1.0, 0.0, 0.0), (1.0, tilt, 0.0)),
+        JointSpec("R3", "revolute", "b", "ground", (2.0, 0.0, 0.0), X),
+    ))
+    path = tmp_path / "tilted.urdf"
+    path.write_text(to_urdfplus(spec, chords=("R3",)))
+    model = urdf_ext.load(path)
+    pipeline = Pipeline(model)
+    twists = pipeline.scaled(kinematics.screws(model, model.q_ref))
+    extra = np.random.default_rng(0).normal(size=(1, 6, 10_000))
+    alone = pipeline.idle.nullities(twists)
+    crowded = pipeline.idle.nullities(np.concatenate([twists, extra], axis=2))
+    assert np.array_equal(alone, crowded)
+    assert int(alone.sum()) == 0  # 3e-7 rad is far above the 1e-8 threshold: nothing turns alone
+
+
+def test_candidate_groups_are_linear_in_a_ring(tmp_path: Path) -> None:
+    """A planar ring of revolutes: every pair of its joints lies on the same loop, but only
+    pairs at most REACH tree joints apart are tried, so the groups grow linearly."""
+    from mechscrew.idle import REACH
+
+    counts = []
+    for n in (40, 80):
+        links = tuple(f"l{k}" for k in range(n))
+        joints = tuple(JointSpec(f"R{k}", "revolute", links[k], links[(k + 1) % n],
+                                 (float(np.cos(2 * np.pi * k / n)), float(np.sin(2 * np.pi * k / n)), 0.0),
+                                 (0.0, 0.0, 1.0)) for k in range(n))
+        path = tmp_path / f"ring{n}.urdf"
+        path.write_text(to_urdfplus(MechanismSpec(f"ring{n}", links, joints)))
+        counts.append(len(Pipeline(urdf_ext.load(path)).idle.groups))
+    assert counts[1] < 2.5 * counts[0] and counts[1] <= (REACH + 2) * 80  # all pairs would be 80 · 79 / 2
