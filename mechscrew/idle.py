@@ -476,14 +476,20 @@ def _ball_intersection(twists: np.ndarray, spans: Sequence[np.ndarray], tol: flo
     centres, valid = [], np.ones(twists.shape[0], dtype=bool)
     for span in spans:
         omega, v = twists[:, :3, span], twists[:, 3:, span]  # (N, 3, 3): axes through the centre
-        # The centre c satisfies v_i = c × ω_i for every axis: Σ(|ω_i|² I − ω_i ω_iᵀ) c = Σ ω_i × v_i.
-        normal = np.einsum("nik,nik->n", omega, omega)[:, None, None] * np.eye(3) \
-            - np.einsum("nik,njk->nij", omega, omega)
-        rhs = np.cross(omega, v, axis=1).sum(axis=2)
-        independent = np.abs(np.linalg.det(omega)) > 1e-6
-        valid &= independent
-        safe = np.where(independent[:, None, None], normal, np.eye(3))
-        centres.append(np.linalg.solve(safe, rhs[..., None])[..., 0])
+        valid &= np.abs(np.linalg.det(omega)) > 1e-6
+        # The centre is where two of the axis lines meet (v_i = c × ω_i); take the pair of axes
+        # farthest from parallel, so a ball folded from revolutes near gimbal lock still works.
+        crosses = np.stack([np.cross(omega[:, :, i], omega[:, :, j]) for i, j in ((0, 1), (0, 2), (1, 2))], axis=1)
+        best = np.argmax(np.linalg.norm(crosses, axis=2), axis=1)
+        first = np.array([0, 0, 1])[best]
+        second = np.array([1, 2, 2])[best]
+        rows = np.arange(omega.shape[0])
+        d1, d2 = omega[rows, :, first], omega[rows, :, second]
+        a1 = np.cross(d1, v[rows, :, first]) / np.einsum("ni,ni->n", d1, d1)[:, None]
+        a2 = np.cross(d2, v[rows, :, second]) / np.einsum("ni,ni->n", d2, d2)[:, None]
+        n12 = crosses[rows, best]
+        t = np.einsum("ni,ni->n", np.cross(a2 - a1, d2), n12) / np.maximum(np.einsum("ni,ni->n", n12, n12), 1e-300)
+        centres.append(a1 + t[:, None] * d1)
     points = np.stack(centres, axis=1)  # (N, k, 3), lengths scaled
     offsets = points[:, 1:] - points[:, :1]
     lengths = np.linalg.norm(offsets, axis=2)
