@@ -52,7 +52,8 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
     if reduced is None or model.couplings or any(loop.kind not in kinematics.SUBGROUP for loop in model.loops):
         return q, closed
     open_ = np.arange(q.shape[0])
-    _, nv = kinematics.sizes(model)
+    nq, nv = kinematics.sizes(model)
+    vector_space = nq == nv  # no quaternion or (cos, sin) coordinates
     scale = pipeline.column_scale[reduced.columns]
     for _ in range(max_iterations + 1):
         if open_.size == 0:
@@ -73,11 +74,19 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
                 continue
             rhs = np.concatenate([errors[i][keep] for i in block.loops if reduced.complements[i].shape[0]], axis=1)
             # The rows are the tree's part of each circuit: minus the loop joint's relative velocity.
-            step[:, block.freedoms] = np.einsum("nfr,nr->nf", np.linalg.pinv(rows, rcond=1e-10), rhs)
+            # Minimum-norm step x = Jᵀ (J Jᵀ + μ I)⁻¹ r, damped by a tiny μ for redundant rows
+            # (an over-constrained loop has dependent rows, and its errors are consistent).
+            gram = rows @ np.swapaxes(rows, 1, 2)
+            damping = 1e-12 * np.trace(gram, axis1=1, axis2=2)[:, None, None] + 1e-300
+            dual = np.linalg.solve(gram + damping * np.eye(gram.shape[1]), rhs[..., None])
+            step[:, block.freedoms] = (np.swapaxes(rows, 1, 2) @ dual)[..., 0]
         dv = np.zeros((step.shape[0], nv))
         dv[:, pipeline.tree_columns[reduced.columns]] = step * scale[None, :]
         moving = open_[keep]
-        for k, index in enumerate(moving):
-            q[index] = kinematics.integrate(model, q[index], dv[k])
+        if vector_space:  # revolute and prismatic coordinates: integrating is adding
+            q[moving] += dv
+        else:
+            for k, index in enumerate(moving):
+                q[index] = kinematics.integrate(model, q[index], dv[k])
         open_ = moving
     return q, closed
