@@ -325,14 +325,14 @@ def main(argv: list[str] | None = None) -> int:
         sps, sps_source = six_sps(directory)
         delta, delta_source = delta_4s(directory)
         cases: list[tuple[str, urdf_ext.ClosedLoopModel, str, int, int, int]] = []
-        for n, poses, closure in ((1, 400, 40), (4, 400, 40), (16, 400, 20), (64, 200, 6)):
+        for n, poses, closure in ((1, 400, 200), (4, 400, 200), (16, 400, 100), (64, 200, 20)):
             cases.append((f"four_bar_chain_{n}", load_spec(four_bar_chain(n), directory, chords(n)),
                           "benchmarks/run.py four_bar_chain", poses, closure, 0))
         cases += [
             ("gough_stewart_6ups", urdf_ext.load(ROOT / "models" / "gough_stewart_6ups.urdf"),
-             "models/gough_stewart_6ups.urdf", 400, 40, 0),
-            ("gough_stewart_6sps", sps, sps_source, 400, 40, SAMPLES),
-            ("delta_4s", delta, delta_source, 400, 40, SAMPLES),
+             "models/gough_stewart_6ups.urdf", 400, 200, 0),
+            ("gough_stewart_6sps", sps, sps_source, 400, 200, SAMPLES),
+            ("delta_4s", delta, delta_source, 400, 200, SAMPLES),
         ]
         for name, model, source, poses, closure, n_sample in cases:
             result = measure(name, model, source, poses, closure, n_sample)
