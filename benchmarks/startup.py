@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
-SHARED = ROOT.parent / "shared" if (ROOT.parent / "shared").exists() else Path("/work/shared")
+SHARED = ROOT.parent / "shared"
 CORPUS_40 = SHARED / "data" / "urdfplus" / "four_bar_chains" / "four_bar_branch_6_10.urdf"
 
 __all__ = ["CORPUS_40", "startup"]
@@ -29,7 +29,9 @@ def startup() -> dict[str, Any]:
                "sys.argv[0] = 'mechscrew'; sys.exit(main_entry())"]
 
     def wall(args: list[str], repeat: int, timeout: float, env: dict[str, str] = base) -> dict[str, Any]:
-        entry: dict[str, Any] = {"command": "mechscrew " + " ".join(args), "runs": repeat,
+        # Paths as a user types them from the checkout (the subprocess runs there).
+        shown = [os.path.relpath(a, ROOT) if os.path.isabs(a) else a for a in args]
+        entry: dict[str, Any] = {"command": "mechscrew " + " ".join(shown), "runs": repeat,
                                  "blas_threads": "1" if env is single else "default"}
         best, best_cpu, code = float("inf"), float("inf"), None
         for _ in range(repeat):
