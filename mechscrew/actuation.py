@@ -122,7 +122,7 @@ def check_actuation(
     locks[np.arange(len(freedoms)), freedoms] = 1.0
     stacked = np.vstack([m_n, locks])
     base = int(result.motion.rank[0])
-    locked_rank = int(pipeline.evaluate_locked_rank(js)[0])
+    locked_rank = int(result.locked_rank[0])
     redundant = base - locked_rank
     fighting: tuple[tuple[str, ...], ...] = ()
     if redundant > 0:

@@ -51,6 +51,7 @@ class StackResult:
         mobility: F_N − idle.
         locked_remaining: Non-idle motions left with the actuated freedoms locked
             (equal to ``mobility`` when nothing is actuated).
+        locked_rank: Rank of ``M_N`` with the actuated freedoms' columns removed.
         margin: Smallest kept singular value of the ranked network, relative [-].
         locked_margin: The same with the actuated freedoms locked [-].
         residual: Largest first-order loop-closure error (scaled) [-].
@@ -63,6 +64,7 @@ class StackResult:
     idle: np.ndarray
     mobility: np.ndarray
     locked_remaining: np.ndarray
+    locked_rank: np.ndarray
     margin: np.ndarray
     locked_margin: np.ndarray
     residual: np.ndarray
@@ -241,11 +243,6 @@ class Pipeline:
                            self.couplings[:, columns])
         return rank_blocks_batched(m_n, self.locked_decomposition if locked else self.decomposition, tol)
 
-    def evaluate_locked_rank(self, qs: np.ndarray | kinematics.JointScrews) -> np.ndarray:
-        """(N,) rank of ``M_N`` with the actuated freedoms locked (their columns removed)."""
-        js = qs if isinstance(qs, kinematics.JointScrews) else kinematics.screws(self.model, qs)
-        return np.asarray(self._motion_ranks(js, self.scaled(js), locked=bool(self.actuated.size)).rank)
-
     def evaluate(self, qs: np.ndarray | kinematics.JointScrews, tol: Tolerances | None = None) -> StackResult:
         """Counts at each configuration of an (N, nq) stack (or of screws already taken).
 
@@ -274,7 +271,8 @@ class Pipeline:
         residual = errors.max(axis=1) if errors.shape[1] else np.zeros(len(js))
         return StackResult(
             motion=motion_ranks, net_freedom=net, redundant_constraints=redundant, idle=idle, mobility=net - idle,
-            locked_remaining=remaining, margin=motion_ranks.smallest_kept, locked_margin=locked.smallest_kept,
+            locked_remaining=remaining, locked_rank=locked.rank, margin=motion_ranks.smallest_kept,
+            locked_margin=locked.smallest_kept,
             residual=residual, ambiguous=motion_ranks.ambiguous | locked.ambiguous,
         )
 
@@ -294,11 +292,12 @@ class Pipeline:
         rates = self._null_space(js, self.scaled(js), locked, tol or self.tol) * self.column_scale[:, None]
         return np.linalg.qr(rates)[0] if rates.size else rates  # orthonormal, in the joints' own rates
 
-    def _block_null_spaces(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances
-                           ) -> list[tuple[np.ndarray, np.ndarray]]:
+    def _block_null_spaces(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances,
+                           ranks: BatchedRanks | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
         """The null space of ``M_N`` at one pose, block by block: (freedom indices, orthonormal
-        basis) of each block, with each block's rank as :meth:`evaluate` decides it."""
-        ranks = self._motion_ranks(js, twists, locked, tol)
+        basis) of each block, with each block's rank as :meth:`evaluate` decides it (``ranks``,
+        when already decided)."""
+        ranks = ranks if ranks is not None else self._motion_ranks(js, twists, locked, tol)
         columns = self.unlocked if locked else np.arange(self.n_free)
         decomposition = self.locked_decomposition if locked else self.decomposition
         t = twists[0][:, columns]
@@ -352,7 +351,7 @@ class Pipeline:
             raise IdentityError(
                 f"{self.model.source}: C_N from the motion side ({c_n}) differs from the action side ({c_n_action})"
             )
-        null_blocks = self._block_null_spaces(js, twists, False, self.tol)
+        null_blocks = self._block_null_spaces(js, twists, False, self.tol, stack.motion)
         idle_found = self.idle.motions(t)
         idle_basis = self.idle.basis(t, found=idle_found)
         idle_count = int(stack.idle[0])

@@ -100,7 +100,7 @@ def sample(
     if not np.all(np.isfinite(stack)):
         raise TrajectoryError("configurations", None, "contain NaN or inf", "give finite configurations")
     with one_thread():
-        names = kinematics.screws(model, model.q_ref).freedom_names
+        names = pipeline_for(model, order, thresholds).names  # made once, cached
         locked = actuated_freedoms(model, actuated, names) if actuated else []
         pipeline = pipeline_for(model, order, thresholds, tuple(locked))
         n = stack.shape[0]

@@ -170,7 +170,7 @@ def _sweep(
         values = np.arange(full.shape[0], dtype=float)[:, None]
     if actuated is None:
         actuated = list(driven) if driven else list(declared_actuated(model))
-    names = kinematics.screws(model, model.q_ref).freedom_names
+    names = pipeline_for(model, order, thresholds).names  # made once, cached
     locked = actuated_freedoms(model, actuated, names) if actuated else []
     pipeline = pipeline_for(model, order, thresholds, tuple(locked))
     runner = Runner(model, driven, actuated, pipeline, tol, close)
