@@ -332,13 +332,18 @@ class ReducedNetwork:
                 residual += [matrix[:, groups[g][0]][:, :, shared] for g in members]
                 continue
             a = np.stack([matrix[:, groups[g][0]][:, :, groups[g][1]] for g in members], axis=1)  # (N, m, r, p)
-            sigma = np.linalg.svd(a, compute_uv=False)
-            kept = sigma > threshold[:, None, None]
             # Where A_i has full row rank its rows pivot on its own columns and leave nothing
             # behind (a platform's legs at a generic pose); otherwise the rows of its left
-            # null space carry B_i on to the shared rest.
+            # null space carry B_i on to the shared rest. More rows than columns: always.
+            u = None
+            if shared.size and r > p:
+                u, sigma, _ = np.linalg.svd(a, full_matrices=True)
+            else:
+                sigma = np.linalg.svd(a, compute_uv=False)
+            kept = sigma > threshold[:, None, None]
             if shared.size and not (r <= p and kept.all()):
-                u = np.linalg.svd(a, full_matrices=True)[0]
+                if u is None:
+                    u = np.linalg.svd(a, full_matrices=True)[0]
                 mask = np.ones((n, len(members), r))
                 mask[:, :, : kept.shape[2]] = ~kept
                 b_rows = np.stack([matrix[:, groups[g][0]][:, :, shared] for g in members], axis=1)
