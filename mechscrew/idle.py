@@ -330,35 +330,23 @@ class IdleSearch:
 
     def _matrices(self, twists: np.ndarray, members: list[int]) -> np.ndarray:
         """(N, m, rows, cols) intersection matrices (signed, couplings appended) of same-shape groups."""
-        n, order = twists.shape[0], twists.shape[1]
-        if any(self._coupled[i].shape[0] for i in members):
-            out = []
-            for i in members:
-                g = self.groups[i]
-                matrix = intersection_matrix([s * twists[:, :, span] for s, span in zip(g.signs, g.spans, strict=True)])
-                coupled = self._coupled[i]
-                if coupled.shape[0]:
-                    matrix = np.concatenate([matrix, np.broadcast_to(coupled, (n, *coupled.shape))], axis=1)
-                out.append(matrix)
-            rows = max(m.shape[1] for m in out)
-            return np.stack([np.pad(m, ((0, 0), (0, rows - m.shape[1]), (0, 0))) for m in out], axis=1)
-        # Same widths, no couplings: gather every group's joints at once.
-        first = self.groups[members[0]]
-        widths = [span.size for span in first.spans]
-        k = len(widths)
-        matrix = np.zeros((n, len(members), order * (k - 1), sum(widths)))
+        n, m = twists.shape[0], len(members)
+        # Every group's boundary joints gathered at once: (N·m, λ, w_j) per joint position.
         parts = []
-        for j in range(k):
+        for j in range(len(self.groups[members[0]].spans)):
             index = np.stack([self.groups[i].spans[j] for i in members])  # (m, w_j)
             signs = np.array([self.groups[i].signs[j] for i in members])
             part = np.moveaxis(twists[:, :, index], 1, 2) * signs[None, :, None, None]  # (N, m, λ, w_j)
-            parts.append(part)
-        offset = widths[0]
-        for r in range(1, k):
-            rows = slice((r - 1) * order, r * order)
-            matrix[:, :, rows, :widths[0]] = parts[0]
-            matrix[:, :, rows, offset:offset + widths[r]] = -parts[r]
-            offset += widths[r]
+            parts.append(part.reshape(n * m, *part.shape[2:]))
+        matrix = intersection_matrix(parts)
+        matrix = matrix.reshape(n, m, *matrix.shape[1:])
+        extra = max(self._coupled[i].shape[0] for i in members)
+        if extra:  # coupling rows on the boundary freedoms, zero rows where a group has fewer
+            rows = np.zeros((n, m, extra, matrix.shape[3]))
+            for c, i in enumerate(members):
+                coupled = self._coupled[i]
+                rows[:, c, :coupled.shape[0]] = coupled
+            matrix = np.concatenate([matrix, rows], axis=2)
         return matrix
 
     def nullities(self, twists: np.ndarray, tol: Tolerances | None = None) -> np.ndarray:
