@@ -442,9 +442,7 @@ def perturb(model: ClosedLoopModel, q: np.ndarray, rng: np.random.Generator, siz
     tree = model.tree
     length = characteristic_length(model)
     dv = rng.normal(0.0, size, tree.nv)
-    jacobian = _kinematics(model, q)[1]
-    translational = np.linalg.norm(jacobian[3:], axis=0) < 1e-12
-    dv[translational] *= length
+    dv[_translational(model)] *= length
     return integrate(model, q, dv)
 
 
@@ -538,14 +536,10 @@ def scaled_step(model: ClosedLoopModel, q0: np.ndarray, q1: np.ndarray, length: 
 
 
 @lru_cache(maxsize=64)
-def _translational_cached(model: ClosedLoopModel) -> np.ndarray:
+def _translational(model: ClosedLoopModel) -> np.ndarray:
+    """(nv,) whether each velocity coordinate is a translation (it turns nothing, at any pose)."""
     jacobian = _kinematics(model, model.q_ref)[1]
     return readonly(np.linalg.norm(jacobian[3:], axis=0) < 1e-12, bool)
-
-
-def _translational(model: ClosedLoopModel) -> np.ndarray:
-    """(nv,) whether each velocity coordinate is a translation (no rotation at the reference pose)."""
-    return _translational_cached(model)
 
 
 def is_revolute(model: ClosedLoopModel, name: str) -> bool:
