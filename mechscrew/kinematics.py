@@ -41,6 +41,7 @@ __all__ = [
     "loop_residuals",
     "loop_velocities",
     "perturb",
+    "relative_placements",
     "rotation_vector",
     "scaled_step",
     "screws",
@@ -261,17 +262,22 @@ def screws(model: ClosedLoopModel, qs: np.ndarray, *, centres: bool = False) -> 
     return _stack(model, stack, centres, characteristic_length(model))
 
 
+def relative_placements(js: JointScrews) -> tuple[np.ndarray, np.ndarray]:
+    """Each loop's successor frame in its predecessor frame: rotations (N, L, 3, 3) and
+    positions divided by the characteristic length (N, L, 3) [-]."""
+    pred, succ = js.predecessor_frames, js.successor_frames
+    rotation_t = np.swapaxes(pred[..., :3, :3], -1, -2)  # rigid inverse of the predecessor side
+    position = np.einsum("nlij,nlj->nli", rotation_t, succ[..., :3, 3] - pred[..., :3, 3]) / js.length
+    return rotation_t @ succ[..., :3, :3], position
+
+
 def loop_errors(model: ClosedLoopModel, js: JointScrews) -> np.ndarray:
     """(N, L) closure error of each loop [-]: for the subgroup kinds the constrained part of its
     frames' relative placement (position / L and rotation vector), for the others their own
     conditions (as :func:`loop_residuals`)."""
-    pred, succ = js.predecessor_frames, js.successor_frames
-    if pred.shape[1] == 0:
-        return np.zeros((pred.shape[0], 0))
-    rotation_t = np.swapaxes(pred[..., :3, :3], -1, -2)  # rigid inverse of the predecessor side
-    rel_rotation = rotation_t @ succ[..., :3, :3]
-    rel_position = np.einsum("nlij,nlj->nli", rotation_t, succ[..., :3, 3] - pred[..., :3, 3])
-    position = rel_position / js.length
+    if js.predecessor_frames.shape[1] == 0:
+        return np.zeros((len(js), 0))
+    rel_rotation, position = relative_placements(js)
     error = np.concatenate([position, rotation_vector(rel_rotation)], axis=-1)
     rows = _unit_projectors(model)
     out = []

@@ -21,10 +21,7 @@ __all__ = ["close_stack"]
 def _errors(pipeline: Pipeline, js: kinematics.JointScrews) -> list[np.ndarray]:
     """Each loop's constrained placement error (N, r_i), in the rows of the reduced network."""
     assert pipeline.reduced is not None
-    pred, succ = js.predecessor_frames, js.successor_frames
-    rotation_t = np.swapaxes(pred[..., :3, :3], -1, -2)
-    relative = rotation_t @ succ[..., :3, :3]
-    position = np.einsum("nlij,nlj->nli", rotation_t, succ[..., :3, 3] - pred[..., :3, 3]) / pipeline.length
+    relative, position = kinematics.relative_placements(js)
     angle = kinematics.rotation_vector(relative)
     error = np.concatenate([angle, position], axis=-1)  # [θ; p/L], the order of the twists' [ω; v/L]
     return [error[:, i] @ complement.T for i, complement in enumerate(pipeline.reduced.complements)]
