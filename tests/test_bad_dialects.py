@@ -24,7 +24,15 @@ FILES = {
         "</equality>", '<joint joint1="rocker_pin" joint2="nothing"/></equality>'), "nothing"),
     "mjcf_locked_joint": ("bad.xml", MJCF.replace("</equality>", '<joint joint1="rocker_pin"/></equality>'),
                           "joint2"),
-    "mjcf_world_as_body1": ("bad.xml", MJCF.replace('body1="pendulum"', 'body1="world"'), "body1"),
+    # the world on both sides: MuJoCo's compiler refuses it, and its message reaches the user
+    "mjcf_world_to_world": ("bad.xml", MJCF.replace('body1="pendulum"', 'body1="world"'), "'world' is repeated"),
+    "mjcf_unknown_attribute": ("bad.xml", MJCF.replace('<joint name="crank_pin"', '<joint name="crank_pin" bogus="1"'),
+                               "unrecognized attribute: 'bogus'"),
+    "mjcf_tendon_equality": ("bad.xml", MJCF.replace("</equality>", '<tendon tendon1="t"/></equality>').replace(
+        "</mujoco>", '<tendon><fixed name="t"><joint joint="crank_pin" coef="1"/></fixed></tendon></mujoco>'),
+        "tendon equality"),
+    "mjcf_flexcomp": ("bad.xml", MJCF.replace("<worldbody>", '<worldbody><flexcomp name="f" type="grid" '
+                                              'count="2 2 1" spacing=".1 .1 .1" dim="2"/>'), "flexible"),
     "mjcf_missing_include": ("bad.xml", MJCF.replace("<worldbody>", '<include file="missing.xml"/><worldbody>'),
                              "missing.xml"),
     "mjcf_doctype": ("bad.xml", '<!DOCTYPE m [<!ENTITY x "y">]>' + MJCF.split("-->", 1)[1], "DTD"),

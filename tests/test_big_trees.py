@@ -8,6 +8,7 @@ line before Pinocchio is called. Figures (time, memory) are in ``benchmarks/big_
 
 from __future__ import annotations
 
+import json
 import sys
 
 import numpy as np
@@ -17,7 +18,7 @@ import pytest
 import urdf_ext
 from mechscrew import cli, kinematics
 from mechscrew.graph import coupling_graph
-from urdf_ext import _mjcf, _tree, _urdfplus
+from urdf_ext import _tree, _urdfplus
 from urdf_ext.writer import to_urdfplus
 
 from .conftest import MODELS
@@ -149,20 +150,24 @@ def test_too_deep_or_too_big_refused_before_pinocchio(tmp_path, monkeypatch, cap
     assert str(wide) in err and "<robot>" in err and "41 links" in err
 
 
-def test_mjcf_freedoms_bounded(tmp_path, monkeypatch, capsys) -> None:
-    """Pinocchio's MJCF reader is cubic in the freedoms: above the bound, one line, before Pinocchio."""
+def test_mjcf_deep_chain_loads_without_pinocchio_mjcf(tmp_path, monkeypatch, capsys) -> None:
+    """MJCF goes through MuJoCo's compiler and a tree built from it: Pinocchio's MJCF reader
+    (cubic in the freedoms) is never called, and a chain of 250 nested bodies (XML's depth
+    bound is 256) reads whole."""
 
     def never(*_args: object) -> None:
-        raise AssertionError("Pinocchio was called")
+        raise AssertionError("Pinocchio's MJCF reader was called")
 
     monkeypatch.setattr(pin, "buildModelAndConstraintsFromMJCF", never)
-    monkeypatch.setattr(_mjcf, "MAX_MJCF_FREEDOMS", 10)
+    n = 250
     bodies = "".join(f'<body name="b{k}" pos="0.1 0 0"><joint name="h{k}" type="hinge"/>'
-                     '<geom type="sphere" size="0.01"/>' for k in range(12)) + "</body>" * 12
+                     '<geom type="sphere" size="0.01"/>' for k in range(n)) + "</body>" * n
     path = tmp_path / "nested.xml"
     path.write_text(f'<mujoco model="nested"><worldbody>{bodies}</worldbody></mujoco>')
-    err = _refused(capsys, ["check", str(path)])
-    assert str(path) in err and "<worldbody>" in err and "12 joint freedoms" in err
+    model = urdf_ext.load(path)
+    assert model.tree.nv == n and len(model.bodies) == n + 1
+    assert cli.main(["check", str(path), "--format", "json"]) == 0
+    assert json.loads(capsys.readouterr().out)["net_freedom"] == n
 
 
 def test_network_block_too_big_is_refused(tmp_path, monkeypatch, capsys) -> None:

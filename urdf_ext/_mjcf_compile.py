@@ -1,0 +1,209 @@
+"""Compile an MJCF document with MuJoCo itself, the format's reader of record.
+
+MuJoCo resolves what a hand-written MJCF reader gets wrong: ``<default>`` classes and
+``childclass``, ``<frame>``, ``compiler angle/eulerseq``, ``<replicate>``, sites and the
+anchors of equalities at ``qpos0``. mechscrew compiles a *copy* of the document, made
+safe and asset-free first:
+
+- mesh, texture, height-field and skin assets are removed and the geoms that used them
+  become small spheres, so a description without its meshes still loads (kinematics
+  needs no geometry);
+- massless bodies are let through (``boundmass``/``boundinertia``): kinematics needs no
+  inertia;
+- nothing may make MuJoCo read a file (every ``file`` attribute is gone once the
+  includes are expanded and the assets removed), load a plugin, or allocate what the
+  file asks for (``<size memory>``, ``nuser_*``); ``<replicate>`` and ``<composite>``
+  counts are bounded;
+- flexible bodies (``flex``, ``flexcomp``) and models attached from other files are
+  refused with one line.
+
+MuJoCo's own compile errors (an unknown attribute, a bad reference) become one
+:class:`DescriptionError` naming the file, element and line *of the source*, not of the
+copy.
+"""
+
+from __future__ import annotations
+
+import copy as _copy
+import re
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from lxml import etree
+
+from . import _native, _xml
+from ._lazy import lazy_module
+from ._mjcf_include import MAX_EXPANDED_ELEMENTS, SOURCE
+from .exceptions import DescriptionError
+
+if TYPE_CHECKING:
+    import mujoco
+else:
+    mujoco = lazy_module("mujoco")
+
+__all__ = ["Compiled", "Origin", "compile_mjcf"]
+
+#: Assets that read files and play no part in kinematics.
+_FILE_ASSETS = ("mesh", "texture", "hfield", "skin")
+#: Elements refused: what mechscrew cannot analyse, or what would read other files.
+_REFUSED = {
+    "flex": ("flexible bodies are not supported", "describe the part with rigid bodies and joints"),
+    "flexcomp": ("flexible bodies are not supported", "describe the part with rigid bodies and joints"),
+    "attach": ("attaches a model from another file", "write the attached model in this file, or <include> it"),
+    "model": ("reads a model from another file", "write the model in this file, or <include> it"),
+    "plugin": ("loads a MuJoCo plugin", "remove the plugin: kinematics needs none"),
+    "extension": ("loads MuJoCo plugins", "remove the <extension>: kinematics needs none"),
+}
+#: Sections that only size buffers or rendering, dropped from the copy.
+_DROPPED = ("size", "visual", "keyframe", "statistic")
+#: Radius (m) of the sphere that stands in for a geometry asset.
+_STAND_IN_RADIUS = "0.001"
+_LINE = re.compile(r"line (\d+)")
+
+
+@dataclass(frozen=True)
+class Origin:
+    """Where an element of the expanded document was written: file, element, line."""
+
+    source: str
+    element: str
+    line: int | None
+
+
+@dataclass(frozen=True)
+class Compiled:
+    """A compiled MJCF model and where its equalities and actuators were written (in order)."""
+
+    model: mujoco.MjModel
+    equalities: tuple[Origin, ...]
+    actuators: tuple[Origin, ...]
+    warnings: tuple[str, ...]
+
+
+def origin(element: etree._Element, path: str) -> Origin:
+    """Where an element of the include-expanded document came from."""
+    return Origin(element.get(SOURCE) or path, _xml.describe(element), element.sourceline)
+
+
+def _origin(element: etree._Element, path: str) -> tuple[str, int | None]:
+    where = origin(element, path)
+    return where.source, where.line
+
+
+def _refuse_unsupported(document: etree._Element, path: str) -> None:
+    for element in document.iter(*_REFUSED):
+        if element.tag == "model" and (element.getparent() is None or element.getparent().tag != "asset"):
+            continue
+        problem, fix = _REFUSED[str(element.tag)]
+        source, line = _origin(element, path)
+        raise DescriptionError(source, _xml.describe(element), problem, fix, line)
+
+
+def _bound_counts(document: etree._Element, path: str) -> None:
+    """Refuse ``<replicate>``/``<composite>`` counts that would expand past the element bound."""
+    for element in document.iter("replicate", "composite"):
+        total = 1
+        node: etree._Element | None = element
+        while node is not None:
+            if node.tag in ("replicate", "composite"):
+                counts = _xml.numbers(node.get("count") or "1", path, node, "count", float(MAX_EXPANDED_ELEMENTS))
+                for count in counts:
+                    total *= max(int(count), 1)
+            node = node.getparent()
+        size = total * sum(1 for _ in element.iter())
+        if size > MAX_EXPANDED_ELEMENTS:
+            source, line = _origin(element, path)
+            raise DescriptionError(source, _xml.describe(element), f"expands to about {size:,} elements; at most "
+                                   f"{MAX_EXPANDED_ELEMENTS:,} are read", "lower the count", line)
+
+
+def _strip_assets(document: etree._Element) -> None:
+    """Remove geometry assets and what refers to them; geoms that used them become spheres."""
+    for asset in document.iter("asset"):
+        for element in list(asset):
+            if element.tag in _FILE_ASSETS:
+                asset.remove(element)
+    for element in list(document.iter("skin")):
+        parent = element.getparent()
+        if parent is not None:
+            parent.remove(element)
+    for element in document.iter("material", "light"):
+        element.attrib.pop("texture", None)
+    for geom in document.iter("geom"):
+        uses_asset = geom.get("mesh") is not None or geom.get("hfield") is not None
+        if uses_asset or geom.get("type") in ("mesh", "hfield", "sdf"):
+            for key in ("mesh", "hfield", "fitscale", "fromto"):
+                geom.attrib.pop(key, None)
+            geom.set("type", "sphere")
+            geom.set("size", _STAND_IN_RADIUS)
+    for name in _DROPPED:
+        for element in list(document.iter(name)):
+            parent = element.getparent()
+            if parent is not None:
+                parent.remove(element)
+
+
+def _let_massless_through(document: etree._Element) -> None:
+    compilers = document.findall("compiler")
+    if not compilers:
+        compilers = [etree.Element("compiler")]
+        document.insert(0, compilers[0])
+    for compiler in compilers:
+        for key in ("meshdir", "texturedir", "assetdir"):
+            compiler.attrib.pop(key, None)
+        compiler.set("boundmass", "1e-6")
+        compiler.set("boundinertia", "1e-9")
+
+
+def _files_left(document: etree._Element, path: str) -> None:
+    for element in document.iter():
+        if isinstance(element.tag, str) and element.get("file") is not None:
+            source, line = _origin(element, path)
+            raise DescriptionError(source, _xml.describe(element), "reads a file MuJoCo would open itself",
+                                   "remove the file reference: mechscrew reads no assets", line)
+
+
+def compile_mjcf(document: etree._Element, path: str) -> Compiled:
+    """Compile an (include-expanded) MJCF document with MuJoCo.
+
+    Args:
+        document: The ``<mujoco>`` element, includes expanded (it is not modified).
+        path: The file, for messages.
+
+    Raises:
+        DescriptionError: An element is refused, or MuJoCo's compiler rejects the model
+            (its message, with the source file, element and line).
+    """
+    _refuse_unsupported(document, path)
+    _bound_counts(document, path)
+    copy = _copy.deepcopy(document)
+    for comment in list(copy.iter(etree.Comment, etree.ProcessingInstruction)):
+        parent = comment.getparent()
+        if parent is not None:
+            parent.remove(comment)
+    _strip_assets(copy)
+    _let_massless_through(copy)
+    _files_left(copy, path)
+    originals = [e for e in copy.iter() if isinstance(e.tag, str)]
+    origins = [origin(e, path) for e in originals]
+    equalities = tuple(origin(child, path) for section in copy.iter("equality") for child in section
+                       if isinstance(child.tag, str))
+    actuators = tuple(origin(child, path) for section in copy.iter("actuator") for child in section
+                      if isinstance(child.tag, str))
+    for element in originals:
+        element.attrib.pop(SOURCE, None)
+    text = etree.tostring(copy, encoding="unicode")
+    compiled_lines = [e.sourceline for e in etree.fromstring(text).iter() if isinstance(e.tag, str)]
+    by_line = dict(zip(compiled_lines, origins, strict=True))
+    warnings: list[str] = []
+    try:
+        with _native.quiet_stderr(path, warnings):
+            model = mujoco.MjModel.from_xml_string(text)
+    except ValueError as err:
+        message = " ".join(str(err).split("\n")[0].split())
+        message = re.sub(r"^(XML )?Error:\s*", "", message)
+        match = _LINE.search(str(err))
+        where = by_line.get(int(match.group(1)) if match else -1, Origin(path, "<mujoco>", None))
+        raise DescriptionError(where.source, where.element, f"MuJoCo cannot compile the model: {message}",
+                               "fix the element as MuJoCo's message says", where.line) from err
+    return Compiled(model, equalities, actuators, tuple(warnings))
