@@ -41,7 +41,7 @@ if TYPE_CHECKING:
 else:
     mujoco = lazy_module("mujoco")
 
-__all__ = ["Compiled", "Origin", "compile_mjcf"]
+__all__ = ["Compiled", "Origin", "compile_mjcf", "origin"]
 
 #: Assets that read files and play no part in kinematics.
 _FILE_ASSETS = ("mesh", "texture", "hfield", "skin")
@@ -85,18 +85,13 @@ def origin(element: etree._Element, path: str) -> Origin:
     return Origin(element.get(SOURCE) or path, _xml.describe(element), element.sourceline)
 
 
-def _origin(element: etree._Element, path: str) -> tuple[str, int | None]:
-    where = origin(element, path)
-    return where.source, where.line
-
-
 def _refuse_unsupported(document: etree._Element, path: str) -> None:
     for element in document.iter(*_REFUSED):
         if element.tag == "model" and (element.getparent() is None or element.getparent().tag != "asset"):
             continue
         problem, fix = _REFUSED[str(element.tag)]
-        source, line = _origin(element, path)
-        raise DescriptionError(source, _xml.describe(element), problem, fix, line)
+        where = origin(element, path)
+        raise DescriptionError(where.source, where.element, problem, fix, where.line)
 
 
 def _bound_counts(document: etree._Element, path: str) -> None:
@@ -112,9 +107,9 @@ def _bound_counts(document: etree._Element, path: str) -> None:
             node = node.getparent()
         size = total * sum(1 for _ in element.iter())
         if size > MAX_EXPANDED_ELEMENTS:
-            source, line = _origin(element, path)
-            raise DescriptionError(source, _xml.describe(element), f"expands to about {size:,} elements; at most "
-                                   f"{MAX_EXPANDED_ELEMENTS:,} are read", "lower the count", line)
+            where = origin(element, path)
+            raise DescriptionError(where.source, where.element, f"expands to about {size:,} elements; at most "
+                                   f"{MAX_EXPANDED_ELEMENTS:,} are read", "lower the count", where.line)
 
 
 def _strip_assets(document: etree._Element) -> None:
@@ -158,9 +153,9 @@ def _let_massless_through(document: etree._Element) -> None:
 def _files_left(document: etree._Element, path: str) -> None:
     for element in document.iter():
         if isinstance(element.tag, str) and element.get("file") is not None:
-            source, line = _origin(element, path)
-            raise DescriptionError(source, _xml.describe(element), "reads a file MuJoCo would open itself",
-                                   "remove the file reference: mechscrew reads no assets", line)
+            where = origin(element, path)
+            raise DescriptionError(where.source, where.element, "reads a file MuJoCo would open itself",
+                                   "remove the file reference: mechscrew reads no assets", where.line)
 
 
 def compile_mjcf(document: etree._Element, path: str) -> Compiled:
