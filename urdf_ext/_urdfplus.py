@@ -10,6 +10,7 @@ from lxml import etree
 from . import _checks, _native, _xml
 from ._assemble import Collected, RawCoupling, RawLoop, assemble
 from ._dialects import DRAKE_NS, drake_ball_constraint, gazebo_joints, isaac_loop_joint
+from ._drake import free_bodies, ignored_drake_elements
 from ._fold import massless_link
 from ._joint_types import LOOP_TYPES, universal_axes_problem
 
@@ -279,7 +280,8 @@ def parse_urdfplus(
         root: The ``<robot>`` element (modified: loop elements are removed).
         path: File name for messages.
         name_hint: Robot name when the file gives none.
-        floating: Give the root link a free-flyer joint to the ground.
+        floating: Give the root link a free-flyer joint to the ground (moot when the
+            file uses Drake's world or has several free bodies: see :mod:`urdf_ext._drake`).
         extra: Loops, contacts and flags from a sidecar file.
 
     Raises:
@@ -290,11 +292,16 @@ def parse_urdfplus(
             path, f"<{_xml.local_name(root)}>", "root element is not <robot>",
             "a URDF file starts with <robot name=...>", root.sourceline,
         )
+    collected = Collected()
+    ignored_drake_elements(root, path, collected.warnings)
+    if free_bodies(root, path, collected.warnings) and floating:
+        floating = False  # the world is the root: it never floats, and the free bodies float already
+        collected.warnings.append(f"{path}: --floating has no effect: the tree hangs from Drake's world, links "
+                                  "jointed to it stay there and links without a parent joint float already")
     links, link_elements = _validate_tree(root, path)
     _checks.check_urdf(root, path)
     joint_names = {str(e.get("name")): str(e.get("type")) for e in root
                    if _xml.local_name(e) == "joint" and _xml.namespace(e) is None}
-    collected = Collected()
     actuated: list[str] = []
     for element in list(root):
         tag, ns = _xml.local_name(element), _xml.namespace(element)
