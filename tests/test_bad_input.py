@@ -48,7 +48,10 @@ CASES = {
     "universal_zero_axis2": (_loop_with(**{'type="revolute"': 'type="universal"',
                                            '<axis xyz="0 0 1.0"/>': '<axis xyz="0 0 1.0"/><axis2 xyz="0 0 0"/>'}),
                              "zero length"),
-    "disconnected": (GOOD.replace("</robot>", '<link name="island"/></robot>'), "not one tree"),
+    "cycle": (GOOD.replace("</robot>", '<link name="x"/><link name="y"/>'
+                                       '<joint name="xy" type="fixed"><parent link="x"/><child link="y"/></joint>'
+                                       '<joint name="yx" type="fixed"><parent link="y"/><child link="x"/></joint>'
+                                       "</robot>"), "joints form a cycle"),
     "unknown_mechscrew_element": (GOOD.replace("</robot>", "<mechscrew:widget/></robot>"), "mechscrew namespace"),
     "entity_expansion": ('<?xml version="1.0"?><!DOCTYPE r [<!ENTITY a "aaaa"><!ENTITY b "&a;&a;&a;">]>'
                          "<robot name='x'>&b;</robot>", "DTD"),
