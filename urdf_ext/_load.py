@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from . import _xml
@@ -10,7 +11,8 @@ from ._model import ClosedLoopModel
 from ._sdf import parse_sdf
 from ._sidecar import read_sidecar
 from ._urdfplus import parse_urdfplus
-from ._xacro import InputPolicy, expand
+from ._xacro import InputPolicy, expansion
+from ._xacro_origins import SourceLines
 from .exceptions import DescriptionError
 
 _XACRO_SUFFIXES = (".xacro", ".urdf.xacro")
@@ -61,23 +63,28 @@ def load(
     stem = name.split(".")[0]
     if name.endswith(_XACRO_SUFFIXES):
         try:
-            data = expand(file, xacro_args, policy)
+            expanded = expansion(file, xacro_args, policy)
         except OSError as err:
             raise DescriptionError(str(path), "file", f"cannot be read ({err})", "check the path") from err
-        root = _xml.parse_bytes(data, f"{path} (after xacro)")
-        source = str(path)
-    else:
-        if xacro_args:
-            raise DescriptionError(
-                str(path), "arguments", f"xacro arguments {sorted(xacro_args)} given for a non-xacro file",
-                "pass name:=value only with .xacro files",
-            )
-        root = _xml.parse_file(file)
-        source = str(path)
-        tag = _xml.local_name(root)
-        if tag == "sdf":
-            return parse_sdf(root, source, stem, floating, extra)
-        if tag == "mujoco":
-            return parse_mjcf(root, file, stem, mjcf_floating, extra,
-                              roots=(policy or InputPolicy()).roots(file))
+        root = _xml.parse_bytes(expanded.data, f"{path} (after xacro)")
+        origins = SourceLines.attach(root, str(path), expanded.files, expanded.origins)
+        try:
+            model = parse_urdfplus(root, str(path), stem, floating, extra)
+        except DescriptionError as err:
+            raise origins.error(err) from err
+        sidecar_loops = {loop.name for loop in extra.loops} if extra is not None else set()
+        loops = tuple(lp if lp.name in sidecar_loops else origins.loop(lp) for lp in model.loops)
+        return replace(model, warnings=origins.remarks(model.warnings), loops=loops)
+    if xacro_args:
+        raise DescriptionError(
+            str(path), "arguments", f"xacro arguments {sorted(xacro_args)} given for a non-xacro file",
+            "pass name:=value only with .xacro files",
+        )
+    root = _xml.parse_file(file)
+    source = str(path)
+    tag = _xml.local_name(root)
+    if tag == "sdf":
+        return parse_sdf(root, source, stem, floating, extra)
+    if tag == "mujoco":
+        return parse_mjcf(root, file, stem, mjcf_floating, extra, roots=(policy or InputPolicy()).roots(file))
     return parse_urdfplus(root, source, stem, floating, extra)

@@ -20,9 +20,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import _xml
+from ._xacro_origins import shown_path
 from .exceptions import DescriptionError, UnsafeXacroError
 
-__all__ = ["InputPolicy", "expand"]
+__all__ = ["Expansion", "InputPolicy", "expand", "expansion"]
 
 _SANDBOX = Path(__file__).with_name("_xacro_sandbox.py")
 
@@ -64,6 +65,23 @@ class InputPolicy:
         return list(dict.fromkeys(folders))
 
 
+@dataclass(frozen=True)
+class Expansion:
+    """A xacro file expanded.
+
+    Attributes:
+        data: The URDF document.
+        files: Files read (main and included), as ``origins`` index them; empty for a
+            trusted expansion, which does not trace origins.
+        origins: ``FILE_INDEX:LINE`` of each element of ``data`` in document order
+            (``""`` when xacro made the element).
+    """
+
+    data: bytes
+    files: tuple[str, ...] = ()
+    origins: tuple[str, ...] = ()
+
+
 def _trusted(path: Path, arguments: Mapping[str, str]) -> bytes:
     import xacro  # imported lazily: only xacro files need it
 
@@ -99,7 +117,12 @@ def _sandbox_environment() -> dict[str, str]:
 
 
 def expand(path: Path, arguments: Mapping[str, str], policy: InputPolicy | None = None) -> bytes:
-    """Expand a xacro file into URDF bytes.
+    """Expand a xacro file into URDF bytes (:func:`expansion` without the origins)."""
+    return expansion(path, arguments, policy).data
+
+
+def expansion(path: Path, arguments: Mapping[str, str], policy: InputPolicy | None = None) -> Expansion:
+    """Expand a xacro file into a URDF document, with the source of each element in safe mode.
 
     Args:
         path: The xacro file.
@@ -110,12 +133,13 @@ def expand(path: Path, arguments: Mapping[str, str], policy: InputPolicy | None 
     Raises:
         UnsafeXacroError: Safe mode refused an expression, an environment lookup or a file,
             or the expansion exceeded a limit.
-        DescriptionError: xacro failed on the file.
+        DescriptionError: xacro failed on the file (naming the file and line of the element
+            being expanded, when known).
     """
     policy = policy or InputPolicy()
     _xml.parse_file(path)  # the main file itself: regular, no DTD, well-formed
     if policy.trust_xacro:
-        return _trusted(path, arguments)
+        return Expansion(_trusted(path, arguments))
     request = {
         "path": str(path.resolve()), "mappings": dict(arguments), "roots": policy.roots(path),
         "packages": {k: str(Path(v).resolve()) for k, v in policy.package_paths.items()},
@@ -142,13 +166,16 @@ def expand(path: Path, arguments: Mapping[str, str], policy: InputPolicy | None 
                                "for a file you trust)")
     answer = json.loads(result.stdout.decode("utf-8"))
     if "xml" in answer:
-        return str(answer["xml"]).encode("utf-8")
+        return Expansion(str(answer["xml"]).encode("utf-8"), tuple(str(f) for f in answer.get("files", ())),
+                         tuple(str(o) for o in answer.get("origins", ())))
     error = answer["error"]
     kind = error["kind"]
+    line = error.get("line") if isinstance(error.get("line"), int) else None
+    where = shown_path(str(error["path"]), str(path))
     if kind == "xacro":
-        raise DescriptionError(error["path"], "xacro", _shown(error["problem"], 300), error["fix"])
+        raise DescriptionError(where, "xacro", _shown(error["problem"], 300), error["fix"], line)
     if kind == "file":
-        raise UnsafeXacroError(_shown(error["path"], 200), _shown(error["element"], 200), error["problem"],
-                               error["fix"])
+        raise UnsafeXacroError(_shown(where, 200), _shown(error["element"], 200), error["problem"],
+                               error["fix"], line)
     element = f"expression {_shown(error['element'])}" if kind == "refused" else error["element"]
-    raise UnsafeXacroError(_shown(error["path"], 200), element, _shown(error["problem"], 200), error["fix"])
+    raise UnsafeXacroError(_shown(where, 200), element, _shown(error["problem"], 200), error["fix"], line)

@@ -16,6 +16,11 @@ CPU time, address space and file writes, then replaces xacro's evaluation with
   bombs refused by the expanded size.
 * Bounds: elements evaluated, files read, bytes read, length of every evaluated value,
   size of the output.
+* Origins: every element is tagged, as it is parsed, with its file and line (an
+  attribute :data:`ORIGIN` that xacro copies with the element into macro expansions and
+  that is removed from the output). The answer lists the files and, in document order,
+  each output element's origin; an error names the file and line of the element being
+  expanded when it failed (see :mod:`urdf_ext._xacro_origins`).
 
 Only the standard library, lxml, PyYAML and xacro are imported here.
 """
@@ -37,7 +42,10 @@ except ImportError:  # run as a script inside the sandbox: the package is not im
     import _guard  # type: ignore[no-redef]
     import _safe_eval  # type: ignore[no-redef]
 
-__all__ = ["LIMITS", "FileRefusal", "Sandbox", "main", "run", "set_limits"]
+__all__ = ["LIMITS", "ORIGIN", "FileRefusal", "Sandbox", "main", "run", "set_limits"]
+
+#: Attribute carrying an element's origin (``FILE_INDEX:LINE``) through the expansion.
+ORIGIN = "mechscrew-origin"
 
 #: Bounds of one expansion.
 LIMITS = {
@@ -107,6 +115,9 @@ class Sandbox:
         self.work = 0
         self.files = 0
         self.bytes = 0
+        self.sources: list[str] = []  # files parsed, indexed by the origins
+        self.frames: list[list[str | None]] = []  # per element being evaluated: its origin, its xacro child's
+        self.failed_at: str | None = None  # origin of the element whose expansion failed
         import xacro
         import xacro.substitution_args as substitution
 
@@ -127,6 +138,41 @@ class Sandbox:
         """The file being expanded (the main file, an included file or a YAML file)."""
         stack = getattr(self.xacro, "filestack", None) or [self.main]
         return str(stack[-1] or self.main)
+
+    def where(self, origin: str | None) -> tuple[str, int] | None:
+        """File and line of an origin (``FILE_INDEX:LINE``), or ``None``."""
+        if not origin:
+            return None
+        index, _, line = origin.partition(":")
+        try:
+            return self.sources[int(index)], int(line)
+        except (ValueError, IndexError):
+            return None
+
+    def failure(self) -> tuple[str, int] | None:
+        """File and line of the element whose expansion failed, when known."""
+        return self.where(self.failed_at)
+
+    def _take_origin(self, node: Any) -> str | None:
+        """Remove a xacro element's origin (xacro checks its attributes) and return it."""
+        if getattr(node, "nodeType", None) != node.ELEMENT_NODE or not node.hasAttribute(ORIGIN):
+            return None
+        origin = str(node.getAttribute(ORIGIN))
+        node.removeAttribute(ORIGIN)
+        return origin
+
+    def _note(self, origin: str | None) -> None:
+        if origin and self.frames:
+            self.frames[-1][1] = origin
+
+    def _fail(self) -> None:
+        """Remember the innermost known origin when an expansion first fails."""
+        if self.failed_at is not None:
+            return
+        for node_origin, child_origin in reversed(self.frames):
+            if child_origin or node_origin:
+                self.failed_at = child_origin or node_origin
+                return
 
     # --- evaluation -------------------------------------------------------------------
 
@@ -206,10 +252,37 @@ class Sandbox:
 
         def wrapper(node: Any, macros: Any, symbols: Any) -> Any:
             self.elements += 1
-            if self.elements > LIMITS["elements"]:
-                name = getattr(node, "tagName", "element")
-                raise Refused(f"<{name}>", f"expansion evaluates more than {LIMITS['elements']:,} elements "
-                              "(a macro bomb?)", "expand fewer macros")
+            origin = str(node.getAttribute(ORIGIN)) if node.nodeType == node.ELEMENT_NODE else ""
+            self.frames.append([origin or None, None])
+            try:
+                if self.elements > LIMITS["elements"]:
+                    name = getattr(node, "tagName", "element")
+                    raise Refused(f"<{name}>", f"expansion evaluates more than {LIMITS['elements']:,} elements "
+                                  "(a macro bomb?)", "expand fewer macros")
+                return original(node, macros, symbols)
+            except BaseException:
+                self._fail()
+                raise
+            finally:
+                self.frames.pop()
+
+        return wrapper
+
+    def check_attrs(self, original: Callable[..., Any]) -> Callable[..., Any]:
+        """Wrap ``xacro.check_attrs`` (xacro's built-in elements): their origin is noted, then removed."""
+
+        def wrapper(tag: Any, required: Any, optional: Any) -> Any:
+            self._note(self._take_origin(tag))
+            return original(tag, required, optional)
+
+        return wrapper
+
+    def handle_macro_call(self, original: Callable[..., Any]) -> Callable[..., Any]:
+        """Wrap ``xacro.handle_macro_call``: a call's origin is noted, then removed (it is no parameter)."""
+
+        def wrapper(node: Any, macros: Any, symbols: Any) -> Any:
+            if str(getattr(node, "tagName", "")).startswith("xacro:"):
+                self._note(self._take_origin(node))
             return original(node, macros, symbols)
 
         return wrapper
@@ -325,8 +398,6 @@ class Sandbox:
                 raise
 
         def confined(filename: str) -> Any:
-            import xml.dom.minidom
-
             from lxml import etree
 
             full = os.path.join(self.xacro.root_dir, filename)
@@ -351,9 +422,27 @@ class Sandbox:
             except _guard.DtdRefused as err:
                 raise FileRefusal(full, f"document declares a DTD or entities ({err.what}), which are never expanded",
                               "remove the DOCTYPE/ENTITY declarations and write the values out") from None
-            return xml.dom.minidom.parseString(data)
+            return self.tagged_document(data, full)
 
         return wrapper
+
+    def tagged_document(self, data: bytes, name: str) -> Any:
+        """Parse a (checked) document with minidom, every element tagged with its origin."""
+        from xml.dom import expatbuilder
+
+        index = len(self.sources)
+        self.sources.append(name)
+
+        class Builder(expatbuilder.ExpatBuilderNS):
+            """minidom's builder, tagging each element with the line expat is at (its start tag's)."""
+
+            def start_element_handler(self, tag: str, attributes: Any) -> None:
+                super().start_element_handler(tag, attributes)
+                node: Any = self.curNode
+                parser: Any = getattr(self, "_parser")  # noqa: B009 - the builder's expat parser
+                node.setAttribute(ORIGIN, f"{index}:{parser.CurrentLineNumber}")
+
+        return Builder().parseString(data)
 
     def load_yaml(self, filename: Any) -> Any:
         """``xacro.load_yaml`` under the allowed folders, alias bombs refused."""
@@ -385,6 +474,8 @@ class Sandbox:
         x.safe_eval = self.safe_eval
         x.eval_text = self.eval_text(x.eval_text)
         x.eval_all = self.eval_all(x.eval_all)
+        x.check_attrs = self.check_attrs(x.check_attrs)
+        x.handle_macro_call = self.handle_macro_call(x.handle_macro_call)
         x.eval_extension = self.eval_extension(x.eval_extension)
         x.replace_node = self.replace_node(x.replace_node)
         x.glob = types.SimpleNamespace(glob=self.glob)  # xacro calls glob.glob(pattern) for its includes
@@ -395,17 +486,34 @@ class Sandbox:
         s._eval_optenv = self.refuse_env
         s._eval_find = self.find
 
-    def expand(self, mappings: Mapping[str, str]) -> str:
-        """Expand the main file; returns the document as XML text."""
+    def expand(self, mappings: Mapping[str, str]) -> tuple[str, list[str]]:
+        """Expand the main file.
+
+        Returns:
+            The document as XML text, and each of its elements' origin (``FILE_INDEX:LINE``,
+            or ``""`` for an element xacro made), in document order.
+        """
         document = self.xacro.process_file(self.main, mappings=dict(mappings))
+        origins = []
+        stack = [document.documentElement]
+        while stack:  # document order, without recursion
+            node = stack.pop()
+            origins.append(self._take_origin(node) or "")
+            stack.extend(reversed([c for c in node.childNodes if c.nodeType == c.ELEMENT_NODE]))
         text = document.toxml()
         if len(text) > LIMITS["output"]:
             raise Refused(self.main, f"expands to more than {LIMITS['output']} characters", "expand less")
-        return str(text)
+        return str(text), origins
 
 
-def _error(kind: str, path: str, element: str, problem: str, fix: str) -> dict[str, Any]:
-    return {"error": {"kind": kind, "path": path, "element": element, "problem": problem, "fix": fix}}
+def _error(kind: str, path: str, element: str, problem: str, fix: str,
+           at: tuple[str, int] | None = None) -> dict[str, Any]:
+    """One error answer; ``at`` (file, line) of the element being expanded replaces ``path``."""
+    error: dict[str, Any] = {"kind": kind, "path": path, "element": element, "problem": problem, "fix": fix,
+                             "line": None}
+    if at is not None:
+        error["path"], error["line"] = at
+    return {"error": error}
 
 
 def run(request: Mapping[str, Any]) -> dict[str, Any]:
@@ -416,15 +524,17 @@ def run(request: Mapping[str, Any]) -> dict[str, Any]:
         sandbox = Sandbox(main_file, list(request["roots"]), request.get("packages", {}),
                           list(request.get("package_path", [])))
         sandbox.install()
-        return {"xml": sandbox.expand(request.get("mappings", {}))}
+        text, origins = sandbox.expand(request.get("mappings", {}))
+        return {"xml": text, "files": sandbox.sources, "origins": origins}
     except Refused as refusal:
         where = sandbox.current_file() if sandbox is not None else main_file
+        at = sandbox.failure() if sandbox is not None else None
         if isinstance(refusal, FileRefusal):
             if refusal.source is not None:
                 return _error("file", refusal.source, f"<xacro:include> of {refusal.expression}", refusal.reason,
-                              refusal.fix)
+                              refusal.fix, at)
             return _error("file", refusal.expression, "file", refusal.reason, refusal.fix)
-        return _error("refused", where, refusal.expression, refusal.reason, refusal.fix)
+        return _error("refused", where, refusal.expression, refusal.reason, refusal.fix, at)
     except MemoryError:
         return _error("limit", main_file, "xacro", "expansion exceeded the memory limit", "expand less")
     except RecursionError:
@@ -437,7 +547,8 @@ def run(request: Mapping[str, Any]) -> dict[str, Any]:
         if cause is not None and str(cause) not in message:
             message = f"{message} ({type(cause).__name__}: {' '.join(str(cause).split())})"
         return _error("xacro", where, "xacro", f"xacro failed ({message})",
-                      "fix the macro or pass its arguments as name:=value")
+                      "fix the macro or pass its arguments as name:=value",
+                      sandbox.failure() if sandbox is not None else None)
 
 
 def main() -> None:
