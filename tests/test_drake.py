@@ -89,7 +89,7 @@ def test_free_body_beside_world_floats_and_a_single_root_stays_fixed(tmp_path: P
     assert "floor" in model.bodies[0].links
     floated = urdf_ext.load(_write(tmp_path, body), floating=True)
     assert floated.tree.nv == 7  # --floating cannot float the world: the same tree, and a remark
-    assert any("--floating has no effect" in w for w in floated.warnings)
+    assert any("a floating base has no effect" in w for w in floated.warnings)
     single = _write(tmp_path, LINK.format("base") + LINK.format("arm") + _revolute("hinge", "base", "arm"), "one.urdf")
     assert urdf_ext.load(single).tree.nv == 1  # one root, no world: fixed, as before
     assert urdf_ext.load(single, floating=True).tree.nv == 7  # and floated on request

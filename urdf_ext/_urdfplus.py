@@ -296,8 +296,8 @@ def parse_urdfplus(
     ignored_drake_elements(root, path, collected.warnings)
     if free_bodies(root, path, collected.warnings) and floating:
         floating = False  # the world is the root: it never floats, and the free bodies float already
-        collected.warnings.append(f"{path}: --floating has no effect: the tree hangs from Drake's world, links "
-                                  "jointed to it stay there and links without a parent joint float already")
+        collected.warnings.append(f"{path}: a floating base has no effect here: the tree hangs from Drake's world, "
+                                  "links jointed to it stay there and links without a parent joint float already")
     links, link_elements = _validate_tree(root, path)
     _checks.check_urdf(root, path)
     joint_names = {str(e.get("name")): str(e.get("type")) for e in root
