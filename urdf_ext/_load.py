@@ -32,6 +32,8 @@ def load(
         path: A URDF+ (``.urdf``), xacro (``.xacro``, ``.urdf.xacro``), SDFormat
             (``.sdf``) or MJCF (``.xml``, ``.mjcf``) file.
         floating: Give the root link a free-flyer joint to the ground (floating base).
+            A URDF that uses Drake's implicit world or has several parentless links
+            floats each of those links instead (see :mod:`urdf_ext._drake`).
         sidecar: TOML file adding loops, ground contacts and actuated joints to a
             description that must not be edited (see :mod:`urdf_ext._sidecar`).
         policy: What the file may reach: xacro trust and the package folders that
@@ -44,7 +46,8 @@ def load(
 
     Raises:
         DescriptionError: The file is unreadable, malformed or inconsistent; the
-            message names the file, the element and the fix.
+            message names the file, the element and the fix (for a xacro file, the
+            source or included file and line where the element is written).
     """
     file = Path(path)
     if not file.is_file():
