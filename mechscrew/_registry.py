@@ -57,22 +57,22 @@ def installed_robots() -> dict[str, tuple[Robot, Path]]:
     return {name: (robot, robot.file(robots)) for name, robot in ROBOTS.items() if robot.file(robots).is_file()}
 
 
-def resolve(name: str) -> tuple[Path, bool]:
+def resolve(name: str) -> tuple[Path, bool | None]:
     """File of a model given as a path, a bundled model name or an example-robot-data robot.
 
     Returns:
         The file, and whether it is a robot that example-robot-data loads with a
-        free-flyer root.
+        free-flyer root (``None`` for files and bundled models: the file decides).
 
     Raises:
         ModelNotFoundError: Nothing of that name.
     """
     path = Path(name)
     if path.exists():
-        return path, False
+        return path, None
     bundled = bundled_models()
     if name in bundled:
-        return bundled[name], False
+        return bundled[name], None
     robots = installed_robots()
     if name in robots:
         robot, file = robots[name]
@@ -86,6 +86,7 @@ def load(
     contacts: str | Path | None = None,
     floating: bool | None = None,
     policy: urdf_ext.InputPolicy | None = None,
+    model_name: str | None = None,
     **xacro_args: str,
 ) -> ClosedLoopModel:
     """Read a model given as a file, a bundled model name or an example-robot-data robot.
@@ -95,8 +96,10 @@ def load(
         contacts: Sidecar TOML file of contacts and loops; a bare name is looked up in
             the bundled ``models/contacts`` directory too.
         floating: Free-flyer root; ``None`` follows example-robot-data for robots by
-            name and the file otherwise.
+            name and the file otherwise (an SDFormat model with no joint to the world
+            floats).
         policy: xacro trust and package folders (default: safe mode).
+        model_name: The model to analyse in an SDFormat world of several.
         xacro_args: xacro arguments.
 
     Raises:
@@ -115,5 +118,5 @@ def load(
                     break
     return urdf_ext.load(
         path, floating=default_floating if floating is None else floating, sidecar=sidecar, policy=policy,
-        **xacro_args,
+        model=model_name, **xacro_args,
     )

@@ -39,6 +39,8 @@ class Analysis:
             ``None`` when there are none.
         generic_actuation: The same check at the generic nearby pose (it differs from
             ``actuation`` when the analysed pose is singular).
+        base: ``fixed`` or ``floating``, with the reason when the file's format decided
+            it (``floating (SDFormat: no joint to world)``).
     """
 
     model: str
@@ -52,6 +54,7 @@ class Analysis:
     reference_closure: Mapping[str, float] = field(default_factory=dict)
     actuation: Actuation | None = None
     generic_actuation: Actuation | None = None
+    base: str = "fixed"
 
     @property
     def ambiguous(self) -> bool:
@@ -166,6 +169,7 @@ def _analyse(
     return Analysis(
         model=model.name,
         source=model.source,
+        base=model.base,
         configuration=kinematics.joint_values(model, q_closed),
         closure_residual=residual,
         local=local,

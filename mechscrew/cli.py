@@ -81,6 +81,9 @@ def _input_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trust-xacro", action="store_true",
                         help="run full xacro (Python expressions, environment, any file) for a file you trust; "
                         "by default xacro runs in a limited sandbox")
+    parser.add_argument("--model", dest="model_name", metavar="NAME",
+                        help="the model to analyse in an SDFormat world of several (default: the one that is "
+                        "not static and has joints)")
 
 
 def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
@@ -197,7 +200,8 @@ def _check(args: argparse.Namespace) -> int:
         if not sep or not name:
             raise _BadInputError(f"--arg {item}: expected name:=value")
         xacro_args[name] = value
-    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args), **xacro_args)
+    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
+                 model_name=args.model_name, **xacro_args)
     actuated = None
     if args.actuated is not None:
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
@@ -250,7 +254,8 @@ def _sweep(args: argparse.Namespace) -> int:
     if not math.isfinite(args.tol) or args.tol <= 0:
         raise _BadInputError(f"--tol {args.tol}: give a positive tolerance [rad or m]")
     drives = _parse_drive(args.drive) if args.drive else None
-    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args))
+    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
+                 model_name=args.model_name)
     qs = drives if drives is not None else read_trajectory(args.trajectory, model)
     actuated = None
     if args.actuated is not None:
@@ -287,7 +292,8 @@ def _sample(args: argparse.Namespace) -> int:
         raise _BadInputError(f"--random {args.random}: give a count from 1 to {validate.MAX_SAMPLES:,}")
     if not (math.isfinite(args.spread) and 0 <= args.spread <= 3.2):
         raise _BadInputError(f"--spread {args.spread}: give a perturbation from 0 to 3.2 rad")
-    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args))
+    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
+                 model_name=args.model_name)
     if args.random is not None:
         rng = np.random.default_rng(args.seed)
         qs = np.stack([kinematics.perturb(model, model.q_ref, rng, args.spread) for _ in range(args.random)])
@@ -313,7 +319,7 @@ def _suggest(args: argparse.Namespace) -> int:
         unknown = [a for a in allowed if a not in FREEDOMS]
         if unknown:
             raise _BadInputError(f"--allow {unknown[0]}: not a joint kind; use " + ", ".join(sorted(FREEDOMS)))
-    model = load(args.model, policy=_policy(args))
+    model = load(args.model, policy=_policy(args), model_name=args.model_name)
     if args.write and Path(args.write).exists() and not Path(args.write).is_dir():
         raise _BadInputError(f"--write {args.write}: is a file, not a directory; give a directory for the files")
     try:
@@ -331,7 +337,7 @@ def _suggest(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     from .export import minimal_constraints, to_mjcf, to_pinocchio, to_urdfplus_text
 
-    model = load(args.model, policy=_policy(args))
+    model = load(args.model, policy=_policy(args), model_name=args.model_name)
     rows = minimal_constraints(model)
     writer = {"pinocchio": to_pinocchio, "mjcf": to_mjcf, "urdfplus": to_urdfplus_text}[args.to]
     print(writer(model, rows))

@@ -61,7 +61,8 @@ def _lists(result: PoseResult) -> dict[str, Any]:
 def to_dict(analysis: Analysis) -> dict[str, Any]:
     """The report as plain data, following the ``mechscrew.report/1`` contract."""
     local = analysis.local
-    out: dict[str, Any] = {"schema": SCHEMA, "model": analysis.model, "source": analysis.source}
+    out: dict[str, Any] = {"schema": SCHEMA, "model": analysis.model, "source": analysis.source,
+                           "base": analysis.base}
     out.update(_counts(local.counts))
     out.update(_lists(local))
     out["configuration"] = {k: round(v, 12) for k, v in analysis.configuration.items()}
@@ -194,6 +195,8 @@ def _body(analysis: Analysis, markdown: bool) -> str:
         )
     if analysis.ambiguous:
         lines.append(f"{'> ' if markdown else ''}Ambiguous: a rank margin is too small to trust the counts.")
+    if analysis.base != "fixed":
+        lines.append(f"Base: {analysis.base}")
     lines.append("")
     rows = [
         ("λ", c.order), ("links n", c.links), ("joints j", c.joints), ("loops l", c.loops),

@@ -33,13 +33,18 @@ FILES = {
     "sdf_gearbox_without_reference": ("bad.sdf", SDF.replace("</model>", GEARBOX), "gearbox_reference_body"),
     "sdf_gearbox_wrong_reference": ("bad.sdf", SDF.replace("</model>", GEARBOX.replace(
         "<gearbox_ratio>", "<gearbox_reference_body>link_BC</gearbox_reference_body><gearbox_ratio>")), "link_BC"),
-    "sdf_screw_joint": ("bad.sdf", SDF.replace('name="joint_B" type="revolute"', 'name="joint_B" type="screw"'),
-                        "screw"),
+    "sdf_screw_joint_zero_pitch": ("bad.sdf", SDF.replace(
+        '<joint name="joint_B" type="revolute">', '<joint name="joint_B" type="screw"><thread_pitch>0</thread_pitch>'),
+        "thread_pitch"),
+    "sdf_unknown_joint_type": ("bad.sdf", SDF.replace('name="joint_B" type="revolute"', 'name="joint_B" type="hinge"'),
+                               "'hinge'"),
     "sdf_no_axis": ("bad.sdf", SDF.replace("<axis><xyz>1 0 0</xyz></axis>", ""), "axis"),
-    "sdf_nested_model": ("bad.sdf", SDF.replace("</model>", "<model name='inner'/></model>"), "nested"),
+    "sdf_nested_model_without_link": ("bad.sdf", SDF.replace("</model>", "<model name='inner'/></model>"),
+                                      "nested model has no link"),
     "sdf_island": ("bad.sdf", SDF.replace("</model>", "<link name='island'/></model>"), "island"),
-    "sdf_two_models": ("bad.sdf", SDF.replace("</sdf>", "<model name='m2'><link name='l'/></model></sdf>"),
-                       "2 <model>"),
+    "sdf_two_models": ("bad.sdf", SDF.replace("</sdf>", "<model name='m2'><joint name='j' type='fixed'><parent>"
+                       "world</parent><child>l</child></joint><link name='l'/></model></sdf>"),
+                       "'four_bar_sdf', 'm2'"),
 }
 
 

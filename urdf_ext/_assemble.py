@@ -95,6 +95,12 @@ class Collected:
     independent: dict[str, bool] = field(default_factory=dict)
     expectations: list[dict[str, str]] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    #: Tree joints built as revolute placeholders that are helical: name → (unit axis in
+    #: the joint frame, pitch [m/rad]). URDF has no helical joint; :func:`assemble`
+    #: replaces each placeholder by Pinocchio's helical joint about the same axis.
+    helical: dict[str, tuple[np.ndarray, float]] = field(default_factory=dict)
+    #: Why the base is fixed or floating, when the file's format decided it.
+    base_reason: str = ""
 
     def merge(self, extra: Collected | None) -> None:
         """Add what a sidecar file collected (loops, contacts, couplings, flags, remarks)."""
@@ -104,6 +110,8 @@ class Collected:
         self.couplings.extend(extra.couplings)
         self.independent.update(extra.independent)
         self.warnings.extend(extra.warnings)
+        self.helical.update(extra.helical)
+        self.base_reason = self.base_reason or extra.base_reason
 
 
 def _body_frames(tree: pin.Model, links: Iterable[str]) -> tuple[dict[str, int], dict[int, list[str]]]:
@@ -137,6 +145,24 @@ def _contact_frames(raw: RawLoop, link_pose: np.ndarray) -> tuple[np.ndarray, np
     return ground, np.linalg.solve(link_pose, ground)
 
 
+def _make_helical(tree: pin.Model, path: str, helical: Mapping[str, tuple[np.ndarray, float]]) -> None:
+    """Replace, in place, each named one-freedom placeholder joint by a helical joint.
+
+    The placeholder's frame, indices and limits stay: at q = 0 both are the identity, so
+    the reference pose is unchanged; the helical joint's twist is ``[v; ω] = [h·a; a]``
+    about the axis ``a`` through the joint origin.
+    """
+    for name, (axis, pitch) in helical.items():
+        index = tree.getJointId(name) if tree.existJointName(name) else 0
+        old = tree.joints[index] if index else None
+        if old is None or old.nq != 1 or old.nv != 1:
+            raise DescriptionError(path, f'<joint name="{name}">', "screw joint did not reach the tree as one "
+                                   "freedom", "report this file: its screw joint could not be built", None)
+        joint = pin.JointModelHelicalUnaligned(np.asarray(axis, dtype=float), float(pitch))
+        joint.setIndexes(old.id, old.idx_q, old.idx_v, old.idx_vExtended)
+        tree.joints[index] = pin.JointModel(joint)
+
+
 def assemble(
     tree: pin.Model,
     path: str,
@@ -162,6 +188,7 @@ def assemble(
             names a joint with more than one freedom.
     """
     tree = adopt(tree)  # createData stays linear in size (see urdf_ext._tree)
+    _make_helical(tree, path, collected.helical)
     check_assembled(tree, path, collected.loops, collected.couplings)
     frame_body, body_links = _body_frames(tree, links)
     missing = [link for link in links if link not in frame_body]
@@ -269,4 +296,5 @@ def assemble(
         q_ref=readonly(q_ref),
         expectations=tuple(MappingProxyType(e) for e in collected.expectations),
         warnings=tuple(collected.warnings),
+        base_reason=collected.base_reason,
     )

@@ -102,8 +102,9 @@ def fold_tree(
     for j in range(1, tree.njoints):
         children.setdefault(int(tree.parents[j]), []).append(j)
 
-    def one_freedom(j: int) -> bool:
-        return tree.joints[j].nv == 1 and tree.joints[j].nq == 1
+    def one_freedom(j: int) -> bool:  # a revolute or prismatic joint (a helical one is never folded)
+        joint = tree.joints[j]
+        return joint.nv == 1 and joint.nq == 1 and "Helical" not in joint.shortname()
 
     def internal(body: int) -> bool:
         if body == 0 or body in referenced or len(children.get(body, [])) != 1:
@@ -134,6 +135,8 @@ def fold_tree(
                 kind, labels = "floating", tuple(f"{names[0]}:{lab}" for lab in _PINOCCHIO_FLOATING_LABELS)
             elif "Planar" in short:
                 kind, labels = "planar", tuple(f"{names[0]}:{lab}" for lab in _PINOCCHIO_PLANAR_LABELS)
+            elif "Helical" in short:
+                kind, labels = "helical", (names[0],)
             elif "Spherical" in short:
                 kind, labels = "spherical", tuple(f"{names[0]}:{lab}" for lab in ("rx", "ry", "rz"))
             elif joint.nv == 1:

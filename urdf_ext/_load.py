@@ -19,9 +19,10 @@ _XACRO_SUFFIXES = (".xacro", ".urdf.xacro")
 def load(
     path: str | Path,
     *,
-    floating: bool = False,
+    floating: bool | None = None,
     sidecar: str | Path | None = None,
     policy: InputPolicy | None = None,
+    model: str | None = None,
     **xacro_args: str,
 ) -> ClosedLoopModel:
     """Read a robot description with its loop closures.
@@ -29,12 +30,17 @@ def load(
     Args:
         path: A URDF+ (``.urdf``), xacro (``.xacro``, ``.urdf.xacro``), SDFormat
             (``.sdf``) or MJCF (``.xml``, ``.mjcf``) file.
-        floating: Give the root link a free-flyer joint to the ground (floating base).
+        floating: Give the root link a free-flyer joint to the ground (floating base);
+            ``False`` keeps it fixed; ``None`` (default) follows the file: fixed, but for an
+            SDFormat model that is not static and has no joint to ``world`` (free in
+            SDFormat, so floated).
         sidecar: TOML file adding loops, ground contacts and actuated joints to a
             description that must not be edited (see :mod:`urdf_ext._sidecar`).
         policy: What the file may reach: xacro trust and the package folders that
             ``$(find)``, ``xacro:include`` and MJCF ``<include>`` may read (default: safe
             mode, the model's folder and ``ROS_PACKAGE_PATH``).
+        model: In an SDFormat world of several models, the name of the one to analyse
+            (default: the one that is not static and has joints).
         xacro_args: xacro arguments (``name:=value`` on the command line).
 
     Returns:
@@ -52,12 +58,17 @@ def load(
         )
     name = file.name
     extra = None
+    requested = floating
+    floating = bool(floating)
     mjcf_floating = floating
     if sidecar is not None:
         extra = read_sidecar(sidecar)
         has_contacts = any(loop.role == "contact" for loop in extra.loops)
         mjcf_floating = floating or bool(extra.floating)
-        floating = floating or (extra.floating if extra.floating is not None else has_contacts)
+        side = extra.floating if extra.floating is not None else (True if has_contacts else None)
+        floating = floating or bool(side)
+        if side is not None:
+            requested = floating
     stem = name.split(".")[0]
     if name.endswith(_XACRO_SUFFIXES):
         try:
@@ -66,6 +77,9 @@ def load(
             raise DescriptionError(str(path), "file", f"cannot be read ({err})", "check the path") from err
         root = _xml.parse_bytes(data, f"{path} (after xacro)")
         source = str(path)
+        if model is not None:
+            raise DescriptionError(str(path), "xacro", f"--model {model} chooses a model, but the file is not "
+                                   "SDFormat", "choose a model only in an SDFormat world")
     else:
         if xacro_args:
             raise DescriptionError(
@@ -76,7 +90,13 @@ def load(
         source = str(path)
         tag = _xml.local_name(root)
         if tag == "sdf":
-            return parse_sdf(root, source, stem, floating, extra)
+            return parse_sdf(root, source, stem, requested, extra, file=file,
+                             roots=(policy or InputPolicy()).roots(file), model=model)
+        if model is not None:
+            raise DescriptionError(
+                str(path), f"<{tag}>", f"--model {model} chooses a model, but the file is not SDFormat",
+                "choose a model only in an SDFormat world",
+            )
         if tag == "mujoco":
             return parse_mjcf(root, file, stem, mjcf_floating, extra,
                               roots=(policy or InputPolicy()).roots(file))

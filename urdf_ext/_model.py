@@ -42,7 +42,7 @@ class TreeJoint:
 
     Attributes:
         name: Joint name (the chain's name for a folded compound joint).
-        kind: ``revolute``, ``prismatic``, ``floating``, ``planar``, ``spherical``,
+        kind: ``revolute``, ``prismatic``, ``helical``, ``floating``, ``planar``, ``spherical``,
             ``universal``, ``cylindrical`` or ``compound``.
         joints: Pinocchio joint indices of the chain, parent side first.
         parent: Body index of the parent node.
@@ -147,6 +147,8 @@ class ClosedLoopModel:
         expectations: Expected results declared in the file (``mechscrew:expect``),
             one mapping of attribute → value per element.
         warnings: Non-fatal remarks made while reading.
+        base_reason: Why the base is fixed or floating when the file's format decides it
+            rather than the caller (``"SDFormat: no joint to world"``), else empty.
     """
 
     name: str
@@ -160,6 +162,18 @@ class ClosedLoopModel:
     q_ref: np.ndarray = field(default_factory=lambda: readonly(np.zeros(0)))
     expectations: tuple[Mapping[str, str], ...] = ()
     warnings: tuple[str, ...] = ()
+    base_reason: str = ""
+
+    @property
+    def floating_base(self) -> bool:
+        """Whether a free-flyer joint carries a body on the ground."""
+        return any(tj.kind == "floating" and tj.parent == 0 for tj in self.tree_joints)
+
+    @property
+    def base(self) -> str:
+        """``fixed`` or ``floating``, with the reason when the file decided it."""
+        kind = "floating" if self.floating_base else "fixed"
+        return f"{kind} ({self.base_reason})" if self.base_reason else kind
 
     def body_of_link(self, link: str) -> int:
         """Body index holding URDF link ``link``.
