@@ -1,0 +1,513 @@
+"""SDFormat as its specification says: screws, worlds, nested models, includes, free bases.
+
+Every count is derived by hand in the test's docstring or comment (joints, loops,
+Grübler–Kutzbach, and the geometry of each loop); pitches are checked on the joint screws
+mechscrew computes, as the ratio of the translation along the axis to the rotation.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import mechscrew
+import urdf_ext
+from mechscrew import kinematics
+from mechscrew.cli import main
+
+from .conftest import SHARED
+
+EXTERNAL = SHARED / "data" / "external"
+PR2 = EXTERNAL / "sdformat" / "pr2.sdf"
+DEMO = EXTERNAL / "gz_sim" / "demo_joint_types.sdf"
+
+# A unit box link: SDFormat links carry their mass (default 1 kg); kinematics ignores it.
+LINK = "<link name='{name}'><pose>{pose}</pose></link>"
+
+
+def _write(tmp_path: Path, text: str, name: str = "robot.sdf") -> Path:
+    path = tmp_path / name
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+    return path
+
+
+def _counts(model: urdf_ext.ClosedLoopModel) -> tuple[int, int, int, int, int]:
+    """(loops, gross freedom F, net freedom F_N, redundant C_N, idle) at the file's pose."""
+    c = mechscrew.analyse(model).local.counts
+    return (c.loops, c.gross_freedom, c.net_freedom, c.redundant_constraints, c.idle)
+
+
+def _one_error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert captured.out == "" and len(lines) == 1, captured.err
+    return lines[0]
+
+
+def _twist(model: urdf_ext.ClosedLoopModel, freedom: str) -> np.ndarray:
+    """World twist ``[ω; v]`` (at the origin) of one freedom at the reference pose."""
+    js = kinematics.screws(model, model.q_ref)
+    return np.asarray(js.twists[0][:, js.freedom_names.index(freedom)])
+
+
+def _pitch_of(twist: np.ndarray) -> float:
+    """Translation along the axis per radian turned: ω·v / ω·ω [m/rad]."""
+    omega, v = twist[:3], twist[3:]
+    return float(omega @ v / (omega @ omega))
+
+
+# --- screw joints -------------------------------------------------------------------------
+
+def _screw_model(version: str, pitch_xml: str, axis: str = "0 0 1") -> str:
+    return f"""<?xml version="1.0"?>
+<sdf version="{version}">
+  <model name="screw">
+    <link name="nut"><pose>0.3 0.2 0.1 0 0 0</pose></link>
+    <joint name="lead" type="screw">
+      <parent>world</parent><child>nut</child>{pitch_xml}
+      <axis><xyz>{axis}</xyz></axis>
+    </joint>
+  </model>
+</sdf>"""
+
+
+# SDFormat ≤ 1.9: thread_pitch [rad/m], positive = left-handed: h = −1/p [m/rad].
+# SDFormat ≥ 1.10: screw_thread_pitch [m/rev], positive = right-handed: h = L/2π.
+SCREWS = {
+    "1.6 thread_pitch 20 rad/m (left-handed)": ("1.6", "<thread_pitch>20</thread_pitch>", -1 / 20),
+    "1.6 thread_pitch -20 rad/m (right-handed)": ("1.6", "<thread_pitch>-20</thread_pitch>", 1 / 20),
+    "1.10 screw_thread_pitch 0.002 m/rev (right-handed)": (
+        "1.10", "<screw_thread_pitch>0.002</screw_thread_pitch>", 0.002 / (2 * math.pi)),
+    "1.10 screw_thread_pitch -0.002 m/rev (left-handed)": (
+        "1.10", "<screw_thread_pitch>-0.002</screw_thread_pitch>", -0.002 / (2 * math.pi)),
+    "1.10 both: screw_thread_pitch wins": (
+        "1.10", "<screw_thread_pitch>0.5</screw_thread_pitch><thread_pitch>99</thread_pitch>", 0.5 / (2 * math.pi)),
+    "1.11 thread_pitch only (deprecated, still read)": ("1.11", "<thread_pitch>-12.566</thread_pitch>", 1 / 12.566),
+    "1.9 screw_thread_pitch is not 1.9's: thread_pitch default 1 rad/m": (
+        "1.9", "<screw_thread_pitch>0.5</screw_thread_pitch>", -1.0),
+    "1.10 default 1 m/rev": ("1.10", "", 1 / (2 * math.pi)),
+}
+
+
+@pytest.mark.parametrize("case", sorted(SCREWS))
+def test_screw_joint_pitch(case: str, tmp_path: Path) -> None:
+    """A screw joint is Pinocchio's helical joint: its twist advances h metres per radian along the axis."""
+    version, pitch_xml, expected = SCREWS[case]
+    model = urdf_ext.load(_write(tmp_path, _screw_model(version, pitch_xml)))
+    (edge,) = model.tree_joints
+    assert edge.kind == "helical" and model.loops == ()
+    assert "Helical" in model.tree.joints[edge.joints[0]].shortname()
+    twist = _twist(model, "lead")
+    assert np.allclose(twist[:3], [0, 0, 1])
+    assert _pitch_of(twist) == pytest.approx(expected, rel=1e-12)
+    # The axis passes through the nut's origin (0.3, 0.2, ·): v = −ω × p + h ω.
+    assert np.allclose(twist[3:5], [0.2, -0.3])
+    # Turned by 0.7 rad, the nut has advanced 0.7 h along the axis (finite motion, not only velocity).
+    import pinocchio as pin
+
+    q = np.array(model.q_ref)
+    q[model.tree.joints[edge.joints[0]].idx_q] = 0.7
+    data = model.tree.createData()
+    pin.framesForwardKinematics(model.tree, data, q)
+    nut = data.oMf[model.tree.getFrameId("nut", pin.FrameType.BODY)]
+    assert nut.translation[2] - 0.1 == pytest.approx(0.7 * expected, rel=1e-9, abs=1e-15)
+    assert np.allclose(nut.translation[:2], [0.3, 0.2])
+    # The same thread written in the other version's convention is the same joint.
+    if version == "1.6":
+        lead = -2 * math.pi / float(pitch_xml.split(">")[1].split("<")[0])
+        other = urdf_ext.load(_write(tmp_path, _screw_model(
+            "1.10", f"<screw_thread_pitch>{lead!r}</screw_thread_pitch>"), "other.sdf"))
+        assert np.allclose(_twist(other, "lead"), twist)
+
+
+def test_screw_pitch_warnings(tmp_path: Path) -> None:
+    ignored = urdf_ext.load(_write(tmp_path, _screw_model("1.9", "<screw_thread_pitch>0.5</screw_thread_pitch>")))
+    assert any("SDFormat 1.10 and later" in w and "thread_pitch" in w for w in ignored.warnings)
+    default = urdf_ext.load(_write(tmp_path, _screw_model("1.10", ""), "default.sdf"))
+    assert any("1 m per revolution" in w for w in default.warnings)
+
+
+def test_zero_thread_pitch_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _write(tmp_path, _screw_model("1.6", "<thread_pitch>0</thread_pitch>"))
+    line = _one_error(capsys, ["check", str(path)])
+    assert str(path) in line and "thread_pitch" in line and "lead" in line
+
+
+def _lift(offset: float, version: str = "1.6", pitch: str = "<thread_pitch>3141.6</thread_pitch>") -> str:
+    """PR2's torso: the column slides (P z), a motor screw turns on the base (R z) and drives the
+    column through a screw joint (H z) whose axis is ``offset`` metres from the motor's."""
+    return f"""<?xml version="1.0"?>
+<sdf version="{version}">
+  <model name="lift">
+    <link name="base"/>
+    <link name="column"><pose>0.2 0 0.5 0 0 0</pose></link>
+    <link name="screw"><pose>-0.15 0 0.4 0 0 0</pose></link>
+    <joint name="fix" type="fixed"><parent>world</parent><child>base</child></joint>
+    <joint name="slide" type="prismatic"><parent>base</parent><child>column</child>
+      <axis><xyz>0 0 1</xyz></axis></joint>
+    <joint name="motor" type="revolute"><parent>base</parent><child>screw</child>
+      <axis><xyz>0 0 1</xyz></axis></joint>
+    <joint name="thread" type="screw"><parent>column</parent><child>screw</child>{pitch}
+      <pose>{offset} 0 0 0 0 0</pose><axis><xyz>0 0 1</xyz></axis></joint>
+  </model>
+</sdf>"""
+
+
+def test_screw_as_loop_joint(tmp_path: Path) -> None:
+    """The screw closes the loop P–R–H (it is the chord: the tree takes the fixed, prismatic
+    and revolute joints first).
+
+    Coaxial R and H: their twists differ by h·(0; z), the prismatic's: the 3 columns have
+    rank 2, so F_N = 3 − 2 = 1 (turning the motor lifts the column) and C_N = 6 − 2 = 4.
+    H offset from R (parallel axes 0.05 m apart): the three columns are independent, the
+    loop is rigid, F_N = 0 and C_N = 6 − 3 = 3.
+    """
+    model = urdf_ext.load(_write(tmp_path, _lift(0.0)))
+    (loop,) = model.loops
+    assert (loop.name, loop.kind) == ("thread", "helical")
+    assert loop.pitch == pytest.approx(-1 / 3141.6, rel=1e-12)
+    assert _counts(model) == (1, 3, 1, 4, 0)
+    assert _counts(urdf_ext.load(_write(tmp_path, _lift(0.05), "offset.sdf"))) == (1, 3, 0, 3, 0)
+
+
+# --- SDFormat 1.4 axes --------------------------------------------------------------------
+
+@pytest.mark.parametrize(("version", "upm", "expected"), [
+    ("1.4", "", (1, 0, 0)),  # SDFormat 1.4: axes are the model's
+    ("1.5", "", (0, 1, 0)),  # 1.5 and 1.6: the joint frame (the child link's, turned 90° about z) ...
+    ("1.6", "<use_parent_model_frame>true</use_parent_model_frame>", (1, 0, 0)),  # ... unless told
+    ("1.7", "<use_parent_model_frame>true</use_parent_model_frame>", (0, 1, 0)),  # 1.7: expressed_in instead
+])
+def test_axis_frame_follows_the_version(version: str, upm: str, expected: tuple[int, ...], tmp_path: Path) -> None:
+    text = f"""<sdf version="{version}"><model name="m">
+      <link name="arm"><pose>0 0 0 0 0 1.5707963267948966</pose></link>
+      <joint name="hinge" type="revolute"><parent>world</parent><child>arm</child>
+        <axis><xyz>1 0 0</xyz>{upm}</axis></joint></model></sdf>"""
+    model = urdf_ext.load(_write(tmp_path, text))
+    assert np.allclose(_twist(model, "hinge")[:3], expected, atol=1e-12)
+
+
+# --- worlds -------------------------------------------------------------------------------
+
+GROUND = """<model name="ground_plane"><static>true</static>
+      <link name="link"><pose>0 0 -0.5 0 0 0</pose></link></model>"""
+
+
+def _pendulum(name: str, joints: int = 1) -> str:
+    """A model of ``joints`` revolutes in series from a base link (no joint to the world)."""
+    links = "".join(LINK.format(name=f"l{k}", pose=f"{0.1 * k} 0 0 0 0 0") for k in range(joints + 1))
+    chain = "".join(f"<joint name='j{k}' type='revolute'><parent>l{k - 1}</parent><child>l{k}</child>"
+                    f"<axis><xyz>0 1 0</xyz></axis></joint>" for k in range(1, joints + 1))
+    return f"<model name='{name}'>{links}{chain}</model>"
+
+
+def test_world_with_a_ground_plane(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The static ground plane is part of the world; the robot (2 revolutes, no joint to the
+    world) is analysed, floating: F = 6 + 2, no loop, F_N = 8."""
+    path = _write(tmp_path, f"<sdf version='1.8'><world name='w'>{GROUND}{_pendulum('robot', 2)}</world></sdf>")
+    model = urdf_ext.load(path)
+    assert model.name == "robot" and "ground_plane::link" not in {link for b in model.bodies for link in b.links}
+    assert model.base == "floating (SDFormat: no joint to world)"
+    assert _counts(model) == (0, 8, 8, 0, 0)
+    assert main(["check", str(path), "--format", "json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["model"] == "robot" and report["base"] == "floating (SDFormat: no joint to world)"
+    assert report["net_freedom"] == 8
+    # Text report: one line says why the base floats.
+    assert main(["check", str(path)]) == 0
+    assert "Base: floating (SDFormat: no joint to world)" in capsys.readouterr().out.splitlines()
+
+
+def test_world_model_choice(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Two robots with joints: one line lists both; --model picks one (3 revolutes: F = 9 floating)."""
+    path = _write(tmp_path, f"<sdf version='1.9'><world name='w'>{GROUND}{_pendulum('arm', 1)}"
+                  f"{_pendulum('leg', 3)}</world></sdf>")
+    line = _one_error(capsys, ["check", str(path)])
+    assert "'arm', 'leg'" in line and "--model" in line and "ground_plane" not in line
+    assert main(["check", str(path), "--model", "leg", "--format", "json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert (report["model"], report["gross_freedom"], report["net_freedom"]) == ("leg", 9, 9)
+    assert _counts(urdf_ext.load(path, model="arm")) == (0, 7, 7, 0, 0)
+    line = _one_error(capsys, ["check", str(path), "--model", "wing"])
+    assert "'wing'" in line and "'arm'" in line and "'leg'" in line
+    # --model on a file that is not SDFormat is one line too.
+    urdf = _write(tmp_path, "<robot name='r'><link name='a'/></robot>", "r.urdf")
+    assert "not SDFormat" in _one_error(capsys, ["check", str(urdf), "--model", "arm"])
+
+
+def test_static_model_alone_is_fixed(tmp_path: Path) -> None:
+    """A world of one static model: it is analysed with its canonical link fixed (F = 1)."""
+    text = f"<sdf version='1.8'><world name='w'>{_pendulum('robot', 1).replace('<link', '<static>1</static><link', 1)}"
+    model = urdf_ext.load(_write(tmp_path, text + "</world></sdf>"))
+    assert model.base == "fixed (SDFormat: static model)"
+    assert _counts(model) == (0, 1, 1, 0, 0)
+
+
+def test_free_base_floats_unless_fixed(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """No joint to the world: free in SDFormat (F = 6 + 1); --fixed keeps the canonical link on
+    the ground (F = 1); a joint to the world fixes it and --floating is then one line."""
+    path = _write(tmp_path, f"<sdf version='1.7'>{_pendulum('robot', 1)}</sdf>")
+    assert urdf_ext.load(path).floating_base
+    assert _counts(urdf_ext.load(path)) == (0, 7, 7, 0, 0)
+    fixed = urdf_ext.load(path, floating=False)
+    assert (fixed.base, _counts(fixed)) == ("fixed", (0, 1, 1, 0, 0))
+    for flag, base, freedom in ((None, "floating (SDFormat: no joint to world)", 7), ("--fixed", "fixed", 1),
+                                ("--floating", "floating", 7)):  # asked for: the caller's reason
+        assert main(["check", str(path), "--format", "json", *([flag] if flag else [])]) == 0
+        report = json.loads(capsys.readouterr().out)
+        assert (report["base"], report["gross_freedom"]) == (base, freedom), flag
+    assert main(["check", str(path), "--fixed"]) == 0
+    assert "Base:" not in capsys.readouterr().out
+    anchored = _write(tmp_path, f"<sdf version='1.7'>{_pendulum('robot', 1)}</sdf>".replace(
+        "</model>", "<joint name='pin' type='revolute'><parent>world</parent><child>l0</child>"
+        "<axis><xyz>0 0 1</xyz></axis></joint></model>"), "anchored.sdf")
+    assert urdf_ext.load(anchored).base == "fixed"
+    assert "pin" in _one_error(capsys, ["check", str(anchored), "--floating"])
+
+
+# --- nested models and includes -----------------------------------------------------------
+
+def _arm(name: str = "arm", pose: str = "0 0 0 0 0 0") -> str:
+    """A two-link arm: upper → fore by a revolute about its own y, 0.4 m out along x."""
+    return f"""<model name="{name}"><pose>{pose}</pose>
+      <link name="upper"/>
+      <link name="fore"><pose>0.4 0 0 0 0 0</pose></link>
+      <joint name="elbow" type="revolute"><parent>upper</parent><child>fore</child>
+        <axis><xyz>0 1 0</xyz></axis></joint></model>"""
+
+
+def _check_arm(model: urdf_ext.ClosedLoopModel, prefix: str, origin: tuple[float, float, float]) -> None:
+    """The nested arm's names are scoped, and its elbow sits at its model frame + 0.4 m (turned 90° about z)."""
+    links = {link for body in model.bodies for link in body.links}
+    assert {f"{prefix}upper", f"{prefix}fore"} <= links
+    twist = _twist(model, f"{prefix}elbow")
+    # The arm's model frame is turned 90° about z: its y axis is the world's −x, its x the world's y.
+    assert np.allclose(twist[:3], [-1, 0, 0], atol=1e-12)
+    elbow = np.array(origin) + [0.0, 0.4, 0.0]
+    assert np.allclose(twist[3:], -np.cross(twist[:3], elbow), atol=1e-12)
+
+
+def test_nested_models_have_scoped_names(tmp_path: Path) -> None:
+    """robot ⊃ outer ⊃ inner (an arm): link names outer::inner::upper; the shoulder (robot →
+    outer::inner::upper) and both elbows are revolutes, 3 freedoms on a fixed base, no loop."""
+    inner = _arm("inner", "0 0 0.5 0 0 1.5707963267948966")
+    text = f"""<sdf version="1.8"><model name="robot">
+      <link name="torso"/>
+      <model name="outer"><pose>1 0 0 0 0 0</pose>{inner}</model>
+      {_arm("side", "0 2 0 0 0 1.5707963267948966")}
+      <joint name="shoulder" type="revolute"><parent>world</parent><child>outer::inner::upper</child>
+        <axis><xyz>0 0 1</xyz></axis></joint>
+      <joint name="hip" type="revolute"><parent>torso</parent><child>side::upper</child>
+        <axis><xyz>0 0 1</xyz></axis></joint>
+      <joint name="base" type="fixed"><parent>world</parent><child>torso</child></joint>
+    </model></sdf>"""
+    model = urdf_ext.load(_write(tmp_path, text))
+    _check_arm(model, "outer::inner::", (1.0, 0.0, 0.5))
+    _check_arm(model, "side::", (0.0, 2.0, 0.0))
+    assert model.base == "fixed"
+    assert _counts(model) == (0, 4, 4, 0, 0)
+
+
+def test_include_by_model_uri_and_relative_path(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """``model://arm`` from SDF_PATH (folder with model.config) and from GZ_SIM_RESOURCE_PATH
+    (folder with model.sdf), and a relative file URI: each arm adds 2 links and 1 revolute,
+    joined to the base by a revolute: F = 3 × 2 on a fixed base."""
+    library = tmp_path / "library"
+    _write(library / "arm", "<?xml version='1.0'?><model><sdf version='1.8'>arm.sdf</sdf></model>", "model.config")
+    _write(library / "arm", f"<sdf version='1.8'>{_arm()}</sdf>", "arm.sdf")
+    other = tmp_path / "other"
+    _write(other / "limb", f"<sdf version='1.6'>{_arm('limb')}</sdf>", "model.sdf")
+    robot_dir = tmp_path / "robot"
+    _write(robot_dir / "parts", f"<sdf version='1.9'>{_arm('part')}</sdf>", "part.sdf")
+    monkeypatch.setenv("SDF_PATH", str(library))
+    monkeypatch.setenv("GZ_SIM_RESOURCE_PATH", str(other))
+    includes = "".join(
+        f"<include><uri>{uri}</uri><name>{name}</name><pose>{x} 0 0 0 0 1.5707963267948966</pose></include>"
+        f"<joint name='{name}_root' type='revolute'><parent>base</parent><child>{name}::upper</child>"
+        f"<axis><xyz>0 0 1</xyz></axis></joint>"
+        for name, uri, x in (("left", "model://arm", 1.0), ("right", "model://limb", 2.0),
+                             ("third", "parts/part.sdf", 3.0)))
+    path = _write(robot_dir, f"<sdf version='1.9'><model name='robot'><link name='base'/>"
+                  f"<joint name='anchor' type='fixed'><parent>world</parent><child>base</child></joint>"
+                  f"{includes}</model></sdf>")
+    model = urdf_ext.load(path)
+    for name, x in (("left", 1.0), ("right", 2.0), ("third", 3.0)):
+        _check_arm(model, f"{name}::", (x, 0.0, 0.0))
+    assert _counts(model) == (0, 6, 6, 0, 0)
+
+
+def test_include_is_confined_and_bounded(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                         monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("SDF_PATH", raising=False)
+    monkeypatch.delenv("GZ_SIM_RESOURCE_PATH", raising=False)
+    outside = _write(tmp_path / "outside", f"<sdf version='1.8'>{_arm()}</sdf>", "arm.sdf")
+    robot = tmp_path / "robot"
+
+    def check(uri: str, name: str) -> str:
+        path = _write(robot, f"<sdf version='1.8'><model name='r'><link name='b'/><include><uri>{uri}</uri>"
+                      "</include></model></sdf>", name)
+        return _one_error(capsys, ["check", str(path)])
+
+    line = check("../outside/arm.sdf", "escape.sdf")
+    assert "outside the allowed folders" in line and str(outside.resolve()) in line
+    line = check("model://missing_arm", "missing.sdf")
+    assert "model://missing_arm" in line and "SDF_PATH" in line
+    line = check("https://fuel.gazebosim.org/1.0/OpenRobotics/models/Ground Plane", "network.sdf")
+    assert "https://fuel.gazebosim.org" in line and "network" in line
+    # A file that includes itself: each level is a new scope, so only the depth bound stops it.
+    line = check("self.sdf", "self.sdf")
+    assert "nest more than 8 deep" in line
+
+
+def test_world_include_over_network(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A world that includes Fuel's ground plane: one line naming the URI; with --model naming
+    the robot, the unread include is a warning and the robot (1 revolute, fixed) is analysed."""
+    uri = "https://fuel.gazebosim.org/1.0/OpenRobotics/models/Ground Plane"
+    robot = _pendulum("robot", 1).replace("</model>", "<joint name='pin' type='fixed'><parent>world</parent>"
+                                          "<child>l0</child></joint></model>")
+    path = _write(tmp_path, f"<sdf version='1.9'><world name='w'><include><uri>{uri}</uri></include>{robot}"
+                  "</world></sdf>")
+    assert uri in _one_error(capsys, ["check", str(path)])
+    model = urdf_ext.load(path, model="robot")
+    assert any(uri in w for w in model.warnings)
+    assert _counts(model) == (0, 1, 1, 0, 0)
+
+
+# --- every joint type ---------------------------------------------------------------------
+
+def _four_bar(kind: str, extra: str = "") -> str:
+    """A planar four-bar in the x-z plane (hinges about y); joint C of type ``kind``."""
+    return f"""<sdf version="1.8"><model name="fb">
+      <link name="crank"/><link name="coupler"><pose>0 0 1 0 0 0</pose></link>
+      <link name="rocker"><pose>2 0 0 0 0 0</pose></link>
+      <joint name="A" type="revolute"><parent>world</parent><child>crank</child><axis><xyz>0 1 0</xyz></axis></joint>
+      <joint name="B" type="revolute"><parent>crank</parent><child>coupler</child><axis><xyz>0 1 0</xyz></axis>
+        </joint>
+      <joint name="D" type="revolute"><parent>world</parent><child>rocker</child><axis><xyz>0 1 0</xyz></axis>
+        </joint>
+      <joint name="C" type="{kind}"><parent>coupler</parent><child>rocker</child><pose>0 0 1.2 0 0 0</pose>
+        <axis><xyz>0 1 0</xyz></axis>{extra}</joint>
+    </model></sdf>"""
+
+
+@pytest.mark.parametrize("kind", ["universal", "revolute2"])
+def test_two_axis_joints(kind: str, tmp_path: Path) -> None:
+    """A four-bar whose joint C has a second axis along x (in the plane): the chord is C (two
+    freedoms weigh more). In-plane the four y-rotations have rank 3 (1 freedom); C's x-rotation
+    is the only column with ω_x, so nothing balances it and it stays locked: rank 4,
+    F = 5, F_N = 5 − 4 = 1, C_N = 6 − 4 = 2 (a 4R four-bar has C_N = 3)."""
+    model = urdf_ext.load(_write(tmp_path, _four_bar(kind, "<axis2><xyz>1 0 0</xyz></axis2>")))
+    (loop,) = model.loops
+    assert (loop.name, loop.kind) == ("C", "universal")
+    analysis = mechscrew.analyse(model)
+    c = analysis.local.counts
+    assert (c.loops, c.gross_freedom, c.net_freedom, c.redundant_constraints, c.idle) == (1, 5, 1, 2, 0)
+    assert analysis.local.locked_freedoms == ("C:r2",)
+    # In the tree (a pendulum on it): two freedoms, a universal edge.
+    text = f"""<sdf version="1.8"><model name="u">{LINK.format(name="arm", pose="0 0 -1 0 0 0")}
+      <joint name="U" type="{kind}"><parent>world</parent><child>arm</child><axis><xyz>1 0 0</xyz></axis>
+      <axis2><xyz>0 1 0</xyz></axis2></joint></model></sdf>"""
+    tree = urdf_ext.load(_write(tmp_path, text, "tree.sdf"))
+    assert [tj.kind for tj in tree.tree_joints] == ["universal"]
+    assert _counts(tree) == (0, 2, 2, 0, 0)
+
+
+def test_gearbox_is_a_coupling(tmp_path: Path) -> None:
+    """Two revolutes on a fixed base geared (θ_child = −ratio θ_parent, SDFormat's sign): one
+    coupling row, F = 2, F_N = 1. The gearbox's second axis reversed flips the ratio's sign."""
+    def text(axis2: str) -> str:
+        return f"""<sdf version="1.7"><model name="g">
+      <link name="frame"/><link name="in"><pose>0 0 1 0 0 0</pose></link><link name="out"><pose>1 0 1 0 0 0</pose>
+      </link>
+      <joint name="fix" type="fixed"><parent>world</parent><child>frame</child></joint>
+      <joint name="j_in" type="revolute"><parent>frame</parent><child>in</child><axis><xyz>0 1 0</xyz></axis></joint>
+      <joint name="j_out" type="revolute"><parent>frame</parent><child>out</child><axis><xyz>0 1 0</xyz></axis>
+      </joint>
+      <joint name="gear" type="gearbox"><parent>in</parent><child>out</child>
+        <gearbox_reference_body>frame</gearbox_reference_body><gearbox_ratio>3</gearbox_ratio>
+        <axis><xyz>0 1 0</xyz></axis><axis2><xyz>{axis2}</xyz></axis2></joint></model></sdf>"""
+    model = urdf_ext.load(_write(tmp_path, text("0 1 0")))
+    assert [(c.name, c.ratio) for c in model.couplings] == [("gear", -3.0)]
+    assert _counts(model) == (0, 2, 1, 0, 0)
+    flipped = urdf_ext.load(_write(tmp_path, text("0 -1 0"), "flipped.sdf"))
+    assert [c.ratio for c in flipped.couplings] == [3.0]
+
+
+def test_every_joint_type_is_read_and_others_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _write(tmp_path, _four_bar("hinge"))
+    line = _one_error(capsys, ["check", str(path)])
+    assert "'hinge'" in line and "screw" in line and "gearbox" in line and "revolute2" in line
+
+
+# --- real files -----------------------------------------------------------------------------
+
+def _external(path: Path) -> Path:
+    if not path.is_file():
+        pytest.skip(f"{path} not found")
+    return path
+
+
+def test_gz_sim_demo_joint_types() -> None:
+    """gz-sim's demo world: a static ground plane beside demo_joint_types, which has no joint
+    to the world (free). Its fixed joints weld eight stands and one arm to heavy_base; what
+    moves on it: revolute 1, gearbox input and output revolutes 1 + 1, revolute2 2,
+    prismatic 1, ball 3, screw 1, universal 2, with the free base 6: F = 18 over 10 bodies
+    and 9 joints, no loop. The gearbox (ratio 5; both gearbox axes are the world's x, as are
+    the geared joints' axes, the output's turned there by its link's pitch of 90°) is one
+    coupling row θ_out = −5 θ_in: F_N = 17, C_N = 0. Grübler 6 (10 − 9 − 1) + 18 − 1 = 17.
+    The screw's thread_pitch 20 rad/m (SDFormat 1.6, left-handed) is h = −0.05 m/rad."""
+    model = urdf_ext.load(_external(DEMO))
+    assert model.name == "demo_joint_types" and model.base == "floating (SDFormat: no joint to world)"
+    assert sorted(tj.kind for tj in model.tree_joints) == [
+        "floating", "helical", "prismatic", "revolute", "revolute", "revolute", "spherical", "universal",
+        "universal"]
+    assert [(c.name, c.ratio) for c in model.couplings] == [("gearbox_demo", -5.0)]
+    assert _pitch_of(_twist(model, "screw_demo")) == pytest.approx(-0.05, rel=1e-12)
+    c = mechscrew.analyse(model).local.counts
+    assert (c.links, c.joints, c.loops, c.gross_freedom, c.net_freedom, c.redundant_constraints, c.idle,
+            c.gruebler_mobility) == (10, 9, 0, 18, 17, 0, 0, 17)
+
+
+def test_pr2_sdformat_1_4() -> None:
+    """Gazebo's PR2 (SDFormat 1.4, no joint to the world: free). 48 links, 58 joints, none
+    fixed: F = 6 + 58 = 64, loops 58 − 48 + 1 = 11; every link frame is unrotated, so the 1.4
+    model-frame axes are the joint frames' too.
+
+    * Torso (1 loop): the column slides (P z); a motor screw turns on the base (R z) and
+      drives the column through a screw joint (H z, thread_pitch 3141.6 rad/m:
+      h = −3.18e-4 m/rad) on the same line x = −0.15, y = 0. H − R = h·P: rank 2, F_N 1, C_N 4.
+    * Each gripper (5 loops, 13 joints, 8 links on the wrist): the two fingers are
+      parallelograms (pivots 0.0914 m × 0.0277 m), so both tips translate in the plane; the
+      prismatic between the tips keeps their x equal, which makes the fingers turn together
+      (in-plane rank 8 of 9 freedoms, the tips' equal rotation being redundant, plus 3
+      out-of-plane constraints per loop). The slider (P x) and the motor screw (R y) reach
+      both tips through screws along y of opposite hand (±3.18e-4 m/rad): the screw link
+      turns a = 0.0914 θ̇ / 3.18e-4 and the slider follows the tips' x. One freedom in all:
+      rank 13 − 1 = 12, C_N = 30 − 12 = 18.
+    * The rest is a tree: 4 casters × 3, head 2, two arms × 7, laser tilt 1, base 6: 35.
+
+    F_N = 35 + 1 + 2 × 1 = 38, C_N = 4 + 2 × 18 = 40. At the file's pose both arms are
+    straight: upper-arm roll, forearm roll and wrist roll share one line, so the two links
+    between each pair turn alone (2 idle freedoms per arm): idle 4, mobility 34.
+    """
+    model = urdf_ext.load(_external(PR2))
+    assert model.base == "floating (SDFormat: no joint to world)"
+    helical = sorted(lp.name for lp in model.loops if lp.kind == "helical")
+    assert len(model.loops) == 11 and len(helical) == 3
+    tree_helical = [tj.name for tj in model.tree_joints if tj.kind == "helical"]
+    assert len(tree_helical) == 2  # the five screw joints (torso, 2 per gripper): three chords, two in the tree
+    pitches = sorted(round(lp.pitch * 3141.6, 12) for lp in model.loops if lp.kind == "helical")
+    assert all(abs(abs(p) - 1.0) < 1e-9 for p in pitches)
+    torso = next(lp for lp in model.loops if lp.name == "torso_lift_screw_torso_lift_joint")
+    assert torso.pitch == pytest.approx(-1 / 3141.6, rel=1e-12)
+    c = mechscrew.analyse(model).local.counts
+    assert (c.links, c.joints, c.loops, c.gross_freedom) == (49, 59, 11, 64)
+    assert (c.net_freedom, c.redundant_constraints, c.idle, c.mobility) == (38, 40, 4, 34)
+    fixed = mechscrew.analyse(urdf_ext.load(PR2, floating=False)).local.counts
+    assert (fixed.gross_freedom, fixed.net_freedom, fixed.redundant_constraints) == (58, 32, 40)
