@@ -59,13 +59,14 @@ def test_cli_json_contract(name, capsys) -> None:
     for key in ("lambda", "links", "joints", "loops", "gross_freedom", "gross_constraint", "gruebler_mobility",
                 "motion_rank", "action_rank", "net_freedom", "redundant_constraints", "mobility",
                 "idle_freedoms", "locked_freedoms", "independent_freedoms", "redundancies", "configuration",
-                "closure_residual", "rank_margin", "ambiguous", "singular", "generic", "model", "source"):
+                "closure_residual", "rank_margin", "ambiguous", "singular", "generic", "model", "source", "base"):
         assert key in report, key
     assert report["net_freedom"] == int(expected["net_freedom"])
     assert report["redundant_constraints"] == int(expected["redundant_constraints"])
     assert report["redundant_constraints"] == report["gross_constraint"] - report["action_rank"]
     assert report["redundant_constraints"] == report["lambda"] * report["loops"] - report["motion_rank"]
     assert len(report["idle_freedoms"]) == report["idle"]
+    assert report["base"] == "fixed"
 
 
 def test_idle_rod_spin_is_about_the_rod_axis() -> None:

@@ -314,6 +314,21 @@ def test_nested_models_have_scoped_names(tmp_path: Path) -> None:
     assert _counts(model) == (0, 4, 4, 0, 0)
 
 
+def test_static_nested_model_is_part_of_the_world(tmp_path: Path) -> None:
+    """A static nested model (a post) is welded to the world; the pendulum hinged on it
+    (1 revolute) is then on a fixed base: F = 1, not 7."""
+    text = f"""<sdf version="1.8"><model name="robot">
+      <model name="post"><static>true</static><link name="top"><pose>0 0 1 0 0 0</pose></link></model>
+      {LINK.format(name="bob", pose="0 0 0.5 0 0 0")}
+      <joint name="hinge" type="revolute"><parent>post::top</parent><child>bob</child><pose>0 0 0.5 0 0 0</pose>
+        <axis><xyz>0 1 0</xyz></axis></joint></model></sdf>"""
+    model = urdf_ext.load(_write(tmp_path, text))
+    assert model.base == "fixed"
+    assert _counts(model) == (0, 1, 1, 0, 0)
+    twist = _twist(model, "hinge")  # about y through (0, 0, 1): v = −ω × p = −(1, 0, 0)
+    assert np.allclose(twist, [0, 1, 0, -1, 0, 0])
+
+
 def test_include_by_model_uri_and_relative_path(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """``model://arm`` from SDF_PATH (folder with model.config) and from GZ_SIM_RESOURCE_PATH
     (folder with model.sdf), and a relative file URI: each arm adds 2 links and 1 revolute,

@@ -443,7 +443,11 @@ def _read_model(model: etree._Element, scope: _Scope, read: _Read, depth: int, c
         elif tag in ("model", "include"):
             nested = _read_nested(element, scope, read, depth, count)
             first_link = first_link or nested
-        elif _xml.namespace(element) == DRAKE_NS and tag == "ball_constraint" and not scope.prefix:
+        elif _xml.namespace(element) == DRAKE_NS and tag == "ball_constraint":
+            if scope.prefix:
+                raise DescriptionError(path, _xml.describe(element), "drake:ball_constraint in a nested or included "
+                                       "model is not read", "move it into the top-level model, naming the bodies "
+                                       "with their scoped names", element.sourceline)
             read.collected.loops.append(drake_ball_constraint(element, path, len(read.collected.loops)))
         elif tag not in _QUIET and _xml.namespace(element) is None:
             read.collected.warnings.append(f"{path}:{element.sourceline}: ignored <{tag}>")
