@@ -85,7 +85,7 @@ def joint_geometry(model: ClosedLoopModel, q: np.ndarray, js: kinematics.JointSc
             if kind != "compound":
                 out.append(JointGeometry(tj.name, kind, names[tj.parent], names[tj.child], point, normal, None))
                 continue
-        if kind in ("floating", "planar", "compound"):
+        if kind in ("floating", "planar", "compound", "helical"):
             raise ConfigurationError(model.source, tj.name, f"is a {kind} joint, which cannot be rewritten",
                                      "suggest and export --to urdfplus work on mechanisms of R, P, C, U, S joints, "
                                      "loops and contacts (export --to pinocchio or mjcf works on any)",
@@ -102,6 +102,11 @@ def joint_geometry(model: ClosedLoopModel, q: np.ndarray, js: kinematics.JointSc
         axis2 = unit(twists[:3, 1]) if kind == "universal" else None
         out.append(JointGeometry(tj.name, kind, names[tj.parent], names[tj.child], point, axis, axis2))
     for k, loop in enumerate(model.loops):
+        if loop.kind == "helical":  # JointGeometry carries no pitch: refused, never written with pitch 0
+            raise ConfigurationError(model.source, loop.name, "is a helical joint, which cannot be rewritten",
+                                     "suggest and export --to urdfplus work on mechanisms of R, P, C, U, S joints, "
+                                     "loops and contacts (export --to pinocchio or mjcf works on any)",
+                                     option="joint")
         frame = js.predecessor_frames[0][k]
         rotation = frame[:3, :3]
         axis2 = rotation @ loop.axis2 if loop.axis2 is not None else None

@@ -133,10 +133,21 @@ def test_screw_pitch_warnings(tmp_path: Path) -> None:
     assert any("1 m per revolution" in w for w in default.warnings)
 
 
-def test_zero_thread_pitch_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    path = _write(tmp_path, _screw_model("1.6", "<thread_pitch>0</thread_pitch>"))
+@pytest.mark.parametrize("value", ["0", "1e-300"])
+def test_vanishing_thread_pitch_is_one_line(value: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _write(tmp_path, _screw_model("1.6", f"<thread_pitch>{value}</thread_pitch>"))
     line = _one_error(capsys, ["check", str(path)])
     assert str(path) in line and "thread_pitch" in line and "lead" in line
+
+
+@pytest.mark.parametrize("command", [["suggest"], ["export", "--to", "urdfplus"]])
+def test_rewriting_a_screw_is_one_line(command: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The rewriters carry no pitch: a screw is refused, never written as a zero-pitch helical."""
+    for name, text in (("tree.sdf", _screw_model("1.6", "<thread_pitch>20</thread_pitch>")),
+                       ("loop.sdf", _lift(0.0))):
+        path = _write(tmp_path, text, name)
+        line = _one_error(capsys, [command[0], str(path), *command[1:]])
+        assert "helical" in line and ("lead" in line or "thread" in line)
 
 
 def _lift(offset: float, version: str = "1.6", pitch: str = "<thread_pitch>3141.6</thread_pitch>") -> str:

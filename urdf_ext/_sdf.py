@@ -290,10 +290,10 @@ def _pitch(joint: _Joint, warnings: list[str]) -> float:
                         f"SDFormat {version}'s default, 1 rad/m (left-handed), is used")
         return -1.0
     value = float(_xml.floats(_text(old) or None, 1, scope.path, old, "thread_pitch")[0])
-    if value == 0.0:
-        raise DescriptionError(scope.path, where, "thread_pitch 0 rad/m is an infinite lead",
-                               "give the thread's rotation per length [rad/m], or use a prismatic joint",
-                               old.sourceline)
+    if abs(value) < 1.0 / _xml.MAX_MAGNITUDE:
+        raise DescriptionError(scope.path, where, f"thread_pitch {value:g} rad/m is a lead beyond "
+                               f"{_xml.MAX_MAGNITUDE:g} m/rad", "give the thread's rotation per length [rad/m], or "
+                               "use a prismatic joint", old.sourceline)
     return -1.0 / value
 
 
