@@ -391,6 +391,22 @@ def test_include_is_confined_and_bounded(tmp_path: Path, capsys: pytest.CaptureF
     assert "nest more than 8 deep" in line
 
 
+def test_world_of_includes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A world that includes a static ground plane and a robot, renamed by its include: the
+    robot (a 2-link arm, no joint to the world) is analysed as "bot", floating: F = 6 + 1."""
+    library = tmp_path / "library"
+    _write(library / "ground_plane", f"<sdf version='1.6'>{GROUND}</sdf>", "model.sdf")
+    _write(library / "arm", f"<sdf version='1.8'>{_arm()}</sdf>", "model.sdf")
+    monkeypatch.setenv("GZ_SIM_RESOURCE_PATH", str(library))
+    monkeypatch.delenv("SDF_PATH", raising=False)
+    path = _write(tmp_path / "worlds", "<sdf version='1.9'><world name='w'><include><uri>model://ground_plane</uri>"
+                  "</include><include><uri>model://arm</uri><name>bot</name></include></world></sdf>")
+    model = urdf_ext.load(path)
+    assert (model.name, model.base) == ("bot", "floating (SDFormat: no joint to world)")
+    assert {link for body in model.bodies for link in body.links} >= {"upper", "fore"}
+    assert _counts(model) == (0, 7, 7, 0, 0)
+
+
 def test_world_include_over_network(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """A world that includes Fuel's ground plane: one line naming the URI; with --model naming
     the robot, the unread include is a warning and the robot (1 revolute, fixed) is analysed."""

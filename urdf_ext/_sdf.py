@@ -523,8 +523,8 @@ def _candidates(root: etree._Element, path: str) -> tuple[list[etree._Element], 
 
 
 def _choose(root: etree._Element, path: str, directory: Path | None, roots: Sequence[str | Path],
-            wanted: str | None, warnings: list[str]) -> tuple[etree._Element, _Scope, bool]:
-    """The model to analyse, the scope of its file, and whether it is static.
+            wanted: str | None, warnings: list[str]) -> tuple[str, etree._Element, _Scope, bool]:
+    """The model to analyse: its name (an include's ``<name>`` first), element, file scope, static flag.
 
     The one named ``wanted``, else the one non-static model with joints (or the one
     non-static model). World includes are read to learn their names; one that cannot be
@@ -562,7 +562,7 @@ def _choose(root: etree._Element, path: str, directory: Path | None, roots: Sequ
                                    root.sourceline)
         for include, failure in failed:
             warnings.append(f"{path}:{include.sourceline}: <include> not read ({failure.problem})")
-        return chosen[0][1], chosen[0][2], chosen[0][3]
+        return chosen[0]
     if failed:
         raise failed[0][1]
     movable = [f for f in found if not f[3]] or found
@@ -575,13 +575,13 @@ def _choose(root: etree._Element, path: str, directory: Path | None, roots: Sequ
         shown = ", ".join(repr(f[0]) for f in (jointed or movable))
         raise DescriptionError(path, "<sdf>", f"has {len(jointed or movable)} <model> elements that could be the "
                                f"mechanism ({shown})", "choose one with --model NAME", root.sourceline)
-    return chosen[0][1], chosen[0][2], chosen[0][3]
+    return chosen[0]
 
 
 def _read(root: etree._Element, path: str, directory: Path | None, roots: Sequence[str | Path],
           wanted: str | None) -> tuple[str, _Read, etree._Element, bool]:
     warnings: list[str] = []
-    model, scope, static = _choose(root, path, directory, roots, wanted, warnings)
+    name, model, scope, static = _choose(root, path, directory, roots, wanted, warnings)
     read = _Read(path, roots, _Frames(path))
     read.collected.warnings.extend(warnings)
     canonical = _read_model(model, scope, read, 0, [0])
@@ -614,7 +614,7 @@ def _read(root: etree._Element, path: str, directory: Path | None, roots: Sequen
                                    joint.element.sourceline)
         if joint.kind == "screw":
             joint.pitch = _pitch(joint, read.collected.warnings)
-    return str(model.get("name") or ""), read, model, static
+    return name, read, model, static
 
 
 def _fmt(vector: np.ndarray) -> str:
@@ -655,8 +655,6 @@ def parse_sdf(
     allowed += search_path()
     name, read, model_el, static = _read(root, path, directory, allowed, model)
     links, joints, collected, frames = read.links, read.joints, read.collected, read.frames
-    graph = nx.MultiGraph()
-    graph.add_nodes_from(links)
     world_joints = [j for j in joints if j.parent == _WORLD]
     if world_joints or static:
         if floating:
