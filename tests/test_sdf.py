@@ -481,6 +481,30 @@ def test_gearbox_is_a_coupling(tmp_path: Path) -> None:
     assert [c.ratio for c in flipped.couplings] == [3.0]
 
 
+def _mimic_model(version: str, reversed_follower: bool) -> str:
+    ends = "<parent>b</parent><child>base</child>" if reversed_follower else "<parent>base</parent><child>b</child>"
+    return f"""<sdf version="{version}"><model name="m">
+      <link name="base"/><link name="a"><pose>1 0 0 0 0 0</pose></link><link name="b"><pose>-1 0 0 0 0 0</pose></link>
+      <joint name="fix" type="fixed"><parent>world</parent><child>base</child></joint>
+      <joint name="lead" type="revolute"><parent>base</parent><child>a</child><axis><xyz>0 0 1</xyz></axis></joint>
+      <joint name="follow" type="revolute">{ends}<axis><xyz>0 0 1</xyz>
+        <mimic joint="lead" axis="axis"><multiplier>2</multiplier><offset>0.1</offset><reference>0</reference></mimic>
+      </axis></joint></model></sdf>"""
+
+
+@pytest.mark.parametrize(("reversed_follower", "ratio"), [(False, 2.0), (True, -2.0)])
+def test_mimic_is_a_coupling(reversed_follower: bool, ratio: float, tmp_path: Path) -> None:
+    """SDFormat 1.11 ``<mimic>``: follower = 2 · leader + offset, one coupling row: F = 2, F_N = 1.
+    When the tree runs the follower backwards (its child is the base), its coordinate is the
+    SDFormat angle's opposite, so the tree's ratio is −2."""
+    model = urdf_ext.load(_write(tmp_path, _mimic_model("1.11", reversed_follower)))
+    assert [(c.name, c.ratio) for c in model.couplings] == [("follow:mimic", ratio)]
+    assert _counts(model) == (0, 2, 1, 0, 0)
+    older = urdf_ext.load(_write(tmp_path, _mimic_model("1.10", reversed_follower), "older.sdf"))
+    assert older.couplings == () and any("1.11 and later" in w for w in older.warnings)
+    assert _counts(older) == (0, 2, 2, 0, 0)
+
+
 def test_every_joint_type_is_read_and_others_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     path = _write(tmp_path, _four_bar("hinge"))
     line = _one_error(capsys, ["check", str(path)])

@@ -43,7 +43,7 @@ import numpy as np
 from lxml import etree
 
 from . import _guard, _xml
-from ._assemble import Collected
+from ._assemble import Collected, RawCoupling
 from ._dialects import DRAKE_NS, drake_ball_constraint, sdf_pose
 from ._joint_types import universal_axes_problem
 from ._lazy import lazy_module
@@ -771,6 +771,8 @@ def parse_sdf(
     for joint in joints:
         if joint.kind == "gearbox":
             lines.append(_gearbox(joint, parent_of, frames))
+        for coupling in _mimic(joint, by_name, parent_of, collected.warnings):
+            collected.couplings.append(coupling)
     lines.append("</robot>")
     document = _xml.parse_bytes("\n".join(lines).encode(), f"{path} (as URDF)")
     collected.merge(extra)
@@ -786,6 +788,59 @@ def _rpy(rotation: np.ndarray) -> np.ndarray:
     else:
         roll, yaw = float(np.arctan2(-rotation[1, 2], rotation[1, 1])), 0.0
     return np.array([roll, pitch, yaw])
+
+
+_ONE_FREEDOM = ("revolute", "continuous", "prismatic", "screw")
+
+
+def _tree_sign(joint: _Joint, parent_of: dict[str, tuple[str, _Joint]]) -> float | None:
+    """+1 when the tree runs a one-freedom joint parent → child, −1 backwards, ``None`` for a chord."""
+    forward, backward = parent_of.get(joint.child), parent_of.get(joint.parent)
+    if forward is not None and forward[1] is joint:
+        return 1.0
+    if backward is not None and backward[1] is joint:
+        return -1.0
+    return None
+
+
+def _mimic(joint: _Joint, by_name: dict[str, _Joint], parent_of: dict[str, tuple[str, _Joint]],
+           warnings: list[str]) -> list[RawCoupling]:
+    """The ``<axis><mimic>`` of a joint (SDFormat ≥ 1.11) as a coupling of the tree's coordinates.
+
+    ``follower = multiplier · (leader − reference) + offset``: the rates keep the ratio
+    ``multiplier`` (signs flipped for joints the tree runs backwards).
+    """
+    out = []
+    scope, where = joint.scope, _xml.describe(joint.element)
+    for tag in ("axis", "axis2"):
+        axis_el = _child(joint.element, tag)
+        mimic = _child(axis_el, "mimic") if axis_el is not None else None
+        if mimic is None:
+            continue
+        if scope.version < (1, 11):
+            warnings.append(f"{scope.path}:{mimic.sourceline}: {where}: <mimic> is SDFormat 1.11 and later; this "
+                            f"file is SDFormat {'.'.join(str(v) for v in scope.version)}: ignored")
+            continue
+        leader = by_name.get(scope.name(mimic.get("joint") or ""))
+        ratio_el = _child(mimic, "multiplier")
+        ratio = float(_xml.floats(_text(ratio_el) or None, 1, scope.path,
+                                  ratio_el if ratio_el is not None else mimic, "multiplier", (1.0,))[0])
+        if leader is None:
+            raise DescriptionError(scope.path, where, f"<mimic joint={mimic.get('joint')!r}> names no joint of "
+                                   "this model", "name the leader joint", mimic.sourceline)
+        if tag == "axis2" or (mimic.get("axis") or "axis") != "axis" or joint.kind not in _ONE_FREEDOM \
+                or leader.kind not in _ONE_FREEDOM:
+            raise DescriptionError(scope.path, where, "<mimic> is read between the axes of two one-freedom "
+                                   "joints only", "couple revolute, prismatic or screw joints by their <axis>",
+                                   mimic.sourceline)
+        signs = _tree_sign(leader, parent_of), _tree_sign(joint, parent_of)
+        if signs[0] is None or signs[1] is None:
+            chord = leader.name if signs[0] is None else joint.name
+            raise DescriptionError(scope.path, where, f"<mimic> couples joint {chord!r}, which closes a loop",
+                                   "couple joints of the spanning tree (not loop-closing ones)", mimic.sourceline)
+        out.append(RawCoupling(f"{joint.name}:mimic", leader.name, joint.name, ratio * signs[0] * signs[1], True,
+                               where, mimic.sourceline))
+    return out
 
 
 def _gearbox(joint: _Joint, parent_of: dict[str, tuple[str, _Joint]], frames: _Frames) -> str:
