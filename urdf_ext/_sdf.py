@@ -308,7 +308,6 @@ class _Read:
     link_sources: dict[str, str] = field(default_factory=dict)
     joints: list[_Joint] = field(default_factory=list)
     collected: Collected = field(default_factory=Collected)
-    includes: int = 0
     elements: int = 0
 
 
