@@ -21,9 +21,10 @@ _XACRO_SUFFIXES = (".xacro", ".urdf.xacro")
 def load(
     path: str | Path,
     *,
-    floating: bool = False,
+    floating: bool | None = None,
     sidecar: str | Path | None = None,
     policy: InputPolicy | None = None,
+    model: str | None = None,
     **xacro_args: str,
 ) -> ClosedLoopModel:
     """Read a robot description with its loop closures.
@@ -31,14 +32,18 @@ def load(
     Args:
         path: A URDF+ (``.urdf``), xacro (``.xacro``, ``.urdf.xacro``), SDFormat
             (``.sdf``) or MJCF (``.xml``, ``.mjcf``) file.
-        floating: Give the root link a free-flyer joint to the ground (floating base).
-            A URDF that uses Drake's implicit world or has several parentless links
-            floats each of those links instead (see :mod:`urdf_ext._drake`).
+        floating: Give the root link a free-flyer joint to the ground (floating base);
+            ``False`` keeps it fixed; ``None`` (default) follows the file: fixed, but for an
+            SDFormat model that is not static and has no joint to ``world`` (free in
+            SDFormat, so floated). A URDF that uses Drake's implicit world or has several
+            parentless links floats each of those links (see :mod:`urdf_ext._drake`).
         sidecar: TOML file adding loops, ground contacts and actuated joints to a
             description that must not be edited (see :mod:`urdf_ext._sidecar`).
         policy: What the file may reach: xacro trust and the package folders that
             ``$(find)``, ``xacro:include`` and MJCF ``<include>`` may read (default: safe
             mode, the model's folder and ``ROS_PACKAGE_PATH``).
+        model: In an SDFormat world of several models, the name of the one to analyse
+            (default: the one that is not static and has joints).
         xacro_args: xacro arguments (``name:=value`` on the command line).
 
     Returns:
@@ -57,27 +62,35 @@ def load(
         )
     name = file.name
     extra = None
+    requested = floating
+    floating = bool(floating)
     mjcf_floating = floating
     if sidecar is not None:
         extra = read_sidecar(sidecar)
         has_contacts = any(loop.role == "contact" for loop in extra.loops)
         mjcf_floating = floating or bool(extra.floating)
-        floating = floating or (extra.floating if extra.floating is not None else has_contacts)
+        side = extra.floating if extra.floating is not None else (True if has_contacts else None)
+        floating = floating or bool(side)
+        if side is not None:
+            requested = floating
     stem = name.split(".")[0]
     if name.endswith(_XACRO_SUFFIXES):
         try:
             expanded = expansion(file, xacro_args, policy)
         except OSError as err:
             raise DescriptionError(str(path), "file", f"cannot be read ({err})", "check the path") from err
+        if model is not None:
+            raise DescriptionError(str(path), "xacro", f"--model {model} chooses a model, but the file is not "
+                                   "SDFormat", "choose a model only in an SDFormat world")
         root = _xml.parse_bytes(expanded.data, f"{path} (after xacro)")
         origins = SourceLines.attach(root, str(path), expanded.files, expanded.origins)
         try:
-            model = parse_urdfplus(root, str(path), stem, floating, extra)
+            loaded = parse_urdfplus(root, str(path), stem, floating, extra)
         except DescriptionError as err:
             raise origins.error(err) from err
         sidecar_loops = {loop.name for loop in extra.loops} if extra is not None else set()
-        loops = tuple(lp if lp.name in sidecar_loops else origins.loop(lp) for lp in model.loops)
-        return replace(model, warnings=origins.remarks(model.warnings), loops=loops)
+        loops = tuple(lp if lp.name in sidecar_loops else origins.loop(lp) for lp in loaded.loops)
+        return replace(loaded, warnings=origins.remarks(loaded.warnings), loops=loops)
     if xacro_args:
         raise DescriptionError(
             str(path), "arguments", f"xacro arguments {sorted(xacro_args)} given for a non-xacro file",
@@ -87,7 +100,13 @@ def load(
     source = str(path)
     tag = _xml.local_name(root)
     if tag == "sdf":
-        return parse_sdf(root, source, stem, floating, extra)
+        return parse_sdf(root, source, stem, requested, extra, file=file,
+                         roots=(policy or InputPolicy()).roots(file), model=model)
+    if model is not None:
+        raise DescriptionError(
+            str(path), f"<{tag}>", f"--model {model} chooses a model, but the file is not SDFormat",
+            "choose a model only in an SDFormat world",
+        )
     if tag == "mujoco":
         return parse_mjcf(root, file, stem, mjcf_floating, extra, roots=(policy or InputPolicy()).roots(file))
     return parse_urdfplus(root, source, stem, floating, extra)
