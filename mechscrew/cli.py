@@ -170,6 +170,12 @@ def _parser() -> argparse.ArgumentParser:
     sug.add_argument("--format", choices=("text", "json"), default="text")
     sug.add_argument("--close", action="store_true", help="solve closure when the file's pose does not close")
     _input_options(sug)
+    sug_base = sug.add_mutually_exclusive_group()
+    sug_base.add_argument("--floating", dest="floating", action="store_true", default=None,
+                          help="give the root link a free-flyer joint, kept as the world (default for floating "
+                          "robots by name)")
+    sug_base.add_argument("--fixed", dest="floating", action="store_false",
+                          help="keep the root link fixed: the same redundancies, 6 fewer mobilities")
     exp = sub.add_parser("export", help="minimal closure constraints for simulators")
     exp.add_argument("model", help="file, bundled model or example-robot-data robot")
     exp.add_argument("--to", choices=("pinocchio", "mjcf", "urdfplus"), required=True)
@@ -313,7 +319,7 @@ def _suggest(args: argparse.Namespace) -> int:
         unknown = [a for a in allowed if a not in FREEDOMS]
         if unknown:
             raise _BadInputError(f"--allow {unknown[0]}: not a joint kind; use " + ", ".join(sorted(FREEDOMS)))
-    model = load(args.model, policy=_policy(args))
+    model = load(args.model, floating=args.floating, policy=_policy(args))
     if args.write and Path(args.write).exists() and not Path(args.write).is_dir():
         raise _BadInputError(f"--write {args.write}: is a file, not a directory; give a directory for the files")
     try:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import json
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -266,7 +266,7 @@ def to_urdfplus_text(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None =
     counts = (-1, 0, -1)
     spec = rewritten_spec(model, edges, changes, counts)
     expectation = {k: v for k, v in spec.expectations[0].items() if k in ("lambda", "redundant_constraints", "note")}
-    spec = type(spec)(spec.name.replace("_self_aligned", "_minimal"), spec.links, spec.joints, (expectation,))
+    spec = replace(spec, name=spec.name.replace("_self_aligned", "_minimal"), expectations=(expectation,))
     try:
         return to_urdfplus(spec)
     except ValueError as err:

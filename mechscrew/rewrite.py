@@ -1,10 +1,12 @@
 """A model's joints as world geometry, and the model rewritten with joint changes.
 
 :func:`joint_geometry` reads every joint's kind, bodies, centre and axes at a pose (tree
-joints from their screws, compound revolute chains recognised as S, U or C pairs, loop
-joints from their frames); :func:`rewritten_spec` writes the mechanism back as a
-:class:`~urdf_ext.writer.MechanismSpec` with some joints changed (``suggest``) or
-replaced by the pair that keeps only their independent rows (``export``).
+joints from their screws, compound revolute chains recognised as S, U or C pairs, a
+floating base's free joint and planar (E) joints as such, loop joints from their frames);
+:func:`rewritten_spec` writes the mechanism back as a
+:class:`~urdf_ext.writer.MechanismSpec`, couplings included, with some joints changed
+(``suggest``) or replaced by the pair that keeps only their independent rows
+(``export``). A free joint is written as a free joint: it is never changed.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from urdf_ext import ClosedLoopModel
-from urdf_ext.writer import JointSpec, MechanismSpec
+from urdf_ext.writer import CouplingSpec, JointSpec, MechanismSpec
 
 from . import kinematics
 from .exceptions import ConfigurationError
@@ -26,6 +28,10 @@ __all__ = ["FREEDOMS", "Change", "JointGeometry", "as_tuple", "joint_geometry", 
 #: Freedoms of each joint kind (``removed``: the joint's six constraints gone).
 FREEDOMS = {"fixed": 0, "revolute": 1, "continuous": 1, "prismatic": 1, "cylindrical": 2, "universal": 2,
             "spherical": 3, "planar": 3, "sphere_cylinder": 4, "point_contact": 5, "removed": 6}
+
+#: Name given to the world when a floating model's ground (Pinocchio's ``universe``,
+#: which has no link) is written as a link.
+WORLD = "world"
 
 @dataclass(frozen=True)
 class Change:
@@ -55,7 +61,11 @@ class Change:
 
 @dataclass(frozen=True)
 class JointGeometry:
-    """One joint at a pose: kind, the bodies it joins, centre [m] and unit axes (world frame)."""
+    """One joint at a pose: kind, the bodies it joins, centre [m] and unit axes (world frame).
+
+    The axis of a planar joint is its normal; a floating (free) joint has the base's
+    origin as centre and no meaningful axis.
+    """
 
     name: str
     kind: str
@@ -85,11 +95,19 @@ def joint_geometry(model: ClosedLoopModel, q: np.ndarray, js: kinematics.JointSc
             if kind != "compound":
                 out.append(JointGeometry(tj.name, kind, names[tj.parent], names[tj.child], point, normal, None))
                 continue
-        if kind in ("floating", "planar", "compound"):
+        if kind == "compound":
             raise ConfigurationError(model.source, tj.name, f"is a {kind} joint, which cannot be rewritten",
-                                     "suggest and export --to urdfplus work on mechanisms of R, P, C, U, S joints, "
-                                     "loops and contacts (export --to pinocchio or mjcf works on any)",
-                                     option="joint")
+                                     "suggest and export --to urdfplus work on mechanisms of R, P, C, U, S, E "
+                                     "(planar) and free joints, loops and contacts (export --to pinocchio or mjcf "
+                                     "works on any)", option="joint")
+        if kind == "floating":
+            out.append(JointGeometry(tj.name, kind, names[tj.parent], names[tj.child], point,
+                                     np.array([0.0, 0.0, 1.0]), None))
+            continue
+        if kind == "planar":  # the normal is the rotation's axis, which passes through the joint frame's origin
+            rotation = twists[:3, int(np.argmax(np.linalg.norm(twists[:3], axis=0)))]
+            out.append(JointGeometry(tj.name, kind, names[tj.parent], names[tj.child], point, unit(rotation), None))
+            continue
         # The rotation column (a folded cylindrical pair may list its translation first).
         c = int(np.argmax(np.linalg.norm(twists[:3], axis=0))) if kind != "prismatic" else 0
         w = twists[:3, c]
@@ -140,8 +158,28 @@ def as_tuple(v: np.ndarray) -> tuple[float, float, float]:
 
 def rewritten_spec(model: ClosedLoopModel, edges: list[JointGeometry], changes: Sequence[Change],
                    counts: tuple[int, int, int]) -> MechanismSpec:
-    """The mechanism with ``changes`` applied, expecting ``counts`` (F_N, C_N, idle)."""
+    """The mechanism with ``changes`` applied, expecting ``counts`` (F_N, C_N, idle).
+
+    A floating model's ground (Pinocchio's ``universe``, which holds no link of the
+    file) is written as a link named :data:`WORLD` (with a suffix if a link has that
+    name); couplings are kept.
+
+    Raises:
+        ConfigurationError: A coupling relates a joint folded into a chain (it cannot be
+            written as a one-freedom joint).
+    """
     changed = {c.joint: c for c in changes}
+    links = [b.name for b in model.bodies]
+    ground = links[0]
+    if not model.bodies[0].links:  # Pinocchio's universe: the world of a floating model, no link of the file
+        world, taken = WORLD, set(links) | {name for b in model.bodies for name in b.links}
+        while world in taken:
+            world += "_"
+        links[0] = world
+
+    def link(name: str) -> str:
+        return links[0] if name == ground else name
+
     joints = []
     for edge in edges:
         change = changed.get(edge.name)
@@ -152,10 +190,19 @@ def rewritten_spec(model: ClosedLoopModel, edges: list[JointGeometry], changes: 
             kind = change.after
             axis = np.array(change.axis) if change.axis is not None else axis
             axis2 = np.array(change.axis2) if change.axis2 is not None else None
-        joints.append(JointSpec(edge.name, kind, edge.parent, edge.child, as_tuple(edge.point), as_tuple(axis),
-                                None if axis2 is None else as_tuple(axis2)))
+        joints.append(JointSpec(edge.name, kind, link(edge.parent), link(edge.child), as_tuple(edge.point),
+                                as_tuple(axis), None if axis2 is None else as_tuple(axis2)))
+    single = {tj.joints[0]: tj.name for tj in model.tree_joints if len(tj.joints) == 1}
+    couplings = []
+    for c in model.couplings:
+        ends = [single.get(j) for j in (c.predecessor_joint, c.successor_joint)]
+        if ends[0] is None or ends[1] is None:
+            raise ConfigurationError(model.source, c.name, "couples a joint folded into a chain of joints, which "
+                                     "cannot be rewritten", "couple joints that are not part of a folded chain",
+                                     option="coupling")
+        couplings.append(CouplingSpec(c.name, ends[0], ends[1], c.ratio))
     note = "; ".join(f"{c.joint}: {c.before} -> {c.after}" for c in changes) or "unchanged"
     expectation = {"lambda": "6", "net_freedom": str(counts[0]), "redundant_constraints": str(counts[1]),
                    "idle": str(counts[2]), "note": f"mechscrew suggest: {note}"}
-    return MechanismSpec(model.name + ("_self_aligned" if changes else ""), tuple(b.name for b in model.bodies),
-                         tuple(joints), (expectation,))
+    return MechanismSpec(model.name + ("_self_aligned" if changes else ""), tuple(links), tuple(joints),
+                         (expectation,), tuple(couplings))

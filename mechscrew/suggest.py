@@ -2,14 +2,20 @@
 
 Reshetov's rule: add a freedom where it removes a redundant constraint, never where it
 gives local mobility. :func:`suggest` searches joint upgrades (each joint to a pair
-with more freedoms that contains its own: R → C, U, S; P → C; C → sphere-in-cylinder;
-U → S; S → sphere-in-cylinder; a weld → R, P, S; any support removed altogether) for
+with more freedoms that contains its own: R → C, U, S, E (planar, normal along the axis);
+P → C, E (normal across the axis); C → sphere-in-cylinder; U → S; S → sphere-in-cylinder;
+E → point contact (the same normal); a weld → R, P, S, E; any support removed altogether) for
 the smallest sets of changes (fewest added freedoms, then fewest joints) that bring C_N
 to 0 while keeping the mobility (F_N − idle) and adding no idle freedom. Only joints
 that carry a self-stress can relieve one, so only they are changed, and new axes are
 taken from the wrenches they carry. Candidates are screened on the joint screws at the
 pose (ranks only), then the best are rebuilt as mechanisms and checked by the full
 analysis, locally and at generic nearby poses.
+
+A floating base is the world of the mechanism: its free joint constrains nothing, so it
+carries no self-stress and is never changed; its six freedoms are part of the mobility
+that every suggestion keeps (fixing the base leaves C_N as it is and takes 6 from the
+mobility, unless contacts or loops reach the world).
 """
 
 from __future__ import annotations
@@ -27,27 +33,30 @@ from urdf_ext.writer import to_urdfplus
 from . import kinematics
 from ._output import plan, safe_stem, write_all
 from .analysis import Analysis, analyse
+from .decompose import decompose
 from .graph import coupling_graph
 from .idle import IdleSearch
 from .network import motion
-from .rank import rank
+from .rank import rank, rank_blocks
 from .result import PoseResult
 from .rewrite import Change, JointGeometry, as_tuple, joint_geometry, rewritten_spec, unit
+from .utils import DEFAULT
 
 __all__ = ["Change", "Suggestion", "Suggestions", "suggest"]
 
 #: Upgrades of each joint kind (kinds of :data:`urdf_ext.LOOP_TYPES`, plus ``removed``).
 UPGRADES: dict[str, tuple[str, ...]] = {
-    "revolute": ("cylindrical", "universal", "spherical", "sphere_cylinder"),
-    "continuous": ("cylindrical", "universal", "spherical", "sphere_cylinder"),
-    "prismatic": ("cylindrical",),
+    "revolute": ("cylindrical", "universal", "spherical", "planar", "sphere_cylinder"),
+    "continuous": ("cylindrical", "universal", "spherical", "planar", "sphere_cylinder"),
+    "prismatic": ("cylindrical", "planar"),
     "cylindrical": ("sphere_cylinder",),
     "universal": ("spherical",),
     "spherical": ("sphere_cylinder",),
-    "fixed": ("revolute", "prismatic", "spherical"),
+    "fixed": ("revolute", "prismatic", "spherical", "planar"),
     "sphere_cylinder": ("point_contact",),
     "point_contact": (),
-    "planar": (),
+    "planar": ("point_contact",),
+    "floating": (),
 }
 
 
@@ -89,6 +98,8 @@ class Suggestions:
         compromises: When there are no alternatives: the best sets that remove the
             redundancy but add mobility (the motion they add is named).
         searched: Number of change sets screened.
+        free_joints: Free joints of a floating base: never changed, their six freedoms
+            each are part of the mobility kept.
     """
 
     before: Analysis
@@ -96,6 +107,7 @@ class Suggestions:
     idle_adding: tuple[Suggestion, ...]
     compromises: tuple[Suggestion, ...]
     searched: int
+    free_joints: tuple[str, ...] = ()
 
 
 def _rot(a: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -118,6 +130,7 @@ def _freedoms(kind: str, point: np.ndarray, axis: np.ndarray | None, axis2: np.n
         "cylindrical": [_rot(axis, point), _tra(axis)],
         "universal": [_rot(axis, point), _rot(axis2 if axis2 is not None else axis, point)],
         "spherical": [_rot(e, point) for e in eye],
+        "planar": [_rot(axis, point), *(_tra(d) for d in _perpendicular(axis))],
         "sphere_cylinder": [*(_rot(e, point) for e in eye), _tra(axis)],
         "point_contact": [*(_rot(e, point) for e in eye), *(_tra(d) for d in _perpendicular(axis))],
     }[kind]
@@ -145,25 +158,47 @@ def _directions(result: PoseResult, joint: str) -> list[np.ndarray]:
     return unique
 
 
+def _across(axis: np.ndarray, directions: list[np.ndarray], count: int) -> list[np.ndarray]:
+    """Up to ``count`` distinct unit directions perpendicular to ``axis``, from ``directions`` in order."""
+    out: list[np.ndarray] = []
+    for d in directions:
+        across = d - (d @ axis) * axis
+        if np.linalg.norm(across) > 1e-6:
+            across = unit(across)
+            if all(abs(abs(float(across @ u)) - 1.0) > 1e-6 for u in out):
+                out.append(across)
+        if len(out) == count:
+            break
+    return out
+
+
 def _options(edge: JointGeometry, result: PoseResult, allow_removal: bool) -> list[Change]:
+    if edge.kind == "floating":
+        return []  # a floating base's free joint: the mechanism's world, never changed
     out = []
     directions = _directions(result, edge.name)
+    point = as_tuple(edge.point)
     for kind in UPGRADES.get(edge.kind, ()):
         if kind == "universal":
-            for d in directions:
-                second = d - (d @ edge.axis) * edge.axis
-                if np.linalg.norm(second) > 1e-6:
-                    out.append(Change(edge.name, edge.kind, kind, as_tuple(edge.axis), as_tuple(unit(second)),
-                                      as_tuple(edge.point)))
-                    break
+            out += [Change(edge.name, edge.kind, kind, as_tuple(edge.axis), as_tuple(second), point)
+                    for second in _across(edge.axis, directions, 1)]
+        elif (kind == "planar" and edge.kind == "prismatic") or (
+                kind == "point_contact" and edge.kind == "sphere_cylinder"):
+            # The plane holds the slide: its normal is across the axis (taken from the wrenches carried).
+            out += [Change(edge.name, edge.kind, kind, as_tuple(normal), None, point)
+                    for normal in _across(edge.axis, directions, 2)]
         elif (kind == "sphere_cylinder" and edge.kind == "spherical") or (
-                kind in ("revolute", "prismatic") and edge.kind == "fixed"):
-            out += [Change(edge.name, edge.kind, kind, as_tuple(d), None, as_tuple(edge.point)) for d in directions[:3]]
-        else:
-            out.append(Change(edge.name, edge.kind, kind, as_tuple(edge.axis), None, as_tuple(edge.point)))
+                kind in ("revolute", "prismatic", "planar") and edge.kind == "fixed"):
+            out += [Change(edge.name, edge.kind, kind, as_tuple(d), None, point) for d in directions[:3]]
+        else:  # the new pair's axis (a planar pair's or a point contact's normal) is the joint's own
+            out.append(Change(edge.name, edge.kind, kind, as_tuple(edge.axis), None, point))
     if allow_removal:
         out.append(Change(edge.name, edge.kind, "removed", None, None, as_tuple(edge.point)))
     return out
+
+
+Entry = tuple[int, int, tuple[Change, ...], tuple[int, int, int]]
+"""A change set as screened: (freedoms added, joints changed, changes, (F_N, C_N, idle))."""
 
 
 class _Screen:
@@ -180,8 +215,27 @@ class _Screen:
         self.couplings = kinematics.coupling_matrix(model)
         self.kinds = [tj.kind for tj in model.tree_joints] + [lp.kind for lp in model.loops]
 
-    def counts(self, replaced: dict[int, np.ndarray]) -> tuple[int, int, int]:
-        """(F_N, C_N, idle) with edge → (6, f) world twists replaced."""
+    def blocks(self) -> list[tuple[set[int], int]]:
+        """Independent blocks of ``M_N`` (loops that share no freedom): their edges and C_N each.
+
+        A changed joint keeps its loops, so its new freedoms stay in its block: F_N and
+        C_N of the mechanism are sums over the blocks.
+        """
+        twists = self.js.twists[0]
+        scaled = np.vstack([twists[:3], twists[3:] / self.length])
+        decomposition = decompose(self.graph, self.js.freedom_edge, self.couplings, 6)
+        m_n = motion(self.graph, scaled, self.js.freedom_edge, self.couplings).M_N
+        _, _, ranks = rank_blocks(m_n, decomposition, DEFAULT)
+        return [({int(e) for e in b.edges}, int(b.rows.size) - r) for b, r in zip(decomposition.blocks, ranks,
+                                                                                    strict=True)]
+
+    def counts(self, replaced: dict[int, np.ndarray], idle_at: int | None = None) -> tuple[int, int, int]:
+        """(F_N, C_N, idle) with edge → (6, f) world twists replaced.
+
+        Args:
+            replaced: New world twists of the changed joints.
+            idle_at: Count idle freedoms only when C_N is this (else idle is -1).
+        """
         columns, edges, coupling_cols = [], [], []
         kinds = list(self.kinds)
         for e in range(len(self.graph.edge_names)):
@@ -201,10 +255,49 @@ class _Screen:
         freedom_edge = np.array(edges, dtype=int)
         m_n = motion(self.graph, twists, freedom_edge, couplings).M_N
         m = rank(m_n).rank
-        idle = int(IdleSearch(self.graph, freedom_edge, couplings, kinds).counts(twists[None])[0])
         f_n = twists.shape[1] - m
         c_n = 6 * self.graph.n_loops + self.couplings.shape[0] - m
+        if idle_at is not None and c_n != idle_at:
+            return f_n, c_n, -1
+        idle = int(IdleSearch(self.graph, freedom_edge, couplings, kinds).counts(twists[None])[0])
         return f_n, c_n, idle
+
+
+def _replaced(index: dict[str, int], combo: Sequence[Change]) -> dict[int, np.ndarray]:
+    """Edge → (6, f) world twists of the changed joints."""
+    return {index[c.joint]: _freedoms(c.after, np.array(c.point), None if c.axis is None else np.array(c.axis),
+                                      None if c.axis2 is None else np.array(c.axis2)) for c in combo}
+
+
+def _order(entry: Entry) -> tuple[int, int, int, list[str]]:
+    """Fewest freedoms added, then fewest joints changed, then fewest supports removed."""
+    return entry[0], entry[1], sum(c.after == "removed" for c in entry[2]), [c.joint for c in entry[2]]
+
+
+#: Most combinations of the blocks' answers looked at (per list), when several blocks are redundant.
+_COMBINED = 10_000
+
+
+def _combine(parts: Sequence[Sequence[tuple[Entry, bool]]], base: tuple[int, int, int], fresh_only: bool
+             ) -> list[Entry]:
+    """Change sets of several independent blocks joined: the union of one set per block.
+
+    F_N, C_N and idle add up block by block (each entry counts the mechanism with only its
+    own block changed). Each entry comes with a flag, set when it is not self-aligning;
+    with ``fresh_only``, a join of self-aligning entries only is left out.
+    """
+    if not parts or any(not p for p in parts):
+        return []
+    each = max(1, int(_COMBINED ** (1.0 / len(parts))))
+    out: list[Entry] = []
+    for chosen in itertools.product(*(p[:each] for p in parts)):
+        if fresh_only and not any(fresh for _, fresh in chosen):
+            continue
+        entries = [e for e, _ in chosen]
+        f_n, c_n, idle = (base[i] + sum(e[3][i] - base[i] for e in entries) for i in range(3))
+        out.append((sum(e[0] for e in entries), sum(e[1] for e in entries),
+                    tuple(c for e in entries for c in e[2]), (f_n, c_n, idle)))
+    return out
 
 
 def suggest(
@@ -220,10 +313,15 @@ def suggest(
 ) -> Suggestions:
     """Search the smallest joint changes that make a mechanism self-aligning.
 
+    Loops that share no freedom (the independent blocks of ``M_N``, such as the two legs
+    of a biped) are searched apart and their answers joined: F_N and C_N are sums over
+    the blocks, so the best joined set is the union of each block's best.
+
     Args:
-        model: The mechanism (R, P, C, U, S joints, loops and contacts).
+        model: The mechanism (R, P, C, U, S, E joints, loops and contacts; a floating base
+            is kept as the world of the mechanism).
         q: A closed configuration (default: the reference pose).
-        max_changes: Most joints changed in one suggestion.
+        max_changes: Most joints changed in one independent block of loops.
         allowed: Kinds the joints may become (default: every upgrade and removal).
         accept_idle: Accept suggestions that add idle freedoms.
         limit: Most alternatives returned.
@@ -232,8 +330,8 @@ def suggest(
         force: Overwrite files that already exist in ``write``.
 
     Raises:
-        ConfigurationError: The model has joints suggestions cannot rewrite (floating,
-            planar or compound tree joints).
+        ConfigurationError: The model has joints suggestions cannot rewrite (compound
+            tree joints, or a coupling of a joint folded into a chain).
         OutputError: A file to write exists (without ``force``), is a link or cannot be
             written; then nothing is written.
     """
@@ -249,49 +347,62 @@ def suggest(
     carriers = {j for r in before.local.redundancies for j in r.joints}
     coupled = {kinematics.joint_name(model, j) for c in model.couplings
                for j in (c.predecessor_joint, c.successor_joint)}
-    options: list[list[Change]] = []
-    for edge in edges:
-        if edge.name not in carriers or edge.name in coupled:
-            continue
-        choices = [c for c in _options(edge, before.local, allow_removal) if allowed is None or c.after in allowed]
-        if choices:
-            options.append(choices)
     index = {edge.name: e for e, edge in enumerate(edges)}
-    found: list[tuple[int, int, tuple[Change, ...], tuple[int, int, int]]] = []
-    with_idle: list[tuple[int, int, tuple[Change, ...], tuple[int, int, int]]] = []
-    compromises: list[tuple[int, int, tuple[Change, ...], tuple[int, int, int]]] = []
-    searched = 0
     c_n0 = base[1]
-    for size in range(1, max_changes + 1):
-        for joints in itertools.combinations(range(len(options)), size):
-            for combo in itertools.product(*(options[j] for j in joints)):
-                added = sum(c.added_freedoms for c in combo)
-                if added < c_n0:
-                    continue
-                searched += 1
-                replaced = {index[c.joint]: _freedoms(c.after, np.array(c.point),
-                                                      None if c.axis is None else np.array(c.axis),
-                                                      None if c.axis2 is None else np.array(c.axis2))
-                            for c in combo}
-                f_n, c_n, idle = screen.counts(replaced)
-                if c_n != 0:
-                    continue
-                entry = (added, size, combo, (f_n, c_n, idle))
-                if f_n - idle == target_mobility and (accept_idle or idle <= local.idle):
-                    found.append(entry)
-                elif f_n - idle == target_mobility:
-                    with_idle.append(entry)
-                else:
-                    compromises.append(entry)
-    for entries in (found, with_idle):
-        entries.sort(key=lambda e: (e[0], e[1], sum(c.after == "removed" for c in e[2]), [c.joint for c in e[2]]))
-    compromises.sort(key=lambda e: (e[3][0] - e[3][2] - target_mobility, e[3][2], e[0], e[1]))
+    searched = 0
+    per_block: list[tuple[list[Entry], list[Entry], list[Entry]]] = []
+    for block_edges, c_block in screen.blocks():
+        if c_block == 0:
+            continue
+        options: list[list[Change]] = []
+        for e, edge in enumerate(edges):
+            if e not in block_edges or edge.name not in carriers or edge.name in coupled:
+                continue
+            choices = [c for c in _options(edge, before.local, allow_removal) if allowed is None or c.after in allowed]
+            if choices:
+                options.append(choices)
+        found: list[Entry] = []
+        with_idle: list[Entry] = []
+        compromises: list[Entry] = []
+        target = c_n0 - c_block  # this block's redundancy removed, the other blocks' left
+        for size in range(1, max_changes + 1):
+            for joints in itertools.combinations(range(len(options)), size):
+                for combo in itertools.product(*(options[j] for j in joints)):
+                    added = sum(c.added_freedoms for c in combo)
+                    if added < c_block:
+                        continue
+                    searched += 1
+                    f_n, c_n, idle = screen.counts(_replaced(index, combo), idle_at=target)
+                    if c_n != target:
+                        continue
+                    entry = (added, size, combo, (f_n, c_n, idle))
+                    if f_n - idle == target_mobility and (accept_idle or idle <= local.idle):
+                        found.append(entry)
+                    elif f_n - idle == target_mobility:
+                        with_idle.append(entry)
+                    else:
+                        compromises.append(entry)
+        found.sort(key=_order)
+        with_idle.sort(key=_order)
+        compromises.sort(key=lambda e: (e[3][0] - e[3][2] - target_mobility, e[3][2], e[0], e[1]))
+        per_block.append((found, with_idle, compromises))
+    if len(per_block) == 1:
+        found, with_idle, compromises = per_block[0]
+    else:  # several redundant blocks: each needs its own changes
+        found = sorted(_combine([[(e, False) for e in b[0]] for b in per_block], base, False), key=_order)
+        either = [sorted([(e, False) for e in b[0]] + [(e, True) for e in b[1]], key=lambda x: _order(x[0]))
+                  for b in per_block]
+        with_idle = sorted(_combine(either, base, True), key=_order)
+        anything = [[(e, False) for e in b[0]] + [(e, True) for e in b[1] + b[2]] for b in per_block]
+        compromises = sorted(_combine(anything, base, True),
+                             key=lambda e: (e[3][0] - e[3][2] - target_mobility, e[3][2], e[0], e[1]))
     out_dir = Path(write) if write is not None else None
     stem = safe_stem(model.name)
 
-    def verify(entry: tuple[int, int, tuple[Change, ...], tuple[int, int, int]], k: int, good: bool,
-               kind: str = "suggestion") -> Suggestion | None:
+    def verify(entry: Entry, k: int, good: bool, kind: str = "suggestion") -> Suggestion | None:
         _, _, combo, counts = entry
+        if len(per_block) > 1:  # the blocks' sums, counted once more on the whole changed mechanism
+            counts = screen.counts(_replaced(index, combo))
         try:
             document = to_urdfplus(rewritten_spec(model, edges, combo, counts))
         except (KeyError, ValueError):
@@ -342,4 +453,5 @@ def suggest(
         targets = iter(plan(out_dir, names, force))  # every target checked before anything is written
         groups = [[replace(item, file=str(next(targets))) for item in group] for group in groups]
         write_all([(Path(str(item.file)), item.document) for group in groups for item in group], force)
-    return Suggestions(before, tuple(groups[0]), tuple(groups[1]), tuple(groups[2]), searched)
+    free = tuple(edge.name for edge in edges if edge.kind == "floating")
+    return Suggestions(before, tuple(groups[0]), tuple(groups[1]), tuple(groups[2]), searched, free)

@@ -42,7 +42,7 @@ def to_dict(result: Suggestions, reshetov: ReshetovResult | None = None) -> dict
             "suggestions": [_suggestion(s) for s in result.suggestions],
             "idle_adding": [_suggestion(s) for s in result.idle_adding],
             "compromises": [_suggestion(s) for s in result.compromises],
-            "searched": result.searched, "reshetov": _reshetov(reshetov)}
+            "searched": result.searched, "free_joints": list(result.free_joints), "reshetov": _reshetov(reshetov)}
 
 
 def to_json(result: Suggestions, reshetov: ReshetovResult | None = None) -> str:
@@ -95,6 +95,9 @@ def to_text(result: Suggestions, reshetov: ReshetovResult | None = None) -> str:
     before = result.before
     c = before.local.counts
     lines = [f"{before.model}: {report.verdict(c)}"]
+    if result.free_joints:
+        lines.append(f"Floating base ({', '.join(result.free_joints)}): the world of the mechanism, never changed; "
+                     f"its {6 * len(result.free_joints)} freedoms are part of the mobility kept.")
     if c.redundant_constraints == 0:
         lines.append("Nothing to do: no redundant constraint.")
     elif result.suggestions:

@@ -1,10 +1,13 @@
 """Writing mechanisms as URDF+: from joints placed in the world to a loop-closed file.
 
 A :class:`MechanismSpec` lists links and joints with world positions and axes at an
-assembled pose. :func:`to_urdfplus` picks a spanning tree from a chosen root link, writes
-the tree as URDF joints (spherical, universal, cylindrical and contact joints as chains of
-revolute and prismatic joints through massless links) and every other joint as a
-``<loop>``. The same mechanism can be written scaled, moved, renamed, reordered or rooted
+assembled pose, and couplings between joints. :func:`to_urdfplus` picks a spanning tree
+from a chosen root link, writes the tree as URDF joints (planar and floating joints as
+URDF's own ``planar`` and ``floating`` types; spherical, universal, cylindrical and
+contact joints as chains of revolute and prismatic joints through massless links), every
+other joint as a ``<loop>`` and every coupling as a ``<coupling>``. Floating and coupled
+joints are always tree joints (a free joint constrains nothing, and a coupling relates
+two tree coordinates). The same mechanism can be written scaled, moved, renamed, reordered or rooted
 elsewhere, which the tests use to prove that answers do not depend on those choices.
 """
 
@@ -20,9 +23,13 @@ from lxml import etree
 from ._joint_types import LOOP_TYPES, orthonormal_pair
 from ._urdfplus import MECHSCREW_NS
 
-__all__ = ["JointSpec", "MechanismSpec", "to_urdfplus"]
+__all__ = ["TREE_ONLY", "CouplingSpec", "JointSpec", "MechanismSpec", "to_urdfplus"]
 
 Vector = tuple[float, float, float]
+
+#: Joint kinds written only as tree joints (beside :data:`urdf_ext.LOOP_TYPES`): a free
+#: joint (a floating base, 6 freedoms) constrains nothing and is no loop.
+TREE_ONLY: dict[str, int] = {"floating": 6}
 
 
 @dataclass(frozen=True)
@@ -31,7 +38,8 @@ class JointSpec:
 
     Attributes:
         name: Joint name.
-        kind: A loop type (see :data:`urdf_ext.LOOP_TYPES`).
+        kind: A loop type (see :data:`urdf_ext.LOOP_TYPES`), or ``floating`` (a free
+            joint, written as a URDF ``floating`` tree joint).
         parent: One link it joins (the predecessor).
         child: The other link (the successor).
         position: Joint centre [m] (the contact point for contacts).
@@ -51,13 +59,34 @@ class JointSpec:
 
 
 @dataclass(frozen=True)
+class CouplingSpec:
+    """A velocity ratio between two one-freedom joints: ``q̇_successor = ratio · q̇_predecessor``.
+
+    Each joint's coordinate is the one of its :class:`JointSpec`: the rotation about
+    (translation along) its axis, moving ``child`` relative to ``parent``.
+
+    Attributes:
+        name: Coupling name.
+        predecessor: Name of the leading joint.
+        successor: Name of the following joint.
+        ratio: Velocity ratio [-].
+    """
+
+    name: str
+    predecessor: str
+    successor: str
+    ratio: float
+
+
+@dataclass(frozen=True)
 class MechanismSpec:
-    """A mechanism: links (the ground first) and joints at an assembled pose."""
+    """A mechanism: links (the ground first), joints at an assembled pose, couplings."""
 
     name: str
     links: tuple[str, ...]
     joints: tuple[JointSpec, ...]
     expectations: tuple[Mapping[str, str], ...] = field(default=())
+    couplings: tuple[CouplingSpec, ...] = field(default=())
 
     @property
     def ground(self) -> str:
@@ -158,8 +187,9 @@ def to_urdfplus(
         element.
 
     Raises:
-        ValueError: A joint kind is unknown, the links are not connected, or a name
-            holds characters XML cannot carry.
+        ValueError: A joint kind is unknown, the links are not connected, a floating or
+            coupled joint cannot be a tree joint, a coupling names an unknown joint or a
+            joint of several freedoms, or a name holds characters XML cannot carry.
     """
     names = dict(rename or {})
 
@@ -174,12 +204,40 @@ def to_urdfplus(
         rng.shuffle(joints)
     root = root or spec.ground
     for joint in joints:
-        if joint.kind not in LOOP_TYPES:
+        if joint.kind not in LOOP_TYPES and joint.kind not in TREE_ONLY:
             raise ValueError(f"joint {joint.name}: unknown kind {joint.kind!r}")
+    by_name = {joint.name: joint for joint in joints}
+    for coupling in spec.couplings:
+        for side in (coupling.predecessor, coupling.successor):
+            if side not in by_name or by_name[side].kind in TREE_ONLY or len(_chain(by_name[side])) != 1:
+                raise ValueError(f"coupling {coupling.name}: {side!r} is not a one-freedom joint of the mechanism")
+    coupled = {side for c in spec.couplings for side in (c.predecessor, c.successor)}
+    # Joints that must be tree joints: a link reached by the search brings every link these
+    # joints join to it at once, through them.
+    required = [j for j in joints if (j.kind in TREE_ONLY or j.name in coupled) and j.name not in chords]
     # Spanning tree by breadth-first search from the root.
     parent_of: dict[str, tuple[JointSpec, str]] = {}
-    visited, frontier = {root}, [root]
+    visited: set[str] = set()
+    frontier: list[str] = []
     tree: set[str] = set()
+
+    def reach(link: str, joint: JointSpec | None, parent: str) -> None:
+        stack = [(link, joint, parent)]
+        while stack:
+            link, joint, parent = stack.pop()
+            visited.add(link)
+            frontier.append(link)
+            if joint is not None:
+                tree.add(joint.name)
+                parent_of[link] = (joint, parent)
+            for other_joint in required:
+                if other_joint.name in tree or link not in (other_joint.parent, other_joint.child):
+                    continue
+                other = other_joint.child if other_joint.parent == link else other_joint.parent
+                if other not in visited and all(other != s[0] for s in stack):
+                    stack.append((other, other_joint, link))
+
+    reach(root, None, root)
     while frontier:
         link = frontier.pop(0)
         for joint in joints:
@@ -190,17 +248,23 @@ def to_urdfplus(
             other = joint.child if joint.parent == link else joint.parent
             if other in visited:
                 continue
-            visited.add(other)
-            frontier.append(other)
-            tree.add(joint.name)
-            parent_of[other] = (joint, link)
+            reach(other, joint, link)
     missing = set(spec.links) - visited
     if missing:
         raise ValueError(f"links {sorted(missing)} are not connected to {root}")
+    for joint in joints:
+        if joint.name not in tree and (joint.kind in TREE_ONLY or joint.name in coupled):
+            raise ValueError(f"joint {joint.name}: a {'coupled' if joint.name in coupled else joint.kind} joint "
+                             "must be a tree joint")
 
-    def frame(position: Sequence[float]) -> np.ndarray:
+    def frame(position: Sequence[float], normal: Sequence[float] | None = None) -> np.ndarray:
+        """World frame at a position; with ``normal``, its z along it (Pinocchio's planar plane is xy)."""
         out = np.eye(4)
         out[:3, :3] = rot
+        if normal is not None:
+            a = _unit(normal)
+            u, w = orthonormal_pair(a)
+            out[:3, :3] = rot @ np.column_stack([u, w, a])
         out[:3, 3] = world[:3, :3] @ (np.asarray(position, dtype=float) * scale) + world[:3, 3]
         return out
 
@@ -209,7 +273,7 @@ def to_urdfplus(
     while len(order) < len(spec.links):
         for link, (joint, parent) in parent_of.items():
             if link not in link_frame and parent in link_frame:
-                link_frame[link] = frame(joint.position)
+                link_frame[link] = frame(joint.position, joint.axis if joint.kind == "planar" else None)
                 order.append(link)
 
     try:
@@ -227,15 +291,21 @@ def to_urdfplus(
         body.append(_element("link", _inertial(), name=n(link)))
     for link in order[1:]:
         joint, parent = parent_of[link]
+        previous, previous_frame = parent, link_frame[parent]
+        joint_frame = link_frame[link]
+        origin = _origin(np.linalg.solve(previous_frame, joint_frame))
+        if joint.kind in ("planar", "floating"):  # URDF's own types (a planar joint's plane: its frame's xy)
+            extra = [_element("axis", xyz="0 0 1")] if joint.kind == "planar" else []
+            body.append(_element("joint", _element("parent", link=n(parent)), _element("child", link=n(link)),
+                                 origin, *extra, name=n(joint.name), type=joint.kind))
+            continue
         chain = _chain(joint)
         if joint.parent != parent:  # traversed from its child: the chain starts at the other end
             chain = chain[::-1]
-        previous, previous_frame = parent, link_frame[parent]
-        joint_frame = link_frame[link]
         if not chain:
             body.append(_element(
                 "joint", _element("parent", link=n(parent)), _element("child", link=n(link)),
-                _origin(np.linalg.solve(previous_frame, joint_frame)), name=n(joint.name), type="fixed",
+                origin, name=n(joint.name), type="fixed",
             ))
             continue
         labels = "xyz"
@@ -268,6 +338,16 @@ def to_urdfplus(
         if joint.axis2 is not None:
             loop.append(_element("axis2", xyz=_xyz(_unit(joint.axis2))))
         body.append(loop)
+    for coupling in spec.couplings:
+        # A joint written from its child end turns the other way: its coordinate changes sign.
+        ends = [(link, -1.0 if parent_of[link][0].parent != parent_of[link][1] else 1.0)
+                for side in (coupling.predecessor, coupling.successor)
+                for link, (joint, _) in parent_of.items() if joint.name == side]
+        (pred_link, pred_sign), (succ_link, succ_sign) = ends
+        body.append(_element(
+            "coupling", _element("predecessor", link=n(pred_link)), _element("successor", link=n(succ_link)),
+            _element("ratio", value=_num(coupling.ratio * pred_sign * succ_sign)), name=n(coupling.name),
+        ))
     if rng is not None:
         rng.shuffle(body)
     children = head + body
