@@ -180,6 +180,10 @@ def _parser() -> argparse.ArgumentParser:
     exp.add_argument("model", help="file, bundled model or example-robot-data robot")
     exp.add_argument("--to", choices=("pinocchio", "mjcf", "urdfplus"), required=True)
     _input_options(exp)
+    exp_base = exp.add_mutually_exclusive_group()
+    exp_base.add_argument("--floating", dest="floating", action="store_true", default=None,
+                          help="give the root link a free-flyer joint (default for floating robots by name)")
+    exp_base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
     sub.add_parser("models", help="list the bundled mechanism models")
     sub.add_parser("robots", help="list example-robot-data's robots with their loop counts")
     return parser
@@ -337,7 +341,7 @@ def _suggest(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     from .export import minimal_constraints, to_mjcf, to_pinocchio, to_urdfplus_text
 
-    model = load(args.model, policy=_policy(args))
+    model = load(args.model, floating=args.floating, policy=_policy(args))
     rows = minimal_constraints(model)
     writer = {"pinocchio": to_pinocchio, "mjcf": to_mjcf, "urdfplus": to_urdfplus_text}[args.to]
     print(writer(model, rows))

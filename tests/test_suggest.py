@@ -492,3 +492,19 @@ def test_every_upgrade_contains_the_pair(kind: str) -> None:
                         None if change.axis2 is None else np.array(change.axis2))
         assert np.linalg.matrix_rank(new) == FREEDOMS[change.after]
         assert np.linalg.matrix_rank(np.hstack([new, old])) == FREEDOMS[change.after], change
+
+
+def test_cassie_export_urdfplus_round_trip(tmp_path: Path, capsys) -> None:
+    """export --to urdfplus of cassie writes its free pelvis and its 10 gear couplings; the 8
+    redundant rows dropped become 8 freedoms (F 54 → 62), and the file checks with the same
+    F_N 16 and C_N 0. With --fixed: no free joint, F_N 10."""
+    if mechscrew.robots_dir() is None:
+        pytest.skip("example-robot-data is not installed")
+    for flag, free, f_n in (([], True, 16), (["--fixed"], False, 10)):
+        assert main(["export", "cassie", "--to", "urdfplus", *flag]) == 0
+        path = tmp_path / "cassie_minimal.urdf"
+        path.write_text(capsys.readouterr().out)
+        model = urdf_ext.load(path)
+        assert len(model.couplings) == 10 and ("floating" in [tj.kind for tj in model.tree_joints]) == free
+        c = mechscrew.analyse(model).local.counts
+        assert (c.gross_freedom, c.net_freedom, c.redundant_constraints, c.idle) == (62 - 6 * (not free), f_n, 0, 0)
