@@ -351,7 +351,10 @@ def suggest(
     c_n0 = base[1]
     searched = 0
     per_block: list[tuple[list[Entry], list[Entry], list[Entry]]] = []
-    for block_edges, c_block in screen.blocks():
+    blocks = screen.blocks()
+    if sum(c for _, c in blocks) != c_n0:  # ranked apart, a block near a singularity decided otherwise
+        blocks = [(set(range(len(edges))), c_n0)]
+    for block_edges, c_block in blocks:
         if c_block == 0:
             continue
         options: list[list[Change]] = []
