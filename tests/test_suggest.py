@@ -508,3 +508,31 @@ def test_cassie_export_urdfplus_round_trip(tmp_path: Path, capsys) -> None:
         assert len(model.couplings) == 10 and ("floating" in [tj.kind for tj in model.tree_joints]) == free
         c = mechscrew.analyse(model).local.counts
         assert (c.gross_freedom, c.net_freedom, c.redundant_constraints, c.idle) == (62 - 6 * (not free), f_n, 0, 0)
+
+
+def test_independent_loops_are_searched_apart(tmp_path: Path) -> None:
+    """Two RRRP slider-cranks on one ground share no freedom: two blocks of M_N, C_N 3 + 3 = 6,
+    mobility 1 + 1 = 2. Each block needs +3 of its own; with one change per block the best
+    sets join one sphere-in-cylinder per crank (6 added by 2 joints), verified C_N 0,
+    mobility 2, no idle."""
+    joints = []
+    for k, dz in ((1, 0.0), (2, 1.5)):
+        def at(p: tuple[float, float, float], dz: float = dz) -> tuple[float, float, float]:
+            return (p[0], p[1], p[2] + dz)
+        joints += [JointSpec(f"O{k}", "revolute", "ground", f"crank{k}", at((0.0, 0.0, 0.0)), _Z),
+                   JointSpec(f"A{k}", "revolute", f"crank{k}", f"rod{k}", at(_A), _Z),
+                   JointSpec(f"B{k}", "revolute", f"rod{k}", f"slider{k}", at(_B), _Z),
+                   JointSpec(f"P{k}", "prismatic", f"slider{k}", "ground", at(_B), _X)]
+    links = ("ground", *(f"{name}{k}" for k in (1, 2) for name in ("crank", "rod", "slider")))
+    spec = MechanismSpec("two_cranks", links, tuple(joints))
+    path = tmp_path / "two.urdf"
+    path.write_text(to_urdfplus(spec))
+    result = suggest(urdf_ext.load(path), max_changes=1, limit=3)
+    b = result.before.local.counts
+    assert (b.redundant_constraints, b.mobility) == (6, 2)
+    assert len(result.suggestions) == 3
+    for s in result.suggestions:
+        assert s.added_freedoms == 6 and sorted(c.joint[-1] for c in s.changes) == ["1", "2"]
+        assert {c.after for c in s.changes} == {"sphere_cylinder"}
+        c = s.after.local.counts
+        assert (c.redundant_constraints, c.mobility, c.idle) == (0, 2, 0)
