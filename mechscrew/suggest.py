@@ -197,7 +197,7 @@ def _options(edge: JointGeometry, result: PoseResult, allow_removal: bool) -> li
     return out
 
 
-Entry = tuple[int, int, tuple[Change, ...], tuple[int, int, int]]
+_Entry = tuple[int, int, tuple[Change, ...], tuple[int, int, int]]
 """A change set as screened: (freedoms added, joints changed, changes, (F_N, C_N, idle))."""
 
 
@@ -269,7 +269,7 @@ def _replaced(index: dict[str, int], combo: Sequence[Change]) -> dict[int, np.nd
                                       None if c.axis2 is None else np.array(c.axis2)) for c in combo}
 
 
-def _order(entry: Entry) -> tuple[int, int, int, list[str]]:
+def _order(entry: _Entry) -> tuple[int, int, int, list[str]]:
     """Fewest freedoms added, then fewest joints changed, then fewest supports removed."""
     return entry[0], entry[1], sum(c.after == "removed" for c in entry[2]), [c.joint for c in entry[2]]
 
@@ -278,8 +278,8 @@ def _order(entry: Entry) -> tuple[int, int, int, list[str]]:
 _COMBINED = 10_000
 
 
-def _combine(parts: Sequence[Sequence[tuple[Entry, bool]]], base: tuple[int, int, int], fresh_only: bool
-             ) -> list[Entry]:
+def _combine(parts: Sequence[Sequence[tuple[_Entry, bool]]], base: tuple[int, int, int], fresh_only: bool
+             ) -> list[_Entry]:
     """Change sets of several independent blocks joined: the union of one set per block.
 
     F_N, C_N and idle add up block by block (each entry counts the mechanism with only its
@@ -289,7 +289,7 @@ def _combine(parts: Sequence[Sequence[tuple[Entry, bool]]], base: tuple[int, int
     if not parts or any(not p for p in parts):
         return []
     each = max(1, int(_COMBINED ** (1.0 / len(parts))))
-    out: list[Entry] = []
+    out: list[_Entry] = []
     for chosen in itertools.product(*(p[:each] for p in parts)):
         if fresh_only and not any(fresh for _, fresh in chosen):
             continue
@@ -350,7 +350,7 @@ def suggest(
     index = {edge.name: e for e, edge in enumerate(edges)}
     c_n0 = base[1]
     searched = 0
-    per_block: list[tuple[list[Entry], list[Entry], list[Entry]]] = []
+    per_block: list[tuple[list[_Entry], list[_Entry], list[_Entry]]] = []
     blocks = screen.blocks()
     if sum(c for _, c in blocks) != c_n0:  # ranked apart, a block near a singularity decided otherwise
         blocks = [(set(range(len(edges))), c_n0)]
@@ -364,9 +364,9 @@ def suggest(
             choices = [c for c in _options(edge, before.local, allow_removal) if allowed is None or c.after in allowed]
             if choices:
                 options.append(choices)
-        found: list[Entry] = []
-        with_idle: list[Entry] = []
-        compromises: list[Entry] = []
+        found: list[_Entry] = []
+        with_idle: list[_Entry] = []
+        compromises: list[_Entry] = []
         target = c_n0 - c_block  # this block's redundancy removed, the other blocks' left
         for size in range(1, max_changes + 1):
             for joints in itertools.combinations(range(len(options)), size):
@@ -402,7 +402,7 @@ def suggest(
     out_dir = Path(write) if write is not None else None
     stem = safe_stem(model.name)
 
-    def verify(entry: Entry, k: int, good: bool, kind: str = "suggestion") -> Suggestion | None:
+    def verify(entry: _Entry, k: int, good: bool, kind: str = "suggestion") -> Suggestion | None:
         _, _, combo, counts = entry
         if len(per_block) > 1:  # the blocks' sums, counted once more on the whole changed mechanism
             counts = screen.counts(_replaced(index, combo))

@@ -7,8 +7,9 @@ URDF's own ``planar`` and ``floating`` types; spherical, universal, cylindrical 
 contact joints as chains of revolute and prismatic joints through massless links), every
 other joint as a ``<loop>`` and every coupling as a ``<coupling>``. Floating and coupled
 joints are always tree joints (a free joint constrains nothing, and a coupling relates
-two tree coordinates). The same mechanism can be written scaled, moved, renamed, reordered or rooted
-elsewhere, which the tests use to prove that answers do not depend on those choices.
+two tree coordinates). The same mechanism can be written scaled, moved, renamed,
+reordered or rooted elsewhere, which the tests use to prove that answers do not depend
+on those choices.
 """
 
 from __future__ import annotations
