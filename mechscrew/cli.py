@@ -173,10 +173,20 @@ def _parser() -> argparse.ArgumentParser:
     sug.add_argument("--format", choices=("text", "json"), default="text")
     sug.add_argument("--close", action="store_true", help="solve closure when the file's pose does not close")
     _input_options(sug)
+    sug_base = sug.add_mutually_exclusive_group()
+    sug_base.add_argument("--floating", dest="floating", action="store_true", default=None,
+                          help="give the root link a free-flyer joint, kept as the world (default for floating "
+                          "robots by name)")
+    sug_base.add_argument("--fixed", dest="floating", action="store_false",
+                          help="keep the root link fixed: the same redundancies, 6 fewer mobilities")
     exp = sub.add_parser("export", help="minimal closure constraints for simulators")
     exp.add_argument("model", help="file, bundled model or example-robot-data robot")
     exp.add_argument("--to", choices=("pinocchio", "mjcf", "urdfplus"), required=True)
     _input_options(exp)
+    exp_base = exp.add_mutually_exclusive_group()
+    exp_base.add_argument("--floating", dest="floating", action="store_true", default=None,
+                          help="give the root link a free-flyer joint (default for floating robots by name)")
+    exp_base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
     sub.add_parser("models", help="list the bundled mechanism models")
     sub.add_parser("robots", help="list example-robot-data's robots with their loop counts")
     return parser
@@ -319,7 +329,7 @@ def _suggest(args: argparse.Namespace) -> int:
         unknown = [a for a in allowed if a not in FREEDOMS]
         if unknown:
             raise _BadInputError(f"--allow {unknown[0]}: not a joint kind; use " + ", ".join(sorted(FREEDOMS)))
-    model = load(args.model, policy=_policy(args), model_name=args.model_name)
+    model = load(args.model, floating=args.floating, policy=_policy(args), model_name=args.model_name)
     if args.write and Path(args.write).exists() and not Path(args.write).is_dir():
         raise _BadInputError(f"--write {args.write}: is a file, not a directory; give a directory for the files")
     try:
@@ -337,7 +347,7 @@ def _suggest(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     from .export import minimal_constraints, to_mjcf, to_pinocchio, to_urdfplus_text
 
-    model = load(args.model, policy=_policy(args), model_name=args.model_name)
+    model = load(args.model, floating=args.floating, policy=_policy(args), model_name=args.model_name)
     rows = minimal_constraints(model)
     writer = {"pinocchio": to_pinocchio, "mjcf": to_mjcf, "urdfplus": to_urdfplus_text}[args.to]
     print(writer(model, rows))
