@@ -15,11 +15,12 @@ from typing import NoReturn
 import numpy as np
 
 import urdf_ext
+from urdf_ext import ClosedLoopModel
 
 from . import kinematics, report, sweep_report, validate
 from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
 from ._text import escape_controls
-from .analysis import analyse
+from .analysis import Analysis, analyse
 from .exceptions import MechscrewError
 from .sweep import read_trajectory, sweep
 
@@ -86,6 +87,27 @@ def _input_options(parser: argparse.ArgumentParser) -> None:
                         "not static and has joints)")
 
 
+def _analysis_options(parser: argparse.ArgumentParser) -> None:
+    """Options of the commands that analyse one pose (check, view)."""
+    parser.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
+                        help="configuration overrides [rad or m]; loops are closed holding these joints")
+    parser.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
+                        help="screw-system order: 6 spatial, 3 planar")
+    parser.add_argument("--close", action="store_true",
+                        help="solve loop closure when the file's reference pose does not close")
+    parser.add_argument("--arg", nargs="+", action="extend", default=[], metavar="NAME:=VALUE",
+                        help="xacro arguments")
+    parser.add_argument("--contacts", metavar="FILE.toml",
+                        help="sidecar file of ground contacts, loops and actuated joints")
+    parser.add_argument("--actuated", metavar="J1,J2,...",
+                        help="actuated joints to check (default: those the file declares)")
+    _input_options(parser)
+    base = parser.add_mutually_exclusive_group()
+    base.add_argument("--floating", dest="floating", action="store_true", default=None,
+                      help="give the root link a free-flyer joint (default for floating robots by name)")
+    base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
+
+
 def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
     packages: dict[str, str] = {}
     for item in args.package_path:
@@ -108,26 +130,15 @@ def _parser() -> argparse.ArgumentParser:
     check.add_argument("model", nargs="?", default=DEFAULT_MODEL,
                        help=f"file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot "
                        f"(default: {DEFAULT_MODEL})")
-    check.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
-                       help="configuration overrides [rad or m]; loops are closed holding these joints")
-    check.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
-                       help="screw-system order: 6 spatial, 3 planar")
+    _analysis_options(check)
     check.add_argument("--format", choices=("text", "json", "markdown"), default="text")
     check.add_argument("--expect", metavar="FIELD=N,...",
                        help="expected values (mobility, redundant, net_freedom, idle, loops, gross_freedom)")
-    check.add_argument("--close", action="store_true",
-                       help="solve loop closure when the file's reference pose does not close")
-    check.add_argument("--arg", nargs="+", action="extend", default=[], metavar="NAME:=VALUE",
-                       help="xacro arguments")
-    check.add_argument("--contacts", metavar="FILE.toml",
-                       help="sidecar file of ground contacts, loops and actuated joints")
-    check.add_argument("--actuated", metavar="J1,J2,...",
-                       help="actuated joints to check (default: those the file declares)")
-    _input_options(check)
-    base = check.add_mutually_exclusive_group()
-    base.add_argument("--floating", dest="floating", action="store_true", default=None,
-                      help="give the root link a free-flyer joint (default for floating robots by name)")
-    base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
+    check.add_argument("--html", metavar="FILE.html", help="also write the report as a page (see mechscrew view)")
+    view = sub.add_parser("view", help="one self-contained HTML page: verdict, coupling graph, 3D view")
+    view.add_argument("model", help="file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot")
+    view.add_argument("-o", "--output", required=True, metavar="FILE.html", help="the page to write")
+    _analysis_options(view)
     sweep = sub.add_parser("sweep", help="the state of constraint along a motion, transitions located")
     sweep.add_argument("model", help="file, bundled model or example-robot-data robot")
     source = sweep.add_mutually_exclusive_group(required=True)
@@ -201,9 +212,9 @@ def _writable(target: str, option: str) -> None:
                              "exist); give a file in an existing folder")
 
 
-def _check(args: argparse.Namespace) -> int:
+def _analysed(args: argparse.Namespace) -> tuple[ClosedLoopModel, Analysis]:
+    """Load the model the options name and analyse it at the pose they give."""
     q = _parse_q(args.q)
-    expect = _parse_expect(args.expect)
     xacro_args = {}
     for item in args.arg:
         name, sep, value = item.partition(":=")
@@ -217,17 +228,46 @@ def _check(args: argparse.Namespace) -> int:
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
         if not actuated:
             raise _BadInputError("--actuated: give joint names separated by commas")
-    analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
+    return model, analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
+
+
+def _write_page(analysis: Analysis, model: ClosedLoopModel, target: str) -> None:
+    from .view import page  # the page and its viewer bundle only when asked for
+
+    text = page(analysis, model).html
+    try:
+        Path(target).write_text(text, encoding="utf-8")
+    except OSError as err:
+        raise _BadInputError(f"{target}: cannot be written ({err.strerror})") from err
+
+
+def _check(args: argparse.Namespace) -> int:
+    expect = _parse_expect(args.expect)
+    if args.html:
+        _writable(args.html, "--html")
+    model, analysis = _analysed(args)
     text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](analysis)
     for warning in model.warnings:
         print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
     print(text)
+    if args.html:
+        _write_page(analysis, model, args.html)
     counts = report.to_dict(analysis)
     failed = [f"{k}={counts[_EXPECT_FIELDS[k]]} (expected {v})" for k, v in expect.items()
               if counts[_EXPECT_FIELDS[k]] != v]
     if failed:
         print(f"mechscrew: expectation not met: {', '.join(failed)}", file=sys.stderr)
         return 1
+    return 0
+
+
+def _view(args: argparse.Namespace) -> int:
+    _writable(args.output, "--output")
+    model, analysis = _analysed(args)
+    for warning in model.warnings:
+        print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
+    _write_page(analysis, model, args.output)
+    print(f"{analysis.model}: {report.verdict(analysis.local.counts)}; page written to {args.output}")
     return 0
 
 
@@ -390,6 +430,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _suggest(args)
         if args.command == "sample":
             return _sample(args)
+        if args.command == "view":
+            return _view(args)
         if args.command == "export":
             return _export(args)
         return _check(args)

@@ -12,7 +12,7 @@ from .analysis import Analysis
 from .result import Counts, PoseResult
 from .screws import ScrewAxis
 
-__all__ = ["SCHEMA", "actuation_line", "to_dict", "to_json", "to_markdown", "to_text", "verdict"]
+__all__ = ["SCHEMA", "actuation_line", "describe_axis", "to_dict", "to_json", "to_markdown", "to_text", "verdict"]
 
 SCHEMA = "mechscrew.report/1"
 
@@ -143,7 +143,8 @@ def verdict(counts: Counts) -> str:
     return f"{text}: {state}"
 
 
-def _fmt_axis(axis: ScrewAxis) -> str:
+def describe_axis(axis: ScrewAxis) -> str:
+    """``along (direction) through (point), pitch h m/rad``, or ``about (direction)`` for a couple."""
     d = ", ".join(f"{x:.4g}" for x in axis.direction)
     if axis.point is None:
         return f"about ({d})"
@@ -164,16 +165,16 @@ def _table(result: PoseResult, markdown: bool) -> list[str]:
             if r.description:
                 carried = r.description
             if markdown:
-                lines.append(f"| {i} | {r.joint} | {r.kind} | {_fmt_axis(r.axis)} | {carried} |")
+                lines.append(f"| {i} | {r.joint} | {r.kind} | {describe_axis(r.axis)} | {carried} |")
             else:
-                lines.append(f"  {i:>2}. {r.kind:<6} {_fmt_axis(r.axis)}  at {r.joint}; carried by {carried}")
+                lines.append(f"  {i:>2}. {r.kind:<6} {describe_axis(r.axis)}  at {r.joint}; carried by {carried}")
     if result.idle_freedoms:
         lines.append("")
         lines.append("Idle freedoms:" if not markdown else "**Idle freedoms**")
         if markdown:
             lines.append("")
         for idle in result.idle_freedoms:
-            about = _fmt_axis(idle.axis).replace("along ", "")
+            about = describe_axis(idle.axis).replace("along ", "")
             bullet = "-" if markdown else " "
             who = " + ".join(idle.link.split("+"))
             verb = "turn together, alone," if "+" in idle.link else "turns alone"

@@ -1,0 +1,215 @@
+"""The mechanism in 3D at the analysed pose, as MeshCat scene commands (three.js JSON).
+
+Layers (MeshCat paths, each toggled in the page's scene controls):
+
+- ``links``: each link drawn as capsules from its hub (the mean of its joint centres) to
+  each of its joint centres; the ground as a flat plate under its joints;
+- ``joints``: a sphere at each joint centre, tree joints grey, loop joints orange;
+- ``axes``: each freedom's screw axis near its joint (rotations blue, translations green);
+- ``redundancies/K``: self-stress K as its force line (red) through the point nearest
+  the joint that relieves it, or as a couple arrow (purple) at that joint;
+- ``idle/K``: idle freedom K as its spin axis (green) through the spinning group.
+
+Lengths are scaled so that the mechanism spans about two scene units: the scene is the
+same whatever the file's units.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+from itertools import count
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from . import kinematics
+from .result import PoseResult
+from .screws import ScrewAxis
+from .utils import ground_node
+
+if TYPE_CHECKING:
+    from urdf_ext import ClosedLoopModel
+
+__all__ = ["Scene", "scene"]
+
+_GREY, _ORANGE, _BLUE, _GREEN, _RED, _PURPLE, _IDLE = (
+    0x8C96A0, 0xF28E2B, 0x4E79A7, 0x59A14F, 0xE15759, 0xB07AA1, 0x2CA02C)
+
+
+@dataclass(frozen=True)
+class Scene:
+    """MeshCat commands and what they draw.
+
+    Attributes:
+        commands: ``set_object`` / ``set_transform`` commands, in order.
+        redundancies: Number of self-stresses drawn.
+        idle_axes: Number of idle spin axes drawn.
+        size: Span of the mechanism [m] (before the scene's scaling).
+    """
+
+    commands: tuple[dict[str, Any], ...]
+    redundancies: int
+    idle_axes: int
+    size: float
+
+
+class _Builder:
+    """three.js JSON objects with unique identifiers."""
+
+    def __init__(self) -> None:
+        self._ids = count()
+
+    def _uuid(self) -> str:
+        return f"mechscrew-{next(self._ids)}"
+
+    def mesh(self, geometry: dict[str, Any], color: int, matrix: np.ndarray, opacity: float = 1.0) -> dict[str, Any]:
+        g, m, o = self._uuid(), self._uuid(), self._uuid()
+        material: dict[str, Any] = {"uuid": m, "type": "MeshLambertMaterial", "color": color}
+        if opacity < 1.0:
+            material.update(transparent=True, opacity=opacity)
+        return {
+            "metadata": {"version": 4.5, "type": "Object"},
+            "geometries": [{"uuid": g, **geometry}],
+            "materials": [material],
+            "object": {"uuid": o, "type": "Mesh", "geometry": g, "material": m,
+                       "matrix": [float(x) for x in matrix.T.ravel()]},
+        }
+
+
+def _frame(origin: np.ndarray, y_axis: np.ndarray | None = None) -> np.ndarray:
+    """A 4×4 placement at ``origin`` whose y axis (three.js cylinders' axis) is ``y_axis``."""
+    out = np.eye(4)
+    out[:3, 3] = origin
+    if y_axis is not None:
+        y = y_axis / float(np.linalg.norm(y_axis))
+        helper = np.array([1.0, 0.0, 0.0]) if abs(y[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
+        x = np.cross(y, helper)
+        x /= float(np.linalg.norm(x))
+        out[:3, :3] = np.column_stack([x, y, np.cross(x, y)])
+    return out
+
+
+def _rod(b: _Builder, start: np.ndarray, end: np.ndarray, radius: float, color: int,
+         opacity: float = 1.0) -> dict[str, Any] | None:
+    length = float(np.linalg.norm(end - start))
+    if length < 1e-12:
+        return None
+    geometry = {"type": "CylinderGeometry", "radiusTop": radius, "radiusBottom": radius, "height": length,
+                "radialSegments": 12}
+    return b.mesh(geometry, color, _frame((start + end) / 2, end - start), opacity)
+
+
+def _ball(b: _Builder, centre: np.ndarray, radius: float, color: int) -> dict[str, Any]:
+    geometry = {"type": "SphereGeometry", "radius": radius, "widthSegments": 16, "heightSegments": 12}
+    return b.mesh(geometry, color, _frame(centre))
+
+
+def _cone(b: _Builder, base: np.ndarray, direction: np.ndarray, radius: float, color: int) -> dict[str, Any]:
+    height = 3 * radius
+    geometry = {"type": "ConeGeometry", "radius": radius, "height": height, "radialSegments": 12}
+    unit = direction / float(np.linalg.norm(direction))
+    return b.mesh(geometry, color, _frame(base + unit * height / 2, unit))
+
+
+def _nearest(axis: ScrewAxis, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The axis's direction and its point nearest ``target`` (``target`` for a couple)."""
+    direction = np.asarray(axis.direction, dtype=float)
+    if axis.point is None:
+        return direction, target
+    point = np.asarray(axis.point, dtype=float)
+    return direction, point + direction * float(np.dot(target - point, direction))
+
+
+def _set(path: str, obj: dict[str, Any] | None) -> Iterator[dict[str, Any]]:
+    if obj is not None:
+        yield {"type": "set_object", "path": f"/meshcat/{path}", "object": obj}
+
+
+def _arrow(b: _Builder, path: str, start: np.ndarray, end: np.ndarray, radius: float, color: int,
+           heads: int = 1) -> Iterator[dict[str, Any]]:
+    direction = end - start
+    yield from _set(f"{path}/shaft", _rod(b, start, end, radius, color))
+    yield from _set(f"{path}/head", _cone(b, end, direction, 2.5 * radius, color))
+    if heads == 2:
+        yield from _set(f"{path}/head2", _cone(b, end - direction * 0.25, direction, 2.5 * radius, color))
+
+
+def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult) -> Scene:
+    """Draw ``model`` at ``q`` with the self-stresses and idle freedoms of ``result``.
+
+    Args:
+        model: The mechanism.
+        q: The analysed configuration.
+        result: The analysis there.
+    """
+    names = tuple(model.joint_names)
+    js = kinematics.screws(model, np.asarray(q, dtype=float)[None, :], centres=True)
+    centres = np.asarray(js.centres[0])
+    twists = np.asarray(js.twists[0])
+    edges = [(tj.parent, tj.child) for tj in model.tree_joints] + [
+        (lp.predecessor_body, lp.successor_body) for lp in model.loops]
+    span = float(np.ptp(centres, axis=0).max()) if len(centres) > 1 else 0.0
+    size = span or js.length or 1.0
+    radius = 0.015 * size
+    b = _Builder()
+    commands: list[dict[str, Any]] = []
+    ground = model.bodies[ground_node()].index
+    by_body: dict[int, list[int]] = {}
+    for e, (p, c) in enumerate(edges):
+        by_body.setdefault(p, []).append(e)
+        by_body.setdefault(c, []).append(e)
+    for body in model.bodies:
+        touching = by_body.get(body.index, [])
+        if not touching:
+            continue
+        points = centres[touching]
+        hub = points.mean(axis=0)
+        if body.index == ground:
+            for k, point in enumerate(points):
+                commands.extend(_set(f"links/ground/{k}", b.mesh(
+                    {"type": "BoxGeometry", "width": 6 * radius, "height": 6 * radius, "depth": 6 * radius},
+                    0x555555, _frame(point), 0.5)))
+            continue
+        for k, point in enumerate(points):
+            commands.extend(_set(f"links/{body.index}/{k}", _rod(b, hub, point, radius, _GREY)))
+        commands.extend(_set(f"links/{body.index}/hub", _ball(b, hub, 1.3 * radius, _GREY)))
+    n_tree = len(model.tree_joints)
+    for e, centre in enumerate(centres):
+        commands.extend(_set(f"joints/{e}", _ball(b, centre, 2.2 * radius, _GREY if e < n_tree else _ORANGE)))
+    for f in range(twists.shape[1]):
+        w, v = twists[:3, f], twists[3:, f]
+        centre = centres[int(js.freedom_edge[f])]
+        if float(np.linalg.norm(w)) > 1e-9:
+            direction = w / float(np.linalg.norm(w))
+            point = np.cross(w, v) / float(np.dot(w, w))
+            point = point + direction * float(np.dot(centre - point, direction))
+            color = _BLUE
+        else:
+            direction, point, color = v / float(np.linalg.norm(v)), centre, _GREEN
+        half = direction * 0.06 * size
+        commands.extend(_set(f"axes/{f}", _rod(b, point - half, point + half, 0.4 * radius, color)))
+    index = {name: e for e, name in enumerate(names)}
+    for k, stress in enumerate(result.redundancies, start=1):
+        at = centres[index[stress.joint]] if stress.joint in index else centres.mean(axis=0)
+        direction, point = _nearest(stress.axis, at)
+        if stress.kind == "couple":
+            commands.extend(_arrow(b, f"redundancies/{k}", at, at + direction * 0.35 * size, 0.5 * radius,
+                                   _PURPLE, heads=2))
+        else:
+            half = direction * 0.6 * size
+            commands.extend(_arrow(b, f"redundancies/{k}", point - half, point + half, 0.5 * radius, _RED))
+    body_of = {b_.name: b_.index for b_ in model.bodies}
+    for k, idle in enumerate(result.idle_freedoms, start=1):
+        group = [body_of[n] for n in idle.link.split("+") if n in body_of]
+        points = np.concatenate([centres[by_body.get(g, [])] for g in group]) if group else centres
+        direction, point = _nearest(idle.axis, points.mean(axis=0) if len(points) else centres.mean(axis=0))
+        half = direction * 0.3 * size
+        commands.extend(_arrow(b, f"idle/{k}", point - half, point + half, 1.6 * radius, _IDLE))
+    centre = (centres.max(axis=0) + centres.min(axis=0)) / 2 if len(centres) else np.zeros(3)
+    scale = 2.0 / size
+    root = np.eye(4) * scale
+    root[3, 3] = 1.0
+    root[:3, 3] = -scale * centre
+    commands.append({"type": "set_transform", "path": "/meshcat", "matrix": [float(x) for x in root.T.ravel()]})
+    return Scene(tuple(commands), len(result.redundancies), len(result.idle_freedoms), size)
