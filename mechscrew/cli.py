@@ -138,6 +138,8 @@ def _parser() -> argparse.ArgumentParser:
     view = sub.add_parser("view", help="one self-contained HTML page: verdict, coupling graph, 3D view")
     view.add_argument("model", help="file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot")
     view.add_argument("-o", "--output", required=True, metavar="FILE.html", help="the page to write")
+    view.add_argument("--drive", action="append", default=[], metavar="JOINT=START:STOP:COUNT",
+                      help="also sweep: drive a joint over COUNT values [rad or m]; each sample selectable in 3D")
     _analysis_options(view)
     sweep = sub.add_parser("sweep", help="the state of constraint along a motion, transitions located")
     sweep.add_argument("model", help="file, bundled model or example-robot-data robot")
@@ -231,10 +233,12 @@ def _analysed(args: argparse.Namespace) -> tuple[ClosedLoopModel, Analysis]:
     return model, analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
 
 
-def _write_page(analysis: Analysis, model: ClosedLoopModel, target: str) -> None:
+def _write_page(analysis: Analysis, model: ClosedLoopModel, target: str, drives: dict[str, np.ndarray] | None = None,
+                ) -> None:
     from .view import page  # the page and its viewer bundle only when asked for
 
-    text = page(analysis, model).html
+    swept = sweep(model, drives, order=analysis.local.counts.order) if drives else None
+    text = page(analysis, model, swept).html
     try:
         Path(target).write_text(text, encoding="utf-8")
     except OSError as err:
@@ -263,10 +267,11 @@ def _check(args: argparse.Namespace) -> int:
 
 def _view(args: argparse.Namespace) -> int:
     _writable(args.output, "--output")
+    drives = _parse_drive(args.drive) if args.drive else None
     model, analysis = _analysed(args)
     for warning in model.warnings:
         print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
-    _write_page(analysis, model, args.output)
+    _write_page(analysis, model, args.output, drives)
     print(f"{analysis.model}: {report.verdict(analysis.local.counts)}; page written to {args.output}")
     return 0
 

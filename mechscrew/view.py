@@ -10,7 +10,9 @@ layer (links, joints, axes, each self-stress, each idle axis) is toggled in Mesh
 
 The root element ``<main id="mechscrew">`` exposes what is drawn, for tests and scripts:
 ``data-redundancies`` (self-stresses drawn), ``data-idle-axes``, ``data-nodes``,
-``data-edges``, the counts, and ``data-ready`` / ``data-errors`` once the scripts ran.
+``data-edges``, the counts, ``data-samples`` / ``data-transitions`` of a sweep,
+``data-shown`` (``analysed`` or the sample shown; ``page.html#sample=K`` opens on sample K),
+and ``data-ready`` / ``data-errors`` once the scripts ran.
 """
 
 from __future__ import annotations
@@ -28,11 +30,13 @@ from . import kinematics, report
 from .exceptions import MechscrewError
 from .view_graph import draw_graph
 from .view_scene import scene
+from .view_sweep import sweep_panel
 
 if TYPE_CHECKING:
     from urdf_ext import ClosedLoopModel
 
     from .analysis import Analysis
+    from .sweep import Sweep
 
 __all__ = ["Page", "meshcat_bundle", "page"]
 
@@ -62,9 +66,14 @@ stroke:#fff;stroke-width:3px}
 .graph .node text{font-size:10px;text-anchor:middle;fill:#222}
 .graph .block{fill:#eef2f7;stroke:#d5dde8}.graph .idle{fill:none;stroke:#2ca02c;stroke-width:2;stroke-dasharray:4 3}
 .legend{font-size:12px;color:#555}
+.sweep{width:100%;height:auto;border:1px solid #ccc;background:#fff}.sweep .series{fill:none;stroke-width:2}
+.sweep .frame{stroke:#999}.sweep text{font-size:10px;fill:#333}.sweep .tick.end{text-anchor:end}
+.sweep .label{text-anchor:middle}.sweep .key{font-size:11px;font-weight:600}
+.sweep .transition line{stroke:#555;stroke-dasharray:2 3}.sweep .sample{fill:#aaa;cursor:pointer}
+.sweep .sample.selected{fill:#e15759}.sweep .singular{fill:#fff;stroke-width:2}button{font:inherit;margin:4px 0}
 """
 
-_GLUE = """
+_GLUE = r"""
 (function () {
   var root = document.getElementById("mechscrew");
   var errors = [];
@@ -107,6 +116,30 @@ _GLUE = """
       selected = selected === item.dataset.stress ? null : item.dataset.stress; show(selected);
     });
   });
+  var layers = ["links", "joints", "axes", "redundancies", "idle"];
+  var samples = document.querySelectorAll(".sweep .sample");
+  var shown = null;
+  function pose(k) {
+    if (!viewer) { return; }
+    layers.forEach(function (layer) {
+      viewer.handle_command({type: "set_property", path: "/meshcat/" + layer, property: "visible", value: k === null});
+    });
+    if (shown !== null) {
+      viewer.handle_command({type: "set_property", path: "/meshcat/samples/" + shown, property: "visible",
+                             value: false});
+    }
+    if (k !== null) {
+      viewer.handle_command({type: "set_property", path: "/meshcat/samples/" + k, property: "visible", value: true});
+    }
+    shown = k;
+    samples.forEach(function (c) { c.classList.toggle("selected", c.dataset.sample === k); });
+    root.dataset.shown = k === null ? "analysed" : k;
+  }
+  samples.forEach(function (c) { c.addEventListener("click", function () { pose(c.dataset.sample); }); });
+  var back = document.getElementById("analysed-pose");
+  if (back) { back.addEventListener("click", function () { pose(null); }); }
+  var wanted = /^#sample=(\d+)$/.exec(window.location.hash);  // a link to one sample's pose
+  if (wanted && document.querySelector('.sweep .sample[data-sample="' + wanted[1] + '"]')) { pose(wanted[1]); }
   root.dataset.errors = errors.join("; ");
   root.dataset.ready = "1";
 })();
@@ -174,12 +207,20 @@ def _idle_items(analysis: Analysis) -> list[str]:
     return items
 
 
-def page(analysis: Analysis, model: ClosedLoopModel) -> Page:
-    """The page of ``analysis`` (of ``model``), at its analysed configuration."""
+def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None) -> Page:
+    """The page of ``analysis`` (of ``model``), at its analysed configuration.
+
+    Args:
+        analysis: The check's result.
+        model: The mechanism.
+        sweep: A sweep of the same model: its chart, and each sample selectable in 3D.
+    """
     bundle = meshcat_bundle().read_text(encoding="utf-8")
     q = kinematics.set_joint_values(model, np.asarray(model.q_ref, dtype=float), dict(analysis.configuration))
     drawn = scene(model, q, analysis.local)
     graph = draw_graph(model, analysis.local)
+    panel = sweep_panel(model, sweep, q) if sweep is not None else None
+    commands = list(drawn.commands) + (list(panel.commands) if panel is not None else [])
     fields = report.to_dict(analysis)
     counts = analysis.local.counts
     notes = []
@@ -198,7 +239,9 @@ def page(analysis: Analysis, model: ClosedLoopModel) -> Page:
         "data-model": analysis.model, "data-redundancies": drawn.redundancies, "data-idle-axes": drawn.idle_axes,
         "data-nodes": graph.nodes, "data-edges": graph.edges, "data-net-freedom": counts.net_freedom,
         "data-redundant-constraints": counts.redundant_constraints, "data-idle": counts.idle,
-        "data-mobility": counts.mobility, "data-errors": "", "data-ready": "0",
+        "data-mobility": counts.mobility, "data-samples": panel.samples if panel else 0,
+        "data-transitions": panel.transitions if panel else 0, "data-shown": "analysed", "data-errors": "",
+        "data-ready": "0",
     }
     root = " ".join(f'{key}="{html.escape(str(value), quote=True)}"' for key, value in attributes.items())
     title = html.escape(analysis.model)
@@ -220,11 +263,15 @@ def page(analysis: Analysis, model: ClosedLoopModel) -> Page:
         '<p class="legend">Drag to rotate, scroll to zoom. Grey: links; spheres: joints (orange: loop joints); '
         "blue/green: rotation/translation axes; red: force lines; purple: couples; green arrows: idle spin axes. "
         "Layers: Open Controls → Scene → meshcat.</p>",
+        *([] if panel is None else [
+            "<h2>Along the sweep</h2>", panel.svg,
+            '<p class="legend">Select a sample (the dots under the axis) to see its pose in 3D; '
+            '<button id="analysed-pose" type="button">back to the analysed pose</button></p>']),
         "<h2>Coupling graph</h2>", graph.svg,
         '<p class="legend">Square: the ground. Solid: tree joints; dashed orange: loop joints; letters: joint types; '
         "shaded: blocks of loops; dashed green: idle groups.</p></section></main>",
         f"<script>{bundle}</script>",
-        f'<script id="scene-data" type="application/json">{_script_json(list(drawn.commands))}</script>',
+        f'<script id="scene-data" type="application/json">{_script_json(commands)}</script>',
         f"<script>{_GLUE}</script></body></html>",
     ]
     return Page("\n".join(body), drawn.redundancies, drawn.idle_axes, graph.nodes, graph.edges)

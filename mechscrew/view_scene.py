@@ -31,7 +31,7 @@ from .utils import ground_node
 if TYPE_CHECKING:
     from urdf_ext import ClosedLoopModel
 
-__all__ = ["Scene", "scene"]
+__all__ = ["Scene", "scene", "skeletons"]
 
 _GREY, _ORANGE, _BLUE, _GREEN, _RED, _PURPLE, _IDLE = (
     0x8C96A0, 0xF28E2B, 0x4E79A7, 0x59A14F, 0xE15759, 0xB07AA1, 0x2CA02C)
@@ -57,11 +57,12 @@ class Scene:
 class _Builder:
     """three.js JSON objects with unique identifiers."""
 
-    def __init__(self) -> None:
+    def __init__(self, prefix: str = "mechscrew") -> None:
         self._ids = count()
+        self._prefix = prefix
 
     def _uuid(self) -> str:
-        return f"mechscrew-{next(self._ids)}"
+        return f"{self._prefix}-{next(self._ids)}"
 
     def mesh(self, geometry: dict[str, Any], color: int, matrix: np.ndarray, opacity: float = 1.0) -> dict[str, Any]:
         g, m, o = self._uuid(), self._uuid(), self._uuid()
@@ -135,6 +136,69 @@ def _arrow(b: _Builder, path: str, start: np.ndarray, end: np.ndarray, radius: f
         yield from _set(f"{path}/head2", _cone(b, end - direction * 0.25, direction, 2.5 * radius, color))
 
 
+def _touching(model: ClosedLoopModel) -> dict[int, list[int]]:
+    """Body index → the edges (tree joints, then loops) that touch it."""
+    edges = [(tj.parent, tj.child) for tj in model.tree_joints] + [
+        (lp.predecessor_body, lp.successor_body) for lp in model.loops]
+    by_body: dict[int, list[int]] = {}
+    for e, (p, c) in enumerate(edges):
+        by_body.setdefault(p, []).append(e)
+        by_body.setdefault(c, []).append(e)
+    return by_body
+
+
+def _size(model: ClosedLoopModel, centres: np.ndarray, length: float) -> float:
+    span = float(np.ptp(centres, axis=0).max()) if len(centres) > 1 else 0.0
+    return span or length or 1.0
+
+
+def _skeleton(b: _Builder, model: ClosedLoopModel, centres: np.ndarray, size: float,
+              prefix: str) -> list[dict[str, Any]]:
+    """Links as capsules from their hubs to their joint centres, and the joints as spheres."""
+    radius = 0.015 * size
+    commands: list[dict[str, Any]] = []
+    ground = model.bodies[ground_node()].index
+    by_body = _touching(model)
+    for body in model.bodies:
+        touching = by_body.get(body.index, [])
+        if not touching:
+            continue
+        points = centres[touching]
+        hub = points.mean(axis=0)
+        if body.index == ground:
+            for k, point in enumerate(points):
+                commands.extend(_set(f"{prefix}links/ground/{k}", b.mesh(
+                    {"type": "BoxGeometry", "width": 6 * radius, "height": 6 * radius, "depth": 6 * radius},
+                    0x555555, _frame(point), 0.5)))
+            continue
+        for k, point in enumerate(points):
+            commands.extend(_set(f"{prefix}links/{body.index}/{k}", _rod(b, hub, point, radius, _GREY)))
+        commands.extend(_set(f"{prefix}links/{body.index}/hub", _ball(b, hub, 1.3 * radius, _GREY)))
+    n_tree = len(model.tree_joints)
+    for e, centre in enumerate(centres):
+        commands.extend(_set(f"{prefix}joints/{e}", _ball(b, centre, 2.2 * radius,
+                                                           _GREY if e < n_tree else _ORANGE)))
+    return commands
+
+
+def skeletons(model: ClosedLoopModel, qs: np.ndarray, reference: np.ndarray) -> list[dict[str, Any]]:
+    """Links and joints of each configuration of ``qs`` under ``samples/K/``, sized like ``reference``'s scene.
+
+    Args:
+        model: The mechanism.
+        qs: (N, nq) configurations.
+        reference: The configuration whose :func:`scene` fixes the size of links and joints.
+    """
+    js = kinematics.screws(model, np.asarray(reference, dtype=float)[None, :], centres=True)
+    size = _size(model, np.asarray(js.centres[0]), js.length)
+    stack = kinematics.screws(model, np.asarray(qs, dtype=float), centres=True)
+    b = _Builder("sample")
+    commands: list[dict[str, Any]] = []
+    for k in range(len(stack)):
+        commands.extend(_skeleton(b, model, np.asarray(stack.centres[k]), size, f"samples/{k}/"))
+    return commands
+
+
 def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult) -> Scene:
     """Draw ``model`` at ``q`` with the self-stresses and idle freedoms of ``result``.
 
@@ -147,36 +211,11 @@ def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult) -> Scene:
     js = kinematics.screws(model, np.asarray(q, dtype=float)[None, :], centres=True)
     centres = np.asarray(js.centres[0])
     twists = np.asarray(js.twists[0])
-    edges = [(tj.parent, tj.child) for tj in model.tree_joints] + [
-        (lp.predecessor_body, lp.successor_body) for lp in model.loops]
-    span = float(np.ptp(centres, axis=0).max()) if len(centres) > 1 else 0.0
-    size = span or js.length or 1.0
+    size = _size(model, centres, js.length)
     radius = 0.015 * size
     b = _Builder()
-    commands: list[dict[str, Any]] = []
-    ground = model.bodies[ground_node()].index
-    by_body: dict[int, list[int]] = {}
-    for e, (p, c) in enumerate(edges):
-        by_body.setdefault(p, []).append(e)
-        by_body.setdefault(c, []).append(e)
-    for body in model.bodies:
-        touching = by_body.get(body.index, [])
-        if not touching:
-            continue
-        points = centres[touching]
-        hub = points.mean(axis=0)
-        if body.index == ground:
-            for k, point in enumerate(points):
-                commands.extend(_set(f"links/ground/{k}", b.mesh(
-                    {"type": "BoxGeometry", "width": 6 * radius, "height": 6 * radius, "depth": 6 * radius},
-                    0x555555, _frame(point), 0.5)))
-            continue
-        for k, point in enumerate(points):
-            commands.extend(_set(f"links/{body.index}/{k}", _rod(b, hub, point, radius, _GREY)))
-        commands.extend(_set(f"links/{body.index}/hub", _ball(b, hub, 1.3 * radius, _GREY)))
-    n_tree = len(model.tree_joints)
-    for e, centre in enumerate(centres):
-        commands.extend(_set(f"joints/{e}", _ball(b, centre, 2.2 * radius, _GREY if e < n_tree else _ORANGE)))
+    commands = _skeleton(b, model, centres, size, "")
+    by_body = _touching(model)
     for f in range(twists.shape[1]):
         w, v = twists[:3, f], twists[3:, f]
         centre = centres[int(js.freedom_edge[f])]

@@ -87,3 +87,31 @@ def test_page_in_chromium(args: tuple[str, ...], colour: str, tmp_path: Path,
     r, g, b = canvas[..., 0], canvas[..., 1], canvas[..., 2]
     found = (r > 0.6) & (g < 0.45) & (b < 0.45) if colour == "red" else (g > 0.45) & (r < 0.35) & (b < 0.35)
     assert int(found.sum()) > 20, f"no {colour} drawn in the 3D view"
+
+
+def test_sweep_of_the_parallelogram(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The parallelogram driven half a turn: every closed sample selectable, the transition
+    (its instantaneous constraint singularity) marked, and a sample's pose shown on request."""
+    import json
+
+    model = str(MODELS / "parallelogram.urdf")
+    page = _page(tmp_path, model, "--drive", "O=0:3.14:40")
+    capsys.readouterr()
+    assert main(["sweep", model, "--drive", "O=0:3.14:40", "--format", "json"]) == 0
+    swept = json.loads(capsys.readouterr().out)
+    closed = sum(1 for sample in swept["samples"] if sample["closed"])
+    root = _loaded(page)
+    assert root["data-errors"] == "" and root["data-shown"] == "analysed"
+    assert int(root["data-samples"]) == closed == 40
+    assert int(root["data-transitions"]) == len(swept["transitions"]) >= 1
+    shown = _browser_at(page, "#sample=7")
+    assert shown["data-shown"] == "7" and shown["data-errors"] == ""
+
+
+def _browser_at(page: Path, fragment: str) -> dict[str, str]:
+    assert CHROMIUM is not None
+    done = subprocess.run([CHROMIUM, *_FLAGS, "--dump-dom", page.as_uri() + fragment], capture_output=True, text=True,
+                          timeout=120, check=False, cwd=page.parent)
+    match = re.search(r'<main id="mechscrew" ([^>]*)>', done.stdout)
+    assert match is not None, done.stderr[-2000:]
+    return dict(re.findall(r'([\w-]+)="([^"]*)"', match.group(1)))
