@@ -214,17 +214,21 @@ def _writable(target: str, option: str) -> None:
                              "exist); give a file in an existing folder")
 
 
-def _analysed(args: argparse.Namespace) -> tuple[ClosedLoopModel, Analysis]:
-    """Load the model the options name and analyse it at the pose they give."""
-    q = _parse_q(args.q)
+def _xacro_args(args: argparse.Namespace) -> dict[str, str]:
     xacro_args = {}
     for item in args.arg:
         name, sep, value = item.partition(":=")
         if not sep or not name:
             raise _BadInputError(f"--arg {item}: expected name:=value")
         xacro_args[name] = value
+    return xacro_args
+
+
+def _analysed(args: argparse.Namespace) -> tuple[ClosedLoopModel, Analysis]:
+    """Load the model the options name and analyse it at the pose they give."""
+    q = _parse_q(args.q)
     model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
-                 model_name=args.model_name, **xacro_args)
+                 model_name=args.model_name, **_xacro_args(args))
     actuated = None
     if args.actuated is not None:
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
@@ -233,12 +237,20 @@ def _analysed(args: argparse.Namespace) -> tuple[ClosedLoopModel, Analysis]:
     return model, analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
 
 
-def _write_page(analysis: Analysis, model: ClosedLoopModel, target: str, drives: dict[str, np.ndarray] | None = None,
-                ) -> None:
+def _write_page(args: argparse.Namespace, analysis: Analysis, model: ClosedLoopModel, target: str,
+                drives: dict[str, np.ndarray] | None = None) -> None:
+    from urdf_ext.visuals import read_visuals
+
+    from ._registry import robots_dir
     from .view import page  # the page and its viewer bundle only when asked for
 
     swept = sweep(model, drives, order=analysis.local.counts.order) if drives else None
-    text = page(analysis, model, swept).html
+    robots = robots_dir()
+    visuals = read_visuals(model, _policy(args), extra_roots=[robots.parent] if robots is not None else [],
+                           **_xacro_args(args))
+    for remark in visuals.remarks:
+        print(f"mechscrew: warning: {escape_controls(remark)}", file=sys.stderr)
+    text = page(analysis, model, swept, visuals.items).html
     try:
         Path(target).write_text(text, encoding="utf-8")
     except OSError as err:
@@ -255,7 +267,7 @@ def _check(args: argparse.Namespace) -> int:
         print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
     print(text)
     if args.html:
-        _write_page(analysis, model, args.html)
+        _write_page(args, analysis, model, args.html)
     counts = report.to_dict(analysis)
     failed = [f"{k}={counts[_EXPECT_FIELDS[k]]} (expected {v})" for k, v in expect.items()
               if counts[_EXPECT_FIELDS[k]] != v]
@@ -271,7 +283,7 @@ def _view(args: argparse.Namespace) -> int:
     model, analysis = _analysed(args)
     for warning in model.warnings:
         print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
-    _write_page(analysis, model, args.output, drives)
+    _write_page(args, analysis, model, args.output, drives)
     print(f"{analysis.model}: {report.verdict(analysis.local.counts)}; page written to {args.output}")
     return 0
 

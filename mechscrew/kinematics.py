@@ -6,6 +6,7 @@ motions are ``[v; ω]``; everything returned here is ``[ω; v]`` at the world or
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any
@@ -37,6 +38,7 @@ __all__ = [
     "joint_freedoms",
     "joint_name",
     "joint_values",
+    "link_placements",
     "loop_errors",
     "loop_residuals",
     "loop_velocities",
@@ -166,6 +168,14 @@ def _link_pose(tree: pin.Model, data: pin.Data, link: str) -> np.ndarray:
     if link == "universe":
         return np.eye(4)
     return np.asarray(data.oMf[tree.getFrameId(link, pin.FrameType.BODY)].homogeneous)
+
+
+def link_placements(model: ClosedLoopModel, q: np.ndarray, links: Sequence[str]) -> dict[str, np.ndarray]:
+    """World placement (4×4, [m]) of each of ``links`` at ``q``; unknown names are left out."""
+    data, _ = _kinematics(model, q)
+    tree = model.tree
+    return {link: _link_pose(tree, data, link) for link in links
+            if link == "universe" or tree.existFrame(link, pin.FrameType.BODY)}
 
 
 def _loop_frames(model: ClosedLoopModel, data: pin.Data) -> list[tuple[np.ndarray, np.ndarray]]:

@@ -20,6 +20,7 @@ from __future__ import annotations
 import html
 import importlib.util
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -34,6 +35,7 @@ from .view_sweep import sweep_panel
 
 if TYPE_CHECKING:
     from urdf_ext import ClosedLoopModel
+    from urdf_ext.visuals import Visual
 
     from .analysis import Analysis
     from .sweep import Sweep
@@ -207,17 +209,19 @@ def _idle_items(analysis: Analysis) -> list[str]:
     return items
 
 
-def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None) -> Page:
+def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
+         visuals: Sequence[Visual] = ()) -> Page:
     """The page of ``analysis`` (of ``model``), at its analysed configuration.
 
     Args:
         analysis: The check's result.
         model: The mechanism.
         sweep: A sweep of the same model: its chart, and each sample selectable in 3D.
+        visuals: The description's link geometry (:func:`urdf_ext.visuals.read_visuals`).
     """
     bundle = meshcat_bundle().read_text(encoding="utf-8")
     q = kinematics.set_joint_values(model, np.asarray(model.q_ref, dtype=float), dict(analysis.configuration))
-    drawn = scene(model, q, analysis.local)
+    drawn = scene(model, q, analysis.local, visuals)
     graph = draw_graph(model, analysis.local)
     panel = sweep_panel(model, sweep, q) if sweep is not None else None
     commands = list(drawn.commands) + (list(panel.commands) if panel is not None else [])
@@ -261,6 +265,7 @@ def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None)
         "</section>",
         '<section class="pictures"><div id="scene"></div>',
         '<p class="legend">Drag to rotate, scroll to zoom. Grey: links; spheres: joints (orange: loop joints); '
+        "light grey: the description's visuals; "
         "blue/green: rotation/translation axes; red: force lines; purple: couples; green arrows: idle spin axes. "
         "Layers: Open Controls → Scene → meshcat.</p>",
         *([] if panel is None else [

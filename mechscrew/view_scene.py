@@ -2,8 +2,9 @@
 
 Layers (MeshCat paths, each toggled in the page's scene controls):
 
-- ``links``: each link drawn as capsules from its hub (the mean of its joint centres) to
-  each of its joint centres; the ground as a flat plate under its joints;
+- ``visuals``: the description's link geometry (meshes, boxes, cylinders, spheres...);
+- ``links``: each link without visuals drawn as capsules from its hub (the mean of its
+  joint centres) to each of its joint centres; the ground as small blocks at its joints;
 - ``joints``: a sphere at each joint centre, tree joints grey, loop joints orange;
 - ``axes``: each freedom's screw axis near its joint (rotations blue, translations green);
 - ``redundancies/K``: self-stress K as its force line (red) through the point nearest
@@ -16,7 +17,7 @@ same whatever the file's units.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from itertools import count
 from typing import TYPE_CHECKING, Any
@@ -30,11 +31,12 @@ from .utils import ground_node
 
 if TYPE_CHECKING:
     from urdf_ext import ClosedLoopModel
+    from urdf_ext.visuals import Visual
 
 __all__ = ["Scene", "scene", "skeletons"]
 
-_GREY, _ORANGE, _BLUE, _GREEN, _RED, _PURPLE, _IDLE = (
-    0x8C96A0, 0xF28E2B, 0x4E79A7, 0x59A14F, 0xE15759, 0xB07AA1, 0x2CA02C)
+_GREY, _ORANGE, _BLUE, _GREEN, _RED, _PURPLE, _IDLE, _VISUAL = (
+    0x8C96A0, 0xF28E2B, 0x4E79A7, 0x59A14F, 0xE15759, 0xB07AA1, 0x2CA02C, 0xB8C4D0)
 
 
 @dataclass(frozen=True)
@@ -64,9 +66,13 @@ class _Builder:
     def _uuid(self) -> str:
         return f"{self._prefix}-{next(self._ids)}"
 
-    def mesh(self, geometry: dict[str, Any], color: int, matrix: np.ndarray, opacity: float = 1.0) -> dict[str, Any]:
+    def mesh(self, geometry: dict[str, Any], color: int, matrix: np.ndarray, opacity: float = 1.0,
+             flat: bool = False) -> dict[str, Any]:
         g, m, o = self._uuid(), self._uuid(), self._uuid()
-        material: dict[str, Any] = {"uuid": m, "type": "MeshLambertMaterial", "color": color}
+        material: dict[str, Any] = {"uuid": m, "type": "MeshPhongMaterial" if flat else "MeshLambertMaterial",
+                                    "color": color}
+        if flat:  # a mesh carries no normals: shade its faces flat
+            material.update(flatShading=True, side=2)
         if opacity < 1.0:
             material.update(transparent=True, opacity=opacity)
         return {
@@ -136,6 +142,33 @@ def _arrow(b: _Builder, path: str, start: np.ndarray, end: np.ndarray, radius: f
         yield from _set(f"{path}/head2", _cone(b, end - direction * 0.25, direction, 2.5 * radius, color))
 
 
+def _visual_object(b: _Builder, visual: Visual, world: np.ndarray) -> dict[str, Any] | None:
+    """A visual as a three.js mesh at ``world`` (link placement · visual placement)."""
+    placement = world @ visual.placement
+    z_up = np.array([[1.0, 0, 0, 0], [0, 0, 1.0, 0], [0, -1.0, 0, 0], [0, 0, 0, 1.0]])  # three.js y → z
+    size = visual.size
+    if visual.shape == "box":
+        geometry = {"type": "BoxGeometry", "width": size[0], "height": size[1], "depth": size[2]}
+    elif visual.shape in ("cylinder", "capsule"):
+        geometry = {"type": "CylinderGeometry", "radiusTop": size[0], "radiusBottom": size[0],
+                    "height": size[1] + (2 * size[0] if visual.shape == "capsule" else 0.0), "radialSegments": 16}
+        placement = placement @ z_up.T
+    elif visual.shape == "sphere":
+        geometry = {"type": "SphereGeometry", "radius": size[0], "widthSegments": 16, "heightSegments": 12}
+    elif visual.shape == "ellipsoid":
+        geometry = {"type": "SphereGeometry", "radius": 1.0, "widthSegments": 16, "heightSegments": 12}
+        placement = placement @ np.diag([size[0], size[1], size[2], 1.0])
+    elif visual.shape == "mesh" and len(visual.faces):
+        geometry = {"type": "BufferGeometry", "data": {
+            "attributes": {"position": {"itemSize": 3, "type": "Float32Array", "normalized": False,
+                                        "array": [round(float(x), 6) for x in visual.vertices.ravel()]}},
+            "index": {"type": "Uint32Array", "array": [int(i) for i in visual.faces.ravel()]}}}
+        return b.mesh(geometry, _VISUAL, placement, 0.55, flat=True)
+    else:
+        return None
+    return b.mesh(geometry, _VISUAL, placement, 0.55)
+
+
 def _touching(model: ClosedLoopModel) -> dict[int, list[int]]:
     """Body index → the edges (tree joints, then loops) that touch it."""
     edges = [(tj.parent, tj.child) for tj in model.tree_joints] + [
@@ -153,15 +186,16 @@ def _size(model: ClosedLoopModel, centres: np.ndarray, length: float) -> float:
 
 
 def _skeleton(b: _Builder, model: ClosedLoopModel, centres: np.ndarray, size: float,
-              prefix: str) -> list[dict[str, Any]]:
-    """Links as capsules from their hubs to their joint centres, and the joints as spheres."""
+              prefix: str, shown: frozenset[int] = frozenset()) -> list[dict[str, Any]]:
+    """Links as capsules from their hubs to their joint centres (but the ``shown`` bodies,
+    drawn from their visuals), and the joints as spheres."""
     radius = 0.015 * size
     commands: list[dict[str, Any]] = []
     ground = model.bodies[ground_node()].index
     by_body = _touching(model)
     for body in model.bodies:
         touching = by_body.get(body.index, [])
-        if not touching:
+        if not touching or body.index in shown:
             continue
         points = centres[touching]
         hub = points.mean(axis=0)
@@ -199,13 +233,14 @@ def skeletons(model: ClosedLoopModel, qs: np.ndarray, reference: np.ndarray) -> 
     return commands
 
 
-def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult) -> Scene:
+def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Sequence[Visual] = ()) -> Scene:
     """Draw ``model`` at ``q`` with the self-stresses and idle freedoms of ``result``.
 
     Args:
         model: The mechanism.
         q: The analysed configuration.
         result: The analysis there.
+        visuals: The description's link geometry (links without any are drawn as capsules).
     """
     names = tuple(model.joint_names)
     js = kinematics.screws(model, np.asarray(q, dtype=float)[None, :], centres=True)
@@ -214,7 +249,17 @@ def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult) -> Scene:
     size = _size(model, centres, js.length)
     radius = 0.015 * size
     b = _Builder()
-    commands = _skeleton(b, model, centres, size, "")
+    placements = kinematics.link_placements(model, q, sorted({v.link for v in visuals}))
+    owner = {name: body.index for body in model.bodies for name in body.links}
+    commands: list[dict[str, Any]] = []
+    shown: set[int] = set()
+    for k, visual in enumerate(visuals):
+        if visual.link in placements and visual.link in owner:
+            obj = _visual_object(b, visual, placements[visual.link])
+            if obj is not None:
+                commands.extend(_set(f"visuals/{visual.link}/{k}", obj))
+                shown.add(owner[visual.link])
+    commands += _skeleton(b, model, centres, size, "", frozenset(shown))
     by_body = _touching(model)
     for f in range(twists.shape[1]):
         w, v = twists[:3, f], twists[3:, f]

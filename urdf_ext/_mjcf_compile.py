@@ -6,8 +6,8 @@ anchors of equalities at ``qpos0``. mechscrew compiles a *copy* of the document,
 safe and asset-free first:
 
 - mesh, texture, height-field and skin assets are removed and the geoms that used them
-  become small spheres, so a description without its meshes still loads (kinematics
-  needs no geometry);
+  become small transparent spheres, so a description without its meshes still loads
+  (kinematics needs no geometry);
 - massless bodies are let through (``boundmass``/``boundinertia``): kinematics needs no
   inertia;
 - nothing may make MuJoCo read a file (every ``file`` attribute is gone once the
@@ -131,6 +131,9 @@ def _strip_assets(document: etree._Element) -> None:
                 geom.attrib.pop(key, None)
             geom.set("type", "sphere")
             geom.set("size", _STAND_IN_RADIUS)
+            parent = geom.getparent()
+            if parent is None or parent.tag != "default":
+                geom.set("rgba", "0 0 0 0")  # a stand-in: drawings leave it out
     for name in _DROPPED:
         for element in list(document.iter(name)):
             parent = element.getparent()

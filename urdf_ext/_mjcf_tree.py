@@ -34,7 +34,7 @@ else:
     mujoco = lazy_module("mujoco")
     pin = lazy_module("pinocchio")
 
-__all__ = ["MujocoTree", "build_tree", "quaternion_matrix"]
+__all__ = ["MujocoTree", "body_names", "build_tree", "quaternion_matrix"]
 
 #: Largest disagreement with MuJoCo's kinematics, relative to the model's size (1) or in
 #: radians on unit axes.
@@ -91,6 +91,13 @@ def _names(m: mujoco.MjModel, kind: mujoco.mjtObj, count: int, fallback: str) ->
     return names
 
 
+def body_names(m: mujoco.MjModel) -> list[str]:
+    """MuJoCo body id → link name: its name, ``body{k}`` when unnamed, ``universe`` for the world."""
+    names = _names(m, mujoco.mjtObj.mjOBJ_BODY, m.nbody, "body{k}")
+    names[0] = GROUND
+    return names
+
+
 def build_tree(m: mujoco.MjModel, path: str, name: str) -> MujocoTree:
     """Build the Pinocchio tree of a compiled MuJoCo model and check it against MuJoCo.
 
@@ -98,11 +105,10 @@ def build_tree(m: mujoco.MjModel, path: str, name: str) -> MujocoTree:
         DescriptionError: A joint type is unknown, or the tree disagrees with MuJoCo's
             kinematics at ``qpos0`` (naming the body or joint and both values).
     """
-    body_names = _names(m, mujoco.mjtObj.mjOBJ_BODY, m.nbody, "body{k}")
-    body_names[0] = GROUND
+    links = body_names(m)
     raw_joint_names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) or "" for j in range(m.njnt)]
     joint_names: list[str] = []
-    taken = set(raw_joint_names) | set(body_names)
+    taken = set(raw_joint_names) | set(links)
     tree = spanning_tree()
     tree.name = name
     q_ref = np.zeros(0)
@@ -123,7 +129,7 @@ def build_tree(m: mujoco.MjModel, path: str, name: str) -> MujocoTree:
             adr = int(m.jnt_qposadr[j])
             label = raw_joint_names[j]
             if not label:
-                label = f"{body_names[b]}:joint{k}"
+                label = f"{links[b]}:joint{k}"
                 while label in taken:
                     label += "_"
                 taken.add(label)
@@ -163,10 +169,10 @@ def build_tree(m: mujoco.MjModel, path: str, name: str) -> MujocoTree:
             pin_joint.append(joint)
             pose = after
         joint_of[b], placement_of[b] = joint, pose
-        frame_of[b] = tree.addBodyFrame(body_names[b], joint, pose, previous)
+        frame_of[b] = tree.addBodyFrame(links[b], joint, pose, previous)
     q_ref = np.concatenate(parts) if parts else np.zeros(0)
-    _check(m, tree, q_ref, body_names, joint_names, pin_joint, path)
-    return MujocoTree(tree, q_ref, tuple(body_names), tuple(joint_names))
+    _check(m, tree, q_ref, links, joint_names, pin_joint, path)
+    return MujocoTree(tree, q_ref, tuple(links), tuple(joint_names))
 
 
 def _check(m: mujoco.MjModel, tree: pin.Model, q_ref: np.ndarray, body_names: list[str], joint_names: list[str],

@@ -1,0 +1,112 @@
+"""Link geometry read for drawing: shapes, placements, meshes confined and bounded."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+import urdf_ext
+from urdf_ext import visuals as visuals_module
+from urdf_ext.visuals import MAX_MESH_TRIANGLES, read_visuals
+
+from .conftest import MODELS
+
+_LINK = '<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>'
+
+
+def _arm(tmp_path: Path, visual: str, name: str = "arm.urdf") -> urdf_ext.ClosedLoopModel:
+    text = f"""<robot name="arm"><link name="base">{_LINK}</link>
+      <link name="arm">{_LINK}<visual><origin xyz="0.5 0 0" rpy="0 1.5707963267948966 0"/>
+        <geometry>{visual}</geometry></visual></link>
+      <joint name="pin" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"""
+    path = tmp_path / name
+    path.write_text(text)
+    return urdf_ext.load(path)
+
+
+def test_urdf_primitive_with_its_origin(tmp_path: Path) -> None:
+    found = read_visuals(_arm(tmp_path, '<cylinder radius="0.05" length="1"/>'))
+    (visual,) = found.items
+    assert (visual.link, visual.shape, visual.size) == ("arm", "cylinder", (0.05, 1.0))
+    assert np.allclose(visual.placement[:3, 3], [0.5, 0.0, 0.0])
+    assert np.allclose(visual.placement[:3, 2], [1.0, 0.0, 0.0], atol=1e-12)  # the cylinder's z along x
+
+
+def _stl(path: Path, subdivisions: int = 1) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    trimesh.creation.icosphere(subdivisions=subdivisions, radius=1.0).export(path)
+
+
+def test_mesh_by_package_uri_is_read_and_scaled(tmp_path: Path) -> None:
+    _stl(tmp_path / "pkg" / "meshes" / "ball.stl")
+    model = _arm(tmp_path / "pkg", '<mesh filename="package://pkg/meshes/ball.stl" scale="0.1 0.1 0.1"/>') \
+        if (tmp_path / "pkg").is_dir() else None
+    assert model is not None
+    found = read_visuals(model, urdf_ext.InputPolicy(package_paths={"pkg": str(tmp_path / "pkg")}))
+    (visual,) = found.items
+    assert visual.shape == "mesh" and len(visual.faces) == 80  # an icosphere of 1 subdivision
+    assert np.allclose(np.linalg.norm(visual.vertices, axis=1), 0.1)
+
+
+def test_mesh_outside_the_allowed_folders_is_left_out(tmp_path: Path) -> None:
+    _stl(tmp_path / "elsewhere" / "ball.stl")
+    (tmp_path / "model").mkdir()
+    model = _arm(tmp_path / "model", f'<mesh filename="{tmp_path / "elsewhere" / "ball.stl"}"/>')
+    found = read_visuals(model)
+    assert found.items == () and len(found.remarks) == 1 and "outside the allowed folders" in found.remarks[0]
+
+
+def test_missing_and_unreadable_meshes_are_remarks(tmp_path: Path) -> None:
+    (tmp_path / "bad.stl").write_bytes(b"solid nothing\nthis is not a mesh")
+    for visual, needle in (('<mesh filename="package://nowhere/a.stl"/>', "not found"),
+                           ('<mesh filename="bad.stl"/>', "")):
+        found = read_visuals(_arm(tmp_path, visual))
+        assert found.items == () and len(found.remarks) == 1 and needle in found.remarks[0]
+
+
+def test_big_meshes_are_simplified(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """An icosphere of 20,480 triangles is clustered down to the bound, still a sphere."""
+    _stl(tmp_path / "big.stl", subdivisions=5)
+    found = read_visuals(_arm(tmp_path, '<mesh filename="big.stl"/>'))
+    (visual,) = found.items
+    assert 0 < len(visual.faces) <= MAX_MESH_TRIANGLES
+    radii = np.linalg.norm(visual.vertices, axis=1)
+    assert np.all(np.abs(radii - 1.0) < 0.05)
+    monkeypatch.setattr(visuals_module, "MAX_TOTAL_TRIANGLES", 0)
+    assert read_visuals(_arm(tmp_path, '<mesh filename="big.stl"/>')).items == ()
+
+
+def test_mjcf_geoms_in_their_bodies(tmp_path: Path) -> None:
+    """MuJoCo's compiled geoms: a capsule from fromto (size: radius, full length), a box's full
+    extents; mesh geoms (stand-ins once the assets are stripped) are left out."""
+    path = tmp_path / "m.xml"
+    path.write_text("""<mujoco><asset><mesh name="m" file="missing.stl"/></asset><worldbody>
+      <body name="arm"><joint name="pin" axis="0 0 1"/>
+        <geom type="capsule" fromto="0 0 0 1 0 0" size="0.05"/><geom type="box" size="0.1 0.2 0.3" pos="1 0 0"/>
+        <geom type="mesh" mesh="m"/></body></worldbody></mujoco>""")
+    found = read_visuals(urdf_ext.load(path))
+    shapes = {v.shape: v for v in found.items}
+    assert set(shapes) == {"capsule", "box"}
+    assert shapes["capsule"].size == pytest.approx((0.05, 1.0))
+    assert np.allclose(shapes["capsule"].placement[:3, 3], [0.5, 0.0, 0.0])
+    assert shapes["box"].size == pytest.approx((0.2, 0.4, 0.6))
+
+
+def test_sdf_visuals(tmp_path: Path) -> None:
+    path = tmp_path / "m.sdf"
+    path.write_text("""<sdf version="1.9"><model name="m"><link name="base"/>
+      <link name="arm"><visual name="v"><pose>0 0 1 0 0 0</pose><geometry><box><size>1 2 3</size></box></geometry>
+      </visual></link>
+      <joint name="pin" type="revolute"><parent>base</parent><child>arm</child><axis><xyz>0 0 1</xyz></axis></joint>
+      <joint name="fix" type="fixed"><parent>world</parent><child>base</child></joint></model></sdf>""")
+    (visual,) = read_visuals(urdf_ext.load(path)).items
+    assert (visual.link, visual.shape, visual.size) == ("arm", "box", (1.0, 2.0, 3.0))
+    assert np.allclose(visual.placement[:3, 3], [0.0, 0.0, 1.0])
+
+
+def test_bundled_models_have_no_visuals() -> None:
+    assert read_visuals(urdf_ext.load(MODELS / "four_bar.urdf")).items == ()
