@@ -6,6 +6,7 @@ motions are ``[v; ω]``; everything returned here is ``[ω; v]`` at the world or
 
 from __future__ import annotations
 
+import operator
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any
@@ -14,7 +15,7 @@ import numpy as np
 
 from urdf_ext import ClosedLoopModel, LoopJoint, lazy_module, orthonormal_pair
 
-from .utils import readonly
+from .utils import cross, readonly
 
 if TYPE_CHECKING:
     import pinocchio as pin
@@ -99,14 +100,17 @@ class _Layout:
     """Index maps of one model, computed once: where each freedom's column and each loop frame come from."""
 
     tree_columns: np.ndarray  # (F_tree,) velocity index of each tree freedom
-    loop_joints: tuple[tuple[int, int], ...]  # (predecessor joint, successor joint) per loop, 0 = universe
-    loop_offsets: tuple[tuple[np.ndarray, np.ndarray], ...]  # constant placement of each side in its joint
     placement_joints: np.ndarray  # joints whose world placement is read per pose
     centre_joints: np.ndarray  # joint whose origin is each tree edge's centre
+    predecessor_slot: np.ndarray  # (L,) position in placement_joints of each predecessor side (−1: the universe)
+    successor_slot: np.ndarray  # (L,) the same for the successor sides
+    predecessor_offset: np.ndarray  # (L, 4, 4) constant placement of each predecessor side in its joint [m]
+    successor_offset: np.ndarray  # (L, 4, 4) the same for the successor sides [m]
+    loop_widths: tuple[tuple[np.ndarray, np.ndarray, np.ndarray], ...]  # (loops, (m, w) columns, (m, 6, w) local)
+    universal: tuple[tuple[int, int], ...]  # (loop, column of its cross's second axis) of universal loops
     freedom_edge: np.ndarray
     freedom_names: tuple[str, ...]
     loop_local: tuple[np.ndarray, ...]
-    universal: tuple[bool, ...]
 
 
 def _layout_of(model: ClosedLoopModel) -> _Layout:
@@ -121,6 +125,9 @@ def _layout_of(model: ClosedLoopModel) -> _Layout:
             edges.extend([e] * joint.nv)
         names.extend(tj.freedom_names)
     loop_joints, offsets = [], []
+    widths: dict[int, list[tuple[int, int]]] = {}
+    column = len(columns)
+    first: list[int] = []  # first column of each loop's freedoms
     for i, loop in enumerate(model.loops):
         sides = []
         for link, offset in ((loop.predecessor, loop.predecessor_frame), (loop.successor, loop.successor_frame)):
@@ -130,16 +137,37 @@ def _layout_of(model: ClosedLoopModel) -> _Layout:
                 frame = tree.frames[tree.getFrameId(link, pin.FrameType.BODY)]
                 sides.append((int(frame.parentJoint), np.asarray(frame.placement.homogeneous) @ offset))
         loop_joints.append((sides[0][0], sides[1][0]))
-        offsets.append((readonly(sides[0][1]), readonly(sides[1][1])))
-        edges.extend([len(model.tree_joints) + i] * loop.local_freedoms.shape[1])
+        offsets.append((sides[0][1], sides[1][1]))
+        width = int(loop.local_freedoms.shape[1])
+        first.append(column)
+        if width:
+            widths.setdefault(width, []).append((i, column))
+        column += width
+        edges.extend([len(model.tree_joints) + i] * width)
         names.extend(loop.freedom_names)
     centre = np.array([tj.joints[-1] for tj in model.tree_joints], dtype=int)
     placed = sorted({j for pair in loop_joints for j in pair if j > 0})
+    slot = {j: k for k, j in enumerate(placed)}
+    universe = -1  # the identity, read last (after the joints' placements and any centres)
+    by_width = []
+    for width, members in sorted(widths.items()):
+        loops = np.array([i for i, _ in members], dtype=int)
+        cols = np.array([[c + k for k in range(width)] for _, c in members], dtype=int)
+        local = np.stack([np.asarray(model.loops[i].local_freedoms, dtype=float) for i in loops.tolist()])
+        by_width.append((readonly(loops, int), readonly(cols, int), readonly(local)))
     return _Layout(
-        readonly(np.array(columns, dtype=int), int), tuple(loop_joints), tuple(offsets),
-        readonly(np.array(placed, dtype=int), int), readonly(centre, int), readonly(np.array(edges, dtype=int), int),
-        tuple(names), tuple(readonly(lp.local_freedoms) for lp in model.loops),
-        tuple(lp.kind == "universal" for lp in model.loops),
+        tree_columns=readonly(np.array(columns, dtype=int), int),
+        placement_joints=readonly(np.array(placed, dtype=int), int),
+        centre_joints=readonly(centre, int),
+        predecessor_slot=readonly(np.array([slot.get(jp, universe) for jp, _ in loop_joints], dtype=int), int),
+        successor_slot=readonly(np.array([slot.get(js, universe) for _, js in loop_joints], dtype=int), int),
+        predecessor_offset=readonly(np.array([o[0] for o in offsets]).reshape(-1, 4, 4)),
+        successor_offset=readonly(np.array([o[1] for o in offsets]).reshape(-1, 4, 4)),
+        loop_widths=tuple(by_width),
+        universal=tuple((i, first[i] + 1) for i, lp in enumerate(model.loops) if lp.kind == "universal"),
+        freedom_edge=readonly(np.array(edges, dtype=int), int),
+        freedom_names=tuple(names),
+        loop_local=tuple(readonly(lp.local_freedoms) for lp in model.loops),
     )
 
 
@@ -199,50 +227,68 @@ def characteristic_centre(model: ClosedLoopModel) -> np.ndarray:
     return _size(model)[1]
 
 
-def _stack(model: ClosedLoopModel, qs: np.ndarray, with_centres: bool, length: float) -> JointScrews:
-    """Twists, loop frames and (optionally) joint centres at each configuration: one Pinocchio call per pose."""
-    tree, layout = model.tree, _layout(model)
-    data = workspace(model)
-    n, n_loops = qs.shape[0], len(layout.loop_joints)
+#: Reading one joint placement by index from Pinocchio's ``data.oMi`` costs about as much as
+#: copying this many of them out at once (``tolist``): the cheaper of the two is taken.
+_READS_PER_COPY = 15
+
+
+def _placements(model: ClosedLoopModel, qs: np.ndarray, joints: list[int]) -> tuple[np.ndarray, np.ndarray]:
+    """Pinocchio's world Jacobian (N, 6, nv), ``[v; ω]``, and the world placements (N, P + 1, 4, 4)
+    of ``joints`` [m] at each configuration, the identity (the universe's) last: one
+    ``computeJointJacobians`` per pose.
+
+    The placements are read as Python objects, the dearest part of a small model's analysis:
+    all joints copied out at once when that is cheaper than indexing the few that are needed.
+    """
+    tree, data = model.tree, workspace(model)
+    n = qs.shape[0]
     jac = np.empty((n, 6, tree.nv))
-    placed = layout.placement_joints
-    centre_joints = layout.centre_joints if with_centres else np.zeros(0, dtype=int)
-    placements = np.empty((n, placed.size, 4, 4))
-    centres = np.empty((n, centre_joints.size, 3))
     flat = tree.nv == 1
-    placed_list = [int(j) for j in placed]
-    centre_list = [int(j) for j in centre_joints]
     compute = pin.computeJointJacobians
+    homogeneous = operator.attrgetter("homogeneous")
+    read: list[np.ndarray] = []
+    identity = np.eye(4)
+    copy_all = len(joints) * _READS_PER_COPY >= tree.njoints
     for k in range(n):
         j = compute(tree, data, qs[k])
         jac[k] = j.reshape(6, 1) if flat else j
-        if placed_list:
-            o_mi = data.oMi
-            placements[k] = [o_mi[joint].homogeneous for joint in placed_list]
-        if centre_list:
-            o_mi = data.oMi
-            centres[k] = [o_mi[joint].translation for joint in centre_list]
-    where = {int(j): i for i, j in enumerate(placed)}
-    eye = np.broadcast_to(np.eye(4), (n, 4, 4))
-    pred = np.empty((n, n_loops, 4, 4))
-    succ = np.empty((n, n_loops, 4, 4))
-    for i, ((jp, js), (cp, cs)) in enumerate(zip(layout.loop_joints, layout.loop_offsets, strict=True)):
-        pred[:, i] = (placements[:, where[jp]] if jp > 0 else eye) @ cp
-        succ[:, i] = (placements[:, where[js]] if js > 0 else eye) @ cs
-    tree_tw = jac[:, :, layout.tree_columns]
-    parts = [np.concatenate([tree_tw[:, 3:], tree_tw[:, :3]], axis=1)]
-    for i, local in enumerate(layout.loop_local):
-        if local.shape[1] == 0:
-            continue
-        rotation, position = pred[:, i, :3, :3], pred[:, i, :3, 3]
-        omega = rotation @ local[:3]
-        v = rotation @ local[3:] + np.cross(position[:, :, None], omega, axis=1)
-        if layout.universal[i]:  # the cross's second axis is fixed in the successor, not in the loop frame
-            omega[:, :, 1] = succ[:, i, :3, :3] @ local[:3, 1]
-            v[:, :, 1] = np.cross(succ[:, i, :3, 3], omega[:, :, 1])
-        parts.append(np.concatenate([omega, v], axis=1))
-    twists = np.concatenate(parts, axis=2)
-    centres = np.concatenate([centres, pred[:, :, :3, 3]], axis=1) if with_centres else np.zeros((n, 0, 3))
+        if joints:
+            o_mi = data.oMi.tolist() if copy_all else data.oMi
+            read.extend(map(homogeneous, map(o_mi.__getitem__, joints)))
+        read.append(identity)
+    return jac, np.array(read).reshape(n, len(joints) + 1, 4, 4)
+
+
+def _stack(model: ClosedLoopModel, qs: np.ndarray, with_centres: bool, length: float) -> JointScrews:
+    """Twists, loop frames and (optionally) joint centres at each configuration: one Pinocchio call per pose,
+    everything else on the whole stack at once."""
+    layout = _layout(model)
+    n = qs.shape[0]
+    placed = layout.placement_joints
+    centre_joints = layout.centre_joints if with_centres else np.zeros(0, dtype=int)
+    # Each loop frame: its joint's placement (the identity for the universe, after the centres) times its
+    # constant offset.
+    jac, table = _placements(model, qs, [int(j) for j in placed] + [int(j) for j in centre_joints])
+    pred = table[:, layout.predecessor_slot] @ layout.predecessor_offset
+    succ = table[:, layout.successor_slot] @ layout.successor_offset
+    n_tree = layout.tree_columns.size
+    twists = np.empty((n, 6, layout.freedom_edge.size))
+    twists[:, :3, :n_tree] = jac[:, 3:, layout.tree_columns]
+    twists[:, 3:, :n_tree] = jac[:, :3, layout.tree_columns]
+    for loops, columns, local in layout.loop_widths:  # loops of one width at once
+        frames = pred[:, loops]
+        rotation, position = frames[..., :3, :3], frames[..., :3, 3]  # (N, m, 3, 3), (N, m, 3)
+        omega = rotation @ local[:, :3]  # (N, m, 3, w)
+        v = rotation @ local[:, 3:] + cross(position[..., None], omega, axis=-2)
+        flat_columns = columns.reshape(-1)
+        twists[:, :3, flat_columns] = np.swapaxes(omega, 1, 2).reshape(n, 3, -1)
+        twists[:, 3:, flat_columns] = np.swapaxes(v, 1, 2).reshape(n, 3, -1)
+    for i, column in layout.universal:  # the cross's second axis is fixed in the successor, not in the loop frame
+        omega2 = succ[:, i, :3, :3] @ layout.loop_local[i][:3, 1]
+        twists[:, :3, column] = omega2
+        twists[:, 3:, column] = cross(succ[:, i, :3, 3], omega2, axis=-1)
+    centres = np.concatenate([table[:, placed.size:-1, :3, 3], pred[:, :, :3, 3]], axis=1) if with_centres \
+        else np.zeros((n, 0, 3))
     return JointScrews(readonly(twists), layout.freedom_edge, layout.freedom_names, length, readonly(pred),
                        readonly(succ), readonly(centres))
 

@@ -8,12 +8,17 @@ arguments; it is frozen, so a caller that wants another threshold makes a new on
 from __future__ import annotations
 
 import contextlib
+import sys
 from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-__all__ = ["DEFAULT", "Tolerances", "ground_node", "one_thread", "readonly"]
+if TYPE_CHECKING:
+    from threadpoolctl import ThreadpoolController
+
+__all__ = ["DEFAULT", "Tolerances", "cross", "ground_node", "one_thread", "readonly"]
 
 
 @dataclass(frozen=True)
@@ -61,13 +66,41 @@ def ground_node() -> int:
     return 0
 
 
+#: The BLAS libraries seen by the last scan, keyed by which BLAS-bundling packages were loaded then.
+_CONTROLLERS: dict[bool, ThreadpoolController] = {}
+
+
+def _controller() -> ThreadpoolController | None:
+    """A ``threadpoolctl.ThreadpoolController``, made once per set of loaded BLAS packages.
+
+    Making one scans every loaded shared library (about 1 ms with Pinocchio and NumPy
+    loaded, more than the whole analysis of a small stack); SciPy brings its own BLAS, so
+    the scan is made again once it has been imported.
+    """
+    try:
+        from threadpoolctl import ThreadpoolController
+    except ImportError:  # pragma: no cover - threadpoolctl is a dependency
+        return None
+    key = "scipy.linalg" in sys.modules
+    if key not in _CONTROLLERS:
+        _CONTROLLERS[key] = ThreadpoolController()
+    return _CONTROLLERS[key]
+
+
 @contextlib.contextmanager
 def one_thread() -> Iterator[None]:
     """Limit BLAS to one thread: on matrices this small threads only add noise and waits."""
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:  # pragma: no cover - threadpoolctl is a dependency
+    controller = _controller()
+    if controller is None:  # pragma: no cover - threadpoolctl is a dependency
         yield
         return
-    with threadpool_limits(limits=1, user_api="blas"):
+    with controller.limit(limits=1, user_api="blas"):
         yield
+
+
+def cross(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
+    """Cross products of 3-vectors along ``axis`` of broadcastable arrays (the same arithmetic as
+    ``np.cross``, without its axis moving, which costs more than the products on small stacks)."""
+    a0, a1, a2 = np.moveaxis(a, axis, 0)
+    b0, b1, b2 = np.moveaxis(b, axis, 0)
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=axis)
