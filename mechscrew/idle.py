@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .graph import CouplingGraph
-from .utils import DEFAULT, Tolerances, ground_node
+from .utils import DEFAULT, Tolerances, cross, ground_node
 
 __all__ = ["REACH", "IdleGroup", "IdleSearch", "intersection_matrix"]
 
@@ -308,7 +308,30 @@ class IdleSearch:
                 shapes.setdefault(tuple(span.size for span in group.spans), []).append(i)
         self._shapes = shapes
         self._balls = [i for i, g in enumerate(self.groups) if g.balls]
+        # The ball joints on any ball group's boundary, each once (a rod's ball is on several groups),
+        # and the ball groups by boundary size: (groups, (m, k) positions in the joints).
+        joints: dict[tuple[int, ...], int] = {}
+        by_size: dict[int, list[int]] = {}
+        for i in self._balls:
+            for span in self.groups[i].spans:
+                joints.setdefault(tuple(int(f) for f in span), len(joints))
+            by_size.setdefault(len(self.groups[i].spans), []).append(i)
+        self._ball_spans = np.array(list(joints), dtype=int).reshape(-1, 3)  # (J, 3) freedoms of each ball
+        self._ball_groups = [(np.array(members, dtype=int), np.array(
+            [[joints[tuple(int(f) for f in span)] for span in self.groups[i].spans] for i in members], dtype=int))
+            for members in by_size.values()]
         self._coupled = [self._coupling_rows(g) for g in self.groups]
+        # Groups bounded by one-freedom joints only (and no coupling) are decided on their unit
+        # twists: the freedoms they take, and each such group's (k,) positions among them.
+        self._line_shapes = {widths for widths, members in shapes.items() if all(w == 1 for w in widths)
+                             and not any(self._coupled[i].shape[0] for i in members)}
+        on_lines = sorted({int(span[0]) for widths in self._line_shapes for i in shapes[widths]
+                           for span in self.groups[i].spans})
+        where = {f: k for k, f in enumerate(on_lines)}
+        self._line_freedoms = np.array(on_lines, dtype=int)
+        self._line_index = {widths: np.array([[where[int(span[0])] for span in self.groups[i].spans]
+                                              for i in shapes[widths]], dtype=int).reshape(len(shapes[widths]), -1)
+                            for widths in self._line_shapes}
         # Which freedoms each group moves: two moving groups that share one may share motions.
         sizes = [g.freedoms.size for g in self.groups]
         self._member_group = np.repeat(np.arange(len(self.groups)), sizes).astype(int)
@@ -358,17 +381,27 @@ class IdleSearch:
             return out
         # Each group's rank is decided against the size of its own joints' twists, so that
         # links elsewhere in the model change no decision.
-        for i in self._balls:
-            out[:, i], valid = _ball_intersection(twists, self.groups[i].spans, tol.joint)
-            if not valid.all():  # a folded ball at gimbal lock: the intersection, less its own dependence
-                poses = np.flatnonzero(~valid)
-                matrix = self._matrices(twists[poses], [i])[:, 0]
-                own = sum(span.size - np.linalg.matrix_rank(twists[poses][:, :, span], tol=tol.joint)
-                          for span in self.groups[i].spans)
-                out[poses, i] = matrix.shape[2] - np.linalg.matrix_rank(matrix, tol=tol.joint) - own
+        if self._ball_groups:
+            centres, valid_joint = _ball_centres(twists, self._ball_spans)
+            for balls, joints in self._ball_groups:
+                out[:, balls] = _common_rotations(centres[:, joints], tol.joint)
+                held = np.all(valid_joint[:, joints], axis=2)  # (N, m) the closed form holds
+                for i, valid in zip(balls.tolist(), held.T, strict=True):
+                    if valid.all():
+                        continue
+                    # a folded ball at gimbal lock: the intersection, less its own dependence
+                    poses = np.flatnonzero(~valid)
+                    matrix = self._matrices(twists[poses], [i])[:, 0]
+                    own = sum(span.size - np.linalg.matrix_rank(twists[poses][:, :, span], tol=tol.joint)
+                              for span in self.groups[i].spans)
+                    out[poses, i] = matrix.shape[2] - np.linalg.matrix_rank(matrix, tol=tol.joint) - own
+        if self._line_shapes:
+            lines = np.swapaxes(twists[:, :, self._line_freedoms], 1, 2)  # (N, U, λ)
+            norms = np.linalg.norm(lines, axis=-1)
+            units = lines / np.maximum(norms, 1e-300)[..., None]
         for widths, members in self._shapes.items():
-            if all(w == 1 for w in widths) and not any(self._coupled[i].shape[0] for i in members):
-                out[:, members] = self._lines(twists, members, tol.rank)
+            if widths in self._line_shapes:
+                out[:, members] = _coaxial(units, norms, self._line_index[widths], tol.rank)
                 continue
             matrices = self._matrices(twists, members)  # (N, m, rows, w)
             threshold = tol.rank * np.maximum(np.linalg.norm(matrices, axis=2).max(axis=2), 1e-300)  # (N, m)
@@ -386,23 +419,6 @@ class IdleSearch:
                 sigma = np.linalg.svd(matrices[pose, group], compute_uv=False)  # (k, min(rows, w))
                 out[pose, columns[group]] = width - (sigma > threshold[pose, group][:, None]).sum(axis=1)
         return out
-
-    def _lines(self, twists: np.ndarray, members: list[int], rank_tol: float) -> np.ndarray:
-        """(N, m) idle count of groups bounded by one-freedom joints only: 1 where all their twists
-        lie on one screw (coaxial revolutes), 0 otherwise. ``‖u_i ∓ u_1‖`` of the unit twists is
-        the angle between them, accurate to rounding (1 − cos would square it)."""
-        index = np.array([[int(span[0]) for span in self.groups[i].spans] for i in members])  # (m, k)
-        lines = np.moveaxis(twists[:, :, index], 1, -1)  # (N, m, k, λ)
-        norms = np.linalg.norm(lines, axis=-1, keepdims=True)
-        units = lines / np.maximum(norms, 1e-300)
-        first = units[:, :, :1]
-        sign = np.sign(np.sum(units * first, axis=-1, keepdims=True))
-        apart = np.linalg.norm(units - np.where(sign == 0, 1.0, sign) * first, axis=-1).max(axis=2)  # (N, m)
-        # [t_1, −t_2] has σ_min ≈ ‖t‖ · angle / √2: the angle that the rank threshold (relative to
-        # the group's largest twist) allows.
-        shortest = np.maximum(norms[..., 0].min(axis=2), 1e-300)
-        largest = norms[..., 0].max(axis=2)
-        return (apart * shortest <= np.sqrt(2.0) * rank_tol * largest).astype(int)
 
     def counts(self, twists: np.ndarray, tol: Tolerances | None = None) -> np.ndarray:
         """(N,) idle freedoms: the dimension of the span of every group's idle motions."""
@@ -457,32 +473,75 @@ class IdleSearch:
         return u[:, : int(np.sum(sigma > 1e-6 * sigma[0]))]
 
 
-def _ball_intersection(twists: np.ndarray, spans: Sequence[np.ndarray], tol: float) -> tuple[np.ndarray, np.ndarray]:
-    """Dimension of the rotations common to several ball joints, per configuration, and
-    whether the closed form holds there (each joint's three axes independent: a ball folded
-    from three revolutes may be at gimbal lock)."""
-    centres, valid = [], np.ones(twists.shape[0], dtype=bool)
-    for span in spans:
-        omega, v = twists[:, :3, span], twists[:, 3:, span]  # (N, 3, 3): axes through the centre
-        valid &= np.abs(np.linalg.det(omega)) > 1e-6
-        # The centre is where two of the axis lines meet (v_i = c × ω_i); take the pair of axes
-        # farthest from parallel, so a ball folded from revolutes near gimbal lock still works.
-        crosses = np.stack([np.cross(omega[:, :, i], omega[:, :, j]) for i, j in ((0, 1), (0, 2), (1, 2))], axis=1)
-        best = np.argmax(np.linalg.norm(crosses, axis=2), axis=1)
-        first = np.array([0, 0, 1])[best]
-        second = np.array([1, 2, 2])[best]
-        rows = np.arange(omega.shape[0])
-        d1, d2 = omega[rows, :, first], omega[rows, :, second]
-        a1 = np.cross(d1, v[rows, :, first]) / np.einsum("ni,ni->n", d1, d1)[:, None]
-        a2 = np.cross(d2, v[rows, :, second]) / np.einsum("ni,ni->n", d2, d2)[:, None]
-        n12 = crosses[rows, best]
-        t = np.einsum("ni,ni->n", np.cross(a2 - a1, d2), n12) / np.maximum(np.einsum("ni,ni->n", n12, n12), 1e-300)
-        centres.append(a1 + t[:, None] * d1)
-    points = np.stack(centres, axis=1)  # (N, k, 3), lengths scaled
-    offsets = points[:, 1:] - points[:, :1]
-    lengths = np.linalg.norm(offsets, axis=2)
-    far = np.argmax(lengths, axis=1)
-    reach = lengths[np.arange(points.shape[0]), far]
-    direction = offsets[np.arange(points.shape[0]), far] / np.maximum(reach, 1e-300)[:, None]
-    off_line = np.linalg.norm(np.cross(offsets, direction[:, None, :]), axis=2).max(axis=1)
-    return np.where(reach <= tol, 3, np.where(off_line <= tol, 1, 0)).astype(int), valid
+def _coaxial(units: np.ndarray, norms: np.ndarray, index: np.ndarray, rank_tol: float) -> np.ndarray:
+    """(N, m) idle count of groups bounded by one-freedom joints only: 1 where all their twists
+    lie on one screw (coaxial revolutes), 0 otherwise. ``‖u_i ∓ u_1‖`` of the unit twists is
+    the angle between them, accurate to rounding (1 − cos would square it).
+
+    Args:
+        units: (N, U, λ) unit twists of the freedoms the groups take.
+        norms: (N, U) their sizes before normalising.
+        index: (m, k) positions in ``units`` of each group's k boundary freedoms.
+        rank_tol: Relative rank threshold.
+    """
+    first = units[:, index[:, 0]][:, :, None, :]  # (N, m, 1, λ)
+    others = units[:, index[:, 1:]]  # (N, m, k − 1, λ)
+    sizes = norms[:, index]  # (N, m, k)
+    shortest = np.maximum(sizes.min(axis=2), 1e-300)
+    largest = sizes.max(axis=2)
+    # ‖u_i ∓ u_1‖² = 2 − 2 |u_i · u_1|: where that is above 2e-4 (an angle above 0.01) the group
+    # is certainly not on one screw unless its twists' sizes differ by 10⁵, so only the rest,
+    # nearly always none, take the accurate form below.
+    dots = np.abs(np.einsum("nmkl,nmol->nmk", others, first))
+    near = np.flatnonzero(((dots > 1.0 - 1e-4).all(axis=2) | (largest > 1e5 * shortest)).reshape(-1))
+    out = np.zeros(largest.shape, dtype=int)
+    if near.size:
+        pose, group = np.unravel_index(near, largest.shape)
+        a, b = first[pose, group], others[pose, group]  # (c, 1, λ), (c, k − 1, λ)
+        sign = np.sign(np.sum(b * a, axis=-1, keepdims=True))
+        apart = np.linalg.norm(b - np.where(sign == 0, 1.0, sign) * a, axis=-1).max(axis=1)  # (c,)
+        # [t_1, −t_2] has σ_min ≈ ‖t‖ · angle / √2: the angle that the rank threshold (relative to
+        # the group's largest twist) allows.
+        out[pose, group] = apart * shortest[pose, group] <= np.sqrt(2.0) * rank_tol * largest[pose, group]
+    return out
+
+
+def _ball_centres(twists: np.ndarray, spans: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Centre (N, J, 3) of each of J ball joints (lengths scaled), from its three twists, and
+    whether its three axes are independent there (N, J) (a ball folded from three revolutes may
+    be at gimbal lock, where the closed form does not hold).
+
+    Args:
+        twists: (N, λ, F) scaled twists.
+        spans: (J, 3) the freedoms of each ball joint.
+    """
+    omega = np.moveaxis(twists[:, :3][:, :, spans], 1, 2)  # (N, J, 3, 3): axes through the centre, by column
+    v = np.moveaxis(twists[:, 3:][:, :, spans], 1, 2)
+    axes = [omega[..., i] for i in range(3)]
+    valid = np.abs(np.sum(axes[0] * cross(axes[1], axes[2]), axis=-1)) > 1e-6  # |det ω| > 0
+    # The centre is where two of the axis lines meet (v_i = c × ω_i); take the pair of axes
+    # farthest from parallel, so a ball folded from revolutes near gimbal lock still works.
+    crosses = np.stack([cross(axes[i], axes[j]) for i, j in ((0, 1), (0, 2), (1, 2))], axis=2)  # (N, J, 3, 3)
+    best = np.argmax(np.linalg.norm(crosses, axis=3), axis=2)  # (N, J)
+    pose, joint = np.indices(best.shape)
+    first, second = np.array([0, 0, 1])[best], np.array([1, 2, 2])[best]
+    d1, d2 = omega[pose, joint, :, first], omega[pose, joint, :, second]  # (N, J, 3)
+    a1 = cross(d1, v[pose, joint, :, first]) / np.sum(d1 * d1, axis=-1)[..., None]
+    a2 = cross(d2, v[pose, joint, :, second]) / np.sum(d2 * d2, axis=-1)[..., None]
+    n12 = crosses[pose, joint, best]
+    t = np.sum(cross(a2 - a1, d2) * n12, axis=-1) / np.maximum(np.sum(n12 * n12, axis=-1), 1e-300)
+    return a1 + t[..., None] * d1, valid
+
+
+def _common_rotations(points: np.ndarray, tol: float) -> np.ndarray:
+    """(N, m) dimension of the rotations common to the k ball joints of each of m groups, their
+    centres (N, m, k, 3) given: every rotation if the centres coincide, those about their line if
+    they are collinear, none otherwise (``tol``: the scaled distance that is zero)."""
+    offsets = points[:, :, 1:] - points[:, :, :1]
+    lengths = np.linalg.norm(offsets, axis=3)  # (N, m, k − 1)
+    far = np.argmax(lengths, axis=2)
+    reach = np.take_along_axis(lengths, far[..., None], axis=2)[..., 0]
+    direction = np.take_along_axis(offsets, far[..., None, None], axis=2)[:, :, 0] / \
+        np.maximum(reach, 1e-300)[..., None]
+    off_line = np.linalg.norm(cross(offsets, direction[:, :, None, :]), axis=3).max(axis=2)
+    return np.where(reach <= tol, 3, np.where(off_line <= tol, 1, 0)).astype(int)
