@@ -17,7 +17,7 @@ from .decompose import Block, Decomposition, decompose
 from .graph import CouplingGraph
 from .rank import BatchedRanks
 from .screws import reciprocal_basis, reciprocity
-from .utils import Tolerances, readonly
+from .utils import Tolerances, cross, readonly
 
 __all__ = ["BAND", "ActionBlock", "ActionNetwork", "MotionNetwork", "ReducedNetwork", "action", "constraint_wrenches",
            "motion", "motion_stack"]
@@ -209,6 +209,30 @@ def motion_stack(graph: CouplingGraph, twists: np.ndarray, freedom_edge: np.ndar
 BAND = 1e4
 
 
+@dataclass(frozen=True, eq=False)
+class _Class:
+    """Blocks of the reduced network that are copies of one another, assembled and ranked together.
+
+    Attributes:
+        blocks: (B,) positions of the blocks in the decomposition.
+        columns: (B, c) twist column of each block's freedoms.
+        loops: (B, L) each block's loops that have constrained rows, in row order.
+        weights: (B, L, c) circuit weight of each freedom in each loop.
+        complements: Per loop position, (B, k, 6) the loops' constrained rows.
+        couplings: (B, r, c) each block's coupling rows.
+        plan: The blocks' common plan (row ranges and private columns per loop, shared columns,
+            coupling rows).
+    """
+
+    blocks: np.ndarray
+    columns: np.ndarray
+    loops: np.ndarray
+    weights: np.ndarray
+    complements: tuple[np.ndarray, ...]
+    couplings: np.ndarray
+    plan: tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice]
+
+
 class ReducedNetwork:
     """``M_N`` with each loop's rows projected off its own loop joint's freedoms.
 
@@ -253,6 +277,7 @@ class ReducedNetwork:
         self.decomposition: Decomposition = decompose(
             graph, freedom_edge[self.columns], self.couplings, 6, [c.shape[0] for c in complements])
         self._plans = [self._plan(block) for block in self.decomposition.blocks]
+        self._classes = self._classes_of()
 
     def _plan(self, block: Block) -> tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice]:
         """Row range and private columns of each loop of a block, the shared columns, the coupling rows.
@@ -273,6 +298,37 @@ class ReducedNetwork:
             row += count
         return groups, np.flatnonzero(~private), slice(row, row + len(block.couplings))
 
+    def _classes_of(self) -> list[_Class]:
+        """Blocks that are copies of one another (a chain of independent four-bars: one per loop),
+        gathered so that each class is assembled and ranked in one pass over all its blocks.
+
+        Blocks are alike when their plans are equal (the same rows, private and shared columns
+        and coupling rows) and so are their loops' constrained-row counts and their couplings.
+        """
+        members: dict[tuple[object, ...], list[int]] = {}
+        for b, (block, plan) in enumerate(zip(self.decomposition.blocks, self._plans, strict=True)):
+            ranked = [i for i in block.loops if self.complements[i].shape[0]]
+            groups, shared, coupling_rows = plan
+            key = (block.freedoms.size, tuple(self.complements[i].shape[0] for i in ranked),
+                   tuple((g.start, g.stop, tuple(private.tolist())) for g, private in groups),
+                   tuple(shared.tolist()), (coupling_rows.start, coupling_rows.stop), len(block.couplings))
+            members.setdefault(key, []).append(b)
+        classes = []
+        for blocks in members.values():
+            first = self.decomposition.blocks[blocks[0]]
+            freedoms = np.array([self.decomposition.blocks[b].freedoms for b in blocks], dtype=int)  # (B, c)
+            loops = np.array([[i for i in self.decomposition.blocks[b].loops if self.complements[i].shape[0]]
+                              for b in blocks], dtype=int).reshape(len(blocks), -1)  # (B, L)
+            weights = self.weights[loops[:, :, None], freedoms[:, None, :]]  # (B, L, c)
+            complements = tuple(np.stack([self.complements[i] for i in loops[:, k].tolist()])
+                                for k in range(loops.shape[1]))  # (B, k_l, 6) per loop position
+            coupling = np.array([self.couplings[list(self.decomposition.blocks[b].couplings)][:, self.decomposition.
+                                 blocks[b].freedoms] for b in blocks]).reshape(len(blocks), len(first.couplings),
+                                                                                 freedoms.shape[1])
+            classes.append(_Class(np.array(blocks, dtype=int), self.columns[freedoms], loops, weights, complements,
+                                  coupling, self._plans[blocks[0]]))
+        return classes
+
     def ranks(self, twists: np.ndarray, predecessor: np.ndarray, length: float, origin: np.ndarray | None,
               tol: Tolerances) -> BatchedRanks:
         """Rank of the reduced network at each pose, by block, each loop's private columns eliminated first.
@@ -286,30 +342,32 @@ class ReducedNetwork:
         threshold, that pose's block is ranked by one SVD of the whole block instead, so
         near-singular decisions are those of the plain SVD.
         """
-        matrices = self.blocks(twists, predecessor, length, origin)
         n = twists.shape[0]
-        per_block = np.zeros((n, len(matrices)), dtype=int)
-        smallest = np.ones((n, len(matrices)))
-        largest = np.zeros((n, len(matrices)))
-        for b, (matrix, plan) in enumerate(zip(matrices, self._plans, strict=True)):
-            if matrix.size == 0:
+        n_blocks = len(self.decomposition.blocks)
+        per_block = np.zeros((n, n_blocks), dtype=int)
+        smallest = np.ones((n, n_blocks))
+        largest = np.zeros((n, n_blocks))
+        for group, stacked in zip(self._classes, self._assembled(twists, predecessor, length, origin), strict=True):
+            if stacked.size == 0:
                 continue
-            peak = np.maximum(np.linalg.norm(matrix, axis=1).max(axis=1), self.scale)  # (N,)
+            count = group.blocks.size
+            matrix = stacked.reshape(n * count, *stacked.shape[2:])  # every block of the class, pose-major
+            peak = np.maximum(np.linalg.norm(matrix, axis=1).max(axis=1), self.scale)  # (N·B,)
             peak = np.where(peak > 0, peak, 1.0)
-            sigmas = self._eliminated(matrix, plan, tol.rank * peak)
-            relative = np.concatenate(sigmas, axis=1) / peak[:, None] if sigmas else np.zeros((n, 0))
+            sigmas = self._eliminated(matrix, group.plan, tol.rank * peak)
+            relative = np.concatenate(sigmas, axis=1) / peak[:, None] if sigmas else np.zeros((n * count, 0))
             near = np.any((relative > tol.rank / BAND) & (relative < tol.rank * BAND), axis=1)
             if np.any(near):
                 plain = np.linalg.svd(matrix[near], compute_uv=False)
-                padded = np.zeros((n, max(relative.shape[1], plain.shape[1])))
+                padded = np.zeros((n * count, max(relative.shape[1], plain.shape[1])))
                 padded[:, :relative.shape[1]] = relative
                 padded[near] = 0.0
                 padded[near, :plain.shape[1]] = plain / np.maximum(plain[:, :1], peak[near, None])
                 relative = padded
             kept = relative > tol.rank
-            per_block[:, b] = kept.sum(axis=1)
-            smallest[:, b] = np.where(kept, relative, np.inf).min(axis=1, initial=np.inf)
-            largest[:, b] = np.where(kept, 0.0, relative).max(axis=1, initial=0.0)
+            per_block[:, group.blocks] = kept.sum(axis=1).reshape(n, count)
+            smallest[:, group.blocks] = np.where(kept, relative, np.inf).min(axis=1, initial=np.inf).reshape(n, count)
+            largest[:, group.blocks] = np.where(kept, 0.0, relative).max(axis=1, initial=0.0).reshape(n, count)
         small = smallest.min(axis=1, initial=1.0)
         small = np.where(np.isfinite(small), small, 1.0)
         large = largest.max(axis=1, initial=0.0)
@@ -366,28 +424,34 @@ class ReducedNetwork:
             length: Characteristic length the twists are scaled by [m].
             origin: Point the twists' linear parts refer to [m] (default the world origin).
         """
+        out: list[np.ndarray] = [np.zeros((twists.shape[0], 0, 0))] * len(self.decomposition.blocks)
+        for group, stacked in zip(self._classes, self._assembled(twists, predecessor, length, origin), strict=True):
+            for k, b in enumerate(group.blocks.tolist()):
+                out[b] = stacked[:, k]
+        return out
+
+    def _assembled(self, twists: np.ndarray, predecessor: np.ndarray, length: float,
+                   origin: np.ndarray | None) -> list[np.ndarray]:
+        """Each class's blocks, (N, B, rows, freedoms) (empty where they have no rows or no freedoms)."""
         n = twists.shape[0]
         out = []
-        for block in self.decomposition.blocks:
-            cols = self.columns[block.freedoms]
-            if cols.size == 0:
-                out.append(np.zeros((n, 0, 0)))
+        for group in self._classes:
+            count, width = group.columns.shape
+            if width == 0:
+                out.append(np.zeros((n, count, 0, 0)))
                 continue
-            tree = twists[:, :, cols]
+            tree = np.moveaxis(twists[:, :, group.columns], 1, 2)  # (N, B, 6, c)
             parts = []
-            for i in block.loops:
-                complement = self.complements[i]
-                if complement.shape[0] == 0:
-                    continue
-                rows = tree * self.weights[i][block.freedoms][None, None, :]
-                rotation = predecessor[:, i, :3, :3]
-                position = (predecessor[:, i, :3, 3] - (0.0 if origin is None else origin)) / length
-                rt = np.swapaxes(rotation, 1, 2)
-                omega = rt @ rows[:, :3]
-                v = rt @ (rows[:, 3:] - np.cross(position[:, :, None], rows[:, :3], axis=1))
-                parts.append(complement @ np.concatenate([omega, v], axis=1))
-            if block.couplings:
-                chosen = self.couplings[list(block.couplings)][:, block.freedoms]
-                parts.append(np.broadcast_to(chosen, (n, *chosen.shape)))
-            out.append(np.concatenate(parts, axis=1) if parts else np.zeros((n, 0, cols.size)))
+            for k, complement in enumerate(group.complements):
+                i = group.loops[:, k]
+                rows = tree * group.weights[None, :, None, k, :]
+                frames = predecessor[:, i]  # (N, B, 4, 4)
+                position = (frames[..., :3, 3] - (0.0 if origin is None else origin)) / length
+                rt = np.swapaxes(frames[..., :3, :3], -1, -2)
+                omega = rt @ rows[:, :, :3]
+                v = rt @ (rows[:, :, 3:] - cross(position[..., None], rows[:, :, :3], axis=-2))
+                parts.append(complement @ np.concatenate([omega, v], axis=2))
+            if group.couplings.shape[1]:
+                parts.append(np.broadcast_to(group.couplings, (n, *group.couplings.shape)))
+            out.append(np.concatenate(parts, axis=2) if parts else np.zeros((n, count, 0, width)))
         return out
