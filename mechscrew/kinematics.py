@@ -325,21 +325,22 @@ def loop_errors(model: ClosedLoopModel, js: JointScrews) -> np.ndarray:
         return np.zeros((len(js), 0))
     rel_rotation, position = relative_placements(js)
     error = np.concatenate([position, rotation_vector(rel_rotation)], axis=-1)
-    rows = _unit_projectors(model)
-    out = []
+    out = np.empty((len(js), len(model.loops)))
+    for loops, rows in _subgroup_classes(model):  # the subgroup kinds, loops with as many constrained rows at once
+        out[:, loops] = np.linalg.norm(np.einsum("nmj,mcj->nmc", error[:, loops], rows), axis=-1)
     for i, loop in enumerate(model.loops):
         if loop.kind in SUBGROUP:
-            out.append(np.linalg.norm(error[:, i] @ rows[i].T, axis=-1))
-        elif loop.kind == "universal":  # the centres meet and the cross keeps its angle
+            continue
+        if loop.kind == "universal":  # the centres meet and the cross keeps its angle
             assert loop.axis2 is not None
             angle = np.einsum("i,nij,j->n", loop.axis, rel_rotation[:, i], loop.axis2) - loop.axis @ loop.axis2
-            out.append(np.hypot(np.linalg.norm(position[:, i], axis=-1), angle))
+            out[:, i] = np.hypot(np.linalg.norm(position[:, i], axis=-1), angle)
         elif loop.kind == "sphere_cylinder":  # the centre stays on the axis
             u, w = orthonormal_pair(loop.axis)
-            out.append(np.linalg.norm(position[:, i] @ np.stack([u, w]).T, axis=-1))
+            out[:, i] = np.linalg.norm(position[:, i] @ np.stack([u, w]).T, axis=-1)
         else:  # point_contact: the sphere centre stays on the plane
-            out.append(np.abs(position[:, i] @ loop.axis))
-    return np.stack(out, axis=1)
+            out[:, i] = np.abs(position[:, i] @ loop.axis)
+    return out
 
 
 def rotation_vector(rotations: np.ndarray) -> np.ndarray:
@@ -361,6 +362,19 @@ def _unit_projectors(model: ClosedLoopModel) -> tuple[np.ndarray, ...]:
         rows = _constrained_rows(loop, 1.0)  # [v; ω] order, matching [p; θ]
         out.append(rows)
     return tuple(out)
+
+
+@lru_cache(maxsize=64)
+def _subgroup_classes(model: ClosedLoopModel) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+    """The loops of the subgroup kinds by number of constrained rows c: (loops (m,), their rows (m, c, 6))
+    in ``[p; θ]`` order, made once per model."""
+    rows = _unit_projectors(model)
+    classes: dict[int, list[int]] = {}
+    for i, loop in enumerate(model.loops):
+        if loop.kind in SUBGROUP:
+            classes.setdefault(rows[i].shape[0], []).append(i)
+    return tuple((readonly(np.array(loops, dtype=int), int), readonly(np.stack([rows[i] for i in loops])))
+                 for loops in classes.values())
 
 
 def coupling_matrix(model: ClosedLoopModel) -> np.ndarray:

@@ -30,7 +30,7 @@ from .rank import BatchedRanks, Rank, rank_blocks_batched, rank_matrices
 from .result import Counts, IdleFreedom, PoseResult
 from .screws import screw_axis
 from .stresses import self_stresses
-from .utils import DEFAULT, Tolerances, ground_node, readonly
+from .utils import DEFAULT, Tolerances, cross, ground_node, readonly
 
 __all__ = ["MAX_BLOCK_BYTES", "Pipeline", "StackResult", "pipeline_for"]
 
@@ -198,7 +198,7 @@ class Pipeline:
     def _spatial(self, twists: np.ndarray) -> np.ndarray:
         """Twists at the model's centroid, lengths divided by its size, translation columns unit."""
         out = np.array(twists, dtype=float)
-        out[:, 3:] += np.cross(out[:, :3], self.centre[None, :, None], axis=1)
+        out[:, 3:] += cross(out[:, :3], self.centre[None, :, None], axis=1)
         out[:, 3:] /= self.length
         out *= self.column_scale[None, None, :]
         return out
