@@ -410,7 +410,7 @@ class IdleSearch:
             if width <= matrices.shape[2]:
                 # Cheap certificate first: σ_min² ≥ det(MᵀM) / ‖M‖_F^(2(w − 1)). A group whose bound
                 # is clearly above the threshold shares no motion (nearly every group, nearly always).
-                gram = np.einsum("nmrw,nmrv->nmwv", matrices, matrices)
+                gram = np.swapaxes(matrices, -1, -2) @ matrices
                 bound = np.linalg.det(gram) / np.maximum(np.einsum("nmww->nm", gram), 1e-300) ** (width - 1)
                 pose, group = np.nonzero(bound <= (1e3 * threshold) ** 2)
             else:  # more freedoms than λ: the joints always share a motion

@@ -218,7 +218,8 @@ class _Class:
         columns: (B, c) twist column of each block's freedoms.
         loops: (B, L) each block's loops that have constrained rows, in row order.
         weights: (B, L, c) circuit weight of each freedom in each loop.
-        complements: Per loop position, (B, k, 6) the loops' constrained rows.
+        runs: (first, last + 1, (B, L', k, 6) the constrained rows) of each run of loop positions
+            whose loops have as many constrained rows (k).
         couplings: (B, r, c) each block's coupling rows.
         plan: The blocks' common plan (row ranges and private columns per loop, shared columns,
             coupling rows).
@@ -228,7 +229,7 @@ class _Class:
     columns: np.ndarray
     loops: np.ndarray
     weights: np.ndarray
-    complements: tuple[np.ndarray, ...]
+    runs: tuple[tuple[int, int, np.ndarray], ...]
     couplings: np.ndarray
     plan: tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice]
 
@@ -320,12 +321,18 @@ class ReducedNetwork:
             loops = np.array([[i for i in self.decomposition.blocks[b].loops if self.complements[i].shape[0]]
                               for b in blocks], dtype=int).reshape(len(blocks), -1)  # (B, L)
             weights = self.weights[loops[:, :, None], freedoms[:, None, :]]  # (B, L, c)
-            complements = tuple(np.stack([self.complements[i] for i in loops[:, k].tolist()])
-                                for k in range(loops.shape[1]))  # (B, k_l, 6) per loop position
+            counts = [self.complements[i].shape[0] for i in loops[0].tolist()]
+            runs = []
+            start = 0
+            for k in range(1, len(counts) + 1):  # runs of loop positions with as many constrained rows
+                if k == len(counts) or counts[k] != counts[start]:
+                    stacked = np.array([[self.complements[i] for i in row] for row in loops[:, start:k].tolist()])
+                    runs.append((start, k, stacked.reshape(len(blocks), k - start, counts[start], 6)))
+                    start = k
             coupling = np.array([self.couplings[list(self.decomposition.blocks[b].couplings)][:, self.decomposition.
                                  blocks[b].freedoms] for b in blocks]).reshape(len(blocks), len(first.couplings),
                                                                                  freedoms.shape[1])
-            classes.append(_Class(np.array(blocks, dtype=int), self.columns[freedoms], loops, weights, complements,
+            classes.append(_Class(np.array(blocks, dtype=int), self.columns[freedoms], loops, weights, tuple(runs),
                                   coupling, self._plans[blocks[0]]))
         return classes
 
@@ -442,15 +449,18 @@ class ReducedNetwork:
                 continue
             tree = np.moveaxis(twists[:, :, group.columns], 1, 2)  # (N, B, 6, c)
             parts = []
-            for k, complement in enumerate(group.complements):
-                i = group.loops[:, k]
-                rows = tree * group.weights[None, :, None, k, :]
-                frames = predecessor[:, i]  # (N, B, 4, 4)
+            # Each loop's rows: its circuit's tree twists in its frame, on its constrained directions,
+            # for every run of loops with as many constrained rows at once.
+            for start, stop, complement in group.runs:
+                loops = group.loops[:, start:stop]
+                rows = tree[:, :, None] * group.weights[None, :, start:stop, None, :]  # (N, B, L', 6, c)
+                frames = predecessor[:, loops]  # (N, B, L', 4, 4)
                 position = (frames[..., :3, 3] - (0.0 if origin is None else origin)) / length
                 rt = np.swapaxes(frames[..., :3, :3], -1, -2)
-                omega = rt @ rows[:, :, :3]
-                v = rt @ (rows[:, :, 3:] - cross(position[..., None], rows[:, :, :3], axis=-2))
-                parts.append(complement @ np.concatenate([omega, v], axis=2))
+                omega = rt @ rows[..., :3, :]
+                v = rt @ (rows[..., 3:, :] - cross(position[..., None], rows[..., :3, :], axis=-2))
+                ranked = complement @ np.concatenate([omega, v], axis=-2)  # (N, B, L', k, c)
+                parts.append(ranked.reshape(n, count, -1, width))
             if group.couplings.shape[1]:
                 parts.append(np.broadcast_to(group.couplings, (n, *group.couplings.shape)))
             out.append(np.concatenate(parts, axis=2) if parts else np.zeros((n, count, 0, width)))
