@@ -210,6 +210,27 @@ BAND = 1e4
 
 
 @dataclass(frozen=True, eq=False)
+class _Run:
+    """Consecutive loops of a class with as many constrained rows (k) and circuit columns (m).
+
+    Attributes:
+        start: First loop position.
+        stop: Last loop position + 1.
+        complements: (B, L', k, 6) each loop's constrained rows.
+        columns: (L', m) each loop position's circuit columns in the block.
+        rows: (L', k) each loop position's rows in the block.
+        weights: (B, L', m) circuit weights on those columns.
+    """
+
+    start: int
+    stop: int
+    complements: np.ndarray
+    columns: np.ndarray
+    rows: np.ndarray
+    weights: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
 class _Class:
     """Blocks of the reduced network that are copies of one another, assembled and ranked together.
 
@@ -217,10 +238,9 @@ class _Class:
         blocks: (B,) positions of the blocks in the decomposition.
         columns: (B, c) twist column of each block's freedoms.
         loops: (B, L) each block's loops that have constrained rows, in row order.
-        weights: (B, L, c) circuit weight of each freedom in each loop.
-        runs: (first, last + 1, (B, L', k, 6) the constrained rows) of each run of loop positions
-            whose loops have as many constrained rows (k).
+        runs: The loops, in runs assembled together.
         couplings: (B, r, c) each block's coupling rows.
+        n_rows: Rows of each block.
         plan: The blocks' common plan (row ranges and private columns per loop, shared columns,
             coupling rows).
     """
@@ -228,9 +248,9 @@ class _Class:
     blocks: np.ndarray
     columns: np.ndarray
     loops: np.ndarray
-    weights: np.ndarray
-    runs: tuple[tuple[int, int, np.ndarray], ...]
+    runs: tuple[_Run, ...]
     couplings: np.ndarray
+    n_rows: int
     plan: tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice]
 
 
@@ -312,7 +332,8 @@ class ReducedNetwork:
             groups, shared, coupling_rows = plan
             key = (block.freedoms.size, tuple(self.complements[i].shape[0] for i in ranked),
                    tuple((g.start, g.stop, tuple(private.tolist())) for g, private in groups),
-                   tuple(shared.tolist()), (coupling_rows.start, coupling_rows.stop), len(block.couplings))
+                   tuple(shared.tolist()), (coupling_rows.start, coupling_rows.stop), len(block.couplings),
+                   (self.weights[np.ix_(np.array(ranked, dtype=int), block.freedoms)] != 0).tobytes())
             members.setdefault(key, []).append(b)
         classes = []
         for blocks in members.values():
@@ -322,18 +343,25 @@ class ReducedNetwork:
                               for b in blocks], dtype=int).reshape(len(blocks), -1)  # (B, L)
             weights = self.weights[loops[:, :, None], freedoms[:, None, :]]  # (B, L, c)
             counts = [self.complements[i].shape[0] for i in loops[0].tolist()]
+            # A loop's rows vanish off its circuit: each loop position's nonzero columns (alike in
+            # every block of the class), so that only those are computed.
+            support = [np.flatnonzero(np.any(weights[:, k] != 0, axis=0)) for k in range(loops.shape[1])]
+            offsets = np.concatenate([[0], np.cumsum(counts)]).astype(int)
             runs = []
             start = 0
-            for k in range(1, len(counts) + 1):  # runs of loop positions with as many constrained rows
-                if k == len(counts) or counts[k] != counts[start]:
+            for k in range(1, len(counts) + 1):  # runs of loops with as many constrained rows and circuit columns
+                if k == len(counts) or (counts[k], support[k].size) != (counts[start], support[start].size):
                     stacked = np.array([[self.complements[i] for i in row] for row in loops[:, start:k].tolist()])
-                    runs.append((start, k, stacked.reshape(len(blocks), k - start, counts[start], 6)))
+                    columns = np.array(support[start:k], dtype=int).reshape(k - start, -1)  # (L', m)
+                    rows = offsets[start:k, None] + np.arange(counts[start])[None, :]  # (L', k) rows in the block
+                    runs.append(_Run(start, k, stacked.reshape(len(blocks), k - start, counts[start], 6), columns,
+                                     rows, weights[:, np.arange(start, k)[:, None], columns]))
                     start = k
-            coupling = np.array([self.couplings[list(self.decomposition.blocks[b].couplings)][:, self.decomposition.
-                                 blocks[b].freedoms] for b in blocks]).reshape(len(blocks), len(first.couplings),
-                                                                                 freedoms.shape[1])
-            classes.append(_Class(np.array(blocks, dtype=int), self.columns[freedoms], loops, weights, tuple(runs),
-                                  coupling, self._plans[blocks[0]]))
+            coupling = np.array([self.couplings[list(self.decomposition.blocks[b].couplings)][
+                :, self.decomposition.blocks[b].freedoms] for b in blocks]).reshape(
+                len(blocks), len(first.couplings), freedoms.shape[1])
+            classes.append(_Class(np.array(blocks, dtype=int), self.columns[freedoms], loops, tuple(runs), coupling,
+                                  int(offsets[-1]) + len(first.couplings), self._plans[blocks[0]]))
         return classes
 
     def ranks(self, twists: np.ndarray, predecessor: np.ndarray, length: float, origin: np.ndarray | None,
@@ -448,20 +476,21 @@ class ReducedNetwork:
                 out.append(np.zeros((n, count, 0, 0)))
                 continue
             tree = np.moveaxis(twists[:, :, group.columns], 1, 2)  # (N, B, 6, c)
-            parts = []
+            matrix = np.zeros((n, count, group.n_rows, width))
             # Each loop's rows: its circuit's tree twists in its frame, on its constrained directions,
-            # for every run of loops with as many constrained rows at once.
-            for start, stop, complement in group.runs:
-                loops = group.loops[:, start:stop]
-                rows = tree[:, :, None] * group.weights[None, :, start:stop, None, :]  # (N, B, L', 6, c)
+            # for every run of loops with as many constrained rows and circuit columns at once.
+            for run in group.runs:
+                loops = group.loops[:, run.start:run.stop]
+                circuit = np.moveaxis(tree[..., run.columns], 2, 3)  # (N, B, L', 6, m)
+                rows = circuit * run.weights[None, :, :, None, :]
                 frames = predecessor[:, loops]  # (N, B, L', 4, 4)
                 position = (frames[..., :3, 3] - (0.0 if origin is None else origin)) / length
                 rt = np.swapaxes(frames[..., :3, :3], -1, -2)
                 omega = rt @ rows[..., :3, :]
                 v = rt @ (rows[..., 3:, :] - cross(position[..., None], rows[..., :3, :], axis=-2))
-                ranked = complement @ np.concatenate([omega, v], axis=-2)  # (N, B, L', k, c)
-                parts.append(ranked.reshape(n, count, -1, width))
+                matrix[:, :, run.rows[:, :, None], run.columns[:, None, :]] = \
+                    run.complements @ np.concatenate([omega, v], axis=-2)  # (N, B, L', k, m)
             if group.couplings.shape[1]:
-                parts.append(np.broadcast_to(group.couplings, (n, *group.couplings.shape)))
-            out.append(np.concatenate(parts, axis=2) if parts else np.zeros((n, count, 0, width)))
+                matrix[:, :, group.n_rows - group.couplings.shape[1]:] = group.couplings
+            out.append(matrix)
         return out
