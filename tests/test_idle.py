@@ -151,3 +151,26 @@ def test_candidate_groups_are_linear_in_a_ring(tmp_path: Path) -> None:
         path.write_text(to_urdfplus(MechanismSpec(f"ring{n}", links, joints)))
         counts.append(len(Pipeline(urdf_ext.load(path)).idle.groups))
     assert counts[1] < 2.5 * counts[0] and counts[1] <= (REACH + 2) * 80  # all pairs would be 80 · 79 / 2
+
+
+def test_coaxial_test_agrees_with_the_intersection(tmp_path: Path) -> None:
+    # Groups between one-freedom joints are decided on their unit twists (all on one screw or
+    # not); the nullity of their intersection matrix must say the same, idle or not.
+    moving = 0
+    for model in (_coaxial3(tmp_path), urdf_ext.load(MODELS / "human_shoulder.urdf"),
+                  urdf_ext.load(MODELS / "watt_six_bar.urdf")):
+        pipeline = Pipeline(model)
+        rng = np.random.default_rng(5)
+        qs = np.stack([model.q_ref] + [kinematics.perturb(model, model.q_ref, rng, 0.2) for _ in range(3)])
+        twists = pipeline.scaled(kinematics.screws(model, qs))
+        search = pipeline.idle
+        lines = [i for i, g in enumerate(search.groups) if not g.balls and all(s.size == 1 for s in g.spans)]
+        assert lines, model.name
+        nullity = search.nullities(twists)
+        for i in lines:
+            matrices = search._matrices(twists, [i])[:, 0]
+            for k, matrix in enumerate(matrices):
+                expected = matrix.shape[1] - np.linalg.matrix_rank(matrix, tol=1e-8 * np.abs(matrix).max())
+                assert nullity[k, i] == expected, (model.name, i, k)
+                moving += int(expected)
+    assert moving > 0  # the coaxial revolutes do turn

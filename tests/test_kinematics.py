@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
+import pytest
 
 import urdf_ext
 from mechscrew import kinematics
@@ -56,3 +58,26 @@ def test_characteristic_length_scales_with_units(tmp_path) -> None:
     assert kinematics.characteristic_length(model) > 0
     assert kinematics.scaled_step(model, model.q_ref, model.q_ref, 1.0) == 0.0
     assert "<loop" in text
+
+
+@pytest.mark.parametrize("copied", [True, False], ids=["copied", "indexed"])
+def test_loop_frames_and_centres_are_pinocchios_placements(monkeypatch: pytest.MonkeyPatch, copied: bool) -> None:
+    # Both ways of reading joint placements out of Pinocchio (all copied at once, or the needed
+    # ones indexed) give each loop frame as its link's placement times the frame's offset.
+    monkeypatch.setattr(kinematics, "_READS_PER_COPY", 10**6 if copied else 0)
+    model = urdf_ext.load(MODELS / "gough_stewart_6sps.urdf")
+    rng = np.random.default_rng(7)
+    qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.2) for _ in range(3)])
+    js = kinematics.screws(model, qs, centres=True)
+    tree = model.tree
+    data = tree.createData()
+    for k, q in enumerate(qs):
+        pin.framesForwardKinematics(tree, data, q)
+        for i, loop in enumerate(model.loops):
+            for link, offset, frames in ((loop.predecessor, loop.predecessor_frame, js.predecessor_frames),
+                                         (loop.successor, loop.successor_frame, js.successor_frames)):
+                placement = np.eye(4) if link == "universe" else \
+                    data.oMf[tree.getFrameId(link, pin.FrameType.BODY)].homogeneous
+                assert np.allclose(frames[k, i], placement @ offset, atol=1e-12)
+        for e, tj in enumerate(model.tree_joints):  # a tree joint's centre: its last Pinocchio joint's origin
+            assert np.allclose(js.centres[k, e], data.oMi[tj.joints[-1]].translation, atol=1e-12)

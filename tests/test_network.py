@@ -2,17 +2,24 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import urdf_ext
-from mechscrew import kinematics
+from mechscrew import Pipeline, kinematics
 from mechscrew.graph import coupling_graph
 from mechscrew.network import ReducedNetwork, action, motion, motion_stack
 from mechscrew.rank import rank, rank_matrices
 from mechscrew.utils import DEFAULT
+from urdf_ext.writer import to_urdfplus
 
 from .conftest import MODELS
+
+sys.path.insert(0, str(MODELS))
+from _generate import four_bar_chain, four_bar_chain_chords  # noqa: E402  (the one generator of the chain)
 
 MODEL_FILES = sorted(MODELS.glob("*.urdf"))
 
@@ -68,3 +75,28 @@ def test_stacked_motion_network_is_the_single_one() -> None:
     stack = motion_stack(graph, twists, js.freedom_edge, couplings)
     single = motion(graph, twists[0], js.freedom_edge, couplings).M_N
     assert np.array_equal(stack[1], single)
+
+
+def test_copies_of_one_block_are_ranked_together(tmp_path: Path) -> None:
+    # A chain of four four-bars, each on the crank of the previous: four blocks of one loop
+    # each, alike, assembled and ranked as one class. Each planar four-bar has net freedom 1
+    # (F = 4 freedoms, 3 tree and 1 loop joint), so rank M_N = 3 per loop: 1 for the loop
+    # joint's own column and 2 for its reduced block, whatever the (planar) pose.
+    path = tmp_path / "chain4.urdf"
+    path.write_text(to_urdfplus(four_bar_chain(4), chords=four_bar_chain_chords(4)))
+    model = urdf_ext.load(path)
+    pipeline = Pipeline(model)
+    reduced = pipeline.reduced
+    assert reduced is not None and len(reduced.decomposition.blocks) == 4
+    assert [c.blocks.size for c in reduced._classes] == [4]
+    rng = np.random.default_rng(2)
+    qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.3) for _ in range(5)])
+    js = kinematics.screws(model, qs)
+    twists = pipeline.scaled(js)
+    ranks = reduced.ranks(twists, js.predecessor_frames, pipeline.length, pipeline.centre, DEFAULT)
+    assert np.array_equal(ranks.blocks, np.full((5, 4), 2))
+    assert reduced.loop_ranks == (1, 1, 1, 1)
+    # Each block, ranked alone, is what the class gives.
+    blocks = reduced.blocks(twists, js.predecessor_frames, pipeline.length, pipeline.centre)
+    assert [b.shape for b in blocks] == [(5, 5, 3)] * 4
+    assert all(rank(blocks[b][k]).rank == 2 for b in range(4) for k in range(5))
