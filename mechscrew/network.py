@@ -431,12 +431,24 @@ class ReducedNetwork:
             u = None
             if shared.size and r > p:
                 u, sigma, _ = np.linalg.svd(a, full_matrices=True)
+            elif shared.size:
+                # Full row rank is certified where σ_min² ≥ det(A Aᵀ) / tr(A Aᵀ)^(r − 1) clears the
+                # threshold by the factor BAND; the others (a rod's spin makes a Delta's A_i lose a
+                # rank at every pose) need their left singular vectors, taken from one SVD.
+                gram = a @ np.swapaxes(a, -1, -2)
+                bound = np.linalg.det(gram) / np.maximum(np.trace(gram, axis1=-2, axis2=-1), 1e-300) ** (r - 1)
+                doubtful = ~(bound > (BAND * threshold[:, None]) ** 2)  # (N, m)
+                if not doubtful.any():
+                    sigma = np.linalg.svd(a, compute_uv=False)
+                else:
+                    sigma, u = np.empty((n, len(members), r)), np.zeros((n, len(members), r, r))
+                    sigma[~doubtful] = np.linalg.svd(a[~doubtful], compute_uv=False)
+                    u[doubtful], sigma[doubtful], _ = np.linalg.svd(a[doubtful], full_matrices=True)
             else:
                 sigma = np.linalg.svd(a, compute_uv=False)
             kept = sigma > threshold[:, None, None]
             if shared.size and not (r <= p and kept.all()):
-                if u is None:
-                    u = np.linalg.svd(a, full_matrices=True)[0]
+                assert u is not None  # every matrix not of full row rank is doubtful
                 mask = np.ones((n, len(members), r))
                 mask[:, :, : kept.shape[2]] = ~kept
                 b_rows = np.stack([matrix[:, groups[g][0]][:, :, shared] for g in members], axis=1)
