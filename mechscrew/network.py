@@ -220,6 +220,8 @@ class _Run:
         columns: (L', m) each loop position's circuit columns in the block.
         rows: (L', k) each loop position's rows in the block.
         weights: (B, L', m) circuit weights on those columns.
+        translations: (B, L', k, 3) the constrained rows' translation part, when they have no
+            rotation part (spherical loops), else None.
     """
 
     start: int
@@ -228,6 +230,7 @@ class _Run:
     columns: np.ndarray
     rows: np.ndarray
     weights: np.ndarray
+    translations: np.ndarray | None
 
 
 @dataclass(frozen=True, eq=False)
@@ -354,8 +357,10 @@ class ReducedNetwork:
                     stacked = np.array([[self.complements[i] for i in row] for row in loops[:, start:k].tolist()])
                     columns = np.array(support[start:k], dtype=int).reshape(k - start, -1)  # (L', m)
                     rows = offsets[start:k, None] + np.arange(counts[start])[None, :]  # (L', k) rows in the block
-                    runs.append(_Run(start, k, stacked.reshape(len(blocks), k - start, counts[start], 6), columns,
-                                     rows, weights[:, np.arange(start, k)[:, None], columns]))
+                    stacked = stacked.reshape(len(blocks), k - start, counts[start], 6)
+                    on = weights[:, np.arange(start, k)[:, None], columns]
+                    translations = np.ascontiguousarray(stacked[..., 3:]) if np.all(stacked[..., :3] == 0.0) else None
+                    runs.append(_Run(start, k, stacked, columns, rows, on, translations))
                     start = k
             coupling = np.array([self.couplings[list(self.decomposition.blocks[b].couplings)][
                 :, self.decomposition.blocks[b].freedoms] for b in blocks]).reshape(
@@ -487,21 +492,22 @@ class ReducedNetwork:
             if width == 0:
                 out.append(np.zeros((n, count, 0, 0)))
                 continue
-            tree = np.moveaxis(twists[:, :, group.columns], 1, 2)  # (N, B, 6, c)
             matrix = np.zeros((n, count, group.n_rows, width))
             # Each loop's rows: its circuit's tree twists in its frame, on its constrained directions,
             # for every run of loops with as many constrained rows and circuit columns at once.
             for run in group.runs:
                 loops = group.loops[:, run.start:run.stop]
-                circuit = np.moveaxis(tree[..., run.columns], 2, 3)  # (N, B, L', 6, m)
-                rows = circuit * run.weights[None, :, :, None, :]
+                rows = np.moveaxis(twists[:, :, group.columns[:, run.columns]], 1, 3) * \
+                    run.weights[None, :, :, None, :]  # (N, B, L', 6, m)
                 frames = predecessor[:, loops]  # (N, B, L', 4, 4)
                 position = (frames[..., :3, 3] - (0.0 if origin is None else origin)) / length
                 rt = np.swapaxes(frames[..., :3, :3], -1, -2)
-                omega = rt @ rows[..., :3, :]
                 v = rt @ (rows[..., 3:, :] - cross(position[..., None], rows[..., :3, :], axis=-2))
-                matrix[:, :, run.rows[:, :, None], run.columns[:, None, :]] = \
-                    run.complements @ np.concatenate([omega, v], axis=-2)  # (N, B, L', k, m)
+                if run.translations is not None:  # constrained rows on translations only (spherical loops)
+                    ranked = run.translations @ v
+                else:
+                    ranked = run.complements @ np.concatenate([rt @ rows[..., :3, :], v], axis=-2)
+                matrix[:, :, run.rows[:, :, None], run.columns[:, None, :]] = ranked  # (N, B, L', k, m)
             if group.couplings.shape[1]:
                 matrix[:, :, group.n_rows - group.couplings.shape[1]:] = group.couplings
             out.append(matrix)
