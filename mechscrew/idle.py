@@ -489,11 +489,13 @@ def _coaxial(units: np.ndarray, norms: np.ndarray, index: np.ndarray, rank_tol: 
     sizes = norms[:, index]  # (N, m, k)
     shortest = np.maximum(sizes.min(axis=2), 1e-300)
     largest = sizes.max(axis=2)
-    # ‖u_i ∓ u_1‖² = 2 − 2 |u_i · u_1|: where that is above 2e-4 (an angle above 0.01) the group
-    # is certainly not on one screw unless its twists' sizes differ by 10⁵, so only the rest,
-    # nearly always none, take the accurate form below.
+    # ‖u_i ∓ u_1‖² = 2 − 2 |u_i · u_1| for unit twists: a lower bound of the angle, less a margin
+    # for rounding, that clears the test below by a factor 2 decides "not on one screw" (nearly
+    # every group, nearly always); only the rest, and groups with a zero twist, take the accurate form.
     dots = np.abs(np.einsum("nmkl,nmol->nmk", others, first))
-    near = np.flatnonzero(((dots > 1.0 - 1e-4).all(axis=2) | (largest > 1e5 * shortest)).reshape(-1))
+    lower = np.sqrt(np.maximum(2.0 - 2.0 * dots - 1e-12, 0.0)).max(axis=2)  # (N, m)
+    near = np.flatnonzero(((lower * shortest <= 2.0 * np.sqrt(2.0) * rank_tol * largest)
+                           | (sizes.min(axis=2) <= 0.0)).reshape(-1))
     out = np.zeros(largest.shape, dtype=int)
     if near.size:
         pose, group = np.unravel_index(near, largest.shape)

@@ -174,3 +174,33 @@ def test_coaxial_test_agrees_with_the_intersection(tmp_path: Path) -> None:
                 assert nullity[k, i] == expected, (model.name, i, k)
                 moving += int(expected)
     assert moving > 0  # the coaxial revolutes do turn
+
+
+def test_coaxial_shortcut_is_the_accurate_test_at_any_threshold() -> None:
+    # The cheap "certainly not on one screw" bound must never decide otherwise than the
+    # accurate ‖u_i ∓ u_1‖ test, whatever the rank threshold: pairs of twists at angles from
+    # 1e-10 to 1 rad, sizes up to 10³ apart, and both orientations.
+    from mechscrew.idle import _coaxial
+
+    rng = np.random.default_rng(11)
+    n, pairs = 64, 40
+    base = rng.normal(size=(n, pairs, 6))
+    base /= np.linalg.norm(base, axis=-1, keepdims=True)
+    angles = 10.0 ** rng.uniform(-10, 0, size=(n, pairs, 1))
+    other = base + angles * rng.normal(size=(n, pairs, 6))
+    other *= rng.choice([-1.0, 1.0], size=(n, pairs, 1)) * 10.0 ** rng.uniform(0, 3, size=(n, pairs, 1))
+    lines = np.concatenate([base, other], axis=1)  # (N, 2·pairs, λ)
+    norms = np.linalg.norm(lines, axis=-1)
+    units = lines / norms[..., None]
+    index = np.stack([np.arange(pairs), pairs + np.arange(pairs)], axis=1)
+    both = 0
+    for rank_tol in (1e-12, 1e-8, 1e-4, 1e-1, 0.5):
+        got = _coaxial(units, norms, index, rank_tol)
+        a, b = units[:, index[:, 0]], units[:, index[:, 1]]
+        sign = np.sign(np.sum(a * b, axis=-1, keepdims=True))
+        apart = np.linalg.norm(b - np.where(sign == 0, 1.0, sign) * a, axis=-1)
+        sizes = norms[:, index]
+        expected = apart * sizes.min(axis=2) <= np.sqrt(2.0) * rank_tol * sizes.max(axis=2)
+        assert np.array_equal(got, expected.astype(int)), rank_tol
+        both += int(0 < expected.sum() < expected.size)
+    assert both >= 3  # most thresholds see pairs on both sides of the decision
