@@ -300,6 +300,8 @@ def _summary(record: dict[str, Any]) -> dict[str, Any]:
     keep = ("inputs", "seed", "exit_0", "exit_1", "exit_2_one_line", "unclean", "slowest_case_s", "commit", "date")
     if "inputs" in record:
         return {k: record[k] for k in keep if k in record}
+    if "cases" in record:  # the page's figures (benchmarks/view_speed.py)
+        return {"cases": record["cases"], "targets": record.get("targets", {})}
     runs = record.get("after", record.get("runs", []))
     return {"runs": [{k: r.get(k) for k in ("case", "wall_s", "cpu_s", "peak_rss_mb", "exit")} for r in runs
                      if isinstance(r, dict)]}
@@ -378,8 +380,10 @@ def main(argv: list[str] | None = None) -> int:
         "run_seconds": time.perf_counter() - wall_start,
     }
     # The other measurements of the project, kept beside these: the fuzzer's outcome counts
-    # (tests/fuzz, run with its own budget) and the big-model runs (benchmarks/big_trees.py).
-    for key, name in (("fuzz", "fuzz_results.json"), ("big_models", "big_results.json")):
+    # (tests/fuzz, run with its own budget), the big-model runs (benchmarks/big_trees.py) and
+    # the page's (benchmarks/view_speed.py).
+    for key, name in (("fuzz", "fuzz_results.json"), ("big_models", "big_results.json"),
+                      ("view", "view_results.json")):
         other = HERE / name
         if other.exists():
             document[key] = {"file": f"benchmarks/{name}", **_summary(json.loads(other.read_text()))}
