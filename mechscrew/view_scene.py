@@ -134,12 +134,13 @@ def _set(path: str, obj: dict[str, Any] | None) -> Iterator[dict[str, Any]]:
 
 
 def _arrow(b: _Builder, path: str, start: np.ndarray, end: np.ndarray, radius: float, color: int,
-           heads: int = 1) -> Iterator[dict[str, Any]]:
+           heads: int = 1, head: float = 2.5) -> Iterator[dict[str, Any]]:
+    """A shaft from ``start`` to ``end`` with ``heads`` cones of ``head`` times its radius."""
     direction = end - start
     yield from _set(f"{path}/shaft", _rod(b, start, end, radius, color))
-    yield from _set(f"{path}/head", _cone(b, end, direction, 2.5 * radius, color))
+    yield from _set(f"{path}/head", _cone(b, end, direction, head * radius, color))
     if heads == 2:
-        yield from _set(f"{path}/head2", _cone(b, end - direction * 0.25, direction, 2.5 * radius, color))
+        yield from _set(f"{path}/head2", _cone(b, end - direction * 0.25, direction, head * radius, color))
 
 
 def _visual_object(b: _Builder, visual: Visual, world: np.ndarray) -> dict[str, Any] | None:
@@ -278,7 +279,7 @@ def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Se
         at = centres[index[stress.joint]] if stress.joint in index else centres.mean(axis=0)
         direction, point = _nearest(stress.axis, at)
         if stress.kind == "couple":
-            commands.extend(_arrow(b, f"redundancies/{k}", at, at + direction * 0.35 * size, 0.5 * radius,
+            commands.extend(_arrow(b, f"redundancies/{k}", at, at + direction * 0.25 * size, 0.5 * radius,
                                    _PURPLE, heads=2))
         else:
             half = direction * 0.6 * size
@@ -288,8 +289,8 @@ def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Se
         group = [body_of[n] for n in idle.link.split("+") if n in body_of]
         points = np.concatenate([centres[by_body.get(g, [])] for g in group]) if group else centres
         direction, point = _nearest(idle.axis, points.mean(axis=0) if len(points) else centres.mean(axis=0))
-        half = direction * 0.3 * size
-        commands.extend(_arrow(b, f"idle/{k}", point - half, point + half, 1.6 * radius, _IDLE))
+        half = direction * 0.22 * size
+        commands.extend(_arrow(b, f"idle/{k}", point - half, point + half, 1.3 * radius, _IDLE, head=1.6))
     centre = (centres.max(axis=0) + centres.min(axis=0)) / 2 if len(centres) else np.zeros(3)
     scale = 2.0 / size
     root = np.eye(4) * scale
