@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import platform
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -25,10 +24,10 @@ sys.path.insert(0, str(ROOT / "models"))
 
 from _generate import four_bar_chain, four_bar_chain_chords  # noqa: E402
 
+from mechscrew import browser  # noqa: E402
 from urdf_ext.writer import to_urdfplus  # noqa: E402
 
-_FLAGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--use-gl=swiftshader", "--enable-unsafe-swiftshader",
-          "--no-first-run", "--disable-extensions", "--dump-dom"]
+_FLAGS = [*(f for f in browser.FLAGS if not f.startswith("--virtual-time-budget")), "--dump-dom"]
 
 
 def _best(command: list[str], runs: int = 3) -> float:
@@ -42,7 +41,7 @@ def _best(command: list[str], runs: int = 3) -> float:
 
 def main() -> int:
     mechscrew = str(Path(sys.executable).with_name("mechscrew"))
-    chromium = next((p for p in map(shutil.which, ("chromium", "chromium-browser", "google-chrome")) if p), None)
+    chromium = browser.chromium()
     out: dict[str, object] = {"what": __doc__.splitlines()[0], "machine": {
         "cpus": __import__("os").cpu_count(), "platform": platform.platform(), "python": platform.python_version()}}
     cases = {}

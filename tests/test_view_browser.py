@@ -7,48 +7,29 @@ wrenches and spin axes (their colours are found in the canvas).
 
 from __future__ import annotations
 
+import json
 import os
-import re
-import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from mechscrew import browser
 from mechscrew.cli import main
 
 from .conftest import MODELS
 
 pytest.importorskip("meshcat", reason="the page needs the view extra (meshcat)")
-CHROMIUM = next((p for p in map(shutil.which, ("chromium", "chromium-browser", "google-chrome")) if p), None)
-if CHROMIUM is None and os.environ.get("MECHSCREW_REQUIRE_BROWSER"):
+if browser.chromium() is None and os.environ.get("MECHSCREW_REQUIRE_BROWSER"):
     pytest.fail("MECHSCREW_REQUIRE_BROWSER is set but no Chromium is installed", pytrace=False)
-pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="no Chromium on this machine (apt-get install chromium)")
-_FLAGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--use-gl=swiftshader", "--enable-unsafe-swiftshader",
-          "--hide-scrollbars", "--no-first-run", "--disable-extensions", "--virtual-time-budget=5000"]
-
-
-def _browser(page: Path, *extra: str) -> str:
-    assert CHROMIUM is not None
-    done = subprocess.run([CHROMIUM, *_FLAGS, *extra, page.as_uri()], capture_output=True, text=True, timeout=120,
-                          check=False, cwd=page.parent)
-    assert done.returncode == 0, done.stderr[-2000:]
-    return done.stdout
-
-
-def _loaded(page: Path) -> dict[str, str]:
-    dom = _browser(page, "--dump-dom")
-    match = re.search(r'<main id="mechscrew" ([^>]*)>', dom)
-    assert match is not None, dom[:500]
-    return dict(re.findall(r'([\w-]+)="([^"]*)"', match.group(1)))
+pytestmark = pytest.mark.skipif(browser.chromium() is None, reason="no Chromium here (apt-get install chromium)")
 
 
 def _canvas(page: Path, tmp_path: Path) -> np.ndarray:
     from matplotlib import image
 
     shot = tmp_path / f"{page.stem}.png"
-    _browser(page, f"--screenshot={shot}", "--window-size=1280,900")
+    browser.screenshot(page, shot, 1280, 900)
     pixels = np.asarray(image.imread(shot))[..., :3]
     height, width = pixels.shape[:2]
     return pixels[int(0.14 * height):int(0.62 * height), int(0.36 * width):int(0.98 * width)]
@@ -60,11 +41,9 @@ def _page(tmp_path: Path, *args: str) -> Path:
     return out
 
 
-def _report(capsys: pytest.CaptureFixture[str], *args: str) -> dict[str, int]:
-    import json
-
+def _json(capsys: pytest.CaptureFixture[str], *args: str) -> dict:  # type: ignore[type-arg]
     capsys.readouterr()
-    assert main(["check", *args, "--format", "json"]) == 0
+    assert main([*args, "--format", "json"]) == 0
     return json.loads(capsys.readouterr().out)
 
 
@@ -76,9 +55,9 @@ def _report(capsys: pytest.CaptureFixture[str], *args: str) -> dict[str, int]:
 def test_page_in_chromium(args: tuple[str, ...], colour: str, tmp_path: Path,
                           capsys: pytest.CaptureFixture[str]) -> None:
     page = _page(tmp_path, *args)
-    root = _loaded(page)
+    root = browser.page_attributes(page)
     assert root["data-ready"] == "1" and root["data-errors"] == ""
-    report = _report(capsys, *args)
+    report = _json(capsys, "check", *args)
     assert int(root["data-redundancies"]) == len(report["redundancies"])
     assert int(root["data-idle-axes"]) == report["idle"] == len(report["idle_freedoms"])
     assert int(root["data-nodes"]) == report["links"]
@@ -92,26 +71,13 @@ def test_page_in_chromium(args: tuple[str, ...], colour: str, tmp_path: Path,
 def test_sweep_of_the_parallelogram(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """The parallelogram driven half a turn: every closed sample selectable, the transition
     (its instantaneous constraint singularity) marked, and a sample's pose shown on request."""
-    import json
-
     model = str(MODELS / "parallelogram.urdf")
     page = _page(tmp_path, model, "--drive", "O=0:3.14:40")
-    capsys.readouterr()
-    assert main(["sweep", model, "--drive", "O=0:3.14:40", "--format", "json"]) == 0
-    swept = json.loads(capsys.readouterr().out)
+    swept = _json(capsys, "sweep", model, "--drive", "O=0:3.14:40")
     closed = sum(1 for sample in swept["samples"] if sample["closed"])
-    root = _loaded(page)
+    root = browser.page_attributes(page)
     assert root["data-errors"] == "" and root["data-shown"] == "analysed"
     assert int(root["data-samples"]) == closed == 40
     assert int(root["data-transitions"]) == len(swept["transitions"]) >= 1
-    shown = _browser_at(page, "#sample=7")
+    shown = browser.page_attributes(page, "#sample=7")
     assert shown["data-shown"] == "7" and shown["data-errors"] == ""
-
-
-def _browser_at(page: Path, fragment: str) -> dict[str, str]:
-    assert CHROMIUM is not None
-    done = subprocess.run([CHROMIUM, *_FLAGS, "--dump-dom", page.as_uri() + fragment], capture_output=True, text=True,
-                          timeout=120, check=False, cwd=page.parent)
-    match = re.search(r'<main id="mechscrew" ([^>]*)>', done.stdout)
-    assert match is not None, done.stderr[-2000:]
-    return dict(re.findall(r'([\w-]+)="([^"]*)"', match.group(1)))
