@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import glob
 import site
 import sys
 from pathlib import Path
@@ -12,8 +13,8 @@ from urdf_ext import ClosedLoopModel
 from ._robots import ROBOTS, Robot
 from .exceptions import ModelNotFoundError
 
-__all__ = ["DEFAULT_MODEL", "ROBOTS", "Robot", "bundled_models", "installed_robots", "load", "models_dir", "resolve",
-           "robots_dir"]
+__all__ = ["DEFAULT_MODEL", "ROBOTS", "Robot", "bundled_models", "expand", "installed_robots", "load", "models_dir",
+           "resolve", "robots_dir"]
 
 DEFAULT_MODEL = "slider_crank_rrrp"
 _SUFFIXES = (".urdf", ".urdf.xacro", ".xacro")
@@ -55,6 +56,24 @@ def installed_robots() -> dict[str, tuple[Robot, Path]]:
     if robots is None:
         return {}
     return {name: (robot, robot.file(robots)) for name, robot in ROBOTS.items() if robot.file(robots).is_file()}
+
+
+def expand(pattern: str, root: Path | None = None) -> list[str]:
+    """The models a command-line or configuration entry names: a glob's matching files
+    (sorted, ``**`` recursive), else the entry itself (a path, bundled model or robot).
+
+    Args:
+        pattern: Path, glob, bundled model or robot name.
+        root: Folder relative paths and globs are taken from (default: the current one);
+            matches are given relative to it, as the pattern gave them.
+
+    Returns:
+        The matching paths, empty when a glob matches nothing.
+    """
+    base = Path(".") if root is None else root
+    if not any(c in pattern for c in "*?[") or (base / pattern).exists():
+        return [pattern]
+    return sorted(glob.glob(pattern, root_dir=base, recursive=True))
 
 
 def resolve(name: str) -> tuple[Path, bool | None]:

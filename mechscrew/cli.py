@@ -6,9 +6,12 @@ Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad inp
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
+import json
 import math
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import NoReturn
 
@@ -16,23 +19,17 @@ import numpy as np
 
 import urdf_ext
 
-from . import kinematics, report, sweep_report, validate
-from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
+from . import check_summary, expectations, kinematics, report, sweep_report, validate
+from ._registry import DEFAULT_MODEL, bundled_models, expand, installed_robots, load
 from ._text import escape_controls
 from .analysis import analyse
 from .exceptions import MechscrewError
 from .sweep import read_trajectory, sweep
 
-__all__ = ["main"]
+__all__ = ["check_options", "check_result", "main"]
 
-_EXPECT_FIELDS = {
-    "mobility": "mobility", "redundant": "redundant_constraints", "net_freedom": "net_freedom",
-    "idle": "idle", "loops": "loops", "gross_freedom": "gross_freedom",
-}
-
-
-class _BadInputError(Exception):
-    pass
+class _BadInputError(MechscrewError):
+    """A bad option value: one line, exit code 2."""
 
 
 def _parse_q(items: Sequence[str]) -> dict[str, float]:
@@ -48,22 +45,6 @@ def _parse_q(items: Sequence[str]) -> dict[str, float]:
                                  f"±{validate.MAX_VALUE:g} [rad or m]")
         values[name] = value
     return values
-
-
-def _parse_expect(text: str | None) -> dict[str, int]:
-    if not text:
-        return {}
-    out: dict[str, int] = {}
-    for item in text.split(","):
-        key, _, value = item.partition("=")
-        key = key.strip()
-        if key not in _EXPECT_FIELDS:
-            raise _BadInputError(f"--expect {item}: unknown field; use " + ", ".join(sorted(_EXPECT_FIELDS)))
-        try:
-            out[key] = int(value)
-        except ValueError as err:
-            raise _BadInputError(f"--expect {item}: expected field=integer") from err
-    return out
 
 
 class _Parser(argparse.ArgumentParser):
@@ -105,16 +86,20 @@ def _parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     check = sub.add_parser("check", help="analyse mobility, idle freedoms and redundant constraints")
-    check.add_argument("model", nargs="?", default=DEFAULT_MODEL,
-                       help=f"file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot "
-                       f"(default: {DEFAULT_MODEL})")
+    check.add_argument("model", nargs="*", metavar="MODEL",
+                       help=f"file (.urdf, .xacro, .sdf, MJCF .xml), glob, bundled model or example-robot-data "
+                       f"robot; several give one verdict line each and a summary table (default: {DEFAULT_MODEL})")
     check.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
                        help="configuration overrides [rad or m]; loops are closed holding these joints")
     check.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
                        help="screw-system order: 6 spatial, 3 planar")
     check.add_argument("--format", choices=("text", "json", "markdown"), default="text")
-    check.add_argument("--expect", metavar="FIELD=N,...",
-                       help="expected values (mobility, redundant, net_freedom, idle, loops, gross_freedom)")
+    check.add_argument("--expect", metavar="FIELD=VALUE,...",
+                       help="expected values, checked with the file's <mechscrew:expect> (exit 1 when not met): "
+                       "report fields (redundant_constraints, net_freedom, idle, mobility, loops, singular, lambda, "
+                       "...), generic.FIELD for generic poses nearby, aliases redundant, C_N, F_N, gruebler")
+    check.add_argument("--no-expect", dest="file_expect", action="store_false",
+                       help="do not check the file's <mechscrew:expect> (--expect is still checked)")
     check.add_argument("--close", action="store_true",
                        help="solve loop closure when the file's reference pose does not close")
     check.add_argument("--arg", nargs="+", action="extend", default=[], metavar="NAME:=VALUE",
@@ -201,16 +186,18 @@ def _writable(target: str, option: str) -> None:
                              "exist); give a file in an existing folder")
 
 
-def _check(args: argparse.Namespace) -> int:
+def _check_one(args: argparse.Namespace, name: str, given: Mapping[str, int | bool], label: str | None = None,
+               origin: str = "--expect") -> tuple[urdf_ext.ClosedLoopModel, expectations.CheckResult]:
+    """Load, analyse and check one model with the options of ``check`` (``label`` names it in
+    the result, ``origin`` the source of ``given``)."""
     q = _parse_q(args.q)
-    expect = _parse_expect(args.expect)
     xacro_args = {}
     for item in args.arg:
-        name, sep, value = item.partition(":=")
-        if not sep or not name:
+        key, sep, value = item.partition(":=")
+        if not sep or not key:
             raise _BadInputError(f"--arg {item}: expected name:=value")
-        xacro_args[name] = value
-    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
+        xacro_args[key] = value
+    model = load(name, contacts=args.contacts, floating=args.floating, policy=_policy(args),
                  model_name=args.model_name, **xacro_args)
     actuated = None
     if args.actuated is not None:
@@ -218,17 +205,103 @@ def _check(args: argparse.Namespace) -> int:
         if not actuated:
             raise _BadInputError("--actuated: give joint names separated by commas")
     analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
-    text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](analysis)
+    return model, expectations.check(label or name, analysis, model, given, origin, args.file_expect)
+
+
+def _warn(model: urdf_ext.ClosedLoopModel) -> None:
     for warning in model.warnings:
         print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
-    print(text)
-    counts = report.to_dict(analysis)
-    failed = [f"{k}={counts[_EXPECT_FIELDS[k]]} (expected {v})" for k, v in expect.items()
-              if counts[_EXPECT_FIELDS[k]] != v]
-    if failed:
-        print(f"mechscrew: expectation not met: {', '.join(failed)}", file=sys.stderr)
-        return 1
-    return 0
+
+
+def _unmet(result: expectations.CheckResult) -> None:
+    for line in result.unmet_lines():
+        print(f"mechscrew: expectation not met: {line}", file=sys.stderr)
+
+
+def _models(items: Sequence[str]) -> list[tuple[str, str]]:
+    """The models named on the command line, globs expanded: (name, problem) pairs."""
+    out: list[tuple[str, str]] = []
+    for item in items or [DEFAULT_MODEL]:
+        found = expand(item)
+        if not found:
+            out.append((item, f"{escape_controls(item)}: matches no file; check the pattern (quote it to let "
+                              "mechscrew expand it)"))
+        out.extend((name, "") for name in found)
+    return out
+
+
+def _check(args: argparse.Namespace) -> int:
+    given = expectations.parse(args.expect)
+    names = _models(args.model)
+    if len(names) == 1:
+        name, problem = names[0]
+        if problem:
+            raise _BadInputError(problem)
+        model, result = _check_one(args, name, given)
+        text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](
+            result.analysis)
+        _warn(model)
+        print(text)
+        _unmet(result)
+        return 0 if result.met else 1
+    outcomes = []
+    for name, problem in names:
+        try:
+            if problem:
+                raise _BadInputError(problem)
+            model, result = _check_one(args, name, given)
+        except (MechscrewError, urdf_ext.UrdfExtError) as err:
+            print(f"mechscrew: error: {validate.one_line(str(err))}", file=sys.stderr)
+            outcomes.append(check_summary.Outcome(name, error=validate.one_line(str(err))))
+        else:
+            _warn(model)
+            outcomes.append(check_summary.Outcome(name, result))
+            _unmet(result)
+        if args.format == "text":
+            print(check_summary.verdict_line(outcomes[-1]), flush=True)
+    if args.format == "json":
+        print(json.dumps([report.to_dict(o.result.analysis) for o in outcomes if o.result is not None], indent=2))
+    elif args.format == "markdown":
+        print(check_summary.to_markdown(outcomes))
+    else:
+        print()
+        print(check_summary.to_text(outcomes))
+    return check_summary.exit_code(outcomes)
+
+
+def check_options() -> frozenset[str]:
+    """The option strings ``mechscrew check`` accepts (``--q``, ``--lambda``, ...)."""
+    commands = next(a for a in _parser()._actions if isinstance(a, argparse._SubParsersAction))
+    return frozenset(option for action in commands.choices["check"]._actions for option in action.option_strings)
+
+
+def check_result(argv: Sequence[str], name: str | None = None,
+                 origin: str = "--expect") -> tuple[urdf_ext.ClosedLoopModel, expectations.CheckResult]:
+    """Run ``mechscrew check`` on one model in-process and return the model and its check.
+
+    Args:
+        argv: The arguments after ``check`` (one model and its options), as the pytest
+            plugin builds them from a ``[tool.mechscrew]`` entry; nothing is printed.
+        name: The model's name in the result (default: as ``argv`` gives it).
+        origin: Where the ``--expect`` values came from, named in the unmet lines.
+
+    Raises:
+        MechscrewError: A bad option (argparse's message, on one line), or an analysis error.
+        urdf_ext.UrdfExtError: The model cannot be read.
+    """
+    errors = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(errors):
+            args = _parser().parse_args(["check", *argv])
+    except SystemExit as err:
+        message = errors.getvalue().strip().removeprefix("mechscrew: error: ")
+        raise _BadInputError(message or "mechscrew check: bad arguments") from err
+    names = _models(args.model)
+    if len(names) != 1:
+        raise _BadInputError("mechscrew check: give exactly one model")
+    if names[0][1]:
+        raise _BadInputError(names[0][1])
+    return _check_one(args, names[0][0], expectations.parse(args.expect), label=name, origin=origin)
 
 
 def _parse_drive(items: Sequence[str]) -> dict[str, np.ndarray]:

@@ -8,6 +8,7 @@ from __future__ import annotations
 __all__ = [
     "ClosureError",
     "ConfigurationError",
+    "ExpectationError",
     "IdentityError",
     "MechscrewError",
     "ModelNotFoundError",
@@ -75,6 +76,20 @@ class PlanarityError(MechscrewError):
         self.source = source
         self.joint = joint
         super().__init__(f"{source}: joint {joint!r} {problem}; analyse it with --lambda 6")
+
+
+class ExpectationError(MechscrewError):
+    """An expectation names an unknown field or gives a value of the wrong kind.
+
+    Attributes:
+        origin: Where it was given (``--expect``, ``assert_constraint``, a configuration file).
+        field: The field as it was written.
+    """
+
+    def __init__(self, origin: str, field: str, problem: str, fix: str) -> None:
+        self.origin = origin
+        self.field = field
+        super().__init__(f"{origin} {field}: {problem}; {fix}")
 
 
 class IdentityError(MechscrewError):
