@@ -169,7 +169,7 @@ def declared(model: ClosedLoopModel, order: int) -> dict[str, int | bool]:
         given = {k: v for k, v in element.items() if k not in ("lambda", "note")}
         if "lambda" in element:
             lam = _value("lambda", element["lambda"])
-            if lam is None:
+            if lam not in (6, 3):
                 raise DescriptionError(model.source, "<mechscrew:expect>", f"lambda={element['lambda']!r} is not "
                                        "6 or 3", 'write lambda="6" (spatial) or lambda="3" (planar)')
             if lam != order:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from importlib.metadata import entry_points
 from pathlib import Path
 
 import pytest
@@ -10,6 +11,16 @@ ROOT = Path(__file__).resolve().parents[1]
 MODELS = ROOT / "models"
 SHARED = ROOT.parent / "shared"
 URDFPLUS = SHARED / "data" / "urdfplus"
+
+
+def plugin_installed() -> bool:
+    """Whether mechscrew's pytest plugin is registered by its entry point (an installed mechscrew)."""
+    return any(ep.value == "mechscrew.pytest_plugin" for ep in entry_points(group="pytest11"))
+
+
+# pytester runs the plugin on fake repositories; the plugin itself checks models/ (see
+# [tool.mechscrew] in pyproject.toml), registered here when mechscrew is not installed with it.
+pytest_plugins = ["pytester"] + ([] if plugin_installed() else ["mechscrew.pytest_plugin"])
 
 
 @pytest.fixture
