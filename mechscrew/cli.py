@@ -1,6 +1,9 @@
-"""Command line: ``mechscrew check MODEL``, ``sweep``, ``robots``, ``models``.
+"""Command line: ``mechscrew check MODEL...``, ``sweep``, ``robots``, ``models``.
 
-Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad input.
+Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad input. ``check``
+holds each model to its file's ``<mechscrew:expect>`` and to ``--expect``, with one stderr
+line per unmet field; over several models it prints a verdict line each and a summary
+table, and exits with the worst outcome (2 > 1 > 0).
 """
 
 from __future__ import annotations
@@ -215,7 +218,7 @@ def _warn(model: urdf_ext.ClosedLoopModel) -> None:
 
 def _unmet(result: expectations.CheckResult) -> None:
     for line in result.unmet_lines():
-        print(f"mechscrew: expectation not met: {line}", file=sys.stderr)
+        print(f"mechscrew: expectation not met: {line}", file=sys.stderr, flush=True)
 
 
 def _models(items: Sequence[str]) -> list[tuple[str, str]]:
@@ -251,14 +254,16 @@ def _check(args: argparse.Namespace) -> int:
                 raise _BadInputError(problem)
             model, result = _check_one(args, name, given)
         except (MechscrewError, urdf_ext.UrdfExtError) as err:
-            print(f"mechscrew: error: {validate.one_line(str(err))}", file=sys.stderr)
             outcomes.append(check_summary.Outcome(name, error=validate.one_line(str(err))))
         else:
             _warn(model)
             outcomes.append(check_summary.Outcome(name, result))
-            _unmet(result)
-        if args.format == "text":
+        if args.format == "text":  # the verdict as each model is done, then its details on stderr
             print(check_summary.verdict_line(outcomes[-1]), flush=True)
+        if outcomes[-1].result is None:
+            print(f"mechscrew: error: {outcomes[-1].error}", file=sys.stderr, flush=True)
+        else:
+            _unmet(outcomes[-1].result)
     if args.format == "json":
         print(json.dumps([report.to_dict(o.result.analysis) for o in outcomes if o.result is not None], indent=2))
     elif args.format == "markdown":

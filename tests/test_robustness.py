@@ -347,7 +347,7 @@ def test_one_freedom_model_whose_loop_needs_closing(tmp_path: Path, capfd: pytes
                                                            '<axis xyz="1.0 0 1"/></loop>')
     path = tmp_path / "skew.urdf"
     path.write_text(text)
-    assert main(["check", str(path)]) == 0
+    assert main(["check", str(path), "--no-expect"]) == 0  # the skewed copy no longer meets shaft_2r's counts
     assert main(["suggest", str(path), "--max-changes", "1", "--limit", "1"]) == 0
     captured = capfd.readouterr()
     assert "Traceback" not in captured.err and "mechscrew: error" not in captured.err

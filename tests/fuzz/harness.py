@@ -234,7 +234,8 @@ def _classify(code: int | None, out: str, err: str, c_out: str, c_err: str) -> t
     if code == 0:
         return ("exit 0", "") if not errors else ("unclean", "exit 0 with stderr: " + errors[0][:200])
     if code == 1:
-        if len(errors) == 1 and errors[0].startswith("mechscrew: expectation not met"):
+        # One line per unmet field: a mutated file may no longer meet its <mechscrew:expect>.
+        if errors and all(e.startswith("mechscrew: expectation not met") for e in errors):
             return "exit 1", ""
         return "unclean", f"exit 1 with {len(errors)} stderr line(s)"
     if code == 2:

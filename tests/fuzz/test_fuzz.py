@@ -39,7 +39,10 @@ def test_corpus_holds_every_bundled_model_and_dialect() -> None:
 @pytest.mark.parametrize(("code", "err", "kind"), [
     (0, "", "exit 0"),
     (0, "mechscrew: warning: x\n", "exit 0"),
-    (1, "mechscrew: expectation not met: mobility=1 (expected 2)\n", "exit 1"),
+    (1, "mechscrew: expectation not met: f.urdf: mobility is 1, expected 2 (--expect)\n", "exit 1"),
+    (1, "mechscrew: expectation not met: f.urdf: idle is 1, expected 0 (--expect)\n"
+        "mechscrew: expectation not met: f.urdf: mobility is 1, expected 2 (--expect)\n", "exit 1"),
+    (1, "mechscrew: expectation not met: f.urdf: idle is 1, expected 0 (--expect)\nmechscrew: error: x\n", "unclean"),
     (2, "mechscrew: error: bad.urdf: <loop>: x; y\n", "exit 2 one line"),
     (2, "Error: urdfdom\nmechscrew: error: bad.urdf: x; y\n", "unclean"),
     (2, "Traceback (most recent call last):\n", "unclean"),
