@@ -21,11 +21,12 @@ from typing import NoReturn
 import numpy as np
 
 import urdf_ext
+from urdf_ext import ClosedLoopModel
 
 from . import check_summary, expectations, kinematics, report, sweep_report, validate
 from ._registry import DEFAULT_MODEL, bundled_models, expand, installed_robots, load
 from ._text import escape_controls
-from .analysis import analyse
+from .analysis import Analysis, analyse
 from .exceptions import MechscrewError
 from .sweep import read_trajectory, sweep
 
@@ -70,6 +71,27 @@ def _input_options(parser: argparse.ArgumentParser) -> None:
                         "not static and has joints)")
 
 
+def _analysis_options(parser: argparse.ArgumentParser) -> None:
+    """Options of the commands that analyse one pose (check, view)."""
+    parser.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
+                        help="configuration overrides [rad or m]; loops are closed holding these joints")
+    parser.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
+                        help="screw-system order: 6 spatial, 3 planar")
+    parser.add_argument("--close", action="store_true",
+                        help="solve loop closure when the file's reference pose does not close")
+    parser.add_argument("--arg", nargs="+", action="extend", default=[], metavar="NAME:=VALUE",
+                        help="xacro arguments")
+    parser.add_argument("--contacts", metavar="FILE.toml",
+                        help="sidecar file of ground contacts, loops and actuated joints")
+    parser.add_argument("--actuated", metavar="J1,J2,...",
+                        help="actuated joints to check (default: those the file declares)")
+    _input_options(parser)
+    base = parser.add_mutually_exclusive_group()
+    base.add_argument("--floating", dest="floating", action="store_true", default=None,
+                      help="give the root link a free-flyer joint (default for floating robots by name)")
+    base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
+
+
 def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
     packages: dict[str, str] = {}
     for item in args.package_path:
@@ -92,10 +114,7 @@ def _parser() -> argparse.ArgumentParser:
     check.add_argument("model", nargs="*", metavar="MODEL",
                        help=f"file (.urdf, .xacro, .sdf, MJCF .xml), glob, bundled model or example-robot-data "
                        f"robot; several give one verdict line each and a summary table (default: {DEFAULT_MODEL})")
-    check.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
-                       help="configuration overrides [rad or m]; loops are closed holding these joints")
-    check.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
-                       help="screw-system order: 6 spatial, 3 planar")
+    _analysis_options(check)
     check.add_argument("--format", choices=("text", "json", "markdown"), default="text")
     check.add_argument("--expect", metavar="FIELD=VALUE,...",
                        help="expected values, checked with the file's <mechscrew:expect> (exit 1 when not met): "
@@ -103,19 +122,13 @@ def _parser() -> argparse.ArgumentParser:
                        "...), generic.FIELD for generic poses nearby, aliases redundant, C_N, F_N, gruebler")
     check.add_argument("--no-expect", dest="file_expect", action="store_false",
                        help="do not check the file's <mechscrew:expect> (--expect is still checked)")
-    check.add_argument("--close", action="store_true",
-                       help="solve loop closure when the file's reference pose does not close")
-    check.add_argument("--arg", nargs="+", action="extend", default=[], metavar="NAME:=VALUE",
-                       help="xacro arguments")
-    check.add_argument("--contacts", metavar="FILE.toml",
-                       help="sidecar file of ground contacts, loops and actuated joints")
-    check.add_argument("--actuated", metavar="J1,J2,...",
-                       help="actuated joints to check (default: those the file declares)")
-    _input_options(check)
-    base = check.add_mutually_exclusive_group()
-    base.add_argument("--floating", dest="floating", action="store_true", default=None,
-                      help="give the root link a free-flyer joint (default for floating robots by name)")
-    base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
+    check.add_argument("--html", metavar="FILE.html", help="also write the report as a page (see mechscrew view)")
+    view = sub.add_parser("view", help="one self-contained HTML page: verdict, coupling graph, 3D view")
+    view.add_argument("model", help="file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot")
+    view.add_argument("-o", "--output", required=True, metavar="FILE.html", help="the page to write")
+    view.add_argument("--drive", action="append", default=[], metavar="JOINT=START:STOP:COUNT",
+                      help="also sweep: drive a joint over COUNT values [rad or m]; each sample selectable in 3D")
+    _analysis_options(view)
     sweep = sub.add_parser("sweep", help="the state of constraint along a motion, transitions located")
     sweep.add_argument("model", help="file, bundled model or example-robot-data robot")
     source = sweep.add_mutually_exclusive_group(required=True)
@@ -189,29 +202,58 @@ def _writable(target: str, option: str) -> None:
                              "exist); give a file in an existing folder")
 
 
-def _check_one(args: argparse.Namespace, name: str, given: Mapping[str, int | bool], label: str | None = None,
-               origin: str = "--expect") -> tuple[urdf_ext.ClosedLoopModel, expectations.CheckResult]:
-    """Load, analyse and check one model with the options of ``check`` (``label`` names it in
-    the result, ``origin`` the source of ``given``)."""
-    q = _parse_q(args.q)
+def _xacro_args(args: argparse.Namespace) -> dict[str, str]:
     xacro_args = {}
     for item in args.arg:
-        key, sep, value = item.partition(":=")
-        if not sep or not key:
+        name, sep, value = item.partition(":=")
+        if not sep or not name:
             raise _BadInputError(f"--arg {item}: expected name:=value")
-        xacro_args[key] = value
-    model = load(name, contacts=args.contacts, floating=args.floating, policy=_policy(args),
-                 model_name=args.model_name, **xacro_args)
+        xacro_args[name] = value
+    return xacro_args
+
+
+def _analysed(args: argparse.Namespace, name: str | None = None) -> tuple[ClosedLoopModel, Analysis]:
+    """Load the model the options name (or ``name``) and analyse it at the pose they give."""
+    q = _parse_q(args.q)
+    model = load(name or args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
+                 model_name=args.model_name, **_xacro_args(args))
     actuated = None
     if args.actuated is not None:
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
         if not actuated:
             raise _BadInputError("--actuated: give joint names separated by commas")
-    analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
+    return model, analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
+
+
+def _write_page(args: argparse.Namespace, analysis: Analysis, model: ClosedLoopModel, target: str,
+                drives: dict[str, np.ndarray] | None = None) -> None:
+    from urdf_ext.visuals import read_visuals
+
+    from ._registry import robots_dir
+    from .view import page  # the page and its viewer bundle only when asked for
+
+    swept = sweep(model, drives, order=analysis.local.counts.order) if drives else None
+    robots = robots_dir()
+    visuals = read_visuals(model, _policy(args), extra_roots=[robots.parent] if robots is not None else [],
+                           **_xacro_args(args))
+    for remark in visuals.remarks:
+        print(f"mechscrew: warning: {escape_controls(remark)}", file=sys.stderr)
+    text = page(analysis, model, swept, visuals.items).html
+    try:
+        Path(target).write_text(text, encoding="utf-8")
+    except OSError as err:
+        raise _BadInputError(f"{target}: cannot be written ({err.strerror})") from err
+
+
+def _check_one(args: argparse.Namespace, name: str, given: Mapping[str, int | bool], label: str | None = None,
+               origin: str = "--expect") -> tuple[ClosedLoopModel, expectations.CheckResult]:
+    """Load, analyse and check one model with the options of ``check`` (``label`` names it in
+    the result, ``origin`` the source of ``given``)."""
+    model, analysis = _analysed(args, name)
     return model, expectations.check(label or name, analysis, model, given, origin, args.file_expect)
 
 
-def _warn(model: urdf_ext.ClosedLoopModel) -> None:
+def _warn(model: ClosedLoopModel) -> None:
     for warning in model.warnings:
         print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
 
@@ -236,15 +278,21 @@ def _models(items: Sequence[str]) -> list[tuple[str, str]]:
 def _check(args: argparse.Namespace) -> int:
     given = expectations.parse(args.expect)
     names = _models(args.model)
+    if args.html and len(names) != 1:
+        raise _BadInputError(f"--html {args.html}: a page shows one model; give one model, or drop --html")
     if len(names) == 1:
         name, problem = names[0]
         if problem:
             raise _BadInputError(problem)
+        if args.html:
+            _writable(args.html, "--html")
         model, result = _check_one(args, name, given)
         text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](
             result.analysis)
         _warn(model)
         print(text)
+        if args.html:
+            _write_page(args, result.analysis, model, args.html)
         _unmet(result)
         return 0 if result.met else 1
     outcomes = []
@@ -281,7 +329,7 @@ def check_options() -> frozenset[str]:
 
 
 def check_result(argv: Sequence[str], name: str | None = None,
-                 origin: str = "--expect") -> tuple[urdf_ext.ClosedLoopModel, expectations.CheckResult]:
+                 origin: str = "--expect") -> tuple[ClosedLoopModel, expectations.CheckResult]:
     """Run ``mechscrew check`` on one model in-process and return the model and its check.
 
     Args:
@@ -307,6 +355,17 @@ def check_result(argv: Sequence[str], name: str | None = None,
     if names[0][1]:
         raise _BadInputError(names[0][1])
     return _check_one(args, names[0][0], expectations.parse(args.expect), label=name, origin=origin)
+
+
+def _view(args: argparse.Namespace) -> int:
+    _writable(args.output, "--output")
+    drives = _parse_drive(args.drive) if args.drive else None
+    model, analysis = _analysed(args)
+    for warning in model.warnings:
+        print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
+    _write_page(args, analysis, model, args.output, drives)
+    print(f"{analysis.model}: {report.verdict(analysis.local.counts)}; page written to {args.output}")
+    return 0
 
 
 def _parse_drive(items: Sequence[str]) -> dict[str, np.ndarray]:
@@ -468,6 +527,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _suggest(args)
         if args.command == "sample":
             return _sample(args)
+        if args.command == "view":
+            return _view(args)
         if args.command == "export":
             return _export(args)
         return _check(args)
