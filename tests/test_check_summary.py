@@ -110,3 +110,11 @@ def test_exit_code_is_the_worst() -> None:
     assert exit_code([]) == 0
     assert exit_code([Outcome("a", error="x"), Outcome("b", error="y")]) == 2
     assert Outcome("a", error="x").status == "error"
+
+
+def test_html_page_needs_one_model(tmp_path: Path, capsys) -> None:
+    page = tmp_path / "page.html"
+    assert main(["check", str(FOUR_BAR), str(MODELS / "five_bar.urdf"), "--html", str(page)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "a page shows one model" in err
+    assert not page.exists()
