@@ -84,11 +84,15 @@ class ExpectationError(MechscrewError):
     Attributes:
         origin: Where it was given (``--expect``, ``assert_constraint``, a configuration file).
         field: The field as it was written.
+        problem: What is wrong with it.
+        fix: What to write instead.
     """
 
     def __init__(self, origin: str, field: str, problem: str, fix: str) -> None:
         self.origin = origin
         self.field = field
+        self.problem = problem
+        self.fix = fix
         super().__init__(f"{origin} {field}: {problem}; {fix}")
 
 

@@ -249,9 +249,9 @@ class _Reader:
         if "expect" in raw:
             table = self.kind(f"{element} expect", raw["expect"], dict, "a table of field = value")
             try:
-                out["expect"] = MappingProxyType(normalise(table, f"{self.file.name}: {element} expect"))
+                out["expect"] = MappingProxyType(normalise(table, "expect"))
             except ExpectationError as err:
-                raise self.fail(f"{element} expect", str(err).split(": ", 1)[-1], "see check --help") from err
+                raise self.fail(f"{element} expect {err.field}", err.problem, err.fix) from err
         if "no_expect" in raw:
             out["no_expect"] = self.kind(f"{element} no_expect", raw["no_expect"], bool, "true or false")
         if "contacts" in raw:
