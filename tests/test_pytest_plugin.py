@@ -176,3 +176,38 @@ def test_project_suite_checks_models_and_robots(pytestconfig: pytest.Config) -> 
     assert declared == {"mechscrew": "mechscrew.pytest_plugin"}
     assert any(getattr(p, "__name__", "") == "mechscrew.pytest_plugin"
                for p in pytestconfig.pluginmanager.get_plugins())
+
+
+_PARTS = """<?xml version="1.0"?>
+<robot xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:macro name="bar" params="name"><link name="${name}"/></xacro:macro>
+</robot>
+"""
+_ARM = """<?xml version="1.0"?>
+<robot name="arm" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:arg name="reach" default="1.0"/>
+  <xacro:include filename="$(find arm_description)/urdf/parts.xacro"/>
+  <xacro:bar name="base"/><xacro:bar name="upper"/><xacro:bar name="fore"/>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="$(arg reach) 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>
+"""
+
+
+def test_xacro_description_with_package_paths_and_arguments(pytester: pytest.Pytester) -> None:
+    """A ROS-style xacro including $(find arm_description): package_paths maps it to the repository.
+    A serial arm of two revolutes: F_N 2, C_N 0, mobility 2."""
+    pytester.mkdir("urdf")
+    (pytester.path / "urdf" / "parts.xacro").write_text(_PARTS)
+    (pytester.path / "urdf" / "arm.urdf.xacro").write_text(_ARM)
+    (pytester.path / "mechscrew.toml").write_text(
+        'package_paths = { arm_description = "." }\n'
+        'models = [{ model = "urdf/arm.urdf.xacro", args = { reach = "0.5" }, '
+        'expect = { mobility = 2, redundant_constraints = 0, joints = 2 } }]\n')
+    pytester.runpytest(*PLUGIN, "mechscrew.toml").assert_outcomes(passed=1)
+    (pytester.path / "mechscrew.toml").write_text('models = ["urdf/arm.urdf.xacro"]\n')
+    result = pytester.runpytest(*PLUGIN, "mechscrew.toml")
+    result.assert_outcomes(failed=1)
+    result.stdout.fnmatch_lines(["*names a package mechscrew was not given; pass --package-path arm_description=DIR*"])
