@@ -205,7 +205,7 @@ def test_xacro_description_with_package_paths_and_arguments(pytester: pytest.Pyt
     (pytester.path / "mechscrew.toml").write_text(
         'package_paths = { arm_description = "." }\n'
         'models = [{ model = "urdf/arm.urdf.xacro", args = { reach = "0.5" }, '
-        'expect = { mobility = 2, redundant_constraints = 0, joints = 2 } }]\n')
+        'expect = { mobility = 2, redundant_constraints = 0, gross_freedom = 2 } }]\n')
     pytester.runpytest(*PLUGIN, "mechscrew.toml").assert_outcomes(passed=1)
     (pytester.path / "mechscrew.toml").write_text('models = ["urdf/arm.urdf.xacro"]\n')
     result = pytester.runpytest(*PLUGIN, "mechscrew.toml")
