@@ -1,0 +1,467 @@
+"""How close to the other state of constraint: the geometric distance of every rank decision.
+
+Every singular value σ of a block of the length-normalised motion network ``M_N`` is a
+rank decision: kept (a constraint that stops a motion) or dropped (a redundant constraint
+and a freedom). Its **distance** is the smallest change of the joints' geometry that
+makes σ exactly zero, to first order:
+
+- a joint e is moved rigidly by a small displacement ξ_e = (α_e, β_e): a rotation α_e
+  [rad] about its centre (its axis tilts by |α_e|) and a translation β_e [m];
+- each of its freedoms' unit twists $ changes by the Lie bracket [ξ_e, $]; the
+  singular value by dσ = Σ_f v_f (Bᵀu)_f · [ξ_e, $_f] = Σ_e G_e · ξ_e, with u, v its
+  singular vectors (first-order perturbation of a simple singular value);
+- the geometry is measured by |ξ|² = Σ_e |α_e|² + |β_e / L|², L the mechanism's
+  characteristic length (:func:`mechscrew.kinematics.characteristic_length`, the RMS
+  distance of the joint centres from their centroid), so that radians of axis rotation
+  and displacements relative to the mechanism's size count alike;
+- the distance is d = σ / |G| in that measure: d radians of axis rotation, or d·L metres
+  of axis displacement, or any mix with Σ|α|² + Σ|β|²/L² = d². It does not depend on the
+  units (metres or millimetres give the same d, and d·L in the file's units), nor on the
+  normalisation of ``M_N``'s rows (to first order the set of degenerate geometries is the
+  same for every invertible row and column scaling).
+
+A **design tolerance** (angle τ_a [rad], length τ_ℓ [m], default τ_ℓ = τ_a·L) measures
+the same change in its own units, d_w = σ / √(τ_a² |G_α|² + (τ_ℓ/L)² |G_β|²): at the
+tolerance a singular value counts as zero when d_w < 1. A kept decision with d_w < 1 is a
+*near-freedom* (the mechanism is within the tolerance of moving, and of one more
+redundant constraint); a dropped one with d_w ≥ 1 is a *near-redundancy* (counted as
+redundant at the rank threshold, but further from exact than the tolerance). The *fix*
+is the change that makes the decision exact: ξ = −σ W G / (Gᵀ W G), W the tolerance's
+weights, spread over the joints that matter most.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from . import kinematics
+from .utils import readonly
+
+if TYPE_CHECKING:
+    from .pipeline import Pipeline
+
+__all__ = [
+    "DEFAULT_ANGLE",
+    "Decision",
+    "DesignTolerance",
+    "JointFix",
+    "Nearness",
+    "decisions",
+    "nearness",
+    "stack_distances",
+]
+
+#: Default design tolerance [rad]: tight, so that only decisions within rounding error are near.
+DEFAULT_ANGLE = 1e-9
+#: A joint takes part in a singular vector when its freedoms' rates reach this fraction of the largest.
+_SUPPORT = 1e-3
+#: Joints shown in a fix: those carrying at least this fraction of the change (and at most _FIX_JOINTS).
+_FIX_SHARE = 0.05
+_FIX_JOINTS = 4
+#: Elements (N · k · f) of one gradient batch: sweeps are chunked under it.
+_CHUNK = 2_000_000
+
+
+@dataclass(frozen=True)
+class DesignTolerance:
+    """A design or manufacturing tolerance.
+
+    Attributes:
+        angle: Axis rotation that counts as zero [rad].
+        length: Axis displacement that counts as zero [m]; ``None``: ``angle`` × the
+            mechanism's characteristic length.
+    """
+
+    angle: float = DEFAULT_ANGLE
+    length: float | None = None
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.angle, float | int) and 1e-12 <= float(self.angle) <= math.pi):
+            raise ValueError(f"tolerance angle {self.angle!r} must lie in [1e-12, π] rad")
+        if self.length is not None and not (isinstance(self.length, float | int) and float(self.length) > 0.0
+                                            and math.isfinite(float(self.length))):
+            raise ValueError(f"tolerance length {self.length!r} must be a positive length [m]")
+
+    def resolved(self, length: float) -> tuple[float, float]:
+        """(angle [rad], length [m]) with the default length for a mechanism of size ``length``."""
+        return float(self.angle), float(self.length) if self.length is not None else float(self.angle) * length
+
+    def describe(self, length: float) -> str:
+        """``1e-09 rad`` or ``1e-09 rad, 2e-06 m``."""
+        angle, span = self.resolved(length)
+        return f"{angle:.3g} rad" if self.length is None else f"{angle:.3g} rad, {span:.3g} m"
+
+
+@dataclass(frozen=True)
+class JointFix:
+    """One joint's share of the change that makes a decision exact.
+
+    Attributes:
+        joint: Joint name.
+        rotation: Angle to rotate its axis by, about its centre [rad].
+        about: Unit direction of that rotation (world frame).
+        displacement: Distance to move it by [m].
+        along: Unit direction of that displacement (world frame).
+    """
+
+    joint: str
+    rotation: float
+    about: tuple[float, float, float]
+    displacement: float
+    along: tuple[float, float, float]
+
+    def describe(self) -> str:
+        """``rotate J's axis by 4.2e-05 rad about (0, 1, 0)`` and/or ``move J by 1e-3 m along (…)``."""
+        parts = []
+        if self.rotation > 0.0:
+            parts.append(f"rotate {self.joint}'s axis by {self.rotation:.2g} rad about {_vec(self.about)}")
+        if self.displacement > 0.0:
+            parts.append(f"move {self.joint} by {self.displacement:.2g} m along {_vec(self.along)}")
+        return " and ".join(parts)
+
+
+@dataclass(frozen=True)
+class Decision:
+    """One rank decision of ``M_N``: a singular value of one block, with its distance.
+
+    Attributes:
+        block: Block of ``M_N``.
+        index: Position of the singular value in its block (0 the largest).
+        kept: Counted as a constraint (``True``) or as zero (``False``) at the rank threshold.
+        singular_value: σ relative to the largest singular value of the network [-].
+        distance: Geometric distance to σ = 0 [rad, lengths / L] (see the module).
+        distance_m: The same as a displacement, ``distance`` × L [m].
+        weighted: The distance in units of the tolerance [-]: zero at the tolerance when < 1.
+        joints: Joints whose freedoms take part in the singular vector (the motion).
+        fix: The change that makes the decision exact, joint by joint, largest first.
+    """
+
+    block: int
+    index: int
+    kept: bool
+    singular_value: float
+    distance: float
+    distance_m: float
+    weighted: float
+    joints: tuple[str, ...]
+    fix: tuple[JointFix, ...]
+
+    @property
+    def near(self) -> bool:
+        """Whether the tolerance decides otherwise than the rank threshold."""
+        return (self.weighted < 1.0) if self.kept else (self.weighted >= 1.0)
+
+    @property
+    def kind(self) -> str:
+        """``freedom`` (kept, within the tolerance of moving) or ``redundancy`` (dropped, not exact)."""
+        return "freedom" if self.kept else "redundancy"
+
+    def fix_text(self) -> str:
+        """The fix in words, joint by joint."""
+        return "; ".join(f.describe() for f in self.fix if f.describe())
+
+
+@dataclass(frozen=True)
+class Nearness:
+    """The distances of one pose's rank decisions and the counts at a design tolerance.
+
+    Attributes:
+        tolerance: The design tolerance.
+        length: Characteristic length L [m].
+        decisions: Every decision that has a singular value, block by block.
+        motion_rank: Rank of ``M_N`` at the tolerance.
+        net_freedom: F_N at the tolerance.
+        redundant_constraints: C_N at the tolerance.
+        idle: Idle freedoms (as at the rank threshold: not re-decided).
+        mobility: F_N − idle at the tolerance.
+        blocks: Loops of each block of ``M_N``.
+    """
+
+    tolerance: DesignTolerance
+    length: float
+    decisions: tuple[Decision, ...]
+    motion_rank: int
+    net_freedom: int
+    redundant_constraints: int
+    idle: int
+    mobility: int
+    blocks: tuple[tuple[int, ...], ...] = ()
+
+    @property
+    def near(self) -> tuple[Decision, ...]:
+        """The decisions the tolerance decides otherwise, nearest first."""
+        return tuple(sorted((d for d in self.decisions if d.near), key=lambda d: d.distance))
+
+    @property
+    def nearest_kept(self) -> Decision | None:
+        """The kept decision closest to the other state."""
+        kept = [d for d in self.decisions if d.kept]
+        return min(kept, key=lambda d: d.distance) if kept else None
+
+    @property
+    def farthest_dropped(self) -> Decision | None:
+        """The dropped decision farthest from exact."""
+        dropped = [d for d in self.decisions if not d.kept]
+        return max(dropped, key=lambda d: d.distance) if dropped else None
+
+    def within(self) -> dict[str, int]:
+        """The integer fields at the tolerance (names of the report contract)."""
+        return {"motion_rank": self.motion_rank, "net_freedom": self.net_freedom,
+                "redundant_constraints": self.redundant_constraints, "idle": self.idle, "mobility": self.mobility}
+
+
+def _vec(v: Sequence[float]) -> str:
+    return "(" + ", ".join(f"{0.0 if abs(x) < 5e-5 else x:.4g}" for x in v) + ")"
+
+
+def _spatial(pipeline: Pipeline, js: kinematics.JointScrews) -> np.ndarray:
+    """(N, 6, F) twists at the centroid, lengths / L, translation columns unit (the ranked twists, spatial)."""
+    p = pipeline
+    out = np.array(js.twists, dtype=float)
+    out[:, 3:] += np.cross(out[:, :3], p.centre[None, :, None], axis=1)
+    out[:, 3:] /= p.length
+    out *= p.column_scale[None, None, :]
+    return out
+
+
+@dataclass(frozen=True)
+class _Raw:
+    """Singular values, vectors and derivative pieces of one block at N poses."""
+
+    sigma: np.ndarray  # (N, k) absolute singular values
+    vt: np.ndarray  # (N, k, f) right singular vectors
+    g: np.ndarray  # (N, R, 6, f) d(u_jᵀ [ζ, $_f]) / dζ, ζ a displacement at the centroid [α; β/L]
+    member: np.ndarray  # (f, E_b) freedom → joint
+    centres: np.ndarray  # (N, E_b, 3) joint centres, relative to the centroid, / L
+    edges: np.ndarray  # (E_b,) edges of the block with freedoms
+
+
+def _block(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int) -> _Raw | None:
+    """SVD of block ``b`` of ``M_N`` at N poses, with what the derivatives of its singular values need."""
+    p = pipeline
+    block = p.decomposition.blocks[b]
+    f = block.freedoms
+    if f.size == 0:
+        return None
+    order, basis = p.order, p.basis
+    loops = np.array(block.loops, dtype=int)
+    edge_of = p.freedom_edge[f]
+    t6 = spatial[:, :, f]  # (N, 6, f)
+    tl = t6 if basis is None else np.einsum("ij,njf->nif", basis, t6)
+    weights = p.graph.circuit[np.ix_(loops, edge_of)] if loops.size else np.zeros((0, f.size))
+    n = spatial.shape[0]
+    rows = (weights[None, :, None, :] * tl[:, None, :, :]).reshape(n, loops.size * order, f.size)
+    if block.couplings:
+        coupled = p.couplings[np.ix_(np.array(block.couplings, dtype=int), f)]
+        rows = np.concatenate([rows, np.broadcast_to(coupled, (n, *coupled.shape))], axis=1)
+    if rows.shape[1] == 0:
+        return None
+    u, sigma, vt = np.linalg.svd(rows, full_matrices=True)  # (N, R, R), (N, k), (N, f, f)
+    k = sigma.shape[1]
+    vt = vt[:, :k]
+    r = rows.shape[1]
+    ul = u[:, : loops.size * order].reshape(n, loops.size, order, r)
+    w = np.einsum("nlrj,lf->njrf", ul, weights)  # (N, R, λ, f) the row weight each column meets
+    if basis is not None:
+        w = np.einsum("ri,njrf->njif", basis, w)  # back to spatial (6 rows)
+    omega, lin = t6[:, None, :3, :], t6[:, None, 3:, :]
+    w1, w2 = w[:, :, :3], w[:, :, 3:]
+    # uᵀ[ζ, $] with [ζ, $] = [a × ω; a × v + b × ω]: d/da = ω × w1 + v × w2, d/db = ω × w2.
+    g = np.concatenate([np.cross(omega, w1, axis=2) + np.cross(lin, w2, axis=2), np.cross(omega, w2, axis=2)],
+                       axis=2)
+    edges, position = np.unique(edge_of, return_inverse=True)
+    member = np.zeros((f.size, edges.size))
+    member[np.arange(f.size), position] = 1.0
+    c = (centres[:, edges] - p.centre[None, None, :]) / p.length  # (N, E_b, 3)
+    return _Raw(sigma, vt, g, member, c, edges)
+
+
+def _weights(pipeline: Pipeline, tolerance: DesignTolerance) -> np.ndarray:
+    """(6,) the tolerance's size of each displacement component: rotation [rad], translation / L."""
+    angle, span = tolerance.resolved(pipeline.length)
+    return np.array([angle] * 3 + [span / pipeline.length] * 3)
+
+
+def _jacobian(raw: _Raw, n: int, i: int, first: int) -> np.ndarray:
+    """(R − first, E_b, 6) d(u_jᵀ M v_i)/dξ_e for j ≥ first, ξ_e = (rotation about the joint's centre, β/L)."""
+    a = np.einsum("jcf,f,fe->jec", raw.g[n, first:], raw.vt[n, i], raw.member)
+    # ζ at the centroid = (α, β + c × α) for a rotation α about the joint's centre c.
+    a[:, :, :3] += np.cross(a[:, :, 3:], raw.centres[n][None], axis=2)
+    return a
+
+
+def _solve(raw: _Raw, n: int, i: int, scale: np.ndarray) -> tuple[float, np.ndarray]:
+    """The smallest change (in units of ``scale``) that makes σ_i exactly zero, to first order, and the
+    change itself (E_b, 6) [rad, / L].
+
+    σ_i vanishes where some v gives M v = 0: with v = v_i + δv, the rows of the large
+    singular values take up δv, and the others (u_j, j ≥ i, left null space included)
+    must vanish: Σ_e ∂(u_jᵀ M v_i)/∂ξ_e ξ_e = −σ_i δ_ij. Its least-norm solution is the
+    distance; a system with no solution (a coupling ratio, which no geometry changes)
+    gives an infinite one.
+    """
+    sigma = float(raw.sigma[n, i])
+    a = _jacobian(raw, n, i, i)
+    flat = (a * scale[None, None, :]).reshape(a.shape[0], -1)
+    target = np.zeros(flat.shape[0])
+    target[0] = -sigma
+    if sigma == 0.0:
+        return 0.0, np.zeros(a.shape[1:])
+    eta = np.linalg.pinv(flat, rcond=1e-10) @ target
+    if np.linalg.norm(flat @ eta - target) > 0.5 * sigma:
+        return math.inf, np.zeros(a.shape[1:])
+    return float(np.linalg.norm(eta)), eta.reshape(a.shape[1:]) * scale[None, :]
+
+
+def _bound(raw: _Raw, n: int, i: int, scale: np.ndarray) -> float:
+    """A lower bound of :func:`_solve`'s distance: the one equation of u_i alone."""
+    row = _jacobian(raw, n, i, i)[:1] if i < raw.g.shape[1] else np.zeros((1, raw.edges.size, 6))
+    norm = float(np.linalg.norm(row * scale[None, None, :]))
+    sigma = float(raw.sigma[n, i])
+    return sigma / norm if norm > 0 else (0.0 if sigma == 0 else math.inf)
+
+
+#: Kept decisions whose lower bound exceeds this [rad] are reported at that bound (far from any other state).
+_FAR = 1.0
+
+
+def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.ndarray,
+                    tolerance: DesignTolerance | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per pose of a stack: the distance of the nearest kept decision [rad, /L], of the
+    farthest dropped one, and the change of the rank of ``M_N`` at the tolerance.
+
+    Only the decisions next to the rank threshold (the smallest kept and the largest
+    dropped singular value of each block) are measured.
+
+    Args:
+        pipeline: The :class:`~mechscrew.pipeline.Pipeline` the poses were ranked by.
+        js: Screws of the N poses (with ``centres``).
+        block_ranks: (N, B) each block's rank as the pipeline decided it.
+        tolerance: The design tolerance (default :class:`DesignTolerance`).
+    """
+    tolerance = tolerance or DesignTolerance()
+    n = len(js)
+    spatial = _spatial(pipeline, js)
+    ones, scale = np.ones(6), _weights(pipeline, tolerance)
+    kept_min, dropped_max = np.full(n, np.inf), np.zeros(n)
+    change = np.zeros(n, dtype=int)
+    for b, block in enumerate(pipeline.decomposition.blocks):
+        size = max(1, block.freedoms.size ** 2 * (len(block.loops) * 6 + len(block.couplings)) * 6)
+        step = max(1, _CHUNK // size)
+        for start in range(0, n, step):
+            stop = min(n, start + step)
+            raw = _block(pipeline, spatial[start:stop], js.centres[start:stop], b)
+            if raw is None:
+                continue
+            k = raw.sigma.shape[1]
+            for m in range(stop - start):
+                r = int(block_ranks[start + m, b])
+                if 0 < r <= k:
+                    plain, _ = _solve(raw, m, r - 1, ones)
+                    weighted, _ = _solve(raw, m, r - 1, scale)
+                    kept_min[start + m] = min(kept_min[start + m], plain)
+                    change[start + m] -= int(weighted < 1.0)
+                if r < k:
+                    plain, _ = _solve(raw, m, r, ones)
+                    weighted, _ = _solve(raw, m, r, scale)
+                    dropped_max[start + m] = max(dropped_max[start + m], plain)
+                    change[start + m] += int(weighted >= 1.0)
+    return readonly(kept_min), readonly(dropped_max), readonly(change, int)
+
+
+def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.ndarray,
+              tolerance: DesignTolerance | None = None) -> tuple[Decision, ...]:
+    """Every rank decision of ``M_N`` at one pose (``js`` a stack of one, with centres), with
+    its distance, joints and fix."""
+    tolerance = tolerance or DesignTolerance()
+    p = pipeline
+    spatial = _spatial(p, js)
+    ones, scale = np.ones(6), _weights(p, tolerance)
+    length = float(p.length)
+    names = p.graph.edge_names
+    raws = [_block(p, spatial, js.centres, b) for b in range(len(p.decomposition.blocks))]
+    peak = max((float(r.sigma[0].max()) for r in raws if r is not None and r.sigma.size), default=1.0) or 1.0
+    out = []
+    for b, raw in enumerate(raws):
+        if raw is None:
+            continue
+        freedoms = p.decomposition.blocks[b].freedoms
+        rank = int(block_ranks[0, b])
+        for i in range(raw.sigma.shape[1]):
+            sigma = float(raw.sigma[0, i])
+            kept = i < rank
+            bound = _bound(raw, 0, i, ones)
+            if kept and bound > _FAR:
+                plain, weighted, change = bound, _bound(raw, 0, i, scale), np.zeros((raw.edges.size, 6))
+            else:
+                plain, _ = _solve(raw, 0, i, ones)
+                weighted, change = _solve(raw, 0, i, scale)
+            rates = np.abs(raw.vt[0, i])
+            on = np.flatnonzero(rates > _SUPPORT * max(float(rates.max()), 1e-300))
+            joints = tuple(dict.fromkeys(names[int(e)] for e in p.freedom_edge[freedoms[on]]))
+            out.append(Decision(
+                block=b, index=i, kept=kept, singular_value=sigma / peak, distance=plain,
+                distance_m=plain * length, weighted=weighted, joints=joints,
+                fix=_fix(change, scale, length, [names[int(e)] for e in raw.edges]),
+            ))
+    return tuple(out)
+
+
+def _fix(change: np.ndarray, scale: np.ndarray, length: float, names: Sequence[str]) -> tuple[JointFix, ...]:
+    """The change (E_b, 6) [rad, / L] joint by joint, the joints with the largest share first."""
+    share = np.sum((change / scale[None, :]) ** 2, axis=1)
+    total = float(share.sum())
+    out = []
+    for e in np.argsort(-share)[:_FIX_JOINTS]:
+        if not total > 0 or share[e] < _FIX_SHARE * total:
+            break
+        a, d = change[e, :3], change[e, 3:] * length
+        parts = np.abs(change[e] / scale)
+        big = float(parts.max())
+        # A part below 1 % of the joint's change (in tolerance units) is left out of the words.
+        na = float(np.linalg.norm(a)) if float(np.linalg.norm(parts[:3])) > 0.01 * big else 0.0
+        nd = float(np.linalg.norm(d)) if float(np.linalg.norm(parts[3:])) > 0.01 * big else 0.0
+        out.append(JointFix(names[int(e)], na, _unit(a), nd, _unit(d)))
+    return tuple(out)
+
+
+def _unit(v: np.ndarray) -> tuple[float, float, float]:
+    norm = float(np.linalg.norm(v))
+    u = v / norm if norm > 0 else np.zeros(3)
+    k = int(np.argmax(np.abs(u)))
+    if u[k] < 0:  # one sign: the largest component positive (the opposite change works as well to first order)
+        u = -u
+    return (float(u[0]), float(u[1]), float(u[2]))
+
+
+def nearness(pipeline: Pipeline, q: np.ndarray, tolerance: DesignTolerance, idle: int,
+             motion_rank: int | None = None) -> Nearness:
+    """The decisions at one closed pose and the counts at ``tolerance``.
+
+    Args:
+        pipeline: The model's :class:`~mechscrew.pipeline.Pipeline`.
+        q: The configuration.
+        tolerance: The design tolerance.
+        idle: Idle freedoms at the pose (kept at the tolerance).
+        motion_rank: Rank of ``M_N`` at the rank threshold (checked against the blocks').
+    """
+    p = pipeline
+    js = kinematics.screws(p.model, q, centres=True)
+    stack = p.evaluate(js)
+    ranks = np.asarray(stack.motion.blocks)
+    found = decisions(p, js, ranks, tolerance)
+    rank = int(stack.motion.rank[0])
+    if motion_rank is not None and motion_rank != rank:
+        raise AssertionError("the nearness ranks differ from the pose's")  # a bug, never bad input
+    change = sum(1 for d in found if not d.kept and d.near) - sum(1 for d in found if d.kept and d.near)
+    at_tol = rank + change
+    n_free = int(p.n_free)
+    rows = int(p.order) * int(p.graph.n_loops) + int(p.couplings.shape[0])
+    blocks = tuple(tuple(b.loops) for b in p.decomposition.blocks)
+    return Nearness(tolerance, float(p.length), found, at_tol, n_free - at_tol, rows - at_tol, idle,
+                    n_free - at_tol - idle, blocks)
