@@ -14,6 +14,7 @@ from . import kinematics
 from .actuation import Actuation, check_actuation, declared_actuated
 from .closure import CLOSURE_TOL, close, residual_norm
 from .exceptions import ClosureError, ConfigurationError
+from .near import DEFAULT_ANGLE, DesignTolerance, Nearness, nearness
 from .pipeline import pipeline_for
 from .result import PoseResult
 from .utils import DEFAULT, Tolerances, one_thread
@@ -55,11 +56,21 @@ class Analysis:
     actuation: Actuation | None = None
     generic_actuation: Actuation | None = None
     base: str = "fixed"
+    near: Nearness | None = None
 
     @property
     def ambiguous(self) -> bool:
-        """Whether any rank decision had too small a margin."""
-        return self.local.ambiguous or self.generic.ambiguous
+        """Whether any rank decision had too small a margin, or is near at the default tolerance
+        (:data:`~mechscrew.near.DEFAULT_ANGLE`)."""
+        return self.local.ambiguous or self.generic.ambiguous or self.near_default
+
+    @property
+    def near_default(self) -> bool:
+        """Whether a decision at the analysed pose is near at the default design tolerance."""
+        if self.near is None:
+            return False
+        return any((d.distance < DEFAULT_ANGLE) if d.kept else (d.distance >= DEFAULT_ANGLE)
+                   for d in self.near.decisions)
 
 
 def _key(result: PoseResult) -> tuple[int, int, int]:
@@ -76,6 +87,7 @@ def analyse(
     close_reference: bool = False,
     tol: Tolerances = DEFAULT,
     actuated: Sequence[str] | None = None,
+    tolerance: DesignTolerance | None = None,
 ) -> Analysis:
     """Analyse a mechanism at a configuration and at generic closed configurations nearby.
 
@@ -92,6 +104,8 @@ def analyse(
         tol: Rank thresholds.
         actuated: Actuated joints to check; ``None`` checks the ones the file
             declares (``independent``, ``<actuator>``, ``<transmission>``).
+        tolerance: Design tolerance of the near decisions and of the counts within it
+            (default: :class:`~mechscrew.near.DesignTolerance`, 1e-9 rad).
 
     Raises:
         ClosureError: The configuration does not close (or cannot be closed).
@@ -99,7 +113,7 @@ def analyse(
         PlanarityError: ``order == 3`` for a non-planar mechanism.
     """
     with one_thread():
-        return _analyse(model, q, order, samples, seed, close_reference, tol, actuated)
+        return _analyse(model, q, order, samples, seed, close_reference, tol, actuated, tolerance)
 
 
 def _analyse(
@@ -111,6 +125,7 @@ def _analyse(
     close_reference: bool,
     tol: Tolerances,
     actuated: Sequence[str] | None,
+    tolerance: DesignTolerance | None = None,
 ) -> Analysis:
     if isinstance(q, np.ndarray):
         start, fixed = np.asarray(q, dtype=float), {}
@@ -142,6 +157,7 @@ def _analyse(
     reference = kinematics.loop_residuals(model, model.q_ref).per_owner()
     pipeline = pipeline_for(model, order, tol)
     local = pipeline.pose(q_closed)
+    near = nearness(pipeline, q_closed, tolerance or DesignTolerance(), local.counts.idle, local.counts.motion_rank)
     generic = local
     generic_q = q_closed
     rng = np.random.default_rng(seed)
@@ -179,4 +195,5 @@ def _analyse(
         reference_closure=MappingProxyType(reference),
         actuation=actuation,
         generic_actuation=generic_actuation,
+        near=near,
     )

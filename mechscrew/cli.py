@@ -21,7 +21,9 @@ from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
 from ._text import escape_controls
 from .analysis import analyse
 from .exceptions import MechscrewError
+from .near import DesignTolerance
 from .sweep import read_trajectory, sweep
+from .utils import DEFAULT, Tolerances
 
 __all__ = ["main"]
 
@@ -66,6 +68,33 @@ def _parse_expect(text: str | None) -> dict[str, int]:
     return out
 
 
+def _parse_tolerance(text: str | None) -> DesignTolerance | None:
+    """``ANGLE[,LENGTH]``: a design tolerance [rad, m]."""
+    if text is None:
+        return None
+    parts = text.split(",")
+    try:
+        values = [float(x) for x in parts]
+    except ValueError as err:
+        raise _BadInputError(f"--tolerance {text}: expected ANGLE[,LENGTH], numbers [rad, m]") from err
+    if len(values) not in (1, 2) or not all(math.isfinite(v) for v in values):
+        raise _BadInputError(f"--tolerance {text}: expected ANGLE[,LENGTH], numbers [rad, m]")
+    try:
+        return DesignTolerance(values[0], values[1] if len(values) == 2 else None)
+    except ValueError as err:
+        raise _BadInputError(f"--tolerance {text}: {err}") from err
+
+
+def _thresholds(value: float | None) -> Tolerances:
+    """The rank thresholds, with ``--rank-tol`` when given."""
+    if value is None:
+        return DEFAULT
+    try:
+        return Tolerances(rank=value)
+    except ValueError as err:
+        raise _BadInputError(f"--rank-tol {value}: {err}") from err
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse with its errors on one line (no usage block), exit code 2."""
 
@@ -84,6 +113,15 @@ def _input_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--model", dest="model_name", metavar="NAME",
                         help="the model to analyse in an SDFormat world of several (default: the one that is "
                         "not static and has joints)")
+
+
+def _near_options(parser: argparse.ArgumentParser) -> None:
+    """--tolerance and --rank-tol."""
+    parser.add_argument("--tolerance", metavar="ANGLE[,LENGTH]",
+                        help="design tolerance [rad, m]: decisions closer than it are near (default 1e-9 rad; "
+                        "LENGTH defaults to ANGLE × the mechanism's size)")
+    parser.add_argument("--rank-tol", type=float, metavar="X",
+                        help="raw rank threshold: singular values below X × the largest are zero (default 1e-8)")
 
 
 def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
@@ -123,6 +161,9 @@ def _parser() -> argparse.ArgumentParser:
                        help="sidecar file of ground contacts, loops and actuated joints")
     check.add_argument("--actuated", metavar="J1,J2,...",
                        help="actuated joints to check (default: those the file declares)")
+    _near_options(check)
+    check.add_argument("--verbose", action="store_true",
+                       help="list every self-stress state (large mechanisms get a per-block summary)")
     _input_options(check)
     base = check.add_mutually_exclusive_group()
     base.add_argument("--floating", dest="floating", action="store_true", default=None,
@@ -143,6 +184,7 @@ def _parser() -> argparse.ArgumentParser:
     sweep.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6)
     sweep.add_argument("--tol", type=float, default=1e-7, help="location tolerance in the driven coordinate")
     sweep.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
+    _near_options(sweep)
     _input_options(sweep)
     sweep_base = sweep.add_mutually_exclusive_group()
     sweep_base.add_argument("--floating", dest="floating", action="store_true", default=None)
@@ -217,8 +259,15 @@ def _check(args: argparse.Namespace) -> int:
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
         if not actuated:
             raise _BadInputError("--actuated: give joint names separated by commas")
-    analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
-    text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](analysis)
+    tolerance = _parse_tolerance(args.tolerance)
+    analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated,
+                       tol=_thresholds(args.rank_tol), tolerance=tolerance)
+    if args.format == "json":
+        text = report.to_json(analysis)
+    elif args.format == "markdown":
+        text = report.to_markdown(analysis, verbose=args.verbose)
+    else:
+        text = report.to_text(analysis, verbose=args.verbose)
     for warning in model.warnings:
         print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
     print(text)
@@ -264,6 +313,7 @@ def _sweep(args: argparse.Namespace) -> int:
     if not math.isfinite(args.tol) or args.tol <= 0:
         raise _BadInputError(f"--tol {args.tol}: give a positive tolerance [rad or m]")
     drives = _parse_drive(args.drive) if args.drive else None
+    tolerance = _parse_tolerance(args.tolerance)
     model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
                  model_name=args.model_name)
     qs = drives if drives is not None else read_trajectory(args.trajectory, model)
@@ -279,7 +329,7 @@ def _sweep(args: argparse.Namespace) -> int:
             bar.update(done - bar.n)
 
         result = sweep(model, qs, close=args.close, order=args.order, actuated=actuated, tol=args.tol,
-                       progress=advance)
+                       thresholds=_thresholds(args.rank_tol), progress=advance, tolerance=tolerance)
     text = {"json": sweep_report.to_json, "csv": sweep_report.to_csv, "text": sweep_report.to_text}[args.format](
         result)
     if args.plot:

@@ -9,6 +9,7 @@ from typing import Any
 from ._text import join_lines
 from .actuation import Actuation
 from .analysis import Analysis
+from .near import Decision, Nearness
 from .result import Counts, PoseResult
 from .screws import ScrewAxis
 
@@ -52,7 +53,7 @@ def _lists(result: PoseResult) -> dict[str, Any]:
         "independent_freedoms": list(result.independent_freedoms),
         "redundancies": [
             {"joint": r.joint, "joints": list(r.joints), "kind": r.kind, "axis": _axis(r.axis),
-             "description": r.description}
+             "description": r.description, "block": r.block}
             for r in result.redundancies
         ],
     }
@@ -81,6 +82,30 @@ def to_dict(analysis: Analysis) -> dict[str, Any]:
     out["closure"] = {"analysed": dict(analysis.closure), "reference": dict(analysis.reference_closure)}
     out["actuation"] = _actuation(analysis.actuation)
     out["generic"]["actuation"] = _actuation(analysis.generic_actuation)
+    near = analysis.near
+    if near is not None:
+        angle, span = near.tolerance.resolved(near.length)
+        out["tolerance"] = {"angle_rad": angle, "length_m": span, "characteristic_length_m": near.length}
+        out["within_tolerance"] = near.within()
+        out["near"] = [_decision(d, True) for d in near.near]
+        out["decisions"] = [_decision(d, False) for d in near.decisions]
+    return out
+
+
+def _finite(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def _decision(d: Decision, full: bool) -> dict[str, Any]:
+    """A decision as data: ``near`` entries carry the joints and the fix, ``decisions`` the numbers."""
+    out: dict[str, Any] = {"kind": d.kind, "kept": d.kept, "block": d.block, "index": d.index,
+                           "singular_value": d.singular_value, "distance_rad": _finite(d.distance),
+                           "distance_m": _finite(d.distance_m)}
+    if full:
+        out["joints"] = list(d.joints)
+        out["fix"] = [{"joint": f.joint, "rotation_rad": f.rotation, "about": list(f.about),
+                       "displacement_m": f.displacement, "along": list(f.along)} for f in d.fix]
+        out["description"] = d.fix_text()
     return out
 
 
@@ -152,14 +177,43 @@ def _fmt_axis(axis: ScrewAxis) -> str:
     return f"along ({d}) through ({p}){pitch}"
 
 
-def _table(result: PoseResult, markdown: bool) -> list[str]:
+#: More self-stress states than this are summarised per block unless ``verbose``.
+SUMMARY_LIMIT = 12
+
+
+def _summary(result: PoseResult, near: Nearness | None) -> tuple[list[str], int]:
+    """Per-block summary of many self-stress states, and how many states to list after it."""
+    per_block: dict[int, list[int]] = {}
+    for i, r in enumerate(result.redundancies):
+        per_block.setdefault(r.block, []).append(i)
+    loops = near.blocks if near is not None else ()
+    groups: dict[tuple[int, int, int], list[int]] = {}
+    for b, members in per_block.items():
+        joints = len({j for i in members for j in result.redundancies[i].joints})
+        size = len(loops[b]) if 0 <= b < len(loops) else 0
+        groups.setdefault((size, joints, len(members)), []).append(b)
+    total = len(result.redundancies)
+    parts = [f"{c_n} per block of {n_loops} loop{'s' if n_loops != 1 else ''} and {joints} joints "
+             f"({len(bs)} block{'s' if len(bs) != 1 else ''})"
+             for (n_loops, joints, c_n), bs in sorted(groups.items(), key=lambda kv: -len(kv[1]))]
+    n_loops = result.counts.loops
+    head = f"{n_loops} loops, {total} redundant constraints: " + "; ".join(parts)
+    first = per_block[min(per_block)] if per_block else []
+    return [head, f"The states of the first block follow; --verbose (or JSON) lists all {total}."], len(first)
+
+
+def _table(result: PoseResult, markdown: bool, verbose: bool = False, near: Nearness | None = None) -> list[str]:
     lines: list[str] = []
     if result.redundancies:
         lines.append("")
         lines.append("Redundant constraints (self-stress states):" if not markdown else "**Redundant constraints**")
+        shown = len(result.redundancies)
+        if not verbose and shown > SUMMARY_LIMIT:
+            summary, shown = _summary(result, near)
+            lines += [("" if not markdown else "") + line for line in summary]
         if markdown:
             lines += ["", "| # | relieved at | kind | wrench axis | carried by |", "|---|---|---|---|---|"]
-        for i, r in enumerate(result.redundancies, 1):
+        for i, r in enumerate(result.redundancies[:shown], 1):
             carried = ", ".join(r.joints)
             if r.description:
                 carried = r.description
@@ -181,10 +235,47 @@ def _table(result: PoseResult, markdown: bool) -> list[str]:
     return lines
 
 
-def _body(analysis: Analysis, markdown: bool) -> str:
+def _distance(d: Decision) -> str:
+    if not math.isfinite(d.distance):
+        return "no change of geometry (a coupling ratio)"
+    return f"{d.distance:.2g} rad ({d.distance_m:.2g} m)"
+
+
+def _near_lines(near: Nearness, c: Counts, markdown: bool) -> list[str]:
+    """The tolerance verdict, the nearest decisions and each near one with its fix."""
+    lines = [""]
+    tol = near.tolerance.describe(near.length)
+    kept, dropped = near.nearest_kept, near.farthest_dropped
+    margin = []
+    if kept is not None:
+        margin.append(f"nearest kept decision {_distance(kept)} from dropping ({', '.join(kept.joints[:6])})")
+    if dropped is not None and dropped.distance > 1e-12:
+        margin.append(f"farthest dropped one {_distance(dropped)} from exact")
+    if margin:
+        lines.append(("- " if markdown else "") + "Distances (axis rotation, or displacement): " + "; ".join(margin))
+    w = near.within()
+    if not near.near:
+        lines.append(("- " if markdown else "") + f"Within {tol} no decision changes: F_N {w['net_freedom']}, "
+                     f"C_N {w['redundant_constraints']}.")
+        return lines
+    lines.append(("- " if markdown else "") + f"Within {tol} this mechanism behaves as F_N {w['net_freedom']}, "
+                 f"C_N {w['redundant_constraints']} (mobility {w['mobility']}; here F_N {c.net_freedom}, C_N "
+                 f"{c.redundant_constraints}):")
+    for i, d in enumerate(near.near, 1):
+        what = "near-freedom (moves within the tolerance)" if d.kind == "freedom" else \
+            "near-redundancy (not exact beyond the tolerance)"
+        fix = d.fix_text()
+        text = f"{what}, {_distance(d)}: {', '.join(d.joints)}" + (f"; exact if: {fix}" if fix else "")
+        lines.append(f"  {i:>2}. {text}" if not markdown else f"  {i}. {text}")
+    return lines
+
+
+def _body(analysis: Analysis, markdown: bool, verbose: bool = False) -> str:
     c = analysis.local.counts
     lines = []
     head = f"{analysis.model}: {verdict(c)}"
+    if analysis.ambiguous:
+        head += " (ambiguous: a decision is near or its margin too small; see below)"
     lines.append(f"**{head}**" if markdown else head)
     if analysis.singular:
         g = analysis.generic.counts
@@ -209,7 +300,9 @@ def _body(analysis: Analysis, markdown: bool) -> str:
         lines += ["| quantity | value |", "|---|---|"] + [f"| {k} | {v} |" for k, v in rows]
     else:
         lines += [f"  {k:<20} {v}" for k, v in rows]
-    lines += _table(analysis.local, markdown)
+    lines += _table(analysis.local, markdown, verbose, analysis.near)
+    if analysis.near is not None:
+        lines += _near_lines(analysis.near, c, markdown)
     if analysis.local.independent_freedoms:
         lines.append("")
         lines.append(f"Independent inputs: {', '.join(analysis.local.independent_freedoms)}")
@@ -228,11 +321,11 @@ def _body(analysis: Analysis, markdown: bool) -> str:
     return join_lines(lines)  # names escaped: a control character cannot add a line
 
 
-def to_text(analysis: Analysis) -> str:
-    """Report for a person at a terminal."""
-    return _body(analysis, markdown=False)
+def to_text(analysis: Analysis, verbose: bool = False) -> str:
+    """Report for a person at a terminal (``verbose``: every self-stress state, however many)."""
+    return _body(analysis, markdown=False, verbose=verbose)
 
 
-def to_markdown(analysis: Analysis) -> str:
+def to_markdown(analysis: Analysis, verbose: bool = False) -> str:
     """Report as Markdown (for CI summaries and pull requests)."""
-    return _body(analysis, markdown=True)
+    return _body(analysis, markdown=True, verbose=verbose)

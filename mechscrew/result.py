@@ -60,6 +60,7 @@ class Redundancy:
         description: For self-stresses through ground contacts, the contact forces
             that the model cannot determine ("contact FL normal force ↔ contact HR
             normal force"); empty otherwise.
+        block: Block of ``M_N`` (loops sharing freedoms) the state lives in (−1: unknown).
     """
 
     joint: str
@@ -67,6 +68,7 @@ class Redundancy:
     kind: str
     axis: ScrewAxis
     description: str = ""
+    block: int = -1
 
 
 @dataclass(frozen=True)

@@ -118,7 +118,7 @@ def self_stresses(
     wrenches[:, needed] = _canonical(an.A_D[:, needed], owners[: an.A_D.shape[1]][needed])
     n_wrench = wrenches.shape[1]
     redundancies: list[Redundancy] = []
-    for block, action_block, block_c_n in zip(blocks.blocks, an.blocks, redundant, strict=True):
+    for b, (block, action_block, block_c_n) in enumerate(zip(blocks.blocks, an.blocks, redundant, strict=True)):
         if block_c_n <= 0:
             continue
         # The block's self-stresses live on its own joints' constraints and couplings: the
@@ -152,7 +152,7 @@ def self_stresses(
             kind = "couple" if axis.point is None else ("force" if abs(axis.pitch) < 1e-9 else "wrench")
             name = graph.edge_names[e_pivot] if e_pivot >= 0 else model.couplings[pivot - n_wrench].name
             text = _contact_text(model, graph, centres, frames, state, owners, wrenches, order, basis, length, origin)
-            redundancies.append(Redundancy(name, tuple(carried), kind, axis, text))
+            redundancies.append(Redundancy(name, tuple(carried), kind, axis, text, b))
 
     return tuple(redundancies)
 

@@ -30,16 +30,69 @@ from urdf_ext import ClosedLoopModel
 from . import kinematics, validate
 from .actuation import actuated_freedoms, declared_actuated
 from .exceptions import ClosureError, ConfigurationError, TrajectoryError
+from .near import DesignTolerance, stack_distances
 from .pipeline import pipeline_for
 from .trajectory import read_trajectory
 from .transitions import KEYS, Runner, Transition, locate
 from .utils import DEFAULT, Tolerances, one_thread, readonly
 
-__all__ = ["PATH_STEP", "SCHEMA", "Sweep", "Transition", "read_trajectory", "sweep"]
+__all__ = ["PATH_STEP", "SCHEMA", "Stretch", "Sweep", "Transition", "read_trajectory", "sweep"]
 
 SCHEMA = "mechscrew.sweep/1"
 #: Largest step between neighbouring samples of a path [rad, lengths scaled by the model's size].
 PATH_STEP = 0.5
+
+
+@dataclass(frozen=True)
+class Stretch:
+    """A near-singular stretch: consecutive samples where a decision is within the tolerance.
+
+    Attributes:
+        first: First sample of the stretch.
+        last: Last sample of the stretch.
+        start: Fractional sample index where it begins (log-distance interpolated between
+            the samples on either side; the first sample when it starts there).
+        stop: Fractional sample index where it ends.
+        closest: Smallest distance along it [rad, lengths / L].
+        at: Sample of the smallest distance.
+    """
+
+    first: int
+    last: int
+    start: float
+    stop: float
+    closest: float
+    at: int
+
+
+def _stretches(distance: np.ndarray, near: np.ndarray, limit: float) -> tuple[Stretch, ...]:
+    """Runs of near samples, their ends interpolated where the distance crosses ``limit``."""
+    out = []
+    n = near.size
+    k = 0
+    while k < n:
+        if not near[k]:
+            k += 1
+            continue
+        first = k
+        while k + 1 < n and near[k + 1]:
+            k += 1
+        last = k
+
+        def cross(a: int, b: int) -> float:
+            da, db = distance[a], distance[b]
+            if not (np.isfinite(da) and np.isfinite(db) and da > 0 and db > 0 and da != db):
+                return float(b)
+            t = (np.log(limit) - np.log(da)) / (np.log(db) - np.log(da))
+            return float(a + min(max(t, 0.0), 1.0) * (b - a))
+
+        start = cross(first - 1, first) if first > 0 else float(first)
+        stop = cross(last + 1, last) if last + 1 < n else float(last)
+        finite = np.where(np.isfinite(distance[first:last + 1]), distance[first:last + 1], np.inf)
+        at = first + int(np.argmin(finite))
+        out.append(Stretch(first, last, start, stop, float(distance[at]), at))
+        k += 1
+    return tuple(out)
 
 
 @dataclass(frozen=True)
@@ -69,6 +122,10 @@ class Sweep:
     singular: np.ndarray
     transitions: tuple[Transition, ...]
     gaps: tuple[int, ...] = ()
+    distance: np.ndarray | None = None
+    near: np.ndarray | None = None
+    stretches: tuple[Stretch, ...] = ()
+    tolerance: DesignTolerance = DesignTolerance()
 
     @property
     def is_path(self) -> bool:
@@ -108,6 +165,7 @@ def sweep(
     tol: float = 1e-7,
     thresholds: Tolerances = DEFAULT,
     progress: Callable[[int], None] | None = None,
+    tolerance: DesignTolerance | None = None,
 ) -> Sweep:
     """Analyse a mechanism along a motion and locate its transitions.
 
@@ -125,6 +183,7 @@ def sweep(
             (in the fractional sample index for full configurations).
         thresholds: Rank thresholds.
         progress: Called with the number of samples done, when given.
+        tolerance: Design tolerance of the near-singular stretches (default 1e-9 rad).
 
     Raises:
         TrajectoryError: A trajectory file or mapping is malformed.
@@ -132,7 +191,7 @@ def sweep(
         PlanarityError: ``order == 3`` for a mechanism that is not planar.
     """
     with one_thread():
-        return _sweep(model, qs, close, order, actuated, tol, thresholds, progress)
+        return _sweep(model, qs, close, order, actuated, tol, thresholds, progress, tolerance or DesignTolerance())
 
 
 def _sweep(
@@ -144,6 +203,7 @@ def _sweep(
     tol: float,
     thresholds: Tolerances,
     progress: Callable[[int], None] | None,
+    tolerance: DesignTolerance = DesignTolerance(),
 ) -> Sweep:
     if isinstance(qs, (str, Path)):
         qs = read_trajectory(qs, model)  # type: ignore[assignment]
@@ -210,6 +270,15 @@ def _sweep(
         for key in KEYS:
             arrays[key][closed] = getattr(result, key)
         margin[closed], locked_margin[closed], residual[closed] = result.margin, result.locked_margin, result.residual
+    distance, near = np.full(n, np.nan), np.zeros(n, dtype=bool)
+    if result is not None:
+        js = kinematics.screws(model, q[closed], centres=True)
+        kept, dropped, change = stack_distances(pipeline, js, np.asarray(result.motion.blocks), tolerance)
+        rank = np.asarray(result.motion.rank)
+        # The distance to the nearest other state: of the nearest kept decision at generic samples, of
+        # the farthest dropped one at samples of lower rank (a singular sample is at its singular state).
+        distance[closed] = np.where(rank < rank.max(), dropped, kept)
+        near[closed] = change != 0
     generic = {key: int(arrays[key][closed].min()) if closed.any() else -1 for key in KEYS}
     singular = closed & ((arrays["net_freedom"] > generic["net_freedom"])
                          | (arrays["locked_remaining"] > generic["locked_remaining"]))
@@ -226,4 +295,6 @@ def _sweep(
         locked_remaining=readonly(arrays["locked_remaining"], int), margin=readonly(margin),
         locked_margin=readonly(locked_margin), residual=readonly(residual), singular=readonly(singular, bool),
         transitions=tuple(transitions), gaps=tuple(int(k) for k in np.flatnonzero(gaps)),
+        distance=readonly(distance), near=readonly(near, bool),
+        stretches=_stretches(distance, near, tolerance.angle), tolerance=tolerance,
     )

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from ._text import join_lines
-from .sweep import PATH_STEP, SCHEMA, Sweep, Transition
+from .sweep import PATH_STEP, SCHEMA, Stretch, Sweep, Transition
 
 __all__ = ["plot", "to_csv", "to_dict", "to_json", "to_text"]
 
@@ -48,13 +48,30 @@ def to_dict(sweep: Sweep) -> dict[str, Any]:
             "idle": int(sweep.idle[k]), "locked_remaining": int(sweep.locked_remaining[k]),
             "rank_margin": _number(sweep.margin[k]), "closure_residual": _number(sweep.residual[k]),
             "singular": bool(sweep.singular[k]),
+            "distance_rad": _number(sweep.distance[k]) if sweep.distance is not None else None,
+            "near": bool(sweep.near[k]) if sweep.near is not None else False,
         })
     return {
         "schema": SCHEMA, "model": sweep.model, "source": sweep.source, "driven": list(sweep.driven),
         "actuated": list(sweep.actuated), "samples": samples,
         "transitions": [_transition(tr) for tr in sweep.transitions],
         "path": sweep.is_path, "gaps": list(sweep.gaps),
+        "tolerance": {"angle_rad": sweep.tolerance.angle, "length_m": sweep.tolerance.length},
+        "near_singular": [_stretch(sweep, st) for st in sweep.stretches],
     }
+
+
+def _at_parameter(sweep: Sweep, t: float) -> dict[str, float]:
+    if sweep.driven:
+        k = np.arange(len(sweep))
+        return {j: float(np.interp(t, k, sweep.values[:, c])) for c, j in enumerate(sweep.driven)}
+    return {"sample": float(t)}
+
+
+def _stretch(sweep: Sweep, st: Stretch) -> dict[str, Any]:
+    return {"first": st.first, "last": st.last, "from": _at_parameter(sweep, st.start),
+            "to": _at_parameter(sweep, st.stop), "parameter_from": st.start, "parameter_to": st.stop,
+            "closest_rad": _number(st.closest), "closest_at": _sample_at(sweep, st.at)}
 
 
 def gap_note(sweep: Sweep) -> str | None:
@@ -127,6 +144,15 @@ def to_text(sweep: Sweep) -> str:
                          f"{s['redundant_constraints']}, idle {s['idle']}, locked {s['locked_remaining']} "
                          f"(around: F_N {tr.before['net_freedom']}, C_N {tr.before['redundant_constraints']}); "
                          f"extra freedom {finite}")
+    if sweep.stretches:
+        lines.append("")
+        tol = f"{sweep.tolerance.angle:.3g} rad" + (f", {sweep.tolerance.length:.3g} m" if sweep.tolerance.length else "")
+        lines.append(f"Near-singular stretches (a decision within {tol}):")
+        for st in sweep.stretches:
+            span = f"{st.first}–{st.last}" if st.last > st.first else f"{st.first}"
+            lines.append(f"  samples {span}: from {_fmt_at(_at_parameter(sweep, st.start))} to "
+                         f"{_fmt_at(_at_parameter(sweep, st.stop))}, closest {st.closest:.2g} rad at "
+                         f"{_fmt_at(_sample_at(sweep, st.at))}")
     return join_lines(lines)  # names escaped: a control character cannot add a line
 
 
@@ -161,13 +187,19 @@ def plot(sweep: Sweep, path: str | Path) -> None:
     top.set_ylabel("count (○ at a located singular pose)")
     top.margins(y=0.15)
     top.grid(alpha=0.3)
-    bottom.semilogy(x, np.where(ok, sweep.margin, np.nan), color="tab:purple", lw=1.2)
-    bottom.semilogy(x, np.where(ok, sweep.locked_margin, np.nan), color="tab:green", lw=1.0, ls="--")
-    bottom.annotate("rank margin of M_N", (0.01, 0.92), xycoords="axes fraction", color="tab:purple", fontsize=8,
-                    va="top")
-    bottom.annotate("rank margin, actuators locked (dashed)", (0.01, 0.80), xycoords="axes fraction",
-                    color="tab:green", fontsize=8, va="top")
-    bottom.set_ylabel("smallest kept σ / largest")
+    distance = sweep.distance if sweep.distance is not None else sweep.margin
+    floor = 1e-16
+    bottom.semilogy(x, np.where(ok, np.maximum(distance, floor), np.nan), color="tab:purple", lw=1.2)
+    bottom.axhline(sweep.tolerance.angle, color="tab:red", lw=0.8, ls="--")
+    bottom.annotate("distance to the nearest other state of constraint", (0.01, 0.92), xycoords="axes fraction",
+                    color="tab:purple", fontsize=8, va="top")
+    bottom.annotate(f"tolerance {sweep.tolerance.angle:.2g} rad (dashed)", (0.01, 0.80), xycoords="axes fraction",
+                    color="tab:red", fontsize=8, va="top")
+    for st in sweep.stretches:
+        lo = float(np.interp(st.start, np.arange(len(sweep)), x))
+        hi = float(np.interp(st.stop, np.arange(len(sweep)), x))
+        bottom.axvspan(min(lo, hi), max(lo, hi), color="tab:red", alpha=0.12, lw=0)
+    bottom.set_ylabel("axis rotation [rad]\n(or displacement / L)")
     bottom.set_xlabel(label + (" [rad or m]" if sweep.driven else ""))
     bottom.grid(alpha=0.3, which="both")
     for tr in sweep.transitions:
