@@ -2,32 +2,37 @@
 
 Every singular value σ of a block of the length-normalised motion network ``M_N`` is a
 rank decision: kept (a constraint that stops a motion) or dropped (a redundant constraint
-and a freedom). Its **distance** is the smallest change of the joints' geometry that
+and a freedom). Its **distance** is the smallest change of one joint's geometry that
 makes σ exactly zero, to first order:
 
 - a joint e is moved rigidly by a small displacement ξ_e = (α_e, β_e): a rotation α_e
   [rad] about its centre (its axis tilts by |α_e|) and a translation β_e [m];
-- each of its freedoms' unit twists $ changes by the Lie bracket [ξ_e, $]; the
-  singular value by dσ = Σ_f v_f (Bᵀu)_f · [ξ_e, $_f] = Σ_e G_e · ξ_e, with u, v its
-  singular vectors (first-order perturbation of a simple singular value);
-- the geometry is measured by |ξ|² = Σ_e |α_e|² + |β_e / L|², L the mechanism's
-  characteristic length (:func:`mechscrew.kinematics.characteristic_length`, the RMS
-  distance of the joint centres from their centroid), so that radians of axis rotation
-  and displacements relative to the mechanism's size count alike;
-- the distance is d = σ / |G| in that measure: d radians of axis rotation, or d·L metres
-  of axis displacement, or any mix with Σ|α|² + Σ|β|²/L² = d². It does not depend on the
-  units (metres or millimetres give the same d, and d·L in the file's units), nor on the
-  normalisation of ``M_N``'s rows (to first order the set of degenerate geometries is the
-  same for every invertible row and column scaling).
+- each of its freedoms' unit twists $ changes by the Lie bracket [ξ_e, $];
+- σ_i = 0 where some v gives M v = 0. With v = v_i + δv, the rows of the larger singular
+  values take up δv, and the others must vanish: for every left singular vector u_j,
+  j ≥ i (the left null space included), Σ_f v_if u_jᵀ[ξ, $_f] = −σ_i δ_ij, a linear
+  system in ξ (first-order perturbation of the singular value and of its neighbours);
+- each joint's least-norm solution is its distance: ``distance_rad`` the smallest axis
+  rotation of one joint (positions held) [rad], ``distance_m`` the smallest displacement
+  of one joint (axes held) [m], ``distance`` the smallest change of one joint measured as
+  √(|α|² + |β/L|²), L the mechanism's characteristic length
+  (:func:`mechscrew.kinematics.characteristic_length`, the RMS distance of the joint
+  centres from their centroid) [rad, lengths / L]. A joint that cannot make the system
+  hold (a ratio of a coupling, which no geometry changes) is infinitely far.
+
+The distance does not depend on the units (metres or millimetres give the same radians,
+and metres in the file's units), nor, to first order, on how the rows of ``M_N`` are
+normalised (the set of degenerate geometries is the same). To first order the singular
+value σ itself is the distance of a change spread over every joint along σ's gradient;
+one joint alone needs σ / |G_e|, a little more.
 
 A **design tolerance** (angle τ_a [rad], length τ_ℓ [m], default τ_ℓ = τ_a·L) measures
-the same change in its own units, d_w = σ / √(τ_a² |G_α|² + (τ_ℓ/L)² |G_β|²): at the
-tolerance a singular value counts as zero when d_w < 1. A kept decision with d_w < 1 is a
-*near-freedom* (the mechanism is within the tolerance of moving, and of one more
-redundant constraint); a dropped one with d_w ≥ 1 is a *near-redundancy* (counted as
-redundant at the rank threshold, but further from exact than the tolerance). The *fix*
-is the change that makes the decision exact: ξ = −σ W G / (Gᵀ W G), W the tolerance's
-weights, spread over the joints that matter most.
+the change in its own units, |α|/τ_a and |β|/τ_ℓ: at the tolerance a singular value counts
+as zero when one joint's change of weighted size below 1 makes it exact. A kept decision
+that near is a *near-freedom* (within the tolerance the mechanism moves, and carries one
+more redundant constraint); a dropped one that is not (its geometry is off exact by more
+than the tolerance, though its σ fell under the rank threshold) is a *near-redundancy*.
+The *fix* is that change, joint by joint.
 """
 
 from __future__ import annotations
@@ -47,6 +52,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DEFAULT_ANGLE",
+    "DEFAULT_TOLERANCE",
     "Decision",
     "DesignTolerance",
     "JointFix",
@@ -60,9 +66,6 @@ __all__ = [
 DEFAULT_ANGLE = 1e-9
 #: A joint takes part in a singular vector when its freedoms' rates reach this fraction of the largest.
 _SUPPORT = 1e-3
-#: Joints shown in a fix: those carrying at least this fraction of the change (and at most _FIX_JOINTS).
-_FIX_SHARE = 0.05
-_FIX_JOINTS = 4
 #: Elements (N · k · f) of one gradient batch: sweeps are chunked under it.
 _CHUNK = 2_000_000
 
@@ -95,6 +98,10 @@ class DesignTolerance:
         """``1e-09 rad`` or ``1e-09 rad, 2e-06 m``."""
         angle, span = self.resolved(length)
         return f"{angle:.3g} rad" if self.length is None else f"{angle:.3g} rad, {span:.3g} m"
+
+
+#: The default design tolerance.
+DEFAULT_TOLERANCE = DesignTolerance()
 
 
 @dataclass(frozen=True)
@@ -134,11 +141,15 @@ class Decision:
         index: Position of the singular value in its block (0 the largest).
         kept: Counted as a constraint (``True``) or as zero (``False``) at the rank threshold.
         singular_value: σ relative to the largest singular value of the network [-].
-        distance: Geometric distance to σ = 0 [rad, lengths / L] (see the module).
-        distance_m: The same as a displacement, ``distance`` × L [m].
-        weighted: The distance in units of the tolerance [-]: zero at the tolerance when < 1.
+        distance: Smallest change of one joint (rotation and displacement, |α|² + |β/L|²)
+            that makes σ exactly zero [rad, lengths / L] (see the module).
+        distance_rad: Smallest rotation of one joint's axis alone (positions held) [rad].
+        distance_m: Smallest displacement of one joint alone (axes held) [m].
+        weighted: The smallest change of one joint in units of the tolerance [-]: zero at
+            the tolerance when < 1.
         joints: Joints whose freedoms take part in the singular vector (the motion).
-        fix: The change that makes the decision exact, joint by joint, largest first.
+        fix: The change that makes the decision exact: the joint nearest in the tolerance's
+            units first, then the nearest by rotation alone and by displacement alone.
     """
 
     block: int
@@ -146,6 +157,7 @@ class Decision:
     kept: bool
     singular_value: float
     distance: float
+    distance_rad: float
     distance_m: float
     weighted: float
     joints: tuple[str, ...]
@@ -162,8 +174,9 @@ class Decision:
         return "freedom" if self.kept else "redundancy"
 
     def fix_text(self) -> str:
-        """The fix in words, joint by joint."""
-        return "; ".join(f.describe() for f in self.fix if f.describe())
+        """The fix in words: the nearest change, then the alternatives."""
+        words = [f.describe() for f in self.fix if f.describe()]
+        return "; or ".join(words)
 
 
 @dataclass(frozen=True)
@@ -295,39 +308,66 @@ def _jacobian(raw: _Raw, n: int, i: int, first: int) -> np.ndarray:
     return a
 
 
-def _solve(raw: _Raw, n: int, i: int, scale: np.ndarray) -> tuple[float, np.ndarray]:
-    """The smallest change (in units of ``scale``) that makes σ_i exactly zero, to first order, and the
-    change itself (E_b, 6) [rad, / L].
+#: Largest first-order change taken at its word [rad, / L]; larger ones are reported as infinite.
+_LINEAR = 0.1
+#: A singular value below this fraction of its block's largest is zero to rounding: exact, distance 0.
+_NOISE = 1e-13
+
+
+@dataclass(frozen=True)
+class _Solved:
+    """The single-joint changes that make one singular value exact."""
+
+    rotation: float  # smallest axis rotation alone, over the joints [rad]
+    displacement: float  # smallest displacement alone [/ L]
+    combined: float  # smallest change of one joint, rotation and displacement [rad, / L]
+    weighted: float  # the same in units of the tolerance [-]
+    changes: tuple[tuple[int, np.ndarray], ...]  # (joint position, change (6,) [rad, / L]): best weighted,
+    # then best rotation alone and best displacement alone when other joints
+
+
+def _least(a: np.ndarray, target: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per joint, the least-norm x with a_e x = target (E, R, c): norms (E,) (inf: no solution) and x (E, c)."""
+    x = np.einsum("ecr,r->ec", np.linalg.pinv(a, rcond=1e-10), target)
+    residual = np.linalg.norm(np.einsum("erc,ec->er", a, x) - target[None, :], axis=1)
+    norms = np.linalg.norm(x, axis=1)
+    # Beyond _LINEAR the first-order change means nothing: that joint is far, not near.
+    norms = np.where((residual <= 0.5 * sigma) & (norms <= _LINEAR), norms, np.inf)
+    return norms, x
+
+
+def _solve(raw: _Raw, n: int, i: int, scale: np.ndarray) -> _Solved:
+    """The smallest change of one joint that makes σ_i exactly zero, to first order.
 
     σ_i vanishes where some v gives M v = 0: with v = v_i + δv, the rows of the large
     singular values take up δv, and the others (u_j, j ≥ i, left null space included)
-    must vanish: Σ_e ∂(u_jᵀ M v_i)/∂ξ_e ξ_e = −σ_i δ_ij. Its least-norm solution is the
-    distance; a system with no solution (a coupling ratio, which no geometry changes)
-    gives an infinite one.
+    must vanish: Σ_e ∂(u_jᵀ M v_i)/∂ξ_e ξ_e = −σ_i δ_ij. Each joint's least-norm solution
+    (rotation alone, displacement alone, both) is its distance; a joint that cannot
+    make the system hold (a coupling ratio, which no geometry changes) is infinitely far.
     """
     sigma = float(raw.sigma[n, i])
-    a = _jacobian(raw, n, i, i)
-    flat = (a * scale[None, None, :]).reshape(a.shape[0], -1)
-    target = np.zeros(flat.shape[0])
+    if sigma <= _NOISE * float(raw.sigma[n, 0]):
+        return _Solved(0.0, 0.0, 0.0, 0.0, ())
+    a = _jacobian(raw, n, i, i)  # (R - i, E, 6)
+    target = np.zeros(a.shape[0])
     target[0] = -sigma
-    if sigma == 0.0:
-        return 0.0, np.zeros(a.shape[1:])
-    eta = np.linalg.pinv(flat, rcond=1e-10) @ target
-    if np.linalg.norm(flat @ eta - target) > 0.5 * sigma:
-        return math.inf, np.zeros(a.shape[1:])
-    return float(np.linalg.norm(eta)), eta.reshape(a.shape[1:]) * scale[None, :]
-
-
-def _bound(raw: _Raw, n: int, i: int, scale: np.ndarray) -> float:
-    """A lower bound of :func:`_solve`'s distance: the one equation of u_i alone."""
-    row = _jacobian(raw, n, i, i)[:1] if i < raw.g.shape[1] else np.zeros((1, raw.edges.size, 6))
-    norm = float(np.linalg.norm(row * scale[None, None, :]))
-    sigma = float(raw.sigma[n, i])
-    return sigma / norm if norm > 0 else (0.0 if sigma == 0 else math.inf)
-
-
-#: Kept decisions whose lower bound exceeds this [rad] are reported at that bound (far from any other state).
-_FAR = 1.0
+    per_joint = np.moveaxis(a, 1, 0)  # (E, R - i, 6)
+    rot, x_rot = _least(per_joint[:, :, :3], target, sigma)
+    disp, x_disp = _least(per_joint[:, :, 3:], target, sigma)
+    both, _ = _least(per_joint, target, sigma)
+    weighted, x_w = _least(per_joint * scale[None, None, :], target, sigma)
+    changes: list[tuple[int, np.ndarray]] = []
+    if np.isfinite(weighted).any():
+        e = int(np.argmin(weighted))
+        changes.append((e, x_w[e] * scale))
+    for norms, x, part in ((rot, x_rot, slice(0, 3)), (disp, x_disp, slice(3, 6))):
+        if np.isfinite(norms).any():
+            e = int(np.argmin(norms))
+            if all(e != c for c, _ in changes):
+                change = np.zeros(6)
+                change[part] = x[e]
+                changes.append((e, change))
+    return _Solved(float(rot.min()), float(disp.min()), float(both.min()), float(weighted.min()), tuple(changes))
 
 
 def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.ndarray,
@@ -347,7 +387,7 @@ def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks:
     tolerance = tolerance or DesignTolerance()
     n = len(js)
     spatial = _spatial(pipeline, js)
-    ones, scale = np.ones(6), _weights(pipeline, tolerance)
+    scale = _weights(pipeline, tolerance)
     kept_min, dropped_max = np.full(n, np.inf), np.zeros(n)
     change = np.zeros(n, dtype=int)
     for b, block in enumerate(pipeline.decomposition.blocks):
@@ -362,15 +402,13 @@ def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks:
             for m in range(stop - start):
                 r = int(block_ranks[start + m, b])
                 if 0 < r <= k:
-                    plain, _ = _solve(raw, m, r - 1, ones)
-                    weighted, _ = _solve(raw, m, r - 1, scale)
-                    kept_min[start + m] = min(kept_min[start + m], plain)
-                    change[start + m] -= int(weighted < 1.0)
+                    found = _solve(raw, m, r - 1, scale)
+                    kept_min[start + m] = min(kept_min[start + m], found.combined)
+                    change[start + m] -= int(found.weighted < 1.0)
                 if r < k:
-                    plain, _ = _solve(raw, m, r, ones)
-                    weighted, _ = _solve(raw, m, r, scale)
-                    dropped_max[start + m] = max(dropped_max[start + m], plain)
-                    change[start + m] += int(weighted >= 1.0)
+                    found = _solve(raw, m, r, scale)
+                    dropped_max[start + m] = max(dropped_max[start + m], found.combined)
+                    change[start + m] += int(found.weighted >= 1.0)
     return readonly(kept_min), readonly(dropped_max), readonly(change, int)
 
 
@@ -381,7 +419,7 @@ def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.nd
     tolerance = tolerance or DesignTolerance()
     p = pipeline
     spatial = _spatial(p, js)
-    ones, scale = np.ones(6), _weights(p, tolerance)
+    scale = _weights(p, tolerance)
     length = float(p.length)
     names = p.graph.edge_names
     raws = [_block(p, spatial, js.centres, b) for b in range(len(p.decomposition.blocks))]
@@ -393,41 +431,28 @@ def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.nd
         freedoms = p.decomposition.blocks[b].freedoms
         rank = int(block_ranks[0, b])
         for i in range(raw.sigma.shape[1]):
-            sigma = float(raw.sigma[0, i])
-            kept = i < rank
-            bound = _bound(raw, 0, i, ones)
-            if kept and bound > _FAR:
-                plain, weighted, change = bound, _bound(raw, 0, i, scale), np.zeros((raw.edges.size, 6))
-            else:
-                plain, _ = _solve(raw, 0, i, ones)
-                weighted, change = _solve(raw, 0, i, scale)
+            found = _solve(raw, 0, i, scale)
             rates = np.abs(raw.vt[0, i])
             on = np.flatnonzero(rates > _SUPPORT * max(float(rates.max()), 1e-300))
             joints = tuple(dict.fromkeys(names[int(e)] for e in p.freedom_edge[freedoms[on]]))
+            fixes = tuple(_joint_fix(names[int(raw.edges[e])], change, length) for e, change in found.changes)
             out.append(Decision(
-                block=b, index=i, kept=kept, singular_value=sigma / peak, distance=plain,
-                distance_m=plain * length, weighted=weighted, joints=joints,
-                fix=_fix(change, scale, length, [names[int(e)] for e in raw.edges]),
+                block=b, index=i, kept=i < rank, singular_value=float(raw.sigma[0, i]) / peak,
+                distance=found.combined, distance_rad=found.rotation, distance_m=found.displacement * length,
+                weighted=found.weighted, joints=joints, fix=fixes,
             ))
     return tuple(out)
 
 
-def _fix(change: np.ndarray, scale: np.ndarray, length: float, names: Sequence[str]) -> tuple[JointFix, ...]:
-    """The change (E_b, 6) [rad, / L] joint by joint, the joints with the largest share first."""
-    share = np.sum((change / scale[None, :]) ** 2, axis=1)
-    total = float(share.sum())
-    out = []
-    for e in np.argsort(-share)[:_FIX_JOINTS]:
-        if not total > 0 or share[e] < _FIX_SHARE * total:
-            break
-        a, d = change[e, :3], change[e, 3:] * length
-        parts = np.abs(change[e] / scale)
-        big = float(parts.max())
-        # A part below 1 % of the joint's change (in tolerance units) is left out of the words.
-        na = float(np.linalg.norm(a)) if float(np.linalg.norm(parts[:3])) > 0.01 * big else 0.0
-        nd = float(np.linalg.norm(d)) if float(np.linalg.norm(parts[3:])) > 0.01 * big else 0.0
-        out.append(JointFix(names[int(e)], na, _unit(a), nd, _unit(d)))
-    return tuple(out)
+def _joint_fix(name: str, change: np.ndarray, length: float) -> JointFix:
+    """One joint's change (6,) [rad, / L] in words' units."""
+    a, d = change[:3], change[3:] * length
+    rotation, shift = float(np.linalg.norm(change[:3])), float(np.linalg.norm(change[3:]))
+    if shift < 0.01 * rotation:  # a part below 1 % of the other (radians against lengths / L) is left out
+        d = np.zeros(3)
+    elif rotation < 0.01 * shift:
+        a = np.zeros(3)
+    return JointFix(name, float(np.linalg.norm(a)), _unit(a), float(np.linalg.norm(d)), _unit(d))
 
 
 def _unit(v: np.ndarray) -> tuple[float, float, float]:

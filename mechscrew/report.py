@@ -99,8 +99,8 @@ def _finite(x: float) -> float | None:
 def _decision(d: Decision, full: bool) -> dict[str, Any]:
     """A decision as data: ``near`` entries carry the joints and the fix, ``decisions`` the numbers."""
     out: dict[str, Any] = {"kind": d.kind, "kept": d.kept, "block": d.block, "index": d.index,
-                           "singular_value": d.singular_value, "distance_rad": _finite(d.distance),
-                           "distance_m": _finite(d.distance_m)}
+                           "singular_value": d.singular_value, "distance": _finite(d.distance),
+                           "distance_rad": _finite(d.distance_rad), "distance_m": _finite(d.distance_m)}
     if full:
         out["joints"] = list(d.joints)
         out["fix"] = [{"joint": f.joint, "rotation_rad": f.rotation, "about": list(f.about),
@@ -237,8 +237,13 @@ def _table(result: PoseResult, markdown: bool, verbose: bool = False, near: Near
 
 def _distance(d: Decision) -> str:
     if not math.isfinite(d.distance):
-        return "no change of geometry (a coupling ratio)"
-    return f"{d.distance:.2g} rad ({d.distance_m:.2g} m)"
+        return "no change of one joint (a coupling ratio?)"
+    parts = []
+    if math.isfinite(d.distance_rad):
+        parts.append(f"{d.distance_rad:.2g} rad")
+    if math.isfinite(d.distance_m):
+        parts.append(f"{d.distance_m:.2g} m")
+    return " or ".join(parts) if parts else f"{d.distance:.2g} (rotation and displacement / L)"
 
 
 def _near_lines(near: Nearness, c: Counts, markdown: bool) -> list[str]:

@@ -30,7 +30,7 @@ from urdf_ext import ClosedLoopModel
 from . import kinematics, validate
 from .actuation import actuated_freedoms, declared_actuated
 from .exceptions import ClosureError, ConfigurationError, TrajectoryError
-from .near import DesignTolerance, stack_distances
+from .near import DEFAULT_TOLERANCE, DesignTolerance, stack_distances
 from .pipeline import pipeline_for
 from .trajectory import read_trajectory
 from .transitions import KEYS, Runner, Transition, locate
@@ -125,7 +125,7 @@ class Sweep:
     distance: np.ndarray | None = None
     near: np.ndarray | None = None
     stretches: tuple[Stretch, ...] = ()
-    tolerance: DesignTolerance = DesignTolerance()
+    tolerance: DesignTolerance = DEFAULT_TOLERANCE
 
     @property
     def is_path(self) -> bool:
@@ -203,7 +203,7 @@ def _sweep(
     tol: float,
     thresholds: Tolerances,
     progress: Callable[[int], None] | None,
-    tolerance: DesignTolerance = DesignTolerance(),
+    tolerance: DesignTolerance,
 ) -> Sweep:
     if isinstance(qs, (str, Path)):
         qs = read_trajectory(qs, model)  # type: ignore[assignment]

@@ -146,7 +146,9 @@ def to_text(sweep: Sweep) -> str:
                          f"extra freedom {finite}")
     if sweep.stretches:
         lines.append("")
-        tol = f"{sweep.tolerance.angle:.3g} rad" + (f", {sweep.tolerance.length:.3g} m" if sweep.tolerance.length else "")
+        tol = f"{sweep.tolerance.angle:.3g} rad"
+        if sweep.tolerance.length:
+            tol += f", {sweep.tolerance.length:.3g} m"
         lines.append(f"Near-singular stretches (a decision within {tol}):")
         for st in sweep.stretches:
             span = f"{st.first}–{st.last}" if st.last > st.first else f"{st.first}"
