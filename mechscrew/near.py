@@ -309,7 +309,7 @@ def _jacobian(raw: _Raw, n: int, i: int, first: int) -> np.ndarray:
 
 
 #: Largest first-order change taken at its word [rad, / L]; larger ones are reported as infinite.
-_LINEAR = 0.1
+_LINEAR = 0.3
 #: A singular value below this fraction of its block's largest is zero to rounding: exact, distance 0.
 _NOISE = 1e-13
 
@@ -326,13 +326,18 @@ class _Solved:
     # then best rotation alone and best displacement alone when other joints
 
 
-def _least(a: np.ndarray, target: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
-    """Per joint, the least-norm x with a_e x = target (E, R, c): norms (E,) (inf: no solution) and x (E, c)."""
+def _least(a: np.ndarray, target: np.ndarray, sigma: float, scale: np.ndarray | None = None
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """Per joint, the least-norm x with a_e x = target (E, R, c): norms (E,) (inf: no solution) and x (E, c).
+
+    ``scale`` (c,): the size of each unknown's unit [rad, / L], for the check of linearity.
+    """
     x = np.einsum("ecr,r->ec", np.linalg.pinv(a, rcond=1e-10), target)
     residual = np.linalg.norm(np.einsum("erc,ec->er", a, x) - target[None, :], axis=1)
     norms = np.linalg.norm(x, axis=1)
+    physical = norms if scale is None else np.abs(x * scale[None, :]).max(axis=1)
     # Beyond _LINEAR the first-order change means nothing: that joint is far, not near.
-    norms = np.where((residual <= 0.5 * sigma) & (norms <= _LINEAR), norms, np.inf)
+    norms = np.where((residual <= 0.5 * sigma) & (physical <= _LINEAR), norms, np.inf)
     return norms, x
 
 
@@ -355,7 +360,7 @@ def _solve(raw: _Raw, n: int, i: int, scale: np.ndarray) -> _Solved:
     rot, x_rot = _least(per_joint[:, :, :3], target, sigma)
     disp, x_disp = _least(per_joint[:, :, 3:], target, sigma)
     both, _ = _least(per_joint, target, sigma)
-    weighted, x_w = _least(per_joint * scale[None, None, :], target, sigma)
+    weighted, x_w = _least(per_joint * scale[None, None, :], target, sigma, scale)
     changes: list[tuple[int, np.ndarray]] = []
     if np.isfinite(weighted).any():
         e = int(np.argmin(weighted))
@@ -458,9 +463,6 @@ def _joint_fix(name: str, change: np.ndarray, length: float) -> JointFix:
 def _unit(v: np.ndarray) -> tuple[float, float, float]:
     norm = float(np.linalg.norm(v))
     u = v / norm if norm > 0 else np.zeros(3)
-    k = int(np.argmax(np.abs(u)))
-    if u[k] < 0:  # one sign: the largest component positive (the opposite change works as well to first order)
-        u = -u
     return (float(u[0]), float(u[1]), float(u[2]))
 
 
