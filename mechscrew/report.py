@@ -237,7 +237,7 @@ def _table(result: PoseResult, markdown: bool, verbose: bool = False, near: Near
 
 def _distance(d: Decision) -> str:
     if not math.isfinite(d.distance):
-        return "no change of one joint (a coupling ratio?)"
+        return "far (no small change of one joint)"
     parts = []
     if math.isfinite(d.distance_rad):
         parts.append(f"{d.distance_rad:.2g} rad")
@@ -252,8 +252,10 @@ def _near_lines(near: Nearness, c: Counts, markdown: bool) -> list[str]:
     tol = near.tolerance.describe(near.length)
     kept, dropped = near.nearest_kept, near.farthest_dropped
     margin = []
-    if kept is not None:
+    if kept is not None and math.isfinite(kept.distance):
         margin.append(f"nearest kept decision {_distance(kept)} from dropping ({', '.join(kept.joints[:6])})")
+    elif kept is not None:
+        margin.append("every kept decision far from dropping (no change of one joint below 0.3 rad or 0.3 L)")
     if dropped is not None and dropped.distance > 1e-12:
         margin.append(f"farthest dropped one {_distance(dropped)} from exact")
     if margin:

@@ -17,9 +17,15 @@ from .graph import CouplingGraph
 from .network import ActionNetwork
 from .rank import null_space
 from .result import Redundancy
-from .screws import screw_axis
+from .screws import ScrewAxis, screw_axis
 
-__all__ = ["physical_wrench", "self_stresses"]
+__all__ = ["FAR", "physical_wrench", "readable_axis", "self_stresses"]
+
+#: A wrench whose moment about the mechanism's centre exceeds FAR × L × its force is shown as the
+#: couple it nearly is (a huge pitch, or a force far away) [-].
+FAR = 100.0
+#: Relative rank threshold of the null spaces of one loop's columns.
+_LOCAL_RANK = 1e-8
 
 
 def _rref_basis(null: np.ndarray, order: np.ndarray, tol: float = 1e-9) -> tuple[np.ndarray, list[int]]:
@@ -47,6 +53,38 @@ def _rref_basis(null: np.ndarray, order: np.ndarray, tol: float = 1e-9) -> tuple
     return basis, pivots
 
 
+def _pivoted_basis(null: np.ndarray, order: np.ndarray, share: float = 0.1) -> np.ndarray:
+    """Reduced basis of a null space with well-conditioned pivots.
+
+    As :func:`_rref_basis`, each column gets 1 at its own pivot row and 0 at the others'.
+    The pivot is the first row of ``order`` whose entry is at least ``share`` of the
+    largest entry left (so that no state is scaled up by a tiny pivot: near-degenerate
+    geometry would turn it into a huge, unreadable wrench).
+    """
+    basis = null.copy()
+    k = 0
+    while k < basis.shape[1]:
+        free = basis[:, k:]
+        overall = float(np.abs(free[order]).max(initial=0.0))
+        if overall <= 1e-12:
+            break
+        chosen = None
+        for row in order:
+            values = np.abs(free[row])
+            if float(values.max()) >= share * overall:
+                chosen = (int(row), k + int(np.argmax(values)))
+                break
+        assert chosen is not None
+        row, c = chosen
+        basis[:, [k, c]] = basis[:, [c, k]]
+        basis[:, k] /= basis[row, k]
+        for other in range(basis.shape[1]):
+            if other != k:
+                basis[:, other] -= basis[row, other] * basis[:, k]
+        k += 1
+    return basis
+
+
 def _canonical(wrenches: np.ndarray, owners: np.ndarray) -> np.ndarray:
     """Per joint, rotate the constraint basis to reduced row form (axis-aligned where possible)."""
     out = wrenches.copy()
@@ -72,6 +110,72 @@ def physical_wrench(w: np.ndarray, order: int, basis: np.ndarray | None, length:
     if origin is not None:
         moment = moment + np.cross(origin, force)
     return np.concatenate([force, moment])
+
+
+def readable_axis(phys: np.ndarray, length: float, centre: np.ndarray | None) -> tuple[str, ScrewAxis]:
+    """Kind and axis of a physical wrench [f; m at the world origin], as a designer reads it.
+
+    The axis point is the point of the axis nearest the mechanism's ``centre``; a wrench
+    whose moment about the centre is more than :data:`FAR` × L × its force (a huge
+    pitch, or a force far away) is the couple it nearly is; a pitch below 1e-9 L is a force.
+    """
+    force, moment = phys[:3], phys[3:]
+    c = np.zeros(3) if centre is None else np.asarray(centre, dtype=float)
+    about = moment - np.cross(c, force)  # moment about the centre
+    f = float(np.linalg.norm(force))
+    if f <= 0.0 or float(np.linalg.norm(about)) > FAR * length * f:
+        axis = screw_axis(np.zeros(3), about)
+        return "couple", axis
+    pitch = float(force @ about) / f ** 2
+    point = c + np.cross(force, about) / f ** 2
+    if abs(pitch) < 1e-9 * length:
+        pitch = 0.0
+    axis = screw_axis(force, np.cross(point, force) + pitch * force)
+    return ("force" if pitch == 0.0 else "wrench"), ScrewAxis(axis.direction, _point(point), axis.pitch)
+
+
+def _point(p: np.ndarray) -> tuple[float, float, float]:
+    return tuple(0.0 if abs(float(x)) < 1e-12 else round(float(x), 12) for x in p)  # type: ignore[return-value]
+
+
+def _localised(graph: CouplingGraph, block: object, matrix: np.ndarray, cols: np.ndarray, owners: np.ndarray,
+               stresses: np.ndarray, search: np.ndarray) -> list[np.ndarray]:
+    """A basis of a block's self-stresses, localised: states carried by the joints of one loop
+    first (fewest joints first), each group in reduced form (one state per joint constraint
+    direction, relieved at its own pivot), then the rest of the space, reduced in turn."""
+    c_n = stresses.shape[1]
+    candidates: list[tuple[int, np.ndarray]] = []
+    for loop in getattr(block, "loops", ()):
+        edges = np.flatnonzero(graph.circuit[loop] != 0)
+        local = np.flatnonzero(np.isin(owners[cols], edges))
+        if local.size == 0 or local.size == cols.size:
+            continue
+        sub = matrix[:, local]
+        _, sigma, vt = np.linalg.svd(sub)
+        rank = int(np.sum(sigma > _LOCAL_RANK * max(float(sigma.max(initial=0.0)), 1e-300)))
+        null = vt[rank:].T
+        if null.shape[1] == 0:
+            continue
+        full = np.zeros((owners.size, null.shape[1]))
+        full[cols[local]] = null
+        reduced = _pivoted_basis(full, search[np.isin(owners[search], edges)])
+        candidates.append((int(edges.size), reduced))
+    chosen: list[np.ndarray] = []
+    for _, group in sorted(candidates, key=lambda item: item[0]):
+        for k in range(group.shape[1]):
+            trial = np.column_stack([*chosen, group[:, k]])
+            if len(chosen) < c_n and np.linalg.matrix_rank(trial, tol=1e-7 * np.abs(trial).max()) == trial.shape[1]:
+                chosen.append(group[:, k] / np.abs(group[:, k]).max())
+    if len(chosen) < c_n:
+        rest = stresses.copy()
+        if chosen:
+            q, _ = np.linalg.qr(np.column_stack(chosen))
+            rest -= q @ (q.T @ rest)
+        u, sigma, _ = np.linalg.svd(rest, full_matrices=False)
+        rest = u[:, : c_n - len(chosen)]
+        reduced = _pivoted_basis(rest, search)
+        chosen += [reduced[:, k] for k in range(reduced.shape[1])]
+    return chosen
 
 
 def self_stresses(
@@ -136,9 +240,10 @@ def self_stresses(
             cols[owners[cols] >= graph.n_tree], cols[(owners[cols] < graph.n_tree) & (owners[cols] >= 0)],
             cols[owners[cols] < 0],
         ])
-        reduced, pivots = _rref_basis(stresses, search)
-        for s, pivot in enumerate(pivots):
-            state = reduced[:, s]
+        for state in _localised(graph, block, matrix, cols, owners, stresses, search):
+            # Its pivot: the joint, first in the search order, that it loads most (reduced form).
+            loads = np.abs(state[search])
+            pivot = int(search[int(np.argmax(loads >= 0.1 * loads.max()))])
             carried = []
             for e in block.edges:
                 e_cols = np.flatnonzero(owners == e)
@@ -148,8 +253,7 @@ def self_stresses(
             p_cols = np.flatnonzero(owners == e_pivot) if e_pivot >= 0 else np.array([], dtype=int)
             w = wrenches[:, p_cols] @ state[p_cols] if p_cols.size else np.zeros(order)
             phys = physical_wrench(w, order, basis, length, origin)
-            axis = screw_axis(phys[:3], phys[3:])
-            kind = "couple" if axis.point is None else ("force" if abs(axis.pitch) < 1e-9 else "wrench")
+            kind, axis = readable_axis(phys, length, origin)
             name = graph.edge_names[e_pivot] if e_pivot >= 0 else model.couplings[pivot - n_wrench].name
             text = _contact_text(model, graph, centres, frames, state, owners, wrenches, order, basis, length, origin)
             redundancies.append(Redundancy(name, tuple(carried), kind, axis, text, b))
