@@ -22,6 +22,7 @@ from .exceptions import (
 from .export import LoopRows, minimal_constraints, pinocchio_constraints
 from .graph import CouplingGraph, coupling_graph
 from .kinematics import JointScrews, screws
+from .near import Decision, DesignTolerance, Nearness
 from .pipeline import Pipeline, StackResult
 from .rank import Rank
 from .reshetov import ReshetovResult, reshetov
@@ -42,12 +43,15 @@ __all__ = [
     "ConfigurationError",
     "Counts",
     "CouplingGraph",
+    "Decision",
+    "DesignTolerance",
     "IdentityError",
     "IdleFreedom",
     "JointScrews",
     "LoopRows",
     "MechscrewError",
     "ModelNotFoundError",
+    "Nearness",
     "Pipeline",
     "PlanarityError",
     "PoseResult",

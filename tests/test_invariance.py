@@ -52,6 +52,27 @@ def test_invariance(name, tmp_path) -> None:
         assert _key(spec, tmp_path, root=root, shuffle=3)[:2] == reference[:2]
 
 
+def _within(spec: MechanismSpec, tmp_path: Path, angle: float, **kwargs) -> tuple[int, int]:
+    path = tmp_path / f"{spec.name}-w-{abs(hash(repr(sorted(kwargs.items(), key=str)))) % 10**8}.urdf"
+    path.write_text(to_urdfplus(spec, **kwargs))
+    near = mechscrew.analyse(urdf_ext.load(path), tolerance=mechscrew.DesignTolerance(angle)).near
+    assert near is not None
+    w = near.within()
+    return w["net_freedom"], w["redundant_constraints"]
+
+
+@pytest.mark.parametrize("name", ["four_bar", "bennett", "tsai_3upu_base_plane", "watt_six_bar", "delta"])
+@pytest.mark.parametrize("angle", [1e-9, 1e-3, 0.2])
+def test_invariance_at_every_tolerance(name, angle, tmp_path) -> None:
+    """The counts within a design tolerance do not depend on units, world frame, names or order either."""
+    spec = SPECS[name]
+    reference = _within(spec, tmp_path, angle)
+    assert _within(spec, tmp_path, angle, scale=1000.0) == reference
+    assert _within(spec, tmp_path, angle, transform=rigid_motion(2)) == reference
+    rename = {n: f"x_{i}" for i, n in enumerate([*spec.links, *(j.name for j in spec.joints)])}
+    assert _within(spec, tmp_path, angle, rename=rename, shuffle=5) == reference
+
+
 @st.composite
 def random_mechanisms(draw) -> MechanismSpec:
     n_links = draw(st.integers(3, 6))
