@@ -282,7 +282,7 @@ def _body(analysis: Analysis, markdown: bool, verbose: bool = False) -> str:
     lines = []
     head = f"{analysis.model}: {verdict(c)}"
     if analysis.ambiguous:
-        head += " (ambiguous: a decision is near or its margin too small; see below)"
+        head += " (ambiguous)"
     lines.append(f"**{head}**" if markdown else head)
     if analysis.singular:
         g = analysis.generic.counts
@@ -292,7 +292,12 @@ def _body(analysis: Analysis, markdown: bool, verbose: bool = False) -> str:
             f"C_N = {g.redundant_constraints} ({verdict(g)})."
         )
     if analysis.ambiguous:
-        lines.append(f"{'> ' if markdown else ''}Ambiguous: a rank margin is too small to trust the counts.")
+        why = []
+        if analysis.near_default:
+            why.append("a decision is within the default tolerance (1e-9 rad) of the other state")
+        if analysis.local.ambiguous or analysis.generic.ambiguous:
+            why.append("a rank margin is too small to trust the counts")
+        lines.append(f"{'> ' if markdown else ''}Ambiguous: {' and '.join(why)}.")
     if analysis.base != "fixed":
         lines.append(f"Base: {analysis.base}")
     lines.append("")

@@ -50,8 +50,9 @@ class Stretch:
     Attributes:
         first: First sample of the stretch.
         last: Last sample of the stretch.
-        start: Fractional sample index where it begins (log-distance interpolated between
-            the samples on either side; the first sample when it starts there).
+        start: Fractional sample index where it begins, located by bisection between the
+            samples on either side (as transitions are; interpolated in log distance where
+            closure fails or beyond the first 64 ends); the first sample when it starts there.
         stop: Fractional sample index where it ends.
         closest: Smallest distance along it [rad, lengths / L].
         at: Sample of the smallest distance.
@@ -65,10 +66,32 @@ class Stretch:
     at: int
 
 
-def _stretches(distance: np.ndarray, near: np.ndarray, limit: float) -> tuple[Stretch, ...]:
-    """Runs of near samples, their ends interpolated where the distance crosses ``limit``."""
+#: Most stretch ends located by bisection; further ones are interpolated in log distance.
+_LOCATED = 64
+
+
+def _stretches(distance: np.ndarray, near: np.ndarray, limit: float,
+               edge: Callable[[int, int], float | None] | None = None) -> tuple[Stretch, ...]:
+    """Runs of near samples, each end located between the samples on either side: by ``edge(a, b)``
+    (a bisection from the far sample a to the near sample b, giving the fractional index, or
+    ``None``), else where the log distance crosses ``limit``."""
     out = []
     n = near.size
+    located = 0
+
+    def cross(a: int, b: int) -> float:
+        nonlocal located
+        if edge is not None and located < _LOCATED:
+            located += 1
+            found = edge(a, b)
+            if found is not None:
+                return found
+        da, db = distance[a], distance[b]
+        if not (np.isfinite(da) and np.isfinite(db) and da > 0 and db > 0 and da != db):
+            return float(b)
+        t = (np.log(limit) - np.log(da)) / (np.log(db) - np.log(da))
+        return float(a + min(max(t, 0.0), 1.0) * (b - a))
+
     k = 0
     while k < n:
         if not near[k]:
@@ -78,14 +101,6 @@ def _stretches(distance: np.ndarray, near: np.ndarray, limit: float) -> tuple[St
         while k + 1 < n and near[k + 1]:
             k += 1
         last = k
-
-        def cross(a: int, b: int) -> float:
-            da, db = distance[a], distance[b]
-            if not (np.isfinite(da) and np.isfinite(db) and da > 0 and db > 0 and da != db):
-                return float(b)
-            t = (np.log(limit) - np.log(da)) / (np.log(db) - np.log(da))
-            return float(a + min(max(t, 0.0), 1.0) * (b - a))
-
         start = cross(first - 1, first) if first > 0 else float(first)
         stop = cross(last + 1, last) if last + 1 < n else float(last)
         finite = np.where(np.isfinite(distance[first:last + 1]), distance[first:last + 1], np.inf)
@@ -93,6 +108,41 @@ def _stretches(distance: np.ndarray, near: np.ndarray, limit: float) -> tuple[St
         out.append(Stretch(first, last, start, stop, float(distance[at]), at))
         k += 1
     return tuple(out)
+
+
+def _edge_finder(runner: Runner, values: np.ndarray, full: np.ndarray | None, q: np.ndarray, closed: np.ndarray,
+                 gaps: np.ndarray, tolerance: DesignTolerance) -> Callable[[int, int], float | None]:
+    """Bisection of where a decision comes within the tolerance, between a far and a near sample."""
+    pipeline, model = runner.pipeline, runner.model
+
+    def is_near(q_at: np.ndarray) -> bool:
+        js = kinematics.screws(model, q_at[None], centres=True)
+        ranks = np.asarray(pipeline.evaluate(js).motion.blocks)
+        return bool(stack_distances(pipeline, js, ranks, tolerance)[2][0] != 0)
+
+    def edge(a: int, b: int) -> float | None:
+        lo_k = min(a, b)
+        if not (closed[a] and closed[b]) or gaps[lo_k]:
+            return None
+        span = float(np.max(np.abs(values[lo_k + 1] - values[lo_k]))) if full is None else 1.0
+        tol_s = validate.location_tol(runner.tol, span, values)
+        far, close_, q_far = 0.0, 1.0, q[a]  # s from a (far) towards b (near)
+        while close_ - far > tol_s:
+            mid = 0.5 * (far + close_)
+            s = mid if b > a else 1.0 - mid  # position between lo_k and lo_k + 1
+            v = values[lo_k] + s * (values[lo_k + 1] - values[lo_k]) if full is None else None
+            target = None if full is None else kinematics.interpolate(model, full[lo_k], full[lo_k + 1], s)
+            try:
+                q_mid = runner.configure(q_far, v, target)
+            except ClosureError:
+                return None
+            if is_near(q_mid):
+                close_ = mid
+            else:
+                far, q_far = mid, q_mid
+        return float(a + close_ * (b - a))
+
+    return edge
 
 
 @dataclass(frozen=True)
@@ -296,5 +346,7 @@ def _sweep(
         locked_margin=readonly(locked_margin), residual=readonly(residual), singular=readonly(singular, bool),
         transitions=tuple(transitions), gaps=tuple(int(k) for k in np.flatnonzero(gaps)),
         distance=readonly(distance), near=readonly(near, bool),
-        stretches=_stretches(distance, near, tolerance.angle), tolerance=tolerance,
+        stretches=_stretches(distance, near, tolerance.angle,
+                             _edge_finder(runner, values, full, q, closed, gaps, tolerance)),
+        tolerance=tolerance,
     )

@@ -188,7 +188,9 @@ def test_ambiguous_when_near_at_the_default(tmp_path: Path, capsys: pytest.Captu
     assert analysis.near.within()["redundant_constraints"] == 2
     assert analysis.ambiguous
     assert main(["check", str(path)]) == 0
-    assert "(ambiguous" in capsys.readouterr().out.splitlines()[0]
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].endswith("(ambiguous)")
+    assert out[1] == "Ambiguous: a decision is within the default tolerance (1e-9 rad) of the other state."
     # A clean planar four-bar is not ambiguous.
     assert not mechscrew.analyse(_tilted(tmp_path / "flat.urdf", 0.0)).ambiguous
 
@@ -303,6 +305,14 @@ def test_sweep_reports_near_singular_stretches(tmp_path: Path, capsys: pytest.Ca
     (stretch,) = result.stretches
     at = float(np.interp(0.5 * (stretch.start + stretch.stop), np.arange(angles.size), angles))
     assert at == pytest.approx(2 * math.pi / 3, abs=0.02)
+    # Located by bisection: symmetric about the flat pose, and the distance crosses the tolerance there.
+    ends = [float(np.interp(t, np.arange(angles.size), angles)) for t in (stretch.start, stretch.stop)]
+    assert ends[0] + ends[1] == pytest.approx(4 * math.pi / 3, abs=1e-4)
+    for end, outside in ((ends[0], -1.0), (ends[1], 1.0)):
+        pair = mechscrew.sweep(model, {"O": [end + outside * 1e-4, end - outside * 1e-4]},
+                               tolerance=DesignTolerance(2e-2))
+        assert pair.distance is not None
+        assert pair.distance[0] > 2e-2 > pair.distance[1]
     far = int(np.argmin(np.abs(angles - 1.8)))
     assert result.distance[far] > 0.05
     assert stretch.closest < 1e-2
