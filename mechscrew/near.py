@@ -254,6 +254,24 @@ class _Raw:
     edges: np.ndarray  # (E_b,) edges of the block with freedoms
 
 
+def _rows(pipeline: Pipeline, spatial: np.ndarray, b: int) -> tuple[np.ndarray, np.ndarray]:
+    """Block ``b`` of ``M_N`` (N, rows, f) assembled from spatial twists, and its loops' circuit weights."""
+    p = pipeline
+    block = p.decomposition.blocks[b]
+    f = block.freedoms
+    order, basis = p.order, p.basis
+    loops = np.array(block.loops, dtype=int)
+    t6 = spatial[:, :, f]  # (N, 6, f)
+    tl = t6 if basis is None else np.einsum("ij,njf->nif", basis, t6)
+    weights = p.graph.circuit[np.ix_(loops, p.freedom_edge[f])] if loops.size else np.zeros((0, f.size))
+    n = spatial.shape[0]
+    rows = (weights[None, :, None, :] * tl[:, None, :, :]).reshape(n, loops.size * order, f.size)
+    if block.couplings:
+        coupled = p.couplings[np.ix_(np.array(block.couplings, dtype=int), f)]
+        rows = np.concatenate([rows, np.broadcast_to(coupled, (n, *coupled.shape))], axis=1)
+    return rows, weights
+
+
 def _block(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int) -> _Raw | None:
     """SVD of block ``b`` of ``M_N`` at N poses, with what the derivatives of its singular values need."""
     p = pipeline
@@ -265,13 +283,8 @@ def _block(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int)
     loops = np.array(block.loops, dtype=int)
     edge_of = p.freedom_edge[f]
     t6 = spatial[:, :, f]  # (N, 6, f)
-    tl = t6 if basis is None else np.einsum("ij,njf->nif", basis, t6)
-    weights = p.graph.circuit[np.ix_(loops, edge_of)] if loops.size else np.zeros((0, f.size))
     n = spatial.shape[0]
-    rows = (weights[None, :, None, :] * tl[:, None, :, :]).reshape(n, loops.size * order, f.size)
-    if block.couplings:
-        coupled = p.couplings[np.ix_(np.array(block.couplings, dtype=int), f)]
-        rows = np.concatenate([rows, np.broadcast_to(coupled, (n, *coupled.shape))], axis=1)
+    rows, weights = _rows(p, spatial, b)
     if rows.shape[1] == 0:
         return None
     u, sigma, vt = np.linalg.svd(rows, full_matrices=True)  # (N, R, R), (N, k), (N, f, f)
@@ -440,6 +453,7 @@ def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.nd
             rates = np.abs(raw.vt[0, i])
             on = np.flatnonzero(rates > _SUPPORT * max(float(rates.max()), 1e-300))
             joints = tuple(dict.fromkeys(names[int(e)] for e in p.freedom_edge[freedoms[on]]))
+            found = _verified(p, spatial, js.centres, b, i, raw, found, scale)
             fixes = tuple(_joint_fix(names[int(raw.edges[e])], change, length) for e, change in found.changes)
             out.append(Decision(
                 block=b, index=i, kept=i < rank, singular_value=float(raw.sigma[0, i]) / peak,
@@ -447,6 +461,60 @@ def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.nd
                 weighted=found.weighted, joints=joints, fix=fixes,
             ))
     return tuple(out)
+
+
+#: A fix is kept when, applied exactly to the joint's screws, it leaves σ below this fraction of its value
+#: (or below twice the change's size [rad, / L], what a first-order step of that size leaves).
+_VERIFIED = 0.05
+
+
+def _moved(spatial: np.ndarray, freedoms: np.ndarray, centre: np.ndarray, change: np.ndarray) -> np.ndarray:
+    """Spatial twists (1, 6, F) with the given freedoms' joint moved rigidly: turned by change[:3] [rad]
+    about its ``centre`` (relative to the centroid, / L), then shifted by change[3:] [/ L]."""
+    angle = float(np.linalg.norm(change[:3]))
+    k = change[:3] / angle if angle > 0 else np.zeros(3)
+    skew = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    rotation = np.eye(3) + math.sin(angle) * skew + (1.0 - math.cos(angle)) * skew @ skew
+    shift = centre + change[3:] - rotation @ centre
+    out = np.array(spatial)
+    omega = rotation @ out[0, :3, freedoms].T
+    out[0, :3, freedoms] = omega.T
+    out[0, 3:, freedoms] = (rotation @ out[0, 3:, freedoms].T + np.cross(shift[:, None], omega, axis=0)).T
+    return out
+
+
+def _verified(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int, i: int, raw: _Raw,
+              found: _Solved, scale: np.ndarray) -> _Solved:
+    """``found`` with each change checked exactly (not to first order): applied to the joint's screws,
+    it must bring σ_i below :data:`_VERIFIED` of its value (twice the change's size when larger); a
+    distance whose change fails is infinite."""
+    sigma = float(raw.sigma[0, i])
+    if sigma <= 0.0 or not found.changes:
+        return found
+    freedoms = pipeline.decomposition.blocks[b].freedoms
+    kept: list[tuple[int, np.ndarray]] = []
+    failed = {"weighted": False, "rotation": False, "displacement": False}
+    for n_change, (e, change) in enumerate(found.changes):
+        edge = int(raw.edges[e])
+        on = freedoms[pipeline.freedom_edge[freedoms] == edge]
+        moved = _moved(spatial, on, raw.centres[0, e], change)
+        after = np.linalg.svd(_rows(pipeline, moved, b)[0][0], compute_uv=False)
+        allowed = max(_VERIFIED, 2.0 * float(np.linalg.norm(change)))
+        ok = i < after.size and float(after[i]) <= allowed * sigma
+        if ok:
+            kept.append((e, change))
+            continue
+        rotation, shift = float(np.linalg.norm(change[:3])), float(np.linalg.norm(change[3:]))
+        if n_change == 0:
+            failed["weighted"] = True
+        if shift == 0.0:
+            failed["rotation"] = True
+        elif rotation == 0.0:
+            failed["displacement"] = True
+    inf = math.inf
+    return _Solved(inf if failed["rotation"] else found.rotation, inf if failed["displacement"] else found.displacement,
+                   inf if failed["weighted"] else found.combined, inf if failed["weighted"] else found.weighted,
+                   tuple(kept))
 
 
 def _joint_fix(name: str, change: np.ndarray, length: float) -> JointFix:

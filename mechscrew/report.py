@@ -100,9 +100,9 @@ def _decision(d: Decision, full: bool) -> dict[str, Any]:
     """A decision as data: ``near`` entries carry the joints and the fix, ``decisions`` the numbers."""
     out: dict[str, Any] = {"kind": d.kind, "kept": d.kept, "block": d.block, "index": d.index,
                            "singular_value": d.singular_value, "distance": _finite(d.distance),
-                           "distance_rad": _finite(d.distance_rad), "distance_m": _finite(d.distance_m)}
+                           "distance_rad": _finite(d.distance_rad), "distance_m": _finite(d.distance_m),
+                           "joints": list(d.joints)}
     if full:
-        out["joints"] = list(d.joints)
         out["fix"] = [{"joint": f.joint, "rotation_rad": f.rotation, "about": list(f.about),
                        "displacement_m": f.displacement, "along": list(f.along)} for f in d.fix]
         out["description"] = d.fix_text()

@@ -328,7 +328,11 @@ def _sweep(
         # The distance to the nearest other state: of the nearest kept decision at generic samples, of
         # the farthest dropped one at samples of lower rank (a singular sample is at its singular state).
         distance[closed] = np.where(rank < rank.max(), dropped, kept)
-        near[closed] = change != 0
+        # An isolated sample of lower rank sits on the singular state itself: within any tolerance of it.
+        lower = np.zeros(rank.size, dtype=bool)
+        if rank.size >= 3:
+            lower[1:-1] = (rank[1:-1] < rank[:-2]) & (rank[1:-1] < rank[2:])
+        near[closed] = (change != 0) | lower
     generic = {key: int(arrays[key][closed].min()) if closed.any() else -1 for key in KEYS}
     singular = closed & ((arrays["net_freedom"] > generic["net_freedom"])
                          | (arrays["locked_remaining"] > generic["locked_remaining"]))
