@@ -90,17 +90,19 @@ def to_json(sweep: Sweep) -> str:
 
 
 def to_csv(sweep: Sweep) -> str:
-    """One row per sample: the driven values, then the counts, margin and residual."""
+    """One row per sample: the driven values, then the counts, margin, residual, distance and nearness."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     head = list(sweep.driven) or ["sample"]
     writer.writerow([*head, "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining",
-                     "rank_margin", "closure_residual", "singular"])
+                     "rank_margin", "closure_residual", "singular", "distance_rad", "near"])
     for k in range(len(sweep)):
         at = _sample_at(sweep, k)
         writer.writerow([*(f"{at[h]:.12g}" for h in head), int(sweep.closed[k]), int(sweep.net_freedom[k]),
                          int(sweep.redundant_constraints[k]), int(sweep.idle[k]), int(sweep.locked_remaining[k]),
-                         f"{sweep.margin[k]:.6g}", f"{sweep.residual[k]:.3g}", int(sweep.singular[k])])
+                         f"{sweep.margin[k]:.6g}", f"{sweep.residual[k]:.3g}", int(sweep.singular[k]),
+                         f"{sweep.distance[k]:.3g}" if sweep.distance is not None else "nan",
+                         int(sweep.near[k]) if sweep.near is not None else 0])
     return buffer.getvalue()
 
 

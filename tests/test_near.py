@@ -322,3 +322,12 @@ def test_sweep_reports_near_singular_stretches(tmp_path: Path, capsys: pytest.Ca
     data = json.loads(capsys.readouterr().out)
     assert len(data["near_singular"]) == 1 and "distance_rad" in data["samples"][0]
     assert "distance to the nearest other state" in plot.read_text()
+    # The distance grows linearly away from the flat pose (0.94 rad of a joint per rad of crank here),
+    # where the raw margin is not a geometric quantity; CSV carries it too.
+    assert main(["sweep", "parallelogram", "--drive", "O=1.9944:2.1944:5", "--format", "csv", "--tolerance",
+                 "2e-2"]) == 0
+    rows = [line.split(",") for line in capsys.readouterr().out.strip().splitlines()]
+    assert rows[0][-2:] == ["distance_rad", "near"]
+    distance = [float(r[-2]) for r in rows[1:]]
+    assert distance[1] == pytest.approx(0.5 * distance[0], rel=0.05)
+    assert distance[2] < 1e-4 and rows[3][-1] == "1"
