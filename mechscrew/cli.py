@@ -1,40 +1,41 @@
-"""Command line: ``mechscrew check MODEL``, ``sweep``, ``robots``, ``models``.
+"""Command line: ``mechscrew check MODEL...``, ``sweep``, ``robots``, ``models``.
 
-Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad input.
+Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad input. ``check``
+holds each model to its file's ``<mechscrew:expect>`` and to ``--expect``, with one stderr
+line per unmet field; over several models it prints a verdict line each and a summary
+table, and exits with the worst outcome (2 > 1 > 0).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
+import json
 import math
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import NoReturn
 
 import numpy as np
 
 import urdf_ext
+from urdf_ext import ClosedLoopModel
 
-from . import kinematics, report, sweep_report, validate
-from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
+from . import check_summary, expectations, kinematics, report, sweep_report, validate
+from ._registry import DEFAULT_MODEL, bundled_models, expand, installed_robots, load
 from ._text import escape_controls
-from .analysis import analyse
+from .analysis import Analysis, analyse
 from .exceptions import MechscrewError
 from .near import DesignTolerance
 from .sweep import read_trajectory, sweep
 from .utils import DEFAULT, Tolerances
 
-__all__ = ["main"]
+__all__ = ["check_options", "check_result", "main"]
 
-_EXPECT_FIELDS = {
-    "mobility": "mobility", "redundant": "redundant_constraints", "net_freedom": "net_freedom",
-    "idle": "idle", "loops": "loops", "gross_freedom": "gross_freedom",
-}
-
-
-class _BadInputError(Exception):
-    pass
+class _BadInputError(MechscrewError):
+    """A bad option value: one line, exit code 2."""
 
 
 def _parse_q(items: Sequence[str]) -> dict[str, float]:
@@ -50,22 +51,6 @@ def _parse_q(items: Sequence[str]) -> dict[str, float]:
                                  f"±{validate.MAX_VALUE:g} [rad or m]")
         values[name] = value
     return values
-
-
-def _parse_expect(text: str | None) -> dict[str, int]:
-    if not text:
-        return {}
-    out: dict[str, int] = {}
-    for item in text.split(","):
-        key, _, value = item.partition("=")
-        key = key.strip()
-        if key not in _EXPECT_FIELDS:
-            raise _BadInputError(f"--expect {item}: unknown field; use " + ", ".join(sorted(_EXPECT_FIELDS)))
-        try:
-            out[key] = int(value)
-        except ValueError as err:
-            raise _BadInputError(f"--expect {item}: expected field=integer") from err
-    return out
 
 
 def _parse_tolerance(text: str | None) -> DesignTolerance | None:
@@ -124,6 +109,28 @@ def _near_options(parser: argparse.ArgumentParser) -> None:
                         help="raw rank threshold: singular values below X × the largest are zero (default 1e-8)")
 
 
+def _analysis_options(parser: argparse.ArgumentParser) -> None:
+    """Options of the commands that analyse one pose (check, view)."""
+    parser.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
+                        help="configuration overrides [rad or m]; loops are closed holding these joints")
+    parser.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
+                        help="screw-system order: 6 spatial, 3 planar")
+    parser.add_argument("--close", action="store_true",
+                        help="solve loop closure when the file's reference pose does not close")
+    parser.add_argument("--arg", nargs="+", action="extend", default=[], metavar="NAME:=VALUE",
+                        help="xacro arguments")
+    parser.add_argument("--contacts", metavar="FILE.toml",
+                        help="sidecar file of ground contacts, loops and actuated joints")
+    parser.add_argument("--actuated", metavar="J1,J2,...",
+                        help="actuated joints to check (default: those the file declares)")
+    _near_options(parser)
+    _input_options(parser)
+    base = parser.add_mutually_exclusive_group()
+    base.add_argument("--floating", dest="floating", action="store_true", default=None,
+                      help="give the root link a free-flyer joint (default for floating robots by name)")
+    base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
+
+
 def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
     packages: dict[str, str] = {}
     for item in args.package_path:
@@ -143,32 +150,26 @@ def _parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     check = sub.add_parser("check", help="analyse mobility, idle freedoms and redundant constraints")
-    check.add_argument("model", nargs="?", default=DEFAULT_MODEL,
-                       help=f"file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot "
-                       f"(default: {DEFAULT_MODEL})")
-    check.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
-                       help="configuration overrides [rad or m]; loops are closed holding these joints")
-    check.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
-                       help="screw-system order: 6 spatial, 3 planar")
+    check.add_argument("model", nargs="*", metavar="MODEL",
+                       help=f"file (.urdf, .xacro, .sdf, MJCF .xml), glob, bundled model or example-robot-data "
+                       f"robot; several give one verdict line each and a summary table (default: {DEFAULT_MODEL})")
+    _analysis_options(check)
     check.add_argument("--format", choices=("text", "json", "markdown"), default="text")
-    check.add_argument("--expect", metavar="FIELD=N,...",
-                       help="expected values (mobility, redundant, net_freedom, idle, loops, gross_freedom)")
-    check.add_argument("--close", action="store_true",
-                       help="solve loop closure when the file's reference pose does not close")
-    check.add_argument("--arg", nargs="+", action="extend", default=[], metavar="NAME:=VALUE",
-                       help="xacro arguments")
-    check.add_argument("--contacts", metavar="FILE.toml",
-                       help="sidecar file of ground contacts, loops and actuated joints")
-    check.add_argument("--actuated", metavar="J1,J2,...",
-                       help="actuated joints to check (default: those the file declares)")
-    _near_options(check)
+    check.add_argument("--expect", metavar="FIELD=VALUE,...",
+                       help="expected values, checked with the file's <mechscrew:expect> (exit 1 when not met): "
+                       "report fields (redundant_constraints, net_freedom, idle, mobility, loops, singular, lambda, "
+                       "...), generic.FIELD for generic poses nearby, aliases redundant, C_N, F_N, gruebler")
+    check.add_argument("--no-expect", dest="file_expect", action="store_false",
+                       help="do not check the file's <mechscrew:expect> (--expect is still checked)")
     check.add_argument("--verbose", action="store_true",
                        help="list every self-stress state (large mechanisms get a per-block summary)")
-    _input_options(check)
-    base = check.add_mutually_exclusive_group()
-    base.add_argument("--floating", dest="floating", action="store_true", default=None,
-                      help="give the root link a free-flyer joint (default for floating robots by name)")
-    base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
+    check.add_argument("--html", metavar="FILE.html", help="also write the report as a page (see mechscrew view)")
+    view = sub.add_parser("view", help="one self-contained HTML page: verdict, coupling graph, 3D view")
+    view.add_argument("model", help="file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot")
+    view.add_argument("-o", "--output", required=True, metavar="FILE.html", help="the page to write")
+    view.add_argument("--drive", action="append", default=[], metavar="JOINT=START:STOP:COUNT",
+                      help="also sweep: drive a joint over COUNT values [rad or m]; each sample selectable in 3D")
+    _analysis_options(view)
     sweep = sub.add_parser("sweep", help="the state of constraint along a motion, transitions located")
     sweep.add_argument("model", help="file, bundled model or example-robot-data robot")
     source = sweep.add_mutually_exclusive_group(required=True)
@@ -243,40 +244,174 @@ def _writable(target: str, option: str) -> None:
                              "exist); give a file in an existing folder")
 
 
-def _check(args: argparse.Namespace) -> int:
-    q = _parse_q(args.q)
-    expect = _parse_expect(args.expect)
+def _xacro_args(args: argparse.Namespace) -> dict[str, str]:
     xacro_args = {}
     for item in args.arg:
         name, sep, value = item.partition(":=")
         if not sep or not name:
             raise _BadInputError(f"--arg {item}: expected name:=value")
         xacro_args[name] = value
-    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
-                 model_name=args.model_name, **xacro_args)
+    return xacro_args
+
+
+def _analysed(args: argparse.Namespace, name: str | None = None) -> tuple[ClosedLoopModel, Analysis]:
+    """Load the model the options name (or ``name``) and analyse it at the pose they give."""
+    q = _parse_q(args.q)
+    model = load(name or args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
+                 model_name=args.model_name, **_xacro_args(args))
     actuated = None
     if args.actuated is not None:
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
         if not actuated:
             raise _BadInputError("--actuated: give joint names separated by commas")
-    tolerance = _parse_tolerance(args.tolerance)
-    analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated,
-                       tol=_thresholds(args.rank_tol), tolerance=tolerance)
-    if args.format == "json":
-        text = report.to_json(analysis)
-    elif args.format == "markdown":
-        text = report.to_markdown(analysis, verbose=args.verbose)
-    else:
-        text = report.to_text(analysis, verbose=args.verbose)
+    return model, analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated,
+                          tol=_thresholds(args.rank_tol), tolerance=_parse_tolerance(args.tolerance))
+
+
+def _write_page(args: argparse.Namespace, analysis: Analysis, model: ClosedLoopModel, target: str,
+                drives: dict[str, np.ndarray] | None = None) -> None:
+    from urdf_ext.visuals import read_visuals
+
+    from ._registry import robots_dir
+    from .view import page  # the page and its viewer bundle only when asked for
+
+    swept = sweep(model, drives, order=analysis.local.counts.order) if drives else None
+    robots = robots_dir()
+    visuals = read_visuals(model, _policy(args), extra_roots=[robots.parent] if robots is not None else [],
+                           **_xacro_args(args))
+    for remark in visuals.remarks:
+        print(f"mechscrew: warning: {escape_controls(remark)}", file=sys.stderr)
+    text = page(analysis, model, swept, visuals.items).html
+    try:
+        Path(target).write_text(text, encoding="utf-8")
+    except OSError as err:
+        raise _BadInputError(f"{target}: cannot be written ({err.strerror})") from err
+
+
+def _check_one(args: argparse.Namespace, name: str, given: Mapping[str, int | bool], label: str | None = None,
+               origin: str = "--expect") -> tuple[ClosedLoopModel, expectations.CheckResult]:
+    """Load, analyse and check one model with the options of ``check`` (``label`` names it in
+    the result, ``origin`` the source of ``given``)."""
+    model, analysis = _analysed(args, name)
+    return model, expectations.check(label or name, analysis, model, given, origin, args.file_expect)
+
+
+def _warn(model: ClosedLoopModel) -> None:
     for warning in model.warnings:
         print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
-    print(text)
-    counts = report.to_dict(analysis)
-    failed = [f"{k}={counts[_EXPECT_FIELDS[k]]} (expected {v})" for k, v in expect.items()
-              if counts[_EXPECT_FIELDS[k]] != v]
-    if failed:
-        print(f"mechscrew: expectation not met: {', '.join(failed)}", file=sys.stderr)
-        return 1
+
+
+def _unmet(result: expectations.CheckResult) -> None:
+    for line in result.unmet_lines():
+        print(f"mechscrew: expectation not met: {line}", file=sys.stderr, flush=True)
+
+
+def _models(items: Sequence[str]) -> list[tuple[str, str]]:
+    """The models named on the command line, globs expanded: (name, problem) pairs."""
+    out: list[tuple[str, str]] = []
+    for item in items or [DEFAULT_MODEL]:
+        found = expand(item)
+        if not found:
+            out.append((item, f"{escape_controls(item)}: matches no file; check the pattern (quote it to let "
+                              "mechscrew expand it)"))
+        out.extend((name, "") for name in found)
+    return out
+
+
+def _check(args: argparse.Namespace) -> int:
+    given = expectations.parse(args.expect)
+    names = _models(args.model)
+    if args.html and len(names) != 1:
+        raise _BadInputError(f"--html {args.html}: a page shows one model; give one model, or drop --html")
+    if len(names) == 1:
+        name, problem = names[0]
+        if problem:
+            raise _BadInputError(problem)
+        if args.html:
+            _writable(args.html, "--html")
+        model, result = _check_one(args, name, given)
+        if args.format == "json":
+            text = report.to_json(result.analysis)
+        elif args.format == "markdown":
+            text = report.to_markdown(result.analysis, verbose=args.verbose)
+        else:
+            text = report.to_text(result.analysis, verbose=args.verbose)
+        _warn(model)
+        print(text)
+        if args.html:
+            _write_page(args, result.analysis, model, args.html)
+        _unmet(result)
+        return 0 if result.met else 1
+    outcomes = []
+    for name, problem in names:
+        try:
+            if problem:
+                raise _BadInputError(problem)
+            model, result = _check_one(args, name, given)
+        except (MechscrewError, urdf_ext.UrdfExtError) as err:
+            outcomes.append(check_summary.Outcome(name, error=validate.one_line(str(err))))
+        else:
+            _warn(model)
+            outcomes.append(check_summary.Outcome(name, result))
+        if args.format == "text":  # the verdict as each model is done, then its details on stderr
+            print(check_summary.verdict_line(outcomes[-1]), flush=True)
+        if outcomes[-1].result is None:
+            print(f"mechscrew: error: {outcomes[-1].error}", file=sys.stderr, flush=True)
+        else:
+            _unmet(outcomes[-1].result)
+    if args.format == "json":
+        print(json.dumps([report.to_dict(o.result.analysis) for o in outcomes if o.result is not None], indent=2))
+    elif args.format == "markdown":
+        print(check_summary.to_markdown(outcomes))
+    else:
+        print()
+        print(check_summary.to_text(outcomes))
+    return check_summary.exit_code(outcomes)
+
+
+def check_options() -> frozenset[str]:
+    """The option strings ``mechscrew check`` accepts (``--q``, ``--lambda``, ...)."""
+    commands = next(a for a in _parser()._actions if isinstance(a, argparse._SubParsersAction))
+    return frozenset(option for action in commands.choices["check"]._actions for option in action.option_strings)
+
+
+def check_result(argv: Sequence[str], name: str | None = None,
+                 origin: str = "--expect") -> tuple[ClosedLoopModel, expectations.CheckResult]:
+    """Run ``mechscrew check`` on one model in-process and return the model and its check.
+
+    Args:
+        argv: The arguments after ``check`` (one model and its options), as the pytest
+            plugin builds them from a ``[tool.mechscrew]`` entry; nothing is printed.
+        name: The model's name in the result (default: as ``argv`` gives it).
+        origin: Where the ``--expect`` values came from, named in the unmet lines.
+
+    Raises:
+        MechscrewError: A bad option (argparse's message, on one line), or an analysis error.
+        urdf_ext.UrdfExtError: The model cannot be read.
+    """
+    errors = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(errors):
+            args = _parser().parse_args(["check", *argv])
+    except SystemExit as err:
+        message = errors.getvalue().strip().removeprefix("mechscrew: error: ")
+        raise _BadInputError(message or "mechscrew check: bad arguments") from err
+    names = _models(args.model)
+    if len(names) != 1:
+        raise _BadInputError("mechscrew check: give exactly one model")
+    if names[0][1]:
+        raise _BadInputError(names[0][1])
+    return _check_one(args, names[0][0], expectations.parse(args.expect), label=name, origin=origin)
+
+
+def _view(args: argparse.Namespace) -> int:
+    _writable(args.output, "--output")
+    drives = _parse_drive(args.drive) if args.drive else None
+    model, analysis = _analysed(args)
+    for warning in model.warnings:
+        print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
+    _write_page(args, analysis, model, args.output, drives)
+    print(f"{analysis.model}: {report.verdict(analysis.local.counts)}; page written to {args.output}")
     return 0
 
 
@@ -440,6 +575,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _suggest(args)
         if args.command == "sample":
             return _sample(args)
+        if args.command == "view":
+            return _view(args)
         if args.command == "export":
             return _export(args)
         return _check(args)
