@@ -53,6 +53,7 @@ if TYPE_CHECKING:
 __all__ = [
     "DEFAULT_ANGLE",
     "DEFAULT_TOLERANCE",
+    "FAR_DISTANCE",
     "Decision",
     "DesignTolerance",
     "JointFix",
@@ -322,7 +323,8 @@ def _jacobian(raw: _Raw, n: int, i: int, first: int) -> np.ndarray:
 
 
 #: Largest first-order change taken at its word [rad, / L]; larger ones are reported as infinite.
-_LINEAR = 0.3
+FAR_DISTANCE = 0.3
+_LINEAR = FAR_DISTANCE
 #: A singular value below this fraction of its block's largest is zero to rounding: exact, distance 0.
 _NOISE = 1e-13
 

@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from ._text import join_lines
+from .near import FAR_DISTANCE
 from .sweep import PATH_STEP, SCHEMA, Stretch, Sweep, Transition
 
 __all__ = ["plot", "to_csv", "to_dict", "to_json", "to_text"]
@@ -193,9 +194,13 @@ def plot(sweep: Sweep, path: str | Path) -> None:
     top.grid(alpha=0.3)
     distance = sweep.distance if sweep.distance is not None else sweep.margin
     floor = 1e-16
-    bottom.semilogy(x, np.where(ok, np.maximum(distance, floor), np.nan), color="tab:purple", lw=1.2)
+    # Decisions farther than first order reaches are drawn at that reach (the dotted ceiling).
+    shown = np.where(np.isinf(distance), FAR_DISTANCE, np.maximum(distance, floor))
+    bottom.semilogy(x, np.where(ok, shown, np.nan), color="tab:purple", lw=1.2)
+    bottom.axhline(FAR_DISTANCE, color="tab:purple", lw=0.6, ls=":")
     bottom.axhline(sweep.tolerance.angle, color="tab:red", lw=0.8, ls="--")
-    bottom.annotate("distance to the nearest other state of constraint", (0.01, 0.92), xycoords="axes fraction",
+    bottom.annotate(f"distance to the nearest other state of constraint (≥ {FAR_DISTANCE:g}: far, dotted)",
+                    (0.01, 0.92), xycoords="axes fraction",
                     color="tab:purple", fontsize=8, va="top")
     bottom.annotate(f"tolerance {sweep.tolerance.angle:.2g} rad (dashed)", (0.01, 0.80), xycoords="axes fraction",
                     color="tab:red", fontsize=8, va="top")
