@@ -369,6 +369,11 @@ def _solve(raw: _Raw, n: int, i: int, scale: np.ndarray) -> _Solved:
     if sigma <= _NOISE * float(raw.sigma[n, 0]):
         return _Solved(0.0, 0.0, 0.0, 0.0, ())
     a = _jacobian(raw, n, i, i)  # (R - i, E, 6)
+    # u_i's equation alone bounds every distance from below: far beyond first order, nothing to solve.
+    first = np.linalg.norm(a[0], axis=1)  # (E,)
+    reach = float(np.max(first)) * _LINEAR
+    if reach < sigma and float(np.max(np.linalg.norm(a[0] * scale[None, :], axis=1))) < sigma:
+        return _Solved(math.inf, math.inf, math.inf, math.inf, ())
     target = np.zeros(a.shape[0])
     target[0] = -sigma
     per_joint = np.moveaxis(a, 1, 0)  # (E, R - i, 6)
