@@ -22,9 +22,15 @@ makes σ exactly zero, to first order:
 
 The distance does not depend on the units (metres or millimetres give the same radians,
 and metres in the file's units), nor, to first order, on how the rows of ``M_N`` are
-normalised (the set of degenerate geometries is the same). To first order the singular
-value σ itself is the distance of a change spread over every joint along σ's gradient;
-one joint alone needs σ / |G_e|, a little more.
+normalised (the set of degenerate geometries is the same). A change spread over every
+joint would need less (σ / |G|, G the gradient of σ over all joints' displacements; it is
+σ itself when the network's columns are unit twists of nearby lines); one joint alone needs
+at least σ / |G_e|, and is what a designer changes.
+
+Every reported change is checked beyond first order: applied exactly to the joint's screws
+(a rigid rotation about its centre and a shift), it must bring σ below 5 % of its value (or
+below twice the change's size, what a first-order step of that size leaves); a change that
+does not, or is larger than :data:`FAR_DISTANCE`, is *far* (infinite distance).
 
 A **design tolerance** (angle τ_a [rad], length τ_ℓ [m], default τ_ℓ = τ_a·L) measures
 the change in its own units, |α|/τ_a and |β|/τ_ℓ: at the tolerance a singular value counts
