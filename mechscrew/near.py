@@ -23,8 +23,7 @@ makes σ exactly zero, to first order:
 The distance does not depend on the units (metres or millimetres give the same radians,
 and metres in the file's units), nor, to first order, on how the rows of ``M_N`` are
 normalised (the set of degenerate geometries is the same). A change spread over every
-joint would need less (σ / |G|, G the gradient of σ over all joints' displacements; it is
-σ itself when the network's columns are unit twists of nearby lines); one joint alone needs
+joint would need less (σ / |G|, G the gradient of σ over all joints' displacements); one joint alone needs
 at least σ / |G_e|, and is what a designer changes.
 
 Every reported change is checked beyond first order: applied exactly to the joint's screws
@@ -407,7 +406,8 @@ def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks:
     farthest dropped one, and the change of the rank of ``M_N`` at the tolerance.
 
     Only the decisions next to the rank threshold (the smallest kept and the largest
-    dropped singular value of each block) are measured.
+    dropped singular value of each block) are measured, to first order (the changes are
+    not applied and checked as :func:`decisions` does).
 
     Args:
         pipeline: The :class:`~mechscrew.pipeline.Pipeline` the poses were ranked by.
