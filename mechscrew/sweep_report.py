@@ -147,6 +147,14 @@ def to_text(sweep: Sweep) -> str:
                          f"{s['redundant_constraints']}, idle {s['idle']}, locked {s['locked_remaining']} "
                          f"(around: F_N {tr.before['net_freedom']}, C_N {tr.before['redundant_constraints']}); "
                          f"extra freedom {finite}")
+    if not sweep.stretches and sweep.distance is not None and np.isfinite(sweep.distance).any():
+        k = int(np.nanargmin(np.where(np.isfinite(sweep.distance), sweep.distance, np.nan)))
+        lines.append("")
+        lines.append(f"No decision comes within {sweep.tolerance.angle:.3g} rad along the path (nearest: "
+                     f"{sweep.distance[k]:.2g} rad at {_fmt_at(_sample_at(sweep, k))}).")
+    elif not sweep.stretches:
+        lines.append("")
+        lines.append(f"No decision comes within {sweep.tolerance.angle:.3g} rad along the path (every one is far).")
     if sweep.stretches:
         lines.append("")
         tol = f"{sweep.tolerance.angle:.3g} rad"
