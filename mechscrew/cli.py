@@ -28,7 +28,9 @@ from ._registry import DEFAULT_MODEL, bundled_models, expand, installed_robots, 
 from ._text import escape_controls
 from .analysis import Analysis, analyse
 from .exceptions import MechscrewError
+from .near import DesignTolerance
 from .sweep import read_trajectory, sweep
+from .utils import DEFAULT, Tolerances
 
 __all__ = ["check_options", "check_result", "main"]
 
@@ -51,6 +53,33 @@ def _parse_q(items: Sequence[str]) -> dict[str, float]:
     return values
 
 
+def _parse_tolerance(text: str | None) -> DesignTolerance | None:
+    """``ANGLE[,LENGTH]``: a design tolerance [rad, m]."""
+    if text is None:
+        return None
+    parts = text.split(",")
+    try:
+        values = [float(x) for x in parts]
+    except ValueError as err:
+        raise _BadInputError(f"--tolerance {text}: expected ANGLE[,LENGTH], numbers [rad, m]") from err
+    if len(values) not in (1, 2) or not all(math.isfinite(v) for v in values):
+        raise _BadInputError(f"--tolerance {text}: expected ANGLE[,LENGTH], numbers [rad, m]")
+    try:
+        return DesignTolerance(values[0], values[1] if len(values) == 2 else None)
+    except ValueError as err:
+        raise _BadInputError(f"--tolerance {text}: {err}") from err
+
+
+def _thresholds(value: float | None) -> Tolerances:
+    """The rank thresholds, with ``--rank-tol`` when given."""
+    if value is None:
+        return DEFAULT
+    try:
+        return Tolerances(rank=value)
+    except ValueError as err:
+        raise _BadInputError(f"--rank-tol {value}: {err}") from err
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse with its errors on one line (no usage block), exit code 2."""
 
@@ -71,6 +100,15 @@ def _input_options(parser: argparse.ArgumentParser) -> None:
                         "not static and has joints)")
 
 
+def _near_options(parser: argparse.ArgumentParser) -> None:
+    """--tolerance and --rank-tol."""
+    parser.add_argument("--tolerance", metavar="ANGLE[,LENGTH]",
+                        help="design tolerance [rad, m]: decisions closer than it are near (default 1e-9 rad; "
+                        "LENGTH defaults to ANGLE × the mechanism's size)")
+    parser.add_argument("--rank-tol", type=float, metavar="X",
+                        help="raw rank threshold: singular values below X × the largest are zero (default 1e-8)")
+
+
 def _analysis_options(parser: argparse.ArgumentParser) -> None:
     """Options of the commands that analyse one pose (check, view)."""
     parser.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
@@ -85,6 +123,7 @@ def _analysis_options(parser: argparse.ArgumentParser) -> None:
                         help="sidecar file of ground contacts, loops and actuated joints")
     parser.add_argument("--actuated", metavar="J1,J2,...",
                         help="actuated joints to check (default: those the file declares)")
+    _near_options(parser)
     _input_options(parser)
     base = parser.add_mutually_exclusive_group()
     base.add_argument("--floating", dest="floating", action="store_true", default=None,
@@ -122,6 +161,8 @@ def _parser() -> argparse.ArgumentParser:
                        "...), generic.FIELD for generic poses nearby, aliases redundant, C_N, F_N, gruebler")
     check.add_argument("--no-expect", dest="file_expect", action="store_false",
                        help="do not check the file's <mechscrew:expect> (--expect is still checked)")
+    check.add_argument("--verbose", action="store_true",
+                       help="list every self-stress state (large mechanisms get a per-block summary)")
     check.add_argument("--html", metavar="FILE.html", help="also write the report as a page (see mechscrew view)")
     view = sub.add_parser("view", help="one self-contained HTML page: verdict, coupling graph, 3D view")
     view.add_argument("model", help="file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot")
@@ -144,6 +185,7 @@ def _parser() -> argparse.ArgumentParser:
     sweep.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6)
     sweep.add_argument("--tol", type=float, default=1e-7, help="location tolerance in the driven coordinate")
     sweep.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
+    _near_options(sweep)
     _input_options(sweep)
     sweep_base = sweep.add_mutually_exclusive_group()
     sweep_base.add_argument("--floating", dest="floating", action="store_true", default=None)
@@ -222,7 +264,8 @@ def _analysed(args: argparse.Namespace, name: str | None = None) -> tuple[Closed
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
         if not actuated:
             raise _BadInputError("--actuated: give joint names separated by commas")
-    return model, analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
+    return model, analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated,
+                          tol=_thresholds(args.rank_tol), tolerance=_parse_tolerance(args.tolerance))
 
 
 def _write_page(args: argparse.Namespace, analysis: Analysis, model: ClosedLoopModel, target: str,
@@ -287,8 +330,12 @@ def _check(args: argparse.Namespace) -> int:
         if args.html:
             _writable(args.html, "--html")
         model, result = _check_one(args, name, given)
-        text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](
-            result.analysis)
+        if args.format == "json":
+            text = report.to_json(result.analysis)
+        elif args.format == "markdown":
+            text = report.to_markdown(result.analysis, verbose=args.verbose)
+        else:
+            text = report.to_text(result.analysis, verbose=args.verbose)
         _warn(model)
         print(text)
         if args.html:
@@ -401,6 +448,7 @@ def _sweep(args: argparse.Namespace) -> int:
     if not math.isfinite(args.tol) or args.tol <= 0:
         raise _BadInputError(f"--tol {args.tol}: give a positive tolerance [rad or m]")
     drives = _parse_drive(args.drive) if args.drive else None
+    tolerance = _parse_tolerance(args.tolerance)
     model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
                  model_name=args.model_name)
     qs = drives if drives is not None else read_trajectory(args.trajectory, model)
@@ -416,7 +464,7 @@ def _sweep(args: argparse.Namespace) -> int:
             bar.update(done - bar.n)
 
         result = sweep(model, qs, close=args.close, order=args.order, actuated=actuated, tol=args.tol,
-                       progress=advance)
+                       thresholds=_thresholds(args.rank_tol), progress=advance, tolerance=tolerance)
     text = {"json": sweep_report.to_json, "csv": sweep_report.to_csv, "text": sweep_report.to_text}[args.format](
         result)
     if args.plot:

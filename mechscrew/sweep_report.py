@@ -12,7 +12,8 @@ from typing import Any
 import numpy as np
 
 from ._text import join_lines
-from .sweep import PATH_STEP, SCHEMA, Sweep, Transition
+from .near import FAR_DISTANCE
+from .sweep import PATH_STEP, SCHEMA, Stretch, Sweep, Transition
 
 __all__ = ["plot", "to_csv", "to_dict", "to_json", "to_text"]
 
@@ -48,13 +49,30 @@ def to_dict(sweep: Sweep) -> dict[str, Any]:
             "idle": int(sweep.idle[k]), "locked_remaining": int(sweep.locked_remaining[k]),
             "rank_margin": _number(sweep.margin[k]), "closure_residual": _number(sweep.residual[k]),
             "singular": bool(sweep.singular[k]),
+            "distance_rad": _number(sweep.distance[k]) if sweep.distance is not None else None,
+            "near": bool(sweep.near[k]) if sweep.near is not None else False,
         })
     return {
         "schema": SCHEMA, "model": sweep.model, "source": sweep.source, "driven": list(sweep.driven),
         "actuated": list(sweep.actuated), "samples": samples,
         "transitions": [_transition(tr) for tr in sweep.transitions],
         "path": sweep.is_path, "gaps": list(sweep.gaps),
+        "tolerance": {"angle_rad": sweep.tolerance.angle, "length_m": sweep.tolerance.length},
+        "near_singular": [_stretch(sweep, st) for st in sweep.stretches],
     }
+
+
+def _at_parameter(sweep: Sweep, t: float) -> dict[str, float]:
+    if sweep.driven:
+        k = np.arange(len(sweep))
+        return {j: float(np.interp(t, k, sweep.values[:, c])) for c, j in enumerate(sweep.driven)}
+    return {"sample": float(t)}
+
+
+def _stretch(sweep: Sweep, st: Stretch) -> dict[str, Any]:
+    return {"first": st.first, "last": st.last, "from": _at_parameter(sweep, st.start),
+            "to": _at_parameter(sweep, st.stop), "parameter_from": st.start, "parameter_to": st.stop,
+            "closest_rad": _number(st.closest), "closest_at": _sample_at(sweep, st.at)}
 
 
 def gap_note(sweep: Sweep) -> str | None:
@@ -73,17 +91,19 @@ def to_json(sweep: Sweep) -> str:
 
 
 def to_csv(sweep: Sweep) -> str:
-    """One row per sample: the driven values, then the counts, margin and residual."""
+    """One row per sample: the driven values, then the counts, margin, residual, distance and nearness."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     head = list(sweep.driven) or ["sample"]
     writer.writerow([*head, "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining",
-                     "rank_margin", "closure_residual", "singular"])
+                     "rank_margin", "closure_residual", "singular", "distance_rad", "near"])
     for k in range(len(sweep)):
         at = _sample_at(sweep, k)
         writer.writerow([*(f"{at[h]:.12g}" for h in head), int(sweep.closed[k]), int(sweep.net_freedom[k]),
                          int(sweep.redundant_constraints[k]), int(sweep.idle[k]), int(sweep.locked_remaining[k]),
-                         f"{sweep.margin[k]:.6g}", f"{sweep.residual[k]:.3g}", int(sweep.singular[k])])
+                         f"{sweep.margin[k]:.6g}", f"{sweep.residual[k]:.3g}", int(sweep.singular[k]),
+                         f"{sweep.distance[k]:.3g}" if sweep.distance is not None else "nan",
+                         int(sweep.near[k]) if sweep.near is not None else 0])
     return buffer.getvalue()
 
 
@@ -127,6 +147,25 @@ def to_text(sweep: Sweep) -> str:
                          f"{s['redundant_constraints']}, idle {s['idle']}, locked {s['locked_remaining']} "
                          f"(around: F_N {tr.before['net_freedom']}, C_N {tr.before['redundant_constraints']}); "
                          f"extra freedom {finite}")
+    if not sweep.stretches and sweep.distance is not None and np.isfinite(sweep.distance).any():
+        k = int(np.nanargmin(np.where(np.isfinite(sweep.distance), sweep.distance, np.nan)))
+        lines.append("")
+        lines.append(f"No decision comes within {sweep.tolerance.angle:.3g} rad along the path (nearest: "
+                     f"{sweep.distance[k]:.2g} rad at {_fmt_at(_sample_at(sweep, k))}).")
+    elif not sweep.stretches:
+        lines.append("")
+        lines.append(f"No decision comes within {sweep.tolerance.angle:.3g} rad along the path (every one is far).")
+    if sweep.stretches:
+        lines.append("")
+        tol = f"{sweep.tolerance.angle:.3g} rad"
+        if sweep.tolerance.length:
+            tol += f", {sweep.tolerance.length:.3g} m"
+        lines.append(f"Near-singular stretches (a decision within {tol}):")
+        for st in sweep.stretches:
+            span = f"{st.first}–{st.last}" if st.last > st.first else f"{st.first}"
+            lines.append(f"  samples {span}: from {_fmt_at(_at_parameter(sweep, st.start))} to "
+                         f"{_fmt_at(_at_parameter(sweep, st.stop))}, closest {st.closest:.2g} rad at "
+                         f"{_fmt_at(_sample_at(sweep, st.at))}")
     return join_lines(lines)  # names escaped: a control character cannot add a line
 
 
@@ -161,13 +200,23 @@ def plot(sweep: Sweep, path: str | Path) -> None:
     top.set_ylabel("count (○ at a located singular pose)")
     top.margins(y=0.15)
     top.grid(alpha=0.3)
-    bottom.semilogy(x, np.where(ok, sweep.margin, np.nan), color="tab:purple", lw=1.2)
-    bottom.semilogy(x, np.where(ok, sweep.locked_margin, np.nan), color="tab:green", lw=1.0, ls="--")
-    bottom.annotate("rank margin of M_N", (0.01, 0.92), xycoords="axes fraction", color="tab:purple", fontsize=8,
-                    va="top")
-    bottom.annotate("rank margin, actuators locked (dashed)", (0.01, 0.80), xycoords="axes fraction",
-                    color="tab:green", fontsize=8, va="top")
-    bottom.set_ylabel("smallest kept σ / largest")
+    distance = sweep.distance if sweep.distance is not None else sweep.margin
+    floor = 1e-16
+    # Decisions farther than first order reaches are drawn at that reach (the dotted ceiling).
+    shown = np.where(np.isinf(distance), FAR_DISTANCE, np.maximum(distance, floor))
+    bottom.semilogy(x, np.where(ok, shown, np.nan), color="tab:purple", lw=1.2)
+    bottom.axhline(FAR_DISTANCE, color="tab:purple", lw=0.6, ls=":")
+    bottom.axhline(sweep.tolerance.angle, color="tab:red", lw=0.8, ls="--")
+    bottom.annotate(f"distance to the nearest other state of constraint (≥ {FAR_DISTANCE:g}: far, dotted)",
+                    (0.01, 0.92), xycoords="axes fraction",
+                    color="tab:purple", fontsize=8, va="top")
+    bottom.annotate(f"tolerance {sweep.tolerance.angle:.2g} rad (dashed)", (0.01, 0.80), xycoords="axes fraction",
+                    color="tab:red", fontsize=8, va="top")
+    for st in sweep.stretches:
+        lo = float(np.interp(st.start, np.arange(len(sweep)), x))
+        hi = float(np.interp(st.stop, np.arange(len(sweep)), x))
+        bottom.axvspan(min(lo, hi), max(lo, hi), color="tab:red", alpha=0.12, lw=0)
+    bottom.set_ylabel("axis rotation [rad]\n(or displacement / L)")
     bottom.set_xlabel(label + (" [rad or m]" if sweep.driven else ""))
     bottom.grid(alpha=0.3, which="both")
     for tr in sweep.transitions:
