@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import site
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import urdf_ext
 from urdf_ext import ClosedLoopModel
 
+from . import _paths
 from ._robots import ROBOTS, Robot
 from .exceptions import ModelNotFoundError
 
@@ -17,6 +19,7 @@ __all__ = ["DEFAULT_MODEL", "ROBOTS", "Robot", "bundled_models", "installed_robo
 
 DEFAULT_MODEL = "slider_crank_rrrp"
 _SUFFIXES = (".urdf", ".urdf.xacro", ".xacro")
+_READ = (".urdf", ".xacro", ".sdf", ".xml", ".mjcf")
 
 
 def models_dir() -> Path:
@@ -65,18 +68,27 @@ def resolve(name: str) -> tuple[Path, bool | None]:
         free-flyer root (``None`` for files and bundled models: the file decides).
 
     Raises:
-        ModelNotFoundError: Nothing of that name.
+        ModelNotFoundError: Nothing of that name (with the closest names), or a folder.
     """
+    path, floating, _ = _resolve(name)
+    return path, floating
+
+
+def _resolve(name: str) -> tuple[Path, bool | None, str]:
+    """``resolve``, and the name the file is shown by: the path as given, ``model:NAME`` or ``robot:NAME``."""
     path = Path(name)
+    if path.is_dir():
+        files = sorted(p.name for p in path.iterdir() if p.name.endswith(_READ) and p.is_file())
+        raise ModelNotFoundError(name, [], folder=True, files=files)
     if path.exists():
-        return path, None
+        return path, None, name
     bundled = bundled_models()
     if name in bundled:
-        return bundled[name], None
+        return bundled[name], None, f"model:{name}"
     robots = installed_robots()
     if name in robots:
         robot, file = robots[name]
-        return file, robot.floating
+        return file, robot.floating, f"robot:{name}"
     raise ModelNotFoundError(name, sorted(bundled) + sorted(robots))
 
 
@@ -102,11 +114,17 @@ def load(
         model_name: The model to analyse in an SDFormat world of several.
         xacro_args: xacro arguments.
 
+    Returns:
+        The model, its ``source`` named as the user gave it (the path) or
+        ``model:NAME`` / ``robot:NAME``; its warnings name files the same way, each once.
+
     Raises:
         ModelNotFoundError: Nothing of that name.
         urdf_ext.DescriptionError: The file is malformed or inconsistent.
     """
-    path, default_floating = resolve(str(model))
+    path, default_floating, shown = _resolve(str(model))
+    if shown == str(model):
+        _paths.alias(path.parent, str(Path(shown).parent))
     sidecar = None
     if contacts is not None:
         sidecar = Path(contacts)
@@ -116,7 +134,9 @@ def load(
                 if candidate.is_file():
                     sidecar = candidate
                     break
-    return urdf_ext.load(
+    loaded = urdf_ext.load(
         path, floating=default_floating if floating is None else floating, sidecar=sidecar, policy=policy,
         model=model_name, **xacro_args,
     )
+    warnings = tuple(dict.fromkeys(_paths.scrub(w) for w in loaded.warnings))
+    return replace(loaded, source=shown, warnings=warnings)

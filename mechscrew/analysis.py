@@ -41,6 +41,8 @@ class Analysis:
             ``actuation`` when the analysed pose is singular).
         base: ``fixed`` or ``floating``, with the reason when the file's format decided
             it (``floating (SDFormat: no joint to world)``).
+        loops: Names of the loop joints (closures and contacts), in the file's order;
+            the other keys of ``closure`` are couplings.
     """
 
     model: str
@@ -55,11 +57,32 @@ class Analysis:
     actuation: Actuation | None = None
     generic_actuation: Actuation | None = None
     base: str = "fixed"
+    loops: tuple[str, ...] = ()
 
     @property
     def ambiguous(self) -> bool:
         """Whether any rank decision had too small a margin."""
         return self.local.ambiguous or self.generic.ambiguous
+
+    @property
+    def mobility(self) -> int:
+        """Mobility at the analysed configuration: net freedom less idle freedoms [-]."""
+        return self.local.counts.mobility
+
+    @property
+    def redundant_constraints(self) -> int:
+        """C_N at the analysed configuration: redundant constraints (self-stress states) [-]."""
+        return self.local.counts.redundant_constraints
+
+    @property
+    def net_freedom(self) -> int:
+        """F_N at the analysed configuration: independent motions, idle freedoms included [-]."""
+        return self.local.counts.net_freedom
+
+    @property
+    def idle(self) -> int:
+        """Idle freedoms at the analysed configuration (a rod spinning between two balls) [-]."""
+        return self.local.counts.idle
 
 
 def _key(result: PoseResult) -> tuple[int, int, int]:
@@ -170,6 +193,7 @@ def _analyse(
         model=model.name,
         source=model.source,
         base=model.base,
+        loops=tuple(lp.name for lp in model.loops),
         configuration=kinematics.joint_values(model, q_closed),
         closure_residual=residual,
         local=local,

@@ -1,12 +1,17 @@
-"""Command line: ``mechscrew check MODEL``, ``sweep``, ``robots``, ``models``.
+"""Command line: ``mechscrew check MODEL``, ``sweep``, ``sample``, ``suggest``, ``export``, ``robots``, ``models``.
 
-Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad input.
+Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad input,
+141 standard output closed early (``| head``), quietly. Everything printed names files as
+the user gave them (``robot:NAME``, ``model:NAME``), never by this machine's absolute paths.
 """
 
 from __future__ import annotations
 
 import argparse
+import io
+import json
 import math
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -16,7 +21,7 @@ import numpy as np
 
 import urdf_ext
 
-from . import kinematics, report, sweep_report, validate
+from . import _paths, kinematics, report, sweep_report, validate
 from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
 from ._text import escape_controls
 from .analysis import analyse
@@ -33,6 +38,52 @@ _EXPECT_FIELDS = {
 
 class _BadInputError(Exception):
     pass
+
+
+_EXIT_CODES = """exit codes:
+  0    analysed (and every expectation met)
+  1    an expectation (--expect) not met
+  2    bad input: one line on stderr naming the file, element and fix
+  141  standard output closed before the end (| head): stopped quietly"""
+
+#: Warnings already printed in this run (each distinct warning is printed once).
+_WARNED: set[str] = set()
+
+
+def _warn(text: str) -> None:
+    line = f"mechscrew: warning: {escape_controls(text)}"
+    if line not in _WARNED:
+        _WARNED.add(line)
+        print(line, file=sys.stderr)
+
+
+def _warn_model(model: urdf_ext.ClosedLoopModel) -> None:
+    for warning in model.warnings:
+        _warn(str(warning))
+
+
+class _Scrubbed(io.TextIOBase):
+    """A text stream that names files the user's way (see :mod:`mechscrew._paths`) before writing."""
+
+    def __init__(self, stream: io.TextIOBase | object) -> None:
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        self._stream.write(_paths.scrub(text))  # type: ignore[attr-defined]
+        return len(text)
+
+    def flush(self) -> None:
+        self._stream.flush()  # type: ignore[attr-defined]
+
+    def isatty(self) -> bool:
+        return bool(getattr(self._stream, "isatty", lambda: False)())
+
+    def fileno(self) -> int:
+        return int(self._stream.fileno())  # type: ignore[attr-defined]
+
+    @property
+    def encoding(self) -> str:  # type: ignore[override]
+        return str(getattr(self._stream, "encoding", "utf-8"))
 
 
 def _parse_q(items: Sequence[str]) -> dict[str, float]:
@@ -86,6 +137,25 @@ def _input_options(parser: argparse.ArgumentParser) -> None:
                         "not static and has joints)")
 
 
+def _base_options(parser: argparse.ArgumentParser) -> None:
+    """``--floating`` / ``--fixed``: the root link's joint to the ground."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--floating", dest="floating", action="store_true", default=None,
+                       help="give the root link a free-flyer joint (default for floating robots by name)")
+    group.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
+
+
+def _version() -> str:
+    from importlib import metadata
+
+    from . import __version__
+
+    try:
+        return metadata.version("mechscrew")
+    except metadata.PackageNotFoundError:  # pragma: no cover - run from a source tree
+        return __version__
+
+
 def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
     packages: dict[str, str] = {}
     for item in args.package_path:
@@ -95,6 +165,7 @@ def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
         if not Path(folder).is_dir():
             raise _BadInputError(f"--package-path {escape_controls(item)}: {escape_controls(folder)} is not a folder")
         packages[name] = str(Path(folder).resolve())
+        _paths.alias(packages[name], folder)
     return urdf_ext.InputPolicy(trust_xacro=args.trust_xacro, package_paths=packages)
 
 
@@ -102,7 +173,10 @@ def _parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="mechscrew",
         description="Overconstraint checker for robots and mechanisms (Davies method on Pinocchio screws).",
+        epilog=_EXIT_CODES, formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    parser.add_argument("--version", action="version", version=f"mechscrew {_version()}",
+                        help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     check = sub.add_parser("check", help="analyse mobility, idle freedoms and redundant constraints")
     check.add_argument("model", nargs="?", default=DEFAULT_MODEL,
@@ -112,7 +186,9 @@ def _parser() -> argparse.ArgumentParser:
                        help="configuration overrides [rad or m]; loops are closed holding these joints")
     check.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
                        help="screw-system order: 6 spatial, 3 planar")
-    check.add_argument("--format", choices=("text", "json", "markdown"), default="text")
+    check.add_argument("--format", choices=("text", "json", "markdown"), default="text",
+                       help="report for a person (text), the mechscrew.report/1 JSON contract, or Markdown for CI "
+                       "summaries (default: text)")
     check.add_argument("--expect", metavar="FIELD=N,...",
                        help="expected values (mobility, redundant, net_freedom, idle, loops, gross_freedom)")
     check.add_argument("--close", action="store_true",
@@ -124,29 +200,28 @@ def _parser() -> argparse.ArgumentParser:
     check.add_argument("--actuated", metavar="J1,J2,...",
                        help="actuated joints to check (default: those the file declares)")
     _input_options(check)
-    base = check.add_mutually_exclusive_group()
-    base.add_argument("--floating", dest="floating", action="store_true", default=None,
-                      help="give the root link a free-flyer joint (default for floating robots by name)")
-    base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
+    _base_options(check)
     sweep = sub.add_parser("sweep", help="the state of constraint along a motion, transitions located")
     sweep.add_argument("model", help="file, bundled model or example-robot-data robot")
     source = sweep.add_mutually_exclusive_group(required=True)
     source.add_argument("--drive", action="append", default=[], metavar="JOINT=START:STOP:COUNT",
                         help="drive a joint over COUNT values [rad or m]; several drives move together")
     source.add_argument("--trajectory", metavar="FILE", help="CSV with a header of joint names, or .npy (N, nq)")
-    sweep.add_argument("--format", choices=("text", "json", "csv"), default="text")
+    sweep.add_argument("--format", choices=("text", "json", "csv"), default="text",
+                       help="transitions for a person (text), the mechscrew.sweep/1 JSON contract, or one CSV row "
+                       "per sample (default: text)")
     sweep.add_argument("--plot", metavar="OUT.png|OUT.svg", help="plot F_N, C_N and the rank margin")
     sweep.add_argument("--no-close", dest="close", action="store_false",
                        help="analyse the samples as given (no continuation closure)")
     sweep.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation test "
                        "(default: the driven joints)")
-    sweep.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6)
-    sweep.add_argument("--tol", type=float, default=1e-7, help="location tolerance in the driven coordinate")
+    sweep.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
+                       help="screw-system order: 6 spatial, 3 planar")
+    sweep.add_argument("--tol", type=float, default=1e-7,
+                       help="location tolerance of a transition in the driven coordinate [rad or m] (default: 1e-7)")
     sweep.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
     _input_options(sweep)
-    sweep_base = sweep.add_mutually_exclusive_group()
-    sweep_base.add_argument("--floating", dest="floating", action="store_true", default=None)
-    sweep_base.add_argument("--fixed", dest="floating", action="store_false")
+    _base_options(sweep)
     smp = sub.add_parser("sample", help="independent configurations (random poses or a file), no path search")
     smp.add_argument("model", help="file, bundled model or example-robot-data robot")
     given = smp.add_mutually_exclusive_group(required=True)
@@ -154,10 +229,13 @@ def _parser() -> argparse.ArgumentParser:
     given.add_argument("--configurations", metavar="FILE.npy", help="an (N, nq) array of configurations")
     smp.add_argument("--spread", type=float, default=0.05,
                      help="size of the random perturbation [rad; lengths scaled by the model's size]")
-    smp.add_argument("--seed", type=int, default=0)
+    smp.add_argument("--seed", type=int, default=0, help="random seed of --random (default: 0)")
     smp.add_argument("--close", action="store_true", help="close each configuration's loops first")
-    smp.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6)
-    smp.add_argument("--format", choices=("text", "json", "csv"), default="text")
+    smp.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
+                     help="screw-system order: 6 spatial, 3 planar")
+    smp.add_argument("--format", choices=("text", "json", "csv"), default="text",
+                     help="summary for a person (text), the mechscrew.sample/1 JSON contract, or one CSV row per "
+                     "configuration (default: text)")
     smp.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
     _input_options(smp)
     smp.set_defaults(floating=None)
@@ -168,9 +246,11 @@ def _parser() -> argparse.ArgumentParser:
                      "'removed')")
     sug.add_argument("--accept-idle", action="store_true", help="accept suggestions that add idle freedoms")
     sug.add_argument("--limit", type=int, default=10, help="most alternatives shown")
-    sug.add_argument("--write", metavar="DIR", help="write each alternative as a URDF+ file in DIR")
+    sug.add_argument("--write", metavar="DIR", help="write each alternative as a URDF+ file in DIR (made if "
+                     "missing; its parent folder must exist)")
     sug.add_argument("--force", action="store_true", help="with --write, overwrite files that exist")
-    sug.add_argument("--format", choices=("text", "json"), default="text")
+    sug.add_argument("--format", choices=("text", "json"), default="text",
+                     help="alternatives for a person (text) or the mechscrew.suggest/1 JSON contract (default: text)")
     sug.add_argument("--close", action="store_true", help="solve closure when the file's pose does not close")
     _input_options(sug)
     sug_base = sug.add_mutually_exclusive_group()
@@ -181,14 +261,17 @@ def _parser() -> argparse.ArgumentParser:
                           help="keep the root link fixed: the same redundancies, 6 fewer mobilities")
     exp = sub.add_parser("export", help="minimal closure constraints for simulators")
     exp.add_argument("model", help="file, bundled model or example-robot-data robot")
-    exp.add_argument("--to", choices=("pinocchio", "mjcf", "urdfplus"), required=True)
+    exp.add_argument("--to", choices=("pinocchio", "mjcf", "urdfplus"), required=True,
+                     help="pinocchio: JSON of constraint models with the rows to keep; mjcf: <equality> elements; "
+                     "urdfplus: the model rewritten with loops of exactly the kept rows")
     _input_options(exp)
-    exp_base = exp.add_mutually_exclusive_group()
-    exp_base.add_argument("--floating", dest="floating", action="store_true", default=None,
-                          help="give the root link a free-flyer joint (default for floating robots by name)")
-    exp_base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
-    sub.add_parser("models", help="list the bundled mechanism models")
-    sub.add_parser("robots", help="list example-robot-data's robots with their loop counts")
+    _base_options(exp)
+    listing = {"models": "list the bundled mechanism models", "robots": "list example-robot-data's robots with "
+               "their loop counts"}
+    for name, text in listing.items():
+        lister = sub.add_parser(name, help=text)
+        lister.add_argument("--format", choices=("text", "json"), default="text",
+                            help="a table for a person (text) or a JSON list (default: text)")
     return parser
 
 
@@ -217,10 +300,11 @@ def _check(args: argparse.Namespace) -> int:
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
         if not actuated:
             raise _BadInputError("--actuated: give joint names separated by commas")
+    _warn_model(model)
+    for joint, value, lower, upper in kinematics.outside_limits(model, q):
+        _warn(f"--q {joint}={value:g} is outside the joint's limits [{lower:g}, {upper:g}] [rad or m] in the file")
     analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
     text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](analysis)
-    for warning in model.warnings:
-        print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
     print(text)
     counts = report.to_dict(analysis)
     failed = [f"{k}={counts[_EXPECT_FIELDS[k]]} (expected {v})" for k, v in expect.items()
@@ -266,6 +350,7 @@ def _sweep(args: argparse.Namespace) -> int:
     drives = _parse_drive(args.drive) if args.drive else None
     model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
                  model_name=args.model_name)
+    _warn_model(model)
     qs = drives if drives is not None else read_trajectory(args.trajectory, model)
     actuated = None
     if args.actuated is not None:
@@ -304,6 +389,7 @@ def _sample(args: argparse.Namespace) -> int:
         raise _BadInputError(f"--spread {args.spread}: give a perturbation from 0 to 3.2 rad")
     model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
                  model_name=args.model_name)
+    _warn_model(model)
     if args.random is not None:
         rng = np.random.default_rng(args.seed)
         qs = np.stack([kinematics.perturb(model, model.q_ref, rng, args.spread) for _ in range(args.random)])
@@ -329,9 +415,13 @@ def _suggest(args: argparse.Namespace) -> int:
         unknown = [a for a in allowed if a not in FREEDOMS]
         if unknown:
             raise _BadInputError(f"--allow {unknown[0]}: not a joint kind; use " + ", ".join(sorted(FREEDOMS)))
-    model = load(args.model, floating=args.floating, policy=_policy(args), model_name=args.model_name)
     if args.write and Path(args.write).exists() and not Path(args.write).is_dir():
         raise _BadInputError(f"--write {args.write}: is a file, not a directory; give a directory for the files")
+    if args.write and not Path(args.write).exists() and not (Path(args.write).parent or Path(".")).is_dir():
+        raise _BadInputError(f"--write {args.write}: its folder {Path(args.write).parent} does not exist; make it "
+                             "first, or give a directory in an existing folder")
+    model = load(args.model, floating=args.floating, policy=_policy(args), model_name=args.model_name)
+    _warn_model(model)
     try:
         result = suggest(model, max_changes=args.max_changes, allowed=allowed, accept_idle=args.accept_idle,
                          limit=args.limit, write=args.write, force=args.force)
@@ -348,42 +438,92 @@ def _export(args: argparse.Namespace) -> int:
     from .export import minimal_constraints, to_mjcf, to_pinocchio, to_urdfplus_text
 
     model = load(args.model, floating=args.floating, policy=_policy(args), model_name=args.model_name)
+    _warn_model(model)
     rows = minimal_constraints(model)
     writer = {"pinocchio": to_pinocchio, "mjcf": to_mjcf, "urdfplus": to_urdfplus_text}[args.to]
     print(writer(model, rows))
     return 0
 
 
-def _robots() -> int:
+def _robots(fmt: str) -> int:
     robots = installed_robots()
     if not robots:
         print("mechscrew: error: example-robot-data is not installed; pip install example-robot-data",
               file=sys.stderr)
         return 2
-    print(f"{'robot':<28} {'base':<9} {'joints':>6} {'F':>4} {'loops':>5} {'couplings':>9}  file")
+    rows: list[dict[str, object]] = []
+    if fmt == "text":
+        print(f"{'robot':<28} {'base':<9} {'joints':>6} {'F':>4} {'loops':>5} {'couplings':>9}  file")
     for name, (robot, file) in robots.items():
+        shown = str(file.relative_to(file.parents[2]))
         try:
             model = urdf_ext.load(file, floating=robot.floating)
         except urdf_ext.UrdfExtError as err:
-            print(f"{name:<28} error: {escape_controls(str(err))}")
+            rows.append({"robot": name, "file": shown, "error": _paths.scrub(str(err))})
+            if fmt == "text":
+                print(f"{name:<28} error: {escape_controls(str(err))}")
             continue
-        print(f"{name:<28} {'floating' if robot.floating else 'fixed':<9} {len(model.tree_joints):>6} "
-              f"{kinematics.sizes(model)[1] + sum(lp.local_freedoms.shape[1] for lp in model.loops):>4} "
-              f"{len(model.loops):>5} "
-              f"{len(model.couplings):>9}  {file.relative_to(file.parents[2])}")
+        row: dict[str, object] = {
+            "robot": name, "base": "floating" if robot.floating else "fixed", "joints": len(model.tree_joints),
+            "gross_freedom": kinematics.sizes(model)[1] + sum(lp.local_freedoms.shape[1] for lp in model.loops),
+            "loops": len(model.loops), "couplings": len(model.couplings), "file": shown,
+        }
+        rows.append(row)
+        if fmt == "text":
+            print(f"{name:<28} {row['base']:<9} {row['joints']:>6} {row['gross_freedom']:>4} {row['loops']:>5} "
+                  f"{row['couplings']:>9}  {shown}")
+    if fmt == "json":
+        print(json.dumps(rows, indent=2))
     return 0
+
+
+def _models(fmt: str) -> int:
+    from ._registry import models_dir
+
+    folder = models_dir()
+    rows = [{"model": name, "file": path.relative_to(folder).as_posix()} for name, path in bundled_models().items()]
+    if fmt == "json":
+        print(json.dumps(rows, indent=2))
+    else:
+        for row in rows:
+            print(f"{row['model']:<34} {row['file']}")
+    return 0
+
+
+def _closed_stdout() -> int:
+    """Standard output was closed early (``| head``): stop quietly, with nothing left to flush."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.__stdout__.fileno() if sys.__stdout__ is not None else 1)
+    except (OSError, ValueError):
+        pass
+    return 141
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
+    out, err = sys.stdout, sys.stderr
+    sys.stdout, sys.stderr = _Scrubbed(out), _Scrubbed(err)  # type: ignore[assignment]
+    _WARNED.clear()
+    try:
+        return _main(argv)
+    except BrokenPipeError:
+        return _closed_stdout()
+    finally:
+        sys.stdout, sys.stderr = out, err
+        try:
+            out.flush()
+        except BrokenPipeError:
+            _closed_stdout()
+
+
+def _main(argv: Sequence[str] | None) -> int:
     args = _parser().parse_args(argv)
     try:
         if args.command == "models":
-            for name, path in bundled_models().items():
-                print(f"{name:<34} {path}")
-            return 0
+            return _models(args.format)
         if args.command == "robots":
-            return _robots()
+            return _robots(args.format)
         if args.command == "sweep":
             return _sweep(args)
         if args.command == "suggest":

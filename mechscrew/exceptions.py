@@ -23,13 +23,36 @@ class MechscrewError(Exception):
 
 
 class ModelNotFoundError(MechscrewError):
-    """A model name is neither a file, a bundled model nor a known robot."""
+    """A model name is neither a file, a bundled model nor a known robot (or names a folder).
 
-    def __init__(self, name: str, known: list[str]) -> None:
+    Attributes:
+        name: The name as given.
+        known: The bundled models and installed robots.
+        close: The known names closest to ``name`` ("did you mean"), best first.
+        folder: Whether ``name`` is a folder (``files`` then lists the model files in it).
+    """
+
+    #: The file types :func:`mechscrew.load` reads.
+    FILE_TYPES = ".urdf (URDF+), .xacro/.urdf.xacro, .sdf (SDFormat), .xml/.mjcf (MJCF)"
+
+    def __init__(self, name: str, known: list[str], folder: bool = False, files: list[str] | None = None) -> None:
+        import difflib
+
         self.name = name
         self.known = known
-        shown = ", ".join(known[:12]) + (", ..." if len(known) > 12 else "")
-        super().__init__(f"{name}: no such file or model; give a file path or one of: {shown}")
+        self.folder = folder
+        self.close = difflib.get_close_matches(name, known, n=3, cutoff=0.6)
+        if not self.close:
+            lowered = name.lower()
+            self.close = [k for k in known if lowered and (lowered in k.lower() or k.lower() in lowered)][:3]
+        if folder:
+            listed = ", ".join((files or [])[:8]) + (", ..." if len(files or []) > 8 else "")
+            inside = f"; it holds {listed}" if listed else "; it holds none"
+            super().__init__(f"{name}: is a folder, not a model file; give a file: {self.FILE_TYPES}{inside}")
+            return
+        hint = f"did you mean {' or '.join(self.close)}? " if self.close else ""
+        super().__init__(f"{name}: no such file, bundled model or robot; {hint}give a file path, a bundled model "
+                         f"(mechscrew models) or an example-robot-data robot (mechscrew robots)")
 
 
 class ModelSizeError(MechscrewError):

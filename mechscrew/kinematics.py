@@ -6,6 +6,7 @@ motions are ``[v; ω]``; everything returned here is ``[ω; v]`` at the world or
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any
@@ -40,6 +41,7 @@ __all__ = [
     "loop_errors",
     "loop_residuals",
     "loop_velocities",
+    "outside_limits",
     "perturb",
     "relative_placements",
     "rotation_vector",
@@ -591,3 +593,26 @@ def anchor_constraint(model: ClosedLoopModel, loop: LoopJoint, point: bool) -> A
     j2, m2 = anchor(loop.successor, loop.successor_body, loop.successor_frame)
     kind = pin.PointAnchorConstraintModel if point else pin.FrameAnchorConstraintModel
     return kind(tree, j1, m1, j2, m2)
+
+
+def outside_limits(model: ClosedLoopModel, values: Mapping[str, float]) -> list[tuple[str, float, float, float]]:
+    """One-coordinate joints of ``values`` set outside the file's ``<limit>``: (joint, value, lower, upper) [rad or m].
+
+    Joints without a coordinate of their own, unknown names and unlimited joints are
+    left out (the caller reports unknown names).
+    """
+    tree = model.tree
+    out = []
+    for name, value in values.items():
+        if not is_joint(model, name):
+            continue
+        joint = tree.joints[tree.getJointId(name)]
+        if joint.nq != 1:
+            continue
+        lower, upper = float(tree.lowerPositionLimit[joint.idx_q]), float(tree.upperPositionLimit[joint.idx_q])
+        if not (np.isfinite(lower) and np.isfinite(upper)) or lower > upper or max(-lower, upper) > 1e300:
+            continue
+        slack = 1e-9 * max(1.0, abs(lower), abs(upper))
+        if value < lower - slack or value > upper + slack:
+            out.append((name, float(value), lower, upper))
+    return out

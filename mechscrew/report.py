@@ -130,9 +130,15 @@ def _plural(n: int, word: str) -> str:
 
 
 def verdict(counts: Counts) -> str:
-    """One-line verdict in the dissertation's vocabulary."""
+    """One-line verdict in the dissertation's vocabulary.
+
+    "Self-aligning" is kept for closed chains with C_N = 0: a tree (no loop, no contact)
+    has nothing to align and is an open chain.
+    """
     if counts.redundant_constraints > 0:
         state = "over-constrained (RedCD)"
+    elif counts.loops == 0:
+        state = "open chain, no loops (rigid)" if counts.mobility == 0 else "open chain, no loops"
     elif counts.mobility == 0:
         state = "exactly constrained, rigid (MinCD)"
     else:
@@ -219,12 +225,15 @@ def _body(analysis: Analysis, markdown: bool) -> str:
         if nearby is not None and (nearby.status, nearby.remaining, nearby.redundant) != (
                 analysis.actuation.status, analysis.actuation.remaining, analysis.actuation.redundant):
             lines.append("  at generic nearby poses, " + actuation_line(nearby))
-    if analysis.reference_closure:
-        worst = max(analysis.reference_closure, key=lambda k: analysis.reference_closure[k])
+    loops = [name for name in analysis.loops if name in analysis.reference_closure]
+    if loops:  # a tree has nothing to close; couplings (mimic) are never "the worst loop"
+        worst = max(loops, key=lambda k: analysis.reference_closure[k])
         lines.append(f"Closure residual: {analysis.closure_residual:.2e} here; at the file's reference pose "
-                     f"{analysis.reference_closure[worst]:.2e} (worst: {worst}) (source {analysis.source})")
-    else:
+                     f"{analysis.reference_closure[worst]:.2e} (worst loop: {worst}) (source {analysis.source})")
+    elif c.loops:
         lines.append(f"Closure residual: {analysis.closure_residual:.2e} (source {analysis.source})")
+    else:
+        lines.append(f"Source: {analysis.source}")
     return join_lines(lines)  # names escaped: a control character cannot add a line
 
 
