@@ -31,9 +31,13 @@ def _states(samples: Samples) -> Counter[tuple[int, int, int, int]]:
 
 
 def to_dict(samples: Samples) -> dict[str, Any]:
-    """The configurations' counts as plain data, following the ``mechscrew.sample/1`` contract."""
+    """The configurations' counts as plain data, following the ``mechscrew.sample/1`` contract.
+
+    A configuration that did not close has ``null`` counts (never -1).
+    """
     rows = [{
-        "closed": bool(samples.closed[k]), **{key: int(getattr(samples, key)[k]) for key in _KEYS},
+        "closed": bool(samples.closed[k]),
+        **{key: int(getattr(samples, key)[k]) if samples.closed[k] else None for key in _KEYS},
         "rank_margin": _number(samples.margin[k]), "closure_residual": _number(samples.residual[k]),
         "ambiguous": bool(samples.ambiguous[k]),
     } for k in range(len(samples))]
@@ -54,8 +58,9 @@ def to_csv(samples: Samples) -> str:
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["closed", *_KEYS, "rank_margin", "closure_residual", "ambiguous"])
     for row in to_dict(samples)["samples"]:
-        writer.writerow([int(row["closed"]), *(row[key] for key in _KEYS), row["rank_margin"],
-                         row["closure_residual"], int(row["ambiguous"])])
+        writer.writerow([int(row["closed"]), *("" if row[key] is None else row[key] for key in _KEYS),
+                         "" if row["rank_margin"] is None else row["rank_margin"],
+                         "" if row["closure_residual"] is None else row["closure_residual"], int(row["ambiguous"])])
     return buffer.getvalue()
 
 

@@ -57,15 +57,32 @@ def _fmt(v: tuple[float, float, float] | None) -> str:
 def _describe(c: Change) -> str:
     where = f" at {_fmt(c.point)}"
     if c.after == "removed":
-        return f"{c.joint}: remove this {c.before} support{where}"
+        return f"{c.joint}: remove this {c.before} support{where} ({_count(c.added_freedoms, 'constraint')} released)"
     axis = f", axis {_fmt(c.axis)}" if c.after not in ("spherical",) and c.axis is not None else ""
     axis2 = f", second axis {_fmt(c.axis2)}" if c.axis2 is not None else ""
-    return f"{c.joint}: {c.before} → {c.after}{axis}{axis2}{where} (+{c.added_freedoms})"
+    return f"{c.joint}: {c.before} → {c.after}{axis}{axis2}{where} (+{_count(c.added_freedoms, 'freedom')})"
+
+
+def _count(n: int, word: str) -> str:
+    return f"{n} {word}" + ("" if n == 1 else "s")
+
+
+def _headline(s: Suggestion, before: Any) -> str:
+    """What the alternative changes, in the table's own numbers: F and C before → after."""
+    b, a = before.local.counts, s.after.local.counts
+    removed = sum(ch.after == "removed" for ch in s.changes)
+    changed = len(s.changes) - removed
+    what = ", ".join(part for part in (f"{_count(changed, 'joint')} changed" if changed else "",
+                                       f"{_count(removed, 'support')} removed" if removed else "") if part)
+    return (f"{what}: F {b.gross_freedom} → {a.gross_freedom}, C {b.gross_constraint} → {a.gross_constraint} "
+            f"({_count(b.gross_constraint - a.gross_constraint, 'constraint')} released)")
 
 
 def _table(before: Any, after: Any) -> list[str]:
     b, a = before.local.counts, after.local.counts
-    rows = [("F (gross freedom)", b.gross_freedom, a.gross_freedom), ("C_N (redundant)", b.redundant_constraints,
+    rows = [("F (gross freedom)", b.gross_freedom, a.gross_freedom),
+            ("C (gross constraint)", b.gross_constraint, a.gross_constraint),
+            ("C_N (redundant)", b.redundant_constraints,
             a.redundant_constraints), ("mobility", b.mobility, a.mobility), ("idle", b.idle, a.idle),
             ("F_N (net freedom)", b.net_freedom, a.net_freedom)]
     lines = ["      quantity             before  after"]
@@ -78,8 +95,7 @@ def _table(before: Any, after: Any) -> list[str]:
 def _block(title: str, items: tuple[Suggestion, ...], before: Any) -> list[str]:
     lines = ["", title]
     for i, s in enumerate(items, 1):
-        lines.append(f"  {i}. {s.added_freedoms} freedom(s) added, {len(s.changes)} joint(s) changed"
-                     + (f" — written to {s.file}" if s.file else ""))
+        lines.append(f"  {i}. {_headline(s, before)}" + (f" — written to {s.file}" if s.file else ""))
         lines += [f"     {_describe(c)}" for c in s.changes]
         lines += _table(before, s.after)
         extra_idle = s.after.local.idle_freedoms[len(before.local.idle_freedoms):]

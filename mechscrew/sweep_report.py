@@ -24,6 +24,22 @@ def _number(x: float) -> float | None:
     return None if not math.isfinite(float(x)) else float(x)
 
 
+_COUNTS = ("net_freedom", "redundant_constraints", "idle", "locked_remaining")
+
+
+def _counts(sweep: Sweep, k: int) -> dict[str, int | None]:
+    """Sample ``k``'s counts; ``None`` for a sample that did not close (no analysis)."""
+    closed = bool(sweep.closed[k])
+    return {key: int(getattr(sweep, key)[k]) if closed else None for key in _COUNTS}
+
+
+def _cell(value: float | int | None, spec: str = "") -> str:
+    """A CSV cell: empty for a missing value (an unclosed sample's counts, a NaN margin)."""
+    if value is None or isinstance(value, float) and not math.isfinite(value):
+        return ""
+    return format(value, spec)
+
+
 def _sample_at(sweep: Sweep, k: int) -> dict[str, float]:
     if sweep.driven:
         return {j: float(v) for j, v in zip(sweep.driven, sweep.values[k], strict=True)}
@@ -39,13 +55,14 @@ def _transition(tr: Transition) -> dict[str, Any]:
 
 
 def to_dict(sweep: Sweep) -> dict[str, Any]:
-    """The sweep as plain data, following the ``mechscrew.sweep/1`` contract."""
+    """The sweep as plain data, following the ``mechscrew.sweep/1`` contract.
+
+    A sample that did not close has ``null`` counts, margin and residual (never -1).
+    """
     samples = []
     for k in range(len(sweep)):
         samples.append({
-            "at": _sample_at(sweep, k), "closed": bool(sweep.closed[k]),
-            "net_freedom": int(sweep.net_freedom[k]), "redundant_constraints": int(sweep.redundant_constraints[k]),
-            "idle": int(sweep.idle[k]), "locked_remaining": int(sweep.locked_remaining[k]),
+            "at": _sample_at(sweep, k), "closed": bool(sweep.closed[k]), **_counts(sweep, k),
             "rank_margin": _number(sweep.margin[k]), "closure_residual": _number(sweep.residual[k]),
             "singular": bool(sweep.singular[k]),
         })
@@ -73,7 +90,7 @@ def to_json(sweep: Sweep) -> str:
 
 
 def to_csv(sweep: Sweep) -> str:
-    """One row per sample: the driven values, then the counts, margin and residual."""
+    """One row per sample: the driven values, then the counts, margin and residual (empty when not closed)."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     head = list(sweep.driven) or ["sample"]
@@ -81,9 +98,10 @@ def to_csv(sweep: Sweep) -> str:
                      "rank_margin", "closure_residual", "singular"])
     for k in range(len(sweep)):
         at = _sample_at(sweep, k)
-        writer.writerow([*(f"{at[h]:.12g}" for h in head), int(sweep.closed[k]), int(sweep.net_freedom[k]),
-                         int(sweep.redundant_constraints[k]), int(sweep.idle[k]), int(sweep.locked_remaining[k]),
-                         f"{sweep.margin[k]:.6g}", f"{sweep.residual[k]:.3g}", int(sweep.singular[k])])
+        counts = _counts(sweep, k)
+        writer.writerow([*(f"{at[h]:.12g}" for h in head), int(sweep.closed[k]),
+                         *(_cell(counts[key]) for key in _COUNTS), _cell(float(sweep.margin[k]), ".6g"),
+                         _cell(float(sweep.residual[k]), ".3g"), int(sweep.singular[k])])
     return buffer.getvalue()
 
 
