@@ -3,9 +3,13 @@
 ``analyse`` checks one configuration (and generic ones nearby), ``sample`` analyses
 independent configurations, ``sweep`` follows a path and locates its transitions,
 ``suggest`` proposes self-aligning joint changes. All of them run the one
-:class:`Pipeline`; thresholds come in one :class:`Tolerances` value.
+:class:`Pipeline`; thresholds come in one :class:`Tolerances` value. ``load`` reads a
+file or a model by name, ``from_pinocchio`` takes a ``pin.Model`` with its closure
+constraint models; ``report``, ``sweep_report``, ``sample_report`` and ``suggest_report``
+write the results as text and as the JSON contracts (schemas in ``mechscrew/schemas``).
 """
 
+from . import export, report, sample_report, suggest_report, sweep_report
 from ._registry import ROBOTS, Robot, bundled_models, installed_robots, load, robots_dir
 from .actuation import Actuation, check_actuation
 from .analysis import Analysis, analyse
@@ -20,6 +24,7 @@ from .exceptions import (
     TrajectoryError,
 )
 from .export import LoopRows, minimal_constraints, pinocchio_constraints
+from .from_pinocchio import from_pinocchio
 from .graph import CouplingGraph, coupling_graph
 from .kinematics import JointScrews, screws
 from .pipeline import Pipeline, StackResult
@@ -69,17 +74,23 @@ __all__ = [
     "check_actuation",
     "close",
     "coupling_graph",
+    "export",
+    "from_pinocchio",
     "installed_robots",
     "load",
     "minimal_constraints",
     "pinocchio_constraints",
     "read_trajectory",
+    "report",
     "reshetov",
     "robots_dir",
     "sample",
+    "sample_report",
     "screws",
     "suggest",
+    "suggest_report",
     "sweep",
+    "sweep_report",
 ]
 
 __version__ = "0.1.0"

@@ -46,10 +46,15 @@ def _sample_at(sweep: Sweep, k: int) -> dict[str, float]:
     return {"sample": float(k)}
 
 
+def _side(counts: Any) -> dict[str, int | None]:
+    """Counts on one side of a transition; ``None`` where that side does not close."""
+    return {k: None if int(v) < 0 else int(v) for k, v in dict(counts).items()}
+
+
 def _transition(tr: Transition) -> dict[str, Any]:
     return {
-        "at": dict(tr.at), "parameter": tr.parameter, "kind": tr.kind, "before": dict(tr.before),
-        "after": dict(tr.after), "singular": dict(tr.singular), "finite": tr.finite, "limit": tr.limit,
+        "at": dict(tr.at), "parameter": tr.parameter, "kind": tr.kind, "before": _side(tr.before),
+        "after": _side(tr.after), "singular": _side(tr.singular), "finite": tr.finite, "limit": tr.limit,
         "margin": _number(tr.margin),
     }
 

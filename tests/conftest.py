@@ -1,10 +1,22 @@
-"""Shared fixtures: paths of the bundled models and of the shared URDF+ corpus."""
+"""Shared fixtures: paths of the bundled models and of the shared URDF+ corpus; every JSON output validated.
+
+Each test runs with the JSON writers (``report``, ``sweep_report``, ``sample_report``,
+``suggest_report`` ``to_dict`` and ``export.to_pinocchio``) wrapped so that whatever they
+return is checked against the shipped JSON Schema (``mechscrew.schemas``): a field added
+to an output without its schema, or a value of the wrong type, fails the test that made it.
+"""
 
 from __future__ import annotations
 
+import functools
+import json
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
+
+from mechscrew import export, report, sample_report, schemas, suggest_report, sweep_report
 
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = ROOT / "models"
@@ -23,3 +35,21 @@ def pytest_addoption(parser: pytest.Parser) -> None:
     """``--fuzz-budget N``: fuzz cases run by tests/fuzz (default 300, or MECHSCREW_FUZZ_BUDGET)."""
     parser.addoption("--fuzz-budget", type=int, default=None,
                      help="number of fuzz cases tests/fuzz runs (default 300; 10000 for the long run)")
+
+
+def _validated(write: Callable[..., Any], text: bool) -> Callable[..., Any]:
+    @functools.wraps(write)
+    def checked(*args: Any, **kwargs: Any) -> Any:
+        out = write(*args, **kwargs)
+        schemas.validate(json.loads(out) if text else out)
+        return out
+
+    return checked
+
+
+@pytest.fixture(autouse=True)
+def _json_outputs_follow_their_schemas(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
+    for module in (report, sweep_report, sample_report, suggest_report):
+        monkeypatch.setattr(module, "to_dict", _validated(module.to_dict, text=False))
+    monkeypatch.setattr(export, "to_pinocchio", _validated(export.to_pinocchio, text=True))
+    yield

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copyreg
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -12,6 +13,19 @@ import numpy as np
 from ._joint_types import freedom_labels, local_freedoms
 
 __all__ = ["Body", "ClosedLoopModel", "Coupling", "LoopJoint", "TreeJoint"]
+
+
+def read_only_mapping(items: dict[Any, Any]) -> MappingProxyType[Any, Any]:
+    """``MappingProxyType(items)``: what a pickled read-only mapping is read back as."""
+    return MappingProxyType(items)
+
+
+def _pickle_mapping(mapping: MappingProxyType[Any, Any]) -> tuple[Any, tuple[dict[Any, Any]]]:
+    return read_only_mapping, (dict(mapping),)
+
+
+# Models and results hold read-only mappings: pickled as the mapping they show.
+copyreg.pickle(MappingProxyType, _pickle_mapping)
 
 
 def readonly(array: np.ndarray) -> np.ndarray:

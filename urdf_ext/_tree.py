@@ -67,6 +67,10 @@ def _spanning_tree_class() -> type:
                 return pin.Model.createData(self)
             return kinematics_data(self)
 
+        def __reduce__(self) -> tuple[Any, tuple[Any]]:
+            """Pickled as Pinocchio's own Model (its serialisation), made a SpanningTree again when read."""
+            return spanning_tree, (pin.Model(self),)
+
     return SpanningTree
 
 
