@@ -25,7 +25,7 @@ from . import _paths, kinematics, report, sweep_report, validate
 from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
 from ._text import escape_controls
 from .analysis import analyse
-from .exceptions import MechscrewError
+from .exceptions import ClosureError, MechscrewError
 from .sweep import read_trajectory, sweep
 
 __all__ = ["main"]
@@ -46,15 +46,22 @@ _EXIT_CODES = """exit codes:
   2    bad input: one line on stderr naming the file, element and fix
   141  standard output closed before the end (| head): stopped quietly"""
 
-#: Warnings already printed in this run (each distinct warning is printed once).
-_WARNED: set[str] = set()
+#: Warnings of this run, each distinct one once, in order; printed with the result (:func:`_emit`),
+#: never beside an error (bad input is one line).
+_WARNED: dict[str, bool] = {}
 
 
 def _warn(text: str) -> None:
-    line = f"mechscrew: warning: {escape_controls(text)}"
-    if line not in _WARNED:
-        _WARNED.add(line)
-        print(line, file=sys.stderr)
+    _WARNED.setdefault(f"mechscrew: warning: {escape_controls(text)}", False)
+
+
+def _emit(text: str, end: str = "\n") -> None:
+    """Print a command's result on stdout, after the warnings not yet printed (stderr)."""
+    for line, shown in _WARNED.items():
+        if not shown:
+            print(line, file=sys.stderr)
+            _WARNED[line] = True
+    print(text, end=end)
 
 
 def _warn_model(model: urdf_ext.ClosedLoopModel) -> None:
@@ -301,11 +308,18 @@ def _check(args: argparse.Namespace) -> int:
         if not actuated:
             raise _BadInputError("--actuated: give joint names separated by commas")
     _warn_model(model)
-    for joint, value, lower, upper in kinematics.outside_limits(model, q):
-        _warn(f"--q {joint}={value:g} is outside the joint's limits [{lower:g}, {upper:g}] [rad or m] in the file")
-    analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
+    outside = [f"--q {joint}={value:g} is outside the joint's limits [{lower:g}, {upper:g}] [rad or m] in the file"
+               for joint, value, lower, upper in kinematics.outside_limits(model, q)]
+    for line in outside:
+        _warn(line)
+    try:
+        analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
+    except ClosureError as err:
+        if not outside:
+            raise
+        raise _BadInputError(f"{err} (note: {outside[0]})") from err
     text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](analysis)
-    print(text)
+    _emit(text)
     counts = report.to_dict(analysis)
     failed = [f"{k}={counts[_EXPECT_FIELDS[k]]} (expected {v})" for k, v in expect.items()
               if counts[_EXPECT_FIELDS[k]] != v]
@@ -372,7 +386,7 @@ def _sweep(args: argparse.Namespace) -> int:
             sweep_report.plot(result, args.plot)
         except OSError as err:
             raise _BadInputError(f"--plot {args.plot}: cannot be written ({err.strerror or err})") from err
-    print(text, end="" if args.format == "csv" else "\n")
+    _emit(text, end="" if args.format == "csv" else "\n")
     note = sweep_report.gap_note(result)
     if note:
         print(f"mechscrew: note: {note}", file=sys.stderr)
@@ -396,7 +410,7 @@ def _sample(args: argparse.Namespace) -> int:
     else:
         qs = validate.npy_trajectory(Path(args.configurations), kinematics.sizes(model)[0], args.configurations)
     result = sample(model, qs, close=args.close, order=args.order)
-    print({"json": sample_report.to_json, "csv": sample_report.to_csv, "text": sample_report.to_text}[args.format](
+    _emit({"json": sample_report.to_json, "csv": sample_report.to_csv, "text": sample_report.to_text}[args.format](
         result), end="" if args.format == "csv" else "\n")
     return 0
 
@@ -430,7 +444,7 @@ def _suggest(args: argparse.Namespace) -> int:
                              f"{err.filename or args.write})") from err
     table = reshetov(model)
     text = suggest_report.to_json(result, table) if args.format == "json" else suggest_report.to_text(result, table)
-    print(text)
+    _emit(text)
     return 0
 
 
@@ -441,7 +455,7 @@ def _export(args: argparse.Namespace) -> int:
     _warn_model(model)
     rows = minimal_constraints(model)
     writer = {"pinocchio": to_pinocchio, "mjcf": to_mjcf, "urdfplus": to_urdfplus_text}[args.to]
-    print(writer(model, rows))
+    _emit(writer(model, rows))
     return 0
 
 
