@@ -35,7 +35,7 @@ def plan(directory: str | Path, names: Sequence[str], force: bool = False) -> li
     """Check the targets of a write before anything is written.
 
     Args:
-        directory: Folder written into (created if missing).
+        directory: Folder written into (created if missing; its parent must exist).
         names: File names (already sanitised: checked again here).
         force: Allow replacing existing regular files.
 
@@ -48,7 +48,7 @@ def plan(directory: str | Path, names: Sequence[str], force: bool = False) -> li
     """
     folder = Path(directory)
     try:
-        folder.mkdir(parents=True, exist_ok=True)
+        folder.mkdir(exist_ok=True)  # the folder, never its parents: a mistyped path is not made silently
         base = folder.resolve(strict=True)
     except OSError as err:
         raise OutputError(str(directory), f"cannot make the folder ({err.strerror or err})",

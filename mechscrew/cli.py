@@ -80,7 +80,7 @@ class _Scrubbed(io.TextIOBase):
         return len(text)
 
     def flush(self) -> None:
-        self._stream.flush()  # type: ignore[attr-defined]
+        self._stream.flush()  # type: ignore[attr-defined]  # a closed pipe raises here, at the latest
 
     def isatty(self) -> bool:
         return bool(getattr(self._stream, "isatty", lambda: False)())
@@ -520,15 +520,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     sys.stdout, sys.stderr = _Scrubbed(out), _Scrubbed(err)  # type: ignore[assignment]
     _WARNED.clear()
     try:
-        return _main(argv)
+        code = _main(argv)
+        sys.stdout.flush()
     except BrokenPipeError:
         return _closed_stdout()
     finally:
         sys.stdout, sys.stderr = out, err
-        try:
-            out.flush()
-        except BrokenPipeError:
-            _closed_stdout()
+    return code
 
 
 def _main(argv: Sequence[str] | None) -> int:

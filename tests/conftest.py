@@ -41,7 +41,8 @@ def _validated(write: Callable[..., Any], text: bool) -> Callable[..., Any]:
     @functools.wraps(write)
     def checked(*args: Any, **kwargs: Any) -> Any:
         out = write(*args, **kwargs)
-        schemas.validate(json.loads(out) if text else out)
+        # What a reader of the JSON text gets (tuples as arrays); NaN or infinity is no JSON.
+        schemas.validate(json.loads(out if text else json.dumps(out, allow_nan=False)))
         return out
 
     return checked

@@ -93,7 +93,7 @@ def test_configuration_naming_a_loop_joint(capsys) -> None:
 
 def test_missing_file_and_unknown_model(capsys) -> None:
     assert main(["check", "no/such/file.urdf"]) == 2
-    assert "no such file or model" in capsys.readouterr().err
+    assert "no such file, bundled model or robot" in capsys.readouterr().err
 
 
 def test_billion_laughs_refused_fast(tmp_path) -> None:
