@@ -15,7 +15,7 @@ import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import NoReturn, TextIO
 
 import numpy as np
 
@@ -72,21 +72,21 @@ def _warn_model(model: urdf_ext.ClosedLoopModel) -> None:
 class _Scrubbed(io.TextIOBase):
     """A text stream that names files the user's way (see :mod:`mechscrew._paths`) before writing."""
 
-    def __init__(self, stream: io.TextIOBase | object) -> None:
+    def __init__(self, stream: TextIO) -> None:
         self._stream = stream
 
-    def write(self, text: str) -> int:
-        self._stream.write(_paths.scrub(text))  # type: ignore[attr-defined]
+    def write(self, text: str) -> int:  # type: ignore[override]
+        self._stream.write(_paths.scrub(text))
         return len(text)
 
     def flush(self) -> None:
-        self._stream.flush()  # type: ignore[attr-defined]  # a closed pipe raises here, at the latest
+        self._stream.flush()  # a closed pipe raises here, at the latest
 
     def isatty(self) -> bool:
         return bool(getattr(self._stream, "isatty", lambda: False)())
 
     def fileno(self) -> int:
-        return int(self._stream.fileno())  # type: ignore[attr-defined]
+        return int(self._stream.fileno())
 
     @property
     def encoding(self) -> str:  # type: ignore[override]

@@ -58,7 +58,12 @@ def _kind(constraint: Any, rows: Sequence[int] | None, where: str) -> tuple[str,
     if not chosen or any(not 0 <= r < full for r in chosen) or len(set(chosen)) != len(chosen):
         raise ConfigurationError(SOURCE, where, f"rows {list(rows or [])} are not distinct rows 0–{full - 1}",
                                  "give the indices of the rows kept", option="constraint_models")
-    found = _loop_type({LABELS[r] for r in chosen})
+    kept = {LABELS[r] for r in chosen}
+    translations = {a for a in "xyz" if f"t{a}" in kept}
+    rotations = {a for a in "xyz" if f"r{a}" in kept}
+    if len(translations) == 2 and len(rotations) == 3:  # the one the URDF+ writer never needs
+        return "prismatic", np.eye(3)["xyz".index(next(iter(set("xyz") - translations)))]
+    found = _loop_type(kept)
     if found is None:
         raise ConfigurationError(SOURCE, where, f"rows {', '.join(LABELS[r] for r in chosen)} are the constraints "
                                  "of no joint", "keep the rows of a joint (tx ty tz rx ry: a revolute about z)",

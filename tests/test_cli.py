@@ -49,8 +49,9 @@ def test_no_output_of_the_whole_cli_shows_a_path_of_this_machine(
     (work / "robots" / "broken.urdf").write_text("<robot name='x'><link name='a'/><joint name='j'/></robot>")
     monkeypatch.chdir(work)
     runs = [
-        ["check", "four_bar"], ["check", "four_bar", "--format", "json"], ["check", "four_bar", "--format", "markdown"],
-        ["check", "robots/four_bar.urdf", "--format", "json"], ["check", "ur5"], ["check", "cassie", "--format", "json"],
+        ["check", "four_bar"], ["check", "four_bar", "--format", "json"],
+        ["check", "four_bar", "--format", "markdown"], ["check", "robots/four_bar.urdf", "--format", "json"],
+        ["check", "ur5"], ["check", "cassie", "--format", "json"],
         ["check", "talos"], ["check", "pr2", "--format", "markdown"], ["check", "four_bar", "--q", "D=20"],
         ["check", "ur5", "--q", "elbow_joint=4"], ["check", "cassie", "--q", "nope=1"], ["check", "cassy"],
         ["check", "robots"], ["check", "robots/broken.urdf"], ["check", "missing.urdf"],

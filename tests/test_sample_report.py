@@ -39,3 +39,22 @@ def test_bad_counts_are_one_line(capsys) -> None:
     assert main(["sample", str(MODELS / "four_bar.urdf"), "--random", "0"]) == 2
     (line,) = capsys.readouterr().err.strip().splitlines()
     assert line.startswith("mechscrew: error: --random 0")
+
+
+def test_unclosed_configurations_are_null_and_empty(tmp_path) -> None:
+    """A four-bar whose coupler is 10 m too short for its rocker closes nowhere: every count null, every cell empty."""
+    import numpy as np
+
+    from mechscrew import load, sample, sample_report
+
+    text = (MODELS / "four_bar.urdf").read_text().replace(
+        '<successor link="rocker"><origin xyz="0.38167563200882704', '<successor link="rocker"><origin xyz="10.38')
+    path = tmp_path / "four_bar_apart.urdf"
+    path.write_text(text)
+    model = load(path)
+    result = sample(model, np.stack([model.q_ref] * 3), close=True)
+    rows = sample_report.to_dict(result)["samples"]
+    assert [r["closed"] for r in rows] == [False] * 3
+    assert all(r[k] is None for r in rows for k in ("net_freedom", "redundant_constraints", "idle", "mobility"))
+    csv_rows = [line.split(",") for line in sample_report.to_csv(result).splitlines()[1:]]
+    assert [cells[:7] for cells in csv_rows] == [["0", "", "", "", "", "", ""]] * 3

@@ -536,3 +536,27 @@ def test_independent_loops_are_searched_apart(tmp_path: Path) -> None:
         assert {c.after for c in s.changes} == {"sphere_cylinder"}
         c = s.after.local.counts
         assert (c.redundant_constraints, c.mobility, c.idle) == (0, 2, 0)
+
+
+@pytest.mark.parametrize("name", ["four_bar", "shaft_3r", "table_point_feet"])
+def test_each_headline_agrees_with_its_table(name: str) -> None:
+    """The headline's F and C before → after are the table's; removals say constraints released, not freedoms."""
+    import re
+
+    from mechscrew import load, suggest_report
+    from mechscrew.reshetov import reshetov
+    from mechscrew.suggest import suggest
+
+    model = load(name)
+    result = suggest(model, limit=3)
+    text = suggest_report.to_text(result, reshetov(model))
+    heads = re.findall(r"^  \d+\. .*: F (\d+) → (\d+), C (\d+) → (\d+) \((\d+) constraints? released\)", text, re.M)
+    tables_f = re.findall(r"^\s+F \(gross freedom\)\s+(\d+)\s+(\d+)$", text, re.M)
+    tables_c = re.findall(r"^\s+C \(gross constraint\)\s+(\d+)\s+(\d+)$", text, re.M)
+    assert heads and len(heads) == len(tables_f) == len(tables_c)
+    for (f0, f1, c0, c1, released), tf, tc in zip(heads, tables_f, tables_c, strict=True):
+        assert (f0, f1) == tf and (c0, c1) == tc and int(c0) - int(c1) == int(released)
+    assert "freedom(s) added" not in text
+    if name == "shaft_3r":
+        # A shaft in three revolute bearings: removing two (5 constraints each) releases 10; F drops 3 → 1.
+        assert ("3", "1", "15", "5", "10") in heads and "2 supports removed" in text

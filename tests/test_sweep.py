@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -79,3 +80,24 @@ def test_bad_drive(drive: list[str], needle: str, tmp_path: Path, capsys) -> Non
 def test_bad_plot_suffix(capsys) -> None:
     assert main(["sweep", str(MODELS / "four_bar.urdf"), "--drive", "O=0:1:5", "--plot", "out.pdf"]) == 2
     assert ".png or .svg" in capsys.readouterr().err
+
+
+def test_unclosed_samples_are_null_in_json_and_empty_in_csv(capsys) -> None:
+    """four_bar's rocker D cannot turn round: of 30 samples over a turn, 18 do not close (never -1)."""
+    from mechscrew import load, sweep, sweep_report
+
+    result = sweep(load("four_bar"), {"D": np.linspace(0.0, 6.28, 30)})
+    data = sweep_report.to_dict(result)
+    unclosed = [s for s in data["samples"] if not s["closed"]]
+    assert len(unclosed) == 18
+    assert all(s[k] is None for s in unclosed for k in ("net_freedom", "redundant_constraints", "idle",
+                                                       "locked_remaining", "rank_margin", "closure_residual"))
+    assert all(s["net_freedom"] == 1 and s["redundant_constraints"] == 3 for s in data["samples"] if s["closed"])
+    lost = [t for t in data["transitions"] if t["kind"] == "closure lost"]
+    assert all(v is None or v >= 0 for t in data["transitions"] for side in ("before", "after", "singular")
+               for v in t[side].values())
+    assert lost or any(t["limit"] for t in data["transitions"])
+    rows = sweep_report.to_csv(result).splitlines()[1:]
+    open_rows = [r.split(",") for r in rows if r.split(",")[1] == "0"]
+    assert len(open_rows) == 18 and all(cells[2:8] == [""] * 6 for cells in open_rows)
+    assert not re.search(r"(^|,)-1(,|$)", sweep_report.to_csv(result), re.M)
