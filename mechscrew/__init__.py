@@ -9,7 +9,7 @@ constraint models; ``report``, ``sweep_report``, ``sample_report`` and ``suggest
 write the results as text and as the JSON contracts (schemas in ``mechscrew/schemas``).
 """
 
-from . import export, report, sample_report, suggest_report, sweep_report
+from . import export, report, sample_report, schemas, suggest_report, sweep_report
 from ._registry import ROBOTS, Robot, bundled_models, installed_robots, load, robots_dir
 from .actuation import Actuation, check_actuation
 from .analysis import Analysis, analyse
@@ -86,6 +86,7 @@ __all__ = [
     "robots_dir",
     "sample",
     "sample_report",
+    "schemas",
     "screws",
     "suggest",
     "suggest_report",

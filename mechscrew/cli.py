@@ -1,72 +1,71 @@
-"""Command line: ``mechscrew check MODEL``, ``sweep``, ``sample``, ``suggest``, ``export``, ``robots``, ``models``.
+"""Command line: ``mechscrew check MODEL...``, ``sweep``, ``robots``, ``models``.
 
-Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad input,
-141 standard output closed early (``| head``), quietly. Everything printed names files as
-the user gave them (``robot:NAME``, ``model:NAME``), never by this machine's absolute paths.
+Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad input, 141
+standard output closed early (``| head``), quietly. ``check`` holds each model to its file's
+``<mechscrew:expect>`` and to ``--expect``, with one stderr line per unmet field; over several
+models it prints a verdict line each and a summary table, and exits with the worst outcome
+(2 > 1 > 0). Everything printed names files as the user gave them (``robot:NAME``,
+``model:NAME``), never by this machine's absolute paths; each distinct warning is printed once.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import io
 import json
 import math
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import NoReturn, TextIO
 
 import numpy as np
 
 import urdf_ext
+from urdf_ext import ClosedLoopModel
 
-from . import _paths, kinematics, report, sweep_report, validate
-from ._registry import DEFAULT_MODEL, bundled_models, installed_robots, load
+from . import _paths, check_summary, expectations, kinematics, report, sweep_report, validate
+from ._registry import DEFAULT_MODEL, bundled_models, expand, installed_robots, load
 from ._text import escape_controls
-from .analysis import analyse
+from .analysis import Analysis, analyse
 from .exceptions import ClosureError, MechscrewError
 from .sweep import read_trajectory, sweep
 
-__all__ = ["main"]
+__all__ = ["check_options", "check_result", "main"]
 
-_EXPECT_FIELDS = {
-    "mobility": "mobility", "redundant": "redundant_constraints", "net_freedom": "net_freedom",
-    "idle": "idle", "loops": "loops", "gross_freedom": "gross_freedom",
-}
-
-
-class _BadInputError(Exception):
-    pass
+class _BadInputError(MechscrewError):
+    """A bad option value: one line, exit code 2."""
 
 
 _EXIT_CODES = """exit codes:
   0    analysed (and every expectation met)
-  1    an expectation (--expect) not met
+  1    an expectation (the file's <mechscrew:expect>, --expect) not met
   2    bad input: one line on stderr naming the file, element and fix
   141  standard output closed before the end (| head): stopped quietly"""
 
 #: Warnings of this run, each distinct one once, in order; printed with the result (:func:`_emit`),
-#: never beside an error (bad input is one line).
+#: never beside the one line of an error.
 _WARNED: dict[str, bool] = {}
 
 
-def _warn(text: str) -> None:
+def _warning(text: str) -> None:
     _WARNED.setdefault(f"mechscrew: warning: {escape_controls(text)}", False)
 
 
-def _emit(text: str, end: str = "\n") -> None:
-    """Print a command's result on stdout, after the warnings not yet printed (stderr)."""
+def _warn(model: ClosedLoopModel) -> None:
+    for warning in model.warnings:
+        _warning(str(warning))
+
+
+def _emit(text: str, end: str = "\n", file: TextIO | None = None) -> None:
+    """Print a result (stdout, or ``file``), after the warnings not yet printed (stderr)."""
     for line, shown in _WARNED.items():
         if not shown:
             print(line, file=sys.stderr)
             _WARNED[line] = True
-    print(text, end=end)
-
-
-def _warn_model(model: urdf_ext.ClosedLoopModel) -> None:
-    for warning in model.warnings:
-        _warn(str(warning))
+    print(text, end=end, file=file or sys.stdout, flush=file is not None)
 
 
 class _Scrubbed(io.TextIOBase):
@@ -108,22 +107,6 @@ def _parse_q(items: Sequence[str]) -> dict[str, float]:
     return values
 
 
-def _parse_expect(text: str | None) -> dict[str, int]:
-    if not text:
-        return {}
-    out: dict[str, int] = {}
-    for item in text.split(","):
-        key, _, value = item.partition("=")
-        key = key.strip()
-        if key not in _EXPECT_FIELDS:
-            raise _BadInputError(f"--expect {item}: unknown field; use " + ", ".join(sorted(_EXPECT_FIELDS)))
-        try:
-            out[key] = int(value)
-        except ValueError as err:
-            raise _BadInputError(f"--expect {item}: expected field=integer") from err
-    return out
-
-
 class _Parser(argparse.ArgumentParser):
     """argparse with its errors on one line (no usage block), exit code 2."""
 
@@ -163,6 +146,24 @@ def _version() -> str:
         return __version__
 
 
+def _analysis_options(parser: argparse.ArgumentParser) -> None:
+    """Options of the commands that analyse one pose (check, view)."""
+    parser.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
+                        help="configuration overrides [rad or m]; loops are closed holding these joints")
+    parser.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
+                        help="screw-system order: 6 spatial, 3 planar")
+    parser.add_argument("--close", action="store_true",
+                        help="solve loop closure when the file's reference pose does not close")
+    parser.add_argument("--arg", nargs="+", action="extend", default=[], metavar="NAME:=VALUE",
+                        help="xacro arguments")
+    parser.add_argument("--contacts", metavar="FILE.toml",
+                        help="sidecar file of ground contacts, loops and actuated joints")
+    parser.add_argument("--actuated", metavar="J1,J2,...",
+                        help="actuated joints to check (default: those the file declares)")
+    _input_options(parser)
+    _base_options(parser)
+
+
 def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
     packages: dict[str, str] = {}
     for item in args.package_path:
@@ -186,28 +187,26 @@ def _parser() -> argparse.ArgumentParser:
                         help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     check = sub.add_parser("check", help="analyse mobility, idle freedoms and redundant constraints")
-    check.add_argument("model", nargs="?", default=DEFAULT_MODEL,
-                       help=f"file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot "
-                       f"(default: {DEFAULT_MODEL})")
-    check.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
-                       help="configuration overrides [rad or m]; loops are closed holding these joints")
-    check.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
-                       help="screw-system order: 6 spatial, 3 planar")
+    check.add_argument("model", nargs="*", metavar="MODEL",
+                       help=f"file (.urdf, .xacro, .sdf, MJCF .xml), glob, bundled model or example-robot-data "
+                       f"robot; several give one verdict line each and a summary table (default: {DEFAULT_MODEL})")
+    _analysis_options(check)
     check.add_argument("--format", choices=("text", "json", "markdown"), default="text",
-                       help="report for a person (text), the mechscrew.report/1 JSON contract, or Markdown for CI "
-                       "summaries (default: text)")
-    check.add_argument("--expect", metavar="FIELD=N,...",
-                       help="expected values (mobility, redundant, net_freedom, idle, loops, gross_freedom)")
-    check.add_argument("--close", action="store_true",
-                       help="solve loop closure when the file's reference pose does not close")
-    check.add_argument("--arg", nargs="+", action="extend", default=[], metavar="NAME:=VALUE",
-                       help="xacro arguments")
-    check.add_argument("--contacts", metavar="FILE.toml",
-                       help="sidecar file of ground contacts, loops and actuated joints")
-    check.add_argument("--actuated", metavar="J1,J2,...",
-                       help="actuated joints to check (default: those the file declares)")
-    _input_options(check)
-    _base_options(check)
+                       help="report for a person (text), the mechscrew.report/1 JSON contract (a list of them for "
+                       "several models), or Markdown for CI summaries (default: text)")
+    check.add_argument("--expect", metavar="FIELD=VALUE,...",
+                       help="expected values, checked with the file's <mechscrew:expect> (exit 1 when not met): "
+                       "report fields (redundant_constraints, net_freedom, idle, mobility, loops, singular, lambda, "
+                       "...), generic.FIELD for generic poses nearby, aliases redundant, C_N, F_N, gruebler")
+    check.add_argument("--no-expect", dest="file_expect", action="store_false",
+                       help="do not check the file's <mechscrew:expect> (--expect is still checked)")
+    check.add_argument("--html", metavar="FILE.html", help="also write the report as a page (see mechscrew view)")
+    view = sub.add_parser("view", help="one self-contained HTML page: verdict, coupling graph, 3D view")
+    view.add_argument("model", help="file (.urdf, .xacro, .sdf, MJCF .xml), bundled model or example-robot-data robot")
+    view.add_argument("-o", "--output", required=True, metavar="FILE.html", help="the page to write")
+    view.add_argument("--drive", action="append", default=[], metavar="JOINT=START:STOP:COUNT",
+                      help="also sweep: drive a joint over COUNT values [rad or m]; each sample selectable in 3D")
+    _analysis_options(view)
     sweep = sub.add_parser("sweep", help="the state of constraint along a motion, transitions located")
     sweep.add_argument("model", help="file, bundled model or example-robot-data robot")
     source = sweep.add_mutually_exclusive_group(required=True)
@@ -291,41 +290,173 @@ def _writable(target: str, option: str) -> None:
                              "exist); give a file in an existing folder")
 
 
-def _check(args: argparse.Namespace) -> int:
-    q = _parse_q(args.q)
-    expect = _parse_expect(args.expect)
+def _xacro_args(args: argparse.Namespace) -> dict[str, str]:
     xacro_args = {}
     for item in args.arg:
         name, sep, value = item.partition(":=")
         if not sep or not name:
             raise _BadInputError(f"--arg {item}: expected name:=value")
         xacro_args[name] = value
-    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
-                 model_name=args.model_name, **xacro_args)
+    return xacro_args
+
+
+def _analysed(args: argparse.Namespace, name: str | None = None) -> tuple[ClosedLoopModel, Analysis]:
+    """Load the model the options name (or ``name``) and analyse it at the pose they give."""
+    q = _parse_q(args.q)
+    model = load(name or args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
+                 model_name=args.model_name, **_xacro_args(args))
     actuated = None
     if args.actuated is not None:
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
         if not actuated:
             raise _BadInputError("--actuated: give joint names separated by commas")
-    _warn_model(model)
     outside = [f"--q {joint}={value:g} is outside the joint's limits [{lower:g}, {upper:g}] [rad or m] in the file"
                for joint, value, lower, upper in kinematics.outside_limits(model, q)]
-    for line in outside:
-        _warn(line)
     try:
         analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated)
     except ClosureError as err:
         if not outside:
             raise
         raise _BadInputError(f"{err} (note: {outside[0]})") from err
-    text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](analysis)
-    _emit(text)
-    counts = report.to_dict(analysis)
-    failed = [f"{k}={counts[_EXPECT_FIELDS[k]]} (expected {v})" for k, v in expect.items()
-              if counts[_EXPECT_FIELDS[k]] != v]
-    if failed:
-        print(f"mechscrew: expectation not met: {', '.join(failed)}", file=sys.stderr)
-        return 1
+    for line in outside:
+        _warning(line)
+    return model, analysis
+
+
+def _write_page(args: argparse.Namespace, analysis: Analysis, model: ClosedLoopModel, target: str,
+                drives: dict[str, np.ndarray] | None = None) -> None:
+    from urdf_ext.visuals import read_visuals
+
+    from ._registry import robots_dir
+    from .view import page  # the page and its viewer bundle only when asked for
+
+    swept = sweep(model, drives, order=analysis.local.counts.order) if drives else None
+    robots = robots_dir()
+    visuals = read_visuals(model, _policy(args), extra_roots=[robots.parent] if robots is not None else [],
+                           **_xacro_args(args))
+    for remark in visuals.remarks:
+        _warning(remark)
+    text = _paths.scrub(page(analysis, model, swept, visuals.items).html)  # a page is output too
+    try:
+        Path(target).write_text(text, encoding="utf-8")
+    except OSError as err:
+        raise _BadInputError(f"{target}: cannot be written ({err.strerror})") from err
+
+
+def _check_one(args: argparse.Namespace, name: str, given: Mapping[str, int | bool], label: str | None = None,
+               origin: str = "--expect") -> tuple[ClosedLoopModel, expectations.CheckResult]:
+    """Load, analyse and check one model with the options of ``check`` (``label`` names it in
+    the result, ``origin`` the source of ``given``)."""
+    model, analysis = _analysed(args, name)
+    return model, expectations.check(label or name, analysis, model, given, origin, args.file_expect)
+
+
+def _unmet(result: expectations.CheckResult) -> None:
+    for line in result.unmet_lines():
+        print(f"mechscrew: expectation not met: {line}", file=sys.stderr, flush=True)
+
+
+def _models(items: Sequence[str]) -> list[tuple[str, str]]:
+    """The models named on the command line, globs expanded: (name, problem) pairs."""
+    out: list[tuple[str, str]] = []
+    for item in items or [DEFAULT_MODEL]:
+        found = expand(item)
+        if not found:
+            out.append((item, f"{escape_controls(item)}: matches no file; check the pattern (quote it to let "
+                              "mechscrew expand it)"))
+        out.extend((name, "") for name in found)
+    return out
+
+
+def _check(args: argparse.Namespace) -> int:
+    given = expectations.parse(args.expect)
+    names = _models(args.model)
+    if args.html and len(names) != 1:
+        raise _BadInputError(f"--html {args.html}: a page shows one model; give one model, or drop --html")
+    if len(names) == 1:
+        name, problem = names[0]
+        if problem:
+            raise _BadInputError(problem)
+        if args.html:
+            _writable(args.html, "--html")
+        model, result = _check_one(args, name, given)
+        text = {"json": report.to_json, "markdown": report.to_markdown, "text": report.to_text}[args.format](
+            result.analysis)
+        _warn(model)
+        if args.html:
+            _write_page(args, result.analysis, model, args.html)
+        _emit(text)
+        _unmet(result)
+        return 0 if result.met else 1
+    outcomes = []
+    for name, problem in names:
+        try:
+            if problem:
+                raise _BadInputError(problem)
+            model, result = _check_one(args, name, given)
+        except (MechscrewError, urdf_ext.UrdfExtError) as err:
+            outcomes.append(check_summary.Outcome(name, error=validate.one_line(str(err))))
+        else:
+            _warn(model)
+            outcomes.append(check_summary.Outcome(name, result))
+        if args.format == "text":  # the verdict as each model is done, then its details on stderr
+            _emit(check_summary.verdict_line(outcomes[-1]), file=sys.stdout)
+        if outcomes[-1].result is None:
+            print(f"mechscrew: error: {outcomes[-1].error}", file=sys.stderr, flush=True)
+        else:
+            _unmet(outcomes[-1].result)
+    if args.format == "json":
+        _emit(json.dumps([report.to_dict(o.result.analysis) for o in outcomes if o.result is not None], indent=2))
+    elif args.format == "markdown":
+        _emit(check_summary.to_markdown(outcomes))
+    else:
+        print()
+        print(check_summary.to_text(outcomes))
+    return check_summary.exit_code(outcomes)
+
+
+def check_options() -> frozenset[str]:
+    """The option strings ``mechscrew check`` accepts (``--q``, ``--lambda``, ...)."""
+    commands = next(a for a in _parser()._actions if isinstance(a, argparse._SubParsersAction))
+    return frozenset(option for action in commands.choices["check"]._actions for option in action.option_strings)
+
+
+def check_result(argv: Sequence[str], name: str | None = None,
+                 origin: str = "--expect") -> tuple[ClosedLoopModel, expectations.CheckResult]:
+    """Run ``mechscrew check`` on one model in-process and return the model and its check.
+
+    Args:
+        argv: The arguments after ``check`` (one model and its options), as the pytest
+            plugin builds them from a ``[tool.mechscrew]`` entry; nothing is printed.
+        name: The model's name in the result (default: as ``argv`` gives it).
+        origin: Where the ``--expect`` values came from, named in the unmet lines.
+
+    Raises:
+        MechscrewError: A bad option (argparse's message, on one line), or an analysis error.
+        urdf_ext.UrdfExtError: The model cannot be read.
+    """
+    errors = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(errors):
+            args = _parser().parse_args(["check", *argv])
+    except SystemExit as err:
+        message = errors.getvalue().strip().removeprefix("mechscrew: error: ")
+        raise _BadInputError(message or "mechscrew check: bad arguments") from err
+    names = _models(args.model)
+    if len(names) != 1:
+        raise _BadInputError("mechscrew check: give exactly one model")
+    if names[0][1]:
+        raise _BadInputError(names[0][1])
+    return _check_one(args, names[0][0], expectations.parse(args.expect), label=name, origin=origin)
+
+
+def _view(args: argparse.Namespace) -> int:
+    _writable(args.output, "--output")
+    drives = _parse_drive(args.drive) if args.drive else None
+    model, analysis = _analysed(args)
+    _warn(model)
+    _write_page(args, analysis, model, args.output, drives)
+    _emit(f"{analysis.model}: {report.verdict(analysis.local.counts)}; page written to {args.output}")
     return 0
 
 
@@ -364,7 +495,7 @@ def _sweep(args: argparse.Namespace) -> int:
     drives = _parse_drive(args.drive) if args.drive else None
     model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
                  model_name=args.model_name)
-    _warn_model(model)
+    _warn(model)
     qs = drives if drives is not None else read_trajectory(args.trajectory, model)
     actuated = None
     if args.actuated is not None:
@@ -403,7 +534,7 @@ def _sample(args: argparse.Namespace) -> int:
         raise _BadInputError(f"--spread {args.spread}: give a perturbation from 0 to 3.2 rad")
     model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
                  model_name=args.model_name)
-    _warn_model(model)
+    _warn(model)
     if args.random is not None:
         rng = np.random.default_rng(args.seed)
         qs = np.stack([kinematics.perturb(model, model.q_ref, rng, args.spread) for _ in range(args.random)])
@@ -435,7 +566,7 @@ def _suggest(args: argparse.Namespace) -> int:
         raise _BadInputError(f"--write {args.write}: its folder {Path(args.write).parent} does not exist; make it "
                              "first, or give a directory in an existing folder")
     model = load(args.model, floating=args.floating, policy=_policy(args), model_name=args.model_name)
-    _warn_model(model)
+    _warn(model)
     try:
         result = suggest(model, max_changes=args.max_changes, allowed=allowed, accept_idle=args.accept_idle,
                          limit=args.limit, write=args.write, force=args.force)
@@ -452,7 +583,7 @@ def _export(args: argparse.Namespace) -> int:
     from .export import minimal_constraints, to_mjcf, to_pinocchio, to_urdfplus_text
 
     model = load(args.model, floating=args.floating, policy=_policy(args), model_name=args.model_name)
-    _warn_model(model)
+    _warn(model)
     rows = minimal_constraints(model)
     writer = {"pinocchio": to_pinocchio, "mjcf": to_mjcf, "urdfplus": to_urdfplus_text}[args.to]
     _emit(writer(model, rows))
@@ -491,7 +622,7 @@ def _robots(fmt: str) -> int:
     return 0
 
 
-def _models(fmt: str) -> int:
+def _list_models(fmt: str) -> int:
     from ._registry import models_dir
 
     folder = models_dir()
@@ -533,7 +664,7 @@ def _main(argv: Sequence[str] | None) -> int:
     args = _parser().parse_args(argv)
     try:
         if args.command == "models":
-            return _models(args.format)
+            return _list_models(args.format)
         if args.command == "robots":
             return _robots(args.format)
         if args.command == "sweep":
@@ -542,6 +673,8 @@ def _main(argv: Sequence[str] | None) -> int:
             return _suggest(args)
         if args.command == "sample":
             return _sample(args)
+        if args.command == "view":
+            return _view(args)
         if args.command == "export":
             return _export(args)
         return _check(args)

@@ -17,7 +17,7 @@ from .decompose import Block, Decomposition, decompose
 from .graph import CouplingGraph
 from .rank import BatchedRanks
 from .screws import reciprocal_basis, reciprocity
-from .utils import Tolerances, readonly
+from .utils import Tolerances, cross, readonly
 
 __all__ = ["BAND", "ActionBlock", "ActionNetwork", "MotionNetwork", "ReducedNetwork", "action", "constraint_wrenches",
            "motion", "motion_stack"]
@@ -209,6 +209,54 @@ def motion_stack(graph: CouplingGraph, twists: np.ndarray, freedom_edge: np.ndar
 BAND = 1e4
 
 
+@dataclass(frozen=True, eq=False)
+class _Run:
+    """Consecutive loops of a class with as many constrained rows (k) and circuit columns (m).
+
+    Attributes:
+        start: First loop position.
+        stop: Last loop position + 1.
+        complements: (B, L', k, 6) each loop's constrained rows.
+        columns: (L', m) each loop position's circuit columns in the block.
+        rows: (L', k) each loop position's rows in the block.
+        weights: (B, L', m) circuit weights on those columns.
+        translations: (B, L', k, 3) the constrained rows' translation part, when they have no
+            rotation part (spherical loops), else None.
+    """
+
+    start: int
+    stop: int
+    complements: np.ndarray
+    columns: np.ndarray
+    rows: np.ndarray
+    weights: np.ndarray
+    translations: np.ndarray | None
+
+
+@dataclass(frozen=True, eq=False)
+class _Class:
+    """Blocks of the reduced network that are copies of one another, assembled and ranked together.
+
+    Attributes:
+        blocks: (B,) positions of the blocks in the decomposition.
+        columns: (B, c) twist column of each block's freedoms.
+        loops: (B, L) each block's loops that have constrained rows, in row order.
+        runs: The loops, in runs assembled together.
+        couplings: (B, r, c) each block's coupling rows.
+        n_rows: Rows of each block.
+        plan: The blocks' common plan (row ranges and private columns per loop, shared columns,
+            coupling rows).
+    """
+
+    blocks: np.ndarray
+    columns: np.ndarray
+    loops: np.ndarray
+    runs: tuple[_Run, ...]
+    couplings: np.ndarray
+    n_rows: int
+    plan: tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice]
+
+
 class ReducedNetwork:
     """``M_N`` with each loop's rows projected off its own loop joint's freedoms.
 
@@ -253,6 +301,7 @@ class ReducedNetwork:
         self.decomposition: Decomposition = decompose(
             graph, freedom_edge[self.columns], self.couplings, 6, [c.shape[0] for c in complements])
         self._plans = [self._plan(block) for block in self.decomposition.blocks]
+        self._classes = self._classes_of()
 
     def _plan(self, block: Block) -> tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice]:
         """Row range and private columns of each loop of a block, the shared columns, the coupling rows.
@@ -273,6 +322,53 @@ class ReducedNetwork:
             row += count
         return groups, np.flatnonzero(~private), slice(row, row + len(block.couplings))
 
+    def _classes_of(self) -> list[_Class]:
+        """Blocks that are copies of one another (a chain of independent four-bars: one per loop),
+        gathered so that each class is assembled and ranked in one pass over all its blocks.
+
+        Blocks are alike when their plans are equal (the same rows, private and shared columns
+        and coupling rows) and so are their loops' constrained-row counts and their couplings.
+        """
+        members: dict[tuple[object, ...], list[int]] = {}
+        for b, (block, plan) in enumerate(zip(self.decomposition.blocks, self._plans, strict=True)):
+            ranked = [i for i in block.loops if self.complements[i].shape[0]]
+            groups, shared, coupling_rows = plan
+            key = (block.freedoms.size, tuple(self.complements[i].shape[0] for i in ranked),
+                   tuple((g.start, g.stop, tuple(private.tolist())) for g, private in groups),
+                   tuple(shared.tolist()), (coupling_rows.start, coupling_rows.stop), len(block.couplings),
+                   (self.weights[np.ix_(np.array(ranked, dtype=int), block.freedoms)] != 0).tobytes())
+            members.setdefault(key, []).append(b)
+        classes = []
+        for blocks in members.values():
+            first = self.decomposition.blocks[blocks[0]]
+            freedoms = np.array([self.decomposition.blocks[b].freedoms for b in blocks], dtype=int)  # (B, c)
+            loops = np.array([[i for i in self.decomposition.blocks[b].loops if self.complements[i].shape[0]]
+                              for b in blocks], dtype=int).reshape(len(blocks), -1)  # (B, L)
+            weights = self.weights[loops[:, :, None], freedoms[:, None, :]]  # (B, L, c)
+            counts = [self.complements[i].shape[0] for i in loops[0].tolist()]
+            # A loop's rows vanish off its circuit: each loop position's nonzero columns (alike in
+            # every block of the class), so that only those are computed.
+            support = [np.flatnonzero(np.any(weights[:, k] != 0, axis=0)) for k in range(loops.shape[1])]
+            offsets = np.concatenate([[0], np.cumsum(counts)]).astype(int)
+            runs = []
+            start = 0
+            for k in range(1, len(counts) + 1):  # runs of loops with as many constrained rows and circuit columns
+                if k == len(counts) or (counts[k], support[k].size) != (counts[start], support[start].size):
+                    stacked = np.array([[self.complements[i] for i in row] for row in loops[:, start:k].tolist()])
+                    columns = np.array(support[start:k], dtype=int).reshape(k - start, -1)  # (L', m)
+                    rows = offsets[start:k, None] + np.arange(counts[start])[None, :]  # (L', k) rows in the block
+                    stacked = stacked.reshape(len(blocks), k - start, counts[start], 6)
+                    on = weights[:, np.arange(start, k)[:, None], columns]
+                    translations = np.ascontiguousarray(stacked[..., 3:]) if np.all(stacked[..., :3] == 0.0) else None
+                    runs.append(_Run(start, k, stacked, columns, rows, on, translations))
+                    start = k
+            coupling = np.array([self.couplings[list(self.decomposition.blocks[b].couplings)][
+                :, self.decomposition.blocks[b].freedoms] for b in blocks]).reshape(
+                len(blocks), len(first.couplings), freedoms.shape[1])
+            classes.append(_Class(np.array(blocks, dtype=int), self.columns[freedoms], loops, tuple(runs), coupling,
+                                  int(offsets[-1]) + len(first.couplings), self._plans[blocks[0]]))
+        return classes
+
     def ranks(self, twists: np.ndarray, predecessor: np.ndarray, length: float, origin: np.ndarray | None,
               tol: Tolerances) -> BatchedRanks:
         """Rank of the reduced network at each pose, by block, each loop's private columns eliminated first.
@@ -286,30 +382,32 @@ class ReducedNetwork:
         threshold, that pose's block is ranked by one SVD of the whole block instead, so
         near-singular decisions are those of the plain SVD.
         """
-        matrices = self.blocks(twists, predecessor, length, origin)
         n = twists.shape[0]
-        per_block = np.zeros((n, len(matrices)), dtype=int)
-        smallest = np.ones((n, len(matrices)))
-        largest = np.zeros((n, len(matrices)))
-        for b, (matrix, plan) in enumerate(zip(matrices, self._plans, strict=True)):
-            if matrix.size == 0:
+        n_blocks = len(self.decomposition.blocks)
+        per_block = np.zeros((n, n_blocks), dtype=int)
+        smallest = np.ones((n, n_blocks))
+        largest = np.zeros((n, n_blocks))
+        for group, stacked in zip(self._classes, self._assembled(twists, predecessor, length, origin), strict=True):
+            if stacked.size == 0:
                 continue
-            peak = np.maximum(np.linalg.norm(matrix, axis=1).max(axis=1), self.scale)  # (N,)
+            count = group.blocks.size
+            matrix = stacked.reshape(n * count, *stacked.shape[2:])  # every block of the class, pose-major
+            peak = np.maximum(np.linalg.norm(matrix, axis=1).max(axis=1), self.scale)  # (N·B,)
             peak = np.where(peak > 0, peak, 1.0)
-            sigmas = self._eliminated(matrix, plan, tol.rank * peak)
-            relative = np.concatenate(sigmas, axis=1) / peak[:, None] if sigmas else np.zeros((n, 0))
+            sigmas = self._eliminated(matrix, group.plan, tol.rank * peak)
+            relative = np.concatenate(sigmas, axis=1) / peak[:, None] if sigmas else np.zeros((n * count, 0))
             near = np.any((relative > tol.rank / BAND) & (relative < tol.rank * BAND), axis=1)
             if np.any(near):
                 plain = np.linalg.svd(matrix[near], compute_uv=False)
-                padded = np.zeros((n, max(relative.shape[1], plain.shape[1])))
+                padded = np.zeros((n * count, max(relative.shape[1], plain.shape[1])))
                 padded[:, :relative.shape[1]] = relative
                 padded[near] = 0.0
                 padded[near, :plain.shape[1]] = plain / np.maximum(plain[:, :1], peak[near, None])
                 relative = padded
             kept = relative > tol.rank
-            per_block[:, b] = kept.sum(axis=1)
-            smallest[:, b] = np.where(kept, relative, np.inf).min(axis=1, initial=np.inf)
-            largest[:, b] = np.where(kept, 0.0, relative).max(axis=1, initial=0.0)
+            per_block[:, group.blocks] = kept.sum(axis=1).reshape(n, count)
+            smallest[:, group.blocks] = np.where(kept, relative, np.inf).min(axis=1, initial=np.inf).reshape(n, count)
+            largest[:, group.blocks] = np.where(kept, 0.0, relative).max(axis=1, initial=0.0).reshape(n, count)
         small = smallest.min(axis=1, initial=1.0)
         small = np.where(np.isfinite(small), small, 1.0)
         large = largest.max(axis=1, initial=0.0)
@@ -338,12 +436,24 @@ class ReducedNetwork:
             u = None
             if shared.size and r > p:
                 u, sigma, _ = np.linalg.svd(a, full_matrices=True)
+            elif shared.size:
+                # Full row rank is certified where σ_min² ≥ det(A Aᵀ) / tr(A Aᵀ)^(r − 1) clears the
+                # threshold by the factor BAND; the others (a rod's spin makes a Delta's A_i lose a
+                # rank at every pose) need their left singular vectors, taken from one SVD.
+                gram = a @ np.swapaxes(a, -1, -2)
+                bound = np.linalg.det(gram) / np.maximum(np.trace(gram, axis1=-2, axis2=-1), 1e-300) ** (r - 1)
+                doubtful = ~(bound > (BAND * threshold[:, None]) ** 2)  # (N, m)
+                if not doubtful.any():
+                    sigma = np.linalg.svd(a, compute_uv=False)
+                else:
+                    sigma, u = np.empty((n, len(members), r)), np.zeros((n, len(members), r, r))
+                    sigma[~doubtful] = np.linalg.svd(a[~doubtful], compute_uv=False)
+                    u[doubtful], sigma[doubtful], _ = np.linalg.svd(a[doubtful], full_matrices=True)
             else:
                 sigma = np.linalg.svd(a, compute_uv=False)
             kept = sigma > threshold[:, None, None]
             if shared.size and not (r <= p and kept.all()):
-                if u is None:
-                    u = np.linalg.svd(a, full_matrices=True)[0]
+                assert u is not None  # every matrix not of full row rank is doubtful
                 mask = np.ones((n, len(members), r))
                 mask[:, :, : kept.shape[2]] = ~kept
                 b_rows = np.stack([matrix[:, groups[g][0]][:, :, shared] for g in members], axis=1)
@@ -366,28 +476,39 @@ class ReducedNetwork:
             length: Characteristic length the twists are scaled by [m].
             origin: Point the twists' linear parts refer to [m] (default the world origin).
         """
+        out: list[np.ndarray] = [np.zeros((twists.shape[0], 0, 0))] * len(self.decomposition.blocks)
+        for group, stacked in zip(self._classes, self._assembled(twists, predecessor, length, origin), strict=True):
+            for k, b in enumerate(group.blocks.tolist()):
+                out[b] = stacked[:, k]
+        return out
+
+    def _assembled(self, twists: np.ndarray, predecessor: np.ndarray, length: float,
+                   origin: np.ndarray | None) -> list[np.ndarray]:
+        """Each class's blocks, (N, B, rows, freedoms) (empty where they have no rows or no freedoms)."""
         n = twists.shape[0]
         out = []
-        for block in self.decomposition.blocks:
-            cols = self.columns[block.freedoms]
-            if cols.size == 0:
-                out.append(np.zeros((n, 0, 0)))
+        for group in self._classes:
+            count, width = group.columns.shape
+            if width == 0:
+                out.append(np.zeros((n, count, 0, 0)))
                 continue
-            tree = twists[:, :, cols]
-            parts = []
-            for i in block.loops:
-                complement = self.complements[i]
-                if complement.shape[0] == 0:
-                    continue
-                rows = tree * self.weights[i][block.freedoms][None, None, :]
-                rotation = predecessor[:, i, :3, :3]
-                position = (predecessor[:, i, :3, 3] - (0.0 if origin is None else origin)) / length
-                rt = np.swapaxes(rotation, 1, 2)
-                omega = rt @ rows[:, :3]
-                v = rt @ (rows[:, 3:] - np.cross(position[:, :, None], rows[:, :3], axis=1))
-                parts.append(complement @ np.concatenate([omega, v], axis=1))
-            if block.couplings:
-                chosen = self.couplings[list(block.couplings)][:, block.freedoms]
-                parts.append(np.broadcast_to(chosen, (n, *chosen.shape)))
-            out.append(np.concatenate(parts, axis=1) if parts else np.zeros((n, 0, cols.size)))
+            matrix = np.zeros((n, count, group.n_rows, width))
+            # Each loop's rows: its circuit's tree twists in its frame, on its constrained directions,
+            # for every run of loops with as many constrained rows and circuit columns at once.
+            for run in group.runs:
+                loops = group.loops[:, run.start:run.stop]
+                rows = np.moveaxis(twists[:, :, group.columns[:, run.columns]], 1, 3) * \
+                    run.weights[None, :, :, None, :]  # (N, B, L', 6, m)
+                frames = predecessor[:, loops]  # (N, B, L', 4, 4)
+                position = (frames[..., :3, 3] - (0.0 if origin is None else origin)) / length
+                rt = np.swapaxes(frames[..., :3, :3], -1, -2)
+                v = rt @ (rows[..., 3:, :] - cross(position[..., None], rows[..., :3, :], axis=-2))
+                if run.translations is not None:  # constrained rows on translations only (spherical loops)
+                    ranked = run.translations @ v
+                else:
+                    ranked = run.complements @ np.concatenate([rt @ rows[..., :3, :], v], axis=-2)
+                matrix[:, :, run.rows[:, :, None], run.columns[:, None, :]] = ranked  # (N, B, L', k, m)
+            if group.couplings.shape[1]:
+                matrix[:, :, group.n_rows - group.couplings.shape[1]:] = group.couplings
+            out.append(matrix)
         return out

@@ -63,7 +63,9 @@ def test_no_output_of_the_whole_cli_shows_a_path_of_this_machine(
         ["suggest", "four_bar", "--limit", "1", "--write", "out"],
         ["export", "four_bar", "--to", "pinocchio"], ["export", "cassie", "--to", "mjcf"],
         ["export", "four_bar", "--to", "urdfplus"], ["models"], ["models", "--format", "json"],
-        ["robots", "--format", "json"],
+        ["robots", "--format", "json"], ["check", "four_bar", "cassie", "talos", "nowhere"],
+        ["check", "four_bar", "cassie", "--format", "json"], ["view", "cassie", "-o", "page.html"],
+        ["check", "robots/four_bar.urdf", "--html", "check.html"],
     ]
     forbidden = _machine_paths(work)
     for argv in runs:
@@ -73,6 +75,9 @@ def test_no_output_of_the_whole_cli_shows_a_path_of_this_machine(
             shown = [p for p in forbidden if p in text]
             assert not shown, f"{argv} shows {shown[0]}: {text[:400]}"
             assert not _ABSOLUTE.search(text), f"{argv}: {_ABSOLUTE.search(text)}: {text[:400]}"
+    for page in ("page.html", "check.html"):
+        text = (work / page).read_text()
+        assert not [p for p in forbidden if p in text] and not _ABSOLUTE.search(text), page
     code, out, _ = _run(["check", "robots/four_bar.urdf", "--format", "json"], capsys)
     assert json.loads(out)["source"] == "robots/four_bar.urdf"
     _, out, _ = _run(["check", "cassie", "--format", "json"], capsys)

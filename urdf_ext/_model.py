@@ -148,7 +148,8 @@ class ClosedLoopModel:
 
     Attributes:
         name: Robot name.
-        source: File the model was read from.
+        source: File the model was read from, named as the caller gave it
+            (:func:`mechscrew.load`: the path as given, ``model:NAME``, ``robot:NAME``).
         tree: Pinocchio model of the spanning tree (loops removed), a
             :class:`~urdf_ext.SpanningTree`: its ``createData`` is kinematics-only above
             :data:`~urdf_ext.LEAN_DATA_NV` freedoms (Pinocchio's own Data is nv³ in size).
@@ -163,6 +164,8 @@ class ClosedLoopModel:
         warnings: Non-fatal remarks made while reading.
         base_reason: Why the base is fixed or floating when the file's format decides it
             rather than the caller (``"SDFormat: no joint to world"``), else empty.
+        file: The file read, when ``source`` names it another way (``robot:cassie``), else
+            empty: ``source`` is the file.
     """
 
     name: str
@@ -177,6 +180,7 @@ class ClosedLoopModel:
     expectations: tuple[Mapping[str, str], ...] = ()
     warnings: tuple[str, ...] = ()
     base_reason: str = ""
+    file: str = ""
 
     @property
     def floating_base(self) -> bool:
