@@ -31,14 +31,15 @@ def test_dependencies_are_ranges_that_the_lock_satisfies() -> None:
 def test_the_test_extra_holds_no_lint_tool() -> None:
     extras = {name: {_normal(Requirement(r).name) for r in reqs}
               for name, reqs in PROJECT["optional-dependencies"].items()}
-    assert extras["test"] == {"pytest", "hypothesis", "jsonschema"}
-    assert extras["lint"] == {"ruff", "mypy"}
+    assert extras["test"] == {"pytest", "hypothesis", "jsonschema", "meshcat"}  # meshcat: the page tests' viewer
+    assert extras["lint"] == {"ruff", "mypy"} and extras["view"] == {"meshcat"}
 
 
 def test_every_dependency_is_used() -> None:
     """Each declared package is imported (or, for example-robot-data, its files read) by the code."""
     code = "\n".join(p.read_text() for folder in ("mechscrew", "urdf_ext") for p in (ROOT / folder).rglob("*.py"))
-    modules = {"pin": "pinocchio", "example-robot-data": "example-robot-data", "threadpoolctl": "threadpoolctl"}
+    # pin is imported as pinocchio; example-robot-data's files are read, trimesh reads .dae meshes with pycollada.
+    modules = {"pin": "pinocchio", "example-robot-data": "example-robot-data", "pycollada": "trimesh"}
     for text in PROJECT["dependencies"]:
         name = _normal(Requirement(text).name)
         module = modules.get(name, name.replace("-", "_"))
