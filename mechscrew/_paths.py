@@ -1,6 +1,6 @@
 """How files are named to the user: never by the absolute path of the machine mechscrew runs on.
 
-A model given as a path keeps the path as the user gave it. A model given by name is
+A model given as a path keeps the path as the user gave it (an absolute one too). A model given by name is
 ``model:NAME`` (bundled) or ``robot:NAME`` (example-robot-data); the other files of
 those libraries are ``model:RELATIVE`` and ``example-robot-data:RELATIVE``. Any other
 absolute path in a message is made relative to the working folder, to the folder the
@@ -22,13 +22,31 @@ from contextlib import suppress
 from functools import lru_cache
 from pathlib import Path
 
-__all__ = ["alias", "scrub", "shown"]
+__all__ = ["alias", "forget", "keep", "scrub", "shown"]
 
 #: Folders the user named (resolved → as given), most recent last; bounded.
 _ALIASES: dict[str, str] = {}
 _MAX_ALIASES = 256
 #: A character that may continue a path: a file name shown ends before any other.
 _PATH_CHAR = r"[\w.+~@%=/-]"
+
+
+#: Absolute paths the user wrote themselves, shown as written.
+_KEPT: dict[str, None] = {}
+
+
+def keep(given: str) -> None:
+    """Show the absolute path ``given``, which the user wrote, as written (not as ``model:NAME`` or relative)."""
+    if Path(given).is_absolute() and len(given) > 1:
+        if len(_KEPT) >= _MAX_ALIASES:
+            _KEPT.pop(next(iter(_KEPT)))
+        _KEPT[given] = None
+
+
+def forget() -> None:
+    """Forget the paths and folders the user named (a new command-line run starts afresh)."""
+    _KEPT.clear()
+    _ALIASES.clear()
 
 
 def alias(folder: str | Path, given: str) -> None:
@@ -74,6 +92,7 @@ def _environment() -> Iterator[tuple[str, str, bool]]:
 
 def _table() -> list[tuple[str, str, bool]]:
     rows = list(_libraries())
+    rows += [(given, given, False) for given in _KEPT]  # after the libraries: the user's spelling wins
     rows += [(folder, given, True) for folder, given in _ALIASES.items()]
     rows += list(_environment())
     with suppress(OSError):

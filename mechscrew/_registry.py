@@ -143,6 +143,7 @@ def load(
     """
     path, default_floating, shown = _resolve(str(model))
     if shown == str(model):
+        _paths.keep(shown)
         _paths.alias(path.parent, str(Path(shown).parent))
     sidecar = None
     if contacts is not None:

@@ -650,6 +650,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     out, err = sys.stdout, sys.stderr
     sys.stdout, sys.stderr = _Scrubbed(out), _Scrubbed(err)  # type: ignore[assignment]
     _WARNED.clear()
+    _paths.forget()
     try:
         code = _main(argv)
         sys.stdout.flush()

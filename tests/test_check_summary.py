@@ -59,7 +59,7 @@ def test_many_models_verdicts_table_and_worst_code(tmp_path: Path, capsys) -> No
     assert err == [f"mechscrew: expectation not met: {bad}: redundant_constraints is 3, expected 0 "
                    "(<mechscrew:expect> in the file)",
                    err[1]]
-    assert err[1].startswith("mechscrew: error: no_such_model: no such file or model")
+    assert err[1].startswith("mechscrew: error: no_such_model: no such file, bundled model or robot")
 
 
 def test_unmet_without_error_exits_1(tmp_path: Path, capsys) -> None:

@@ -11,6 +11,11 @@ import pytest
 from mechscrew import _paths, bundled_models, installed_robots, load, robots_dir
 
 
+@pytest.fixture(autouse=True)
+def _afresh() -> None:
+    _paths.forget()
+
+
 def test_bundled_models_and_robots_by_name() -> None:
     four_bar = bundled_models()["four_bar"]
     assert _paths.scrub(f"{four_bar}:12: <joint>") == "model:four_bar:12: <joint>"
@@ -55,3 +60,9 @@ def test_a_loaded_model_names_its_source_as_given(tmp_path: Path, monkeypatch: p
     assert load("four_bar").source == "model:four_bar"
     if installed_robots():
         assert load("ur5").source == "robot:ur5"
+
+
+def test_an_absolute_path_the_user_wrote_is_shown_as_written() -> None:
+    four_bar = str(bundled_models()["four_bar"])
+    assert load(four_bar).source == four_bar
+    assert _paths.scrub(f"{four_bar}: 1 mobility") == f"{four_bar}: 1 mobility"

@@ -98,7 +98,7 @@ models = [
     assert "mechscrew.toml::four-bar pinned PASSED" in out
     assert "mechscrew.toml::four_bar PASSED" in out
     assert "robots/none_*.urdf: matches no file" in out
-    assert "no_such_robot: no such file or model" in out
+    assert "no_such_robot: no such file, bundled model or robot" in out
 
 
 def test_bad_configuration_is_one_collection_error(pytester: pytest.Pytester) -> None:
