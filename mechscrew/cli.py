@@ -1,9 +1,11 @@
 """Command line: ``mechscrew check MODEL...``, ``sweep``, ``robots``, ``models``.
 
-Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad input. ``check``
-holds each model to its file's ``<mechscrew:expect>`` and to ``--expect``, with one stderr
-line per unmet field; over several models it prints a verdict line each and a summary
-table, and exits with the worst outcome (2 > 1 > 0).
+Exit codes: 0 analysed (and expectations met), 1 expectations not met, 2 bad input, 141
+standard output closed early (``| head``), quietly. ``check`` holds each model to its file's
+``<mechscrew:expect>`` and to ``--expect``, with one stderr line per unmet field; over several
+models it prints a verdict line each and a summary table, and exits with the worst outcome
+(2 > 1 > 0). Everything printed names files as the user gave them (``robot:NAME``,
+``model:NAME``), never by this machine's absolute paths; each distinct warning is printed once.
 """
 
 from __future__ import annotations
@@ -13,21 +15,22 @@ import contextlib
 import io
 import json
 import math
+import os
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import NoReturn, TextIO
 
 import numpy as np
 
 import urdf_ext
 from urdf_ext import ClosedLoopModel
 
-from . import check_summary, expectations, kinematics, report, sweep_report, validate
+from . import _paths, check_summary, expectations, kinematics, report, sweep_report, validate
 from ._registry import DEFAULT_MODEL, bundled_models, expand, installed_robots, load
 from ._text import escape_controls
 from .analysis import Analysis, analyse
-from .exceptions import MechscrewError
+from .exceptions import ClosureError, MechscrewError
 from .near import DesignTolerance
 from .sweep import read_trajectory, sweep
 from .utils import DEFAULT, Tolerances
@@ -36,6 +39,59 @@ __all__ = ["check_options", "check_result", "main"]
 
 class _BadInputError(MechscrewError):
     """A bad option value: one line, exit code 2."""
+
+
+_EXIT_CODES = """exit codes:
+  0    analysed (and every expectation met)
+  1    an expectation (the file's <mechscrew:expect>, --expect) not met
+  2    bad input: one line on stderr naming the file, element and fix
+  141  standard output closed before the end (| head): stopped quietly"""
+
+#: Warnings of this run, each distinct one once, in order; printed with the result (:func:`_emit`),
+#: never beside the one line of an error.
+_WARNED: dict[str, bool] = {}
+
+
+def _warning(text: str) -> None:
+    _WARNED.setdefault(f"mechscrew: warning: {escape_controls(text)}", False)
+
+
+def _warn(model: ClosedLoopModel) -> None:
+    for warning in model.warnings:
+        _warning(str(warning))
+
+
+def _emit(text: str, end: str = "\n", file: TextIO | None = None) -> None:
+    """Print a result (stdout, or ``file``), after the warnings not yet printed (stderr)."""
+    for line, shown in _WARNED.items():
+        if not shown:
+            print(line, file=sys.stderr)
+            _WARNED[line] = True
+    print(text, end=end, file=file or sys.stdout, flush=file is not None)
+
+
+class _Scrubbed(io.TextIOBase):
+    """A text stream that names files the user's way (see :mod:`mechscrew._paths`) before writing."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self._stream = stream
+
+    def write(self, text: str) -> int:  # type: ignore[override]
+        self._stream.write(_paths.scrub(text))
+        return len(text)
+
+    def flush(self) -> None:
+        self._stream.flush()  # a closed pipe raises here, at the latest
+
+    def isatty(self) -> bool:
+        return bool(getattr(self._stream, "isatty", lambda: False)())
+
+    def fileno(self) -> int:
+        return int(self._stream.fileno())
+
+    @property
+    def encoding(self) -> str:  # type: ignore[override]
+        return str(getattr(self._stream, "encoding", "utf-8"))
 
 
 def _parse_q(items: Sequence[str]) -> dict[str, float]:
@@ -109,6 +165,25 @@ def _near_options(parser: argparse.ArgumentParser) -> None:
                         help="raw rank threshold: singular values below X × the largest are zero (default 1e-8)")
 
 
+def _base_options(parser: argparse.ArgumentParser) -> None:
+    """``--floating`` / ``--fixed``: the root link's joint to the ground."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--floating", dest="floating", action="store_true", default=None,
+                       help="give the root link a free-flyer joint (default for floating robots by name)")
+    group.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
+
+
+def _version() -> str:
+    from importlib import metadata
+
+    from . import __version__
+
+    try:
+        return metadata.version("mechscrew")
+    except metadata.PackageNotFoundError:  # pragma: no cover - run from a source tree
+        return __version__
+
+
 def _analysis_options(parser: argparse.ArgumentParser) -> None:
     """Options of the commands that analyse one pose (check, view)."""
     parser.add_argument("--q", nargs="+", action="extend", default=[], metavar="JOINT=VALUE",
@@ -125,10 +200,7 @@ def _analysis_options(parser: argparse.ArgumentParser) -> None:
                         help="actuated joints to check (default: those the file declares)")
     _near_options(parser)
     _input_options(parser)
-    base = parser.add_mutually_exclusive_group()
-    base.add_argument("--floating", dest="floating", action="store_true", default=None,
-                      help="give the root link a free-flyer joint (default for floating robots by name)")
-    base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
+    _base_options(parser)
 
 
 def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
@@ -140,6 +212,7 @@ def _policy(args: argparse.Namespace) -> urdf_ext.InputPolicy:
         if not Path(folder).is_dir():
             raise _BadInputError(f"--package-path {escape_controls(item)}: {escape_controls(folder)} is not a folder")
         packages[name] = str(Path(folder).resolve())
+        _paths.alias(packages[name], folder)
     return urdf_ext.InputPolicy(trust_xacro=args.trust_xacro, package_paths=packages)
 
 
@@ -147,14 +220,19 @@ def _parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="mechscrew",
         description="Overconstraint checker for robots and mechanisms (Davies method on Pinocchio screws).",
+        epilog=_EXIT_CODES, formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    parser.add_argument("--version", action="version", version=f"mechscrew {_version()}",
+                        help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     check = sub.add_parser("check", help="analyse mobility, idle freedoms and redundant constraints")
     check.add_argument("model", nargs="*", metavar="MODEL",
                        help=f"file (.urdf, .xacro, .sdf, MJCF .xml), glob, bundled model or example-robot-data "
                        f"robot; several give one verdict line each and a summary table (default: {DEFAULT_MODEL})")
     _analysis_options(check)
-    check.add_argument("--format", choices=("text", "json", "markdown"), default="text")
+    check.add_argument("--format", choices=("text", "json", "markdown"), default="text",
+                       help="report for a person (text), the mechscrew.report/1 JSON contract (a list of them for "
+                       "several models), or Markdown for CI summaries (default: text)")
     check.add_argument("--expect", metavar="FIELD=VALUE,...",
                        help="expected values, checked with the file's <mechscrew:expect> (exit 1 when not met): "
                        "report fields (redundant_constraints, net_freedom, idle, mobility, loops, singular, lambda, "
@@ -176,20 +254,22 @@ def _parser() -> argparse.ArgumentParser:
     source.add_argument("--drive", action="append", default=[], metavar="JOINT=START:STOP:COUNT",
                         help="drive a joint over COUNT values [rad or m]; several drives move together")
     source.add_argument("--trajectory", metavar="FILE", help="CSV with a header of joint names, or .npy (N, nq)")
-    sweep.add_argument("--format", choices=("text", "json", "csv"), default="text")
+    sweep.add_argument("--format", choices=("text", "json", "csv"), default="text",
+                       help="transitions for a person (text), the mechscrew.sweep/1 JSON contract, or one CSV row "
+                       "per sample (default: text)")
     sweep.add_argument("--plot", metavar="OUT.png|OUT.svg", help="plot F_N, C_N and the rank margin")
     sweep.add_argument("--no-close", dest="close", action="store_false",
                        help="analyse the samples as given (no continuation closure)")
     sweep.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation test "
                        "(default: the driven joints)")
-    sweep.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6)
-    sweep.add_argument("--tol", type=float, default=1e-7, help="location tolerance in the driven coordinate")
+    sweep.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
+                       help="screw-system order: 6 spatial, 3 planar")
+    sweep.add_argument("--tol", type=float, default=1e-7,
+                       help="location tolerance of a transition in the driven coordinate [rad or m] (default: 1e-7)")
     sweep.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
     _near_options(sweep)
     _input_options(sweep)
-    sweep_base = sweep.add_mutually_exclusive_group()
-    sweep_base.add_argument("--floating", dest="floating", action="store_true", default=None)
-    sweep_base.add_argument("--fixed", dest="floating", action="store_false")
+    _base_options(sweep)
     smp = sub.add_parser("sample", help="independent configurations (random poses or a file), no path search")
     smp.add_argument("model", help="file, bundled model or example-robot-data robot")
     given = smp.add_mutually_exclusive_group(required=True)
@@ -197,10 +277,13 @@ def _parser() -> argparse.ArgumentParser:
     given.add_argument("--configurations", metavar="FILE.npy", help="an (N, nq) array of configurations")
     smp.add_argument("--spread", type=float, default=0.05,
                      help="size of the random perturbation [rad; lengths scaled by the model's size]")
-    smp.add_argument("--seed", type=int, default=0)
+    smp.add_argument("--seed", type=int, default=0, help="random seed of --random (default: 0)")
     smp.add_argument("--close", action="store_true", help="close each configuration's loops first")
-    smp.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6)
-    smp.add_argument("--format", choices=("text", "json", "csv"), default="text")
+    smp.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
+                     help="screw-system order: 6 spatial, 3 planar")
+    smp.add_argument("--format", choices=("text", "json", "csv"), default="text",
+                     help="summary for a person (text), the mechscrew.sample/1 JSON contract, or one CSV row per "
+                     "configuration (default: text)")
     smp.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
     _input_options(smp)
     smp.set_defaults(floating=None)
@@ -211,9 +294,11 @@ def _parser() -> argparse.ArgumentParser:
                      "'removed')")
     sug.add_argument("--accept-idle", action="store_true", help="accept suggestions that add idle freedoms")
     sug.add_argument("--limit", type=int, default=10, help="most alternatives shown")
-    sug.add_argument("--write", metavar="DIR", help="write each alternative as a URDF+ file in DIR")
+    sug.add_argument("--write", metavar="DIR", help="write each alternative as a URDF+ file in DIR (made if "
+                     "missing; its parent folder must exist)")
     sug.add_argument("--force", action="store_true", help="with --write, overwrite files that exist")
-    sug.add_argument("--format", choices=("text", "json"), default="text")
+    sug.add_argument("--format", choices=("text", "json"), default="text",
+                     help="alternatives for a person (text) or the mechscrew.suggest/1 JSON contract (default: text)")
     sug.add_argument("--close", action="store_true", help="solve closure when the file's pose does not close")
     _input_options(sug)
     sug_base = sug.add_mutually_exclusive_group()
@@ -224,14 +309,17 @@ def _parser() -> argparse.ArgumentParser:
                           help="keep the root link fixed: the same redundancies, 6 fewer mobilities")
     exp = sub.add_parser("export", help="minimal closure constraints for simulators")
     exp.add_argument("model", help="file, bundled model or example-robot-data robot")
-    exp.add_argument("--to", choices=("pinocchio", "mjcf", "urdfplus"), required=True)
+    exp.add_argument("--to", choices=("pinocchio", "mjcf", "urdfplus"), required=True,
+                     help="pinocchio: JSON of constraint models with the rows to keep; mjcf: <equality> elements; "
+                     "urdfplus: the model rewritten with loops of exactly the kept rows")
     _input_options(exp)
-    exp_base = exp.add_mutually_exclusive_group()
-    exp_base.add_argument("--floating", dest="floating", action="store_true", default=None,
-                          help="give the root link a free-flyer joint (default for floating robots by name)")
-    exp_base.add_argument("--fixed", dest="floating", action="store_false", help="keep the root link fixed")
-    sub.add_parser("models", help="list the bundled mechanism models")
-    sub.add_parser("robots", help="list example-robot-data's robots with their loop counts")
+    _base_options(exp)
+    listing = {"models": "list the bundled mechanism models", "robots": "list example-robot-data's robots with "
+               "their loop counts"}
+    for name, text in listing.items():
+        lister = sub.add_parser(name, help=text)
+        lister.add_argument("--format", choices=("text", "json"), default="text",
+                            help="a table for a person (text) or a JSON list (default: text)")
     return parser
 
 
@@ -264,8 +352,18 @@ def _analysed(args: argparse.Namespace, name: str | None = None) -> tuple[Closed
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
         if not actuated:
             raise _BadInputError("--actuated: give joint names separated by commas")
-    return model, analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated,
-                          tol=_thresholds(args.rank_tol), tolerance=_parse_tolerance(args.tolerance))
+    outside = [f"--q {joint}={value:g} is outside the joint's limits [{lower:g}, {upper:g}] [rad or m] in the file"
+               for joint, value, lower, upper in kinematics.outside_limits(model, q)]
+    try:
+        analysis = analyse(model, q or None, order=args.order, close_reference=args.close, actuated=actuated,
+                           tol=_thresholds(args.rank_tol), tolerance=_parse_tolerance(args.tolerance))
+    except ClosureError as err:
+        if not outside:
+            raise
+        raise _BadInputError(f"{err} (note: {outside[0]})") from err
+    for line in outside:
+        _warning(line)
+    return model, analysis
 
 
 def _write_page(args: argparse.Namespace, analysis: Analysis, model: ClosedLoopModel, target: str,
@@ -280,8 +378,8 @@ def _write_page(args: argparse.Namespace, analysis: Analysis, model: ClosedLoopM
     visuals = read_visuals(model, _policy(args), extra_roots=[robots.parent] if robots is not None else [],
                            **_xacro_args(args))
     for remark in visuals.remarks:
-        print(f"mechscrew: warning: {escape_controls(remark)}", file=sys.stderr)
-    text = page(analysis, model, swept, visuals.items).html
+        _warning(remark)
+    text = _paths.scrub(page(analysis, model, swept, visuals.items).html)  # a page is output too
     try:
         Path(target).write_text(text, encoding="utf-8")
     except OSError as err:
@@ -294,11 +392,6 @@ def _check_one(args: argparse.Namespace, name: str, given: Mapping[str, int | bo
     the result, ``origin`` the source of ``given``)."""
     model, analysis = _analysed(args, name)
     return model, expectations.check(label or name, analysis, model, given, origin, args.file_expect)
-
-
-def _warn(model: ClosedLoopModel) -> None:
-    for warning in model.warnings:
-        print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
 
 
 def _unmet(result: expectations.CheckResult) -> None:
@@ -337,9 +430,9 @@ def _check(args: argparse.Namespace) -> int:
         else:
             text = report.to_text(result.analysis, verbose=args.verbose)
         _warn(model)
-        print(text)
         if args.html:
             _write_page(args, result.analysis, model, args.html)
+        _emit(text)
         _unmet(result)
         return 0 if result.met else 1
     outcomes = []
@@ -354,15 +447,15 @@ def _check(args: argparse.Namespace) -> int:
             _warn(model)
             outcomes.append(check_summary.Outcome(name, result))
         if args.format == "text":  # the verdict as each model is done, then its details on stderr
-            print(check_summary.verdict_line(outcomes[-1]), flush=True)
+            _emit(check_summary.verdict_line(outcomes[-1]), file=sys.stdout)
         if outcomes[-1].result is None:
             print(f"mechscrew: error: {outcomes[-1].error}", file=sys.stderr, flush=True)
         else:
             _unmet(outcomes[-1].result)
     if args.format == "json":
-        print(json.dumps([report.to_dict(o.result.analysis) for o in outcomes if o.result is not None], indent=2))
+        _emit(json.dumps([report.to_dict(o.result.analysis) for o in outcomes if o.result is not None], indent=2))
     elif args.format == "markdown":
-        print(check_summary.to_markdown(outcomes))
+        _emit(check_summary.to_markdown(outcomes))
     else:
         print()
         print(check_summary.to_text(outcomes))
@@ -408,10 +501,9 @@ def _view(args: argparse.Namespace) -> int:
     _writable(args.output, "--output")
     drives = _parse_drive(args.drive) if args.drive else None
     model, analysis = _analysed(args)
-    for warning in model.warnings:
-        print(f"mechscrew: warning: {escape_controls(str(warning))}", file=sys.stderr)
+    _warn(model)
     _write_page(args, analysis, model, args.output, drives)
-    print(f"{analysis.model}: {report.verdict(analysis.local.counts)}; page written to {args.output}")
+    _emit(f"{analysis.model}: {report.verdict(analysis.local.counts)}; page written to {args.output}")
     return 0
 
 
@@ -451,6 +543,7 @@ def _sweep(args: argparse.Namespace) -> int:
     tolerance = _parse_tolerance(args.tolerance)
     model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
                  model_name=args.model_name)
+    _warn(model)
     qs = drives if drives is not None else read_trajectory(args.trajectory, model)
     actuated = None
     if args.actuated is not None:
@@ -472,7 +565,7 @@ def _sweep(args: argparse.Namespace) -> int:
             sweep_report.plot(result, args.plot)
         except OSError as err:
             raise _BadInputError(f"--plot {args.plot}: cannot be written ({err.strerror or err})") from err
-    print(text, end="" if args.format == "csv" else "\n")
+    _emit(text, end="" if args.format == "csv" else "\n")
     note = sweep_report.gap_note(result)
     if note:
         print(f"mechscrew: note: {note}", file=sys.stderr)
@@ -489,13 +582,14 @@ def _sample(args: argparse.Namespace) -> int:
         raise _BadInputError(f"--spread {args.spread}: give a perturbation from 0 to 3.2 rad")
     model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
                  model_name=args.model_name)
+    _warn(model)
     if args.random is not None:
         rng = np.random.default_rng(args.seed)
         qs = np.stack([kinematics.perturb(model, model.q_ref, rng, args.spread) for _ in range(args.random)])
     else:
         qs = validate.npy_trajectory(Path(args.configurations), kinematics.sizes(model)[0], args.configurations)
     result = sample(model, qs, close=args.close, order=args.order)
-    print({"json": sample_report.to_json, "csv": sample_report.to_csv, "text": sample_report.to_text}[args.format](
+    _emit({"json": sample_report.to_json, "csv": sample_report.to_csv, "text": sample_report.to_text}[args.format](
         result), end="" if args.format == "csv" else "\n")
     return 0
 
@@ -514,9 +608,13 @@ def _suggest(args: argparse.Namespace) -> int:
         unknown = [a for a in allowed if a not in FREEDOMS]
         if unknown:
             raise _BadInputError(f"--allow {unknown[0]}: not a joint kind; use " + ", ".join(sorted(FREEDOMS)))
-    model = load(args.model, floating=args.floating, policy=_policy(args), model_name=args.model_name)
     if args.write and Path(args.write).exists() and not Path(args.write).is_dir():
         raise _BadInputError(f"--write {args.write}: is a file, not a directory; give a directory for the files")
+    if args.write and not Path(args.write).exists() and not (Path(args.write).parent or Path(".")).is_dir():
+        raise _BadInputError(f"--write {args.write}: its folder {Path(args.write).parent} does not exist; make it "
+                             "first, or give a directory in an existing folder")
+    model = load(args.model, floating=args.floating, policy=_policy(args), model_name=args.model_name)
+    _warn(model)
     try:
         result = suggest(model, max_changes=args.max_changes, allowed=allowed, accept_idle=args.accept_idle,
                          limit=args.limit, write=args.write, force=args.force)
@@ -525,7 +623,7 @@ def _suggest(args: argparse.Namespace) -> int:
                              f"{err.filename or args.write})") from err
     table = reshetov(model)
     text = suggest_report.to_json(result, table) if args.format == "json" else suggest_report.to_text(result, table)
-    print(text)
+    _emit(text)
     return 0
 
 
@@ -533,42 +631,91 @@ def _export(args: argparse.Namespace) -> int:
     from .export import minimal_constraints, to_mjcf, to_pinocchio, to_urdfplus_text
 
     model = load(args.model, floating=args.floating, policy=_policy(args), model_name=args.model_name)
+    _warn(model)
     rows = minimal_constraints(model)
     writer = {"pinocchio": to_pinocchio, "mjcf": to_mjcf, "urdfplus": to_urdfplus_text}[args.to]
-    print(writer(model, rows))
+    _emit(writer(model, rows))
     return 0
 
 
-def _robots() -> int:
+def _robots(fmt: str) -> int:
     robots = installed_robots()
     if not robots:
         print("mechscrew: error: example-robot-data is not installed; pip install example-robot-data",
               file=sys.stderr)
         return 2
-    print(f"{'robot':<28} {'base':<9} {'joints':>6} {'F':>4} {'loops':>5} {'couplings':>9}  file")
+    rows: list[dict[str, object]] = []
+    if fmt == "text":
+        print(f"{'robot':<28} {'base':<9} {'joints':>6} {'F':>4} {'loops':>5} {'couplings':>9}  file")
     for name, (robot, file) in robots.items():
+        shown = str(file.relative_to(file.parents[2]))
         try:
             model = urdf_ext.load(file, floating=robot.floating)
         except urdf_ext.UrdfExtError as err:
-            print(f"{name:<28} error: {escape_controls(str(err))}")
+            rows.append({"robot": name, "file": shown, "error": _paths.scrub(str(err))})
+            if fmt == "text":
+                print(f"{name:<28} error: {escape_controls(str(err))}")
             continue
-        print(f"{name:<28} {'floating' if robot.floating else 'fixed':<9} {len(model.tree_joints):>6} "
-              f"{kinematics.sizes(model)[1] + sum(lp.local_freedoms.shape[1] for lp in model.loops):>4} "
-              f"{len(model.loops):>5} "
-              f"{len(model.couplings):>9}  {file.relative_to(file.parents[2])}")
+        row: dict[str, object] = {
+            "robot": name, "base": "floating" if robot.floating else "fixed", "joints": len(model.tree_joints),
+            "gross_freedom": kinematics.sizes(model)[1] + sum(lp.local_freedoms.shape[1] for lp in model.loops),
+            "loops": len(model.loops), "couplings": len(model.couplings), "file": shown,
+        }
+        rows.append(row)
+        if fmt == "text":
+            print(f"{name:<28} {row['base']:<9} {row['joints']:>6} {row['gross_freedom']:>4} {row['loops']:>5} "
+                  f"{row['couplings']:>9}  {shown}")
+    if fmt == "json":
+        print(json.dumps(rows, indent=2))
     return 0
+
+
+def _list_models(fmt: str) -> int:
+    from ._registry import models_dir
+
+    folder = models_dir()
+    rows = [{"model": name, "file": path.relative_to(folder).as_posix()} for name, path in bundled_models().items()]
+    if fmt == "json":
+        print(json.dumps(rows, indent=2))
+    else:
+        for row in rows:
+            print(f"{row['model']:<34} {row['file']}")
+    return 0
+
+
+def _closed_stdout() -> int:
+    """Standard output was closed early (``| head``): stop quietly, with nothing left to flush."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.__stdout__.fileno() if sys.__stdout__ is not None else 1)
+    except (OSError, ValueError):
+        pass
+    return 141
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
+    out, err = sys.stdout, sys.stderr
+    sys.stdout, sys.stderr = _Scrubbed(out), _Scrubbed(err)  # type: ignore[assignment]
+    _WARNED.clear()
+    _paths.forget()
+    try:
+        code = _main(argv)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        return _closed_stdout()
+    finally:
+        sys.stdout, sys.stderr = out, err
+    return code
+
+
+def _main(argv: Sequence[str] | None) -> int:
     args = _parser().parse_args(argv)
     try:
         if args.command == "models":
-            for name, path in bundled_models().items():
-                print(f"{name:<34} {path}")
-            return 0
+            return _list_models(args.format)
         if args.command == "robots":
-            return _robots()
+            return _robots(args.format)
         if args.command == "sweep":
             return _sweep(args)
         if args.command == "suggest":

@@ -25,28 +25,50 @@ def _number(x: float) -> float | None:
     return None if not math.isfinite(float(x)) else float(x)
 
 
+_COUNTS = ("net_freedom", "redundant_constraints", "idle", "locked_remaining")
+
+
+def _counts(sweep: Sweep, k: int) -> dict[str, int | None]:
+    """Sample ``k``'s counts; ``None`` for a sample that did not close (no analysis)."""
+    closed = bool(sweep.closed[k])
+    return {key: int(getattr(sweep, key)[k]) if closed else None for key in _COUNTS}
+
+
+def _cell(value: float | int | None, spec: str = "") -> str:
+    """A CSV cell: empty for a missing value (an unclosed sample's counts, a NaN margin)."""
+    if value is None or isinstance(value, float) and not math.isfinite(value):
+        return ""
+    return format(value, spec)
+
+
 def _sample_at(sweep: Sweep, k: int) -> dict[str, float]:
     if sweep.driven:
         return {j: float(v) for j, v in zip(sweep.driven, sweep.values[k], strict=True)}
     return {"sample": float(k)}
 
 
+def _side(counts: Any) -> dict[str, int | None]:
+    """Counts on one side of a transition; ``None`` where that side does not close."""
+    return {k: None if int(v) < 0 else int(v) for k, v in dict(counts).items()}
+
+
 def _transition(tr: Transition) -> dict[str, Any]:
     return {
-        "at": dict(tr.at), "parameter": tr.parameter, "kind": tr.kind, "before": dict(tr.before),
-        "after": dict(tr.after), "singular": dict(tr.singular), "finite": tr.finite, "limit": tr.limit,
+        "at": dict(tr.at), "parameter": tr.parameter, "kind": tr.kind, "before": _side(tr.before),
+        "after": _side(tr.after), "singular": _side(tr.singular), "finite": tr.finite, "limit": tr.limit,
         "margin": _number(tr.margin),
     }
 
 
 def to_dict(sweep: Sweep) -> dict[str, Any]:
-    """The sweep as plain data, following the ``mechscrew.sweep/1`` contract."""
+    """The sweep as plain data, following the ``mechscrew.sweep/1`` contract.
+
+    A sample that did not close has ``null`` counts, margin and residual (never -1).
+    """
     samples = []
     for k in range(len(sweep)):
         samples.append({
-            "at": _sample_at(sweep, k), "closed": bool(sweep.closed[k]),
-            "net_freedom": int(sweep.net_freedom[k]), "redundant_constraints": int(sweep.redundant_constraints[k]),
-            "idle": int(sweep.idle[k]), "locked_remaining": int(sweep.locked_remaining[k]),
+            "at": _sample_at(sweep, k), "closed": bool(sweep.closed[k]), **_counts(sweep, k),
             "rank_margin": _number(sweep.margin[k]), "closure_residual": _number(sweep.residual[k]),
             "singular": bool(sweep.singular[k]),
             "distance_rad": _number(sweep.distance[k]) if sweep.distance is not None else None,
@@ -91,7 +113,8 @@ def to_json(sweep: Sweep) -> str:
 
 
 def to_csv(sweep: Sweep) -> str:
-    """One row per sample: the driven values, then the counts, margin, residual, distance and nearness."""
+    """One row per sample: the driven values, then the counts, margin, residual, distance and nearness
+    (empty cells when not closed)."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     head = list(sweep.driven) or ["sample"]
@@ -99,10 +122,11 @@ def to_csv(sweep: Sweep) -> str:
                      "rank_margin", "closure_residual", "singular", "distance_rad", "near"])
     for k in range(len(sweep)):
         at = _sample_at(sweep, k)
-        writer.writerow([*(f"{at[h]:.12g}" for h in head), int(sweep.closed[k]), int(sweep.net_freedom[k]),
-                         int(sweep.redundant_constraints[k]), int(sweep.idle[k]), int(sweep.locked_remaining[k]),
-                         f"{sweep.margin[k]:.6g}", f"{sweep.residual[k]:.3g}", int(sweep.singular[k]),
-                         f"{sweep.distance[k]:.3g}" if sweep.distance is not None else "nan",
+        counts = _counts(sweep, k)
+        distance = float(sweep.distance[k]) if sweep.distance is not None else math.nan
+        writer.writerow([*(f"{at[h]:.12g}" for h in head), int(sweep.closed[k]),
+                         *(_cell(counts[key]) for key in _COUNTS), _cell(float(sweep.margin[k]), ".6g"),
+                         _cell(float(sweep.residual[k]), ".3g"), int(sweep.singular[k]), _cell(distance, ".3g"),
                          int(sweep.near[k]) if sweep.near is not None else 0])
     return buffer.getvalue()
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copyreg
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -12,6 +13,19 @@ import numpy as np
 from ._joint_types import freedom_labels, local_freedoms
 
 __all__ = ["Body", "ClosedLoopModel", "Coupling", "LoopJoint", "TreeJoint"]
+
+
+def read_only_mapping(items: dict[Any, Any]) -> MappingProxyType[Any, Any]:
+    """``MappingProxyType(items)``: what a pickled read-only mapping is read back as."""
+    return MappingProxyType(items)
+
+
+def _pickle_mapping(mapping: MappingProxyType[Any, Any]) -> tuple[Any, tuple[dict[Any, Any]]]:
+    return read_only_mapping, (dict(mapping),)
+
+
+# Models and results hold read-only mappings: pickled as the mapping they show.
+copyreg.pickle(MappingProxyType, _pickle_mapping)
 
 
 def readonly(array: np.ndarray) -> np.ndarray:
@@ -134,7 +148,8 @@ class ClosedLoopModel:
 
     Attributes:
         name: Robot name.
-        source: File the model was read from.
+        source: File the model was read from, named as the caller gave it
+            (:func:`mechscrew.load`: the path as given, ``model:NAME``, ``robot:NAME``).
         tree: Pinocchio model of the spanning tree (loops removed), a
             :class:`~urdf_ext.SpanningTree`: its ``createData`` is kinematics-only above
             :data:`~urdf_ext.LEAN_DATA_NV` freedoms (Pinocchio's own Data is nv³ in size).
@@ -149,6 +164,8 @@ class ClosedLoopModel:
         warnings: Non-fatal remarks made while reading.
         base_reason: Why the base is fixed or floating when the file's format decides it
             rather than the caller (``"SDFormat: no joint to world"``), else empty.
+        file: The file read, when ``source`` names it another way (``robot:cassie``), else
+            empty: ``source`` is the file.
     """
 
     name: str
@@ -163,6 +180,7 @@ class ClosedLoopModel:
     expectations: tuple[Mapping[str, str], ...] = ()
     warnings: tuple[str, ...] = ()
     base_reason: str = ""
+    file: str = ""
 
     @property
     def floating_base(self) -> bool:

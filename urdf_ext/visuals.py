@@ -292,7 +292,7 @@ def read_visuals(model: ClosedLoopModel, policy: InputPolicy | None = None,
         extra_roots: Further folders meshes may come from (an installed robot's data).
         xacro_args: The xacro arguments it was loaded with.
     """
-    file = Path(model.source)
+    file = Path(model.file or model.source)
     if not file.is_file():
         return Visuals((), ())
     policy = policy or InputPolicy()
