@@ -31,8 +31,9 @@ def test_dependencies_are_ranges_that_the_lock_satisfies() -> None:
 def test_the_test_extra_holds_no_lint_tool() -> None:
     extras = {name: {_normal(Requirement(r).name) for r in reqs}
               for name, reqs in PROJECT["optional-dependencies"].items()}
-    assert extras["test"] == {"pytest", "hypothesis", "jsonschema", "meshcat"}  # meshcat: the page tests' viewer
-    assert extras["lint"] == {"ruff", "mypy"} and extras["view"] == {"meshcat"}
+    view = {"meshcat", "trimesh", "pycollada"}  # the page: its viewer bundle, the links' meshes
+    assert extras["test"] == {"pytest", "hypothesis", "jsonschema"} | view  # the page tests need the page
+    assert extras["lint"] == {"ruff", "mypy"} and extras["view"] == view
 
 
 def test_every_dependency_is_used() -> None:

@@ -141,7 +141,10 @@ class _Reader:
             return None
         try:
             import trimesh  # lazily: only drawings read meshes
-
+        except ImportError:
+            self.remarks.append(f"{where}: mesh {uri} not read: meshes need trimesh (pip install 'mechscrew[view]')")
+            return None
+        try:
             loaded: Any = trimesh.load(io.BytesIO(data), file_type=target.suffix.lstrip(".").lower(), force="mesh",
                                        process=False)
             vertices = np.asarray(loaded.vertices, dtype=np.float64) * scale
