@@ -562,7 +562,8 @@ def _sweep(args: argparse.Namespace) -> int:
         result)
     if args.plot:
         try:
-            sweep_report.plot(result, args.plot)
+            unit = kinematics.coordinate_unit(model, result.driven[0]) if result.driven else None
+            sweep_report.plot(result, args.plot, unit)
         except OSError as err:
             raise _BadInputError(f"--plot {args.plot}: cannot be written ({err.strerror or err})") from err
     _emit(text, end="" if args.format == "csv" else "\n")

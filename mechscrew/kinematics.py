@@ -39,6 +39,7 @@ __all__ = [
     "joint_freedoms",
     "joint_name",
     "joint_values",
+    "coordinate_unit",
     "link_placements",
     "loop_errors",
     "loop_residuals",
@@ -624,6 +625,11 @@ def is_revolute(model: ClosedLoopModel, name: str) -> bool:
     index = model.tree.getJointId(name)
     joint = model.tree.joints[index]
     return not bool(_translational(model)[joint.idx_v])
+
+
+def coordinate_unit(model: ClosedLoopModel, name: str) -> str:
+    """The unit of a one-freedom tree joint's coordinate: ``rad`` when it turns, else ``m``."""
+    return "rad" if is_revolute(model, name) else "m"
 
 
 def loop_velocities(model: ClosedLoopModel, q: np.ndarray) -> list[np.ndarray]:

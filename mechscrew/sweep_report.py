@@ -17,9 +17,6 @@ from .sweep import PATH_STEP, SCHEMA, Stretch, Sweep, Transition
 
 __all__ = ["plot", "to_csv", "to_dict", "to_json", "to_text"]
 
-_SHORT = {"constraint singularity": "constraint", "actuation singularity": "actuation", "idle change": "idle",
-          "closure lost": "closure lost"}
-
 
 def _number(x: float) -> float | None:
     return None if not math.isfinite(float(x)) else float(x)
@@ -193,8 +190,14 @@ def to_text(sweep: Sweep) -> str:
     return join_lines(lines)  # names escaped: a control character cannot add a line
 
 
-def plot(sweep: Sweep, path: str | Path) -> None:
-    """F_N, C_N and the rank margin against the driven coordinate, transitions marked.
+def plot(sweep: Sweep, path: str | Path, unit: str | None = None) -> None:
+    """F_N, C_N and the distance to another state against the driven coordinate, transitions marked.
+
+    Args:
+        sweep: The sweep.
+        path: A .png or .svg file.
+        unit: The driven coordinate's unit (``rad`` or ``m``: :func:`mechscrew.kinematics.coordinate_unit`);
+            ``rad or m`` when not given.
 
     Raises:
         ValueError: The file suffix is not .png or .svg.
@@ -210,38 +213,34 @@ def plot(sweep: Sweep, path: str | Path) -> None:
     x = sweep.values[:, 0] if sweep.driven else np.arange(len(sweep), dtype=float)
     label = sweep.driven[0] + (" (and the other driven joints)" if len(sweep.driven) > 1 else "") \
         if sweep.driven else "sample"
-    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 5.5), height_ratios=(3, 2))
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(9, 6.5), height_ratios=(3, 2))
     ok = sweep.closed
     for values, name, colour in ((sweep.net_freedom, "F_N (net freedom)", "tab:blue"),
                                  (sweep.redundant_constraints, "C_N (redundant constraints)", "tab:red"),
                                  (sweep.locked_remaining, "motions left with the actuators locked", "tab:green")):
         y = np.where(ok, values, np.nan).astype(float)
-        top.step(x, y, where="mid", color=colour, lw=1.8)
-        last = np.flatnonzero(ok)
-        if last.size:
-            top.annotate(name, (x[last[-1]], y[last[-1]]), xytext=(4, 3), textcoords="offset points",
-                         color=colour, fontsize=8, ha="right", va="bottom")
+        top.step(x, y, where="mid", color=colour, lw=1.8, label=name)
     top.set_ylabel("count (○ at a located singular pose)")
-    top.margins(y=0.15)
+    top.margins(y=0.35)
+    top.legend(loc="upper left", fontsize=8, framealpha=0.9)
     top.grid(alpha=0.3)
     distance = sweep.distance if sweep.distance is not None else sweep.margin
     floor = 1e-16
     # Decisions farther than first order reaches are drawn at that reach (the dotted ceiling).
     shown = np.where(np.isinf(distance), FAR_DISTANCE, np.maximum(distance, floor))
-    bottom.semilogy(x, np.where(ok, shown, np.nan), color="tab:purple", lw=1.2)
-    bottom.axhline(FAR_DISTANCE, color="tab:purple", lw=0.6, ls=":")
-    bottom.axhline(sweep.tolerance.angle, color="tab:red", lw=0.8, ls="--")
-    bottom.annotate(f"distance to the nearest other state of constraint (≥ {FAR_DISTANCE:g}: far, dotted)",
-                    (0.01, 0.92), xycoords="axes fraction",
-                    color="tab:purple", fontsize=8, va="top")
-    bottom.annotate(f"tolerance {sweep.tolerance.angle:.2g} rad (dashed)", (0.01, 0.80), xycoords="axes fraction",
-                    color="tab:red", fontsize=8, va="top")
+    bottom.semilogy(x, np.where(ok, shown, np.nan), color="tab:purple", lw=1.2,
+                    label="distance to the nearest other state of constraint")
+    bottom.axhline(FAR_DISTANCE, color="tab:purple", lw=0.6, ls=":",
+                   label=f"≥ {FAR_DISTANCE:g}: far (first order ends)")
+    bottom.axhline(sweep.tolerance.angle, color="tab:red", lw=0.8, ls="--",
+                   label=f"tolerance {sweep.tolerance.angle:.2g} rad")
+    bottom.legend(loc="lower left", fontsize=7, framealpha=0.9)
     for st in sweep.stretches:
         lo = float(np.interp(st.start, np.arange(len(sweep)), x))
         hi = float(np.interp(st.stop, np.arange(len(sweep)), x))
         bottom.axvspan(min(lo, hi), max(lo, hi), color="tab:red", alpha=0.12, lw=0)
     bottom.set_ylabel("axis rotation [rad]\n(or displacement / L)")
-    bottom.set_xlabel(label + (" [rad or m]" if sweep.driven else ""))
+    bottom.set_xlabel(label + (f" [{unit or 'rad or m'}]" if sweep.driven else ""))
     bottom.grid(alpha=0.3, which="both")
     for tr in sweep.transitions:
         at = float(np.interp(tr.parameter, np.arange(len(sweep)), x))
@@ -251,9 +250,11 @@ def plot(sweep: Sweep, path: str | Path) -> None:
         for key, colour in (("net_freedom", "tab:blue"), ("redundant_constraints", "tab:red"),
                             ("locked_remaining", "tab:green")):
             top.plot([at], [tr.singular[key]], marker="o", ms=6, mfc="white", mec=colour, mew=1.6, zorder=5)
-        finite = {True: "finite", False: "instant.", None: ""}[tr.finite]
-        top.annotate(f"{_SHORT[tr.kind]} {finite}\n{at:.4g}", (at, 0.5), xycoords=("data", "axes fraction"),
-                     xytext=(3, 0), textcoords="offset points", fontsize=7, va="center", color="0.2")
+        finite = {True: ", finite motion", False: ", instantaneous", None: ""}[tr.finite]
+        # In full, along its line at the top of the panel (staggered so neighbours do not overlap).
+        top.annotate(f"{tr.kind}{finite} at {at:.4g}", (at, 0.98), xycoords=("data", "axes fraction"),
+                     xytext=(-2, -2 - 10 * (len(top.texts) % 2)), textcoords="offset points", rotation=90,
+                     fontsize=7, va="top", ha="right", color="0.2")
     fig.suptitle(f"{sweep.model}: state of constraint along {label}", fontsize=10)
     fig.tight_layout()
     fig.savefig(target)

@@ -52,7 +52,7 @@ def sweep_panel(model: ClosedLoopModel, result: Sweep, reference: np.ndarray) ->
     n = len(result)
     x = result.values[:, 0] if result.driven else np.arange(n, dtype=float)
     if result.driven:
-        unit = "rad" if kinematics.is_revolute(model, result.driven[0]) else "m"
+        unit = kinematics.coordinate_unit(model, result.driven[0])
         label = f"{result.driven[0]} [{unit}]" + (" (and the other driven joints)" if len(result.driven) > 1 else "")
     else:
         label = "sample"

@@ -79,6 +79,11 @@ def parse_mjcf(
     built = build_tree(compiled.model, path, document.get("model") or name_hint)
     collected = Collected()
     collected.warnings.extend(compiled.warnings)
+    m = compiled.model
+    free_type = int(mujoco.mjtJoint.mjJNT_FREE)
+    free = [built.bodies[int(m.jnt_bodyid[j])] for j in range(m.njnt) if int(m.jnt_type[j]) == free_type]
+    if free:
+        collected.base_reason = f"MJCF: a free joint on {', '.join(free[:3])}{' …' if len(free) > 3 else ''}"
     _equalities(compiled, built, path, collected)
     _actuators(compiled, built, path, collected)
     collected.merge(extra)
