@@ -38,6 +38,7 @@ if TYPE_CHECKING:
     from urdf_ext.visuals import Visual
 
     from .analysis import Analysis
+    from .near import Decision
     from .sweep import Sweep
 
 __all__ = ["Page", "meshcat_bundle", "page"]
@@ -56,7 +57,8 @@ header{grid-column:1/3}h1{font-size:20px;margin:0}h2{font-size:15px;margin:12px 
 .verdict{font-size:16px;font-weight:600;margin:4px 0}.note{color:#8a5300}.source{color:#666;font-size:12px}
 table{border-collapse:collapse}td{padding:1px 10px 1px 0}td.n{text-align:right;font-variant-numeric:tabular-nums}
 ol{padding-left:22px;margin:0}li{cursor:pointer;padding:2px 4px;border-radius:3px}
-li:hover,li.selected{background:#fde2e2}li.idle:hover{background:#e0f3e0}
+li:hover,li.selected{background:#fde2e2}li.idle:hover{background:#e0f3e0}li[data-near]:hover{background:#fdf3d0}
+th{text-align:right;font-weight:600;padding-right:10px}
 #scene{position:relative;width:100%;height:460px;border:1px solid #ccc;background:#fff;overflow:hidden}
 #scene canvas{width:100%!important;height:100%!important;display:block}
 .graph{width:100%;height:auto;border:1px solid #ccc;background:#fff}
@@ -93,6 +95,16 @@ _GLUE = r"""
     viewer.handle_command({type: "set_property", path: "/Grid", property: "visible", value: false});
   } catch (e) { errors.push(String(e)); }
   var stresses = document.querySelectorAll("li[data-stress]");
+  document.querySelectorAll("li[data-near]").forEach(function (item) {
+    var joints = JSON.parse(item.dataset.joints);
+    item.addEventListener("mouseenter", function () {
+      edges.forEach(function (edge) {
+        edge.classList.toggle("carry", joints.indexOf(edge.dataset.joint) >= 0);
+        edge.classList.toggle("relief", edge.dataset.joint === item.dataset.relief);
+      });
+    });
+    item.addEventListener("mouseleave", function () { show(selected); });
+  });
   var edges = document.querySelectorAll(".graph .edge");
   function show(k) {
     var item = k ? document.querySelector('li[data-stress="' + k + '"]') : null;
@@ -209,6 +221,20 @@ def _idle_items(analysis: Analysis) -> list[str]:
     return items
 
 
+def _near_items(near: Sequence[Decision]) -> list[str]:
+    items = []
+    for k, decision in enumerate(near, start=1):
+        what = "near-freedom (moves within the tolerance)" if decision.kind == "freedom" else \
+            "near-redundancy (not exact beyond the tolerance)"
+        fix = decision.fix_text()
+        relief = decision.fix[0].joint if decision.fix else ""
+        text = f"<b>{html.escape(what)}</b>, {decision.distance:.2g} rad: {html.escape(', '.join(decision.joints))}" \
+            + (f"; exact if: {html.escape(fix)}" if fix else "")
+        items.append(f'<li data-near="{k}" data-relief="{html.escape(relief, quote=True)}" '
+                     f"data-joints='{html.escape(json.dumps(list(decision.joints)), quote=True)}'>{text}</li>")
+    return items
+
+
 def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
          visuals: Sequence[Visual] = ()) -> Page:
     """The page of ``analysis`` (of ``model``), at its analysed configuration.
@@ -221,7 +247,8 @@ def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
     """
     bundle = meshcat_bundle().read_text(encoding="utf-8")
     q = kinematics.set_joint_values(model, np.asarray(model.q_ref, dtype=float), dict(analysis.configuration))
-    drawn = scene(model, q, analysis.local, visuals)
+    near = analysis.near.near if analysis.near is not None else ()
+    drawn = scene(model, q, analysis.local, visuals, near)
     graph = draw_graph(model, analysis.local)
     panel = sweep_panel(model, sweep, q) if sweep is not None else None
     commands = list(drawn.commands) + (list(panel.commands) if panel is not None else [])
@@ -236,11 +263,22 @@ def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
         notes.append("Ambiguous: a rank margin is too small to trust the counts.")
     if analysis.base != "fixed":
         notes.append(f"Base: {analysis.base}")
-    rows = "".join(f'<tr><td>{html.escape(label)}</td><td class="n">{fields[key]}</td></tr>' for label, key in _COUNTS)
+    within = analysis.near.within() if analysis.near is not None else {}
+    head = ("<tr><th></th><th>here</th><th>within the tolerance</th></tr>" if within else "")
+    rows = head + "".join(
+        f'<tr><td>{html.escape(label)}</td><td class="n">{fields[key]}</td>'
+        + (f'<td class="n">{within[key]}</td>' if key in within else ("<td></td>" if within else "")) + "</tr>"
+        for label, key in _COUNTS)
+    if analysis.near is not None:
+        tolerance = analysis.near.tolerance.describe(analysis.near.length)
+        w = within
+        notes.append(f"Within {tolerance}: F_N {w['net_freedom']}, C_N {w['redundant_constraints']}"
+                     + (f" ({len(near)} decision(s) near)" if near else " (no decision changes)"))
     stresses = _stress_items(analysis)
     idle = _idle_items(analysis)
     attributes = {
         "data-model": analysis.model, "data-redundancies": drawn.redundancies, "data-idle-axes": drawn.idle_axes,
+        "data-near": drawn.near,
         "data-nodes": graph.nodes, "data-edges": graph.edges, "data-net-freedom": counts.net_freedom,
         "data-redundant-constraints": counts.redundant_constraints, "data-idle": counts.idle,
         "data-mobility": counts.mobility, "data-samples": panel.samples if panel else 0,
@@ -262,6 +300,8 @@ def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
         "<p class=\"legend\">Select one: the joints that carry it turn red in the graph, the joint that relieves "
         "it (where a freedom would remove it) dark red, and only its wrench stays drawn in 3D.</p>",
         "<h2>Idle freedoms</h2>", f"<ol>{''.join(idle)}</ol>" if idle else "<p>none</p>",
+        *([] if not near else ["<h2>Near the tolerance</h2>", f"<ol>{''.join(_near_items(near))}</ol>",
+                               '<p class="legend">Gold arrows in 3D: the change that makes each exact.</p>']),
         "</section>",
         '<section class="pictures"><div id="scene"></div>',
         '<p class="legend">Drag to rotate, scroll to zoom. Grey: links; spheres: joints (orange: loop joints); '

@@ -9,7 +9,9 @@ Layers (MeshCat paths, each toggled in the page's scene controls):
 - ``axes``: each freedom's screw axis near its joint (rotations blue, translations green);
 - ``redundancies/K``: self-stress K as its force line (red) through the point nearest
   the joint that relieves it, or as a couple arrow (purple) at that joint;
-- ``idle/K``: idle freedom K as its spin axis (green) through the spinning group.
+- ``idle/K``: idle freedom K as its spin axis (green) through the spinning group;
+- ``near/K``: near decision K (with ``--tolerance``) as the change that makes it exact
+  (gold), at the joint it changes.
 
 Lengths are scaled so that the mechanism spans about two scene units: the scene is the
 same whatever the file's units.
@@ -33,10 +35,12 @@ if TYPE_CHECKING:
     from urdf_ext import ClosedLoopModel
     from urdf_ext.visuals import Visual
 
+    from .near import Decision
+
 __all__ = ["Scene", "scene", "skeletons"]
 
-_GREY, _ORANGE, _BLUE, _GREEN, _RED, _PURPLE, _IDLE, _VISUAL = (
-    0x8C96A0, 0xF28E2B, 0x4E79A7, 0x59A14F, 0xE15759, 0xB07AA1, 0x2CA02C, 0xB8C4D0)
+_GREY, _ORANGE, _BLUE, _GREEN, _RED, _PURPLE, _IDLE, _VISUAL, _NEAR = (
+    0x8C96A0, 0xF28E2B, 0x4E79A7, 0x59A14F, 0xE15759, 0xB07AA1, 0x2CA02C, 0xB8C4D0, 0xEDC948)
 
 
 @dataclass(frozen=True)
@@ -48,12 +52,14 @@ class Scene:
         redundancies: Number of self-stresses drawn.
         idle_axes: Number of idle spin axes drawn.
         size: Span of the mechanism [m] (before the scene's scaling).
+        near: Near decisions drawn.
     """
 
     commands: tuple[dict[str, Any], ...]
     redundancies: int
     idle_axes: int
     size: float
+    near: int = 0
 
 
 class _Builder:
@@ -234,7 +240,8 @@ def skeletons(model: ClosedLoopModel, qs: np.ndarray, reference: np.ndarray) -> 
     return commands
 
 
-def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Sequence[Visual] = ()) -> Scene:
+def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Sequence[Visual] = (),
+          near: Sequence[Decision] = ()) -> Scene:
     """Draw ``model`` at ``q`` with the self-stresses and idle freedoms of ``result``.
 
     Args:
@@ -242,6 +249,9 @@ def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Se
         q: The analysed configuration.
         result: The analysis there.
         visuals: The description's link geometry (links without any are drawn as capsules).
+        near: Decisions a design tolerance decides otherwise: each drawn at the joint its fix
+            changes, as the rotation (gold arrow about the axis to turn it about) or the
+            displacement (gold arrow along it) that makes it exact.
     """
     names = tuple(model.joint_names)
     js = kinematics.screws(model, np.asarray(q, dtype=float)[None, :], centres=True)
@@ -291,10 +301,22 @@ def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Se
         direction, point = _nearest(idle.axis, points.mean(axis=0) if len(points) else centres.mean(axis=0))
         half = direction * 0.22 * size
         commands.extend(_arrow(b, f"idle/{k}", point - half, point + half, 1.3 * radius, _IDLE, head=1.6))
+    for k, decision in enumerate(near, start=1):
+        fix = decision.fix[0] if decision.fix else None
+        if fix is None or fix.joint not in index:
+            continue
+        at = centres[index[fix.joint]]
+        direction = np.asarray(fix.about if fix.rotation > 0.0 else fix.along, dtype=float)
+        if float(np.linalg.norm(direction)) < 1e-12:
+            continue
+        commands.extend(_arrow(b, f"near/{k}", at, at + direction * 0.2 * size, 0.7 * radius, _NEAR,
+                               heads=2 if fix.rotation > 0.0 else 1))
     centre = (centres.max(axis=0) + centres.min(axis=0)) / 2 if len(centres) else np.zeros(3)
     scale = 2.0 / size
     root = np.eye(4) * scale
     root[3, 3] = 1.0
     root[:3, 3] = -scale * centre
     commands.append({"type": "set_transform", "path": "/meshcat", "matrix": [float(x) for x in root.T.ravel()]})
-    return Scene(tuple(commands), len(result.redundancies), len(result.idle_freedoms), size)
+    drawn_near = sum(1 for c in commands if c.get("path", "").startswith("/meshcat/near/") and
+                     c["path"].endswith("/shaft"))
+    return Scene(tuple(commands), len(result.redundancies), len(result.idle_freedoms), size, drawn_near)

@@ -80,3 +80,16 @@ def test_missing_viewer_bundle_is_one_line(monkeypatch: pytest.MonkeyPatch, tmp_
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "mechscrew[view]" in err[0]
     assert not (tmp_path / "x.html").exists()
+
+
+def test_near_decisions_are_listed_and_drawn(tmp_path: Path) -> None:
+    """Cassie at --tolerance 1e-3: its two knee-spring triangles are near-freedoms (see
+    test_near); the page lists both with their fixes, draws both at the joint each fix turns,
+    and shows the counts within the tolerance (F_N 18, C_N 10) beside the counts here."""
+    out = tmp_path / "cassie.html"
+    assert main(["view", "cassie", "--tolerance", "1e-3", "-o", str(out)]) == 0
+    text = out.read_text()
+    root = _root(text)
+    assert root["data-near"] == "2"
+    assert text.count("<li data-near=") == 2 and "shin-spring-joint&#x27;s axis" in text
+    assert "within the tolerance" in text and "Within 0.001 rad: F_N 18, C_N 10" in text
