@@ -12,7 +12,8 @@ The root element ``<main id="mechscrew">`` exposes what is drawn, for tests and 
 ``data-redundancies`` (self-stresses drawn), ``data-idle-axes``, ``data-nodes``,
 ``data-edges``, the counts, ``data-samples`` / ``data-transitions`` of a sweep,
 ``data-shown`` (``analysed`` or the sample shown; ``page.html#sample=K`` opens on sample K),
-and ``data-ready`` / ``data-errors`` once the scripts ran.
+and ``data-ready`` / ``data-errors`` (uncaught errors and ``console.error`` messages) once
+the scripts ran.
 """
 
 from __future__ import annotations
@@ -81,10 +82,13 @@ _GLUE = r"""
 (function () {
   var root = document.getElementById("mechscrew");
   var errors = [];
-  window.addEventListener("error", function (e) {
-    errors.push(String(e.message));
-    root.dataset.errors = errors.join("; ");
-  });
+  function record(message) { errors.push(String(message)); root.dataset.errors = errors.join("; "); }
+  window.addEventListener("error", function (e) { record(e.message); });
+  var consoleError = console.error;
+  console.error = function () {  // what a script logs as an error counts as one
+    record(Array.prototype.join.call(arguments, " "));
+    consoleError.apply(console, arguments);
+  };
   var viewer = null;
   try {
     viewer = new MeshCat.Viewer(document.getElementById("scene"));
@@ -93,7 +97,7 @@ _GLUE = r"""
     viewer.handle_command({type: "set_property", path: "/Cameras/default/rotated/<object>", property: "position",
                            value: [2.0, 1.4, 1.7]});
     viewer.handle_command({type: "set_property", path: "/Grid", property: "visible", value: false});
-  } catch (e) { errors.push(String(e)); }
+  } catch (e) { record(e); }
   var stresses = document.querySelectorAll("li[data-stress]");
   document.querySelectorAll("li[data-near]").forEach(function (item) {
     var joints = JSON.parse(item.dataset.joints);
