@@ -12,8 +12,8 @@ The root element ``<main id="mechscrew">`` exposes what is drawn, for tests and 
 ``data-redundancies`` (self-stresses drawn), ``data-idle-axes``, ``data-nodes``,
 ``data-edges``, the counts, ``data-samples`` / ``data-transitions`` of a sweep,
 ``data-shown`` (``analysed`` or the sample shown; ``page.html#sample=K`` opens on sample K),
-and ``data-ready`` / ``data-errors`` (uncaught errors and ``console.error`` messages) once
-the scripts ran.
+and ``data-ready`` / ``data-errors`` (uncaught errors and ``console.error`` messages) /
+``data-ready-ms`` (milliseconds from navigation start) once the scripts ran.
 """
 
 from __future__ import annotations
@@ -159,6 +159,7 @@ _GLUE = r"""
   var wanted = /^#sample=(\d+)$/.exec(window.location.hash);  // a link to one sample's pose
   if (wanted && document.querySelector('.sweep .sample[data-sample="' + wanted[1] + '"]')) { pose(wanted[1]); }
   root.dataset.errors = errors.join("; ");
+  root.dataset.readyMs = String(Math.round(performance.now()));  // from navigation start to here
   root.dataset.ready = "1";
 })();
 """
