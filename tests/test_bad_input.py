@@ -122,3 +122,22 @@ def test_sidecar_universal_axes_refused(axis2: str, needle: str, tmp_path: Path)
     sidecar.write_text(loop + "axis2 = [0.9659258262890683, 0.0, 0.25881904510252074]\n")  # 75° from axis
     (universal,) = urdf_ext.load(tree, sidecar=sidecar).loops
     assert universal.kind == "universal"
+
+
+def test_planar_joint_with_another_axis_is_refused_not_misread(tmp_path: Path, capsys) -> None:
+    """URDF's planar joint moves in the plane normal to its axis, but Pinocchio's reader always
+    uses its frame's xy plane: an axis other than z would be read in the wrong plane, so it is
+    refused in one line (z itself, or -z, is read)."""
+    joint = ('<joint name="e" type="planar"><parent link="a"/><child link="b"/><axis xyz="{axis}"/></joint>')
+    body = ('<robot name="p"><link name="a"/><link name="b"><inertial><mass value="1"/>'
+            '<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>{joint}</robot>')
+    bad = tmp_path / "bad.urdf"
+    bad.write_text(body.format(joint=joint.format(axis="1 0 0")))
+    assert main(["check", str(bad)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and '<joint name="e">' in err[0] and "xy plane" in err[0]
+    for axis in ("0 0 1", "0 0 -1"):
+        good = tmp_path / "good.urdf"
+        good.write_text(body.format(joint=joint.format(axis=axis)))
+        assert main(["check", str(good)]) == 0
+        capsys.readouterr()

@@ -190,7 +190,16 @@ def _validate_tree(root: etree._Element, path: str) -> tuple[set[str], dict[str,
         _xml.origin(_child(element, "origin"), path)
         axis = _child(element, "axis")
         if axis is not None and kind not in ("fixed", "floating"):  # fixed joints often carry xyz="0 0 0"
-            _xml.unit_axis(axis, path)
+            direction = _xml.unit_axis(axis, path)
+            if kind == "planar" and abs(abs(float(direction[2])) - 1.0) > 1e-12:
+                # Pinocchio's URDF reader moves a planar joint in its frame's xy plane whatever the
+                # axis: reading it would silently put the motion in another plane.
+                raise DescriptionError(
+                    path, _xml.describe(element), f"planar joint with axis {_xml.shorten(axis.get('xyz') or '')}:"
+                    " Pinocchio reads every planar joint in its frame's xy plane (normal z)",
+                    "turn the joint's <origin rpy> so that its z is the plane's normal and write <axis xyz=\"0 0 1\"/>",
+                    axis.sourceline,
+                )
     roots = [name for name in links if name not in parent_of]
     if len(roots) != 1:
         shown = ", ".join(repr(r) for r in roots[:4]) or "none"
