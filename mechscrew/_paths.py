@@ -145,7 +145,8 @@ def _compiled(rows: tuple[tuple[str, str, bool], ...]) -> tuple[re.Pattern[str],
     keys = sorted(set(exact) | set(folders), key=len, reverse=True) or ["\0"]
     alternatives = "|".join(map(re.escape, keys))
     # A name ends before any character a path may hold, or before a full stop that ends a sentence.
-    pattern = re.compile(rf"(?<!{_PATH_CHAR})({alternatives})((?:/{_PATH_CHAR}*)?)(?![\w+~@%=/-])(?!\.\w)")
+    # Nor after "<": a closing tag (</code>) is no path, whatever the working folder is called.
+    pattern = re.compile(rf"(?<!{_PATH_CHAR})(?<!<)({alternatives})((?:/{_PATH_CHAR}*)?)(?![\w+~@%=/-])(?!\.\w)")
     return pattern, exact, folders
 
 

@@ -379,7 +379,9 @@ def _write_page(args: argparse.Namespace, analysis: Analysis, model: ClosedLoopM
                            **_xacro_args(args))
     for remark in visuals.remarks:
         _warning(remark)
-    text = _paths.scrub(page(analysis, model, swept, visuals.items).html)  # a page is output too
+    # Not scrubbed: the page names files as the analysis does (as given), and its bundled
+    # viewer script holds strings a path rewrite would mangle.
+    text = page(analysis, model, swept, visuals.items).html
     try:
         Path(target).write_text(text, encoding="utf-8")
     except OSError as err:

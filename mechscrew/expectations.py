@@ -154,6 +154,9 @@ def parse(text: str | None, origin: str = "--expect") -> dict[str, int | bool]:
         if not sep or not key.strip():
             raise ExpectationError(origin, escape_controls(item), "expected FIELD=VALUE",
                                    "write for example --expect redundant_constraints=0,mobility=1")
+        if key.strip() in pairs:
+            raise ExpectationError(origin, escape_controls(key.strip()), "is given twice",
+                                   "give each field once")
         pairs[key.strip()] = value
     return normalise(pairs, origin)
 

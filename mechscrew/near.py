@@ -70,6 +70,8 @@ __all__ = [
 
 #: Default design tolerance [rad]: tight, so that only decisions within rounding error are near.
 DEFAULT_ANGLE = 1e-9
+#: Largest first-order change taken at its word [rad, / L]; larger ones are reported as infinite.
+FAR_DISTANCE = 0.3
 #: A joint takes part in a singular vector when its freedoms' rates reach this fraction of the largest.
 _SUPPORT = 1e-3
 #: Elements (N · k · f) of one gradient batch: sweeps are chunked under it.
@@ -90,8 +92,10 @@ class DesignTolerance:
     length: float | None = None
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.angle, float | int) and 1e-12 <= float(self.angle) <= math.pi):
-            raise ValueError(f"tolerance angle {self.angle!r} must lie in [1e-12, π] rad")
+        # Up to the reach of the first-order distances: beyond it no decision is searched.
+        if not (isinstance(self.angle, float | int) and 1e-12 <= float(self.angle) <= FAR_DISTANCE):
+            raise ValueError(f"tolerance angle {self.angle!r} must lie in [1e-12, {FAR_DISTANCE}] rad (distances "
+                             "are first order up to there)")
         if self.length is not None and not (isinstance(self.length, float | int) and float(self.length) > 0.0
                                             and math.isfinite(float(self.length))):
             raise ValueError(f"tolerance length {self.length!r} must be a positive length [m]")
@@ -326,9 +330,6 @@ def _jacobian(raw: _Raw, n: int, i: int, first: int) -> np.ndarray:
     a[:, :, :3] += np.cross(a[:, :, 3:], raw.centres[n][None], axis=2)
     return a
 
-
-#: Largest first-order change taken at its word [rad, / L]; larger ones are reported as infinite.
-FAR_DISTANCE = 0.3
 _LINEAR = FAR_DISTANCE
 #: A singular value below this fraction of its block's largest is zero to rounding: exact, distance 0.
 _NOISE = 1e-13

@@ -180,3 +180,24 @@ def test_bad_value_in_the_file_is_one_line_exit_2(tmp_path: Path, capsys) -> Non
     path = _four_bar(tmp_path, 'lambda="4" redundant_constraints="3"', "lambda.urdf")
     assert main(["check", str(path)]) == 2
     assert "lambda='4' is not 6 or 3" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("namespace", ['xmlns:mechscrew="https://mechscrew.org"', ""])
+def test_an_expectation_that_would_not_be_read_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                          namespace: str) -> None:
+    """A four-bar declaring mobility 7 under a mistyped namespace (or none): the expectation
+    would be ignored and the gate left open, so the file is refused in one line, exit 2."""
+    text = (MODELS / "four_bar.urdf").read_text()
+    text = re.sub(r'xmlns:mechscrew="[^"]*"', namespace, text)
+    prefix = "mechscrew:" if namespace else ""
+    text = re.sub(r"<mechscrew:expect[^>]*/>", f'<{prefix}expect mobility="7"/>', text)
+    path = tmp_path / "typo.urdf"
+    path.write_text(text)
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "is not read" in err[0] and "urn:mechscrew" in err[0]
+
+
+def test_a_field_given_twice_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["check", str(MODELS / "four_bar.urdf"), "--expect", "mobility=1,mobility=2"]) == 2
+    assert "given twice" in capsys.readouterr().err

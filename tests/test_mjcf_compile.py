@@ -114,7 +114,28 @@ def test_replicate_count_is_bounded(tmp_path: Path, capsys) -> None:
     path = tmp_path / "m.xml"
     path.write_text(text)
     line = _one_line(capsys, path)
-    assert "<replicate>" in line and "at most" in line
+    assert "<replicate>" in line and "more than 200,000 elements" in line
+
+
+def test_replicate_copies_are_counted_together(tmp_path: Path, capsys) -> None:
+    """Twenty sibling replicates of 200 bodies each, each under the bound alone: 4,000 bodies
+    in all, over the bound of 2,000 (MuJoCo's compile time grows as their square)."""
+    one = '<replicate count="200" offset="0.01 0 0"><body><joint axis="0 0 1"/><geom size=".01"/></body></replicate>'
+    path = tmp_path / "m.xml"
+    path.write_text(f"<mujoco><worldbody>{one * 20}</worldbody></mujoco>")
+    line = _one_line(capsys, path)
+    assert "<replicate>" in line and "more than 2,000 bodies" in line
+
+
+def test_sensors_are_not_compiled(tmp_path: Path) -> None:
+    """A 4-line file whose sensor asks for 3·10⁸ numbers: kinematics needs no sensor, so the
+    compiled copy has none (MjData would otherwise allocate 2.4 GB)."""
+    path = tmp_path / "m.xml"
+    path.write_text(PENDULUM.format(extra='<sensor><user name="big" dim="300000000" datatype="real" '
+                                          'needstage="pos" objtype="body" objname="arm"/></sensor>'))
+    root = _xml.parse_file(path)
+    expand_includes(root, tmp_path, str(path), [tmp_path])
+    assert compile_mjcf(root, str(path)).model.nsensor == 0
 
 
 def test_small_replicate_compiles(tmp_path: Path) -> None:

@@ -334,3 +334,14 @@ def test_sweep_reports_near_singular_stretches(tmp_path: Path, capsys: pytest.Ca
     assert main(["sweep", "parallelogram", "--drive", "O=1.8:2.4:61"]) == 0
     assert "No decision comes within 1e-09 rad along the path (nearest: 0.0042 rad at O=2.09)" in \
         capsys.readouterr().out
+
+
+def test_a_tolerance_beyond_first_order_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
+    """Distances are searched up to 0.3 rad (FAR_DISTANCE): a larger tolerance would claim
+    that nothing changes within it without having looked, so it is refused in one line."""
+    from mechscrew.cli import main
+
+    assert main(["check", "five_bar", "--lambda", "3", "--tolerance", "0.5"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "0.3" in err[0]
+    assert main(["check", "five_bar", "--lambda", "3", "--tolerance", "0.3"]) == 0

@@ -66,3 +66,13 @@ def test_an_absolute_path_the_user_wrote_is_shown_as_written() -> None:
     four_bar = str(bundled_models()["four_bar"])
     assert load(four_bar).source == four_bar
     assert _paths.scrub(f"{four_bar}: 1 mobility") == f"{four_bar}: 1 mobility"
+
+
+def test_a_closing_tag_is_no_path(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Working in a folder named like a tag (/code, /b, common in containers): markup keeps its
+    text, and a path under the folder is still named relative to it."""
+    for folder, tag in (("/code", "code"), ("/b", "b")):
+        monkeypatch.setattr(os, "getcwd", lambda folder=folder: folder)
+        _paths.forget()
+        text = f"<p>Run <{tag}>x</{tag}></p>; read {folder}/models/a.urdf"
+        assert _paths.scrub(text) == f"<p>Run <{tag}>x</{tag}></p>; read models/a.urdf"

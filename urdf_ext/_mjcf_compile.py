@@ -41,7 +41,7 @@ if TYPE_CHECKING:
 else:
     mujoco = lazy_module("mujoco")
 
-__all__ = ["Compiled", "Origin", "compile_mjcf", "origin"]
+__all__ = ["MAX_MJCF_BODIES", "Compiled", "Origin", "compile_mjcf", "origin"]
 
 #: Assets that read files and play no part in kinematics.
 _FILE_ASSETS = ("mesh", "texture", "hfield", "skin")
@@ -54,8 +54,11 @@ _REFUSED = {
     "plugin": ("loads a MuJoCo plugin", "remove the plugin: kinematics needs none"),
     "extension": ("loads MuJoCo plugins", "remove the <extension>: kinematics needs none"),
 }
-#: Sections that only size buffers or rendering, dropped from the copy.
-_DROPPED = ("size", "visual", "keyframe", "statistic")
+#: Sections that only size buffers, rendering or measurement, dropped from the copy (a sensor's
+#: ``dim`` would size MjData: 2.4 GB for a 4-line file).
+_DROPPED = ("size", "visual", "keyframe", "statistic", "sensor", "custom")
+#: Most bodies of an MJCF model once its replicates are expanded.
+MAX_MJCF_BODIES = 2000
 #: Radius (m) of the sphere that stands in for a geometry asset.
 _STAND_IN_RADIUS = "0.001"
 _LINE = re.compile(r"line (\d+)")
@@ -94,22 +97,47 @@ def _refuse_unsupported(document: etree._Element, path: str) -> None:
         raise DescriptionError(where.source, where.element, problem, fix, where.line)
 
 
+def _count(node: etree._Element, path: str) -> int:
+    """The copies a ``<replicate>`` or ``<composite>`` makes of its content (1 for other elements)."""
+    if node.tag not in ("replicate", "composite"):
+        return 1
+    total = 1
+    for value in _xml.numbers(node.get("count") or "1", path, node, "count", float(MAX_EXPANDED_ELEMENTS)):
+        total *= max(int(value), 1)
+    return total
+
+
 def _bound_counts(document: etree._Element, path: str) -> None:
-    """Refuse ``<replicate>``/``<composite>`` counts that would expand past the element bound."""
-    for element in document.iter("replicate", "composite"):
-        total = 1
-        node: etree._Element | None = element
-        while node is not None:
-            if node.tag in ("replicate", "composite"):
-                counts = _xml.numbers(node.get("count") or "1", path, node, "count", float(MAX_EXPANDED_ELEMENTS))
-                for count in counts:
-                    total *= max(int(count), 1)
-            node = node.getparent()
-        size = total * sum(1 for _ in element.iter())
-        if size > MAX_EXPANDED_ELEMENTS:
-            where = origin(element, path)
-            raise DescriptionError(where.source, where.element, f"expands to about {size:,} elements; at most "
-                                   f"{MAX_EXPANDED_ELEMENTS:,} are read", "lower the count", where.line)
+    """Refuse a model whose ``<replicate>``/``<composite>`` copies, all counted, exceed the bounds.
+
+    Every element counts as many times as the copies its enclosing replicates make; the
+    total must stay under :data:`MAX_EXPANDED_ELEMENTS` and the bodies (a composite's
+    copies are bodies) under :data:`MAX_MJCF_BODIES` (MuJoCo's compile time grows as their
+    square: about 1 s at 2,000, 10 s at 5,000).
+    """
+    elements = bodies = 0
+    biggest: tuple[int, etree._Element | None] = (0, None)
+    stack: list[tuple[etree._Element, int]] = [(document, 1)]
+    while stack:
+        node, factor = stack.pop()
+        if not isinstance(node.tag, str):
+            continue
+        copies = _count(node, path)
+        if copies > 1 and factor * copies > biggest[0]:
+            biggest = (factor * copies, node)
+        factor *= copies
+        elements += factor
+        if node.tag == "body" or node.tag == "composite":
+            bodies += factor
+        if elements > MAX_EXPANDED_ELEMENTS or bodies > MAX_MJCF_BODIES:
+            culprit = biggest[1] if biggest[1] is not None else node
+            where = origin(culprit, path)
+            what = (f"more than {MAX_EXPANDED_ELEMENTS:,} elements" if elements > MAX_EXPANDED_ELEMENTS
+                    else f"more than {MAX_MJCF_BODIES:,} bodies")
+            raise DescriptionError(where.source, where.element, f"expands the model to {what} (its copies "
+                                   "counted); MuJoCo's compile time grows as their square",
+                                   "lower the count, or split the model", where.line)
+        stack.extend((child, factor) for child in node)
 
 
 def _strip_assets(document: etree._Element) -> None:

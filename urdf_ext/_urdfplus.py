@@ -356,6 +356,13 @@ def parse_urdfplus(
             coupling = _mimic(element, mimic, path, joint_names, collected.warnings) if mimic is not None else None
             if coupling is not None:
                 collected.couplings.append(coupling)
+        elif tag == "expect" and ns != MECHSCREW_NS:
+            # An expectation that is not read would leave a CI gate open without a word.
+            raise DescriptionError(
+                path, _xml.describe(element), f"an <expect> in namespace {ns or 'none'!r} is not read",
+                f'declare xmlns:mechscrew="{MECHSCREW_NS}" on <robot> and write <mechscrew:expect .../>',
+                element.sourceline,
+            )
         elif tag not in _KNOWN_ROBOT_CHILDREN or ns is not None:
             collected.warnings.append(f"{path}:{element.sourceline}: ignored unknown element <{tag}>")
     for joint in actuated:
