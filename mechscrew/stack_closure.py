@@ -9,6 +9,8 @@ left to :func:`mechscrew.close` (damped, with restarts), one by one.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from . import kinematics
@@ -27,8 +29,8 @@ def _errors(pipeline: Pipeline, js: kinematics.JointScrews) -> list[np.ndarray]:
     return [error[:, i] @ complement.T for i, complement in enumerate(pipeline.reduced.complements)]
 
 
-def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, max_iterations: int = 25
-                ) -> tuple[np.ndarray, np.ndarray]:
+def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, max_iterations: int = 25,
+                held: Sequence[int] = ()) -> tuple[np.ndarray, np.ndarray]:
     """Close the loops of every configuration of an (N, nq) stack from itself.
 
     Args:
@@ -37,6 +39,8 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
         qs: Starting configurations.
         tol: Closure tolerance on the largest scaled loop error [-].
         max_iterations: Gauss–Newton iterations at most.
+        held: Velocity indices held at their starting values (driven joints): their
+            columns are left out of every step.
 
     Returns:
         The configurations reached (N, nq) and whether each closed (N,).
@@ -52,6 +56,7 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
     nq, nv = kinematics.sizes(model)
     vector_space = nq == nv  # no quaternion or (cos, sin) coordinates
     scale = pipeline.column_scale[reduced.columns]
+    free = ~np.isin(pipeline.tree_columns[reduced.columns], np.asarray(held, dtype=int))  # per reduced column
     for _ in range(max_iterations + 1):
         if open_.size == 0:
             break
@@ -69,6 +74,7 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
         for block, rows in zip(reduced.decomposition.blocks, blocks, strict=True):
             if rows.size == 0:
                 continue
+            rows = rows * free[block.freedoms]  # held columns take no part in the step
             rhs = np.concatenate([errors[i][keep] for i in block.loops if reduced.complements[i].shape[0]], axis=1)
             # The rows are the tree's part of each circuit: minus the loop joint's relative velocity.
             # Minimum-norm step x = Jᵀ (J Jᵀ + μ I)⁻¹ r, damped by a tiny μ for redundant rows

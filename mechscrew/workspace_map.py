@@ -1,0 +1,521 @@
+"""Workspace singularity maps: every configuration of a grid (or scattered samples) classified.
+
+:func:`workspace_map` holds a few driven joints at the values of a grid (``--grid``) or of
+scattered samples (``--random``, a mapping of values), closes the loops at each (the rest of
+the mechanism free), analyses the stack through the one pipeline and classifies each
+configuration against the map's **generic counts**: the most common (F_N, C_N, idle, motions
+left with the actuated joints locked) among the configurations that closed.
+
+Classes (:data:`CLASSES`, the code is the index):
+
+- ``generic``: the generic counts, no decision within the tolerance;
+- ``near-singular``: the generic counts, but a rank decision within the design tolerance
+  (:func:`mechscrew.near.stack_distances`, as sweeps measure it), or one too close to call;
+- ``constraint singular``: F_N or C_N differs from the generic counts;
+- ``actuation singular``: only the motions left with the actuated joints locked differ;
+- ``idle change``: only the number of idle freedoms differs;
+- ``not closable``: the loops cannot be closed there (out of reach).
+
+On a grid the closure is a **continuation along the grid lines**: the first point of each
+line (along the last axis longer than 1) is closed by continuation along the other axes, and
+then all lines of a chunk step together along that axis, each configuration starting from
+its closed neighbour with a secant predictor (:func:`mechscrew.stack_closure.close_stack`,
+the driven joints held; what it leaves open is closed one by one by :func:`mechscrew.close`).
+The result therefore does not depend on the chunk size. Scattered samples are each closed
+from the reference pose.
+
+With ``output`` the columns are streamed chunk by chunk to memory-mapped files and packed
+into one NPZ (:func:`read_map` reads it back), so memory is bounded by the chunk size.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+import zipfile
+from collections import Counter
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from urdf_ext import ClosedLoopModel
+
+from . import kinematics, validate
+from .actuation import actuated_freedoms
+from .closure import close as close_loops
+from .exceptions import ClosureError, ConfigurationError, OutputError, TrajectoryError
+from .near import DEFAULT_TOLERANCE, DesignTolerance, stack_distances
+from .pipeline import Pipeline, pipeline_for
+from .stack_closure import close_stack
+from .transitions import KEYS
+from .utils import DEFAULT, Tolerances, one_thread, readonly
+
+__all__ = ["CHUNK", "CLASSES", "SCHEMA", "WorkspaceMap", "parse_grid", "read_map", "workspace_map"]
+
+SCHEMA = "mechscrew.map/1"
+#: Class names; a configuration's ``code`` is the index.
+CLASSES = ("generic", "near-singular", "constraint singular", "actuation singular", "idle change", "not closable")
+#: Configurations per chunk (whole grid lines: at least one line).
+CHUNK = 4096
+#: Most configurations in one map.
+MAX_CONFIGURATIONS = 100_000_000
+
+
+@dataclass(frozen=True)
+class WorkspaceMap:
+    """Result of :func:`workspace_map`: one row per configuration (C order over the grid).
+
+    Counts of configurations that could not be closed are −1, their distances NaN.
+
+    Attributes:
+        model: Model name.
+        source: File it was read from.
+        driven: The driven joints, one column of ``values`` each.
+        shape: The grid's shape, or ``(N,)`` for scattered samples.
+        values: (N, d) driven values [rad or m].
+        q: (N, nq) configurations analysed (closed where ``closed``).
+        closed: (N,) whether the loops closed.
+        net_freedom: F_N.
+        redundant_constraints: C_N.
+        idle: Idle freedoms.
+        locked_remaining: Non-idle motions left with the actuated joints locked.
+        rank: Rank of ``M_N``.
+        distance: First-order distance to the nearest other state of constraint [rad,
+            lengths / L]: of the nearest kept decision, or of the farthest dropped one where
+            the rank is below the generic rank.
+        code: (N,) class code, an index into :data:`CLASSES`.
+        generic: The generic counts (``KEYS`` → count); −1 when nothing closed.
+        actuated: Joints locked for the actuation count.
+        tolerance: Design tolerance of the near-singular class.
+    """
+
+    model: str
+    source: str
+    driven: tuple[str, ...]
+    shape: tuple[int, ...]
+    values: np.ndarray
+    q: np.ndarray
+    closed: np.ndarray
+    net_freedom: np.ndarray
+    redundant_constraints: np.ndarray
+    idle: np.ndarray
+    locked_remaining: np.ndarray
+    rank: np.ndarray
+    distance: np.ndarray
+    code: np.ndarray
+    generic: Mapping[str, int]
+    actuated: tuple[str, ...]
+    tolerance: DesignTolerance = DEFAULT_TOLERANCE
+
+    def __len__(self) -> int:
+        return int(self.code.shape[0])
+
+    def counts(self) -> dict[str, int]:
+        """Number of configurations of each class (every class listed)."""
+        found = np.bincount(np.asarray(self.code, dtype=int), minlength=len(CLASSES))
+        return {name: int(n) for name, n in zip(CLASSES, found, strict=True)}
+
+
+def parse_grid(spec: str | Sequence[str], source: str = "--grid") -> dict[str, np.ndarray]:
+    """``NAME=a:b:n[,NAME=a:b:n...]`` → joint → n values from a to b [rad or m].
+
+    Raises:
+        TrajectoryError: The text is malformed, a count is below 2 or a joint given twice.
+    """
+    items = [part.strip() for text in ([spec] if isinstance(spec, str) else spec) for part in text.split(",")]
+    out: dict[str, np.ndarray] = {}
+    for item in items:
+        name, _, rest = item.partition("=")
+        fields = rest.split(":")
+        if not name.strip() or len(fields) != 3:
+            raise TrajectoryError(source, None, f"{item!r} is not NAME=START:STOP:COUNT",
+                                  "give e.g. --grid O=0:3.14:50,D=-1:1:20")
+        try:
+            a, b, n = float(fields[0]), float(fields[1]), int(fields[2])
+        except ValueError:
+            raise TrajectoryError(source, None, f"{item!r}: START and STOP are numbers [rad or m], COUNT an integer",
+                                  "give e.g. O=0:3.14:50") from None
+        a = validate.value(a, source, "START")
+        b = validate.value(b, source, "STOP")
+        if not 2 <= n <= validate.MAX_SAMPLES:
+            raise TrajectoryError(source, None, f"{item!r}: COUNT must lie in [2, {validate.MAX_SAMPLES}]",
+                                  "give a count of grid values per joint")
+        if name.strip() in out:
+            raise TrajectoryError(source, None, f"{name.strip()} is given twice", "give each joint once")
+        out[name.strip()] = np.linspace(a, b, n)
+    return out
+
+
+def _check_driven(model: ClosedLoopModel, names: Sequence[str], option: str) -> None:
+    for joint in names:
+        if not kinematics.is_joint(model, joint) or kinematics.joint_freedoms(model, joint) != 1:
+            raise ConfigurationError(model.source, joint, "is not a one-freedom joint of the tree",
+                                     f"give a revolute or prismatic <joint> of the file to {option}", option=option)
+
+
+class _Closer:
+    """Closure of stacks with the driven joints held (stacked Gauss–Newton, then one by one)."""
+
+    def __init__(self, model: ClosedLoopModel, pipeline: Pipeline, driven: tuple[str, ...], do_close: bool) -> None:
+        self.model, self.pipeline, self.driven, self.do_close = model, pipeline, driven, do_close
+        self.held = kinematics.velocity_indices(model, list(driven))
+        nq, nv = kinematics.sizes(model)
+        self.vector_space = nq == nv
+        self.needed = bool(model.loops or model.couplings)
+
+    def set_values(self, q: np.ndarray, values: np.ndarray) -> np.ndarray:
+        """(N, nq) configurations with the driven joints at (N, d) values."""
+        out = np.array(q, dtype=float)
+        for k in range(out.shape[0]):
+            out[k] = kinematics.set_joint_values(self.model, out[k], dict(zip(self.driven, values[k], strict=True)))
+        return out
+
+    def predict(self, q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
+        """Secant predictor from q1 (two steps back) and q2 (one step back): q2 + (q2 − q1)."""
+        if self.vector_space:
+            return 2.0 * q2 - q1
+        return np.stack([kinematics.integrate(self.model, b, kinematics.difference(self.model, a, b))
+                         for a, b in zip(q1, q2, strict=True)])
+
+    def close(self, guesses: np.ndarray, fallbacks: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Close each of (N, nq) guesses with the driven values; failed ones are retried from the fallbacks.
+
+        Returns the configurations (the fallback with the driven values where nothing closed) and
+        whether each closed.
+        """
+        start = self.set_values(guesses, values)
+        if not self.do_close or not self.needed:
+            return start, np.ones(start.shape[0], dtype=bool)
+        q, closed = close_stack(self.pipeline, start, held=self.held)
+        for k in np.flatnonzero(~closed):
+            fixed = dict(zip(self.driven, (float(v) for v in values[k]), strict=True))
+            for guess in (start[k], kinematics.set_joint_values(self.model, fallbacks[k], fixed)):
+                try:
+                    q[k] = close_loops(self.model, guess, fixed, restarts=0, max_iterations=100).q
+                    closed[k] = True
+                    break
+                except ClosureError:
+                    continue
+            if not closed[k]:
+                q[k] = kinematics.set_joint_values(self.model, fallbacks[k], fixed)
+        return q, closed
+
+
+def _lines(closer: _Closer, first: np.ndarray, first_closed: np.ndarray, values: np.ndarray
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """Continuation of M lines at once: (M, n, d) values, the first point of each closed already.
+
+    Returns (M, n, nq) configurations and (M, n) whether each closed.
+    """
+    m, n = values.shape[:2]
+    q = np.empty((m, n, first.shape[1]))
+    closed = np.zeros((m, n), dtype=bool)
+    q[:, 0], closed[:, 0] = first, first_closed
+    last = np.array(first)  # the last closed configuration of each line
+    for j in range(1, n):
+        guess = np.array(last)
+        if j >= 2:
+            both = closed[:, j - 1] & closed[:, j - 2]
+            if both.any():
+                guess[both] = closer.predict(q[both, j - 2], q[both, j - 1])
+        q[:, j], closed[:, j] = closer.close(guess, last, values[:, j])
+        last[closed[:, j]] = q[closed[:, j], j]
+    return q, closed
+
+
+def _grid_values(axes: Sequence[np.ndarray]) -> np.ndarray:
+    """(N, d) grid points in C order (the last axis fastest)."""
+    mesh = np.meshgrid(*axes, indexing="ij")
+    return np.stack([m.reshape(-1) for m in mesh], axis=1)
+
+
+def _close_grid(closer: _Closer, axes: list[np.ndarray], reference: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A whole (small) grid closed by continuation along its lines: (N, nq), (N,)."""
+    long = [i for i, a in enumerate(axes) if a.size > 1]
+    if not long:
+        values = _grid_values(axes)
+        return closer.close(reference[None], reference[None], values)
+    k = long[-1]
+    first_axes = [*axes[:k], axes[k][:1], *axes[k + 1:]]
+    first, first_closed = _close_grid(closer, first_axes, reference)
+    values = _grid_values(axes).reshape(first.shape[0], axes[k].size, len(axes))
+    q, closed = _lines(closer, first, first_closed, values)
+    return q.reshape(-1, q.shape[-1]), closed.reshape(-1)
+
+
+def _chunks(closer: _Closer, grid: list[np.ndarray] | None, scattered: np.ndarray | None, reference: np.ndarray,
+            chunk: int) -> Iterator[tuple[int, np.ndarray, np.ndarray, np.ndarray]]:
+    """(first row, values, q, closed) of each chunk of rows, in order."""
+    if grid is None:
+        assert scattered is not None
+        for start in range(0, scattered.shape[0], chunk):
+            values = scattered[start:start + chunk]
+            ref = np.broadcast_to(reference, (values.shape[0], reference.size))
+            q, closed = closer.close(ref, ref, values)
+            yield start, values, q, closed
+        return
+    long = [i for i, a in enumerate(grid) if a.size > 1]
+    k = long[-1]
+    first, first_closed = _close_grid(closer, [*grid[:k], grid[k][:1], *grid[k + 1:]], reference)
+    n = grid[k].size
+    per = max(1, chunk // n)
+    rest = int(np.prod([a.size for a in grid[k + 1:]], dtype=np.int64))  # 1: every later axis has one value
+    assert rest == 1
+    for line in range(0, first.shape[0], per):
+        stop = min(first.shape[0], line + per)
+        rows = np.arange(line * n, stop * n)
+        values = _row_values(grid, rows).reshape(stop - line, n, len(grid))
+        q, closed = _lines(closer, first[line:stop], first_closed[line:stop], values)
+        yield line * n, values.reshape(-1, len(grid)), q.reshape(-1, q.shape[-1]), closed.reshape(-1)
+
+
+def _row_values(axes: Sequence[np.ndarray], rows: np.ndarray) -> np.ndarray:
+    """(len(rows), d) grid values of the given C-order rows."""
+    index = np.unravel_index(rows, tuple(a.size for a in axes))
+    return np.stack([a[i] for a, i in zip(axes, index, strict=True)], axis=1)
+
+
+_INT_COLUMNS = ("net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank")
+
+
+def _columns(n: int, d: int, nq: int, folder: Path | None) -> dict[str, np.ndarray]:
+    specs: dict[str, tuple[tuple[int, ...], Any]] = {
+        "values": ((n, d), float), "q": ((n, nq), float), "closed": ((n,), bool),
+        **{key: ((n,), np.int32) for key in _INT_COLUMNS},
+        "kept": ((n,), float), "dropped": ((n,), float), "change": ((n,), np.int32), "ambiguous": ((n,), bool),
+        "distance": ((n,), float), "code": ((n,), np.int8),
+    }
+    if folder is None:
+        return {name: np.zeros(shape, dtype=dtype) for name, (shape, dtype) in specs.items()}
+    return {name: np.lib.format.open_memmap(folder / f"{name}.npy", mode="w+", dtype=dtype, shape=shape)
+            for name, (shape, dtype) in specs.items()}
+
+
+def _analyse(pipeline: Pipeline, q: np.ndarray, closed: np.ndarray, tolerance: DesignTolerance,
+             out: dict[str, np.ndarray], rows: slice) -> None:
+    """Counts and distances of one chunk, written into the columns' rows."""
+    n = q.shape[0]
+    ints = {key: np.full(n, -1, dtype=np.int32) for key in _INT_COLUMNS}
+    kept, dropped, change = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n, dtype=np.int32)
+    ambiguous = np.zeros(n, dtype=bool)
+    if closed.any():
+        js = kinematics.screws(pipeline.model, q[closed], centres=True)
+        result = pipeline.evaluate(js)
+        for key in KEYS:
+            ints[key][closed] = getattr(result, key)
+        ints["rank"][closed] = np.asarray(result.motion.rank)
+        kept[closed], dropped[closed], change[closed] = stack_distances(
+            pipeline, js, np.asarray(result.motion.blocks), tolerance)
+        ambiguous[closed] = result.ambiguous
+    for key, array in ints.items():
+        out[key][rows] = array
+    out["kept"][rows], out["dropped"][rows], out["change"][rows] = kept, dropped, change
+    out["ambiguous"][rows] = ambiguous
+
+
+def _classify(out: dict[str, np.ndarray], chunk: int) -> dict[str, int]:
+    """The generic counts (the most common among closed rows), then each row's class and distance."""
+    n = out["code"].shape[0]
+    tally: Counter[tuple[int, ...]] = Counter()
+    for start in range(0, n, chunk):
+        part = slice(start, start + chunk)
+        ok = np.asarray(out["closed"][part])
+        if ok.any():
+            stacked = np.stack([np.asarray(out[key][part])[ok] for key in (*KEYS, "rank")], axis=1)
+            rows, counts = np.unique(stacked, axis=0, return_counts=True)
+            tally.update({tuple(int(x) for x in r): int(c) for r, c in zip(rows, counts, strict=True)})
+    if not tally:
+        generic = dict.fromkeys((*KEYS, "rank"), -1)
+    else:
+        best = max(tally.values())
+        generic = dict(zip((*KEYS, "rank"), min(key for key, c in tally.items() if c == best), strict=True))
+    for start in range(0, n, chunk):
+        part = slice(start, start + chunk)
+        ok = np.asarray(out["closed"][part])
+        col = {key: np.asarray(out[key][part]) for key in (*KEYS, "rank", "change", "ambiguous", "kept", "dropped")}
+        code = np.zeros(ok.size, dtype=np.int8)
+        code[(col["change"] != 0) | col["ambiguous"]] = 1
+        code[col["idle"] != generic["idle"]] = 4
+        code[col["locked_remaining"] != generic["locked_remaining"]] = 3
+        code[(col["net_freedom"] != generic["net_freedom"])
+             | (col["redundant_constraints"] != generic["redundant_constraints"])] = 2
+        code[~ok] = 5
+        out["code"][part] = code
+        out["distance"][part] = np.where(col["rank"] < generic["rank"], col["dropped"], col["kept"])
+    return {key: int(generic[key]) for key in KEYS}
+
+
+def _writable(path: Path) -> None:
+    if path.suffix.lower() != ".npz":
+        raise OutputError(str(path), "is not an .npz file", "give an output name ending in .npz")
+    if path.is_dir() or not path.parent.is_dir() or not os.access(path.parent, os.W_OK) \
+            or (path.exists() and not os.access(path, os.W_OK)):
+        raise OutputError(str(path), "cannot be written", "give a file in an existing, writable folder")
+
+
+def workspace_map(
+    model: ClosedLoopModel,
+    grid: Mapping[str, Sequence[float]] | Mapping[str, np.ndarray] | None = None,
+    *,
+    samples: Mapping[str, Sequence[float]] | Mapping[str, np.ndarray] | None = None,
+    close: bool = True,
+    order: int = 6,
+    actuated: Sequence[str] | None = None,
+    tolerance: DesignTolerance | None = None,
+    thresholds: Tolerances = DEFAULT,
+    chunk: int = CHUNK,
+    output: str | Path | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> WorkspaceMap:
+    """Classify every configuration of a grid of driven values, or of scattered samples.
+
+    Args:
+        model: The mechanism.
+        grid: Joint → the values of its grid axis [rad or m]; the map is their Cartesian
+            product in C order (the last joint fastest).
+        samples: Joint → N values [rad or m]: scattered configurations (instead of ``grid``).
+        close: Close the loops at each configuration (continuation along the grid lines),
+            the driven joints held; otherwise the reference pose with the driven values.
+        order: λ, 6 or 3.
+        actuated: Joints locked for the actuation count (default: the driven joints).
+        tolerance: Design tolerance of the near-singular class (default 1e-9 rad).
+        thresholds: Rank thresholds.
+        chunk: Configurations per chunk (whole grid lines); bounds the memory.
+        output: An .npz file the columns are streamed to; the map returned is then read
+            back from it (:func:`read_map`).
+        progress: Called with the number of configurations done, when given.
+
+    Raises:
+        TrajectoryError: Neither or both of ``grid`` and ``samples``, or malformed values.
+        ConfigurationError: A driven joint is unknown or has more than one freedom.
+        OutputError: ``output`` cannot be written.
+    """
+    if (grid is None) == (samples is None):
+        raise TrajectoryError("map", None, "give a grid or samples", "give exactly one of grid and samples")
+    given = grid if grid is not None else samples
+    assert given is not None
+    driven = tuple(given)
+    columns = [validate.samples(np.asarray(given[j], dtype=float).reshape(-1, 1), "map", "driven values")[:, 0]
+               for j in driven]
+    if not driven or any(c.size < 1 for c in columns):
+        raise TrajectoryError("map", None, "no driven values", "give at least one joint with values")
+    if samples is not None and len({c.size for c in columns}) != 1:
+        raise TrajectoryError("samples", None, "the driven joints have different numbers of values",
+                              "give every joint the same count")
+    _check_driven(model, driven, "--grid")
+    shape = tuple(c.size for c in columns) if grid is not None else (columns[0].size,)
+    n = int(np.prod(shape, dtype=np.int64))
+    if n > MAX_CONFIGURATIONS:
+        raise TrajectoryError("map", None, f"{n:,} configurations", f"give at most {MAX_CONFIGURATIONS:,}")
+    if chunk < 1:
+        raise TrajectoryError("map", None, f"chunk {chunk}", "give a chunk of at least 1 configuration")
+    target = Path(output) if output is not None else None
+    if target is not None:
+        _writable(target)
+    tolerance = tolerance or DesignTolerance()
+    actuated = tuple(driven if actuated is None else actuated)
+    nq, _ = kinematics.sizes(model)
+    folder = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent)) if target is not None else None
+    try:
+        with one_thread():
+            names = pipeline_for(model, order, thresholds).names  # made once, cached
+            locked = actuated_freedoms(model, actuated, names) if actuated else []
+            pipeline = pipeline_for(model, order, thresholds, tuple(locked))
+            closer = _Closer(model, pipeline, driven, close)
+            out = _columns(n, len(driven), nq, folder)
+            reference = np.asarray(model.q_ref, dtype=float)
+            scattered = np.stack(columns, axis=1) if samples is not None else None
+            grid_axes = columns if grid is not None and n > 1 else None
+            if grid is not None and n == 1:
+                scattered = np.stack(columns, axis=1)
+            done = 0
+            for start, values, q, closed in _chunks(closer, grid_axes, scattered, reference, chunk):
+                rows = slice(start, start + values.shape[0])
+                out["values"][rows], out["q"][rows], out["closed"][rows] = values, q, closed
+                _analyse(pipeline, q, closed, tolerance, out, rows)
+                done += values.shape[0]
+                if progress is not None:
+                    progress(done)
+            generic = _classify(out, chunk)
+        meta = _metadata(model, driven, shape, generic, actuated, tolerance)
+        if target is None:
+            return _assemble(meta, out)
+        _pack(out, meta, folder, target)  # type: ignore[arg-type]
+    finally:
+        if folder is not None:
+            shutil.rmtree(folder, ignore_errors=True)
+    return read_map(target)
+
+
+#: Columns written to the NPZ (the per-decision parts are internal).
+_SAVED = ("values", "q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank",
+          "distance", "code")
+
+
+def _metadata(model: ClosedLoopModel, driven: tuple[str, ...], shape: tuple[int, ...], generic: Mapping[str, int],
+              actuated: tuple[str, ...], tolerance: DesignTolerance) -> dict[str, np.ndarray]:
+    return {
+        "schema": np.array(SCHEMA), "model": np.array(model.name), "source": np.array(model.source),
+        "driven": np.array(driven, dtype=str), "shape": np.array(shape, dtype=np.int64),
+        "class_names": np.array(CLASSES, dtype=str), "generic_keys": np.array(KEYS, dtype=str),
+        "generic": np.array([generic[k] for k in KEYS], dtype=np.int64),
+        "actuated": np.array(actuated, dtype=str),
+        "tolerance": np.array([tolerance.angle, np.nan if tolerance.length is None else tolerance.length]),
+    }
+
+
+def _assemble(meta: Mapping[str, np.ndarray], out: Mapping[str, np.ndarray]) -> WorkspaceMap:
+    length = float(meta["tolerance"][1])
+    tolerance = DesignTolerance(float(meta["tolerance"][0]), None if np.isnan(length) else length)
+    ints = {key: readonly(np.asarray(out[key], dtype=int), int) for key in _INT_COLUMNS}
+    return WorkspaceMap(
+        model=str(meta["model"]), source=str(meta["source"]), driven=tuple(str(x) for x in meta["driven"]),
+        shape=tuple(int(x) for x in meta["shape"]), values=readonly(np.asarray(out["values"], dtype=float)),
+        q=readonly(np.asarray(out["q"], dtype=float)), closed=readonly(np.asarray(out["closed"]), bool),
+        net_freedom=ints["net_freedom"], redundant_constraints=ints["redundant_constraints"], idle=ints["idle"],
+        locked_remaining=ints["locked_remaining"], rank=ints["rank"],
+        distance=readonly(np.asarray(out["distance"], dtype=float)),
+        code=readonly(np.asarray(out["code"], dtype=np.int8), np.int8),
+        generic=dict(zip((str(k) for k in meta["generic_keys"]), (int(v) for v in meta["generic"]), strict=True)),
+        actuated=tuple(str(x) for x in meta["actuated"]), tolerance=tolerance,
+    )
+
+
+def _pack(out: Mapping[str, np.ndarray], meta: Mapping[str, np.ndarray], folder: Path, target: Path) -> None:
+    """The columns' .npy files and the metadata into one NPZ (stored, not compressed), replaced atomically."""
+    for array in out.values():
+        if isinstance(array, np.memmap):
+            array.flush()
+    partial = folder / "map.npz"
+    with zipfile.ZipFile(partial, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as archive:
+        for name in _SAVED:
+            archive.write(folder / f"{name}.npy", f"{name}.npy")
+        for name, array in meta.items():
+            with archive.open(f"{name}.npy", "w", force_zip64=True) as handle:
+                np.lib.format.write_array(handle, np.asarray(array), allow_pickle=False)
+    try:
+        os.replace(partial, target)
+    except OSError as err:
+        raise OutputError(str(target), f"cannot be written ({err.strerror or err})",
+                          "give a file in an existing, writable folder") from err
+
+
+def read_map(path: str | Path) -> WorkspaceMap:
+    """A map written by :func:`workspace_map` with ``output``.
+
+    Raises:
+        OutputError: The file is not a mechscrew map.
+    """
+    try:
+        with np.load(Path(path), allow_pickle=False) as data:
+            if "schema" not in data.files or str(data["schema"]) != SCHEMA:
+                raise OutputError(str(path), "is not a mechscrew map", f"give an NPZ written by mechscrew map ({SCHEMA})")
+            meta = {name: data[name] for name in data.files if name not in _SAVED}
+            columns = {name: data[name] for name in _SAVED}
+    except (OSError, ValueError, zipfile.BadZipFile) as err:
+        raise OutputError(str(path), f"cannot be read ({err})", "give an NPZ written by mechscrew map") from err
+    return _assemble(meta, columns)
