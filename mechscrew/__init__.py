@@ -37,6 +37,7 @@ from .screws import ScrewAxis
 from .suggest import Change, Suggestion, Suggestions, suggest
 from .sweep import Sweep, Transition, read_trajectory, sweep
 from .utils import Tolerances
+from .workspace_map import WorkspaceMap, read_map, workspace_map
 
 __all__ = [
     "ROBOTS",
@@ -73,6 +74,7 @@ __all__ = [
     "Tolerances",
     "TrajectoryError",
     "Transition",
+    "WorkspaceMap",
     "analyse",
     "bundled_models",
     "check_actuation",
@@ -84,6 +86,7 @@ __all__ = [
     "load",
     "minimal_constraints",
     "pinocchio_constraints",
+    "read_map",
     "read_trajectory",
     "report",
     "reshetov",
@@ -96,6 +99,7 @@ __all__ = [
     "suggest_report",
     "sweep",
     "sweep_report",
+    "workspace_map",
 ]
 
 __version__ = "0.1.0"

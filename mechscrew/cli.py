@@ -287,6 +287,24 @@ def _parser() -> argparse.ArgumentParser:
     smp.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
     _input_options(smp)
     smp.set_defaults(floating=None)
+    wmap = sub.add_parser("map", help="workspace singularity map: every configuration of a grid classified")
+    wmap.add_argument("model", help="file, bundled model or example-robot-data robot")
+    wmap.add_argument("--grid", required=True, action="append", metavar="NAME=A:B:N[,NAME=A:B:N...]",
+                      help="driven joints and their grid axes [rad or m] (with --random: the box sampled)")
+    wmap.add_argument("--random", type=int, metavar="N", help="N configurations drawn uniformly in the --grid box")
+    wmap.add_argument("--seed", type=int, default=0, help="random seed of --random (default: 0)")
+    wmap.add_argument("-o", "--output", required=True, metavar="FILE.npz", help="the columns, one row a configuration")
+    wmap.add_argument("--plot", metavar="OUT.png|OUT.svg", help="a heat map of the classes (slices for > 2 axes)")
+    wmap.add_argument("--chunk", type=int, default=4096, help="configurations per chunk (bounds the memory)")
+    wmap.add_argument("--no-close", dest="close", action="store_false", help="do not close the loops")
+    wmap.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation count "
+                      "(default: the driven joints)")
+    wmap.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
+                      help="screw-system order: 6 spatial, 3 planar")
+    wmap.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
+    _near_options(wmap)
+    _input_options(wmap)
+    wmap.set_defaults(floating=None)
     sug = sub.add_parser("suggest", help="joint changes that make the mechanism self-aligning")
     sug.add_argument("model", help="file, bundled model or example-robot-data robot")
     sug.add_argument("--max-changes", type=int, default=3, help="most joints changed in one suggestion")
@@ -595,6 +613,36 @@ def _sample(args: argparse.Namespace) -> int:
     return 0
 
 
+def _map(args: argparse.Namespace) -> int:
+    from . import workspace_map_report
+    from .workspace_map import parse_grid, workspace_map
+
+    grid = parse_grid(args.grid)
+    if args.random is not None and not 1 <= args.random <= validate.MAX_SAMPLES:
+        raise _BadInputError(f"--random {args.random}: give a count from 1 to {validate.MAX_SAMPLES:,}")
+    if args.chunk < 1:
+        raise _BadInputError(f"--chunk {args.chunk}: give at least 1 configuration a chunk")
+    if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg"):
+        raise _BadInputError(f"--plot {args.plot}: pictures are written as .png or .svg")
+    if args.plot and args.random is not None:
+        raise _BadInputError("--plot: scattered samples (--random) have no cells; drop --plot or --random")
+    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
+                 model_name=args.model_name)
+    _warn(model)
+    samples = None
+    if args.random is not None:
+        rng = np.random.default_rng(args.seed)
+        samples = {name: rng.uniform(axis[0], axis[-1], args.random) for name, axis in grid.items()}
+    actuated = None if args.actuated is None else [a.strip() for a in args.actuated.split(",") if a.strip()]
+    result = workspace_map(model, None if samples else grid, samples=samples, close=args.close, order=args.order,
+                           actuated=actuated, tolerance=_parse_tolerance(args.tolerance),
+                           thresholds=_thresholds(args.rank_tol), chunk=args.chunk, output=args.output)
+    if args.plot:
+        workspace_map_report.plot(result, args.plot)
+    _emit(workspace_map_report.to_text(result))
+    return 0
+
+
 def _suggest(args: argparse.Namespace) -> int:
     from . import suggest_report
     from .reshetov import reshetov
@@ -723,6 +771,8 @@ def _main(argv: Sequence[str] | None) -> int:
             return _suggest(args)
         if args.command == "sample":
             return _sample(args)
+        if args.command == "map":
+            return _map(args)
         if args.command == "view":
             return _view(args)
         if args.command == "export":

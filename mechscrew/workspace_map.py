@@ -91,6 +91,7 @@ class WorkspaceMap:
         generic: The generic counts (``KEYS`` → count); −1 when nothing closed.
         actuated: Joints locked for the actuation count.
         tolerance: Design tolerance of the near-singular class.
+        scattered: The rows are scattered samples, not a grid.
     """
 
     model: str
@@ -110,6 +111,7 @@ class WorkspaceMap:
     generic: Mapping[str, int]
     actuated: tuple[str, ...]
     tolerance: DesignTolerance = DEFAULT_TOLERANCE
+    scattered: bool = False
 
     def __len__(self) -> int:
         return int(self.code.shape[0])
@@ -441,7 +443,7 @@ def workspace_map(
                 if progress is not None:
                     progress(done)
             generic = _classify(out, chunk)
-        meta = _metadata(model, driven, shape, generic, actuated, tolerance)
+        meta = _metadata(model, driven, shape, generic, actuated, tolerance, samples is not None)
         if target is None:
             return _assemble(meta, out)
         _pack(out, meta, folder, target)  # type: ignore[arg-type]
@@ -457,13 +459,14 @@ _SAVED = ("values", "q", "closed", "net_freedom", "redundant_constraints", "idle
 
 
 def _metadata(model: ClosedLoopModel, driven: tuple[str, ...], shape: tuple[int, ...], generic: Mapping[str, int],
-              actuated: tuple[str, ...], tolerance: DesignTolerance) -> dict[str, np.ndarray]:
+              actuated: tuple[str, ...], tolerance: DesignTolerance, scattered: bool) -> dict[str, np.ndarray]:
     return {
         "schema": np.array(SCHEMA), "model": np.array(model.name), "source": np.array(model.source),
         "driven": np.array(driven, dtype=str), "shape": np.array(shape, dtype=np.int64),
         "class_names": np.array(CLASSES, dtype=str), "generic_keys": np.array(KEYS, dtype=str),
         "generic": np.array([generic[k] for k in KEYS], dtype=np.int64),
         "actuated": np.array(actuated, dtype=str),
+        "scattered": np.array(len(shape) != len(driven) or scattered),
         "tolerance": np.array([tolerance.angle, np.nan if tolerance.length is None else tolerance.length]),
     }
 
@@ -481,7 +484,7 @@ def _assemble(meta: Mapping[str, np.ndarray], out: Mapping[str, np.ndarray]) -> 
         distance=readonly(np.asarray(out["distance"], dtype=float)),
         code=readonly(np.asarray(out["code"], dtype=np.int8), np.int8),
         generic=dict(zip((str(k) for k in meta["generic_keys"]), (int(v) for v in meta["generic"]), strict=True)),
-        actuated=tuple(str(x) for x in meta["actuated"]), tolerance=tolerance,
+        actuated=tuple(str(x) for x in meta["actuated"]), tolerance=tolerance, scattered=bool(meta["scattered"]),
     )
 
 
@@ -513,7 +516,8 @@ def read_map(path: str | Path) -> WorkspaceMap:
     try:
         with np.load(Path(path), allow_pickle=False) as data:
             if "schema" not in data.files or str(data["schema"]) != SCHEMA:
-                raise OutputError(str(path), "is not a mechscrew map", f"give an NPZ written by mechscrew map ({SCHEMA})")
+                raise OutputError(str(path), "is not a mechscrew map",
+                                  f"give an NPZ written by mechscrew map ({SCHEMA})")
             meta = {name: data[name] for name in data.files if name not in _SAVED}
             columns = {name: data[name] for name in _SAVED}
     except (OSError, ValueError, zipfile.BadZipFile) as err:
