@@ -1,0 +1,148 @@
+"""Workspace maps: classes against sweeps and closed forms, streaming, the command line."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import mechscrew
+import urdf_ext
+from mechscrew import kinematics
+from mechscrew.cli import main
+from mechscrew.closure import CLOSURE_TOL, residual_norm
+from mechscrew.exceptions import TrajectoryError
+from mechscrew.workspace_map import CLASSES, parse_grid, read_map, workspace_map
+
+from ._builders import four_bar
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
+CODE = {name: i for i, name in enumerate(CLASSES)}
+
+
+def _four_bar_toggles() -> tuple[float, float]:
+    """models/four_bar.urdf (crank 1.5, coupler 4, rocker 3, ground 4; crank at 60° at q = 0):
+    the crank angles [rad, from the reference] where crank and coupler are collinear,
+    extended (|OB| = 1.5 + 4) and folded (|OB| = 4 − 1.5), by the law of cosines in O-B-D."""
+    a, b, c, g = 1.5, 4.0, 3.0, 4.0
+    extended = math.acos(((a + b) ** 2 + g ** 2 - c ** 2) / (2 * (a + b) * g))
+    folded = math.acos(((b - a) ** 2 + g ** 2 - c ** 2) / (2 * (b - a) * g)) + math.pi  # A opposite B
+    return extended - math.pi / 3, folded - math.pi / 3
+
+
+def test_four_bar_toggle_cells_are_actuation_singular_where_the_closed_form_puts_them() -> None:
+    """Driven by the crank O with the rocker D actuated: locking D leaves the crank free exactly
+    when crank and coupler are collinear, at the two ends of this grid; the sweep agrees."""
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    extended, folded = _four_bar_toggles()
+    values = np.linspace(extended, folded, 13)
+    result = workspace_map(model, {"O": values}, actuated=["D"])
+    expected = np.full(13, CODE["generic"])
+    expected[[0, -1]] = CODE["actuation singular"]
+    assert result.code.tolist() == expected.tolist()
+    assert result.generic == {"net_freedom": 1, "redundant_constraints": 3, "idle": 0, "locked_remaining": 0}
+    line = mechscrew.sweep(model, {"O": values}, actuated=["D"])
+    assert np.array_equal(line.closed, result.closed)
+    for key in ("net_freedom", "redundant_constraints", "idle", "locked_remaining"):
+        assert np.array_equal(getattr(line, key), getattr(result, key)), key
+    assert np.array_equal(line.singular, result.code >= CODE["constraint singular"])
+    # The closed configurations are the sweep's (the same branch, by continuation).
+    assert np.allclose(np.cos(result.q), np.cos(line.q), atol=1e-7)
+    assert np.allclose(np.sin(result.q), np.sin(line.q), atol=1e-7)
+
+
+def test_triple_rocker_crank_closes_exactly_within_its_dead_centres(tmp_path: Path) -> None:
+    """Crank 1, coupler 1, rocker 1.2, ground 2 (not Grashof): the crank reaches |θ| ≤ θ*, where
+    |AD|² = 1 + 4 − 4 cos θ* = (1 + 1.2)²; beyond, the configurations are not closable."""
+    model = four_bar(tmp_path / "rocker.urdf", 1.0, 1.0, 1.2, 2.0, 0.0)
+    dead = math.acos((1 + 4 - 2.2 ** 2) / 4)
+    values = np.linspace(-2.0, 2.0, 41)
+    result = workspace_map(model, {"O": values})
+    assert np.array_equal(result.closed, np.abs(values) <= dead)
+    assert np.array_equal(result.code == CODE["not closable"], np.abs(values) > dead)
+    assert np.all(result.net_freedom[~result.closed] == -1) and np.all(np.isnan(result.distance[~result.closed]))
+    assert max(residual_norm(model, q)[0] for q in result.q[result.closed]) < CLOSURE_TOL
+    line = mechscrew.sweep(model, {"O": values})
+    assert np.array_equal(line.closed, result.closed)
+
+
+def test_tsai_constraint_singular_cells_are_exactly_those_in_the_base_plane() -> None:
+    """Leg 0 swung about its first U axis (the y axis at A0) through the base plane: the platform
+    is in the plane z = 0 exactly in the row UA0_r0 = 0, where the three constraint couples are
+    horizontal and F_N rises from 3 to 4."""
+    model = urdf_ext.load(MODELS / "tsai_3upu_base_plane.urdf")
+    swing, lengths = np.linspace(-0.25, 0.25, 5), np.linspace(-0.125, 0.125, 3)
+    result = workspace_map(model, {"UA0_r0": swing, "P0": lengths})
+    assert result.shape == (5, 3) and result.closed.all()
+    height = np.array([kinematics.link_placements(model, q, ["platform"])["platform"][2, 3] for q in result.q])
+    in_plane = np.abs(height) < 1e-9
+    assert in_plane.sum() == 3 and np.all(result.values[in_plane, 0] == 0.0)
+    assert np.array_equal(result.code == CODE["constraint singular"], in_plane)
+    assert np.all(result.net_freedom[in_plane] == 4) and np.all(result.net_freedom[~in_plane] == 3)
+    # Leg 0 (length 0.5 + P0 from A0) tilted by UA0_r0 out of the plane: |z| = (0.5 + P0) |sin UA0_r0|.
+    assert np.allclose(np.abs(height), (0.5 + result.values[:, 1]) * np.abs(np.sin(result.values[:, 0])), atol=1e-9)
+    # The driven joints are held at the grid's values.
+    held = np.array([[kinematics.joint_values(model, q)[j] for j in ("UA0_r0", "P0")] for q in result.q])
+    assert np.array_equal(held, result.values)
+
+
+def test_the_chunk_size_and_the_file_change_nothing(tmp_path: Path) -> None:
+    """Continuation runs along whole grid lines from a first column closed once: one line a chunk
+    gives the same map bit for bit, and the NPZ read back equals the map in memory."""
+    model = urdf_ext.load(MODELS / "tsai_3upu_base_plane.urdf")
+    grid = {"UA0_r0": np.linspace(-0.25, 0.25, 3), "P0": np.linspace(-0.125, 0.125, 4)}
+    whole = workspace_map(model, grid)
+    lines = workspace_map(model, grid, chunk=1, output=tmp_path / "m.npz")
+    again = read_map(tmp_path / "m.npz")
+    for other in (lines, again):
+        for key in ("values", "q", "closed", "net_freedom", "locked_remaining", "rank", "distance", "code"):
+            assert np.array_equal(getattr(whole, key), getattr(other, key), equal_nan=True), key
+        assert other.driven == ("UA0_r0", "P0") and other.shape == (3, 4) and other.generic == whole.generic
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.npz"]  # the column files are gone
+
+
+def test_parse_grid() -> None:
+    grid = parse_grid("O=0:1:5, D=-1:1:3")
+    assert list(grid) == ["O", "D"] and np.array_equal(grid["O"], [0, 0.25, 0.5, 0.75, 1]) and grid["D"].size == 3
+    for bad in ("O=0:1", "O=a:1:3", "O=0:1:1", "=0:1:3", "O=0:1:3,O=0:2:3", "O=0:nan:3"):
+        with pytest.raises(TrajectoryError):
+            parse_grid(bad)
+
+
+def test_cli_writes_the_columns_and_the_picture(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out, picture = tmp_path / "m.npz", tmp_path / "m.png"
+    code = main(["map", str(MODELS / "tsai_3upu_base_plane.urdf"), "--grid", "UA0_r0=-0.25:0.25:3,P0=0:0.1:2",
+                 "-o", str(out), "--plot", str(picture)])
+    assert code == 0
+    text = capsys.readouterr().out
+    assert "constraint singular" in text and "6 configurations" in text
+    result = read_map(out)
+    assert result.counts()["constraint singular"] == 2 and result.counts()["generic"] == 4
+    assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert main(["map", str(MODELS / "four_bar.urdf"), "--grid", "O=-1:1:2", "--random", "5", "--seed", "3",
+                 "-o", str(out)]) == 0
+    scattered = read_map(out)
+    assert scattered.scattered and len(scattered) == 5 and np.all(np.abs(scattered.values) <= 1)
+    assert np.array_equal(scattered.values[:, 0], np.random.default_rng(3).uniform(-1, 1, 5))
+
+
+@pytest.mark.parametrize("args", [
+    ["--grid", "O=0:1"],
+    ["--grid", "O=0:1:x"],
+    ["--grid", "NOPE=0:1:3"],
+    ["--grid", "O=0:1:3", "-o", "/nonexistent-folder/m.npz"],
+    ["--grid", "O=0:1:3", "-o", "m.txt"],
+    ["--grid", "O=0:1:3", "--plot", "m.pdf"],
+    ["--grid", "O=0:1:3", "--chunk", "0"],
+])
+def test_bad_input_is_one_line_and_exit_2(args: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.chdir(tmp_path)
+    if "-o" not in args:
+        args = [*args, "-o", "m.npz"]
+    assert main(["map", str(MODELS / "four_bar.urdf"), *args]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("mechscrew: error:") and err.count("\n") == 1 and "Traceback" not in err
+    assert not (tmp_path / "m.npz").exists()
