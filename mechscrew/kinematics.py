@@ -461,8 +461,9 @@ def loop_residuals(model: ClosedLoopModel, q: np.ndarray) -> LoopResiduals:
         j_s = np.reshape(pin.getJointJacobian(tree, data, loop.successor_body, pin.ReferenceFrame.WORLD), (6, -1))
         s_inv = pin.SE3(o_m_s).inverse()
         delta = s_inv.action @ (j_s - j_p)  # (6, nv) right perturbation of rel, [v; ω]
-        rel = np.linalg.solve(o_m_p, o_m_s)
-        rotation, position = rel[:3, :3], rel[:3, 3]
+        # The predecessor frame's inverse is rigid: Rᵀ and −Rᵀp, no general 4×4 solve.
+        r_p = o_m_p[:3, :3]
+        rotation, position = r_p.T @ o_m_s[:3, :3], r_p.T @ (o_m_s[:3, 3] - o_m_p[:3, 3])
         if loop.kind in SUBGROUP:
             rel_se3 = pin.SE3(rotation, position)
             projector = projectors[k]
@@ -474,7 +475,9 @@ def loop_residuals(model: ClosedLoopModel, q: np.ndarray) -> LoopResiduals:
                 assert loop.axis2 is not None
                 a1, a2 = loop.axis, loop.axis2
                 rows.append(np.concatenate([position / length, [a1 @ rotation @ a2 - a1 @ a2]]))
-                d_ang = np.cross(a2, rotation.T @ a1) @ delta[3:]
+                b = rotation.T @ a1  # a2 × b written out: np.cross costs more than the products on 3-vectors
+                d_ang = np.array([a2[1] * b[2] - a2[2] * b[1], a2[2] * b[0] - a2[0] * b[2],
+                                  a2[0] * b[1] - a2[1] * b[0]]) @ delta[3:]
                 jac_rows.append(np.vstack([d_pos, d_ang[None, :]]))
             elif loop.kind == "sphere_cylinder":
                 u, w = orthonormal_pair(loop.axis)

@@ -249,30 +249,109 @@ def _close_grid(closer: _Closer, axes: list[np.ndarray], reference: np.ndarray) 
     return q.reshape(-1, q.shape[-1]), closed.reshape(-1)
 
 
-def _chunks(closer: _Closer, grid: list[np.ndarray] | None, scattered: np.ndarray | None, reference: np.ndarray,
-            chunk: int) -> Iterator[tuple[int, np.ndarray, np.ndarray, np.ndarray]]:
-    """(first row, values, q, closed) of each chunk of rows, in order."""
+@dataclass(frozen=True)
+class _Setup:
+    """What a chunk needs besides its rows: small and picklable (the model pickles as its text)."""
+
+    model: ClosedLoopModel
+    order: int
+    thresholds: Tolerances
+    actuated: tuple[str, ...]
+    driven: tuple[str, ...]
+    close: bool
+    tolerance: DesignTolerance
+
+    def tools(self) -> tuple[Pipeline, _Closer]:
+        """The pipeline (made once per process and model: :func:`pipeline_for` caches it) and the closer."""
+        names = pipeline_for(self.model, self.order, self.thresholds).names
+        locked = actuated_freedoms(self.model, self.actuated, names) if self.actuated else []
+        pipeline = pipeline_for(self.model, self.order, self.thresholds, tuple(locked))
+        return pipeline, _Closer(self.model, pipeline, self.driven, self.close)
+
+
+@dataclass(frozen=True)
+class _Job:
+    """One chunk: whole grid lines (M, n, d) from their closed first points, or scattered rows (M, d)."""
+
+    start: int
+    values: np.ndarray
+    first: np.ndarray | None = None
+    first_closed: np.ndarray | None = None
+
+
+def _jobs(closer: _Closer, grid: list[np.ndarray] | None, scattered: np.ndarray | None, reference: np.ndarray,
+          chunk: int) -> Iterator[_Job]:
+    """The chunks, in order (on a grid, after closing the first column once, by continuation)."""
     if grid is None:
         assert scattered is not None
         for start in range(0, scattered.shape[0], chunk):
-            values = scattered[start:start + chunk]
-            ref = np.broadcast_to(reference, (values.shape[0], reference.size))
-            q, closed = closer.close(ref, ref, values)
-            yield start, values, q, closed
+            yield _Job(start, scattered[start:start + chunk])
         return
     long = [i for i, a in enumerate(grid) if a.size > 1]
-    k = long[-1]
+    k = long[-1]  # every later axis has one value: the lines along k are contiguous rows
     first, first_closed = _close_grid(closer, [*grid[:k], grid[k][:1], *grid[k + 1:]], reference)
     n = grid[k].size
     per = max(1, chunk // n)
-    rest = int(np.prod([a.size for a in grid[k + 1:]], dtype=np.int64))  # 1: every later axis has one value
-    assert rest == 1
     for line in range(0, first.shape[0], per):
         stop = min(first.shape[0], line + per)
-        rows = np.arange(line * n, stop * n)
-        values = _row_values(grid, rows).reshape(stop - line, n, len(grid))
-        q, closed = _lines(closer, first[line:stop], first_closed[line:stop], values)
-        yield line * n, values.reshape(-1, len(grid)), q.reshape(-1, q.shape[-1]), closed.reshape(-1)
+        values = _row_values(grid, np.arange(line * n, stop * n)).reshape(stop - line, n, len(grid))
+        yield _Job(line * n, values, first[line:stop], first_closed[line:stop])
+
+
+def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
+    """Close and analyse one chunk: its first row and its columns (the same wherever it runs)."""
+    with one_thread():
+        pipeline, closer = setup.tools()
+        if job.first is None:
+            reference = np.broadcast_to(np.asarray(setup.model.q_ref, dtype=float),
+                                        (job.values.shape[0], len(setup.model.q_ref)))
+            q, closed = closer.close(reference, reference, job.values)
+            values = job.values
+        else:
+            assert job.first_closed is not None
+            q3, closed3 = _lines(closer, job.first, job.first_closed, job.values)
+            q, closed = q3.reshape(-1, q3.shape[-1]), closed3.reshape(-1)
+            values = job.values.reshape(-1, job.values.shape[-1])
+        out = _columns(values.shape[0], values.shape[1], q.shape[1], None)
+        out["values"][:], out["q"][:], out["closed"][:] = values, q, closed
+        _analyse(pipeline, q, closed, setup.tolerance, out, slice(None))
+    del out["distance"], out["code"]  # set once the generic counts are known
+    return job.start, out
+
+
+#: Chunks in flight per worker: bounds the memory of results not yet written.
+_IN_FLIGHT = 2
+#: Seconds to wait for a cluster or scheduler to answer.
+_CONNECT_TIMEOUT = 60
+
+
+def _run_all(setup: _Setup, jobs: Iterator[_Job], workers: int, scheduler: str | None
+             ) -> Iterator[tuple[int, dict[str, np.ndarray]]]:
+    """The chunks run on Dask workers, a bounded number at a time, yielded as they finish."""
+    try:
+        import logging
+
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError as err:
+        raise ConfigurationError(setup.model.source, "--workers", "needs dask.distributed",
+                                 "install it: pip install 'mechscrew[dask]'", option="--workers") from err
+    cluster = None if scheduler else LocalCluster(
+        n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
+        silence_logs=logging.ERROR)
+    try:
+        with Client(scheduler or cluster, timeout=_CONNECT_TIMEOUT) as client:
+            shared = client.scatter(setup, broadcast=True, hash=False)  # each worker unpickles the model once
+            window = _IN_FLIGHT * max(1, len(client.scheduler_info().get("workers", {})) or workers or 1)
+            pending = as_completed()
+            for job in jobs:
+                pending.add(client.submit(_run, shared, job, pure=False))
+                if pending.count() >= window:
+                    yield next(pending).result()
+            for future in pending:
+                yield future.result()
+    finally:
+        if cluster is not None:
+            cluster.close()
 
 
 def _row_values(axes: Sequence[np.ndarray], rows: np.ndarray) -> np.ndarray:
@@ -372,6 +451,8 @@ def workspace_map(
     chunk: int = CHUNK,
     output: str | Path | None = None,
     progress: Callable[[int], None] | None = None,
+    workers: int = 0,
+    scheduler: str | None = None,
 ) -> WorkspaceMap:
     """Classify every configuration of a grid of driven values, or of scattered samples.
 
@@ -390,12 +471,19 @@ def workspace_map(
         output: An .npz file the columns are streamed to; the map returned is then read
             back from it (:func:`read_map`).
         progress: Called with the number of configurations done, when given.
+        workers: Run the chunks on a ``dask.distributed`` ``LocalCluster`` of this many
+            worker processes (one thread each; 0: in this process). The result is the
+            serial one, bit for bit: every chunk starts from the same first column.
+        scheduler: The address of an existing Dask scheduler to run the chunks on instead.
 
     Raises:
         TrajectoryError: Neither or both of ``grid`` and ``samples``, or malformed values.
         ConfigurationError: A driven joint is unknown or has more than one freedom.
         OutputError: ``output`` cannot be written.
+        ConfigurationError: ``workers`` or ``scheduler`` without ``dask.distributed`` installed.
     """
+    if workers < 0:
+        raise TrajectoryError("map", None, f"workers {workers}", "give 0 (this process) or more worker processes")
     if (grid is None) == (samples is None):
         raise TrajectoryError("map", None, "give a grid or samples", "give exactly one of grid and samples")
     given = grid if grid is not None else samples
@@ -423,23 +511,22 @@ def workspace_map(
     nq, _ = kinematics.sizes(model)
     folder = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent)) if target is not None else None
     try:
+        setup = _Setup(model, order, thresholds, actuated, driven, close, tolerance)
         with one_thread():
-            names = pipeline_for(model, order, thresholds).names  # made once, cached
-            locked = actuated_freedoms(model, actuated, names) if actuated else []
-            pipeline = pipeline_for(model, order, thresholds, tuple(locked))
-            closer = _Closer(model, pipeline, driven, close)
+            _, closer = setup.tools()
             out = _columns(n, len(driven), nq, folder)
             reference = np.asarray(model.q_ref, dtype=float)
-            scattered = np.stack(columns, axis=1) if samples is not None else None
-            grid_axes = columns if grid is not None and n > 1 else None
-            if grid is not None and n == 1:
-                scattered = np.stack(columns, axis=1)
+            scattered = np.stack(columns, axis=1) if samples is not None or n == 1 else None
+            grid_axes = columns if scattered is None else None
+            jobs = _jobs(closer, grid_axes, scattered, reference, chunk)
+            parts = _run_all(setup, jobs, workers, scheduler) if workers or scheduler else \
+                (_run(setup, job) for job in jobs)
             done = 0
-            for start, values, q, closed in _chunks(closer, grid_axes, scattered, reference, chunk):
-                rows = slice(start, start + values.shape[0])
-                out["values"][rows], out["q"][rows], out["closed"][rows] = values, q, closed
-                _analyse(pipeline, q, closed, tolerance, out, rows)
-                done += values.shape[0]
+            for start, part in parts:
+                rows = slice(start, start + part["closed"].shape[0])
+                for key, array in part.items():
+                    out[key][rows] = array
+                done += part["closed"].shape[0]
                 if progress is not None:
                     progress(done)
             generic = _classify(out, chunk)
