@@ -297,6 +297,9 @@ def _parser() -> argparse.ArgumentParser:
     wmap.add_argument("--plot", metavar="OUT.png|OUT.svg", help="a heat map of the classes (slices for > 2 axes)")
     wmap.add_argument("--chunk", type=int, default=4096, help="configurations per chunk (bounds the memory)")
     wmap.add_argument("--no-close", dest="close", action="store_false", help="do not close the loops")
+    wmap.add_argument("--workers", type=int, default=0, metavar="N", help="run the chunks on a dask.distributed "
+                      "LocalCluster of N processes (default 0: in this process; needs mechscrew[dask])")
+    wmap.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on an existing Dask scheduler")
     wmap.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation count "
                       "(default: the driven joints)")
     wmap.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
@@ -622,6 +625,8 @@ def _map(args: argparse.Namespace) -> int:
         raise _BadInputError(f"--random {args.random}: give a count from 1 to {validate.MAX_SAMPLES:,}")
     if args.chunk < 1:
         raise _BadInputError(f"--chunk {args.chunk}: give at least 1 configuration a chunk")
+    if not 0 <= args.workers <= 256:
+        raise _BadInputError(f"--workers {args.workers}: give 0 (this process) to 256 worker processes")
     if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg"):
         raise _BadInputError(f"--plot {args.plot}: pictures are written as .png or .svg")
     if args.plot and args.random is not None:
@@ -636,7 +641,8 @@ def _map(args: argparse.Namespace) -> int:
     actuated = None if args.actuated is None else [a.strip() for a in args.actuated.split(",") if a.strip()]
     result = workspace_map(model, None if samples else grid, samples=samples, close=args.close, order=args.order,
                            actuated=actuated, tolerance=_parse_tolerance(args.tolerance),
-                           thresholds=_thresholds(args.rank_tol), chunk=args.chunk, output=args.output)
+                           thresholds=_thresholds(args.rank_tol), chunk=args.chunk, output=args.output,
+                           workers=args.workers, scheduler=args.scheduler)
     if args.plot:
         workspace_map_report.plot(result, args.plot)
     _emit(workspace_map_report.to_text(result))

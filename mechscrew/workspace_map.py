@@ -511,6 +511,8 @@ def workspace_map(
     nq, _ = kinematics.sizes(model)
     folder = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent)) if target is not None else None
     try:
+        if workers or scheduler:  # enough chunks to keep every worker busy (the result does not depend on it)
+            chunk = min(chunk, max(1, -(-n // (4 * max(workers, 2)))))
         setup = _Setup(model, order, thresholds, actuated, driven, close, tolerance)
         with one_thread():
             _, closer = setup.tools()
@@ -529,7 +531,7 @@ def workspace_map(
                 done += part["closed"].shape[0]
                 if progress is not None:
                     progress(done)
-            generic = _classify(out, chunk)
+            generic = _classify(out, max(chunk, CHUNK))
         meta = _metadata(model, driven, shape, generic, actuated, tolerance, samples is not None)
         if target is None:
             return _assemble(meta, out)

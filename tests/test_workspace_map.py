@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -136,6 +139,7 @@ def test_cli_writes_the_columns_and_the_picture(tmp_path: Path, capsys: pytest.C
     ["--grid", "O=0:1:3", "-o", "m.txt"],
     ["--grid", "O=0:1:3", "--plot", "m.pdf"],
     ["--grid", "O=0:1:3", "--chunk", "0"],
+    ["--grid", "O=0:1:3", "--workers", "-1"],
 ])
 def test_bad_input_is_one_line_and_exit_2(args: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                           capsys: pytest.CaptureFixture[str]) -> None:
@@ -146,3 +150,32 @@ def test_bad_input_is_one_line_and_exit_2(args: list[str], tmp_path: Path, monke
     err = capsys.readouterr().err
     assert err.startswith("mechscrew: error:") and err.count("\n") == 1 and "Traceback" not in err
     assert not (tmp_path / "m.npz").exists()
+
+
+_SERIAL_AND_PARALLEL = """
+import numpy as np, urdf_ext
+from mechscrew.workspace_map import workspace_map
+
+if __name__ == "__main__":
+    model = urdf_ext.load({model!r})
+    grid = {{"UA0_r0": np.linspace(-0.25, 0.25, 5), "P0": np.linspace(-0.125, 0.125, 6)}}
+    serial = workspace_map(model, grid, chunk=6)
+    parallel = workspace_map(model, grid, chunk=6, workers=2)
+    for key in ("values", "q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank",
+                "distance", "code"):
+        assert np.array_equal(getattr(serial, key), getattr(parallel, key), equal_nan=True), key
+    print("identical", serial.counts()["constraint singular"])
+"""
+
+
+def test_two_workers_give_the_serial_map_bit_for_bit(tmp_path: Path) -> None:
+    """Five chunks of one grid line each on a 2-worker LocalCluster, in a child process with a
+    time limit (a cluster that does not start cannot hang the suite)."""
+    pytest.importorskip("distributed")
+    script = tmp_path / "parallel.py"
+    script.write_text(_SERIAL_AND_PARALLEL.format(model=str(MODELS / "tsai_3upu_base_plane.urdf")))
+    env = {**os.environ, "PYTHONPATH": str(MODELS.parent)}
+    done = subprocess.run([sys.executable, str(script)], cwd=tmp_path, env=env, capture_output=True, text=True,
+                          timeout=120, check=False)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split() == ["identical", "6"]
