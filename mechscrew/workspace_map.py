@@ -4,7 +4,9 @@
 scattered samples (``--random``, a mapping of values), closes the loops at each (the rest of
 the mechanism free), analyses the stack through the one pipeline and classifies each
 configuration against the map's **generic counts**: the most common (F_N, C_N, idle, motions
-left with the actuated joints locked) among the configurations that closed.
+left with the actuated joints locked, rank of M_N) among the configurations that closed (a tie
+goes to the smallest counts). A map that is mostly singular therefore calls its singular
+state generic: choose the grid so that generic configurations are the majority.
 
 Classes (:data:`CLASSES`, the code is the index):
 

@@ -1,0 +1,52 @@
+"""Pictures and the summary of a workspace map: a strip, a heat map, slices."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import urdf_ext
+from mechscrew import kinematics, workspace_map_report
+from mechscrew.workspace_map import workspace_map
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def tsai() -> urdf_ext.ClosedLoopModel:
+    return urdf_ext.load(MODELS / "tsai_3upu_base_plane.urdf")
+
+
+def test_slices_of_a_three_axis_map_and_the_summary(tsai: urdf_ext.ClosedLoopModel, tmp_path: Path) -> None:
+    """3 × 2 × 2 (leg 0 swung and extended, leg 1 extended): in the middle row the platform is in the
+    base plane, and no configuration there is generic; everywhere else all are."""
+    grid = {"UA0_r0": np.array([-0.25, 0.0, 0.25]), "P0": np.array([0.0, 0.1]), "P1": np.array([0.0, 0.05])}
+    result = workspace_map(tsai, grid)
+    height = np.array([kinematics.link_placements(tsai, q, ["platform"])["platform"][2, 3] for q in result.q])
+    in_plane = (np.abs(height) < 1e-9).reshape(3, 2, 2)
+    code = result.code.reshape(3, 2, 2)
+    assert np.all(in_plane[1]) and not np.any(in_plane[[0, 2]])
+    assert np.all(code[1] != 0) and np.all(code[[0, 2]] == 0)
+    assert result.counts()["generic"] == 8
+    workspace_map_report.plot(result, tmp_path / "slices.png")
+    assert (tmp_path / "slices.png").read_bytes()[:8] == PNG
+    text = workspace_map_report.to_text(result)
+    assert "12 configurations over UA0_r0, P0, P1 (grid 3 x 2 x 2)" in text
+    assert "net_freedom=3" in text and text.splitlines()[2].split() == ["generic", "8"]
+
+
+def test_a_strip_for_one_axis_and_no_picture_of_scattered_samples(tsai: urdf_ext.ClosedLoopModel,
+                                                                  tmp_path: Path) -> None:
+    line = workspace_map(tsai, {"UA0_r0": np.array([-0.25, 0.0, 0.25])})
+    assert line.code.tolist() == [0, 2, 0]
+    workspace_map_report.plot(line, tmp_path / "strip.svg")
+    assert b"<svg" in (tmp_path / "strip.svg").read_bytes()[:400]
+    scattered = workspace_map(tsai, samples={"UA0_r0": np.array([0.1, 0.0, -0.1])})
+    assert scattered.scattered and scattered.code.tolist() == [0, 2, 0]
+    with pytest.raises(ValueError, match="scattered"):
+        workspace_map_report.plot(scattered, tmp_path / "no.png")
+    with pytest.raises(ValueError, match="png or .svg"):
+        workspace_map_report.plot(line, tmp_path / "no.pdf")
