@@ -289,8 +289,11 @@ def _parser() -> argparse.ArgumentParser:
     smp.set_defaults(floating=None)
     wmap = sub.add_parser("map", help="workspace singularity map: every configuration of a grid classified")
     wmap.add_argument("model", help="file, bundled model or example-robot-data robot")
-    wmap.add_argument("--grid", required=True, action="append", metavar="NAME=A:B:N[,NAME=A:B:N...]",
+    wmap.add_argument("--grid", action="append", metavar="NAME=A:B:N[,NAME=A:B:N...]",
                       help="driven joints and their grid axes [rad or m] (with --random: the box sampled)")
+    wmap.add_argument("--samples", metavar="FILE.npy", help="an (N, d) array of driven values, one column for each "
+                      "joint of --driven (instead of --grid)")
+    wmap.add_argument("--driven", metavar="J1,J2,...", help="the joints of the --samples columns")
     wmap.add_argument("--random", type=int, metavar="N", help="N configurations drawn uniformly in the --grid box")
     wmap.add_argument("--seed", type=int, default=0, help="random seed of --random (default: 0)")
     wmap.add_argument("-o", "--output", required=True, metavar="FILE.npz", help="the columns, one row a configuration")
@@ -620,7 +623,13 @@ def _map(args: argparse.Namespace) -> int:
     from . import workspace_map_report
     from .workspace_map import parse_grid, workspace_map
 
-    grid = parse_grid(args.grid)
+    if args.samples is not None and (args.grid or args.random is not None):
+        raise _BadInputError("--samples: give the driven values either as --samples or as --grid (with --random)")
+    if args.samples is not None and not args.driven:
+        raise _BadInputError("--samples: name the joint of each column with --driven J1,J2,...")
+    if args.samples is None and not args.grid:
+        raise _BadInputError("map: give --grid NAME=A:B:N, or --samples FILE.npy with --driven")
+    grid = parse_grid(args.grid) if args.grid else {}
     if args.random is not None and not 1 <= args.random <= validate.MAX_SAMPLES:
         raise _BadInputError(f"--random {args.random}: give a count from 1 to {validate.MAX_SAMPLES:,}")
     if args.chunk < 1:
@@ -629,12 +638,18 @@ def _map(args: argparse.Namespace) -> int:
         raise _BadInputError(f"--workers {args.workers}: give 0 (this process) to 256 worker processes")
     if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg"):
         raise _BadInputError(f"--plot {args.plot}: pictures are written as .png or .svg")
-    if args.plot and args.random is not None:
-        raise _BadInputError("--plot: scattered samples (--random) have no cells; drop --plot or --random")
+    if args.plot and (args.random is not None or args.samples is not None):
+        raise _BadInputError("--plot: scattered samples (--random, --samples) have no cells; give a --grid to draw")
     model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
                  model_name=args.model_name)
     _warn(model)
     samples = None
+    if args.samples is not None:
+        names = [j.strip() for j in args.driven.split(",") if j.strip()]
+        if len(set(names)) != len(names):
+            raise _BadInputError(f"--driven {args.driven}: a joint is named twice")
+        given = validate.npy_trajectory(Path(args.samples), len(names), "--samples")
+        samples = dict(zip(names, given.T, strict=True))
     if args.random is not None:
         rng = np.random.default_rng(args.seed)
         samples = {name: rng.uniform(axis[0], axis[-1], args.random) for name, axis in grid.items()}

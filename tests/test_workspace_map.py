@@ -129,6 +129,12 @@ def test_cli_writes_the_columns_and_the_picture(tmp_path: Path, capsys: pytest.C
     scattered = read_map(out)
     assert scattered.scattered and len(scattered) == 5 and np.all(np.abs(scattered.values) <= 1)
     assert np.array_equal(scattered.values[:, 0], np.random.default_rng(3).uniform(-1, 1, 5))
+    given = np.array([[0.25, 0.0], [-0.25, 0.1], [0.125, 0.0], [0.0, 0.1]])  # the last in the base plane
+    np.save(tmp_path / "given.npy", given)
+    assert main(["map", str(MODELS / "tsai_3upu_base_plane.urdf"), "--samples", str(tmp_path / "given.npy"),
+                 "--driven", "UA0_r0,P0", "-o", str(out)]) == 0
+    from_file = read_map(out)
+    assert np.array_equal(from_file.values, given) and from_file.code.tolist() == [0, 0, 0, 2]
 
 
 @pytest.mark.parametrize("args", [
@@ -140,6 +146,10 @@ def test_cli_writes_the_columns_and_the_picture(tmp_path: Path, capsys: pytest.C
     ["--grid", "O=0:1:3", "--plot", "m.pdf"],
     ["--grid", "O=0:1:3", "--chunk", "0"],
     ["--grid", "O=0:1:3", "--workers", "-1"],
+    [],
+    ["--samples", "missing.npy"],
+    ["--samples", "missing.npy", "--driven", "O"],
+    ["--samples", "missing.npy", "--driven", "O", "--grid", "O=0:1:3"],
 ])
 def test_bad_input_is_one_line_and_exit_2(args: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                           capsys: pytest.CaptureFixture[str]) -> None:
