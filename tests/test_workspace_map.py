@@ -189,3 +189,19 @@ def test_two_workers_give_the_serial_map_bit_for_bit(tmp_path: Path) -> None:
                           timeout=120, check=False)
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stdout.split() == ["identical", "6"]
+
+
+def test_near_singular_cells_lie_within_the_tolerance_of_the_base_plane() -> None:
+    """The distance to the base-plane state grows with the tilt of leg 0 on either side, and the
+    cells nearer than the tolerance (0.1 rad) are near-singular, the others generic."""
+    model = urdf_ext.load(MODELS / "tsai_3upu_base_plane.urdf")
+    swing = np.linspace(-0.25, 0.25, 9)
+    result = workspace_map(model, {"UA0_r0": swing, "P0": np.array([0.0])},
+                           tolerance=mechscrew.DesignTolerance(0.1))
+    plane = swing == 0.0
+    assert np.all(result.code[plane] == CODE["constraint singular"]) and result.distance[plane][0] < 1e-9
+    off = ~plane
+    assert np.array_equal(result.code[off] == CODE["near-singular"], result.distance[off] < 0.1)
+    assert 0 < np.sum(result.code == CODE["near-singular"]) < off.sum()
+    right, left = result.distance[swing > 0], result.distance[swing < 0][::-1]
+    assert np.all(np.diff(right) > 0) and np.allclose(right, left, rtol=1e-6)
