@@ -19,6 +19,84 @@ from .pipeline import Pipeline
 
 __all__ = ["close_stack"]
 
+#: Loop kinds whose centres meet (and, for universal joints, whose cross keeps its angle): closed
+#: on their exact residuals with a Jacobian stacked from the tree's twists, when the pipeline has
+#: no reduced network (a universal loop joint's constrained rows turn with it).
+_POINT = frozenset({"universal", "spherical"})
+
+
+def _circuits(pipeline: Pipeline) -> np.ndarray:
+    """(L, nv) +1 for the velocities moving each loop's successor side, −1 for its predecessor's."""
+    tree = pipeline.model.tree
+    out = np.zeros((len(pipeline.model.loops), tree.nv))
+    for i, loop in enumerate(pipeline.model.loops):
+        for body, sign in ((loop.successor_body, 1.0), (loop.predecessor_body, -1.0)):
+            for joint in list(tree.supports[body])[1:]:  # the universe moves nothing
+                start = tree.joints[joint].idx_v
+                out[i, start:start + tree.joints[joint].nv] += sign
+    return out
+
+
+def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations: int, held: Sequence[int]
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss–Newton on stacks for universal and spherical loop joints, on the residuals of
+    :func:`mechscrew.kinematics.loop_residuals` (centres apart / L, a1·R a2 − a1·a2)."""
+    model = pipeline.model
+    nq, nv = kinematics.sizes(model)
+    closed = np.zeros(q.shape[0], dtype=bool)
+    circuits = _circuits(pipeline)
+    columns = pipeline.tree_columns
+    free = np.ones(nv, dtype=bool)
+    free[np.asarray(held, dtype=int)] = False
+    open_ = np.arange(q.shape[0])
+    for _ in range(max_iterations + 1):
+        if open_.size == 0:
+            break
+        js = kinematics.screws(model, q[open_])
+        n = open_.size
+        twists = np.zeros((n, 6, nv))
+        twists[:, :, columns] = js.twists[:, :, :columns.size]
+        residuals, rows = [], []
+        for i, loop in enumerate(model.loops):
+            pred, succ = js.predecessor_frames[:, i], js.successor_frames[:, i]
+            relative = twists * circuits[i][None, None, :]  # (n, 6, nv) of the successor side against the other
+            omega, velocity = relative[:, :3], relative[:, 3:]
+            x = succ[:, :3, 3]
+            # The point's velocity v + ω × x, per column: v − x × ω.
+            point = velocity - np.stack([x[:, 1, None] * omega[:, 2] - x[:, 2, None] * omega[:, 1],
+                                         x[:, 2, None] * omega[:, 0] - x[:, 0, None] * omega[:, 2],
+                                         x[:, 0, None] * omega[:, 1] - x[:, 1, None] * omega[:, 0]], axis=1)
+            residuals.append((succ[:, :3, 3] - pred[:, :3, 3]) / js.length)
+            rows.append(point / js.length)
+            if loop.kind == "universal":
+                assert loop.axis2 is not None
+                a1 = pred[:, :3, :3] @ np.asarray(loop.axis, dtype=float)
+                a2 = succ[:, :3, :3] @ np.asarray(loop.axis2, dtype=float)
+                residuals.append((np.einsum("ni,ni->n", a1, a2) - float(loop.axis @ loop.axis2))[:, None])
+                # d(a1·a2) = (ω_s − ω_p)·(a2 × a1)
+                normal = np.cross(a2, a1)
+                rows.append(np.einsum("ni,nij->nj", normal, omega)[:, None, :])
+        r = np.concatenate(residuals, axis=1)
+        jac = np.concatenate(rows, axis=1) * free[None, None, :]
+        done = np.linalg.norm(r, axis=1) < tol
+        closed[open_[done]] = True
+        if np.all(done):
+            break
+        keep = ~done
+        r, jac = r[keep], jac[keep]
+        gram = jac @ np.swapaxes(jac, 1, 2)
+        damping = 1e-12 * np.trace(gram, axis1=1, axis2=2)[:, None, None] + 1e-300
+        dual = np.linalg.solve(gram + damping * np.eye(gram.shape[1]), -r[..., None])
+        dv = (np.swapaxes(jac, 1, 2) @ dual)[..., 0]
+        moving = open_[keep]
+        if nq == nv:
+            q[moving] += dv
+        else:
+            for k, index in enumerate(moving):
+                q[index] = kinematics.integrate(model, q[index], dv[k])
+        open_ = moving
+    return q, closed
+
 
 def _errors(pipeline: Pipeline, js: kinematics.JointScrews) -> list[np.ndarray]:
     """Each loop's constrained placement error (N, r_i), in the rows of the reduced network."""
@@ -50,6 +128,8 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
     closed = np.zeros(q.shape[0], dtype=bool)
     # The error read on the loop's constrained rows vanishes exactly when a subgroup joint
     # (R, P, C, S, planar, helical, weld) closes; the other kinds are left to mechscrew.close.
+    if reduced is None and not model.couplings and model.loops and all(loop.kind in _POINT for loop in model.loops):
+        return _close_points(pipeline, q, tol, max_iterations, held)
     if reduced is None or model.couplings or any(loop.kind not in kinematics.SUBGROUP for loop in model.loops):
         return q, closed
     open_ = np.arange(q.shape[0])

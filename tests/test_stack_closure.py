@@ -28,10 +28,27 @@ def test_stacks_close_to_the_exact_tolerance(name: str) -> None:
     assert max(residual_norm(model, x)[0] for x in q) < CLOSURE_TOL
 
 
+@pytest.mark.parametrize("name", ["tsai_3upu", "tsai_3upu_base_plane"])
+def test_universal_loops_close_on_their_exact_residuals(name: str) -> None:
+    """No reduced network (a universal loop joint's constrained rows turn with it): the stack is
+    closed on the residuals of loop_residuals with a Jacobian stacked from the tree's twists."""
+    model = urdf_ext.load(MODELS / f"{name}.urdf")
+    assert pipeline_for(model).reduced is None
+    poses = _poses(model, 8, 0.05)
+    q, closed = close_stack(pipeline_for(model), poses)
+    assert closed.all() and max(residual_norm(model, x)[0] for x in q) < CLOSURE_TOL
+    held = kinematics.velocity_indices(model, ["P0", "UA1_r0"])
+    q_held, closed = close_stack(pipeline_for(model), poses, held=held)
+    assert closed.all() and max(residual_norm(model, x)[0] for x in q_held) < CLOSURE_TOL
+    assert np.array_equal(q_held[:, held], poses[:, held])  # revolute and prismatic: q and v indices agree
+
+
 def test_other_loop_kinds_are_left_to_the_damped_solver() -> None:
-    model = urdf_ext.load(MODELS / "tsai_3upu.urdf")  # universal loop joints
+    model = urdf_ext.load(MODELS / "shaft_s_sc.urdf")  # a sphere-in-cylinder loop joint
     poses = _poses(model, 4, 0.05)
     q, closed = close_stack(pipeline_for(model), poses)
     assert not closed.any() and np.array_equal(q, poses)
     result = mechscrew.sample(model, poses, close=True)  # closed one by one instead
     assert result.closed.all() and max(residual_norm(model, x)[0] for x in result.q) < CLOSURE_TOL
+
+
