@@ -301,7 +301,7 @@ def _parser() -> argparse.ArgumentParser:
     wmap.add_argument("--chunk", type=int, default=4096, help="configurations per chunk (bounds the memory)")
     wmap.add_argument("--no-close", dest="close", action="store_false", help="do not close the loops")
     wmap.add_argument("--workers", type=int, default=0, metavar="N", help="run the chunks on a dask.distributed "
-                      "LocalCluster of N processes (default 0: in this process; needs mechscrew[dask])")
+                      "LocalCluster of N processes (default 0: in this process; needs dask.distributed)")
     wmap.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on an existing Dask scheduler")
     wmap.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation count "
                       "(default: the driven joints)")

@@ -336,7 +336,7 @@ def _run_all(setup: _Setup, jobs: Iterator[_Job], workers: int, scheduler: str |
         from distributed import Client, LocalCluster, as_completed
     except ImportError as err:
         raise ConfigurationError(setup.model.source, "--workers", "needs dask.distributed",
-                                 "install it: pip install 'mechscrew[dask]'", option="--workers") from err
+                                 "install it: pip install 'dask[distributed]>=2025,<2027'", option="--workers") from err
     cluster = None if scheduler else LocalCluster(
         n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
         silence_logs=logging.ERROR)
