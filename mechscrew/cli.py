@@ -654,10 +654,17 @@ def _map(args: argparse.Namespace) -> int:
         rng = np.random.default_rng(args.seed)
         samples = {name: rng.uniform(axis[0], axis[-1], args.random) for name, axis in grid.items()}
     actuated = None if args.actuated is None else [a.strip() for a in args.actuated.split(",") if a.strip()]
+    total = len(next(iter(samples.values()))) if samples else int(np.prod([len(a) for a in grid.values()]))
+
+    def progress(done: int) -> None:  # on a terminal only: configurations done, on one line of stderr
+        print(f"\rmechscrew map: {done:,} of {total:,} configurations", end="\n" if done >= total else "",
+              file=sys.stderr, flush=True)
+
     result = workspace_map(model, None if samples else grid, samples=samples, close=args.close, order=args.order,
                            actuated=actuated, tolerance=_parse_tolerance(args.tolerance),
                            thresholds=_thresholds(args.rank_tol), chunk=args.chunk, output=args.output,
-                           workers=args.workers, scheduler=args.scheduler)
+                           workers=args.workers, scheduler=args.scheduler,
+                           progress=progress if sys.stderr.isatty() else None)
     if args.plot:
         workspace_map_report.plot(result, args.plot)
     _emit(workspace_map_report.to_text(result))
