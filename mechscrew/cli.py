@@ -287,6 +287,30 @@ def _parser() -> argparse.ArgumentParser:
     smp.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
     _input_options(smp)
     smp.set_defaults(floating=None)
+    wmap = sub.add_parser("map", help="workspace singularity map: every configuration of a grid classified")
+    wmap.add_argument("model", help="file, bundled model or example-robot-data robot")
+    wmap.add_argument("--grid", action="append", metavar="NAME=A:B:N[,NAME=A:B:N...]",
+                      help="driven joints and their grid axes [rad or m] (with --random: the box sampled)")
+    wmap.add_argument("--samples", metavar="FILE.npy", help="an (N, d) array of driven values, one column for each "
+                      "joint of --driven (instead of --grid)")
+    wmap.add_argument("--driven", metavar="J1,J2,...", help="the joints of the --samples columns")
+    wmap.add_argument("--random", type=int, metavar="N", help="N configurations drawn uniformly in the --grid box")
+    wmap.add_argument("--seed", type=int, default=0, help="random seed of --random (default: 0)")
+    wmap.add_argument("-o", "--output", required=True, metavar="FILE.npz", help="the columns, one row a configuration")
+    wmap.add_argument("--plot", metavar="OUT.png|OUT.svg", help="a heat map of the classes (slices for > 2 axes)")
+    wmap.add_argument("--chunk", type=int, default=4096, help="configurations per chunk (bounds the memory)")
+    wmap.add_argument("--no-close", dest="close", action="store_false", help="do not close the loops")
+    wmap.add_argument("--workers", type=int, default=0, metavar="N", help="run the chunks on a dask.distributed "
+                      "LocalCluster of N processes (default 0: in this process; needs dask.distributed)")
+    wmap.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on an existing Dask scheduler")
+    wmap.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation count "
+                      "(default: the driven joints)")
+    wmap.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
+                      help="screw-system order: 6 spatial, 3 planar")
+    wmap.add_argument("--contacts", metavar="FILE.toml", help="sidecar file of contacts and loops")
+    _near_options(wmap)
+    _input_options(wmap)
+    wmap.set_defaults(floating=None)
     sug = sub.add_parser("suggest", help="joint changes that make the mechanism self-aligning")
     sug.add_argument("model", help="file, bundled model or example-robot-data robot")
     sug.add_argument("--max-changes", type=int, default=3, help="most joints changed in one suggestion")
@@ -597,6 +621,58 @@ def _sample(args: argparse.Namespace) -> int:
     return 0
 
 
+def _map(args: argparse.Namespace) -> int:
+    from . import workspace_map_report
+    from .workspace_map import parse_grid, workspace_map
+
+    if args.samples is not None and (args.grid or args.random is not None):
+        raise _BadInputError("--samples: give the driven values either as --samples or as --grid (with --random)")
+    if args.samples is not None and not args.driven:
+        raise _BadInputError("--samples: name the joint of each column with --driven J1,J2,...")
+    if args.samples is None and not args.grid:
+        raise _BadInputError("map: give --grid NAME=A:B:N, or --samples FILE.npy with --driven")
+    grid = parse_grid(args.grid) if args.grid else {}
+    if args.random is not None and not 1 <= args.random <= validate.MAX_SAMPLES:
+        raise _BadInputError(f"--random {args.random}: give a count from 1 to {validate.MAX_SAMPLES:,}")
+    if args.chunk < 1:
+        raise _BadInputError(f"--chunk {args.chunk}: give at least 1 configuration a chunk")
+    if not 0 <= args.workers <= 256:
+        raise _BadInputError(f"--workers {args.workers}: give 0 (this process) to 256 worker processes")
+    if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg"):
+        raise _BadInputError(f"--plot {args.plot}: pictures are written as .png or .svg")
+    if args.plot and (args.random is not None or args.samples is not None):
+        raise _BadInputError("--plot: scattered samples (--random, --samples) have no cells; give a --grid to draw")
+    model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
+                 model_name=args.model_name)
+    _warn(model)
+    samples = None
+    if args.samples is not None:
+        names = [j.strip() for j in args.driven.split(",") if j.strip()]
+        if len(set(names)) != len(names):
+            raise _BadInputError(f"--driven {args.driven}: a joint is named twice")
+        given = validate.npy_trajectory(Path(args.samples), len(names), "--samples")
+        samples = dict(zip(names, given.T, strict=True))
+    if args.random is not None:
+        rng = np.random.default_rng(args.seed)
+        samples = {name: rng.uniform(axis[0], axis[-1], args.random) for name, axis in grid.items()}
+    actuated = None if args.actuated is None else [a.strip() for a in args.actuated.split(",") if a.strip()]
+    total = len(next(iter(samples.values()))) if samples else int(np.prod([len(a) for a in grid.values()]))
+
+    def progress(done: int) -> None:  # on a terminal only: configurations done, on one line of stderr
+        print(f"\rmechscrew map: {done:,} of {total:,} configurations", end="\n" if done >= total else "",
+              file=sys.stderr, flush=True)
+
+    result = workspace_map(model, None if samples else grid, samples=samples, close=args.close, order=args.order,
+                           actuated=actuated, tolerance=_parse_tolerance(args.tolerance),
+                           thresholds=_thresholds(args.rank_tol), chunk=args.chunk, output=args.output,
+                           workers=args.workers, scheduler=args.scheduler,
+                           progress=progress if sys.stderr.isatty() else None)
+    if args.plot:
+        workspace_map_report.plot(result, args.plot)
+    _emit(workspace_map_report.to_text(result))
+    return 0
+
+
 def _suggest(args: argparse.Namespace) -> int:
     from . import suggest_report
     from .reshetov import reshetov
@@ -725,6 +801,8 @@ def _main(argv: Sequence[str] | None) -> int:
             return _suggest(args)
         if args.command == "sample":
             return _sample(args)
+        if args.command == "map":
+            return _map(args)
         if args.command == "view":
             return _view(args)
         if args.command == "export":

@@ -9,6 +9,8 @@ left to :func:`mechscrew.close` (damped, with restarts), one by one.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from . import kinematics
@@ -16,6 +18,84 @@ from .closure import CLOSURE_TOL
 from .pipeline import Pipeline
 
 __all__ = ["close_stack"]
+
+#: Loop kinds whose centres meet (and, for universal joints, whose cross keeps its angle): closed
+#: on their exact residuals with a Jacobian stacked from the tree's twists, when the pipeline has
+#: no reduced network (a universal loop joint's constrained rows turn with it).
+_POINT = frozenset({"universal", "spherical"})
+
+
+def _circuits(pipeline: Pipeline) -> np.ndarray:
+    """(L, nv) +1 for the velocities moving each loop's successor side, −1 for its predecessor's."""
+    tree = pipeline.model.tree
+    out = np.zeros((len(pipeline.model.loops), tree.nv))
+    for i, loop in enumerate(pipeline.model.loops):
+        for body, sign in ((loop.successor_body, 1.0), (loop.predecessor_body, -1.0)):
+            for joint in list(tree.supports[body])[1:]:  # the universe moves nothing
+                start = tree.joints[joint].idx_v
+                out[i, start:start + tree.joints[joint].nv] += sign
+    return out
+
+
+def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations: int, held: Sequence[int]
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss–Newton on stacks for universal and spherical loop joints, on the residuals of
+    :func:`mechscrew.kinematics.loop_residuals` (centres apart / L, a1·R a2 − a1·a2)."""
+    model = pipeline.model
+    nq, nv = kinematics.sizes(model)
+    closed = np.zeros(q.shape[0], dtype=bool)
+    circuits = _circuits(pipeline)
+    columns = pipeline.tree_columns
+    free = np.ones(nv, dtype=bool)
+    free[np.asarray(held, dtype=int)] = False
+    open_ = np.arange(q.shape[0])
+    for _ in range(max_iterations + 1):
+        if open_.size == 0:
+            break
+        js = kinematics.screws(model, q[open_])
+        n = open_.size
+        twists = np.zeros((n, 6, nv))
+        twists[:, :, columns] = js.twists[:, :, :columns.size]
+        residuals, rows = [], []
+        for i, loop in enumerate(model.loops):
+            pred, succ = js.predecessor_frames[:, i], js.successor_frames[:, i]
+            relative = twists * circuits[i][None, None, :]  # (n, 6, nv) of the successor side against the other
+            omega, velocity = relative[:, :3], relative[:, 3:]
+            x = succ[:, :3, 3]
+            # The point's velocity v + ω × x, per column: v − x × ω.
+            point = velocity - np.stack([x[:, 1, None] * omega[:, 2] - x[:, 2, None] * omega[:, 1],
+                                         x[:, 2, None] * omega[:, 0] - x[:, 0, None] * omega[:, 2],
+                                         x[:, 0, None] * omega[:, 1] - x[:, 1, None] * omega[:, 0]], axis=1)
+            residuals.append((succ[:, :3, 3] - pred[:, :3, 3]) / js.length)
+            rows.append(point / js.length)
+            if loop.kind == "universal":
+                assert loop.axis2 is not None
+                a1 = pred[:, :3, :3] @ np.asarray(loop.axis, dtype=float)
+                a2 = succ[:, :3, :3] @ np.asarray(loop.axis2, dtype=float)
+                residuals.append((np.einsum("ni,ni->n", a1, a2) - float(loop.axis @ loop.axis2))[:, None])
+                # d(a1·a2) = (ω_s − ω_p)·(a2 × a1)
+                normal = np.cross(a2, a1)
+                rows.append(np.einsum("ni,nij->nj", normal, omega)[:, None, :])
+        r = np.concatenate(residuals, axis=1)
+        jac = np.concatenate(rows, axis=1) * free[None, None, :]
+        done = np.linalg.norm(r, axis=1) < tol
+        closed[open_[done]] = True
+        if np.all(done):
+            break
+        keep = ~done
+        r, jac = r[keep], jac[keep]
+        gram = jac @ np.swapaxes(jac, 1, 2)
+        damping = 1e-12 * np.trace(gram, axis1=1, axis2=2)[:, None, None] + 1e-300
+        dual = np.linalg.solve(gram + damping * np.eye(gram.shape[1]), -r[..., None])
+        dv = (np.swapaxes(jac, 1, 2) @ dual)[..., 0]
+        moving = open_[keep]
+        if nq == nv:
+            q[moving] += dv
+        else:
+            for k, index in enumerate(moving):
+                q[index] = kinematics.integrate(model, q[index], dv[k])
+        open_ = moving
+    return q, closed
 
 
 def _errors(pipeline: Pipeline, js: kinematics.JointScrews) -> list[np.ndarray]:
@@ -27,8 +107,8 @@ def _errors(pipeline: Pipeline, js: kinematics.JointScrews) -> list[np.ndarray]:
     return [error[:, i] @ complement.T for i, complement in enumerate(pipeline.reduced.complements)]
 
 
-def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, max_iterations: int = 25
-                ) -> tuple[np.ndarray, np.ndarray]:
+def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, max_iterations: int = 25,
+                held: Sequence[int] = ()) -> tuple[np.ndarray, np.ndarray]:
     """Close the loops of every configuration of an (N, nq) stack from itself.
 
     Args:
@@ -37,6 +117,8 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
         qs: Starting configurations.
         tol: Closure tolerance on the largest scaled loop error [-].
         max_iterations: Gauss–Newton iterations at most.
+        held: Velocity indices held at their starting values (driven joints): their
+            columns are left out of every step.
 
     Returns:
         The configurations reached (N, nq) and whether each closed (N,).
@@ -46,12 +128,15 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
     closed = np.zeros(q.shape[0], dtype=bool)
     # The error read on the loop's constrained rows vanishes exactly when a subgroup joint
     # (R, P, C, S, planar, helical, weld) closes; the other kinds are left to mechscrew.close.
+    if reduced is None and not model.couplings and model.loops and all(loop.kind in _POINT for loop in model.loops):
+        return _close_points(pipeline, q, tol, max_iterations, held)
     if reduced is None or model.couplings or any(loop.kind not in kinematics.SUBGROUP for loop in model.loops):
         return q, closed
     open_ = np.arange(q.shape[0])
     nq, nv = kinematics.sizes(model)
     vector_space = nq == nv  # no quaternion or (cos, sin) coordinates
     scale = pipeline.column_scale[reduced.columns]
+    free = ~np.isin(pipeline.tree_columns[reduced.columns], np.asarray(held, dtype=int))  # per reduced column
     for _ in range(max_iterations + 1):
         if open_.size == 0:
             break
@@ -69,6 +154,7 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
         for block, rows in zip(reduced.decomposition.blocks, blocks, strict=True):
             if rows.size == 0:
                 continue
+            rows = rows * free[block.freedoms]  # held columns take no part in the step
             rhs = np.concatenate([errors[i][keep] for i in block.loops if reduced.complements[i].shape[0]], axis=1)
             # The rows are the tree's part of each circuit: minus the loop joint's relative velocity.
             # Minimum-norm step x = Jᵀ (J Jᵀ + μ I)⁻¹ r, damped by a tiny μ for redundant rows
