@@ -32,8 +32,8 @@ def test_the_test_extra_holds_no_lint_tool() -> None:
     extras = {name: {_normal(Requirement(r).name) for r in reqs}
               for name, reqs in PROJECT["optional-dependencies"].items()}
     view = {"meshcat", "trimesh", "pycollada"}  # the page: its viewer bundle, the links' meshes
-    assert extras["test"] == {"pytest", "hypothesis", "jsonschema"} | view  # the page tests need the page
-    assert extras["lint"] == {"ruff", "mypy"} and extras["view"] == view
+    assert extras["test"] == {"pytest", "hypothesis", "jsonschema", "dask"} | view  # the page and map tests
+    assert extras["lint"] == {"ruff", "mypy"} and extras["view"] == view and extras["dask"] == {"dask"}
 
 
 def test_every_dependency_is_used() -> None:
