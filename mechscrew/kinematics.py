@@ -475,9 +475,7 @@ def loop_residuals(model: ClosedLoopModel, q: np.ndarray) -> LoopResiduals:
                 assert loop.axis2 is not None
                 a1, a2 = loop.axis, loop.axis2
                 rows.append(np.concatenate([position / length, [a1 @ rotation @ a2 - a1 @ a2]]))
-                b = rotation.T @ a1  # a2 × b written out: np.cross costs more than the products on 3-vectors
-                d_ang = np.array([a2[1] * b[2] - a2[2] * b[1], a2[2] * b[0] - a2[0] * b[2],
-                                  a2[0] * b[1] - a2[1] * b[0]]) @ delta[3:]
+                d_ang = cross(a2, rotation.T @ a1) @ delta[3:]
                 jac_rows.append(np.vstack([d_pos, d_ang[None, :]]))
             elif loop.kind == "sphere_cylinder":
                 u, w = orthonormal_pair(loop.axis)
