@@ -10,12 +10,16 @@ left to :func:`mechscrew.close` (damped, with restarts), one by one.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import kinematics
 from .closure import CLOSURE_TOL
 from .pipeline import Pipeline
+
+if TYPE_CHECKING:
+    from urdf_ext import ClosedLoopModel
 
 __all__ = ["close_stack"]
 
@@ -89,11 +93,7 @@ def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations:
         dual = np.linalg.solve(gram + damping * np.eye(gram.shape[1]), -r[..., None])
         dv = (np.swapaxes(jac, 1, 2) @ dual)[..., 0]
         moving = open_[keep]
-        if nq == nv:
-            q[moving] += dv
-        else:
-            for k, index in enumerate(moving):
-                q[index] = kinematics.integrate(model, q[index], dv[k])
+        _advance(model, q, moving, dv, nq == nv)
         open_ = moving
     return q, closed
 
@@ -105,6 +105,15 @@ def _errors(pipeline: Pipeline, js: kinematics.JointScrews) -> list[np.ndarray]:
     angle = kinematics.rotation_vector(relative)
     error = np.concatenate([angle, position], axis=-1)  # [θ; p/L], the order of the twists' [ω; v/L]
     return [error[:, i] @ complement.T for i, complement in enumerate(pipeline.reduced.complements)]
+
+
+def _advance(model: ClosedLoopModel, q: np.ndarray, moving: np.ndarray, dv: np.ndarray, vector_space: bool) -> None:
+    """Step the configurations ``q[moving]`` by the velocities ``dv`` (in place)."""
+    if vector_space:  # revolute and prismatic coordinates: integrating is adding
+        q[moving] += dv
+    else:
+        for k, index in enumerate(moving):
+            q[index] = kinematics.integrate(model, q[index], dv[k])
 
 
 def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, max_iterations: int = 25,
@@ -166,10 +175,6 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
         dv = np.zeros((step.shape[0], nv))
         dv[:, pipeline.tree_columns[reduced.columns]] = step * scale[None, :]
         moving = open_[keep]
-        if vector_space:  # revolute and prismatic coordinates: integrating is adding
-            q[moving] += dv
-        else:
-            for k, index in enumerate(moving):
-                q[index] = kinematics.integrate(model, q[index], dv[k])
+        _advance(model, q, moving, dv, vector_space)
         open_ = moving
     return q, closed
