@@ -222,16 +222,14 @@ def _skeleton(b: _Builder, model: ClosedLoopModel, centres: np.ndarray, size: fl
     return commands
 
 
-def skeletons(model: ClosedLoopModel, qs: np.ndarray, reference: np.ndarray) -> list[dict[str, Any]]:
-    """Links and joints of each configuration of ``qs`` under ``samples/K/``, sized like ``reference``'s scene.
+def skeletons(model: ClosedLoopModel, qs: np.ndarray, size: float) -> list[dict[str, Any]]:
+    """Links and joints of each configuration of ``qs`` under ``samples/K/``, sized like a scene.
 
     Args:
         model: The mechanism.
         qs: (N, nq) configurations.
-        reference: The configuration whose :func:`scene` fixes the size of links and joints.
+        size: The :attr:`Scene.size` whose links and joints these match [m].
     """
-    js = kinematics.screws(model, np.asarray(reference, dtype=float)[None, :], centres=True)
-    size = _size(model, np.asarray(js.centres[0]), js.length)
     stack = kinematics.screws(model, np.asarray(qs, dtype=float), centres=True)
     b = _Builder("sample")
     commands: list[dict[str, Any]] = []
@@ -301,6 +299,7 @@ def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Se
         direction, point = _nearest(idle.axis, points.mean(axis=0) if len(points) else centres.mean(axis=0))
         half = direction * 0.22 * size
         commands.extend(_arrow(b, f"idle/{k}", point - half, point + half, 1.3 * radius, _IDLE, head=1.6))
+    drawn_near = 0
     for k, decision in enumerate(near, start=1):
         fix = decision.fix[0] if decision.fix else None
         if fix is None or fix.joint not in index:
@@ -311,12 +310,11 @@ def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Se
             continue
         commands.extend(_arrow(b, f"near/{k}", at, at + direction * 0.2 * size, 0.7 * radius, _NEAR,
                                heads=2 if fix.rotation > 0.0 else 1))
+        drawn_near += 1
     centre = (centres.max(axis=0) + centres.min(axis=0)) / 2 if len(centres) else np.zeros(3)
     scale = 2.0 / size
     root = np.eye(4) * scale
     root[3, 3] = 1.0
     root[:3, 3] = -scale * centre
     commands.append({"type": "set_transform", "path": "/meshcat", "matrix": [float(x) for x in root.T.ravel()]})
-    drawn_near = sum(1 for c in commands if c.get("path", "").startswith("/meshcat/near/") and
-                     c["path"].endswith("/shaft"))
     return Scene(tuple(commands), len(result.redundancies), len(result.idle_freedoms), size, drawn_near)

@@ -47,8 +47,8 @@ class SweepPanel:
     transitions: int
 
 
-def sweep_panel(model: ClosedLoopModel, result: Sweep, reference: np.ndarray) -> SweepPanel:
-    """The panel of ``result`` (a sweep of ``model``), poses sized like the scene at ``reference``."""
+def sweep_panel(model: ClosedLoopModel, result: Sweep, size: float) -> SweepPanel:
+    """The panel of ``result`` (a sweep of ``model``), poses sized like a scene of span ``size`` [m]."""
     n = len(result)
     x = result.values[:, 0] if result.driven else np.arange(n, dtype=float)
     if result.driven:
@@ -109,7 +109,7 @@ def sweep_panel(model: ClosedLoopModel, result: Sweep, reference: np.ndarray) ->
                      f"F_N {int(result.net_freedom[sample])}, C_N {int(result.redundant_constraints[sample])}"
                      "</title></circle>")
     parts.append("</svg>")
-    commands = skeletons(model, np.asarray(result.q)[drawn], reference) if len(drawn) else []
+    commands = skeletons(model, np.asarray(result.q)[drawn], size) if len(drawn) else []
     renamed = _renumber(commands, drawn)
     return SweepPanel("".join(parts), tuple(renamed), len(drawn), len(result.transitions))
 
