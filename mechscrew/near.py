@@ -183,6 +183,12 @@ class Decision:
         """``freedom`` (kept, within the tolerance of moving) or ``redundancy`` (dropped, not exact)."""
         return "freedom" if self.kept else "redundancy"
 
+    @property
+    def label(self) -> str:
+        """What the decision is, in the reports' words."""
+        return ("near-freedom (moves within the tolerance)" if self.kept
+                else "near-redundancy (not exact beyond the tolerance)")
+
     def fix_text(self) -> str:
         """The fix in words: the nearest change, then the alternatives."""
         words = [f.describe() for f in self.fix if f.describe()]

@@ -276,10 +276,8 @@ def _near_lines(near: Nearness, c: Counts, markdown: bool) -> list[str]:
                  f"C_N {w['redundant_constraints']} (mobility {w['mobility']}; here F_N {c.net_freedom}, C_N "
                  f"{c.redundant_constraints}):")
     for i, d in enumerate(near.near, 1):
-        what = "near-freedom (moves within the tolerance)" if d.kind == "freedom" else \
-            "near-redundancy (not exact beyond the tolerance)"
         fix = d.fix_text()
-        text = f"{what}, {_distance(d)}: {', '.join(d.joints)}" + (f"; exact if: {fix}" if fix else "")
+        text = f"{d.label}, {_distance(d)}: {', '.join(d.joints)}" + (f"; exact if: {fix}" if fix else "")
         lines.append(f"  {i:>2}. {text}" if not markdown else f"  {i}. {text}")
     return lines
 

@@ -229,12 +229,10 @@ def _idle_items(analysis: Analysis) -> list[str]:
 def _near_items(near: Sequence[Decision]) -> list[str]:
     items = []
     for k, decision in enumerate(near, start=1):
-        what = "near-freedom (moves within the tolerance)" if decision.kind == "freedom" else \
-            "near-redundancy (not exact beyond the tolerance)"
         fix = decision.fix_text()
         relief = decision.fix[0].joint if decision.fix else ""
-        text = f"<b>{html.escape(what)}</b>, {decision.distance:.2g} rad: {html.escape(', '.join(decision.joints))}" \
-            + (f"; exact if: {html.escape(fix)}" if fix else "")
+        text = (f"<b>{html.escape(decision.label)}</b>, {decision.distance:.2g} rad: "
+                f"{html.escape(', '.join(decision.joints))}" + (f"; exact if: {html.escape(fix)}" if fix else ""))
         items.append(f'<li data-near="{k}" data-relief="{html.escape(relief, quote=True)}" '
                      f"data-joints='{html.escape(json.dumps(list(decision.joints)), quote=True)}'>{text}</li>")
     return items
