@@ -13,6 +13,8 @@ from urdf_ext import _xml
 from urdf_ext._mjcf_compile import compile_mjcf
 from urdf_ext._mjcf_include import expand_includes
 
+from ._hostile import one_error_line
+
 PENDULUM = """<mujoco model="pendulum">
   <compiler meshdir="meshes" texturedir="textures"/>
   <size memory="100G" nuser_body="100000000"/>
@@ -69,9 +71,8 @@ def test_the_document_is_not_changed(tmp_path: Path) -> None:
 def _one_line(capsys: pytest.CaptureFixture[str], path: Path) -> str:
     assert main(["check", str(path)]) == 2
     captured = capsys.readouterr()
-    lines = captured.err.strip().splitlines()
-    assert captured.out == "" and len(lines) == 1, captured.err
-    return lines[0]
+    assert captured.out == ""
+    return one_error_line(captured.err)
 
 
 def test_mujoco_errors_name_the_source_file_element_and_line(tmp_path: Path, capsys) -> None:
