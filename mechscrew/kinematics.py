@@ -32,6 +32,7 @@ __all__ = [
     "characteristic_length",
     "coupling_matrix",
     "difference",
+    "gather",
     "integrate",
     "interpolate",
     "is_joint",
@@ -92,11 +93,33 @@ class JointScrews:
 
     def at(self, k: int) -> JointScrews:
         """The screws of pose ``k`` alone, as a stack of one."""
-        pick = slice(k, k + 1)
+        return self.select(slice(k, k + 1))
+
+    def select(self, rows: slice | np.ndarray) -> JointScrews:
+        """The screws of some poses (a slice, indices or a mask), as a stack."""
         return JointScrews(
-            self.twists[pick], self.freedom_edge, self.freedom_names, self.length,
-            self.predecessor_frames[pick], self.successor_frames[pick], self.centres[pick],
+            self.twists[rows], self.freedom_edge, self.freedom_names, self.length,
+            self.predecessor_frames[rows], self.successor_frames[rows], self.centres[rows],
         )
+
+
+def gather(parts: Sequence[tuple[np.ndarray, JointScrews]], n: int) -> JointScrews:
+    """One stack of ``n`` poses from pieces (row indices, the screws of those rows) that give every
+    row once, all of one model and all with centres or all without."""
+    first = parts[0][1]
+    twists = np.empty((n, *first.twists.shape[1:]))
+    pred = np.empty((n, *first.predecessor_frames.shape[1:]))
+    succ = np.empty((n, *first.successor_frames.shape[1:]))
+    centres = np.empty((n, *first.centres.shape[1:]))
+    given = np.zeros(n, dtype=int)
+    for rows, part in parts:
+        twists[rows], pred[rows], succ[rows], centres[rows] = (part.twists, part.predecessor_frames,
+                                                               part.successor_frames, part.centres)
+        np.add.at(given, rows, 1)
+    if not np.all(given == 1):
+        raise AssertionError("gather: the pieces do not give every pose once")  # a bug, never bad input
+    return JointScrews(readonly(twists), first.freedom_edge, first.freedom_names, first.length, readonly(pred),
+                       readonly(succ), readonly(centres))
 
 
 @dataclass(frozen=True, eq=False)
@@ -533,8 +556,9 @@ def _coordinate(model: ClosedLoopModel, name: str) -> tuple[int, int, int]:
     return joint.idx_q, joint.nq, joint.idx_v
 
 
-def set_joint_values(model: ClosedLoopModel, q: np.ndarray, values: dict[str, float]) -> np.ndarray:
-    """Copy of ``q`` with one-freedom tree joints set to ``values`` [rad or m].
+def set_joint_values(model: ClosedLoopModel, q: np.ndarray, values: Mapping[str, float | np.ndarray]) -> np.ndarray:
+    """Copy of ``q`` (nq,), or of a stack (N, nq), with one-freedom tree joints set to ``values``
+    [rad or m]: numbers, or (N,) arrays for a stack.
 
     Raises:
         KeyError: Unknown joint name.
@@ -544,9 +568,9 @@ def set_joint_values(model: ClosedLoopModel, q: np.ndarray, values: dict[str, fl
     for name, value in values.items():
         idx_q, nq, _ = _coordinate(model, name)
         if nq == 1:
-            out[idx_q] = value
+            out[..., idx_q] = value
         elif nq == 2:
-            out[idx_q : idx_q + 2] = (np.cos(value), np.sin(value))
+            out[..., idx_q], out[..., idx_q + 1] = np.cos(value), np.sin(value)
         else:
             raise ValueError(name)
     return out

@@ -50,7 +50,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import kinematics
-from .utils import readonly
+from .utils import cross, readonly
 
 if TYPE_CHECKING:
     from .pipeline import Pipeline
@@ -252,7 +252,7 @@ def _spatial(pipeline: Pipeline, js: kinematics.JointScrews) -> np.ndarray:
     """(N, 6, F) twists at the centroid, lengths / L, translation columns unit (the ranked twists, spatial)."""
     p = pipeline
     out = np.array(js.twists, dtype=float)
-    out[:, 3:] += np.cross(out[:, :3], p.centre[None, :, None], axis=1)
+    out[:, 3:] += cross(out[:, :3], p.centre[None, :, None], axis=1)
     out[:, 3:] /= p.length
     out *= p.column_scale[None, None, :]
     return out
@@ -314,7 +314,7 @@ def _block(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int)
     omega, lin = t6[:, None, :3, :], t6[:, None, 3:, :]
     w1, w2 = w[:, :, :3], w[:, :, 3:]
     # uᵀ[ζ, $] with [ζ, $] = [a × ω; a × v + b × ω]: d/da = ω × w1 + v × w2, d/db = ω × w2.
-    g = np.concatenate([np.cross(omega, w1, axis=2) + np.cross(lin, w2, axis=2), np.cross(omega, w2, axis=2)],
+    g = np.concatenate([cross(omega, w1, axis=2) + cross(lin, w2, axis=2), cross(omega, w2, axis=2)],
                        axis=2)
     edges, position = np.unique(edge_of, return_inverse=True)
     member = np.zeros((f.size, edges.size))
@@ -329,11 +329,12 @@ def _weights(pipeline: Pipeline, tolerance: DesignTolerance) -> np.ndarray:
     return np.array([angle] * 3 + [span / pipeline.length] * 3)
 
 
-def _jacobian(raw: _Raw, n: int, i: int, first: int) -> np.ndarray:
-    """(R − first, E_b, 6) d(u_jᵀ M v_i)/dξ_e for j ≥ first, ξ_e = (rotation about the joint's centre, β/L)."""
-    a = np.einsum("jcf,f,fe->jec", raw.g[n, first:], raw.vt[n, i], raw.member)
+def _jacobian(raw: _Raw, poses: np.ndarray, i: int) -> np.ndarray:
+    """(G, R − i, E_b, 6) d(u_jᵀ M v_i)/dξ_e for j ≥ i at the given poses, ξ_e = (rotation about the
+    joint's centre, β/L)."""
+    a = np.einsum("njcf,nf,fe->njec", raw.g[poses, i:], raw.vt[poses, i], raw.member)
     # ζ at the centroid = (α, β + c × α) for a rotation α about the joint's centre c.
-    a[:, :, :3] += np.cross(a[:, :, 3:], raw.centres[n][None], axis=2)
+    a[..., :3] += cross(a[..., 3:], raw.centres[poses][:, None], axis=-1)
     return a
 
 _LINEAR = FAR_DISTANCE
@@ -353,58 +354,100 @@ class _Solved:
     # then best rotation alone and best displacement alone when other joints
 
 
-def _least(a: np.ndarray, target: np.ndarray, sigma: float, scale: np.ndarray | None = None
-           ) -> tuple[np.ndarray, np.ndarray]:
-    """Per joint, the least-norm x with a_e x = target (E, R, c): norms (E,) (inf: no solution) and x (E, c).
+def _least(a: np.ndarray, sigma: np.ndarray, scale: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Per pose and joint, the least-norm x with a_e x = −σ e_0 (a: (G, E, m, c)): norms (G, E) (inf: no
+    solution) and x (G, E, c).
 
     ``scale`` (c,): the size of each unknown's unit [rad, / L], for the check of linearity.
     """
-    x = np.einsum("ecr,r->ec", np.linalg.pinv(a, rcond=1e-10), target)
-    residual = np.linalg.norm(np.einsum("erc,ec->er", a, x) - target[None, :], axis=1)
-    norms = np.linalg.norm(x, axis=1)
-    physical = norms if scale is None else np.abs(x * scale[None, :]).max(axis=1)
-    # Beyond _LINEAR the first-order change means nothing: that joint is far, not near.
-    norms = np.where((residual <= 0.5 * sigma) & (physical <= _LINEAR), norms, np.inf)
-    return norms, x
+    with np.errstate(over="ignore", invalid="ignore"):  # a joint nearly without effect: far (inf), below
+        if a.shape[-2] == 1:  # one equation: x = −σ aᵀ / |a|² (the pseudo-inverse of a row)
+            row = a[..., 0, :]
+            square = np.einsum("gec,gec->ge", row, row)
+            factor = np.divide(-sigma[:, None], square, out=np.zeros_like(square), where=square > 0.0)
+            x = row * factor[..., None]
+        else:  # −σ times the first column of each pseudo-inverse
+            x = -sigma[:, None, None] * np.linalg.pinv(a, rcond=1e-10)[..., 0]
+        residual = np.einsum("gemc,gec->gem", a, x)
+        residual[..., 0] += sigma[:, None]
+        norms = np.linalg.norm(x, axis=-1)
+        physical = norms if scale is None else np.abs(x * scale).max(axis=-1)
+        # Beyond _LINEAR the first-order change means nothing: that joint is far, not near.
+        ok = (np.linalg.norm(residual, axis=-1) <= 0.5 * sigma[:, None]) & (physical <= _LINEAR)
+    return np.where(ok, norms, np.inf), x
 
 
-def _solve(raw: _Raw, n: int, i: int, scale: np.ndarray) -> _Solved:
-    """The smallest change of one joint that makes σ_i exactly zero, to first order.
+@dataclass(frozen=True)
+class _Found:
+    """The smallest single-joint changes that make σ_i exact, at G poses [rad, / L]: ``combined``
+    (rotation and displacement) and ``weighted`` (in the tolerance's units) (G,); with ``alone``, also
+    ``rotation`` and ``displacement`` alone and each pose's per-joint solutions."""
+
+    combined: np.ndarray
+    weighted: np.ndarray
+    rotation: np.ndarray | None = None
+    displacement: np.ndarray | None = None
+    x_weighted: np.ndarray | None = None  # (G, E, 6) [tolerance units]
+    x_rotation: np.ndarray | None = None  # (G, E, 3) [rad]
+    x_displacement: np.ndarray | None = None  # (G, E, 3) [/ L]
+    per_joint: tuple[np.ndarray, ...] = ()  # (G, E) norms of the weighted, rotation and displacement solutions
+
+
+def _solve(raw: _Raw, poses: np.ndarray, i: int, scale: np.ndarray, alone: bool = False) -> _Found:
+    """The smallest change of one joint that makes σ_i exactly zero, to first order, at each of the poses.
 
     σ_i vanishes where some v gives M v = 0: with v = v_i + δv, the rows of the large
     singular values take up δv, and the others (u_j, j ≥ i, left null space included)
     must vanish: Σ_e ∂(u_jᵀ M v_i)/∂ξ_e ξ_e = −σ_i δ_ij. Each joint's least-norm solution
     (rotation alone, displacement alone, both) is its distance; a joint that cannot
     make the system hold (a coupling ratio, which no geometry changes) is infinitely far.
+    A σ_i at rounding level is exact (0); one that the first row alone puts beyond first order is
+    far (inf) without solving.
     """
-    sigma = float(raw.sigma[n, i])
-    if sigma <= _NOISE * float(raw.sigma[n, 0]):
-        return _Solved(0.0, 0.0, 0.0, 0.0, ())
-    a = _jacobian(raw, n, i, i)  # (R - i, E, 6)
+    g = poses.size
+    sigma = raw.sigma[poses, i]
+    exact = sigma <= _NOISE * raw.sigma[poses, 0]
+    a = _jacobian(raw, poses, i)  # (G, m, E, 6)
     # u_i's equation alone bounds every distance from below: far beyond first order, nothing to solve.
-    first = np.linalg.norm(a[0], axis=1)  # (E,)
-    reach = float(np.max(first)) * _LINEAR
-    if reach < sigma and float(np.max(np.linalg.norm(a[0] * scale[None, :], axis=1))) < sigma:
-        return _Solved(math.inf, math.inf, math.inf, math.inf, ())
-    target = np.zeros(a.shape[0])
-    target[0] = -sigma
-    per_joint = np.moveaxis(a, 1, 0)  # (E, R - i, 6)
-    rot, x_rot = _least(per_joint[:, :, :3], target, sigma)
-    disp, x_disp = _least(per_joint[:, :, 3:], target, sigma)
-    both, _ = _least(per_joint, target, sigma)
-    weighted, x_w = _least(per_joint * scale[None, None, :], target, sigma, scale)
+    first = a[:, 0]  # (G, E, 6)
+    far = ~exact & (np.linalg.norm(first, axis=-1).max(axis=-1) * _LINEAR < sigma) \
+        & (np.linalg.norm(first * scale, axis=-1).max(axis=-1) < sigma)
+    per_joint = np.swapaxes(a, 1, 2)  # (G, E, m, 6)
+    both, _ = _least(per_joint, sigma)
+    weighted, x_w = _least(per_joint * scale, sigma, scale)
+
+    def settle(norms: np.ndarray) -> np.ndarray:
+        out = norms.min(axis=-1) if norms.shape[-1] else np.full(g, np.inf)
+        return np.where(exact, 0.0, np.where(far, np.inf, out))
+
+    if not alone:
+        return _Found(settle(both), settle(weighted))
+    rot, x_rot = _least(per_joint[..., :3], sigma)
+    disp, x_disp = _least(per_joint[..., 3:], sigma)
+    hidden = (exact | far)[:, None]
+    return _Found(settle(both), settle(weighted), settle(rot), settle(disp), x_w * scale, x_rot, x_disp,
+                  tuple(np.where(hidden, np.inf, v) for v in (weighted, rot, disp)))
+
+
+def _one(found: _Found, k: int) -> _Solved:
+    """Pose ``k`` of a :func:`_solve` with ``alone``, with its changes: the best weighted joint's, then
+    the best rotation alone and the best displacement alone when other joints."""
+    assert found.rotation is not None and found.displacement is not None
+    assert found.x_weighted is not None and found.x_rotation is not None and found.x_displacement is not None
+    weighted, rot, disp = (v[k] for v in found.per_joint)
     changes: list[tuple[int, np.ndarray]] = []
     if np.isfinite(weighted).any():
         e = int(np.argmin(weighted))
-        changes.append((e, x_w[e] * scale))
-    for norms, x, part in ((rot, x_rot, slice(0, 3)), (disp, x_disp, slice(3, 6))):
+        changes.append((e, found.x_weighted[k, e]))
+    for norms, x, part in ((rot, found.x_rotation[k], slice(0, 3)), (disp, found.x_displacement[k], slice(3, 6))):
         if np.isfinite(norms).any():
             e = int(np.argmin(norms))
             if all(e != c for c, _ in changes):
                 change = np.zeros(6)
                 change[part] = x[e]
                 changes.append((e, change))
-    return _Solved(float(rot.min()), float(disp.min()), float(both.min()), float(weighted.min()), tuple(changes))
+    return _Solved(float(found.rotation[k]), float(found.displacement[k]), float(found.combined[k]),
+                   float(found.weighted[k]), tuple(changes))
 
 
 def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.ndarray,
@@ -414,7 +457,7 @@ def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks:
 
     Only the decisions next to the rank threshold (the smallest kept and the largest
     dropped singular value of each block) are measured, to first order (the changes are
-    not applied and checked as :func:`decisions` does).
+    not applied and checked as :func:`decisions` does), all poses of one decision index at once.
 
     Args:
         pipeline: The :class:`~mechscrew.pipeline.Pipeline` the poses were ranked by.
@@ -437,16 +480,18 @@ def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks:
             if raw is None:
                 continue
             k = raw.sigma.shape[1]
-            for m in range(stop - start):
-                r = int(block_ranks[start + m, b])
+            ranks = np.asarray(block_ranks[start:stop, b], dtype=int)
+            for r in np.unique(ranks):
+                at = np.flatnonzero(ranks == r)
+                rows = start + at
                 if 0 < r <= k:
-                    found = _solve(raw, m, r - 1, scale)
-                    kept_min[start + m] = min(kept_min[start + m], found.combined)
-                    change[start + m] -= int(found.weighted < 1.0)
+                    found = _solve(raw, at, int(r) - 1, scale)
+                    kept_min[rows] = np.minimum(kept_min[rows], found.combined)
+                    change[rows] -= (found.weighted < 1.0).astype(int)
                 if r < k:
-                    found = _solve(raw, m, r, scale)
-                    dropped_max[start + m] = max(dropped_max[start + m], found.combined)
-                    change[start + m] += int(found.weighted >= 1.0)
+                    found = _solve(raw, at, int(r), scale)
+                    dropped_max[rows] = np.maximum(dropped_max[rows], found.combined)
+                    change[rows] += (found.weighted >= 1.0).astype(int)
     return readonly(kept_min), readonly(dropped_max), readonly(change, int)
 
 
@@ -469,7 +514,7 @@ def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.nd
         freedoms = p.decomposition.blocks[b].freedoms
         rank = int(block_ranks[0, b])
         for i in range(raw.sigma.shape[1]):
-            found = _solve(raw, 0, i, scale)
+            found = _one(_solve(raw, np.zeros(1, dtype=int), i, scale, alone=True), 0)
             rates = np.abs(raw.vt[0, i])
             on = np.flatnonzero(rates > _SUPPORT * max(float(rates.max()), 1e-300))
             joints = tuple(dict.fromkeys(names[int(e)] for e in p.freedom_edge[freedoms[on]]))

@@ -108,7 +108,7 @@ def sample(
         closed = np.ones(n, dtype=bool)
         if close and (model.loops or model.couplings):
             # All at once first; whatever that leaves open, one by one (damped).
-            q, closed = close_stack(pipeline, stack)
+            q, closed, _ = close_stack(pipeline, stack)
             for k in np.flatnonzero(~closed):
                 try:
                     q[k] = close_loops(model, stack[k], restarts=0).q

@@ -10,6 +10,7 @@ left to :func:`mechscrew.close` (damped, with restarts), one by one.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -17,6 +18,7 @@ import numpy as np
 from . import kinematics
 from .closure import CLOSURE_TOL
 from .pipeline import Pipeline
+from .utils import readonly
 
 if TYPE_CHECKING:
     from urdf_ext import ClosedLoopModel
@@ -29,8 +31,10 @@ __all__ = ["close_stack"]
 _POINT = frozenset({"universal", "spherical"})
 
 
+@lru_cache(maxsize=64)
 def _circuits(pipeline: Pipeline) -> np.ndarray:
-    """(L, nv) +1 for the velocities moving each loop's successor side, −1 for its predecessor's."""
+    """(L, nv) +1 for the velocities moving each loop's successor side, −1 for its predecessor's
+    (read-only, made once per pipeline)."""
     tree = pipeline.model.tree
     out = np.zeros((len(pipeline.model.loops), tree.nv))
     for i, loop in enumerate(pipeline.model.loops):
@@ -38,11 +42,11 @@ def _circuits(pipeline: Pipeline) -> np.ndarray:
             for joint in list(tree.supports[body])[1:]:  # the universe moves nothing
                 start = tree.joints[joint].idx_v
                 out[i, start:start + tree.joints[joint].nv] += sign
-    return out
+    return readonly(out)
 
 
-def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations: int, held: Sequence[int]
-                  ) -> tuple[np.ndarray, np.ndarray]:
+def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations: int, held: Sequence[int],
+                  centres: bool) -> tuple[np.ndarray, np.ndarray, list[tuple[np.ndarray, kinematics.JointScrews]]]:
     """Gauss–Newton on stacks for universal and spherical loop joints, on the residuals of
     :func:`mechscrew.kinematics.loop_residuals` (centres apart / L, a1·R a2 − a1·a2)."""
     model = pipeline.model
@@ -53,10 +57,11 @@ def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations:
     free = np.ones(nv, dtype=bool)
     free[np.asarray(held, dtype=int)] = False
     open_ = np.arange(q.shape[0])
+    found: list[tuple[np.ndarray, kinematics.JointScrews]] = []
     for _ in range(max_iterations + 1):
         if open_.size == 0:
             break
-        js = kinematics.screws(model, q[open_])
+        js = kinematics.screws(model, q[open_], centres=centres)
         n = open_.size
         twists = np.zeros((n, 6, nv))
         twists[:, :, columns] = js.twists[:, :, :columns.size]
@@ -84,6 +89,7 @@ def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations:
         jac = np.concatenate(rows, axis=1) * free[None, None, :]
         done = np.linalg.norm(r, axis=1) < tol
         closed[open_[done]] = True
+        found.append((open_[done], js.select(done)))
         if np.all(done):
             break
         keep = ~done
@@ -95,7 +101,7 @@ def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations:
         moving = open_[keep]
         _advance(model, q, moving, dv, nq == nv)
         open_ = moving
-    return q, closed
+    return q, closed, found
 
 
 def _errors(pipeline: Pipeline, js: kinematics.JointScrews) -> list[np.ndarray]:
@@ -117,7 +123,8 @@ def _advance(model: ClosedLoopModel, q: np.ndarray, moving: np.ndarray, dv: np.n
 
 
 def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, max_iterations: int = 25,
-                held: Sequence[int] = ()) -> tuple[np.ndarray, np.ndarray]:
+                held: Sequence[int] = (), centres: bool = False
+                ) -> tuple[np.ndarray, np.ndarray, list[tuple[np.ndarray, kinematics.JointScrews]]]:
     """Close the loops of every configuration of an (N, nq) stack from itself.
 
     Args:
@@ -128,9 +135,13 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
         max_iterations: Gauss–Newton iterations at most.
         held: Velocity indices held at their starting values (driven joints): their
             columns are left out of every step.
+        centres: Take the joint centres with the screws.
 
     Returns:
-        The configurations reached (N, nq) and whether each closed (N,).
+        The configurations reached (N, nq), whether each closed (N,), and the screws taken at
+        the closed ones (the last iteration's, at exactly those configurations) as pieces (row
+        indices, screws) for :func:`mechscrew.kinematics.gather`: the analysis needs no other
+        kinematics call there.
     """
     model, reduced = pipeline.model, pipeline.reduced
     q = np.array(qs, dtype=float)
@@ -138,9 +149,10 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
     # The error read on the loop's constrained rows vanishes exactly when a subgroup joint
     # (R, P, C, S, planar, helical, weld) closes; the other kinds are left to mechscrew.close.
     if reduced is None and not model.couplings and model.loops and all(loop.kind in _POINT for loop in model.loops):
-        return _close_points(pipeline, q, tol, max_iterations, held)
+        return _close_points(pipeline, q, tol, max_iterations, held, centres)
+    found: list[tuple[np.ndarray, kinematics.JointScrews]] = []
     if reduced is None or model.couplings or any(loop.kind not in kinematics.SUBGROUP for loop in model.loops):
-        return q, closed
+        return q, closed, found
     open_ = np.arange(q.shape[0])
     nq, nv = kinematics.sizes(model)
     vector_space = nq == nv  # no quaternion or (cos, sin) coordinates
@@ -149,11 +161,12 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
     for _ in range(max_iterations + 1):
         if open_.size == 0:
             break
-        js = kinematics.screws(model, q[open_])
+        js = kinematics.screws(model, q[open_], centres=centres)
         errors = _errors(pipeline, js)
         worst = np.max([np.abs(e).max(axis=1) for e in errors], axis=0) if errors else np.zeros(open_.size)
         done = worst < 0.1 * tol  # a first-order error: a margin below the exact residual's tolerance
         closed[open_[done]] = True
+        found.append((open_[done], js.select(done)))
         if np.all(done):
             break
         keep = ~done
@@ -177,4 +190,4 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
         moving = open_[keep]
         _advance(model, q, moving, dv, vector_space)
         open_ = moving
-    return q, closed
+    return q, closed, found

@@ -173,10 +173,7 @@ class _Closer:
 
     def set_values(self, q: np.ndarray, values: np.ndarray) -> np.ndarray:
         """(N, nq) configurations with the driven joints at (N, d) values."""
-        out = np.array(q, dtype=float)
-        for k in range(out.shape[0]):
-            out[k] = kinematics.set_joint_values(self.model, out[k], dict(zip(self.driven, values[k], strict=True)))
-        return out
+        return kinematics.set_joint_values(self.model, q, {name: values[:, i] for i, name in enumerate(self.driven)})
 
     def predict(self, q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
         """Secant predictor from q1 (two steps back) and q2 (one step back): q2 + (q2 − q1)."""
@@ -185,17 +182,20 @@ class _Closer:
         return np.stack([kinematics.integrate(self.model, b, kinematics.difference(self.model, a, b))
                          for a, b in zip(q1, q2, strict=True)])
 
-    def close(self, guesses: np.ndarray, fallbacks: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def close(self, guesses: np.ndarray, fallbacks: np.ndarray, values: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray, kinematics.JointScrews]:
         """Close each of (N, nq) guesses with the driven values; failed ones are retried from the fallbacks.
 
-        Returns the configurations (the fallback with the driven values where nothing closed) and
-        whether each closed.
+        Returns the configurations (the fallback with the driven values where nothing closed),
+        whether each closed, and the screws (with centres) at the configurations returned: the
+        stacked closure's last ones where it closed them, a fresh call elsewhere.
         """
         start = self.set_values(guesses, values)
         if not self.do_close or not self.needed:
-            return start, np.ones(start.shape[0], dtype=bool)
-        q, closed = close_stack(self.pipeline, start, held=self.held)
-        for k in np.flatnonzero(~closed):
+            return start, np.ones(start.shape[0], dtype=bool), kinematics.screws(self.model, start, centres=True)
+        q, closed, pieces = close_stack(self.pipeline, start, held=self.held, centres=True)
+        rest = np.flatnonzero(~closed)
+        for k in rest:
             fixed = dict(zip(self.driven, (float(v) for v in values[k]), strict=True))
             for guess in (start[k], kinematics.set_joint_values(self.model, fallbacks[k], fixed)):
                 try:
@@ -206,29 +206,35 @@ class _Closer:
                     continue
             if not closed[k]:
                 q[k] = kinematics.set_joint_values(self.model, fallbacks[k], fixed)
-        return q, closed
+        if rest.size:
+            pieces.append((rest, kinematics.screws(self.model, q[rest], centres=True)))
+        return q, closed, kinematics.gather(pieces, q.shape[0])
 
 
 def _lines(closer: _Closer, first: np.ndarray, first_closed: np.ndarray, values: np.ndarray
-           ) -> tuple[np.ndarray, np.ndarray]:
+           ) -> tuple[np.ndarray, np.ndarray, kinematics.JointScrews | None]:
     """Continuation of M lines at once: (M, n, d) values, the first point of each closed already.
 
-    Returns (M, n, nq) configurations and (M, n) whether each closed.
+    Returns (M, n, nq) configurations, (M, n) whether each closed, and the screws (with centres)
+    of the M·n configurations in C order (``None`` when n = 1: the first points' are not kept).
     """
     m, n = values.shape[:2]
     q = np.empty((m, n, first.shape[1]))
     closed = np.zeros((m, n), dtype=bool)
     q[:, 0], closed[:, 0] = first, first_closed
     last = np.array(first)  # the last closed configuration of each line
+    rows = np.arange(m) * n
+    pieces = [] if n == 1 else [(rows, kinematics.screws(closer.model, first, centres=True))]
     for j in range(1, n):
         guess = np.array(last)
         if j >= 2:
             both = closed[:, j - 1] & closed[:, j - 2]
             if both.any():
                 guess[both] = closer.predict(q[both, j - 2], q[both, j - 1])
-        q[:, j], closed[:, j] = closer.close(guess, last, values[:, j])
+        q[:, j], closed[:, j], js = closer.close(guess, last, values[:, j])
+        pieces.append((rows + j, js))
         last[closed[:, j]] = q[closed[:, j], j]
-    return q, closed
+    return q, closed, kinematics.gather(pieces, m * n) if pieces else None
 
 
 def _grid_values(axes: Sequence[np.ndarray]) -> np.ndarray:
@@ -242,12 +248,12 @@ def _close_grid(closer: _Closer, axes: list[np.ndarray], reference: np.ndarray) 
     long = [i for i, a in enumerate(axes) if a.size > 1]
     if not long:
         values = _grid_values(axes)
-        return closer.close(reference[None], reference[None], values)
+        return closer.close(reference[None], reference[None], values)[:2]
     k = long[-1]
     first_axes = [*axes[:k], axes[k][:1], *axes[k + 1:]]
     first, first_closed = _close_grid(closer, first_axes, reference)
     values = _grid_values(axes).reshape(first.shape[0], axes[k].size, len(axes))
-    q, closed = _lines(closer, first, first_closed, values)
+    q, closed, _ = _lines(closer, first, first_closed, values)
     return q.reshape(-1, q.shape[-1]), closed.reshape(-1)
 
 
@@ -307,16 +313,17 @@ def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
         if job.first is None:
             reference = np.broadcast_to(np.asarray(setup.model.q_ref, dtype=float),
                                         (job.values.shape[0], len(setup.model.q_ref)))
-            q, closed = closer.close(reference, reference, job.values)
+            q, closed, js = closer.close(reference, reference, job.values)
             values = job.values
         else:
             assert job.first_closed is not None
-            q3, closed3 = _lines(closer, job.first, job.first_closed, job.values)
+            q3, closed3, lines_js = _lines(closer, job.first, job.first_closed, job.values)
             q, closed = q3.reshape(-1, q3.shape[-1]), closed3.reshape(-1)
+            js = lines_js if lines_js is not None else kinematics.screws(setup.model, q, centres=True)
             values = job.values.reshape(-1, job.values.shape[-1])
         out = _columns(values.shape[0], values.shape[1], q.shape[1], None)
         out["values"][:], out["q"][:], out["closed"][:] = values, q, closed
-        _analyse(pipeline, q, closed, setup.tolerance, out, slice(None))
+        _analyse(pipeline, js, closed, setup.tolerance, out, slice(None))
     del out["distance"], out["code"]  # set once the generic counts are known
     return job.start, out
 
@@ -378,15 +385,16 @@ def _columns(n: int, d: int, nq: int, folder: Path | None) -> dict[str, np.ndarr
             for name, (shape, dtype) in specs.items()}
 
 
-def _analyse(pipeline: Pipeline, q: np.ndarray, closed: np.ndarray, tolerance: DesignTolerance,
+def _analyse(pipeline: Pipeline, screws: kinematics.JointScrews, closed: np.ndarray, tolerance: DesignTolerance,
              out: dict[str, np.ndarray], rows: slice) -> None:
-    """Counts and distances of one chunk, written into the columns' rows."""
-    n = q.shape[0]
+    """Counts and distances of one chunk (the screws, with centres, of its configurations), written
+    into the columns' rows."""
+    n = len(screws)
     ints = {key: np.full(n, -1, dtype=np.int32) for key in _INT_COLUMNS}
     kept, dropped, change = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n, dtype=np.int32)
     ambiguous = np.zeros(n, dtype=bool)
     if closed.any():
-        js = kinematics.screws(pipeline.model, q[closed], centres=True)
+        js = screws if closed.all() else screws.select(closed)
         result = pipeline.evaluate(js)
         for key in KEYS:
             ints[key][closed] = getattr(result, key)

@@ -23,7 +23,7 @@ def _poses(model: urdf_ext.ClosedLoopModel, n: int, size: float) -> np.ndarray:
 @pytest.mark.parametrize("name", ["four_bar", "gough_stewart_6ups", "delta", "bennett"])
 def test_stacks_close_to_the_exact_tolerance(name: str) -> None:
     model = urdf_ext.load(MODELS / f"{name}.urdf")
-    q, closed = close_stack(pipeline_for(model), _poses(model, 12, 0.05))
+    q, closed, _ = close_stack(pipeline_for(model), _poses(model, 12, 0.05))
     assert closed.all()
     assert max(residual_norm(model, x)[0] for x in q) < CLOSURE_TOL
 
@@ -35,10 +35,10 @@ def test_universal_loops_close_on_their_exact_residuals(name: str) -> None:
     model = urdf_ext.load(MODELS / f"{name}.urdf")
     assert pipeline_for(model).reduced is None
     poses = _poses(model, 8, 0.05)
-    q, closed = close_stack(pipeline_for(model), poses)
+    q, closed, _ = close_stack(pipeline_for(model), poses)
     assert closed.all() and max(residual_norm(model, x)[0] for x in q) < CLOSURE_TOL
     held = kinematics.velocity_indices(model, ["P0", "UA1_r0"])
-    q_held, closed = close_stack(pipeline_for(model), poses, held=held)
+    q_held, closed, _ = close_stack(pipeline_for(model), poses, held=held)
     assert closed.all() and max(residual_norm(model, x)[0] for x in q_held) < CLOSURE_TOL
     assert np.array_equal(q_held[:, held], poses[:, held])  # revolute and prismatic: q and v indices agree
 
@@ -46,9 +46,24 @@ def test_universal_loops_close_on_their_exact_residuals(name: str) -> None:
 def test_other_loop_kinds_are_left_to_the_damped_solver() -> None:
     model = urdf_ext.load(MODELS / "shaft_s_sc.urdf")  # a sphere-in-cylinder loop joint
     poses = _poses(model, 4, 0.05)
-    q, closed = close_stack(pipeline_for(model), poses)
+    q, closed, _ = close_stack(pipeline_for(model), poses)
     assert not closed.any() and np.array_equal(q, poses)
     result = mechscrew.sample(model, poses, close=True)  # closed one by one instead
     assert result.closed.all() and max(residual_norm(model, x)[0] for x in result.q) < CLOSURE_TOL
 
 
+
+
+@pytest.mark.parametrize("name", ["four_bar", "tsai_3upu"])
+def test_the_screws_returned_are_those_at_the_closed_configurations(name: str) -> None:
+    """The last iteration's screws (with centres) gathered are bit for bit a fresh call at the result."""
+    model = urdf_ext.load(MODELS / f"{name}.urdf")
+    q, closed, pieces = close_stack(pipeline_for(model), _poses(model, 9, 0.05), centres=True)
+    assert closed.all() and sorted(int(r) for rows, _ in pieces for r in rows) == list(range(9))
+    gathered = kinematics.gather(pieces, 9)
+    fresh = kinematics.screws(model, q, centres=True)
+    for field in ("twists", "predecessor_frames", "successor_frames", "centres"):
+        assert np.array_equal(getattr(gathered, field), getattr(fresh, field)), field
+    assert gathered.centres.shape[1] > 0
+    with pytest.raises(AssertionError):
+        kinematics.gather([next(p for p in pieces if p[0].size), *pieces], 9)  # a row given twice
