@@ -50,6 +50,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import kinematics
+from .rank import decompose
 from .utils import cross, readonly
 
 if TYPE_CHECKING:
@@ -303,9 +304,7 @@ def _block(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int)
     rows, weights = _rows(p, spatial, b)
     if rows.shape[1] == 0:
         return None
-    u, sigma, vt = np.linalg.svd(rows, full_matrices=True)  # (N, R, R), (N, k), (N, f, f)
-    k = sigma.shape[1]
-    vt = vt[:, :k]
+    u, sigma, vt = decompose(rows)  # (N, R, R), (N, k), (N, k, f)
     r = rows.shape[1]
     ul = u[:, : loops.size * order].reshape(n, loops.size, order, r)
     w = np.einsum("nlrj,lf->njrf", ul, weights)  # (N, R, λ, f) the row weight each column meets

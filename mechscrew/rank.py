@@ -1,4 +1,9 @@
-"""Numerical rank by SVD with a margin, for single or stacked matrices."""
+"""Numerical rank by SVD with a margin, for single or stacked matrices.
+
+Stacks of small matrices take their singular values (and vectors) from the eigendecomposition of
+the Gram matrix where that is exact enough (:data:`GRAM_RATIO`), half an SVD's time, and from the
+SVD everywhere else (:func:`singular_values`, :func:`decompose`).
+"""
 
 from __future__ import annotations
 
@@ -21,7 +26,63 @@ __all__ = [
     "rank_blocks",
     "rank_blocks_batched",
     "rank_matrices",
+    "singular_values",
+    "decompose",
 ]
+
+#: A matrix whose smallest singular value is at least this fraction of its largest takes its
+#: singular values from the eigenvalues of its Gram matrix: their error is about n·ε·(σ_max/σ)²
+#: relative (under 1e-8 here, n ≤ 30), far from any rank threshold; any other goes through the SVD.
+GRAM_RATIO = 1e-3
+
+
+def _gram(stack: np.ndarray) -> np.ndarray:
+    """(N, k, k) Gram matrices of an (N, R, C) stack, k = min(R, C): M Mᵀ or Mᵀ M."""
+    t = np.swapaxes(stack, 1, 2)
+    return stack @ t if stack.shape[1] <= stack.shape[2] else t @ stack
+
+
+def _exact(eigenvalues: np.ndarray, ratio: float) -> np.ndarray:
+    """(N,) whether ascending Gram eigenvalues (N, k) give singular values to the accuracy of GRAM_RATIO."""
+    return (eigenvalues[:, 0] >= ratio * ratio * eigenvalues[:, -1]) & (eigenvalues[:, -1] > 0.0)
+
+
+def singular_values(stack: np.ndarray, ratio: float = GRAM_RATIO) -> np.ndarray:
+    """(N, min(R, C)) singular values of an (N, R, C) stack, descending: from the Gram matrix's
+    eigenvalues where the smallest is at least ``ratio`` of the largest, by SVD elsewhere."""
+    n, r, c = stack.shape
+    if min(r, c) == 0:
+        return np.zeros((n, 0))
+    eigenvalues = np.linalg.eigvalsh(_gram(stack))
+    sigma = np.sqrt(np.maximum(eigenvalues[:, ::-1], 0.0))
+    other = ~_exact(eigenvalues, ratio)
+    if other.any():
+        sigma[other] = np.linalg.svd(stack[other], compute_uv=False)
+    return sigma
+
+
+def decompose(stack: np.ndarray, ratio: float = GRAM_RATIO) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """SVD of an (N, R, C) stack: every left singular vector u (N, R, R), the singular values
+    σ (N, k) and the right vectors vᵀ (N, k, C) of them, k = min(R, C), descending.
+
+    Where R ≤ C and the smallest singular value is at least ``ratio`` of the largest, u and σ
+    come from the eigendecomposition of M Mᵀ and vᵀ = uᵀ M / σ; elsewhere from the SVD.
+    """
+    n, r, c = stack.shape
+    k = min(r, c)
+    if r > c or k == 0:
+        u, sigma, vt = np.linalg.svd(stack, full_matrices=True)
+        return u, sigma, vt[:, :k]
+    eigenvalues, vectors = np.linalg.eigh(stack @ np.swapaxes(stack, 1, 2))
+    u = np.ascontiguousarray(vectors[:, :, ::-1])
+    sigma = np.sqrt(np.maximum(eigenvalues[:, ::-1], 0.0))
+    exact = _exact(eigenvalues, ratio)
+    vt = np.einsum("nrk,nrc->nkc", u, stack) / np.where(exact, sigma.T, 1.0).T[:, :, None]
+    other = np.flatnonzero(~exact)
+    if other.size:
+        u[other], sigma[other], full = np.linalg.svd(stack[other], full_matrices=True)
+        vt[other] = full[:, :k]
+    return u, sigma, vt
 
 
 @dataclass(frozen=True)
@@ -151,8 +212,9 @@ def rank_matrices(matrices: list[np.ndarray], n: int, tol: Tolerances, floor: fl
     per_block = np.zeros((n, len(matrices)), dtype=int)
     if not groups:
         return BatchedRanks(np.zeros(n, dtype=int), np.ones(n), np.zeros(n), np.zeros(n, dtype=bool), per_block)
-    sigmas = {shape: np.linalg.svd(np.stack([matrices[b] for b in members], axis=1), compute_uv=False)
-              for shape, members in groups.items()}  # (N, m, k) each
+    ratio = max(GRAM_RATIO, 10.0 * tol.rank)  # the Gram route only far above the threshold
+    sigmas = {shape: singular_values(np.stack([matrices[b] for b in members], axis=1).reshape(-1, *shape), ratio)
+              .reshape(n, len(members), -1) for shape, members in groups.items()}  # (N, m, k) each
     peak = np.maximum(np.max([s.max(axis=(1, 2)) for s in sigmas.values()], axis=0), floor)  # (N,)
     scale = np.where(peak > 0, peak, 1.0)
     smallest, largest = np.ones(n), np.zeros(n)
