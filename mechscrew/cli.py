@@ -34,6 +34,7 @@ from .exceptions import ClosureError, MechscrewError
 from .near import DesignTolerance
 from .sweep import read_trajectory, sweep
 from .utils import DEFAULT, Tolerances
+from .workspace_map import CHUNK
 
 __all__ = ["check_options", "check_result", "main"]
 
@@ -298,7 +299,8 @@ def _parser() -> argparse.ArgumentParser:
     wmap.add_argument("--seed", type=int, default=0, help="random seed of --random (default: 0)")
     wmap.add_argument("-o", "--output", required=True, metavar="FILE.npz", help="the columns, one row a configuration")
     wmap.add_argument("--plot", metavar="OUT.png|OUT.svg", help="a heat map of the classes (slices for > 2 axes)")
-    wmap.add_argument("--chunk", type=int, default=4096, help="configurations per chunk (bounds the memory)")
+    wmap.add_argument("--chunk", type=int, default=CHUNK,
+                      help=f"configurations per chunk (bounds the memory; default {CHUNK:,})")
     wmap.add_argument("--no-close", dest="close", action="store_false", help="do not close the loops")
     wmap.add_argument("--workers", type=int, default=0, metavar="N", help="run the chunks on a dask.distributed "
                       "LocalCluster of N processes (default 0: in this process; needs dask.distributed)")

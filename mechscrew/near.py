@@ -265,7 +265,10 @@ class _Raw:
 
     sigma: np.ndarray  # (N, k) absolute singular values
     vt: np.ndarray  # (N, k, f) right singular vectors
-    g: np.ndarray  # (N, R, 6, f) d(u_jᵀ [ζ, $_f]) / dζ, ζ a displacement at the centroid [α; β/L]
+    u: np.ndarray  # (N, L_b, λ, R) the left singular vectors' rows of each loop of the block
+    weights: np.ndarray  # (L_b, f) the loops' circuit weights of each freedom
+    basis: np.ndarray | None  # (λ, 6) the plane's basis (λ = 3), or None
+    twists: np.ndarray  # (N, 6, f) the block's spatial twists
     member: np.ndarray  # (f, E_b) freedom → joint
     centres: np.ndarray  # (N, E_b, 3) joint centres, relative to the centroid, / L
     edges: np.ndarray  # (E_b,) edges of the block with freedoms
@@ -305,21 +308,12 @@ def _block(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int)
     if rows.shape[1] == 0:
         return None
     u, sigma, vt = decompose(rows)  # (N, R, R), (N, k), (N, k, f)
-    r = rows.shape[1]
-    ul = u[:, : loops.size * order].reshape(n, loops.size, order, r)
-    w = np.einsum("nlrj,lf->njrf", ul, weights)  # (N, R, λ, f) the row weight each column meets
-    if basis is not None:
-        w = np.einsum("ri,njrf->njif", basis, w)  # back to spatial (6 rows)
-    omega, lin = t6[:, None, :3, :], t6[:, None, 3:, :]
-    w1, w2 = w[:, :, :3], w[:, :, 3:]
-    # uᵀ[ζ, $] with [ζ, $] = [a × ω; a × v + b × ω]: d/da = ω × w1 + v × w2, d/db = ω × w2.
-    g = np.concatenate([cross(omega, w1, axis=2) + cross(lin, w2, axis=2), cross(omega, w2, axis=2)],
-                       axis=2)
+    ul = u[:, : loops.size * order].reshape(n, loops.size, order, rows.shape[1])
     edges, position = np.unique(edge_of, return_inverse=True)
     member = np.zeros((f.size, edges.size))
     member[np.arange(f.size), position] = 1.0
     c = (centres[:, edges] - p.centre[None, None, :]) / p.length  # (N, E_b, 3)
-    return _Raw(sigma, vt, g, member, c, edges)
+    return _Raw(sigma, vt, ul, weights, basis, t6, member, c, edges)
 
 
 def _weights(pipeline: Pipeline, tolerance: DesignTolerance) -> np.ndarray:
@@ -331,7 +325,15 @@ def _weights(pipeline: Pipeline, tolerance: DesignTolerance) -> np.ndarray:
 def _jacobian(raw: _Raw, poses: np.ndarray, i: int) -> np.ndarray:
     """(G, R − i, E_b, 6) d(u_jᵀ M v_i)/dξ_e for j ≥ i at the given poses, ξ_e = (rotation about the
     joint's centre, β/L)."""
-    a = np.einsum("njcf,nf,fe->njec", raw.g[poses, i:], raw.vt[poses, i], raw.member)
+    w = np.einsum("nlrj,lf->njrf", raw.u[poses, ..., i:], raw.weights)  # (G, R - i, λ, f) each column's row weight
+    if raw.basis is not None:
+        w = np.einsum("ri,njrf->njif", raw.basis, w)  # back to spatial (6 rows)
+    t6 = raw.twists[poses]
+    omega, lin = t6[:, None, :3, :], t6[:, None, 3:, :]
+    w1, w2 = w[:, :, :3], w[:, :, 3:]
+    # uᵀ[ζ, $] with [ζ, $] = [a × ω; a × v + b × ω]: d/da = ω × w1 + v × w2, d/db = ω × w2.
+    g = np.concatenate([cross(omega, w1, axis=2) + cross(lin, w2, axis=2), cross(omega, w2, axis=2)], axis=2)
+    a = np.einsum("njcf,nf,fe->njec", g, raw.vt[poses, i], raw.member)
     # ζ at the centroid = (α, β + c × α) for a rotation α about the joint's centre c.
     a[..., :3] += cross(a[..., 3:], raw.centres[poses][:, None], axis=-1)
     return a

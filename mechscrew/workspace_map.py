@@ -62,7 +62,7 @@ SCHEMA = "mechscrew.map/1"
 #: Class names; a configuration's ``code`` is the index.
 CLASSES = ("generic", "near-singular", "constraint singular", "actuation singular", "idle change", "not closable")
 #: Configurations per chunk (whole grid lines: at least one line).
-CHUNK = 4096
+CHUNK = 16384
 #: Most configurations in one map.
 MAX_CONFIGURATIONS = 100_000_000
 
