@@ -249,16 +249,6 @@ def _vec(v: Sequence[float]) -> str:
     return "(" + ", ".join(f"{0.0 if abs(x) < 5e-5 else x:.4g}" for x in v) + ")"
 
 
-def _spatial(pipeline: Pipeline, js: kinematics.JointScrews) -> np.ndarray:
-    """(N, 6, F) twists at the centroid, lengths / L, translation columns unit (the ranked twists, spatial)."""
-    p = pipeline
-    out = np.array(js.twists, dtype=float)
-    out[:, 3:] += cross(out[:, :3], p.centre[None, :, None], axis=1)
-    out[:, 3:] /= p.length
-    out *= p.column_scale[None, None, :]
-    return out
-
-
 @dataclass(frozen=True)
 class _Raw:
     """Singular values, vectors and derivative pieces of one block at N poses."""
@@ -468,7 +458,7 @@ def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks:
     """
     tolerance = tolerance or DesignTolerance()
     n = len(js)
-    spatial = _spatial(pipeline, js)
+    spatial = pipeline.spatial(js.twists)
     scale = _weights(pipeline, tolerance)
     kept_min, dropped_max = np.full(n, np.inf), np.zeros(n)
     change = np.zeros(n, dtype=int)
@@ -502,7 +492,7 @@ def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.nd
     its distance, joints and fix."""
     tolerance = tolerance or DesignTolerance()
     p = pipeline
-    spatial = _spatial(p, js)
+    spatial = p.spatial(js.twists)
     scale = _weights(p, tolerance)
     length = float(p.length)
     names = p.graph.edge_names

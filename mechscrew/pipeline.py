@@ -152,7 +152,7 @@ class Pipeline:
         self.unlocked = readonly(np.setdiff1d(np.arange(self.n_free), self.actuated), int)
         self.basis: np.ndarray | None = None
         if order == 3:
-            spatial = self._spatial(probe.twists)[0]
+            spatial = self.spatial(probe.twists)[0]
             self.basis = _plane(model, spatial, self.names)
             self.scaled(probe)  # every freedom in that plane, or PlanarityError
         self.idle = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol, order)
@@ -195,8 +195,9 @@ class Pipeline:
         self.preference = readonly(np.array(weights))
 
     # -- twists ---------------------------------------------------------------------------
-    def _spatial(self, twists: np.ndarray) -> np.ndarray:
-        """Twists at the model's centroid, lengths divided by its size, translation columns unit."""
+    def spatial(self, twists: np.ndarray) -> np.ndarray:
+        """(N, 6, F) twists at the model's centroid, lengths divided by its size, translation columns
+        unit: the ranked twists before any projection onto a plane."""
         out = np.array(twists, dtype=float)
         out[:, 3:] += cross(out[:, :3], self.centre[None, :, None], axis=1)
         out[:, 3:] /= self.length
@@ -209,7 +210,7 @@ class Pipeline:
         Raises:
             PlanarityError: A freedom leaves the plane of motion (λ = 3).
         """
-        spatial = self._spatial(js.twists)
+        spatial = self.spatial(js.twists)
         if self.basis is None:
             return spatial
         normal = self.basis[0, :3]

@@ -228,9 +228,15 @@ def rank_matrices(matrices: list[np.ndarray], n: int, tol: Tolerances, floor: fl
     return BatchedRanks(rank_, smallest, largest, largest > tol.gap * smallest, per_block)
 
 
+def _whole(index: np.ndarray, size: int) -> bool:
+    """Whether ``index`` takes all of an axis of ``size``, in order."""
+    return index.size == size and bool(np.all(index == np.arange(size)))
+
+
 def rank_blocks_batched(
     stack: np.ndarray, decomposition: Decomposition, tol: Tolerances
 ) -> BatchedRanks:
     """Ranks of stacked ``M_N`` matrices (N, rows, F): one batched SVD per block shape."""
-    blocks = [stack[:, b.rows][:, :, b.freedoms] for b in decomposition.blocks]
+    blocks = [stack if _whole(b.rows, stack.shape[1]) and _whole(b.freedoms, stack.shape[2])
+              else stack[:, b.rows[:, None], b.freedoms[None, :]] for b in decomposition.blocks]
     return rank_matrices(blocks, stack.shape[0], tol)
