@@ -58,10 +58,10 @@ def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations:
     free[np.asarray(held, dtype=int)] = False
     open_ = np.arange(q.shape[0])
     found: list[tuple[np.ndarray, kinematics.JointScrews]] = []
-    for _ in range(max_iterations + 1):
+    for iteration in range(max_iterations + 1):
         if open_.size == 0:
             break
-        js = kinematics.screws(model, q[open_], centres=centres)
+        js = kinematics.screws(model, q[open_], centres=centres and iteration > 0)
         n = open_.size
         twists = np.zeros((n, 6, nv))
         twists[:, :, columns] = js.twists[:, :, :columns.size]
@@ -89,7 +89,8 @@ def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations:
         jac = np.concatenate(rows, axis=1) * free[None, None, :]
         done = np.linalg.norm(r, axis=1) < tol
         closed[open_[done]] = True
-        found.append((open_[done], js.select(done)))
+        if iteration > 0 or not centres:
+            found.append((open_[done], js.select(done)))
         if np.all(done):
             break
         keep = ~done
@@ -135,13 +136,15 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
         max_iterations: Gauss–Newton iterations at most.
         held: Velocity indices held at their starting values (driven joints): their
             columns are left out of every step.
-        centres: Take the joint centres with the screws.
+        centres: Take the joint centres with the screws, from the second iteration on (a
+            starting guess is rarely closed already: the first reads no centres).
 
     Returns:
         The configurations reached (N, nq), whether each closed (N,), and the screws taken at
         the closed ones (the last iteration's, at exactly those configurations) as pieces (row
         indices, screws) for :func:`mechscrew.kinematics.gather`: the analysis needs no other
-        kinematics call there.
+        kinematics call there. With ``centres``, the configurations closed as given are not
+        among the pieces.
     """
     model, reduced = pipeline.model, pipeline.reduced
     q = np.array(qs, dtype=float)
@@ -158,15 +161,16 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
     vector_space = nq == nv  # no quaternion or (cos, sin) coordinates
     scale = pipeline.column_scale[reduced.columns]
     free = ~np.isin(pipeline.tree_columns[reduced.columns], np.asarray(held, dtype=int))  # per reduced column
-    for _ in range(max_iterations + 1):
+    for iteration in range(max_iterations + 1):
         if open_.size == 0:
             break
-        js = kinematics.screws(model, q[open_], centres=centres)
+        js = kinematics.screws(model, q[open_], centres=centres and iteration > 0)
         errors = _errors(pipeline, js)
         worst = np.max([np.abs(e).max(axis=1) for e in errors], axis=0) if errors else np.zeros(open_.size)
         done = worst < 0.1 * tol  # a first-order error: a margin below the exact residual's tolerance
         closed[open_[done]] = True
-        found.append((open_[done], js.select(done)))
+        if iteration > 0 or not centres:
+            found.append((open_[done], js.select(done)))
         if np.all(done):
             break
         keep = ~done

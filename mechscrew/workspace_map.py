@@ -62,7 +62,9 @@ SCHEMA = "mechscrew.map/1"
 #: Class names; a configuration's ``code`` is the index.
 CLASSES = ("generic", "near-singular", "constraint singular", "actuation singular", "idle change", "not closable")
 #: Configurations per chunk (whole grid lines: at least one line).
-CHUNK = 16384
+CHUNK = 32768
+#: Configurations analysed at once (a chunk is closed whole, then analysed in parts of this size).
+_ANALYSED = 4096
 #: Most configurations in one map.
 MAX_CONFIGURATIONS = 100_000_000
 
@@ -206,8 +208,11 @@ class _Closer:
                     continue
             if not closed[k]:
                 q[k] = kinematics.set_joint_values(self.model, fallbacks[k], fixed)
-        if rest.size:
-            pieces.append((rest, kinematics.screws(self.model, q[rest], centres=True)))
+        missing = np.ones(q.shape[0], dtype=bool)
+        for rows, _ in pieces:
+            missing[rows] = False
+        if missing.any():  # closed by the fallback, not closed, or closed as guessed: screws afresh
+            pieces.append((np.flatnonzero(missing), kinematics.screws(self.model, q[missing], centres=True)))
         return q, closed, kinematics.gather(pieces, q.shape[0])
 
 
@@ -323,7 +328,9 @@ def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
             values = job.values.reshape(-1, job.values.shape[-1])
         out = _columns(values.shape[0], values.shape[1], q.shape[1], None)
         out["values"][:], out["q"][:], out["closed"][:] = values, q, closed
-        _analyse(pipeline, js, closed, setup.tolerance, out, slice(None))
+        for start in range(0, q.shape[0], _ANALYSED):  # the analysis's temporaries stay in cache
+            rows = slice(start, start + _ANALYSED)
+            _analyse(pipeline, js.select(rows), closed[rows], setup.tolerance, out, rows)
     del out["distance"], out["code"]  # set once the generic counts are known
     return job.start, out
 

@@ -67,3 +67,6 @@ def test_the_screws_returned_are_those_at_the_closed_configurations(name: str) -
     assert gathered.centres.shape[1] > 0
     with pytest.raises(AssertionError):
         kinematics.gather([next(p for p in pieces if p[0].size), *pieces], 9)  # a row given twice
+    # Configurations closed as given are not among the pieces (the first iteration reads no centres).
+    again, closed, pieces = close_stack(pipeline_for(model), q, centres=True)
+    assert closed.all() and np.array_equal(again, q) and not any(rows.size for rows, _ in pieces)
