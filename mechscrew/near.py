@@ -50,7 +50,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import kinematics
-from .rank import decompose
+from .rank import Spectrum, decompose, gram_ratio
 from .utils import cross, readonly
 
 if TYPE_CHECKING:
@@ -264,6 +264,14 @@ class _Raw:
     edges: np.ndarray  # (E_b,) edges of the block with freedoms
 
 
+def _weights_of(pipeline: Pipeline, b: int) -> np.ndarray:
+    """(L_b, f) the circuit weights of block ``b``'s loops on its freedoms."""
+    block = pipeline.decomposition.blocks[b]
+    loops = np.array(block.loops, dtype=int)
+    f = block.freedoms
+    return pipeline.graph.circuit[np.ix_(loops, pipeline.freedom_edge[f])] if loops.size else np.zeros((0, f.size))
+
+
 def _rows(pipeline: Pipeline, spatial: np.ndarray, b: int) -> tuple[np.ndarray, np.ndarray]:
     """Block ``b`` of ``M_N`` (N, rows, f) assembled from spatial twists, and its loops' circuit weights."""
     p = pipeline
@@ -273,7 +281,7 @@ def _rows(pipeline: Pipeline, spatial: np.ndarray, b: int) -> tuple[np.ndarray, 
     loops = np.array(block.loops, dtype=int)
     t6 = spatial[:, :, f]  # (N, 6, f)
     tl = t6 if basis is None else np.einsum("ij,njf->nif", basis, t6)
-    weights = p.graph.circuit[np.ix_(loops, p.freedom_edge[f])] if loops.size else np.zeros((0, f.size))
+    weights = _weights_of(p, b)
     n = spatial.shape[0]
     rows = (weights[None, :, None, :] * tl[:, None, :, :]).reshape(n, loops.size * order, f.size)
     if block.couplings:
@@ -282,8 +290,10 @@ def _rows(pipeline: Pipeline, spatial: np.ndarray, b: int) -> tuple[np.ndarray, 
     return rows, weights
 
 
-def _block(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int) -> _Raw | None:
-    """SVD of block ``b`` of ``M_N`` at N poses, with what the derivatives of its singular values need."""
+def _block(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int, spectrum: Spectrum | None = None
+           ) -> _Raw | None:
+    """SVD of block ``b`` of ``M_N`` at N poses (``spectrum``, when the pipeline took it), with what
+    the derivatives of its singular values need."""
     p = pipeline
     block = p.decomposition.blocks[b]
     f = block.freedoms
@@ -294,11 +304,15 @@ def _block(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int)
     edge_of = p.freedom_edge[f]
     t6 = spatial[:, :, f]  # (N, 6, f)
     n = spatial.shape[0]
-    rows, weights = _rows(p, spatial, b)
-    if rows.shape[1] == 0:
-        return None
-    u, sigma, vt = decompose(rows)  # (N, R, R), (N, k), (N, k, f)
-    ul = u[:, : loops.size * order].reshape(n, loops.size, order, rows.shape[1])
+    if spectrum is not None:
+        weights = _weights_of(p, b)
+        u, sigma, vt = spectrum.u, spectrum.sigma, spectrum.vt  # (N, R, R), (N, k), (N, k, f)
+    else:
+        rows, weights = _rows(p, spatial, b)
+        if rows.shape[1] == 0:
+            return None
+        u, sigma, vt = decompose(rows, gram_ratio(p.tol))
+    ul = u[:, : loops.size * order].reshape(n, loops.size, order, u.shape[1])
     edges, position = np.unique(edge_of, return_inverse=True)
     member = np.zeros((f.size, edges.size))
     member[np.arange(f.size), position] = 1.0
@@ -442,7 +456,8 @@ def _one(found: _Found, k: int) -> _Solved:
 
 
 def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.ndarray,
-                    tolerance: DesignTolerance | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                    tolerance: DesignTolerance | None = None, spectra: Sequence[Spectrum | None] = ()
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per pose of a stack: the distance of the nearest kept decision [rad, /L], of the
     farthest dropped one, and the change of the rank of ``M_N`` at the tolerance.
 
@@ -455,6 +470,8 @@ def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks:
         js: Screws of the N poses (with ``centres``).
         block_ranks: (N, B) each block's rank as the pipeline decided it.
         tolerance: The design tolerance (default :class:`DesignTolerance`).
+        spectra: Each block's SVD as the pipeline took it (``StackResult.spectra``): not
+            decomposed again.
     """
     tolerance = tolerance or DesignTolerance()
     n = len(js)
@@ -467,7 +484,9 @@ def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks:
         step = max(1, _CHUNK // size)
         for start in range(0, n, step):
             stop = min(n, start + step)
-            raw = _block(pipeline, spatial[start:stop], js.centres[start:stop], b)
+            spectrum = spectra[b] if spectra else None
+            raw = _block(pipeline, spatial[start:stop], js.centres[start:stop], b,
+                         None if spectrum is None else spectrum.select(slice(start, stop)))
             if raw is None:
                 continue
             k = raw.sigma.shape[1]

@@ -26,7 +26,7 @@ from .graph import CouplingGraph, coupling_graph
 from .idle import IdleSearch
 from .inputs import independent_inputs
 from .network import ReducedNetwork, action, motion_stack
-from .rank import BatchedRanks, Rank, rank_blocks_batched, rank_matrices
+from .rank import BatchedRanks, Rank, Spectrum, rank_blocks_batched, rank_matrices, spectra_batched
 from .result import Counts, IdleFreedom, PoseResult
 from .screws import screw_axis
 from .stresses import self_stresses
@@ -56,6 +56,9 @@ class StackResult:
         locked_margin: The same with the actuated freedoms locked [-].
         residual: Largest first-order loop-closure error (scaled) [-].
         ambiguous: A rank decision had too small a gap to trust.
+        spectra: The SVD of each block of ``M_N`` (length-normalised, as ranked), when asked
+            for (:meth:`Pipeline.evaluate` with ``spectra``) and ranked whole (no reduced
+            network); else empty.
     """
 
     motion: BatchedRanks
@@ -69,6 +72,7 @@ class StackResult:
     locked_margin: np.ndarray
     residual: np.ndarray
     ambiguous: np.ndarray
+    spectra: tuple[Spectrum | None, ...] = ()
 
     def __len__(self) -> int:
         return int(self.net_freedom.shape[0])
@@ -231,34 +235,44 @@ class Pipeline:
                       tol: Tolerances | None = None) -> BatchedRanks:
         """Rank of ``M_N`` (actuated freedoms removed when ``locked``) at each configuration,
         with the rank of each block of the full ``M_N``."""
-        tol = tol or self.tol
+        return self._motion_spectra(js, twists, locked, tol or self.tol, False)[0]
+
+    def _motion_spectra(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances,
+                        spectra: bool) -> tuple[BatchedRanks, tuple[Spectrum | None, ...]]:
+        """:meth:`_motion_ranks`, with each block's SVD when ``spectra`` and ``M_N`` is ranked whole."""
         reduced = self.reduced_locked if locked else self.reduced
         if reduced is not None:
             ranks = reduced.ranks(twists, js.predecessor_frames, self.length, self.centre, tol)
             offsets = np.array([sum(reduced.loop_ranks[i] for i in block.loops)
                                 for block in reduced.decomposition.blocks], dtype=int)
             return BatchedRanks(ranks.rank + reduced.loop_rank, ranks.smallest_kept, ranks.largest_dropped,
-                                ranks.ambiguous, ranks.blocks + offsets[None, :])
+                                ranks.ambiguous, ranks.blocks + offsets[None, :]), ()
         columns = self.unlocked if locked else np.arange(self.n_free)
         m_n = motion_stack(self.graph, twists[:, :, columns], self.freedom_edge[columns],
                            self.couplings[:, columns])
-        return rank_blocks_batched(m_n, self.locked_decomposition if locked else self.decomposition, tol)
+        decomposition = self.locked_decomposition if locked else self.decomposition
+        if spectra:
+            return spectra_batched(m_n, decomposition, tol)
+        return rank_blocks_batched(m_n, decomposition, tol), ()
 
-    def evaluate(self, qs: np.ndarray | kinematics.JointScrews, tol: Tolerances | None = None) -> StackResult:
+    def evaluate(self, qs: np.ndarray | kinematics.JointScrews, tol: Tolerances | None = None, *,
+                 spectra: bool = False) -> StackResult:
         """Counts at each configuration of an (N, nq) stack (or of screws already taken).
 
         Args:
             qs: Configurations, or their screws.
             tol: Thresholds for this call (default: the pipeline's).
+            spectra: Keep the SVD of each block of ``M_N`` (``StackResult.spectra``, for
+                :func:`mechscrew.near.stack_distances`), where ``M_N`` is ranked whole.
         """
         js = qs if isinstance(qs, kinematics.JointScrews) else kinematics.screws(self.model, qs)
         twists = self.scaled(js)
-        return self._evaluate(js, twists, tol or self.tol)
+        return self._evaluate(js, twists, tol or self.tol, spectra)
 
-    def _evaluate(self, js: kinematics.JointScrews, twists: np.ndarray, tol: Tolerances | None = None
-                  ) -> StackResult:
+    def _evaluate(self, js: kinematics.JointScrews, twists: np.ndarray, tol: Tolerances | None = None,
+                  spectra: bool = False) -> StackResult:
         tol = tol or self.tol
-        motion_ranks = self._motion_ranks(js, twists, False, tol)
+        motion_ranks, kept = self._motion_spectra(js, twists, False, tol, spectra)
         net = self.n_free - motion_ranks.rank
         redundant = self.order * self.graph.n_loops + self.couplings.shape[0] - motion_ranks.rank
         idle = self.idle.counts(twists, tol)
@@ -274,7 +288,7 @@ class Pipeline:
             motion=motion_ranks, net_freedom=net, redundant_constraints=redundant, idle=idle, mobility=net - idle,
             locked_remaining=remaining, locked_rank=locked.rank, margin=motion_ranks.smallest_kept,
             locked_margin=locked.smallest_kept,
-            residual=residual, ambiguous=motion_ranks.ambiguous | locked.ambiguous,
+            residual=residual, ambiguous=motion_ranks.ambiguous | locked.ambiguous, spectra=kept,
         )
 
     def tree_velocity(self, rates: np.ndarray) -> np.ndarray:

@@ -26,8 +26,12 @@ __all__ = [
     "rank_blocks",
     "rank_blocks_batched",
     "rank_matrices",
+    "rank_values",
     "singular_values",
+    "spectra_batched",
     "decompose",
+    "gram_ratio",
+    "Spectrum",
 ]
 
 #: A matrix whose smallest singular value is at least this fraction of its largest takes its
@@ -198,28 +202,50 @@ class BatchedRanks:
                     bool(self.ambiguous[k]))
 
 
+def gram_ratio(tol: Tolerances) -> float:
+    """The conditioning from which the Gram route is taken at these thresholds: far above the rank threshold."""
+    return max(GRAM_RATIO, 10.0 * tol.rank)
+
+
 def rank_matrices(matrices: list[np.ndarray], n: int, tol: Tolerances, floor: float = 0.0) -> BatchedRanks:
     """Rank of block-diagonal matrices given by their stacked blocks (N, r_b, c_b), per matrix.
 
-    Blocks of the same shape go through one SVD call; the rank is decided against the
-    largest singular value of the whole matrix, as for the undecomposed matrix, or against
-    ``floor`` when that is larger (the size of columns eliminated before ranking).
+    Blocks of the same shape go through one call of :func:`singular_values`; the rank is decided
+    as :func:`rank_values` decides it.
     """
     groups: dict[tuple[int, int], list[int]] = {}
     for b, m in enumerate(matrices):
         if m.shape[1] and m.shape[2]:
             groups.setdefault(m.shape[1:], []).append(b)
-    per_block = np.zeros((n, len(matrices)), dtype=int)
+    values = [np.zeros((n, 0))] * len(matrices)
+    for shape, members in groups.items():
+        sigma = singular_values(np.stack([matrices[b] for b in members], axis=1).reshape(-1, *shape), gram_ratio(tol))
+        sigma = sigma.reshape(n, len(members), -1)  # (N, m, k)
+        for c, b in enumerate(members):
+            values[b] = sigma[:, c]
+    return rank_values(values, n, tol, floor)
+
+
+def rank_values(values: list[np.ndarray], n: int, tol: Tolerances, floor: float = 0.0) -> BatchedRanks:
+    """Rank of block-diagonal matrices from each block's singular values (N, k_b), per matrix.
+
+    The rank is decided against the largest singular value of the whole matrix, as for the
+    undecomposed matrix, or against ``floor`` when that is larger (the size of columns
+    eliminated before ranking); blocks with as many values are decided together.
+    """
+    groups: dict[int, list[int]] = {}
+    for b, v in enumerate(values):
+        if v.shape[1]:
+            groups.setdefault(v.shape[1], []).append(b)
+    per_block = np.zeros((n, len(values)), dtype=int)
     if not groups:
         return BatchedRanks(np.zeros(n, dtype=int), np.ones(n), np.zeros(n), np.zeros(n, dtype=bool), per_block)
-    ratio = max(GRAM_RATIO, 10.0 * tol.rank)  # the Gram route only far above the threshold
-    sigmas = {shape: singular_values(np.stack([matrices[b] for b in members], axis=1).reshape(-1, *shape), ratio)
-              .reshape(n, len(members), -1) for shape, members in groups.items()}  # (N, m, k) each
+    sigmas = {k: np.stack([values[b] for b in members], axis=1) for k, members in groups.items()}  # (N, m, k)
     peak = np.maximum(np.max([s.max(axis=(1, 2)) for s in sigmas.values()], axis=0), floor)  # (N,)
     scale = np.where(peak > 0, peak, 1.0)
     smallest, largest = np.ones(n), np.zeros(n)
-    for shape, members in groups.items():
-        relative = np.where(peak[:, None, None] > 0, sigmas[shape] / scale[:, None, None], 0.0)
+    for k, members in groups.items():
+        relative = np.where(peak[:, None, None] > 0, sigmas[k] / scale[:, None, None], 0.0)
         kept = relative > tol.rank
         per_block[:, members] = kept.sum(axis=2)
         smallest = np.minimum(smallest, np.where(kept, relative, np.inf).min(axis=(1, 2)))
@@ -228,15 +254,49 @@ def rank_matrices(matrices: list[np.ndarray], n: int, tol: Tolerances, floor: fl
     return BatchedRanks(rank_, smallest, largest, largest > tol.gap * smallest, per_block)
 
 
+@dataclass(frozen=True)
+class Spectrum:
+    """The SVD of one block of stacked matrices (:func:`decompose`).
+
+    Attributes:
+        u: (N, R, R) every left singular vector.
+        sigma: (N, k) singular values, descending, k = min(R, C).
+        vt: (N, k, C) their right singular vectors.
+    """
+
+    u: np.ndarray
+    sigma: np.ndarray
+    vt: np.ndarray
+
+    def select(self, rows: slice) -> Spectrum:
+        """The spectra of some of the matrices."""
+        return Spectrum(self.u[rows], self.sigma[rows], self.vt[rows])
+
+
 def _whole(index: np.ndarray, size: int) -> bool:
     """Whether ``index`` takes all of an axis of ``size``, in order."""
     return index.size == size and bool(np.all(index == np.arange(size)))
+
+
+def _blocks(stack: np.ndarray, decomposition: Decomposition) -> list[np.ndarray]:
+    """Each block (N, r_b, c_b) of stacked matrices (the stack itself when one block is all of it)."""
+    return [stack if _whole(b.rows, stack.shape[1]) and _whole(b.freedoms, stack.shape[2])
+            else stack[:, b.rows[:, None], b.freedoms[None, :]] for b in decomposition.blocks]
 
 
 def rank_blocks_batched(
     stack: np.ndarray, decomposition: Decomposition, tol: Tolerances
 ) -> BatchedRanks:
     """Ranks of stacked ``M_N`` matrices (N, rows, F): one batched SVD per block shape."""
-    blocks = [stack if _whole(b.rows, stack.shape[1]) and _whole(b.freedoms, stack.shape[2])
-              else stack[:, b.rows[:, None], b.freedoms[None, :]] for b in decomposition.blocks]
-    return rank_matrices(blocks, stack.shape[0], tol)
+    return rank_matrices(_blocks(stack, decomposition), stack.shape[0], tol)
+
+
+def spectra_batched(stack: np.ndarray, decomposition: Decomposition, tol: Tolerances
+                    ) -> tuple[BatchedRanks, tuple[Spectrum | None, ...]]:
+    """Ranks of stacked ``M_N`` matrices as :func:`rank_blocks_batched` decides them, from each
+    block's whole SVD (:func:`decompose`), which is returned with them (``None`` for an empty block)."""
+    n = stack.shape[0]
+    spectra = tuple(Spectrum(*decompose(block, gram_ratio(tol))) if block.shape[1] and block.shape[2] else None
+                    for block in _blocks(stack, decomposition))
+    values = [s.sigma if s is not None else np.zeros((n, 0)) for s in spectra]
+    return rank_values(values, n, tol), spectra

@@ -402,12 +402,12 @@ def _analyse(pipeline: Pipeline, screws: kinematics.JointScrews, closed: np.ndar
     ambiguous = np.zeros(n, dtype=bool)
     if closed.any():
         js = screws if closed.all() else screws.select(closed)
-        result = pipeline.evaluate(js)
+        result = pipeline.evaluate(js, spectra=True)
         for key in KEYS:
             ints[key][closed] = getattr(result, key)
         ints["rank"][closed] = np.asarray(result.motion.rank)
         kept[closed], dropped[closed], change[closed] = stack_distances(
-            pipeline, js, np.asarray(result.motion.blocks), tolerance)
+            pipeline, js, np.asarray(result.motion.blocks), tolerance, result.spectra)
         ambiguous[closed] = result.ambiguous
     for key, array in ints.items():
         out[key][rows] = array
