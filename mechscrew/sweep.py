@@ -117,8 +117,9 @@ def _edge_finder(runner: Runner, values: np.ndarray, full: np.ndarray | None, q:
 
     def is_near(q_at: np.ndarray) -> bool:
         js = kinematics.screws(model, q_at[None], centres=True)
-        ranks = np.asarray(pipeline.evaluate(js).motion.blocks)
-        return bool(stack_distances(pipeline, js, ranks, tolerance)[2][0] != 0)
+        result = pipeline.evaluate(js, spectra=True)
+        return bool(stack_distances(pipeline, js, np.asarray(result.motion.blocks), tolerance, result.spectra)[2][0]
+                    != 0)
 
     def edge(a: int, b: int) -> float | None:
         lo_k = min(a, b)
@@ -313,7 +314,8 @@ def _sweep(
                 if target is None else target
         if progress is not None:
             progress(k + 1)
-    result = pipeline.evaluate(q[closed]) if closed.any() else None
+    js = kinematics.screws(model, q[closed], centres=True) if closed.any() else None
+    result = pipeline.evaluate(js, spectra=True) if js is not None else None
     arrays = {key: np.full(n, -1, dtype=int) for key in KEYS}
     margin, locked_margin, residual = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
     if result is not None:
@@ -321,9 +323,9 @@ def _sweep(
             arrays[key][closed] = getattr(result, key)
         margin[closed], locked_margin[closed], residual[closed] = result.margin, result.locked_margin, result.residual
     distance, near = np.full(n, np.nan), np.zeros(n, dtype=bool)
-    if result is not None:
-        js = kinematics.screws(model, q[closed], centres=True)
-        kept, dropped, change = stack_distances(pipeline, js, np.asarray(result.motion.blocks), tolerance)
+    if result is not None and js is not None:
+        kept, dropped, change = stack_distances(pipeline, js, np.asarray(result.motion.blocks), tolerance,
+                                                result.spectra)
         rank = np.asarray(result.motion.rank)
         # The distance to the nearest other state: of the nearest kept decision at generic samples, of
         # the farthest dropped one at samples of lower rank (a singular sample is at its singular state).
