@@ -8,8 +8,8 @@ poses (random configurations near the reference closed once with ``mechscrew.clo
 * mechscrew (:func:`mechscrew_route`, idle detection included),
 * MuJoCo and Pinocchio's own constraint Jacobians (``benchmarks/peers.py``),
 * the careful naive loop (``benchmarks/naive.py``),
-* the floor: the batched SVDs (singular values only) of the reduced blocks that
-  mechscrew itself ranks.
+* the floor: the batched Gram eigenvalues (the cheapest exact singular values) of the
+  reduced blocks that mechscrew itself ranks.
 
 With closure, mechscrew and the naive loop start from the same unclosed guesses. The
 ``sample`` measurement analyses 2,000 random configurations near neutral, not closed,
@@ -72,7 +72,9 @@ def mechscrew_route(model: urdf_ext.ClosedLoopModel, qs: np.ndarray, close: bool
 
 
 def _svds(blocks: list[np.ndarray]) -> Callable[[], None]:
-    """Batched SVDs (values only) of stacked blocks (N, r, c), blocks of one shape in one call."""
+    """The cheapest exact spectrum of stacked blocks (N, r, c), blocks of one shape in one call: the
+    eigenvalues of their Gram matrices (products included), what mechscrew's ranks cost on
+    well-conditioned blocks (``mechscrew.rank.singular_values``)."""
     groups: dict[tuple[int, int], list[np.ndarray]] = {}
     for m in blocks:
         if m.shape[1] and m.shape[2]:
@@ -81,7 +83,8 @@ def _svds(blocks: list[np.ndarray]) -> Callable[[], None]:
 
     def run() -> None:
         for s in stacks:
-            np.linalg.svd(s, compute_uv=False)
+            t = np.swapaxes(s, -1, -2)
+            np.linalg.eigvalsh(s @ t if s.shape[-2] <= s.shape[-1] else t @ s)
 
     return run
 
@@ -126,7 +129,7 @@ def _pinocchio_jacobian(route: PinocchioRoute, q: np.ndarray) -> np.ndarray:
 
 
 def floor_route(model: urdf_ext.ClosedLoopModel, qs: np.ndarray) -> tuple[Callable[[], None], str]:
-    """The floor: the batched SVDs (singular values only) of the reduced blocks mechscrew ranks.
+    """The floor: the batched Gram eigenvalues of the reduced blocks mechscrew ranks.
 
     The blocks are the pipeline's own (``ReducedNetwork.blocks``), made beforehand; only the
     SVDs are timed. Where the pipeline has no reduced network, the same-shaped blocks of
@@ -263,7 +266,7 @@ def stages(model: urdf_ext.ClosedLoopModel, qs: np.ndarray, repeat: int = 5) -> 
         t, _ = cpu(lambda: pipeline.reduced.ranks(twists, js.predecessor_frames, pipeline.length, pipeline.centre,
                                                   pipeline.tol), repeat)
         out["ranks (blocks, elimination, SVDs)"] = t / n
-    out["  the floor (plain SVDs of the blocks)"] = cpu(floor_route(model, qs)[0], repeat)[0] / n
+    out["  the floor (Gram eigenvalues of the blocks)"] = cpu(floor_route(model, qs)[0], repeat)[0] / n
     t, _ = cpu(lambda: pipeline.idle.counts(twists), repeat)
     out["idle"] = t / n
     t, _ = cpu(lambda: kinematics.loop_errors(model, js), repeat)
@@ -368,8 +371,10 @@ def main(argv: list[str] | None = None) -> int:
             "naive": "benchmarks/naive.py: per pose computeJointJacobians, cached loop-frame joints, M_N assembled "
                      "with whole-array operations, one numpy.linalg.svd; closure by Gauss-Newton with the analytic "
                      "loop Jacobian",
-            "floor": "batched SVDs (singular values only) of the reduced blocks mechscrew ranks "
-                     "(ReducedNetwork.blocks; mechscrew itself eliminates each loop's own columns first)",
+            "floor": "batched eigenvalues of the Gram matrices (products included) of the reduced blocks "
+                     "mechscrew ranks (ReducedNetwork.blocks; mechscrew itself eliminates each loop's own columns "
+                     "first): the cheapest exact singular values, mechscrew's own rank route on well-conditioned "
+                     "blocks",
         },
         "answers_checked": "net freedom and redundant constraints equal pose by pose across every route (the run "
                            "stops otherwise)",
