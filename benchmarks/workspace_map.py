@@ -1,9 +1,13 @@
 """Workspace-map speed: the cost of a pose with closure on a 3-UPU grid, serial and on Dask workers.
 
-Usage: ``python benchmarks/workspace_map.py [--lines N] [--per-line M] [--workers W] [--out FILE.json]``.
+Usage: ``python benchmarks/workspace_map.py [--lines N] [--per-line M] [--workers W]
+[--moonshot-lines K] [--out FILE.json]``.
 The grid swings leg 0 of ``tsai_3upu_base_plane`` about its first U axis (N values through the
 base plane) and extends it (M values); every configuration is closed by continuation along
-the grid lines and classified. Each run is a child process, so its peak memory is its own.
+the grid lines and classified. Each run is a child process, so its peak memory is its own;
+the workers' peak is that of the largest worker process. Times are wall times, start-up of the
+cluster included; the moonshot is the same map with K lines (1,000,000 configurations by
+default) on the workers.
 """
 
 from __future__ import annotations
@@ -33,8 +37,9 @@ if __name__ == "__main__":
     result = workspace_map(model, grid, close=close, workers=workers, output=output)
     seconds = time.perf_counter() - start
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    workers_peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     print(json.dumps({{"seconds": seconds, "poses": len(result), "us_per_pose": seconds / len(result) * 1e6,
-                      "peak_mb": peak, "counts": result.counts()}}))
+                      "peak_mb": peak, "workers_peak_mb": workers_peak, "counts": result.counts()}}))
 """
 
 
@@ -49,9 +54,10 @@ def _run(lines: int, per_line: int, workers: int, close: bool, folder: Path) -> 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--lines", type=int, default=65)
+    parser.add_argument("--lines", type=int, default=1250)
     parser.add_argument("--per-line", type=int, default=160)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--moonshot-lines", type=int, default=6250, help="lines of the moonshot map (0: none)")
     parser.add_argument("--out", default=str(ROOT / "benchmarks" / "map_results.json"))
     args = parser.parse_args()
     import tempfile
@@ -62,6 +68,9 @@ def main() -> None:
             "no closure, serial": _run(args.lines, args.per_line, 0, False, Path(folder)),
             f"closure, {args.workers} workers": _run(args.lines, args.per_line, args.workers, True, Path(folder)),
         }
+        if args.moonshot_lines:
+            runs[f"moonshot: closure, {args.workers} workers"] = _run(args.moonshot_lines, args.per_line, args.workers,
+                                                                      True, Path(folder))
     serial, parallel = runs["closure, serial"], runs[f"closure, {args.workers} workers"]
     record = {"grid": [args.lines, args.per_line], "runs": runs,
               "speed_up": float(serial["seconds"]) / float(parallel["seconds"]),  # type: ignore[arg-type]
