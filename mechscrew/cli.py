@@ -36,7 +36,7 @@ from .sweep import read_trajectory, sweep
 from .utils import DEFAULT, Tolerances
 from .workspace_map import CHUNK
 
-__all__ = ["check_options", "check_result", "main"]
+__all__ = ["check_result", "main"]
 
 class _BadInputError(MechscrewError):
     """A bad option value: one line, exit code 2."""
@@ -488,12 +488,6 @@ def _check(args: argparse.Namespace) -> int:
         print()
         print(check_summary.to_text(outcomes))
     return check_summary.exit_code(outcomes)
-
-
-def check_options() -> frozenset[str]:
-    """The option strings ``mechscrew check`` accepts (``--q``, ``--lambda``, ...)."""
-    commands = next(a for a in _parser()._actions if isinstance(a, argparse._SubParsersAction))
-    return frozenset(option for action in commands.choices["check"]._actions for option in action.option_strings)
 
 
 def check_result(argv: Sequence[str], name: str | None = None,

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import os
 import tomllib
-from collections.abc import Collection, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
@@ -87,23 +87,14 @@ class Entry:
     args: Mapping[str, str] = field(default_factory=dict)
     problem: str = ""
 
-    def argv(self, config: ProjectConfig, options: Collection[str]) -> list[str]:
+    def argv(self, config: ProjectConfig) -> list[str]:
         """The arguments of ``mechscrew check`` for this entry (after ``check``).
 
         Args:
             config: The configuration the entry comes from (package folders, xacro trust).
-            options: The options ``check`` accepts (:func:`mechscrew.cli.check_options`).
-
-        Raises:
-            urdf_ext.DescriptionError: The entry gives a ``tolerance`` and ``check`` has no
-                ``--tolerance`` option.
         """
         out = [self.model, "--lambda", str(self.order)]
         if self.tolerance is not None:
-            if "--tolerance" not in options:
-                raise DescriptionError(config.display, f"{self.name}: tolerance",
-                                       "this mechscrew's check has no --tolerance option",
-                                       "remove the key, or install a mechscrew whose check has --tolerance")
             out += ["--tolerance", self.tolerance]
         for joint, value in self.q.items():
             out += ["--q", f"{joint}={value!r}"]

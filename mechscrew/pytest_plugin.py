@@ -16,7 +16,6 @@ cannot be read or analysed fails with its one-line error.
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -38,11 +37,6 @@ _FILE = pytest.StashKey[Path | None]()
 
 class ModelCheckError(Exception):
     """A model that could not be checked; the message is one line."""
-
-
-@functools.cache
-def _options() -> frozenset[str]:
-    return cli.check_options()
 
 
 def _folders(config: pytest.Config) -> list[Path]:
@@ -108,7 +102,7 @@ class ModelItem(pytest.Item):
         if self.entry.problem:
             raise ModelCheckError(self.entry.problem)
         try:
-            argv = self.entry.argv(self.project, _options())
+            argv = self.entry.argv(self.project)
             model, result = cli.check_result(argv, name=self.entry.name, origin=self.project.display)
         except (MechscrewError, urdf_ext.UrdfExtError) as err:
             raise ModelCheckError(validate.one_line(str(err))) from None

@@ -53,30 +53,31 @@ models = [
     assert [e.name for e in config.entries] == ["robots/five_bar.urdf", "robots/four_bar.urdf",
                                                 "robots/four_bar.urdf[lambda=3]", "cassie standing"]
     planar = config.entries[2]
-    assert planar.argv(config, cli.check_options()) == [
+    assert planar.argv(config) == [
         "robots/four_bar.urdf", "--lambda", "3", "--q", "O=0.25", "--expect",
         "redundant_constraints=0,singular=false", "--no-expect", "--close", "--fixed", "--actuated", "O",
         "--arg", "scale:=2", "--package-path", f"robots_pkg={(tmp_path / 'robots').resolve()}"]
     # A name that is no file stays a name (a robot, a bundled sidecar).
     assert config.entries[3].model == "cassie" and config.entries[3].contacts == "solo12_stance.toml"
     with pytest.raises(DescriptionError, match="xacro arguments"):  # the file is no xacro: check refuses them
-        cli.check_result(planar.argv(config, cli.check_options()))
+        cli.check_result(planar.argv(config))
     planar = replace(planar, args={})
-    model, result = cli.check_result(planar.argv(config, cli.check_options()), name=planar.name, origin="x")
+    model, result = cli.check_result(planar.argv(config), name=planar.name, origin="x")
     assert result.met and result.analysis.local.counts.order == 3
     assert result.name == "robots/four_bar.urdf[lambda=3]"
 
 
-def test_tolerance_needs_checks_option(tmp_path: Path) -> None:
+def test_tolerance_reaches_check(tmp_path: Path) -> None:
     file = _write(tmp_path, '[tool.mechscrew]\nmodels = [{ model = "robots/four_bar.urdf", '
                             'tolerance = [1e-3, 1e-4] }]\n')
     config = project_config.read(file)
     assert config is not None
     (entry,) = config.entries
     assert entry.tolerance == "0.001,0.0001"
-    assert "--tolerance" in entry.argv(config, {"--tolerance"})
-    with pytest.raises(DescriptionError, match=r"tolerance: this mechscrew's check has no --tolerance option"):
-        entry.argv(config, set())
+    argv = entry.argv(config)
+    assert argv[argv.index("--tolerance") + 1] == "0.001,0.0001"
+    _, result = cli.check_result(argv, name=entry.name)
+    assert result.analysis.near is not None and result.analysis.near.tolerance.angle == 1e-3
 
 
 @pytest.mark.parametrize(("table", "message"), [

@@ -110,15 +110,9 @@ def test_bad_configuration_is_one_collection_error(pytester: pytest.Pytester) ->
     assert "Traceback" not in result.stdout.str()
 
 
-def test_tolerance_passed_through_or_refused(pytester: pytest.Pytester) -> None:
+def test_tolerance_passed_through(pytester: pytest.Pytester) -> None:
     _repository(pytester, '[tool.mechscrew]\nmodels = [{ model = "robots/four_bar.urdf", tolerance = "1e-3" }]\n')
-    result = pytester.runpytest(*PLUGIN)
-    if "--tolerance" in cli.check_options():  # issue 12's option: the value reaches check
-        result.assert_outcomes(passed=1)
-    else:
-        result.assert_outcomes(failed=1)
-        result.stdout.fnmatch_lines(["*robots/four_bar.urdf: tolerance: this mechscrew's check has no --tolerance "
-                                     "option; remove the key*"])
+    pytester.runpytest(*PLUGIN).assert_outcomes(passed=1)
 
 
 def test_testpaths_run_collects_the_models_too(pytester: pytest.Pytester) -> None:
