@@ -31,8 +31,8 @@ from ._registry import DEFAULT_MODEL, bundled_models, expand, installed_robots, 
 from ._text import escape_controls
 from .analysis import Analysis, analyse
 from .exceptions import ClosureError, MechscrewError
-from .near import DesignTolerance
 from .sweep import read_trajectory, sweep
+from .tolerance import DesignTolerance
 from .utils import DEFAULT, Tolerances
 from .workspace_map import CHUNK
 

@@ -29,9 +29,10 @@ from urdf_ext import ClosedLoopModel
 
 from . import kinematics, validate
 from .actuation import actuated_freedoms, declared_actuated
+from .distances import stack_distances
 from .exceptions import ClosureError, ConfigurationError, TrajectoryError
-from .near import DEFAULT_TOLERANCE, DesignTolerance, stack_distances
 from .pipeline import pipeline_for
+from .tolerance import DEFAULT_TOLERANCE, DesignTolerance
 from .trajectory import read_trajectory
 from .transitions import KEYS, Runner, Transition, locate
 from .utils import DEFAULT, Tolerances, one_thread, readonly

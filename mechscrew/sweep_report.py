@@ -12,8 +12,8 @@ from typing import Any
 import numpy as np
 
 from ._text import join_lines
-from .near import FAR_DISTANCE
 from .sweep import PATH_STEP, SCHEMA, Stretch, Sweep, Transition
+from .tolerance import FAR_DISTANCE
 
 __all__ = ["plot", "to_csv", "to_dict", "to_json", "to_text"]
 

@@ -49,10 +49,11 @@ from urdf_ext import ClosedLoopModel
 from . import kinematics, validate
 from .actuation import actuated_freedoms
 from .closure import close as close_loops
+from .distances import stack_distances
 from .exceptions import ClosureError, ConfigurationError, OutputError, TrajectoryError
-from .near import DEFAULT_TOLERANCE, DesignTolerance, stack_distances
 from .pipeline import Pipeline, pipeline_for
 from .stack_closure import close_stack
+from .tolerance import DEFAULT_TOLERANCE, DesignTolerance
 from .transitions import KEYS
 from .utils import DEFAULT, Tolerances, one_thread, readonly
 

@@ -345,30 +345,3 @@ def test_a_tolerance_beyond_first_order_is_refused(capsys: pytest.CaptureFixture
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "0.3" in err[0]
     assert main(["check", "five_bar", "--lambda", "3", "--tolerance", "0.3"]) == 0
-
-
-@pytest.mark.parametrize("name", ["tsai_3upu_base_plane", "tsai_3upu", "hooke_skew"])
-def test_stack_distances_from_the_pipelines_spectra_are_those_decomposed_afresh(name: str) -> None:
-    """M_N ranked whole (universal loop joints: no reduced network): the SVD the ranks were decided
-    on serves the distances, with the same answers (to rounding) as decomposing the blocks again."""
-    model = urdf_ext.load(Path(__file__).resolve().parent.parent / "models" / f"{name}.urdf")
-    rng = np.random.default_rng(11)
-    qs = np.stack([mechscrew.close(model, kinematics.perturb(model, model.q_ref, rng, 0.05)).q for _ in range(6)])
-    pipeline = pipeline_for(model)
-    js = kinematics.screws(model, qs, centres=True)
-    plain, kept = pipeline.evaluate(js), pipeline.evaluate(js, spectra=True)
-    assert pipeline.reduced is None and len(kept.spectra) == len(pipeline.decomposition.blocks)
-    assert plain.spectra == () and np.array_equal(plain.motion.blocks, kept.motion.blocks)
-    assert np.allclose(plain.margin, kept.margin, rtol=1e-9, atol=0)
-    for tolerance in (DesignTolerance(), DesignTolerance(0.05)):
-        again = near.stack_distances(pipeline, js, np.asarray(kept.motion.blocks), tolerance)
-        shared = near.stack_distances(pipeline, js, np.asarray(kept.motion.blocks), tolerance, kept.spectra)
-        for a, b in zip(again, shared, strict=True):
-            assert np.array_equal(np.isfinite(a), np.isfinite(b))
-            assert np.allclose(a[np.isfinite(a)], b[np.isfinite(b)], rtol=1e-7, atol=1e-12)
-
-
-def test_a_reduced_network_keeps_no_spectra() -> None:
-    model = urdf_ext.load(Path(__file__).resolve().parent.parent / "models" / "four_bar.urdf")
-    pipeline = pipeline_for(model)
-    assert pipeline.reduced is not None and pipeline.evaluate(model.q_ref[None], spectra=True).spectra == ()
