@@ -50,10 +50,10 @@ from ._assemble import Collected
 from ._joint_types import universal_axes_problem
 from ._lazy import lazy_module
 from ._model import ClosedLoopModel
-from ._sdf_frames import _MODEL, _WORLD, _child, _text
+from ._sdf_frames import MODEL, WORLD, child_of, text_of
 from ._sdf_include import MAX_INCLUDE_DEPTH, MAX_INCLUDES, SEARCH_PATH_VARIABLES, search_path
-from ._sdf_joints import _LOOP_KIND, _WEIGHT, _gearbox, _Joint, _mimic
-from ._sdf_models import _read
+from ._sdf_joints import JOINT_WEIGHT, LOOP_KIND, Joint, gearbox_of, mimic_of
+from ._sdf_models import read_document
 from ._urdfplus import parse_urdfplus
 from .exceptions import DescriptionError
 
@@ -65,13 +65,13 @@ else:
 __all__ = ["MAX_INCLUDES", "MAX_INCLUDE_DEPTH", "SEARCH_PATH_VARIABLES", "parse_sdf", "search_path"]
 
 def _mass(link: etree._Element, path: str) -> float:
-    inertial = _child(link, "inertial")
+    inertial = child_of(link, "inertial")
     if inertial is None:
         return 1.0  # SDFormat's default inertial is a unit mass
-    mass = _child(inertial, "mass")
-    if mass is None or not _text(mass):
+    mass = child_of(inertial, "mass")
+    if mass is None or not text_of(mass):
         return 1.0
-    value = float(_xml.floats(_text(mass), 1, path, mass, "mass")[0])
+    value = float(_xml.floats(text_of(mass), 1, path, mass, "mass")[0])
     if value < 0:
         raise DescriptionError(path, _xml.describe(link), f"mass {value:g} is negative", "give a mass ≥ 0 [kg]",
                                mass.sourceline)
@@ -113,9 +113,9 @@ def parse_sdf(
     directory = file.resolve().parent if file is not None else None
     allowed = list(roots) if roots is not None else ([str(directory)] if directory is not None else [])
     allowed += search_path()
-    name, read, model_el, static = _read(root, path, directory, allowed, model)
+    name, read, model_el, static = read_document(root, path, directory, allowed, model)
     links, joints, collected, frames = read.links, read.joints, read.collected, read.frames
-    world_joints = [j for j in joints if j.parent == _WORLD]
+    world_joints = [j for j in joints if j.parent == WORLD]
     if world_joints or static:
         if floating:
             what = "is a joint to the world" if world_joints else "is a static model"
@@ -130,13 +130,13 @@ def parse_sdf(
     graph = nx.MultiGraph()
     graph.add_nodes_from(links)
     if world_joints:
-        graph.add_node(_WORLD)
-        root_link = _WORLD
+        graph.add_node(WORLD)
+        root_link = WORLD
     else:
-        root_link = frames.attached.get(_MODEL) or next(iter(links))  # the canonical link
+        root_link = frames.attached.get(MODEL) or next(iter(links))  # the canonical link
     for joint in joints:
         if joint.kind != "gearbox":
-            graph.add_edge(joint.parent, joint.child, key=joint.name, weight=_WEIGHT[joint.kind])
+            graph.add_edge(joint.parent, joint.child, key=joint.name, weight=JOINT_WEIGHT[joint.kind])
     tree_keys = {key for _, _, key in nx.minimum_spanning_edges(graph, algorithm="kruskal", keys=True, data=False)}
     tree = nx.Graph()
     tree.add_nodes_from(graph.nodes)
@@ -149,12 +149,12 @@ def parse_sdf(
     if lost:
         raise DescriptionError(read.link_sources[lost[0]], _xml.describe(links[lost[0]]), "is not connected to the "
                                "model by any joint", "attach it with a <joint>", links[lost[0]].sourceline)
-    parent_of: dict[str, tuple[str, _Joint]] = {}
+    parent_of: dict[str, tuple[str, Joint]] = {}
     for tail, head in nx.bfs_edges(tree, root_link):
         parent_of[head] = (tail, by_name[tree.edges[tail, head]["joint"]])
 
     world = {link: frames.pose(link) for link in links}
-    world[_WORLD] = np.eye(4)
+    world[WORLD] = np.eye(4)
     lines = [f"<robot name={quoteattr(name or name_hint)}>"]
 
     def link_xml(link: str, mass: float) -> str:
@@ -166,7 +166,7 @@ def parse_sdf(
         return f"<origin xyz=\"{_fmt(transform[:3, 3])}\" rpy=\"{_fmt(_rpy(transform[:3, :3]))}\"/>"
 
     limit = '<limit lower="-1e3" upper="1e3" effort="1" velocity="1"/>'
-    lines.append(link_xml(root_link, 0.0 if root_link == _WORLD else _mass(links[root_link],
+    lines.append(link_xml(root_link, 0.0 if root_link == WORLD else _mass(links[root_link],
                                                                           read.link_sources[root_link])))
     for link in nx.bfs_tree(tree, root_link):
         if link == root_link:
@@ -208,7 +208,7 @@ def parse_sdf(
         if joint.name in tree_keys or joint.kind == "gearbox":
             continue
         assert joint.pose is not None
-        kind = _LOOP_KIND[joint.kind]
+        kind = LOOP_KIND[joint.kind]
         local = [None if a is None else joint.pose[:3, :3].T @ a for a in joint.axes]
         pitch_xml = f" pitch=\"{joint.pitch:.17g}\"" if kind == "helical" else ""
         axis_xml = ""
@@ -230,8 +230,8 @@ def parse_sdf(
         )
     for joint in joints:
         if joint.kind == "gearbox":
-            lines.append(_gearbox(joint, parent_of, frames))
-        for coupling in _mimic(joint, by_name, parent_of, collected.warnings):
+            lines.append(gearbox_of(joint, parent_of, frames))
+        for coupling in mimic_of(joint, by_name, parent_of, collected.warnings):
             collected.couplings.append(coupling)
     lines.append("</robot>")
     document = _xml.parse_bytes("\n".join(lines).encode(), f"{path} (as URDF)")

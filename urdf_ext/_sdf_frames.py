@@ -1,12 +1,12 @@
 """SDFormat names and poses: the file's version, scopes, frames and poses relative to frames.
 
-* :func:`_version`: the ``<sdf version>`` a file's rules come from (1.6 when unreadable);
-* :class:`_Scope`: where the names of one (nested or included) model live, and the
+* :func:`sdf_version`: the ``<sdf version>`` a file's rules come from (1.6 when unreadable);
+* :class:`Scope`: where the names of one (nested or included) model live, and the
   version and file they come from;
-* :class:`_Frames`: poses of links, joints, frames and model frames in the analysed
+* :class:`Frames`: poses of links, joints, frames and model frames in the analysed
   model's frame, resolved through ``relative_to`` chains, and the link each frame is
-  attached to; :func:`_pose_of` reads an element's ``<pose>`` in its scope;
-* ``_child``, ``_text``, ``_true``: the element readers every SDFormat module uses.
+  attached to; :func:`pose_of` reads an element's ``<pose>`` in its scope;
+* ``child_of``, ``text_of``, ``is_true``: the element readers every SDFormat module uses.
 
 Part of the SDFormat reader (:mod:`urdf_ext._sdf`).
 """
@@ -23,12 +23,12 @@ from . import _xml
 from ._dialects import sdf_pose
 from .exceptions import DescriptionError
 
-__all__ = ["_MODEL", "_WORLD", "_Frames", "_Scope", "_child", "_pose_of", "_text", "_true", "_version"]
+__all__ = ["MODEL", "WORLD", "Frames", "Scope", "child_of", "pose_of", "text_of", "is_true", "sdf_version"]
 
-_MODEL = "__model__"
-_WORLD = "world"
+MODEL = "__model__"
+WORLD = "world"
 
-def _version(root: etree._Element) -> tuple[int, int]:
+def sdf_version(root: etree._Element) -> tuple[int, int]:
     text = root.get("version", "1.6")
     try:
         major, minor = (int(p) for p in text.strip().split(".")[:2])
@@ -38,7 +38,7 @@ def _version(root: etree._Element) -> tuple[int, int]:
 
 
 @dataclass(frozen=True)
-class _Scope:
+class Scope:
     """Where names of one (nested or included) model live.
 
     Attributes:
@@ -57,39 +57,39 @@ class _Scope:
 
     def name(self, reference: str) -> str:
         """The scoped name of a frame reference made in this scope."""
-        if reference == _WORLD:
-            return _WORLD
-        if reference == _MODEL:
+        if reference == WORLD:
+            return WORLD
+        if reference == MODEL:
             return self.model_frame
         return self.prefix + reference
 
-def _child(element: etree._Element, tag: str) -> etree._Element | None:
+def child_of(element: etree._Element, tag: str) -> etree._Element | None:
     for sub in element:
         if _xml.local_name(sub) == tag:
             return sub
     return None
 
 
-def _text(element: etree._Element | None) -> str:
+def text_of(element: etree._Element | None) -> str:
     return (element.text or "").strip() if element is not None else ""
 
 
-def _true(element: etree._Element | None) -> bool:
-    return _text(element).lower() in ("1", "true")
+def is_true(element: etree._Element | None) -> bool:
+    return text_of(element).lower() in ("1", "true")
 
 
-class _Frames:
+class Frames:
     """Poses of links, joints and frames in the model frame."""
 
     def __init__(self, path: str) -> None:
         self.path = path
         self.relative: dict[str, tuple[str, np.ndarray, etree._Element]] = {}
         self.attached: dict[str, str] = {}
-        self.resolved: dict[str, np.ndarray] = {_MODEL: np.eye(4), _WORLD: np.eye(4)}
+        self.resolved: dict[str, np.ndarray] = {MODEL: np.eye(4), WORLD: np.eye(4)}
 
     def add(self, name: str, relative_to: str, pose: np.ndarray, element: etree._Element, attached: str,
             path: str | None = None) -> None:
-        if name in self.relative or name in (_MODEL, _WORLD):
+        if name in self.relative or name in (MODEL, WORLD):
             raise DescriptionError(path or self.path, _xml.describe(element), f"name {name!r} used twice among "
                                    "links, joints, frames and models", "give every link, joint, frame and nested "
                                    "model of a scope a unique name", element.sourceline)
@@ -132,15 +132,15 @@ class _Frames:
         seen: set[str] = set()
         while True:
             target = self.attached.get(name, name)
-            if target == name or target in (_WORLD, _MODEL) or name in seen:
+            if target == name or target in (WORLD, MODEL) or name in seen:
                 return target
             seen.add(name)
             name = target
 
 
-def _pose_of(element: etree._Element, scope: _Scope, default: str) -> tuple[str, np.ndarray]:
+def pose_of(element: etree._Element, scope: Scope, default: str) -> tuple[str, np.ndarray]:
     """Scoped frame the element's pose is relative to, and the pose."""
-    pose_el = _child(element, "pose")
+    pose_el = child_of(element, "pose")
     if pose_el is None:
         return default, np.eye(4)
     base = pose_el.get("relative_to") or pose_el.get("frame")

@@ -8,7 +8,7 @@
 * :data:`MAX_INCLUDE_DEPTH` nested includes and :data:`MAX_INCLUDES` includes per file
   at most; merge-includes and ``<placement_frame>`` are refused.
 
-:func:`_load_include` gives the included ``<model>`` with the scope of its own file.
+:func:`load_include` gives the included ``<model>`` with the scope of its own file.
 Part of the SDFormat reader (:mod:`urdf_ext._sdf`).
 """
 
@@ -22,10 +22,10 @@ from xml.sax.saxutils import quoteattr
 from lxml import etree
 
 from . import _guard, _xml
-from ._sdf_frames import _MODEL, _child, _Scope, _text, _true, _version
+from ._sdf_frames import MODEL, Scope, child_of, is_true, sdf_version, text_of
 from .exceptions import DescriptionError
 
-__all__ = ["MAX_INCLUDES", "MAX_INCLUDE_DEPTH", "SEARCH_PATH_VARIABLES", "_load_include", "search_path"]
+__all__ = ["MAX_INCLUDES", "MAX_INCLUDE_DEPTH", "SEARCH_PATH_VARIABLES", "load_include", "search_path"]
 
 #: Environment variables whose folders ``model://`` URIs are looked up in (``os.pathsep``-separated).
 SEARCH_PATH_VARIABLES = ("SDF_PATH", "GZ_SIM_RESOURCE_PATH")
@@ -41,13 +41,13 @@ def search_path() -> list[str]:
         folders += [str(Path(p).resolve()) for p in os.environ.get(variable, "").split(os.pathsep) if p.strip()]
     return list(dict.fromkeys(folders))
 
-def _include_target(include: etree._Element, scope: _Scope, roots: Sequence[str | Path]) -> Path:
+def _include_target(include: etree._Element, scope: Scope, roots: Sequence[str | Path]) -> Path:
     """The SDFormat file an ``<include>`` names, found locally (never over a network).
 
     Raises:
         DescriptionError: The URI is a network address, or names nothing readable.
     """
-    uri = _text(_child(include, "uri"))
+    uri = text_of(child_of(include, "uri"))
     where = f"<include uri={quoteattr(_xml.shorten(uri))}>"
     if not uri:
         raise DescriptionError(scope.path, "<include>", "has no <uri>", "write <uri>model://NAME</uri> or a path",
@@ -74,20 +74,20 @@ def _include_target(include: etree._Element, scope: _Scope, roots: Sequence[str 
                            "this file", include.sourceline)
 
 
-def _model_file(folder: Path, scope: _Scope, where: str, include: etree._Element,
+def _model_file(folder: Path, scope: Scope, where: str, include: etree._Element,
                 roots: Sequence[str | Path]) -> Path:
     """The SDFormat file of a model folder: the one ``model.config`` names, else ``model.sdf``."""
     config = folder / "model.config"
     if config.is_file():
         data = _read_confined(config, scope, where, include, roots)
         root = _xml.parse_bytes(data, str(config))
-        names = [_text(e) for e in root.iter() if _xml.local_name(e) == "sdf" and _text(e)]
+        names = [text_of(e) for e in root.iter() if _xml.local_name(e) == "sdf" and text_of(e)]
         if names:
             return folder / names[0]
     return folder / "model.sdf"
 
 
-def _read_confined(target: Path, scope: _Scope, where: str, include: etree._Element,
+def _read_confined(target: Path, scope: Scope, where: str, include: etree._Element,
                    roots: Sequence[str | Path]) -> bytes:
     try:
         return _guard.read_confined(target, roots, _xml.MAX_DOCUMENT_BYTES, "included file")
@@ -98,10 +98,10 @@ def _read_confined(target: Path, scope: _Scope, where: str, include: etree._Elem
         raise DescriptionError(scope.path, where, err.reason, err.fix, include.sourceline) from err
 
 
-def _load_include(include: etree._Element, scope: _Scope, roots: Sequence[str | Path], depth: int,
-                  count: list[int]) -> tuple[etree._Element, _Scope]:
+def load_include(include: etree._Element, scope: Scope, roots: Sequence[str | Path], depth: int,
+                  count: list[int]) -> tuple[etree._Element, Scope]:
     """The ``<model>`` an ``<include>`` brings, with the scope of its own file (prefix not yet set)."""
-    uri = _text(_child(include, "uri"))
+    uri = text_of(child_of(include, "uri"))
     where = f"<include uri={quoteattr(_xml.shorten(uri))}>"
     if depth >= MAX_INCLUDE_DEPTH:
         raise DescriptionError(scope.path, where, f"includes nest more than {MAX_INCLUDE_DEPTH} deep",
@@ -110,10 +110,10 @@ def _load_include(include: etree._Element, scope: _Scope, roots: Sequence[str | 
     if count[0] > MAX_INCLUDES:
         raise DescriptionError(scope.path, where, f"is include number {count[0]}; at most {MAX_INCLUDES} are read",
                                "include fewer models", include.sourceline)
-    if _true(_child(include, "merge")) or (include.get("merge") or "").lower() in ("1", "true"):
+    if is_true(child_of(include, "merge")) or (include.get("merge") or "").lower() in ("1", "true"):
         raise DescriptionError(scope.path, where, "merge-includes are not supported",
                                "include the model without merge (its names are then scoped)", include.sourceline)
-    if _child(include, "placement_frame") is not None:
+    if child_of(include, "placement_frame") is not None:
         raise DescriptionError(scope.path, where, "<placement_frame> is not supported",
                                "give the include's <pose> for the model frame", include.sourceline)
     target = _include_target(include, scope, roots)
@@ -126,4 +126,4 @@ def _load_include(include: etree._Element, scope: _Scope, roots: Sequence[str | 
     if len(models) != 1:
         raise DescriptionError(str(target), "<sdf>", f"included file has {len(models)} <model> elements",
                                "include a file with exactly one <model>", root.sourceline)
-    return models[0], _Scope("", _MODEL, _version(root), str(target), target.parent)
+    return models[0], Scope("", MODEL, sdf_version(root), str(target), target.parent)

@@ -1,12 +1,12 @@
 """SDFormat joints: types, axes (in the frame each version puts them), screw pitches, mimic, gearboxes.
 
-* ``_WEIGHT``, ``_LOOP_KIND``, ``_AXES``: the joint types read, their spanning-tree
+* ``JOINT_WEIGHT``, ``LOOP_KIND``, ``AXES``: the joint types read, their spanning-tree
   weights, the URDF+ loop kind of each and the axes each needs;
-* :class:`_Joint`: one joint as read, its pose and axes resolved to the model frame;
-* :func:`_axis`: an axis in the model frame (joint frame, model frame for 1.4 and
-  ``use_parent_model_frame``, or ``expressed_in``); :func:`_pitch`: a screw joint's
+* :class:`Joint`: one joint as read, its pose and axes resolved to the model frame;
+* :func:`axis_of`: an axis in the model frame (joint frame, model frame for 1.4 and
+  ``use_parent_model_frame``, or ``expressed_in``); :func:`pitch_of`: a screw joint's
   helical pitch by its file's version;
-* :func:`_mimic` (``<axis><mimic>``, SDFormat ≥ 1.11) and :func:`_gearbox`: couplings
+* :func:`mimic_of` (``<axis><mimic>``, SDFormat ≥ 1.11) and :func:`gearbox_of`: couplings
   of the spanning tree's coordinates.
 
 Part of the SDFormat reader (:mod:`urdf_ext._sdf`).
@@ -23,39 +23,39 @@ from lxml import etree
 
 from . import _xml
 from ._assemble import RawCoupling
-from ._sdf_frames import _child, _Frames, _Scope, _text, _true
+from ._sdf_frames import Frames, Scope, child_of, is_true, text_of
 from .exceptions import DescriptionError
 
-__all__ = ["_AXES", "_LOOP_KIND", "_WEIGHT", "_Joint", "_axis", "_gearbox", "_mimic", "_pitch"]
+__all__ = ["AXES", "LOOP_KIND", "JOINT_WEIGHT", "Joint", "axis_of", "gearbox_of", "mimic_of", "pitch_of"]
 
 #: SDFormat joint type → spanning-tree weight (heavier joints become loop joints first).
-_WEIGHT = {"fixed": 0, "revolute": 1, "continuous": 1, "prismatic": 1, "screw": 1, "universal": 2, "revolute2": 2,
+JOINT_WEIGHT = {"fixed": 0, "revolute": 1, "continuous": 1, "prismatic": 1, "screw": 1, "universal": 2, "revolute2": 2,
            "ball": 3}
-_LOOP_KIND = {"fixed": "fixed", "revolute": "revolute", "continuous": "revolute", "prismatic": "prismatic",
+LOOP_KIND = {"fixed": "fixed", "revolute": "revolute", "continuous": "revolute", "prismatic": "prismatic",
               "screw": "helical", "universal": "universal", "revolute2": "universal", "ball": "spherical"}
 #: Axes each joint type needs.
-_AXES = {"revolute": 1, "continuous": 1, "prismatic": 1, "screw": 1, "universal": 2, "revolute2": 2, "gearbox": 2}
+AXES = {"revolute": 1, "continuous": 1, "prismatic": 1, "screw": 1, "universal": 2, "revolute2": 2, "gearbox": 2}
 
 @dataclass
-class _Joint:
+class Joint:
     name: str
     kind: str
     parent: str
     child: str
     element: etree._Element
-    scope: _Scope
+    scope: Scope
     pose: np.ndarray | None = None  # model frame
     axes: tuple[np.ndarray | None, np.ndarray | None] = (None, None)  # model frame
     pitch: float = 0.0  # helical pitch [m/rad] (screw joints)
 
-def _axis(joint: _Joint, tag: str, frames: _Frames) -> np.ndarray | None:
+def axis_of(joint: Joint, tag: str, frames: Frames) -> np.ndarray | None:
     """A joint axis in the model frame, in the frame its file's version puts it."""
     scope, path = joint.scope, joint.scope.path
-    axis_el = _child(joint.element, tag)
-    xyz = _child(axis_el, "xyz") if axis_el is not None else None
+    axis_el = child_of(joint.element, tag)
+    xyz = child_of(axis_el, "xyz") if axis_el is not None else None
     if xyz is None:
         return None
-    vector = _xml.floats(_text(xyz), 3, path, xyz, "xyz")
+    vector = _xml.floats(text_of(xyz), 3, path, xyz, "xyz")
     norm = float(np.linalg.norm(vector))
     if norm < 1e-12:
         raise DescriptionError(path, _xml.describe(joint.element), f"<{tag}> has zero length",
@@ -69,7 +69,7 @@ def _axis(joint: _Joint, tag: str, frames: _Frames) -> np.ndarray | None:
         except KeyError as err:
             raise DescriptionError(path, _xml.describe(joint.element), f"axis expressed in unknown frame {expressed!r}",
                                    "name a link, joint or frame of this model", xyz.sourceline) from err
-    elif scope.version < (1, 5) or (scope.version < (1, 7) and _true(_child(axis_el, "use_parent_model_frame"))):
+    elif scope.version < (1, 5) or (scope.version < (1, 7) and is_true(child_of(axis_el, "use_parent_model_frame"))):
         # SDFormat 1.4 axes are the model's (the 1.4 → 1.5 conversion adds use_parent_model_frame).
         rotation = frames.pose(scope.model_frame)[:3, :3]
     else:
@@ -77,7 +77,7 @@ def _axis(joint: _Joint, tag: str, frames: _Frames) -> np.ndarray | None:
     return rotation @ vector
 
 
-def _pitch(joint: _Joint, warnings: list[str]) -> float:
+def pitch_of(joint: Joint, warnings: list[str]) -> float:
     """Helical pitch [m/rad] of a screw joint, as its file's SDFormat version defines it.
 
     SDFormat ≥ 1.10: ``screw_thread_pitch`` [m/rev], positive for a right-handed thread
@@ -86,10 +86,10 @@ def _pitch(joint: _Joint, warnings: list[str]) -> float:
     thread pitch p [rad/m] are related by L = −2π / p; the pitch is L / 2π.
     """
     scope, where = joint.scope, _xml.describe(joint.element)
-    new, old = _child(joint.element, "screw_thread_pitch"), _child(joint.element, "thread_pitch")
+    new, old = child_of(joint.element, "screw_thread_pitch"), child_of(joint.element, "thread_pitch")
     version = ".".join(str(v) for v in scope.version)
     if new is not None and scope.version >= (1, 10):
-        lead = float(_xml.floats(_text(new) or None, 1, scope.path, new, "screw_thread_pitch")[0])
+        lead = float(_xml.floats(text_of(new) or None, 1, scope.path, new, "screw_thread_pitch")[0])
         return lead / (2.0 * math.pi)
     if new is not None:
         warnings.append(f"{scope.path}:{new.sourceline}: {where}: <screw_thread_pitch> is SDFormat 1.10 and later; "
@@ -102,7 +102,7 @@ def _pitch(joint: _Joint, warnings: list[str]) -> float:
         warnings.append(f"{scope.path}:{joint.element.sourceline}: {where}: screw joint without <thread_pitch>: "
                         f"SDFormat {version}'s default, 1 rad/m (left-handed), is used")
         return -1.0
-    value = float(_xml.floats(_text(old) or None, 1, scope.path, old, "thread_pitch")[0])
+    value = float(_xml.floats(text_of(old) or None, 1, scope.path, old, "thread_pitch")[0])
     if abs(value) < 1.0 / _xml.MAX_MAGNITUDE:
         raise DescriptionError(scope.path, where, f"thread_pitch {value:g} rad/m is a lead beyond "
                                f"{_xml.MAX_MAGNITUDE:g} m/rad", "give the thread's rotation per length [rad/m], or "
@@ -112,7 +112,7 @@ def _pitch(joint: _Joint, warnings: list[str]) -> float:
 _ONE_FREEDOM = ("revolute", "continuous", "prismatic", "screw")
 
 
-def _tree_sign(joint: _Joint, parent_of: dict[str, tuple[str, _Joint]]) -> float | None:
+def _tree_sign(joint: Joint, parent_of: dict[str, tuple[str, Joint]]) -> float | None:
     """+1 when the tree runs a one-freedom joint parent → child, −1 backwards, ``None`` for a chord."""
     forward, backward = parent_of.get(joint.child), parent_of.get(joint.parent)
     if forward is not None and forward[1] is joint:
@@ -122,7 +122,7 @@ def _tree_sign(joint: _Joint, parent_of: dict[str, tuple[str, _Joint]]) -> float
     return None
 
 
-def _mimic(joint: _Joint, by_name: dict[str, _Joint], parent_of: dict[str, tuple[str, _Joint]],
+def mimic_of(joint: Joint, by_name: dict[str, Joint], parent_of: dict[str, tuple[str, Joint]],
            warnings: list[str]) -> list[RawCoupling]:
     """The ``<axis><mimic>`` of a joint (SDFormat ≥ 1.11) as a coupling of the tree's coordinates.
 
@@ -132,8 +132,8 @@ def _mimic(joint: _Joint, by_name: dict[str, _Joint], parent_of: dict[str, tuple
     out = []
     scope, where = joint.scope, _xml.describe(joint.element)
     for tag in ("axis", "axis2"):
-        axis_el = _child(joint.element, tag)
-        mimic = _child(axis_el, "mimic") if axis_el is not None else None
+        axis_el = child_of(joint.element, tag)
+        mimic = child_of(axis_el, "mimic") if axis_el is not None else None
         if mimic is None:
             continue
         if scope.version < (1, 11):
@@ -141,8 +141,8 @@ def _mimic(joint: _Joint, by_name: dict[str, _Joint], parent_of: dict[str, tuple
                             f"file is SDFormat {'.'.join(str(v) for v in scope.version)}: ignored")
             continue
         leader = by_name.get(scope.name(mimic.get("joint") or ""))
-        ratio_el = _child(mimic, "multiplier")
-        ratio = float(_xml.floats(_text(ratio_el) or None, 1, scope.path,
+        ratio_el = child_of(mimic, "multiplier")
+        ratio = float(_xml.floats(text_of(ratio_el) or None, 1, scope.path,
                                   ratio_el if ratio_el is not None else mimic, "multiplier", (1.0,))[0])
         if leader is None:
             raise DescriptionError(scope.path, where, f"<mimic joint={mimic.get('joint')!r}> names no joint of "
@@ -162,15 +162,15 @@ def _mimic(joint: _Joint, by_name: dict[str, _Joint], parent_of: dict[str, tuple
     return out
 
 
-def _gearbox(joint: _Joint, parent_of: dict[str, tuple[str, _Joint]], frames: _Frames) -> str:
+def gearbox_of(joint: Joint, parent_of: dict[str, tuple[str, Joint]], frames: Frames) -> str:
     where, path = _xml.describe(joint.element), joint.scope.path
-    reference = _text(_child(joint.element, "gearbox_reference_body"))
+    reference = text_of(child_of(joint.element, "gearbox_reference_body"))
     if not reference:
         raise DescriptionError(path, where, "gearbox has no <gearbox_reference_body>",
                                "name the link both geared links turn against", joint.element.sourceline)
     reference = frames.link_of(joint.scope.name(reference))
-    ratio_el = _child(joint.element, "gearbox_ratio")
-    ratio = float(_xml.floats(_text(ratio_el) or None, 1, path, ratio_el if ratio_el is not None else joint.element,
+    ratio_el = child_of(joint.element, "gearbox_ratio")
+    ratio = float(_xml.floats(text_of(ratio_el) or None, 1, path, ratio_el if ratio_el is not None else joint.element,
                               "gearbox_ratio", (1.0,))[0])
     signs = []
     for link, axis in ((joint.parent, joint.axes[0]), (joint.child, joint.axes[1])):

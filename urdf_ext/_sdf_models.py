@@ -7,7 +7,7 @@
   joints, nested ``<model>`` and ``<include>`` elements read into one :class:`_Read`
   with scoped names (``inner::link``), static nested models welded to the world, at most
   :data:`MAX_ELEMENTS` elements;
-* :func:`_read`: all of it, joint ends resolved to links, joint poses, axes and pitches
+* :func:`read_document`: all of it, joint ends resolved to links, joint poses, axes and pitches
   resolved to the model frame.
 
 Part of the SDFormat reader (:mod:`urdf_ext._sdf`).
@@ -25,12 +25,12 @@ from lxml import etree
 from . import _xml
 from ._assemble import Collected
 from ._dialects import DRAKE_NS, drake_ball_constraint, sdf_pose
-from ._sdf_frames import _MODEL, _WORLD, _child, _Frames, _pose_of, _Scope, _text, _true, _version
-from ._sdf_include import _load_include
-from ._sdf_joints import _AXES, _WEIGHT, _axis, _Joint, _pitch
+from ._sdf_frames import MODEL, WORLD, Frames, Scope, child_of, is_true, pose_of, sdf_version, text_of
+from ._sdf_include import load_include
+from ._sdf_joints import AXES, JOINT_WEIGHT, Joint, axis_of, pitch_of
 from .exceptions import DescriptionError
 
-__all__ = ["MAX_ELEMENTS", "_Read", "_read"]
+__all__ = ["MAX_ELEMENTS", "read_document"]
 
 #: Most elements read, the included files' included [-].
 MAX_ELEMENTS = 200_000
@@ -44,14 +44,14 @@ class _Read:
 
     path: str
     roots: Sequence[str | Path]
-    frames: _Frames
+    frames: Frames
     links: dict[str, etree._Element] = field(default_factory=dict)
     link_sources: dict[str, str] = field(default_factory=dict)
-    joints: list[_Joint] = field(default_factory=list)
+    joints: list[Joint] = field(default_factory=list)
     collected: Collected = field(default_factory=Collected)
     elements: int = 0
 
-def _read_model(model: etree._Element, scope: _Scope, read: _Read, depth: int, count: list[int]) -> str:
+def _read_model(model: etree._Element, scope: Scope, read: _Read, depth: int, count: list[int]) -> str:
     """Read a model's links, frames, joints and nested models into ``read``; return its canonical link."""
     path, frames = scope.path, read.frames
     first_link = ""
@@ -65,32 +65,32 @@ def _read_model(model: etree._Element, scope: _Scope, read: _Read, depth: int, c
             raise DescriptionError(path, f"<{tag}>", "has no name", 'add name="..."', element.sourceline)
         name = scope.prefix + str(element.get("name"))
         if tag == "link":
-            base, pose = _pose_of(element, scope, scope.model_frame)
+            base, pose = pose_of(element, scope, scope.model_frame)
             frames.add(name, base, pose, element, name, path)
             read.links[name] = element
             read.link_sources[name] = path
             first_link = first_link or name
         elif tag == "frame":
-            attached = scope.name(element.get("attached_to") or _MODEL)
-            base, pose = _pose_of(element, scope, attached)
+            attached = scope.name(element.get("attached_to") or MODEL)
+            base, pose = pose_of(element, scope, attached)
             frames.add(name, base, pose, element, attached, path)
         elif tag == "joint":
             kind = element.get("type", "")
             ends = []
             for end in ("parent", "child"):
-                sub = _child(element, end)
-                if not _text(sub):
+                sub = child_of(element, end)
+                if not text_of(sub):
                     raise DescriptionError(path, _xml.describe(element), f"has no <{end}>", f"add <{end}>LINK</{end}>",
                                            element.sourceline)
-                ends.append(scope.name(_text(sub)))
-            if kind not in _WEIGHT and kind != "gearbox":
+                ends.append(scope.name(text_of(sub)))
+            if kind not in JOINT_WEIGHT and kind != "gearbox":
                 raise DescriptionError(
                     path, _xml.describe(element), f"joint type {kind!r} is not supported",
-                    "use " + ", ".join(sorted([*_WEIGHT, "gearbox"])), element.sourceline,
+                    "use " + ", ".join(sorted([*JOINT_WEIGHT, "gearbox"])), element.sourceline,
                 )
-            base, pose = _pose_of(element, scope, ends[1])
+            base, pose = pose_of(element, scope, ends[1])
             frames.add(name, base, pose, element, ends[1], path)
-            read.joints.append(_Joint(name, kind, ends[0], ends[1], element, scope))
+            read.joints.append(Joint(name, kind, ends[0], ends[1], element, scope))
         elif tag in ("model", "include"):
             nested = _read_nested(element, scope, read, depth, count)
             first_link = first_link or nested
@@ -111,17 +111,17 @@ def _read_model(model: etree._Element, scope: _Scope, read: _Read, depth: int, c
     return first_link
 
 
-def _read_nested(element: etree._Element, scope: _Scope, read: _Read, depth: int, count: list[int]) -> str:
+def _read_nested(element: etree._Element, scope: Scope, read: _Read, depth: int, count: list[int]) -> str:
     """Read a nested ``<model>`` or an ``<include>`` as a scope of its own; return its canonical link."""
     if _xml.local_name(element) == "include":
-        model, inner = _load_include(element, scope, read.roots, depth, count)
-        name = _text(_child(element, "name")) or str(model.get("name") or "")
-        pose_holder, static = element if _child(element, "pose") is not None else model, _child(element, "static")
-        static = static if static is not None else _child(model, "static")
+        model, inner = load_include(element, scope, read.roots, depth, count)
+        name = text_of(child_of(element, "name")) or str(model.get("name") or "")
+        pose_holder, static = element if child_of(element, "pose") is not None else model, child_of(element, "static")
+        static = static if static is not None else child_of(model, "static")
         depth += 1
     else:
         model, inner, name = element, scope, str(element.get("name"))
-        pose_holder, static = element, _child(element, "static")
+        pose_holder, static = element, child_of(element, "static")
     if not name:
         raise DescriptionError(scope.path, _xml.describe(element), "included model has no name",
                                "give the include a <name>", element.sourceline)
@@ -129,11 +129,11 @@ def _read_nested(element: etree._Element, scope: _Scope, read: _Read, depth: int
         raise DescriptionError(inner.path, _xml.describe(model), "placement_frame is not supported",
                                "give the model's <pose> for its model frame", model.sourceline)
     prefix = scope.prefix + name + "::"
-    nested = _Scope(prefix, prefix + _MODEL, inner.version, inner.path, inner.directory)
+    nested = Scope(prefix, prefix + MODEL, inner.version, inner.path, inner.directory)
     if pose_holder is element:  # the pose is written in the including scope
-        base, pose = _pose_of(pose_holder, scope, scope.model_frame)
+        base, pose = pose_of(pose_holder, scope, scope.model_frame)
     else:  # the included model's own pose is relative to the including model's frame
-        pose_el = _child(model, "pose")
+        pose_el = child_of(model, "pose")
         base, pose = scope.model_frame, sdf_pose(pose_el.text if pose_el is not None else None, inner.path,
                                                  pose_el if pose_el is not None else model)
     placeholder = len(read.links)
@@ -145,10 +145,10 @@ def _read_nested(element: etree._Element, scope: _Scope, read: _Read, depth: int
         raise DescriptionError(inner.path, _xml.describe(model), "nested model has no link",
                                "give it at least one <link>", model.sourceline)
     frames.attached[nested.model_frame] = canonical
-    if _true(static):  # a static nested model is part of the world: weld its links to it
+    if is_true(static):  # a static nested model is part of the world: weld its links to it
         for link in list(read.links)[placeholder:]:
             weld = etree.Element("joint", name=f"{link}::static", type="fixed")
-            read.joints.append(_Joint(weld.get("name", ""), "fixed", _WORLD, link, weld, nested, pose=None))
+            read.joints.append(Joint(weld.get("name", ""), "fixed", WORLD, link, weld, nested, pose=None))
             frames.add(weld.get("name", ""), link, np.eye(4), element, link, scope.path)
     return canonical
 
@@ -174,34 +174,34 @@ def _candidates(root: etree._Element, path: str) -> tuple[list[etree._Element], 
 
 
 def _choose(root: etree._Element, path: str, directory: Path | None, roots: Sequence[str | Path],
-            wanted: str | None, warnings: list[str]) -> tuple[str, etree._Element, _Scope, bool]:
+            wanted: str | None, warnings: list[str]) -> tuple[str, etree._Element, Scope, bool]:
     """The model to analyse: its name (an include's ``<name>`` first), element, file scope, static flag.
 
     The one named ``wanted``, else the one non-static model with joints (or the one
     non-static model). World includes are read to learn their names; one that cannot be
     read is an error unless ``wanted`` names another model.
     """
-    version = _version(root)
-    own = _Scope("", _MODEL, version, path, directory)
+    version = sdf_version(root)
+    own = Scope("", MODEL, version, path, directory)
     models, includes = _candidates(root, path)
-    found: list[tuple[str, etree._Element, _Scope, bool]] = []
+    found: list[tuple[str, etree._Element, Scope, bool]] = []
     failed: list[tuple[etree._Element, DescriptionError]] = []
     count = [0]
     for model in models:
-        found.append((str(model.get("name") or ""), model, own, _true(_child(model, "static"))))
+        found.append((str(model.get("name") or ""), model, own, is_true(child_of(model, "static"))))
     for include in includes:
-        given = _text(_child(include, "name"))
+        given = text_of(child_of(include, "name"))
         if wanted is not None and given and given != wanted:
             warnings.append(f"{path}:{include.sourceline}: <include> {given!r} not read (--model {wanted})")
             continue
         try:
-            model, scope = _load_include(include, own, roots, 0, count)
+            model, scope = load_include(include, own, roots, 0, count)
         except DescriptionError as err:
             failed.append((include, err))
             continue
-        static = _child(include, "static")
+        static = child_of(include, "static")
         found.append((given or str(model.get("name") or ""), model, scope,
-                      _true(static if static is not None else _child(model, "static"))))
+                      is_true(static if static is not None else child_of(model, "static"))))
     names = [name for name, *_ in found]
     if wanted is not None:
         chosen = [f for f in found if f[0] == wanted]
@@ -229,40 +229,40 @@ def _choose(root: etree._Element, path: str, directory: Path | None, roots: Sequ
     return chosen[0]
 
 
-def _read(root: etree._Element, path: str, directory: Path | None, roots: Sequence[str | Path],
+def read_document(root: etree._Element, path: str, directory: Path | None, roots: Sequence[str | Path],
           wanted: str | None) -> tuple[str, _Read, etree._Element, bool]:
     warnings: list[str] = []
     name, model, scope, static = _choose(root, path, directory, roots, wanted, warnings)
-    read = _Read(path, roots, _Frames(path))
+    read = _Read(path, roots, Frames(path))
     read.collected.warnings.extend(warnings)
     canonical = _read_model(model, scope, read, 0, [0])
     if not read.links:
         raise DescriptionError(scope.path, _xml.describe(model), "has no <link>", "describe at least one link",
                                model.sourceline)
-    read.frames.attached[_MODEL] = canonical
+    read.frames.attached[MODEL] = canonical
     frames = read.frames
     for joint in read.joints:
         for end in ("parent", "child"):
             target = getattr(joint, end)
-            if target == _WORLD and end == "parent":
+            if target == WORLD and end == "parent":
                 continue
             link = frames.link_of(target)
-            if link == _MODEL:
+            if link == MODEL:
                 link = canonical
             if link not in read.links:
-                sub = _child(joint.element, end)
+                sub = child_of(joint.element, end)
                 raise DescriptionError(joint.scope.path, _xml.describe(joint.element), f"<{end}> "
-                                       f"{_text(sub) or target!r} is not a link",
+                                       f"{text_of(sub) or target!r} is not a link",
                                        "name a <link> (or a frame attached to one) of this model",
                                        (sub if sub is not None else joint.element).sourceline)
             setattr(joint, end, link)
         joint.pose = frames.pose(joint.name)
-        joint.axes = (_axis(joint, "axis", frames), _axis(joint, "axis2", frames))
-        needs = _AXES.get(joint.kind, 0)
+        joint.axes = (axis_of(joint, "axis", frames), axis_of(joint, "axis2", frames))
+        needs = AXES.get(joint.kind, 0)
         if joint.axes[0] is None and needs >= 1 or joint.axes[1] is None and needs >= 2:
             raise DescriptionError(joint.scope.path, _xml.describe(joint.element), f"{joint.kind} joint lacks an axis",
                                    "add <axis><xyz>x y z</xyz></axis> (and <axis2> for two-axis joints)",
                                    joint.element.sourceline)
         if joint.kind == "screw":
-            joint.pitch = _pitch(joint, read.collected.warnings)
+            joint.pitch = pitch_of(joint, read.collected.warnings)
     return name, read, model, static
