@@ -27,7 +27,8 @@ The result therefore does not depend on the chunk size. Scattered samples are ea
 from the reference pose.
 
 With ``output`` the columns are streamed chunk by chunk to memory-mapped files and packed
-into one NPZ (:func:`read_map` reads it back), so memory is bounded by the chunk size.
+into one NPZ or written to Parquet row group by row group (:mod:`mechscrew.workspace_map_io`;
+:func:`read_map` reads either back), so memory is bounded by the chunk size.
 """
 
 from __future__ import annotations
@@ -35,7 +36,6 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
-import zipfile
 from collections import Counter
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -46,7 +46,7 @@ import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
-from . import kinematics, validate
+from . import kinematics, validate, workspace_map_io
 from .actuation import actuated_freedoms
 from .closure import close as close_loops
 from .exceptions import ClosureError, ConfigurationError, OutputError, TrajectoryError
@@ -433,8 +433,7 @@ def _classify(out: dict[str, np.ndarray], chunk: int) -> dict[str, int]:
 
 
 def _writable(path: Path) -> None:
-    if path.suffix.lower() != ".npz":
-        raise OutputError(str(path), "is not an .npz file", "give an output name ending in .npz")
+    workspace_map_io.require(path)
     if path.is_dir() or not path.parent.is_dir() or not os.access(path.parent, os.W_OK) \
             or (path.exists() and not os.access(path, os.W_OK)):
         raise OutputError(str(path), "cannot be written", "give a file in an existing, writable folder")
@@ -470,8 +469,8 @@ def workspace_map(
         tolerance: Design tolerance of the near-singular class (default 1e-9 rad).
         thresholds: Rank thresholds.
         chunk: Configurations per chunk (whole grid lines); bounds the memory.
-        output: An .npz file the columns are streamed to; the map returned is then read
-            back from it (:func:`read_map`).
+        output: An .npz or .parquet file (:mod:`mechscrew.workspace_map_io`) the columns are
+            streamed to; the map returned is then read back from it (:func:`read_map`).
         progress: Called with the number of configurations done, when given.
         workers: Run the chunks on a ``dask.distributed`` ``LocalCluster`` of this many
             worker processes (one thread each; 0: in this process). The result is the
@@ -481,7 +480,8 @@ def workspace_map(
     Raises:
         TrajectoryError: Neither or both of ``grid`` and ``samples``, or malformed values.
         ConfigurationError: A driven joint is unknown or has more than one freedom.
-        OutputError: ``output`` cannot be written.
+        OutputError: ``output`` cannot be written, has a suffix other than .npz or .parquet, or
+            is Parquet without pyarrow installed.
         ConfigurationError: ``workers`` or ``scheduler`` without ``dask.distributed`` installed.
     """
     if workers < 0:
@@ -537,16 +537,11 @@ def workspace_map(
         meta = _metadata(model, driven, shape, generic, actuated, tolerance, samples is not None)
         if target is None:
             return _assemble(meta, out)
-        _pack(out, meta, folder, target)  # type: ignore[arg-type]
+        workspace_map_io.write(out, meta, folder, target)  # type: ignore[arg-type]
     finally:
         if folder is not None:
             shutil.rmtree(folder, ignore_errors=True)
     return read_map(target)
-
-
-#: Columns written to the NPZ (the per-decision parts are internal).
-_SAVED = ("values", "q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank",
-          "distance", "code")
 
 
 def _metadata(model: ClosedLoopModel, driven: tuple[str, ...], shape: tuple[int, ...], generic: Mapping[str, int],
@@ -579,38 +574,12 @@ def _assemble(meta: Mapping[str, np.ndarray], out: Mapping[str, np.ndarray]) -> 
     )
 
 
-def _pack(out: Mapping[str, np.ndarray], meta: Mapping[str, np.ndarray], folder: Path, target: Path) -> None:
-    """The columns' .npy files and the metadata into one NPZ (stored, not compressed), replaced atomically."""
-    for array in out.values():
-        if isinstance(array, np.memmap):
-            array.flush()
-    partial = folder / "map.npz"
-    with zipfile.ZipFile(partial, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as archive:
-        for name in _SAVED:
-            archive.write(folder / f"{name}.npy", f"{name}.npy")
-        for name, array in meta.items():
-            with archive.open(f"{name}.npy", "w", force_zip64=True) as handle:
-                np.lib.format.write_array(handle, np.asarray(array), allow_pickle=False)
-    try:
-        os.replace(partial, target)
-    except OSError as err:
-        raise OutputError(str(target), f"cannot be written ({err.strerror or err})",
-                          "give a file in an existing, writable folder") from err
-
-
 def read_map(path: str | Path) -> WorkspaceMap:
-    """A map written by :func:`workspace_map` with ``output``.
+    """A map written by :func:`workspace_map` with ``output``: an .npz or a .parquet file (by its suffix).
 
     Raises:
-        OutputError: The file is not a mechscrew map.
+        OutputError: The file is not a mechscrew map, or has another suffix, or is Parquet
+            without pyarrow installed.
     """
-    try:
-        with np.load(Path(path), allow_pickle=False) as data:
-            if "schema" not in data.files or str(data["schema"]) != SCHEMA:
-                raise OutputError(str(path), "is not a mechscrew map",
-                                  f"give an NPZ written by mechscrew map ({SCHEMA})")
-            meta = {name: data[name] for name in data.files if name not in _SAVED}
-            columns = {name: data[name] for name in _SAVED}
-    except (OSError, ValueError, zipfile.BadZipFile) as err:
-        raise OutputError(str(path), f"cannot be read ({err})", "give an NPZ written by mechscrew map") from err
+    meta, columns = workspace_map_io.read(path, SCHEMA)
     return _assemble(meta, columns)

@@ -1,0 +1,330 @@
+"""Workspace-map files: NPZ and Parquet, written from the memory-mapped columns and read back.
+
+Two formats, chosen by the suffix (:data:`FORMATS`):
+
+- **NPZ** (``.npz``): one stored (uncompressed) ``.npy`` member per column and per metadata
+  item; :func:`npz_members` memory-maps the members at their offset in the zip, so a map
+  larger than memory can be read lazily.
+- **Parquet** (``.parquet``, needs pyarrow: the ``parquet`` extra): one row per
+  configuration and one column per driven joint (named after it, [rad or m]), ``q`` the
+  closed configuration as one fixed-size list of nq floats (a polars ``Array``, a pandas
+  column of arrays), ``closed``, the counts (``net_freedom``, ``redundant_constraints``,
+  ``idle``, ``locked_remaining``, ``rank``, int32), ``distance`` [rad, lengths / L],
+  ``code`` (int8) and ``class`` (the class name, a dictionary column: a pandas
+  ``Categorical``). The map's metadata is JSON under the key ``mechscrew`` of the file's
+  key-value metadata (:func:`parquet_metadata` reads it). Rows are written chunk by chunk,
+  one row group each, so memory is bounded by the row group.
+
+Both are written to a temporary file in the target's folder and replaced atomically.
+The metadata is passed around as the NPZ holds it: name → small numpy array.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import struct
+import zipfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .exceptions import OutputError
+
+__all__ = ["COLUMNS", "FORMATS", "METADATA_KEY", "ROW_GROUP", "metadata", "npz_members", "output_format",
+           "parquet_metadata", "parquet_row_groups", "read", "read_parquet_rows", "require", "write"]
+
+#: Accepted suffixes of a map file.
+FORMATS = (".npz", ".parquet")
+#: Columns of a map file besides the driven values (``values`` in the NPZ, one column a joint in Parquet).
+COLUMNS = ("values", "q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank",
+           "distance", "code")
+#: Rows per Parquet row group.
+ROW_GROUP = 65_536
+#: Key of the map's metadata (JSON) in a Parquet file's key-value metadata.
+METADATA_KEY = b"mechscrew"
+#: Parquet columns that are not driven values (a driven joint may not be named so).
+_RESERVED = ("q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank", "distance",
+             "code", "class")
+_INTS = ("net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank")
+_PYARROW = "install the parquet extra: pip install 'mechscrew[parquet]' (pyarrow)"
+
+
+def output_format(path: str | Path) -> str:
+    """``"npz"`` or ``"parquet"`` from the suffix of ``path``.
+
+    Raises:
+        OutputError: Any other suffix.
+    """
+    suffix = Path(path).suffix.lower()
+    if suffix not in FORMATS:
+        raise OutputError(str(path), "is neither an .npz nor a .parquet file",
+                          "give an output name ending in .npz or .parquet")
+    return suffix[1:]
+
+
+def _pyarrow(path: str | Path) -> Any:
+    """The ``pyarrow`` and ``pyarrow.parquet`` modules, or a one-line refusal naming the extra."""
+    try:
+        import pyarrow
+        import pyarrow.parquet
+    except ImportError as err:
+        raise OutputError(str(path), "is a Parquet file, which needs pyarrow", _PYARROW) from err
+    return pyarrow
+
+
+def require(path: str | Path) -> str:
+    """The format of ``path``, checked to be writable here (pyarrow installed for Parquet).
+
+    Raises:
+        OutputError: A suffix other than .npz or .parquet, or Parquet without pyarrow.
+    """
+    kind = output_format(path)
+    if kind == "parquet":
+        _pyarrow(path)
+    return kind
+
+
+def write(columns: Mapping[str, np.ndarray], meta: Mapping[str, np.ndarray], folder: Path, target: Path,
+          rows: int = ROW_GROUP) -> None:
+    """The columns (memory-mapped (N, …) arrays) and the metadata into ``target``, replaced atomically.
+
+    The file is made in ``folder`` (a temporary folder beside ``target``) and moved into place.
+
+    Args:
+        columns: :data:`COLUMNS` → (N, …) arrays (``values`` (N, d) [rad or m], ``q`` (N, nq)).
+        meta: The metadata, name → small array (``schema``, ``model``, ``driven``, ``shape``, …).
+        folder: A temporary folder on the target's file system.
+        target: The .npz or .parquet file.
+        rows: Rows per Parquet row group.
+
+    Raises:
+        OutputError: The file cannot be written.
+    """
+    for array in columns.values():
+        if isinstance(array, np.memmap):
+            array.flush()
+    kind = output_format(target)
+    partial = folder / f"map.{kind}"
+    if kind == "npz":
+        _write_npz(columns, meta, folder, partial)
+    else:
+        _write_parquet(columns, meta, partial, target, rows)
+    try:
+        os.replace(partial, target)
+    except OSError as err:
+        raise OutputError(str(target), f"cannot be written ({err.strerror or err})",
+                          "give a file in an existing, writable folder") from err
+
+
+def _write_npz(columns: Mapping[str, np.ndarray], meta: Mapping[str, np.ndarray], folder: Path, partial: Path) -> None:
+    """Stored (uncompressed) members: the columns' .npy files as they are, then the metadata."""
+    with zipfile.ZipFile(partial, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as archive:
+        for name in COLUMNS:
+            source = folder / f"{name}.npy"
+            if source.exists():
+                archive.write(source, f"{name}.npy")
+            else:
+                with archive.open(f"{name}.npy", "w", force_zip64=True) as handle:
+                    np.lib.format.write_array(handle, np.asarray(columns[name]), allow_pickle=False)
+        for name, array in meta.items():
+            with archive.open(f"{name}.npy", "w", force_zip64=True) as handle:
+                np.lib.format.write_array(handle, np.asarray(array), allow_pickle=False)
+
+
+def _meta_json(meta: Mapping[str, np.ndarray]) -> dict[str, Any]:
+    """The metadata as plain JSON values (NaN length tolerance → null)."""
+    length = float(meta["tolerance"][1])
+    return {
+        "schema": str(meta["schema"]), "model": str(meta["model"]), "source": str(meta["source"]),
+        "driven": [str(x) for x in meta["driven"]], "shape": [int(x) for x in meta["shape"]],
+        "class_names": [str(x) for x in meta["class_names"]],
+        "generic": dict(zip((str(k) for k in meta["generic_keys"]), (int(v) for v in meta["generic"]), strict=True)),
+        "actuated": [str(x) for x in meta["actuated"]], "scattered": bool(meta["scattered"]),
+        "tolerance": {"angle": float(meta["tolerance"][0]), "length": None if np.isnan(length) else length},
+    }
+
+
+def _meta_arrays(data: Mapping[str, Any]) -> dict[str, np.ndarray]:
+    """The JSON metadata back as the NPZ holds it."""
+    length = data["tolerance"]["length"]
+    return {
+        "schema": np.array(data["schema"]), "model": np.array(data["model"]), "source": np.array(data["source"]),
+        "driven": np.array(data["driven"], dtype=str), "shape": np.array(data["shape"], dtype=np.int64),
+        "class_names": np.array(data["class_names"], dtype=str),
+        "generic_keys": np.array(list(data["generic"]), dtype=str),
+        "generic": np.array(list(data["generic"].values()), dtype=np.int64),
+        "actuated": np.array(data["actuated"], dtype=str), "scattered": np.array(bool(data["scattered"])),
+        "tolerance": np.array([float(data["tolerance"]["angle"]), np.nan if length is None else float(length)]),
+    }
+
+
+def _schema(pa: Any, driven: Sequence[str], nq: int, meta: Mapping[str, Any]) -> Any:
+    fields = [pa.field(name, pa.float64(), nullable=False) for name in driven]
+    fields += [pa.field("q", pa.list_(pa.float64(), nq), nullable=False), pa.field("closed", pa.bool_(), False)]
+    fields += [pa.field(name, pa.int32(), nullable=False) for name in _INTS]
+    fields += [pa.field("distance", pa.float64()), pa.field("code", pa.int8(), nullable=False),
+               pa.field("class", pa.dictionary(pa.int8(), pa.string()), nullable=False)]
+    return pa.schema(fields, metadata={METADATA_KEY: json.dumps(meta).encode()})
+
+
+def _write_parquet(columns: Mapping[str, np.ndarray], meta: Mapping[str, np.ndarray], partial: Path, target: Path,
+                   rows: int) -> None:
+    pa = _pyarrow(target)
+    pq = pa.parquet
+    info = _meta_json(meta)
+    driven = info["driven"]
+    clash = [name for name in driven if name in _RESERVED]
+    if clash:
+        raise OutputError(str(target), f"the driven joint {clash[0]!r} has the name of a Parquet column",
+                          "write the map as .npz")
+    values, q = columns["values"], columns["q"]
+    n, nq = q.shape
+    classes = pa.array(info["class_names"], pa.string())
+    schema = _schema(pa, driven, nq, info)
+    with pq.ParquetWriter(partial, schema) as writer:
+        for start in range(0, max(n, 1), max(1, rows)):
+            part = slice(start, min(n, start + rows))
+            arrays = [pa.array(np.ascontiguousarray(values[part, i])) for i in range(len(driven))]
+            flat = pa.array(np.ascontiguousarray(q[part]).reshape(-1))
+            arrays.append(pa.FixedSizeListArray.from_arrays(flat, nq))
+            arrays.append(pa.array(np.asarray(columns["closed"][part], dtype=bool)))
+            arrays += [pa.array(np.asarray(columns[name][part], dtype=np.int32)) for name in _INTS]
+            arrays.append(pa.array(np.asarray(columns["distance"][part], dtype=float), from_pandas=False))
+            code = np.asarray(columns["code"][part], dtype=np.int8)
+            arrays += [pa.array(code), pa.DictionaryArray.from_arrays(pa.array(code), classes)]
+            writer.write_table(pa.Table.from_arrays(arrays, schema=schema), row_group_size=max(1, rows))
+
+
+def parquet_metadata(path: str | Path) -> dict[str, np.ndarray]:
+    """The metadata of a Parquet map, as the NPZ holds it.
+
+    Raises:
+        OutputError: pyarrow is missing, or the file is not a mechscrew map.
+    """
+    pa = _pyarrow(path)
+    try:
+        schema = pa.parquet.read_schema(Path(path))
+    except (OSError, pa.ArrowException) as err:
+        raise OutputError(str(path), f"cannot be read ({err})", "give a Parquet file written by mechscrew map") \
+            from err
+    raw = (schema.metadata or {}).get(METADATA_KEY)
+    try:
+        return _meta_arrays(json.loads(raw)) if raw is not None else {}
+    except (ValueError, KeyError, TypeError, AttributeError):
+        return {}
+
+
+def parquet_row_groups(path: str | Path) -> list[int]:
+    """The number of rows of each row group of a Parquet map."""
+    pa = _pyarrow(path)
+    metadata = pa.parquet.ParquetFile(Path(path)).metadata
+    return [metadata.row_group(i).num_rows for i in range(metadata.num_row_groups)]
+
+
+def read_parquet_rows(path: str | Path, group: int | None, name: str, driven: Sequence[str]) -> np.ndarray:
+    """One column of a Parquet map as the NPZ holds it (``values`` (n, d), ``q`` (n, nq), …).
+
+    Args:
+        path: The file.
+        group: A row group, or None for the whole file.
+        name: One of :data:`COLUMNS`.
+        driven: The driven joints (the columns of ``values``).
+    """
+    pa = _pyarrow(path)
+    handle = pa.parquet.ParquetFile(Path(path))
+    wanted = list(driven) if name == "values" else [name]
+    table = handle.read(columns=wanted) if group is None else handle.read_row_group(group, columns=wanted)
+    if name == "values":
+        if not driven:
+            return np.zeros((table.num_rows, 0))
+        return np.stack([table[j].to_numpy() for j in driven], axis=1)
+    column = table[name].combine_chunks()
+    if name == "q":
+        width = column.type.list_size
+        return np.asarray(column.flatten().to_numpy(zero_copy_only=False), dtype=float).reshape(-1, width)
+    return np.asarray(column.to_numpy(zero_copy_only=False))
+
+
+def npz_members(path: str | Path) -> dict[str, np.ndarray]:
+    """Every member of a stored (uncompressed) NPZ, memory-mapped read-only at its offset in the zip.
+
+    Raises:
+        OutputError: The file is not a zip of stored .npy members.
+    """
+    out: dict[str, np.ndarray] = {}
+    try:
+        with zipfile.ZipFile(Path(path)) as archive, open(path, "rb") as handle:
+            for info in archive.infolist():
+                if info.compress_type != zipfile.ZIP_STORED or not info.filename.endswith(".npy"):
+                    raise OutputError(str(path), f"member {info.filename} is compressed or not .npy",
+                                      "give an NPZ written by mechscrew map")
+                handle.seek(info.header_offset)
+                local = handle.read(30)
+                if local[:4] != b"PK\x03\x04":
+                    raise OutputError(str(path), "is a damaged zip", "give an NPZ written by mechscrew map")
+                name_length, extra_length = struct.unpack("<HH", local[26:30])
+                handle.seek(info.header_offset + 30 + name_length + extra_length)
+                version = np.lib.format.read_magic(handle)
+                reader = np.lib.format.read_array_header_1_0 if version == (1, 0) else \
+                    np.lib.format.read_array_header_2_0
+                shape, fortran, dtype = reader(handle)
+                if dtype.hasobject:
+                    raise OutputError(str(path), f"member {info.filename} holds objects",
+                                      "give an NPZ written by mechscrew map")
+                name = info.filename[:-4]
+                if int(np.prod(shape)) == 0 or dtype.itemsize == 0:
+                    out[name] = np.zeros(shape, dtype=dtype)
+                    continue
+                out[name] = np.memmap(Path(path), dtype=dtype, mode="r", offset=handle.tell(), shape=shape,
+                                      order="F" if fortran else "C")
+    except (OSError, ValueError, zipfile.BadZipFile, struct.error) as err:
+        raise OutputError(str(path), f"cannot be read ({err})", "give an NPZ written by mechscrew map") from err
+    return out
+
+
+def read(path: str | Path, schema: str) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """The metadata and the columns (:data:`COLUMNS`, in memory) of a map file, by its suffix.
+
+    Raises:
+        OutputError: Another suffix, or not a mechscrew map of ``schema``.
+    """
+    kind = output_format(path)
+    meta = parquet_metadata(path) if kind == "parquet" else _npz_metadata(path)
+    if "schema" not in meta or str(meta["schema"]) != schema:
+        raise OutputError(str(path), "is not a mechscrew map", f"give a file written by mechscrew map ({schema})")
+    if kind == "parquet":
+        driven = [str(x) for x in meta["driven"]]
+        try:
+            return meta, {name: read_parquet_rows(path, None, name, driven) for name in COLUMNS}
+        except (OSError, KeyError, ValueError, _pyarrow(path).ArrowException) as err:
+            raise OutputError(str(path), f"cannot be read ({err})", "give a file written by mechscrew map") from err
+    try:
+        with np.load(Path(path), allow_pickle=False) as data:
+            return meta, {name: data[name] for name in COLUMNS}
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile) as err:
+        raise OutputError(str(path), f"cannot be read ({err})", "give an NPZ written by mechscrew map") from err
+
+
+def _npz_metadata(path: str | Path) -> dict[str, np.ndarray]:
+    try:
+        with np.load(Path(path), allow_pickle=False) as data:
+            if not hasattr(data, "files"):
+                return {}
+            return {name: data[name] for name in data.files if name not in COLUMNS}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as err:
+        raise OutputError(str(path), f"cannot be read ({err})", "give an NPZ written by mechscrew map") from err
+
+
+def metadata(path: str | Path, schema: str) -> dict[str, np.ndarray]:
+    """The metadata of a map file of either format.
+
+    Raises:
+        OutputError: Another suffix, or not a mechscrew map of ``schema``.
+    """
+    meta = parquet_metadata(path) if output_format(path) == "parquet" else _npz_metadata(path)
+    if "schema" not in meta or str(meta["schema"]) != schema:
+        raise OutputError(str(path), "is not a mechscrew map", f"give a file written by mechscrew map ({schema})")
+    return meta
