@@ -40,13 +40,13 @@ from collections import Counter
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
-from . import kinematics, validate, workspace_map_io
+from . import kinematics, validate, workspace_map_dask, workspace_map_io
 from .actuation import actuated_freedoms
 from .closure import close as close_loops
 from .exceptions import ClosureError, ConfigurationError, OutputError, TrajectoryError
@@ -55,8 +55,9 @@ from .pipeline import Pipeline, pipeline_for
 from .stack_closure import close_stack
 from .transitions import KEYS
 from .utils import DEFAULT, Tolerances, one_thread, readonly
+from .workspace_map_dask import LazyMap
 
-__all__ = ["CHUNK", "CLASSES", "SCHEMA", "WorkspaceMap", "parse_grid", "read_map", "workspace_map"]
+__all__ = ["CHUNK", "CLASSES", "SCHEMA", "LazyMap", "WorkspaceMap", "parse_grid", "read_map", "workspace_map"]
 
 SCHEMA = "mechscrew.map/1"
 #: Class names; a configuration's ``code`` is the index.
@@ -122,6 +123,11 @@ class WorkspaceMap:
         """Number of configurations of each class (every class listed)."""
         found = np.bincount(np.asarray(self.code, dtype=int), minlength=len(CLASSES))
         return {name: int(n) for name, n in zip(CLASSES, found, strict=True)}
+
+    def to_dask(self, chunk: int = CHUNK) -> LazyMap:
+        """The columns as dask arrays of ``chunk`` rows a chunk (:func:`read_map` with ``lazy=True``
+        gives the same backed by the file instead of memory)."""
+        return workspace_map_dask.from_arrays(self, chunk)
 
 
 def parse_grid(spec: str | Sequence[str], source: str = "--grid") -> dict[str, np.ndarray]:
@@ -321,41 +327,6 @@ def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
     return job.start, out
 
 
-#: Chunks in flight per worker: bounds the memory of results not yet written.
-_IN_FLIGHT = 2
-#: Seconds to wait for a cluster or scheduler to answer.
-_CONNECT_TIMEOUT = 60
-
-
-def _run_all(setup: _Setup, jobs: Iterator[_Job], workers: int, scheduler: str | None
-             ) -> Iterator[tuple[int, dict[str, np.ndarray]]]:
-    """The chunks run on Dask workers, a bounded number at a time, yielded as they finish."""
-    try:
-        import logging
-
-        from distributed import Client, LocalCluster, as_completed
-    except ImportError as err:
-        raise ConfigurationError(setup.model.source, "--workers", "needs dask.distributed",
-                                 "install it: pip install 'dask[distributed]>=2025,<2027'", option="--workers") from err
-    cluster = None if scheduler else LocalCluster(
-        n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
-        silence_logs=logging.ERROR)
-    try:
-        with Client(scheduler or cluster, timeout=_CONNECT_TIMEOUT) as client:
-            shared = client.scatter(setup, broadcast=True, hash=False)  # each worker unpickles the model once
-            window = _IN_FLIGHT * max(1, len(client.scheduler_info().get("workers", {})) or workers or 1)
-            pending = as_completed()
-            for job in jobs:
-                pending.add(client.submit(_run, shared, job, pure=False))
-                if pending.count() >= window:
-                    yield next(pending).result()
-            for future in pending:
-                yield future.result()
-    finally:
-        if cluster is not None:
-            cluster.close()
-
-
 def _row_values(axes: Sequence[np.ndarray], rows: np.ndarray) -> np.ndarray:
     """(len(rows), d) grid values of the given C-order rows."""
     index = np.unravel_index(rows, tuple(a.size for a in axes))
@@ -454,6 +425,7 @@ def workspace_map(
     progress: Callable[[int], None] | None = None,
     workers: int = 0,
     scheduler: str | None = None,
+    timeout: float = 60.0,
 ) -> WorkspaceMap:
     """Classify every configuration of a grid of driven values, or of scattered samples.
 
@@ -476,13 +448,15 @@ def workspace_map(
             worker processes (one thread each; 0: in this process). The result is the
             serial one, bit for bit: every chunk starts from the same first column.
         scheduler: The address of an existing Dask scheduler to run the chunks on instead.
+        timeout: Seconds to wait for the scheduler (or the LocalCluster) to answer [s].
 
     Raises:
         TrajectoryError: Neither or both of ``grid`` and ``samples``, or malformed values.
         ConfigurationError: A driven joint is unknown or has more than one freedom.
         OutputError: ``output`` cannot be written, has a suffix other than .npz or .parquet, or
             is Parquet without pyarrow installed.
-        ConfigurationError: ``workers`` or ``scheduler`` without ``dask.distributed`` installed.
+        ConfigurationError: ``workers`` or ``scheduler`` without ``dask.distributed`` installed,
+            or no scheduler answered within ``timeout``.
     """
     if workers < 0:
         raise TrajectoryError("map", None, f"workers {workers}", "give 0 (this process) or more worker processes")
@@ -512,10 +486,14 @@ def workspace_map(
     actuated = tuple(driven if actuated is None else actuated)
     nq, _ = kinematics.sizes(model)
     folder = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent)) if target is not None else None
+    cluster = None
     try:
         if workers or scheduler:  # enough chunks to keep every worker busy (the result does not depend on it)
             chunk = min(chunk, max(1, -(-n // (4 * max(workers, 2)))))
         setup = _Setup(model, order, thresholds, actuated, driven, close, tolerance)
+        # The workers start (and make their pipelines) while this process closes the first column.
+        cluster = workspace_map_dask.Cluster(model.source, workers, scheduler, timeout, setup) \
+            if workers or scheduler else None
         with one_thread():
             _, closer = setup.tools()
             out = _columns(n, len(driven), nq, folder)
@@ -523,7 +501,7 @@ def workspace_map(
             scattered = np.stack(columns, axis=1) if samples is not None or n == 1 else None
             grid_axes = columns if scattered is None else None
             jobs = _jobs(closer, grid_axes, scattered, reference, chunk)
-            parts = _run_all(setup, jobs, workers, scheduler) if workers or scheduler else \
+            parts = workspace_map_dask.run_chunks(cluster, _run, jobs) if cluster is not None else \
                 (_run(setup, job) for job in jobs)
             done = 0
             for start, part in parts:
@@ -539,6 +517,8 @@ def workspace_map(
             return _assemble(meta, out)
         workspace_map_io.write(out, meta, folder, target)  # type: ignore[arg-type]
     finally:
+        if cluster is not None:
+            cluster.close()
         if folder is not None:
             shutil.rmtree(folder, ignore_errors=True)
     return read_map(target)
@@ -574,12 +554,29 @@ def _assemble(meta: Mapping[str, np.ndarray], out: Mapping[str, np.ndarray]) -> 
     )
 
 
-def read_map(path: str | Path) -> WorkspaceMap:
+@overload
+def read_map(path: str | Path, lazy: Literal[False] = False) -> WorkspaceMap: ...
+
+
+@overload
+def read_map(path: str | Path, lazy: Literal[True]) -> LazyMap: ...
+
+
+def read_map(path: str | Path, lazy: bool = False) -> WorkspaceMap | LazyMap:
     """A map written by :func:`workspace_map` with ``output``: an .npz or a .parquet file (by its suffix).
+
+    Args:
+        path: The file.
+        lazy: Return a :class:`mechscrew.workspace_map_dask.LazyMap` whose columns are dask
+            arrays backed by the file (NPZ members memory-mapped, Parquet row groups read on
+            demand) instead of reading the columns into memory.
 
     Raises:
         OutputError: The file is not a mechscrew map, or has another suffix, or is Parquet
             without pyarrow installed.
+        ConfigurationError: ``lazy`` without dask installed.
     """
+    if lazy:
+        return workspace_map_dask.read_lazy(path, SCHEMA)
     meta, columns = workspace_map_io.read(path, SCHEMA)
     return _assemble(meta, columns)

@@ -1,0 +1,310 @@
+"""Workspace maps on Dask: the chunks on a cluster, its progress bar, and lazy, file-backed results.
+
+- :class:`Cluster` starts a ``dask.distributed`` ``LocalCluster`` (or connects to a scheduler)
+  in a background thread, so that the workers start while this process closes the grid's
+  first column; :func:`run_chunks` then runs the chunks on it, a bounded number at a time,
+  and yields their results as they complete (the caller writes them out at once: memory
+  stays bounded by the chunks in flight).
+- :class:`TerminalBar` is distributed's text progress bar, drawn on stderr as results arrive.
+- :class:`LazyMap` (:func:`read_lazy`, :meth:`mechscrew.WorkspaceMap.to_dask`) holds a map's
+  columns as dask arrays backed by the file (NPZ members memory-mapped at their offset in
+  the zip, Parquet read row group by row group), so a map larger than memory can be
+  reduced without loading it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import sys
+import threading
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import workspace_map_io
+from .exceptions import ConfigurationError
+from .near import DEFAULT_TOLERANCE, DesignTolerance
+
+__all__ = ["CONNECT_TIMEOUT", "IN_FLIGHT", "Cluster", "LazyMap", "TerminalBar", "read_lazy", "run_chunks"]
+
+#: Chunks in flight per worker: bounds the memory of results not yet written.
+IN_FLIGHT = 2
+#: Seconds to wait for a cluster or scheduler to answer.
+CONNECT_TIMEOUT = 60.0
+_EXTRA = "install it: pip install 'mechscrew[dask]'"
+
+
+def _distributed(source: str, option: str) -> Any:
+    try:
+        import distributed
+    except ImportError as err:
+        raise ConfigurationError(source, option, "needs dask.distributed", _EXTRA, option=option) from err
+    return distributed
+
+
+class Cluster:
+    """A Dask client, connected in a background thread from the moment this is made.
+
+    Args:
+        source: The model's file (named in errors).
+        workers: Worker processes of a ``LocalCluster`` on this machine (one thread each).
+        scheduler: The address of an existing scheduler instead.
+        timeout: Seconds to wait for the scheduler or the cluster [s].
+        setup: What every job needs besides its rows (picklable, with a ``tools()`` method):
+            scattered to every worker once connected, and each worker's ``tools()`` made then.
+    """
+
+    def __init__(self, source: str, workers: int, scheduler: str | None, timeout: float = CONNECT_TIMEOUT,
+                 setup: Any = None) -> None:
+        self.source, self.workers, self.scheduler, self.timeout = source, workers, scheduler, timeout
+        self.setup, self.shared = setup, None
+        self._distributed = _distributed(source, "--scheduler" if scheduler else "--workers")
+        self._client: Any = None
+        self._cluster: Any = None
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._start, name="mechscrew-map-cluster", daemon=True)
+        self._thread.start()
+
+    def _start(self) -> None:
+        import logging
+
+        distributed = self._distributed
+        try:
+            if self.scheduler is None:
+                self._cluster = distributed.LocalCluster(
+                    n_workers=self.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                    dashboard_address=None, silence_logs=logging.ERROR)
+            self._client = distributed.Client(self._cluster or self.scheduler, timeout=self.timeout)
+            if self.setup is not None:  # each worker unpickles the model once and makes its pipeline now
+                self.shared = self._client.scatter(self.setup, broadcast=True, hash=False)
+                for address in self._client.scheduler_info().get("workers", {}):
+                    self._client.submit(_warm, self.shared, workers=[address], pure=False, allow_other_workers=True)
+        except BaseException as err:  # handed to the caller's thread
+            self._error = err
+
+    def client(self) -> Any:
+        """The connected client.
+
+        Raises:
+            ConfigurationError: No scheduler answered in time, or the address is malformed.
+        """
+        self._thread.join(self.timeout + 30)
+        if self._client is None:
+            where = self.scheduler or "a LocalCluster"
+            reason = f" ({type(self._error).__name__}: {self._error})" if self._error is not None else ""
+            option = "--scheduler" if self.scheduler else "--workers"
+            raise ConfigurationError(self.source, where, f"no Dask scheduler answered within {self.timeout:g} s"
+                                     + reason, "start one or check the address (tcp://HOST:PORT)", option=option)
+        return self._client
+
+    def close(self) -> None:
+        """Disconnect (and stop the LocalCluster this made)."""
+        self._thread.join(self.timeout + 30)
+        parts, self._client, self._cluster = (self._client, self._cluster), None, None
+        for part in parts:
+            if part is not None:
+                with contextlib.suppress(Exception):  # closing is best effort
+                    part.close()
+
+
+def _warm(setup: Any) -> None:
+    """Make the worker's pipeline for this setup (the model unpickled once, then cached)."""
+    setup.tools()
+
+
+def run_chunks(cluster: Cluster, run: Callable[[Any, Any], Any], jobs: Iterator[Any]) -> Iterator[Any]:
+    """``run(setup, job)`` for every job on the cluster (the setup it scattered), at most
+    :data:`IN_FLIGHT` a worker at a time, yielded as they complete (not in order).
+
+    The first job is made here before waiting for the cluster (on a grid that closes the
+    first column), while the cluster starts and its workers make their pipelines.
+    """
+    distributed = cluster._distributed
+    try:
+        first = next(jobs, None)
+        client = cluster.client()
+        shared = cluster.shared if cluster.shared is not None else client.scatter(cluster.setup, broadcast=True,
+                                                                                  hash=False)
+        count = len(client.scheduler_info().get("workers", {})) or cluster.workers or 1
+        window = IN_FLIGHT * max(1, count)
+        pending = distributed.as_completed()
+        for job in ([] if first is None else [first]), jobs:
+            for one in job:
+                pending.add(client.submit(run, shared, one, pure=False))
+                if pending.count() >= window:
+                    yield next(pending).result()
+        for future in pending:
+            yield future.result()
+    finally:
+        cluster.close()
+
+
+class TerminalBar:
+    """distributed's text progress bar (:class:`distributed.diagnostics.progressbar.TextProgressBar`),
+    drawn on stderr and advanced as results are written, so the results keep streaming.
+
+    Args:
+        total: Configurations in the map.
+    """
+
+    def __init__(self, total: int) -> None:
+        from distributed.diagnostics.progressbar import TextProgressBar
+
+        class _Bar(TextProgressBar):  # type: ignore[misc]
+            def _draw_bar(self, remaining: int, all: int, **kwargs: Any) -> None:  # distributed's names
+                saved, sys.stdout = sys.stdout, sys.stderr
+                try:
+                    super()._draw_bar(remaining, all, **kwargs)
+                finally:
+                    sys.stdout = saved
+
+            def _draw_stop(self, **kwargs: Any) -> None:
+                sys.stderr.write("\n")
+                sys.stderr.flush()
+
+        self.total = total
+        self._bar = _Bar([], scheduler="tcp://127.0.0.1:0", start=False)
+        self._bar._draw_bar(total, total)
+
+    def __call__(self, done: int) -> None:
+        """Draw the bar with ``done`` configurations of the total done."""
+        self._bar._draw_bar(self.total - done, self.total)
+        if done >= self.total:
+            self._bar._draw_stop()
+
+
+@dataclass(frozen=True)
+class LazyMap:
+    """A workspace map whose columns are dask arrays (rows chunked), backed by its file.
+
+    Attributes:
+        model: Model name.
+        source: File the model was read from.
+        driven: The driven joints, one column of ``values`` each.
+        shape: The grid's shape, or ``(N,)`` for scattered samples.
+        columns: ``values`` (N, d) [rad or m], ``q`` (N, nq), ``closed``, the counts
+            (``net_freedom``, ``redundant_constraints``, ``idle``, ``locked_remaining``,
+            ``rank``), ``distance`` [rad, lengths / L], ``code`` → dask array.
+        generic: The generic counts.
+        actuated: Joints locked for the actuation count.
+        tolerance: Design tolerance of the near-singular class.
+        scattered: The rows are scattered samples, not a grid.
+        class_names: The class of each code.
+    """
+
+    model: str
+    source: str
+    driven: tuple[str, ...]
+    shape: tuple[int, ...]
+    columns: Mapping[str, Any]
+    generic: Mapping[str, int]
+    actuated: tuple[str, ...]
+    tolerance: DesignTolerance = DEFAULT_TOLERANCE
+    scattered: bool = False
+    class_names: tuple[str, ...] = ()
+
+    def __len__(self) -> int:
+        return int(self.columns["code"].shape[0])
+
+    def __getattr__(self, name: str) -> Any:
+        columns = object.__getattribute__(self, "columns")
+        if name in columns:
+            return columns[name]
+        raise AttributeError(name)
+
+    def counts(self) -> dict[str, int]:
+        """Number of configurations of each class (computed chunk by chunk)."""
+        import dask.array as da
+
+        found = da.bincount(self.columns["code"].astype(np.int64), minlength=len(self.class_names)).compute()
+        return {name: int(n) for name, n in zip(self.class_names, found, strict=False)}
+
+    def compute(self) -> Any:
+        """The whole map in memory, a :class:`mechscrew.WorkspaceMap`."""
+        import dask
+
+        from .utils import readonly
+        from .workspace_map import WorkspaceMap
+
+        names = list(self.columns)
+        arrays = dict(zip(names, dask.compute(*(self.columns[k] for k in names)), strict=True))
+        ints = {key: readonly(np.asarray(arrays[key], dtype=int), int)
+                for key in ("net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank")}
+        return WorkspaceMap(
+            model=self.model, source=self.source, driven=self.driven, shape=self.shape,
+            values=readonly(arrays["values"]), q=readonly(arrays["q"]), closed=readonly(arrays["closed"], bool),
+            distance=readonly(arrays["distance"]), code=readonly(arrays["code"], np.int8), generic=dict(self.generic),
+            actuated=self.actuated, tolerance=self.tolerance, scattered=self.scattered, **ints)
+
+
+def _lazy_meta(meta: Mapping[str, np.ndarray]) -> dict[str, Any]:
+    length = float(meta["tolerance"][1])
+    return {
+        "model": str(meta["model"]), "source": str(meta["source"]), "driven": tuple(str(x) for x in meta["driven"]),
+        "shape": tuple(int(x) for x in meta["shape"]),
+        "generic": dict(zip((str(k) for k in meta["generic_keys"]), (int(v) for v in meta["generic"]), strict=True)),
+        "actuated": tuple(str(x) for x in meta["actuated"]),
+        "tolerance": DesignTolerance(float(meta["tolerance"][0]), None if np.isnan(length) else length),
+        "scattered": bool(meta["scattered"]), "class_names": tuple(str(x) for x in meta["class_names"]),
+    }
+
+
+def read_lazy(path: str | Path, schema: str, chunk: int = workspace_map_io.ROW_GROUP) -> LazyMap:
+    """A map file's columns as dask arrays: NPZ members memory-mapped, Parquet row groups read on demand.
+
+    Args:
+        path: An .npz or .parquet map.
+        schema: The schema id the file must carry.
+        chunk: Rows per dask chunk (NPZ; a Parquet chunk is a row group).
+
+    Raises:
+        OutputError: Not a mechscrew map.
+        ConfigurationError: dask is not installed.
+    """
+    try:
+        import dask
+        import dask.array as da
+    except ImportError as err:
+        raise ConfigurationError(str(path), "lazy", "needs dask", _EXTRA, option="read_map") from err
+    meta = workspace_map_io.metadata(path, schema)
+    info = _lazy_meta(meta)
+    columns: dict[str, Any] = {}
+    if workspace_map_io.output_format(path) == "npz":
+        members = workspace_map_io.npz_members(path)
+        for name in workspace_map_io.COLUMNS:
+            array = members[name]
+            columns[name] = da.from_array(array, chunks=(max(1, chunk), *array.shape[1:]), asarray=False,
+                                          name=f"mechscrew-map-{name}-{Path(path).resolve()}")
+        return LazyMap(columns=columns, **info)
+    groups = workspace_map_io.parquet_row_groups(path)
+    n = sum(groups)
+    first = {name: workspace_map_io.read_parquet_rows(path, 0, name, info["driven"]) if groups else None
+             for name in workspace_map_io.COLUMNS}
+    for name in workspace_map_io.COLUMNS:
+        sample = first[name]
+        if sample is None or n == 0:
+            columns[name] = da.zeros((0,), dtype=float)
+            continue
+        read = dask.delayed(workspace_map_io.read_parquet_rows, pure=True)
+        parts = [da.from_delayed(read(str(path), g, name, info["driven"]), shape=(rows, *sample.shape[1:]),
+                                 dtype=sample.dtype) for g, rows in enumerate(groups)]
+        columns[name] = da.concatenate(parts, axis=0)
+    return LazyMap(columns=columns, **info)
+
+
+def from_arrays(result: Any, chunk: int) -> LazyMap:
+    """A map in memory (a :class:`mechscrew.WorkspaceMap`) as a :class:`LazyMap` of dask arrays."""
+    import dask.array as da
+
+    from .workspace_map import CLASSES
+
+    columns = {name: da.from_array(np.asarray(getattr(result, name)),
+                                   chunks=(max(1, chunk), *np.shape(getattr(result, name))[1:]))
+               for name in workspace_map_io.COLUMNS}
+    return LazyMap(model=result.model, source=result.source, driven=result.driven, shape=result.shape,
+                   columns=columns, generic=dict(result.generic), actuated=result.actuated,
+                   tolerance=result.tolerance, scattered=result.scattered,
+                   class_names=tuple(CLASSES))
