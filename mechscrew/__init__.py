@@ -37,7 +37,11 @@ from .screws import ScrewAxis
 from .suggest import Change, Suggestion, Suggestions, suggest
 from .sweep import Sweep, Transition, read_trajectory, sweep
 from .utils import Tolerances
-from .workspace_map import WorkspaceMap, read_map, workspace_map
+from .workspace_map import LazyMap, WorkspaceMap, read_map, workspace_map
+
+#: ``mechscrew.map(model, grid, ...)``: the documented name of :func:`workspace_map` (kept out
+#: of ``__all__``, so that ``from mechscrew import *`` does not shadow the builtin ``map``).
+map = workspace_map  # noqa: A001
 
 __all__ = [
     "ROBOTS",
@@ -54,6 +58,7 @@ __all__ = [
     "IdentityError",
     "IdleFreedom",
     "JointScrews",
+    "LazyMap",
     "LoopRows",
     "MechscrewError",
     "ModelNotFoundError",

@@ -17,7 +17,7 @@ import json
 import math
 import os
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import NoReturn, TextIO
 
@@ -296,13 +296,16 @@ def _parser() -> argparse.ArgumentParser:
     wmap.add_argument("--driven", metavar="J1,J2,...", help="the joints of the --samples columns")
     wmap.add_argument("--random", type=int, metavar="N", help="N configurations drawn uniformly in the --grid box")
     wmap.add_argument("--seed", type=int, default=0, help="random seed of --random (default: 0)")
-    wmap.add_argument("-o", "--output", required=True, metavar="FILE.npz", help="the columns, one row a configuration")
+    wmap.add_argument("-o", "--output", required=True, metavar="FILE.npz|FILE.parquet",
+                      help="the columns, one row a configuration (.parquet needs the parquet extra: pyarrow)")
     wmap.add_argument("--plot", metavar="OUT.png|OUT.svg", help="a heat map of the classes (slices for > 2 axes)")
     wmap.add_argument("--chunk", type=int, default=4096, help="configurations per chunk (bounds the memory)")
     wmap.add_argument("--no-close", dest="close", action="store_false", help="do not close the loops")
     wmap.add_argument("--workers", type=int, default=0, metavar="N", help="run the chunks on a dask.distributed "
                       "LocalCluster of N processes (default 0: in this process; needs dask.distributed)")
     wmap.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on an existing Dask scheduler")
+    wmap.add_argument("--connect-timeout", type=float, default=60.0, metavar="SECONDS",
+                      help="seconds to wait for the Dask scheduler or cluster (default: 60)")
     wmap.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation count "
                       "(default: the driven joints)")
     wmap.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
@@ -622,7 +625,7 @@ def _sample(args: argparse.Namespace) -> int:
 
 
 def _map(args: argparse.Namespace) -> int:
-    from . import workspace_map_report
+    from . import workspace_map_dask, workspace_map_report
     from .workspace_map import parse_grid, workspace_map
 
     if args.samples is not None and (args.grid or args.random is not None):
@@ -638,6 +641,8 @@ def _map(args: argparse.Namespace) -> int:
         raise _BadInputError(f"--chunk {args.chunk}: give at least 1 configuration a chunk")
     if not 0 <= args.workers <= 256:
         raise _BadInputError(f"--workers {args.workers}: give 0 (this process) to 256 worker processes")
+    if not (math.isfinite(args.connect_timeout) and 0 < args.connect_timeout <= 3600):
+        raise _BadInputError(f"--connect-timeout {args.connect_timeout}: give 0 < SECONDS <= 3600")
     if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg"):
         raise _BadInputError(f"--plot {args.plot}: pictures are written as .png or .svg")
     if args.plot and (args.random is not None or args.samples is not None):
@@ -662,11 +667,16 @@ def _map(args: argparse.Namespace) -> int:
         print(f"\rmechscrew map: {done:,} of {total:,} configurations", end="\n" if done >= total else "",
               file=sys.stderr, flush=True)
 
+    shown: Callable[[int], None] | None = progress if sys.stderr.isatty() else None
+    if shown is not None and (args.workers or args.scheduler):  # on Dask: distributed's text progress bar
+        with contextlib.suppress(ImportError):  # without distributed, workspace_map refuses in one line
+            shown = workspace_map_dask.TerminalBar(total)
+
     result = workspace_map(model, None if samples else grid, samples=samples, close=args.close, order=args.order,
                            actuated=actuated, tolerance=_parse_tolerance(args.tolerance),
                            thresholds=_thresholds(args.rank_tol), chunk=args.chunk, output=args.output,
-                           workers=args.workers, scheduler=args.scheduler,
-                           progress=progress if sys.stderr.isatty() else None)
+                           workers=args.workers, scheduler=args.scheduler, timeout=args.connect_timeout,
+                           progress=shown)
     if args.plot:
         workspace_map_report.plot(result, args.plot)
     _emit(workspace_map_report.to_text(result))

@@ -32,8 +32,9 @@ def test_the_test_extra_holds_no_lint_tool() -> None:
     extras = {name: {_normal(Requirement(r).name) for r in reqs}
               for name, reqs in PROJECT["optional-dependencies"].items()}
     view = {"meshcat", "trimesh", "pycollada"}  # the page: its viewer bundle, the links' meshes
-    assert extras["test"] == {"pytest", "hypothesis", "jsonschema", "dask"} | view  # the page and map tests
+    assert extras["test"] == {"pytest", "hypothesis", "jsonschema", "dask", "pyarrow"} | view  # the page and map tests
     assert extras["lint"] == {"ruff", "mypy"} and extras["view"] == view and extras["dask"] == {"dask"}
+    assert extras["parquet"] == {"pyarrow"}
 
 
 def test_every_dependency_is_used() -> None:
