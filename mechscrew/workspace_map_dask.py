@@ -94,8 +94,11 @@ class Cluster:
         self._thread.join(self.timeout + 30)
         if self._client is None:
             where = self.scheduler or "a LocalCluster"
-            reason = f" ({type(self._error).__name__}: {self._error})" if self._error is not None else ""
             option = "--scheduler" if self.scheduler else "--workers"
+            if isinstance(self._error, ValueError | TypeError):
+                raise ConfigurationError(self.source, where, f"is not a scheduler address ({self._error})",
+                                         "give tcp://HOST:PORT", option=option)
+            reason = f" ({type(self._error).__name__}: {self._error})" if self._error is not None else ""
             raise ConfigurationError(self.source, where, f"no Dask scheduler answered within {self.timeout:g} s"
                                      + reason, "start one or check the address (tcp://HOST:PORT)", option=option)
         return self._client

@@ -88,7 +88,7 @@ def require(path: str | Path) -> str:
 
 
 def write(columns: Mapping[str, np.ndarray], meta: Mapping[str, np.ndarray], folder: Path, target: Path,
-          rows: int = ROW_GROUP) -> None:
+          rows: int | None = None) -> None:
     """The columns (memory-mapped (N, …) arrays) and the metadata into ``target``, replaced atomically.
 
     The file is made in ``folder`` (a temporary folder beside ``target``) and moved into place.
@@ -98,7 +98,7 @@ def write(columns: Mapping[str, np.ndarray], meta: Mapping[str, np.ndarray], fol
         meta: The metadata, name → small array (``schema``, ``model``, ``driven``, ``shape``, …).
         folder: A temporary folder on the target's file system.
         target: The .npz or .parquet file.
-        rows: Rows per Parquet row group.
+        rows: Rows per Parquet row group (default :data:`ROW_GROUP`).
 
     Raises:
         OutputError: The file cannot be written.
@@ -111,7 +111,7 @@ def write(columns: Mapping[str, np.ndarray], meta: Mapping[str, np.ndarray], fol
     if kind == "npz":
         _write_npz(columns, meta, folder, partial)
     else:
-        _write_parquet(columns, meta, partial, target, rows)
+        _write_parquet(columns, meta, partial, target, ROW_GROUP if rows is None else rows)
     try:
         os.replace(partial, target)
     except OSError as err:

@@ -1,0 +1,122 @@
+"""Workspace-map files: Parquet read with pyarrow itself, NPZ members memory-mapped, refusals in one line."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import urdf_ext
+from mechscrew import workspace_map_io
+from mechscrew.cli import main
+from mechscrew.exceptions import OutputError
+from mechscrew.workspace_map import CLASSES, SCHEMA, read_map, workspace_map
+
+pq = pytest.importorskip("pyarrow.parquet")
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
+KEYS = ("values", "q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank",
+        "distance", "code")
+
+
+@pytest.fixture(scope="module")
+def tsai() -> urdf_ext.ClosedLoopModel:
+    return urdf_ext.load(MODELS / "tsai_3upu_base_plane.urdf")
+
+
+GRID = {"UA0_r0": np.linspace(-0.25, 0.25, 5), "P0": np.linspace(-0.125, 0.125, 3)}
+
+
+def test_parquet_holds_one_row_a_configuration_in_row_groups(tsai: urdf_ext.ClosedLoopModel, tmp_path: Path,
+                                                             monkeypatch: pytest.MonkeyPatch) -> None:
+    """Read with pyarrow itself: a column per driven joint, q as one fixed-size list of nq floats,
+    the counts, the class as a dictionary column, the metadata as JSON; 4 rows a row group."""
+    monkeypatch.setattr(workspace_map_io, "ROW_GROUP", 4)
+    whole = workspace_map(tsai, GRID)
+    written = workspace_map(tsai, GRID, output=tmp_path / "m.parquet")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.parquet"]  # no temporary file left
+    handle = pq.ParquetFile(tmp_path / "m.parquet")
+    assert handle.metadata.num_rows == 15 and handle.metadata.num_row_groups == 4
+    assert [handle.metadata.row_group(i).num_rows for i in range(4)] == [4, 4, 4, 3]
+    table = handle.read()
+    assert table.column_names == ["UA0_r0", "P0", "q", "closed", "net_freedom", "redundant_constraints", "idle",
+                                  "locked_remaining", "rank", "distance", "code", "class"]
+    assert str(table.schema.field("q").type) == "fixed_size_list<element: double>[11]"
+    assert str(table.schema.field("class").type) == "dictionary<values=string, indices=int8, ordered=0>"
+    assert np.array_equal(table["UA0_r0"].to_numpy(), np.repeat(GRID["UA0_r0"], 3))
+    assert np.array_equal(table["P0"].to_numpy(), np.tile(GRID["P0"], 5))
+    q = np.array(table["q"].to_pylist())
+    assert q.shape == (15, 11) and np.array_equal(q, whole.q)
+    assert np.array_equal(table["net_freedom"].to_numpy(), whole.net_freedom)
+    assert np.array_equal(table["net_freedom"].to_numpy()[6:9], [4, 4, 4])  # UA0_r0 = 0: the base plane
+    assert table["class"].to_pylist() == [CLASSES[c] for c in whole.code]
+    assert table["class"].to_pylist()[6:9] == ["constraint singular"] * 3
+    assert np.array_equal(table["distance"].to_numpy(), whole.distance, equal_nan=True)
+    meta = json.loads(table.schema.metadata[b"mechscrew"])
+    assert meta["schema"] == SCHEMA and meta["model"] == "tsai_3upu_base_plane" and meta["driven"] == ["UA0_r0", "P0"]
+    assert meta["shape"] == [5, 3] and meta["scattered"] is False and meta["actuated"] == ["UA0_r0", "P0"]
+    assert meta["generic"] == {"net_freedom": 3, "redundant_constraints": 0, "idle": 0, "locked_remaining": 1}
+    assert meta["tolerance"] == {"angle": 1e-9, "length": None} and meta["class_names"] == list(CLASSES)
+    for key in KEYS:  # and read_map gives the map in memory back
+        assert np.array_equal(getattr(written, key), getattr(whole, key), equal_nan=True), key
+    assert written.generic == whole.generic and written.shape == (5, 3) and written.driven == whole.driven
+
+
+def test_npz_and_parquet_of_scattered_samples_read_back_alike(tsai: urdf_ext.ClosedLoopModel, tmp_path: Path) -> None:
+    samples = {"UA0_r0": np.array([0.25, -0.25, 0.0]), "P0": np.array([0.0, 0.1, 0.1])}
+    a = workspace_map(tsai, samples=samples, output=tmp_path / "m.npz")
+    b = workspace_map(tsai, samples=samples, output=tmp_path / "m.parquet")
+    assert a.scattered and b.scattered and b.shape == (3,) and b.code.tolist() == [0, 0, 2]
+    for key in KEYS:
+        assert np.array_equal(getattr(a, key), getattr(b, key), equal_nan=True), key
+    members = workspace_map_io.npz_members(tmp_path / "m.npz")  # memory-mapped at their offsets in the zip
+    assert isinstance(members["q"], np.memmap) and np.array_equal(members["q"], a.q)
+    assert str(members["schema"]) == SCHEMA and members["driven"].tolist() == ["UA0_r0", "P0"]
+
+
+def test_an_existing_file_is_replaced(tsai: urdf_ext.ClosedLoopModel, tmp_path: Path) -> None:
+    target = tmp_path / "m.parquet"
+    target.write_bytes(b"old")
+    workspace_map(tsai, {"UA0_r0": np.array([0.0, 0.1]), "P0": np.array([0.0])}, output=target)
+    assert pq.ParquetFile(target).metadata.num_rows == 2 and sorted(p.name for p in tmp_path.iterdir()) == ["m.parquet"]
+
+
+def test_files_that_are_not_maps_are_refused_in_one_line(tmp_path: Path) -> None:
+    import pyarrow as pa
+
+    pq.write_table(pa.table({"x": [1, 2]}), tmp_path / "other.parquet")
+    np.savez(tmp_path / "other.npz", x=np.arange(3))
+    (tmp_path / "junk.parquet").write_bytes(b"not parquet at all")
+    (tmp_path / "junk.npz").write_bytes(b"not a zip")
+    for name in ("other.parquet", "other.npz", "junk.parquet", "junk.npz", "m.csv"):
+        with pytest.raises(OutputError) as err:
+            read_map(tmp_path / name)
+        assert "\n" not in str(err.value) and name in str(err.value)
+    with pytest.raises(OutputError, match=r"\.npz or \.parquet"):
+        read_map(tmp_path / "m.csv")
+
+
+def test_parquet_without_pyarrow_names_the_extra(tsai: urdf_ext.ClosedLoopModel, tmp_path: Path,
+                                                 monkeypatch: pytest.MonkeyPatch,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.setitem(sys.modules, "pyarrow", None)
+    monkeypatch.setitem(sys.modules, "pyarrow.parquet", None)
+    with pytest.raises(OutputError, match=r"mechscrew\[parquet\]"):
+        workspace_map(tsai, GRID, output=tmp_path / "m.parquet")
+    assert main(["map", str(MODELS / "four_bar.urdf"), "--grid", "O=0:1:3", "-o", str(tmp_path / "m.parquet")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "mechscrew[parquet]" in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_writes_parquet_and_refuses_other_suffixes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "m.parquet"
+    assert main(["map", str(MODELS / "four_bar.urdf"), "--grid", "O=-0.5:0.5:5", "-o", str(out)]) == 0
+    assert pq.read_table(out)["O"].to_pylist() == [-0.5, -0.25, 0.0, 0.25, 0.5]
+    capsys.readouterr()
+    assert main(["map", str(MODELS / "four_bar.urdf"), "--grid", "O=-0.5:0.5:5", "-o", str(tmp_path / "m.csv")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and ".npz" in err and ".parquet" in err
