@@ -77,7 +77,8 @@ class Cluster:
                 self._cluster = distributed.LocalCluster(
                     n_workers=self.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                     dashboard_address=None, silence_logs=logging.ERROR)
-            self._client = distributed.Client(self._cluster or self.scheduler, timeout=self.timeout)
+            self._client = distributed.Client(self._cluster or self.scheduler, timeout=self.timeout,
+                                              set_as_default=False)  # the caller's dask default is kept
             if self.setup is not None:  # each worker unpickles the model once and makes its pipeline now
                 self.shared = self._client.scatter(self.setup, broadcast=True, hash=False)
                 for address in self._client.scheduler_info().get("workers", {}):
@@ -133,7 +134,7 @@ def run_chunks(cluster: Cluster, run: Callable[[Any, Any], Any], jobs: Iterator[
                                                                                   hash=False)
         count = len(client.scheduler_info().get("workers", {})) or cluster.workers or 1
         window = IN_FLIGHT * max(1, count)
-        pending = distributed.as_completed()
+        pending = distributed.as_completed(loop=client.loop)
         for job in ([] if first is None else [first]), jobs:
             for one in job:
                 pending.add(client.submit(run, shared, one, pure=False))
