@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import contextlib
+import importlib.util
 import sys
 import threading
 from collections.abc import Callable, Iterator, Mapping
@@ -37,12 +38,14 @@ CONNECT_TIMEOUT = 60.0
 _EXTRA = "install it: pip install 'mechscrew[dask]'"
 
 
-def _distributed(source: str, option: str) -> Any:
+def _check_distributed(source: str, option: str) -> None:
+    """A one-line refusal when dask.distributed is not installed (without importing it here)."""
     try:
-        import distributed
-    except ImportError as err:
-        raise ConfigurationError(source, option, "needs dask.distributed", _EXTRA, option=option) from err
-    return distributed
+        found = importlib.util.find_spec("distributed") is not None
+    except (ImportError, ValueError):
+        found = False
+    if not found:
+        raise ConfigurationError(source, option, "needs dask.distributed", _EXTRA, option=option)
 
 
 class Cluster:
@@ -61,7 +64,8 @@ class Cluster:
                  setup: Any = None) -> None:
         self.source, self.workers, self.scheduler, self.timeout = source, workers, scheduler, timeout
         self.setup, self.shared = setup, None
-        self._distributed = _distributed(source, "--scheduler" if scheduler else "--workers")
+        _check_distributed(source, "--scheduler" if scheduler else "--workers")
+        self._distributed: Any = None
         self._client: Any = None
         self._cluster: Any = None
         self._error: BaseException | None = None
@@ -71,8 +75,10 @@ class Cluster:
     def _start(self) -> None:
         import logging
 
-        distributed = self._distributed
         try:
+            import distributed  # imported here, while the caller works
+
+            self._distributed = distributed
             if self.scheduler is None:
                 self._cluster = distributed.LocalCluster(
                     n_workers=self.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
@@ -85,6 +91,10 @@ class Cluster:
                     self._client.submit(_warm, self.shared, workers=[address], pure=False, allow_other_workers=True)
         except BaseException as err:  # handed to the caller's thread
             self._error = err
+
+    def ready(self) -> bool:
+        """Whether the connection attempt is over (connected or failed)."""
+        return not self._thread.is_alive()
 
     def client(self) -> Any:
         """The connected client.
@@ -120,26 +130,27 @@ def _warm(setup: Any) -> None:
 
 
 def run_chunks(cluster: Cluster, run: Callable[[Any, Any], Any], jobs: Iterator[Any]) -> Iterator[Any]:
-    """``run(setup, job)`` for every job on the cluster (the setup it scattered), at most
-    :data:`IN_FLIGHT` a worker at a time, yielded as they complete (not in order).
+    """``run(setup, job)`` for every job (the setup given to the cluster), yielded as they complete
+    (not in order).
 
-    The first job is made here before waiting for the cluster (on a grid that closes the
-    first column), while the cluster starts and its workers make their pipelines.
+    The first job is made (on a grid: the first column closed) while the cluster starts and
+    its workers make their pipelines; then the jobs run on the cluster, at most
+    :data:`IN_FLIGHT` a worker at a time. (Running jobs here too until the cluster is ready
+    was measured slower on 2 cores: the start-up then competes with them.)
     """
-    distributed = cluster._distributed
     try:
-        first = next(jobs, None)
+        job = next(jobs, None)  # on a grid: the first column closed here while the cluster starts
         client = cluster.client()
         shared = cluster.shared if cluster.shared is not None else client.scatter(cluster.setup, broadcast=True,
                                                                                   hash=False)
         count = len(client.scheduler_info().get("workers", {})) or cluster.workers or 1
         window = IN_FLIGHT * max(1, count)
-        pending = distributed.as_completed(loop=client.loop)
-        for job in ([] if first is None else [first]), jobs:
-            for one in job:
-                pending.add(client.submit(run, shared, one, pure=False))
-                if pending.count() >= window:
-                    yield next(pending).result()
+        pending = cluster._distributed.as_completed(loop=client.loop)
+        while job is not None:
+            pending.add(client.submit(run, shared, job, pure=False))
+            if pending.count() >= window:
+                yield next(pending).result()
+            job = next(jobs, None)
         for future in pending:
             yield future.result()
     finally:
