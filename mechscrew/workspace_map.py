@@ -23,8 +23,12 @@ line (along the last axis longer than 1) is closed by continuation along the oth
 then all lines of a chunk step together along that axis, each configuration starting from
 its closed neighbour with a secant predictor (:func:`mechscrew.stack_closure.close_stack`,
 the driven joints held; what it leaves open is closed one by one by :func:`mechscrew.close`).
-The result therefore does not depend on the chunk size. Scattered samples are each closed
-from the reference pose.
+The result therefore does not depend on the chunk size. Scattered samples are put in Morton
+order (:func:`mechscrew.sample_order.morton_order`, each axis scaled to its range) and the
+order is cut into chains of :data:`CHAIN` samples; each chain starts from the reference pose
+and each next sample from the last closed one of its chain (from the reference pose when
+that fails), all the chains of a chunk stepping together; the rows are written back in the
+given order. The cut does not depend on the chunk size or the workers.
 
 With ``output`` the columns are streamed chunk by chunk to memory-mapped files and packed
 into one NPZ or written to Parquet row group by row group (:mod:`mechscrew.workspace_map_io`;
@@ -52,6 +56,7 @@ from .closure import close as close_loops
 from .exceptions import ClosureError, ConfigurationError, OutputError, TrajectoryError
 from .near import DEFAULT_TOLERANCE, DesignTolerance, stack_distances
 from .pipeline import Pipeline, pipeline_for
+from .sample_order import morton_order
 from .stack_closure import close_stack
 from .transitions import KEYS
 from .utils import DEFAULT, Tolerances, one_thread, readonly
@@ -66,6 +71,9 @@ CLASSES = ("generic", "near-singular", "constraint singular", "actuation singula
 CHUNK = 4096
 #: Most configurations in one map.
 MAX_CONFIGURATIONS = 100_000_000
+#: Scattered samples in one continuation chain (their Morton order cut every CHAIN samples,
+#: whatever the chunk size or the workers, so that the map does not depend on them).
+CHAIN = 64
 
 
 @dataclass(frozen=True)
@@ -257,6 +265,28 @@ def _close_grid(closer: _Closer, axes: list[np.ndarray], reference: np.ndarray) 
     return q.reshape(-1, q.shape[-1]), closed.reshape(-1)
 
 
+def _close_chains(closer: _Closer, values: np.ndarray, reference: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Scattered (N, d) values in chain order, cut into chains of :data:`CHAIN` from row 0, closed
+    by continuation: each chain's first sample from the reference pose, each next one from the
+    last closed sample of its chain (from the reference when that fails); all chains step together.
+
+    Returns (N, nq) configurations and (N,) whether each closed.
+    """
+    n = values.shape[0]
+    starts = np.arange(0, n, CHAIN)
+    q = np.empty((n, reference.size))
+    closed = np.zeros(n, dtype=bool)
+    last = np.broadcast_to(reference, (starts.size, reference.size)).copy()
+    for j in range(min(CHAIN, n)):
+        chains = np.flatnonzero(starts + j < n)
+        rows = starts[chains] + j
+        fallback = np.broadcast_to(reference, (rows.size, reference.size))
+        q[rows], closed[rows] = closer.close(last[chains], fallback, values[rows])
+        ok = closed[rows]
+        last[chains[ok]] = q[rows[ok]]
+    return q, closed
+
+
 @dataclass(frozen=True)
 class _Setup:
     """What a chunk needs besides its rows: small and picklable (the model pickles as its text)."""
@@ -291,9 +321,10 @@ def _jobs(closer: _Closer, grid: list[np.ndarray] | None, scattered: np.ndarray 
           chunk: int) -> Iterator[_Job]:
     """The chunks, in order (on a grid, after closing the first column once, by continuation)."""
     if grid is None:
-        assert scattered is not None
-        for start in range(0, scattered.shape[0], chunk):
-            yield _Job(start, scattered[start:start + chunk])
+        assert scattered is not None  # in chain order: whole chains a chunk
+        size = max(1, chunk // CHAIN) * CHAIN
+        for start in range(0, scattered.shape[0], size):
+            yield _Job(start, scattered[start:start + size])
         return
     long = [i for i, a in enumerate(grid) if a.size > 1]
     k = long[-1]  # every later axis has one value: the lines along k are contiguous rows
@@ -311,9 +342,7 @@ def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
     with one_thread():
         pipeline, closer = setup.tools()
         if job.first is None:
-            reference = np.broadcast_to(np.asarray(setup.model.q_ref, dtype=float),
-                                        (job.values.shape[0], len(setup.model.q_ref)))
-            q, closed = closer.close(reference, reference, job.values)
+            q, closed = _close_chains(closer, job.values, np.asarray(setup.model.q_ref, dtype=float))
             values = job.values
         else:
             assert job.first_closed is not None
@@ -499,13 +528,19 @@ def workspace_map(
             out = _columns(n, len(driven), nq, folder)
             reference = np.asarray(model.q_ref, dtype=float)
             scattered = np.stack(columns, axis=1) if samples is not None or n == 1 else None
+            sequence = None
+            if scattered is not None:  # chains of neighbours
+                sequence = morton_order(scattered)
+                scattered = scattered[sequence]
             grid_axes = columns if scattered is None else None
             jobs = _jobs(closer, grid_axes, scattered, reference, chunk)
             parts = workspace_map_dask.run_chunks(cluster, _run, jobs) if cluster is not None else \
                 (_run(setup, job) for job in jobs)
             done = 0
             for start, part in parts:
-                rows = slice(start, start + part["closed"].shape[0])
+                rows: slice | np.ndarray = slice(start, start + part["closed"].shape[0])
+                if sequence is not None:  # back in the user's order
+                    rows = sequence[rows]
                 for key, array in part.items():
                     out[key][rows] = array
                 done += part["closed"].shape[0]

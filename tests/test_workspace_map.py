@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import math
 import os
 import subprocess
@@ -205,3 +206,38 @@ def test_near_singular_cells_lie_within_the_tolerance_of_the_base_plane() -> Non
     assert 0 < np.sum(result.code == CODE["near-singular"]) < off.sum()
     right, left = result.distance[swing > 0], result.distance[swing < 0][::-1]
     assert np.all(np.diff(right) > 0) and np.allclose(right, left, rtol=1e-6)
+
+
+def test_scattered_samples_closed_by_chains_of_neighbours_as_if_alone(monkeypatch: pytest.MonkeyPatch) -> None:
+    """150 crank angles in random order, 3 chains of 64 neighbours (Morton order): the same counts and
+    configurations as each sample closed alone from the reference pose, written back in the given
+    order, and bit for bit the same whatever the chunk size."""
+    module = importlib.import_module("mechscrew.workspace_map")  # the module (the package's name is the function)
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    crank = np.random.default_rng(5).uniform(-0.5, 0.5, 150)
+    chained = workspace_map(model, samples={"O": crank})
+    assert module.CHAIN == 64 and np.array_equal(chained.values[:, 0], crank) and chained.closed.all()
+    for chunk in (1, 100, 1000):
+        other = workspace_map(model, samples={"O": crank}, chunk=chunk)
+        for key in ("q", "closed", "net_freedom", "locked_remaining", "rank", "distance", "code"):
+            assert np.array_equal(getattr(chained, key), getattr(other, key), equal_nan=True), (chunk, key)
+    monkeypatch.setattr(module, "CHAIN", 1)
+    alone = workspace_map(model, samples={"O": crank})
+    for key in ("closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank", "code"):
+        assert np.array_equal(getattr(chained, key), getattr(alone, key)), key
+    assert np.allclose(np.cos(chained.q), np.cos(alone.q), atol=1e-8)
+    assert np.allclose(np.sin(chained.q), np.sin(alone.q), atol=1e-8)
+    assert max(residual_norm(model, q)[0] for q in chained.q) < CLOSURE_TOL
+    held = np.array([kinematics.joint_values(model, q)["O"] for q in chained.q])
+    assert np.array_equal(held, crank)
+
+
+def test_morton_order_puts_neighbours_together() -> None:
+    from mechscrew.sample_order import morton_order
+
+    points = np.array([[0.0, 0.0], [1.0, 1.0], [0.0, 1.0], [1.0, 0.0], [0.1, 0.1]])
+    assert morton_order(points).tolist() == [0, 4, 3, 2, 1]  # x in the lower bit of each pair: (1, 0) before (0, 1)
+    shuffled = np.random.default_rng(0).permutation(100)
+    line = np.linspace(-3.0, 7.0, 100)[shuffled, None]
+    assert np.array_equal(line[morton_order(line), 0], np.sort(line[:, 0]))  # one axis: sorted
+    assert morton_order(np.zeros((3, 2))).tolist() == [0, 1, 2]  # equal keys keep their order
