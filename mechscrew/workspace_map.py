@@ -317,22 +317,33 @@ class _Job:
     first_closed: np.ndarray | None = None
 
 
+def _sizes(units: int, per: int, share: int) -> Iterator[tuple[int, int]]:
+    """(first, stop) of consecutive runs of ``units`` whole lines or chains, at most ``per`` a run;
+    with ``share`` workers, runs of equal size whose number is a multiple of ``share``, so that
+    the workers end together."""
+    size = per
+    if share > 0:
+        count = share * -(-units // (share * per))
+        size = max(1, -(-units // count))
+    for start in range(0, units, size):
+        yield start, min(units, start + size)
+
+
 def _jobs(closer: _Closer, grid: list[np.ndarray] | None, scattered: np.ndarray | None, reference: np.ndarray,
-          chunk: int) -> Iterator[_Job]:
-    """The chunks, in order (on a grid, after closing the first column once, by continuation)."""
+          chunk: int, share: int = 0) -> Iterator[_Job]:
+    """The chunks, in order (on a grid, after closing the first column once, by continuation);
+    ``share``: the number of workers sharing them (0: in this process)."""
     if grid is None:
         assert scattered is not None  # in chain order: whole chains a chunk
-        size = max(1, chunk // CHAIN) * CHAIN
-        for start in range(0, scattered.shape[0], size):
-            yield _Job(start, scattered[start:start + size])
+        chains = -(-scattered.shape[0] // CHAIN)
+        for first_chain, stop_chain in _sizes(chains, max(1, chunk // CHAIN), share):
+            yield _Job(first_chain * CHAIN, scattered[first_chain * CHAIN:stop_chain * CHAIN])
         return
     long = [i for i, a in enumerate(grid) if a.size > 1]
     k = long[-1]  # every later axis has one value: the lines along k are contiguous rows
     first, first_closed = _close_grid(closer, [*grid[:k], grid[k][:1], *grid[k + 1:]], reference)
     n = grid[k].size
-    per = max(1, chunk // n)
-    for line in range(0, first.shape[0], per):
-        stop = min(first.shape[0], line + per)
+    for line, stop in _sizes(first.shape[0], max(1, chunk // n), share):
         values = _row_values(grid, np.arange(line * n, stop * n)).reshape(stop - line, n, len(grid))
         yield _Job(line * n, values, first[line:stop], first_closed[line:stop])
 
@@ -517,8 +528,6 @@ def workspace_map(
     folder = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent)) if target is not None else None
     cluster = None
     try:
-        if workers or scheduler:  # enough chunks to keep every worker busy (the result does not depend on it)
-            chunk = min(chunk, max(1, -(-n // (4 * max(workers, 2)))))
         setup = _Setup(model, order, thresholds, actuated, driven, close, tolerance)
         # The workers start (and make their pipelines) while this process closes the first column.
         cluster = workspace_map_dask.Cluster(model.source, workers, scheduler, timeout, setup) \
@@ -533,7 +542,8 @@ def workspace_map(
                 sequence = morton_order(scattered)
                 scattered = scattered[sequence]
             grid_axes = columns if scattered is None else None
-            jobs = _jobs(closer, grid_axes, scattered, reference, chunk)
+            # On workers the chunks shrink towards the end (the result does not depend on it).
+            jobs = _jobs(closer, grid_axes, scattered, reference, chunk, max(workers, 2) if cluster else 0)
             parts = workspace_map_dask.run_chunks(cluster, _run, jobs) if cluster is not None else \
                 (_run(setup, job) for job in jobs)
             done = 0
