@@ -7,6 +7,9 @@ independent configurations, ``sweep`` follows a path and locates its transitions
 file or a model by name, ``from_pinocchio`` takes a ``pin.Model`` with its closure
 constraint models; ``report``, ``sweep_report``, ``sample_report`` and ``suggest_report``
 write the results as text and as the JSON contracts (schemas in ``mechscrew/schemas``).
+``map`` (the documented name of ``workspace_map``) classifies every configuration of a grid
+or of scattered samples, serially or on Dask, into an NPZ or Parquet file; ``read_map``
+reads it back, in memory or (``lazy=True``) as dask arrays backed by the file.
 """
 
 from . import export, report, sample_report, schemas, suggest_report, sweep_report
