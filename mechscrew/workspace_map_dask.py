@@ -92,7 +92,7 @@ class Cluster:
                 with dask.config.set({"distributed.worker.multiprocessing-method": START_METHOD}):
                     self._cluster = distributed.LocalCluster(
                         n_workers=self.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                        dashboard_address=None, silence_logs=logging.CRITICAL)  # shutdown noise; errors reach the client
+                        dashboard_address=None, silence_logs=logging.CRITICAL)  # errors reach the client
             self._client = distributed.Client(self._cluster or self.scheduler, timeout=self.timeout,
                                               set_as_default=False)  # the caller's dask default is kept
             if self.setup is not None:  # each worker unpickles the model once and makes its pipeline now
