@@ -72,8 +72,10 @@ CHUNK = 4096
 #: Most configurations in one map.
 MAX_CONFIGURATIONS = 100_000_000
 #: Scattered samples in one continuation chain (their Morton order cut every CHAIN samples,
-#: whatever the chunk size or the workers, so that the map does not depend on them).
-CHAIN = 64
+#: whatever the chunk size or the workers, so that the map does not depend on them). Measured
+#: on 8,192 random 3-UPU samples: 16 closes and classifies them in ~375 µs a sample, 8 in ~400,
+#: 64 in ~445 (the stacks are narrower) and each alone from the reference pose in ~430-490.
+CHAIN = 16
 
 
 @dataclass(frozen=True)

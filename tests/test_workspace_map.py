@@ -209,14 +209,14 @@ def test_near_singular_cells_lie_within_the_tolerance_of_the_base_plane() -> Non
 
 
 def test_scattered_samples_closed_by_chains_of_neighbours_as_if_alone(monkeypatch: pytest.MonkeyPatch) -> None:
-    """150 crank angles in random order, 3 chains of 64 neighbours (Morton order): the same counts and
+    """150 crank angles in random order, 10 chains of 16 neighbours (Morton order): the same counts and
     configurations as each sample closed alone from the reference pose, written back in the given
     order, and bit for bit the same whatever the chunk size."""
     module = importlib.import_module("mechscrew.workspace_map")  # the module (the package's name is the function)
     model = urdf_ext.load(MODELS / "four_bar.urdf")
     crank = np.random.default_rng(5).uniform(-0.5, 0.5, 150)
     chained = workspace_map(model, samples={"O": crank})
-    assert module.CHAIN == 64 and np.array_equal(chained.values[:, 0], crank) and chained.closed.all()
+    assert module.CHAIN == 16 and np.array_equal(chained.values[:, 0], crank) and chained.closed.all()
     for chunk in (1, 100, 1000):
         other = workspace_map(model, samples={"O": crank}, chunk=chunk)
         for key in ("q", "closed", "net_freedom", "locked_remaining", "rank", "distance", "code"):

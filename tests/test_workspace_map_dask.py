@@ -54,7 +54,7 @@ def test_a_map_on_an_existing_scheduler_is_the_serial_one_bit_for_bit(tsai: urdf
     serial = workspace_map(tsai, GRID, chunk=4)
     _same(serial, workspace_map(tsai, GRID, chunk=4, scheduler=address, timeout=10))
     assert serial.counts()["constraint singular"] == 4
-    rng = np.random.default_rng(2)  # scattered: 3 chains of neighbours, one a chunk on the cluster
+    rng = np.random.default_rng(2)  # scattered: 10 chains of 16 neighbours, 4 a chunk
     samples = {"UA0_r0": rng.uniform(-0.25, 0.25, 150), "P0": rng.uniform(-0.125, 0.125, 150)}
     _same(workspace_map(tsai, samples=samples), workspace_map(tsai, samples=samples, chunk=64, scheduler=address))
     assert main(["map", str(MODELS / "tsai_3upu_base_plane.urdf"), "--grid", "UA0_r0=-0.25:0.25:5,P0=-0.125:0.125:4",
