@@ -3,7 +3,8 @@
 Usage: ``python benchmarks/workspace_map.py [--lines N] [--per-line M] [--workers W] [--out FILE.json]``.
 The grid swings leg 0 of ``tsai_3upu_base_plane`` about its first U axis (N values through the
 base plane) and extends it (M values); every configuration is closed by continuation along
-the grid lines and classified. Each run is a child process, so its peak memory is its own.
+the grid lines and classified. ``start_up_seconds``: a 2-line map on the workers less the same
+map serially (the LocalCluster's start-up and shutdown). Each run is a child process, so its peak memory is its own.
 """
 
 from __future__ import annotations
@@ -62,8 +63,12 @@ def main() -> None:
             "no closure, serial": _run(args.lines, args.per_line, 0, False, Path(folder)),
             f"closure, {args.workers} workers": _run(args.lines, args.per_line, args.workers, True, Path(folder)),
         }
+        # Start-up of the workers: a map of 2 lines on them against the same serially.
+        tiny = {"serial": _run(2, args.per_line, 0, True, Path(folder)),
+                "workers": _run(2, args.per_line, args.workers, True, Path(folder))}
     serial, parallel = runs["closure, serial"], runs[f"closure, {args.workers} workers"]
     record = {"grid": [args.lines, args.per_line], "runs": runs,
+              "start_up_seconds": float(tiny["workers"]["seconds"]) - float(tiny["serial"]["seconds"]),  # type: ignore[arg-type]
               "speed_up": float(serial["seconds"]) / float(parallel["seconds"]),  # type: ignore[arg-type]
               "when": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
               "parent_peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
