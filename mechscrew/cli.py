@@ -31,11 +31,12 @@ from ._registry import DEFAULT_MODEL, bundled_models, expand, installed_robots, 
 from ._text import escape_controls
 from .analysis import Analysis, analyse
 from .exceptions import ClosureError, MechscrewError
-from .near import DesignTolerance
 from .sweep import read_trajectory, sweep
+from .tolerance import DesignTolerance
 from .utils import DEFAULT, Tolerances
+from .workspace_map import CHUNK
 
-__all__ = ["check_options", "check_result", "main"]
+__all__ = ["check_result", "main"]
 
 class _BadInputError(MechscrewError):
     """A bad option value: one line, exit code 2."""
@@ -299,7 +300,8 @@ def _parser() -> argparse.ArgumentParser:
     wmap.add_argument("-o", "--output", required=True, metavar="FILE.npz|FILE.parquet",
                       help="the columns, one row a configuration (.parquet needs the parquet extra: pyarrow)")
     wmap.add_argument("--plot", metavar="OUT.png|OUT.svg", help="a heat map of the classes (slices for > 2 axes)")
-    wmap.add_argument("--chunk", type=int, default=4096, help="configurations per chunk (bounds the memory)")
+    wmap.add_argument("--chunk", type=int, default=CHUNK,
+                      help=f"configurations per chunk (bounds the memory; default {CHUNK:,})")
     wmap.add_argument("--no-close", dest="close", action="store_false", help="do not close the loops")
     wmap.add_argument("--workers", type=int, default=0, metavar="N", help="run the chunks on a dask.distributed "
                       "LocalCluster of N processes (default 0: in this process; needs dask.distributed)")
@@ -489,12 +491,6 @@ def _check(args: argparse.Namespace) -> int:
         print()
         print(check_summary.to_text(outcomes))
     return check_summary.exit_code(outcomes)
-
-
-def check_options() -> frozenset[str]:
-    """The option strings ``mechscrew check`` accepts (``--q``, ``--lambda``, ...)."""
-    commands = next(a for a in _parser()._actions if isinstance(a, argparse._SubParsersAction))
-    return frozenset(option for action in commands.choices["check"]._actions for option in action.option_strings)
 
 
 def check_result(argv: Sequence[str], name: str | None = None,

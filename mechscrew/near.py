@@ -50,7 +50,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import kinematics
-from .utils import readonly
+from .distances import BlockSpectrum, Found, block_rows, block_spectrum, solve, stack_distances, tolerance_scale
+from .tolerance import DEFAULT_ANGLE, DEFAULT_TOLERANCE, FAR_DISTANCE, DesignTolerance
 
 if TYPE_CHECKING:
     from .pipeline import Pipeline
@@ -68,50 +69,8 @@ __all__ = [
     "stack_distances",
 ]
 
-#: Default design tolerance [rad]: tight, so that only decisions within rounding error are near.
-DEFAULT_ANGLE = 1e-9
-#: Largest first-order change taken at its word [rad, / L]; larger ones are reported as infinite.
-FAR_DISTANCE = 0.3
 #: A joint takes part in a singular vector when its freedoms' rates reach this fraction of the largest.
 _SUPPORT = 1e-3
-#: Elements (N · k · f) of one gradient batch: sweeps are chunked under it.
-_CHUNK = 2_000_000
-
-
-@dataclass(frozen=True)
-class DesignTolerance:
-    """A design or manufacturing tolerance.
-
-    Attributes:
-        angle: Axis rotation that counts as zero [rad].
-        length: Axis displacement that counts as zero [m]; ``None``: ``angle`` × the
-            mechanism's characteristic length.
-    """
-
-    angle: float = DEFAULT_ANGLE
-    length: float | None = None
-
-    def __post_init__(self) -> None:
-        # Up to the reach of the first-order distances: beyond it no decision is searched.
-        if not (isinstance(self.angle, float | int) and 1e-12 <= float(self.angle) <= FAR_DISTANCE):
-            raise ValueError(f"tolerance angle {self.angle!r} must lie in [1e-12, {FAR_DISTANCE}] rad (distances "
-                             "are first order up to there)")
-        if self.length is not None and not (isinstance(self.length, float | int) and float(self.length) > 0.0
-                                            and math.isfinite(float(self.length))):
-            raise ValueError(f"tolerance length {self.length!r} must be a positive length [m]")
-
-    def resolved(self, length: float) -> tuple[float, float]:
-        """(angle [rad], length [m]) with the default length for a mechanism of size ``length``."""
-        return float(self.angle), float(self.length) if self.length is not None else float(self.angle) * length
-
-    def describe(self, length: float) -> str:
-        """``1e-09 rad`` or ``1e-09 rad, 2e-06 m``."""
-        angle, span = self.resolved(length)
-        return f"{angle:.3g} rad" if self.length is None else f"{angle:.3g} rad, {span:.3g} m"
-
-
-#: The default design tolerance.
-DEFAULT_TOLERANCE = DesignTolerance()
 
 
 @dataclass(frozen=True)
@@ -248,99 +207,6 @@ def _vec(v: Sequence[float]) -> str:
     return "(" + ", ".join(f"{0.0 if abs(x) < 5e-5 else x:.4g}" for x in v) + ")"
 
 
-def _spatial(pipeline: Pipeline, js: kinematics.JointScrews) -> np.ndarray:
-    """(N, 6, F) twists at the centroid, lengths / L, translation columns unit (the ranked twists, spatial)."""
-    p = pipeline
-    out = np.array(js.twists, dtype=float)
-    out[:, 3:] += np.cross(out[:, :3], p.centre[None, :, None], axis=1)
-    out[:, 3:] /= p.length
-    out *= p.column_scale[None, None, :]
-    return out
-
-
-@dataclass(frozen=True)
-class _Raw:
-    """Singular values, vectors and derivative pieces of one block at N poses."""
-
-    sigma: np.ndarray  # (N, k) absolute singular values
-    vt: np.ndarray  # (N, k, f) right singular vectors
-    g: np.ndarray  # (N, R, 6, f) d(u_jᵀ [ζ, $_f]) / dζ, ζ a displacement at the centroid [α; β/L]
-    member: np.ndarray  # (f, E_b) freedom → joint
-    centres: np.ndarray  # (N, E_b, 3) joint centres, relative to the centroid, / L
-    edges: np.ndarray  # (E_b,) edges of the block with freedoms
-
-
-def _rows(pipeline: Pipeline, spatial: np.ndarray, b: int) -> tuple[np.ndarray, np.ndarray]:
-    """Block ``b`` of ``M_N`` (N, rows, f) assembled from spatial twists, and its loops' circuit weights."""
-    p = pipeline
-    block = p.decomposition.blocks[b]
-    f = block.freedoms
-    order, basis = p.order, p.basis
-    loops = np.array(block.loops, dtype=int)
-    t6 = spatial[:, :, f]  # (N, 6, f)
-    tl = t6 if basis is None else np.einsum("ij,njf->nif", basis, t6)
-    weights = p.graph.circuit[np.ix_(loops, p.freedom_edge[f])] if loops.size else np.zeros((0, f.size))
-    n = spatial.shape[0]
-    rows = (weights[None, :, None, :] * tl[:, None, :, :]).reshape(n, loops.size * order, f.size)
-    if block.couplings:
-        coupled = p.couplings[np.ix_(np.array(block.couplings, dtype=int), f)]
-        rows = np.concatenate([rows, np.broadcast_to(coupled, (n, *coupled.shape))], axis=1)
-    return rows, weights
-
-
-def _block(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int) -> _Raw | None:
-    """SVD of block ``b`` of ``M_N`` at N poses, with what the derivatives of its singular values need."""
-    p = pipeline
-    block = p.decomposition.blocks[b]
-    f = block.freedoms
-    if f.size == 0:
-        return None
-    order, basis = p.order, p.basis
-    loops = np.array(block.loops, dtype=int)
-    edge_of = p.freedom_edge[f]
-    t6 = spatial[:, :, f]  # (N, 6, f)
-    n = spatial.shape[0]
-    rows, weights = _rows(p, spatial, b)
-    if rows.shape[1] == 0:
-        return None
-    u, sigma, vt = np.linalg.svd(rows, full_matrices=True)  # (N, R, R), (N, k), (N, f, f)
-    k = sigma.shape[1]
-    vt = vt[:, :k]
-    r = rows.shape[1]
-    ul = u[:, : loops.size * order].reshape(n, loops.size, order, r)
-    w = np.einsum("nlrj,lf->njrf", ul, weights)  # (N, R, λ, f) the row weight each column meets
-    if basis is not None:
-        w = np.einsum("ri,njrf->njif", basis, w)  # back to spatial (6 rows)
-    omega, lin = t6[:, None, :3, :], t6[:, None, 3:, :]
-    w1, w2 = w[:, :, :3], w[:, :, 3:]
-    # uᵀ[ζ, $] with [ζ, $] = [a × ω; a × v + b × ω]: d/da = ω × w1 + v × w2, d/db = ω × w2.
-    g = np.concatenate([np.cross(omega, w1, axis=2) + np.cross(lin, w2, axis=2), np.cross(omega, w2, axis=2)],
-                       axis=2)
-    edges, position = np.unique(edge_of, return_inverse=True)
-    member = np.zeros((f.size, edges.size))
-    member[np.arange(f.size), position] = 1.0
-    c = (centres[:, edges] - p.centre[None, None, :]) / p.length  # (N, E_b, 3)
-    return _Raw(sigma, vt, g, member, c, edges)
-
-
-def _weights(pipeline: Pipeline, tolerance: DesignTolerance) -> np.ndarray:
-    """(6,) the tolerance's size of each displacement component: rotation [rad], translation / L."""
-    angle, span = tolerance.resolved(pipeline.length)
-    return np.array([angle] * 3 + [span / pipeline.length] * 3)
-
-
-def _jacobian(raw: _Raw, n: int, i: int, first: int) -> np.ndarray:
-    """(R − first, E_b, 6) d(u_jᵀ M v_i)/dξ_e for j ≥ first, ξ_e = (rotation about the joint's centre, β/L)."""
-    a = np.einsum("jcf,f,fe->jec", raw.g[n, first:], raw.vt[n, i], raw.member)
-    # ζ at the centroid = (α, β + c × α) for a rotation α about the joint's centre c.
-    a[:, :, :3] += np.cross(a[:, :, 3:], raw.centres[n][None], axis=2)
-    return a
-
-_LINEAR = FAR_DISTANCE
-#: A singular value below this fraction of its block's largest is zero to rounding: exact, distance 0.
-_NOISE = 1e-13
-
-
 @dataclass(frozen=True)
 class _Solved:
     """The single-joint changes that make one singular value exact."""
@@ -353,101 +219,25 @@ class _Solved:
     # then best rotation alone and best displacement alone when other joints
 
 
-def _least(a: np.ndarray, target: np.ndarray, sigma: float, scale: np.ndarray | None = None
-           ) -> tuple[np.ndarray, np.ndarray]:
-    """Per joint, the least-norm x with a_e x = target (E, R, c): norms (E,) (inf: no solution) and x (E, c).
-
-    ``scale`` (c,): the size of each unknown's unit [rad, / L], for the check of linearity.
-    """
-    x = np.einsum("ecr,r->ec", np.linalg.pinv(a, rcond=1e-10), target)
-    residual = np.linalg.norm(np.einsum("erc,ec->er", a, x) - target[None, :], axis=1)
-    norms = np.linalg.norm(x, axis=1)
-    physical = norms if scale is None else np.abs(x * scale[None, :]).max(axis=1)
-    # Beyond _LINEAR the first-order change means nothing: that joint is far, not near.
-    norms = np.where((residual <= 0.5 * sigma) & (physical <= _LINEAR), norms, np.inf)
-    return norms, x
-
-
-def _solve(raw: _Raw, n: int, i: int, scale: np.ndarray) -> _Solved:
-    """The smallest change of one joint that makes σ_i exactly zero, to first order.
-
-    σ_i vanishes where some v gives M v = 0: with v = v_i + δv, the rows of the large
-    singular values take up δv, and the others (u_j, j ≥ i, left null space included)
-    must vanish: Σ_e ∂(u_jᵀ M v_i)/∂ξ_e ξ_e = −σ_i δ_ij. Each joint's least-norm solution
-    (rotation alone, displacement alone, both) is its distance; a joint that cannot
-    make the system hold (a coupling ratio, which no geometry changes) is infinitely far.
-    """
-    sigma = float(raw.sigma[n, i])
-    if sigma <= _NOISE * float(raw.sigma[n, 0]):
-        return _Solved(0.0, 0.0, 0.0, 0.0, ())
-    a = _jacobian(raw, n, i, i)  # (R - i, E, 6)
-    # u_i's equation alone bounds every distance from below: far beyond first order, nothing to solve.
-    first = np.linalg.norm(a[0], axis=1)  # (E,)
-    reach = float(np.max(first)) * _LINEAR
-    if reach < sigma and float(np.max(np.linalg.norm(a[0] * scale[None, :], axis=1))) < sigma:
-        return _Solved(math.inf, math.inf, math.inf, math.inf, ())
-    target = np.zeros(a.shape[0])
-    target[0] = -sigma
-    per_joint = np.moveaxis(a, 1, 0)  # (E, R - i, 6)
-    rot, x_rot = _least(per_joint[:, :, :3], target, sigma)
-    disp, x_disp = _least(per_joint[:, :, 3:], target, sigma)
-    both, _ = _least(per_joint, target, sigma)
-    weighted, x_w = _least(per_joint * scale[None, None, :], target, sigma, scale)
+def _one(found: Found, k: int) -> _Solved:
+    """Pose ``k`` of a :func:`~mechscrew.distances.solve` with ``alone``, with its changes: the best
+    weighted joint's, then the best rotation alone and the best displacement alone when other joints."""
+    assert found.rotation is not None and found.displacement is not None
+    assert found.x_weighted is not None and found.x_rotation is not None and found.x_displacement is not None
+    weighted, rot, disp = (v[k] for v in found.per_joint)
     changes: list[tuple[int, np.ndarray]] = []
     if np.isfinite(weighted).any():
         e = int(np.argmin(weighted))
-        changes.append((e, x_w[e] * scale))
-    for norms, x, part in ((rot, x_rot, slice(0, 3)), (disp, x_disp, slice(3, 6))):
+        changes.append((e, found.x_weighted[k, e]))
+    for norms, x, part in ((rot, found.x_rotation[k], slice(0, 3)), (disp, found.x_displacement[k], slice(3, 6))):
         if np.isfinite(norms).any():
             e = int(np.argmin(norms))
             if all(e != c for c, _ in changes):
                 change = np.zeros(6)
                 change[part] = x[e]
                 changes.append((e, change))
-    return _Solved(float(rot.min()), float(disp.min()), float(both.min()), float(weighted.min()), tuple(changes))
-
-
-def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.ndarray,
-                    tolerance: DesignTolerance | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per pose of a stack: the distance of the nearest kept decision [rad, /L], of the
-    farthest dropped one, and the change of the rank of ``M_N`` at the tolerance.
-
-    Only the decisions next to the rank threshold (the smallest kept and the largest
-    dropped singular value of each block) are measured, to first order (the changes are
-    not applied and checked as :func:`decisions` does).
-
-    Args:
-        pipeline: The :class:`~mechscrew.pipeline.Pipeline` the poses were ranked by.
-        js: Screws of the N poses (with ``centres``).
-        block_ranks: (N, B) each block's rank as the pipeline decided it.
-        tolerance: The design tolerance (default :class:`DesignTolerance`).
-    """
-    tolerance = tolerance or DesignTolerance()
-    n = len(js)
-    spatial = _spatial(pipeline, js)
-    scale = _weights(pipeline, tolerance)
-    kept_min, dropped_max = np.full(n, np.inf), np.zeros(n)
-    change = np.zeros(n, dtype=int)
-    for b, block in enumerate(pipeline.decomposition.blocks):
-        size = max(1, block.freedoms.size ** 2 * (len(block.loops) * 6 + len(block.couplings)) * 6)
-        step = max(1, _CHUNK // size)
-        for start in range(0, n, step):
-            stop = min(n, start + step)
-            raw = _block(pipeline, spatial[start:stop], js.centres[start:stop], b)
-            if raw is None:
-                continue
-            k = raw.sigma.shape[1]
-            for m in range(stop - start):
-                r = int(block_ranks[start + m, b])
-                if 0 < r <= k:
-                    found = _solve(raw, m, r - 1, scale)
-                    kept_min[start + m] = min(kept_min[start + m], found.combined)
-                    change[start + m] -= int(found.weighted < 1.0)
-                if r < k:
-                    found = _solve(raw, m, r, scale)
-                    dropped_max[start + m] = max(dropped_max[start + m], found.combined)
-                    change[start + m] += int(found.weighted >= 1.0)
-    return readonly(kept_min), readonly(dropped_max), readonly(change, int)
+    return _Solved(float(found.rotation[k]), float(found.displacement[k]), float(found.combined[k]),
+                   float(found.weighted[k]), tuple(changes))
 
 
 def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.ndarray,
@@ -456,11 +246,11 @@ def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.nd
     its distance, joints and fix."""
     tolerance = tolerance or DesignTolerance()
     p = pipeline
-    spatial = _spatial(p, js)
-    scale = _weights(p, tolerance)
+    spatial = p.spatial(js.twists)
+    scale = tolerance_scale(p, tolerance)
     length = float(p.length)
     names = p.graph.edge_names
-    raws = [_block(p, spatial, js.centres, b) for b in range(len(p.decomposition.blocks))]
+    raws = [block_spectrum(p, spatial, js.centres, b) for b in range(len(p.decomposition.blocks))]
     peak = max((float(r.sigma[0].max()) for r in raws if r is not None and r.sigma.size), default=1.0) or 1.0
     out = []
     for b, raw in enumerate(raws):
@@ -469,7 +259,7 @@ def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.nd
         freedoms = p.decomposition.blocks[b].freedoms
         rank = int(block_ranks[0, b])
         for i in range(raw.sigma.shape[1]):
-            found = _solve(raw, 0, i, scale)
+            found = _one(solve(raw, np.zeros(1, dtype=int), i, scale, alone=True), 0)
             rates = np.abs(raw.vt[0, i])
             on = np.flatnonzero(rates > _SUPPORT * max(float(rates.max()), 1e-300))
             joints = tuple(dict.fromkeys(names[int(e)] for e in p.freedom_edge[freedoms[on]]))
@@ -503,7 +293,7 @@ def _moved(spatial: np.ndarray, freedoms: np.ndarray, centre: np.ndarray, change
     return out
 
 
-def _verified(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int, i: int, raw: _Raw,
+def _verified(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int, i: int, raw: BlockSpectrum,
               found: _Solved, scale: np.ndarray) -> _Solved:
     """``found`` with each change checked exactly (not to first order): applied to the joint's screws,
     it must bring σ_i below :data:`_VERIFIED` of its value (twice the change's size when larger); a
@@ -518,7 +308,7 @@ def _verified(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: i
         edge = int(raw.edges[e])
         on = freedoms[pipeline.freedom_edge[freedoms] == edge]
         moved = _moved(spatial, on, raw.centres[0, e], change)
-        after = np.linalg.svd(_rows(pipeline, moved, b)[0][0], compute_uv=False)
+        after = np.linalg.svd(block_rows(pipeline, moved, b)[0][0], compute_uv=False)
         allowed = max(_VERIFIED, 2.0 * float(np.linalg.norm(change)))
         ok = i < after.size and float(after[i]) <= allowed * sigma
         if ok:

@@ -1,4 +1,9 @@
-"""Numerical rank by SVD with a margin, for single or stacked matrices."""
+"""Numerical rank by SVD with a margin, for single or stacked matrices.
+
+Stacks of small matrices take their singular values (and vectors) from the eigendecomposition of
+the Gram matrix where that is exact enough (:data:`GRAM_RATIO`), half an SVD's time, and from the
+SVD everywhere else (:func:`singular_values`, :func:`decompose`).
+"""
 
 from __future__ import annotations
 
@@ -21,7 +26,67 @@ __all__ = [
     "rank_blocks",
     "rank_blocks_batched",
     "rank_matrices",
+    "rank_values",
+    "singular_values",
+    "spectra_batched",
+    "decompose",
+    "gram_ratio",
+    "Spectrum",
 ]
+
+#: A matrix whose smallest singular value is at least this fraction of its largest takes its
+#: singular values from the eigenvalues of its Gram matrix: their error is about n·ε·(σ_max/σ)²
+#: relative (under 1e-8 here, n ≤ 30), far from any rank threshold; any other goes through the SVD.
+GRAM_RATIO = 1e-3
+
+
+def _gram(stack: np.ndarray) -> np.ndarray:
+    """(N, k, k) Gram matrices of an (N, R, C) stack, k = min(R, C): M Mᵀ or Mᵀ M."""
+    t = np.swapaxes(stack, 1, 2)
+    return stack @ t if stack.shape[1] <= stack.shape[2] else t @ stack
+
+
+def _exact(eigenvalues: np.ndarray, ratio: float) -> np.ndarray:
+    """(N,) whether ascending Gram eigenvalues (N, k) give singular values to the accuracy of GRAM_RATIO."""
+    return (eigenvalues[:, 0] >= ratio * ratio * eigenvalues[:, -1]) & (eigenvalues[:, -1] > 0.0)
+
+
+def singular_values(stack: np.ndarray, ratio: float = GRAM_RATIO) -> np.ndarray:
+    """(N, min(R, C)) singular values of an (N, R, C) stack, descending: from the Gram matrix's
+    eigenvalues where the smallest is at least ``ratio`` of the largest, by SVD elsewhere."""
+    n, r, c = stack.shape
+    if min(r, c) == 0:
+        return np.zeros((n, 0))
+    eigenvalues = np.linalg.eigvalsh(_gram(stack))
+    sigma = np.sqrt(np.maximum(eigenvalues[:, ::-1], 0.0))
+    other = ~_exact(eigenvalues, ratio)
+    if other.any():
+        sigma[other] = np.linalg.svd(stack[other], compute_uv=False)
+    return sigma
+
+
+def decompose(stack: np.ndarray, ratio: float = GRAM_RATIO) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """SVD of an (N, R, C) stack: every left singular vector u (N, R, R), the singular values
+    σ (N, k) and the right vectors vᵀ (N, k, C) of them, k = min(R, C), descending.
+
+    Where R ≤ C and the smallest singular value is at least ``ratio`` of the largest, u and σ
+    come from the eigendecomposition of M Mᵀ and vᵀ = uᵀ M / σ; elsewhere from the SVD.
+    """
+    n, r, c = stack.shape
+    k = min(r, c)
+    if r > c or k == 0:
+        u, sigma, vt = np.linalg.svd(stack, full_matrices=True)
+        return u, sigma, vt[:, :k]
+    eigenvalues, vectors = np.linalg.eigh(stack @ np.swapaxes(stack, 1, 2))
+    u = np.ascontiguousarray(vectors[:, :, ::-1])
+    sigma = np.sqrt(np.maximum(eigenvalues[:, ::-1], 0.0))
+    exact = _exact(eigenvalues, ratio)
+    vt = np.einsum("nrk,nrc->nkc", u, stack) / np.where(exact, sigma.T, 1.0).T[:, :, None]
+    other = np.flatnonzero(~exact)
+    if other.size:
+        u[other], sigma[other], full = np.linalg.svd(stack[other], full_matrices=True)
+        vt[other] = full[:, :k]
+    return u, sigma, vt
 
 
 @dataclass(frozen=True)
@@ -137,27 +202,50 @@ class BatchedRanks:
                     bool(self.ambiguous[k]))
 
 
+def gram_ratio(tol: Tolerances) -> float:
+    """The conditioning from which the Gram route is taken at these thresholds: far above the rank threshold."""
+    return max(GRAM_RATIO, 10.0 * tol.rank)
+
+
 def rank_matrices(matrices: list[np.ndarray], n: int, tol: Tolerances, floor: float = 0.0) -> BatchedRanks:
     """Rank of block-diagonal matrices given by their stacked blocks (N, r_b, c_b), per matrix.
 
-    Blocks of the same shape go through one SVD call; the rank is decided against the
-    largest singular value of the whole matrix, as for the undecomposed matrix, or against
-    ``floor`` when that is larger (the size of columns eliminated before ranking).
+    Blocks of the same shape go through one call of :func:`singular_values`; the rank is decided
+    as :func:`rank_values` decides it.
     """
     groups: dict[tuple[int, int], list[int]] = {}
     for b, m in enumerate(matrices):
         if m.shape[1] and m.shape[2]:
             groups.setdefault(m.shape[1:], []).append(b)
-    per_block = np.zeros((n, len(matrices)), dtype=int)
+    values = [np.zeros((n, 0))] * len(matrices)
+    for shape, members in groups.items():
+        sigma = singular_values(np.stack([matrices[b] for b in members], axis=1).reshape(-1, *shape), gram_ratio(tol))
+        sigma = sigma.reshape(n, len(members), -1)  # (N, m, k)
+        for c, b in enumerate(members):
+            values[b] = sigma[:, c]
+    return rank_values(values, n, tol, floor)
+
+
+def rank_values(values: list[np.ndarray], n: int, tol: Tolerances, floor: float = 0.0) -> BatchedRanks:
+    """Rank of block-diagonal matrices from each block's singular values (N, k_b), per matrix.
+
+    The rank is decided against the largest singular value of the whole matrix, as for the
+    undecomposed matrix, or against ``floor`` when that is larger (the size of columns
+    eliminated before ranking); blocks with as many values are decided together.
+    """
+    groups: dict[int, list[int]] = {}
+    for b, v in enumerate(values):
+        if v.shape[1]:
+            groups.setdefault(v.shape[1], []).append(b)
+    per_block = np.zeros((n, len(values)), dtype=int)
     if not groups:
         return BatchedRanks(np.zeros(n, dtype=int), np.ones(n), np.zeros(n), np.zeros(n, dtype=bool), per_block)
-    sigmas = {shape: np.linalg.svd(np.stack([matrices[b] for b in members], axis=1), compute_uv=False)
-              for shape, members in groups.items()}  # (N, m, k) each
+    sigmas = {k: np.stack([values[b] for b in members], axis=1) for k, members in groups.items()}  # (N, m, k)
     peak = np.maximum(np.max([s.max(axis=(1, 2)) for s in sigmas.values()], axis=0), floor)  # (N,)
     scale = np.where(peak > 0, peak, 1.0)
     smallest, largest = np.ones(n), np.zeros(n)
-    for shape, members in groups.items():
-        relative = np.where(peak[:, None, None] > 0, sigmas[shape] / scale[:, None, None], 0.0)
+    for k, members in groups.items():
+        relative = np.where(peak[:, None, None] > 0, sigmas[k] / scale[:, None, None], 0.0)
         kept = relative > tol.rank
         per_block[:, members] = kept.sum(axis=2)
         smallest = np.minimum(smallest, np.where(kept, relative, np.inf).min(axis=(1, 2)))
@@ -166,9 +254,49 @@ def rank_matrices(matrices: list[np.ndarray], n: int, tol: Tolerances, floor: fl
     return BatchedRanks(rank_, smallest, largest, largest > tol.gap * smallest, per_block)
 
 
+@dataclass(frozen=True)
+class Spectrum:
+    """The SVD of one block of stacked matrices (:func:`decompose`).
+
+    Attributes:
+        u: (N, R, R) every left singular vector.
+        sigma: (N, k) singular values, descending, k = min(R, C).
+        vt: (N, k, C) their right singular vectors.
+    """
+
+    u: np.ndarray
+    sigma: np.ndarray
+    vt: np.ndarray
+
+    def select(self, rows: slice) -> Spectrum:
+        """The spectra of some of the matrices."""
+        return Spectrum(self.u[rows], self.sigma[rows], self.vt[rows])
+
+
+def _whole(index: np.ndarray, size: int) -> bool:
+    """Whether ``index`` takes all of an axis of ``size``, in order."""
+    return index.size == size and bool(np.all(index == np.arange(size)))
+
+
+def _blocks(stack: np.ndarray, decomposition: Decomposition) -> list[np.ndarray]:
+    """Each block (N, r_b, c_b) of stacked matrices (the stack itself when one block is all of it)."""
+    return [stack if _whole(b.rows, stack.shape[1]) and _whole(b.freedoms, stack.shape[2])
+            else stack[:, b.rows[:, None], b.freedoms[None, :]] for b in decomposition.blocks]
+
+
 def rank_blocks_batched(
     stack: np.ndarray, decomposition: Decomposition, tol: Tolerances
 ) -> BatchedRanks:
     """Ranks of stacked ``M_N`` matrices (N, rows, F): one batched SVD per block shape."""
-    blocks = [stack[:, b.rows][:, :, b.freedoms] for b in decomposition.blocks]
-    return rank_matrices(blocks, stack.shape[0], tol)
+    return rank_matrices(_blocks(stack, decomposition), stack.shape[0], tol)
+
+
+def spectra_batched(stack: np.ndarray, decomposition: Decomposition, tol: Tolerances
+                    ) -> tuple[BatchedRanks, tuple[Spectrum | None, ...]]:
+    """Ranks of stacked ``M_N`` matrices as :func:`rank_blocks_batched` decides them, from each
+    block's whole SVD (:func:`decompose`), which is returned with them (``None`` for an empty block)."""
+    n = stack.shape[0]
+    spectra = tuple(Spectrum(*decompose(block, gram_ratio(tol))) if block.shape[1] and block.shape[2] else None
+                    for block in _blocks(stack, decomposition))
+    values = [s.sigma if s is not None else np.zeros((n, 0)) for s in spectra]
+    return rank_values(values, n, tol), spectra

@@ -53,11 +53,12 @@ from urdf_ext import ClosedLoopModel
 from . import kinematics, validate, workspace_map_dask, workspace_map_io
 from .actuation import actuated_freedoms
 from .closure import close as close_loops
+from .distances import stack_distances
 from .exceptions import ClosureError, ConfigurationError, OutputError, TrajectoryError
-from .near import DEFAULT_TOLERANCE, DesignTolerance, stack_distances
 from .pipeline import Pipeline, pipeline_for
 from .sample_order import morton_order
 from .stack_closure import close_stack
+from .tolerance import DEFAULT_TOLERANCE, DesignTolerance
 from .transitions import KEYS
 from .utils import DEFAULT, Tolerances, one_thread, readonly
 from .workspace_map_dask import LazyMap
@@ -68,7 +69,9 @@ SCHEMA = "mechscrew.map/1"
 #: Class names; a configuration's ``code`` is the index.
 CLASSES = ("generic", "near-singular", "constraint singular", "actuation singular", "idle change", "not closable")
 #: Configurations per chunk (whole grid lines: at least one line).
-CHUNK = 4096
+CHUNK = 32768
+#: Configurations analysed at once (a chunk is closed whole, then analysed in parts of this size).
+_ANALYSED = 4096
 #: Most configurations in one map.
 MAX_CONFIGURATIONS = 100_000_000
 #: Scattered samples in one continuation chain (their Morton order cut every CHAIN samples,
@@ -189,10 +192,7 @@ class _Closer:
 
     def set_values(self, q: np.ndarray, values: np.ndarray) -> np.ndarray:
         """(N, nq) configurations with the driven joints at (N, d) values."""
-        out = np.array(q, dtype=float)
-        for k in range(out.shape[0]):
-            out[k] = kinematics.set_joint_values(self.model, out[k], dict(zip(self.driven, values[k], strict=True)))
-        return out
+        return kinematics.set_joint_values(self.model, q, {name: values[:, i] for i, name in enumerate(self.driven)})
 
     def predict(self, q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
         """Secant predictor from q1 (two steps back) and q2 (one step back): q2 + (q2 − q1)."""
@@ -201,17 +201,20 @@ class _Closer:
         return np.stack([kinematics.integrate(self.model, b, kinematics.difference(self.model, a, b))
                          for a, b in zip(q1, q2, strict=True)])
 
-    def close(self, guesses: np.ndarray, fallbacks: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def close(self, guesses: np.ndarray, fallbacks: np.ndarray, values: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray, kinematics.JointScrews]:
         """Close each of (N, nq) guesses with the driven values; failed ones are retried from the fallbacks.
 
-        Returns the configurations (the fallback with the driven values where nothing closed) and
-        whether each closed.
+        Returns the configurations (the fallback with the driven values where nothing closed),
+        whether each closed, and the screws (with centres) at the configurations returned: the
+        stacked closure's last ones where it closed them, a fresh call elsewhere.
         """
         start = self.set_values(guesses, values)
         if not self.do_close or not self.needed:
-            return start, np.ones(start.shape[0], dtype=bool)
-        q, closed = close_stack(self.pipeline, start, held=self.held)
-        for k in np.flatnonzero(~closed):
+            return start, np.ones(start.shape[0], dtype=bool), kinematics.screws(self.model, start, centres=True)
+        q, closed, pieces = close_stack(self.pipeline, start, held=self.held, centres=True)
+        rest = np.flatnonzero(~closed)
+        for k in rest:
             fixed = dict(zip(self.driven, (float(v) for v in values[k]), strict=True))
             for guess in (start[k], kinematics.set_joint_values(self.model, fallbacks[k], fixed)):
                 try:
@@ -222,29 +225,38 @@ class _Closer:
                     continue
             if not closed[k]:
                 q[k] = kinematics.set_joint_values(self.model, fallbacks[k], fixed)
-        return q, closed
+        missing = np.ones(q.shape[0], dtype=bool)
+        for rows, _ in pieces:
+            missing[rows] = False
+        if missing.any():  # closed by the fallback, not closed, or closed as guessed: screws afresh
+            pieces.append((np.flatnonzero(missing), kinematics.screws(self.model, q[missing], centres=True)))
+        return q, closed, kinematics.gather(pieces, q.shape[0])
 
 
 def _lines(closer: _Closer, first: np.ndarray, first_closed: np.ndarray, values: np.ndarray
-           ) -> tuple[np.ndarray, np.ndarray]:
+           ) -> tuple[np.ndarray, np.ndarray, kinematics.JointScrews | None]:
     """Continuation of M lines at once: (M, n, d) values, the first point of each closed already.
 
-    Returns (M, n, nq) configurations and (M, n) whether each closed.
+    Returns (M, n, nq) configurations, (M, n) whether each closed, and the screws (with centres)
+    of the M·n configurations in C order (``None`` when n = 1: the first points' are not kept).
     """
     m, n = values.shape[:2]
     q = np.empty((m, n, first.shape[1]))
     closed = np.zeros((m, n), dtype=bool)
     q[:, 0], closed[:, 0] = first, first_closed
     last = np.array(first)  # the last closed configuration of each line
+    rows = np.arange(m) * n
+    pieces = [] if n == 1 else [(rows, kinematics.screws(closer.model, first, centres=True))]
     for j in range(1, n):
         guess = np.array(last)
         if j >= 2:
             both = closed[:, j - 1] & closed[:, j - 2]
             if both.any():
                 guess[both] = closer.predict(q[both, j - 2], q[both, j - 1])
-        q[:, j], closed[:, j] = closer.close(guess, last, values[:, j])
+        q[:, j], closed[:, j], js = closer.close(guess, last, values[:, j])
+        pieces.append((rows + j, js))
         last[closed[:, j]] = q[closed[:, j], j]
-    return q, closed
+    return q, closed, kinematics.gather(pieces, m * n) if pieces else None
 
 
 def _grid_values(axes: Sequence[np.ndarray]) -> np.ndarray:
@@ -258,35 +270,39 @@ def _close_grid(closer: _Closer, axes: list[np.ndarray], reference: np.ndarray) 
     long = [i for i, a in enumerate(axes) if a.size > 1]
     if not long:
         values = _grid_values(axes)
-        return closer.close(reference[None], reference[None], values)
+        return closer.close(reference[None], reference[None], values)[:2]
     k = long[-1]
     first_axes = [*axes[:k], axes[k][:1], *axes[k + 1:]]
     first, first_closed = _close_grid(closer, first_axes, reference)
     values = _grid_values(axes).reshape(first.shape[0], axes[k].size, len(axes))
-    q, closed = _lines(closer, first, first_closed, values)
+    q, closed, _ = _lines(closer, first, first_closed, values)
     return q.reshape(-1, q.shape[-1]), closed.reshape(-1)
 
 
-def _close_chains(closer: _Closer, values: np.ndarray, reference: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _close_chains(closer: _Closer, values: np.ndarray, reference: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, kinematics.JointScrews]:
     """Scattered (N, d) values in chain order, cut into chains of :data:`CHAIN` from row 0, closed
     by continuation: each chain's first sample from the reference pose, each next one from the
     last closed sample of its chain (from the reference when that fails); all chains step together.
 
-    Returns (N, nq) configurations and (N,) whether each closed.
+    Returns (N, nq) configurations, (N,) whether each closed, and the screws (with centres) of
+    the N configurations.
     """
     n = values.shape[0]
     starts = np.arange(0, n, CHAIN)
     q = np.empty((n, reference.size))
     closed = np.zeros(n, dtype=bool)
     last = np.broadcast_to(reference, (starts.size, reference.size)).copy()
+    pieces = []
     for j in range(min(CHAIN, n)):
         chains = np.flatnonzero(starts + j < n)
         rows = starts[chains] + j
         fallback = np.broadcast_to(reference, (rows.size, reference.size))
-        q[rows], closed[rows] = closer.close(last[chains], fallback, values[rows])
+        q[rows], closed[rows], js = closer.close(last[chains], fallback, values[rows])
+        pieces.append((rows, js))
         ok = closed[rows]
         last[chains[ok]] = q[rows[ok]]
-    return q, closed
+    return q, closed, kinematics.gather(pieces, n)
 
 
 @dataclass(frozen=True)
@@ -355,16 +371,19 @@ def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
     with one_thread():
         pipeline, closer = setup.tools()
         if job.first is None:
-            q, closed = _close_chains(closer, job.values, np.asarray(setup.model.q_ref, dtype=float))
+            q, closed, js = _close_chains(closer, job.values, np.asarray(setup.model.q_ref, dtype=float))
             values = job.values
         else:
             assert job.first_closed is not None
-            q3, closed3 = _lines(closer, job.first, job.first_closed, job.values)
+            q3, closed3, lines_js = _lines(closer, job.first, job.first_closed, job.values)
             q, closed = q3.reshape(-1, q3.shape[-1]), closed3.reshape(-1)
+            js = lines_js if lines_js is not None else kinematics.screws(setup.model, q, centres=True)
             values = job.values.reshape(-1, job.values.shape[-1])
         out = _columns(values.shape[0], values.shape[1], q.shape[1], None)
         out["values"][:], out["q"][:], out["closed"][:] = values, q, closed
-        _analyse(pipeline, q, closed, setup.tolerance, out, slice(None))
+        for start in range(0, q.shape[0], _ANALYSED):  # the analysis's temporaries stay in cache
+            rows = slice(start, start + _ANALYSED)
+            _analyse(pipeline, js.select(rows), closed[rows], setup.tolerance, out, rows)
     del out["distance"], out["code"]  # set once the generic counts are known
     return job.start, out
 
@@ -391,21 +410,22 @@ def _columns(n: int, d: int, nq: int, folder: Path | None) -> dict[str, np.ndarr
             for name, (shape, dtype) in specs.items()}
 
 
-def _analyse(pipeline: Pipeline, q: np.ndarray, closed: np.ndarray, tolerance: DesignTolerance,
+def _analyse(pipeline: Pipeline, screws: kinematics.JointScrews, closed: np.ndarray, tolerance: DesignTolerance,
              out: dict[str, np.ndarray], rows: slice) -> None:
-    """Counts and distances of one chunk, written into the columns' rows."""
-    n = q.shape[0]
+    """Counts and distances of one chunk (the screws, with centres, of its configurations), written
+    into the columns' rows."""
+    n = len(screws)
     ints = {key: np.full(n, -1, dtype=np.int32) for key in _INT_COLUMNS}
     kept, dropped, change = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n, dtype=np.int32)
     ambiguous = np.zeros(n, dtype=bool)
     if closed.any():
-        js = kinematics.screws(pipeline.model, q[closed], centres=True)
-        result = pipeline.evaluate(js)
+        js = screws if closed.all() else screws.select(closed)
+        result = pipeline.evaluate(js, spectra=True)
         for key in KEYS:
             ints[key][closed] = getattr(result, key)
         ints["rank"][closed] = np.asarray(result.motion.rank)
         kept[closed], dropped[closed], change[closed] = stack_distances(
-            pipeline, js, np.asarray(result.motion.blocks), tolerance)
+            pipeline, js, np.asarray(result.motion.blocks), tolerance, result.spectra)
         ambiguous[closed] = result.ambiguous
     for key, array in ints.items():
         out[key][rows] = array
