@@ -131,10 +131,18 @@ class Cluster:
         parts, self._client, self._cluster = (self._client, self._cluster), None, None
 
         def stop() -> None:
-            for part in parts:
-                if part is not None:
-                    with contextlib.suppress(Exception):  # closing is best effort
-                        part.close()
+            import logging
+
+            quiet = logging.getLogger("distributed.batched")  # "Batched Comm Closed" (INFO) as the cluster stops
+            level = quiet.level
+            quiet.setLevel(logging.WARNING)
+            try:
+                for part in parts:
+                    if part is not None:
+                        with contextlib.suppress(Exception):  # closing is best effort
+                            part.close()
+            finally:
+                quiet.setLevel(level)
 
         if any(part is not None for part in parts):
             self._closing = threading.Thread(target=stop, name="mechscrew-map-cluster-close", daemon=True)
