@@ -359,11 +359,46 @@ def _jobs(closer: _Closer, grid: list[np.ndarray] | None, scattered: np.ndarray 
         return
     long = [i for i, a in enumerate(grid) if a.size > 1]
     k = long[-1]  # every later axis has one value: the lines along k are contiguous rows
-    first, first_closed = _close_grid(closer, [*grid[:k], grid[k][:1], *grid[k + 1:]], reference)
-    n = grid[k].size
-    for line, stop in _sizes(first.shape[0], max(1, chunk // n), share):
+    first_axes = [*grid[:k], grid[k][:1], *grid[k + 1:]]
+    lines = int(np.prod([a.size for a in first_axes]))
+    first, first_closed = np.empty((lines, reference.size)), np.zeros(lines, dtype=bool)
+    column = _first_column(closer, first_axes, reference)
+    have, n = 0, grid[k].size
+    for line, stop in _sizes(lines, max(1, chunk // n), share):
+        while have < stop:  # the first points of these lines closed, no more
+            q, closed = next(column)
+            first[have:have + q.shape[0]], first_closed[have:have + q.shape[0]] = q, closed
+            have += q.shape[0]
         values = _row_values(grid, np.arange(line * n, stop * n)).reshape(stop - line, n, len(grid))
         yield _Job(line * n, values, first[line:stop], first_closed[line:stop])
+
+
+#: Points of a grid's first column closed at a time, when it is one line (continuation
+#: restarts its secant predictor at each piece; fixed, so the map does not depend on the chunks).
+COLUMN_PIECE = 64
+
+
+def _first_column(closer: _Closer, axes: list[np.ndarray], reference: np.ndarray
+                  ) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """The first points of a grid's lines (the grid ``axes`` with the lines' axis collapsed), in
+    C order, a piece at a time: (m, nq) configurations and (m,) whether each closed.
+
+    When they lie on one line (a 2-D map), the line is closed by continuation in pieces of
+    :data:`COLUMN_PIECE`, so that the first chunks can start before the whole column is closed;
+    otherwise the whole column at once (:func:`_close_grid`).
+    """
+    long = [i for i, a in enumerate(axes) if a.size > 1]
+    if len(long) != 1:
+        yield _close_grid(closer, axes, reference)
+        return
+    values = _grid_values(axes)
+    q, closed = closer.close(reference[None], reference[None], values[:1])[:2]
+    yield q, closed
+    for start in range(0, values.shape[0] - 1, COLUMN_PIECE):
+        stop = min(values.shape[0], start + COLUMN_PIECE + 1)  # from the last point closed
+        q3, closed3, _ = _lines(closer, q[-1:], closed[-1:], values[start:stop][None])
+        q, closed = q3[0, 1:], closed3[0, 1:]
+        yield q, closed
 
 
 def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
