@@ -7,7 +7,8 @@ base plane) and extends it (M values); every configuration is closed by continua
 the grid lines and classified. Each run is a child process, so its peak memory is its own;
 the workers' peak is that of the largest worker process. Times are wall times, start-up of the
 cluster included; the moonshot is the same map with K lines (1,000,000 configurations by
-default) on the workers.
+default) on the workers. ``start_up_seconds``: a 2-line map on the workers less the same map
+serially (the LocalCluster's start-up and shutdown).
 """
 
 from __future__ import annotations
@@ -71,8 +72,12 @@ def main() -> None:
         if args.moonshot_lines:
             runs[f"moonshot: closure, {args.workers} workers"] = _run(args.moonshot_lines, args.per_line, args.workers,
                                                                       True, Path(folder))
+        # Start-up of the workers: a map of 2 lines on them against the same serially.
+        tiny = {"serial": _run(2, args.per_line, 0, True, Path(folder)),
+                "workers": _run(2, args.per_line, args.workers, True, Path(folder))}
     serial, parallel = runs["closure, serial"], runs[f"closure, {args.workers} workers"]
     record = {"grid": [args.lines, args.per_line], "runs": runs,
+              "start_up_seconds": float(tiny["workers"]["seconds"]) - float(tiny["serial"]["seconds"]),  # type: ignore[arg-type]
               "speed_up": float(serial["seconds"]) / float(parallel["seconds"]),  # type: ignore[arg-type]
               "when": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
               "parent_peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}

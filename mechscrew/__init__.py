@@ -7,6 +7,9 @@ independent configurations, ``sweep`` follows a path and locates its transitions
 file or a model by name, ``from_pinocchio`` takes a ``pin.Model`` with its closure
 constraint models; ``report``, ``sweep_report``, ``sample_report`` and ``suggest_report``
 write the results as text and as the JSON contracts (schemas in ``mechscrew/schemas``).
+``map`` (the documented name of ``workspace_map``) classifies every configuration of a grid
+or of scattered samples, serially or on Dask, into an NPZ or Parquet file; ``read_map``
+reads it back, in memory or (``lazy=True``) as dask arrays backed by the file.
 """
 
 from . import export, report, sample_report, schemas, suggest_report, sweep_report
@@ -37,7 +40,11 @@ from .screws import ScrewAxis
 from .suggest import Change, Suggestion, Suggestions, suggest
 from .sweep import Sweep, Transition, read_trajectory, sweep
 from .utils import Tolerances
-from .workspace_map import WorkspaceMap, read_map, workspace_map
+from .workspace_map import LazyMap, WorkspaceMap, read_map, workspace_map
+
+#: ``mechscrew.map(model, grid, ...)``: the documented name of :func:`workspace_map` (kept out
+#: of ``__all__``, so that ``from mechscrew import *`` does not shadow the builtin ``map``).
+map = workspace_map  # noqa: A001
 
 __all__ = [
     "ROBOTS",
@@ -54,6 +61,7 @@ __all__ = [
     "IdentityError",
     "IdleFreedom",
     "JointScrews",
+    "LazyMap",
     "LoopRows",
     "MechscrewError",
     "ModelNotFoundError",

@@ -23,11 +23,16 @@ line (along the last axis longer than 1) is closed by continuation along the oth
 then all lines of a chunk step together along that axis, each configuration starting from
 its closed neighbour with a secant predictor (:func:`mechscrew.stack_closure.close_stack`,
 the driven joints held; what it leaves open is closed one by one by :func:`mechscrew.close`).
-The result therefore does not depend on the chunk size. Scattered samples are each closed
-from the reference pose.
+The result therefore does not depend on the chunk size. Scattered samples are put in Morton
+order (:func:`mechscrew.sample_order.morton_order`, each axis scaled to its range) and the
+order is cut into chains of :data:`CHAIN` samples; each chain starts from the reference pose
+and each next sample from the last closed one of its chain (from the reference pose when
+that fails), all the chains of a chunk stepping together; the rows are written back in the
+given order. The cut does not depend on the chunk size or the workers.
 
 With ``output`` the columns are streamed chunk by chunk to memory-mapped files and packed
-into one NPZ (:func:`read_map` reads it back), so memory is bounded by the chunk size.
+into one NPZ or written to Parquet row group by row group (:mod:`mechscrew.workspace_map_io`;
+:func:`read_map` reads either back), so memory is bounded by the chunk size.
 """
 
 from __future__ import annotations
@@ -35,29 +40,30 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
-import zipfile
 from collections import Counter
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
-from . import kinematics, validate
+from . import kinematics, validate, workspace_map_dask, workspace_map_io
 from .actuation import actuated_freedoms
 from .closure import close as close_loops
 from .distances import stack_distances
 from .exceptions import ClosureError, ConfigurationError, OutputError, TrajectoryError
 from .pipeline import Pipeline, pipeline_for
+from .sample_order import morton_order
 from .stack_closure import close_stack
 from .tolerance import DEFAULT_TOLERANCE, DesignTolerance
 from .transitions import KEYS
 from .utils import DEFAULT, Tolerances, one_thread, readonly
+from .workspace_map_dask import LazyMap
 
-__all__ = ["CHUNK", "CLASSES", "SCHEMA", "WorkspaceMap", "parse_grid", "read_map", "workspace_map"]
+__all__ = ["CHUNK", "CLASSES", "SCHEMA", "LazyMap", "WorkspaceMap", "parse_grid", "read_map", "workspace_map"]
 
 SCHEMA = "mechscrew.map/1"
 #: Class names; a configuration's ``code`` is the index.
@@ -68,6 +74,11 @@ CHUNK = 32768
 _ANALYSED = 4096
 #: Most configurations in one map.
 MAX_CONFIGURATIONS = 100_000_000
+#: Scattered samples in one continuation chain (their Morton order cut every CHAIN samples,
+#: whatever the chunk size or the workers, so that the map does not depend on them). Measured
+#: on 8,192 random 3-UPU samples: 16 closes and classifies them in ~375 µs a sample, 8 in ~400,
+#: 64 in ~445 (the stacks are narrower) and each alone from the reference pose in ~430-490.
+CHAIN = 16
 
 
 @dataclass(frozen=True)
@@ -125,6 +136,11 @@ class WorkspaceMap:
         """Number of configurations of each class (every class listed)."""
         found = np.bincount(np.asarray(self.code, dtype=int), minlength=len(CLASSES))
         return {name: int(n) for name, n in zip(CLASSES, found, strict=True)}
+
+    def to_dask(self, chunk: int = CHUNK) -> LazyMap:
+        """The columns as dask arrays of ``chunk`` rows a chunk (:func:`read_map` with ``lazy=True``
+        gives the same backed by the file instead of memory)."""
+        return workspace_map_dask.from_arrays(self, chunk)
 
 
 def parse_grid(spec: str | Sequence[str], source: str = "--grid") -> dict[str, np.ndarray]:
@@ -263,6 +279,32 @@ def _close_grid(closer: _Closer, axes: list[np.ndarray], reference: np.ndarray) 
     return q.reshape(-1, q.shape[-1]), closed.reshape(-1)
 
 
+def _close_chains(closer: _Closer, values: np.ndarray, reference: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, kinematics.JointScrews]:
+    """Scattered (N, d) values in chain order, cut into chains of :data:`CHAIN` from row 0, closed
+    by continuation: each chain's first sample from the reference pose, each next one from the
+    last closed sample of its chain (from the reference when that fails); all chains step together.
+
+    Returns (N, nq) configurations, (N,) whether each closed, and the screws (with centres) of
+    the N configurations.
+    """
+    n = values.shape[0]
+    starts = np.arange(0, n, CHAIN)
+    q = np.empty((n, reference.size))
+    closed = np.zeros(n, dtype=bool)
+    last = np.broadcast_to(reference, (starts.size, reference.size)).copy()
+    pieces = []
+    for j in range(min(CHAIN, n)):
+        chains = np.flatnonzero(starts + j < n)
+        rows = starts[chains] + j
+        fallback = np.broadcast_to(reference, (rows.size, reference.size))
+        q[rows], closed[rows], js = closer.close(last[chains], fallback, values[rows])
+        pieces.append((rows, js))
+        ok = closed[rows]
+        last[chains[ok]] = q[rows[ok]]
+    return q, closed, kinematics.gather(pieces, n)
+
+
 @dataclass(frozen=True)
 class _Setup:
     """What a chunk needs besides its rows: small and picklable (the model pickles as its text)."""
@@ -293,23 +335,70 @@ class _Job:
     first_closed: np.ndarray | None = None
 
 
+def _sizes(units: int, per: int, share: int) -> Iterator[tuple[int, int]]:
+    """(first, stop) of consecutive runs of ``units`` whole lines or chains, at most ``per`` a run;
+    with ``share`` workers, runs of equal size whose number is a multiple of ``share``, so that
+    the workers end together."""
+    size = per
+    if share > 0:
+        count = share * -(-units // (share * per))
+        size = max(1, -(-units // count))
+    for start in range(0, units, size):
+        yield start, min(units, start + size)
+
+
 def _jobs(closer: _Closer, grid: list[np.ndarray] | None, scattered: np.ndarray | None, reference: np.ndarray,
-          chunk: int) -> Iterator[_Job]:
-    """The chunks, in order (on a grid, after closing the first column once, by continuation)."""
+          chunk: int, share: int = 0) -> Iterator[_Job]:
+    """The chunks, in order (on a grid, after closing the first column once, by continuation);
+    ``share``: the number of workers sharing them (0: in this process)."""
     if grid is None:
-        assert scattered is not None
-        for start in range(0, scattered.shape[0], chunk):
-            yield _Job(start, scattered[start:start + chunk])
+        assert scattered is not None  # in chain order: whole chains a chunk
+        chains = -(-scattered.shape[0] // CHAIN)
+        for first_chain, stop_chain in _sizes(chains, max(1, chunk // CHAIN), share):
+            yield _Job(first_chain * CHAIN, scattered[first_chain * CHAIN:stop_chain * CHAIN])
         return
     long = [i for i, a in enumerate(grid) if a.size > 1]
     k = long[-1]  # every later axis has one value: the lines along k are contiguous rows
-    first, first_closed = _close_grid(closer, [*grid[:k], grid[k][:1], *grid[k + 1:]], reference)
-    n = grid[k].size
-    per = max(1, chunk // n)
-    for line in range(0, first.shape[0], per):
-        stop = min(first.shape[0], line + per)
+    first_axes = [*grid[:k], grid[k][:1], *grid[k + 1:]]
+    lines = int(np.prod([a.size for a in first_axes]))
+    first, first_closed = np.empty((lines, reference.size)), np.zeros(lines, dtype=bool)
+    column = _first_column(closer, first_axes, reference)
+    have, n = 0, grid[k].size
+    for line, stop in _sizes(lines, max(1, chunk // n), share):
+        while have < stop:  # the first points of these lines closed, no more
+            q, closed = next(column)
+            first[have:have + q.shape[0]], first_closed[have:have + q.shape[0]] = q, closed
+            have += q.shape[0]
         values = _row_values(grid, np.arange(line * n, stop * n)).reshape(stop - line, n, len(grid))
         yield _Job(line * n, values, first[line:stop], first_closed[line:stop])
+
+
+#: Points of a grid's first column closed at a time, when it is one line (continuation
+#: restarts its secant predictor at each piece; fixed, so the map does not depend on the chunks).
+COLUMN_PIECE = 64
+
+
+def _first_column(closer: _Closer, axes: list[np.ndarray], reference: np.ndarray
+                  ) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """The first points of a grid's lines (the grid ``axes`` with the lines' axis collapsed), in
+    C order, a piece at a time: (m, nq) configurations and (m,) whether each closed.
+
+    When they lie on one line (a 2-D map), the line is closed by continuation in pieces of
+    :data:`COLUMN_PIECE`, so that the first chunks can start before the whole column is closed;
+    otherwise the whole column at once (:func:`_close_grid`).
+    """
+    long = [i for i, a in enumerate(axes) if a.size > 1]
+    if len(long) != 1:
+        yield _close_grid(closer, axes, reference)
+        return
+    values = _grid_values(axes)
+    q, closed = closer.close(reference[None], reference[None], values[:1])[:2]
+    yield q, closed
+    for start in range(0, values.shape[0] - 1, COLUMN_PIECE):
+        stop = min(values.shape[0], start + COLUMN_PIECE + 1)  # from the last point closed
+        q3, closed3, _ = _lines(closer, q[-1:], closed[-1:], values[start:stop][None])
+        q, closed = q3[0, 1:], closed3[0, 1:]
+        yield q, closed
 
 
 def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
@@ -317,9 +406,7 @@ def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
     with one_thread():
         pipeline, closer = setup.tools()
         if job.first is None:
-            reference = np.broadcast_to(np.asarray(setup.model.q_ref, dtype=float),
-                                        (job.values.shape[0], len(setup.model.q_ref)))
-            q, closed, js = closer.close(reference, reference, job.values)
+            q, closed, js = _close_chains(closer, job.values, np.asarray(setup.model.q_ref, dtype=float))
             values = job.values
         else:
             assert job.first_closed is not None
@@ -334,41 +421,6 @@ def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
             _analyse(pipeline, js.select(rows), closed[rows], setup.tolerance, out, rows)
     del out["distance"], out["code"]  # set once the generic counts are known
     return job.start, out
-
-
-#: Chunks in flight per worker: bounds the memory of results not yet written.
-_IN_FLIGHT = 2
-#: Seconds to wait for a cluster or scheduler to answer.
-_CONNECT_TIMEOUT = 60
-
-
-def _run_all(setup: _Setup, jobs: Iterator[_Job], workers: int, scheduler: str | None
-             ) -> Iterator[tuple[int, dict[str, np.ndarray]]]:
-    """The chunks run on Dask workers, a bounded number at a time, yielded as they finish."""
-    try:
-        import logging
-
-        from distributed import Client, LocalCluster, as_completed
-    except ImportError as err:
-        raise ConfigurationError(setup.model.source, "--workers", "needs dask.distributed",
-                                 "install it: pip install 'dask[distributed]>=2025,<2027'", option="--workers") from err
-    cluster = None if scheduler else LocalCluster(
-        n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
-        silence_logs=logging.ERROR)
-    try:
-        with Client(scheduler or cluster, timeout=_CONNECT_TIMEOUT) as client:
-            shared = client.scatter(setup, broadcast=True, hash=False)  # each worker unpickles the model once
-            window = _IN_FLIGHT * max(1, len(client.scheduler_info().get("workers", {})) or workers or 1)
-            pending = as_completed()
-            for job in jobs:
-                pending.add(client.submit(_run, shared, job, pure=False))
-                if pending.count() >= window:
-                    yield next(pending).result()
-            for future in pending:
-                yield future.result()
-    finally:
-        if cluster is not None:
-            cluster.close()
 
 
 def _row_values(axes: Sequence[np.ndarray], rows: np.ndarray) -> np.ndarray:
@@ -449,8 +501,7 @@ def _classify(out: dict[str, np.ndarray], chunk: int) -> dict[str, int]:
 
 
 def _writable(path: Path) -> None:
-    if path.suffix.lower() != ".npz":
-        raise OutputError(str(path), "is not an .npz file", "give an output name ending in .npz")
+    workspace_map_io.require(path)
     if path.is_dir() or not path.parent.is_dir() or not os.access(path.parent, os.W_OK) \
             or (path.exists() and not os.access(path, os.W_OK)):
         raise OutputError(str(path), "cannot be written", "give a file in an existing, writable folder")
@@ -471,6 +522,7 @@ def workspace_map(
     progress: Callable[[int], None] | None = None,
     workers: int = 0,
     scheduler: str | None = None,
+    timeout: float = 60.0,
 ) -> WorkspaceMap:
     """Classify every configuration of a grid of driven values, or of scattered samples.
 
@@ -486,19 +538,22 @@ def workspace_map(
         tolerance: Design tolerance of the near-singular class (default 1e-9 rad).
         thresholds: Rank thresholds.
         chunk: Configurations per chunk (whole grid lines); bounds the memory.
-        output: An .npz file the columns are streamed to; the map returned is then read
-            back from it (:func:`read_map`).
+        output: An .npz or .parquet file (:mod:`mechscrew.workspace_map_io`) the columns are
+            streamed to; the map returned is then read back from it (:func:`read_map`).
         progress: Called with the number of configurations done, when given.
         workers: Run the chunks on a ``dask.distributed`` ``LocalCluster`` of this many
             worker processes (one thread each; 0: in this process). The result is the
             serial one, bit for bit: every chunk starts from the same first column.
         scheduler: The address of an existing Dask scheduler to run the chunks on instead.
+        timeout: Seconds to wait for the scheduler (or the LocalCluster) to answer [s].
 
     Raises:
         TrajectoryError: Neither or both of ``grid`` and ``samples``, or malformed values.
         ConfigurationError: A driven joint is unknown or has more than one freedom.
-        OutputError: ``output`` cannot be written.
-        ConfigurationError: ``workers`` or ``scheduler`` without ``dask.distributed`` installed.
+        OutputError: ``output`` cannot be written, has a suffix other than .npz or .parquet, or
+            is Parquet without pyarrow installed.
+        ConfigurationError: ``workers`` or ``scheduler`` without ``dask.distributed`` installed,
+            or no scheduler answered within ``timeout``.
     """
     if workers < 0:
         raise TrajectoryError("map", None, f"workers {workers}", "give 0 (this process) or more worker processes")
@@ -528,22 +583,31 @@ def workspace_map(
     actuated = tuple(driven if actuated is None else actuated)
     nq, _ = kinematics.sizes(model)
     folder = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent)) if target is not None else None
+    cluster = None
     try:
-        if workers or scheduler:  # enough chunks to keep every worker busy (the result does not depend on it)
-            chunk = min(chunk, max(1, -(-n // (4 * max(workers, 2)))))
         setup = _Setup(model, order, thresholds, actuated, driven, close, tolerance)
+        # The workers start (and make their pipelines) while this process closes the first column.
+        cluster = workspace_map_dask.Cluster(model.source, workers, scheduler, timeout, setup) \
+            if workers or scheduler else None
         with one_thread():
             _, closer = setup.tools()
             out = _columns(n, len(driven), nq, folder)
             reference = np.asarray(model.q_ref, dtype=float)
             scattered = np.stack(columns, axis=1) if samples is not None or n == 1 else None
+            sequence = None
+            if scattered is not None:  # chains of neighbours
+                sequence = morton_order(scattered)
+                scattered = scattered[sequence]
             grid_axes = columns if scattered is None else None
-            jobs = _jobs(closer, grid_axes, scattered, reference, chunk)
-            parts = _run_all(setup, jobs, workers, scheduler) if workers or scheduler else \
+            # On workers the chunks shrink towards the end (the result does not depend on it).
+            jobs = _jobs(closer, grid_axes, scattered, reference, chunk, max(workers, 2) if cluster else 0)
+            parts = workspace_map_dask.run_chunks(cluster, _run, jobs) if cluster is not None else \
                 (_run(setup, job) for job in jobs)
             done = 0
             for start, part in parts:
-                rows = slice(start, start + part["closed"].shape[0])
+                rows: slice | np.ndarray = slice(start, start + part["closed"].shape[0])
+                if sequence is not None:  # back in the user's order
+                    rows = sequence[rows]
                 for key, array in part.items():
                     out[key][rows] = array
                 done += part["closed"].shape[0]
@@ -553,16 +617,13 @@ def workspace_map(
         meta = _metadata(model, driven, shape, generic, actuated, tolerance, samples is not None)
         if target is None:
             return _assemble(meta, out)
-        _pack(out, meta, folder, target)  # type: ignore[arg-type]
+        workspace_map_io.write(out, meta, folder, target)  # type: ignore[arg-type]
     finally:
+        if cluster is not None:
+            cluster.close()
         if folder is not None:
             shutil.rmtree(folder, ignore_errors=True)
     return read_map(target)
-
-
-#: Columns written to the NPZ (the per-decision parts are internal).
-_SAVED = ("values", "q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank",
-          "distance", "code")
 
 
 def _metadata(model: ClosedLoopModel, driven: tuple[str, ...], shape: tuple[int, ...], generic: Mapping[str, int],
@@ -595,38 +656,29 @@ def _assemble(meta: Mapping[str, np.ndarray], out: Mapping[str, np.ndarray]) -> 
     )
 
 
-def _pack(out: Mapping[str, np.ndarray], meta: Mapping[str, np.ndarray], folder: Path, target: Path) -> None:
-    """The columns' .npy files and the metadata into one NPZ (stored, not compressed), replaced atomically."""
-    for array in out.values():
-        if isinstance(array, np.memmap):
-            array.flush()
-    partial = folder / "map.npz"
-    with zipfile.ZipFile(partial, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as archive:
-        for name in _SAVED:
-            archive.write(folder / f"{name}.npy", f"{name}.npy")
-        for name, array in meta.items():
-            with archive.open(f"{name}.npy", "w", force_zip64=True) as handle:
-                np.lib.format.write_array(handle, np.asarray(array), allow_pickle=False)
-    try:
-        os.replace(partial, target)
-    except OSError as err:
-        raise OutputError(str(target), f"cannot be written ({err.strerror or err})",
-                          "give a file in an existing, writable folder") from err
+@overload
+def read_map(path: str | Path, lazy: Literal[False] = False) -> WorkspaceMap: ...
 
 
-def read_map(path: str | Path) -> WorkspaceMap:
-    """A map written by :func:`workspace_map` with ``output``.
+@overload
+def read_map(path: str | Path, lazy: Literal[True]) -> LazyMap: ...
+
+
+def read_map(path: str | Path, lazy: bool = False) -> WorkspaceMap | LazyMap:
+    """A map written by :func:`workspace_map` with ``output``: an .npz or a .parquet file (by its suffix).
+
+    Args:
+        path: The file.
+        lazy: Return a :class:`mechscrew.workspace_map_dask.LazyMap` whose columns are dask
+            arrays backed by the file (NPZ members memory-mapped, Parquet row groups read on
+            demand) instead of reading the columns into memory.
 
     Raises:
-        OutputError: The file is not a mechscrew map.
+        OutputError: The file is not a mechscrew map, or has another suffix, or is Parquet
+            without pyarrow installed.
+        ConfigurationError: ``lazy`` without dask installed.
     """
-    try:
-        with np.load(Path(path), allow_pickle=False) as data:
-            if "schema" not in data.files or str(data["schema"]) != SCHEMA:
-                raise OutputError(str(path), "is not a mechscrew map",
-                                  f"give an NPZ written by mechscrew map ({SCHEMA})")
-            meta = {name: data[name] for name in data.files if name not in _SAVED}
-            columns = {name: data[name] for name in _SAVED}
-    except (OSError, ValueError, zipfile.BadZipFile) as err:
-        raise OutputError(str(path), f"cannot be read ({err})", "give an NPZ written by mechscrew map") from err
+    if lazy:
+        return workspace_map_dask.read_lazy(path, SCHEMA)
+    meta, columns = workspace_map_io.read(path, SCHEMA)
     return _assemble(meta, columns)
