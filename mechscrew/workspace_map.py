@@ -468,17 +468,19 @@ def _analyse(pipeline: Pipeline, screws: kinematics.JointScrews, closed: np.ndar
     out["ambiguous"][rows] = ambiguous
 
 
-def _classify(out: dict[str, np.ndarray], chunk: int) -> dict[str, int]:
-    """The generic counts (the most common among closed rows), then each row's class and distance."""
+def _tally(part: Mapping[str, np.ndarray], tally: Counter[tuple[int, ...]]) -> None:
+    """Add a chunk's closed rows to the tally of their counts (F_N, C_N, idle, locked, rank)."""
+    ok = np.asarray(part["closed"])
+    if ok.any():
+        stacked = np.stack([np.asarray(part[key])[ok] for key in (*KEYS, "rank")], axis=1)
+        rows, counts = np.unique(stacked, axis=0, return_counts=True)
+        tally.update({tuple(int(x) for x in r): int(c) for r, c in zip(rows, counts, strict=True)})
+
+
+def _classify(out: dict[str, np.ndarray], chunk: int, tally: Counter[tuple[int, ...]]) -> dict[str, int]:
+    """The generic counts (the most common in the tally of the closed rows), then each row's class
+    and distance."""
     n = out["code"].shape[0]
-    tally: Counter[tuple[int, ...]] = Counter()
-    for start in range(0, n, chunk):
-        part = slice(start, start + chunk)
-        ok = np.asarray(out["closed"][part])
-        if ok.any():
-            stacked = np.stack([np.asarray(out[key][part])[ok] for key in (*KEYS, "rank")], axis=1)
-            rows, counts = np.unique(stacked, axis=0, return_counts=True)
-            tally.update({tuple(int(x) for x in r): int(c) for r, c in zip(rows, counts, strict=True)})
     if not tally:
         generic = dict.fromkeys((*KEYS, "rank"), -1)
     else:
@@ -604,7 +606,9 @@ def workspace_map(
             parts = workspace_map_dask.run_chunks(cluster, _run, jobs) if cluster is not None else \
                 (_run(setup, job) for job in jobs)
             done = 0
+            tally: Counter[tuple[int, ...]] = Counter()
             for start, part in parts:
+                _tally(part, tally)  # as the chunks arrive (on workers, while the others run)
                 rows: slice | np.ndarray = slice(start, start + part["closed"].shape[0])
                 if sequence is not None:  # back in the user's order
                     rows = sequence[rows]
@@ -613,7 +617,7 @@ def workspace_map(
                 done += part["closed"].shape[0]
                 if progress is not None:
                     progress(done)
-            generic = _classify(out, max(chunk, CHUNK))
+            generic = _classify(out, max(chunk, CHUNK), tally)
         meta = _metadata(model, driven, shape, generic, actuated, tolerance, samples is not None)
         if target is None:
             return _assemble(meta, out)
