@@ -62,7 +62,7 @@ def _shares(stats: pstats.Stats, pinocchio: float) -> tuple[dict[str, float], di
         elif filename.endswith("_linalg.py") and name in _LAPACK:
             kinds["LAPACK"] += tottime
         for stage, function in _STAGES.items():
-            if name == function and filename.endswith(("stack_closure.py", "pipeline.py", "near.py")):
+            if name == function and filename.endswith(("stack_closure.py", "pipeline.py", "distances.py")):
                 stages[stage] += cumtime
     kinds["Pinocchio"] = min(pinocchio, kinds["placements read"])
     kinds["placements read"] -= kinds["Pinocchio"]

@@ -1,14 +1,15 @@
 """Workspace-map speed: the cost of a pose with closure on a 3-UPU grid, serial and on Dask workers.
 
 Usage: ``python benchmarks/workspace_map.py [--lines N] [--per-line M] [--workers W]
-[--moonshot-lines K] [--out FILE.json]``.
+[--moonshot-lines K] [--repeat R] [--out FILE.json]``.
 The grid swings leg 0 of ``tsai_3upu_base_plane`` about its first U axis (N values through the
 base plane) and extends it (M values); every configuration is closed by continuation along
 the grid lines and classified. Each run is a child process, so its peak memory is its own;
 the workers' peak is that of the largest worker process. Times are wall times, start-up of the
-cluster included; the moonshot is the same map with K lines (1,000,000 configurations by
-default) on the workers. ``start_up_seconds``: a 2-line map on the workers less the same map
-serially (the LocalCluster's start-up and shutdown).
+cluster included, the fastest of ``--repeat`` runs of each; the moonshot is the same map with
+K lines (1,000,000 configurations by default) on the workers, run once.
+``start_up_seconds``: a 2-line map on the workers less the same map serially (the
+LocalCluster's start-up and shutdown).
 """
 
 from __future__ import annotations
@@ -44,6 +45,16 @@ if __name__ == "__main__":
 """
 
 
+def _best(repeat: int, lines: int, per_line: int, workers: int, close: bool, folder: Path) -> dict[str, object]:
+    """The fastest of ``repeat`` runs (their counts checked equal), with every run's seconds."""
+    found = [_run(lines, per_line, workers, close, folder) for _ in range(repeat)]
+    if any(f["counts"] != found[0]["counts"] for f in found):
+        raise SystemExit("the runs' counts differ")
+    best = dict(min(found, key=lambda f: float(f["seconds"])))  # type: ignore[arg-type]
+    best["all_seconds"] = [f["seconds"] for f in found]
+    return best
+
+
 def _run(lines: int, per_line: int, workers: int, close: bool, folder: Path) -> dict[str, object]:
     script = folder / "child.py"
     script.write_text(_CHILD.format(model=str(ROOT / "models" / "tsai_3upu_base_plane.urdf")))
@@ -59,15 +70,18 @@ def main() -> None:
     parser.add_argument("--per-line", type=int, default=160)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--moonshot-lines", type=int, default=6250, help="lines of the moonshot map (0: none)")
+    parser.add_argument("--repeat", type=int, default=3, help="runs of each 200,000 map, the fastest kept "
+                        "(this VM's timings vary by up to 40 %%)")
     parser.add_argument("--out", default=str(ROOT / "benchmarks" / "map_results.json"))
     args = parser.parse_args()
     import tempfile
 
     with tempfile.TemporaryDirectory() as folder:
         runs = {
-            "closure, serial": _run(args.lines, args.per_line, 0, True, Path(folder)),
-            "no closure, serial": _run(args.lines, args.per_line, 0, False, Path(folder)),
-            f"closure, {args.workers} workers": _run(args.lines, args.per_line, args.workers, True, Path(folder)),
+            "closure, serial": _best(args.repeat, args.lines, args.per_line, 0, True, Path(folder)),
+            "no closure, serial": _best(args.repeat, args.lines, args.per_line, 0, False, Path(folder)),
+            f"closure, {args.workers} workers": _best(args.repeat, args.lines, args.per_line, args.workers, True,
+                                                      Path(folder)),
         }
         if args.moonshot_lines:
             runs[f"moonshot: closure, {args.workers} workers"] = _run(args.moonshot_lines, args.per_line, args.workers,
