@@ -305,15 +305,36 @@ def _summary(record: dict[str, Any]) -> dict[str, Any]:
         return {k: record[k] for k in keep if k in record}
     if "cases" in record:  # the page's figures (benchmarks/view_speed.py)
         return {"cases": record["cases"], "targets": record.get("targets", {})}
+    if "by_stage_us" in record:  # what a map's pose costs (benchmarks/map_profile.py)
+        return {k: record[k] for k in ("grid", "us_per_pose", "by_kind_us", "by_stage_us", "floor_us", "when")}
+    if "speed_up" in record:  # workspace maps (benchmarks/workspace_map.py)
+        return {"grid": record["grid"], "speed_up": record["speed_up"],
+                "start_up_seconds": record.get("start_up_seconds"), "when": record.get("when"),
+                "runs": {name: {k: r.get(k) for k in ("seconds", "all_seconds", "poses", "us_per_pose", "peak_mb",
+                                                      "workers_peak_mb")} for name, r in record["runs"].items()}}
     runs = record.get("after", record.get("runs", []))
     return {"runs": [{k: r.get(k) for k in ("case", "wall_s", "cpu_s", "peak_rss_mb", "exit")} for r in runs
                      if isinstance(r, dict)]}
+
+
+def others() -> dict[str, Any]:
+    """The headline figures of the project's other benchmark files, by key."""
+    out = {}
+    for key, name in (("fuzz", "fuzz_results.json"), ("big_models", "big_results.json"),
+                      ("view", "view_results.json"), ("workspace_map", "map_results.json"),
+                      ("map_profile", "map_profile.json")):
+        other = HERE / name
+        if other.exists():
+            out[key] = {"file": f"benchmarks/{name}", **_summary(json.loads(other.read_text()))}
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--markdown", action="store_true", help="print the README table of the last results")
     parser.add_argument("--profile", action="store_true", help="profile the mechscrew route (6-UPS, 64 loops)")
+    parser.add_argument("--others", action="store_true", help="only refresh the other benchmarks' figures kept in "
+                        "results.json (fuzz, big models, page, workspace maps)")
     parser.add_argument("--no-startup", action="store_true", help="skip the command-line start-up times")
     args = parser.parse_args(argv)
     results_path = HERE / "results.json"
@@ -322,6 +343,11 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.profile:
         profile()
+        return 0
+    if args.others:
+        document = json.loads(results_path.read_text())
+        document.update(others())
+        results_path.write_text(json.dumps(document, indent=2, ensure_ascii=False) + "\n")
         return 0
     wall_start = time.perf_counter()
     runs = []
@@ -385,13 +411,10 @@ def main(argv: list[str] | None = None) -> int:
         "run_seconds": time.perf_counter() - wall_start,
     }
     # The other measurements of the project, kept beside these: the fuzzer's outcome counts
-    # (tests/fuzz, run with its own budget), the big-model runs (benchmarks/big_trees.py) and
-    # the page's (benchmarks/view_speed.py).
-    for key, name in (("fuzz", "fuzz_results.json"), ("big_models", "big_results.json"),
-                      ("view", "view_results.json")):
-        other = HERE / name
-        if other.exists():
-            document[key] = {"file": f"benchmarks/{name}", **_summary(json.loads(other.read_text()))}
+    # (tests/fuzz, run with its own budget), the big-model runs (benchmarks/big_trees.py), the
+    # page's (benchmarks/view_speed.py) and the workspace maps' (benchmarks/workspace_map.py,
+    # benchmarks/map_profile.py).
+    document.update(others())
     print()
     print(table(document, markdown=False))
     print(f"\nchain cost exponent (per-pose time ∝ N^k): k = {targets['chain_cost_exponent']:.2f}")
