@@ -630,6 +630,10 @@ def _map(args: argparse.Namespace) -> int:
         raise _BadInputError("--samples: name the joint of each column with --driven J1,J2,...")
     if args.samples is None and not args.grid:
         raise _BadInputError("map: give --grid NAME=A:B:N, or --samples FILE.npy with --driven")
+    if args.driven and args.samples is None:
+        raise _BadInputError("--driven names the columns of --samples: with --grid the joints are named there")
+    if args.workers and args.scheduler:
+        raise _BadInputError("--workers and --scheduler: give one (a LocalCluster here, or an existing cluster)")
     grid = parse_grid(args.grid) if args.grid else {}
     if args.random is not None and not 1 <= args.random <= validate.MAX_SAMPLES:
         raise _BadInputError(f"--random {args.random}: give a count from 1 to {validate.MAX_SAMPLES:,}")
@@ -643,6 +647,8 @@ def _map(args: argparse.Namespace) -> int:
         raise _BadInputError(f"--plot {args.plot}: pictures are written as .png or .svg")
     if args.plot and (args.random is not None or args.samples is not None):
         raise _BadInputError("--plot: scattered samples (--random, --samples) have no cells; give a --grid to draw")
+    if args.plot:
+        _writable(args.plot, "--plot")  # before the map is computed
     model = load(args.model, contacts=args.contacts, floating=args.floating, policy=_policy(args),
                  model_name=args.model_name)
     _warn(model)

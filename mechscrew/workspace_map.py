@@ -169,6 +169,9 @@ def parse_grid(spec: str | Sequence[str], source: str = "--grid") -> dict[str, n
                                   "give a count of grid values per joint")
         if name.strip() in out:
             raise TrajectoryError(source, None, f"{name.strip()} is given twice", "give each joint once")
+        if a == b:
+            raise TrajectoryError(source, None, f"{item!r}: START and STOP are equal",
+                                  "give an axis of some width (or leave the joint out of the grid)")
         out[name.strip()] = np.linspace(a, b, n)
     return out
 
@@ -502,8 +505,8 @@ def _classify(out: dict[str, np.ndarray], chunk: int, tally: Counter[tuple[int, 
     return {key: int(generic[key]) for key in KEYS}
 
 
-def _writable(path: Path) -> None:
-    workspace_map_io.require(path)
+def _writable(path: Path, driven: Sequence[str]) -> None:
+    workspace_map_io.require(path, driven)
     if path.is_dir() or not path.parent.is_dir() or not os.access(path.parent, os.W_OK) \
             or (path.exists() and not os.access(path, os.W_OK)):
         raise OutputError(str(path), "cannot be written", "give a file in an existing, writable folder")
@@ -571,6 +574,15 @@ def workspace_map(
     if samples is not None and len({c.size for c in columns}) != 1:
         raise TrajectoryError("samples", None, "the driven joints have different numbers of values",
                               "give every joint the same count")
+    if grid is not None:  # continuation walks each axis in the order given: it must be a path
+        for joint, axis in zip(driven, columns, strict=True):
+            steps = np.diff(axis)
+            if axis.size > 1 and not (np.all(steps > 0) or np.all(steps < 0)):
+                raise TrajectoryError("map", None, f"the grid values of {joint} are not strictly increasing or "
+                                      "decreasing", "give each axis sorted, without repeated values (np.linspace)")
+    if workers and scheduler:
+        raise TrajectoryError("map", None, "both workers and a scheduler given",
+                              "give workers (a LocalCluster here) or a scheduler address, not both")
     _check_driven(model, driven, "--grid")
     shape = tuple(c.size for c in columns) if grid is not None else (columns[0].size,)
     n = int(np.prod(shape, dtype=np.int64))
@@ -580,11 +592,17 @@ def workspace_map(
         raise TrajectoryError("map", None, f"chunk {chunk}", "give a chunk of at least 1 configuration")
     target = Path(output) if output is not None else None
     if target is not None:
-        _writable(target)
+        _writable(target, driven)
     tolerance = tolerance or DesignTolerance()
     actuated = tuple(driven if actuated is None else actuated)
     nq, _ = kinematics.sizes(model)
-    folder = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent)) if target is not None else None
+    folder = None
+    if target is not None:
+        try:
+            folder = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+        except OSError as err:
+            raise OutputError(str(target), f"cannot be written ({err.strerror or err})",
+                              "give a file in an existing, writable folder") from err
     cluster = None
     try:
         setup = _Setup(model, order, thresholds, actuated, driven, close, tolerance)

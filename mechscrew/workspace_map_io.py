@@ -75,16 +75,26 @@ def _pyarrow(path: str | Path) -> Any:
     return pyarrow
 
 
-def require(path: str | Path) -> str:
-    """The format of ``path``, checked to be writable here (pyarrow installed for Parquet).
+def require(path: str | Path, driven: Sequence[str] = ()) -> str:
+    """The format of ``path``, checked to be writable here (pyarrow installed for Parquet, and no
+    driven joint named like one of its columns), before any work.
 
     Raises:
-        OutputError: A suffix other than .npz or .parquet, or Parquet without pyarrow.
+        OutputError: A suffix other than .npz or .parquet, Parquet without pyarrow, or a
+            driven joint named like a Parquet column.
     """
     kind = output_format(path)
     if kind == "parquet":
         _pyarrow(path)
+        _check_names(path, driven)
     return kind
+
+
+def _check_names(target: str | Path, driven: Sequence[str]) -> None:
+    clash = [name for name in driven if name in _RESERVED]
+    if clash:
+        raise OutputError(str(target), f"the driven joint {clash[0]!r} has the name of a Parquet column",
+                          "write the map as .npz")
 
 
 def write(columns: Mapping[str, np.ndarray], meta: Mapping[str, np.ndarray], folder: Path, target: Path,
@@ -176,10 +186,7 @@ def _write_parquet(columns: Mapping[str, np.ndarray], meta: Mapping[str, np.ndar
     pq = pa.parquet
     info = _meta_json(meta)
     driven = info["driven"]
-    clash = [name for name in driven if name in _RESERVED]
-    if clash:
-        raise OutputError(str(target), f"the driven joint {clash[0]!r} has the name of a Parquet column",
-                          "write the map as .npz")
+    _check_names(target, driven)
     values, q = columns["values"], columns["q"]
     n, nq = q.shape
     classes = pa.array(info["class_names"], pa.string())

@@ -17,7 +17,7 @@ import urdf_ext
 from mechscrew import kinematics
 from mechscrew.cli import main
 from mechscrew.closure import CLOSURE_TOL, residual_norm
-from mechscrew.exceptions import TrajectoryError
+from mechscrew.exceptions import OutputError, TrajectoryError
 from mechscrew.workspace_map import CLASSES, parse_grid, read_map, workspace_map
 
 from ._builders import four_bar
@@ -151,6 +151,11 @@ def test_cli_writes_the_columns_and_the_picture(tmp_path: Path, capsys: pytest.C
     ["--samples", "missing.npy"],
     ["--samples", "missing.npy", "--driven", "O"],
     ["--samples", "missing.npy", "--driven", "O", "--grid", "O=0:1:3"],
+    ["--grid", "O=1:1:3"],  # a zero-width axis: repeated configurations
+    ["--grid", "O=0:1:3", "--driven", "O"],  # --driven names --samples columns
+    ["--grid", "O=0:1:3", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"],
+    ["--grid", "O=0:1:3", "--plot", "/nonexistent-folder/m.png"],  # refused before the map is computed
+    ["--grid", "O=0:1:3", "-o", "/proc/m.npz"],  # a folder where nothing can be made
 ])
 def test_bad_input_is_one_line_and_exit_2(args: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                           capsys: pytest.CaptureFixture[str]) -> None:
@@ -161,6 +166,30 @@ def test_bad_input_is_one_line_and_exit_2(args: list[str], tmp_path: Path, monke
     err = capsys.readouterr().err
     assert err.startswith("mechscrew: error:") and err.count("\n") == 1 and "Traceback" not in err
     assert not (tmp_path / "m.npz").exists()
+
+
+def test_an_unsorted_axis_is_refused_not_walked() -> None:
+    """Continuation walks each axis in the order given: a shuffled axis would jump across the
+    workspace (and close onto other branches), so it is refused in one line."""
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    with pytest.raises(TrajectoryError, match="not strictly increasing or decreasing"):
+        workspace_map(model, {"O": np.array([0.0, 0.3, 0.1])})
+    with pytest.raises(TrajectoryError, match="not strictly increasing or decreasing"):
+        workspace_map(model, {"O": np.array([0.2, 0.2])})
+    down = workspace_map(model, {"O": np.linspace(0.3, 0.0, 4)})  # decreasing is a path too
+    up = workspace_map(model, {"O": np.linspace(0.0, 0.3, 4)})
+    assert np.allclose(down.q[::-1], up.q, atol=1e-9) and list(down.code) == list(up.code)[::-1]
+
+
+def test_a_parquet_column_name_is_refused_before_any_work(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    pytest.importorskip("pyarrow")
+    text = (MODELS / "four_bar.urdf").read_text().replace('"O"', '"code"')
+    (tmp_path / "m.urdf").write_text(text)
+    model = urdf_ext.load(tmp_path / "m.urdf")
+    monkeypatch.setattr(sys.modules["mechscrew.workspace_map"], "_run", lambda *a: pytest.fail("computed"))
+    with pytest.raises(OutputError, match="'code' has the name of a Parquet column"):
+        workspace_map(model, {"code": np.linspace(0, 1, 5)}, output=tmp_path / "m.parquet")
+    assert list(tmp_path.iterdir()) == [tmp_path / "m.urdf"]
 
 
 _SERIAL_AND_PARALLEL = """
