@@ -30,7 +30,7 @@ from .export import LoopRows, minimal_constraints, pinocchio_constraints
 from .from_pinocchio import from_pinocchio
 from .graph import CouplingGraph, coupling_graph
 from .kinematics import JointScrews, screws
-from .near import Decision, DesignTolerance, Nearness
+from .near import Decision, Nearness
 from .pipeline import Pipeline, StackResult
 from .rank import Rank
 from .reshetov import ReshetovResult, reshetov
@@ -39,6 +39,7 @@ from .sample import Samples, sample
 from .screws import ScrewAxis
 from .suggest import Change, Suggestion, Suggestions, suggest
 from .sweep import Sweep, Transition, read_trajectory, sweep
+from .tolerance import DesignTolerance
 from .utils import Tolerances
 from .workspace_map import LazyMap, WorkspaceMap, read_map, workspace_map
 

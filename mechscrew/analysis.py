@@ -14,9 +14,10 @@ from . import kinematics
 from .actuation import Actuation, check_actuation, declared_actuated
 from .closure import CLOSURE_TOL, close, residual_norm
 from .exceptions import ClosureError, ConfigurationError
-from .near import DEFAULT_ANGLE, DesignTolerance, Nearness, nearness
+from .near import Nearness, nearness
 from .pipeline import pipeline_for
 from .result import PoseResult
+from .tolerance import DEFAULT_ANGLE, DesignTolerance
 from .utils import DEFAULT, Tolerances, one_thread
 
 __all__ = ["Analysis", "analyse"]

@@ -27,8 +27,8 @@ from typing import Any
 import numpy as np
 
 from . import workspace_map_io
-from .exceptions import ConfigurationError
-from .near import DEFAULT_TOLERANCE, DesignTolerance
+from .exceptions import ConfigurationError, OutputError
+from .tolerance import DEFAULT_TOLERANCE, DesignTolerance
 
 __all__ = ["CONNECT_TIMEOUT", "IN_FLIGHT", "Cluster", "LazyMap", "TerminalBar", "read_lazy", "run_chunks"]
 
@@ -294,6 +294,28 @@ def _lazy_meta(meta: Mapping[str, np.ndarray]) -> dict[str, Any]:
     }
 
 
+def _version(path: str | Path) -> str:
+    """The file as it is now: its resolved path, inode, modification time and size."""
+    resolved = Path(path).resolve()
+    found = resolved.stat()
+    return f"{resolved}-{found.st_ino}-{found.st_mtime_ns}-{found.st_size}"
+
+
+def _rows_of(path: str, version: str, group: int, name: str, driven: tuple[str, ...]) -> np.ndarray:
+    """One row group of a Parquet map's column, from the file as it was opened lazily.
+
+    Raises:
+        OutputError: The file was replaced or changed since.
+    """
+    try:
+        now = _version(path)
+    except OSError:
+        now = ""
+    if now != version:
+        raise OutputError(path, "changed since it was opened lazily", "open it again with read_map(path, lazy=True)")
+    return workspace_map_io.read_parquet_rows(path, group, name, driven)
+
+
 def read_lazy(path: str | Path, schema: str, chunk: int = workspace_map_io.ROW_GROUP) -> LazyMap:
     """A map file's columns as dask arrays: NPZ members memory-mapped, Parquet row groups read on demand.
 
@@ -314,12 +336,14 @@ def read_lazy(path: str | Path, schema: str, chunk: int = workspace_map_io.ROW_G
     meta = workspace_map_io.metadata(path, schema)
     info = _lazy_meta(meta)
     columns: dict[str, Any] = {}
+    # The graph's keys name this file as it is now (a rewritten file, or another chunking, is another graph).
+    version = f"{_version(path)}-{chunk}"
     if workspace_map_io.output_format(path) == "npz":
         members = workspace_map_io.npz_members(path)
         for name in workspace_map_io.COLUMNS:
             array = members[name]
             columns[name] = da.from_array(array, chunks=(max(1, chunk), *array.shape[1:]), asarray=False,
-                                          name=f"mechscrew-map-{name}-{Path(path).resolve()}")
+                                          name=f"mechscrew-map-{name}-{version}")
         return LazyMap(columns=columns, **info)
     groups = workspace_map_io.parquet_row_groups(path)
     n = sum(groups)
@@ -330,9 +354,10 @@ def read_lazy(path: str | Path, schema: str, chunk: int = workspace_map_io.ROW_G
         if sample is None or n == 0:
             columns[name] = da.zeros((0,), dtype=float)
             continue
-        read = dask.delayed(workspace_map_io.read_parquet_rows, pure=True)
-        parts = [da.from_delayed(read(str(path), g, name, info["driven"]), shape=(rows, *sample.shape[1:]),
-                                 dtype=sample.dtype) for g, rows in enumerate(groups)]
+        read = dask.delayed(_rows_of, pure=False)
+        parts = [da.from_delayed(read(str(path), _version(path), g, name, info["driven"],
+                                      dask_key_name=f"mechscrew-map-{name}-{g}-{version}"),
+                                 shape=(rows, *sample.shape[1:]), dtype=sample.dtype) for g, rows in enumerate(groups)]
         columns[name] = da.concatenate(parts, axis=0)
     return LazyMap(columns=columns, **info)
 

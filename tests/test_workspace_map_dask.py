@@ -126,3 +126,26 @@ def test_map_is_the_documented_name_and_does_not_shadow_the_builtin() -> None:
     space: dict[str, object] = {}
     exec("from mechscrew import *", space)  # noqa: S102 - the star import itself
     assert "map" not in space and "workspace_map" in space and builtins.map is map
+
+
+@pytest.mark.parametrize("suffix", [".npz", ".parquet"])
+def test_a_lazy_map_never_mixes_two_versions_of_a_file(tmp_path: Path, suffix: str) -> None:
+    """The graph's keys name the file as it was opened: a map rewritten at the same path is another
+    graph (NPZ: the old members stay mapped; Parquet: reading the new file under the old map is refused)."""
+    dask = pytest.importorskip("dask")
+    if suffix == ".parquet":
+        pytest.importorskip("pyarrow")
+    model = urdf_ext.load(Path(__file__).resolve().parent.parent / "models" / "four_bar.urdf")
+    path = tmp_path / f"m{suffix}"
+    workspace_map(model, {"O": np.linspace(0.0, 0.3, 7)}, output=path)
+    old = read_map(path, lazy=True)
+    workspace_map(model, {"O": np.linspace(0.5, 0.8, 7)}, output=path)
+    new = read_map(path, lazy=True)
+    assert old.values.name != new.values.name
+    assert float(new.values.compute()[0, 0]) == 0.5
+    if suffix == ".npz":
+        first, second = dask.compute(old.values, new.values)
+        assert float(first[0, 0]) == 0.0 and float(second[0, 0]) == 0.5
+    else:
+        with pytest.raises(mechscrew.MechscrewError, match="changed since it was opened lazily"):
+            old.values.compute()
