@@ -664,7 +664,7 @@ def _metadata(model: ClosedLoopModel, driven: tuple[str, ...], shape: tuple[int,
 def _assemble(meta: Mapping[str, np.ndarray], out: Mapping[str, np.ndarray]) -> WorkspaceMap:
     length = float(meta["tolerance"][1])
     tolerance = DesignTolerance(float(meta["tolerance"][0]), None if np.isnan(length) else length)
-    ints = {key: readonly(np.asarray(out[key], dtype=int), int) for key in _INT_COLUMNS}
+    ints = {key: readonly(np.asarray(out[key]), None) for key in _INT_COLUMNS}  # as stored: no copy of a mapped file
     return WorkspaceMap(
         model=str(meta["model"]), source=str(meta["source"]), driven=tuple(str(x) for x in meta["driven"]),
         shape=tuple(int(x) for x in meta["shape"]), values=readonly(np.asarray(out["values"], dtype=float)),

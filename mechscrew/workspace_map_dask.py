@@ -333,6 +333,14 @@ def read_lazy(path: str | Path, schema: str, chunk: int = workspace_map_io.ROW_G
         import dask.array as da
     except ImportError as err:
         raise ConfigurationError(str(path), "lazy", "needs dask", _EXTRA, option="read_map") from err
+    try:
+        return _read_lazy(path, schema, chunk, dask, da)
+    except (KeyError, ValueError, TypeError, AttributeError, IndexError, MemoryError) as err:
+        raise OutputError(str(path), "cannot be read (" + " ".join(str(err).split()) + ")",
+                          "give a file written by mechscrew map") from err
+
+
+def _read_lazy(path: str | Path, schema: str, chunk: int, dask: Any, da: Any) -> LazyMap:
     meta = workspace_map_io.metadata(path, schema)
     info = _lazy_meta(meta)
     columns: dict[str, Any] = {}
@@ -344,6 +352,7 @@ def read_lazy(path: str | Path, schema: str, chunk: int = workspace_map_io.ROW_G
             array = members[name]
             columns[name] = da.from_array(array, chunks=(max(1, chunk), *array.shape[1:]), asarray=False,
                                           name=f"mechscrew-map-{name}-{version}")
+        workspace_map_io.check(path, meta, members)
         return LazyMap(columns=columns, **info)
     groups = workspace_map_io.parquet_row_groups(path)
     n = sum(groups)
@@ -359,6 +368,7 @@ def read_lazy(path: str | Path, schema: str, chunk: int = workspace_map_io.ROW_G
                                       dask_key_name=f"mechscrew-map-{name}-{g}-{version}"),
                                  shape=(rows, *sample.shape[1:]), dtype=sample.dtype) for g, rows in enumerate(groups)]
         columns[name] = da.concatenate(parts, axis=0)
+    workspace_map_io.check(path, meta, columns)
     return LazyMap(columns=columns, **info)
 
 

@@ -41,6 +41,9 @@ FORMATS = (".npz", ".parquet")
 #: Columns of a map file besides the driven values (``values`` in the NPZ, one column a joint in Parquet).
 COLUMNS = ("values", "q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank",
            "distance", "code")
+#: The metadata items of a map, as the NPZ holds them (name → small array); nothing else is read.
+META_NAMES = ("schema", "model", "source", "driven", "shape", "class_names", "generic_keys", "generic", "actuated",
+              "scattered", "tolerance")
 #: Rows per Parquet row group.
 ROW_GROUP = 65_536
 #: Key of the map's metadata (JSON) in a Parquet file's key-value metadata.
@@ -282,6 +285,9 @@ def npz_members(path: str | Path) -> dict[str, np.ndarray]:
                     raise OutputError(str(path), f"member {info.filename} holds objects",
                                       "give an NPZ written by mechscrew map")
                 name = info.filename[:-4]
+                if int(np.prod(shape, dtype=object)) * dtype.itemsize > info.file_size:
+                    raise OutputError(str(path), f"member {info.filename} is shorter than its header says",
+                                      "give an NPZ written by mechscrew map")
                 if int(np.prod(shape)) == 0 or dtype.itemsize == 0:
                     out[name] = np.zeros(shape, dtype=dtype)
                     continue
@@ -293,36 +299,92 @@ def npz_members(path: str | Path) -> dict[str, np.ndarray]:
 
 
 def read(path: str | Path, schema: str) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
-    """The metadata and the columns (:data:`COLUMNS`, in memory) of a map file, by its suffix.
+    """The metadata and the columns (:data:`COLUMNS`) of a map file, by its suffix, checked
+    (:func:`check`): an NPZ's columns memory-mapped from the file (the memory does not grow with
+    the map), a Parquet file's read into memory.
 
     Raises:
-        OutputError: Another suffix, or not a mechscrew map of ``schema``.
+        OutputError: Another suffix, not a mechscrew map of ``schema``, or a damaged one.
     """
     kind = output_format(path)
-    meta = parquet_metadata(path) if kind == "parquet" else _npz_metadata(path)
-    if "schema" not in meta or str(meta["schema"]) != schema:
-        raise OutputError(str(path), "is not a mechscrew map", f"give a file written by mechscrew map ({schema})")
-    if kind == "parquet":
-        driven = [str(x) for x in meta["driven"]]
-        try:
-            return meta, {name: read_parquet_rows(path, None, name, driven) for name in COLUMNS}
-        except (OSError, KeyError, ValueError, _pyarrow(path).ArrowException) as err:
-            raise OutputError(str(path), f"cannot be read ({err})", "give a file written by mechscrew map") from err
+    meta = metadata(path, schema)
     try:
-        with np.load(Path(path), allow_pickle=False) as data:
-            return meta, {name: data[name] for name in COLUMNS}
-    except (OSError, KeyError, ValueError, zipfile.BadZipFile) as err:
-        raise OutputError(str(path), f"cannot be read ({err})", "give an NPZ written by mechscrew map") from err
+        if kind == "parquet":
+            driven = [str(x) for x in meta["driven"]]
+            pa = _pyarrow(path)
+            try:
+                columns = {name: read_parquet_rows(path, None, name, driven) for name in COLUMNS}
+            except (OSError, pa.ArrowException) as err:
+                raise OutputError(str(path), f"cannot be read ({err})", "give a file written by mechscrew map") \
+                    from err
+        else:
+            members = npz_members(path)
+            missing = [name for name in COLUMNS if name not in members]
+            if missing:
+                raise OutputError(str(path), f"has no column {missing[0]}", "give an NPZ written by mechscrew map")
+            columns = {name: members[name] for name in COLUMNS}
+        check(path, meta, columns)
+    except (KeyError, ValueError, TypeError, AttributeError, IndexError, MemoryError) as err:
+        raise OutputError(str(path), "cannot be read (" + " ".join(str(err).split()) + ")",
+                          "give a file written by mechscrew map") from err
+    return meta, columns
+
+
+def check(path: str | Path, meta: Mapping[str, np.ndarray], columns: Mapping[str, Any]) -> None:
+    """That a map's metadata and columns agree: every item present and of its kind, every column
+    N rows of its type (``values`` (N, d) for the d driven joints, ``q`` (N, nq)), a grid's shape of
+    N cells and, for columns in memory or mapped, class codes within the class names.
+
+    Raises:
+        OutputError: They do not.
+    """
+    def bad(what: str) -> OutputError:
+        return OutputError(str(path), f"is a damaged map ({what})", "give a file written by mechscrew map")
+
+    missing = [name for name in META_NAMES if name not in meta]
+    if missing:
+        raise bad(f"no {missing[0]}")
+    for name in ("schema", "model", "source", "scattered"):
+        if np.asarray(meta[name]).ndim != 0:
+            raise bad(f"{name} is not one value")
+    if not np.asarray(meta["scattered"]).dtype == bool:
+        raise bad("scattered is not true or false")
+    for name in ("driven", "class_names", "generic_keys", "actuated"):
+        if np.asarray(meta[name]).ndim != 1 or np.asarray(meta[name]).dtype.kind != "U":
+            raise bad(f"{name} is not a list of names")
+    for name in ("shape", "generic"):
+        if np.asarray(meta[name]).ndim != 1 or np.asarray(meta[name]).dtype.kind not in "iu":
+            raise bad(f"{name} is not a list of integers")
+    if len(meta["generic"]) != len(meta["generic_keys"]):
+        raise bad("generic counts and their names differ in number")
+    tolerance = np.asarray(meta["tolerance"])
+    if tolerance.shape != (2,) or tolerance.dtype.kind != "f":
+        raise bad("tolerance is not an angle and a length")
+    kinds = {"values": "f", "q": "f", "closed": "b", "distance": "f", "code": "iu",
+             **dict.fromkeys(_INTS, "iu")}
+    n = columns["code"].shape[0] if getattr(columns["code"], "ndim", 0) == 1 else -1
+    if n < 0:
+        raise bad("code is not a column")
+    driven = len(meta["driven"])
+    for name, kind in kinds.items():
+        column = columns[name]
+        if column.shape[0] != n or column.dtype.kind not in kind:
+            raise bad(f"column {name} is not {n} rows of its type")
+        expected = 2 if name in ("values", "q") else 1
+        if column.ndim != expected or (name == "values" and column.shape[1] != driven):
+            raise bad(f"column {name} has shape {column.shape}")
+    if not bool(meta["scattered"]) and int(np.prod(np.asarray(meta["shape"]), dtype=object)) != n:
+        raise bad(f"a grid of shape {tuple(int(x) for x in meta['shape'])} is not {n} rows")
+    if isinstance(columns["code"], np.ndarray) and n:
+        codes = np.asarray(columns["code"])
+        if int(codes.min()) < 0 or int(codes.max()) >= len(meta["class_names"]):
+            raise bad("a class code out of range")
 
 
 def _npz_metadata(path: str | Path) -> dict[str, np.ndarray]:
-    try:
-        with np.load(Path(path), allow_pickle=False) as data:
-            if not hasattr(data, "files"):
-                return {}
-            return {name: data[name] for name in data.files if name not in COLUMNS}
-    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as err:
-        raise OutputError(str(path), f"cannot be read ({err})", "give an NPZ written by mechscrew map") from err
+    """The known metadata items of an NPZ (:data:`META_NAMES`; no other member is read)."""
+    members = npz_members(path)
+    return {name: np.array(members[name]) for name in META_NAMES if name in members}
 
 
 def metadata(path: str | Path, schema: str) -> dict[str, np.ndarray]:

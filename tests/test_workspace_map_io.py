@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import io
 import json
 import sys
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -120,3 +122,67 @@ def test_cli_writes_parquet_and_refuses_other_suffixes(tmp_path: Path, capsys: p
     assert main(["map", str(MODELS / "four_bar.urdf"), "--grid", "O=-0.5:0.5:5", "-o", str(tmp_path / "m.csv")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and ".npz" in err and ".parquet" in err
+
+
+def _damaged(tmp_path: Path, change: str) -> Path:
+    """A four-bar map's NPZ rewritten with one member changed as ``change`` says."""
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    good = tmp_path / "good.npz"
+    workspace_map(model, {"O": np.linspace(0.0, 0.3, 6)}, output=good)
+    with np.load(good) as data:
+        members = {name: data[name] for name in data.files}
+    if change == "no tolerance":
+        del members["tolerance"]
+    elif change == "short generic":
+        members["generic"] = members["generic"][:2]
+    elif change == "q rows":
+        members["q"] = members["q"][:2]
+    elif change == "code out of range":
+        members["code"] = np.full_like(members["code"], 99)
+    elif change == "shape":
+        members["shape"] = np.array([7], dtype=np.int64)
+    elif change == "values shape":
+        members["values"] = members["values"][:, 0]
+    path = tmp_path / "bad.npz"
+    np.savez(path, **members)  # stored, not compressed, as mechscrew writes them
+    return path
+
+
+@pytest.mark.parametrize("change", ["no tolerance", "short generic", "q rows", "code out of range", "shape",
+                                    "values shape"])
+def test_a_damaged_map_is_refused_in_one_line(tmp_path: Path, change: str) -> None:
+    path = _damaged(tmp_path, change)
+    for lazy in (False, True):
+        with pytest.raises(OutputError) as caught:
+            read_map(path, lazy=lazy)  # type: ignore[call-overload]
+        assert "\n" not in str(caught.value) and str(path) in str(caught.value)
+
+
+def test_a_member_longer_in_its_header_than_in_the_file_is_refused(tmp_path: Path) -> None:
+    """A stored q.npy whose header claims 10¹² rows over 48 bytes of data is not believed (nothing
+    is allocated for it), eagerly or lazily."""
+    with np.load(_damaged(tmp_path, "none")) as data:
+        members = {name: data[name] for name in data.files}
+    text = "{'descr': '<f8', 'fortran_order': False, 'shape': (1000000000000, 3), }"
+    text += " " * (63 - (10 + len(text)) % 64) + "\n"
+    header = b"\x93NUMPY\x01\x00" + len(text).to_bytes(2, "little") + text.encode()
+    path = tmp_path / "huge.npz"
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_STORED) as archive:
+        for name, array in members.items():
+            if name == "q":
+                archive.writestr("q.npy", header + bytes(48))
+                continue
+            buffer = io.BytesIO()
+            np.save(buffer, array)
+            archive.writestr(f"{name}.npy", buffer.getvalue())
+    for lazy in (False, True):
+        with pytest.raises(OutputError, match="shorter than its header says"):
+            read_map(path, lazy=lazy)  # type: ignore[call-overload]
+
+
+def test_a_map_read_back_is_mapped_from_the_file_not_copied(tmp_path: Path) -> None:
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    result = workspace_map(model, {"O": np.linspace(0.0, 0.3, 6)}, output=tmp_path / "m.npz")
+    for column in (result.q, result.values, result.code, result.net_freedom, result.distance):
+        assert isinstance(column.base, np.memmap) or isinstance(column, np.memmap)
+        assert not column.flags.writeable
