@@ -16,6 +16,7 @@ import io
 import json
 import math
 import os
+import signal
 import sys
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -829,6 +830,17 @@ if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())
 
 
+def _terminated(signum: int, frame: object) -> None:
+    raise SystemExit(128 + signum)  # unwinds: temporary folders and worker processes are cleaned up
+
+
 def main_entry() -> None:
-    """Console-script entry point."""
-    sys.exit(main())
+    """Console-script entry point: SIGTERM unwinds as an exit (cleaning up what is half-written),
+    Ctrl-C is one line and exit code 130."""
+    signal.signal(signal.SIGTERM, _terminated)
+    try:
+        code = main()
+    except KeyboardInterrupt:
+        print("mechscrew: interrupted", file=sys.stderr)
+        code = 130
+    sys.exit(code)
