@@ -54,6 +54,26 @@ def _check_distributed(source: str, option: str) -> None:
         raise ConfigurationError(source, option, "needs dask.distributed", _EXTRA, option=option)
 
 
+@dataclass(frozen=True)
+class _Failure:
+    """Why the connection failed: a malformed address (``address``) or not, in words."""
+
+    address: bool
+    text: str
+
+
+def _collect_quietly() -> None:
+    """Collect what a failed connection left (a half-made Client), its finaliser's complaints unprinted."""
+    import gc
+
+    hook = sys.unraisablehook
+    sys.unraisablehook = lambda unraisable: None
+    try:
+        gc.collect()
+    finally:
+        sys.unraisablehook = hook
+
+
 class Cluster:
     """A Dask client, connected in a background thread from the moment this is made.
 
@@ -74,7 +94,7 @@ class Cluster:
         self._distributed: Any = None
         self._client: Any = None
         self._cluster: Any = None
-        self._error: BaseException | None = None
+        self._error: _Failure | None = None
         self._closing: threading.Thread | None = None
         self._thread = threading.Thread(target=self._start, name="mechscrew-map-cluster", daemon=True)
         self._thread.start()
@@ -86,21 +106,27 @@ class Cluster:
             import distributed  # imported here, while the caller works
 
             self._distributed = distributed
+            if self.scheduler is not None:
+                distributed.comm.resolve_address(self.scheduler)  # a malformed address: ValueError, no connection
             if self.scheduler is None:
                 import dask
 
                 with dask.config.set({"distributed.worker.multiprocessing-method": START_METHOD}):
                     self._cluster = distributed.LocalCluster(
                         n_workers=self.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                        dashboard_address=None, silence_logs=logging.CRITICAL)  # errors reach the client
+                        dashboard_address="127.0.0.1:0", silence_logs=logging.CRITICAL)  # errors reach the client;
+                    # its HTTP server on a free port: never 8787, which another Dask may hold
             self._client = distributed.Client(self._cluster or self.scheduler, timeout=self.timeout,
                                               set_as_default=False)  # the caller's dask default is kept
             if self.setup is not None:  # each worker unpickles the model once and makes its pipeline now
                 self.shared = self._client.scatter(self.setup, broadcast=True, hash=False)
                 for address in self._client.scheduler_info().get("workers", {}):
                     self._client.submit(_warm, self.shared, workers=[address], pure=False, allow_other_workers=True)
-        except BaseException as err:  # handed to the caller's thread
-            self._error = err
+        except BaseException as err:  # handed to the caller's thread, as words: the traceback would keep
+            # a half-made Client alive, whose finaliser later prints its own timeout traceback
+            self._error = _Failure(isinstance(err, ValueError | TypeError), f"{type(err).__name__}: {err}")
+            del err
+            _collect_quietly()
 
     def ready(self) -> bool:
         """Whether the connection attempt is over (connected or failed)."""
@@ -116,10 +142,10 @@ class Cluster:
         if self._client is None:
             where = self.scheduler or "a LocalCluster"
             option = "--scheduler" if self.scheduler else "--workers"
-            if isinstance(self._error, ValueError | TypeError):
-                raise ConfigurationError(self.source, where, f"is not a scheduler address ({self._error})",
+            if self._error is not None and self._error.address:
+                raise ConfigurationError(self.source, where, f"is not a scheduler address ({self._error.text})",
                                          "give tcp://HOST:PORT", option=option)
-            reason = f" ({type(self._error).__name__}: {self._error})" if self._error is not None else ""
+            reason = f" ({self._error.text})" if self._error is not None else ""
             raise ConfigurationError(self.source, where, f"no Dask scheduler answered within {self.timeout:g} s"
                                      + reason, "start one or check the address (tcp://HOST:PORT)", option=option)
         return self._client

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import builtins
 import socket
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -37,7 +39,8 @@ def cluster() -> object:
     import logging
 
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tcp",
-                                  host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR) as running:
+                                  host="127.0.0.1", dashboard_address="127.0.0.1:0",
+                                  silence_logs=logging.ERROR) as running:
         yield running
 
 
@@ -86,6 +89,18 @@ def test_an_unreachable_scheduler_is_one_line_within_the_timeout(tsai: urdf_ext.
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "is not a scheduler address" in err
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("address", ["garbage", "unreachable"])
+def test_a_bad_scheduler_leaves_one_line_to_the_end_of_the_process(address: str, tmp_path: Path) -> None:
+    """In a process of its own, to see what a half-made Client's finaliser prints at exit: nothing."""
+    if address == "unreachable":
+        address = f"tcp://127.0.0.1:{_closed_port()}"
+    done = subprocess.run([sys.executable, "-m", "mechscrew.cli", "map", str(MODELS / "four_bar.urdf"), "--grid",
+                           "O=0:1:3", "--scheduler", address, "--connect-timeout", "1", "-o", str(tmp_path / "m.npz")],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and done.stdout == ""
+    assert done.stderr.startswith("mechscrew: error:") and done.stderr.count("\n") == 1, done.stderr
 
 
 def test_the_progress_bar_is_distributeds_on_stderr(capsys: pytest.CaptureFixture[str]) -> None:
