@@ -24,6 +24,11 @@ def to_text(result: WorkspaceMap) -> str:
     lines = [f"{result.model}: {len(result):,} configurations over {', '.join(result.driven)} ({where})",
              f"generic counts: {generic}"]
     lines += [f"  {name:<20} {count:>10,}" for name, count in result.counts().items()]
+    fewer = int(np.count_nonzero(np.asarray(result.closed)
+                                 & (np.asarray(result.net_freedom) < result.generic["net_freedom"])))
+    if fewer:  # the most common state has more freedoms than some configurations: it is itself singular
+        lines.append(f"note: {fewer:,} configurations have fewer freedoms than the generic counts: the map lies "
+                     "mostly in a singular set; widen the grid so that generic configurations are the majority")
     return "\n".join(lines)
 
 

@@ -50,3 +50,14 @@ def test_a_strip_for_one_axis_and_no_picture_of_scattered_samples(tsai: urdf_ext
         workspace_map_report.plot(scattered, tmp_path / "no.png")
     with pytest.raises(ValueError, match="png or .svg"):
         workspace_map_report.plot(line, tmp_path / "no.pdf")
+
+
+def test_a_map_lying_in_a_singular_set_says_so(tsai: urdf_ext.ClosedLoopModel) -> None:
+    """Samples mostly in the 3-UPU's base plane (constraint singular): that state is the most
+    common, so the map calls it generic, and the text says the map lies in a singular set."""
+    samples = {"UA0_r0": np.array([0.0, 0.0, 0.0, 0.2]), "P0": np.array([-0.1, 0.0, 0.1, 0.0])}
+    mostly = workspace_map(tsai, samples=samples)
+    assert mostly.generic["net_freedom"] == 4 and list(mostly.code) == [0, 0, 0, 2]
+    assert "1 configurations have fewer freedoms than the generic counts" in workspace_map_report.to_text(mostly)
+    wide = workspace_map(tsai, samples={"UA0_r0": np.array([0.0, 0.1, 0.2, 0.3]), "P0": np.zeros(4)})
+    assert wide.generic["net_freedom"] == 3 and "fewer freedoms" not in workspace_map_report.to_text(wide)
