@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import kinematics
-from .rank import Spectrum, decompose, gram_ratio
+from .rank import Spectrum, gram_ratio, svd_stack
 from .tolerance import FAR_DISTANCE, DesignTolerance
 from .utils import cross, readonly
 
@@ -98,7 +98,7 @@ def block_spectrum(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray,
         rows, weights = block_rows(p, spatial, b)
         if rows.shape[1] == 0:
             return None
-        u, sigma, vt = decompose(rows, gram_ratio(p.tol))
+        u, sigma, vt = svd_stack(rows, gram_ratio(p.tol))
     ul = u[:, : loops.size * order].reshape(n, loops.size, order, u.shape[1])
     edges, position = np.unique(edge_of, return_inverse=True)
     member = np.zeros((f.size, edges.size))

@@ -2,7 +2,7 @@
 
 Stacks of small matrices take their singular values (and vectors) from the eigendecomposition of
 the Gram matrix where that is exact enough (:data:`GRAM_RATIO`), half an SVD's time, and from the
-SVD everywhere else (:func:`singular_values`, :func:`decompose`).
+SVD everywhere else (:func:`singular_values`, :func:`svd_stack`).
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ __all__ = [
     "rank_values",
     "singular_values",
     "spectra_batched",
-    "decompose",
+    "svd_stack",
     "gram_ratio",
     "Spectrum",
 ]
@@ -65,7 +65,7 @@ def singular_values(stack: np.ndarray, ratio: float = GRAM_RATIO) -> np.ndarray:
     return sigma
 
 
-def decompose(stack: np.ndarray, ratio: float = GRAM_RATIO) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def svd_stack(stack: np.ndarray, ratio: float = GRAM_RATIO) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """SVD of an (N, R, C) stack: every left singular vector u (N, R, R), the singular values
     σ (N, k) and the right vectors vᵀ (N, k, C) of them, k = min(R, C), descending.
 
@@ -256,7 +256,7 @@ def rank_values(values: list[np.ndarray], n: int, tol: Tolerances, floor: float 
 
 @dataclass(frozen=True)
 class Spectrum:
-    """The SVD of one block of stacked matrices (:func:`decompose`).
+    """The SVD of one block of stacked matrices (:func:`svd_stack`).
 
     Attributes:
         u: (N, R, R) every left singular vector.
@@ -294,9 +294,9 @@ def rank_blocks_batched(
 def spectra_batched(stack: np.ndarray, decomposition: Decomposition, tol: Tolerances
                     ) -> tuple[BatchedRanks, tuple[Spectrum | None, ...]]:
     """Ranks of stacked ``M_N`` matrices as :func:`rank_blocks_batched` decides them, from each
-    block's whole SVD (:func:`decompose`), which is returned with them (``None`` for an empty block)."""
+    block's whole SVD (:func:`svd_stack`), which is returned with them (``None`` for an empty block)."""
     n = stack.shape[0]
-    spectra = tuple(Spectrum(*decompose(block, gram_ratio(tol))) if block.shape[1] and block.shape[2] else None
+    spectra = tuple(Spectrum(*svd_stack(block, gram_ratio(tol))) if block.shape[1] and block.shape[2] else None
                     for block in _blocks(stack, decomposition))
     values = [s.sigma if s is not None else np.zeros((n, 0)) for s in spectra]
     return rank_values(values, n, tol), spectra

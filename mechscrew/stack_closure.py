@@ -9,8 +9,8 @@ left to :func:`mechscrew.close` (damped, with restarts), one by one.
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Sequence
-from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -31,10 +31,19 @@ __all__ = ["close_stack"]
 _POINT = frozenset({"universal", "spherical"})
 
 
-@lru_cache(maxsize=64)
+#: Each pipeline's circuits, made once and dropped with it.
+_CIRCUITS: weakref.WeakKeyDictionary[Pipeline, np.ndarray] = weakref.WeakKeyDictionary()
+
+
 def _circuits(pipeline: Pipeline) -> np.ndarray:
     """(L, nv) +1 for the velocities moving each loop's successor side, −1 for its predecessor's
     (read-only, made once per pipeline)."""
+    if pipeline not in _CIRCUITS:
+        _CIRCUITS[pipeline] = _circuits_of(pipeline)
+    return _CIRCUITS[pipeline]
+
+
+def _circuits_of(pipeline: Pipeline) -> np.ndarray:
     tree = pipeline.model.tree
     out = np.zeros((len(pipeline.model.loops), tree.nv))
     for i, loop in enumerate(pipeline.model.loops):

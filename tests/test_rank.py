@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mechscrew.rank import GRAM_RATIO, decompose, rank, rank_and_null_space, rank_matrices, singular_values
+from mechscrew.rank import GRAM_RATIO, rank, rank_and_null_space, rank_matrices, singular_values, svd_stack
 from mechscrew.utils import DEFAULT, Tolerances
 
 
@@ -64,7 +64,7 @@ def test_gram_route_gives_the_singular_values_and_vectors() -> None:
     sigma = singular_values(stack)
     assert np.allclose(sigma[:3], exact[:3], rtol=1e-9, atol=0)
     assert np.array_equal(sigma[3:], np.linalg.svd(stack[3:], compute_uv=False))  # below the ratio: the SVD
-    u, s, vt = decompose(stack)
+    u, s, vt = svd_stack(stack)
     assert u.shape == (6, 12, 12) and s.shape == (6, 12) and vt.shape == (6, 12, 15)
     assert np.allclose(s[:3], exact[:3], rtol=1e-9, atol=0)
     assert np.allclose(np.einsum("nrk,nk,nkc->nrc", u, s, vt), stack, atol=1e-12)
@@ -77,7 +77,7 @@ def test_gram_route_gives_the_singular_values_and_vectors() -> None:
 def test_tall_and_empty_stacks_take_the_svd() -> None:
     rng = np.random.default_rng(4)
     tall = rng.normal(size=(3, 9, 4))
-    u, s, vt = decompose(tall)
+    u, s, vt = svd_stack(tall)
     assert u.shape == (3, 9, 9) and s.shape == (3, 4) and vt.shape == (3, 4, 4)
     assert np.allclose(singular_values(tall), np.linalg.svd(tall, compute_uv=False), rtol=1e-12)
     assert singular_values(np.zeros((2, 0, 3))).shape == (2, 0)
