@@ -35,7 +35,7 @@ from .exceptions import ClosureError, MechscrewError
 from .sweep import read_trajectory, sweep
 from .tolerance import DesignTolerance
 from .utils import DEFAULT, Tolerances
-from .workspace_map import CHUNK
+from .workspace_map import CHUNK, MAX_SCATTERED
 
 __all__ = ["check_result", "main"]
 
@@ -636,8 +636,8 @@ def _map(args: argparse.Namespace) -> int:
     if args.workers and args.scheduler:
         raise _BadInputError("--workers and --scheduler: give one (a LocalCluster here, or an existing cluster)")
     grid = parse_grid(args.grid) if args.grid else {}
-    if args.random is not None and not 1 <= args.random <= validate.MAX_SAMPLES:
-        raise _BadInputError(f"--random {args.random}: give a count from 1 to {validate.MAX_SAMPLES:,}")
+    if args.random is not None and not 1 <= args.random <= MAX_SCATTERED:
+        raise _BadInputError(f"--random {args.random}: give a count from 1 to {MAX_SCATTERED:,}")
     if args.chunk < 1:
         raise _BadInputError(f"--chunk {args.chunk}: give at least 1 configuration a chunk")
     if not 0 <= args.workers <= 256:

@@ -67,15 +67,16 @@ def value(number: float, source: str, what: str, fix: str = "give finite values 
     return number
 
 
-def samples(array: np.ndarray, source: str, what: str = "configuration values") -> np.ndarray:
-    """``array`` if it has at most :data:`MAX_SAMPLES` rows of finite values within ±:data:`MAX_VALUE`.
+def samples(array: np.ndarray, source: str, what: str = "configuration values", limit: int = MAX_SAMPLES,
+            split: str = "split the motion into shorter sweeps") -> np.ndarray:
+    """``array`` if it has at most ``limit`` rows of finite values within ±:data:`MAX_VALUE`.
 
     Raises:
-        TrajectoryError: Too many rows, or a non-finite or non-physical value (its row is named).
+        TrajectoryError: Too many rows (``split`` says what to do), or a non-finite or
+            non-physical value (its row is named).
     """
-    if array.shape[0] > MAX_SAMPLES:
-        raise TrajectoryError(source, None, f"has {array.shape[0]} samples; at most {MAX_SAMPLES} are analysed",
-                              "split the motion into shorter sweeps")
+    if array.shape[0] > limit:
+        raise TrajectoryError(source, None, f"has {array.shape[0]:,} samples; at most {limit:,} are analysed", split)
     bad = ~np.isfinite(array) | (np.abs(np.where(np.isfinite(array), array, 0.0)) > MAX_VALUE)
     if bad.any():
         row = int(np.flatnonzero(bad.any(axis=tuple(range(1, array.ndim))) if array.ndim > 1 else bad)[0])

@@ -72,6 +72,8 @@ CLASSES = ("generic", "near-singular", "constraint singular", "actuation singula
 CHUNK = 32768
 #: Configurations analysed at once (a chunk is closed whole, then analysed in parts of this size).
 _ANALYSED = 4096
+#: Most scattered samples in one map (a grid goes to MAX_CONFIGURATIONS).
+MAX_SCATTERED = 10_000_000
 #: Most configurations in one map.
 MAX_CONFIGURATIONS = 100_000_000
 #: Scattered samples in one continuation chain (their Morton order cut every CHAIN samples,
@@ -567,8 +569,9 @@ def workspace_map(
     given = grid if grid is not None else samples
     assert given is not None
     driven = tuple(given)
-    columns = [validate.samples(np.asarray(given[j], dtype=float).reshape(-1, 1), "map", "driven values")[:, 0]
-               for j in driven]
+    limit = MAX_SCATTERED if samples is not None else validate.MAX_SAMPLES
+    columns = [validate.samples(np.asarray(given[j], dtype=float).reshape(-1, 1), "map", "driven values", limit,
+                                "split the samples into several maps")[:, 0] for j in driven]
     if not driven or any(c.size < 1 for c in columns):
         raise TrajectoryError("map", None, "no driven values", "give at least one joint with values")
     if samples is not None and len({c.size for c in columns}) != 1:

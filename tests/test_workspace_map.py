@@ -156,6 +156,7 @@ def test_cli_writes_the_columns_and_the_picture(tmp_path: Path, capsys: pytest.C
     ["--grid", "O=0:1:3", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"],
     ["--grid", "O=0:1:3", "--plot", "/nonexistent-folder/m.png"],  # refused before the map is computed
     ["--grid", "O=0:1:3", "-o", "/proc/m.npz"],  # a folder where nothing can be made
+    ["--grid", "O=0:1:3", "--random", "10000001"],  # more scattered samples than a map takes
 ])
 def test_bad_input_is_one_line_and_exit_2(args: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                           capsys: pytest.CaptureFixture[str]) -> None:
