@@ -6,13 +6,15 @@ the mechanism free), analyses the stack through the one pipeline and classifies 
 configuration against the map's **generic counts**: the most common (F_N, C_N, idle, motions
 left with the actuated joints locked, rank of M_N) among the configurations that closed (a tie
 goes to the smallest counts). A map that is mostly singular therefore calls its singular
-state generic: choose the grid so that generic configurations are the majority.
+state generic (the summary of :mod:`mechscrew.workspace_map_report` says so): choose the grid
+so that generic configurations are the majority. Each grid axis runs one way (strictly
+increasing or decreasing): the continuation walks it in the order given.
 
 Classes (:data:`CLASSES`, the code is the index):
 
 - ``generic``: the generic counts, no decision within the tolerance;
 - ``near-singular``: the generic counts, but a rank decision within the design tolerance
-  (:func:`mechscrew.near.stack_distances`, as sweeps measure it), or one too close to call;
+  (:func:`mechscrew.distances.stack_distances`, as sweeps measure it), or one too close to call;
 - ``constraint singular``: F_N or C_N differs from the generic counts;
 - ``actuation singular``: only the motions left with the actuated joints locked differ;
 - ``idle change``: only the number of idle freedoms differs;
@@ -32,7 +34,8 @@ given order. The cut does not depend on the chunk size or the workers.
 
 With ``output`` the columns are streamed chunk by chunk to memory-mapped files and packed
 into one NPZ or written to Parquet row group by row group (:mod:`mechscrew.workspace_map_io`;
-:func:`read_map` reads either back), so memory is bounded by the chunk size.
+:func:`read_map` reads either back), so memory is bounded by the chunk size; the map returned
+is then memory-mapped from an NPZ file (read into memory from Parquet).
 """
 
 from __future__ import annotations
