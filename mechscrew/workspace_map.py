@@ -20,8 +20,9 @@ Classes (:data:`CLASSES`, the code is the index):
 - ``idle change``: only the number of idle freedoms differs;
 - ``not closable``: the loops cannot be closed there (out of reach).
 
-On a grid the closure is a **continuation along the grid lines**: the first point of each
-line (along the last axis longer than 1) is closed by continuation along the other axes, and
+The closure (:mod:`mechscrew.map_closure`) is, on a grid, a **continuation along the grid
+lines**: the first point of each line (along the last axis longer than 1) is closed by
+continuation along the other axes, and
 then all lines of a chunk step together along that axis, each configuration starting from
 its closed neighbour with a secant predictor (:func:`mechscrew.stack_closure.close_stack`,
 the driven joints held; what it leaves open is closed one by one by :func:`mechscrew.close`).
@@ -55,12 +56,11 @@ from urdf_ext import ClosedLoopModel
 
 from . import kinematics, validate, workspace_map_dask, workspace_map_io
 from .actuation import actuated_freedoms
-from .closure import close as close_loops
 from .distances import stack_distances
-from .exceptions import ClosureError, ConfigurationError, OutputError, TrajectoryError
+from .exceptions import ConfigurationError, OutputError, TrajectoryError
+from .map_closure import CHAIN, Closer, close_chains, close_lines, first_column
 from .pipeline import Pipeline, pipeline_for
 from .sample_order import morton_order
-from .stack_closure import close_stack
 from .tolerance import DEFAULT_TOLERANCE, DesignTolerance
 from .transitions import KEYS
 from .utils import DEFAULT, Tolerances, one_thread, readonly
@@ -79,13 +79,6 @@ _ANALYSED = 4096
 MAX_SCATTERED = 10_000_000
 #: Most configurations in one map.
 MAX_CONFIGURATIONS = 100_000_000
-#: Scattered samples in one continuation chain (their Morton order cut every CHAIN samples,
-#: whatever the chunk size or the workers, so that the map does not depend on them). Measured
-#: on 8,192 random 3-UPU samples: 16 closes and classifies them in ~375 µs a sample, 8 in ~400,
-#: 64 in ~445 (the stacks are narrower) and each alone from the reference pose in ~430-490.
-CHAIN = 16
-
-
 @dataclass(frozen=True)
 class WorkspaceMap:
     """Result of :func:`workspace_map`: one row per configuration (C order over the grid).
@@ -188,131 +181,6 @@ def _check_driven(model: ClosedLoopModel, names: Sequence[str], option: str) -> 
                                      f"give a revolute or prismatic <joint> of the file to {option}", option=option)
 
 
-class _Closer:
-    """Closure of stacks with the driven joints held (stacked Gauss–Newton, then one by one)."""
-
-    def __init__(self, model: ClosedLoopModel, pipeline: Pipeline, driven: tuple[str, ...], do_close: bool) -> None:
-        self.model, self.pipeline, self.driven, self.do_close = model, pipeline, driven, do_close
-        self.held = kinematics.velocity_indices(model, list(driven))
-        nq, nv = kinematics.sizes(model)
-        self.vector_space = nq == nv
-        self.needed = bool(model.loops or model.couplings)
-
-    def set_values(self, q: np.ndarray, values: np.ndarray) -> np.ndarray:
-        """(N, nq) configurations with the driven joints at (N, d) values."""
-        return kinematics.set_joint_values(self.model, q, {name: values[:, i] for i, name in enumerate(self.driven)})
-
-    def predict(self, q1: np.ndarray, q2: np.ndarray) -> np.ndarray:
-        """Secant predictor from q1 (two steps back) and q2 (one step back): q2 + (q2 − q1)."""
-        if self.vector_space:
-            return 2.0 * q2 - q1
-        return np.stack([kinematics.integrate(self.model, b, kinematics.difference(self.model, a, b))
-                         for a, b in zip(q1, q2, strict=True)])
-
-    def close(self, guesses: np.ndarray, fallbacks: np.ndarray, values: np.ndarray
-              ) -> tuple[np.ndarray, np.ndarray, kinematics.JointScrews]:
-        """Close each of (N, nq) guesses with the driven values; failed ones are retried from the fallbacks.
-
-        Returns the configurations (the fallback with the driven values where nothing closed),
-        whether each closed, and the screws (with centres) at the configurations returned: the
-        stacked closure's last ones where it closed them, a fresh call elsewhere.
-        """
-        start = self.set_values(guesses, values)
-        if not self.do_close or not self.needed:
-            return start, np.ones(start.shape[0], dtype=bool), kinematics.screws(self.model, start, centres=True)
-        q, closed, pieces = close_stack(self.pipeline, start, held=self.held, centres=True)
-        rest = np.flatnonzero(~closed)
-        for k in rest:
-            fixed = dict(zip(self.driven, (float(v) for v in values[k]), strict=True))
-            for guess in (start[k], kinematics.set_joint_values(self.model, fallbacks[k], fixed)):
-                try:
-                    q[k] = close_loops(self.model, guess, fixed, restarts=0, max_iterations=100).q
-                    closed[k] = True
-                    break
-                except ClosureError:
-                    continue
-            if not closed[k]:
-                q[k] = kinematics.set_joint_values(self.model, fallbacks[k], fixed)
-        missing = np.ones(q.shape[0], dtype=bool)
-        for rows, _ in pieces:
-            missing[rows] = False
-        if missing.any():  # closed by the fallback, not closed, or closed as guessed: screws afresh
-            pieces.append((np.flatnonzero(missing), kinematics.screws(self.model, q[missing], centres=True)))
-        return q, closed, kinematics.gather(pieces, q.shape[0])
-
-
-def _lines(closer: _Closer, first: np.ndarray, first_closed: np.ndarray, values: np.ndarray
-           ) -> tuple[np.ndarray, np.ndarray, kinematics.JointScrews | None]:
-    """Continuation of M lines at once: (M, n, d) values, the first point of each closed already.
-
-    Returns (M, n, nq) configurations, (M, n) whether each closed, and the screws (with centres)
-    of the M·n configurations in C order (``None`` when n = 1: the first points' are not kept).
-    """
-    m, n = values.shape[:2]
-    q = np.empty((m, n, first.shape[1]))
-    closed = np.zeros((m, n), dtype=bool)
-    q[:, 0], closed[:, 0] = first, first_closed
-    last = np.array(first)  # the last closed configuration of each line
-    rows = np.arange(m) * n
-    pieces = [] if n == 1 else [(rows, kinematics.screws(closer.model, first, centres=True))]
-    for j in range(1, n):
-        guess = np.array(last)
-        if j >= 2:
-            both = closed[:, j - 1] & closed[:, j - 2]
-            if both.any():
-                guess[both] = closer.predict(q[both, j - 2], q[both, j - 1])
-        q[:, j], closed[:, j], js = closer.close(guess, last, values[:, j])
-        pieces.append((rows + j, js))
-        last[closed[:, j]] = q[closed[:, j], j]
-    return q, closed, kinematics.gather(pieces, m * n) if pieces else None
-
-
-def _grid_values(axes: Sequence[np.ndarray]) -> np.ndarray:
-    """(N, d) grid points in C order (the last axis fastest)."""
-    mesh = np.meshgrid(*axes, indexing="ij")
-    return np.stack([m.reshape(-1) for m in mesh], axis=1)
-
-
-def _close_grid(closer: _Closer, axes: list[np.ndarray], reference: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """A whole (small) grid closed by continuation along its lines: (N, nq), (N,)."""
-    long = [i for i, a in enumerate(axes) if a.size > 1]
-    if not long:
-        values = _grid_values(axes)
-        return closer.close(reference[None], reference[None], values)[:2]
-    k = long[-1]
-    first_axes = [*axes[:k], axes[k][:1], *axes[k + 1:]]
-    first, first_closed = _close_grid(closer, first_axes, reference)
-    values = _grid_values(axes).reshape(first.shape[0], axes[k].size, len(axes))
-    q, closed, _ = _lines(closer, first, first_closed, values)
-    return q.reshape(-1, q.shape[-1]), closed.reshape(-1)
-
-
-def _close_chains(closer: _Closer, values: np.ndarray, reference: np.ndarray
-                  ) -> tuple[np.ndarray, np.ndarray, kinematics.JointScrews]:
-    """Scattered (N, d) values in chain order, cut into chains of :data:`CHAIN` from row 0, closed
-    by continuation: each chain's first sample from the reference pose, each next one from the
-    last closed sample of its chain (from the reference when that fails); all chains step together.
-
-    Returns (N, nq) configurations, (N,) whether each closed, and the screws (with centres) of
-    the N configurations.
-    """
-    n = values.shape[0]
-    starts = np.arange(0, n, CHAIN)
-    q = np.empty((n, reference.size))
-    closed = np.zeros(n, dtype=bool)
-    last = np.broadcast_to(reference, (starts.size, reference.size)).copy()
-    pieces = []
-    for j in range(min(CHAIN, n)):
-        chains = np.flatnonzero(starts + j < n)
-        rows = starts[chains] + j
-        fallback = np.broadcast_to(reference, (rows.size, reference.size))
-        q[rows], closed[rows], js = closer.close(last[chains], fallback, values[rows])
-        pieces.append((rows, js))
-        ok = closed[rows]
-        last[chains[ok]] = q[rows[ok]]
-    return q, closed, kinematics.gather(pieces, n)
-
-
 @dataclass(frozen=True)
 class _Setup:
     """What a chunk needs besides its rows: small and picklable (the model pickles as its text)."""
@@ -325,12 +193,12 @@ class _Setup:
     close: bool
     tolerance: DesignTolerance
 
-    def tools(self) -> tuple[Pipeline, _Closer]:
+    def tools(self) -> tuple[Pipeline, Closer]:
         """The pipeline (made once per process and model: :func:`pipeline_for` caches it) and the closer."""
         names = pipeline_for(self.model, self.order, self.thresholds).names
         locked = actuated_freedoms(self.model, self.actuated, names) if self.actuated else []
         pipeline = pipeline_for(self.model, self.order, self.thresholds, tuple(locked))
-        return pipeline, _Closer(self.model, pipeline, self.driven, self.close)
+        return pipeline, Closer(self.model, pipeline, self.driven, self.close)
 
 
 @dataclass(frozen=True)
@@ -355,7 +223,7 @@ def _sizes(units: int, per: int, share: int) -> Iterator[tuple[int, int]]:
         yield start, min(units, start + size)
 
 
-def _jobs(closer: _Closer, grid: list[np.ndarray] | None, scattered: np.ndarray | None, reference: np.ndarray,
+def _jobs(closer: Closer, grid: list[np.ndarray] | None, scattered: np.ndarray | None, reference: np.ndarray,
           chunk: int, share: int = 0) -> Iterator[_Job]:
     """The chunks, in order (on a grid, after closing the first column once, by continuation);
     ``share``: the number of workers sharing them (0: in this process)."""
@@ -370,7 +238,7 @@ def _jobs(closer: _Closer, grid: list[np.ndarray] | None, scattered: np.ndarray 
     first_axes = [*grid[:k], grid[k][:1], *grid[k + 1:]]
     lines = int(np.prod([a.size for a in first_axes]))
     first, first_closed = np.empty((lines, reference.size)), np.zeros(lines, dtype=bool)
-    column = _first_column(closer, first_axes, reference)
+    column = first_column(closer, first_axes, reference)
     have, n = 0, grid[k].size
     for line, stop in _sizes(lines, max(1, chunk // n), share):
         while have < stop:  # the first points of these lines closed, no more
@@ -381,44 +249,16 @@ def _jobs(closer: _Closer, grid: list[np.ndarray] | None, scattered: np.ndarray 
         yield _Job(line * n, values, first[line:stop], first_closed[line:stop])
 
 
-#: Points of a grid's first column closed at a time, when it is one line (continuation
-#: restarts its secant predictor at each piece; fixed, so the map does not depend on the chunks).
-COLUMN_PIECE = 64
-
-
-def _first_column(closer: _Closer, axes: list[np.ndarray], reference: np.ndarray
-                  ) -> Iterator[tuple[np.ndarray, np.ndarray]]:
-    """The first points of a grid's lines (the grid ``axes`` with the lines' axis collapsed), in
-    C order, a piece at a time: (m, nq) configurations and (m,) whether each closed.
-
-    When they lie on one line (a 2-D map), the line is closed by continuation in pieces of
-    :data:`COLUMN_PIECE`, so that the first chunks can start before the whole column is closed;
-    otherwise the whole column at once (:func:`_close_grid`).
-    """
-    long = [i for i, a in enumerate(axes) if a.size > 1]
-    if len(long) != 1:
-        yield _close_grid(closer, axes, reference)
-        return
-    values = _grid_values(axes)
-    q, closed = closer.close(reference[None], reference[None], values[:1])[:2]
-    yield q, closed
-    for start in range(0, values.shape[0] - 1, COLUMN_PIECE):
-        stop = min(values.shape[0], start + COLUMN_PIECE + 1)  # from the last point closed
-        q3, closed3, _ = _lines(closer, q[-1:], closed[-1:], values[start:stop][None])
-        q, closed = q3[0, 1:], closed3[0, 1:]
-        yield q, closed
-
-
 def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
     """Close and analyse one chunk: its first row and its columns (the same wherever it runs)."""
     with one_thread():
         pipeline, closer = setup.tools()
         if job.first is None:
-            q, closed, js = _close_chains(closer, job.values, np.asarray(setup.model.q_ref, dtype=float))
+            q, closed, js = close_chains(closer, job.values, np.asarray(setup.model.q_ref, dtype=float))
             values = job.values
         else:
             assert job.first_closed is not None
-            q3, closed3, lines_js = _lines(closer, job.first, job.first_closed, job.values)
+            q3, closed3, lines_js = close_lines(closer, job.first, job.first_closed, job.values)
             q, closed = q3.reshape(-1, q3.shape[-1]), closed3.reshape(-1)
             js = lines_js if lines_js is not None else kinematics.screws(setup.model, q, centres=True)
             values = job.values.reshape(-1, job.values.shape[-1])
