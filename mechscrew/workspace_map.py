@@ -79,6 +79,8 @@ _ANALYSED = 4096
 MAX_SCATTERED = 10_000_000
 #: Most configurations in one map.
 MAX_CONFIGURATIONS = 100_000_000
+
+
 @dataclass(frozen=True)
 class WorkspaceMap:
     """Result of :func:`workspace_map`: one row per configuration (C order over the grid).
@@ -134,6 +136,24 @@ class WorkspaceMap:
         """Number of configurations of each class (every class listed)."""
         found = np.bincount(np.asarray(self.code, dtype=int), minlength=len(CLASSES))
         return {name: int(n) for name, n in zip(CLASSES, found, strict=True)}
+
+    @classmethod
+    def from_columns(cls, info: Mapping[str, Any], columns: Mapping[str, np.ndarray]) -> WorkspaceMap:
+        """A map from its fields (:func:`mechscrew.workspace_map_io.map_info`; ``class_names``
+        ignored) and its columns (:data:`mechscrew.workspace_map_io.COLUMNS`), read-only and
+        copied only where their type differs (a memory-mapped file's stay mapped)."""
+        def ints(key: str) -> np.ndarray:  # as stored: no copy of a mapped file
+            return readonly(np.asarray(columns[key]), None)
+
+        return cls(
+            model=info["model"], source=info["source"], driven=tuple(info["driven"]), shape=tuple(info["shape"]),
+            values=readonly(np.asarray(columns["values"], dtype=float)),
+            q=readonly(np.asarray(columns["q"], dtype=float)), closed=readonly(np.asarray(columns["closed"]), bool),
+            net_freedom=ints("net_freedom"), redundant_constraints=ints("redundant_constraints"), idle=ints("idle"),
+            locked_remaining=ints("locked_remaining"), rank=ints("rank"),
+            distance=readonly(np.asarray(columns["distance"], dtype=float)),
+            code=readonly(np.asarray(columns["code"], dtype=np.int8), np.int8), generic=dict(info["generic"]),
+            actuated=tuple(info["actuated"]), tolerance=info["tolerance"], scattered=bool(info["scattered"]))
 
     def to_dask(self, chunk: int = CHUNK) -> LazyMap:
         """The columns as dask arrays of ``chunk`` rows a chunk (:func:`read_map` with ``lazy=True``
@@ -277,13 +297,10 @@ def _row_values(axes: Sequence[np.ndarray], rows: np.ndarray) -> np.ndarray:
     return np.stack([a[i] for a, i in zip(axes, index, strict=True)], axis=1)
 
 
-_INT_COLUMNS = ("net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank")
-
-
 def _columns(n: int, d: int, nq: int, folder: Path | None) -> dict[str, np.ndarray]:
     specs: dict[str, tuple[tuple[int, ...], Any]] = {
         "values": ((n, d), float), "q": ((n, nq), float), "closed": ((n,), bool),
-        **{key: ((n,), np.int32) for key in _INT_COLUMNS},
+        **{key: ((n,), np.int32) for key in workspace_map_io.INT_COLUMNS},
         "kept": ((n,), float), "dropped": ((n,), float), "change": ((n,), np.int32), "ambiguous": ((n,), bool),
         "distance": ((n,), float), "code": ((n,), np.int8),
     }
@@ -298,7 +315,7 @@ def _analyse(pipeline: Pipeline, screws: kinematics.JointScrews, closed: np.ndar
     """Counts and distances of one chunk (the screws, with centres, of its configurations), written
     into the columns' rows."""
     n = len(screws)
-    ints = {key: np.full(n, -1, dtype=np.int32) for key in _INT_COLUMNS}
+    ints = {key: np.full(n, -1, dtype=np.int32) for key in workspace_map_io.INT_COLUMNS}
     kept, dropped, change = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n, dtype=np.int32)
     ambiguous = np.zeros(n, dtype=bool)
     if closed.any():
@@ -484,7 +501,7 @@ def workspace_map(
             generic = _classify(out, max(chunk, CHUNK), tally)
         meta = _metadata(model, driven, shape, generic, actuated, tolerance, samples is not None)
         if target is None:
-            return _assemble(meta, out)
+            return WorkspaceMap.from_columns(workspace_map_io.map_info(meta), out)
         workspace_map_io.write(out, meta, folder, target)  # type: ignore[arg-type]
     finally:
         if cluster is not None:
@@ -505,23 +522,6 @@ def _metadata(model: ClosedLoopModel, driven: tuple[str, ...], shape: tuple[int,
         "scattered": np.array(len(shape) != len(driven) or scattered),
         "tolerance": np.array([tolerance.angle, np.nan if tolerance.length is None else tolerance.length]),
     }
-
-
-def _assemble(meta: Mapping[str, np.ndarray], out: Mapping[str, np.ndarray]) -> WorkspaceMap:
-    length = float(meta["tolerance"][1])
-    tolerance = DesignTolerance(float(meta["tolerance"][0]), None if np.isnan(length) else length)
-    ints = {key: readonly(np.asarray(out[key]), None) for key in _INT_COLUMNS}  # as stored: no copy of a mapped file
-    return WorkspaceMap(
-        model=str(meta["model"]), source=str(meta["source"]), driven=tuple(str(x) for x in meta["driven"]),
-        shape=tuple(int(x) for x in meta["shape"]), values=readonly(np.asarray(out["values"], dtype=float)),
-        q=readonly(np.asarray(out["q"], dtype=float)), closed=readonly(np.asarray(out["closed"]), bool),
-        net_freedom=ints["net_freedom"], redundant_constraints=ints["redundant_constraints"], idle=ints["idle"],
-        locked_remaining=ints["locked_remaining"], rank=ints["rank"],
-        distance=readonly(np.asarray(out["distance"], dtype=float)),
-        code=readonly(np.asarray(out["code"], dtype=np.int8), np.int8),
-        generic=dict(zip((str(k) for k in meta["generic_keys"]), (int(v) for v in meta["generic"]), strict=True)),
-        actuated=tuple(str(x) for x in meta["actuated"]), tolerance=tolerance, scattered=bool(meta["scattered"]),
-    )
 
 
 @overload
@@ -549,4 +549,4 @@ def read_map(path: str | Path, lazy: bool = False) -> WorkspaceMap | LazyMap:
     if lazy:
         return workspace_map_dask.read_lazy(path, SCHEMA)
     meta, columns = workspace_map_io.read(path, SCHEMA)
-    return _assemble(meta, columns)
+    return WorkspaceMap.from_columns(workspace_map_io.map_info(meta), columns)

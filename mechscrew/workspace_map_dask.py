@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import importlib.util
 import multiprocessing
 import sys
@@ -294,30 +295,12 @@ class LazyMap:
         """The whole map in memory, a :class:`mechscrew.WorkspaceMap`."""
         import dask
 
-        from .utils import readonly
         from .workspace_map import WorkspaceMap
 
         names = list(self.columns)
         arrays = dict(zip(names, dask.compute(*(self.columns[k] for k in names)), strict=True))
-        ints = {key: readonly(np.asarray(arrays[key], dtype=int), int)
-                for key in ("net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank")}
-        return WorkspaceMap(
-            model=self.model, source=self.source, driven=self.driven, shape=self.shape,
-            values=readonly(arrays["values"]), q=readonly(arrays["q"]), closed=readonly(arrays["closed"], bool),
-            distance=readonly(arrays["distance"]), code=readonly(arrays["code"], np.int8), generic=dict(self.generic),
-            actuated=self.actuated, tolerance=self.tolerance, scattered=self.scattered, **ints)
-
-
-def _lazy_meta(meta: Mapping[str, np.ndarray]) -> dict[str, Any]:
-    length = float(meta["tolerance"][1])
-    return {
-        "model": str(meta["model"]), "source": str(meta["source"]), "driven": tuple(str(x) for x in meta["driven"]),
-        "shape": tuple(int(x) for x in meta["shape"]),
-        "generic": dict(zip((str(k) for k in meta["generic_keys"]), (int(v) for v in meta["generic"]), strict=True)),
-        "actuated": tuple(str(x) for x in meta["actuated"]),
-        "tolerance": DesignTolerance(float(meta["tolerance"][0]), None if np.isnan(length) else length),
-        "scattered": bool(meta["scattered"]), "class_names": tuple(str(x) for x in meta["class_names"]),
-    }
+        info = {field.name: getattr(self, field.name) for field in dataclasses.fields(self) if field.name != "columns"}
+        return WorkspaceMap.from_columns(info, arrays)
 
 
 def _version(path: str | Path) -> str:
@@ -368,7 +351,7 @@ def read_lazy(path: str | Path, schema: str, chunk: int = workspace_map_io.ROW_G
 
 def _read_lazy(path: str | Path, schema: str, chunk: int, dask: Any, da: Any) -> LazyMap:
     meta = workspace_map_io.metadata(path, schema)
-    info = _lazy_meta(meta)
+    info = workspace_map_io.map_info(meta)
     columns: dict[str, Any] = {}
     # The graph's keys name this file as it is now (a rewritten file, or another chunking, is another graph).
     version = f"{_version(path)}-{chunk}"

@@ -32,9 +32,11 @@ from typing import Any
 import numpy as np
 
 from .exceptions import OutputError
+from .tolerance import DesignTolerance
 
-__all__ = ["COLUMNS", "FORMATS", "METADATA_KEY", "ROW_GROUP", "metadata", "npz_members", "output_format",
-           "parquet_metadata", "parquet_row_groups", "read", "read_parquet_rows", "require", "write"]
+__all__ = ["COLUMNS", "FORMATS", "INT_COLUMNS", "METADATA_KEY", "ROW_GROUP", "check", "map_info", "metadata",
+           "npz_members", "output_format", "parquet_metadata", "parquet_row_groups", "read", "read_parquet_rows",
+           "require", "write"]
 
 #: Accepted suffixes of a map file.
 FORMATS = (".npz", ".parquet")
@@ -51,7 +53,8 @@ METADATA_KEY = b"mechscrew"
 #: Parquet columns that are not driven values (a driven joint may not be named so).
 _RESERVED = ("q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank", "distance",
              "code", "class")
-_INTS = ("net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank")
+#: The integer columns: the counts and the rank of M_N, −1 where a configuration did not close.
+INT_COLUMNS = ("net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank")
 _PYARROW = "install the parquet extra: pip install 'mechscrew[parquet]' (pyarrow)"
 
 
@@ -177,7 +180,7 @@ def _meta_arrays(data: Mapping[str, Any]) -> dict[str, np.ndarray]:
 def _schema(pa: Any, driven: Sequence[str], nq: int, meta: Mapping[str, Any]) -> Any:
     fields = [pa.field(name, pa.float64(), nullable=False) for name in driven]
     fields += [pa.field("q", pa.list_(pa.float64(), nq), nullable=False), pa.field("closed", pa.bool_(), False)]
-    fields += [pa.field(name, pa.int32(), nullable=False) for name in _INTS]
+    fields += [pa.field(name, pa.int32(), nullable=False) for name in INT_COLUMNS]
     fields += [pa.field("distance", pa.float64()), pa.field("code", pa.int8(), nullable=False),
                pa.field("class", pa.dictionary(pa.int8(), pa.string()), nullable=False)]
     return pa.schema(fields, metadata={METADATA_KEY: json.dumps(meta).encode()})
@@ -201,7 +204,7 @@ def _write_parquet(columns: Mapping[str, np.ndarray], meta: Mapping[str, np.ndar
             flat = pa.array(np.ascontiguousarray(q[part]).reshape(-1))
             arrays.append(pa.FixedSizeListArray.from_arrays(flat, nq))
             arrays.append(pa.array(np.asarray(columns["closed"][part], dtype=bool)))
-            arrays += [pa.array(np.asarray(columns[name][part], dtype=np.int32)) for name in _INTS]
+            arrays += [pa.array(np.asarray(columns[name][part], dtype=np.int32)) for name in INT_COLUMNS]
             arrays.append(pa.array(np.asarray(columns["distance"][part], dtype=float), from_pandas=False))
             code = np.asarray(columns["code"][part], dtype=np.int8)
             arrays += [pa.array(code), pa.DictionaryArray.from_arrays(pa.array(code), classes)]
@@ -361,7 +364,7 @@ def check(path: str | Path, meta: Mapping[str, np.ndarray], columns: Mapping[str
     if tolerance.shape != (2,) or tolerance.dtype.kind != "f":
         raise bad("tolerance is not an angle and a length")
     kinds = {"values": "f", "q": "f", "closed": "b", "distance": "f", "code": "iu",
-             **dict.fromkeys(_INTS, "iu")}
+             **dict.fromkeys(INT_COLUMNS, "iu")}
     n = columns["code"].shape[0] if getattr(columns["code"], "ndim", 0) == 1 else -1
     if n < 0:
         raise bad("code is not a column")
@@ -385,6 +388,21 @@ def _npz_metadata(path: str | Path) -> dict[str, np.ndarray]:
     """The known metadata items of an NPZ (:data:`META_NAMES`; no other member is read)."""
     members = npz_members(path)
     return {name: np.array(members[name]) for name in META_NAMES if name in members}
+
+
+def map_info(meta: Mapping[str, np.ndarray]) -> dict[str, Any]:
+    """A map's metadata (as the NPZ holds it, checked by :func:`check`) in the fields of
+    :class:`mechscrew.WorkspaceMap` and :class:`mechscrew.LazyMap`: ``model``, ``source``,
+    ``driven``, ``shape``, ``generic``, ``actuated``, ``tolerance``, ``scattered``, ``class_names``."""
+    length = float(meta["tolerance"][1])
+    return {
+        "model": str(meta["model"]), "source": str(meta["source"]), "driven": tuple(str(x) for x in meta["driven"]),
+        "shape": tuple(int(x) for x in meta["shape"]),
+        "generic": dict(zip((str(k) for k in meta["generic_keys"]), (int(v) for v in meta["generic"]), strict=True)),
+        "actuated": tuple(str(x) for x in meta["actuated"]),
+        "tolerance": DesignTolerance(float(meta["tolerance"][0]), None if np.isnan(length) else length),
+        "scattered": bool(meta["scattered"]), "class_names": tuple(str(x) for x in meta["class_names"]),
+    }
 
 
 def metadata(path: str | Path, schema: str) -> dict[str, np.ndarray]:
