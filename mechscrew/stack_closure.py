@@ -97,21 +97,33 @@ def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations:
         r = np.concatenate(residuals, axis=1)
         jac = np.concatenate(rows, axis=1) * free[None, None, :]
         done = np.linalg.norm(r, axis=1) < tol
-        closed[open_[done]] = True
-        if iteration > 0 or not centres:
-            found.append((open_[done], js.select(done)))
+        _settle(closed, found, open_, done, js, iteration, centres)
         if np.all(done):
             break
         keep = ~done
-        r, jac = r[keep], jac[keep]
-        gram = jac @ np.swapaxes(jac, 1, 2)
-        damping = 1e-12 * np.trace(gram, axis1=1, axis2=2)[:, None, None] + 1e-300
-        dual = np.linalg.solve(gram + damping * np.eye(gram.shape[1]), -r[..., None])
-        dv = (np.swapaxes(jac, 1, 2) @ dual)[..., 0]
+        dv = _least_norm_step(jac[keep], -r[keep])
         moving = open_[keep]
         _advance(model, q, moving, dv, nq == nv)
         open_ = moving
     return q, closed, found
+
+
+def _settle(closed: np.ndarray, found: list[tuple[np.ndarray, kinematics.JointScrews]], open_: np.ndarray,
+            done: np.ndarray, js: kinematics.JointScrews, iteration: int, centres: bool) -> None:
+    """Mark the open configurations found closed, and keep their screws (taken at exactly them);
+    with ``centres``, not from the first iteration, which read none."""
+    closed[open_[done]] = True
+    if iteration > 0 or not centres:
+        found.append((open_[done], js.select(done)))
+
+
+def _least_norm_step(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """(N, c) minimum-norm steps x = Jᵀ (J Jᵀ + μ I)⁻¹ r of stacked rows J (N, r, c), damped by a
+    tiny μ for dependent rows (an over-constrained loop's, whose errors are consistent)."""
+    gram = jac @ np.swapaxes(jac, 1, 2)
+    damping = 1e-12 * np.trace(gram, axis1=1, axis2=2)[:, None, None] + 1e-300
+    dual = np.linalg.solve(gram + damping * np.eye(gram.shape[1]), rhs[..., None])
+    return (np.swapaxes(jac, 1, 2) @ dual)[..., 0]
 
 
 def _errors(pipeline: Pipeline, js: kinematics.JointScrews) -> list[np.ndarray]:
@@ -177,9 +189,7 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
         errors = _errors(pipeline, js)
         worst = np.max([np.abs(e).max(axis=1) for e in errors], axis=0) if errors else np.zeros(open_.size)
         done = worst < 0.1 * tol  # a first-order error: a margin below the exact residual's tolerance
-        closed[open_[done]] = True
-        if iteration > 0 or not centres:
-            found.append((open_[done], js.select(done)))
+        _settle(closed, found, open_, done, js, iteration, centres)
         if np.all(done):
             break
         keep = ~done
@@ -192,12 +202,7 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
             rows = rows * free[block.freedoms]  # held columns take no part in the step
             rhs = np.concatenate([errors[i][keep] for i in block.loops if reduced.complements[i].shape[0]], axis=1)
             # The rows are the tree's part of each circuit: minus the loop joint's relative velocity.
-            # Minimum-norm step x = Jᵀ (J Jᵀ + μ I)⁻¹ r, damped by a tiny μ for redundant rows
-            # (an over-constrained loop has dependent rows, and its errors are consistent).
-            gram = rows @ np.swapaxes(rows, 1, 2)
-            damping = 1e-12 * np.trace(gram, axis1=1, axis2=2)[:, None, None] + 1e-300
-            dual = np.linalg.solve(gram + damping * np.eye(gram.shape[1]), rhs[..., None])
-            step[:, block.freedoms] = (np.swapaxes(rows, 1, 2) @ dual)[..., 0]
+            step[:, block.freedoms] = _least_norm_step(rows, rhs)
         dv = np.zeros((step.shape[0], nv))
         dv[:, pipeline.tree_columns[reduced.columns]] = step * scale[None, :]
         moving = open_[keep]
