@@ -1,30 +1,36 @@
 """Idle freedoms: a group of links turning on its own while everything else stands still.
 
-**Definition.** An *idle freedom* is a motion in the null space of ``M_N`` in which one
-connected group G of links moves as a single rigid body (every joint inside G is still),
-every link outside G is still, the ground (Pinocchio's universe: the root link, or the
-world when the base floats or stands on contacts) is never in G, and G is jointed to at
-least two distinct links outside G. A group jointed to one link only (a shaft in its
-bearings, a stool on the floor, an end effector) moves as an *output*: its motion is
-mobility. The idle count is the dimension of the span of all such motions, and
-mobility = F_N − idle.
+**Definition** (DESIGN.md, "Davies as implemented"). An *idle freedom* is a motion in the
+null space of ``M_N`` in which
+
+- (a) one connected group G of links moves as a single rigid body (every joint inside G is
+  still) and every link outside G is still;
+- (b) the ground is never in G;
+- (c) G is jointed to at least two distinct links outside it, each of which reaches the
+  ground without passing through G (:mod:`mechscrew.idle_groups`: parts hanging from G
+  alone move with it, so an open tree has no idle freedom);
+- (d) it is structural: G has such a motion at generic configurations near the pose, not
+  only at the pose (a straight arm's roll joints lined up are a singularity of the pose);
+- (e) it is a spin: a rotation of G about one line, never a translation or a screw
+  motion (a plate lifted along two parallel quills, a spindle screwing through two nuts
+  of equal lead: those are output motion, mobility).
+
+The idle count is the dimension of the span of all such motions; mobility = F_N − idle.
 
 **Computation.** With everything outside G still, G's twist t must be one that each
-joint on G's boundary produces on its own, so the idle motions of G are the solutions of
-``s_1 T_1 x_1 = s_2 T_2 x_2 = … = s_k T_k x_k`` (``T_i`` the boundary joints' unit
-twists, ``s_i = ±1`` their orientation, couplings on those freedoms holding): the
-intersection of the boundary joints' twist spaces. Any such motion closes every loop,
-so it lies in the null space of ``M_N``; no null space is needed to count it. Ball-jointed
-groups (rods, legs between two spherical joints) have a closed form: every rotation if
-the centres coincide, those about their line if they are collinear, none otherwise.
+joint on G's boundary produces on its own: the solutions of
+``s_1 T_1 x_1 = s_2 T_2 x_2 = … = s_k T_k x_k`` (``T_i`` the boundary joints' unit twists,
+``s_i = ±1`` their orientation, couplings on those freedoms holding), the intersection of
+the boundary joints' twist spaces. Any such motion closes every loop, so it lies in the
+null space of ``M_N``. Ball-jointed groups have a closed form: every rotation if the
+centres coincide, those about their line if they are collinear, none otherwise.
 
-Candidate groups are every link but the ground on its own (a platform on several legs),
-and every group that two joints cut off from the ground: the cylinder and piston of an
-S–P–S leg, a rod between two ball joints, a humanoid's pelvis between its coaxial hip
-pitches, a robot's upper body between two ball joints of its spine. Two joints do that
-when they lie on exactly the same loops; joints on no loop (a tree's) do when one is
-below the other, taken up to :data:`REACH` joints apart. Their number is linear in the
-links for a bounded reach and loop size.
+Rules (d) and (e) are decided once per search, at generic configurations (given by the
+pipeline, :func:`mechscrew.generic.generic_configurations`): each group's *structural*
+dimension is the smallest, over those configurations, of the dimension of the span of the
+spins among its motions (:func:`spin_basis`). Only groups with a structural motion are
+searched at the poses asked for, and each counts at most its structural dimension there:
+what a pose adds is its singularity, seen in its F_N beside the generic one.
 """
 
 from __future__ import annotations
@@ -35,32 +41,28 @@ from dataclasses import dataclass
 import numpy as np
 
 from .graph import CouplingGraph
-from .utils import DEFAULT, Tolerances, cross, ground_node
+from .idle_groups import REACH, Candidate, candidate_groups
+from .utils import DEFAULT, Tolerances, cross
 
-__all__ = ["REACH", "IdleGroup", "IdleSearch", "intersection_matrix"]
+__all__ = ["REACH", "IdleGroup", "IdleSearch", "intersection_matrix", "spin_basis"]
 
 #: Joints whose every motion is a translation, and joints whose every motion is a rotation
 #: about an axis through a fixed point (zero pitch): a group bounded by one of each never moves.
 _TRANSLATING = frozenset({"prismatic"})
 _TURNING = frozenset({"revolute", "continuous", "spherical", "universal"})
 
-#: Bridge pairs (joints on no loop) are tried up to this many tree joints apart.
-REACH = 8
-
 
 @dataclass(frozen=True)
 class IdleGroup:
-    """A candidate group of links and the joints on its boundary.
+    """A group of links tried for idle freedoms and the joints on its boundary.
 
     Attributes:
-        nodes: Node positions of the links in the group (empty for a group between two tree
-            joints, read with :meth:`IdleSearch.links` when it is reported).
+        nodes: Node positions of the links in the group (parts hanging from it included).
         edges: Edge positions of the boundary joints.
         signs: +1 where the group is the joint's successor (head), −1 where it is the predecessor.
         spans: Freedom indices of each boundary joint (taking part in the search).
         balls: Every boundary joint is a whole ball joint (closed form applies).
-        between: (top, below) for a group between two tree joints: the links below ``top``
-            and not below ``below``.
+        structural: Dimension of its spins at generic configurations (−1: not decided).
     """
 
     nodes: tuple[int, ...]
@@ -68,12 +70,55 @@ class IdleGroup:
     signs: tuple[float, ...]
     spans: tuple[np.ndarray, ...]
     balls: bool
-    between: tuple[int, int] | None = None
+    structural: int = -1
 
     @property
     def freedoms(self) -> np.ndarray:
         """All freedom indices of the boundary joints."""
         return np.concatenate(self.spans)
+
+
+def spin_basis(body: np.ndarray, order: int, tol: float) -> np.ndarray:
+    """Orthonormal basis (λ, s) of the span of the spins in a space of rigid-body twists.
+
+    A spin is a twist with a rotation and no pitch (ω ≠ 0, ω·v = 0): a rotation about one line.
+    In the plane (λ = 3: ω_z, v_x, v_y) every twist that rotates is one, about a point. In space
+    the spins of the space S are the zeros, off the translations, of the Klein form
+    K(t, t) = 2 ω·v restricted to S: their span is the radical of K when K is semidefinite
+    (a cone of lines when it is indefinite spans S).
+
+    Args:
+        body: (λ, d) twists spanning S, scaled (lengths divided by the model's size).
+        order: λ, 6 or 3.
+        tol: Relative threshold of a zero singular value and of a zero pitch.
+    """
+    if body.size == 0:
+        return np.zeros((order, 0))
+    u, sigma, _ = np.linalg.svd(body, full_matrices=False)
+    basis = u[:, : int(np.sum(sigma > tol * max(float(sigma[0]), 1e-300)))]  # orthonormal basis of S
+    rot = 1 if order == 3 else 3
+
+    def rotates(b: np.ndarray) -> bool:
+        return bool(b.size and np.linalg.norm(b[:rot], axis=0).max() > tol)
+
+    if basis.shape[1] == 0 or not rotates(basis):
+        return np.zeros((order, 0))  # translations only
+    if order == 3:
+        return basis
+    w, v = basis[:3], basis[3:]
+    klein = w.T @ v + v.T @ w  # (d, d)
+    values, vectors = np.linalg.eigh(klein)
+    zero = np.abs(values) <= tol
+    if np.any(values > tol) and np.any(values < -tol):
+        if basis.shape[1] > 2:
+            return basis  # an indefinite form's cone of lines spans the space
+        # two isotropic lines: x = √|e₂| q₁ ± √e₁ q₂ (e₁ > 0 > e₂)
+        e1, e2 = float(values[-1]), float(values[0])
+        lines = [np.sqrt(-e2) * vectors[:, -1] + sign * np.sqrt(e1) * vectors[:, 0] for sign in (1.0, -1.0)]
+        spins = [basis @ x / np.linalg.norm(x) for x in lines if rotates((basis @ x)[:, None] / np.linalg.norm(x))]
+        return np.linalg.qr(np.column_stack(spins))[0] if spins else np.zeros((order, 0))
+    radical = basis @ vectors[:, zero]
+    return radical if rotates(radical) else np.zeros((order, 0))
 
 
 def intersection_matrix(spans: Sequence[np.ndarray]) -> np.ndarray:
@@ -94,150 +139,6 @@ def intersection_matrix(spans: Sequence[np.ndarray]) -> np.ndarray:
     return matrix
 
 
-@dataclass(frozen=True)
-class _Cut:
-    """A group cut off from the ground by exactly two joints."""
-
-    edges: tuple[int, int]
-    signs: tuple[float, float]
-    outside: tuple[int, int]
-    nodes: tuple[int, ...] = ()
-    between: tuple[int, int] | None = None
-
-
-class _Tree:
-    """The spanning tree in pre-order: the links below any link are one run of :attr:`order`."""
-
-    def __init__(self, graph: CouplingGraph, ground: int) -> None:
-        n_nodes = len(graph.nodes)
-        children: list[list[int]] = [[] for _ in range(n_nodes)]
-        for e in range(graph.n_tree):
-            children[int(graph.edges[e, 0])].append(int(graph.edges[e, 1]))
-        self.order: list[int] = []
-        self.first = np.zeros(n_nodes, dtype=int)
-        self.last = np.zeros(n_nodes, dtype=int)
-        self.depth = np.zeros(n_nodes, dtype=int)
-        self.parent = np.full(n_nodes, -1, dtype=int)
-        for e in range(graph.n_tree):
-            self.parent[int(graph.edges[e, 1])] = int(graph.edges[e, 0])
-        stack: list[tuple[int, bool]] = [(ground, False)]
-        while stack:
-            node, done = stack.pop()
-            if done:
-                self.last[node] = len(self.order)
-                continue
-            self.first[node] = len(self.order)
-            self.order.append(node)
-            stack.append((node, True))
-            for child in reversed(children[node]):
-                self.depth[child] = self.depth[node] + 1
-                stack.append((child, False))
-
-    def below(self, top: int, node: int) -> bool:
-        """Whether ``node`` is ``top`` or a link below it."""
-        return bool(self.first[top] <= self.first[node] < self.last[top])
-
-    def distance(self, x: int, y: int, reach: int) -> int | None:
-        """Tree joints between links ``x`` and ``y``, or None when more than ``reach``."""
-        if abs(int(self.depth[x]) - int(self.depth[y])) > reach:
-            return None
-        steps = 0
-        while x != y:
-            if self.depth[x] >= self.depth[y]:
-                x = int(self.parent[x])
-            else:
-                y = int(self.parent[y])
-            steps += 1
-            if steps > reach:
-                return None
-        return steps
-
-    def union(self, x: int, y: int) -> tuple[int, ...]:
-        """Links below ``x`` or below ``y`` (neither below the other)."""
-        f, last = self.first, self.last
-        return tuple(sorted(self.order[f[x]:last[x]] + self.order[f[y]:last[y]]))
-
-    def between(self, top: int, below: int) -> tuple[int, ...]:
-        """Links below ``top`` (itself included) and not below ``below``."""
-        f, last = self.first, self.last
-        return tuple(sorted(self.order[f[top]:f[below]] + self.order[last[below]:last[top]]))
-
-
-def _cut_groups(graph: CouplingGraph, ground: int, reach: int, tree: _Tree) -> list[_Cut]:
-    """Groups of links cut off from the ground by exactly two joints.
-
-    Two joints that lie on exactly the same loops (equal columns of the circuit matrix,
-    up to sign) cut the graph in two; the side without the ground is a group. Two joints
-    on no loop (bridges), one below the other in the tree, cut off the links between them.
-    Each side is read from the tree's pre-order runs, never searched. Pairs are taken up to
-    ``reach`` tree joints apart, so their number is linear in the joints.
-    """
-    n_tree = graph.n_tree
-    support = np.abs(graph.circuit) > 0
-    classes: dict[tuple[int, ...], list[int]] = {}
-    bridges = []
-    for e in range(len(graph.edge_names)):
-        tail, head = int(graph.edges[e, 0]), int(graph.edges[e, 1])
-        if tail == head:
-            continue
-        key = tuple(np.flatnonzero(support[:, e]).tolist())
-        if key:
-            classes.setdefault(key, []).append(e)
-        else:
-            bridges.append(e)
-    out: list[_Cut] = []
-
-    def cut(e1: int, e2: int, members: set[int], nodes: tuple[int, ...] = (),
-            between: tuple[int, int] | None = None) -> _Cut:
-        signs, outside = [], []
-        for e in (e1, e2):
-            tail, head = int(graph.edges[e, 0]), int(graph.edges[e, 1])
-            inside_head = head in members if members else e == e1
-            signs.append(1.0 if inside_head else -1.0)
-            outside.append(tail if inside_head else head)
-        return _Cut((e1, e2), (signs[0], signs[1]), (outside[0], outside[1]), nodes, between)
-
-    for members in classes.values():
-        trees = [e for e in members if e < n_tree]
-        chords = [e for e in members if e >= n_tree]
-        for i, a in enumerate(trees):
-            x = int(graph.edges[a, 1])
-            for b in trees[i + 1:]:
-                y = int(graph.edges[b, 1])
-                if tree.distance(x, y, reach) is None:
-                    continue
-                if tree.below(x, y):  # a above b: the links between them
-                    out.append(cut(a, b, set(), between=(x, y)))
-                elif tree.below(y, x):
-                    out.append(cut(b, a, set(), between=(y, x)))
-                else:  # side by side: both trees below, joined by the loops' chords
-                    members_ = set(tree.union(x, y))
-                    out.append(cut(a, b, members_, tree.union(x, y)))
-            for c in chords:  # a chord and a tree joint of its loop: the tree below the joint
-                tail, head = int(graph.edges[c, 0]), int(graph.edges[c, 1])
-                inside = head if tree.below(x, head) else tail
-                if tree.distance(x, inside, reach) is None:
-                    continue
-                subtree = tree.order[tree.first[x]:tree.last[x]]
-                out.append(cut(a, c, set(subtree), tuple(sorted(subtree))))
-    parent_edge = {int(graph.edges[e, 1]): e for e in range(n_tree)}
-    is_bridge = np.zeros(len(graph.edge_names), dtype=bool)
-    is_bridge[bridges] = True
-    for b in bridges:
-        if b >= n_tree:
-            continue
-        below = int(graph.edges[b, 1])
-        node, steps = int(graph.edges[b, 0]), 0
-        while node != ground and steps < reach:
-            a = parent_edge[node]
-            steps += 1
-            if is_bridge[a]:
-                # The group holds a's head (top) and b's tail: sign +1 on a, −1 on b.
-                out.append(cut(a, b, set(), between=(int(graph.edges[a, 1]), below)))
-            node = int(graph.edges[a, 0])
-    return out
-
-
 class IdleSearch:
     """The idle freedoms of one model, counted on stacks of poses.
 
@@ -249,58 +150,62 @@ class IdleSearch:
         locked: Freedoms held still (an actuation test); they take part in no motion.
         tol: Thresholds.
         order: λ (a joint with λ freedoms constrains nothing).
+        generic: (K, λ, F) scaled twists at generic configurations, where rules (d) and (e)
+            are decided; ``None`` decides them at each pose asked for (no pose is then singular
+            for the idle count).
+
+    Attributes:
+        candidates: Every group tried (rules (a)–(c) only).
+        groups: The groups searched at the poses asked for: with ``generic``, those with a
+            structural spin; without, every candidate.
     """
 
     def __init__(self, graph: CouplingGraph, freedom_edge: np.ndarray, couplings: np.ndarray,
                  joint_kinds: Sequence[str], locked: Sequence[int] | np.ndarray = (),
-                 tol: Tolerances = DEFAULT, order: int = 6) -> None:
+                 tol: Tolerances = DEFAULT, order: int = 6, generic: np.ndarray | None = None) -> None:
         self.tol = tol
+        self.order = order
         self.n_free = int(freedom_edge.size)
         self.couplings = couplings
         held = np.zeros(self.n_free, dtype=bool)
         held[np.asarray(locked, dtype=int)] = True
         by_edge = {int(e): np.flatnonzero(freedom_edge == e) for e in range(len(graph.edge_names))}
-        ground = ground_node()
-        around: dict[int, list[int]] = {v: [] for v in range(len(graph.nodes))}
-        for e, (tail, head) in enumerate(graph.edges):
-            tail, head = int(tail), int(head)
-            if tail == head:
-                continue
-            around[tail].append(e)
-            around[head].append(e)
-        self._tree = _Tree(graph, ground)
-        # Candidates: (boundary, signs, outside links, nodes, between), one per boundary.
-        candidates: dict[tuple[int, ...], tuple[tuple[int, ...], tuple[float, ...], set[int], tuple[int, ...],
-                                                 tuple[int, int] | None]] = {}
-        for v in range(len(graph.nodes)):
-            if v == ground:
-                continue
-            boundary = tuple(sorted({e for e in around[v] if int(graph.edges[e, 0]) != int(graph.edges[e, 1])}))
-            signs = tuple(1.0 if int(graph.edges[e, 1]) == v else -1.0 for e in boundary)
-            outside = {int(graph.edges[e, 0]) if int(graph.edges[e, 1]) == v else int(graph.edges[e, 1])
-                       for e in boundary if by_edge[e].size < order}
-            candidates.setdefault(boundary, (boundary, signs, outside, (v,), None))
-        for c in _cut_groups(graph, ground, REACH, self._tree):
-            outside = {o for e, o in zip(c.edges, c.outside, strict=True) if by_edge[e].size < order}
-            candidates.setdefault(tuple(sorted(c.edges)), (c.edges, c.signs, outside, c.nodes, c.between))
+        sizes = np.array([by_edge[e].size for e in range(len(graph.edge_names))], dtype=int)
+        found, _ = candidate_groups(graph, sizes, order)
         groups = []
-        for boundary, signs, outside, nodes, between in candidates.values():
-            # A free joint (a floating base's) constrains nothing: the world it reaches is not a
-            # link the group is jointed to, so a torso between it and one hip is an output.
-            if len(outside) < 2:
-                continue  # jointed to one link only: an output, not idle
-            spans = tuple(by_edge[e][~held[by_edge[e]]] for e in boundary)
-            if any(span.size == 0 for span in spans):
-                continue  # a boundary joint that cannot move holds the group
-            kinds = {joint_kinds[e] for e in boundary}
-            if kinds & _TRANSLATING and kinds & _TURNING:
-                continue  # a pure translation is never a rotation: the intersection is {0} at every pose
-            balls = all(joint_kinds[e] == "spherical" and span.size == 3 == by_edge[e].size
-                        for e, span in zip(boundary, spans, strict=True))
-            if balls and couplings.shape[0] and np.any(couplings[:, np.concatenate(spans)]):
-                balls = False
-            groups.append(IdleGroup(tuple(nodes), tuple(boundary), tuple(signs), spans, balls, between))
-        self.groups: tuple[IdleGroup, ...] = tuple(groups)
+        for candidate in found:
+            group = self._group(candidate, by_edge, held, joint_kinds, couplings)
+            if group is not None:
+                groups.append(group)
+        self.candidates: tuple[IdleGroup, ...] = tuple(groups)
+        self._index(self.candidates)
+        if generic is not None and self.groups:
+            structural = self.structural(generic)
+            self.groups = ()
+            self._index(tuple(IdleGroup(g.nodes, g.edges, g.signs, g.spans, g.balls, int(d))
+                              for g, d in zip(self.candidates, structural, strict=True) if d > 0))
+
+    @staticmethod
+    def _group(candidate: Candidate, by_edge: dict[int, np.ndarray], held: np.ndarray,
+               joint_kinds: Sequence[str], couplings: np.ndarray) -> IdleGroup | None:
+        """The group to search for a candidate, or None when no pose can move it."""
+        spans = tuple(by_edge[e][~held[by_edge[e]]] for e in candidate.edges)
+        if any(span.size == 0 for span in spans):
+            return None  # a boundary joint that cannot move holds the group
+        kinds = {joint_kinds[e] for e in candidate.edges}
+        if kinds & _TRANSLATING and kinds & _TURNING:
+            return None  # a pure translation is never a rotation: the intersection is {0} at every pose
+        if kinds <= _TRANSLATING:
+            return None  # only translations: never a spin (rule e)
+        balls = all(joint_kinds[e] == "spherical" and span.size == 3 == by_edge[e].size
+                    for e, span in zip(candidate.edges, spans, strict=True))
+        if balls and couplings.shape[0] and np.any(couplings[:, np.concatenate(spans)]):
+            balls = False
+        return IdleGroup(candidate.nodes, candidate.edges, candidate.signs, spans, balls)
+
+    def _index(self, groups: tuple[IdleGroup, ...]) -> None:
+        """Set the groups searched, and the batched layouts their decisions use."""
+        self.groups = groups
         # Groups of the same shape are decided in one batched SVD.
         shapes: dict[tuple[int, ...], list[int]] = {}
         for i, group in enumerate(self.groups):
@@ -337,12 +242,43 @@ class IdleSearch:
         self._member_group = np.repeat(np.arange(len(self.groups)), sizes).astype(int)
         self._member_freedom = np.concatenate([g.freedoms for g in self.groups]).astype(int) \
             if self.groups else np.zeros(0, dtype=int)
+        # Each group counts at most its structural spins; undecided groups are decided pose by pose.
+        self._caps = np.array([g.structural if g.structural >= 0 else self.order for g in self.groups], dtype=int)
+        self._local = any(g.structural < 0 for g in self.groups)
+
+    def structural(self, generic: np.ndarray) -> np.ndarray:
+        """(groups,) dimension of each searched group's spins at the generic configurations
+        (K, λ, F): the smallest over them (rules d and e)."""
+        nullity = self.nullities(generic, capped=False)
+        out = np.full(len(self.groups), self.order, dtype=int)
+        for i in range(len(self.groups)):
+            for k in range(generic.shape[0]):
+                if out[i] == 0:
+                    break
+                spins = self._spins(generic[k], i, int(nullity[k, i]))[1] if nullity[k, i] else 0
+                out[i] = min(out[i], spins)
+        return out
+
+    def _spins(self, twists: np.ndarray, i: int, nullity: int) -> tuple[np.ndarray, int]:
+        """Group ``i``'s motions at one pose (scaled twists (λ, F)) whose twist is a spin: a basis
+        (Σ f, s) of their boundary freedoms' rates, and s."""
+        group = self.groups[i]
+        matrix = self._matrices(twists[None], [i])[0, 0]
+        _, _, vt = np.linalg.svd(matrix)
+        basis = vt[matrix.shape[1] - nullity:].T  # (Σ f, d)
+        first = group.spans[0]
+        body = group.signs[0] * twists[:, first] @ basis[:first.size]  # (λ, d)
+        spins = spin_basis(body, self.order, self.tol.pitch)
+        if spins.shape[1] == 0:
+            return np.zeros((basis.shape[0], 0)), 0
+        # The rates that give those twists: least squares on the motions (body = B·c).
+        coefficients, *_ = np.linalg.lstsq(body, spins, rcond=None)
+        rates = np.linalg.qr(basis @ coefficients)[0]
+        return rates, int(spins.shape[1])
 
     def links(self, group: IdleGroup) -> tuple[int, ...]:
-        """Node positions of the links of a group."""
-        if group.nodes or group.between is None:
-            return group.nodes
-        return self._tree.between(*group.between)
+        """Node positions of the links of a group (parts hanging from it included)."""
+        return group.nodes
 
     def _coupling_rows(self, group: IdleGroup) -> np.ndarray:
         """Coupling equations restricted to the group's boundary freedoms (the others are still)."""
@@ -372,8 +308,10 @@ class IdleSearch:
             matrix = np.concatenate([matrix, rows], axis=2)
         return matrix
 
-    def nullities(self, twists: np.ndarray, tol: Tolerances | None = None) -> np.ndarray:
-        """(N, groups) dimension of each group's idle motions, on scaled twists (N, λ, F)."""
+    def nullities(self, twists: np.ndarray, tol: Tolerances | None = None, capped: bool = True) -> np.ndarray:
+        """(N, groups) dimension of each group's motions with everything else still, on scaled
+        twists (N, λ, F): at most its structural spins when ``capped``, the whole intersection
+        (translations and screws included) when not."""
         tol = tol or self.tol
         n = twists.shape[0]
         out = np.zeros((n, len(self.groups)), dtype=int)
@@ -418,11 +356,15 @@ class IdleSearch:
             if pose.size:
                 sigma = np.linalg.svd(matrices[pose, group], compute_uv=False)  # (k, min(rows, w))
                 out[pose, columns[group]] = width - (sigma > threshold[pose, group][:, None]).sum(axis=1)
-        return out
+        return np.minimum(out, self._caps[None, :]) if capped else out
 
     def counts(self, twists: np.ndarray, tol: Tolerances | None = None) -> np.ndarray:
         """(N,) idle freedoms: the dimension of the span of every group's idle motions."""
-        nullity = self.nullities(twists, tol)
+        raw = self.nullities(twists, tol, capped=False)
+        nullity = np.minimum(raw, self._caps[None, :])
+        if self._local:  # rule (e) at each pose: the spins among the motions
+            for k, i in zip(*np.nonzero(nullity), strict=True):
+                nullity[k, i] = min(self._spins(twists[k], int(i), int(raw[k, i]))[1], int(self._caps[i]))
         total = nullity.sum(axis=1)
         # Groups that share a boundary freedom may share motions ({a}, {b} and {a, b} on
         # three coaxial joints): where two such groups both move, take the span's rank.
@@ -437,25 +379,27 @@ class IdleSearch:
                           active[rows][:, self._member_group].astype(np.int32))
                 clash[rows] = np.any(holders > 1, axis=1)
         for k in np.flatnonzero(clash):
-            total[k] = self.basis(twists[k], nullity[k]).shape[1]
+            total[k] = self.basis(twists[k], raw[k]).shape[1]
         return total
 
     def motions(self, twists: np.ndarray, nullity: np.ndarray | None = None
                 ) -> list[tuple[IdleGroup, np.ndarray, np.ndarray]]:
-        """Each moving group with an orthonormal basis (F, d) of its idle motions and their
-        twists (λ, d), at one pose (scaled twists (λ, F))."""
+        """Each moving group with an orthonormal basis (F, d) of its idle motions (its spins, at
+        most its structural count) and their twists (λ, d), at one pose (scaled twists (λ, F);
+        ``nullity``: the groups' uncapped nullities there, when already known)."""
         if nullity is None:
-            nullity = self.nullities(twists[None])[0]
+            nullity = self.nullities(twists[None], capped=False)[0]
         out = []
         for i in np.flatnonzero(nullity > 0):
             g = self.groups[int(i)]
-            matrix = self._matrices(twists[None], [int(i)])[0, 0]
-            _, _, vt = np.linalg.svd(matrix)
-            basis = vt[matrix.shape[1] - int(nullity[i]):].T  # (Σ f, d)
-            full = np.zeros((self.n_free, basis.shape[1]))
-            full[g.freedoms] = basis
+            rates, spins = self._spins(twists, int(i), int(nullity[i]))
+            rates = rates[:, : min(spins, int(self._caps[i]))]
+            if rates.shape[1] == 0:
+                continue
+            full = np.zeros((self.n_free, rates.shape[1]))
+            full[g.freedoms] = rates
             first = g.spans[0]
-            body = g.signs[0] * twists[:, first] @ basis[:first.size]
+            body = g.signs[0] * twists[:, first] @ rates[:first.size]
             keep = np.linalg.norm(body, axis=0) > 1e-9
             if np.any(keep):
                 out.append((g, full[:, keep], body[:, keep]))

@@ -22,6 +22,7 @@ from urdf_ext import ClosedLoopModel, orthonormal_pair
 from . import kinematics
 from .decompose import Block, Decomposition, decompose
 from .exceptions import IdentityError, ModelSizeError, PlanarityError
+from .generic import generic_configurations
 from .graph import CouplingGraph, coupling_graph
 from .idle import IdleSearch
 from .inputs import independent_inputs
@@ -159,9 +160,11 @@ class Pipeline:
             spatial = self.spatial(probe.twists)[0]
             self.basis = _plane(model, spatial, self.names)
             self.scaled(probe)  # every freedom in that plane, or PlanarityError
-        self.idle = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol, order)
+        # Idle groups are decided by their structure, at generic configurations near the reference.
+        generic = self.scaled(kinematics.screws(model, generic_configurations(model)))
+        self.idle = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol, order, generic)
         self.idle_locked = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, self.actuated, tol,
-                                      order) \
+                                      order, generic) \
             if self.actuated.size else self.idle
         self.decomposition: Decomposition = decompose(self.graph, self.freedom_edge, self.couplings, order)
         self.locked_decomposition: Decomposition = decompose(

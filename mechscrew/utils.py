@@ -30,15 +30,18 @@ class Tolerances:
         gap: A rank is ambiguous when largest dropped / smallest kept exceeds this.
         joint: Rank threshold of one joint's own freedoms (its twists are unit-sized).
         support: A freedom rate below this fraction of a motion's largest takes no part in it.
+        pitch: A motion of an idle group whose pitch, in lengths divided by the model's size,
+            is below this is a spin (a rotation about a line); above it, a screw motion.
     """
 
     rank: float = 1e-8
     gap: float = 1e-6
     joint: float = 1e-9
     support: float = 1e-6
+    pitch: float = 1e-6
 
     def __post_init__(self) -> None:
-        for name in ("rank", "gap", "joint", "support"):
+        for name in ("rank", "gap", "joint", "support", "pitch"):
             value = getattr(self, name)
             if not (isinstance(value, float | int) and 1e-15 <= float(value) < 1.0):
                 raise ValueError(f"tolerance {name}={value!r} must lie in [1e-15, 1)")

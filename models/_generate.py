@@ -532,14 +532,13 @@ def humanoid():
     n = 2 + 12 = 14, j = 12 + 2 = 14, l = 1, F = 12, M = 6(14 − 14 − 1) + 12 = 6; the pelvis keeps
     its 6 freedoms: F_N = 6, m = 6, C_N = 0.
 
-    Idle, by the definition: in this symmetric stance the two legs' pitch axes are coaxial in
-    pairs: hip pitch on the line y through (0, 0, 0.9), knee on y through (0.04, 0, 0.5), ankle
-    on y through (0, 0, 0.1). So the group pelvis + both hip yaw and roll links turns about the
-    hip-pitch line with both thighs (two distinct links) and everything else still; likewise
-    that group + both thighs about the knee line (jointed to the two shanks), and + both shanks
-    about the ankle line (jointed to the two ankle links). idle 3, mobility 3 here. Off this
-    pose (a leg yawed or rolled) the lines separate and nothing turns alone: generic idle 0, so
-    the pose is singular (local and generic results differ), with generic F_N 6 and C_N 0.
+    Idle: none. In this symmetric stance the two legs' pitch axes are coaxial in pairs (hip
+    pitch on the line y through (0, 0, 0.9), knee on y through (0.04, 0, 0.5), ankle on y
+    through (0, 0, 0.1)), so the pelvis with both hip yaw and roll links could turn about the
+    hip-pitch line with everything else still. That motion exists only because the pose lines
+    the axes up: a leg yawed or rolled separates the lines (rule (d)), so it is not an idle
+    freedom, and it adds nothing to F_N here (the pelvis's 6 freedoms already include it):
+    the pose is not singular, idle 0, mobility 6.
     """
     links, joints = ["ground", "pelvis"], []
     for sy, side in ((1, "L"), (-1, "R")):
@@ -555,7 +554,7 @@ def humanoid():
             joints.append(JointSpec(name, "revolute", chain[k], chain[k + 1], t(pos), t(axis)))
         joints.append(JointSpec(f"{side}_sole", "fixed", f"{side}_foot", "ground", (0, 0.1 * sy, 0.0)))
     return MechanismSpec("humanoid_double_support", tuple(links), tuple(joints),
-                         (expect(6, 1, 12, 6, 6, 3, 0, (6, 0)),))
+                         (expect(6, 1, 12, 6, 6, 0, 0),))
 
 
 def four_bar_chain(n: int) -> MechanismSpec:

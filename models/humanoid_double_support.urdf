@@ -1,5 +1,5 @@
 <robot name="humanoid_double_support" xmlns:mechscrew="urn:mechscrew">
-  <mechscrew:expect lambda="6" loops="1" gross_freedom="12" gruebler_mobility="6" net_freedom="6" idle="3" mobility="3" redundant_constraints="0" singular="true" generic_net_freedom="6" generic_redundant_constraints="0"/>
+  <mechscrew:expect lambda="6" loops="1" gross_freedom="12" gruebler_mobility="6" net_freedom="6" idle="0" mobility="6" redundant_constraints="0" singular="false"/>
   <link name="ground"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="pelvis"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
   <link name="L_hip_yaw_link"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>

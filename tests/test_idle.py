@@ -149,7 +149,7 @@ def test_candidate_groups_are_linear_in_a_ring(tmp_path: Path) -> None:
                                  (0.0, 0.0, 1.0)) for k in range(n))
         path = tmp_path / f"ring{n}.urdf"
         path.write_text(to_urdfplus(MechanismSpec(f"ring{n}", links, joints)))
-        counts.append(len(Pipeline(urdf_ext.load(path)).idle.groups))
+        counts.append(len(Pipeline(urdf_ext.load(path)).idle.candidates))
     assert counts[1] < 2.5 * counts[0] and counts[1] <= (REACH + 2) * 80  # all pairs would be 80 · 79 / 2
 
 
@@ -163,7 +163,8 @@ def test_coaxial_test_agrees_with_the_intersection(tmp_path: Path) -> None:
         rng = np.random.default_rng(5)
         qs = np.stack([model.q_ref] + [kinematics.perturb(model, model.q_ref, rng, 0.2) for _ in range(3)])
         twists = pipeline.scaled(kinematics.screws(model, qs))
-        search = pipeline.idle
+        # every candidate, not only the structural ones the pipeline searches
+        search = IdleSearch(pipeline.graph, pipeline.freedom_edge, pipeline.couplings, pipeline.kinds)
         lines = [i for i, g in enumerate(search.groups) if not g.balls and all(s.size == 1 for s in g.spans)]
         assert lines, model.name
         nullity = search.nullities(twists)

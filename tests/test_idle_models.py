@@ -74,7 +74,7 @@ EXPECTED: dict[str, tuple[int, int, int, int]] = {
     # 12R + 2 welds, l 1, F 12, M 6, m 6. Symmetric stance: hip-pitch, knee and ankle-pitch
     # axes of the two legs coaxial in pairs, so the pelvis group turns about each common line
     # with the two legs' next links still: idle 3 here (0 off this pose).
-    "humanoid_double_support": (6, 0, 3, 3),
+    "humanoid_double_support": (6, 0, 0, 6),
     # 12R + 4S, l 3, F 24, M 6, m 18: the trunk's 6 freedoms, no link or group turns alone.
     "quadruped_point_feet": (6, 0, 0, 6),
 }
@@ -191,13 +191,10 @@ def test_human_model() -> None:
     """example-robot-data's ``human`` (36 revolutes, ball joints as three revolutes through
     massless ``*_virtual`` links), pelvis fixed (the root link is the ground), at q = 0.
 
-    A tree: l 0, F_N = F = 36, C_N 0. idle 5:
-    - each upper arm (2): the shoulder's last revolute (Y) and the elbow's second (Y, fixed in
-      the forearm) lie on the humerus line with the elbow straight: the coaxial shoulder;
-    - three groups bounded by exactly two ball joints, each turning about the line through
-      the two centres: thorax + clavicles + both arms between the thoracic and cervical
-      balls (the spine line); thorax + head + clavicles + left arm between the thoracic
-      ball and the right shoulder; the mirror image.
-    mobility 31.
+    A tree: l 0, F_N = F = 36, C_N 0, and no idle freedom: every part of an open tree hangs
+    from the rest through one joint. At this pose the straight elbows put each shoulder's last
+    revolute and the elbow's second on the humerus line, and two ball centres line up with the
+    spine, but those are motions of the pose (rule d), and parts that hang from a group alone
+    move with it (rule c). mobility 36.
     """
-    assert _counts(_human()) == (36, 0, 5, 31)
+    assert _counts(_human()) == (36, 0, 0, 36)

@@ -1,0 +1,370 @@
+"""Which groups of links are tried for idle freedoms: rules (b) and (c) of the definition.
+
+An idle group G (see :mod:`mechscrew.idle`) never holds the ground (b), and it is jointed to
+at least two distinct links outside it, each of which reaches the ground without passing
+through G (c). Joints that constrain nothing (a free joint: λ freedoms) connect nothing here.
+
+**Pendant parts move with the group.** A joint that is a *bridge* (on no loop) and has G on
+its ground side leads to a part that hangs from G alone: an end effector, a robot's upper
+body on its pelvis, the rest of an open tree. With every link outside G still, that part
+either moves with G or is held still by counter-turning its own joint, which rule (c)
+excludes (the part reaches the ground only through G). So the part is taken into G and its
+joint is not on G's boundary. In a tree every joint is a bridge: every group's boundary is
+then its one joint towards the ground, and an open tree has no idle freedom.
+
+**Candidates.** Every link but the ground; every pair and every triple of links jointed to
+each other on a loop (a leg of two links braced by a third joint); every group that two
+joints on exactly the same loops cut off from the ground (a rod between two balls, a
+segment of a loop between two of its joints), taken up to :data:`REACH` tree joints apart.
+Each is completed with its pendant parts; groups with the same boundary are one group.
+Their number is linear in the links for bounded loop sizes and joint degrees.
+
+**Reaching the ground** is decided on the graph's two-edge-connected components (the
+pieces left when the bridges are removed), arranged as a tree rooted at the ground's: a
+link outside G across a bridge towards the ground reaches it; a link across a joint on a
+loop reaches it when it is connected, inside its component and avoiding G, to the point
+where the component hangs from the rest (the ground itself in the ground's component).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .graph import CouplingGraph
+from .utils import ground_node
+
+__all__ = ["REACH", "Candidate", "GroundReach", "candidate_groups"]
+
+#: Joints that bound a segment of a loop are tried up to this many tree joints apart.
+REACH = 8
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """A group of links to try, with the joints on its boundary.
+
+    Attributes:
+        nodes: Node positions of the group's own links, pendant parts included, sorted.
+        edges: Edge positions of its boundary joints (pendant joints removed), sorted.
+        signs: +1 where the group holds the joint's successor (head), −1 its predecessor.
+        outside: Distinct links outside the group, jointed to it, that reach the ground
+            without passing through it (at least two).
+    """
+
+    nodes: tuple[int, ...]
+    edges: tuple[int, ...]
+    signs: tuple[float, ...]
+    outside: tuple[int, ...]
+
+
+class GroundReach:
+    """The bridges of the coupling graph and how each link reaches the ground.
+
+    Args:
+        graph: Coupling graph.
+        connects: (E,) whether each edge connects its links (False for a free joint and an
+            edge from a link to itself).
+    """
+
+    def __init__(self, graph: CouplingGraph, connects: np.ndarray) -> None:
+        n = len(graph.nodes)
+        self.edges = np.asarray(graph.edges, dtype=int)
+        self.connects = np.asarray(connects, dtype=bool)
+        self.around: list[list[int]] = [[] for _ in range(n)]
+        for e in np.flatnonzero(self.connects):
+            tail, head = self.edges[e]
+            self.around[int(tail)].append(int(e))
+            self.around[int(head)].append(int(e))
+        self.bridge = _bridges(n, self.edges, self.around)
+        # Two-edge-connected components, and the tree they form, rooted at the ground's.
+        self.component = np.full(n, -1, dtype=int)
+        count = 0
+        for start in range(n):
+            if self.component[start] >= 0:
+                continue
+            self.component[start] = count
+            stack = [start]
+            while stack:
+                v = stack.pop()
+                for e in self.around[v]:
+                    if self.bridge[e]:
+                        continue
+                    w = self._other(e, v)
+                    if self.component[w] < 0:
+                        self.component[w] = count
+                        stack.append(w)
+            count += 1
+        ground = ground_node()
+        #: The link of each component where it hangs from its parent component (the ground for its own);
+        #: -1 for components that do not reach the ground at all.
+        self.anchor = np.full(count, -1, dtype=int)
+        #: For each bridge, its end on the ground's side (-1 when neither side reaches the ground).
+        self.near = np.full(len(self.edges), -1, dtype=int)
+        self.anchor[self.component[ground]] = ground
+        queue = deque([ground])
+        seen = np.zeros(count, dtype=bool)
+        seen[self.component[ground]] = True
+        members: list[list[int]] = [[] for _ in range(count)]
+        for v in range(n):
+            members[int(self.component[v])].append(v)
+        while queue:
+            v = queue.popleft()
+            for u in members[int(self.component[v])]:
+                for e in self.around[u]:
+                    if not self.bridge[e]:
+                        continue
+                    w = self._other(e, u)
+                    c = int(self.component[w])
+                    if seen[c]:
+                        continue
+                    seen[c] = True
+                    self.anchor[c] = w
+                    self.near[e] = u
+                    queue.append(w)
+        self.members = members
+
+    def _other(self, e: int, v: int) -> int:
+        tail, head = int(self.edges[e, 0]), int(self.edges[e, 1])
+        return head if tail == v else tail
+
+    def reaches(self, node: int) -> bool:
+        """Whether a link is connected to the ground at all."""
+        return bool(self.anchor[self.component[node]] >= 0)
+
+    def pendant(self, group: set[int]) -> set[int]:
+        """The links of the parts hanging from ``group`` alone (across bridges away from the ground)."""
+        out: set[int] = set()
+        stack = [e for v in group for e in self.around[v] if self.bridge[e] and int(self.near[e]) == v
+                 and self._other(e, v) not in group]
+        while stack:
+            e = stack.pop()
+            tail, head = int(self.edges[e, 0]), int(self.edges[e, 1])
+            far = head if int(self.near[e]) == tail else tail
+            if far in out or far in group:
+                continue
+            todo = [far]
+            out.add(far)
+            while todo:
+                v = todo.pop()
+                for f in self.around[v]:
+                    w = self._other(f, v)
+                    if w in out or w in group:
+                        continue
+                    out.add(w)
+                    todo.append(w)
+        return out
+
+    def held(self, group: set[int], edge: int, outside: int) -> bool:
+        """Whether ``outside``, jointed to the group by ``edge``, reaches the ground avoiding the group."""
+        if self.bridge[edge]:
+            return int(self.near[edge]) == outside
+        c = int(self.component[outside])
+        target = int(self.anchor[c])
+        if target < 0 or target in group:
+            return False
+        if target == outside:
+            return True
+        seen = {outside}
+        stack = [outside]
+        while stack:  # inside the component only: leaving it leads away from the ground
+            v = stack.pop()
+            for e in self.around[v]:
+                if self.bridge[e]:
+                    continue
+                w = self._other(e, v)
+                if w == target:
+                    return True
+                if w in seen or w in group:
+                    continue
+                seen.add(w)
+                stack.append(w)
+        return False
+
+
+def _bridges(n: int, edges: np.ndarray, around: Sequence[Sequence[int]]) -> np.ndarray:
+    """(E,) whether each edge is a bridge (Tarjan's low-link, iterative; parallel edges are no bridges)."""
+    bridge = np.zeros(len(edges), dtype=bool)
+    order = np.full(n, -1, dtype=int)
+    low = np.zeros(n, dtype=int)
+    counter = 0
+    for root in range(n):
+        if order[root] >= 0:
+            continue
+        order[root] = low[root] = counter
+        counter += 1
+        stack: list[tuple[int, int, int]] = [(root, -1, 0)]  # (node, edge from parent, next position)
+        while stack:
+            v, via, i = stack[-1]
+            if i < len(around[v]):
+                stack[-1] = (v, via, i + 1)
+                e = around[v][i]
+                if e == via:
+                    continue
+                tail, head = int(edges[e, 0]), int(edges[e, 1])
+                w = head if tail == v else tail
+                if order[w] < 0:
+                    order[w] = low[w] = counter
+                    counter += 1
+                    stack.append((w, e, 0))
+                else:
+                    low[v] = min(low[v], order[w])
+                continue
+            stack.pop()
+            if stack:
+                parent = stack[-1][0]
+                low[parent] = min(low[parent], low[v])
+                if low[v] > order[parent]:
+                    bridge[via] = True
+    return bridge
+
+
+def _tree_runs(graph: CouplingGraph, ground: int) -> tuple[list[int], np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The spanning tree in pre-order: (order, first, last, depth, parent); the links below any
+    link are ``order[first[v]:last[v]]``."""
+    n_nodes = len(graph.nodes)
+    children: list[list[int]] = [[] for _ in range(n_nodes)]
+    parent = np.full(n_nodes, -1, dtype=int)
+    for e in range(graph.n_tree):
+        children[int(graph.edges[e, 0])].append(int(graph.edges[e, 1]))
+        parent[int(graph.edges[e, 1])] = int(graph.edges[e, 0])
+    order: list[int] = []
+    first = np.zeros(n_nodes, dtype=int)
+    last = np.zeros(n_nodes, dtype=int)
+    depth = np.zeros(n_nodes, dtype=int)
+    stack: list[tuple[int, bool]] = [(ground, False)]
+    while stack:
+        node, done = stack.pop()
+        if done:
+            last[node] = len(order)
+            continue
+        first[node] = len(order)
+        order.append(node)
+        stack.append((node, True))
+        for child in reversed(children[node]):
+            depth[child] = depth[node] + 1
+            stack.append((child, False))
+    return order, first, last, depth, parent
+
+
+def _loop_segments(graph: CouplingGraph, ground: int, reach: int) -> list[set[int]]:
+    """Groups that two joints on exactly the same loops (equal circuit columns up to sign) cut
+    off from the ground: the links between two tree joints, the tree below a tree joint closed by
+    a chord, or two subtrees side by side joined by the loops' chords."""
+    order, first, last, depth, parent = _tree_runs(graph, ground)
+
+    def below(top: int, node: int) -> bool:
+        return bool(first[top] <= first[node] < last[top])
+
+    def distance(x: int, y: int) -> int | None:
+        if abs(int(depth[x]) - int(depth[y])) > reach:
+            return None
+        steps = 0
+        while x != y:
+            if depth[x] >= depth[y]:
+                x = int(parent[x])
+            else:
+                y = int(parent[y])
+            steps += 1
+            if steps > reach:
+                return None
+        return steps
+
+    def run(v: int) -> list[int]:
+        return order[first[v]:last[v]]
+
+    support = np.abs(graph.circuit) > 0
+    classes: dict[tuple[int, ...], list[int]] = {}
+    for e in range(len(graph.edge_names)):
+        if int(graph.edges[e, 0]) == int(graph.edges[e, 1]):
+            continue
+        key = tuple(np.flatnonzero(support[:, e]).tolist())
+        if key:
+            classes.setdefault(key, []).append(e)
+    out: list[set[int]] = []
+    for members in classes.values():
+        trees = [e for e in members if e < graph.n_tree]
+        chords = [e for e in members if e >= graph.n_tree]
+        for i, a in enumerate(trees):
+            x = int(graph.edges[a, 1])
+            for b in trees[i + 1:]:
+                y = int(graph.edges[b, 1])
+                if distance(x, y) is None:
+                    continue
+                if below(x, y):
+                    out.append(set(order[first[x]:first[y]] + order[last[y]:last[x]]))
+                elif below(y, x):
+                    out.append(set(order[first[y]:first[x]] + order[last[x]:last[y]]))
+                else:
+                    out.append(set(run(x)) | set(run(y)))
+            for c in chords:
+                tail, head = int(graph.edges[c, 0]), int(graph.edges[c, 1])
+                inside = head if below(x, head) else tail
+                if distance(x, inside) is None:
+                    continue
+                out.append(set(run(x)))
+    return out
+
+
+def candidate_groups(graph: CouplingGraph, joint_freedoms: np.ndarray, order: int,
+                     reach: int = REACH) -> tuple[list[Candidate], GroundReach]:
+    """The groups to try for idle freedoms, each jointed to two or more links held by the ground.
+
+    Args:
+        graph: Coupling graph.
+        joint_freedoms: (E,) freedoms of each edge.
+        order: λ (an edge with λ freedoms constrains nothing and connects nothing).
+        reach: Tree joints apart up to which two joints bound a loop segment.
+    """
+    ground = ground_node()
+    edges = np.asarray(graph.edges, dtype=int)
+    loops_to_self = edges[:, 0] == edges[:, 1]
+    connects = ~loops_to_self & (np.asarray(joint_freedoms) < order)
+    reach_ = GroundReach(graph, connects)
+    seeds: list[set[int]] = [{v} for v in range(len(graph.nodes)) if v != ground]
+    # Pairs and triples of links jointed on a loop (within one two-edge-connected component).
+    on_loop: list[list[int]] = [[] for _ in range(len(graph.nodes))]
+    for e in np.flatnonzero(connects & ~reach_.bridge):
+        tail, head = int(edges[e, 0]), int(edges[e, 1])
+        if ground in (tail, head):
+            continue
+        on_loop[tail].append(head)
+        on_loop[head].append(tail)
+        seeds.append({tail, head})
+    for v, near in enumerate(on_loop):
+        distinct = sorted(set(near))
+        for i, a in enumerate(distinct):
+            for b in distinct[i + 1:]:
+                seeds.append({v, a, b})
+    seeds.extend(_loop_segments(graph, ground, reach))
+    around: list[list[int]] = [[] for _ in range(len(graph.nodes))]
+    for e in np.flatnonzero(~loops_to_self):
+        around[int(edges[e, 0])].append(int(e))
+        around[int(edges[e, 1])].append(int(e))
+    out: dict[tuple[int, ...], Candidate] = {}
+    for seed in seeds:
+        if ground in seed or not all(reach_.reaches(v) for v in seed):
+            continue
+        boundary, signs, outside = [], [], set()
+        for e in sorted({e for v in seed for e in around[v]}):
+            tail, head = int(edges[e, 0]), int(edges[e, 1])
+            if tail in seed and head in seed:
+                continue
+            inside_head = head in seed
+            if reach_.bridge[e] and int(reach_.near[e]) == (head if inside_head else tail):
+                continue  # a pendant part: it moves with the group
+            other = tail if inside_head else head
+            boundary.append(e)
+            signs.append(1.0 if inside_head else -1.0)
+            if connects[e] and other not in outside and reach_.held(seed, e, other):
+                outside.add(other)
+        if len(outside) < 2:
+            continue
+        key = tuple(boundary)
+        if key not in out:
+            group = seed | reach_.pendant(seed)
+            out[key] = Candidate(tuple(sorted(group)), key, tuple(signs), tuple(sorted(outside)))
+    return list(out.values()), reach_
