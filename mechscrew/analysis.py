@@ -14,6 +14,7 @@ from . import kinematics
 from .actuation import Actuation, check_actuation, declared_actuated
 from .closure import CLOSURE_TOL, close, residual_norm
 from .exceptions import ClosureError, ConfigurationError
+from .generic import nearby_configurations
 from .near import Nearness, nearness
 from .pipeline import pipeline_for
 from .result import PoseResult
@@ -185,22 +186,15 @@ def _analyse(
     generic = local
     generic_q = q_closed
     rng = np.random.default_rng(seed)
-    if model.loops or model.couplings:
-        nearby = []
-        for _ in range(samples):
-            trial = kinematics.perturb(model, q_closed, rng, 0.05)
-            try:
-                nearby.append(np.array(close(model, trial).q))
-            except ClosureError:
-                continue
-        if nearby:
-            # Counts of every nearby pose in one stack; the named results only at the most generic.
-            stack = pipeline.evaluate(np.stack(nearby))
-            best = min(range(len(nearby)), key=lambda k: (-int(stack.motion.rank[k]), int(stack.idle[k])))
-            c = local.counts
-            if (int(stack.motion.rank[best]), -int(stack.idle[best])) > (c.motion_rank, -c.idle):
-                generic_q = nearby[best]
-                generic = pipeline.pose(generic_q)
+    nearby = nearby_configurations(model, q_closed, samples, rng) if samples > 0 else []
+    if nearby:  # trees too: their counts at the pose are compared with those a little way off
+        # Counts of every nearby pose in one stack; the named results only at the most generic.
+        stack = pipeline.evaluate(np.stack(nearby))
+        best = min(range(len(nearby)), key=lambda k: (-int(stack.motion.rank[k]), int(stack.idle[k])))
+        c = local.counts
+        if (int(stack.motion.rank[best]), -int(stack.idle[best])) > (c.motion_rank, -c.idle):
+            generic_q = nearby[best]
+            generic = pipeline.pose(generic_q)
     chosen = tuple(actuated) if actuated is not None else declared_actuated(model)
     actuation = check_actuation(model, q_closed, chosen, order, tol) if chosen else None
     generic_actuation = actuation

@@ -181,7 +181,6 @@ class IdleSearch:
         self._index(self.candidates)
         if generic is not None and self.groups:
             structural = self.structural(generic)
-            self.groups = ()
             self._index(tuple(IdleGroup(g.nodes, g.edges, g.signs, g.spans, g.balls, int(d))
                               for g, d in zip(self.candidates, structural, strict=True) if d > 0))
 
@@ -205,7 +204,7 @@ class IdleSearch:
 
     def _index(self, groups: tuple[IdleGroup, ...]) -> None:
         """Set the groups searched, and the batched layouts their decisions use."""
-        self.groups = groups
+        self.groups: tuple[IdleGroup, ...] = groups
         # Groups of the same shape are decided in one batched SVD.
         shapes: dict[tuple[int, ...], list[int]] = {}
         for i, group in enumerate(self.groups):

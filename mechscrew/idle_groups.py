@@ -2,7 +2,9 @@
 
 An idle group G (see :mod:`mechscrew.idle`) never holds the ground (b), and it is jointed to
 at least two distinct links outside it, each of which reaches the ground without passing
-through G (c). Joints that constrain nothing (a free joint: λ freedoms) connect nothing here.
+through G (c). A joint that constrains nothing (a free joint: λ freedoms) joins no outside
+link to G, but it carries a floating base to the world: a robot in the air is held, for
+this rule, through its free joint.
 
 **Pendant parts move with the group.** A joint that is a *bridge* (on no loop) and has G on
 its ground side leads to a part that hangs from G alone: an end effector, a robot's upper
@@ -75,10 +77,10 @@ class GroundReach:
         self.edges = np.asarray(graph.edges, dtype=int)
         self.connects = np.asarray(connects, dtype=bool)
         self.around: list[list[int]] = [[] for _ in range(n)]
-        for e in np.flatnonzero(self.connects):
+        for e in np.flatnonzero(self.connects).tolist():
             tail, head = self.edges[e]
-            self.around[int(tail)].append(int(e))
-            self.around[int(head)].append(int(e))
+            self.around[int(tail)].append(e)
+            self.around[int(head)].append(e)
         self.bridge = _bridges(n, self.edges, self.around)
         # Two-edge-connected components, and the tree they form, rooted at the ground's.
         self.component = np.full(n, -1, dtype=int)
@@ -322,12 +324,14 @@ def candidate_groups(graph: CouplingGraph, joint_freedoms: np.ndarray, order: in
     ground = ground_node()
     edges = np.asarray(graph.edges, dtype=int)
     loops_to_self = edges[:, 0] == edges[:, 1]
+    # A free joint constrains nothing: the link across it is never one the group is jointed to.
+    # It still carries a floating base to the world (a robot in the air is held by its pelvis).
     connects = ~loops_to_self & (np.asarray(joint_freedoms) < order)
-    reach_ = GroundReach(graph, connects)
+    reach_ = GroundReach(graph, ~loops_to_self)
     seeds: list[set[int]] = [{v} for v in range(len(graph.nodes)) if v != ground]
     # Pairs and triples of links jointed on a loop (within one two-edge-connected component).
     on_loop: list[list[int]] = [[] for _ in range(len(graph.nodes))]
-    for e in np.flatnonzero(connects & ~reach_.bridge):
+    for e in np.flatnonzero(connects & ~reach_.bridge).tolist():
         tail, head = int(edges[e, 0]), int(edges[e, 1])
         if ground in (tail, head):
             continue
@@ -341,14 +345,16 @@ def candidate_groups(graph: CouplingGraph, joint_freedoms: np.ndarray, order: in
                 seeds.append({v, a, b})
     seeds.extend(_loop_segments(graph, ground, reach))
     around: list[list[int]] = [[] for _ in range(len(graph.nodes))]
-    for e in np.flatnonzero(~loops_to_self):
-        around[int(edges[e, 0])].append(int(e))
-        around[int(edges[e, 1])].append(int(e))
+    for e in np.flatnonzero(~loops_to_self).tolist():
+        around[int(edges[e, 0])].append(e)
+        around[int(edges[e, 1])].append(e)
     out: dict[tuple[int, ...], Candidate] = {}
     for seed in seeds:
         if ground in seed or not all(reach_.reaches(v) for v in seed):
             continue
-        boundary, signs, outside = [], [], set()
+        boundary: list[int] = []
+        signs: list[float] = []
+        outside: set[int] = set()
         for e in sorted({e for v in seed for e in around[v]}):
             tail, head = int(edges[e, 0]), int(edges[e, 1])
             if tail in seed and head in seed:

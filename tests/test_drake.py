@@ -184,9 +184,10 @@ def test_strandbeest_with_bushings(tmp_path: Path) -> None:
     """Drake's other entry point (with_constraints false): 36 bushings and 72 frames ignored, no constraint.
 
     The tree's 79 freedoms are all free (net freedom 79). In each of the 12 legs, bar j hangs
-    from the crank by m_j and carries bar k by j_k at its own origin: two coaxial hinges, so
-    bars j, b, d, e, f turn alone about that axis between the crank and bar k, one idle
-    freedom per leg: mobility 79 − 12 = 67.
+    from the crank by m_j and carries bar k by j_k at its own origin: two coaxial hinges. Bars
+    j, b, d, e, f could turn about that axis with bar k counter-turning on its own hinge, but
+    bar k hangs from them alone (an open tree): that is not an idle freedom (rule c), so idle
+    0 and mobility 79.
     """
     source = _strandbeest().parent
     for file in source.glob("*.xacro"):
@@ -201,4 +202,4 @@ def test_strandbeest_with_bushings(tmp_path: Path) -> None:
     assert len(named) == 1
     assert "<drake:linear_bushing_rpy> ×36" in named[0] and "<frame> ×72" in named[0]
     c = mechscrew.analyse(model).local.counts
-    assert (c.net_freedom, c.redundant_constraints, c.idle, c.mobility) == (79, 0, 12, 67)
+    assert (c.net_freedom, c.redundant_constraints, c.idle, c.mobility) == (79, 0, 0, 79)

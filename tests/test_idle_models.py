@@ -198,3 +198,65 @@ def test_human_model() -> None:
     move with it (rule c). mobility 36.
     """
     assert _counts(_human()) == (36, 0, 0, 36)
+
+
+def _spec_counts(tmp_path: Path, spec: MechanismSpec, **kwargs) -> tuple[int, int, int, int]:
+    return _counts(_write(tmp_path, spec, "case", **kwargs))
+
+
+def test_braced_sps_leg_keeps_its_spin(tmp_path: Path) -> None:
+    """An S–P–S leg (cylinder, piston) from the ground to a top on a slide along the leg's axis,
+    braced by a third ball on the cylinder, centred on the axis, to a brace on another slide
+    along that axis. The brace holds the cylinder's axis on z; the group {cylinder, piston} is
+    jointed to three links (ground, top, brace), its three ball centres collinear: it spins
+    about z (idle). The top and the piston slide together (mobility). n 5, j 6, l 2, F 12,
+    M 0; F_N 2, m 10, C_N 12 − 10 = 2; idle 1, mobility 1."""
+    from urdf_ext.writer import JointSpec
+
+    z = (0.0, 0.0, 1.0)
+    spec = MechanismSpec("braced_sps", ("ground", "cylinder", "piston", "top", "brace"), (
+        JointSpec("S1", "spherical", "ground", "cylinder", (0.0, 0.0, 0.0)),
+        JointSpec("P", "prismatic", "cylinder", "piston", (0.0, 0.0, 0.5), z),
+        JointSpec("S2", "spherical", "piston", "top", (0.0, 0.0, 1.0)),
+        JointSpec("top_slide", "prismatic", "ground", "top", (0.0, 0.0, 1.2), z),
+        JointSpec("S3", "spherical", "cylinder", "brace", (0.0, 0.0, 0.3)),
+        JointSpec("brace_slide", "prismatic", "ground", "brace", (0.0, 0.0, 0.3), z),
+    ))
+    assert _spec_counts(tmp_path, spec) == (2, 2, 1, 1)
+
+
+def test_plate_lifted_by_two_scara_quills_is_mobility(tmp_path: Path) -> None:
+    """A plate welded to the quills of two SCARA arms (R, R, P along z each). In the plane the
+    arms and the plate are a four-bar (1 freedom); the plate with both quills translates along
+    their parallel slides (1): that translation is output motion, never idle (rule e).
+    n 8, j 8, l 1, F 6; F_N 2, m 4, C_N 6 − 4 = 2; idle 0, mobility 2."""
+    from urdf_ext.writer import JointSpec
+
+    z = (0.0, 0.0, 1.0)
+    joints = []
+    for side, base, elbow, quill in (("a", (0.0, 0.0, 0.0), (0.3, 0.9, 0.0), (0.8, 1.7, 0.0)),
+                                     ("b", (2.0, 0.0, 0.0), (1.6, 1.0, 0.0), (1.5, 1.9, 0.0))):
+        joints += [JointSpec(f"R1{side}", "revolute", "ground", f"upper_{side}", base, z),
+                   JointSpec(f"R2{side}", "revolute", f"upper_{side}", f"fore_{side}", elbow, z),
+                   JointSpec(f"P{side}", "prismatic", f"fore_{side}", f"quill_{side}", quill, z),
+                   JointSpec(f"weld_{side}", "fixed", f"quill_{side}", "plate", (quill[0], quill[1], -0.4))]
+    links = ("ground", "upper_a", "fore_a", "quill_a", "upper_b", "fore_b", "quill_b", "plate")
+    assert _spec_counts(tmp_path, MechanismSpec("scara_plate", links, tuple(joints))) == (2, 2, 0, 2)
+
+
+def test_spindle_screwing_through_two_nuts_is_mobility(tmp_path: Path) -> None:
+    """A spindle through two nuts of equal lead on one axis, each nut welded to the ground: it
+    screws (a helical motion), which is output motion, not idle (rule e). The spindle hangs on a
+    free joint in the tree (it constrains nothing; the nuts are the loops). n 4, j 5, l 2, F 8;
+    F_N 1, m 7, C_N 12 − 7 = 5; idle 0, mobility 1."""
+    from urdf_ext.writer import JointSpec
+
+    x = (1.0, 0.0, 0.0)
+    spec = MechanismSpec("spindle", ("ground", "nut_a", "nut_b", "spindle"), (
+        JointSpec("weld_a", "fixed", "ground", "nut_a", (0.0, 0.2, 0.0)),
+        JointSpec("weld_b", "fixed", "ground", "nut_b", (1.0, 0.2, 0.0)),
+        JointSpec("free", "floating", "ground", "spindle", (0.5, 0.0, 0.0)),
+        JointSpec("Ha", "helical", "nut_a", "spindle", (0.0, 0.0, 0.0), x, pitch=0.002),
+        JointSpec("Hb", "helical", "nut_b", "spindle", (1.0, 0.0, 0.0), x, pitch=0.002),
+    ))
+    assert _spec_counts(tmp_path, spec) == (1, 5, 0, 1)

@@ -12,6 +12,9 @@ from mechscrew.cli import main
 ROBOTS_DIR = mechscrew.robots_dir()
 NAMES = sorted(mechscrew.ROBOTS)
 CLOSED = {name for name in NAMES if name.startswith("cassie")}
+#: (F_N, C_N, idle, mobility) of the Cassie files at their reference poses.
+CLOSED_COUNTS = {"cassie": (16, 8, 0, 16), "cassie_reduced": (11, 0, 0, 11), "cassie_simple": (11, 0, 0, 11),
+                 "cassie_v2": (18, 2, 0, 18), "cassie_wo_gearbox_spring": (13, 2, 0, 13)}
 
 
 def test_example_robot_data_is_installed() -> None:
@@ -29,21 +32,22 @@ def test_every_description_file_has_a_name() -> None:
 
 @pytest.mark.parametrize("name", NAMES)
 def test_robot_by_name(name: str) -> None:
-    """Tree robots: no redundancy; net freedom = freedoms − couplings (mimic joints).
-
-    Some trees have idle freedoms: a link between two ball joints (human) or two coaxial
-    revolutes can spin while everything else stays.
-    """
+    """Tree robots: no redundancy; net freedom = freedoms − couplings (mimic joints); no idle
+    freedom (every part of an open tree hangs from the rest through one joint), so mobility =
+    F_N, whatever the home pose lines up (iiwa's, Panda's and PR2's straight arms, TIAGo's).
+    Cassie's files: the counts the README documents."""
     model = mechscrew.load(name)
     analysis = mechscrew.analyse(model, samples=1)
     c = analysis.local.counts
     if name in CLOSED:
         assert c.loops >= 4
+        assert (c.net_freedom, c.redundant_constraints, c.idle, c.mobility) == CLOSED_COUNTS[name]
         return
     assert c.loops == 0
     assert c.redundant_constraints == 0
     assert c.net_freedom == model.tree.nv - len(model.couplings)
-    assert c.mobility == c.net_freedom - c.idle
+    assert c.idle == 0 and c.mobility == c.net_freedom
+    assert not analysis.singular
 
 
 def test_robots_command_lists_loops(capsys) -> None:

@@ -559,8 +559,9 @@ def test_pr2_sdformat_1_4() -> None:
     * The rest is a tree: 4 casters × 3, head 2, two arms × 7, laser tilt 1, base 6: 35.
 
     F_N = 35 + 1 + 2 × 1 = 38, C_N = 4 + 2 × 18 = 40. At the file's pose both arms are
-    straight: upper-arm roll, forearm roll and wrist roll share one line, so the two links
-    between each pair turn alone (2 idle freedoms per arm): idle 4, mobility 34.
+    straight: upper-arm roll, forearm roll and wrist roll share one line, but the arms are open
+    chains (each part hangs from the rest through one joint) and the line-up is the pose's: no
+    idle freedom, mobility 38.
     """
     model = urdf_ext.load(_external(PR2))
     assert model.base == "floating (SDFormat: no joint to world)"
@@ -574,6 +575,6 @@ def test_pr2_sdformat_1_4() -> None:
     assert torso.pitch == pytest.approx(-1 / 3141.6, rel=1e-12)
     c = mechscrew.analyse(model).local.counts
     assert (c.links, c.joints, c.loops, c.gross_freedom) == (49, 59, 11, 64)
-    assert (c.net_freedom, c.redundant_constraints, c.idle, c.mobility) == (38, 40, 4, 34)
+    assert (c.net_freedom, c.redundant_constraints, c.idle, c.mobility) == (38, 40, 0, 38)
     fixed = mechscrew.analyse(urdf_ext.load(PR2, floating=False)).local.counts
     assert (fixed.gross_freedom, fixed.net_freedom, fixed.redundant_constraints) == (58, 32, 40)
