@@ -22,7 +22,7 @@ from .exceptions import ClosureError
 __all__ = ["GENERIC_SAMPLES", "GENERIC_STEP", "generic_configurations", "nearby_configurations"]
 
 #: Generic configurations taken per model, and the size of the random step to each [rad, or L].
-GENERIC_SAMPLES = 3
+GENERIC_SAMPLES = 2
 GENERIC_STEP = 0.05
 
 

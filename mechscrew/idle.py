@@ -35,7 +35,7 @@ what a pose adds is its singularity, seen in its F_N beside the generic one.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -151,8 +151,9 @@ class IdleSearch:
         tol: Thresholds.
         order: λ (a joint with λ freedoms constrains nothing).
         generic: (K, λ, F) scaled twists at generic configurations, where rules (d) and (e)
-            are decided; ``None`` decides them at each pose asked for (no pose is then singular
-            for the idle count).
+            are decided, or a function that gives them (called only when some group is a
+            candidate: an open tree needs none); ``None`` decides them at each pose asked for
+            (no pose is then singular for the idle count).
 
     Attributes:
         candidates: Every group tried (rules (a)–(c) only).
@@ -162,7 +163,8 @@ class IdleSearch:
 
     def __init__(self, graph: CouplingGraph, freedom_edge: np.ndarray, couplings: np.ndarray,
                  joint_kinds: Sequence[str], locked: Sequence[int] | np.ndarray = (),
-                 tol: Tolerances = DEFAULT, order: int = 6, generic: np.ndarray | None = None) -> None:
+                 tol: Tolerances = DEFAULT, order: int = 6,
+                 generic: np.ndarray | Callable[[], np.ndarray] | None = None) -> None:
         self.tol = tol
         self.order = order
         self.n_free = int(freedom_edge.size)
@@ -180,7 +182,7 @@ class IdleSearch:
         self.candidates: tuple[IdleGroup, ...] = tuple(groups)
         self._index(self.candidates)
         if generic is not None and self.groups:
-            structural = self.structural(generic)
+            structural = self.structural(generic() if callable(generic) else generic)
             self._index(tuple(IdleGroup(g.nodes, g.edges, g.signs, g.spans, g.balls, int(d))
                               for g, d in zip(self.candidates, structural, strict=True) if d > 0))
 

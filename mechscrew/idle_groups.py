@@ -82,6 +82,9 @@ class GroundReach:
             self.around[int(tail)].append(e)
             self.around[int(head)].append(e)
         self.bridge = _bridges(n, self.edges, self.around)
+        #: The links jointed to each link on a loop (across joints that are no bridges).
+        self.ring: list[list[int]] = [[self._other(e, v) for e in self.around[v] if not self.bridge[e]]
+                                      for v in range(n)]
         # Two-edge-connected components, and the tree they form, rooted at the ground's.
         self.component = np.full(n, -1, dtype=int)
         count = 0
@@ -174,10 +177,7 @@ class GroundReach:
         stack = [outside]
         while stack:  # inside the component only: leaving it leads away from the ground
             v = stack.pop()
-            for e in self.around[v]:
-                if self.bridge[e]:
-                    continue
-                w = self._other(e, v)
+            for w in self.ring[v]:
                 if w == target:
                     return True
                 if w in seen or w in group:

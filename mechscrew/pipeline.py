@@ -161,7 +161,9 @@ class Pipeline:
             self.basis = _plane(model, spatial, self.names)
             self.scaled(probe)  # every freedom in that plane, or PlanarityError
         # Idle groups are decided by their structure, at generic configurations near the reference.
-        generic = self.scaled(kinematics.screws(model, generic_configurations(model)))
+        def generic() -> np.ndarray:
+            return self.scaled(kinematics.screws(model, generic_configurations(model)))
+
         self.idle = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol, order, generic)
         self.idle_locked = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, self.actuated, tol,
                                       order, generic) \
