@@ -172,6 +172,43 @@ def test_rssp_unfolded_gimbal_has_no_idle_spin(tmp_path: Path) -> None:
     assert _counts(path) == (2, 0, 0, 2)
 
 
+#: Mechanisms whose tree holds balls (three revolutes through massless links) or point
+#: contacts (two slides, then three revolutes, through massless links), with their
+#: redundancies: the 6-SPS, the RSSP, the stool (a seat on three point contacts), the table
+#: on four and the shaft in two balls (C_N 1).
+CONTINUOUS = ["gough_stewart_6sps", "rssp", "stool_point_feet", "table_point_feet", "shaft_2s"]
+
+
+def _everything(path: Path) -> tuple[object, ...]:
+    """Tree joints (name, kind, freedoms), the counts, the joints of every redundancy and the
+    links of every idle freedom, of a file analysed at its reference pose."""
+    model = urdf_ext.load(path)
+    local = mechscrew.analyse(model).local
+    c = local.counts
+    return ([(tj.name, tj.kind, tj.freedom_names) for tj in model.tree_joints],
+            (c.net_freedom, c.redundant_constraints, c.idle, c.mobility),
+            sorted(tuple(sorted(r.joints)) for r in local.redundancies), sorted(i.link for i in local.idle_freedoms))
+
+
+@pytest.mark.parametrize("name", CONTINUOUS)
+def test_continuous_joints_fold_as_revolute_ones(name: str, tmp_path: Path) -> None:
+    """Every revolute of the tree written as URDF ``continuous`` (Pinocchio's unbounded
+    revolute: two coordinates for one freedom) folds as ``revolute`` does: the same tree
+    joints, F_N, C_N, idle, mobility, redundancy joints and idle links, and the expected
+    tuple (6-SPS: F_N 12, idle 6, mobility 6; RSSP: mobility 1, idle 1). Unfolded, the
+    6-SPS gave mobility 12 and idle 0, the RSSP 2 and 0, the stool an idle top."""
+    spec = SPECS[name]
+    revolute = _write(tmp_path, spec, "revolute")
+    continuous = _write(tmp_path, spec, "continuous", continuous=True)
+    assert 'type="continuous"' in continuous.read_text() and 'type="continuous"' not in revolute.read_text()
+    model = urdf_ext.load(continuous)
+    assert model.tree.nq > model.tree.nv  # the continuous joints' (cos, sin) coordinates
+    assert not [b.name for b in model.bodies if "__" in b.name]  # the writer's dummy links are joint internals
+    both = _everything(continuous)
+    assert both == _everything(revolute)
+    assert both[1] == EXPECTED[name]
+
+
 def test_skewed_universal_reads() -> None:
     model = urdf_ext.load(MODELS / "hooke_skew.urdf")
     (loop,) = model.loops

@@ -8,11 +8,15 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 import pytest
+from lxml import etree
 
 import mechscrew
 import urdf_ext
 from urdf_ext import _mjcf_tree
+from urdf_ext._mjcf_compile import compile_mjcf, massless_bodies
 from urdf_ext.exceptions import DescriptionError
+
+from ._builders import _generate
 
 #: What a hand-written reader gets wrong: compiler angle and euler sequence, childclass,
 #: <frame>, a hinge with ref, two joints in one body, slide, ball and free joints.
@@ -130,3 +134,67 @@ def test_unnamed_bodies_and_joints_get_unique_names(tmp_path: Path) -> None:
     names = list(model.tree.names)[1:]
     assert len(set(names)) == 3
     assert {b.name for b in model.bodies[1:]} == {"body1", "body2"}
+
+
+def _rssp_mjcf(gimbal: str) -> str:
+    """The bundled RSSP (``models/_generate.py``) in MJCF: crank hinge R about z at the origin,
+    the coupler on the crank by S1, a slider on a slide P along x, S2 an ``<equality><connect>``.
+
+    ``gimbal`` writes S1: ``ball`` (a ball joint), ``massless`` (hinges about x, y, z through
+    two bodies with neither geometry nor mass; one carries a site, which is no geometry) or
+    ``massive`` (the same two bodies with a geom each).
+    """
+    spec = {s.name: s for s in _generate.all_specs()}["rssp"]
+    a, b = (np.array(j.position) for j in spec.joints if j.name in ("S1", "S2"))
+
+    def xyz(v: np.ndarray) -> str:
+        return " ".join(repr(float(x)) for x in v)
+
+    coupler = f'<geom size="0.05" pos="{xyz(b - a)}"/>'
+    inside = '<geom size="0.01"/>' if gimbal == "massive" else ""
+    s1 = (f'<body name="coupler" pos="{xyz(a)}"><joint name="S1" type="ball"/>{coupler}</body>' if gimbal == "ball"
+          else f'<body name="S1x" pos="{xyz(a)}"><joint name="S1_rx" axis="1 0 0"/><site name="mark"/>{inside}'
+               f'<body name="S1y"><joint name="S1_ry" axis="0 1 0"/>{inside}'
+               f'<body name="coupler"><joint name="S1_rz" axis="0 0 1"/>{coupler}</body></body></body>')
+    return f"""<mujoco model="rssp">
+  <worldbody>
+    <body name="crank"><joint name="R" axis="0 0 1"/><geom size="0.05" pos="{xyz(a)}"/>{s1}</body>
+    <body name="slider" pos="{xyz(b)}"><joint name="P" type="slide" axis="1 0 0"/><geom size="0.05"/></body>
+  </worldbody>
+  <equality><connect body1="coupler" body2="slider" anchor="{xyz(b - a)}"/></equality>
+</mujoco>
+"""
+
+
+def test_hinges_through_massless_bodies_fold_into_a_ball(tmp_path: Path) -> None:
+    """Three hinges through bodies with neither geometry nor mass are a ball, as three URDF
+    revolutes through massless links are: the RSSP gives what its URDF file gives (F_N 2,
+    C_N 0, idle 1: the coupler's spin about S1–S2; mobility 1), as with MuJoCo's ball joint.
+    With geoms in those bodies they are bodies: three revolute edges, F_N 2 and C_N 0 still."""
+    counts = {}
+    kinds = {}
+    for gimbal in ("ball", "massless", "massive"):
+        model = urdf_ext.load(_write(tmp_path, _rssp_mjcf(gimbal)))
+        c = mechscrew.analyse(model).local.counts
+        counts[gimbal] = (c.net_freedom, c.redundant_constraints, c.idle, c.mobility)
+        kinds[gimbal] = [tj.kind for tj in model.tree_joints]
+    assert kinds["ball"] == kinds["massless"] == ["revolute", "spherical", "prismatic"]
+    assert kinds["massive"] == ["revolute", "revolute", "revolute", "revolute", "prismatic"]
+    assert counts["ball"] == counts["massless"] == (2, 0, 1, 1)
+    assert counts["massive"][:2] == (2, 0)
+
+
+def test_massless_bodies_are_those_without_geometry_or_mass(tmp_path: Path) -> None:
+    """A body with only a site, or with an ``<inertial>`` at most the compiler's bound, is
+    massless; a geom (even of zero mass) or an inertial mass makes it a body."""
+    text = """<mujoco><worldbody>
+      <body name="bare"><joint axis="1 0 0"/><site name="s"/>
+        <body name="light"><joint axis="0 1 0"/><inertial pos="0 0 0" mass="1e-7" diaginertia="1e-9 1e-9 1e-9"/>
+          <body name="visual"><joint axis="0 0 1"/><geom size="0.1" mass="0" contype="0" conaffinity="0"/>
+            <body name="heavy"><joint axis="1 0 0"/><inertial pos="0 0 0" mass="0.5" diaginertia="1 1 1"/></body>
+          </body>
+        </body>
+      </body></worldbody></mujoco>"""
+    compiled = compile_mjcf(etree.fromstring(text), "m.xml")
+    names = _mjcf_tree.body_names(compiled.model)
+    assert sorted(names[b] for b in massless_bodies(compiled.model)) == ["bare", "light"]

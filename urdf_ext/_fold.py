@@ -1,13 +1,18 @@
 """Folding of revolute/prismatic chains through massless, geometry-free links.
 
-Real URDFs build spherical, universal and cylindrical joints from chains of one-freedom
-joints through dummy links. Those links are joint internals: the chain becomes one edge
-of the coupling graph, with all the chain's freedoms.
+Real URDFs build spherical, universal, cylindrical and planar joints from chains of
+one-freedom joints through dummy links. Those links are joint internals: the chain becomes
+one edge of the coupling graph, with all the chain's freedoms.
+
+A one-freedom joint is one freedom, not one coordinate: URDF's ``continuous`` joint is
+Pinocchio's unbounded revolute, with two coordinates (cos, sin) for its one freedom, and
+it folds like a ``revolute`` one.
 """
 
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
@@ -24,6 +29,21 @@ else:
 
 _PINOCCHIO_FLOATING_LABELS = ("tx", "ty", "tz", "rx", "ry", "rz")
 _PINOCCHIO_PLANAR_LABELS = ("tx", "ty", "rz")
+
+#: Pinocchio joint models a chain folds through: revolute (bounded: nq 1; unbounded, URDF's
+#: ``continuous``: nq 2) and prismatic, one freedom (nv 1) each. Helical joints never fold.
+_CHAINABLE = re.compile(
+    r"JointModel(?:R[XYZ]|RUB[XYZ]|P[XYZ]|RevoluteUnaligned|RevoluteUnboundedUnaligned|PrismaticUnaligned)"
+)
+
+#: Tolerance on unit directions [-] (cosines of angles) and on concurrency, relative to the
+#: model's size.
+_TOL = 1e-9
+
+
+def chainable(joint: pin.JointModel) -> bool:
+    """Whether a Pinocchio joint is a revolute (bounded or not) or prismatic joint of one freedom."""
+    return joint.nv == 1 and _CHAINABLE.fullmatch(joint.shortname()) is not None
 
 
 def massless_link(element: etree._Element) -> bool:
@@ -47,6 +67,11 @@ def _axis_line(twist_vw: np.ndarray) -> tuple[str, np.ndarray, np.ndarray]:
     return "p", v / np.linalg.norm(v), np.zeros(3)
 
 
+def _perpendicular(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether two unit directions are at right angles."""
+    return abs(float(a @ b)) < _TOL
+
+
 def _concurrent(lines: list[tuple[np.ndarray, np.ndarray]], scale: float) -> bool:
     """Whether the lines (direction, point) pass through one common point."""
     rows, rhs = [], []
@@ -60,18 +85,32 @@ def _concurrent(lines: list[tuple[np.ndarray, np.ndarray]], scale: float) -> boo
 
 
 def classify(columns: list[np.ndarray], scale: float) -> str:
-    """Name of the joint formed by a chain of one-freedom columns ([v; ω], world frame)."""
+    """Name of the joint formed by a chain of one-freedom columns ([v; ω], world frame).
+
+    Three concurrent independent revolutes are ``spherical``, two ``universal``; a
+    revolute and a prismatic along its axis (either order) ``cylindrical``; a revolute and
+    two prismatics (any order) sliding at right angles to each other and to the revolute's
+    axis ``planar`` (the axis is the plane's normal). Anything else is ``compound``.
+
+    Args:
+        columns: The chain's one-freedom twists, Pinocchio's ``[v; ω]`` [m/s; rad/s].
+        scale: Size of the model [m], for the concurrency test.
+    """
     lines = [_axis_line(c) for c in columns]
     kinds = "".join(k for k, _, _ in lines)
     dirs = np.array([d for _, d, _ in lines])
-    independent = np.linalg.matrix_rank(dirs, tol=1e-9) == len(lines)
+    independent = np.linalg.matrix_rank(dirs, tol=_TOL) == len(lines)
     revolute_lines = [(d, p) for k, d, p in lines if k == "r"]
     if kinds in ("rr", "rrr") and independent and _concurrent(revolute_lines, scale):
         return "universal" if kinds == "rr" else "spherical"
-    if sorted(kinds) == ["p", "r"]:
-        (_, dr, pr), (_, dp, _) = sorted(lines, key=lambda line: line[0] != "r")
-        if abs(abs(dr @ dp) - 1.0) < 1e-9:
-            return "cylindrical"
+    rotations = [d for k, d, _ in lines if k == "r"]
+    slides = [d for k, d, _ in lines if k == "p"]
+    if len(rotations) == 1 and len(slides) == 1 and abs(abs(float(rotations[0] @ slides[0])) - 1.0) < _TOL:
+        return "cylindrical"
+    if len(rotations) == 1 and len(slides) == 2 and all(
+            _perpendicular(a, b) for a, b in ((slides[0], slides[1]), (rotations[0], slides[0]),
+                                              (rotations[0], slides[1]))):
+        return "planar"
     return "compound"
 
 
@@ -91,6 +130,10 @@ def fold_tree(
 ) -> tuple[TreeJoint, ...]:
     """Tree edges with compound joints folded.
 
+    A body is a joint internal, and its joint and its only child's joint one chain, when
+    every link of it is massless, no loop or coupling holds it, and both joints are
+    revolute (``revolute`` or ``continuous``) or prismatic (:func:`chainable`).
+
     Args:
         tree: Pinocchio model of the spanning tree.
         data: Its data after forward kinematics at the reference configuration.
@@ -102,14 +145,10 @@ def fold_tree(
     for j in range(1, tree.njoints):
         children.setdefault(int(tree.parents[j]), []).append(j)
 
-    def one_freedom(j: int) -> bool:  # a revolute or prismatic joint (a helical one is never folded)
-        joint = tree.joints[j]
-        return joint.nv == 1 and joint.nq == 1 and "Helical" not in joint.shortname()
-
     def internal(body: int) -> bool:
         if body == 0 or body in referenced or len(children.get(body, [])) != 1:
             return False
-        if not one_freedom(body) or not one_freedom(children[body][0]):
+        if not chainable(tree.joints[body]) or not chainable(tree.joints[children[body][0]]):
             return False
         return all(massless(link) for link in body_links.get(body, []))
 

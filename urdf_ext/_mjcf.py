@@ -14,6 +14,9 @@ From the compiled model:
   the ratio of joint rates at ``qpos0``.
 - An actuator on a joint marks it independent; other transmissions are ignored with a
   warning. Inactive equalities (``active="false"``) are ignored with a warning.
+- Bodies with neither geometry nor mass are joint internals (:func:`urdf_ext._mjcf_compile.massless_bodies`):
+  hinges and slides chained through them fold into one joint, as URDF's dummy links do
+  (three hinges through two such bodies, axes meeting at a point, are a ball).
 - ``tendon`` and ``flex`` equalities, a locked joint (no ``joint2``) and flexible bodies
   are refused with one line.
 """
@@ -31,7 +34,7 @@ from lxml import etree
 from . import _checks
 from ._assemble import Collected, RawCoupling, RawLoop, assemble
 from ._lazy import lazy_module
-from ._mjcf_compile import Compiled, Origin, compile_mjcf
+from ._mjcf_compile import Compiled, Origin, compile_mjcf, massless_bodies
 from ._mjcf_include import expand_includes
 from ._mjcf_tree import MujocoTree, build_tree, quaternion_matrix
 from ._model import ClosedLoopModel
@@ -88,7 +91,8 @@ def parse_mjcf(
     _actuators(compiled, built, path, collected)
     collected.merge(extra)
     links = {name: None for name in built.bodies[1:]}
-    return assemble(built.tree, path, built.tree.name, links, collected, lambda _link: False, built.q_ref)
+    massless = {built.bodies[b] for b in massless_bodies(m)}
+    return assemble(built.tree, path, built.tree.name, links, collected, massless.__contains__, built.q_ref)
 
 
 def _frame(rotation: np.ndarray, translation: np.ndarray) -> np.ndarray:

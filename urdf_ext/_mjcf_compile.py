@@ -41,7 +41,7 @@ if TYPE_CHECKING:
 else:
     mujoco = lazy_module("mujoco")
 
-__all__ = ["MAX_MJCF_BODIES", "Compiled", "Origin", "compile_mjcf", "origin"]
+__all__ = ["BOUND_MASS", "MAX_MJCF_BODIES", "Compiled", "Origin", "compile_mjcf", "massless_bodies", "origin"]
 
 #: Assets that read files and play no part in kinematics.
 _FILE_ASSETS = ("mesh", "texture", "hfield", "skin")
@@ -59,6 +59,8 @@ _REFUSED = {
 _DROPPED = ("size", "visual", "keyframe", "statistic", "sensor", "custom")
 #: Most bodies of an MJCF model once its replicates are expanded.
 MAX_MJCF_BODIES = 2000
+#: Least mass [kg] the compiler gives a body (``boundmass``): what a massless body weighs once compiled.
+BOUND_MASS = 1e-6
 #: Radius (m) of the sphere that stands in for a geometry asset.
 _STAND_IN_RADIUS = "0.001"
 _LINE = re.compile(r"line (\d+)")
@@ -177,8 +179,20 @@ def _let_massless_through(document: etree._Element) -> None:
     for compiler in compilers:
         for key in ("meshdir", "texturedir", "assetdir"):
             compiler.attrib.pop(key, None)
-        compiler.set("boundmass", "1e-6")
+        compiler.set("boundmass", repr(BOUND_MASS))
         compiler.set("boundinertia", "1e-9")
+
+
+def massless_bodies(model: mujoco.MjModel) -> frozenset[int]:
+    """MuJoCo ids of the bodies with neither geometry nor mass: joint internals, like URDF's dummy links.
+
+    A body without a ``<geom>`` takes its mass from ``<inertial>`` alone, so it is massless
+    when the compiler had to raise its mass to :data:`BOUND_MASS` (an ``<inertial>`` of at
+    most that mass counts as none). Sites are markers, not geometry. The world (id 0) is
+    never one.
+    """
+    return frozenset(b for b in range(1, model.nbody)
+                     if int(model.body_geomnum[b]) == 0 and float(model.body_mass[b]) <= BOUND_MASS)
 
 
 def _files_left(document: etree._Element, path: str) -> None:

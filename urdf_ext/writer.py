@@ -4,7 +4,8 @@ A :class:`MechanismSpec` lists links and joints with world positions and axes at
 assembled pose, and couplings between joints. :func:`to_urdfplus` picks a spanning tree
 from a chosen root link, writes the tree as URDF joints (planar and floating joints as
 URDF's own ``planar`` and ``floating`` types; spherical, universal, cylindrical and
-contact joints as chains of revolute and prismatic joints through massless links), every
+contact joints as chains of revolute and prismatic joints through massless links; on
+request revolutes as URDF ``continuous`` joints and planar joints as chains too), every
 other joint as a ``<loop>`` and every coupling as a ``<coupling>``. Floating and coupled
 joints are always tree joints (a free joint constrains nothing, and a coupling relates
 two tree coordinates). The same mechanism can be written scaled, moved, renamed,
@@ -171,6 +172,8 @@ def to_urdfplus(
     rename: Mapping[str, str] | None = None,
     shuffle: int | None = None,
     chords: Sequence[str] = (),
+    continuous: bool = False,
+    planar_chains: bool = False,
 ) -> str:
     """Write a mechanism as URDF+ text.
 
@@ -182,6 +185,12 @@ def to_urdfplus(
         rename: Old → new names of links and joints.
         shuffle: Seed to shuffle the spanning-tree search and the element order.
         chords: Joints that must be loops (not tree joints).
+        continuous: Write every revolute tree joint, alone or in a chain, as a URDF
+            ``continuous`` joint (no ``<limit>``; Pinocchio's unbounded revolute, two
+            coordinates for its one freedom) instead of ``revolute``.
+        planar_chains: Write planar tree joints as chains P–P–R (two slides across the
+            normal, then the turn about it) through massless links, instead of URDF's
+            ``planar`` type.
 
     Returns:
         The URDF+ document, written with lxml: every name is escaped, none can add an
@@ -274,7 +283,8 @@ def to_urdfplus(
     while len(order) < len(spec.links):
         for link, (joint, parent) in parent_of.items():
             if link not in link_frame and parent in link_frame:
-                link_frame[link] = frame(joint.position, joint.axis if joint.kind == "planar" else None)
+                own_planar = joint.kind == "planar" and not planar_chains  # URDF's planar type: its plane is xy
+                link_frame[link] = frame(joint.position, joint.axis if own_planar else None)
                 order.append(link)
 
     try:
@@ -295,7 +305,8 @@ def to_urdfplus(
         previous, previous_frame = parent, link_frame[parent]
         joint_frame = link_frame[link]
         origin = _origin(np.linalg.solve(previous_frame, joint_frame))
-        if joint.kind in ("planar", "floating"):  # URDF's own types (a planar joint's plane: its frame's xy)
+        if joint.kind == "floating" or (joint.kind == "planar" and not planar_chains):
+            # URDF's own types (a planar joint's plane: its frame's xy)
             extra = [_element("axis", xyz="0 0 1")] if joint.kind == "planar" else []
             body.append(_element("joint", _element("parent", link=n(parent)), _element("child", link=n(link)),
                                  origin, *extra, name=n(joint.name), type=joint.kind))
@@ -316,10 +327,11 @@ def to_urdfplus(
             child = n(link) if last else f"{n(joint.name)}__{i}"
             if not last:
                 body.append(_element("link", name=child))
-            kind_name = "revolute" if kind == "r" else "prismatic"
+            kind_name = "prismatic" if kind == "p" else "continuous" if continuous else "revolute"
+            limit = [] if kind_name == "continuous" else [_limit()]
             body.append(_element(
                 "joint", _element("parent", link=previous if i else n(previous)), _element("child", link=child),
-                _origin(np.linalg.solve(previous_frame, joint_frame)), _element("axis", xyz=_xyz(axis)), _limit(),
+                _origin(np.linalg.solve(previous_frame, joint_frame)), _element("axis", xyz=_xyz(axis)), *limit,
                 name=n(joint.name) + suffix, type=kind_name,
             ))
             previous, previous_frame = child, joint_frame
