@@ -1,4 +1,4 @@
-"""Mechanisms built for the sweep tests (not part of the reference table)."""
+"""Mechanisms built for the tests (not part of the reference table)."""
 
 from __future__ import annotations
 
@@ -61,6 +61,15 @@ def tsai_symmetric(path: Path, height: float = 1.0) -> urdf_ext.ClosedLoopModel:
     spec = _generate.tsai(False, centre=(0.0, 0.0, height), name="tsai_symmetric")
     path.write_text(to_urdfplus(spec))
     return urdf_ext.load(path)
+
+
+def block_on_table(normal: tuple[float, float, float]) -> MechanismSpec:
+    """A block on the ground by a planar pair E (normal ``normal``, at (0.2, 0.1, 0) m) and a pin
+    R parallel to E's normal, elsewhere (at (1, 0.5, 0.3) m)."""
+    return MechanismSpec("block_e_r", ("ground", "block"), (
+        JointSpec("E", "planar", "ground", "block", (0.2, 0.1, 0.0), normal),
+        JointSpec("R", "revolute", "block", "ground", (1.0, 0.5, 0.3), normal),
+    ))
 
 
 def rigid_motion(seed: int) -> np.ndarray:

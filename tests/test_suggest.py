@@ -20,6 +20,7 @@ from mechscrew.suggest import Suggestion, suggest
 from mechscrew.suggest_report import to_text
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
+from ._builders import block_on_table
 from .conftest import MODELS
 
 sys.path.insert(0, str(MODELS))
@@ -281,36 +282,40 @@ def test_floating_export_urdfplus_round_trip(tmp_path: Path) -> None:
     assert _counts(back) == (5, 5, 1, 13, 17, 7, 0, 0, 7)
 
 
-def _block_on_table(normal: tuple[float, float, float]) -> MechanismSpec:
-    """A block on the ground by a planar pair E and a pin R parallel to E's normal, elsewhere."""
-    return MechanismSpec("block_e_r", ("ground", "block"), (
-        JointSpec("E", "planar", "ground", "block", (0.2, 0.1, 0.0), normal),
-        JointSpec("R", "revolute", "block", "ground", (1.0, 0.5, 0.3), normal),
-    ))
+#: How the planar tree joint is written: URDF's ``planar`` type, or (as real URDFs do) slides
+#: P–P and the turn R through massless links, the turn ``revolute`` or ``continuous``.
+PLANAR_WRITING = {"planar": {}, "chain": {"planar_chains": True},
+                  "chain_continuous": {"planar_chains": True, "continuous": True}}
 
 
+@pytest.mark.parametrize("writing", sorted(PLANAR_WRITING))
 @pytest.mark.parametrize("normal", [_Z, (0.0, 0.6, 0.8)])
-def test_planar_pair_round_trip(tmp_path: Path, normal: tuple[float, float, float]) -> None:
-    """A planar tree joint is written as URDF's ``planar`` type, its plane the joint frame's xy.
+def test_planar_pair_round_trip(tmp_path: Path, normal: tuple[float, float, float], writing: str) -> None:
+    """A planar tree joint is written as URDF's ``planar`` type, its plane the joint frame's xy,
+    or as a P–P–R chain through massless links, which folds into the same pair (E).
 
     By hand: E (3 freedoms: turn about n, slide across n) and R about n elsewhere: n = 2,
     j = 2, l = 1, F = 4, C = 3 + 5 = 8. The pin's twist is E's turn plus a slide in the
     plane, so m = 3: F_N 1 (the block turns about R), C_N = 6 − 3 = 3 (the slide along n and
     the tilts, held by both). Had the plane been written in the wrong frame, R would not be
-    along E's normal: m = 4, F_N 0, C_N 2.
+    along E's normal: m = 4, F_N 0, C_N 2. Unfolded, the chain's two massless links would be
+    links: n = 4, j = 4.
     """
+    options = PLANAR_WRITING[writing]
     path = tmp_path / "e.urdf"
-    text = to_urdfplus(_block_on_table(normal))
-    assert 'type="planar"' in text
+    text = to_urdfplus(block_on_table(normal), **options)
+    assert ('type="planar"' in text) == (writing == "planar")
     path.write_text(text)
     model = urdf_ext.load(path)
     assert [tj.kind for tj in model.tree_joints] == ["planar"] and [lp.kind for lp in model.loops] == ["revolute"]
+    assert len(model.tree_joints[0].joints) == (1 if writing == "planar" else 3)
     assert _counts(model) == (2, 2, 1, 4, 8, 1, 3, 0, 1)
     again = _rewritten(model, tmp_path / "again.urdf")
     assert [tj.kind for tj in again.tree_joints] == ["planar"] and _counts(again) == (2, 2, 1, 4, 8, 1, 3, 0, 1)
-    # Rooted at the block, the planar joint is written from its child end: the same pair.
-    path.write_text(to_urdfplus(_block_on_table(normal), root="block"))
-    assert _counts(urdf_ext.load(path)) == (2, 2, 1, 4, 8, 1, 3, 0, 1)
+    # Rooted at the block, the planar joint is written from its child end (a chain R–P–P): the same pair.
+    path.write_text(to_urdfplus(block_on_table(normal), root="block", **options))
+    rooted = urdf_ext.load(path)
+    assert [tj.kind for tj in rooted.tree_joints] == ["planar"] and _counts(rooted) == (2, 2, 1, 4, 8, 1, 3, 0, 1)
 
 
 def _change_sets(result: mechscrew.Suggestions) -> list[list[tuple[str, str]]]:
@@ -394,14 +399,21 @@ def test_suggest_a_planar_pair(tmp_path: Path) -> None:
     assert 'type="planar"' in planar.document
 
 
-def test_suggest_changes_a_planar_pair(tmp_path: Path) -> None:
+@pytest.mark.parametrize("writing", sorted(PLANAR_WRITING))
+def test_suggest_changes_a_planar_pair(tmp_path: Path, writing: str) -> None:
     """E → point contact (+2: the tilts) with R → C (+1: the slide along n) relieves the block on
     the table (C_N 3); R → sphere-in-cylinder alone does too (+3). By hand, E → point contact
     at p and C at q span rx, ry, rz, tx, ty (the contact) and tz (the C): m = 6, F = 5 + 2 = 7,
-    F_N 1, C_N 0, the block jointed to the ground only: mobility 1."""
+    F_N 1, C_N 0, the block jointed to the ground only: mobility 1. E written as a chain
+    P–P–R through massless links (folded: kind planar, not a compound joint, which suggest
+    refuses) gives the same suggestions as URDF's own planar joint."""
     path = tmp_path / "e.urdf"
-    path.write_text(to_urdfplus(_block_on_table(_Z)))
+    path.write_text(to_urdfplus(block_on_table(_Z), **PLANAR_WRITING[writing]))
     result = suggest(urdf_ext.load(path))
+    if writing != "planar":
+        own = tmp_path / "own.urdf"
+        own.write_text(to_urdfplus(block_on_table(_Z)))
+        assert _change_sets(result) == _change_sets(suggest(urdf_ext.load(own)))
     kinds = [_kinds(s) for s in result.suggestions]
     assert kinds[0] == {"R": "sphere_cylinder"}
     assert {"E": "point_contact", "R": "cylindrical"} in kinds

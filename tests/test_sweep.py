@@ -10,7 +10,9 @@ import numpy as np
 import pytest
 
 from mechscrew.cli import main
+from urdf_ext.writer import to_urdfplus
 
+from ._builders import _generate
 from .conftest import MODELS
 
 LOCATION = 1e-6  # [rad]: transitions are located to 1e-7 in the driven coordinate
@@ -101,3 +103,32 @@ def test_unclosed_samples_are_null_in_json_and_empty_in_csv(capsys) -> None:
     open_rows = [r.split(",") for r in rows if r.split(",")[1] == "0"]
     assert len(open_rows) == 18 and all(cells[2:8] == [""] * 6 for cells in open_rows)
     assert not re.search(r"(^|,)-1(,|$)", sweep_report.to_csv(result), re.M)
+
+
+def test_drive_and_q_on_a_continuous_joint_inside_a_folded_ball(tmp_path: Path, capsys) -> None:
+    """The RSSP's tree ball S1 written as three ``continuous`` joints (two coordinates each:
+    cos, sin) or ``revolute`` ones (one each): ``--q S1_ry=0.2`` and ``--drive S1_rx`` set the
+    same pose, so the closed configuration, the idle axis and every sample's counts and rank
+    margin agree (a value written into the wrong coordinate would move another joint)."""
+    spec = {s.name: s for s in _generate.all_specs()}["rssp"]
+    checks, sweeps = [], []
+    for continuous in (False, True):
+        path = tmp_path / f"rssp_{continuous}.urdf"
+        path.write_text(to_urdfplus(spec, continuous=continuous))
+        assert main(["check", str(path), "--q", "S1_ry=0.2", "--format", "json"]) == 0
+        checks.append(json.loads(capsys.readouterr().out))
+        assert main(["sweep", str(path), "--drive", "S1_rx=0:0.3:4", "--format", "json"]) == 0
+        sweeps.append(json.loads(capsys.readouterr().out)["samples"])
+    revolute, continuous_ = checks
+    assert revolute["configuration"]["S1_ry"] == continuous_["configuration"]["S1_ry"] == pytest.approx(0.2)
+    assert abs(revolute["configuration"]["S1_rx"]) > 0.1  # the closure moved the ball's other joints
+    for joint, value in revolute["configuration"].items():
+        assert continuous_["configuration"][joint] == pytest.approx(value, abs=1e-9)
+    assert (revolute["mobility"], revolute["idle"]) == (continuous_["mobility"], continuous_["idle"]) == (1, 1)
+    (spin_r,), (spin_c,) = revolute["idle_freedoms"], continuous_["idle_freedoms"]
+    assert np.allclose(spin_r["axis"]["direction"], spin_c["axis"]["direction"], atol=1e-9)
+    assert [s["at"]["S1_rx"] for s in sweeps[1]] == pytest.approx([0.0, 0.1, 0.2, 0.3])
+    for a, b in zip(*sweeps, strict=True):
+        assert a["closed"] and b["closed"]
+        assert (a["net_freedom"], a["idle"]) == (b["net_freedom"], b["idle"]) == (2, 1)
+        assert a["rank_margin"] == pytest.approx(b["rank_margin"], rel=1e-9)

@@ -13,7 +13,7 @@ import urdf_ext
 from mechscrew.view_graph import draw_graph
 from urdf_ext.writer import to_urdfplus
 
-from ._builders import _generate
+from ._builders import _generate, block_on_table
 from .conftest import MODELS, URDFPLUS
 
 
@@ -58,3 +58,18 @@ def test_branching_corpus_chain() -> None:
     drawing = _drawing(model)
     assert drawing.edges == len(model.tree_joints) + len(model.loops)
     assert drawing.blocks == len(model.loops) == 10
+
+
+def test_a_folded_planar_chain_is_drawn_as_one_planar_pair(tmp_path: Path) -> None:
+    """A block on the ground by a planar pair written as slides P–P and a continuous turn R
+    through massless links, and a pin R along the normal: two nodes (the chain's massless
+    links are joint internals) and two edges, labelled E and R, as with URDF's planar joint."""
+    spec = block_on_table((0.0, 0.6, 0.8))
+    letters = {}
+    for chains in (False, True):
+        path = tmp_path / f"e_{chains}.urdf"
+        path.write_text(to_urdfplus(spec, planar_chains=chains, continuous=chains))
+        drawing = _drawing(urdf_ext.load(path))
+        assert (drawing.nodes, drawing.edges) == (2, 2)
+        letters[chains] = sorted(re.findall(r"<text[^>]*>([A-Z])</text>", drawing.svg))
+    assert letters[True] == letters[False] == ["E", "R"]
