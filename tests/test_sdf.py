@@ -577,3 +577,30 @@ def test_pr2_sdformat_1_4() -> None:
     assert (c.net_freedom, c.redundant_constraints, c.idle, c.mobility) == (38, 40, 4, 34)
     fixed = mechscrew.analyse(urdf_ext.load(PR2, floating=False)).local.counts
     assert (fixed.gross_freedom, fixed.net_freedom, fixed.redundant_constraints) == (58, 32, 40)
+
+
+def _gimbal(geometry: str) -> str:
+    """A pendulum on a ball at the origin written as three hinges (``revolute``, ``continuous``,
+    ``revolute``: SDFormat's unbounded hinge too) through two links of zero mass; ``geometry``
+    goes in the first of them."""
+    zero = "<inertial><mass>0</mass></inertial>"
+    return f"""<sdf version="1.8"><model name="b">
+  <link name="g1">{zero}{geometry}</link><link name="g2">{zero}</link><link name="arm"><pose>0 0 -1 0 0 0</pose></link>
+  <joint name="S_rx" type="revolute"><parent>world</parent><child>g1</child><axis><xyz>1 0 0</xyz></axis></joint>
+  <joint name="S_ry" type="continuous"><parent>g1</parent><child>g2</child><axis><xyz>0 1 0</xyz></axis></joint>
+  <joint name="S_rz" type="revolute"><parent>g2</parent><child>arm</child><pose>0 0 1 0 0 0</pose>
+    <axis><xyz>0 0 1</xyz></axis></joint>
+</model></sdf>"""
+
+
+@pytest.mark.parametrize("geometry", ["", "<visual name='v'><geometry><sphere><radius>0.01</radius></sphere></geometry>"
+                                      "</visual>", "<collision name='c'><geometry><box><size>1 1 1</size></box>"
+                                      "</geometry></collision>"], ids=["none", "visual", "collision"])
+def test_hinges_through_massless_links_fold_into_a_ball(geometry: str, tmp_path: Path) -> None:
+    """Links of zero mass and no geometry between concurrent hinges are joint internals: one
+    spherical joint (n 2, F 3). A visual or a collision makes the link a body, even at zero
+    mass: a revolute to it, then the other two hinges folded (a universal joint), n 3."""
+    model = urdf_ext.load(_write(tmp_path, _gimbal(geometry)))
+    kinds = [tj.kind for tj in model.tree_joints]
+    assert kinds == (["spherical"] if not geometry else ["revolute", "universal"])
+    assert len(model.bodies) == (2 if not geometry else 3)

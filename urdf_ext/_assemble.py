@@ -101,6 +101,10 @@ class Collected:
     helical: dict[str, tuple[np.ndarray, float]] = field(default_factory=dict)
     #: Why the base is fixed or floating, when the file's format decided it.
     base_reason: str = ""
+    #: Links that are bodies whatever the tree document says of their mass and geometry,
+    #: never joint internals: SDFormat links with a ``<visual>`` or ``<collision>`` (the
+    #: URDF+ document written from SDFormat carries their mass, not their geometry).
+    solid: set[str] = field(default_factory=set)
 
     def merge(self, extra: Collected | None) -> None:
         """Add what a sidecar file collected (loops, contacts, couplings, flags, remarks)."""
@@ -111,6 +115,7 @@ class Collected:
         self.independent.update(extra.independent)
         self.warnings.extend(extra.warnings)
         self.helical.update(extra.helical)
+        self.solid.update(extra.solid)
         self.base_reason = self.base_reason or extra.base_reason
 
 

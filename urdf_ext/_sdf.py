@@ -174,6 +174,8 @@ def parse_sdf(
         parent, joint = parent_of[link]
         assert joint.pose is not None
         lines.append(link_xml(link, _mass(links[link], read.link_sources[link])))
+        if child_of(links[link], "visual") is not None or child_of(links[link], "collision") is not None:
+            collected.solid.add(link)  # a body even at zero mass: it has geometry
         if joint.kind == "fixed":
             lines.append(f"<joint name={quoteattr(joint.name)} type=\"fixed\"><parent link={quoteattr(parent)}/>"
                          f"<child link={quoteattr(link)}/>{origin_xml(np.linalg.solve(world[parent], world[link]))}"

@@ -391,5 +391,5 @@ def parse_urdfplus(
     return assemble(
         tree, path, root.get("name") or name_hint,
         {name: link_elements[name].sourceline for name in links}, collected,
-        lambda link: massless_link(link_elements[link]),
+        lambda link: link not in collected.solid and massless_link(link_elements[link]),
     )
