@@ -36,8 +36,8 @@ _CHAINABLE = re.compile(
     r"JointModel(?:R[XYZ]|RUB[XYZ]|P[XYZ]|RevoluteUnaligned|RevoluteUnboundedUnaligned|PrismaticUnaligned)"
 )
 
-#: Tolerance on unit directions [-] (cosines of angles) and on concurrency, relative to the
-#: model's size.
+#: Tolerance [-] on unit directions (cosines of angles, a turn's rate), and on the lines'
+#: common point relative to the model's size.
 _TOL = 1e-9
 
 
@@ -62,7 +62,7 @@ def massless_link(element: etree._Element) -> bool:
 def _axis_line(twist_vw: np.ndarray) -> tuple[str, np.ndarray, np.ndarray]:
     """Kind (``r`` or ``p``), direction and a point of a one-freedom Pinocchio column [v; ω]."""
     v, w = twist_vw[:3], twist_vw[3:]
-    if np.linalg.norm(w) > 1e-9:
+    if np.linalg.norm(w) > _TOL:
         return "r", w / np.linalg.norm(w), np.cross(w, v) / (w @ w)
     return "p", v / np.linalg.norm(v), np.zeros(3)
 
@@ -81,7 +81,7 @@ def _concurrent(lines: list[tuple[np.ndarray, np.ndarray]], scale: float) -> boo
         rhs.append(projector @ point)
     a, b = np.vstack(rows), np.concatenate(rhs)
     x, *_ = np.linalg.lstsq(a, b, rcond=None)
-    return bool(np.linalg.norm(a @ x - b) <= 1e-9 * max(scale, 1.0))
+    return bool(np.linalg.norm(a @ x - b) <= _TOL * max(scale, 1.0))
 
 
 def classify(columns: list[np.ndarray], scale: float) -> str:
