@@ -103,7 +103,7 @@ def test_spin_axis_of_the_rssr_coupler() -> None:
     assert idle.link == "coupler"
     js = kinematics.screws(model, model.q_ref, centres=True)
     centres = js.centres[0]
-    s1, s2 = (centres[list(model.joint_names).index(n)] for n in ("S1_r", "S2"))
+    s1, s2 = (centres[list(model.joint_names).index(n)] for n in ("S1", "S2"))
     line = (s2 - s1) / np.linalg.norm(s2 - s1)
     assert abs(abs(float(np.dot(idle.axis.direction, line))) - 1.0) < 1e-9
     assert idle.axis.pitch == 0.0 or abs(idle.axis.pitch) < 1e-9
@@ -205,3 +205,35 @@ def test_coaxial_shortcut_is_the_accurate_test_at_any_threshold() -> None:
         assert np.array_equal(got, expected.astype(int)), rank_tol
         both += int(0 < expected.sum() < expected.size)
     assert both >= 3  # most thresholds see pairs on both sides of the decision
+
+
+def _twist(direction: tuple[float, float, float], point: tuple[float, float, float], pitch: float) -> np.ndarray:
+    """Unit screw (ω; v) about the line through ``point`` along ``direction`` with ``pitch``."""
+    w = np.array(direction, dtype=float) / np.linalg.norm(direction)
+    return np.concatenate([w, np.cross(np.array(point, dtype=float), w) + pitch * w])
+
+
+def test_spins_are_rotations_about_one_line() -> None:
+    """Rule (e): a rotation about a line is a spin; a translation and a screw are not; rotations
+    about one point are all spins (3); a cylindrical pair's space {turn, slide along} holds one."""
+    from mechscrew.idle import spin_basis
+
+    turn = _twist((0.2, 0.3, 1.0), (0.1, -0.4, 0.2), 0.0)
+    screw = _twist((0.2, 0.3, 1.0), (0.1, -0.4, 0.2), 0.05)
+    slide = np.concatenate([np.zeros(3), [0.0, 0.6, 0.8]])
+    along = np.concatenate([np.zeros(3), turn[:3]])
+    point = np.column_stack([_twist(d, (0.3, 0.1, -0.2), 0.0) for d in (X, (0.0, 1.0, 0.0), Z)])
+    tol = 1e-6
+    assert spin_basis(turn[:, None], 6, tol).shape[1] == 1
+    assert spin_basis(screw[:, None], 6, tol).shape[1] == 0
+    assert spin_basis(slide[:, None], 6, tol).shape[1] == 0
+    assert spin_basis(point, 6, tol).shape[1] == 3
+    cylinder = spin_basis(np.column_stack([turn, along]), 6, tol)
+    assert cylinder.shape[1] == 1
+    assert abs(abs(float(cylinder[:, 0] @ turn)) / np.linalg.norm(turn) - 1.0) < 1e-9  # the turn itself
+    # A pitch of 1e-3 (in lengths over the model's size) is a screw; 1e-9 is rounding.
+    assert spin_basis(_twist(Z, (0.0, 0.0, 0.0), 1e-3)[:, None], 6, tol).shape[1] == 0
+    assert spin_basis(_twist(Z, (0.0, 0.0, 0.0), 1e-9)[:, None], 6, tol).shape[1] == 1
+    # In the plane (ω_z, v_x, v_y) every turn is one, about a point; a slide is not.
+    assert spin_basis(np.array([[1.0], [0.3], [-0.2]]), 3, tol).shape[1] == 1
+    assert spin_basis(np.array([[0.0], [0.3], [-0.2]]), 3, tol).shape[1] == 0

@@ -114,8 +114,18 @@ def classify(columns: list[np.ndarray], scale: float) -> str:
     return "compound"
 
 
+_SEPARATORS = "_-.:/ "
+
+
 def _chain_name(names: list[str], taken: set[str]) -> str:
-    prefix = os.path.commonprefix(names).rstrip("_-.:/ ")
+    """The folded joint's name: the words its joints' names share (``S1`` of ``S1_rx``,
+    ``S1_ry``, ``S1_rz``; never a word cut short, such as ``S1_r``), or their names joined by +."""
+    prefix = os.path.commonprefix(names)
+    if any(len(n) > len(prefix) and prefix and prefix[-1] not in _SEPARATORS and n[len(prefix)] not in _SEPARATORS
+           for n in names):
+        cut = max(prefix.rfind(c) for c in _SEPARATORS)
+        prefix = prefix[:cut] if cut > 0 else ""
+    prefix = prefix.rstrip(_SEPARATORS)
     if prefix and prefix not in taken:
         return prefix
     return "+".join(names)

@@ -1,0 +1,137 @@
+"""Which groups are tried for idle freedoms (mechscrew.idle_groups): bridges, reaching the
+ground, parts that hang from a group, and the candidates of trees, loops and braced legs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import networkx as nx
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import mechscrew
+import urdf_ext
+from mechscrew import Pipeline
+from mechscrew.idle_groups import GroundReach, _bridges, candidate_groups
+from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
+
+from ._builders import _generate
+from .conftest import MODELS
+
+Z = (0.0, 0.0, 1.0)
+
+
+def _load(tmp_path: Path, spec: MechanismSpec) -> urdf_ext.ClosedLoopModel:
+    path = tmp_path / f"{spec.name}.urdf"
+    path.write_text(to_urdfplus(spec))
+    return urdf_ext.load(path)
+
+
+def _names(pipeline: Pipeline, nodes: tuple[int, ...]) -> set[str]:
+    return {pipeline.graph.node_names[v] for v in nodes}
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(st.integers(2, 9).flatmap(lambda n: st.tuples(st.just(n), st.lists(
+    st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), min_size=1, max_size=14))))
+def test_bridges_are_networkx_bridges(graph: tuple[int, list[tuple[int, int]]]) -> None:
+    """Tarjan's low-link on a multigraph: a bridge is an edge on no cycle; two parallel edges
+    are a cycle. networkx's bridges (on the simple graph, parallel pairs removed) agree."""
+    n, pairs = graph
+    pairs = [(a, b) for a, b in pairs if a != b]
+    edges = np.array(pairs, dtype=int).reshape(-1, 2)
+    around: list[list[int]] = [[] for _ in range(n)]
+    for e, (a, b) in enumerate(pairs):
+        around[a].append(e)
+        around[b].append(e)
+    got = {tuple(sorted(pairs[e])) for e in np.flatnonzero(_bridges(n, edges, around))}
+    simple = nx.Graph()
+    simple.add_nodes_from(range(n))
+    counts: dict[tuple[int, int], int] = {}
+    for a, b in pairs:
+        key = (min(a, b), max(a, b))
+        counts[key] = counts.get(key, 0) + 1
+    simple.add_edges_from(key for key, count in counts.items())
+    expected = {tuple(sorted(e)) for e in nx.bridges(simple) if counts[tuple(sorted(e))] == 1}
+    assert got == expected
+
+
+def test_open_trees_have_no_candidate() -> None:
+    """Every part of an open tree hangs from the rest by one joint: no group is held on two
+    sides, whatever the pose lines up (UR5's and Panda's straight arms)."""
+    for name in ("ur5", "panda", "talos"):
+        model = mechscrew.load(name)
+        pipeline = Pipeline(model)
+        assert pipeline.idle.candidates == () and pipeline.idle.groups == (), name
+
+
+def test_a_part_hanging_from_the_coupler_turns_with_it(tmp_path: Path) -> None:
+    """RSSR with a tool on a revolute hanging from the coupler: the coupler and the tool form the
+    group (the tool's joint is no boundary), held by the crank and the rocker; it spins about
+    S1–S2, so idle stays 1 and the tool's own turn is one more mobility."""
+    spec = _generate.rssr()
+    tool = JointSpec("tool_pin", "revolute", "coupler", "tool", (2.0, 0.6, 1.0), (0.3, 0.4, 0.866))
+    spec = MechanismSpec("rssr_tool", (*spec.links, "tool"), (*spec.joints, tool))
+    model = _load(tmp_path, spec)
+    pipeline = Pipeline(model)
+    moving = [g for g in pipeline.idle.groups if g.structural > 0]
+    assert [_names(pipeline, g.nodes) for g in moving] == [{"coupler", "tool"}]
+    c = mechscrew.analyse(model).local.counts
+    assert (c.net_freedom, c.redundant_constraints, c.idle, c.mobility) == (3, 0, 1, 2)
+
+
+def test_a_floating_robot_is_held_through_its_free_joint() -> None:
+    """Menagerie's Cassie floats without contacts; its achilles rods sit between a ball at the
+    hip and a connect at the heel spring. Both links reach the world through the pelvis's free
+    joint, so each rod is a candidate (and spins: idle 2)."""
+    path = MODELS.parents[1] / "shared" / "data" / "external" / "mujoco_menagerie" / "agility_cassie" / "cassie.xml"
+    if not path.is_file():
+        pytest.skip(f"{path} not found")
+    pipeline = Pipeline(urdf_ext.load(path))
+    rods = sorted(sorted(_names(pipeline, g.nodes)) for g in pipeline.idle.groups)
+    assert rods == [["left-achilles-rod"], ["right-achilles-rod"]]
+    assert all(g.structural == 1 for g in pipeline.idle.groups)
+
+
+def test_a_braced_leg_is_tried_with_its_three_outside_links(tmp_path: Path) -> None:
+    spec = MechanismSpec("braced", ("ground", "cylinder", "piston", "top", "brace"), (
+        JointSpec("S1", "spherical", "ground", "cylinder", (0.0, 0.0, 0.0)),
+        JointSpec("P", "prismatic", "cylinder", "piston", (0.0, 0.0, 0.5), Z),
+        JointSpec("S2", "spherical", "piston", "top", (0.0, 0.0, 1.0)),
+        JointSpec("top_slide", "prismatic", "ground", "top", (0.0, 0.0, 1.2), Z),
+        JointSpec("S3", "spherical", "cylinder", "brace", (0.0, 0.0, 0.3)),
+        JointSpec("brace_slide", "prismatic", "ground", "brace", (0.0, 0.0, 0.3), Z),
+    ))
+    model = _load(tmp_path, spec)
+    graph = mechscrew.graph.coupling_graph(model)
+    sizes = np.bincount(Pipeline(model).freedom_edge, minlength=len(graph.edge_names))
+    found, reach = candidate_groups(graph, sizes, 6)
+    leg = [c for c in found if {graph.node_names[v] for v in c.nodes} == {"cylinder", "piston"}]
+    assert len(leg) == 1
+    assert {graph.node_names[v] for v in leg[0].outside} == {"ground", "top", "brace"}
+    assert {graph.edge_names[e] for e in leg[0].edges} == {"S1", "S2", "S3"}
+    assert not reach.bridge.any()  # every joint is on a loop
+
+
+def test_reaching_the_ground_avoids_the_group(tmp_path: Path) -> None:
+    """A chain ground – a – b – c – ground (a loop) with d hanging from b: b's neighbours a and c
+    reach the ground around b; d does not (it hangs from b); the hanging part of {b} is {d}."""
+    spec = MechanismSpec("ring", ("ground", "a", "b", "c", "d"), (
+        JointSpec("R1", "revolute", "ground", "a", (0.0, 0.0, 0.0), Z),
+        JointSpec("R2", "revolute", "a", "b", (1.0, 0.0, 0.0), Z),
+        JointSpec("R3", "revolute", "b", "c", (2.0, 0.5, 0.0), Z),
+        JointSpec("R4", "revolute", "c", "ground", (3.0, 0.0, 0.0), Z),
+        JointSpec("R5", "revolute", "b", "d", (1.5, 1.0, 0.0), Z),
+    ))
+    model = _load(tmp_path, spec)
+    graph = mechscrew.graph.coupling_graph(model)
+    index = {name: k for k, name in enumerate(graph.node_names)}
+    edge = {name: k for k, name in enumerate(graph.edge_names)}
+    reach = GroundReach(graph, np.ones(len(graph.edge_names), dtype=bool))
+    b = {index["b"]}
+    assert reach.held(b, edge["R2"], index["a"]) and reach.held(b, edge["R3"], index["c"])
+    assert not reach.held(b, edge["R5"], index["d"])
+    assert reach.pendant(b) == {index["d"]}
+    assert not reach.held({index["a"], index["c"]}, edge["R2"], index["b"])  # b's way round is through them
