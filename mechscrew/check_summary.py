@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from ._text import escape_controls, join_lines
 from .expectations import CheckResult
-from .report import verdict
+from .report import singular_differences, verdict
 
 __all__ = ["Outcome", "exit_code", "to_markdown", "to_text", "verdict_line"]
 
@@ -54,14 +54,16 @@ def exit_code(outcomes: Sequence[Outcome]) -> int:
 
 
 def verdict_line(outcome: Outcome) -> str:
-    """``robots/arm.urdf: 6 mobilities, 0 redundant constraints: ...``; a singular pose says so."""
+    """``robots/arm.urdf: 6 mobilities, 0 redundant constraints: ...``; a singular pose says so, with
+    the counts that differ at the generic poses nearby (``at nearby generic poses idle 0, mobility 8``)."""
     if outcome.result is None:
         return escape_controls(f"{outcome.name}: error, not analysed")
     analysis = outcome.result.analysis
     text = f"{outcome.name}: {verdict(analysis.local.counts)}"
     if analysis.singular:
-        g = analysis.generic.counts
-        text += f" (singular pose; generic F_N {g.net_freedom}, C_N {g.redundant_constraints})"
+        differ = singular_differences(analysis.local.counts, analysis.generic.counts)
+        nearby = ", ".join(f"{name} {there}" for name, _, there in differ)
+        text += f" (singular pose; at nearby generic poses {nearby})" if nearby else " (singular pose)"
     if not outcome.result.met:
         text += f" [expectation not met: {', '.join(u.field for u in outcome.result.unmet)}]"
     return escape_controls(text)

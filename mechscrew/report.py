@@ -10,10 +10,11 @@ from ._text import join_lines
 from .actuation import Actuation
 from .analysis import Analysis
 from .near import Decision, Nearness
-from .result import Counts, PoseResult
+from .result import Counts, IdleFreedom, PoseResult
 from .screws import ScrewAxis
 
-__all__ = ["SCHEMA", "actuation_line", "describe_axis", "to_dict", "to_json", "to_markdown", "to_text", "verdict"]
+__all__ = ["SCHEMA", "actuation_line", "describe_axis", "describe_idle", "singular_differences", "singular_line",
+           "to_dict", "to_json", "to_markdown", "to_text", "verdict"]
 
 SCHEMA = "mechscrew.report/1"
 
@@ -174,14 +175,59 @@ def verdict(counts: Counts) -> str:
     return f"{text}: {state}"
 
 
+def _coordinates(vector: tuple[float, float, float]) -> str:
+    return "(" + ", ".join(f"{x:.4g}" for x in vector) + ")"
+
+
+def _pitch(axis: ScrewAxis) -> str:
+    return "" if abs(axis.pitch) < 1e-9 else f", pitch {axis.pitch:.4g} m/rad"
+
+
 def describe_axis(axis: ScrewAxis) -> str:
     """``along (direction) through (point), pitch h m/rad``, or ``about (direction)`` for a couple."""
-    d = ", ".join(f"{x:.4g}" for x in axis.direction)
     if axis.point is None:
-        return f"about ({d})"
-    p = ", ".join(f"{x:.4g}" for x in axis.point)
-    pitch = "" if abs(axis.pitch) < 1e-9 else f", pitch {axis.pitch:.4g} m/rad"
-    return f"along ({d}) through ({p}){pitch}"
+        return f"about {_coordinates(axis.direction)}"
+    return f"along {_coordinates(axis.direction)} through {_coordinates(axis.point)}{_pitch(axis)}"
+
+
+def describe_idle(idle: IdleFreedom) -> str:
+    """An idle motion in words, with its freedoms.
+
+    ``rod turns alone about the line through (0.5, 0, 0) along (1, 0, 0) (S1, S2)`` for a
+    spin (a screw motion adds its pitch [m/rad]); ``a + b turn together, alone, ...`` for a
+    group; ``plate slides alone along (0, 0, 1) (...)`` for a translation (a twist without
+    rotation has a direction and no line).
+    """
+    group = "+" in idle.link
+    who = " + ".join(idle.link.split("+"))
+    axis = idle.axis
+    if axis.point is None:
+        verb = "slide together, alone," if group else "slides alone"
+        motion = f"along {_coordinates(axis.direction)}"
+    else:
+        verb = "turn together, alone," if group else "turns alone"
+        motion = (f"about the line through {_coordinates(axis.point)} along {_coordinates(axis.direction)}"
+                  f"{_pitch(axis)}")
+    return f"{who} {verb} {motion} ({', '.join(idle.freedoms)})"
+
+
+#: The counts a singular pose is told by: report field and the name printed.
+_SINGULAR_FIELDS = (("net_freedom", "F_N"), ("redundant_constraints", "C_N"), ("idle", "idle"),
+                    ("mobility", "mobility"))
+
+
+def singular_differences(here: Counts, generic: Counts) -> tuple[tuple[str, int, int], ...]:
+    """The counts that differ between a pose and the generic poses near it: (name, here, there),
+    among F_N, C_N, idle and mobility, in that order (all of those that differ, only those)."""
+    return tuple((name, int(getattr(here, key)), int(getattr(generic, key))) for key, name in _SINGULAR_FIELDS
+                 if getattr(here, key) != getattr(generic, key))
+
+
+def singular_line(here: Counts, generic: Counts) -> str:
+    """``Singular pose: mobility 6 here, 8 at nearby generic poses (verdict there).``"""
+    parts = [f"{name} {a} here, {b} at nearby generic poses" for name, a, b in singular_differences(here, generic)]
+    said = "; ".join(parts) if parts else "the counts here are those of the nearby generic poses"
+    return f"Singular pose: {said} ({verdict(generic)})."
 
 
 #: More self-stress states than this are summarised per block unless ``verbose``.
@@ -234,11 +280,7 @@ def _table(result: PoseResult, markdown: bool, verbose: bool = False, near: Near
         if markdown:
             lines.append("")
         for idle in result.idle_freedoms:
-            about = describe_axis(idle.axis).replace("along ", "")
-            bullet = "-" if markdown else " "
-            who = " + ".join(idle.link.split("+"))
-            verb = "turn together, alone," if "+" in idle.link else "turns alone"
-            lines.append(f"{bullet} {who} {verb} about {about} ({', '.join(idle.freedoms)})")
+            lines.append(f"{'-' if markdown else ' '} {describe_idle(idle)}")
     return lines
 
 
@@ -290,12 +332,7 @@ def _body(analysis: Analysis, markdown: bool, verbose: bool = False) -> str:
         head += " (ambiguous)"
     lines.append(f"**{head}**" if markdown else head)
     if analysis.singular:
-        g = analysis.generic.counts
-        lines.append(
-            f"{'> ' if markdown else ''}Singular pose: this configuration has F_N = {c.net_freedom}, C_N = "
-            f"{c.redundant_constraints}; generic nearby configurations have F_N = {g.net_freedom}, "
-            f"C_N = {g.redundant_constraints} ({verdict(g)})."
-        )
+        lines.append(f"{'> ' if markdown else ''}{singular_line(c, analysis.generic.counts)}")
     if analysis.ambiguous:
         why = []
         if analysis.near_default:

@@ -219,10 +219,7 @@ def _stress_items(analysis: Analysis) -> list[str]:
 def _idle_items(analysis: Analysis) -> list[str]:
     items = []
     for k, idle in enumerate(analysis.local.idle_freedoms, start=1):
-        who = " + ".join(idle.link.split("+"))
-        about = report.describe_axis(idle.axis).replace("along ", "")
-        items.append(f'<li class="idle" data-idle="{k}">{html.escape(who)} turns alone about {html.escape(about)} '
-                     f"({html.escape(', '.join(idle.freedoms))})</li>")
+        items.append(f'<li class="idle" data-idle="{k}">{html.escape(report.describe_idle(idle))}</li>')
     return items
 
 
@@ -259,9 +256,7 @@ def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
     counts = analysis.local.counts
     notes = []
     if analysis.singular:
-        g = analysis.generic.counts
-        notes.append(f"Singular pose: generic nearby configurations have F_N = {g.net_freedom}, "
-                     f"C_N = {g.redundant_constraints} ({report.verdict(g)}).")
+        notes.append(report.singular_line(counts, analysis.generic.counts))
     if analysis.ambiguous:
         notes.append("Ambiguous: a rank margin is too small to trust the counts.")
     if analysis.base != "fixed":

@@ -118,3 +118,15 @@ def test_html_page_needs_one_model(tmp_path: Path, capsys) -> None:
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "a page shows one model" in err
     assert not page.exists()
+
+
+def test_a_singular_verdict_line_names_the_counts_that_differ(capsys) -> None:
+    """The shared URDF+ four-bar at q = 0 is folded: F_N 2, C_N 4 there, 1 and 3 nearby (idle 0 on both sides)."""
+    from .conftest import SHARED
+
+    folded = SHARED / "data" / "urdfplus" / "four_bar.urdf"
+    if not folded.exists():
+        pytest.skip("the shared URDF+ corpus is not here")
+    assert main(["check", str(folded), str(FOUR_BAR)]) == 0
+    (line,) = [x for x in capsys.readouterr().out.splitlines() if "singular pose" in x]
+    assert line.endswith("(singular pose; at nearby generic poses F_N 1, C_N 3, mobility 1)")

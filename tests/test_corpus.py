@@ -40,7 +40,10 @@ def test_shared_four_bar_is_singular_at_zero(urdfplus_dir: Path, capsys) -> None
     assert analysis.generic.counts.mobility == 1 and analysis.generic.counts.redundant_constraints == 3
     assert main(["check", str(urdfplus_dir / "four_bar.urdf")]) == 0
     out = capsys.readouterr().out
-    assert "Singular pose" in out and "F_N = 1, C_N = 3" in out
+    (line,) = [x for x in out.splitlines() if x.startswith("Singular pose")]
+    assert line.startswith("Singular pose: F_N 2 here, 1 at nearby generic poses; C_N 4 here, 3 at nearby generic "
+                           "poses; mobility 2 here, 1 at nearby generic poses (")
+    assert "idle" not in line  # 0 on both sides
 
 
 def test_shared_four_bar_declares_independent_joint(urdfplus_dir: Path) -> None:

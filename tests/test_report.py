@@ -64,3 +64,39 @@ def test_many_states_are_summarised_per_block(capsys: pytest.CaptureFixture[str]
     data = json.loads(capsys.readouterr().out)
     assert len(data["redundancies"]) == 240
     assert len({r["block"] for r in data["redundancies"]}) == 60
+
+
+def test_singular_line_names_every_field_that_differs_and_only_those() -> None:
+    """A Panda-like pose: F_N 8 and C_N 0 both here and nearby, idle 2 here and 0 nearby, so mobility 6 and 8:
+    the line names idle and mobility, never the equal F_N and C_N."""
+    nearby = replace(_counts(0, 8, 0), idle=0)
+    here = replace(nearby, idle=2, mobility=6)
+    assert report.singular_differences(here, nearby) == (("idle", 2, 0), ("mobility", 6, 8))
+    line = report.singular_line(here, nearby)
+    assert line.startswith("Singular pose: idle 2 here, 0 at nearby generic poses; mobility 6 here, 8 at nearby "
+                           "generic poses (8 mobilities")
+    assert "F_N" not in line and "C_N" not in line
+    # F_N and C_N differing, idle the same: mobility differs with them.
+    folded = replace(_counts(1, 2, 4), idle=0)
+    assert [name for name, _, _ in report.singular_differences(folded, _counts(1, 1, 3))] == ["F_N", "C_N",
+                                                                                                "mobility"]
+
+
+def test_idle_motions_are_worded_as_spins_screws_or_slides() -> None:
+    from mechscrew.result import IdleFreedom
+    from mechscrew.screws import ScrewAxis
+
+    spin = IdleFreedom("rod", ("S1", "S2"), ScrewAxis((1.0, 0.0, 0.0), (0.0, 0.5, 0.0), 0.0))
+    assert report.describe_idle(spin) == "rod turns alone about the line through (0, 0.5, 0) along (1, 0, 0) (S1, S2)"
+    screw = replace(spin, axis=ScrewAxis((0.0, 0.0, 1.0), (1.0, 0.0, 0.0), 0.01))
+    assert report.describe_idle(screw).endswith("along (0, 0, 1), pitch 0.01 m/rad (S1, S2)")
+    slide = IdleFreedom("plate+quill", ("P1", "P2"), ScrewAxis((0.0, 0.0, 1.0), None, float("inf")))
+    assert report.describe_idle(slide) == "plate + quill slide together, alone, along (0, 0, 1) (P1, P2)"
+    assert "about" not in report.describe_idle(slide)
+
+
+def test_an_idle_spin_is_printed_about_its_line(tmp_path: Path) -> None:
+    """The RSSR's rod spins about the line through its two ball centres."""
+    text = report.to_text(analyse(load("rssr")))
+    (line,) = [x for x in text.splitlines() if "alone" in x]
+    assert " turns alone about the line through (" in line and ") along (" in line and "about about" not in line
