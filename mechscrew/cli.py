@@ -618,6 +618,9 @@ def _sample(args: argparse.Namespace) -> int:
     result = sample(model, qs, close=args.close, order=args.order)
     _emit({"json": sample_report.to_json, "csv": sample_report.to_csv, "text": sample_report.to_text}[args.format](
         result), end="" if args.format == "csv" else "\n")
+    note = sample_report.open_note(result)
+    if note and args.format != "text":  # the text summary says it already
+        print(f"mechscrew: note: {note}", file=sys.stderr)
     return 0
 
 

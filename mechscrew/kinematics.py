@@ -30,6 +30,7 @@ __all__ = [
     "LoopResiduals",
     "characteristic_centre",
     "characteristic_length",
+    "coupling_errors",
     "coupling_matrix",
     "difference",
     "gather",
@@ -471,6 +472,27 @@ def _projectors(model: ClosedLoopModel) -> tuple[np.ndarray, ...]:
     return tuple(_constrained_rows(loop, length) @ scale for loop in model.loops)
 
 
+def _coupling_rows(model: ClosedLoopModel) -> np.ndarray:
+    """(K, nv) each coupling's equation on the tree velocity: successor − ratio · predecessor."""
+    tree = model.tree
+    out = np.zeros((len(model.couplings), tree.nv))
+    for k, coupling in enumerate(model.couplings):
+        out[k, tree.joints[coupling.successor_joint].idx_v] = 1.0
+        out[k, tree.joints[coupling.predecessor_joint].idx_v] -= coupling.ratio
+    return out
+
+
+def coupling_errors(model: ClosedLoopModel, qs: np.ndarray) -> np.ndarray:
+    """(N, K) how far each configuration of a stack breaks each coupling: |Δq_s − ratio · Δq_p|,
+    Δq measured from the reference pose [rad or m] (the coupling rows of :func:`loop_residuals`)."""
+    stack = np.asarray(qs, dtype=float).reshape(-1, model.tree.nq)
+    if not model.couplings:
+        return np.zeros((stack.shape[0], 0))
+    rows = _coupling_rows(model)
+    dq = np.array([difference(model, model.q_ref, q) for q in stack]).reshape(-1, model.tree.nv)
+    return np.abs(dq @ rows.T)
+
+
 def loop_residuals(model: ClosedLoopModel, q: np.ndarray) -> LoopResiduals:
     """Residuals of every loop (relative placement of its two frames) and coupling."""
     tree = model.tree
@@ -511,11 +533,7 @@ def loop_residuals(model: ClosedLoopModel, q: np.ndarray) -> LoopResiduals:
         owner.extend([loop.name] * rows[-1].shape[0])
     if model.couplings:
         dq = pin.difference(tree, model.q_ref, np.asarray(q, dtype=float))
-        for coupling in model.couplings:
-            s = tree.joints[coupling.successor_joint].idx_v
-            p = tree.joints[coupling.predecessor_joint].idx_v
-            row = np.zeros(tree.nv)
-            row[s], row[p] = 1.0, -coupling.ratio
+        for coupling, row in zip(model.couplings, _coupling_rows(model), strict=True):
             rows.append(np.array([row @ dq]))
             jac_rows.append(row[None, :])
             owner.append(coupling.name)

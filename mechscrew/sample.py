@@ -3,7 +3,11 @@
 :func:`sample` analyses each configuration on its own through the one pipeline, in
 stacks, with no transition search between them (that is :func:`mechscrew.sweep`, for
 paths). With ``close=True`` each configuration is first closed on its own (Gauss–Newton
-from it), and those that cannot be closed are marked.
+from it), and those that cannot be closed are marked. Without it the configurations are
+analysed as given, and those whose loops or couplings are open (a scaled residual above
+:data:`~mechscrew.closure.CLOSURE_TOL`, the tolerance ``check`` holds a pose to) are marked
+not closed (:attr:`Samples.open`), with their residual: they are no poses of the mechanism,
+and the reports (:mod:`mechscrew.sample_report`) neither count them nor give their counts.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ from urdf_ext import ClosedLoopModel
 
 from . import kinematics
 from .actuation import actuated_freedoms
+from .closure import CLOSURE_TOL
 from .closure import close as close_loops
 from .exceptions import ClosureError, TrajectoryError
 from .pipeline import pipeline_for
@@ -33,20 +38,24 @@ CHUNK = 4096
 class Samples:
     """Result of :func:`sample`: one entry per configuration.
 
-    Counts of configurations that could not be closed are −1, their margins NaN.
+    Counts of configurations that could not be closed are −1, their margins and residuals
+    NaN. A configuration taken as given (``close=False``) whose loops are open is not closed
+    either (:attr:`open`), but keeps its residual and the counts of the network as given at
+    it (not a pose of the mechanism: the reports leave them out).
 
     Attributes:
         model: Model name.
         source: File it was read from.
         q: (N, nq) configurations analysed (closed when asked).
-        closed: (N,) whether each closed.
+        closed: (N,) whether each closed (was closed, or is closed as given).
         net_freedom: F_N.
         redundant_constraints: C_N.
         idle: Idle freedoms.
         mobility: F_N − idle.
         locked_remaining: Non-idle motions left with the actuated joints locked.
         margin: Smallest kept singular value of the ranked network, relative [-].
-        residual: Largest first-order loop-closure error (scaled) [-].
+        residual: Largest first-order loop-closure error (scaled) [-], or coupling error
+            [rad or m], whichever is larger.
         ambiguous: A rank decision was too close to call.
     """
 
@@ -66,6 +75,12 @@ class Samples:
     def __len__(self) -> int:
         return int(self.q.shape[0])
 
+    @property
+    def open(self) -> np.ndarray:
+        """(N,) configurations analysed as given whose loops or couplings are open (a finite
+        residual above the closure tolerance); those that could not be closed are not among them."""
+        return readonly(~self.closed & np.isfinite(self.residual), bool)
+
 
 def sample(
     model: ClosedLoopModel,
@@ -83,7 +98,8 @@ def sample(
         model: The mechanism.
         qs: (N, nq) configurations.
         close: Close each configuration's loops first (from itself); otherwise they are
-            analysed as given.
+            taken as given, and those that do not close are marked (``closed`` false,
+            their residual and counts as given kept).
         order: λ, 6 or 3.
         actuated: Joints locked for the actuation count (``locked_remaining``).
         thresholds: Rank thresholds.
@@ -128,6 +144,8 @@ def sample(
             margin[chunk], residual[chunk], ambiguous[chunk] = result.margin, result.residual, result.ambiguous
             if progress is not None:
                 progress(int(min(start + CHUNK, rows.size)))
+        if not close and (model.loops or model.couplings):
+            _mark_open(model, q, closed, residual)
     return Samples(
         model=model.name, source=model.source, q=readonly(q), closed=readonly(closed, bool),
         net_freedom=readonly(ints["net_freedom"], int),
@@ -136,3 +154,12 @@ def sample(
         locked_remaining=readonly(ints["locked_remaining"], int), margin=readonly(margin),
         residual=readonly(residual), ambiguous=readonly(ambiguous, bool),
     )
+
+
+def _mark_open(model: ClosedLoopModel, q: np.ndarray, closed: np.ndarray, residual: np.ndarray) -> None:
+    """Configurations taken as given whose loops (residual) or couplings do not close: not closed,
+    their residual the larger of the two (in place)."""
+    errors = kinematics.coupling_errors(model, q)
+    if errors.shape[1]:
+        np.maximum(residual, errors.max(axis=1), out=residual)
+    closed &= residual < CLOSURE_TOL

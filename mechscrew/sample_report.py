@@ -9,10 +9,12 @@ import math
 from collections import Counter
 from typing import Any
 
+import numpy as np
+
 from ._text import escape_controls
 from .sample import Samples
 
-__all__ = ["SCHEMA", "to_csv", "to_dict", "to_json", "to_text"]
+__all__ = ["SCHEMA", "open_note", "to_csv", "to_dict", "to_json", "to_text"]
 
 SCHEMA = "mechscrew.sample/1"
 _KEYS = ("net_freedom", "redundant_constraints", "idle", "mobility")
@@ -33,13 +35,15 @@ def _states(samples: Samples) -> Counter[tuple[int, int, int, int]]:
 def to_dict(samples: Samples) -> dict[str, Any]:
     """The configurations' counts as plain data, following the ``mechscrew.sample/1`` contract.
 
-    A configuration that did not close has ``null`` counts (never -1).
+    A configuration that is not closed has ``null`` counts (never -1) and rank margin, and is
+    never ambiguous; one taken as given with its loops open keeps its closure residual.
     """
     rows = [{
         "closed": bool(samples.closed[k]),
         **{key: int(getattr(samples, key)[k]) if samples.closed[k] else None for key in _KEYS},
-        "rank_margin": _number(samples.margin[k]), "closure_residual": _number(samples.residual[k]),
-        "ambiguous": bool(samples.ambiguous[k]),
+        "rank_margin": _number(samples.margin[k]) if samples.closed[k] else None,
+        "closure_residual": _number(samples.residual[k]),
+        "ambiguous": bool(samples.ambiguous[k] and samples.closed[k]),
     } for k in range(len(samples))]
     states = [{**dict(zip(_KEYS, state, strict=True)), "count": count}
               for state, count in sorted(_states(samples).items(), key=lambda item: -item[1])]
@@ -64,15 +68,39 @@ def to_csv(samples: Samples) -> str:
     return buffer.getvalue()
 
 
+def open_note(samples: Samples) -> str:
+    """What is not counted and why, in one line: the configurations whose loops are open as given
+    (how many, the largest residual, and the fix) and those that could not be closed; ``""`` when
+    every configuration closed."""
+    n, is_open = len(samples), samples.open
+    parts = []
+    if is_open.any():
+        worst = float(np.max(samples.residual[is_open]))
+        count = int(is_open.sum())
+        parts.append(f"{count} of {n} configurations {'are' if count != 1 else 'is'} not closed: "
+                     f"{'their' if count != 1 else 'its'} loops are open as given (largest closure residual "
+                     f"{worst:.3g}), so {'they have' if count != 1 else 'it has'} no counts; give --close to "
+                     "close each from itself first")
+    failed = int((~samples.closed & ~is_open).sum())
+    if failed:
+        parts.append(f"{failed} of {n} configurations could not be closed and have no counts")
+    return "; ".join(parts)
+
+
 def to_text(samples: Samples) -> str:
-    """How the configurations divide into states of constraint, most common first."""
+    """How the configurations divide into states of constraint, most common first, and what is
+    not counted (:func:`open_note`)."""
     n, closed = len(samples), int(samples.closed.sum())
     lines = [f"{escape_controls(samples.model)}: {n} configurations"
-             + (f", {closed} closed" if closed != n else ""), ""]
-    lines.append(f"  {'F_N':>5} {'C_N':>5} {'idle':>5} {'mobility':>8} {'configurations':>15}")
+             + (f", {closed} closed" if closed != n else "")]
+    if closed:
+        lines += ["", f"  {'F_N':>5} {'C_N':>5} {'idle':>5} {'mobility':>8} {'configurations':>15}"]
     for (f_n, c_n, idle, mobility), count in sorted(_states(samples).items(), key=lambda item: -item[1]):
         lines.append(f"  {f_n:>5} {c_n:>5} {idle:>5} {mobility:>8} {count:>8} ({100.0 * count / max(closed, 1):.1f} %)")
-    ambiguous = int(samples.ambiguous.sum())
+    note = open_note(samples)
+    if note:
+        lines += ["", note[0].upper() + note[1:] + "."]
+    ambiguous = int((samples.ambiguous & samples.closed).sum())
     if ambiguous:
         lines += ["", f"{ambiguous} configurations have a rank margin too small to trust."]
     return "\n".join(lines)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 import urdf_ext
 from mechscrew import kinematics
@@ -14,7 +15,8 @@ from .conftest import MODELS
 
 
 def test_random_sample_of_the_6sps_is_one_state(capsys) -> None:
-    assert main(["sample", str(MODELS / "gough_stewart_6sps.urdf"), "--random", "30", "--format", "json"]) == 0
+    assert main(["sample", str(MODELS / "gough_stewart_6sps.urdf"), "--random", "30", "--close",
+                 "--format", "json"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["schema"] == "mechscrew.sample/1" and report["configurations"] == 30
     assert report["states"] == [{"net_freedom": 12, "redundant_constraints": 0, "idle": 6, "mobility": 6,
@@ -58,3 +60,39 @@ def test_unclosed_configurations_are_null_and_empty(tmp_path) -> None:
     assert all(r[k] is None for r in rows for k in ("net_freedom", "redundant_constraints", "idle", "mobility"))
     csv_rows = [line.split(",") for line in sample_report.to_csv(result).splitlines()[1:]]
     assert [cells[:7] for cells in csv_rows] == [["0", "", "", "", "", "", ""]] * 3
+
+
+def test_open_poses_are_marked_and_said(tmp_path, capsys) -> None:
+    """Without --close, a four-bar's crank turned alone leaves pin B apart: closed 0 with its residual in the
+    CSV and the JSON (valid against mechscrew.sample/1), and the text says how many are open and how far."""
+    from mechscrew import schemas
+
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    qs = np.stack([model.q_ref] + [kinematics.set_joint_values(model, model.q_ref, {"O": a}) for a in (0.1, 0.4)])
+    path = tmp_path / "poses.npy"
+    np.save(path, qs)
+    expected = [float(kinematics.loop_errors(model, kinematics.screws(model, q)).max()) for q in qs]
+    assert expected[0] < 1e-12 and expected[1] > 0.01 and expected[2] > expected[1]
+
+    assert main(["sample", str(MODELS / "four_bar.urdf"), "--configurations", str(path), "--format", "csv"]) == 0
+    captured = capsys.readouterr()
+    rows = [line.split(",") for line in captured.out.strip().splitlines()[1:]]
+    assert [r[:5] for r in rows] == [["1", "1", "3", "0", "1"], ["0", "", "", "", ""], ["0", "", "", "", ""]]
+    assert [float(r[6]) for r in rows[1:]] == pytest.approx(expected[1:])
+    (note,) = captured.err.strip().splitlines()
+    assert note.startswith("mechscrew: note: 2 of 3 configurations are not closed")
+
+    assert main(["sample", str(MODELS / "four_bar.urdf"), "--configurations", str(path), "--format", "json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    schemas.validate(report)
+    assert report["closed"] == 1 and [r["closed"] for r in report["samples"]] == [True, False, False]
+    assert [r["rank_margin"] is None for r in report["samples"]] == [False, True, True]
+    assert [r["closure_residual"] for r in report["samples"][1:]] == pytest.approx(expected[1:])
+    assert report["states"] == [{"net_freedom": 1, "redundant_constraints": 3, "idle": 0, "mobility": 1, "count": 1}]
+
+    assert main(["sample", str(MODELS / "four_bar.urdf"), "--configurations", str(path)]) == 0
+    captured = capsys.readouterr()
+    assert captured.out.startswith("four_bar: 3 configurations, 1 closed")
+    assert (f"2 of 3 configurations are not closed: their loops are open as given (largest closure residual "
+            f"{expected[2]:.3g})") in captured.out and "--close" in captured.out
+    assert captured.err == ""
