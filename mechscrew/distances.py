@@ -156,7 +156,8 @@ def _least(a: np.ndarray, sigma: np.ndarray, scale: np.ndarray | None = None) ->
 class Found:
     """The smallest single-joint changes that make σ_i exact, at G poses [rad, / L]: ``combined``
     (rotation and displacement) and ``weighted`` (in the tolerance's units) (G,); with ``alone``, also
-    ``rotation`` and ``displacement`` alone and each pose's per-joint solutions."""
+    ``rotation`` and ``displacement`` alone and each pose's per-joint solutions (every joint's, so
+    that a caller that checks the nearest joint's change beyond first order can fall back on the next)."""
 
     combined: np.ndarray
     weighted: np.ndarray
@@ -165,7 +166,9 @@ class Found:
     x_weighted: np.ndarray | None = None  # (G, E, 6) [tolerance units]
     x_rotation: np.ndarray | None = None  # (G, E, 3) [rad]
     x_displacement: np.ndarray | None = None  # (G, E, 3) [/ L]
-    per_joint: tuple[np.ndarray, ...] = ()  # (G, E) norms of the weighted, rotation and displacement solutions
+    x_combined: np.ndarray | None = None  # (G, E, 6) [rad, / L]
+    per_joint: tuple[np.ndarray, ...] = ()  # (G, E) norms of the weighted, rotation, displacement and combined
+    # solutions
 
 
 def solve(raw: BlockSpectrum, poses: np.ndarray, i: int, scale: np.ndarray, alone: bool = False) -> Found:
@@ -188,7 +191,7 @@ def solve(raw: BlockSpectrum, poses: np.ndarray, i: int, scale: np.ndarray, alon
     far = ~exact & (np.linalg.norm(first, axis=-1).max(axis=-1) * _LINEAR < sigma) \
         & (np.linalg.norm(first * scale, axis=-1).max(axis=-1) < sigma)
     per_joint = np.swapaxes(a, 1, 2)  # (G, E, m, 6)
-    both, _ = _least(per_joint, sigma)
+    both, x_both = _least(per_joint, sigma)
     weighted, x_w = _least(per_joint * scale, sigma, scale)
 
     def settle(norms: np.ndarray) -> np.ndarray:
@@ -200,8 +203,8 @@ def solve(raw: BlockSpectrum, poses: np.ndarray, i: int, scale: np.ndarray, alon
     rot, x_rot = _least(per_joint[..., :3], sigma)
     disp, x_disp = _least(per_joint[..., 3:], sigma)
     hidden = (exact | far)[:, None]
-    return Found(settle(both), settle(weighted), settle(rot), settle(disp), x_w * scale, x_rot, x_disp,
-                  tuple(np.where(hidden, np.inf, v) for v in (weighted, rot, disp)))
+    return Found(settle(both), settle(weighted), settle(rot), settle(disp), x_w * scale, x_rot, x_disp, x_both,
+                 tuple(np.where(hidden, np.inf, v) for v in (weighted, rot, disp, both)))
 
 
 def stack_distances(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.ndarray,

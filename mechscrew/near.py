@@ -219,25 +219,31 @@ class _Solved:
     # then best rotation alone and best displacement alone when other joints
 
 
-def _one(found: Found, k: int) -> _Solved:
-    """Pose ``k`` of a :func:`~mechscrew.distances.solve` with ``alone``, with its changes: the best
-    weighted joint's, then the best rotation alone and the best displacement alone when other joints."""
-    assert found.rotation is not None and found.displacement is not None
+#: Kinds of single-joint change, as :class:`~mechscrew.distances.Found` orders its per-joint solutions.
+_KINDS = ("weighted", "rotation", "displacement", "combined")
+
+#: Joints tried per kind of change, nearest first to first order: the first whose change holds
+#: beyond first order gives the distance; when none of these does, that kind is far.
+_CANDIDATES = 8
+
+
+def _candidates(found: Found, k: int) -> dict[str, list[tuple[float, int, np.ndarray]]]:
+    """Pose ``k`` of a :func:`~mechscrew.distances.solve` with ``alone``: for each kind of change, the
+    joints with a first-order solution, nearest first, as (its norm, joint position, change (6,) [rad, / L])."""
     assert found.x_weighted is not None and found.x_rotation is not None and found.x_displacement is not None
-    weighted, rot, disp = (v[k] for v in found.per_joint)
-    changes: list[tuple[int, np.ndarray]] = []
-    if np.isfinite(weighted).any():
-        e = int(np.argmin(weighted))
-        changes.append((e, found.x_weighted[k, e]))
-    for norms, x, part in ((rot, found.x_rotation[k], slice(0, 3)), (disp, found.x_displacement[k], slice(3, 6))):
-        if np.isfinite(norms).any():
-            e = int(np.argmin(norms))
-            if all(e != c for c, _ in changes):
-                change = np.zeros(6)
-                change[part] = x[e]
-                changes.append((e, change))
-    return _Solved(float(found.rotation[k]), float(found.displacement[k]), float(found.combined[k]),
-                   float(found.weighted[k]), tuple(changes))
+    assert found.x_combined is not None
+    changes = {"weighted": found.x_weighted[k], "combined": found.x_combined[k]}
+    for kind, x, part in (("rotation", found.x_rotation[k], slice(0, 3)),
+                          ("displacement", found.x_displacement[k], slice(3, 6))):
+        full = np.zeros((x.shape[0], 6))
+        full[:, part] = x
+        changes[kind] = full
+    out = {}
+    for kind, norms in zip(_KINDS, found.per_joint, strict=True):
+        norms = norms[k]
+        order = [int(e) for e in np.argsort(norms, kind="stable") if np.isfinite(norms[e])][:_CANDIDATES]
+        out[kind] = [(float(norms[e]), e, changes[kind][e]) for e in order]
+    return out
 
 
 def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.ndarray,
@@ -259,11 +265,11 @@ def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.nd
         freedoms = p.decomposition.blocks[b].freedoms
         rank = int(block_ranks[0, b])
         for i in range(raw.sigma.shape[1]):
-            found = _one(solve(raw, np.zeros(1, dtype=int), i, scale, alone=True), 0)
+            first = solve(raw, np.zeros(1, dtype=int), i, scale, alone=True)
             rates = np.abs(raw.vt[0, i])
             on = np.flatnonzero(rates > _SUPPORT * max(float(rates.max()), 1e-300))
             joints = tuple(dict.fromkeys(names[int(e)] for e in p.freedom_edge[freedoms[on]]))
-            found = _verified(p, spatial, js.centres, b, i, raw, found, scale)
+            found = _verified(p, spatial, b, i, raw, first)
             fixes = tuple(_joint_fix(names[int(raw.edges[e])], change, length) for e, change in found.changes)
             out.append(Decision(
                 block=b, index=i, kept=i < rank, singular_value=float(raw.sigma[0, i]) / peak,
@@ -293,38 +299,53 @@ def _moved(spatial: np.ndarray, freedoms: np.ndarray, centre: np.ndarray, change
     return out
 
 
-def _verified(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray, b: int, i: int, raw: BlockSpectrum,
-              found: _Solved, scale: np.ndarray) -> _Solved:
-    """``found`` with each change checked exactly (not to first order): applied to the joint's screws,
-    it must bring σ_i below :data:`_VERIFIED` of its value (twice the change's size when larger); a
-    distance whose change fails is infinite."""
-    sigma = float(raw.sigma[0, i])
-    if sigma <= 0.0 or not found.changes:
-        return found
+def _holds(pipeline: Pipeline, spatial: np.ndarray, b: int, i: int, raw: BlockSpectrum, e: int,
+           change: np.ndarray) -> bool:
+    """Whether joint ``e``'s change, applied exactly to its screws (not to first order), brings σ_i below
+    :data:`_VERIFIED` of its value (twice the change's size when larger)."""
     freedoms = pipeline.decomposition.blocks[b].freedoms
-    kept: list[tuple[int, np.ndarray]] = []
-    failed = {"weighted": False, "rotation": False, "displacement": False}
-    for n_change, (e, change) in enumerate(found.changes):
-        edge = int(raw.edges[e])
-        on = freedoms[pipeline.freedom_edge[freedoms] == edge]
-        moved = _moved(spatial, on, raw.centres[0, e], change)
-        after = np.linalg.svd(block_rows(pipeline, moved, b)[0][0], compute_uv=False)
-        allowed = max(_VERIFIED, 2.0 * float(np.linalg.norm(change)))
-        ok = i < after.size and float(after[i]) <= allowed * sigma
-        if ok:
-            kept.append((e, change))
+    on = freedoms[pipeline.freedom_edge[freedoms] == int(raw.edges[e])]
+    moved = _moved(spatial, on, raw.centres[0, e], change)
+    after = np.linalg.svd(block_rows(pipeline, moved, b)[0][0], compute_uv=False)
+    allowed = max(_VERIFIED, 2.0 * float(np.linalg.norm(change)))
+    return i < after.size and float(after[i]) <= allowed * float(raw.sigma[0, i])
+
+
+def _verified(pipeline: Pipeline, spatial: np.ndarray, b: int, i: int, raw: BlockSpectrum, found: Found) -> _Solved:
+    """The distances of σ_i checked beyond first order, kind by kind (weighted, rotation alone,
+    displacement alone, combined): the nearest joint whose change, applied exactly, holds (see
+    :func:`_holds`) gives the distance; a kind none of whose first :data:`_CANDIDATES` joints holds is
+    far (infinite). A first-order minimum over joints is not enough: the nearest joint to first
+    order may have no exact change at all (a tilted pin of a four-bar is undone only at that pin,
+    though another pin's tilt cancels it to first order), and the next one is the distance."""
+    assert found.rotation is not None and found.displacement is not None
+    settled = {"weighted": float(found.weighted[0]), "rotation": float(found.rotation[0]),
+               "displacement": float(found.displacement[0]), "combined": float(found.combined[0])}
+    if float(raw.sigma[0, i]) <= 0.0:
+        return _Solved(settled["rotation"], settled["displacement"], settled["combined"], settled["weighted"], ())
+    checked: dict[tuple[int, bytes], bool] = {}
+
+    def holds(e: int, change: np.ndarray) -> bool:
+        key = (e, change.tobytes())
+        if key not in checked:
+            checked[key] = _holds(pipeline, spatial, b, i, raw, e, change)
+        return checked[key]
+
+    best: dict[str, tuple[int, np.ndarray] | None] = {}
+    for kind, candidates in _candidates(found, 0).items():
+        if not candidates:  # exact (0) or far (inf) as solved, or no joint at all
+            best[kind] = None
             continue
-        rotation, shift = float(np.linalg.norm(change[:3])), float(np.linalg.norm(change[3:]))
-        if n_change == 0:
-            failed["weighted"] = True
-        if shift == 0.0:
-            failed["rotation"] = True
-        elif rotation == 0.0:
-            failed["displacement"] = True
-    inf = math.inf
-    return _Solved(inf if failed["rotation"] else found.rotation, inf if failed["displacement"] else found.displacement,
-                   inf if failed["weighted"] else found.combined, inf if failed["weighted"] else found.weighted,
-                   tuple(kept))
+        chosen = next(((norm, e, change) for norm, e, change in candidates if holds(e, change)), None)
+        settled[kind] = math.inf if chosen is None else chosen[0]
+        best[kind] = None if chosen is None else (chosen[1], chosen[2])
+    changes: list[tuple[int, np.ndarray]] = []
+    for kind in ("weighted", "rotation", "displacement"):
+        pick = best[kind]
+        if pick is not None and all(pick[0] != e for e, _ in changes):
+            changes.append(pick)
+    return _Solved(settled["rotation"], settled["displacement"], settled["combined"], settled["weighted"],
+                   tuple(changes))
 
 
 def _joint_fix(name: str, change: np.ndarray, length: float) -> JointFix:

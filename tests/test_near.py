@@ -345,3 +345,51 @@ def test_a_tolerance_beyond_first_order_is_refused(capsys: pytest.CaptureFixture
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "0.3" in err[0]
     assert main(["check", "five_bar", "--lambda", "3", "--tolerance", "0.3"]) == 0
+
+
+_FOUR_BAR = Path(__file__).resolve().parents[1] / "models" / "four_bar.urdf"
+
+
+def _four_bar_pin_tilted(path: Path, pin: str, about: tuple[float, float, float], angle: float,
+                         scale: float = 1.0) -> urdf_ext.ClosedLoopModel:
+    """models/four_bar.urdf (its expectations dropped) with ``pin``'s axis (0, 0, 1) turned by ``angle``
+    [rad] about ``about``, every origin times ``scale`` (1000: millimetres)."""
+    import re
+
+    text = re.sub(r"<mechscrew:expect[^>]*/>", "", _FOUR_BAR.read_text())
+    axis = Rotation.from_rotvec(angle * np.array(about)).apply([0.0, 0.0, 1.0])
+    pattern = re.compile(rf'(<(?:joint|loop) name="{pin}".*?<axis xyz=")0 0 1.0(")', re.S)
+    text, n = pattern.subn(lambda m: m.group(1) + " ".join(repr(float(x)) for x in axis) + m.group(2), text, count=1)
+    assert n == 1
+    text = re.sub(r'<origin xyz="([^"]*)"', lambda m: '<origin xyz="' + " ".join(
+        repr(scale * float(x)) for x in m.group(1).split()) + '"', text)
+    path.write_text(text)
+    return urdf_ext.load(path)
+
+
+@pytest.mark.parametrize(("pin", "about"), [("O", (1.0, 0.0, 0.0)), ("O", (0.0, 1.0, 0.0)), ("A", (1.0, 0.0, 0.0)),
+                                            ("B", (0.0, 1.0, 0.0)), ("D", (1.0, 0.0, 0.0))])
+def test_a_tilted_pin_is_an_angle_away(tmp_path: Path, pin: str, about: tuple[float, float, float]) -> None:
+    """The bundled four-bar with one pin tilted by 1e-4 rad: turning that pin back is a rotation alone, so
+    distance_rad is 1e-4 (and distance, its rotation-and-displacement measure, too), in metres and in
+    millimetres alike, and the text gives it in radians. (To first order another pin's tilt can look
+    nearer, and fails once applied: the distance is the nearest joint whose change holds.)"""
+    theta = 1e-4
+    metres = _four_bar_pin_tilted(tmp_path / "m.urdf", pin, about, theta)
+    millimetres = _four_bar_pin_tilted(tmp_path / "mm.urdf", pin, about, theta, 1000.0)
+    kept = []
+    for model in (metres, millimetres):
+        analysis = mechscrew.analyse(model)
+        c = analysis.local.counts
+        assert (c.net_freedom, c.redundant_constraints) == (0, 2)  # spatial: four independent twists
+        assert analysis.near is not None
+        nearest = analysis.near.nearest_kept
+        assert nearest is not None and set(nearest.joints) == {"O", "A", "B", "D"}
+        assert nearest.distance_rad == pytest.approx(theta, rel=0.03)
+        assert nearest.distance == pytest.approx(theta, rel=0.03)
+        kept.append(nearest)
+        text = mechscrew.report.to_text(analysis)
+        assert "nearest kept decision 0.0001 rad" in text
+        (decision,) = [d for d in mechscrew.report.to_dict(analysis)["decisions"] if d["index"] == nearest.index]
+        assert decision["distance_rad"] == pytest.approx(theta, rel=0.03)
+    assert kept[1].distance_rad == pytest.approx(kept[0].distance_rad, rel=1e-6)
