@@ -28,8 +28,10 @@ at least σ / |G_e|, and is what a designer changes.
 
 Every reported change is checked beyond first order: applied exactly to the joint's screws
 (a rigid rotation about its centre and a shift), it must bring σ below 5 % of its value (or
-below twice the change's size, what a first-order step of that size leaves); a change that
-does not, or is larger than :data:`FAR_DISTANCE`, is *far* (infinite distance).
+below twice the change's size, what a first-order step of that size leaves). A joint whose
+change does not is passed over for the next nearest (to first order, another pin's tilt can
+cancel a tilted pin's and still leave σ once applied); when none of the nearest few holds, or
+the change is larger than :data:`FAR_DISTANCE`, the decision is *far* (infinite distance).
 
 A **design tolerance** (angle τ_a [rad], length τ_ℓ [m], default τ_ℓ = τ_a·L) measures
 the change in its own units, |α|/τ_a and |β|/τ_ℓ: at the tolerance a singular value counts
