@@ -95,6 +95,60 @@ def test_free_body_beside_world_floats_and_a_single_root_stays_fixed(tmp_path: P
     assert urdf_ext.load(single, floating=True).tree.nv == 7  # and floated on request
 
 
+def _plain(tmp_path: Path, body: str, name: str = "plain.urdf") -> Path:
+    """A URDF without Drake's namespace."""
+    path = tmp_path / name
+    path.write_text(f'<robot name="r">{body}</robot>')
+    return path
+
+
+@pytest.mark.parametrize(("body", "roots"), [
+    (LINK.format("a") + LINK.format("b"), "'a', 'b'"),  # two free bodies
+    # a floor welded to a declared world, and a free frame beside it
+    ('<link name="world"/>' + LINK.format("floor") + LINK.format("frame")
+     + '<joint name="weld" type="fixed"><parent link="world"/><child link="floor"/></joint>', "'world', 'frame'"),
+    # the world only named by a <parent> (Drake's implicit world), and a free frame
+    (LINK.format("floor") + LINK.format("frame")
+     + '<joint name="weld" type="fixed"><parent link="world"/><child link="floor"/></joint>', "'world' (named by a "
+     "<parent>, not declared), 'frame'"),
+])
+def test_plain_urdf_with_several_roots_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str], body: str,
+                                                  roots: str) -> None:
+    """urdfdom reads a URDF as one tree: without Drake's namespace, several root links are an error naming the
+    file, the roots and the fix (exit 2, one line); with --floating each root floats, as asked."""
+    path = _plain(tmp_path, body)
+    with pytest.raises(DescriptionError, match="root links") as caught:
+        urdf_ext.load(path)
+    assert caught.value.path == str(path) and caught.value.element == "<robot>"
+    assert f"(links without a parent joint: {roots})" in caught.value.problem
+    assert "--floating" in caught.value.fix and "<joint>" in caught.value.fix
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"mechscrew: error: {path}:1: <robot>: has 2 root links")
+    floated = urdf_ext.load(path, floating=True)
+    assert floated.tree.nv == 6 * sum(tj.kind == "floating" for tj in floated.tree_joints) > 0
+    assert any("as the floating base asked for" in w for w in floated.warnings)
+    assert not any("has no effect" in w for w in floated.warnings)
+
+
+def test_plain_urdf_roots_float_with_floating_as_drake_reads_them(tmp_path: Path) -> None:
+    """Two free bodies and a third link hinged to one: refused plain, 6 + 6 + 1 with floating=True (the counts
+    of the Drake file, test_two_unconnected_roots_both_float)."""
+    body = LINK.format("a") + LINK.format("b") + LINK.format("c") + _revolute("h", "a", "c", "1 0 0")
+    floated = urdf_ext.load(_plain(tmp_path, body), floating=True)
+    drake = urdf_ext.load(_write(tmp_path, body))
+    assert floated.tree.nv == drake.tree.nv == 13
+    assert _counts(floated) == _counts(drake) == (13, 13, 0, 0)
+    assert any("2 links without a parent joint ('a', 'b')" in w and "as Drake reads it" in w for w in drake.warnings)
+
+
+def test_drake_dialect_is_seen_wherever_its_namespace_is(tmp_path: Path) -> None:
+    """Drake's namespace declared on an element inside <robot>, not on it, still makes the file Drake's."""
+    group = '<drake:collision_filter_group xmlns:drake="http://drake.mit.edu" name="g"/>'
+    model = urdf_ext.load(_plain(tmp_path, LINK.format("a") + LINK.format("b") + group))
+    assert sorted(tj.kind for tj in model.tree_joints) == ["floating", "floating"]
+
+
 @pytest.mark.parametrize(("body", "expected"), [
     # A hinge about z at the origin whose tip (1, 0, 0) is balled to the world: the tip's only
     # velocity is along y, so the 3 ball rows have rank 1: Grübler 1 − 3 = −2, mobility 0, 2 redundant.

@@ -4,8 +4,11 @@
   file need not declare as a ``<link>``. When it is not declared, a ``<link name="world">``
   is added: it becomes the root of the tree, Pinocchio's universe (the ground).
 - **Free bodies.** A link without a parent joint is free in Drake (it gets a floating
-  joint to the world). When the file has several such links, or attaches some links to
-  the implicit world, each parentless link gets a ``floating`` joint to the world. A file
+  joint to the world). When a file in Drake's dialect (one that declares or uses the
+  ``drake`` namespace) has several such links, or attaches some links to the implicit
+  world, each parentless link gets a ``floating`` joint to the world. A plain URDF is one
+  tree (urdfdom refuses several root links): there, the parentless links beside the tree
+  float only when the caller asks for a floating base, and are refused otherwise. A file
   with one root and no mention of the world is left as it is (fixed unless the caller
   floats it).
 - **Force elements** (``<drake:linear_bushing_rpy>``) apply forces, not constraints: they
@@ -24,7 +27,7 @@ from . import _xml
 from ._dialects import DRAKE_NS
 from .exceptions import DescriptionError
 
-__all__ = ["DRAKE_FORCE_ELEMENTS", "DRAKE_WORLD", "free_bodies", "ignored_drake_elements"]
+__all__ = ["DRAKE_FORCE_ELEMENTS", "DRAKE_WORLD", "free_bodies", "ignored_drake_elements", "is_drake"]
 
 #: Name of Drake's world body in URDF and SDFormat.
 DRAKE_WORLD = "world"
@@ -66,7 +69,25 @@ def _unique(base: str, taken: set[str]) -> str:
     return name
 
 
-def free_bodies(root: etree._Element, path: str, warnings: list[str]) -> bool:
+def is_drake(root: etree._Element) -> bool:
+    """Whether a ``<robot>`` is written in Drake's dialect: it declares Drake's namespace, or an
+    element or attribute uses it."""
+    if DRAKE_NS in root.nsmap.values():
+        return True
+    for element in root.iter():
+        if not isinstance(element.tag, str):
+            continue
+        if _xml.namespace(element) == DRAKE_NS or any(str(key).startswith(f"{{{DRAKE_NS}}}") for key in element.attrib):
+            return True
+    return False
+
+
+def _quoted(names: list[str]) -> str:
+    return ", ".join(repr(n) for n in names[:4]) + (f" and {len(names) - 4} more" if len(names) > 4 else "")
+
+
+def free_bodies(root: etree._Element, path: str, warnings: list[str], *, floating: bool,
+                drake: bool) -> bool:
     """Add Drake's implicit world and a floating joint for every free body, in place.
 
     Args:
@@ -74,10 +95,18 @@ def free_bodies(root: etree._Element, path: str, warnings: list[str]) -> bool:
             ``floating`` joints may be added).
         path: File name for messages.
         warnings: The model's remarks (one names the bodies made free).
+        floating: The caller asks for a floating base: in a plain URDF (not Drake's
+            dialect), the only way the links without a parent joint beside the tree float.
+        drake: The file is in Drake's dialect (:func:`is_drake`, asked before Drake's
+            elements are removed).
 
     Returns:
         Whether the tree now hangs from a world link added or completed here: the caller
         must then not give the root a free-flyer of its own.
+
+    Raises:
+        DescriptionError: A plain URDF with several root links (links without a parent
+            joint, the world among them) and no floating base asked for.
     """
     links = [str(e.get("name")) for e in root if _plain(e, "link") and e.get("name")]
     known = set(links)
@@ -102,17 +131,29 @@ def free_bodies(root: etree._Element, path: str, warnings: list[str]) -> bool:
         ground = _unique("mechscrew_ground", known)
         root.insert(0, etree.Element("link", name=ground))
     free = [name for name in roots if name != ground]
+    if free and not drake and not floating:
+        named = ([f"{DRAKE_WORLD!r} (named by a <parent>, not declared)"] if implicit else []) + \
+            [repr(n) for n in roots]
+        more = f" and {len(named) - 4} more" if len(named) > 4 else ""
+        raise DescriptionError(
+            path, "<robot>", f"has {len(named)} root links (links without a parent joint: {', '.join(named[:4])}"
+            f"{more}): a URDF is one tree, and urdfdom refuses this file",
+            "connect each to the tree with a <joint>, or pass --floating to float every root link (as Drake does "
+            "in a file that declares xmlns:drake)", root.sourceline,
+        )
     taken = {str(e.get("name")) for e in joints if e.get("name")}
     for name in free:
         joint = etree.SubElement(root, "joint", name=_unique(f"{name}_floating", taken), type="floating")
         etree.SubElement(joint, "parent", link=ground)
         etree.SubElement(joint, "child", link=name)
     if free:
-        shown = ", ".join(repr(n) for n in free[:4]) + (f" and {len(free) - 4} more" if len(free) > 4 else "")
         several = len(free) > 1
-        warnings.append(f"{path}: {len(free)} link{'s' if several else ''} without a parent joint ({shown}): "
-                        f"{'each' if several else 'it'} is free, with a floating joint to the world, as Drake "
-                        "reads it")
+        warnings.append(f"{path}: {len(free)} link{'s' if several else ''} without a parent joint ({_quoted(free)}): "
+                        f"{'each' if several else 'it'} is free, with a floating joint to the world, "
+                        + ("as Drake reads it" if drake else "as the floating base asked for"))
+    if floating and (drake or not free):
+        warnings.append(f"{path}: a floating base has no effect here: the tree hangs from Drake's world, "
+                        "links jointed to it stay there and links without a parent joint float already")
     return True
 
 

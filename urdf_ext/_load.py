@@ -35,8 +35,9 @@ def load(
         floating: Give the root link a free-flyer joint to the ground (floating base);
             ``False`` keeps it fixed; ``None`` (default) follows the file: fixed, but for an
             SDFormat model that is not static and has no joint to ``world`` (free in
-            SDFormat, so floated). A URDF that uses Drake's implicit world or has several
-            parentless links floats each of those links (see :mod:`urdf_ext._drake`).
+            SDFormat, so floated). A URDF in Drake's dialect that uses its implicit world or
+            has several parentless links floats each of those links; a plain URDF with several
+            is refused unless ``floating`` is ``True`` (see :mod:`urdf_ext._drake`).
         sidecar: TOML file adding loops, ground contacts and actuated joints to a
             description that must not be edited (see :mod:`urdf_ext._sidecar`).
         policy: What the file may reach: xacro trust and the package folders that

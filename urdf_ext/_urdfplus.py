@@ -10,7 +10,7 @@ from lxml import etree
 from . import _checks, _native, _xml
 from ._assemble import Collected, RawCoupling, RawLoop, assemble
 from ._dialects import DRAKE_NS, drake_ball_constraint, gazebo_joints, isaac_loop_joint
-from ._drake import free_bodies, ignored_drake_elements
+from ._drake import free_bodies, ignored_drake_elements, is_drake
 from ._fold import massless_link
 from ._joint_types import LOOP_TYPES, universal_axes_problem
 
@@ -290,7 +290,8 @@ def parse_urdfplus(
         path: File name for messages.
         name_hint: Robot name when the file gives none.
         floating: Give the root link a free-flyer joint to the ground (moot when the
-            file uses Drake's world or has several free bodies: see :mod:`urdf_ext._drake`).
+            file uses Drake's world or has several free bodies: see :mod:`urdf_ext._drake`);
+            in a plain URDF with several root links, float each of them (refused without).
         extra: Loops, contacts and flags from a sidecar file.
 
     Raises:
@@ -302,11 +303,10 @@ def parse_urdfplus(
             "a URDF file starts with <robot name=...>", root.sourceline,
         )
     collected = Collected()
+    drake = is_drake(root)
     ignored_drake_elements(root, path, collected.warnings)
-    if free_bodies(root, path, collected.warnings) and floating:
+    if free_bodies(root, path, collected.warnings, floating=floating, drake=drake):
         floating = False  # the world is the root: it never floats, and the free bodies float already
-        collected.warnings.append(f"{path}: a floating base has no effect here: the tree hangs from Drake's world, "
-                                  "links jointed to it stay there and links without a parent joint float already")
     links, link_elements = _validate_tree(root, path)
     _checks.check_urdf(root, path)
     joint_names = {str(e.get("name")): str(e.get("type")) for e in root
