@@ -100,7 +100,7 @@ def _block(title: str, items: tuple[Suggestion, ...], before: Any) -> list[str]:
         lines += _table(before, s.after)
         extra_idle = s.after.local.idle_freedoms[len(before.local.idle_freedoms):]
         for idle in extra_idle:
-            lines.append(f"      adds an idle freedom: {idle.link} turns alone ({', '.join(idle.freedoms[:6])})")
+            lines.append(f"      adds an idle freedom: {report.describe_idle(idle)}")
         if s.added_motion and not s.self_aligning and not extra_idle:
             lines.append(f"      adds motion through: {', '.join(s.added_motion[:8])}")
     return lines

@@ -560,3 +560,12 @@ def test_each_headline_agrees_with_its_table(name: str) -> None:
     if name == "shaft_3r":
         # A shaft in three revolute bearings: removing two (5 constraints each) releases 10; F drops 3 → 1.
         assert ("3", "1", "15", "5", "10") in heads and "2 supports removed" in text
+
+
+def test_an_added_idle_freedom_is_worded_as_its_motion(capsys) -> None:
+    """The slider-crank's alternatives that add an idle freedom say how the rod moves: a spin about its line
+    (through a point, along a direction), or a slide along a direction; never a bare "turns alone"."""
+    assert main(["suggest", str(MODELS / "slider_crank_rrrp.urdf"), "--limit", "5"]) == 0
+    lines = [x.strip() for x in capsys.readouterr().out.splitlines() if "adds an idle freedom:" in x]
+    assert any("turns alone about the line through (" in x for x in lines)
+    assert all(" about the line through (" in x and ") along (" in x or " slides alone along (" in x for x in lines)
