@@ -202,3 +202,30 @@ def test_mujoco_test_model_with_site_and_world_connects() -> None:
     assert _reference(path) == (9, 0)
     counts = mechscrew.analyse(model, mechscrew.close(model, np.asarray(model.q_ref)).q).local.counts
     assert (counts.net_freedom, counts.redundant_constraints) == (9, 0)
+
+
+def test_worldbody_sections_merge_across_an_include(tmp_path: Path) -> None:
+    """A scene as the Menagerie writes it: the included robot file holds the crank and
+    coupler in its ``<worldbody>``, the scene adds the rocker in its own and connects it to
+    the coupler's end: the planar four-bar of ``FOUR_BAR_DEFAULT_POS`` (F_N 1, C_N 1), its
+    bodies in MuJoCo's order (the included section first)."""
+    _write(tmp_path, """<mujoco><worldbody>
+      <body name="crank"><joint name="crank_pin" type="hinge" axis="0 0 1"/><geom size=".05"/>
+        <body name="coupler" pos="0 1 0"><joint name="coupler_pin" type="hinge" axis="0 0 1"/><geom size=".05"/>
+          <body name="rocker_end" pos="2 0 0"><geom size=".05"/></body>
+        </body>
+      </body></worldbody></mujoco>""", "robot.xml")
+    path = _write(tmp_path, """<mujoco model="scene"><include file="robot.xml"/>
+      <worldbody><light pos="0 0 3"/>
+        <body name="rocker" pos="2 1 0"><joint name="rocker_pin" type="hinge" axis="0 0 1" pos="0 -1 0"/>
+          <geom size=".05"/></body>
+      </worldbody>
+      <equality><connect name="close" body1="rocker" body2="rocker_end" anchor="0 0 0"/></equality></mujoco>""",
+        "scene.xml")
+    model = urdf_ext.load(path)
+    import pinocchio as pin
+
+    bodies = [f.name for f in model.tree.frames if f.type == pin.FrameType.BODY]
+    assert bodies == ["crank", "coupler", "rocker_end", "rocker"]
+    assert _counts(path) == (1, 1, 0)
+    assert _reference(path) == (1, 1)

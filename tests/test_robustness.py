@@ -353,11 +353,23 @@ def test_one_freedom_model_whose_loop_needs_closing(tmp_path: Path, capfd: pytes
     assert "Traceback" not in captured.err and "mechscrew: error" not in captured.err
 
 
-def test_several_worldbody_sections_refused(tmp_path: Path, capfd: pytest.CaptureFixture[str]) -> None:
+def test_several_worldbody_sections_are_merged_and_bounded(tmp_path: Path, capfd: pytest.CaptureFixture[str]) -> None:
+    # MuJoCo merges <worldbody> sections (a Menagerie scene.xml adds one); 300 copies of the same
+    # section repeat its body names, which MuJoCo refuses in one line, quickly (the fuzzer once
+    # found Pinocchio's parser running out of memory on them).
     body = MJCF[MJCF.index("<worldbody>"):MJCF.index("</worldbody>") + len("</worldbody>")]
+    start = time.perf_counter()
     code, path = _check(tmp_path, MJCF.replace(body, body * 300), "many.xml")
-    assert code == 2
-    _one_line_error(capfd, path, "<worldbody>", "300 times")
+    assert code == 2 and time.perf_counter() - start < 10
+    _one_line_error(capfd, path, '<body name="crank">', "repeated name 'crank'")
+    pendulum = body[body.index('<body name="pendulum"'):body.index("</worldbody>")]
+    copies = "".join(f"<worldbody>{pendulum.replace('pendulum', f'p{k}')}</worldbody>" for k in range(50))
+    code, path = _check(tmp_path, MJCF.replace(body, body + copies), "merged.xml", "--no-expect",
+                        "--format", "json")
+    assert code == 0
+    out = capfd.readouterr().out
+    assert f'"links": {5 + 50}' in out  # the ground, crank, coupler, rocker, pendulum and its copies
+    assert f'"gross_freedom": {3 + 6 * 51 + 2 * 3}' in out  # 3 hinges, 51 free joints, 2 connects
 
 
 @pytest.mark.parametrize("kind", ["fifo", "directory"])

@@ -186,16 +186,14 @@ _MJCF_PLACING = {"body", "joint", "geom", "site", "inertial", "frame", "camera",
 
 
 def check_mjcf(document: etree._Element, path: str) -> None:
-    """Refuse malformed, non-finite or non-physical numbers in an MJCF model, zero axes, and
-    several ``<worldbody>`` sections (Pinocchio would read them all, unbounded).
+    """Refuse malformed, non-finite or non-physical numbers in an MJCF model, and zero axes.
+
+    Several ``<worldbody>`` sections (a Menagerie ``scene.xml`` adds one to the robot it
+    includes) are MJCF: MuJoCo merges them, in document order, when it compiles the model.
 
     Raises:
         DescriptionError: Naming the element, the attribute and its line.
     """
-    sections = document.findall("worldbody")
-    if len(sections) > 1:
-        raise DescriptionError(path, "<worldbody>", f"appears {len(sections)} times",
-                               "put every body in one <worldbody>", sections[1].sourceline)
     for element in document.iter():
         if not isinstance(element.tag, str):
             continue
