@@ -10,6 +10,11 @@ From the compiled model:
 - ``<equality><connect>`` becomes a spherical loop and ``<weld>`` a fixed loop, given by
   bodies (MuJoCo's anchors on both bodies at ``qpos0``, a weld's relative pose) or by
   sites (the site frames). The world may be either side.
+- Two sites that a program rounded apart close at the file's rounding: when they are
+  apart at ``qpos0`` by no more than the rounding of the numbers that place them can
+  make (:mod:`urdf_ext._mjcf_rounding`), the second site is taken onto the first, with a
+  warning that says how far apart they were. Sites further apart are kept as written
+  (the analysis then refuses the pose, or closes it with ``--close``).
 - ``<equality><joint>`` becomes a coupling: the linear term of its polynomial, which is
   the ratio of joint rates at ``qpos0``.
 - An actuator on a joint marks it independent; other transmissions are ignored with a
@@ -33,6 +38,7 @@ from ._assemble import Collected, RawCoupling, RawLoop, assemble
 from ._lazy import lazy_module
 from ._mjcf_compile import Compiled, Origin, compile_mjcf
 from ._mjcf_include import expand_includes
+from ._mjcf_rounding import site_loop_rounding
 from ._mjcf_tree import MujocoTree, build_tree, quaternion_matrix
 from ._model import ClosedLoopModel
 from .exceptions import DescriptionError
@@ -45,6 +51,8 @@ else:
 __all__ = ["parse_mjcf"]
 
 _TRANSMITTED_BY_JOINT = ("mjTRN_JOINT", "mjTRN_JOINTINPARENT")
+#: Gaps below this, relative to the loop's size (or in radians), are float noise, not rounding.
+_NOISE = 1e-12
 
 
 def parse_mjcf(
@@ -84,7 +92,7 @@ def parse_mjcf(
     free = [built.bodies[int(m.jnt_bodyid[j])] for j in range(m.njnt) if int(m.jnt_type[j]) == free_type]
     if free:
         collected.base_reason = f"MJCF: a free joint on {', '.join(free[:3])}{' …' if len(free) > 3 else ''}"
-    _equalities(compiled, built, path, collected)
+    _equalities(compiled, built, path, collected, document)
     _actuators(compiled, built, path, collected)
     collected.merge(extra)
     links = {name: None for name in built.bodies[1:]}
@@ -103,9 +111,44 @@ def _origin_of(compiled: Compiled, k: int, path: str, name: str) -> Origin:
     return Origin(path, f'<equality name="{name}">' if name else f"equality {k}", None)
 
 
-def _equalities(compiled: Compiled, built: MujocoTree, path: str, collected: Collected) -> None:
+def _site_gap(m: mujoco.MjModel, data: mujoco.MjData, one: int, two: int) -> tuple[float, float]:
+    """Distance [m] and angle [rad] between two sites at ``qpos0`` (``data`` at ``qpos0``)."""
+    distance = float(np.linalg.norm(data.site_xpos[one] - data.site_xpos[two]))
+    relative = np.reshape(data.site_xmat[one], (3, 3)).T @ np.reshape(data.site_xmat[two], (3, 3))
+    angle = float(np.arccos(np.clip((np.trace(relative) - 1) / 2, -1.0, 1.0)))
+    return distance, angle
+
+
+def _closes_at_rounding(
+    m: mujoco.MjModel, data: mujoco.MjData, document: etree._Element, sites: tuple[int, int], weld: bool,
+    loop: str, where: Origin, collected: Collected,
+) -> bool:
+    """Whether two sites are apart at ``qpos0`` by the rounding of the file's numbers alone
+    (more than float noise, no more than the rounding can make); warns when they are."""
+    names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_SITE, s) or "" for s in sites]
+    distance, angle = _site_gap(m, data, *sites)
+    rounding = site_loop_rounding(document, names[0], names[1])
+    if rounding is None or not rounding.machine:
+        return False
+    noise = _NOISE * max(rounding.size, 1e-3)
+    apart = distance > noise or (weld and angle > _NOISE)
+    within = distance <= rounding.distance and (not weld or angle <= rounding.angle)
+    if not (apart and within):
+        return False
+    turned = f" and {angle:.2g} rad" if weld and angle > _NOISE else ""
+    collected.warnings.append(
+        f"{where.source}:{where.line}: loop {loop!r} ({where.element}) closes only to {distance:.2g} m{turned} at "
+        f"qpos0, within the rounding of the {rounding.placements} placements of its sites, written to "
+        f"{rounding.decimals} decimals (up to {rounding.distance:.2g} m); analysed with site {names[1]!r} "
+        f"moved onto site {names[0]!r}")
+    return True
+
+
+def _equalities(compiled: Compiled, built: MujocoTree, path: str, collected: Collected,
+                document: etree._Element) -> None:
     """Loops and couplings from MuJoCo's compiled equalities (anchors at ``qpos0``)."""
     m = compiled.model
+    at_qpos0: mujoco.MjData | None = None
     kinds = mujoco.mjtEq
     counters = {"connect": 0, "weld": 0}
     for k in range(m.neq):
@@ -145,9 +188,17 @@ def _equalities(compiled: Compiled, built: MujocoTree, path: str, collected: Col
         if bodies[0] == bodies[1]:
             raise DescriptionError(where.source, where.element, f"joins body {built.bodies[bodies[0]]!r} to itself",
                                    "join two different bodies", where.line)
+        loop = name or f"{tag}_{counters[tag] - 1}"
+        successor_frame: np.ndarray | None = frames[1]
+        if by_site:
+            if at_qpos0 is None:
+                at_qpos0 = mujoco.MjData(m)  # its qpos is qpos0
+                mujoco.mj_kinematics(m, at_qpos0)
+            if _closes_at_rounding(m, at_qpos0, document, (one, two), tag == "weld", loop, where, collected):
+                successor_frame = None  # derived so that both sites coincide at the reference pose
         collected.loops.append(RawLoop(
-            name or f"{tag}_{counters[tag] - 1}", "spherical" if tag == "connect" else "fixed",
-            built.bodies[bodies[0]], built.bodies[bodies[1]], frames[0], frames[1], np.array([1.0, 0.0, 0.0]),
+            loop, "spherical" if tag == "connect" else "fixed",
+            built.bodies[bodies[0]], built.bodies[bodies[1]], frames[0], successor_frame, np.array([1.0, 0.0, 0.0]),
             element=where.element, line=where.line, source=where.source,
         ))
 
