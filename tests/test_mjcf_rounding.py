@@ -106,3 +106,22 @@ def test_sites_it_cannot_place_get_no_allowance(tmp_path: Path) -> None:
     site = next(document.iter("site"))
     site.addnext(site.__copy__())  # two sites of one name
     assert site_loop_rounding(document, "coupler_end", "rocker_end") is None
+
+
+def test_a_weld_also_compares_the_turn_of_its_sites(tmp_path: Path, capfd: pytest.CaptureFixture[str]) -> None:
+    """The same ends welded (the planar loop of 3 hinges welded shut: 6 rows of rank 3, so
+    F_N 4 − 3 = 1, the tail, and C_N 3), 2e-8 m apart: closed with the warning. Turned
+    besides by 2e-5 rad about z (``quat="1 0 0 0.00001000"``), far beyond the 4e-8 rad
+    the rounding of the two quaternions on the loop can make: refused."""
+    weld = FOUR_BAR.replace("<connect name=", "<weld name=")
+    path = tmp_path / "welded.xml"
+    path.write_text(weld.format(x="2.00000002"))
+    model = urdf_ext.load(path)
+    assert any("loop 'close'" in w and "closes only to 2e-08 m" in w for w in model.warnings)
+    counts = mechscrew.analyse(model).local.counts
+    assert (counts.net_freedom, counts.redundant_constraints) == (1, 3)
+    path.write_text(weld.format(x="2.00000002").replace('name="rocker_end" pos="0 1 0"',
+                                                         'name="rocker_end" pos="0 1 0" quat="1 0 0 0.00001000"'))
+    assert not [w for w in urdf_ext.load(path).warnings if "closes only to" in w]
+    assert main(["check", str(path)]) == 2
+    assert "loop 'close' does not close" in capfd.readouterr().err

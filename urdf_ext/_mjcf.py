@@ -112,10 +112,21 @@ def _origin_of(compiled: Compiled, k: int, path: str, name: str) -> Origin:
 
 
 def _site_gap(m: mujoco.MjModel, data: mujoco.MjData, one: int, two: int) -> tuple[float, float]:
-    """Distance [m] and angle [rad] between two sites at ``qpos0`` (``data`` at ``qpos0``)."""
-    distance = float(np.linalg.norm(data.site_xpos[one] - data.site_xpos[two]))
-    relative = np.reshape(data.site_xmat[one], (3, 3)).T @ np.reshape(data.site_xmat[two], (3, 3))
-    angle = float(np.arccos(np.clip((np.trace(relative) - 1) / 2, -1.0, 1.0)))
+    """Distance [m] and angle [rad] between two sites at ``qpos0`` (``data`` at ``qpos0``).
+
+    The site frames are the loop's (its body's pose, the site's ``site_pos``/``site_quat``),
+    not MuJoCo's ``site_xmat``, which takes a site turned by less than about 1e-6 rad in its
+    body as the body's frame.
+    """
+    frames = []
+    for site in (one, two):
+        body = int(m.site_bodyid[site])
+        rotation = np.reshape(data.xmat[body], (3, 3))
+        frames.append((data.xpos[body] + rotation @ m.site_pos[site], rotation @ quaternion_matrix(m.site_quat[site])))
+    distance = float(np.linalg.norm(frames[0][0] - frames[1][0]))
+    relative = frames[0][1].T @ frames[1][1]
+    axis = np.array([relative[2, 1] - relative[1, 2], relative[0, 2] - relative[2, 0], relative[1, 0] - relative[0, 1]])
+    angle = float(np.arctan2(np.linalg.norm(axis) / 2, (np.trace(relative) - 1) / 2))  # exact for small angles too
     return distance, angle
 
 
