@@ -361,7 +361,7 @@ def test_several_worldbody_sections_are_merged_and_bounded(tmp_path: Path, capfd
     start = time.perf_counter()
     code, path = _check(tmp_path, MJCF.replace(body, body * 300), "many.xml")
     assert code == 2 and time.perf_counter() - start < 10
-    _one_line_error(capfd, path, '<body name="crank">', "repeated name 'crank'")
+    _one_line_error(capfd, path, '<body name="crank">', "MuJoCo cannot compile the model: repeated name 'crank'")
     pendulum = body[body.index('<body name="pendulum"'):body.index("</worldbody>")]
     copies = "".join(f"<worldbody>{pendulum.replace('pendulum', f'p{k}')}</worldbody>" for k in range(50))
     code, path = _check(tmp_path, MJCF.replace(body, body + copies), "merged.xml", "--no-expect",

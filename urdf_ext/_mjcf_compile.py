@@ -227,7 +227,7 @@ def compile_mjcf(document: etree._Element, path: str) -> Compiled:
             model = mujoco.MjModel.from_xml_string(text)
     except ValueError as err:
         message = " ".join(str(err).split("\n")[0].split())
-        message = re.sub(r"^(XML )?Error:\s*", "", message)
+        message = re.sub(r"^((XML )?Error:\s*)+", "", message)  # "XML Error: Error: repeated name ..."
         match = _LINE.search(str(err))
         where = by_line.get(int(match.group(1)) if match else -1, Origin(path, "<mujoco>", None))
         raise DescriptionError(where.source, where.element, f"MuJoCo cannot compile the model: {message}",
