@@ -6,7 +6,7 @@ sections merged, mesh stand-ins; see ``tests._mujoco_reference``):
 - mechscrew reads it, except the documented refusals: ``<attach>`` (with its
   ``<asset><model>``) and plugins, each with its one-line message;
 - F_N and C_N at ``qpos0`` equal the rank of MuJoCo's equality rows of ``efc_J``;
-- a tree (no loop, no coupling) has no idle freedom and its mobility is F_N;
+- a tree (no loop) has no idle freedom and its mobility is F_N;
 - Cassie keeps the 2 idle spins of its achilles rods.
 
 The files MuJoCo cannot compile alone are include fragments (actuators or keyframes of a
@@ -56,23 +56,6 @@ def _id(path: Path) -> str:
 #: Elements mechscrew refuses by design (README, "MJCF"), and the words of its one line.
 DOCUMENTED = {"attach": "from another file", "extension": "loads MuJoCo plugin", "plugin": "loads MuJoCo plugin"}
 
-#: Trees that report idle freedoms today (issue 20): the idle rules (c)-(e) are being merged
-#: separately; these pass once they are.
-TREE_IDLE_PENDING = frozenset({
-    "boston_dynamics_spot/scene_arm.xml", "boston_dynamics_spot/spot_arm.xml",
-    "flybody/fruitfly.xml", "flybody/scene.xml",
-    "franka_emika_panda/mjx_panda_nohand.xml", "franka_emika_panda/panda_nohand.xml",
-    "franka_fr3/fr3.xml", "franka_fr3/scene.xml", "franka_fr3_v2/fr3v2.xml", "franka_fr3_v2/scene.xml",
-    "kuka_iiwa_14/iiwa14.xml", "kuka_iiwa_14/scene.xml",
-    "pal_tiago/scene_motor.xml", "pal_tiago/scene_position.xml", "pal_tiago/scene_velocity.xml",
-    "pal_tiago/tiago.xml", "pal_tiago/tiago_motor.xml", "pal_tiago/tiago_position.xml",
-    "pal_tiago/tiago_velocity.xml",
-    "pal_tiago_dual/scene_motor.xml", "pal_tiago_dual/scene_position.xml", "pal_tiago_dual/scene_velocity.xml",
-    "pal_tiago_dual/tiago_dual.xml", "pal_tiago_dual/tiago_dual_motor.xml",
-    "pal_tiago_dual/tiago_dual_position.xml", "pal_tiago_dual/tiago_dual_velocity.xml",
-    "ufactory_lite6/lite6.xml", "ufactory_lite6/scene.xml", "ufactory_xarm7/xarm7_nohand.xml",
-    "umi_gripper/scene.xml", "umi_gripper/umi_gripper.xml",
-})
 _ROUNDING = re.compile(r"loop '([^']+)' \(.*\) closes only to (\S+) m .* \(up to (\S+) m\)")
 
 
@@ -240,12 +223,12 @@ def test_toddlerbot_site_moved_beyond_its_rounding_is_refused(tmp_path: Path,
     _one_line_error(capfd, path, "loop 'connect_0' does not close", "--close")
 
 
-@pytest.mark.parametrize("path", [
-    pytest.param(p, marks=pytest.mark.xfail(strict=False, reason="idle rules (c)-(e), merged separately"))
-    if _id(p) in TREE_IDLE_PENDING else p for p in FILES], ids=_id)
+@pytest.mark.parametrize("path", FILES, ids=_id)
 def test_tree_has_no_idle_freedom(path: Path) -> None:
+    """An open tree (no loop; mimic couplings allowed: they join no links) has no idle freedom,
+    whatever its home pose lines up: iiwa's and Panda's straight arms, TIAGo's, the fruit fly's head."""
     read = _read(path)
-    if read.counts is None or read.loops or read.couplings:
+    if read.counts is None or read.loops:
         pytest.skip("not a tree")
     assert read.counts.idle == 0
     assert read.counts.mobility == read.counts.net_freedom
