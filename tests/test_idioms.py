@@ -41,9 +41,9 @@ KNOWN_BUGS: dict[str, str] = {
     "ball_continuous": "issue 20: urdf_ext._fold folds only nq = 1 joints, so a ball of three continuous joints "
                        "(nq = 2 each) stays three joints and its links' idle spin is lost (rssr, rssp, delta, "
                        "6-SPS, srs_legs: idle 0)",
-    "reroot": "issue 20: mechscrew.idle loses the spin of a group that holds the link the tree hangs from "
-              "(6-SPS, srs_legs: idle 5 of 6), and the humanoid's pose-only coaxial spins (idle 3) depend "
-              "on the tree",
+    "reroot": "issue 20: mechscrew.idle tries only groups cut off by two joints; the floating joint of the link "
+              "the tree hangs from is a third (6-SPS, srs_legs with a leg link hung: idle 5 of 6), and the "
+              "humanoid's pose-only coaxial spins are idle 3, 2 or 0 depending on the tree",
     "cut_elsewhere": "issue 20: mechscrew.idle counts the humanoid's pose-only coaxial spins as idle, and how many "
                      "depends on the chord (idle 2 or 3 for 0)",
 }
@@ -121,7 +121,7 @@ def workdir(tmp_path_factory: pytest.TempPathFactory) -> Path:
 @pytest.mark.parametrize("kind", [_marked(k) for k in ALL_KINDS])
 # No shrinking: the first failing example is reported as it is (its message names the model,
 # the rewritings and the file), and a known bug does not cost a search for a smaller one.
-@settings(max_examples=12, deadline=None, derandomize=True, database=None, phases=[Phase.explicit, Phase.generate],
+@settings(max_examples=16, deadline=None, derandomize=True, database=None, phases=[Phase.explicit, Phase.generate],
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(data=st.data())
 def test_idiom_invariance(kind: str, data: st.DataObject, workdir: Path) -> None:
@@ -146,13 +146,16 @@ def test_idiom_invariance(kind: str, data: st.DataObject, workdir: Path) -> None
 
 @pytest.mark.parametrize("kind", [_marked(k) for k in ALL_KINDS])
 def test_every_model(kind: str, workdir: Path) -> None:
-    """Every bundled loop model the rewriting applies to, rewritten by it alone, keeps its answers."""
+    """Every bundled loop model the rewriting applies to, rewritten by it alone (three seeds), keeps its answers."""
     failures = []
     for model in _applicable(kind):
-        rewritten, path = _rewrite(model, [] if kind == "mjcf" else [kind], 0, workdir, kind == "mjcf")
-        got, want = _answer(path, dict(rewritten.names)), _original(model)
-        if got != want:
-            failures.append(f"{model}: {want} → {got} ({path})")
+        for seed in (0, 1, 2):
+            rewritten, path = _rewrite(model, [] if kind == "mjcf" else [kind], seed, workdir, kind == "mjcf")
+            got, want = _answer(path, dict(rewritten.names)), _original(model)
+            if got != want:
+                failures.append(f"{model} (seed {seed}): {want} → {got} ({path})")
+            if kind in ("mjcf", "zero_mass"):
+                break  # the same file whatever the seed
     assert not failures, "\n".join(failures)
 
 
