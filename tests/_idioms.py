@@ -109,6 +109,12 @@ def _swap(mech: Mechanism, loop: Edge, tree: list[Edge], style: str = "revolute"
     return expand(collapsed, collapsed.edge(loop.name), style)
 
 
+def _chords(mech: Mechanism) -> list[Edge]:
+    """Loop joints a rewriting may move into the tree: not helical (URDF has no such joint),
+    and not the weld that holds the ground after :func:`reroot` (the tree hangs from one link)."""
+    return [e for e in mech.edges if e.loop and e.kind != "helical" and not e.origin.startswith("idiom_")]
+
+
 def _swappable(mech: Mechanism, loop: Edge) -> list[list[Edge]]:
     """Tree joints of a loop's cycle that can be loops (the chain's kind is a loop type)."""
     on_cycle = {e.name for e in cycle(mech, loop)}
@@ -118,7 +124,7 @@ def _swappable(mech: Mechanism, loop: Edge) -> list[list[Edge]]:
 
 def cut_elsewhere(mech: Mechanism, rng: random.Random) -> Mechanism:
     """Another chord of one loop: a loop joint into the tree, a tree joint of its cycle out as a loop."""
-    loops = [e for e in mech.edges if e.loop and e.kind != "helical" and _swappable(mech, e)]
+    loops = [e for e in _chords(mech) if _swappable(mech, e)]
     if not loops:
         raise NotApplicableError("no loop joint with another joint of its cycle that can be a loop")
     loop = rng.choice(loops)
@@ -137,11 +143,12 @@ def ball_revolutes(mech: Mechanism, rng: random.Random, style: str = "revolute")
 def ball_loop(mech: Mechanism, rng: random.Random) -> Mechanism:
     """A ball written as three revolutes in the tree becomes a ``spherical`` (or ``ball``) loop."""
     balls = [chain for kind, chain in _logical(mech) if kind == "spherical" and not chain[0].loop]
+    movable = {e.name for e in _chords(mech)}
     candidates = []
     for chain in balls:
         names = {e.name for e in chain}
         for e in mech.edges:
-            if e.loop and e.kind != "helical" and names & {c.name for c in cycle(mech, e)}:
+            if e.name in movable and names & {c.name for c in cycle(mech, e)}:
                 candidates.append((e, chain))
     if not candidates:
         raise NotApplicableError("no ball joint in the tree on a loop")
@@ -170,8 +177,8 @@ def universal(mech: Mechanism, rng: random.Random) -> Mechanism:
         loop = rng.choice(loops)
         return _swap(mech, loop, rng.choice(_swappable(mech, loop)))
     chains_ = [chain for kind, chain in _logical(mech) if kind == "universal" and not chain[0].loop]
-    candidates = [(e, chain) for chain in chains_ for e in mech.edges
-                  if e.loop and e.kind != "helical" and chain[0].name in {c.name for c in cycle(mech, e)}]
+    candidates = [(e, chain) for chain in chains_ for e in _chords(mech)
+                  if chain[0].name in {c.name for c in cycle(mech, e)}]
     if not candidates:
         raise NotApplicableError("no universal joint")
     loop, chain = rng.choice(candidates)
