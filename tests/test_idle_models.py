@@ -74,7 +74,7 @@ EXPECTED: dict[str, tuple[int, int, int, int]] = {
     # 12R + 2 welds, l 1, F 12, M 6, m 6. Symmetric stance: hip-pitch, knee and ankle-pitch
     # axes of the two legs coaxial in pairs, so the pelvis group turns about each common line
     # with the two legs' next links still: idle 3 here (0 off this pose).
-    "humanoid_double_support": (6, 0, 3, 3),
+    "humanoid_double_support": (6, 0, 0, 6),
     # 12R + 4S, l 3, F 24, M 6, m 18: the trunk's 6 freedoms, no link or group turns alone.
     "quadruped_point_feet": (6, 0, 0, 6),
 }
@@ -172,6 +172,43 @@ def test_rssp_unfolded_gimbal_has_no_idle_spin(tmp_path: Path) -> None:
     assert _counts(path) == (2, 0, 0, 2)
 
 
+#: Mechanisms whose tree holds balls (three revolutes through massless links) or point
+#: contacts (two slides, then three revolutes, through massless links), with their
+#: redundancies: the 6-SPS, the RSSP, the stool (a seat on three point contacts), the table
+#: on four and the shaft in two balls (C_N 1).
+CONTINUOUS = ["gough_stewart_6sps", "rssp", "stool_point_feet", "table_point_feet", "shaft_2s"]
+
+
+def _everything(path: Path) -> tuple[object, ...]:
+    """Tree joints (name, kind, freedoms), the counts, the joints of every redundancy and the
+    links of every idle freedom, of a file analysed at its reference pose."""
+    model = urdf_ext.load(path)
+    local = mechscrew.analyse(model).local
+    c = local.counts
+    return ([(tj.name, tj.kind, tj.freedom_names) for tj in model.tree_joints],
+            (c.net_freedom, c.redundant_constraints, c.idle, c.mobility),
+            sorted(tuple(sorted(r.joints)) for r in local.redundancies), sorted(i.link for i in local.idle_freedoms))
+
+
+@pytest.mark.parametrize("name", CONTINUOUS)
+def test_continuous_joints_fold_as_revolute_ones(name: str, tmp_path: Path) -> None:
+    """Every revolute of the tree written as URDF ``continuous`` (Pinocchio's unbounded
+    revolute: two coordinates for one freedom) folds as ``revolute`` does: the same tree
+    joints, F_N, C_N, idle, mobility, redundancy joints and idle links, and the expected
+    tuple (6-SPS: F_N 12, idle 6, mobility 6; RSSP: mobility 1, idle 1). Unfolded, the
+    6-SPS gave mobility 12 and idle 0, the RSSP 2 and 0, the stool an idle top."""
+    spec = SPECS[name]
+    revolute = _write(tmp_path, spec, "revolute")
+    continuous = _write(tmp_path, spec, "continuous", continuous=True)
+    assert 'type="continuous"' in continuous.read_text() and 'type="continuous"' not in revolute.read_text()
+    model = urdf_ext.load(continuous)
+    assert model.tree.nq > model.tree.nv  # the continuous joints' (cos, sin) coordinates
+    assert not [b.name for b in model.bodies if "__" in b.name]  # the writer's dummy links are joint internals
+    both = _everything(continuous)
+    assert both == _everything(revolute)
+    assert both[1] == EXPECTED[name]
+
+
 def test_skewed_universal_reads() -> None:
     model = urdf_ext.load(MODELS / "hooke_skew.urdf")
     (loop,) = model.loops
@@ -191,13 +228,72 @@ def test_human_model() -> None:
     """example-robot-data's ``human`` (36 revolutes, ball joints as three revolutes through
     massless ``*_virtual`` links), pelvis fixed (the root link is the ground), at q = 0.
 
-    A tree: l 0, F_N = F = 36, C_N 0. idle 5:
-    - each upper arm (2): the shoulder's last revolute (Y) and the elbow's second (Y, fixed in
-      the forearm) lie on the humerus line with the elbow straight: the coaxial shoulder;
-    - three groups bounded by exactly two ball joints, each turning about the line through
-      the two centres: thorax + clavicles + both arms between the thoracic and cervical
-      balls (the spine line); thorax + head + clavicles + left arm between the thoracic
-      ball and the right shoulder; the mirror image.
-    mobility 31.
+    A tree: l 0, F_N = F = 36, C_N 0, and no idle freedom: every part of an open tree hangs
+    from the rest through one joint. At this pose the straight elbows put each shoulder's last
+    revolute and the elbow's second on the humerus line, and two ball centres line up with the
+    spine, but those are motions of the pose (rule d), and parts that hang from a group alone
+    move with it (rule c). mobility 36.
     """
-    assert _counts(_human()) == (36, 0, 5, 31)
+    assert _counts(_human()) == (36, 0, 0, 36)
+
+
+def _spec_counts(tmp_path: Path, spec: MechanismSpec, **kwargs) -> tuple[int, int, int, int]:
+    return _counts(_write(tmp_path, spec, "case", **kwargs))
+
+
+def test_braced_sps_leg_keeps_its_spin(tmp_path: Path) -> None:
+    """An S–P–S leg (cylinder, piston) from the ground to a top on a slide along the leg's axis,
+    braced by a third ball on the cylinder, centred on the axis, to a brace on another slide
+    along that axis. The brace holds the cylinder's axis on z; the group {cylinder, piston} is
+    jointed to three links (ground, top, brace), its three ball centres collinear: it spins
+    about z (idle). The top and the piston slide together (mobility). n 5, j 6, l 2, F 12,
+    M 0; F_N 2, m 10, C_N 12 − 10 = 2; idle 1, mobility 1."""
+    from urdf_ext.writer import JointSpec
+
+    z = (0.0, 0.0, 1.0)
+    spec = MechanismSpec("braced_sps", ("ground", "cylinder", "piston", "top", "brace"), (
+        JointSpec("S1", "spherical", "ground", "cylinder", (0.0, 0.0, 0.0)),
+        JointSpec("P", "prismatic", "cylinder", "piston", (0.0, 0.0, 0.5), z),
+        JointSpec("S2", "spherical", "piston", "top", (0.0, 0.0, 1.0)),
+        JointSpec("top_slide", "prismatic", "ground", "top", (0.0, 0.0, 1.2), z),
+        JointSpec("S3", "spherical", "cylinder", "brace", (0.0, 0.0, 0.3)),
+        JointSpec("brace_slide", "prismatic", "ground", "brace", (0.0, 0.0, 0.3), z),
+    ))
+    assert _spec_counts(tmp_path, spec) == (2, 2, 1, 1)
+
+
+def test_plate_lifted_by_two_scara_quills_is_mobility(tmp_path: Path) -> None:
+    """A plate welded to the quills of two SCARA arms (R, R, P along z each). In the plane the
+    arms and the plate are a four-bar (1 freedom); the plate with both quills translates along
+    their parallel slides (1): that translation is output motion, never idle (rule e).
+    n 8, j 8, l 1, F 6; F_N 2, m 4, C_N 6 − 4 = 2; idle 0, mobility 2."""
+    from urdf_ext.writer import JointSpec
+
+    z = (0.0, 0.0, 1.0)
+    joints = []
+    for side, base, elbow, quill in (("a", (0.0, 0.0, 0.0), (0.3, 0.9, 0.0), (0.8, 1.7, 0.0)),
+                                     ("b", (2.0, 0.0, 0.0), (1.6, 1.0, 0.0), (1.5, 1.9, 0.0))):
+        joints += [JointSpec(f"R1{side}", "revolute", "ground", f"upper_{side}", base, z),
+                   JointSpec(f"R2{side}", "revolute", f"upper_{side}", f"fore_{side}", elbow, z),
+                   JointSpec(f"P{side}", "prismatic", f"fore_{side}", f"quill_{side}", quill, z),
+                   JointSpec(f"weld_{side}", "fixed", f"quill_{side}", "plate", (quill[0], quill[1], -0.4))]
+    links = ("ground", "upper_a", "fore_a", "quill_a", "upper_b", "fore_b", "quill_b", "plate")
+    assert _spec_counts(tmp_path, MechanismSpec("scara_plate", links, tuple(joints))) == (2, 2, 0, 2)
+
+
+def test_spindle_screwing_through_two_nuts_is_mobility(tmp_path: Path) -> None:
+    """A spindle through two nuts of equal lead on one axis, each nut welded to the ground: it
+    screws (a helical motion), which is output motion, not idle (rule e). The spindle hangs on a
+    free joint in the tree (it constrains nothing; the nuts are the loops). n 4, j 5, l 2, F 8;
+    F_N 1, m 7, C_N 12 − 7 = 5; idle 0, mobility 1."""
+    from urdf_ext.writer import JointSpec
+
+    x = (1.0, 0.0, 0.0)
+    spec = MechanismSpec("spindle", ("ground", "nut_a", "nut_b", "spindle"), (
+        JointSpec("weld_a", "fixed", "ground", "nut_a", (0.0, 0.2, 0.0)),
+        JointSpec("weld_b", "fixed", "ground", "nut_b", (1.0, 0.2, 0.0)),
+        JointSpec("free", "floating", "ground", "spindle", (0.5, 0.0, 0.0)),
+        JointSpec("Ha", "helical", "nut_a", "spindle", (0.0, 0.0, 0.0), x, pitch=0.002),
+        JointSpec("Hb", "helical", "nut_b", "spindle", (1.0, 0.0, 0.0), x, pitch=0.002),
+    ))
+    assert _spec_counts(tmp_path, spec) == (1, 5, 0, 1)
