@@ -319,6 +319,13 @@ def _mjcf_joints(mech: Mechanism, chain: list[Edge], parent: str, body_frame: np
     if kind == "spherical":
         centre = to_body @ np.append(ordered[0].frame[:3, 3], 1.0)
         return [etree.Element("joint", name=chain_label([e.name for e in chain]), type="ball", pos=xyz(centre[:3]))]
+    if kind == "planar" and len(chain) == 1:  # URDF's planar joint: slides along its frame's x, y, turn about z
+        e = chain[0]
+        anchor = xyz((to_body @ e.frame)[:3, 3])
+        axes = (to_body @ e.frame)[:3, :3].T
+        return [etree.Element("joint", name=e.name + suffix, type=kind_, pos=anchor, axis=xyz(axis), limited="false")
+                for suffix, kind_, axis in (("_tu", "slide", axes[0]), ("_tw", "slide", axes[1]),
+                                            ("_rn", "hinge", axes[2]))]
     out = []
     for e in ordered:
         anchor = to_body @ np.append(e.frame[:3, 3], 1.0)

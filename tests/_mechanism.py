@@ -343,6 +343,9 @@ def classify(mech: Mechanism, chain: list[Edge]) -> str:
 
 def loop_edge(mech: Mechanism, chain: list[Edge], name: str) -> Edge:
     """The loop joint equivalent to a tree chain, predecessor at the chain's first end."""
+    if len(chain) == 1:  # one URDF joint (a planar one too: its axis is the normal)
+        e = chain[0]
+        return Edge(name, e.kind, e.parent, e.child, e.frame, e.axis, loop=True, origin=e.origin)
     kind = classify(mech, chain)
     pred, succ = chain_ends(mech, chain)
     lines = _lines(mech, chain)
@@ -527,6 +530,8 @@ def write_urdfplus(mech: Mechanism) -> str:
         joint.append(_origin(inverse(frames[parent]) @ e.frame))
         if e.kind in _ONE_FREEDOM:
             etree.SubElement(joint, "axis", xyz=xyz(sign * e.axis))
+        elif e.kind == "planar":  # Pinocchio's plane is the joint frame's xy, whichever way it is walked
+            etree.SubElement(joint, "axis", xyz="0 0 1")
         if e.kind in ("revolute", "prismatic"):
             etree.SubElement(joint, "limit", lower="-10", upper="10", effort="1", velocity="1")
     for e in mech.edges:

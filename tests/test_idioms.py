@@ -8,7 +8,7 @@ the whole mechanism as MJCF read back through MuJoCo) and analysed at the refere
 F_N, C_N, idle, mobility and the joints that carry the self-stress states (the union over
 the states, a basis-free set, named as in the original file) must not change.
 
-Rewriting kinds that fail today because of open bugs of issue 20 are marked ``xfail``
+Rewriting kinds that fail because of an open bug are marked ``xfail``
 (``strict=False``) through :data:`KNOWN_BUGS`; remove a kind from it when its bug is fixed.
 """
 
@@ -27,8 +27,10 @@ from hypothesis import strategies as st
 
 import mechscrew
 import urdf_ext
+from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
 from . import _idioms
+from ._builders import block_on_table
 from ._idioms import KINDS, NotApplicableError, Rewritten, apply, canonical, parse
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
@@ -36,17 +38,15 @@ LOOP_MODELS = tuple(sorted(p.stem for p in MODELS.glob("*.urdf") if "<loop" in p
 #: Every rewriting kind: the structural ones, then the export to MJCF.
 ALL_KINDS = (*KINDS, "mjcf")
 
-#: Rewriting kinds that fail today on some bundled model, with the bug (issue 20) that makes them fail.
-KNOWN_BUGS: dict[str, str] = {
-    "ball_continuous": "issue 20: urdf_ext._fold folds only nq = 1 joints, so a ball of three continuous joints "
-                       "(nq = 2 each) stays three joints and its links' idle spin is lost (rssr, rssp, delta, "
-                       "6-SPS, srs_legs: idle 0)",
-    "reroot": "issue 20: mechscrew.idle tries only groups cut off by two joints; the floating joint of the link "
-              "the tree hangs from is a third (6-SPS, srs_legs with a leg link hung: idle 5 of 6), and the "
-              "humanoid's pose-only coaxial spins are idle 3, 2 or 0 depending on the tree",
-    "cut_elsewhere": "issue 20: mechscrew.idle counts the humanoid's pose-only coaxial spins as idle, and how many "
-                     "depends on the chord (idle 2 or 3 for 0)",
-}
+#: Rewriting kinds that fail because of an open bug, with the bug: marked ``xfail`` (not strict)
+#: and kept out of the compositions of the other kinds. Empty: every kind passes on every
+#: bundled loop model. Before the fold and idle fixes of issue 20 were merged, three kinds
+#: failed: ``ball_continuous`` (the fold took only nq = 1 joints: the RSSR, RSSP, Delta,
+#: 6-SPS and S-R-S legs lost their idle spins), ``reroot`` (idle tried only groups cut off by
+#: two joints, and a hung leg's floating joint is a third: 6-SPS and S-R-S legs idle 5 of 6)
+#: and ``cut_elsewhere`` (the humanoid's pose-only coaxial spins, counted idle 3, 2 or 0
+#: depending on the tree).
+KNOWN_BUGS: dict[str, str] = {}
 #: Kinds that may be composed with the kind under test (those without a known bug).
 COMPANIONS = tuple(k for k in KINDS if k not in KNOWN_BUGS)
 
@@ -255,3 +255,50 @@ def test_a_wrong_rewriting_is_caught(workdir: Path) -> None:
     got = _answer(path, canonical(parse(text)))
     assert got != _original("rssr")
     assert got.idle == 0 and _original("rssr").idle == 1
+
+
+#: A fixed loop (a weld) between two links is taken as two bodies by the idle rules: a group
+#: jointed to both counts two outside links (found by the MJCF export of the block below,
+#: which closes its pin R by welding a half of the ground to the ground).
+WELD_BUG = ("mechscrew.idle takes two links welded by a fixed loop for two outside links: the block turning "
+            "in a pin on a welded bearing is counted idle (idle 1, mobility 0 for 0 and 1)")
+
+
+@pytest.mark.parametrize(("chord", "steps"), [
+    pytest.param(chord, steps, id=f"{chord}-{'+'.join(steps)}") for chord in ("R", "E")
+    for steps in (["contact_rpp"], ["cut_elsewhere"], ["reroot"], ["contact_rpp", "reroot"])
+] + [pytest.param("R", [], id="R-mjcf", marks=pytest.mark.xfail(strict=False, reason=WELD_BUG)),
+     pytest.param("E", [], id="E-mjcf")])
+def test_planar_pair(chord: str, steps: list[str], workdir: Path) -> None:
+    """A planar pair, which no bundled model has: the block of ``tests/_builders`` on a planar pair E
+    (normal tilted) and a pin R parallel to its normal, with E in the tree (URDF's planar joint) or
+    as a loop. The block only turns about R: F_N 1; E and R each forbid the two tilts and R the
+    slides too, so C_N = 6 − 3 = 3, all carried by E and R. Written R–P–P, cut at the other
+    joint, hung from the block, as MJCF (``[]``): the same."""
+    text = to_urdfplus(block_on_table((0.2, 0.3, 1.0)), chords=(chord,))
+    original = workdir / f"block-{chord}.urdf"
+    original.write_text(text)
+    want = _answer(original, canonical(parse(text)))
+    assert want == Answer(1, 3, 0, 1, frozenset({"E", "R"}))
+    rewritten = apply(text, steps, 0, workdir, mjcf=not steps)
+    path = workdir / f"block-{chord}-{'-'.join(rewritten.steps)}{rewritten.suffix}"
+    path.write_text(rewritten.text)
+    assert _answer(path, dict(rewritten.names)) == want, path
+
+
+@pytest.mark.parametrize("chord", ["R", "E", pytest.param("W", marks=pytest.mark.xfail(strict=False, reason=WELD_BUG))])
+def test_weld_is_one_body(chord: str, workdir: Path) -> None:
+    """The block of :func:`test_planar_pair` with its pin R in a bearing welded (W, fixed) to the
+    ground: the weld as a tree joint (Pinocchio merges the bearing into the ground) or as a loop,
+    the block still turns about R as the output, with nothing idle."""
+    n = (0.2, 0.3, 1.0)
+    spec = MechanismSpec("block_welded_bearing", ("ground", "block", "bearing"), (
+        JointSpec("E", "planar", "ground", "block", (0.2, 0.1, 0.0), n),
+        JointSpec("R", "revolute", "block", "bearing", (1.0, 0.5, 0.3), n),
+        JointSpec("W", "fixed", "bearing", "ground", (1.0, 0.5, 0.3)),
+    ))
+    text = to_urdfplus(spec, chords=(chord,))
+    path = workdir / f"block-welded-{chord}.urdf"
+    path.write_text(text)
+    got = _answer(path, canonical(parse(text)))
+    assert (got.net_freedom, got.redundant_constraints, got.idle, got.mobility) == (1, 3, 0, 1)
