@@ -377,16 +377,17 @@ def _mjcf_document(mech: Mechanism, equality: str) -> tuple[str, dict[str, str]]
     return etree.tostring(root, encoding="unicode") + "\n", names
 
 
-def to_mjcf_text(mech: Mechanism, workdir: Path, minimal: bool = False) -> Rewritten:
+def to_mjcf_text(mech: Mechanism, workdir: Path, exact: bool = True) -> Rewritten:
     """The mechanism as MJCF, its loops written by :func:`mechscrew.export.to_mjcf`.
 
     ``to_mjcf`` writes ``connect`` for loops that keep only translations and ``weld``
-    otherwise. Loops that are neither balls nor welds are first moved into the tree and
-    closed by a weld between two halves of a link, so that every equality written is
-    exact; by default every constrained row is kept (``minimal=True`` keeps only the
-    independent rows, :func:`mechscrew.export.minimal_constraints`' default).
+    otherwise: exact for balls and welds only. With ``exact``, the other loops are first
+    moved into the tree and closed by a weld between two halves of a link, and every
+    constrained row is kept, so that every equality says exactly what the loop does.
+    Without, the tree is the file's and the rows are ``to_mjcf``'s default (the independent
+    ones, :func:`mechscrew.export.minimal_constraints`): the export as a user runs it.
     """
-    split = _split_loops(mech)
+    split = _split_loops(mech) if exact else mech
     # Link frames as write_urdfplus places them, so that to_mjcf's anchors (in link frames) match.
     path = workdir / f"{mech.name}-for-mjcf.urdf"
     text = write_urdfplus(split)
@@ -395,7 +396,7 @@ def to_mjcf_text(mech: Mechanism, workdir: Path, minimal: bool = False) -> Rewri
     placed = replace(placed, edges=tuple(replace(e, origin=split.edge(e.name).origin) for e in placed.edges))
     model = urdf_ext.load(path)
     rows = minimal_constraints(model)
-    if not minimal:
+    if exact:
         rows = tuple(LoopRows(r.loop, r.kind, r.rows, r.rows, ()) for r in rows)
     document, names = _mjcf_document(placed, to_mjcf(model, rows))
     return Rewritten(document, ".xml", names)

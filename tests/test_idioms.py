@@ -302,3 +302,29 @@ def test_weld_is_one_body(chord: str, workdir: Path) -> None:
     path.write_text(text)
     got = _answer(path, canonical(parse(text)))
     assert (got.net_freedom, got.redundant_constraints, got.idle, got.mobility) == (1, 3, 0, 1)
+
+
+#: ``to_mjcf`` writes one equality per loop, ``connect`` (three translations at the anchor) or
+#: ``weld`` (all six rows), whatever the loop's own freedoms: a loop that keeps a rotation row
+#: (Bennett's pin, Hooke's and Tsai's universals, the humanoid's and quadruped's revolute loops,
+#: the RSRC's pin) is welded shut, and a point contact (the tables, the stool, the vees) is
+#: welded or connected, which locks the slides it allows.
+MJCF_EXPORT_BUG = ("mechscrew.export.to_mjcf locks the loop's own freedoms: weld for loops keeping a rotation row, "
+                   "connect for loops with translational freedoms (F_N drops on 10 of 33 bundled loop models)")
+
+
+@pytest.mark.xfail(strict=False, reason=MJCF_EXPORT_BUG)
+def test_default_mjcf_export_keeps_the_motion(workdir: Path) -> None:
+    """``to_mjcf`` as a user runs it (the file's tree, the independent rows only) keeps F_N.
+
+    Dropping redundant rows may lower C_N (that is the export's purpose), never the motion.
+    """
+    failures = []
+    for model in LOOP_MODELS:
+        rewritten = _idioms.to_mjcf_text(parse(_text(model)), workdir, exact=False)
+        path = workdir / f"{model}-default-mjcf.xml"
+        path.write_text(rewritten.text)
+        got, want = _answer(path, dict(rewritten.names)), _original(model)
+        if got.net_freedom != want.net_freedom:
+            failures.append(f"{model}: F_N {want.net_freedom} → {got.net_freedom}")
+    assert not failures, "\n".join(failures)
