@@ -59,7 +59,7 @@ _TOL = 1e-9
 WORLD = "idiom_world"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # compared by identity: the frames are arrays
 class Edge:
     """One URDF joint or one loop, placed in the world at the reference pose.
 
@@ -127,11 +127,13 @@ class Mechanism:
 
 
 def unit(v: Iterable[float]) -> np.ndarray:
+    """``v`` divided by its length."""
     a = np.asarray(list(v), dtype=float)
     return a / np.linalg.norm(a)
 
 
 def inverse(t: np.ndarray) -> np.ndarray:
+    """Inverse of a rigid transform (4 × 4)."""
     out = np.eye(4)
     out[:3, :3] = t[:3, :3].T
     out[:3, 3] = -t[:3, :3].T @ t[:3, 3]
@@ -139,14 +141,17 @@ def inverse(t: np.ndarray) -> np.ndarray:
 
 
 def perpendicular(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors completing ``a`` to a right-handed orthonormal frame (urdf_ext's choice)."""
     return urdf_ext.orthonormal_pair(unit(a))
 
 
 def number(x: float) -> str:
+    """A float as text that reads back exactly."""
     return "0" if x == 0 else repr(float(x))
 
 
 def xyz(v: Iterable[float]) -> str:
+    """Numbers as an XML attribute value (``xyz``, ``axis``, ``pos``)."""
     return " ".join(number(x) for x in v)
 
 
@@ -159,6 +164,7 @@ def _rpy(r: np.ndarray) -> tuple[float, float, float]:
 
 
 def _origin(t: np.ndarray, tag: str = "origin") -> etree._Element:
+    """``<origin xyz rpy>`` of a rigid transform."""
     return etree.Element(tag, xyz=xyz(t[:3, 3]), rpy=xyz(_rpy(t[:3, :3])))
 
 
@@ -174,14 +180,16 @@ def quaternion(r: np.ndarray) -> tuple[float, float, float, float]:
     return float(w), x, y, z
 
 
-def world_axis(e: Edge, axis: np.ndarray | None = None) -> np.ndarray:
-    return e.frame[:3, :3] @ (e.axis if axis is None else axis)
+def world_axis(e: Edge) -> np.ndarray:
+    """An edge's axis in the world."""
+    return e.frame[:3, :3] @ e.axis
 
 
 # ---------------------------------------------------------------------------- parsing
 
 
 def _child(element: etree._Element, tag: str) -> etree._Element | None:
+    """First child element ``<tag>`` (no namespace)."""
     for sub in element:
         if _xml.local_name(sub) == tag and _xml.namespace(sub) is None:
             return sub
@@ -189,6 +197,7 @@ def _child(element: etree._Element, tag: str) -> etree._Element | None:
 
 
 def _axis_of(element: etree._Element, tag: str = "axis") -> np.ndarray:
+    """Unit ``<axis>`` (or ``<axis2>``) of a joint or loop; URDF's default x when absent."""
     sub = _child(element, tag)
     return np.array([1.0, 0.0, 0.0]) if sub is None else _xml.unit_axis(sub, "<idiom>")
 
@@ -309,11 +318,13 @@ def chain_ends(mech: Mechanism, chain: list[Edge]) -> tuple[str, str]:
     return start, end
 
 
-def _lines(mech: Mechanism, chain: list[Edge]) -> list[tuple[str, np.ndarray, np.ndarray]]:
+def _lines(chain: list[Edge]) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """(``r`` or ``p``, world direction, world point) of each joint of a chain."""
     return [("p" if e.kind == "prismatic" else "r", world_axis(e), e.frame[:3, 3]) for e in chain]
 
 
 def _concurrent(lines: list[tuple[str, np.ndarray, np.ndarray]]) -> bool:
+    """Whether revolute lines all pass through the first one's point."""
     return all(k == "r" for k, _, _ in lines) and all(
         np.linalg.norm(np.cross(d, p - lines[0][2])) < _TOL * 10 for _, d, p in lines)
 
@@ -322,7 +333,7 @@ def classify(mech: Mechanism, chain: list[Edge]) -> str:
     """Kind of joint a tree chain makes (``compound`` when it is no single loop type)."""
     if len(chain) == 1:
         return chain[0].kind
-    lines = _lines(mech, chain)
+    lines = _lines(chain)
     rot = [x for x in lines if x[0] == "r"]
     tra = [x for x in lines if x[0] == "p"]
     rank = np.linalg.matrix_rank(np.array([d for _, d, _ in lines]), tol=1e-6)
@@ -348,7 +359,7 @@ def loop_edge(mech: Mechanism, chain: list[Edge], name: str) -> Edge:
         return Edge(name, e.kind, e.parent, e.child, e.frame, e.axis, loop=True, origin=e.origin)
     kind = classify(mech, chain)
     pred, succ = chain_ends(mech, chain)
-    lines = _lines(mech, chain)
+    lines = _lines(chain)
     rot = [x for x in lines if x[0] == "r"]
     tra = [x for x in lines if x[0] == "p"]
     frame = np.eye(4)
@@ -356,9 +367,7 @@ def loop_edge(mech: Mechanism, chain: list[Edge], name: str) -> Edge:
     frame[:3, 3] = (rot[0][2] if rot else chain[0].frame[:3, 3])
     local = frame[:3, :3].T
     axis2 = None
-    if kind in ("revolute", "continuous", "prismatic", "fixed"):
-        frame, axis = chain[0].frame, chain[0].axis
-    elif kind == "universal":
+    if kind == "universal":  # the first axis turns with the predecessor, the second with the successor
         axis, axis2 = local @ rot[0][1], local @ rot[1][1]
     elif kind == "spherical":
         axis = np.array([0.0, 0.0, 1.0])
@@ -419,6 +428,7 @@ def expand(mech: Mechanism, joint: Edge, style: str = "revolute") -> Mechanism:
 
 
 def fresh(name: str, taken: set[str]) -> str:
+    """``name``, or ``name`` with a number when it is taken; added to ``taken``."""
     out, k = name, 1
     while out in taken:
         k += 1
