@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 from lxml import etree
 
-from urdf_ext import ClosedLoopModel
+from urdf_ext import ClosedLoopModel, LoopJoint
 from urdf_ext.writer import to_urdfplus
 
 from . import kinematics
@@ -75,21 +75,25 @@ def _jacobian(model: ClosedLoopModel, q: np.ndarray, bases: list[np.ndarray]) ->
     return [basis @ relative for basis, relative in zip(bases, kinematics.loop_velocities(model, q), strict=True)]
 
 
+def _generic_pose(model: ClosedLoopModel, q: np.ndarray | None, seed: int) -> np.ndarray:
+    """A closed pose near ``q`` (the reference pose by default), a few hundredths off it, or ``q`` itself."""
+    q0 = np.array(model.q_ref if q is None else q, dtype=float)
+    rng = np.random.default_rng(seed)
+    for _ in range(5):
+        try:
+            return np.array(close(model, kinematics.perturb(model, q0, rng, 0.05)).q)
+        except ClosureError:
+            continue
+    return q0
+
+
 def minimal_constraints(model: ClosedLoopModel, q: np.ndarray | None = None, seed: int = 0) -> tuple[LoopRows, ...]:
     """Independent constraint rows of every loop, chosen at a generic closed pose near ``q``.
 
     Rows are kept in loop order, translations before rotations: a row is kept when it
     adds rank to the rows kept before it.
     """
-    q0 = np.array(model.q_ref if q is None else q, dtype=float)
-    rng = np.random.default_rng(seed)
-    pose = q0
-    for _ in range(5):
-        try:
-            pose = np.array(close(model, kinematics.perturb(model, q0, rng, 0.05)).q)
-            break
-        except ClosureError:
-            continue
+    pose = _generic_pose(model, q, seed)
     length = kinematics.characteristic_length(model)
     labelled = [_rows_of(loop.local_freedoms, length) for loop in model.loops]
     blocks = _jacobian(model, pose, [basis for _, basis in labelled])
@@ -173,17 +177,69 @@ def _comment_name(name: str) -> str:
     return f"'{literal}'"
 
 
+def _is_pin(loop: LoopJoint) -> bool:
+    """Whether the loop's one freedom is a rotation about its frame's origin (a revolute loop)."""
+    freedoms = np.asarray(loop.local_freedoms, dtype=float)  # (6, f): [ω; v] at the loop frame's origin
+    return freedoms.shape[1] == 1 and float(np.abs(freedoms[3:]).max()) < 1e-12
+
+
+def _locking(model: ClosedLoopModel, rows: tuple[LoopRows, ...]) -> set[str]:
+    """Loops whose ``connect`` (only translations kept) or ``weld`` would lock a motion.
+
+    MuJoCo imposes every row of the equality: the three translations of a connect's
+    anchor, all six rows of a weld. A row the loop does not constrain (one of its own
+    freedoms: a pin's turn, a slide, a contact's slides) is harmless only when the rows
+    kept from all loops impose it already; decided at the generic pose of
+    :func:`minimal_constraints`.
+    """
+    if not model.loops:
+        return set()
+    length = kinematics.characteristic_length(model)
+    relative = kinematics.loop_velocities(model, _generic_pose(model, None, 0))  # [v/L; ω], loop frames
+    kept_rows = [basis_row @ rel for loop, entry, rel in zip(model.loops, rows, relative, strict=True)
+                 for label, basis_row in zip(*_rows_of(loop.local_freedoms, length), strict=True)
+                 if label in entry.kept]
+    nv = relative[0].shape[1]
+    kept = np.array(kept_rows).reshape(-1, nv)
+    scale = max((float(np.abs(rel).max()) for rel in relative if rel.size), default=1.0) or 1.0
+
+    def rank(matrix: np.ndarray) -> int:
+        return int(np.sum(np.linalg.svd(matrix, compute_uv=False) > 1e-8 * scale)) if matrix.size else 0
+
+    base = rank(kept)
+    out = set()
+    for loop, entry, rel in zip(model.loops, rows, relative, strict=True):
+        imposed = rel[:3] if set(entry.kept) <= {"tx", "ty", "tz"} else rel
+        if entry.kept and rank(np.vstack([kept, imposed])) > base:
+            out.add(loop.name)
+    return out
+
+
 def to_mjcf(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None = None) -> str:
     """MJCF ``<equality>`` elements: ``connect`` when only translations are kept, else ``weld``.
 
     MuJoCo imposes every row of an equality; where it must impose more rows than the
-    independent ones, a comment says which are redundant. The document is built with
-    lxml: names are attribute values, escaped, and shown in comments only quoted.
+    independent ones, a comment says which are redundant. A connect or weld that would
+    also lock a motion of the mechanism (a row that is one of the loop's own freedoms and
+    that no kept row imposes, see :func:`_locking`) is not written: a pin (revolute loop)
+    becomes two connects on its axis, one characteristic length apart; any other loop is
+    refused. The document is built with lxml: names are attribute values, escaped, and
+    shown in comments only quoted.
 
     Raises:
-        OutputError: A name holds characters XML cannot carry.
+        OutputError: A loop whose freedoms no MuJoCo equality keeps (a universal, a slide
+            or a contact that a connect or weld would lock), or a name holds characters
+            XML cannot carry.
     """
     rows = rows if rows is not None else minimal_constraints(model)
+    locking = _locking(model, rows)
+    refused = [f"{loop.name!r} ({loop.kind})" for loop in model.loops if loop.name in locking and not _is_pin(loop)]
+    if refused:
+        raise OutputError(model.name, f"MuJoCo has no equality that keeps the freedoms of loop {', '.join(refused)} "
+                          "(a connect or weld would lock them)",
+                          "make that joint a tree joint (a hinge, slide or ball in the MJCF) and close the loop at a "
+                          "ball or a weld, or export --to pinocchio or --to urdfplus")
+    length = kinematics.characteristic_length(model)
     equality = etree.Element("equality")
     items: list[etree._Element] = []
     try:
@@ -195,10 +251,22 @@ def to_mjcf(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None = None) ->
             attributes = {"name": loop.name, "body1": loop.predecessor}
             if loop.successor != "universe":
                 attributes["body2"] = loop.successor
-            if set(entry.kept) <= {"tx", "ty", "tz"}:
-                attributes["anchor"] = " ".join(f"{x:.9g}" for x in loop.predecessor_frame[:3, 3])
+            translations = set(entry.kept) <= {"tx", "ty", "tz"}
+            kind = "connect2" if loop.name in locking else "connect" if translations else "weld"
+            origin = loop.predecessor_frame[:3, 3]
+            if kind == "connect":
+                attributes["anchor"] = " ".join(f"{x:.9g}" for x in origin)
                 items.append(etree.Element("connect", attributes))
                 extra = sorted({"tx", "ty", "tz"} - set(entry.kept))
+            elif kind == "connect2":  # the pin's axis through two anchors
+                axis = loop.predecessor_frame[:3, :3] @ np.asarray(loop.local_freedoms, dtype=float)[:3, 0]
+                for suffix, point in (("", origin), (":axis", origin + length * axis)):
+                    items.append(etree.Element("connect", {**attributes, "name": loop.name + suffix,
+                                                           "anchor": " ".join(f"{x:.9g}" for x in point)}))
+                items.append(etree.Comment(
+                    f" {shown}: a pin as two connects on its axis, {length:.6g} m apart: six rows for its five "
+                    "constraints (the distance between the anchors is imposed twice) "))
+                extra = sorted(set(entry.rows) - set(entry.kept))
             else:
                 items.append(etree.Element("weld", attributes))
                 extra = sorted(set(LABELS) - set(entry.kept))

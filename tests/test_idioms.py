@@ -26,6 +26,7 @@ from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
 import mechscrew
+import mechscrew.exceptions
 import urdf_ext
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
@@ -160,12 +161,14 @@ def test_every_model(kind: str, workdir: Path) -> None:
 
 
 def test_every_kind_applies() -> None:
-    """No rewriting is vacuous: each has bundled models to rewrite (counts of today's library)."""
+    """No rewriting is vacuous: each has bundled models to rewrite (at least those of today's library)."""
     counts = {kind: len(_applicable(kind)) for kind in ALL_KINDS}
-    assert counts["cut_elsewhere"] == counts["reroot"] == counts["mjcf"] == len(LOOP_MODELS) == 33
-    assert counts["ball_revolutes"] >= 8 and counts["ball_loop"] >= 8 and counts["ball_continuous"] >= 12
-    assert counts["universal"] == 4  # the 6-UPS, Hooke's skew coupling and both 3-UPU
-    assert counts["contact_rpp"] == 5  # the tables, the stool and the two kinematic couplings with contacts
+    assert len(LOOP_MODELS) >= 33
+    assert counts["cut_elsewhere"] == counts["reroot"] == counts["mjcf"] == len(LOOP_MODELS)
+    assert counts["ball_revolutes"] >= 9 and counts["ball_loop"] >= 14 and counts["ball_continuous"] >= 14
+    assert counts["zero_mass"] >= 21
+    assert {"gough_stewart_6ups", "hooke_skew", "tsai_3upu", "tsai_3upu_base_plane"} <= set(_applicable("universal"))
+    assert {"stool_point_feet", "table_point_feet", "kelvin_six_contacts"} <= set(_applicable("contact_rpp"))
 
 
 def _structure(text: str) -> dict[tuple[str, str], int]:
@@ -304,27 +307,35 @@ def test_weld_is_one_body(chord: str, workdir: Path) -> None:
     assert (got.net_freedom, got.redundant_constraints, got.idle, got.mobility) == (1, 3, 0, 1)
 
 
-#: ``to_mjcf`` writes one equality per loop, ``connect`` (three translations at the anchor) or
-#: ``weld`` (all six rows), whatever the loop's own freedoms: a loop that keeps a rotation row
-#: (Bennett's pin, Hooke's and Tsai's universals, the humanoid's and quadruped's revolute loops,
-#: the RSRC's pin) is welded shut, and a point contact (the tables, the stool, the vees) is
-#: welded or connected, which locks the slides it allows.
-MJCF_EXPORT_BUG = ("mechscrew.export.to_mjcf locks the loop's own freedoms: weld for loops keeping a rotation row, "
-                   "connect for loops with translational freedoms (F_N drops on 10 of 33 bundled loop models)")
+#: Loop kinds no MuJoCo equality represents when they keep a rotation row or allow a slide.
+NO_EQUALITY = {"prismatic", "cylindrical", "universal", "planar", "sphere_cylinder", "point_contact", "helical"}
 
 
-@pytest.mark.xfail(strict=False, reason=MJCF_EXPORT_BUG)
 def test_default_mjcf_export_keeps_the_motion(workdir: Path) -> None:
-    """``to_mjcf`` as a user runs it (the file's tree, the independent rows only) keeps F_N.
+    """``to_mjcf`` as a user runs it (the file's tree, the independent rows only) keeps F_N, or refuses.
 
     Dropping redundant rows may lower C_N (that is the export's purpose), never the motion.
+    A ``weld`` for a pin or a ``connect`` for a contact would lock the loop's own freedoms
+    (it did: Bennett, Hooke, both 3-UPU, the humanoid, the quadruped, the RSRC and the
+    contact models lost F_N); a pin keeping a rotation row is two connects on its axis, and
+    a loop no equality can write is refused, naming it.
     """
-    failures = []
+    exported, refused, failures = [], [], []
     for model in LOOP_MODELS:
-        rewritten = _idioms.to_mjcf_text(parse(_text(model)), workdir, exact=False)
+        try:
+            rewritten = _idioms.to_mjcf_text(parse(_text(model)), workdir, exact=False)
+        except mechscrew.exceptions.OutputError as err:
+            assert "MuJoCo has no equality" in str(err), model
+            kinds = {lp.kind for lp in urdf_ext.load(MODELS / f"{model}.urdf").loops}
+            assert kinds & NO_EQUALITY, (model, kinds)
+            refused.append(model)
+            continue
         path = workdir / f"{model}-default-mjcf.xml"
         path.write_text(rewritten.text)
         got, want = _answer(path, dict(rewritten.names)), _original(model)
         if got.net_freedom != want.net_freedom:
             failures.append(f"{model}: F_N {want.net_freedom} → {got.net_freedom}")
+        exported.append(model)
     assert not failures, "\n".join(failures)
+    assert {"bennett", "humanoid_double_support", "quadruped_point_feet", "slider_crank_rsrc"} <= set(exported)
+    assert {"hooke_skew", "tsai_3upu", "stool_point_feet", "table_point_feet"} <= set(refused)

@@ -9,11 +9,13 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
+from lxml import etree
 
 import mechscrew
 import urdf_ext
 from mechscrew import kinematics
 from mechscrew.cli import main
+from mechscrew.exceptions import OutputError
 from mechscrew.export import minimal_constraints, pinocchio_constraints, to_mjcf, to_urdfplus_text
 from mechscrew.reshetov import reshetov
 from mechscrew.suggest import Suggestion, suggest
@@ -572,3 +574,20 @@ def test_each_headline_agrees_with_its_table(name: str) -> None:
     if name == "shaft_3r":
         # A shaft in three revolute bearings: removing two (5 constraints each) releases 10; F drops 3 → 1.
         assert ("3", "1", "15", "5", "10") in heads and "2 supports removed" in text
+
+
+def test_mjcf_export_never_locks_a_loop_freedom() -> None:
+    """A weld on Bennett's closing pin would lock the linkage (F_N 1 → 0): the pin is two connects
+    on its axis, one characteristic length apart. Hooke's universal keeps a rotation row, which
+    no connect or weld imposes without locking the cross: refused, naming the loop."""
+    model = urdf_ext.load(MODELS / "bennett.urdf")
+    root = etree.fromstring(to_mjcf(model).encode())
+    connects = [e for e in root if e.tag == "connect"]
+    assert [e.get("name") for e in connects] == ["R3", "R3:axis"] and not [e for e in root if e.tag == "weld"]
+    (loop,) = model.loops
+    a, b = (np.array([float(x) for x in e.get("anchor", "").split()]) for e in connects)
+    axis = loop.predecessor_frame[:3, :3] @ np.asarray(loop.local_freedoms)[:3, 0]
+    assert np.linalg.norm(b - a) == pytest.approx(kinematics.characteristic_length(model), rel=1e-8)
+    assert abs(abs(float((b - a) @ axis) / np.linalg.norm(b - a)) - 1.0) < 1e-8  # along the pin's axis
+    with pytest.raises(OutputError, match="'U' \\(universal\\)"):
+        to_mjcf(urdf_ext.load(MODELS / "hooke_skew.urdf"))
