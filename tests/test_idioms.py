@@ -122,7 +122,7 @@ def workdir(tmp_path_factory: pytest.TempPathFactory) -> Path:
 @pytest.mark.parametrize("kind", [_marked(k) for k in ALL_KINDS])
 # No shrinking: the first failing example is reported as it is (its message names the model,
 # the rewritings and the file), and a known bug does not cost a search for a smaller one.
-@settings(max_examples=16, deadline=None, derandomize=True, database=None, phases=[Phase.explicit, Phase.generate],
+@settings(max_examples=24, deadline=None, derandomize=True, database=None, phases=[Phase.explicit, Phase.generate],
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(data=st.data())
 def test_idiom_invariance(kind: str, data: st.DataObject, workdir: Path) -> None:
