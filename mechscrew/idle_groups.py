@@ -2,9 +2,10 @@
 
 An idle group G (see :mod:`mechscrew.idle`) never holds the ground (b), and it is jointed to
 at least two distinct links outside it, each of which reaches the ground without passing
-through G (c). A joint that constrains nothing (a free joint: λ freedoms) joins no outside
-link to G, but it carries a floating base to the world: a robot in the air is held, for
-this rule, through its free joint.
+through G (c). Links welded together (by a fixed loop joint) are one outside link. A joint
+that constrains nothing (a free joint: λ freedoms) joins no outside link to G, but it
+carries a floating base to the world: a robot in the air is held, for this rule, through
+its free joint.
 
 **Pendant parts move with the group.** A joint that is a *bridge* (on no loop) and has G on
 its ground side leads to a part that hangs from G alone: an end effector, a robot's upper
@@ -348,6 +349,7 @@ def candidate_groups(graph: CouplingGraph, joint_freedoms: np.ndarray, order: in
     for e in np.flatnonzero(~loops_to_self).tolist():
         around[int(edges[e, 0])].append(e)
         around[int(edges[e, 1])].append(e)
+    body = _welded(len(graph.nodes), edges, np.asarray(joint_freedoms) == 0)
     out: dict[tuple[int, ...], Candidate] = {}
     for seed in seeds:
         if ground in seed or not all(reach_.reaches(v) for v in seed):
@@ -367,10 +369,28 @@ def candidate_groups(graph: CouplingGraph, joint_freedoms: np.ndarray, order: in
             signs.append(1.0 if inside_head else -1.0)
             if connects[e] and other not in outside and reach_.held(seed, e, other):
                 outside.add(other)
-        if len(outside) < 2:
-            continue
+        if len({body[v] for v in outside}) < 2:
+            continue  # links welded together are one body: the group is held by one link
         key = tuple(boundary)
         if key not in out:
             group = seed | reach_.pendant(seed)
             out[key] = Candidate(tuple(sorted(group)), key, tuple(signs), tuple(sorted(outside)))
     return list(out.values()), reach_
+
+
+def _welded(n: int, edges: np.ndarray, weld: np.ndarray) -> list[int]:
+    """(n,) one representative link of each set of links welded together (by joints with no
+    freedom: a fixed loop joint; Pinocchio merges the links of a fixed tree joint already)."""
+    parent = list(range(n))
+
+    def find(v: int) -> int:
+        while parent[v] != v:
+            parent[v] = parent[parent[v]]
+            v = parent[v]
+        return v
+
+    for e in np.flatnonzero(weld).tolist():
+        a, b = find(int(edges[e, 0])), find(int(edges[e, 1]))
+        if a != b:
+            parent[max(a, b)] = min(a, b)
+    return [find(v) for v in range(n)]

@@ -13,7 +13,6 @@ analysis may report back to the joint of the original file.
 from __future__ import annotations
 
 import copy
-import os
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
 
@@ -265,9 +264,8 @@ def parse(text: str) -> Mechanism:
 
 
 def chain_label(names: list[str]) -> str:
-    """Name of a chain of joints: their common prefix (as :mod:`urdf_ext._fold` names it) or their names."""
-    prefix = os.path.commonprefix(names).rstrip("_-.:/ ")
-    return prefix if len(names) > 1 and prefix else "+".join(names)
+    """Name of a chain of joints, as the reader names the joint it folds them into."""
+    return urdf_ext.chain_name(names, set()) if len(names) > 1 else names[0]
 
 
 # ---------------------------------------------------------------------------- chains

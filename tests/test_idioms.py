@@ -260,17 +260,12 @@ def test_a_wrong_rewriting_is_caught(workdir: Path) -> None:
     assert got.idle == 0 and _original("rssr").idle == 1
 
 
-#: A fixed loop (a weld) between two links is taken as two bodies by the idle rules: a group
-#: jointed to both counts two outside links (found by the MJCF export of the block below,
-#: which closes its pin R by welding a half of the ground to the ground).
-WELD_BUG = ("mechscrew.idle takes two links welded by a fixed loop for two outside links: the block turning "
-            "in a pin on a welded bearing is counted idle (idle 1, mobility 0 for 0 and 1)")
 
 
 @pytest.mark.parametrize(("chord", "steps"), [
     pytest.param(chord, steps, id=f"{chord}-{'+'.join(steps)}") for chord in ("R", "E")
     for steps in (["contact_rpp"], ["cut_elsewhere"], ["reroot"], ["contact_rpp", "reroot"])
-] + [pytest.param("R", [], id="R-mjcf", marks=pytest.mark.xfail(strict=False, reason=WELD_BUG)),
+] + [pytest.param("R", [], id="R-mjcf"),
      pytest.param("E", [], id="E-mjcf")])
 def test_planar_pair(chord: str, steps: list[str], workdir: Path) -> None:
     """A planar pair, which no bundled model has: the block of ``tests/_builders`` on a planar pair E
@@ -289,7 +284,7 @@ def test_planar_pair(chord: str, steps: list[str], workdir: Path) -> None:
     assert _answer(path, dict(rewritten.names)) == want, path
 
 
-@pytest.mark.parametrize("chord", ["R", "E", pytest.param("W", marks=pytest.mark.xfail(strict=False, reason=WELD_BUG))])
+@pytest.mark.parametrize("chord", ["R", "E", pytest.param("W")])
 def test_weld_is_one_body(chord: str, workdir: Path) -> None:
     """The block of :func:`test_planar_pair` with its pin R in a bearing welded (W, fixed) to the
     ground: the weld as a tree joint (Pinocchio merges the bearing into the ground) or as a loop,

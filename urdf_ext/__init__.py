@@ -5,6 +5,7 @@ files into a :class:`ClosedLoopModel`. The package knows XML dialects and kinema
 trees; it knows nothing of the Davies analysis.
 """
 
+from ._fold import chain_name
 from ._joint_types import LOOP_TYPES, freedom_labels, local_freedoms, orthonormal_pair
 from ._lazy import lazy_module
 from ._load import load
@@ -30,6 +31,7 @@ __all__ = [
     "UnsafeXMLError",
     "UnsafeXacroError",
     "UrdfExtError",
+    "chain_name",
     "freedom_labels",
     "kinematics_data",
     "lazy_module",

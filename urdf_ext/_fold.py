@@ -117,7 +117,7 @@ def classify(columns: list[np.ndarray], scale: float) -> str:
 _SEPARATORS = "_-.:/ "
 
 
-def _chain_name(names: list[str], taken: set[str]) -> str:
+def chain_name(names: list[str], taken: set[str]) -> str:
     """The folded joint's name: the words its joints' names share (``S1`` of ``S1_rx``,
     ``S1_ry``, ``S1_rz``; never a word cut short, such as ``S1_r``), or their names joined by +."""
     prefix = os.path.commonprefix(names)
@@ -201,5 +201,5 @@ def fold_tree(
             continue
         columns = [np.asarray(jacobian[:, tree.joints[c].idx_v]) for c in chain]
         kind = classify(columns, scale)
-        edges.append(TreeJoint(_chain_name(names, taken), kind, tuple(chain), parent, j, tuple(names)))
+        edges.append(TreeJoint(chain_name(names, taken), kind, tuple(chain), parent, j, tuple(names)))
     return tuple(edges)
