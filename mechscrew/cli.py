@@ -261,7 +261,8 @@ def _parser() -> argparse.ArgumentParser:
                        "per sample (default: text)")
     sweep.add_argument("--plot", metavar="OUT.png|OUT.svg", help="plot F_N, C_N and the rank margin")
     sweep.add_argument("--no-close", dest="close", action="store_false",
-                       help="analyse the samples as given (no continuation closure)")
+                       help="analyse the samples as given (no continuation closure); those whose loops or "
+                       "couplings are open there are not closed and have no counts")
     sweep.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation test "
                        "(default: the driven joints)")
     sweep.add_argument("--lambda", dest="order", type=int, choices=(6, 3), default=6,
@@ -303,7 +304,9 @@ def _parser() -> argparse.ArgumentParser:
     wmap.add_argument("--plot", metavar="OUT.png|OUT.svg", help="a heat map of the classes (slices for > 2 axes)")
     wmap.add_argument("--chunk", type=int, default=CHUNK,
                       help=f"configurations per chunk (bounds the memory; default {CHUNK:,})")
-    wmap.add_argument("--no-close", dest="close", action="store_false", help="do not close the loops")
+    wmap.add_argument("--no-close", dest="close", action="store_false",
+                      help="do not close the loops: the reference pose with the driven values, classed 'open as "
+                      "given' where its loops or couplings are open")
     wmap.add_argument("--workers", type=int, default=0, metavar="N", help="run the chunks on a dask.distributed "
                       "LocalCluster of N processes (default 0: in this process; needs dask.distributed)")
     wmap.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on an existing Dask scheduler")
@@ -595,6 +598,9 @@ def _sweep(args: argparse.Namespace) -> int:
     _emit(text, end="" if args.format == "csv" else "\n")
     note = sweep_report.gap_note(result)
     if note:
+        print(f"mechscrew: note: {note}", file=sys.stderr)
+    note = sweep_report.open_note(result)
+    if note and args.format != "text":  # the text summary says it already
         print(f"mechscrew: note: {note}", file=sys.stderr)
     return 0
 

@@ -44,6 +44,7 @@ __all__ = [
     "coordinate_unit",
     "link_placements",
     "loop_errors",
+    "loop_residual",
     "loop_residuals",
     "loop_velocities",
     "outside_limits",
@@ -379,6 +380,12 @@ def loop_errors(model: ClosedLoopModel, js: JointScrews) -> np.ndarray:
     return out
 
 
+def loop_residual(model: ClosedLoopModel, js: JointScrews) -> np.ndarray:
+    """(N,) largest closure error of any loop at each configuration [-] (:func:`loop_errors`; 0 without loops)."""
+    errors = loop_errors(model, js)
+    return errors.max(axis=1) if errors.shape[1] else np.zeros(len(js))
+
+
 def rotation_vector(rotations: np.ndarray) -> np.ndarray:
     """Rotation vectors (…, 3) of rotation matrices (…, 3, 3) [rad]."""
     cos = np.clip((np.trace(rotations, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
@@ -489,7 +496,15 @@ def coupling_errors(model: ClosedLoopModel, qs: np.ndarray) -> np.ndarray:
     if not model.couplings:
         return np.zeros((stack.shape[0], 0))
     rows = _coupling_rows(model)
-    dq = np.array([difference(model, model.q_ref, q) for q in stack]).reshape(-1, model.tree.nv)
+    tree = model.tree
+    joints = [tree.joints[j] for j in {c.successor_joint for c in model.couplings}
+              | {c.predecessor_joint for c in model.couplings}]
+    if all(joint.nq == 1 and joint.nv == 1 for joint in joints):  # vector-space joints: Δq = q − q_ref, all at once
+        dq = np.zeros((stack.shape[0], tree.nv))
+        for joint in joints:
+            dq[:, joint.idx_v] = stack[:, joint.idx_q] - model.q_ref[joint.idx_q]
+    else:
+        dq = np.array([difference(model, model.q_ref, q) for q in stack]).reshape(-1, tree.nv)
     return np.abs(dq @ rows.T)
 
 

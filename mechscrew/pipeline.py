@@ -287,8 +287,7 @@ class Pipeline:
             remaining = self.unlocked.size - locked.rank - idle_locked
         else:
             locked, remaining = motion_ranks, net - idle
-        errors = kinematics.loop_errors(self.model, js)
-        residual = errors.max(axis=1) if errors.shape[1] else np.zeros(len(js))
+        residual = kinematics.loop_residual(self.model, js)
         return StackResult(
             motion=motion_ranks, net_freedom=net, redundant_constraints=redundant, idle=idle, mobility=net - idle,
             locked_remaining=remaining, locked_rank=locked.rank, margin=motion_ranks.smallest_kept,

@@ -5,7 +5,8 @@ stacks, with no transition search between them (that is :func:`mechscrew.sweep`,
 paths). With ``close=True`` each configuration is first closed on its own (Gauss–Newton
 from it), and those that cannot be closed are marked. Without it the configurations are
 analysed as given, and those whose loops or couplings are open (a scaled residual above
-:data:`~mechscrew.closure.CLOSURE_TOL`, the tolerance ``check`` holds a pose to) are marked
+:data:`~mechscrew.closure.CLOSURE_TOL`, the tolerance ``check`` holds a pose to:
+:func:`mechscrew.as_given.given_closure`, as sweeps and maps without closure) are marked
 not closed (:attr:`Samples.open`), with their residual: they are no poses of the mechanism,
 and the reports (:mod:`mechscrew.sample_report`) neither count them nor give their counts.
 """
@@ -21,7 +22,7 @@ from urdf_ext import ClosedLoopModel
 
 from . import kinematics
 from .actuation import actuated_freedoms
-from .closure import CLOSURE_TOL
+from .as_given import given_closure, open_poses
 from .closure import close as close_loops
 from .exceptions import ClosureError, TrajectoryError
 from .pipeline import pipeline_for
@@ -79,7 +80,7 @@ class Samples:
     def open(self) -> np.ndarray:
         """(N,) configurations analysed as given whose loops or couplings are open (a finite
         residual above the closure tolerance); those that could not be closed are not among them."""
-        return readonly(~self.closed & np.isfinite(self.residual), bool)
+        return open_poses(self.closed, self.residual)
 
 
 def sample(
@@ -145,7 +146,8 @@ def sample(
             if progress is not None:
                 progress(int(min(start + CHUNK, rows.size)))
         if not close and (model.loops or model.couplings):
-            _mark_open(model, q, closed, residual)
+            residual, given = given_closure(model, q, residual)
+            closed &= given
     return Samples(
         model=model.name, source=model.source, q=readonly(q), closed=readonly(closed, bool),
         net_freedom=readonly(ints["net_freedom"], int),
@@ -155,11 +157,3 @@ def sample(
         residual=readonly(residual), ambiguous=readonly(ambiguous, bool),
     )
 
-
-def _mark_open(model: ClosedLoopModel, q: np.ndarray, closed: np.ndarray, residual: np.ndarray) -> None:
-    """Configurations taken as given whose loops (residual) or couplings do not close: not closed,
-    their residual the larger of the two (in place)."""
-    errors = kinematics.coupling_errors(model, q)
-    if errors.shape[1]:
-        np.maximum(residual, errors.max(axis=1), out=residual)
-    closed &= residual < CLOSURE_TOL

@@ -9,8 +9,7 @@ import math
 from collections import Counter
 from typing import Any
 
-import numpy as np
-
+from . import as_given
 from ._text import escape_controls
 from .sample import Samples
 
@@ -73,14 +72,7 @@ def open_note(samples: Samples) -> str:
     (how many, the largest residual, and the fix) and those that could not be closed; ``""`` when
     every configuration closed."""
     n, is_open = len(samples), samples.open
-    parts = []
-    if is_open.any():
-        worst = float(np.max(samples.residual[is_open]))
-        count = int(is_open.sum())
-        parts.append(f"{count} of {n} configurations {'are' if count != 1 else 'is'} not closed: "
-                     f"{'their' if count != 1 else 'its'} loops are open as given (largest closure residual "
-                     f"{worst:.3g}), so {'they have' if count != 1 else 'it has'} no counts; give --close to "
-                     "close each from itself first")
+    parts = [note] if (note := as_given.open_note(is_open, samples.residual)) else []
     failed = int((~samples.closed & ~is_open).sum())
     if failed:
         parts.append(f"{failed} of {n} configurations could not be closed and have no counts")

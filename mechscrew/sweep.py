@@ -29,6 +29,7 @@ from urdf_ext import ClosedLoopModel
 
 from . import kinematics, validate
 from .actuation import actuated_freedoms, declared_actuated
+from .as_given import given_closure, open_poses
 from .distances import stack_distances
 from .exceptions import ClosureError, ConfigurationError, TrajectoryError
 from .pipeline import pipeline_for
@@ -151,7 +152,9 @@ def _edge_finder(runner: Runner, values: np.ndarray, full: np.ndarray | None, q:
 class Sweep:
     """Result of :func:`sweep`: arrays with one entry per sample, and the transitions.
 
-    Counts of samples that could not be closed are −1, their margins NaN. ``gaps`` lists
+    Counts of samples that are not closed are −1, their margins NaN: those that could not be
+    closed, and those analysed as given (``close=False``) whose loops or couplings are open
+    (:attr:`open`, :func:`mechscrew.as_given.given_closure`), which keep their residual. ``gaps`` lists
     the samples k whose successor k + 1 is too far away (more than :data:`PATH_STEP` rad,
     lengths scaled by the model's size) for the samples to be a path: no transition is
     searched between them (analyse independent configurations with :func:`mechscrew.sample`).
@@ -184,17 +187,24 @@ class Sweep:
         """Whether every pair of neighbouring samples is close enough to search between."""
         return not self.gaps
 
+    @property
+    def open(self) -> np.ndarray:
+        """(N,) samples analysed as given whose loops or couplings are open (not closed, a finite
+        residual); those that could not be closed are not among them."""
+        return open_poses(self.closed, self.residual)
+
     def __len__(self) -> int:
         return int(self.q.shape[0])
 
 
-def _gaps(model: ClosedLoopModel, q: np.ndarray, closed: np.ndarray, driven: tuple[str, ...], values: np.ndarray,
+def _gaps(model: ClosedLoopModel, q: np.ndarray, measured: np.ndarray, driven: tuple[str, ...], values: np.ndarray,
           length: float) -> np.ndarray:
     """(N − 1,) whether sample k + 1 is too far from sample k for the two to be a path.
 
     Driven sweeps are measured in the driven values, given configurations in the joint
-    motion between them (samples that did not close are measured by their driven values
-    only, so the end of the closed range is still searched).
+    motion between them where ``measured`` (closed, or taken as given: samples that could not
+    be closed are measured by their driven values only, so the end of the closed range is
+    still searched).
     """
     out = np.zeros(max(q.shape[0] - 1, 0), dtype=bool)
     if driven:
@@ -202,7 +212,7 @@ def _gaps(model: ClosedLoopModel, q: np.ndarray, closed: np.ndarray, driven: tup
         steps = np.max(np.abs(np.diff(values, axis=0)) * scale, axis=1) if out.size else np.zeros(0)
         return steps > PATH_STEP
     for k in range(out.size):
-        if closed[k] and closed[k + 1]:
+        if measured[k] and measured[k + 1]:
             out[k] = kinematics.scaled_step(model, q[k], q[k + 1], length) > PATH_STEP
     return out
 
@@ -227,7 +237,8 @@ def sweep(
             of joint names, or .npy), or a mapping joint → N values [rad or m] of
             driven joints moved together.
         close: Close every sample from the previous one (continuation), holding the
-            driven joints; without it the samples are analysed as given.
+            driven joints; without it the samples are analysed as given, and those whose
+            loops or couplings are open there are not closed (their residual kept).
         order: λ, 6 or 3.
         actuated: Joints locked for the actuation test (default: the driven joints,
             or the joints the file declares actuated for full configurations).
@@ -316,13 +327,21 @@ def _sweep(
         if progress is not None:
             progress(k + 1)
     js = kinematics.screws(model, q[closed], centres=True) if closed.any() else None
+    margin, locked_margin, residual = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
+    if js is not None and not close and (model.loops or model.couplings):
+        # As given: the samples whose loops or couplings are open are no poses of the mechanism.
+        rows = np.flatnonzero(closed)
+        residual[rows], given = given_closure(model, q[rows], kinematics.loop_residual(model, js))
+        closed[rows[~given]] = False
+        js = None if not given.any() else js if given.all() else js.select(given)
     result = pipeline.evaluate(js, spectra=True) if js is not None else None
     arrays = {key: np.full(n, -1, dtype=int) for key in KEYS}
-    margin, locked_margin, residual = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
     if result is not None:
         for key in KEYS:
             arrays[key][closed] = getattr(result, key)
-        margin[closed], locked_margin[closed], residual[closed] = result.margin, result.locked_margin, result.residual
+        margin[closed], locked_margin[closed] = result.margin, result.locked_margin
+        if close or not model.couplings:  # as given with couplings: the larger error, kept above
+            residual[closed] = result.residual
     distance, near = np.full(n, np.nan), np.zeros(n, dtype=bool)
     if result is not None and js is not None:
         kept, dropped, change = stack_distances(pipeline, js, np.asarray(result.motion.blocks), tolerance,
@@ -343,7 +362,8 @@ def _sweep(
         ambiguous = np.zeros(n, dtype=bool)
         ambiguous[closed] = result.ambiguous
         singular |= ambiguous
-    gaps = _gaps(model, q, closed, driven, values, pipeline.length)
+    # Given configurations are measured whether or not their loops are open as given: the path is theirs.
+    gaps = _gaps(model, q, closed | open_poses(closed, residual), driven, values, pipeline.length)
     transitions = locate(runner, values, q, closed, arrays, margin, locked_margin, full, gaps)
     return Sweep(
         model=model.name, source=model.source, driven=driven, actuated=tuple(actuated), values=readonly(values),

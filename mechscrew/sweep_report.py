@@ -11,11 +11,12 @@ from typing import Any
 
 import numpy as np
 
+from . import as_given
 from ._text import join_lines
 from .sweep import PATH_STEP, SCHEMA, Stretch, Sweep, Transition
 from .tolerance import FAR_DISTANCE
 
-__all__ = ["plot", "to_csv", "to_dict", "to_json", "to_text"]
+__all__ = ["gap_note", "open_note", "plot", "to_csv", "to_dict", "to_json", "to_text"]
 
 
 def _number(x: float) -> float | None:
@@ -60,7 +61,8 @@ def _transition(tr: Transition) -> dict[str, Any]:
 def to_dict(sweep: Sweep) -> dict[str, Any]:
     """The sweep as plain data, following the ``mechscrew.sweep/1`` contract.
 
-    A sample that did not close has ``null`` counts, margin and residual (never -1).
+    A sample that did not close has ``null`` counts, margin and residual (never -1); one taken
+    as given with its loops open (:attr:`~mechscrew.sweep.Sweep.open`) keeps its closure residual.
     """
     samples = []
     for k in range(len(sweep)):
@@ -104,6 +106,13 @@ def gap_note(sweep: Sweep) -> str | None:
             "independent configurations")
 
 
+def open_note(sweep: Sweep) -> str:
+    """One line saying how many samples taken as given have their loops open (with the largest
+    residual and the fix), as ``sample`` says it; ``""`` when none has."""
+    return as_given.open_note(sweep.open, sweep.residual, "samples",
+                              "drop --no-close to close each from the previous one first")
+
+
 def to_json(sweep: Sweep) -> str:
     """The sweep as JSON text."""
     return json.dumps(to_dict(sweep), indent=2)
@@ -145,18 +154,23 @@ def to_text(sweep: Sweep) -> str:
         lines.append(f"actuated (locked for the actuation test): {shown}")
     lines.append("")
     lines.append("  samples        F_N  C_N  idle  locked  closed")
-    start = 0
+    start, is_open = 0, sweep.open
     for k in range(1, n + 1):
         if k == n or (sweep.net_freedom[k], sweep.redundant_constraints[k], sweep.idle[k], sweep.locked_remaining[k],
-                      sweep.closed[k]) != (sweep.net_freedom[start], sweep.redundant_constraints[start],
-                                           sweep.idle[start], sweep.locked_remaining[start], sweep.closed[start]):
+                      sweep.closed[k], is_open[k]) != (sweep.net_freedom[start], sweep.redundant_constraints[start],
+                                                          sweep.idle[start], sweep.locked_remaining[start],
+                                                          sweep.closed[start], is_open[start]):
             span = f"{start}–{k - 1}" if k - 1 > start else f"{start}"
             if sweep.closed[start]:
                 lines.append(f"  {span:<13} {sweep.net_freedom[start]:>4} {sweep.redundant_constraints[start]:>4} "
                              f"{sweep.idle[start]:>5} {sweep.locked_remaining[start]:>7}  yes")
             else:
-                lines.append(f"  {span:<13}    -    -     -       -  no (closure fails)")
+                why = "open as given" if is_open[start] else "closure fails"
+                lines.append(f"  {span:<13}    -    -     -       -  no ({why})")
             start = k
+    note = open_note(sweep)
+    if note:
+        lines += ["", note[0].upper() + note[1:] + "."]
     if sweep.transitions:
         lines.append("")
         lines.append("Transitions:")
@@ -173,7 +187,7 @@ def to_text(sweep: Sweep) -> str:
         lines.append("")
         lines.append(f"No decision comes within {sweep.tolerance.angle:.3g} rad along the path (nearest: "
                      f"{sweep.distance[k]:.2g} rad at {_fmt_at(_sample_at(sweep, k))}).")
-    elif not sweep.stretches:
+    elif not sweep.stretches and closed:  # (nothing closed: no decision was measured)
         lines.append("")
         lines.append(f"No decision comes within {sweep.tolerance.angle:.3g} rad along the path (every one is far).")
     if sweep.stretches:

@@ -262,8 +262,9 @@ def locate(
                     hi = mid
             q_star = point(k, hi, q_lo) if hi < 1.0 else q[k + 1]
             record(k, hi, q_star, counts(k), counts(k + 1), False, q[k])
-        elif closed[k] != closed[k + 1]:
-            # Closure is lost between the samples: bisect from the closed side to the edge.
+        elif closed[k] != closed[k + 1] and runner.do_close:
+            # Closure is lost between the samples: bisect from the closed side to the edge (taken as
+            # given, an open sample is no pose of the mechanism: there is no edge of its range to find).
             inside = k if closed[k] else k + 1
             good, bad, q_good = float(inside - k), float(k + 1 - inside), q[inside]
             tol_s = validate.location_tol(runner.tol, _span(values, full, k), values)

@@ -18,7 +18,10 @@ Classes (:data:`CLASSES`, the code is the index):
 - ``constraint singular``: F_N or C_N differs from the generic counts;
 - ``actuation singular``: only the motions left with the actuated joints locked differ;
 - ``idle change``: only the number of idle freedoms differs;
-- ``not closable``: the loops cannot be closed there (out of reach).
+- ``not closable``: the loops cannot be closed there (out of reach);
+- ``open as given``: without closure (``close=False``), the loops or couplings are open at the
+  reference pose with the driven values (:func:`mechscrew.as_given.given_closure`, the
+  tolerance ``check`` holds a pose to): no pose of the mechanism, so no counts, its residual kept.
 
 The closure (:mod:`mechscrew.map_closure`) is, on a grid, a **continuation along the grid
 lines**: the first point of each line (along the last axis longer than 1) is closed by
@@ -56,6 +59,7 @@ from urdf_ext import ClosedLoopModel
 
 from . import kinematics, validate, workspace_map_dask, workspace_map_io
 from .actuation import actuated_freedoms
+from .as_given import given_closure, open_poses
 from .distances import stack_distances
 from .exceptions import ConfigurationError, OutputError, TrajectoryError
 from .map_closure import CHAIN, Closer, close_chains, close_lines, first_column
@@ -70,7 +74,8 @@ __all__ = ["CHUNK", "CLASSES", "SCHEMA", "LazyMap", "WorkspaceMap", "parse_grid"
 
 SCHEMA = "mechscrew.map/1"
 #: Class names; a configuration's ``code`` is the index.
-CLASSES = ("generic", "near-singular", "constraint singular", "actuation singular", "idle change", "not closable")
+CLASSES = ("generic", "near-singular", "constraint singular", "actuation singular", "idle change", "not closable",
+           "open as given")
 #: Configurations per chunk (whole grid lines: at least one line).
 CHUNK = 32768
 #: Configurations analysed at once (a chunk is closed whole, then analysed in parts of this size).
@@ -85,7 +90,8 @@ MAX_CONFIGURATIONS = 100_000_000
 class WorkspaceMap:
     """Result of :func:`workspace_map`: one row per configuration (C order over the grid).
 
-    Counts of configurations that could not be closed are −1, their distances NaN.
+    Counts of configurations that are not closed are −1, their distances NaN: those that could
+    not be closed, and those taken as given whose loops or couplings are open (:attr:`open`).
 
     Attributes:
         model: Model name.
@@ -94,7 +100,7 @@ class WorkspaceMap:
         shape: The grid's shape, or ``(N,)`` for scattered samples.
         values: (N, d) driven values [rad or m].
         q: (N, nq) configurations analysed (closed where ``closed``).
-        closed: (N,) whether the loops closed.
+        closed: (N,) whether the loops closed (were closed, or are closed as given).
         net_freedom: F_N.
         redundant_constraints: C_N.
         idle: Idle freedoms.
@@ -103,6 +109,9 @@ class WorkspaceMap:
         distance: First-order distance to the nearest other state of constraint [rad,
             lengths / L]: of the nearest kept decision, or of the farthest dropped one where
             the rank is below the generic rank.
+        residual: Largest loop-closure error (scaled) [-] or, taken as given, coupling error
+            [rad or m], whichever is larger; NaN where the loops could not be closed (and in
+            files written before the column was added).
         code: (N,) class code, an index into :data:`CLASSES`.
         generic: The generic counts (``KEYS`` → count); −1 when nothing closed.
         actuated: Joints locked for the actuation count.
@@ -123,6 +132,7 @@ class WorkspaceMap:
     locked_remaining: np.ndarray
     rank: np.ndarray
     distance: np.ndarray
+    residual: np.ndarray
     code: np.ndarray
     generic: Mapping[str, int]
     actuated: tuple[str, ...]
@@ -131,6 +141,12 @@ class WorkspaceMap:
 
     def __len__(self) -> int:
         return int(self.code.shape[0])
+
+    @property
+    def open(self) -> np.ndarray:
+        """(N,) configurations taken as given whose loops or couplings are open (not closed, a
+        finite residual); those that could not be closed are not among them."""
+        return open_poses(self.closed, self.residual)
 
     def counts(self) -> dict[str, int]:
         """Number of configurations of each class (every class listed)."""
@@ -152,6 +168,7 @@ class WorkspaceMap:
             net_freedom=ints("net_freedom"), redundant_constraints=ints("redundant_constraints"), idle=ints("idle"),
             locked_remaining=ints("locked_remaining"), rank=ints("rank"),
             distance=readonly(np.asarray(columns["distance"], dtype=float)),
+            residual=readonly(np.asarray(columns["residual"], dtype=float)),
             code=readonly(np.asarray(columns["code"], dtype=np.int8), np.int8), generic=dict(info["generic"]),
             actuated=tuple(info["actuated"]), tolerance=info["tolerance"], scattered=bool(info["scattered"]))
 
@@ -286,7 +303,7 @@ def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
         out["values"][:], out["q"][:], out["closed"][:] = values, q, closed
         for start in range(0, q.shape[0], _ANALYSED):  # the analysis's temporaries stay in cache
             rows = slice(start, start + _ANALYSED)
-            _analyse(pipeline, js.select(rows), closed[rows], setup.tolerance, out, rows)
+            _analyse(pipeline, js.select(rows), closed[rows], setup.tolerance, out, rows, not setup.close)
     del out["distance"], out["code"]  # set once the generic counts are known
     return job.start, out
 
@@ -302,7 +319,7 @@ def _columns(n: int, d: int, nq: int, folder: Path | None) -> dict[str, np.ndarr
         "values": ((n, d), float), "q": ((n, nq), float), "closed": ((n,), bool),
         **{key: ((n,), np.int32) for key in workspace_map_io.INT_COLUMNS},
         "kept": ((n,), float), "dropped": ((n,), float), "change": ((n,), np.int32), "ambiguous": ((n,), bool),
-        "distance": ((n,), float), "code": ((n,), np.int8),
+        "distance": ((n,), float), "code": ((n,), np.int8), "residual": ((n,), float),
     }
     if folder is None:
         return {name: np.zeros(shape, dtype=dtype) for name, (shape, dtype) in specs.items()}
@@ -311,26 +328,34 @@ def _columns(n: int, d: int, nq: int, folder: Path | None) -> dict[str, np.ndarr
 
 
 def _analyse(pipeline: Pipeline, screws: kinematics.JointScrews, closed: np.ndarray, tolerance: DesignTolerance,
-             out: dict[str, np.ndarray], rows: slice) -> None:
-    """Counts and distances of one chunk (the screws, with centres, of its configurations), written
-    into the columns' rows."""
+             out: dict[str, np.ndarray], rows: slice, as_given: bool = False) -> None:
+    """Counts, distances and residuals of one chunk (the screws, with centres, of its configurations),
+    written into the columns' rows. ``as_given``: the configurations were not closed, and those whose
+    loops or couplings are open (by the residual the analysis computes) are not closed either."""
     n = len(screws)
     ints = {key: np.full(n, -1, dtype=np.int32) for key in workspace_map_io.INT_COLUMNS}
     kept, dropped, change = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n, dtype=np.int32)
-    ambiguous = np.zeros(n, dtype=bool)
-    if closed.any():
-        js = screws if closed.all() else screws.select(closed)
+    ambiguous, residual = np.zeros(n, dtype=bool), np.full(n, np.nan)
+    ok = np.array(closed, dtype=bool)
+    if ok.any():
+        js = screws if ok.all() else screws.select(ok)
         result = pipeline.evaluate(js, spectra=True)
+        residual[ok] = result.residual
+        distances = stack_distances(pipeline, js, np.asarray(result.motion.blocks), tolerance, result.spectra)
+        given: np.ndarray | slice = slice(None)  # of the analysed configurations, those closed
+        model = pipeline.model
+        if as_given and (model.loops or model.couplings):
+            residual[ok], given = given_closure(model, np.asarray(out["q"][rows])[ok], result.residual)
+            ok[ok] = given
         for key in KEYS:
-            ints[key][closed] = getattr(result, key)
-        ints["rank"][closed] = np.asarray(result.motion.rank)
-        kept[closed], dropped[closed], change[closed] = stack_distances(
-            pipeline, js, np.asarray(result.motion.blocks), tolerance, result.spectra)
-        ambiguous[closed] = result.ambiguous
+            ints[key][ok] = np.asarray(getattr(result, key))[given]
+        ints["rank"][ok] = np.asarray(result.motion.rank)[given]
+        kept[ok], dropped[ok], change[ok] = (np.asarray(d)[given] for d in distances)
+        ambiguous[ok] = np.asarray(result.ambiguous)[given]
     for key, array in ints.items():
         out[key][rows] = array
     out["kept"][rows], out["dropped"][rows], out["change"][rows] = kept, dropped, change
-    out["ambiguous"][rows] = ambiguous
+    out["ambiguous"][rows], out["residual"][rows], out["closed"][rows] = ambiguous, residual, ok
 
 
 def _tally(part: Mapping[str, np.ndarray], tally: Counter[tuple[int, ...]]) -> None:
@@ -354,7 +379,8 @@ def _classify(out: dict[str, np.ndarray], chunk: int, tally: Counter[tuple[int, 
     for start in range(0, n, chunk):
         part = slice(start, start + chunk)
         ok = np.asarray(out["closed"][part])
-        col = {key: np.asarray(out[key][part]) for key in (*KEYS, "rank", "change", "ambiguous", "kept", "dropped")}
+        col = {key: np.asarray(out[key][part])
+               for key in (*KEYS, "rank", "change", "ambiguous", "kept", "dropped", "residual")}
         code = np.zeros(ok.size, dtype=np.int8)
         code[(col["change"] != 0) | col["ambiguous"]] = 1
         code[col["idle"] != generic["idle"]] = 4
@@ -362,6 +388,7 @@ def _classify(out: dict[str, np.ndarray], chunk: int, tally: Counter[tuple[int, 
         code[(col["net_freedom"] != generic["net_freedom"])
              | (col["redundant_constraints"] != generic["redundant_constraints"])] = 2
         code[~ok] = 5
+        code[open_poses(ok, col["residual"])] = 6
         out["code"][part] = code
         out["distance"][part] = np.where(col["rank"] < generic["rank"], col["dropped"], col["kept"])
     return {key: int(generic[key]) for key in KEYS}

@@ -256,7 +256,7 @@ class LazyMap:
         shape: The grid's shape, or ``(N,)`` for scattered samples.
         columns: ``values`` (N, d) [rad or m], ``q`` (N, nq), ``closed``, the counts
             (``net_freedom``, ``redundant_constraints``, ``idle``, ``locked_remaining``,
-            ``rank``), ``distance`` [rad, lengths / L], ``code`` → dask array.
+            ``rank``), ``distance`` [rad, lengths / L], ``code``, ``residual`` [-] → dask array.
         generic: The generic counts.
         actuated: Joints locked for the actuation count.
         tolerance: Design tolerance of the near-singular class.
@@ -356,7 +356,7 @@ def _read_lazy(path: str | Path, schema: str, chunk: int, dask: Any, da: Any) ->
     # The graph's keys name this file as it is now (a rewritten file, or another chunking, is another graph).
     version = f"{_version(path)}-{chunk}"
     if workspace_map_io.output_format(path) == "npz":
-        members = workspace_map_io.npz_members(path)
+        members = workspace_map_io.with_added(workspace_map_io.npz_members(path))
         for name in workspace_map_io.COLUMNS:
             array = members[name]
             columns[name] = da.from_array(array, chunks=(max(1, chunk), *array.shape[1:]), asarray=False,
@@ -365,9 +365,13 @@ def _read_lazy(path: str | Path, schema: str, chunk: int, dask: Any, da: Any) ->
         return LazyMap(columns=columns, **info)
     groups = workspace_map_io.parquet_row_groups(path)
     n = sum(groups)
+    stored = workspace_map_io.stored_columns(path)
     first = {name: workspace_map_io.read_parquet_rows(path, 0, name, info["driven"]) if groups else None
-             for name in workspace_map_io.COLUMNS}
+             for name in stored}
     for name in workspace_map_io.COLUMNS:
+        if name not in stored:  # added after the file was written
+            columns[name] = da.full((n,), np.nan, chunks=(max(1, max(groups, default=1)),))
+            continue
         sample = first[name]
         if sample is None or n == 0:
             columns[name] = da.zeros((0,), dtype=float)

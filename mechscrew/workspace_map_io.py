@@ -10,12 +10,14 @@ Two formats, chosen by the suffix (:data:`FORMATS`):
   closed configuration as one fixed-size list of nq floats (a polars ``Array``, a pandas
   column of arrays), ``closed``, the counts (``net_freedom``, ``redundant_constraints``,
   ``idle``, ``locked_remaining``, ``rank``, int32), ``distance`` [rad, lengths / L],
-  ``code`` (int8) and ``class`` (the class name, a dictionary column: a pandas
-  ``Categorical``). The map's metadata is JSON under the key ``mechscrew`` of the file's
+  ``code`` (int8), ``class`` (the class name, a dictionary column: a pandas
+  ``Categorical``) and ``residual`` (the closure residual [-], NaN where the loops could not
+  be closed). The map's metadata is JSON under the key ``mechscrew`` of the file's
   key-value metadata (:func:`parquet_metadata` reads it). Rows are written chunk by chunk,
   one row group each, so memory is bounded by the row group.
 
-Both are written to a temporary file in the target's folder and replaced atomically.
+Columns are only ever added, at the end (:data:`ADDED`): a file written before one was added
+reads it as NaN. Both are written to a temporary file in the target's folder and replaced atomically.
 The metadata is passed around as the NPZ holds it: name → small numpy array.
 """
 
@@ -34,15 +36,17 @@ import numpy as np
 from .exceptions import OutputError
 from .tolerance import DesignTolerance
 
-__all__ = ["COLUMNS", "FORMATS", "INT_COLUMNS", "METADATA_KEY", "ROW_GROUP", "check", "map_info", "metadata",
+__all__ = ["ADDED", "COLUMNS", "FORMATS", "INT_COLUMNS", "METADATA_KEY", "ROW_GROUP", "check", "map_info", "metadata",
            "npz_members", "output_format", "parquet_metadata", "parquet_row_groups", "read", "read_parquet_rows",
-           "require", "write"]
+           "require", "stored_columns", "with_added", "write"]
 
 #: Accepted suffixes of a map file.
 FORMATS = (".npz", ".parquet")
 #: Columns of a map file besides the driven values (``values`` in the NPZ, one column a joint in Parquet).
 COLUMNS = ("values", "q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank",
-           "distance", "code")
+           "distance", "code", "residual")
+#: Float columns added after the first map files: a file without one reads it as NaN.
+ADDED = ("residual",)
 #: The metadata items of a map, as the NPZ holds them (name → small array); nothing else is read.
 META_NAMES = ("schema", "model", "source", "driven", "shape", "class_names", "generic_keys", "generic", "actuated",
               "scattered", "tolerance")
@@ -52,7 +56,7 @@ ROW_GROUP = 65_536
 METADATA_KEY = b"mechscrew"
 #: Parquet columns that are not driven values (a driven joint may not be named so).
 _RESERVED = ("q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank", "distance",
-             "code", "class")
+             "code", "class", "residual")
 #: The integer columns: the counts and the rank of M_N, −1 where a configuration did not close.
 INT_COLUMNS = ("net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank")
 _PYARROW = "install the parquet extra: pip install 'mechscrew[parquet]' (pyarrow)"
@@ -182,7 +186,8 @@ def _schema(pa: Any, driven: Sequence[str], nq: int, meta: Mapping[str, Any]) ->
     fields += [pa.field("q", pa.list_(pa.float64(), nq), nullable=False), pa.field("closed", pa.bool_(), False)]
     fields += [pa.field(name, pa.int32(), nullable=False) for name in INT_COLUMNS]
     fields += [pa.field("distance", pa.float64()), pa.field("code", pa.int8(), nullable=False),
-               pa.field("class", pa.dictionary(pa.int8(), pa.string()), nullable=False)]
+               pa.field("class", pa.dictionary(pa.int8(), pa.string()), nullable=False),
+               pa.field("residual", pa.float64())]
     return pa.schema(fields, metadata={METADATA_KEY: json.dumps(meta).encode()})
 
 
@@ -208,6 +213,7 @@ def _write_parquet(columns: Mapping[str, np.ndarray], meta: Mapping[str, np.ndar
             arrays.append(pa.array(np.asarray(columns["distance"][part], dtype=float), from_pandas=False))
             code = np.asarray(columns["code"][part], dtype=np.int8)
             arrays += [pa.array(code), pa.DictionaryArray.from_arrays(pa.array(code), classes)]
+            arrays.append(pa.array(np.asarray(columns["residual"][part], dtype=float), from_pandas=False))
             writer.write_table(pa.Table.from_arrays(arrays, schema=schema), row_group_size=max(1, rows))
 
 
@@ -228,6 +234,34 @@ def parquet_metadata(path: str | Path) -> dict[str, np.ndarray]:
         return _meta_arrays(json.loads(raw)) if raw is not None else {}
     except (ValueError, KeyError, TypeError, AttributeError):
         return {}
+
+
+def stored_columns(path: str | Path) -> tuple[str, ...]:
+    """The :data:`COLUMNS` a map file holds (``values`` always: its columns are the driven joints'):
+    a file written before a column of :data:`ADDED` was added lacks it.
+
+    Raises:
+        OutputError: The file cannot be read (or is Parquet without pyarrow).
+    """
+    if output_format(path) == "npz":
+        members = npz_members(path)
+        return tuple(name for name in COLUMNS if name in members)
+    pa = _pyarrow(path)
+    try:
+        names = set(pa.parquet.read_schema(Path(path)).names)
+    except (OSError, pa.ArrowException) as err:
+        raise OutputError(str(path), f"cannot be read ({err})", "give a Parquet file written by mechscrew map") \
+            from err
+    return tuple(name for name in COLUMNS if name == "values" or name in names)
+
+
+def with_added(columns: Mapping[str, Any]) -> dict[str, Any]:
+    """The columns with those of :data:`ADDED` that a file lacks, as NaN (as many rows as ``code``)."""
+    out = dict(columns)
+    for name in ADDED:
+        if name not in out:
+            out[name] = np.full(columns["code"].shape[0], np.nan)
+    return out
 
 
 def parquet_row_groups(path: str | Path) -> list[int]:
@@ -316,16 +350,18 @@ def read(path: str | Path, schema: str) -> tuple[dict[str, np.ndarray], dict[str
             driven = [str(x) for x in meta["driven"]]
             pa = _pyarrow(path)
             try:
-                columns = {name: read_parquet_rows(path, None, name, driven) for name in COLUMNS}
+                stored = stored_columns(path)
+                columns = {name: read_parquet_rows(path, None, name, driven) for name in COLUMNS if name in stored}
             except (OSError, pa.ArrowException) as err:
                 raise OutputError(str(path), f"cannot be read ({err})", "give a file written by mechscrew map") \
                     from err
         else:
             members = npz_members(path)
-            missing = [name for name in COLUMNS if name not in members]
+            missing = [name for name in COLUMNS if name not in members and name not in ADDED]
             if missing:
                 raise OutputError(str(path), f"has no column {missing[0]}", "give an NPZ written by mechscrew map")
-            columns = {name: members[name] for name in COLUMNS}
+            columns = {name: members[name] for name in COLUMNS if name in members}
+        columns = with_added(columns)
         check(path, meta, columns)
     except (KeyError, ValueError, TypeError, AttributeError, IndexError, MemoryError) as err:
         raise OutputError(str(path), "cannot be read (" + " ".join(str(err).split()) + ")",
@@ -363,7 +399,7 @@ def check(path: str | Path, meta: Mapping[str, np.ndarray], columns: Mapping[str
     tolerance = np.asarray(meta["tolerance"])
     if tolerance.shape != (2,) or tolerance.dtype.kind != "f":
         raise bad("tolerance is not an angle and a length")
-    kinds = {"values": "f", "q": "f", "closed": "b", "distance": "f", "code": "iu",
+    kinds = {"values": "f", "q": "f", "closed": "b", "distance": "f", "code": "iu", "residual": "f",
              **dict.fromkeys(INT_COLUMNS, "iu")}
     n = columns["code"].shape[0] if getattr(columns["code"], "ndim", 0) == 1 else -1
     if n < 0:

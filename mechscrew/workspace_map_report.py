@@ -6,12 +6,17 @@ from pathlib import Path
 
 import numpy as np
 
+from . import as_given
 from .workspace_map import CLASSES, WorkspaceMap
 
-__all__ = ["COLOURS", "plot", "to_text"]
+__all__ = ["COLOURS", "open_note", "plot", "to_text"]
 
 #: One colour per class of :data:`mechscrew.workspace_map.CLASSES`.
-COLOURS = ("#d9ead3", "#f6b26b", "#cc0000", "#3d85c6", "#8e7cc3", "#999999")
+COLOURS = ("#d9ead3", "#f6b26b", "#cc0000", "#3d85c6", "#8e7cc3", "#999999", "#e6e6e6")
+
+#: The classes every summary and legend lists, even at 0; those added to CLASSES later (``open as
+#: given``) are listed only where they occur, so that a map without them reads as before.
+_FIRST_CLASSES = 6
 
 #: Most slices drawn for a map of more than 2 driven coordinates.
 MAX_SLICES = 6
@@ -23,13 +28,24 @@ def to_text(result: WorkspaceMap) -> str:
     where = "scattered samples" if result.scattered else "grid " + " x ".join(str(s) for s in result.shape)
     lines = [f"{result.model}: {len(result):,} configurations over {', '.join(result.driven)} ({where})",
              f"generic counts: {generic}"]
-    lines += [f"  {name:<20} {count:>10,}" for name, count in result.counts().items()]
+    lines += [f"  {name:<20} {count:>10,}" for name, count in result.counts().items()
+              if count or CLASSES.index(name) < _FIRST_CLASSES]
     fewer = int(np.count_nonzero(np.asarray(result.closed)
                                  & (np.asarray(result.net_freedom) < result.generic["net_freedom"])))
     if fewer:  # the most common state has more freedoms than some configurations: it is itself singular
         lines.append(f"note: {fewer:,} configurations have fewer freedoms than the generic counts: the map lies "
                      "mostly in a singular set; widen the grid so that generic configurations are the majority")
+    note = open_note(result)
+    if note:
+        lines.append(f"note: {note}")
     return "\n".join(lines)
+
+
+def open_note(result: WorkspaceMap) -> str:
+    """One line saying how many configurations taken as given have their loops open (with the
+    largest residual and the fix), as ``sample`` says it; ``""`` when none has."""
+    return as_given.open_note(result.open, result.residual, "configurations",
+                              "drop --no-close to close each by continuation first")
 
 
 def plot(result: WorkspaceMap, path: str | Path) -> None:
@@ -79,7 +95,8 @@ def plot(result: WorkspaceMap, path: str | Path) -> None:
             ax.set_yticks([])
         ax.set_title(title, fontsize=9)
     counts = result.counts()
-    handles = [Patch(color=c, label=f"{name} ({counts[name]:,})") for name, c in zip(CLASSES, COLOURS, strict=True)]
+    handles = [Patch(color=c, label=f"{name} ({counts[name]:,})") for name, c in zip(CLASSES, COLOURS, strict=True)
+               if counts[name] or CLASSES.index(name) < _FIRST_CLASSES]
     fig.legend(handles=handles, loc="center right", fontsize=8, framealpha=0.9)
     fig.suptitle(f"{result.model}: workspace map ({len(result):,} configurations)", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1 - 2.0 / fig.get_figwidth(), 1))

@@ -81,3 +81,30 @@ def rigid_motion(seed: int) -> np.ndarray:
     out = np.eye(4)
     out[:3, :3], out[:3, 3] = q, rng.normal(scale=3.0, size=3)
     return out
+
+
+_INERTIAL = '<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>'
+
+
+def four_bar_with_tip(path: Path) -> urdf_ext.ClosedLoopModel:
+    """models/four_bar.urdf with a link ``tip`` hung from its rocker by a revolute ``T``: turning T
+    alone keeps the loop closed (the tip is outside it)."""
+    text = (Path(__file__).resolve().parents[1] / "models" / "four_bar.urdf").read_text()
+    tip = (f'<link name="tip">{_INERTIAL}</link><joint name="T" type="revolute"><parent link="rocker"/>'
+           '<child link="tip"/><origin xyz="0 1 0"/><axis xyz="1 0 0"/>'
+           '<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>')
+    path.write_text(text.replace("</robot>", tip + "</robot>"))
+    return urdf_ext.load(path)
+
+
+def mimic_pair(path: Path, multiplier: float | None = 2.0) -> urdf_ext.ClosedLoopModel:
+    """A 2R tree ``j1``, ``j2`` (pins along z, 1 m apart); ``j2`` mimics ``j1`` ``multiplier`` times
+    over (a coupling, no loop), or is free with ``None``."""
+    links = "".join(f'<link name="{n}">{_INERTIAL}</link>' for n in ("base", "a", "b"))
+    mimic = "" if multiplier is None else f'<mimic joint="j1" multiplier="{multiplier}"/>'
+    joints = "".join(
+        f'<joint name="{n}" type="revolute"><parent link="{p}"/><child link="{c}"/><origin xyz="{x} 0 0"/>'
+        f'<axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/>{m}</joint>'
+        for n, p, c, x, m in (("j1", "base", "a", 0, ""), ("j2", "a", "b", 1, mimic)))
+    path.write_text(f'<robot name="mimic">{links}{joints}</robot>')
+    return urdf_ext.load(path)

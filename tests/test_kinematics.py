@@ -81,3 +81,25 @@ def test_loop_frames_and_centres_are_pinocchios_placements(monkeypatch: pytest.M
                 assert np.allclose(frames[k, i], placement @ offset, atol=1e-12)
         for e, tj in enumerate(model.tree_joints):  # a tree joint's centre: its last Pinocchio joint's origin
             assert np.allclose(js.centres[k, e], data.oMi[tj.joints[-1]].translation, atol=1e-12)
+
+
+@pytest.mark.parametrize("kind", ["revolute", "continuous"])
+def test_coupling_errors_of_a_stack_are_those_of_the_loop_residuals(kind: str, tmp_path) -> None:
+    """The couplings' errors on a whole stack (Δq taken at once for one-coordinate joints, by Pinocchio's
+    difference for a continuous joint's cos/sin pair) equal the coupling rows of loop_residuals, pose by
+    pose, and |j2 − 2 j1| for j2 mimicking j1 twice over [rad]."""
+    from ._builders import mimic_pair
+
+    path = tmp_path / "mimic.urdf"
+    mimic_pair(path)
+    path.write_text(path.read_text().replace('type="revolute"', f'type="{kind}"'))
+    model = urdf_ext.load(path)
+    rng = np.random.default_rng(3)
+    pairs = rng.uniform(-1.0, 1.0, (6, 2))
+    qs = np.stack([kinematics.set_joint_values(model, model.q_ref, {"j1": a, "j2": b}) for a, b in pairs])
+    errors = kinematics.coupling_errors(model, qs)
+    (name,) = [c.name for c in model.couplings]
+    assert errors.shape == (6, 1)
+    assert errors[:, 0] == pytest.approx([kinematics.loop_residuals(model, q).per_owner()[name] for q in qs],
+                                         abs=1e-12)
+    assert errors[:, 0] == pytest.approx(np.abs(pairs[:, 1] - 2.0 * pairs[:, 0]), abs=1e-12)

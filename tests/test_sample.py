@@ -82,6 +82,7 @@ def test_sweep_over_unrelated_samples_says_they_are_not_a_path() -> None:
     qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 1.0) for _ in range(6)])
     result = mechscrew.sweep(model, qs, close=False)
     assert not result.is_path and len(result.gaps) >= 1
+    assert result.open.all()  # measured as given, although none is a pose of the Delta
     assert all(int(tr.parameter) not in result.gaps for tr in result.transitions)
 
 
@@ -99,5 +100,8 @@ def test_cli_sweep_notes_a_trajectory_that_is_not_a_path(tmp_path, capsys) -> No
 
     report = json.loads(captured.out)
     assert report["path"] is False and report["gaps"]
-    (line,) = captured.err.strip().splitlines()
+    # Taken as given, the random poses are no poses of the Delta: a second note says they are open.
+    line, opened = captured.err.strip().splitlines()
     assert line.startswith("mechscrew: note:") and "not a path" in line
+    assert opened.startswith("mechscrew: note: 4 of 4 samples are not closed: their loops are open as given")
+    assert [s["closed"] for s in report["samples"]] == [False] * 4

@@ -132,3 +132,95 @@ def test_drive_and_q_on_a_continuous_joint_inside_a_folded_ball(tmp_path: Path, 
         assert a["closed"] and b["closed"]
         assert (a["net_freedom"], a["idle"]) == (b["net_freedom"], b["idle"]) == (2, 1)
         assert a["rank_margin"] == pytest.approx(b["rank_margin"], rel=1e-9)
+
+
+def _four_bar_gap(model, turns: np.ndarray) -> np.ndarray:
+    """The four-bar's crank O turned alone by ``turns`` [rad] from the reference pose: the coupler turns
+    with it about O, so its pin B (at |OB| from O) leaves the rocker's by the chord 2 |OB| sin(turn / 2);
+    the loop residual is that gap over the model's characteristic length [-]."""
+    from mechscrew import kinematics
+
+    b = np.array([0.75 + 3.631675632008827, 1.299038105676658 + 1.6765834616485056])  # A + B in the coupler
+    return 2.0 * np.linalg.norm(b) * np.abs(np.sin(turns / 2.0)) / kinematics.characteristic_length(model)
+
+
+def test_a_four_bar_swept_as_given_far_from_assembly_is_open(capsys) -> None:
+    """Without closure the crank turned alone from 0.5 to 1.5 rad leaves pin B apart at every sample: none
+    is closed, each keeps its residual (the closed form of the gap), none has counts or a transition; closed
+    by continuation, every sample closes and has the four-bar's counts."""
+    from mechscrew import load, schemas, sweep, sweep_report
+
+    model = load("four_bar")
+    turns = np.linspace(0.5, 1.5, 5)
+    result = sweep(model, {"O": turns}, close=False)
+    assert not result.closed.any() and result.open.all() and result.transitions == ()
+    assert result.residual == pytest.approx(_four_bar_gap(model, turns), rel=1e-9)
+    assert np.all(result.net_freedom == -1) and np.all(np.isnan(result.margin)) and not result.singular.any()
+    closed = sweep(model, {"O": turns})
+    assert closed.closed.all() and not closed.open.any() and np.all(closed.residual < 1e-9)
+    assert np.all(closed.net_freedom == 1) and np.all(closed.redundant_constraints == 3)
+
+    assert main(["sweep", str(MODELS / "four_bar.urdf"), "--drive", "O=0.5:1.5:5", "--no-close",
+                 "--format", "json"]) == 0
+    captured = capsys.readouterr()
+    data = json.loads(captured.out)
+    schemas.validate(data)
+    assert [s["closed"] for s in data["samples"]] == [False] * 5
+    assert all(s[k] is None for s in data["samples"] for k in ("net_freedom", "redundant_constraints", "idle",
+                                                               "locked_remaining", "rank_margin"))
+    assert [s["closure_residual"] for s in data["samples"]] == pytest.approx(list(result.residual), rel=1e-12)
+    (note,) = captured.err.strip().splitlines()
+    assert note == f"mechscrew: note: {sweep_report.open_note(result)}"
+    assert note.startswith(f"mechscrew: note: 5 of 5 samples are not closed: their loops are open as given "
+                           f"(largest closure residual {result.residual[-1]:.3g})") and "--no-close" in note
+
+
+def test_a_four_bar_swept_as_given_from_its_reference_pose_closes_only_there() -> None:
+    """From the reference pose (crank 0) the first sample is the assembled four-bar (F_N 1, C_N 3); the
+    others are open. Between a closed and an open sample no end of range is searched: an open sample
+    is no pose of the mechanism, so no transition at all."""
+    from mechscrew import load, sweep
+
+    model = load("four_bar")
+    turns = np.linspace(0.0, 1.0, 5)
+    result = sweep(model, {"O": turns}, close=False)
+    assert result.closed.tolist() == [True, False, False, False, False]
+    assert result.open.tolist() == [False, True, True, True, True]
+    assert (result.net_freedom[0], result.redundant_constraints[0], result.idle[0]) == (1, 3, 0)
+    assert np.all(result.net_freedom[1:] == -1) and result.transitions == ()
+    assert result.residual[0] < 1e-12 and result.residual[1:] == pytest.approx(_four_bar_gap(model, turns[1:]))
+
+
+def test_a_broken_coupling_is_open_along_a_sweep(tmp_path: Path) -> None:
+    """A 2R tree whose j2 mimics j1 twice over: j1 driven alone as given breaks the coupling by 2 |j1| rad
+    (the residual), closed only at 0; closed by continuation, j2 follows and every sample is counted."""
+    from mechscrew import sweep
+
+    from ._builders import mimic_pair
+
+    model = mimic_pair(tmp_path / "mimic.urdf")
+    values = np.linspace(-0.2, 0.2, 5)
+    result = sweep(model, {"j1": values}, close=False)
+    assert result.closed.tolist() == [False, False, True, False, False] and result.open.sum() == 4
+    assert result.residual == pytest.approx(2.0 * np.abs(values), abs=1e-15)
+    closed = sweep(model, {"j1": values})
+    assert closed.closed.all() and np.all(closed.net_freedom == 1)
+
+
+@pytest.mark.parametrize("build", ["tip", "tree"])
+def test_assembled_sweeps_as_given_are_unchanged(build: str, tmp_path: Path) -> None:
+    """Where the poses close as given (a joint outside the four-bar's loop driven, an open tree), a sweep
+    without closure reports exactly what one with closure does: the same JSON, CSV and text, no sample
+    open and no note."""
+    from mechscrew import sweep, sweep_report
+
+    from ._builders import four_bar_with_tip, mimic_pair
+
+    model = four_bar_with_tip(tmp_path / "tip.urdf") if build == "tip" else mimic_pair(tmp_path / "t.urdf", None)
+    drive = {"T" if build == "tip" else "j1": np.linspace(-1.0, 1.0, 9)}
+    given, closed = sweep(model, drive, close=False), sweep(model, drive)
+    assert given.closed.all() and not given.open.any() and np.all(given.residual < 1e-12)
+    assert np.all(given.net_freedom == 2)  # the four-bar's 1 and the tip's turn; the tree's two joints
+    assert sweep_report.open_note(given) == ""
+    for write in (sweep_report.to_json, sweep_report.to_csv, sweep_report.to_text):
+        assert write(given) == write(closed)

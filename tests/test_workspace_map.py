@@ -271,3 +271,60 @@ def test_morton_order_puts_neighbours_together() -> None:
     line = np.linspace(-3.0, 7.0, 100)[shuffled, None]
     assert np.array_equal(line[morton_order(line), 0], np.sort(line[:, 0]))  # one axis: sorted
     assert morton_order(np.zeros((3, 2))).tolist() == [0, 1, 2]  # equal keys keep their order
+
+
+def _crank_gap(model: urdf_ext.ClosedLoopModel, turns: np.ndarray) -> np.ndarray:
+    """models/four_bar.urdf with its crank O turned alone by ``turns`` [rad]: the coupler turns with it
+    about O, so pin B (at |OB| from O) leaves the rocker's by 2 |OB| sin(turn / 2); over the model's
+    characteristic length, the loop residual [-]."""
+    b = np.array([0.75 + 3.631675632008827, 1.299038105676658 + 1.6765834616485056])
+    return 2.0 * np.linalg.norm(b) * np.abs(np.sin(turns / 2.0)) / kinematics.characteristic_length(model)
+
+
+def test_a_four_bar_mapped_as_given_is_open_but_at_its_reference_pose() -> None:
+    """Without closure each cell is the reference pose with the crank set: only O = 0 closes. The other 8
+    are open as given (their own class, not 'not closable'), keep the residual of the closed form, and
+    have no counts; with closure all 9 are generic."""
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    turns = np.linspace(-1.0, 1.0, 9)
+    given = workspace_map(model, {"O": turns}, close=False)
+    assert given.closed.tolist() == [False] * 4 + [True] + [False] * 4 and given.open.sum() == 8
+    assert given.code.tolist() == [CODE["open as given"]] * 4 + [CODE["generic"]] + [CODE["open as given"]] * 4
+    assert given.counts()["open as given"] == 8 and given.counts()["not closable"] == 0
+    assert given.residual[4] < 1e-12 and given.residual == pytest.approx(_crank_gap(model, turns), rel=1e-9, abs=1e-12)
+    assert np.all(given.net_freedom[given.open] == -1) and np.all(given.rank[given.open] == -1)
+    assert np.all(np.isnan(given.distance[given.open])) and given.net_freedom[4] == 1
+    closed = workspace_map(model, {"O": turns})
+    assert closed.closed.all() and not closed.open.any() and closed.counts()["generic"] == 9
+    assert np.all(closed.residual < CLOSURE_TOL)
+
+
+def test_a_broken_coupling_is_open_on_a_map(tmp_path: Path) -> None:
+    """j2 mimics j1 twice over: j1 set alone breaks the coupling by 2 |j1| rad, open except at 0."""
+    from ._builders import mimic_pair
+
+    model = mimic_pair(tmp_path / "mimic.urdf")
+    values = np.array([-0.3, 0.0, 0.1, 0.4])
+    result = workspace_map(model, {"j1": values}, close=False)
+    assert result.closed.tolist() == [False, True, False, False]
+    assert result.residual == pytest.approx(2.0 * np.abs(values), abs=1e-15)
+    assert workspace_map(model, {"j1": values}).closed.all()
+
+
+def test_an_assembled_map_as_given_is_unchanged(tmp_path: Path) -> None:
+    """A joint outside the four-bar's loop driven: every cell closes as given, and the map without closure
+    holds exactly the columns and summary of the map with closure (no class or note added)."""
+    from mechscrew import workspace_map_io, workspace_map_report
+
+    from ._builders import four_bar_with_tip
+
+    model = four_bar_with_tip(tmp_path / "tip.urdf")
+    grid = {"T": np.linspace(-1.0, 1.0, 7)}
+    given, closed = workspace_map(model, grid, close=False), workspace_map(model, grid)
+    assert given.closed.all() and not given.open.any() and np.all(given.residual < 1e-12)
+    for name in workspace_map_io.COLUMNS:
+        assert np.array_equal(getattr(given, name), getattr(closed, name), equal_nan=True), name
+    text = workspace_map_report.to_text(given)
+    assert text == workspace_map_report.to_text(closed) and "open" not in text and "note" not in text
+    assert [line.split()[0] for line in text.splitlines()[2:]] == ["generic", "near-singular", "constraint",
+                                                                   "actuation", "idle", "not"]

@@ -24,7 +24,7 @@ da = pytest.importorskip("dask.array")
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
 KEYS = ("values", "q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank",
-        "distance", "code")
+        "distance", "code", "residual")
 GRID = {"UA0_r0": np.linspace(-0.25, 0.25, 5), "P0": np.linspace(-0.125, 0.125, 4)}
 
 

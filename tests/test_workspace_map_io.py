@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import io
 import json
 import sys
@@ -21,7 +22,7 @@ pq = pytest.importorskip("pyarrow.parquet")
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
 KEYS = ("values", "q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank",
-        "distance", "code")
+        "distance", "code", "residual")
 
 
 @pytest.fixture(scope="module")
@@ -45,7 +46,7 @@ def test_parquet_holds_one_row_a_configuration_in_row_groups(tsai: urdf_ext.Clos
     assert [handle.metadata.row_group(i).num_rows for i in range(4)] == [4, 4, 4, 3]
     table = handle.read()
     assert table.column_names == ["UA0_r0", "P0", "q", "closed", "net_freedom", "redundant_constraints", "idle",
-                                  "locked_remaining", "rank", "distance", "code", "class"]
+                                  "locked_remaining", "rank", "distance", "code", "class", "residual"]
     assert str(table.schema.field("q").type) == "fixed_size_list<element: double>[11]"
     assert str(table.schema.field("class").type) == "dictionary<values=string, indices=int8, ordered=0>"
     assert np.array_equal(table["UA0_r0"].to_numpy(), np.repeat(GRID["UA0_r0"], 3))
@@ -186,3 +187,46 @@ def test_a_map_read_back_is_mapped_from_the_file_not_copied(tmp_path: Path) -> N
     for column in (result.q, result.values, result.code, result.net_freedom, result.distance):
         assert isinstance(column.base, np.memmap) or isinstance(column, np.memmap)
         assert not column.flags.writeable
+
+
+def test_open_poses_are_written_and_read_back_in_both_formats(tmp_path: Path) -> None:
+    """A four-bar mapped as given: its open cells keep closed false, counts −1, their residual and the
+    class 'open as given' in either file, as Parquet readers see them."""
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    grid = {"O": np.linspace(-1.0, 1.0, 5)}
+    whole = workspace_map(model, grid, close=False)
+    assert whole.closed.tolist() == [False, False, True, False, False]
+    for suffix in (".npz", ".parquet"):
+        written = workspace_map(model, grid, close=False, output=tmp_path / f"m{suffix}")
+        for key in KEYS:
+            assert np.array_equal(getattr(written, key), getattr(whole, key), equal_nan=True), (suffix, key)
+    table = pq.read_table(tmp_path / "m.parquet")
+    assert table["class"].to_pylist() == ["open as given"] * 2 + ["generic"] + ["open as given"] * 2
+    assert table["residual"].to_numpy().tolist() == whole.residual.tolist() and whole.residual[0] > 0.5
+    assert table["net_freedom"].to_pylist() == [-1, -1, 1, -1, -1]
+
+
+def test_a_file_written_before_the_residual_column_reads_it_as_nan(tsai: urdf_ext.ClosedLoopModel,
+                                                                  tmp_path: Path) -> None:
+    """Columns are only added: an NPZ without the residual member, or a Parquet file without the column
+    (as written before it), reads back whole, its residual NaN, in memory and lazily."""
+    whole = workspace_map(tsai, GRID)
+    assert np.all(whole.residual < 1e-9)
+    workspace_map(tsai, GRID, output=tmp_path / "new.npz")
+    with zipfile.ZipFile(tmp_path / "new.npz") as source, \
+            zipfile.ZipFile(tmp_path / "old.npz", "w", compression=zipfile.ZIP_STORED) as target:
+        for info in source.infolist():
+            if info.filename != "residual.npy":
+                target.writestr(info, source.read(info))
+    workspace_map(tsai, GRID, output=tmp_path / "new.parquet")
+    table = pq.read_table(tmp_path / "new.parquet")
+    pq.write_table(table.drop_columns(["residual"]), tmp_path / "old.parquet")
+    for name in ("old.npz", "old.parquet"):
+        old = read_map(tmp_path / name)
+        assert np.all(np.isnan(old.residual)) and old.residual.shape == (15,), name
+        for key in KEYS:
+            if key != "residual":
+                assert np.array_equal(getattr(old, key), getattr(whole, key), equal_nan=True), (name, key)
+        if importlib.util.find_spec("dask") is not None:
+            lazy = read_map(tmp_path / name, lazy=True)
+            assert np.all(np.isnan(lazy.residual.compute())) and lazy.counts() == whole.counts(), name

@@ -61,3 +61,30 @@ def test_a_map_lying_in_a_singular_set_says_so(tsai: urdf_ext.ClosedLoopModel) -
     assert "1 configurations have fewer freedoms than the generic counts" in workspace_map_report.to_text(mostly)
     wide = workspace_map(tsai, samples={"UA0_r0": np.array([0.0, 0.1, 0.2, 0.3]), "P0": np.zeros(4)})
     assert wide.generic["net_freedom"] == 3 and "fewer freedoms" not in workspace_map_report.to_text(wide)
+
+
+def test_the_summary_says_how_many_configurations_are_open_as_given(tmp_path: Path) -> None:
+    """A four-bar mapped as given over its crank: the summary lists the open class (7 of 9 cells) after the
+    others and says in one note how many are open, the largest residual (at the ends, turned furthest) and
+    the fix; the picture's legend names the class. Closed, the summary has neither."""
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    grid = {"O": np.linspace(-1.5, 1.5, 9)}
+    given = workspace_map(model, grid, close=False)
+    assert given.closed.tolist() == [False] * 4 + [True] + [False] * 4
+    lines = workspace_map_report.to_text(given).splitlines()
+    assert [line.split()[-1] for line in lines[2:9]] == ["1", "0", "0", "0", "0", "0", "8"]
+    assert lines[8].split()[:3] == ["open", "as", "given"]
+    worst = float(np.max(given.residual))
+    assert worst == given.residual[0] == pytest.approx(given.residual[-1])
+    assert lines[9] == (f"note: 8 of 9 configurations are not closed: their loops are open as given (largest "
+                        f"closure residual {worst:.3g}), so they have no counts; drop --no-close to close each by "
+                        "continuation first")
+    assert len(lines) == 10
+    import matplotlib
+
+    with matplotlib.rc_context({"svg.fonttype": "none"}):
+        workspace_map_report.plot(given, tmp_path / "open.svg")
+        workspace_map_report.plot(workspace_map(model, grid), tmp_path / "closed.svg")
+    assert "open as given (8)" in (tmp_path / "open.svg").read_text()
+    assert "open as given" not in (tmp_path / "closed.svg").read_text()
+    assert "open" not in workspace_map_report.to_text(workspace_map(model, grid))
