@@ -49,15 +49,14 @@ def open_poses(closed: np.ndarray, residual: np.ndarray) -> np.ndarray:
     return readonly(~np.asarray(closed, dtype=bool) & np.isfinite(residual), bool)
 
 
-def open_note(is_open: np.ndarray, residual: np.ndarray, noun: str = "configurations",
-              fix: str = "give --close to close each from itself first") -> str:
+def open_note(is_open: np.ndarray, residual: np.ndarray, noun: str, fix: str) -> str:
     """One clause saying how many configurations are open as given, the largest residual, and the
     fix; ``""`` when none is open.
 
     Args:
         is_open: (N,) the open configurations (:func:`open_poses`).
         residual: (N,) their residuals [-].
-        noun: What the configurations are called (plural): ``samples`` along a sweep.
+        noun: What the configurations are called (plural): ``configurations``, ``samples``.
         fix: How to close them, in the words of the command's options.
     """
     mask = np.asarray(is_open, dtype=bool)

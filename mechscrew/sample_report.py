@@ -72,7 +72,9 @@ def open_note(samples: Samples) -> str:
     (how many, the largest residual, and the fix) and those that could not be closed; ``""`` when
     every configuration closed."""
     n, is_open = len(samples), samples.open
-    parts = [note] if (note := as_given.open_note(is_open, samples.residual)) else []
+    note = as_given.open_note(is_open, samples.residual, "configurations",
+                              "give --close to close each from itself first")
+    parts = [note] if note else []
     failed = int((~samples.closed & ~is_open).sum())
     if failed:
         parts.append(f"{failed} of {n} configurations could not be closed and have no counts")

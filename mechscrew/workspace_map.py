@@ -426,7 +426,8 @@ def workspace_map(
             product in C order (the last joint fastest).
         samples: Joint → N values [rad or m]: scattered configurations (instead of ``grid``).
         close: Close the loops at each configuration (continuation along the grid lines),
-            the driven joints held; otherwise the reference pose with the driven values.
+            the driven joints held; otherwise the reference pose with the driven values, not
+            closed where its loops or couplings are open (class ``open as given``).
         order: λ, 6 or 3.
         actuated: Joints locked for the actuation count (default: the driven joints).
         tolerance: Design tolerance of the near-singular class (default 1e-9 rad).

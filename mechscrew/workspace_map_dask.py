@@ -369,8 +369,8 @@ def _read_lazy(path: str | Path, schema: str, chunk: int, dask: Any, da: Any) ->
     first = {name: workspace_map_io.read_parquet_rows(path, 0, name, info["driven"]) if groups else None
              for name in stored}
     for name in workspace_map_io.COLUMNS:
-        if name not in stored:  # added after the file was written
-            columns[name] = da.full((n,), np.nan, chunks=(max(1, max(groups, default=1)),))
+        if name not in stored:  # added after the file was written: NaN, one chunk a row group
+            columns[name] = da.full((n,), np.nan, chunks=(tuple(groups),)) if n else da.zeros((0,), dtype=float)
             continue
         sample = first[name]
         if sample is None or n == 0:
