@@ -237,3 +237,17 @@ def test_spins_are_rotations_about_one_line() -> None:
     # In the plane (ω_z, v_x, v_y) every turn is one, about a point; a slide is not.
     assert spin_basis(np.array([[1.0], [0.3], [-0.2]]), 3, tol).shape[1] == 1
     assert spin_basis(np.array([[0.0], [0.3], [-0.2]]), 3, tol).shape[1] == 0
+
+
+def test_a_slide_along_the_turns_axis_is_no_part_of_a_spin() -> None:
+    """{turn about z, slide along x, slide along z}: ω·v = (turn)(slide z), a form of rank 2
+    whose zero set is the two planes {turn, slide x} (spins about lines parallel to z) and
+    {slide x, slide z} (translations only): the spins span 2, not 3."""
+    from mechscrew.idle import spin_basis
+
+    turn = _twist(Z, (0.0, 0.0, 0.0), 0.0)
+    slide_x = np.concatenate([np.zeros(3), X])
+    slide_z = np.concatenate([np.zeros(3), Z])
+    slide_y = np.concatenate([np.zeros(3), (0.0, 1.0, 0.0)])
+    assert spin_basis(np.column_stack([turn, slide_x, slide_z]), 6, 1e-6).shape[1] == 2
+    assert spin_basis(np.column_stack([turn, slide_x, slide_y, slide_z]), 6, 1e-6).shape[1] == 3
