@@ -1,4 +1,10 @@
-"""Loop closure: Gauss–Newton (damped, minimum-norm) on the loop residuals."""
+"""Loop closure of one configuration: damped minimum-norm steps in a trust region.
+
+The step rule is :mod:`mechscrew.damped_step`'s, the one the stacked closure takes: in
+scaled units (rad, lengths divided by the characteristic length), Gauss–Newton's minimum-
+norm step away from singular poses, a Levenberg–Marquardt step bounded by a trust radius
+next to them, each step kept only if it lowers the residual.
+"""
 
 from __future__ import annotations
 
@@ -9,13 +15,11 @@ import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
-from . import kinematics
+from . import damped_step, kinematics
 from .exceptions import ClosureError, ConfigurationError
+from .utils import CLOSURE_AIM, CLOSURE_TOL
 
 __all__ = ["CLOSURE_TOL", "Closure", "close", "residual_norm"]
-
-#: A loop is closed when its scaled residual norm is below this [-].
-CLOSURE_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -52,9 +56,13 @@ def close(
 ) -> Closure:
     """Close every loop from ``q_guess``, holding the ``fixed`` joints at their values.
 
-    Gauss–Newton stalls where the loops are at a fold (a four-bar with all pins
-    collinear cannot lengthen to first order); it is then restarted from seeded random
-    configurations near ``q_guess``.
+    Each step is the damped minimum-norm step of :mod:`mechscrew.damped_step` (the
+    held joints held, the others moved as little as the linearised loops need), inside
+    a trust radius that gets the solve out of singular poses. Once below ``tol`` it goes
+    on while the steps lower the residual, down to :data:`~mechscrew.utils.CLOSURE_AIM`. Where the loops
+    are exactly at a fold (a four-bar with all pins collinear cannot lengthen to first
+    order, and the residual's gradient vanishes there) no local step helps: the solve is
+    then restarted from seeded random configurations near ``q_guess``.
 
     Args:
         model: The mechanism.
@@ -99,30 +107,35 @@ def _close_once(
         ) from err
     _, nv = kinematics.sizes(model)
     free = np.array([i for i in range(nv) if i not in held], dtype=int)
+    scale = kinematics.velocity_scale(model)[free]  # scaled units (rad, lengths / L) to velocities
     result = kinematics.loop_residuals(model, q)
     norm = float(np.linalg.norm(result.residual)) if result.residual.size else 0.0
+    radius = np.array([damped_step.RADIUS])
+    least = np.array([norm])
+    iteration = 0
     for iteration in range(max_iterations + 1):
-        if norm < tol or result.residual.size == 0:
-            worst = max(result.per_owner().values(), default=0.0)
-            q.setflags(write=False)
-            return Closure(q, worst, iteration)
-        if iteration == max_iterations or free.size == 0:
+        if norm < min(tol, CLOSURE_AIM) or result.residual.size == 0:
             break
-        jacobian = result.jacobian[:, free]
-        step, *_ = np.linalg.lstsq(jacobian, -result.residual, rcond=1e-12)
+        if iteration == max_iterations or free.size == 0 or radius[0] < damped_step.MIN_RADIUS:
+            break
+        step = damped_step.damped_step(result.jacobian[None, :, free] * scale, -result.residual[None], radius)
         dv = np.zeros(nv)
-        accepted = False
-        for _ in range(30):  # backtracking on the residual norm
-            dv[free] = step
-            candidate = kinematics.integrate(model, q, dv)
-            trial = kinematics.loop_residuals(model, candidate)
-            trial_norm = float(np.linalg.norm(trial.residual))
-            if trial_norm < norm:
-                q, result, norm, accepted = candidate, trial, trial_norm, True
-                break
-            step = step * 0.5
-        if not accepted:
+        dv[free] = step.dx[0] * scale
+        candidate = kinematics.integrate(model, q, dv)
+        trial = kinematics.loop_residuals(model, candidate)
+        trial_norm = float(np.linalg.norm(trial.residual))
+        before, after = np.array([norm]), np.array([trial_norm])
+        ratio = damped_step.gain_ratio(before, after, step.predicted)
+        radius = damped_step.next_radius(radius, ratio, step.norm, after < before)
+        if norm < tol and not trial_norm < norm:  # closed, and no step lowers the residual further
             break
+        if damped_step.kept(before, after, least)[0]:
+            q, result, norm = candidate, trial, trial_norm
+            least = np.minimum(least, after)
+    if norm < tol or result.residual.size == 0:
+        worst = max(result.per_owner().values(), default=0.0)
+        q.setflags(write=False)
+        return Closure(q, worst, iteration)
     worst_name = max(result.per_owner().items(), key=lambda kv: kv[1])
     raise ClosureError(
         model.source, worst_name[0], worst_name[1],

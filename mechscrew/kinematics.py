@@ -55,6 +55,7 @@ __all__ = [
     "sizes",
     "tree_columns",
     "velocity_indices",
+    "velocity_scale",
     "workspace",
 ]
 
@@ -636,6 +637,12 @@ def scaled_step(model: ClosedLoopModel, q0: np.ndarray, q1: np.ndarray, length: 
     dv = difference(model, q0, q1)
     scale = _translational(model) / length + ~_translational(model)
     return float(np.max(np.abs(dv) * scale)) if dv.size else 0.0
+
+
+def velocity_scale(model: ClosedLoopModel) -> np.ndarray:
+    """(nv,) the characteristic length [m] for each translation coordinate, 1 for the others: a
+    velocity ``dv`` is ``velocity_scale · x`` for x in scaled units (rad, lengths / L)."""
+    return np.where(_translational(model), characteristic_length(model), 1.0)
 
 
 @lru_cache(maxsize=64)

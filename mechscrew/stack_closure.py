@@ -3,8 +3,11 @@
 Each iteration takes the screws of every configuration still open in one stack, and solves
 the linearised closure equations block by block of loops that share joints, with the rows
 the pipeline ranks (each loop's constrained relative velocity in its own frame): the
-reduced network is the loop-closure Jacobian. Configurations that do not converge here are
-left to :func:`mechscrew.close` (damped, with restarts), one by one.
+reduced network is the loop-closure Jacobian. The step is the damped minimum-norm step of
+:mod:`mechscrew.damped_step` in each configuration's trust region (:class:`_Trust`): away
+from singular poses plain Gauss–Newton, next to them bounded, and a step that does not
+lower the residual is taken back. Configurations that do not converge here are left to
+:func:`mechscrew.close` (the same step rule, with restarts), one by one.
 """
 
 from __future__ import annotations
@@ -15,10 +18,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import kinematics
-from .closure import CLOSURE_TOL
+from . import damped_step, kinematics
 from .pipeline import Pipeline
-from .utils import readonly
+from .utils import CLOSURE_TOL, readonly
 
 if TYPE_CHECKING:
     from urdf_ext import ClosedLoopModel
@@ -54,6 +56,57 @@ def _circuits_of(pipeline: Pipeline) -> np.ndarray:
     return readonly(out)
 
 
+class _Trust:
+    """Each configuration's trust region across the iterations of a stacked closure.
+
+    A configuration stepped in the last iteration is judged on the residual norm read at the
+    start of this one (:func:`mechscrew.damped_step.kept`): kept, or taken back to where it was
+    (and linearised there again in the next iteration); the radius follows the step's gain.
+    """
+
+    def __init__(self, q: np.ndarray) -> None:
+        n = q.shape[0]
+        self.q = q  # the stack's configurations, stepped in place
+        self.previous = np.array(q)  # where each configuration was stepped from
+        self.radius = np.full(n, damped_step.RADIUS)
+        self.before = np.full(n, np.inf)  # residual norm where the last step was taken [-]
+        self.least = np.full(n, np.inf)  # least residual norm reached [-]
+        self.predicted = np.zeros(n)  # the norm its linear model predicted [-]
+        self.length = np.zeros(n)  # its norm [scaled units]
+        self.stepped = np.zeros(n, dtype=bool)  # whether q was stepped since its norm was last read
+
+    def judge(self, open_: np.ndarray, norm: np.ndarray) -> np.ndarray:
+        """Judge the steps of the open configurations on their residual norms ``norm`` (n,) read
+        now; returns (n,) which were taken back (they take no step in this iteration)."""
+        stepped = self.stepped[open_]
+        if not stepped.any():
+            return stepped
+        rows = open_[stepped]
+        after = norm[stepped]
+        before = self.before[rows]
+        accepted = damped_step.kept(before, after, self.least[rows])
+        ratio = damped_step.gain_ratio(before, after, self.predicted[rows])
+        self.radius[rows] = damped_step.next_radius(self.radius[rows], ratio, self.length[rows], after < before)
+        back = rows[~accepted]
+        self.q[back] = self.previous[back]
+        self.least[rows[accepted]] = np.minimum(self.least[rows[accepted]], after[accepted])
+        self.stepped[open_] = False
+        rejected = np.zeros(open_.size, dtype=bool)
+        rejected[np.flatnonzero(stepped)[~accepted]] = True
+        return rejected
+
+    def record(self, moving: np.ndarray, norm: np.ndarray, predicted: np.ndarray, length: np.ndarray) -> None:
+        """Remember where the configurations ``moving`` are stepped from, before they are stepped."""
+        self.previous[moving] = self.q[moving]
+        self.before[moving], self.predicted[moving], self.length[moving] = norm, predicted, length
+        self.least[moving] = np.minimum(self.least[moving], norm)
+        self.stepped[moving] = True
+
+    def exhausted(self, open_: np.ndarray) -> np.ndarray:
+        """(n,) open configurations whose radius has collapsed: no step lowers their residual."""
+        return self.radius[open_] < damped_step.MIN_RADIUS
+
+
 def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations: int, held: Sequence[int],
                   centres: bool) -> tuple[np.ndarray, np.ndarray, list[tuple[np.ndarray, kinematics.JointScrews]]]:
     """Gauss–Newton on stacks for universal and spherical loop joints, on the residuals of
@@ -67,6 +120,7 @@ def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations:
     free[np.asarray(held, dtype=int)] = False
     open_ = np.arange(q.shape[0])
     found: list[tuple[np.ndarray, kinematics.JointScrews]] = []
+    trust = _Trust(q)
     for iteration in range(max_iterations + 1):
         if open_.size == 0:
             break
@@ -96,15 +150,19 @@ def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations:
                 rows.append(np.einsum("ni,nij->nj", normal, omega)[:, None, :])
         r = np.concatenate(residuals, axis=1)
         jac = np.concatenate(rows, axis=1) * free[None, None, :]
-        done = np.linalg.norm(r, axis=1) < tol
+        norm = np.linalg.norm(r, axis=1)
+        back = trust.judge(open_, norm)
+        done = (norm < tol) & ~back
         _settle(closed, found, open_, done, js, iteration, centres)
         if np.all(done):
             break
-        keep = ~done
-        dv = _least_norm_step(jac[keep], -r[keep])
+        going = ~done & ~trust.exhausted(open_)
+        keep = going & ~back
+        step = damped_step.damped_step(jac[keep], -r[keep], trust.radius[open_[keep]])
         moving = open_[keep]
-        _advance(model, q, moving, dv, nq == nv)
-        open_ = moving
+        trust.record(moving, norm[keep], step.predicted, step.norm)
+        _advance(model, q, moving, step.dx, nq == nv)
+        open_ = open_[going]
     return q, closed, found
 
 
@@ -115,15 +173,6 @@ def _settle(closed: np.ndarray, found: list[tuple[np.ndarray, kinematics.JointSc
     closed[open_[done]] = True
     if iteration > 0 or not centres:
         found.append((open_[done], js.select(done)))
-
-
-def _least_norm_step(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """(N, c) minimum-norm steps x = Jᵀ (J Jᵀ + μ I)⁻¹ r of stacked rows J (N, r, c), damped by a
-    tiny μ for dependent rows (an over-constrained loop's, whose errors are consistent)."""
-    gram = jac @ np.swapaxes(jac, 1, 2)
-    damping = 1e-12 * np.trace(gram, axis1=1, axis2=2)[:, None, None] + 1e-300
-    dual = np.linalg.solve(gram + damping * np.eye(gram.shape[1]), rhs[..., None])
-    return (np.swapaxes(jac, 1, 2) @ dual)[..., 0]
 
 
 def _errors(pipeline: Pipeline, js: kinematics.JointScrews) -> list[np.ndarray]:
@@ -182,30 +231,39 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
     vector_space = nq == nv  # no quaternion or (cos, sin) coordinates
     scale = pipeline.column_scale[reduced.columns]
     free = ~np.isin(pipeline.tree_columns[reduced.columns], np.asarray(held, dtype=int))  # per reduced column
+    trust = _Trust(q)
     for iteration in range(max_iterations + 1):
         if open_.size == 0:
             break
         js = kinematics.screws(model, q[open_], centres=centres and iteration > 0)
         errors = _errors(pipeline, js)
         worst = np.max([np.abs(e).max(axis=1) for e in errors], axis=0) if errors else np.zeros(open_.size)
-        done = worst < 0.1 * tol  # a first-order error: a margin below the exact residual's tolerance
+        norm = np.sqrt(sum(np.einsum("ni,ni->n", e, e) for e in errors)) if errors else np.zeros(open_.size)
+        back = trust.judge(open_, norm)
+        done = (worst < 0.1 * tol) & ~back  # a first-order error: a margin below the exact residual's tolerance
         _settle(closed, found, open_, done, js, iteration, centres)
         if np.all(done):
             break
-        keep = ~done
+        going = ~done & ~trust.exhausted(open_)
+        keep = going & ~back
+        moving = open_[keep]
         twists = pipeline.scaled(js)[keep]
         blocks = reduced.blocks(twists, js.predecessor_frames[keep], pipeline.length, pipeline.centre)
-        step = np.zeros((int(keep.sum()), reduced.columns.size))
+        step = np.zeros((moving.size, reduced.columns.size))
+        predicted, length = np.zeros(moving.size), np.zeros(moving.size)
         for block, rows in zip(reduced.decomposition.blocks, blocks, strict=True):
             if rows.size == 0:
                 continue
             rows = rows * free[block.freedoms]  # held columns take no part in the step
             rhs = np.concatenate([errors[i][keep] for i in block.loops if reduced.complements[i].shape[0]], axis=1)
             # The rows are the tree's part of each circuit: minus the loop joint's relative velocity.
-            step[:, block.freedoms] = _least_norm_step(rows, rhs)
+            taken = damped_step.damped_step(rows, rhs, trust.radius[moving])
+            step[:, block.freedoms] = taken.dx
+            predicted += taken.predicted**2
+            length += taken.norm**2
+        trust.record(moving, norm[keep], np.sqrt(predicted), np.sqrt(length))
         dv = np.zeros((step.shape[0], nv))
         dv[:, pipeline.tree_columns[reduced.columns]] = step * scale[None, :]
-        moving = open_[keep]
         _advance(model, q, moving, dv, vector_space)
-        open_ = moving
+        open_ = open_[going]
     return q, closed, found

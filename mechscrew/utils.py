@@ -18,7 +18,7 @@ import numpy as np
 if TYPE_CHECKING:
     from threadpoolctl import ThreadpoolController
 
-__all__ = ["DEFAULT", "Tolerances", "cross", "ground_node", "one_thread", "readonly"]
+__all__ = ["CLOSURE_AIM", "CLOSURE_TOL", "DEFAULT", "Tolerances", "cross", "ground_node", "one_thread", "readonly"]
 
 
 @dataclass(frozen=True)
@@ -46,6 +46,15 @@ class Tolerances:
 
 #: The default thresholds.
 DEFAULT = Tolerances()
+
+#: A loop is closed when its scaled residual norm is below this [-] (lengths divided by the
+#: model's characteristic length; rotations in rad).
+CLOSURE_TOL = 1e-9
+#: Where a closure of one configuration stops once it is below its tolerance, as long as each
+#: step still lowers the residual [-]: about rounding. Newton's next step costs one kinematics
+#: call and takes a residual of 1e-9 to rounding; next to a singular pose a residual r leaves
+#: the pose about √r off its branch, which would shift a located transition (1e-12: 1e-6 rad).
+CLOSURE_AIM = 1e-15
 
 
 def readonly(array: np.ndarray, dtype: type | None = float) -> np.ndarray:

@@ -70,3 +70,35 @@ def test_the_screws_returned_are_those_at_the_closed_configurations(name: str) -
     # Configurations closed as given are not among the pieces (the first iteration reads no centres).
     again, closed, pieces = close_stack(pipeline_for(model), q, centres=True)
     assert closed.all() and np.array_equal(again, q) and not any(rows.size for rows, _ in pieces)
+
+
+def test_steps_out_of_a_singular_pose_are_bounded() -> None:
+    """3-UPU with its platform in the base plane (a constraint singularity), starts a few hundredths
+    off it with leg 0's driven joints anywhere in the map's range: every start closes to a pose near
+    it (the undamped step wound joints by up to 33 rad on these starts)."""
+    model = urdf_ext.load(MODELS / "tsai_3upu_base_plane.urdf")
+    rng = np.random.default_rng(3)
+    n = 128
+    values = {"UA0_r0": rng.uniform(-0.5, 0.5, n), "P0": rng.uniform(-0.25, 0.25, n)}
+    starts = kinematics.set_joint_values(model, np.stack([kinematics.perturb(model, model.q_ref, rng, 0.05)
+                                                          for _ in range(n)]), values)
+    held = kinematics.velocity_indices(model, list(values))
+    q, closed, _ = close_stack(pipeline_for(model), starts, held=held)
+    assert closed.all() and max(residual_norm(model, x)[0] for x in q) < CLOSURE_TOL
+    assert np.array_equal(q[:, held], starts[:, held])
+    length = kinematics.characteristic_length(model)
+    assert max(kinematics.scaled_step(model, a, b, length) for a, b in zip(starts, q, strict=True)) < 1.0
+
+
+def test_humanoid_stack_closes_from_its_singular_stance() -> None:
+    """The humanoid's coaxial knees and hips at the reference pose: knees bent from it close in a
+    stack (the reduced network's rows), the knee held."""
+    model = urdf_ext.load(MODELS / "humanoid_double_support.urdf")
+    bends = np.array([0.02, 0.05, -0.05, 0.1])
+    starts = kinematics.set_joint_values(model, np.broadcast_to(model.q_ref, (4, model.q_ref.size)),
+                                         {"L_knee": bends})
+    held = kinematics.velocity_indices(model, ["L_knee"])
+    q, closed, _ = close_stack(pipeline_for(model), starts, held=held)
+    assert pipeline_for(model).reduced is not None
+    assert closed.all() and max(residual_norm(model, x)[0] for x in q) < CLOSURE_TOL
+    assert np.array_equal(q[:, held[0]], bends)
