@@ -44,8 +44,10 @@ MIN_RADIUS = 1e-12
 #: lands in the region where it converges fast through a higher residual, which a strictly
 #: decreasing rule would refuse, and then crawl along the singular direction.
 NONMONOTONE = 10.0
-#: Newton iterations on the secular equation ‖dx(μ)‖ = radius (to 1e-3 relative, from μ = FLOOR).
+#: Newton iterations on the secular equation ‖dx(μ)‖ = radius at most, from μ = FLOOR, and the
+#: relative error of the radius they stop at (Moré's choice: a step need not have the radius exactly).
 _SECULAR = 30
+_SECULAR_TOL = 0.1
 
 
 @dataclass(frozen=True)
@@ -70,7 +72,7 @@ def damped_step(jac: np.ndarray, rhs: np.ndarray, radius: np.ndarray | float = n
 
     Each problem first takes μ = :data:`FLOOR` · trace(J Jᵀ) (Gauss–Newton's step, with a
     regularisation of dependent rows); only the steps longer than their radius are solved
-    again, on the singular value decomposition of J, with the μ that gives them the radius.
+    again, on the eigendecomposition of J Jᵀ, with the μ that gives them the radius.
 
     Args:
         jac: (N, r, c) Jacobians of the residuals [scaled units].
@@ -86,42 +88,46 @@ def damped_step(jac: np.ndarray, rhs: np.ndarray, radius: np.ndarray | float = n
     damping = FLOOR * diagonal.sum(axis=1) + 1e-300
     diagonal += damping[:, None]  # G + μ I, in place
     dual = np.linalg.solve(gram, rhs[..., None])
+    diagonal -= damping[:, None]  # J Jᵀ again, for the bounded steps
     dx = (jac_t @ dual)[..., 0]
     norm = np.sqrt(np.einsum("nc,nc->n", dx, dx))
     predicted = damping * np.sqrt(np.einsum("nr,nr->n", dual[..., 0], dual[..., 0]))  # r − J dx = μ (G + μ I)⁻¹ r
-    limit = np.broadcast_to(np.asarray(radius, dtype=float), norm.shape)
-    bounded = norm > limit
+    bounded = norm > radius
     if bounded.any():
         rows = np.flatnonzero(bounded)
-        dx[rows], predicted[rows] = _bounded(jac[rows], rhs[rows], limit[rows], damping[rows])
+        limit = np.broadcast_to(np.asarray(radius, dtype=float), norm.shape)[rows]
+        dx[rows], predicted[rows] = _bounded(jac[rows], gram[rows], rhs[rows], limit, damping[rows])
         norm[rows] = np.linalg.norm(dx[rows], axis=1)
     return Step(dx, norm, predicted, bounded)
 
 
-def _bounded(jac: np.ndarray, rhs: np.ndarray, radius: np.ndarray, floor: np.ndarray
+def _bounded(jac: np.ndarray, gram: np.ndarray, rhs: np.ndarray, radius: np.ndarray, floor: np.ndarray
              ) -> tuple[np.ndarray, np.ndarray]:
-    """Steps of norm ``radius`` (to 1e-3): μ solved from ‖dx(μ)‖ = radius by Newton's method on
-    1/‖dx‖ (Hebden's form of the secular equation, concave in μ, so the iterates rise to the root
-    from below). Returns the steps and the linearised residuals they leave."""
-    u, s, vt = np.linalg.svd(jac, full_matrices=False)
-    b = np.einsum("nri,nr->ni", u, rhs)  # r in the left singular basis
-    outside = np.maximum(np.einsum("nr,nr->n", rhs, rhs) - np.einsum("ni,ni->n", b, b), 0.0)
-    s2, sb = s * s, s * b
+    """Steps of norm ``radius`` (to :data:`_SECULAR_TOL`) and the linearised residuals they leave.
+
+    With J Jᵀ = W Λ Wᵀ and b = Wᵀ r, dx(μ) = Jᵀ W (Λ + μ)⁻¹ b and ‖dx(μ)‖² = Σ λᵢ bᵢ² / (λᵢ + μ)²;
+    μ is solved from ‖dx(μ)‖ = radius by Newton's method on 1/‖dx‖ (Hebden's form of the secular
+    equation, concave in μ, so the iterates rise to the root from below)."""
+    lam, w = np.linalg.eigh(gram)
+    lam = np.maximum(lam, 0.0)
+    b = np.einsum("nri,nr->ni", w, rhs)  # r in the eigenbasis of J Jᵀ
+    weight = lam * b * b
     mu = np.array(floor)
     for _ in range(_SECULAR):
-        denominator = s2 + mu[:, None]
-        length = np.sqrt(np.sum((sb / denominator) ** 2, axis=1))
-        going = np.abs(length - radius) > 1e-3 * radius  # each problem stops on its own: none depends on the stack
+        denominator = lam + mu[:, None]
+        length = np.sqrt(np.sum(weight / denominator**2, axis=1))
+        going = np.abs(length - radius) > _SECULAR_TOL * radius  # each stops on its own: none depends on the stack
         if not going.any():
             break
-        slope = -np.sum(sb**2 / denominator**3, axis=1) / length  # d‖dx‖/dμ
+        slope = -np.sum(weight / denominator**3, axis=1) / length  # d‖dx‖/dμ
         # Newton on φ(μ) = 1/‖dx(μ)‖ − 1/radius: Δμ = −φ/φ' = (‖dx‖ − radius)‖dx‖ / (−slope · radius)
         newton = np.maximum(mu + (length - radius) * length / (-slope * radius), floor)
         mu = np.where(going, newton, mu)
-    denominator = s2 + mu[:, None]
-    dx = np.einsum("nij,ni->nj", vt, sb / denominator) * np.any(jac != 0.0, axis=1)  # held columns: exactly 0
-    left = mu[:, None] * b / denominator
-    return dx, np.sqrt(np.einsum("ni,ni->n", left, left) + outside)
+    coefficients = b / (lam + mu[:, None])
+    dual = np.einsum("nri,ni->nr", w, coefficients)  # (J Jᵀ + μ I)⁻¹ r; held columns of J stay exactly 0 in Jᵀ
+    dx = np.einsum("nrc,nr->nc", jac, dual)
+    left = mu[:, None] * coefficients
+    return dx, np.sqrt(np.einsum("ni,ni->n", left, left))
 
 
 def kept(before: np.ndarray, after: np.ndarray, least: np.ndarray) -> np.ndarray:
