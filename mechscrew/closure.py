@@ -29,7 +29,7 @@ class Closure:
     Attributes:
         q: Closed configuration (read-only).
         residual: Largest residual norm of any loop, scaled [-].
-        iterations: Gauss–Newton iterations used.
+        iterations: Steps tried (each one kinematics call).
     """
 
     q: np.ndarray
