@@ -110,13 +110,12 @@ def _close_once(
     scale = kinematics.velocity_scale(model)[free]  # scaled units (rad, lengths / L) to velocities
     result = kinematics.loop_residuals(model, q)
     norm = float(np.linalg.norm(result.residual)) if result.residual.size else 0.0
-    radius = np.array([damped_step.RADIUS])
-    least = np.array([norm])
+    radius, least = damped_step.RADIUS, norm
     iteration = 0
     for iteration in range(max_iterations + 1):
         if norm < min(tol, CLOSURE_AIM) or result.residual.size == 0:
             break
-        if iteration == max_iterations or free.size == 0 or radius[0] < damped_step.MIN_RADIUS:
+        if iteration == max_iterations or free.size == 0 or radius < damped_step.MIN_RADIUS:
             break
         step = damped_step.damped_step(result.jacobian[None, :, free] * scale, -result.residual[None], radius)
         dv = np.zeros(nv)
@@ -124,14 +123,13 @@ def _close_once(
         candidate = kinematics.integrate(model, q, dv)
         trial = kinematics.loop_residuals(model, candidate)
         trial_norm = float(np.linalg.norm(trial.residual))
-        before, after = np.array([norm]), np.array([trial_norm])
-        ratio = damped_step.gain_ratio(before, after, step.predicted)
-        radius = damped_step.next_radius(radius, ratio, step.norm, after < before)
         if norm < tol and not trial_norm < norm:  # closed, and no step lowers the residual further
             break
-        if damped_step.kept(before, after, least)[0]:
+        ratio = damped_step.gain_ratio(norm, trial_norm, float(step.predicted[0]))
+        radius = float(damped_step.next_radius(radius, ratio, float(step.norm[0]), trial_norm < norm))
+        if damped_step.kept(norm, trial_norm, least):
             q, result, norm = candidate, trial, trial_norm
-            least = np.minimum(least, after)
+            least = min(least, norm)
     if norm < tol or result.residual.size == 0:
         worst = max(result.per_owner().values(), default=0.0)
         q.setflags(write=False)

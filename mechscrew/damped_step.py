@@ -130,44 +130,42 @@ def _bounded(jac: np.ndarray, gram: np.ndarray, rhs: np.ndarray, radius: np.ndar
     return dx, np.sqrt(np.einsum("ni,ni->n", left, left))
 
 
-def kept(before: np.ndarray, after: np.ndarray, least: np.ndarray) -> np.ndarray:
-    """(N,) which steps are kept: those that lowered the residual norm, and those that raised it
-    to less than :data:`NONMONOTONE` times the least norm reached so far [-].
+def kept(before: np.ndarray | float, after: np.ndarray | float, least: np.ndarray | float) -> np.ndarray:
+    """Which steps are kept: those that lowered the residual norm, and those that raised it to less
+    than :data:`NONMONOTONE` times the least norm reached so far (arrays of N, or scalars) [-].
 
     Args:
-        before: (N,) residual norms where the steps were taken [-].
-        after: (N,) residual norms reached [-].
-        least: (N,) least residual norms reached before the steps [-].
+        before: Residual norms where the steps were taken [-].
+        after: Residual norms reached [-].
+        least: Least residual norms reached before the steps [-].
     """
-    return (after < before) | (after < NONMONOTONE * least)
+    return np.logical_or(np.less(after, before), np.less(after, NONMONOTONE * least))
 
 
-def gain_ratio(before: np.ndarray, after: np.ndarray, predicted: np.ndarray) -> np.ndarray:
+def gain_ratio(before: np.ndarray | float, after: np.ndarray | float, predicted: np.ndarray | float
+               ) -> np.ndarray:
     """How much of the predicted decrease of the squared residual norm a step achieved [-]
-    (−∞ where the linear model predicted none).
+    (−∞ where the linear model predicted none; arrays of N, or scalars).
 
     Args:
-        before: (N,) residual norms where the steps were taken [-].
-        after: (N,) residual norms reached [-].
-        predicted: (N,) norms the linear model predicted (:attr:`Step.predicted`) [-].
+        before: Residual norms where the steps were taken [-].
+        after: Residual norms reached [-].
+        predicted: Norms the linear model predicted (:attr:`Step.predicted`) [-].
     """
-    expected = before * before - predicted * predicted
-    out = np.full(expected.shape, -np.inf)
-    return np.divide(before * before - after * after, expected, out=out, where=expected > 0.0)
+    expected = np.subtract(before * before, predicted * predicted)
+    positive = expected > 0.0
+    return np.where(positive, (before * before - after * after) / np.where(positive, expected, 1.0), -np.inf)
 
 
-def next_radius(radius: np.ndarray, ratio: np.ndarray, norm: np.ndarray, lowered: np.ndarray) -> np.ndarray:
-    """The trust radii after steps of ``norm`` with gain ``ratio`` [scaled units].
+def next_radius(radius: np.ndarray | float, ratio: np.ndarray | float, norm: np.ndarray | float,
+                lowered: np.ndarray | bool) -> np.ndarray:
+    """The trust radii after steps of ``norm`` with gain ``ratio`` [scaled units] (arrays of N, or scalars).
 
     A step that did not lower the residual (``lowered`` false) shrinks the radius to a quarter
     of the step; a poor one (ratio below 1/4) to half the step; a good one (above 3/4) that the
     radius bounded doubles it, up to :data:`MAX_RADIUS`. Steps well inside the radius leave it
     as it is, so that a solve away from singular poses never feels it.
     """
-    accepted = lowered
-    out = np.where(accepted, radius, 0.25 * norm)
-    poor = accepted & (ratio < 0.25)
-    out[poor] = np.minimum(out[poor], 0.5 * norm[poor])
-    grow = accepted & (ratio > 0.75) & (norm > 0.9 * out)
-    out[grow] = np.minimum(2.0 * out[grow], MAX_RADIUS)
-    return out
+    out = np.where(lowered, np.where(ratio < 0.25, np.minimum(radius, 0.5 * norm), radius), 0.25 * norm)
+    grow = np.logical_and(lowered, (ratio > 0.75) & (norm > 0.9 * out))
+    return np.where(grow, np.minimum(2.0 * out, MAX_RADIUS), out)
