@@ -62,7 +62,9 @@ def close(
     on while the steps lower the residual, down to :data:`~mechscrew.utils.CLOSURE_AIM`. Where the loops
     are exactly at a fold (a four-bar with all pins collinear cannot lengthen to first
     order, and the residual's gradient vanishes there) no local step helps: the solve is
-    then restarted from seeded random configurations near ``q_guess``.
+    then restarted from seeded random configurations near ``q_guess``. Held joints set
+    further than one trust radius from ``q_guess`` are reached by continuation, in
+    :func:`~mechscrew.damped_step.stages` (the assembly of the start is kept).
 
     Args:
         model: The mechanism.
@@ -78,7 +80,7 @@ def close(
     """
     rng = np.random.default_rng(12345)
     try:
-        return _close_once(model, q_guess, fixed, tol, max_iterations)
+        return _close_continued(model, q_guess, fixed, tol, max_iterations)
     except ClosureError as first:
         for attempt in range(restarts):
             start = kinematics.perturb(model, q_guess, rng, 0.2 * (attempt + 1))
@@ -87,6 +89,32 @@ def close(
             except ClosureError:
                 continue
         raise first
+
+
+def _close_continued(model: ClosedLoopModel, q_guess: np.ndarray, fixed: Mapping[str, float] | None, tol: float,
+                     max_iterations: int) -> Closure:
+    """:func:`_close_once`, with held joints far from ``q_guess`` moved there in stages, each closed
+    from the last; if a stage fails, straight from ``q_guess``."""
+    try:
+        here, there, unit = kinematics.held_values(model, q_guess, dict(fixed or {}))
+    except (KeyError, ValueError):
+        return _close_once(model, q_guess, fixed, tol, max_iterations)  # raises the configuration error
+    count = int(damped_step.stages(np.max(np.abs(there - here) / unit, initial=0.0)))
+    names = list(fixed or {})
+    q = np.asarray(q_guess, dtype=float)
+    try:
+        for stage in range(1, count):
+            values = here + (stage / count) * (there - here)
+            q = _close_once(model, q, dict(zip(names, (float(v) for v in values), strict=True)), tol,
+                            max_iterations).q
+    except ClosureError:
+        q = np.asarray(q_guess, dtype=float)
+    try:
+        return _close_once(model, q, fixed, tol, max_iterations)
+    except ClosureError:
+        if count == 1 or q is q_guess:
+            raise
+        return _close_once(model, q_guess, fixed, tol, max_iterations)
 
 
 def _close_once(

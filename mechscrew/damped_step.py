@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["FLOOR", "MAX_RADIUS", "MIN_RADIUS", "NONMONOTONE", "RADIUS", "Step", "damped_step", "gain_ratio", "kept",
-           "next_radius"]
+           "next_radius", "stages"]
 
 #: The least damping, relative to trace(J Jᵀ) [-]: it regularises dependent rows, and damps only
 #: singular values below about √FLOOR (3e-8) of the largest.
@@ -169,3 +169,11 @@ def next_radius(radius: np.ndarray | float, ratio: np.ndarray | float, norm: np.
     out = np.where(lowered, np.where(ratio < 0.25, np.minimum(radius, 0.5 * norm), radius), 0.25 * norm)
     grow = np.logical_and(lowered, (ratio > 0.75) & (norm > 0.9 * out))
     return np.where(grow, np.minimum(2.0 * out, MAX_RADIUS), out)
+
+
+def stages(jump: np.ndarray | float) -> np.ndarray:
+    """Continuation stages for held joints that move by ``jump`` from where a closure starts [rad, or
+    lengths / L]: one per :data:`RADIUS`, so that no stage asks the loops to follow a held joint
+    further than one trust radius (a crank turned far from its start closes on the assembly of the
+    start, not on whichever a long first step falls into)."""
+    return np.maximum(np.ceil(np.asarray(jump, dtype=float) / RADIUS), 1.0).astype(int)

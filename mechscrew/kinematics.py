@@ -33,6 +33,7 @@ __all__ = [
     "coupling_matrix",
     "difference",
     "gather",
+    "held_values",
     "integrate",
     "interpolate",
     "is_joint",
@@ -588,6 +589,40 @@ def joint_values(model: ClosedLoopModel, q: np.ndarray) -> dict[str, float]:
         elif joint.nq == 2 and joint.nv == 1:
             out[tree.names[j]] = float(np.arctan2(q[joint.idx_q + 1], q[joint.idx_q]))
     return out
+
+
+def held_values(model: ClosedLoopModel, q: np.ndarray, values: Mapping[str, float | np.ndarray]
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Where the one-freedom joints named in ``values`` are in ``q`` (nq,) or a stack (N, nq), and
+    where ``values`` takes them [rad or m], as (..., d) arrays, with each joint's unit (d,) [-, or m]:
+    the characteristic length for a translation, 1 for a rotation. A continuous joint's target is
+    the angle nearest its value in ``q``.
+
+    Raises:
+        KeyError: Unknown joint name.
+        ValueError: The joint has more than one freedom.
+    """
+    qs = np.asarray(q, dtype=float)
+    length = characteristic_length(model)
+    here, there, unit = [], [], []
+    for name, value in values.items():
+        idx_q, nq, idx_v = _coordinate(model, name)
+        target = np.broadcast_to(np.asarray(value, dtype=float), qs.shape[:-1])
+        if nq == 1:
+            here.append(qs[..., idx_q])
+            there.append(target)
+            unit.append(length if _translational(model)[idx_v] else 1.0)
+        elif nq == 2:
+            angle = np.arctan2(qs[..., idx_q + 1], qs[..., idx_q])
+            here.append(angle)
+            there.append(angle + np.angle(np.exp(1j * (target - angle))))
+            unit.append(1.0)
+        else:
+            raise ValueError(name)
+    shape = (*qs.shape[:-1], len(here))
+    if not here:
+        return np.zeros(shape), np.zeros(shape), np.ones(0)
+    return np.stack(here, axis=-1), np.stack(there, axis=-1), np.array(unit)
 
 
 def velocity_indices(model: ClosedLoopModel, names: list[str]) -> list[int]:

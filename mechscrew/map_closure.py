@@ -5,8 +5,9 @@ configuration starting from its closed neighbour with a secant predictor; the li
 points come from :func:`first_column` (in fixed pieces along one line, or :func:`close_grid`
 by continuation along the other axes). Scattered samples, in Morton order, are closed along
 fixed chains of :data:`CHAIN` neighbours (:func:`close_chains`). Every step is the stacked
-Gauss–Newton of :func:`mechscrew.stack_closure.close_stack`; what it leaves open is closed one
-by one by :func:`mechscrew.close`. Each function returns the screws (with centres) of the
+Gauss–Newton of :func:`mechscrew.stack_closure.close_stack` (driven joints set further than one
+trust radius from the start reached in stages, :meth:`Closer.staged`); what it leaves open is
+closed one by one by :func:`mechscrew.close`. Each function returns the screws (with centres) of the
 configurations it closed, so that the analysis takes no other kinematics call.
 """
 
@@ -18,7 +19,7 @@ import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
-from . import kinematics
+from . import damped_step, kinematics
 from .closure import close as close_loops
 from .exceptions import ClosureError
 from .pipeline import Pipeline
@@ -55,6 +56,22 @@ class Closer:
         return np.stack([kinematics.integrate(self.model, b, kinematics.difference(self.model, a, b))
                          for a, b in zip(q1, q2, strict=True)])
 
+    def staged(self, guesses: np.ndarray, values: np.ndarray) -> np.ndarray:
+        """(N, nq) guesses whose driven joints are further than one trust radius from their (N, d)
+        values, brought there by continuation (:func:`mechscrew.damped_step.stages`): each stage
+        closed in a stack from the last, a stage that does not close leaving them where they were."""
+        here, there, unit = kinematics.held_values(
+            self.model, guesses, {name: values[:, i] for i, name in enumerate(self.driven)})
+        count = damped_step.stages(np.max(np.abs(there - here) / unit, axis=1, initial=0.0))
+        out = np.array(guesses, dtype=float)
+        for stage in range(1, int(count.max(initial=1))):
+            rows = np.flatnonzero(count > stage)
+            share = (stage / count[rows])[:, None]
+            middle = self.set_values(out[rows], here[rows] + share * (there - here)[rows])
+            q, closed, _ = close_stack(self.pipeline, middle, held=self.held)
+            out[rows[closed]] = q[closed]
+        return out
+
     def close(self, guesses: np.ndarray, fallbacks: np.ndarray, values: np.ndarray
               ) -> tuple[np.ndarray, np.ndarray, kinematics.JointScrews]:
         """Close each of (N, nq) guesses with the driven values; failed ones are retried from the fallbacks.
@@ -66,6 +83,7 @@ class Closer:
         start = self.set_values(guesses, values)
         if not self.do_close or not self.needed:
             return start, np.ones(start.shape[0], dtype=bool), kinematics.screws(self.model, start, centres=True)
+        start = self.set_values(self.staged(guesses, values), values)
         q, closed, pieces = close_stack(self.pipeline, start, held=self.held, centres=True)
         rest = np.flatnonzero(~closed)
         for k in rest:

@@ -73,3 +73,22 @@ def test_the_closed_pose_is_the_nearest_to_the_start(name: str, fixed: dict[str,
         assert all(kinematics.joint_values(model, closed.q)[j] == v for j, v in fixed.items())
         assert _tangent_share(model, start, closed.q, list(fixed)) < 0.05
 
+
+
+def _by_small_steps(model: urdf_ext.ClosedLoopModel, joint: str, value: float) -> np.ndarray:
+    """The closed pose reached by turning ``joint`` from the reference pose in steps of 0.025 rad."""
+    q = model.q_ref
+    for v in np.linspace(0.0, value, int(abs(value) / 0.025) + 1)[1:]:
+        q = close(model, q, {joint: float(v)}, restarts=0).q
+    return np.asarray(q)
+
+
+@pytest.mark.parametrize("crank", [-3.0, -2.0, 3.0])
+def test_a_crank_turned_far_keeps_the_assembly_of_the_start(crank: float) -> None:
+    """The four-bar's crank set radians away from the reference pose: reached in stages of one
+    trust radius, the pose is the reference's assembly (the one small steps follow), not the
+    crossed one a long first step can fall into."""
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    closed = close(model, model.q_ref, {"O": crank}, restarts=0)
+    expected = _by_small_steps(model, "O", crank)
+    assert np.allclose(np.angle(np.exp(1j * (closed.q - expected))), 0.0, atol=1e-8)

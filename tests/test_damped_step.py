@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mechscrew.damped_step import FLOOR, MAX_RADIUS, damped_step, gain_ratio, next_radius
+from mechscrew.damped_step import FLOOR, MAX_RADIUS, RADIUS, damped_step, gain_ratio, next_radius, stages
 
 
 def _problems(n: int, rows: int, columns: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -73,3 +73,7 @@ def test_the_radius_follows_the_gain_ratio() -> None:
     assert out[2] == 2.0 and out[3] == 1.0  # good at the boundary: doubled; well inside: as it was
     assert next_radius(np.array([MAX_RADIUS]), np.array([1.0]), np.array([MAX_RADIUS]), np.array([True]))[0] \
         == MAX_RADIUS
+
+
+def test_held_joints_far_away_are_reached_in_stages_of_one_radius() -> None:
+    assert stages(np.array([0.0, 0.2, RADIUS, 1.01 * RADIUS, 3.0])).tolist() == [1, 1, 1, 2, int(np.ceil(3.0 / RADIUS))]

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import urdf_ext
+from mechscrew.closure import close
 from mechscrew.workspace_map import workspace_map
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
@@ -30,3 +31,17 @@ def test_the_first_column_closed_in_pieces_changes_nothing_but_rounding(monkeypa
     for key in ("q", "closed", "rank", "distance", "code"):
         assert np.array_equal(getattr(pieces, key), getattr(lines, key), equal_nan=True), key
     assert pieces.counts()["constraint singular"] == 3
+
+
+def test_driven_joints_set_far_from_the_start_keep_its_assembly() -> None:
+    """A four-bar map whose crank runs from -3 to 3 rad: its first point, 3 rad from the reference
+    pose, is reached in stages (Closer.staged), so the whole line is the reference's assembly (the
+    one the crank turned by small steps reaches), not the crossed one."""
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    result = workspace_map(model, {"O": np.linspace(-3.0, 3.0, 61)})
+    assert result.closed.all()
+    for row, crank in ((0, -3.0), (60, 3.0)):
+        q = model.q_ref
+        for v in np.linspace(0.0, crank, 121)[1:]:
+            q = close(model, q, {"O": float(v)}, restarts=0).q
+        assert np.allclose(np.angle(np.exp(1j * (np.asarray(result.q)[row] - q))), 0.0, atol=1e-6)
