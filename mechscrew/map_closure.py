@@ -63,6 +63,8 @@ class Closer:
         here, there, unit = kinematics.held_values(
             self.model, guesses, {name: values[:, i] for i, name in enumerate(self.driven)})
         count = damped_step.stages(np.max(np.abs(there - here) / unit, axis=1, initial=0.0))
+        if count.max(initial=1) == 1:
+            return guesses
         out = np.array(guesses, dtype=float)
         for stage in range(1, int(count.max(initial=1))):
             rows = np.flatnonzero(count > stage)
@@ -80,8 +82,8 @@ class Closer:
         whether each closed, and the screws (with centres) at the configurations returned: the
         stacked closure's last ones where it closed them, a fresh call elsewhere.
         """
-        start = self.set_values(guesses, values)
         if not self.do_close or not self.needed:
+            start = self.set_values(guesses, values)
             return start, np.ones(start.shape[0], dtype=bool), kinematics.screws(self.model, start, centres=True)
         start = self.set_values(self.staged(guesses, values), values)
         q, closed, pieces = close_stack(self.pipeline, start, held=self.held, centres=True)
