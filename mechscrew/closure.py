@@ -102,17 +102,19 @@ def _close_continued(model: ClosedLoopModel, q_guess: np.ndarray, fixed: Mapping
     count = int(damped_step.stages(np.max(np.abs(there - here) / unit, initial=0.0)))
     names = list(fixed or {})
     q = np.asarray(q_guess, dtype=float)
-    try:
-        for stage in range(1, count):
-            values = here + (stage / count) * (there - here)
+    for stage in range(1, count):
+        values = here + (stage / count) * (there - here)
+        try:
             q = _close_once(model, q, dict(zip(names, (float(v) for v in values), strict=True)), tol,
                             max_iterations).q
-    except ClosureError:
-        q = np.asarray(q_guess, dtype=float)
+        except ClosureError:
+            count = 1  # straight from q_guess instead
+            q = np.asarray(q_guess, dtype=float)
+            break
     try:
         return _close_once(model, q, fixed, tol, max_iterations)
     except ClosureError:
-        if count == 1 or q is q_guess:
+        if count == 1:
             raise
         return _close_once(model, q_guess, fixed, tol, max_iterations)
 
