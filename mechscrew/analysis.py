@@ -181,20 +181,23 @@ def _analyse(
     closure = kinematics.loop_residuals(model, q_closed).per_owner()
     reference = kinematics.loop_residuals(model, model.q_ref).per_owner()
     pipeline = pipeline_for(model, order, tol)
-    local = pipeline.pose(q_closed)
+    rng = np.random.default_rng(seed)
+    nearby = nearby_configurations(model, q_closed, samples, rng) if samples > 0 else []
+    # Idle spins are decided structural near this pose (it may lie on another assembly branch
+    # than the file's reference pose), at the same nearby configurations as the generic counts.
+    search = pipeline.idle_near(q_closed, np.stack(nearby)) if nearby else pipeline.idle
+    local = pipeline.pose(q_closed, search)
     near = nearness(pipeline, q_closed, tolerance or DesignTolerance(), local.counts.idle, local.counts.motion_rank)
     generic = local
     generic_q = q_closed
-    rng = np.random.default_rng(seed)
-    nearby = nearby_configurations(model, q_closed, samples, rng) if samples > 0 else []
     if nearby:  # trees too: their counts at the pose are compared with those a little way off
         # Counts of every nearby pose in one stack; the named results only at the most generic.
-        stack = pipeline.evaluate(np.stack(nearby))
+        stack = pipeline.evaluate(np.stack(nearby), idle_search=search)
         best = min(range(len(nearby)), key=lambda k: (-int(stack.motion.rank[k]), int(stack.idle[k])))
         c = local.counts
         if (int(stack.motion.rank[best]), -int(stack.idle[best])) > (c.motion_rank, -c.idle):
             generic_q = nearby[best]
-            generic = pipeline.pose(generic_q)
+            generic = pipeline.pose(generic_q, search)
     chosen = tuple(actuated) if actuated is not None else declared_actuated(model)
     actuation = check_actuation(model, q_closed, chosen, order, tol) if chosen else None
     generic_actuation = actuation

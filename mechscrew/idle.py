@@ -35,8 +35,9 @@ what a pose adds is its singularity, seen in its F_N beside the generic one.
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -63,6 +64,7 @@ class IdleGroup:
         spans: Freedom indices of each boundary joint (taking part in the search).
         balls: Every boundary joint is a whole ball joint (closed form applies).
         structural: Dimension of its spins at generic configurations (−1: not decided).
+        outside: (edge, link) of the boundary joints that join it to links outside it.
     """
 
     nodes: tuple[int, ...]
@@ -71,6 +73,7 @@ class IdleGroup:
     spans: tuple[np.ndarray, ...]
     balls: bool
     structural: int = -1
+    outside: tuple[tuple[int, int], ...] = ()
 
     @property
     def freedoms(self) -> np.ndarray:
@@ -162,20 +165,24 @@ class IdleSearch:
         tol: Thresholds.
         order: λ (a joint with λ freedoms constrains nothing).
         generic: (K, λ, F) scaled twists at generic configurations, where rules (d) and (e)
-            are decided, or a function that gives them (called only when some group is a
-            candidate: an open tree needs none); ``None`` decides them at each pose asked for
-            (no pose is then singular for the idle count).
+            are decided, or a function that gives them (called only when some group shares a
+            motion at ``reference``: an open tree needs none); ``None`` decides them at each
+            pose asked for (no pose is then singular for the idle count).
+        reference: (1, λ, F) scaled twists at a closed configuration near the generic ones: a
+            group whose joints share no motion there shares none near it (the dimension of an
+            intersection only drops nearby), so it is dropped before the costlier tests.
 
     Attributes:
-        candidates: Every group tried (rules (a)–(c) only).
-        groups: The groups searched at the poses asked for: with ``generic``, those with a
-            structural spin; without, every candidate.
+        candidates: Every group tried (rules (a), (b) and the bodies of (c)).
+        groups: The groups searched at the poses asked for: with ``generic``, those held by the
+            ground on two sides (rule c) with a structural spin; without, every candidate held.
     """
 
     def __init__(self, graph: CouplingGraph, freedom_edge: np.ndarray, couplings: np.ndarray,
                  joint_kinds: Sequence[str], locked: Sequence[int] | np.ndarray = (),
                  tol: Tolerances = DEFAULT, order: int = 6,
-                 generic: np.ndarray | Callable[[], np.ndarray] | None = None) -> None:
+                 generic: np.ndarray | Callable[[], np.ndarray] | None = None,
+                 reference: np.ndarray | None = None) -> None:
         self.tol = tol
         self.order = order
         self.n_free = int(freedom_edge.size)
@@ -184,18 +191,45 @@ class IdleSearch:
         held[np.asarray(locked, dtype=int)] = True
         by_edge = {int(e): np.flatnonzero(freedom_edge == e) for e in range(len(graph.edge_names))}
         sizes = np.array([by_edge[e].size for e in range(len(graph.edge_names))], dtype=int)
-        found, _ = candidate_groups(graph, sizes, order)
+        found, self._reach = candidate_groups(graph, sizes, order)
         groups = []
         for candidate in found:
             group = self._group(candidate, by_edge, held, joint_kinds, couplings)
             if group is not None:
                 groups.append(group)
         self.candidates: tuple[IdleGroup, ...] = tuple(groups)
+        self._held: dict[int, bool] = {}  # rule (c) of each candidate, by position, once decided
+        self._decide(generic, reference)
+
+    def decided(self, generic: np.ndarray | Callable[[], np.ndarray], reference: np.ndarray | None = None
+                ) -> IdleSearch:
+        """The same search with rules (d) and (e) decided at other generic configurations (those
+        near the pose analysed, rather than near the model's reference pose)."""
+        out = copy.copy(self)
+        out._decide(generic, reference)
+        return out
+
+    def _decide(self, generic: np.ndarray | Callable[[], np.ndarray] | None, reference: np.ndarray | None) -> None:
+        """Set :attr:`groups`: the candidates that may share a motion at ``reference``, held by the
+        ground on two sides, with a structural spin at ``generic``."""
         self._index(self.candidates)
+        keep = list(range(len(self.candidates)))
+        if reference is not None and keep:
+            nullity = self.nullities(reference, capped=False)[0]
+            keep = [i for i in keep if nullity[i] > 0]
+        keep = [i for i in keep if self._is_held(i)]
+        self._index(tuple(self.candidates[i] for i in keep))
         if generic is not None and self.groups:
             structural = self.structural(generic() if callable(generic) else generic)
-            self._index(tuple(IdleGroup(g.nodes, g.edges, g.signs, g.spans, g.balls, int(d))
-                              for g, d in zip(self.candidates, structural, strict=True) if d > 0))
+            self._index(tuple(replace(g, structural=int(d)) for g, d in zip(self.groups, structural, strict=True)
+                              if d > 0))
+
+    def _is_held(self, i: int) -> bool:
+        """Rule (c) for candidate ``i``: two distinct bodies outside it reach the ground avoiding it."""
+        if i not in self._held:
+            g = self.candidates[i]
+            self._held[i] = self._reach.held_bodies(set(g.nodes), g.outside) >= 2
+        return self._held[i]
 
     @staticmethod
     def _group(candidate: Candidate, by_edge: dict[int, np.ndarray], held: np.ndarray,
@@ -213,7 +247,8 @@ class IdleSearch:
                     for e, span in zip(candidate.edges, spans, strict=True))
         if balls and couplings.shape[0] and np.any(couplings[:, np.concatenate(spans)]):
             balls = False
-        return IdleGroup(candidate.nodes, candidate.edges, candidate.signs, spans, balls)
+        return IdleGroup(candidate.nodes, candidate.edges, candidate.signs, spans, balls,
+                         outside=candidate.outside)
 
     def _index(self, groups: tuple[IdleGroup, ...]) -> None:
         """Set the groups searched, and the batched layouts their decisions use."""
@@ -360,9 +395,11 @@ class IdleSearch:
             if width <= matrices.shape[2]:
                 # Cheap certificate first: σ_min² ≥ det(MᵀM) / ‖M‖_F^(2(w − 1)). A group whose bound
                 # is clearly above the threshold shares no motion (nearly every group, nearly always).
+                # In logarithms: ‖M‖_F^(2(w − 1)) overflows for a group of many joints.
                 gram = np.swapaxes(matrices, -1, -2) @ matrices
-                bound = np.linalg.det(gram) / np.maximum(np.einsum("nmww->nm", gram), 1e-300) ** (width - 1)
-                pose, group = np.nonzero(bound <= (1e3 * threshold) ** 2)
+                sign, logdet = np.linalg.slogdet(gram)
+                log_bound = logdet - (width - 1) * np.log(np.maximum(np.einsum("nmww->nm", gram), 1e-300))
+                pose, group = np.nonzero((sign <= 0) | (log_bound <= 2.0 * np.log(1e3 * threshold)))
             else:  # more freedoms than λ: the joints always share a motion
                 pose, group = np.nonzero(np.ones(matrices.shape[:2], dtype=bool))
             if pose.size:

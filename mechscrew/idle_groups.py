@@ -16,11 +16,14 @@ joint is not on G's boundary. In a tree every joint is a bridge: every group's b
 then its one joint towards the ground, and an open tree has no idle freedom.
 
 **Candidates.** Every link but the ground; every pair and every triple of links jointed to
-each other on a loop (a leg of two links braced by a third joint); every group that two
-joints on exactly the same loops cut off from the ground (a rod between two balls, a
-segment of a loop between two of its joints), taken up to :data:`REACH` tree joints apart.
-Each is completed with its pendant parts; groups with the same boundary are one group.
-Their number is linear in the links for bounded loop sizes and joint degrees.
+each other on a loop (a leg of two links braced by a third joint); every chain of links in
+series (each jointed on loops to two others), alone and with the links at its ends, and every
+link with the parts of the chains on its sides up to a ball (a leg of many links braced
+anywhere); every group that two joints on exactly the same loops cut off
+from the ground (a rod between two balls, a segment of a loop between two of its joints).
+Each is completed with its pendant parts; groups with the same boundary are one group. Their
+number is linear in the links for bounded joint degrees (:data:`MAX_TRIPLE_DEGREE`,
+:data:`REACH`, :data:`MAX_FAR_PAIRS` bound the rest).
 
 **Reaching the ground** is decided on the graph's two-edge-connected components (the
 pieces left when the bridges are removed), arranged as a tree rooted at the ground's: a
@@ -40,10 +43,17 @@ import numpy as np
 from .graph import CouplingGraph
 from .utils import ground_node
 
-__all__ = ["REACH", "Candidate", "GroundReach", "candidate_groups"]
+__all__ = ["MAX_FAR_PAIRS", "MAX_PREFIXES", "MAX_TRIPLE_DEGREE", "REACH", "Candidate", "GroundReach",
+           "candidate_groups"]
 
-#: Joints that bound a segment of a loop are tried up to this many tree joints apart.
+#: Two one-freedom joints that bound a segment of a loop are tried up to this many tree joints apart.
 REACH = 8
+#: Pairs of multi-freedom joints farther apart than :data:`REACH` tried per set of joints on the same loops.
+MAX_FAR_PAIRS = 4096
+#: Triples of links centred on a link are tried when it is jointed on loops to at most this many links.
+MAX_TRIPLE_DEGREE = 12
+#: Parts of a chain of links in series tried from each of its ends (up to a ball inside it).
+MAX_PREFIXES = 4
 
 
 @dataclass(frozen=True)
@@ -54,14 +64,15 @@ class Candidate:
         nodes: Node positions of the group's own links, pendant parts included, sorted.
         edges: Edge positions of its boundary joints (pendant joints removed), sorted.
         signs: +1 where the group holds the joint's successor (head), −1 its predecessor.
-        outside: Distinct links outside the group, jointed to it, that reach the ground
-            without passing through it (at least two).
+        outside: (edge, link) of each boundary joint that joins the group to a link outside it
+            (a free joint joins none): at least two distinct bodies. Whether those links reach
+            the ground avoiding the group is :meth:`GroundReach.held_bodies`' to say.
     """
 
     nodes: tuple[int, ...]
     edges: tuple[int, ...]
     signs: tuple[float, ...]
-    outside: tuple[int, ...]
+    outside: tuple[tuple[int, int], ...]
 
 
 class GroundReach:
@@ -69,11 +80,13 @@ class GroundReach:
 
     Args:
         graph: Coupling graph.
-        connects: (E,) whether each edge connects its links (False for a free joint and an
-            edge from a link to itself).
+        connects: (E,) whether each edge connects its links (False for an edge from a link
+            to itself).
+        welds: (E,) edges with no freedom (a fixed loop joint): the links they join are one
+            body (:attr:`body`).
     """
 
-    def __init__(self, graph: CouplingGraph, connects: np.ndarray) -> None:
+    def __init__(self, graph: CouplingGraph, connects: np.ndarray, welds: np.ndarray | None = None) -> None:
         n = len(graph.nodes)
         self.edges = np.asarray(graph.edges, dtype=int)
         self.connects = np.asarray(connects, dtype=bool)
@@ -132,6 +145,8 @@ class GroundReach:
                     self.near[e] = u
                     queue.append(w)
         self.members = members
+        #: One representative link of each set of links welded together.
+        self.body = _welded(n, self.edges, np.zeros(len(self.edges), dtype=bool) if welds is None else welds)
 
     def _other(self, e: int, v: int) -> int:
         tail, head = int(self.edges[e, 0]), int(self.edges[e, 1])
@@ -164,28 +179,40 @@ class GroundReach:
                     todo.append(w)
         return out
 
-    def held(self, group: set[int], edge: int, outside: int) -> bool:
-        """Whether ``outside``, jointed to the group by ``edge``, reaches the ground avoiding the group."""
-        if self.bridge[edge]:
-            return int(self.near[edge]) == outside
-        c = int(self.component[outside])
+    def held_bodies(self, group: set[int], outside: Sequence[tuple[int, int]]) -> int:
+        """How many distinct bodies among the outside links (edge, link) reach the ground avoiding
+        the group: across a bridge, the link on the ground's side; across a joint on a loop, a
+        link connected inside its component, avoiding the group, to where the component hangs
+        from the rest (one search a component)."""
+        reached: dict[int, set[int]] = {}
+        bodies = set()
+        for edge, link in outside:
+            if self.bridge[edge]:
+                if int(self.near[edge]) == link:
+                    bodies.add(self.body[link])
+                continue
+            c = int(self.component[link])
+            if c not in reached:
+                reached[c] = self._reached(c, group)
+            if link in reached[c]:
+                bodies.add(self.body[link])
+        return len(bodies)
+
+    def _reached(self, c: int, group: set[int]) -> set[int]:
+        """Links of component ``c`` connected to its anchor inside it, avoiding ``group``."""
         target = int(self.anchor[c])
         if target < 0 or target in group:
-            return False
-        if target == outside:
-            return True
-        seen = {outside}
-        stack = [outside]
+            return set()
+        seen = {target}
+        stack = [target]
         while stack:  # inside the component only: leaving it leads away from the ground
             v = stack.pop()
             for w in self.ring[v]:
-                if w == target:
-                    return True
                 if w in seen or w in group:
                     continue
                 seen.add(w)
                 stack.append(w)
-        return False
+        return seen
 
 
 def _bridges(n: int, edges: np.ndarray, around: Sequence[Sequence[int]]) -> np.ndarray:
@@ -253,10 +280,15 @@ def _tree_runs(graph: CouplingGraph, ground: int) -> tuple[list[int], np.ndarray
     return order, first, last, depth, parent
 
 
-def _loop_segments(graph: CouplingGraph, ground: int, reach: int) -> list[set[int]]:
+def _loop_segments(graph: CouplingGraph, ground: int, reach: int, joint_freedoms: np.ndarray) -> list[set[int]]:
     """Groups that two joints on exactly the same loops (equal circuit columns up to sign) cut
     off from the ground: the links between two tree joints, the tree below a tree joint closed by
-    a chord, or two subtrees side by side joined by the loops' chords."""
+    a chord, or two subtrees side by side joined by the loops' chords.
+
+    Two joints are taken up to ``reach`` tree joints apart when either has one freedom (coaxial
+    revolutes far apart are rare, and every pair would be quadratic), at any distance when both
+    have more (a rod of many links between two balls), up to :data:`MAX_FAR_PAIRS` a class.
+    """
     order, first, last, depth, parent = _tree_runs(graph, ground)
 
     def below(top: int, node: int) -> bool:
@@ -291,73 +323,153 @@ def _loop_segments(graph: CouplingGraph, ground: int, reach: int) -> list[set[in
     for members in classes.values():
         trees = [e for e in members if e < graph.n_tree]
         chords = [e for e in members if e >= graph.n_tree]
+        far = 0
         for i, a in enumerate(trees):
             x = int(graph.edges[a, 1])
             for b in trees[i + 1:]:
                 y = int(graph.edges[b, 1])
                 if distance(x, y) is None:
-                    continue
+                    if joint_freedoms[a] < 2 or joint_freedoms[b] < 2 or far >= MAX_FAR_PAIRS:
+                        continue
+                    far += 1
                 if below(x, y):
                     out.append(set(order[first[x]:first[y]] + order[last[y]:last[x]]))
                 elif below(y, x):
                     out.append(set(order[first[y]:first[x]] + order[last[x]:last[y]]))
                 else:
                     out.append(set(run(x)) | set(run(y)))
-            for c in chords:
+            for c in chords:  # the tree below the joint, closed by the loops' chord
                 tail, head = int(graph.edges[c, 0]), int(graph.edges[c, 1])
                 inside = head if below(x, head) else tail
                 if distance(x, inside) is None:
-                    continue
+                    if joint_freedoms[a] < 2 or joint_freedoms[c] < 2 or far >= MAX_FAR_PAIRS:
+                        continue
+                    far += 1
                 out.append(set(run(x)))
+                break
     return out
+
+
+def _series_chains(nodes: int, ground: int, on_loop: list[list[tuple[int, int]]]) -> list[list[int]]:
+    """Maximal chains of links jointed on loops to exactly two others (a leg's links in series),
+    each in order along the chain (a closed ring of them in any order)."""
+    series = [v != ground and len(on_loop[v]) == 2 for v in range(nodes)]
+    seen = [False] * nodes
+    out = []
+    for start in range(nodes):
+        if not series[start] or seen[start]:
+            continue
+        chain, stack = [], [start]
+        seen[start] = True
+        while stack:
+            v = stack.pop()
+            chain.append(v)
+            for w, _ in on_loop[v]:
+                if series[w] and not seen[w]:
+                    seen[w] = True
+                    stack.append(w)
+        members = set(chain)
+        ends = [v for v in chain if any(w not in members for w, _ in on_loop[v])]
+        if ends:  # walk it from one end
+            path, previous = [ends[0]], -1
+            while len(path) < len(chain):
+                step = next(w for w, _ in on_loop[path[-1]] if w in members and w != previous and w not in path)
+                previous = path[-1]
+                path.append(step)
+            chain = path
+        out.append(chain)
+    return out
+
+
+def _prefixes(path: list[int], on_loop: list[list[tuple[int, int]]], freedoms: np.ndarray) -> list[set[int]]:
+    """The parts of a chain from its first link up to a joint of two or more freedoms (a ball
+    inside a leg), and the whole chain: where a group that takes part of the chain may end."""
+    out = []
+    for k in range(1, len(path)):
+        joint = next((e for w, e in on_loop[path[k - 1]] if w == path[k]), -1)
+        if joint >= 0 and freedoms[joint] >= 2:
+            out.append(set(path[:k]))
+    out.append(set(path))
+    return out[-MAX_PREFIXES:]
 
 
 def candidate_groups(graph: CouplingGraph, joint_freedoms: np.ndarray, order: int,
                      reach: int = REACH) -> tuple[list[Candidate], GroundReach]:
-    """The groups to try for idle freedoms, each jointed to two or more links held by the ground.
+    """The groups to try for idle freedoms: each jointed to two or more distinct bodies (whether
+    they reach the ground avoiding it is decided later, :meth:`GroundReach.held_bodies`, only for
+    the groups whose joints share a motion).
 
     Args:
         graph: Coupling graph.
         joint_freedoms: (E,) freedoms of each edge.
-        order: λ (an edge with λ freedoms constrains nothing and connects nothing).
-        reach: Tree joints apart up to which two joints bound a loop segment.
+        order: λ (an edge with λ freedoms constrains nothing and joins no outside link).
+        reach: Tree joints apart up to which two one-freedom joints bound a loop segment.
     """
     ground = ground_node()
+    n = len(graph.nodes)
     edges = np.asarray(graph.edges, dtype=int)
     loops_to_self = edges[:, 0] == edges[:, 1]
+    freedoms = np.asarray(joint_freedoms)
     # A free joint constrains nothing: the link across it is never one the group is jointed to.
     # It still carries a floating base to the world (a robot in the air is held by its pelvis).
-    connects = ~loops_to_self & (np.asarray(joint_freedoms) < order)
-    reach_ = GroundReach(graph, ~loops_to_self)
-    seeds: list[set[int]] = [{v} for v in range(len(graph.nodes)) if v != ground]
-    # Pairs and triples of links jointed on a loop (within one two-edge-connected component).
-    on_loop: list[list[int]] = [[] for _ in range(len(graph.nodes))]
-    for e in np.flatnonzero(connects & ~reach_.bridge).tolist():
+    connects = ~loops_to_self & (freedoms < order)
+    reach_ = GroundReach(graph, ~loops_to_self, ~loops_to_self & (freedoms == 0))
+    seeds: list[set[int]] = [{v} for v in range(n) if v != ground]
+    # Pairs and triples of links jointed on a loop (within one two-edge-connected component), and
+    # chains of links in series with the links at their ends.
+    on_loop: list[list[tuple[int, int]]] = [[] for _ in range(n)]  # (link, joint) across joints on loops
+    for e in np.flatnonzero(~loops_to_self & ~reach_.bridge).tolist():
         tail, head = int(edges[e, 0]), int(edges[e, 1])
-        if ground in (tail, head):
-            continue
-        on_loop[tail].append(head)
-        on_loop[head].append(tail)
-        seeds.append({tail, head})
+        on_loop[tail].append((head, e))
+        on_loop[head].append((tail, e))
+        if ground not in (tail, head):
+            seeds.append({tail, head})
     for v, near in enumerate(on_loop):
-        distinct = sorted(set(near))
+        distinct = sorted({w for w, _ in near} - {ground})
+        if v == ground or len(distinct) > MAX_TRIPLE_DEGREE:
+            continue  # a hub jointed to many links: its triples are bounded
         for i, a in enumerate(distinct):
             for b in distinct[i + 1:]:
                 seeds.append({v, a, b})
-    seeds.extend(_loop_segments(graph, ground, reach))
-    around: list[list[int]] = [[] for _ in range(len(graph.nodes))]
+    # Chains in series: each alone and with the links at its ends; and each link not in series with
+    # the parts of the chains on its sides up to a ball (a leg of many links braced anywhere).
+    beside: dict[int, list[list[set[int]]]] = {}
+    for path in _series_chains(n, ground, on_loop):
+        chain = set(path)
+        ends = sorted({w for v in path for w, _ in on_loop[v] if w not in chain} - {ground})
+        seeds.append(chain)
+        seeds.extend(chain | {w} for w in ends)
+        seeds.append(chain | set(ends))
+        for end, walk in ((path[0], path), (path[-1], path[::-1])):
+            parts = _prefixes(walk, on_loop, freedoms)
+            for w in {w for w, _ in on_loop[end] if w not in chain} - {ground}:
+                beside.setdefault(w, []).append(parts)
+    for v, sides in beside.items():
+        if len(sides) > MAX_TRIPLE_DEGREE:
+            continue
+        for i, parts in enumerate(sides):
+            seeds.extend({v} | part for part in parts)
+            for others in sides[i + 1:]:
+                seeds.extend({v} | part | other for part in parts for other in others)
+    seeds.extend(_loop_segments(graph, ground, reach, freedoms))
+    around: list[list[int]] = [[] for _ in range(n)]
     for e in np.flatnonzero(~loops_to_self).tolist():
         around[int(edges[e, 0])].append(e)
         around[int(edges[e, 1])].append(e)
-    body = _welded(len(graph.nodes), edges, np.asarray(joint_freedoms) == 0)
     out: dict[tuple[int, ...], Candidate] = {}
     for seed in seeds:
-        if ground in seed or not all(reach_.reaches(v) for v in seed):
-            continue
+        if ground in seed or not reach_.reaches(next(iter(seed))):
+            continue  # (a seed is connected: its links reach the ground or none does)
         boundary: list[int] = []
         signs: list[float] = []
-        outside: set[int] = set()
-        for e in sorted({e for v in seed for e in around[v]}):
+        outside: list[tuple[int, int]] = []
+        if len(seed) > 32:  # a big segment: its boundary from the edge list at once
+            inside = np.zeros(n, dtype=bool)
+            inside[list(seed)] = True
+            touching = np.flatnonzero((inside[edges[:, 0]] != inside[edges[:, 1]]) & ~loops_to_self).tolist()
+        else:
+            touching = sorted({e for v in seed for e in around[v]})
+        for e in touching:
             tail, head = int(edges[e, 0]), int(edges[e, 1])
             if tail in seed and head in seed:
                 continue
@@ -367,14 +479,14 @@ def candidate_groups(graph: CouplingGraph, joint_freedoms: np.ndarray, order: in
             other = tail if inside_head else head
             boundary.append(e)
             signs.append(1.0 if inside_head else -1.0)
-            if connects[e] and other not in outside and reach_.held(seed, e, other):
-                outside.add(other)
-        if len({body[v] for v in outside}) < 2:
-            continue  # links welded together are one body: the group is held by one link
+            if connects[e] and not (reach_.bridge[e] and int(reach_.near[e]) != other):
+                outside.append((e, other))
+        if len({reach_.body[v] for _, v in outside}) < 2:
+            continue  # held by one body at most (links welded together are one): an output
         key = tuple(boundary)
         if key not in out:
             group = seed | reach_.pendant(seed)
-            out[key] = Candidate(tuple(sorted(group)), key, tuple(signs), tuple(sorted(outside)))
+            out[key] = Candidate(tuple(sorted(group)), key, tuple(signs), tuple(outside))
     return list(out.values()), reach_
 
 

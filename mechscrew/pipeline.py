@@ -31,7 +31,7 @@ from .rank import BatchedRanks, Rank, Spectrum, rank_blocks_batched, rank_matric
 from .result import Counts, IdleFreedom, PoseResult
 from .screws import screw_axis
 from .stresses import self_stresses
-from .utils import DEFAULT, Tolerances, cross, ground_node, readonly
+from .utils import CLOSURE_TOL, DEFAULT, Tolerances, cross, ground_node, readonly
 
 __all__ = ["MAX_BLOCK_BYTES", "Pipeline", "StackResult", "pipeline_for"]
 
@@ -164,9 +164,13 @@ class Pipeline:
         def generic() -> np.ndarray:
             return self.scaled(kinematics.screws(model, generic_configurations(model)))
 
-        self.idle = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol, order, generic)
+        errors = kinematics.loop_errors(model, probe)
+        closed = not errors.size or float(errors.max()) < CLOSURE_TOL
+        reference = self.scaled(probe) if closed else None
+        self.idle = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol, order, generic,
+                               reference)
         self.idle_locked = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, self.actuated, tol,
-                                      order, generic) \
+                                      order, generic, reference) \
             if self.actuated.size else self.idle
         self.decomposition: Decomposition = decompose(self.graph, self.freedom_edge, self.couplings, order)
         self.locked_decomposition: Decomposition = decompose(
@@ -261,7 +265,7 @@ class Pipeline:
         return rank_blocks_batched(m_n, decomposition, tol), ()
 
     def evaluate(self, qs: np.ndarray | kinematics.JointScrews, tol: Tolerances | None = None, *,
-                 spectra: bool = False) -> StackResult:
+                 spectra: bool = False, idle_search: IdleSearch | None = None) -> StackResult:
         """Counts at each configuration of an (N, nq) stack (or of screws already taken).
 
         Args:
@@ -269,18 +273,27 @@ class Pipeline:
             tol: Thresholds for this call (default: the pipeline's).
             spectra: Keep the SVD of each block of ``M_N`` (``StackResult.spectra``, for
                 :func:`mechscrew.near.stack_distances`), where ``M_N`` is ranked whole.
+            idle_search: The idle search to count with (default :attr:`idle`, decided near the model's
+                reference pose; :meth:`idle_near` decides it near another).
         """
         js = qs if isinstance(qs, kinematics.JointScrews) else kinematics.screws(self.model, qs)
         twists = self.scaled(js)
-        return self._evaluate(js, twists, tol or self.tol, spectra)
+        return self._evaluate(js, twists, tol or self.tol, spectra, idle_search)
+
+    def idle_near(self, q: np.ndarray, nearby: np.ndarray) -> IdleSearch:
+        """The idle search with rules (d) and (e) decided near the closed configuration ``q`` (nq,),
+        at the closed configurations ``nearby`` (K, nq) around it (a pose on another assembly
+        branch than the reference's has its own structure)."""
+        return self.idle.decided(self.scaled(kinematics.screws(self.model, nearby)),
+                                 self.scaled(kinematics.screws(self.model, q)))
 
     def _evaluate(self, js: kinematics.JointScrews, twists: np.ndarray, tol: Tolerances | None = None,
-                  spectra: bool = False) -> StackResult:
+                  spectra: bool = False, search: IdleSearch | None = None) -> StackResult:
         tol = tol or self.tol
         motion_ranks, kept = self._motion_spectra(js, twists, False, tol, spectra)
         net = self.n_free - motion_ranks.rank
         redundant = self.order * self.graph.n_loops + self.couplings.shape[0] - motion_ranks.rank
-        idle = self.idle.counts(twists, tol)
+        idle = (search or self.idle).counts(twists, tol)
         if self.actuated.size:
             locked = self._motion_ranks(js, twists, True, tol)
             idle_locked = self.idle_locked.counts(twists, tol)
@@ -344,15 +357,17 @@ class Pipeline:
         out[free, np.arange(c, width)] = 1.0
         return out
 
-    def pose(self, q: np.ndarray) -> PoseResult:
-        """The analysis at one closed configuration, with every named result.
+    def pose(self, q: np.ndarray, idle_search: IdleSearch | None = None) -> PoseResult:
+        """The analysis at one closed configuration, with every named result (``idle_search``: the
+        idle search to use, as in :meth:`evaluate`).
 
         Raises:
             IdentityError: Motion and action sides disagree (a bug).
         """
+        search = idle_search or self.idle
         js = kinematics.screws(self.model, q, centres=True)
         twists = self.scaled(js)
-        stack = self._evaluate(js, twists)
+        stack = self._evaluate(js, twists, search=search)
         t = twists[0]
         graph, order = self.graph, self.order
         self._check_block_sizes()
@@ -371,8 +386,8 @@ class Pipeline:
                 f"{self.model.source}: C_N from the motion side ({c_n}) differs from the action side ({c_n_action})"
             )
         null_blocks = self._block_null_spaces(js, twists, False, self.tol, stack.motion)
-        idle_found = self.idle.motions(t)
-        idle_basis = self.idle.basis(t, found=idle_found)
+        idle_found = search.motions(t)
+        idle_basis = search.basis(t, found=idle_found)
         idle_count = int(stack.idle[0])
         idle = []
         kept: list[np.ndarray] = []
@@ -393,7 +408,7 @@ class Pipeline:
                 omega = spatial[:3]
                 axis = screw_axis(omega, spatial[3:] * self.length - np.cross(omega, self.centre))
                 involved = tuple(self.names[f] for f in np.flatnonzero(np.abs(u) > self.tol.support * np.abs(u).max()))
-                idle.append(IdleFreedom("+".join(graph.node_names[v] for v in self.idle.links(group)), involved, axis))
+                idle.append(IdleFreedom("+".join(graph.node_names[v] for v in search.links(group)), involved, axis))
         locked = tuple(self.names[int(f)] for freedoms, basis in null_blocks
                        for f, norm in zip(freedoms, np.linalg.norm(basis, axis=1), strict=True) if norm < 1e-9)
         inputs = independent_inputs(null_blocks, self.decomposition.free, idle_basis, np.asarray(self.preference),
