@@ -31,7 +31,7 @@ from .rank import BatchedRanks, Rank, Spectrum, rank_blocks_batched, rank_matric
 from .result import Counts, IdleFreedom, PoseResult
 from .screws import screw_axis
 from .stresses import self_stresses
-from .utils import CLOSURE_TOL, DEFAULT, Tolerances, cross, ground_node, readonly
+from .utils import CLOSURE_TOL, DEFAULT, RANK_TIE, Tolerances, cross, ground_node, readonly
 
 __all__ = ["MAX_BLOCK_BYTES", "Pipeline", "StackResult", "pipeline_for"]
 
@@ -381,10 +381,19 @@ class Pipeline:
         m = int(stack.motion.rank[0])
         c_n = int(stack.redundant_constraints[0])
         c_n_action = an.n_columns - a_rank.rank
+        margin: Rank = stack.motion.at(0)
         if c_n != c_n_action:
-            raise IdentityError(
-                f"{self.model.source}: C_N from the motion side ({c_n}) differs from the action side ({c_n_action})"
-            )
+            # Two different matrices decide one rank: where a singular value sits within RANK_TIE of
+            # the threshold on either side, they may fall on either side of it (a numerical tie,
+            # reported as ambiguous with the motion side's counts); anywhere else it is a bug.
+            smallest = min(margin.smallest_kept, action_margin.smallest_kept)
+            largest = max(margin.largest_dropped, action_margin.largest_dropped)
+            if smallest >= RANK_TIE * self.tol.rank and largest <= self.tol.rank / RANK_TIE:
+                raise IdentityError(
+                    f"{self.model.source}: C_N from the motion side ({c_n}) differs from the action side ({c_n_action})"
+                )
+            a_rank = Rank(an.n_columns - c_n, a_rank.smallest_kept, a_rank.largest_dropped, True)
+            margin = Rank(margin.rank, margin.smallest_kept, margin.largest_dropped, True)
         null_blocks = self._block_null_spaces(js, twists, False, self.tol, stack.motion)
         idle_found = search.motions(t)
         idle_basis = search.basis(t, found=idle_found)
@@ -427,7 +436,6 @@ class Pipeline:
             motion_rank=m, action_rank=a_rank.rank, net_freedom=int(stack.net_freedom[0]),
             redundant_constraints=c_n, idle=idle_count, mobility=int(stack.mobility[0]),
         )
-        margin: Rank = stack.motion.at(0)
         return PoseResult(counts, tuple(idle), locked, inputs, tuple(redundancies), margin, a_rank)
 
     def _check_block_sizes(self) -> None:

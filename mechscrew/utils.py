@@ -18,7 +18,8 @@ import numpy as np
 if TYPE_CHECKING:
     from threadpoolctl import ThreadpoolController
 
-__all__ = ["CLOSURE_AIM", "CLOSURE_TOL", "DEFAULT", "Tolerances", "cross", "ground_node", "one_thread", "readonly"]
+__all__ = ["CLOSURE_AIM", "CLOSURE_TOL", "DEFAULT", "RANK_TIE", "Tolerances", "cross", "ground_node", "one_thread",
+           "readonly"]
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,10 @@ class Tolerances:
 
 #: The default thresholds.
 DEFAULT = Tolerances()
+
+#: A rank decision whose singular value lies within this factor of its threshold is a numerical
+#: tie: the motion and action networks, two different matrices, may decide it differently.
+RANK_TIE = 100.0
 
 #: A loop is closed when its scaled residual norm is below this [-] (lengths divided by the
 #: model's characteristic length; rotations in rad).
