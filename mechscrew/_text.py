@@ -3,21 +3,33 @@
 A link or joint name may hold a newline, a carriage return or an ANSI escape sequence;
 printed raw, it could start a fake ``mechscrew: error:`` line or repaint the terminal.
 :func:`escape_controls` shows such characters escaped (``\\n``, ``\\x1b``, ``\\u202e``),
-and the text and Markdown reports, and the command line's error lines, pass every line
-through it.
+and every text output (the reports of every command, their notes, warnings and error
+lines) passes each line through it (:func:`join_lines`), so no line break of any kind in a
+name (``\\r``, U+0085, U+2028, ...) reaches the output as one.
+
+In Markdown a name is also markup: ``|`` splits a table cell, ``**``, ``[text](url)`` and
+``<img>`` render. :func:`escape_markdown` shows a name (or any text of a report) as the
+literal text it is; the Markdown reports add their own markup around escaped text only.
 """
 
 from __future__ import annotations
 
+import re
 import unicodedata
 from collections.abc import Iterable
 
-__all__ = ["escape_controls", "join_lines"]
+__all__ = ["escape_controls", "escape_markdown", "join_lines"]
 
 #: Unicode categories shown escaped: control, format (bidirectional overrides, zero
 #: width), line and paragraph separators.
 _ESCAPED = frozenset({"Cc", "Cf", "Zl", "Zp"})
 _NAMED = {"\n": "\\n", "\r": "\\r", "\t": "\\t", "\\": "\\\\"}
+#: Characters that are Markdown (CommonMark, GitHub tables) markup anywhere in a line,
+#: shown as backslash escapes (``<`` and ``&`` become entities: no HTML, no entity); an
+#: underscore between two letters or digits (``four_bar``) is no emphasis and stays.
+_MARKUP = re.compile(r"[\\`*{}\[\]|#~!]|(?<![^\W_])_|_(?![^\W_])")
+#: Markup at the start of a text: a list item, an ordered one, a heading underline.
+_LEADING = re.compile(r"^(\s*\d*)([-+=.)])")
 
 
 def _escape(char: str) -> str:
@@ -44,3 +56,17 @@ def escape_controls(text: str) -> str:
 def join_lines(lines: Iterable[str]) -> str:
     """Join report lines with newlines, each line escaped: a name cannot add a line."""
     return "\n".join(escape_controls(line) for line in lines)
+
+
+def escape_markdown(text: str) -> str:
+    """``text`` as Markdown shows it literally, on one line.
+
+    ``\\ ` * _ { } [ ] | # ~ !`` are backslash-escaped (``_`` unless inside a word),
+    ``&``, ``<`` and ``>`` written as entities, and markup that acts only at the start of a line (``-``, ``+``, ``1.``)
+    escaped there: no cell split, emphasis, link, image, HTML or heading comes from it, in a
+    table cell or in a line. Controls are then escaped (:func:`escape_controls`): their
+    backslash stands before a letter, which Markdown shows as it is (``\\n``).
+    """
+    text = text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    text = _MARKUP.sub(lambda m: "\\" + m.group(), text)
+    return escape_controls(_LEADING.sub(lambda m: f"{m.group(1)}\\{m.group(2)}", text, count=1))

@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from ._text import escape_controls, join_lines
+from ._text import escape_controls, escape_markdown, join_lines
 from .expectations import CheckResult
 from .report import singular_differences, verdict
 
@@ -105,8 +105,8 @@ def to_text(outcomes: Sequence[Outcome]) -> str:
 
 def to_markdown(outcomes: Sequence[Outcome]) -> str:
     """The verdict lines as a list and the summary as a Markdown table (for CI summaries)."""
-    lines = [f"- {verdict_line(o)}" for o in outcomes] + ["", "| " + " | ".join(_HEAD) + " |",
-                                                          "|" + "---|" * len(_HEAD)]
-    lines += ["| " + " | ".join(cell.replace("|", "\\|") for cell in _row(o)) + " |" for o in outcomes]
-    lines += ["", _tally(outcomes)]
+    lines = [f"- {escape_markdown(verdict_line(o))}" for o in outcomes] + ["", "| " + " | ".join(_HEAD) + " |",
+                                                                           "|" + "---|" * len(_HEAD)]
+    lines += ["| " + " | ".join(escape_markdown(cell) for cell in _row(o)) + " |" for o in outcomes]
+    lines += ["", escape_markdown(_tally(outcomes))]
     return join_lines(lines)

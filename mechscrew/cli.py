@@ -532,7 +532,7 @@ def _view(args: argparse.Namespace) -> int:
     model, analysis = _analysed(args)
     _warn(model)
     _write_page(args, analysis, model, args.output, drives)
-    _emit(f"{analysis.model}: {report.verdict(analysis.local.counts)}; page written to {args.output}")
+    _emit(escape_controls(f"{analysis.model}: {report.verdict(analysis.local.counts)}; page written to {args.output}"))
     return 0
 
 
@@ -598,10 +598,10 @@ def _sweep(args: argparse.Namespace) -> int:
     _emit(text, end="" if args.format == "csv" else "\n")
     note = sweep_report.gap_note(result)
     if note:
-        print(f"mechscrew: note: {note}", file=sys.stderr)
+        print(f"mechscrew: note: {escape_controls(note)}", file=sys.stderr)
     note = sweep_report.open_note(result)
     if note and args.format != "text":  # the text summary says it already
-        print(f"mechscrew: note: {note}", file=sys.stderr)
+        print(f"mechscrew: note: {escape_controls(note)}", file=sys.stderr)
     return 0
 
 
@@ -626,7 +626,7 @@ def _sample(args: argparse.Namespace) -> int:
         result), end="" if args.format == "csv" else "\n")
     note = sample_report.open_note(result)
     if note and args.format != "text":  # the text summary says it already
-        print(f"mechscrew: note: {note}", file=sys.stderr)
+        print(f"mechscrew: note: {escape_controls(note)}", file=sys.stderr)
     return 0
 
 

@@ -6,7 +6,7 @@ import json
 import math
 from typing import Any
 
-from ._text import join_lines
+from ._text import escape_markdown, join_lines
 from .actuation import Actuation
 from .analysis import Analysis
 from .near import Decision, Nearness
@@ -255,6 +255,12 @@ def _summary(result: PoseResult, near: Nearness | None) -> tuple[list[str], int]
     return [head, f"The states of the first block follow; --verbose (or JSON) lists all {total}."], len(first)
 
 
+def _shown(text: str, markdown: bool) -> str:
+    """``text`` (names, and the words around them) as Markdown shows it literally, or as it
+    stands in text (where :func:`~mechscrew._text.join_lines` escapes its controls)."""
+    return escape_markdown(text) if markdown else text
+
+
 def _table(result: PoseResult, markdown: bool, verbose: bool = False, near: Nearness | None = None) -> list[str]:
     lines: list[str] = []
     if result.redundancies:
@@ -263,7 +269,7 @@ def _table(result: PoseResult, markdown: bool, verbose: bool = False, near: Near
         shown = len(result.redundancies)
         if not verbose and shown > SUMMARY_LIMIT:
             summary, shown = _summary(result, near)
-            lines += [("" if not markdown else "") + line for line in summary]
+            lines += [_shown(line, markdown) for line in summary]
         if markdown:
             lines += ["", "| # | relieved at | kind | wrench axis | carried by |", "|---|---|---|---|---|"]
         for i, r in enumerate(result.redundancies[:shown], 1):
@@ -271,7 +277,8 @@ def _table(result: PoseResult, markdown: bool, verbose: bool = False, near: Near
             if r.description:
                 carried = r.description
             if markdown:
-                lines.append(f"| {i} | {r.joint} | {r.kind} | {describe_axis(r.axis)} | {carried} |")
+                cells = (str(i), r.joint, r.kind, describe_axis(r.axis), carried)
+                lines.append("| " + " | ".join(escape_markdown(cell) for cell in cells) + " |")
             else:
                 lines.append(f"  {i:>2}. {r.kind:<6} {describe_axis(r.axis)}  at {r.joint}; carried by {carried}")
     if result.idle_freedoms:
@@ -280,7 +287,7 @@ def _table(result: PoseResult, markdown: bool, verbose: bool = False, near: Near
         if markdown:
             lines.append("")
         for idle in result.idle_freedoms:
-            lines.append(f"{'-' if markdown else ' '} {describe_idle(idle)}")
+            lines.append(f"{'-' if markdown else ' '} {_shown(describe_idle(idle), markdown)}")
     return lines
 
 
@@ -308,19 +315,20 @@ def _near_lines(near: Nearness, c: Counts, markdown: bool) -> list[str]:
     if dropped is not None and dropped.distance > 1e-12:
         margin.append(f"farthest dropped one {_distance(dropped)} from exact")
     if margin:
-        lines.append(("- " if markdown else "") + "Distances (axis rotation, or displacement): " + "; ".join(margin))
+        lines.append(("- " if markdown else "") + _shown("Distances (axis rotation, or displacement): "
+                                                         + "; ".join(margin), markdown))
     w = near.within()
     if not near.near:
-        lines.append(("- " if markdown else "") + f"Within {tol} no decision changes: F_N {w['net_freedom']}, "
-                     f"C_N {w['redundant_constraints']}.")
+        lines.append(("- " if markdown else "") + _shown(f"Within {tol} no decision changes: F_N {w['net_freedom']}, "
+                                                         f"C_N {w['redundant_constraints']}.", markdown))
         return lines
-    lines.append(("- " if markdown else "") + f"Within {tol} this mechanism behaves as F_N {w['net_freedom']}, "
-                 f"C_N {w['redundant_constraints']} (mobility {w['mobility']}; here F_N {c.net_freedom}, C_N "
-                 f"{c.redundant_constraints}):")
+    lines.append(("- " if markdown else "") + _shown(
+        f"Within {tol} this mechanism behaves as F_N {w['net_freedom']}, C_N {w['redundant_constraints']} "
+        f"(mobility {w['mobility']}; here F_N {c.net_freedom}, C_N {c.redundant_constraints}):", markdown))
     for i, d in enumerate(near.near, 1):
         fix = d.fix_text()
         text = f"{d.label}, {_distance(d)}: {', '.join(d.joints)}" + (f"; exact if: {fix}" if fix else "")
-        lines.append(f"  {i:>2}. {text}" if not markdown else f"  {i}. {text}")
+        lines.append(f"  {i:>2}. {text}" if not markdown else f"  {i}. {escape_markdown(text)}")
     return lines
 
 
@@ -330,18 +338,19 @@ def _body(analysis: Analysis, markdown: bool, verbose: bool = False) -> str:
     head = f"{analysis.model}: {verdict(c)}"
     if analysis.ambiguous:
         head += " (ambiguous)"
-    lines.append(f"**{head}**" if markdown else head)
+    lines.append(f"**{escape_markdown(head)}**" if markdown else head)
     if analysis.singular:
-        lines.append(f"{'> ' if markdown else ''}{singular_line(c, analysis.generic.counts)}")
+        lines.append(f"{'> ' if markdown else ''}{_shown(singular_line(c, analysis.generic.counts), markdown)}")
     if analysis.ambiguous:
         why = []
         if analysis.near_default:
             why.append("a decision is within the default tolerance (1e-9 rad) of the other state")
         if analysis.local.ambiguous or analysis.generic.ambiguous:
             why.append("a rank margin is too small to trust the counts")
-        lines.append(f"{'> ' if markdown else ''}Ambiguous: {' and '.join(why)}.")
+        ambiguous = "Ambiguous: " + " and ".join(why) + "."
+        lines.append(f"{'> ' if markdown else ''}{_shown(ambiguous, markdown)}")
     if analysis.base != "fixed":
-        lines.append(f"Base: {analysis.base}")
+        lines.append(_shown(f"Base: {analysis.base}", markdown))
     lines.append("")
     rows = [
         ("λ", c.order), ("links n", c.links), ("joints j", c.joints), ("loops l", c.loops),
@@ -357,6 +366,14 @@ def _body(analysis: Analysis, markdown: bool, verbose: bool = False) -> str:
     lines += _table(analysis.local, markdown, verbose, analysis.near)
     if analysis.near is not None:
         lines += _near_lines(analysis.near, c, markdown)
+    lines += [_shown(line, markdown) for line in _tail(analysis)]
+    return join_lines(lines)  # names escaped: a control character cannot add a line
+
+
+def _tail(analysis: Analysis) -> list[str]:
+    """The lines after the tables: independent inputs, actuation, closure and source (no markup)."""
+    lines = []
+    c = analysis.local.counts
     if analysis.local.independent_freedoms:
         lines.append("")
         lines.append(f"Independent inputs: {', '.join(analysis.local.independent_freedoms)}")
@@ -375,7 +392,7 @@ def _body(analysis: Analysis, markdown: bool, verbose: bool = False) -> str:
         lines.append(f"Closure residual: {analysis.closure_residual:.2e} (source {analysis.source})")
     else:
         lines.append(f"Source: {analysis.source}")
-    return join_lines(lines)  # names escaped: a control character cannot add a line
+    return lines
 
 
 def to_text(analysis: Analysis, verbose: bool = False) -> str:

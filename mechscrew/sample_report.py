@@ -10,7 +10,7 @@ from collections import Counter
 from typing import Any
 
 from . import as_given
-from ._text import escape_controls
+from ._text import join_lines
 from .sample import Samples
 
 __all__ = ["SCHEMA", "open_note", "to_csv", "to_dict", "to_json", "to_text"]
@@ -85,7 +85,7 @@ def to_text(samples: Samples) -> str:
     """How the configurations divide into states of constraint, most common first, and what is
     not counted (:func:`open_note`)."""
     n, closed = len(samples), int(samples.closed.sum())
-    lines = [f"{escape_controls(samples.model)}: {n} configurations"
+    lines = [f"{samples.model}: {n} configurations"
              + (f", {closed} closed" if closed != n else "")]
     if closed:
         lines += ["", f"  {'F_N':>5} {'C_N':>5} {'idle':>5} {'mobility':>8} {'configurations':>15}"]
@@ -97,4 +97,4 @@ def to_text(samples: Samples) -> str:
     ambiguous = int((samples.ambiguous & samples.closed).sum())
     if ambiguous:
         lines += ["", f"{ambiguous} configurations have a rank margin too small to trust."]
-    return "\n".join(lines)
+    return join_lines(lines)  # names escaped: a control character cannot add a line

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from . import as_given
-from ._text import join_lines
+from ._text import escape_controls, join_lines
 from .sweep import PATH_STEP, SCHEMA, Stretch, Sweep, Transition
 from .tolerance import FAR_DISTANCE
 
@@ -124,8 +124,8 @@ def to_csv(sweep: Sweep) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     head = list(sweep.driven) or ["sample"]
-    writer.writerow([*head, "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining",
-                     "rank_margin", "closure_residual", "singular", "distance_rad", "near"])
+    writer.writerow([*map(escape_controls, head), "closed", "net_freedom", "redundant_constraints", "idle",
+                     "locked_remaining", "rank_margin", "closure_residual", "singular", "distance_rad", "near"])
     for k in range(len(sweep)):
         at = _sample_at(sweep, k)
         counts = _counts(sweep, k)

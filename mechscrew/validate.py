@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import csv
 import math
-import re
 import stat
 import tokenize
 import warnings
@@ -27,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._text import escape_controls
 from .exceptions import TrajectoryError
 
 __all__ = ["MAX_MESSAGE", "MAX_SAMPLES", "MAX_TRAJECTORY_BYTES", "MAX_VALUE", "csv_rows", "location_tol",
@@ -39,17 +39,15 @@ MAX_VALUE = 1e6
 #: Largest trajectory file read [bytes].
 MAX_TRAJECTORY_BYTES = 256 * 1024 * 1024
 
-_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f\u2028\u2029]")
-
-
 #: Longest message printed; the middle of a longer one (a huge name) is cut [characters].
 MAX_MESSAGE = 1000
 
 
 def one_line(text: str) -> str:
-    """``text`` with line breaks and control characters escaped and its middle cut when
+    """``text`` with line breaks and control characters escaped (by
+    :func:`~mechscrew._text.escape_controls`, as every name printed) and its middle cut when
     longer than :data:`MAX_MESSAGE`, so it prints as one readable line."""
-    text = _CONTROL.sub(lambda m: m.group().encode("unicode_escape").decode("ascii"), text)
+    text = escape_controls(text)
     if len(text) > MAX_MESSAGE:
         cut = len(text) - MAX_MESSAGE + 40
         text = f"{text[:600]} [... {cut} characters ...] {text[600 + cut:]}"

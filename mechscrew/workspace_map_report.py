@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from . import as_given
+from ._text import join_lines
 from .workspace_map import CLASSES, WorkspaceMap
 
 __all__ = ["COLOURS", "open_note", "plot", "to_text"]
@@ -38,7 +39,7 @@ def to_text(result: WorkspaceMap) -> str:
     note = open_note(result)
     if note:
         lines.append(f"note: {note}")
-    return "\n".join(lines)
+    return join_lines(lines)  # names escaped: a control character cannot add a line
 
 
 def open_note(result: WorkspaceMap) -> str:
