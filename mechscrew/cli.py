@@ -27,7 +27,7 @@ import numpy as np
 import urdf_ext
 from urdf_ext import ClosedLoopModel
 
-from . import _paths, check_summary, expectations, kinematics, report, sweep_report, validate
+from . import _output, _paths, check_summary, expectations, kinematics, report, sweep_report, validate
 from ._registry import DEFAULT_MODEL, bundled_models, expand, installed_robots, load
 from ._text import escape_controls
 from .analysis import Analysis, analyse
@@ -357,12 +357,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _writable(target: str, option: str) -> None:
-    """Refuse, before any work, an output file that cannot be created."""
-    path = Path(target)
-    parent = path.parent if str(path.parent) else Path(".")
-    if path.is_dir() or not parent.is_dir():
-        raise _BadInputError(f"{option} {target}: cannot be written there (a directory, or its folder does not "
-                             "exist); give a file in an existing folder")
+    """Refuse, before any work, an output file that cannot be created or is a symbolic link."""
+    _output.writable(target, option)
 
 
 def _xacro_args(args: argparse.Namespace) -> dict[str, str]:
@@ -399,7 +395,7 @@ def _analysed(args: argparse.Namespace, name: str | None = None) -> tuple[Closed
     return model, analysis
 
 
-def _write_page(args: argparse.Namespace, analysis: Analysis, model: ClosedLoopModel, target: str,
+def _write_page(args: argparse.Namespace, analysis: Analysis, model: ClosedLoopModel, target: str, option: str,
                 drives: dict[str, np.ndarray] | None = None) -> None:
     from urdf_ext.visuals import read_visuals
 
@@ -415,10 +411,7 @@ def _write_page(args: argparse.Namespace, analysis: Analysis, model: ClosedLoopM
     # Not scrubbed: the page names files as the analysis does (as given), and its bundled
     # viewer script holds strings a path rewrite would mangle.
     text = page(analysis, model, swept, visuals.items).html
-    try:
-        Path(target).write_text(text, encoding="utf-8")
-    except OSError as err:
-        raise _BadInputError(f"{target}: cannot be written ({err.strerror})") from err
+    _output.write_text(target, text, option)  # atomically, never through a link
 
 
 def _check_one(args: argparse.Namespace, name: str, given: Mapping[str, int | bool], label: str | None = None,
@@ -466,7 +459,7 @@ def _check(args: argparse.Namespace) -> int:
             text = report.to_text(result.analysis, verbose=args.verbose)
         _warn(model)
         if args.html:
-            _write_page(args, result.analysis, model, args.html)
+            _write_page(args, result.analysis, model, args.html, "--html")
         _emit(text)
         _unmet(result)
         return 0 if result.met else 1
@@ -531,7 +524,7 @@ def _view(args: argparse.Namespace) -> int:
     drives = _parse_drive(args.drive) if args.drive else None
     model, analysis = _analysed(args)
     _warn(model)
-    _write_page(args, analysis, model, args.output, drives)
+    _write_page(args, analysis, model, args.output, "--output", drives)
     _emit(escape_controls(f"{analysis.model}: {report.verdict(analysis.local.counts)}; page written to {args.output}"))
     return 0
 
@@ -590,11 +583,8 @@ def _sweep(args: argparse.Namespace) -> int:
     text = {"json": sweep_report.to_json, "csv": sweep_report.to_csv, "text": sweep_report.to_text}[args.format](
         result)
     if args.plot:
-        try:
-            unit = kinematics.coordinate_unit(model, result.driven[0]) if result.driven else None
-            sweep_report.plot(result, args.plot, unit)
-        except OSError as err:
-            raise _BadInputError(f"--plot {args.plot}: cannot be written ({err.strerror or err})") from err
+        unit = kinematics.coordinate_unit(model, result.driven[0]) if result.driven else None
+        sweep_report.plot(result, args.plot, unit)  # atomically, never through a link
     _emit(text, end="" if args.format == "csv" else "\n")
     note = sweep_report.gap_note(result)
     if note:

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from . import as_given
+from . import _output, as_given
 from ._text import escape_controls, join_lines
 from .sweep import PATH_STEP, SCHEMA, Stretch, Sweep, Transition
 from .tolerance import FAR_DISTANCE
@@ -271,5 +271,7 @@ def plot(sweep: Sweep, path: str | Path, unit: str | None = None) -> None:
                      fontsize=7, va="top", ha="right", color="0.2")
     fig.suptitle(f"{sweep.model}: state of constraint along {label}", fontsize=10)
     fig.tight_layout()
-    fig.savefig(target)
-    plt.close(fig)
+    try:
+        _output.write_with(target, lambda handle: fig.savefig(handle, format=target.suffix[1:].lower()))
+    finally:
+        plt.close(fig)

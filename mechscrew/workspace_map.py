@@ -57,7 +57,7 @@ import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
-from . import kinematics, validate, workspace_map_dask, workspace_map_io
+from . import _output, kinematics, validate, workspace_map_dask, workspace_map_io
 from .actuation import actuated_freedoms
 from .as_given import given_closure, open_poses
 from .distances import stack_distances
@@ -396,6 +396,7 @@ def _classify(out: dict[str, np.ndarray], chunk: int, tally: Counter[tuple[int, 
 
 def _writable(path: Path, driven: Sequence[str]) -> None:
     workspace_map_io.require(path, driven)
+    _output.writable(path)  # never through a symbolic link
     if path.is_dir() or not path.parent.is_dir() or not os.access(path.parent, os.W_OK) \
             or (path.exists() and not os.access(path, os.W_OK)):
         raise OutputError(str(path), "cannot be written", "give a file in an existing, writable folder")

@@ -24,7 +24,6 @@ The metadata is passed around as the NPZ holds it: name → small numpy array.
 from __future__ import annotations
 
 import json
-import os
 import struct
 import zipfile
 from collections.abc import Mapping, Sequence
@@ -33,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from . import _output
 from .exceptions import OutputError
 from .tolerance import DesignTolerance
 
@@ -132,11 +132,7 @@ def write(columns: Mapping[str, np.ndarray], meta: Mapping[str, np.ndarray], fol
         _write_npz(columns, meta, folder, partial)
     else:
         _write_parquet(columns, meta, partial, target, ROW_GROUP if rows is None else rows)
-    try:
-        os.replace(partial, target)
-    except OSError as err:
-        raise OutputError(str(target), f"cannot be written ({err.strerror or err})",
-                          "give a file in an existing, writable folder") from err
+    _output.replace(partial, target)  # never through a symbolic link
 
 
 def _write_npz(columns: Mapping[str, np.ndarray], meta: Mapping[str, np.ndarray], folder: Path, partial: Path) -> None:

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import as_given
+from . import _output, as_given
 from ._text import join_lines
 from .workspace_map import CLASSES, WorkspaceMap
 
@@ -101,8 +101,10 @@ def plot(result: WorkspaceMap, path: str | Path) -> None:
     fig.legend(handles=handles, loc="center right", fontsize=8, framealpha=0.9)
     fig.suptitle(f"{result.model}: workspace map ({len(result):,} configurations)", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1 - 2.0 / fig.get_figwidth(), 1))
-    fig.savefig(target)
-    plt.close(fig)
+    try:
+        _output.write_with(target, lambda handle: fig.savefig(handle, format=target.suffix[1:].lower()))
+    finally:
+        plt.close(fig)
 
 
 def _edges(centres: np.ndarray) -> np.ndarray:
