@@ -380,8 +380,9 @@ def test_include_is_confined_and_bounded(tmp_path: Path, capsys: pytest.CaptureF
                       "</include></model></sdf>", name)
         return _one_error(capsys, ["check", str(path)])
 
-    line = check("../outside/arm.sdf", "escape.sdf")
-    assert "outside the allowed folders" in line and str(outside.resolve()) in line
+    line = check("../outside/arm.sdf", "escape.sdf")  # answered as a missing file: nothing is learnt outside
+    assert "outside the allowed folders" in line and str(outside.resolve()) not in line
+    assert line == check("../outside/none.sdf", "escape.sdf").replace("none", "arm")
     line = check("model://missing_arm", "missing.sdf")
     assert "model://missing_arm" in line and "SDF_PATH" in line
     line = check("https://fuel.gazebosim.org/1.0/OpenRobotics/models/Ground Plane", "network.sdf")

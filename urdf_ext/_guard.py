@@ -3,6 +3,11 @@
 * :func:`read_confined` reads a file only when it resolves (symbolic links followed)
   inside one of the allowed folders and is a regular file: never a FIFO (which would
   block), a device or a directory.
+* :func:`confined` is the one test of a path found by a search (an include's candidates,
+  a mesh's package folders, a glob's matches): a path that resolves outside the allowed
+  folders is *never looked at*, so a missing file and an existing one outside get the same
+  answer, and no message names where a path outside resolves (nothing is learnt of the
+  files outside the allowed folders).
 * :func:`refuse_dtd` decides on a *parsed* document, whatever its encoding (UTF-16
   included), whether it declares a DTD or holds entity references: such documents are
   refused, because libxml2 expands internal entities in attribute values even when
@@ -21,7 +26,8 @@ from pathlib import Path
 
 from lxml import etree
 
-__all__ = ["FileRefused", "MissingFile", "inside", "read_confined", "refuse_dtd", "safe_parser", "DtdRefused"]
+__all__ = ["DtdRefused", "FileRefused", "MissingFile", "confined", "inside", "read_confined", "refuse_dtd",
+           "safe_parser"]
 
 
 class FileRefused(Exception):  # noqa: N818 - a refusal
@@ -90,6 +96,16 @@ def inside(path: Path, roots: Sequence[str | Path]) -> bool:
     return False
 
 
+def confined(path: str | Path, roots: Sequence[str | Path]) -> Path | None:
+    """``path`` resolved (symbolic links followed) when it lies inside one of ``roots``, else ``None``.
+
+    Decided on the path alone, whether or not the file exists: test a candidate with this
+    before asking whether it exists, so that nothing outside the allowed folders is probed.
+    """
+    resolved = Path(os.path.abspath(str(path))).resolve()
+    return resolved if inside(resolved, roots) else None
+
+
 def read_confined(name: str | Path, roots: Sequence[str | Path], max_bytes: int, what: str = "file") -> bytes:
     """Read a regular file that resolves inside one of ``roots``.
 
@@ -105,12 +121,13 @@ def read_confined(name: str | Path, roots: Sequence[str | Path], max_bytes: int,
             than ``max_bytes``.
     """
     text = str(name)
-    resolved = Path(os.path.abspath(text)).resolve()
-    if not inside(resolved, roots):
+    found = confined(text, roots)
+    if found is None:  # decided on the path alone: the same answer whether the file exists or not
         shown = ", ".join(str(Path(r)) for r in roots) or "none"
-        raise FileRefused(text, f"{what} resolves to {resolved}, outside the allowed folders ({shown})",
+        raise FileRefused(text, f"{what} resolves outside the allowed folders ({shown})",
                           "keep included files under the model's folder, or allow a folder with "
                           "--package-path NAME=DIR")
+    resolved = found
     try:
         info = os.stat(resolved)
     except OSError as err:

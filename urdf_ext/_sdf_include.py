@@ -4,7 +4,9 @@
   folders, :func:`search_path`), relative paths and ``file://`` URIs; network URIs are
   refused, a model folder's file is the one its ``model.config`` names, else ``model.sdf``;
 * every included file is read through :func:`urdf_ext._guard.read_confined` (the
-  allowed folders, the document size bound);
+  allowed folders, the document size bound), and every candidate is tested with
+  :func:`urdf_ext._guard.confined` before it is looked for: a file outside the allowed
+  folders gets the answer of a missing one, whether it exists or not;
 * :data:`MAX_INCLUDE_DEPTH` nested includes and :data:`MAX_INCLUDES` includes per file
   at most; merge-includes and ``<placement_frame>`` are refused.
 
@@ -64,21 +66,24 @@ def _include_target(include: etree._Element, scope: Scope, roots: Sequence[str |
     else:
         candidates = [Path(rest) if Path(rest).is_absolute() or scope.directory is None else scope.directory / rest]
     for candidate in candidates:
+        if _guard.confined(candidate, roots) is None:
+            continue  # never looked at: outside the allowed folders is answered as missing
         if candidate.is_dir():
             return _model_file(candidate, scope, where, include, roots)
         if candidate.is_file():
             return candidate
     searched = ", ".join(str(c) for c in candidates[:4]) or "no folder (SDF_PATH and GZ_SIM_RESOURCE_PATH are unset)"
-    raise DescriptionError(scope.path, where, f"{uri!r} resolves to no file (looked for {searched})",
-                           "put the model's folder on SDF_PATH or GZ_SIM_RESOURCE_PATH, or give a path relative to "
-                           "this file", include.sourceline)
+    raise DescriptionError(scope.path, where, f"{uri!r} resolves to no file in the allowed folders (looked for "
+                           f"{searched})", "give a path relative to this file, or put the model's folder on SDF_PATH "
+                           "or GZ_SIM_RESOURCE_PATH (files outside the allowed folders are never read)",
+                           include.sourceline)
 
 
 def _model_file(folder: Path, scope: Scope, where: str, include: etree._Element,
                 roots: Sequence[str | Path]) -> Path:
     """The SDFormat file of a model folder: the one ``model.config`` names, else ``model.sdf``."""
     config = folder / "model.config"
-    if config.is_file():
+    if _guard.confined(config, roots) is not None and config.is_file():
         data = _read_confined(config, scope, where, include, roots)
         root = _xml.parse_bytes(data, str(config))
         names = [text_of(e) for e in root.iter() if _xml.local_name(e) == "sdf" and text_of(e)]

@@ -32,7 +32,6 @@ import os
 import sys
 import types
 from collections.abc import Callable, Mapping
-from pathlib import Path
 from typing import Any
 
 try:
@@ -360,23 +359,30 @@ class Sandbox:
         return data
 
     def glob(self, pattern: str) -> list[str]:
-        """``glob.glob`` for ``xacro:include`` patterns: only under the allowed folders, bounded."""
+        """``glob.glob`` for ``xacro:include`` patterns: only under the allowed folders, bounded.
+
+        The folders before the first wildcard must lie inside the allowed folders and no
+        ``..`` may follow a wildcard (``s*/../../etc/*``), both decided on the pattern alone;
+        then every match is tested on its resolved path (a link out): a pattern reaching
+        outside is refused by its own text, never naming a match, whatever exists there.
+        """
         import glob as _glob
 
-        fixed = pattern
-        for index, char in enumerate(pattern):
-            if char in "*?[":
-                fixed = pattern[:index]
-                break
-        folder = os.path.dirname(fixed) or "."
-        if not _guard.inside(Path(os.path.abspath(folder)).resolve(), self.roots):
-            refusal = FileRefusal(pattern, "include pattern looks outside the allowed folders",
-                                  "keep included files under the model's folder, or allow a folder with "
-                                  "--package-path NAME=DIR")
-            refusal.source = self.current_file()
+        refusal = FileRefusal(pattern, "include pattern looks outside the allowed folders",
+                              "keep included files under the model's folder, or allow a folder with "
+                              "--package-path NAME=DIR")
+        refusal.source = self.current_file()
+        parts = pattern.split(os.sep)
+        wild = next((i for i, part in enumerate(parts) if _glob.has_magic(part)), len(parts))
+        folder = os.sep.join(parts[:wild]) if wild else "."
+        if wild == len(parts):  # no wildcard: the file's own folder
+            folder = os.path.dirname(pattern) or "."
+        if ".." in parts[wild:] or _guard.confined(folder or os.sep, self.roots) is None:
             raise refusal
         matches = []
         for match in _glob.iglob(pattern):
+            if _guard.confined(match, self.roots) is None:
+                raise refusal
             matches.append(match)
             if len(matches) > LIMITS["files"]:
                 raise FileRefusal(pattern, f"include pattern matches more than {LIMITS['files']} files",

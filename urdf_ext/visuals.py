@@ -113,23 +113,31 @@ class _Reader:
         self.triangles = 0
 
     def locate(self, uri: str) -> Path | None:
+        """The mesh file ``uri`` names, inside the allowed folders; ``None`` when there is none there.
+
+        Each candidate is tested with :func:`urdf_ext._guard.confined` before it is looked
+        for, so a file outside the allowed folders (``package://x//etc/passwd``, a link out)
+        gets the answer of a missing one, whether it exists or not.
+        """
         for scheme in ("package://", "model://"):
             if uri.startswith(scheme):
                 package, _, rest = uri[len(scheme):].partition("/")
                 for root in self.roots:
                     for base in (root if root.name == package else None, root / package):
-                        if base is not None and (base / rest).is_file():
+                        if base is not None and _guard.confined(base / rest, self.roots) is not None \
+                                and (base / rest).is_file():
                             return base / rest
                 return None
         if uri.startswith("file://"):
             uri = uri[len("file://"):]
-        path = Path(uri)
-        return path if path.is_absolute() else self.folder / path
+        path = Path(uri) if Path(uri).is_absolute() else self.folder / uri
+        return path if _guard.confined(path, self.roots) is not None and path.is_file() else None
 
     def mesh(self, uri: str, scale: np.ndarray, where: str) -> tuple[np.ndarray, np.ndarray] | None:
         target = self.locate(uri)
         if target is None:
-            self.remarks.append(f"{where}: mesh {uri} not found under the allowed folders; drawn without it")
+            self.remarks.append(f"{where}: mesh {uri} not found in the allowed folders (a file outside the allowed "
+                                "folders is never read); drawn without it")
             return None
         if self.triangles >= MAX_TOTAL_TRIANGLES:
             self.remarks.append(f"{where}: mesh {uri} left out ({MAX_TOTAL_TRIANGLES:,} triangles drawn already)")
