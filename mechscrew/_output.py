@@ -193,10 +193,11 @@ def write_with(path: str | Path, writer: Callable[[BinaryIO], None], option: str
         OutputError: The target is refused (:func:`writable`) or cannot be written.
     """
     target = writable(path, option)
+    shown = f"{option} {path}" if option else str(path)
     try:
         fd, name = tempfile.mkstemp(prefix=f".{target.name[:64]}.", suffix=".tmp", dir=target.parent)
     except OSError as err:
-        raise OutputError(str(path), f"cannot be written ({err.strerror or err})",
+        raise OutputError(shown, f"cannot be written ({err.strerror or err})",
                           "give a file in an existing, writable folder") from err
     try:
         with os.fdopen(fd, "wb") as handle:
@@ -206,7 +207,7 @@ def write_with(path: str | Path, writer: Callable[[BinaryIO], None], option: str
         os.chmod(name, 0o644 & ~_umask())
         replace(name, target)
     except OSError as err:
-        raise OutputError(str(path), f"cannot be written ({err.strerror or err})",
+        raise OutputError(shown, f"cannot be written ({err.strerror or err})",
                           "give a file in an existing, writable folder") from err
     finally:
         with contextlib.suppress(FileNotFoundError):

@@ -31,7 +31,7 @@ from . import _output, _paths, check_summary, expectations, kinematics, report, 
 from ._registry import DEFAULT_MODEL, bundled_models, expand, installed_robots, load
 from ._text import escape_controls
 from .analysis import Analysis, analyse
-from .exceptions import ClosureError, MechscrewError
+from .exceptions import ClosureError, MechscrewError, OutputError
 from .sweep import read_trajectory, sweep
 from .tolerance import DesignTolerance
 from .utils import DEFAULT, Tolerances
@@ -584,7 +584,10 @@ def _sweep(args: argparse.Namespace) -> int:
         result)
     if args.plot:
         unit = kinematics.coordinate_unit(model, result.driven[0]) if result.driven else None
-        sweep_report.plot(result, args.plot, unit)  # atomically, never through a link
+        try:
+            sweep_report.plot(result, args.plot, unit)  # atomically, never through a link
+        except OutputError as err:
+            raise _BadInputError(f"--plot {err}") from err
     _emit(text, end="" if args.format == "csv" else "\n")
     note = sweep_report.gap_note(result)
     if note:
@@ -680,7 +683,10 @@ def _map(args: argparse.Namespace) -> int:
                            workers=args.workers, scheduler=args.scheduler, timeout=args.connect_timeout,
                            progress=shown)
     if args.plot:
-        workspace_map_report.plot(result, args.plot)
+        try:
+            workspace_map_report.plot(result, args.plot)  # atomically, never through a link
+        except OutputError as err:
+            raise _BadInputError(f"--plot {err}") from err
     _emit(workspace_map_report.to_text(result))
     return 0
 

@@ -21,7 +21,7 @@ import numpy as np
 from lxml import etree
 
 from urdf_ext import ClosedLoopModel, LoopJoint
-from urdf_ext.writer import to_urdfplus
+from urdf_ext.writer import to_urdfplus, xml_text
 
 from . import kinematics
 from .closure import close
@@ -281,7 +281,7 @@ def to_mjcf(model: ClosedLoopModel, rows: tuple[LoopRows, ...] | None = None) ->
     for k, item in enumerate(items):
         equality.append(item)
         item.tail = "\n  " if k < len(items) - 1 else "\n"
-    return str(etree.tostring(equality, encoding="unicode"))
+    return xml_text(equality)  # U+0085, U+2028 in a name written as references: no line made by a name
 
 
 def _loop_type(kept: set[str]) -> tuple[str, int | None] | None:

@@ -47,11 +47,14 @@ def _commands(path: Path, joint: str, tmp_path: Path) -> dict[str, list[str]]:
         "sample": ["sample", model, "--random", "3"],
         "map": ["map", model, "--grid", f"{joint}=0:0.2:3", "-o", str(tmp_path / "map.npz")],
         "suggest": ["suggest", model, "--limit", "2"],
+        "export-urdfplus": ["export", model, "--to", "urdfplus"],
+        "export-mjcf": ["export", model, "--to", "mjcf"],
+        "export-pinocchio": ["export", model, "--to", "pinocchio"],
     }
 
 
 _NAMES = ("check", "check-markdown", "check-several", "check-several-markdown", "check-q", "view", "sweep",
-          "sweep-csv", "sample", "map", "suggest")
+          "sweep-csv", "sample", "map", "suggest", "export-urdfplus", "export-mjcf", "export-pinocchio")
 
 
 @pytest.mark.parametrize("command", _NAMES)
@@ -64,7 +67,19 @@ def test_no_name_forges_a_line(command: str, tmp_path: Path, capsys: pytest.Capt
         for line in stream.splitlines():  # every line break Python knows (\r, U+0085, U+2028, ...)
             assert "forged" not in line or not line.lstrip("*>-|` ").startswith("mechscrew: error: forged"), line
     assert "forged" in out.out  # the names are shown, escaped
-    assert escape_controls("\u2028") in out.out
+    shown = {"export-urdfplus": "&#x2028;", "export-mjcf": "&#x2028;", "export-pinocchio": "\\u2028"}
+    assert shown.get(command, escape_controls("\u2028")) in out.out
+
+
+def test_exported_xml_keeps_the_names(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Written as character references, the names mean the same: the export reads back as the model."""
+    import urdf_ext
+
+    path, joint = _hostile(tmp_path)
+    assert main(["export", str(path), "--to", "urdfplus"]) == 0
+    exported = write(tmp_path / "exported.urdf", capsys.readouterr().out)
+    names = {j.name for j in urdf_ext.load(exported).tree_joints}
+    assert joint in names
 
 
 def test_one_line_errors_escape_as_names_do() -> None:

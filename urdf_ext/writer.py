@@ -11,11 +11,17 @@ joints are always tree joints (a free joint constrains nothing, and a coupling r
 two tree coordinates). The same mechanism can be written scaled, moved, renamed,
 reordered or rooted elsewhere, which the tests use to prove that answers do not depend
 on those choices.
+
+Documents are serialised by :func:`xml_text`: a name's line and paragraph separators
+(U+0085, U+2028), controls and format characters (a bidirectional override) are written
+as character references, so the same document, printed, has no line that a name made.
 """
 
 from __future__ import annotations
 
 import random
+import re
+import unicodedata
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -25,7 +31,7 @@ from lxml import etree
 from ._joint_types import LOOP_TYPES, orthonormal_pair
 from ._urdfplus import MECHSCREW_NS
 
-__all__ = ["TREE_ONLY", "CouplingSpec", "JointSpec", "MechanismSpec", "to_urdfplus"]
+__all__ = ["TREE_ONLY", "CouplingSpec", "JointSpec", "MechanismSpec", "to_urdfplus", "xml_text"]
 
 Vector = tuple[float, float, float]
 
@@ -368,4 +374,26 @@ def to_urdfplus(
     for k, child in enumerate(children):
         robot.append(child)
         child.tail = "\n  " if k < len(children) - 1 else "\n"
-    return etree.tostring(robot, encoding="unicode") + "\n"
+    return xml_text(robot) + "\n"
+
+
+#: Candidates for :func:`_reference`: every character but printable ASCII and newline.
+_NOT_ASCII = re.compile(r"[^\x20-\x7e\n]")
+
+
+def _reference(match: re.Match[str]) -> str:
+    """A control, format or separator character (but tab) as a reference; others as they are."""
+    char = match.group()
+    if unicodedata.category(char) in ("Cc", "Cf", "Zl", "Zp") and char not in "\n\t":
+        return f"&#x{ord(char):x};"
+    return char
+
+
+def xml_text(element: etree._Element) -> str:
+    """``element`` serialised (lxml), each control, format or separator character of its
+    attribute values and text written as a character reference: the document means the
+    same, and printed it has only the lines its elements make.
+
+    Comments are written as they are: a writer puts no raw name in a comment.
+    """
+    return _NOT_ASCII.sub(_reference, etree.tostring(element, encoding="unicode"))
