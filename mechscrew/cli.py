@@ -760,8 +760,8 @@ def _robots(fmt: str) -> int:
         }
         rows.append(row)
         if fmt == "text":
-            print(f"{name:<28} {row['base']:<9} {row['joints']:>6} {row['gross_freedom']:>4} {row['loops']:>5} "
-                  f"{row['couplings']:>9}  {shown}")
+            print(escape_controls(f"{name:<28} {row['base']:<9} {row['joints']:>6} {row['gross_freedom']:>4} "
+                                  f"{row['loops']:>5} {row['couplings']:>9}  {shown}"))
     if fmt == "json":
         print(json.dumps(rows, indent=2))
     return 0
@@ -776,7 +776,7 @@ def _list_models(fmt: str) -> int:
         print(json.dumps(rows, indent=2))
     else:
         for row in rows:
-            print(f"{row['model']:<34} {row['file']}")
+            print(escape_controls(f"{row['model']:<34} {row['file']}"))
     return 0
 
 
