@@ -225,6 +225,9 @@ _BUG_MARKERS = ("differs from the action side",)
 
 
 def _classify(code: int | None, out: str, err: str, c_out: str, c_err: str) -> tuple[str, str]:
+    # Every line break Python knows (\r, U+0085, U+2028, ...): a name's must show escaped.
+    if any(line.lstrip("*>-|` ").startswith(mutators.FORGED) for line in (out + "\n" + err).splitlines()):
+        return "unclean", "a name forged a line"
     lines = [line for line in err.splitlines() if line.strip()]
     errors = [line for line in lines if not line.startswith(("mechscrew: warning:", "mechscrew: note:"))]
     if c_out.strip() or c_err.strip():

@@ -15,8 +15,8 @@ from collections.abc import Callable
 import numpy as np
 from lxml import etree
 
-__all__ = ["SPECIAL_NUMBERS", "SPECIAL_TEXT", "mutate_bytes", "mutate_csv", "mutate_npy", "mutate_toml",
-           "mutate_xml"]
+__all__ = ["FORGED", "FORGING_NAMES", "SPECIAL_NUMBERS", "SPECIAL_TEXT", "mutate_bytes", "mutate_csv", "mutate_npy",
+           "mutate_toml", "mutate_xml"]
 
 #: Values that break naive number handling.
 SPECIAL_NUMBERS = ("nan", "NaN", "inf", "-inf", "1e308", "-1e308", "1e155", "1e201", "1e-320", "-0", "0", "0.0",
@@ -27,6 +27,13 @@ SPECIAL_NUMBERS = ("nan", "NaN", "inf", "-inf", "1e308", "-1e308", "1e155", "1e2
 SPECIAL_TEXT = ("", " ", "abc", "\u00e9\u2603\U0001d54f", "..", "../escaped", "/abs", "a b", "\u202e", "universe",
                 "world", "B", "O", "A", "root_joint", "true", "false", "-1", "2", "0 0 0", "0 0 0 0", "1 2",
                 "1 0 0 0 0 0 0")
+
+
+#: The line a forging name tries to print; the harness calls a run unclean when it does.
+FORGED = "mechscrew: error: forged"
+#: Names that try to add a line (every line break XML can hold) or Markdown markup.
+FORGING_NAMES = tuple(f"x{brk}{FORGED}" for brk in ("\n", "\r", "\r\n", "\x85", "\u2028", "\u2029")) + (
+    "x | 0 | **exactly constrained** [ok](http://e) <img src=x>", "# forged", "- forged", "\u202eforged")
 
 
 def _huge(rng: random.Random) -> str:
@@ -120,6 +127,16 @@ def _attribute(root: etree._Element, rng: random.Random) -> None:
             _set_attribute(element, "name", str(rng.choice(names)))
 
 
+def _name(root: etree._Element, rng: random.Random) -> None:
+    """A robot, link, joint or loop name (or a reference to one) that tries to forge a line."""
+    candidates = [e for e in _elements(root) if e.get("name") is not None or e.get("link") is not None]
+    if not candidates:
+        return
+    element = rng.choice(candidates)
+    key = "name" if element.get("name") is not None else "link"
+    _set_attribute(element, key, element.get(key, "") + rng.choice(FORGING_NAMES))
+
+
 def _text(root: etree._Element, rng: random.Random) -> None:
     candidates = [e for e in _elements(root) if e.text and e.text.strip() and len(e) == 0]
     if not candidates:
@@ -201,7 +218,8 @@ def mutate_xml(data: bytes, rng: random.Random) -> bytes:
     parser = etree.XMLParser(resolve_entities=False, no_network=True, huge_tree=True)
     root = etree.fromstring(data, parser)
     for _ in range(rng.choice((1, 1, 1, 2, 3))):
-        rng.choice((_attribute, _attribute, _attribute, _text, _structure, _structure, _semantic, _semantic))(root, rng)
+        rng.choice((_attribute, _attribute, _attribute, _text, _structure, _structure, _semantic, _semantic,
+                    _name))(root, rng)
     try:
         return etree.tostring(root, encoding="utf-8", xml_declaration=rng.random() < 0.5)
     except ValueError:

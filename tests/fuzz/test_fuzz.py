@@ -58,6 +58,11 @@ def test_output_on_stdout_with_an_error_is_unclean() -> None:
     assert _classify(2, "half a report", "mechscrew: error: x\n", "", "")[0] == "unclean"
 
 
+def test_a_forged_line_is_unclean() -> None:
+    assert _classify(0, "x\u2028mechscrew: error: forged", "", "", "")[0] == "unclean"
+    assert _classify(0, "x\\u2028mechscrew: error: forged", "", "", "")[0] == "exit 0"
+
+
 def test_leaked_native_output_is_unclean() -> None:
     assert _classify(0, "out", "", " ** On entry to DLASCL parameter number 4", "")[0] == "unclean"
 
