@@ -22,8 +22,8 @@ from __future__ import annotations
 import contextlib
 import os
 import re
+import secrets
 import stat
-import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import BinaryIO
@@ -195,7 +195,7 @@ def write_with(path: str | Path, writer: Callable[[BinaryIO], None], option: str
     target = writable(path, option)
     shown = f"{option} {path}" if option else str(path)
     try:
-        fd, name = tempfile.mkstemp(prefix=f".{target.name[:64]}.", suffix=".tmp", dir=target.parent)
+        fd, name = _temporary(target)
     except OSError as err:
         raise OutputError(shown, f"cannot be written ({err.strerror or err})",
                           "give a file in an existing, writable folder") from err
@@ -204,7 +204,6 @@ def write_with(path: str | Path, writer: Callable[[BinaryIO], None], option: str
             writer(handle)
             handle.flush()
             os.fsync(handle.fileno())
-        os.chmod(name, 0o644 & ~_umask())
         replace(name, target)
     except OSError as err:
         raise OutputError(shown, f"cannot be written ({err.strerror or err})",
@@ -228,7 +227,14 @@ def write_text(path: str | Path, text: str, option: str = "") -> None:
     write_with(path, dump, option)
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+def _temporary(target: Path) -> tuple[int, str]:
+    """A new file beside ``target``, open for writing: ``O_EXCL`` and ``O_NOFOLLOW`` (never a
+    link, never a file that exists), mode 0666 less the umask, as an ordinary file is made."""
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
+    for _ in range(100):
+        name = str(target.with_name(f".{target.name[:64]}.{secrets.token_hex(6)}.tmp"))
+        try:
+            return os.open(name, flags, 0o666), name
+        except FileExistsError:
+            continue
+    raise FileExistsError(17, "no free temporary name", str(target.parent))
