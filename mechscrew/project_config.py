@@ -21,6 +21,12 @@ value [rad or m]), ``lambda`` (6 or 3), ``tolerance`` (passed to ``check --toler
 when this mechscrew has it), ``close``, ``floating``, ``actuated``, ``args`` (xacro
 arguments) and ``name`` (the test item's name, for one model).
 
+The file is input like the models it names (it comes with a pull request): a package
+folder must resolve, symbolic links followed, inside the configuration file's folder
+unless it lies under a folder allowed on the command line (``allow_packages``, pytest's
+``--mechscrew-allow-package-path DIR``), and ``trust_xacro`` is refused in the file: only
+the command line (``--mechscrew-trust-xacro``) turns full xacro on.
+
 Every problem is one :class:`~urdf_ext.DescriptionError` line naming the file, the
 entry and the fix.
 """
@@ -29,7 +35,7 @@ from __future__ import annotations
 
 import os
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
@@ -48,7 +54,7 @@ __all__ = ["FILES", "Entry", "ProjectConfig", "find", "read"]
 FILES = ("mechscrew.toml", "pyproject.toml")
 _ENTRY_KEYS = ("model", "name", "expect", "no_expect", "contacts", "q", "lambda", "tolerance", "close", "floating",
                "actuated", "args")
-_TOP_KEYS = ("models", "package_paths", "trust_xacro")
+_TOP_KEYS = ("models", "package_paths")
 
 
 @dataclass(frozen=True)
@@ -129,7 +135,8 @@ class ProjectConfig:
         display: Its name as messages give it (``pyproject.toml``).
         entries: The models, globs expanded, in the file's order.
         package_paths: Package name → folder (resolved).
-        trust_xacro: Run full xacro on the repository's own files.
+        trust_xacro: Run full xacro on the repository's own files (from the command line
+            only; the file cannot set it).
     """
 
     file: Path
@@ -177,10 +184,17 @@ def _relative(path: Path) -> str:
     return text if not text.startswith("..") else str(path)
 
 
+def _inside(path: Path, folders: Sequence[Path]) -> bool:
+    """Whether resolved ``path`` is one of ``folders`` (resolved) or below one of them."""
+    return any(path == root or root in path.parents for root in (Path(f).resolve() for f in folders))
+
+
 class _Reader:
-    def __init__(self, file: Path) -> None:
+    def __init__(self, file: Path, allow_packages: Sequence[Path] = (), trust_xacro: bool = False) -> None:
         self.file = file
         self.root = file.parent
+        self.allow = tuple(allow_packages)
+        self.trust = trust_xacro
         self.where = "[tool.mechscrew]" if file.name == "pyproject.toml" else "mechscrew.toml"
 
     def fail(self, element: str, problem: str, fix: str) -> DescriptionError:
@@ -278,6 +292,10 @@ class _Reader:
         table = _table(self.file)
         if table is None:
             return None
+        if "trust_xacro" in table:
+            raise self.fail(f"{self.where} trust_xacro", "cannot be set in the configuration file (it would run "
+                            "the repository's xacro as code)",
+                            "drop it, and pass --mechscrew-trust-xacro to pytest for your own files")
         unknown = sorted(set(table) - set(_TOP_KEYS))
         if unknown:
             raise self.fail(self.where, f"unknown key {escape_controls(unknown[0])!r}", "use " + ", ".join(_TOP_KEYS))
@@ -293,17 +311,30 @@ class _Reader:
                 raise self.fail(f"{self.where} package_paths.{escape_controls(name)}",
                                 f"{escape_controls(folder)} is not a folder",
                                 "give a folder relative to the configuration file")
-            packages[name] = str((self.root / folder).resolve())
-        trust = self.kind(f"{self.where} trust_xacro", table.get("trust_xacro", False), bool, "true or false")
+            resolved = (self.root / folder).resolve()
+            if not _inside(resolved, (self.root, *self.allow)):
+                raise self.fail(f"{self.where} package_paths.{escape_controls(name)}",
+                                f"{escape_controls(folder)} is outside the configuration file's folder",
+                                "give a folder inside the repository, or allow it on the command line "
+                                "(pytest --mechscrew-allow-package-path DIR)")
+            packages[name] = str(resolved)
         entries = tuple(e for i, item in enumerate(models) for e in self.entry(i, item))
-        return ProjectConfig(self.file, self.file.name, entries, MappingProxyType(packages), trust)
+        return ProjectConfig(self.file, self.file.name, entries, MappingProxyType(packages), self.trust)
 
 
-def read(file: Path) -> ProjectConfig | None:
+def read(file: Path, *, allow_packages: Sequence[Path] = (), trust_xacro: bool = False) -> ProjectConfig | None:
     """The configuration in ``file``, or ``None`` for a ``pyproject.toml`` without ``[tool.mechscrew]``.
 
+    Args:
+        file: ``pyproject.toml`` or ``mechscrew.toml``.
+        allow_packages: Folders, given on the command line, under which ``package_paths``
+            may point outside the configuration file's folder.
+        trust_xacro: Run full xacro on every model (given on the command line; the file
+            cannot ask for it).
+
     Raises:
-        urdf_ext.DescriptionError: Not TOML, an unknown key, a value of the wrong kind or
-            a package folder that does not exist (one line naming the entry and the fix).
+        urdf_ext.DescriptionError: Not TOML, an unknown key, a value of the wrong kind,
+            a package folder that does not exist or lies outside the repository, or
+            ``trust_xacro`` in the file (one line naming the entry and the fix).
     """
-    return _Reader(Path(file)).read()
+    return _Reader(Path(file), allow_packages, trust_xacro).read()

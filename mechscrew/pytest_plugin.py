@@ -9,6 +9,11 @@ folder. It is collected like a test file: ``pytest`` in a repository with no
 ``pytest tests/`` none of them. Every item carries the ``mechscrew`` marker
 (``-m "not mechscrew"`` skips them).
 
+The configuration file cannot turn full xacro on, nor point ``package_paths`` outside
+its folder: ``pytest --mechscrew-trust-xacro`` runs full xacro on the repository's own
+files, and ``--mechscrew-allow-package-path DIR`` (repeatable) allows package folders
+under ``DIR``.
+
 A model that does not meet its expectations fails with the check's failure text: the
 unmet fields first, then the verdict, the counts and the redundancies. A model that
 cannot be read or analysed fails with its one-line error.
@@ -51,6 +56,24 @@ def _covers(arg: str, file: Path, base: Path) -> bool:
     return path == file or path in file.parents
 
 
+def pytest_addoption(parser: pytest.Parser) -> None:
+    """The options the configuration file cannot set: full xacro, package folders outside it."""
+    group = parser.getgroup("mechscrew")
+    group.addoption("--mechscrew-trust-xacro", action="store_true", default=False,
+                    help="run full xacro (code execution) on the models of [tool.mechscrew]: your own files only")
+    group.addoption("--mechscrew-allow-package-path", action="append", default=[], metavar="DIR",
+                    help="allow package_paths of [tool.mechscrew] under DIR, outside the configuration's folder "
+                         "(repeatable)")
+
+
+def _read(config: pytest.Config, file: Path) -> ProjectConfig | None:
+    """``file`` read with the command line's allowances."""
+    base = config.invocation_params.dir
+    allowed = [base / folder for folder in config.getoption("mechscrew_allow_package_path") or []]
+    return project_config.read(file, allow_packages=allowed,
+                               trust_xacro=bool(config.getoption("mechscrew_trust_xacro")))
+
+
 def pytest_configure(config: pytest.Config) -> None:
     """Find the configuration file; with ``testpaths`` and no arguments, collect it too."""
     config.addinivalue_line("markers", "mechscrew: a model of [tool.mechscrew] checked by mechscrew")
@@ -79,7 +102,7 @@ class ConfigFile(pytest.File):
 
     def collect(self) -> Iterator[ModelItem]:
         try:
-            project = project_config.read(self.path)
+            project = _read(self.config, self.path)
         except DescriptionError as err:
             raise self.CollectError(f"mechscrew: {validate.one_line(str(err))}") from err
         if project is None:
@@ -135,7 +158,7 @@ def mechscrew_check(request: pytest.FixtureRequest) -> Checker:
     if file is None:
         return Checker(request.config.rootpath)
     try:
-        project = project_config.read(file)
+        project = _read(request.config, file)
     except DescriptionError as err:
         pytest.fail(f"mechscrew: {validate.one_line(str(err))}", pytrace=False)
     policy = None

@@ -115,3 +115,36 @@ def test_pre_commit_hook_runs_check_on_descriptions(tmp_path: Path, capsys) -> N
     # What pre-commit runs on two changed files: one verdict each and the summary.
     assert main([*command[1:], str(MODELS / "four_bar.urdf"), str(MODELS / "five_bar.urdf")]) == 0
     assert "2 models: 2 ok" in capsys.readouterr().out
+
+
+def test_package_paths_outside_the_repository_are_refused_unless_allowed(tmp_path: Path) -> None:
+    """The configuration comes with a pull request: ``{ evil = "/" }`` would let xacro.load_yaml
+    read /etc/passwd into a test failure. Only the command line allows a folder outside."""
+    repo = tmp_path / "repo"
+    repo.mkdir()
+    (tmp_path / "shared").mkdir()
+    (repo / "inside").symlink_to(tmp_path / "shared")  # a link out is outside too
+    for folder in ("/", "..", "../shared", "inside"):
+        file = _write(repo, f'[tool.mechscrew]\npackage_paths = {{ evil = "{folder}" }}\n')
+        with pytest.raises(DescriptionError, match=r"package_paths.evil: .* is outside the configuration file's "
+                                                   r"folder; .*--mechscrew-allow-package-path") as info:
+            project_config.read(file)
+        assert "\n" not in str(info.value)
+    config = project_config.read(file, allow_packages=[tmp_path / "shared"])
+    assert config is not None and config.package_paths == {"evil": str((tmp_path / "shared").resolve())}
+    file = _write(repo, '[tool.mechscrew]\npackage_paths = { mine = "robots", here = "." }\n')
+    config = project_config.read(file)
+    assert config is not None and set(config.package_paths) == {"mine", "here"}
+
+
+def test_trust_xacro_only_from_the_command_line(tmp_path: Path) -> None:
+    file = _write(tmp_path, '[tool.mechscrew]\ntrust_xacro = true\nmodels = ["robots/four_bar.urdf"]\n')
+    with pytest.raises(DescriptionError, match=r"trust_xacro: cannot be set in the configuration file.*"
+                                               r"--mechscrew-trust-xacro"):
+        project_config.read(file)
+    file = _write(tmp_path, '[tool.mechscrew]\nmodels = ["robots/four_bar.urdf"]\n')
+    config = project_config.read(file)
+    assert config is not None and not config.trust_xacro
+    assert "--trust-xacro" not in config.entries[0].argv(config)
+    config = project_config.read(file, trust_xacro=True)
+    assert config is not None and "--trust-xacro" in config.entries[0].argv(config)

@@ -205,3 +205,28 @@ def test_xacro_description_with_package_paths_and_arguments(pytester: pytest.Pyt
     result = pytester.runpytest(*PLUGIN, "mechscrew.toml")
     result.assert_outcomes(failed=1)
     result.stdout.fnmatch_lines(["*names a package mechscrew was not given; pass --package-path arm_description=DIR*"])
+
+
+def test_configuration_cannot_widen_what_xacro_reads(pytester: pytest.Pytester) -> None:
+    """``package_paths = { evil = "/" }`` is a collection error naming the fix; the command line's
+    --mechscrew-allow-package-path allows a folder outside, and trust_xacro is the command line's only."""
+    pytester.mkdir("urdf")
+    (pytester.path / "urdf" / "parts.xacro").write_text(_PARTS)
+    (pytester.path / "urdf" / "arm.urdf.xacro").write_text(_ARM)
+    outside = pytester.path.parent / f"{pytester.path.name}_outside"
+    outside.mkdir()
+    (outside / "urdf").symlink_to(pytester.path / "urdf")
+    models = ('models = [{ model = "urdf/arm.urdf.xacro", args = { reach = "0.5" }, '
+              'expect = { mobility = 2 } }]\n')
+    (pytester.path / "mechscrew.toml").write_text(f'package_paths = {{ arm_description = "{outside}" }}\n{models}')
+    result = pytester.runpytest(*PLUGIN, "mechscrew.toml")
+    result.assert_outcomes(errors=1)
+    result.stdout.fnmatch_lines(["*package_paths.arm_description: * is outside the configuration file's folder; "
+                                 "*--mechscrew-allow-package-path DIR*"])
+    assert "Traceback" not in result.stdout.str()
+    pytester.runpytest(*PLUGIN, "mechscrew.toml",
+                       f"--mechscrew-allow-package-path={outside}").assert_outcomes(passed=1)
+    (pytester.path / "mechscrew.toml").write_text(f'trust_xacro = true\n{models}')
+    result = pytester.runpytest(*PLUGIN, "mechscrew.toml")
+    result.assert_outcomes(errors=1)
+    result.stdout.fnmatch_lines(["*trust_xacro: cannot be set in the configuration file*"])
