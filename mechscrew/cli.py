@@ -309,7 +309,12 @@ def _parser() -> argparse.ArgumentParser:
                       "given' where its loops or couplings are open")
     wmap.add_argument("--workers", type=int, default=0, metavar="N", help="run the chunks on a dask.distributed "
                       "LocalCluster of N processes (default 0: in this process; needs dask.distributed)")
-    wmap.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on an existing Dask scheduler")
+    wmap.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on an existing Dask scheduler "
+                      "(tcp:// or tls://); it runs code in this process by design: connect only to your own")
+    wmap.add_argument("--tls-ca-file", metavar="CA.pem", help="a tls:// scheduler's certificate authority "
+                      "(Dask's distributed.security.Security)")
+    wmap.add_argument("--tls-cert", metavar="CERT.pem", help="this client's certificate for a tls:// scheduler")
+    wmap.add_argument("--tls-key", metavar="KEY.pem", help="its private key (when not in --tls-cert)")
     wmap.add_argument("--connect-timeout", type=float, default=60.0, metavar="SECONDS",
                       help="seconds to wait for the Dask scheduler or cluster (default: 60)")
     wmap.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation count "
@@ -631,7 +636,7 @@ def _sample(args: argparse.Namespace) -> int:
 
 
 def _map(args: argparse.Namespace) -> int:
-    from . import workspace_map_dask, workspace_map_report
+    from . import dask_connect, workspace_map_dask, workspace_map_report
     from .workspace_map import parse_grid, workspace_map
 
     if args.samples is not None and (args.grid or args.random is not None):
@@ -644,6 +649,14 @@ def _map(args: argparse.Namespace) -> int:
         raise _BadInputError("--driven names the columns of --samples: with --grid the joints are named there")
     if args.workers and args.scheduler:
         raise _BadInputError("--workers and --scheduler: give one (a LocalCluster here, or an existing cluster)")
+    tls = None
+    if args.tls_ca_file is not None:
+        tls = dask_connect.TlsFiles(args.tls_ca_file, args.tls_cert, args.tls_key)
+    elif args.tls_cert is not None or args.tls_key is not None:
+        raise _BadInputError("--tls-cert, --tls-key: give the scheduler's certificate authority with --tls-ca-file")
+    if args.scheduler is not None and args.scheduler.startswith("tls://") and tls is None:
+        raise _BadInputError(f"--scheduler {args.scheduler}: a tls:// scheduler needs --tls-ca-file CA.pem "
+                             "(and --tls-cert, --tls-key when it asks for a client certificate)")
     grid = parse_grid(args.grid) if args.grid else {}
     if args.random is not None and not 1 <= args.random <= MAX_SCATTERED:
         raise _BadInputError(f"--random {args.random}: give a count from 1 to {MAX_SCATTERED:,}")
@@ -688,7 +701,7 @@ def _map(args: argparse.Namespace) -> int:
                            actuated=actuated, tolerance=_parse_tolerance(args.tolerance),
                            thresholds=_thresholds(args.rank_tol), chunk=args.chunk, output=args.output,
                            workers=args.workers, scheduler=args.scheduler, timeout=args.connect_timeout,
-                           progress=shown)
+                           progress=shown, tls=tls)
     if args.plot:
         workspace_map_report.plot(result, args.plot)
     _emit(workspace_map_report.to_text(result))

@@ -60,6 +60,7 @@ from urdf_ext import ClosedLoopModel
 from . import kinematics, validate, workspace_map_dask, workspace_map_io
 from .actuation import actuated_freedoms
 from .as_given import given_closure, open_poses
+from .dask_connect import TlsFiles
 from .distances import stack_distances
 from .exceptions import ConfigurationError, OutputError, TrajectoryError
 from .map_closure import CHAIN, Closer, close_chains, close_lines, first_column
@@ -417,6 +418,7 @@ def workspace_map(
     workers: int = 0,
     scheduler: str | None = None,
     timeout: float = 60.0,
+    tls: TlsFiles | None = None,
 ) -> WorkspaceMap:
     """Classify every configuration of a grid of driven values, or of scattered samples.
 
@@ -441,6 +443,7 @@ def workspace_map(
             serial one, bit for bit: every chunk starts from the same first column.
         scheduler: The address of an existing Dask scheduler to run the chunks on instead.
         timeout: Seconds to wait for the scheduler (or the LocalCluster) to answer [s].
+        tls: The TLS files of a ``tls://`` scheduler (:class:`mechscrew.dask_connect.TlsFiles`).
 
     Raises:
         TrajectoryError: Neither or both of ``grid`` and ``samples``, or malformed values.
@@ -498,7 +501,7 @@ def workspace_map(
     try:
         setup = _Setup(model, order, thresholds, actuated, driven, close, tolerance)
         # The workers start (and make their pipelines) while this process closes the first column.
-        cluster = workspace_map_dask.Cluster(model.source, workers, scheduler, timeout, setup) \
+        cluster = workspace_map_dask.Cluster(model.source, workers, scheduler, timeout, setup, tls) \
             if workers or scheduler else None
         with one_thread():
             _, closer = setup.tools()

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from . import workspace_map_io
+from . import dask_connect, workspace_map_io
 from .exceptions import ConfigurationError, OutputError
 from .tolerance import DEFAULT_TOLERANCE, DesignTolerance
 
@@ -55,26 +55,6 @@ def _check_distributed(source: str, option: str) -> None:
         raise ConfigurationError(source, option, "needs dask.distributed", _EXTRA, option=option)
 
 
-@dataclass(frozen=True)
-class _Failure:
-    """Why the connection failed: a malformed address (``address``) or not, in words."""
-
-    address: bool
-    text: str
-
-
-def _collect_quietly() -> None:
-    """Collect what a failed connection left (a half-made Client), its finaliser's complaints unprinted."""
-    import gc
-
-    hook = sys.unraisablehook
-    sys.unraisablehook = lambda unraisable: None
-    try:
-        gc.collect()
-    finally:
-        sys.unraisablehook = hook
-
-
 class Cluster:
     """A Dask client, connected in a background thread from the moment this is made.
 
@@ -82,20 +62,27 @@ class Cluster:
         source: The model's file (named in errors).
         workers: Worker processes of a ``LocalCluster`` on this machine (one thread each).
         scheduler: The address of an existing scheduler instead.
-        timeout: Seconds to wait for the scheduler or the cluster [s].
+        timeout: Seconds to wait for the scheduler or the cluster [s], the handshake
+            included (distributed's own timeout bounds the TCP connection only).
         setup: What every job needs besides its rows (picklable, with a ``tools()`` method):
             scattered to every worker once connected, and each worker's ``tools()`` made then.
+        tls: The TLS files of a ``tls://`` scheduler (Dask's Security).
     """
 
     def __init__(self, source: str, workers: int, scheduler: str | None, timeout: float = CONNECT_TIMEOUT,
-                 setup: Any = None) -> None:
+                 setup: Any = None, tls: dask_connect.TlsFiles | None = None) -> None:
         self.source, self.workers, self.scheduler, self.timeout = source, workers, scheduler, timeout
-        self.setup, self.shared = setup, None
+        self.setup, self.shared, self.tls = setup, None, tls
         _check_distributed(source, "--scheduler" if scheduler else "--workers")
+        if tls is not None:
+            tls.check(source, scheduler)
+        self._imported = threading.Event()
+        self._resolved = False
+        self._abandoned = False
         self._distributed: Any = None
         self._client: Any = None
         self._cluster: Any = None
-        self._error: _Failure | None = None
+        self._error: dask_connect.Failure | None = None
         self._closing: threading.Thread | None = None
         self._thread = threading.Thread(target=self._start, name="mechscrew-map-cluster", daemon=True)
         self._thread.start()
@@ -104,11 +91,16 @@ class Cluster:
         import logging
 
         try:
-            import distributed  # imported here, while the caller works
+            try:
+                import distributed  # imported here, while the caller works
+            finally:
+                self._imported.set()
 
             self._distributed = distributed
             if self.scheduler is not None:
                 distributed.comm.resolve_address(self.scheduler)  # a malformed address: ValueError, no connection
+            self._resolved = True
+            security = dask_connect.security(self.tls, self.scheduler)
             if self.scheduler is None:
                 import dask
 
@@ -117,17 +109,21 @@ class Cluster:
                         n_workers=self.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                         dashboard_address="127.0.0.1:0", silence_logs=logging.CRITICAL)  # errors reach the client;
                     # its HTTP server on a free port: never 8787, which another Dask may hold
-            self._client = distributed.Client(self._cluster or self.scheduler, timeout=self.timeout,
-                                              set_as_default=False)  # the caller's dask default is kept
+            client = dask_connect.quiet_client(distributed)(self._cluster or self.scheduler, timeout=self.timeout,
+                                                            set_as_default=False, security=security)
+            # (the caller's dask default is kept)
             if self.setup is not None:  # each worker unpickles the model once and makes its pipeline now
-                self.shared = self._client.scatter(self.setup, broadcast=True, hash=False)
-                for address in self._client.scheduler_info().get("workers", {}):
-                    self._client.submit(_warm, self.shared, workers=[address], pure=False, allow_other_workers=True)
+                self.shared = client.scatter(self.setup, broadcast=True, hash=False)
+                for address in client.scheduler_info().get("workers", {}):
+                    client.submit(_warm, self.shared, workers=[address], pure=False, allow_other_workers=True)
+            self._client = client
         except BaseException as err:  # handed to the caller's thread, as words: the traceback would keep
             # a half-made Client alive, whose finaliser later prints its own timeout traceback
-            self._error = _Failure(isinstance(err, ValueError | TypeError), f"{type(err).__name__}: {err}")
+            text = " ".join(f"{type(err).__name__}: {err}".split())[:200]
+            self._error = dask_connect.Failure(not self._resolved and isinstance(err, ValueError | TypeError), text,
+                                   self._resolved and not isinstance(err, OSError | TimeoutError))
             del err
-            _collect_quietly()
+            dask_connect.collect_quietly()
 
     def ready(self) -> bool:
         """Whether the connection attempt is over (connected or failed)."""
@@ -139,13 +135,18 @@ class Cluster:
         Raises:
             ConfigurationError: No scheduler answered in time, or the address is malformed.
         """
-        self._thread.join(self.timeout + 30)
+        if not dask_connect.wait(self._thread, self._imported, self.timeout):
+            self._abandoned = True
         if self._client is None:
             where = self.scheduler or "a LocalCluster"
             option = "--scheduler" if self.scheduler else "--workers"
             if self._error is not None and self._error.address:
                 raise ConfigurationError(self.source, where, f"is not a scheduler address ({self._error.text})",
-                                         "give tcp://HOST:PORT", option=option)
+                                         "give tcp://HOST:PORT or tls://HOST:PORT", option=option)
+            if self._error is not None and self._error.answered and self.scheduler is not None:
+                raise ConfigurationError(self.source, where, "answered, but not as a Dask scheduler "
+                                         f"({self._error.text})", "check the address and the port (and tls:// "
+                                         "with --tls-ca-file for a TLS scheduler)", option=option)
             reason = f" ({self._error.text})" if self._error is not None else ""
             raise ConfigurationError(self.source, where, f"no Dask scheduler answered within {self.timeout:g} s"
                                      + reason, "start one or check the address (tcp://HOST:PORT)", option=option)
@@ -153,8 +154,11 @@ class Cluster:
 
     def close(self, wait: bool = True) -> None:
         """Disconnect (and stop the LocalCluster this made); without ``wait``, in a background
-        thread (a later ``close()`` waits for it)."""
-        self._thread.join(self.timeout + 30)
+        thread (a later ``close()`` waits for it). A connection still being attempted past
+        its deadline is abandoned (its thread is a daemon)."""
+        if self._abandoned or not dask_connect.wait(self._thread, self._imported, self.timeout):
+            self._abandoned = True
+            return
         parts, self._client, self._cluster = (self._client, self._cluster), None, None
 
         def stop() -> None:

@@ -164,3 +164,121 @@ def test_a_lazy_map_never_mixes_two_versions_of_a_file(tmp_path: Path, suffix: s
     else:
         with pytest.raises(mechscrew.MechscrewError, match="changed since it was opened lazily"):
             old.values.compute()
+
+
+class _Loopback:
+    """A server on the loopback for one test: silent (accepts and never answers) or garbage-replying."""
+
+    def __init__(self, reply: bytes | None) -> None:
+        import threading
+
+        self.reply, self.conns = reply, []
+        self.sock = socket.create_server(("127.0.0.1", 0))
+        self.sock.settimeout(0.2)
+        self.address = f"tcp://127.0.0.1:{self.sock.getsockname()[1]}"
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self._serve, daemon=True)
+        self.thread.start()
+
+    def _serve(self) -> None:
+        while not self.stop.is_set():
+            try:
+                conn, _ = self.sock.accept()
+            except OSError:
+                continue
+            self.conns.append(conn)
+            if self.reply is not None:
+                conn.settimeout(2)
+                try:
+                    conn.recv(65536)
+                    conn.sendall(self.reply)
+                except OSError:
+                    pass
+
+    def close(self) -> None:
+        self.stop.set()
+        self.thread.join(5)
+        for conn in self.conns:
+            conn.close()
+        self.sock.close()
+
+
+@pytest.mark.parametrize("reply", [None, b"\xff" * 4096, (2**61).to_bytes(8, "little") * 64],
+                         ids=["silent", "garbage", "huge-frame"])
+def test_a_server_that_is_no_scheduler_is_one_line_within_the_timeout(reply: bytes | None, tmp_path: Path) -> None:
+    """distributed's own timeout bounds the TCP connection, not the handshake: a silent server
+    kept mechscrew waiting 40-105 s; a garbage reply ended in a MemoryError traceback."""
+    server = _Loopback(reply)
+    try:
+        start = time.perf_counter()
+        done = subprocess.run([sys.executable, "-m", "mechscrew.cli", "map", str(MODELS / "four_bar.urdf"), "--grid",
+                               "O=0:1:3", "--scheduler", server.address, "--connect-timeout", "2", "-o",
+                               str(tmp_path / "m.npz")], capture_output=True, text=True, timeout=60)
+        took = time.perf_counter() - start
+    finally:
+        server.close()
+    assert done.returncode == 2 and done.stdout == "", done.stderr
+    assert done.stderr.startswith("mechscrew: error:") and done.stderr.count("\n") == 1, done.stderr
+    assert server.address in done.stderr and "Traceback" not in done.stderr
+    expected = "no Dask scheduler answered within 2 s" if reply is None else "answered, but not as a Dask scheduler"
+    assert expected in done.stderr
+    assert took < 20
+    assert not (tmp_path / "m.npz").exists()
+
+
+def _openssl(*args: str, cwd: Path) -> None:
+    subprocess.run(["openssl", *args], cwd=cwd, check=True, capture_output=True, timeout=30)
+
+
+def _certificates(folder: Path) -> None:
+    """A certificate authority, and a scheduler's and a client's certificates signed by it."""
+    _openssl("req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", "ca.key", "-out", "ca.pem", "-days", "2",
+             "-subj", "/CN=mechscrew test CA", cwd=folder)
+    for name in ("scheduler", "client"):
+        _openssl("req", "-newkey", "rsa:2048", "-nodes", "-keyout", f"{name}.key", "-out", f"{name}.csr",
+                 "-subj", f"/CN={name}", cwd=folder)
+        _openssl("x509", "-req", "-in", f"{name}.csr", "-CA", "ca.pem", "-CAkey", "ca.key", "-CAcreateserial",
+                 "-out", f"{name}.pem", "-days", "2", cwd=folder)
+
+
+def test_a_tls_scheduler_with_dasks_security(tsai: urdf_ext.ClosedLoopModel, tmp_path: Path,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    import logging
+    import shutil
+
+    if shutil.which("openssl") is None:
+        pytest.skip("needs the openssl command to make certificates")
+    from distributed.security import Security
+
+    _certificates(tmp_path)
+    pem = {name: str(tmp_path / name) for name in ("ca.pem", "scheduler.pem", "scheduler.key", "client.pem",
+                                                   "client.key")}
+    server = Security(tls_ca_file=pem["ca.pem"], tls_scheduler_cert=pem["scheduler.pem"],
+                      tls_scheduler_key=pem["scheduler.key"], tls_worker_cert=pem["scheduler.pem"],
+                      tls_worker_key=pem["scheduler.key"], tls_client_cert=pem["client.pem"],
+                      tls_client_key=pem["client.key"], require_encryption=True)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tls",
+                                  host="127.0.0.1", dashboard_address="127.0.0.1:0", security=server,
+                                  silence_logs=logging.ERROR) as running:
+        address = running.scheduler_address
+        assert address.startswith("tls://127.0.0.1:")
+        tls = workspace_map_dask.dask_connect.TlsFiles(pem["ca.pem"], pem["client.pem"], pem["client.key"])
+        _same(workspace_map(tsai, GRID, chunk=8), workspace_map(tsai, GRID, chunk=8, scheduler=address, timeout=20,
+                                                                tls=tls))
+        out = tmp_path / "m.npz"
+        argv = ["map", str(MODELS / "four_bar.urdf"), "--grid", "O=0:1:3", "--scheduler", address,
+                "--connect-timeout", "20", "-o", str(out)]
+        assert main([*argv, "--tls-ca-file", pem["ca.pem"], "--tls-cert", pem["client.pem"], "--tls-key",
+                     pem["client.key"]]) == 0
+        assert out.exists()
+        capsys.readouterr()
+    # Refusals before connecting: a tls:// scheduler without its authority, files for a tcp:// one, a missing file.
+    for extra, message in ([[], "a tls:// scheduler needs --tls-ca-file"],
+                           [["--tls-ca-file", str(tmp_path / "missing.pem")], "is not a file"]):
+        assert main([*argv, *extra]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and message in err, err
+    tcp = ["map", str(MODELS / "four_bar.urdf"), "--grid", "O=0:1:3", "--scheduler", "tcp://127.0.0.1:1",
+           "-o", str(out), "--tls-ca-file", pem["ca.pem"]]
+    assert main(tcp) == 2
+    assert "TLS files are given for a scheduler that is not tls://" in capsys.readouterr().err
