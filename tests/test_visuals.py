@@ -110,3 +110,35 @@ def test_sdf_visuals(tmp_path: Path) -> None:
 
 def test_bundled_models_have_no_visuals() -> None:
     assert read_visuals(urdf_ext.load(MODELS / "four_bar.urdf")).items == ()
+
+
+def _ply(faces: list[tuple[int, int, int]], header: str = "") -> bytes:
+    vertices = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)]
+    lines = ["ply", "format ascii 1.0", *([header] if header else []), f"element vertex {len(vertices)}",
+             "property float x", "property float y", "property float z", f"element face {len(faces)}",
+             "property list uchar int vertex_indices", "end_header"]
+    lines += [" ".join(str(c) for c in v) for v in vertices] + [f"3 {a} {b} {c}" for a, b, c in faces]
+    return ("\n".join(lines) + "\n").encode()
+
+
+@pytest.mark.parametrize("bad", [(0, 1, 99), (0, -1, 2)], ids=["beyond", "negative"])
+def test_face_indices_outside_the_vertices_are_a_remark(tmp_path: Path, bad: tuple[int, int, int]) -> None:
+    """More than MAX_MESH_TRIANGLES faces goes to clustering, where such an index was an IndexError."""
+    faces = [(0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)] * (MAX_MESH_TRIANGLES // 4) + [bad]
+    (tmp_path / "bad.ply").write_bytes(_ply(faces))
+    found = read_visuals(_arm(tmp_path, '<mesh filename="bad.ply"/>'))
+    assert found.items == ()
+    (remark,) = found.remarks
+    assert "bad.ply has face indices outside its 4 vertices" in remark and "drawn without it" in remark
+
+
+def test_trimeshs_logged_traceback_is_one_remark(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """trimesh logs 'unable to load image!' with a traceback for a PLY's texture it cannot open,
+    then reads the mesh: the mesh is drawn, and the log is one remark, not stderr."""
+    (tmp_path / "tex.ply").write_bytes(_ply([(0, 1, 2)], header="comment TextureFile tex.png"))
+    found = read_visuals(_arm(tmp_path, '<mesh filename="tex.ply"/>'))
+    (visual,) = found.items
+    assert len(visual.faces) == 1
+    (remark,) = found.remarks
+    assert "tex.ply: trimesh: unable to load image!" in remark
+    assert capsys.readouterr().err == ""

@@ -27,6 +27,7 @@ import numpy as np
 from lxml import etree
 
 from . import _guard, _xml
+from ._mesh_log import TrimeshLog
 from ._xacro import InputPolicy, expansion
 from .exceptions import UrdfExtError
 
@@ -145,15 +146,24 @@ class _Reader:
             self.remarks.append(f"{where}: mesh {uri} not read: meshes need trimesh (pip install 'mechscrew[view]')")
             return None
         try:
-            loaded: Any = trimesh.load(io.BytesIO(data), file_type=target.suffix.lstrip(".").lower(), force="mesh",
-                                       process=False)
-            vertices = np.asarray(loaded.vertices, dtype=np.float64) * scale
-            faces = np.asarray(loaded.faces, dtype=np.int64)
+            with TrimeshLog() as log:
+                loaded: Any = trimesh.load(io.BytesIO(data), file_type=target.suffix.lstrip(".").lower(),
+                                           force="mesh", process=False)
+                vertices = np.asarray(loaded.vertices, dtype=np.float64) * scale
+                faces = np.asarray(loaded.faces, dtype=np.int64)
         except Exception as err:  # noqa: BLE001 - any reader failure is a remark, never a crash
             self.remarks.append(f"{where}: mesh {uri} cannot be read ({type(err).__name__}); drawn without it")
             return None
-        if not len(faces) or not np.all(np.isfinite(vertices)):
+        if log.messages:
+            more = f" (and {len(log.messages) - 1} more)" if len(log.messages) > 1 else ""
+            self.remarks.append(f"{where}: mesh {uri}: trimesh: {log.messages[0][:120]}{more}")
+        if not len(faces) or faces.ndim != 2 or faces.shape[1] != 3 or vertices.ndim != 2 \
+                or vertices.shape[1:] != (3,) or not np.all(np.isfinite(vertices)):
             self.remarks.append(f"{where}: mesh {uri} has no usable triangles; drawn without it")
+            return None
+        if faces.min() < 0 or faces.max() >= len(vertices):
+            self.remarks.append(f"{where}: mesh {uri} has face indices outside its {len(vertices):,} vertices "
+                                f"({int(faces.min())} to {int(faces.max())}); drawn without it")
             return None
         vertices, faces = _cluster(vertices, faces, MAX_MESH_TRIANGLES)
         self.triangles += len(faces)
