@@ -90,13 +90,17 @@ class SafeNamespace:
 
 
 def weight(value: Any, budget: int = MAX_WEIGHT) -> int:
-    """Size of a value, counted until ``budget`` is exceeded (aliases counted each time)."""
+    """Size of a value, counted until ``budget`` is exceeded (aliases counted each time).
+
+    A string counts its characters, and at least 1: every element of a container costs
+    memory, so ``['']`` and ``[()]`` are not empty (``([''] * 999999) * 999999`` was).
+    """
     total = 0
     stack = [value]
     while stack:
         item = stack.pop()
         if isinstance(item, str | bytes):
-            total += len(item)
+            total += max(1, len(item))
         elif isinstance(item, Mapping):
             total += 1
             for key in item:
@@ -117,7 +121,7 @@ def check_weight(value: Any, expression: str) -> Any:
     if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > MAX_INT_BITS:
         raise Refused(expression, f"builds an integer of more than {MAX_INT_BITS} bits")
     if weight(value) > MAX_WEIGHT:
-        raise Refused(expression, f"builds a value larger than {MAX_WEIGHT:,} characters")
+        raise Refused(expression, f"builds a value larger than {MAX_WEIGHT:,} characters and elements")
     return value
 
 
@@ -285,14 +289,14 @@ class _Interpreter:
                 if not isinstance(count, int):
                     raise self.refuse("repeats a sequence by a non-integer")
                 if count > 0 and weight(sequence) * count > MAX_WEIGHT:
-                    raise self.refuse(f"builds a value larger than {MAX_WEIGHT:,} characters")
+                    raise self.refuse(f"builds a value larger than {MAX_WEIGHT:,} characters and elements")
             elif _int_bits(left) + _int_bits(right) > MAX_INT_BITS:
                 raise self.refuse(f"computes a product larger than {MAX_INT_BITS} bits")
         elif isinstance(op, ast.Mod) and isinstance(left, str | bytes):
             raise self.refuse("formats a string with %, which safe mode refuses")
         elif isinstance(op, ast.Add) and isinstance(left, str | list | tuple) \
                 and weight(left) + weight(right) > MAX_WEIGHT:
-            raise self.refuse(f"builds a value larger than {MAX_WEIGHT:,} characters")
+            raise self.refuse(f"builds a value larger than {MAX_WEIGHT:,} characters and elements")
 
     def _BoolOp(self, node: ast.BoolOp, depth: int) -> Any:  # noqa: N802
         value: Any = None

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import _xml
+from ._xacro_dirname import with_dirname
 from ._xacro_origins import shown_path
 from .exceptions import DescriptionError, UnsafeXacroError
 
@@ -85,6 +86,8 @@ class Expansion:
 def _trusted(path: Path, arguments: Mapping[str, str]) -> bytes:
     import xacro  # imported lazily: only xacro files need it
 
+    original = xacro.eval_extension
+    xacro.eval_extension = with_dirname(xacro, original)
     try:
         document = xacro.process_file(str(path), mappings=dict(arguments))
     except xacro.XacroException as err:
@@ -97,7 +100,41 @@ def _trusted(path: Path, arguments: Mapping[str, str]) -> bytes:
             str(path), "xacro", f"xacro failed ({type(err).__name__}: {' '.join(str(err).split())})",
             "fix the macro or pass its arguments as name:=value",
         ) from err
-    return bytes(document.toxml(encoding="utf-8"))
+    finally:
+        xacro.eval_extension = original
+    return _utf8(document.toxml(), path)
+
+
+def _utf8(xml: str, path: Path) -> bytes:
+    """xacro's output as UTF-8; a lone surrogate (``'\\ud800'`` in an expression) refused by name.
+
+    Raises:
+        DescriptionError: The output holds a character no UTF-8 document can hold.
+    """
+    try:
+        return xml.encode("utf-8")
+    except UnicodeEncodeError as err:
+        bad = _shown(xml[err.start:err.end], 40)
+        raise DescriptionError(str(path), "xacro", f"an expression or argument produces {bad}, a lone surrogate "
+                               "that no XML document can hold", "write the character itself, not half of a "
+                               "surrogate pair (\\ud800-\\udfff)") from err
+
+
+def _check_arguments(path: Path, arguments: Mapping[str, str]) -> None:
+    """Refuse an argument whose name or value is not text (bytes that were not UTF-8, a lone surrogate).
+
+    Raises:
+        DescriptionError: Naming the argument.
+    """
+    for name, value in arguments.items():
+        for text in (name, value):
+            try:
+                text.encode("utf-8")
+            except UnicodeEncodeError as err:
+                raise DescriptionError(str(path), f"xacro argument {_shown(name, 60)}",
+                                       f"holds {_shown(text[err.start:err.end], 40)}, which is not text (bytes "
+                                       "that are not UTF-8, or a lone surrogate)",
+                                       "give the argument as UTF-8 text") from err
 
 
 def _shown(text: str, limit: int = 80) -> str:
@@ -138,6 +175,7 @@ def expansion(path: Path, arguments: Mapping[str, str], policy: InputPolicy | No
     """
     policy = policy or InputPolicy()
     _xml.parse_file(path)  # the main file itself: regular, no DTD, well-formed
+    _check_arguments(path, arguments)
     if policy.trust_xacro:
         return Expansion(_trusted(path, arguments))
     request = {
@@ -166,7 +204,7 @@ def expansion(path: Path, arguments: Mapping[str, str], policy: InputPolicy | No
                                "for a file you trust)")
     answer = json.loads(result.stdout.decode("utf-8"))
     if "xml" in answer:
-        return Expansion(str(answer["xml"]).encode("utf-8"), tuple(str(f) for f in answer.get("files", ())),
+        return Expansion(_utf8(str(answer["xml"]), path), tuple(str(f) for f in answer.get("files", ())),
                          tuple(str(o) for o in answer.get("origins", ())))
     error = answer["error"]
     kind = error["kind"]

@@ -37,10 +37,12 @@ from typing import Any
 
 try:
     from . import _guard, _safe_eval
+    from ._xacro_dirname import with_dirname
 except ImportError:  # run as a script inside the sandbox: the package is not imported
     sys.path.append(os.path.dirname(os.path.abspath(__file__)))  # last: never shadows a library
     import _guard  # type: ignore[no-redef]
     import _safe_eval  # type: ignore[no-redef]
+    from _xacro_dirname import with_dirname  # type: ignore[no-redef]
 
 __all__ = ["LIMITS", "ORIGIN", "FileRefusal", "Sandbox", "main", "run", "set_limits"]
 
@@ -476,7 +478,7 @@ class Sandbox:
         x.eval_all = self.eval_all(x.eval_all)
         x.check_attrs = self.check_attrs(x.check_attrs)
         x.handle_macro_call = self.handle_macro_call(x.handle_macro_call)
-        x.eval_extension = self.eval_extension(x.eval_extension)
+        x.eval_extension = self.eval_extension(with_dirname(x, x.eval_extension))
         x.replace_node = self.replace_node(x.replace_node)
         x.glob = types.SimpleNamespace(glob=self.glob)  # xacro calls glob.glob(pattern) for its includes
         x.parse = self.parse(x.parse)
@@ -542,6 +544,11 @@ def run(request: Mapping[str, Any]) -> dict[str, Any]:
                       "itself?)", "fix the macro")
     except Exception as err:  # noqa: BLE001 - every xacro failure becomes one line
         where = sandbox.current_file() if sandbox is not None else main_file
+        if _out_of_memory(err):  # xacro wraps it in its own exception, whose message gives no reason
+            return _error("limit", where, "xacro", "expansion exceeded the memory limit "
+                          f"({int(request.get('memory_bytes', 0)) >> 20} MiB) {' '.join(str(err).split())[:160]}",
+                          "build smaller values (a list repeated into millions of elements?)",
+                          sandbox.failure() if sandbox is not None else None)
         message = " ".join(str(err).split()) or type(err).__name__
         cause = getattr(err, "exc", None)
         if cause is not None and str(cause) not in message:
@@ -549,6 +556,22 @@ def run(request: Mapping[str, Any]) -> dict[str, Any]:
         return _error("xacro", where, "xacro", f"xacro failed ({message})",
                       "fix the macro or pass its arguments as name:=value",
                       sandbox.failure() if sandbox is not None else None)
+
+
+def _out_of_memory(err: BaseException) -> bool:
+    """Whether ``err`` is, or was caused by, a MemoryError (xacro keeps the cause in ``exc``)."""
+    seen: set[int] = set()
+    stack: list[BaseException | None] = [err]
+    while stack:
+        item = stack.pop()
+        if item is None or id(item) in seen:
+            continue
+        seen.add(id(item))
+        if isinstance(item, MemoryError):
+            return True
+        cause = getattr(item, "exc", None)
+        stack += [cause if isinstance(cause, BaseException) else None, item.__cause__, item.__context__]
+    return False
 
 
 def main() -> None:
