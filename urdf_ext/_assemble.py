@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ._checks import check_assembled
+from ._checks import check_assembled, check_freedom_names
 from ._fold import fold_tree
 from ._joint_types import orthonormal_pair
 from ._lazy import lazy_module
@@ -284,6 +284,7 @@ def assemble(
     referenced = {lp.predecessor_body for lp in loops} | {lp.successor_body for lp in loops}
     referenced |= {c.predecessor_joint for c in couplings} | {c.successor_joint for c in couplings}
     tree_joints = fold_tree(tree, data, massless, body_links, referenced)
+    check_freedom_names(tree_joints, loops, path)
     nodes = [0, *(tj.child for tj in tree_joints)]
     bodies = tuple(
         Body(index, body_links.get(index, [tree.names[index]])[0], tuple(body_links.get(index, ())))

@@ -13,7 +13,9 @@ refuse such files up front, naming the element and its line:
   and non-zero joint axes and quaternions;
 - :func:`check_assembled`: on the built model, every joint placement, loop frame,
   coupling ratio and pitch is finite and bounded, and no loop is named like a tree
-  joint (the names designate joints on the command line and in reports).
+  joint (the names designate joints on the command line and in reports);
+- :func:`check_freedom_names`: no generated freedom name (``S2:rx`` of a folded ball
+  joint ``S2``) is also the name of another joint, loop or freedom.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from .exceptions import DescriptionError
 
 if TYPE_CHECKING:
     from ._assemble import RawCoupling, RawLoop
+    from ._model import LoopJoint, TreeJoint
 
 from ._lazy import lazy_module
 
@@ -37,7 +40,7 @@ if TYPE_CHECKING:
 else:
     pin = lazy_module("pinocchio")
 
-__all__ = ["check_assembled", "check_mjcf", "check_urdf"]
+__all__ = ["check_assembled", "check_freedom_names", "check_mjcf", "check_urdf"]
 
 _INERTIA = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 _GEOMETRY = {"box": {"size": 3}, "cylinder": {"radius": 1, "length": 1}, "sphere": {"radius": 1},
@@ -265,3 +268,38 @@ def check_assembled(tree: pin.Model, path: str, loops: Iterable[RawLoop], coupli
         if not (np.isfinite(ratio) and abs(ratio) <= _xml.MAX_MAGNITUDE):
             raise DescriptionError(path, coupling.element or "<coupling>", f"ratio {ratio:g} is not physical",
                                    f"give a ratio within ±{_xml.MAX_MAGNITUDE:g}", coupling.line)
+
+
+def check_freedom_names(tree_joints: Iterable[TreeJoint], loops: Iterable[LoopJoint], path: str) -> None:
+    """Refuse a freedom name that designates two things.
+
+    A joint of several freedoms names them ``JOINT:label`` (``S2:rx``); a joint of the file
+    may be named the same, and then reports list the name twice and ``--actuated`` or
+    ``--drive`` pick one of the two without a word.
+
+    Args:
+        tree_joints: The folded tree joints.
+        loops: The loop joints and contacts.
+        path: Source file.
+
+    Raises:
+        DescriptionError: Naming both owners and the fix.
+    """
+    owner: dict[str, str] = {}
+    joints: list[tuple[str, tuple[str, ...], str, int | None]] = [
+        (tj.name, tj.freedom_names, f'<joint name="{tj.name}">', None) for tj in tree_joints]
+    joints += [(lp.name, lp.freedom_names, f'<{"contact" if lp.role == "contact" else "loop"} name="{lp.name}">',
+                lp.line) for lp in loops]
+    for name, *_ in joints:
+        owner.setdefault(name, name)
+    for name, freedoms, element, line in joints:
+        for freedom in freedoms:
+            if freedom == name:
+                continue
+            other = owner.get(freedom)
+            if other is not None and other != name:
+                what = f"the joint {other!r}" if other == freedom else f"a freedom of the joint {other!r}"
+                raise DescriptionError(path, element, f"its freedom {freedom!r} has the name of {what}",
+                                       f"rename the joint {freedom!r} (names with ':' are taken by the freedoms "
+                                       "of multi-freedom joints)", line)
+            owner[freedom] = name
