@@ -49,7 +49,12 @@ def sdf_pose(text: str | None, path: str, element: etree._Element) -> np.ndarray
     degrees = (element.get("degrees") or "").strip().lower() == "true"
     if (element.get("rotation_format") or "euler_rpy") == "quat_xyzw":
         values = _xml.floats(text, 7, path, element, "pose")
-        x, y, z, w = values[3:] / np.linalg.norm(values[3:])
+        norm = float(np.linalg.norm(values[3:]))
+        if not norm > 1e-9:  # normalised, a zero quaternion is NaN: refused by name, not as 'nan nan nan'
+            raise DescriptionError(path, _xml.describe(element), f"rotation_format=\"quat_xyzw\" quaternion "
+                                   f"{' '.join(f'{v:g}' for v in values[3:])} is zero (no rotation)",
+                                   "give a unit quaternion x y z w, e.g. 0 0 0 1 for none", element.sourceline)
+        x, y, z, w = values[3:] / norm
         transform[:3, :3] = np.array([
             [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
             [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
