@@ -29,6 +29,7 @@ from urdf_ext import ClosedLoopModel
 
 from . import _paths, check_summary, expectations, kinematics, report, sweep_report, validate
 from ._registry import DEFAULT_MODEL, bundled_models, expand, installed_robots, load
+from ._stray_warnings import numerical_warnings
 from ._text import escape_controls
 from .analysis import Analysis, analyse
 from .exceptions import ClosureError, MechscrewError
@@ -63,12 +64,17 @@ def _warn(model: ClosedLoopModel) -> None:
         _warning(str(warning))
 
 
-def _emit(text: str, end: str = "\n", file: TextIO | None = None) -> None:
-    """Print a result (stdout, or ``file``), after the warnings not yet printed (stderr)."""
+def _emit_warnings() -> None:
+    """Print the warnings not yet printed (stderr)."""
     for line, shown in _WARNED.items():
         if not shown:
             print(line, file=sys.stderr)
             _WARNED[line] = True
+
+
+def _emit(text: str, end: str = "\n", file: TextIO | None = None) -> None:
+    """Print a result (stdout, or ``file``), after the warnings not yet printed (stderr)."""
+    _emit_warnings()
     print(text, end=end, file=file or sys.stdout, flush=file is not None)
 
 
@@ -814,7 +820,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     _WARNED.clear()
     _paths.forget()
     try:
-        code = _main(argv)
+        with numerical_warnings(_warning):
+            code = _main(argv)
+        if code != 2:  # warnings after the last result (with an error, its one line says it all)
+            _emit_warnings()
         sys.stdout.flush()
     except BrokenPipeError:
         return _closed_stdout()

@@ -521,8 +521,9 @@ def _ball_centres(twists: np.ndarray, spans: np.ndarray) -> tuple[np.ndarray, np
     pose, joint = np.indices(best.shape)
     first, second = np.array([0, 0, 1])[best], np.array([1, 2, 2])[best]
     d1, d2 = omega[pose, joint, :, first], omega[pose, joint, :, second]  # (N, J, 3)
-    a1 = cross(d1, v[pose, joint, :, first]) / np.sum(d1 * d1, axis=-1)[..., None]
-    a2 = cross(d2, v[pose, joint, :, second]) / np.sum(d2 * d2, axis=-1)[..., None]
+    # (an axis of zero length has no line: the guard keeps its centre finite, and ``valid`` false)
+    a1 = cross(d1, v[pose, joint, :, first]) / np.maximum(np.sum(d1 * d1, axis=-1), 1e-300)[..., None]
+    a2 = cross(d2, v[pose, joint, :, second]) / np.maximum(np.sum(d2 * d2, axis=-1), 1e-300)[..., None]
     n12 = crosses[pose, joint, best]
     t = np.sum(cross(a2 - a1, d2) * n12, axis=-1) / np.maximum(np.sum(n12 * n12, axis=-1), 1e-300)
     return a1 + t[..., None] * d1, valid

@@ -35,3 +35,48 @@ def test_a_zero_quaternion_is_refused_by_name(tmp_path: Path, capsys: pytest.Cap
     assert err.count("\n") == 1 and "nan" not in err and "RuntimeWarning" not in err
     path.write_text(_URDF_WITH_GAZEBO_LOOP.format(quat="0 0 0 2"))  # any length but zero: normalised
     urdf_ext.load(path)
+
+
+def test_a_numerical_warning_is_one_line_of_mechscrews(monkeypatch: pytest.MonkeyPatch,
+                                                       capsys: pytest.CaptureFixture[str]) -> None:
+    """numpy's RuntimeWarning printed its file, its source line and the message around the result;
+    now it is one 'mechscrew: warning:' line before the result, and none with an error line."""
+    import numpy as np
+
+    from mechscrew import cli
+
+    from .conftest import MODELS
+
+    real = cli._check
+
+    def noisy(args: object) -> int:
+        with warnings.catch_warnings():
+            warnings.simplefilter("always")
+            np.log(np.zeros(1))  # divide by zero encountered in log
+        return real(args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(cli, "_check", noisy)
+    assert main(["check", str(MODELS / "four_bar.urdf")]) == 0
+    captured = capsys.readouterr()
+    (line,) = captured.err.splitlines()
+    assert line.startswith("mechscrew: warning: a numerical step gave 'divide by zero encountered in log'")
+    assert "please report the input" in line and "np.log" not in captured.err
+    assert captured.out.startswith("four_bar:")
+    assert main(["check", str(MODELS / "missing.urdf")]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith("mechscrew: error:")
+
+
+def test_ball_centres_stay_finite_without_a_warning_for_a_degenerate_axis() -> None:
+    """idle's ball centres divided by an axis' squared length unguarded: a zero axis warned
+    'invalid value encountered in divide' on stderr. The centre is then marked invalid."""
+    import numpy as np
+
+    from mechscrew.idle import _ball_centres
+
+    twists = np.zeros((1, 6, 3))
+    twists[0, 0, 0] = 1.0  # one rotation about x through the origin; the other two axes are zero
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        centres, valid = _ball_centres(twists, np.array([[0, 1, 2]]))
+    assert np.all(np.isfinite(centres)) and not valid.any()
