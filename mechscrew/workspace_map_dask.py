@@ -111,17 +111,16 @@ class Cluster:
                     # its HTTP server on a free port: never 8787, which another Dask may hold
             client = dask_connect.quiet_client(distributed)(self._cluster or self.scheduler, timeout=self.timeout,
                                                             set_as_default=False, security=security)
-            # (the caller's dask default is kept)
+            self._client = client  # (the caller's dask default is kept)
             if self.setup is not None:  # each worker unpickles the model once and makes its pipeline now
                 self.shared = client.scatter(self.setup, broadcast=True, hash=False)
                 for address in client.scheduler_info().get("workers", {}):
                     client.submit(_warm, self.shared, workers=[address], pure=False, allow_other_workers=True)
-            self._client = client
         except BaseException as err:  # handed to the caller's thread, as words: the traceback would keep
             # a half-made Client alive, whose finaliser later prints its own timeout traceback
             text = " ".join(f"{type(err).__name__}: {err}".split())[:200]
             self._error = dask_connect.Failure(not self._resolved and isinstance(err, ValueError | TypeError), text,
-                                   self._resolved and not isinstance(err, OSError | TimeoutError))
+                                               self._resolved and not isinstance(err, OSError | TimeoutError))
             del err
             dask_connect.collect_quietly()
 
