@@ -29,6 +29,7 @@ from urdf_ext import ClosedLoopModel
 
 from . import _output, _paths, check_summary, expectations, kinematics, report, sweep_report, validate
 from ._registry import DEFAULT_MODEL, bundled_models, expand, installed_robots, load
+from ._stray_warnings import numerical_warnings
 from ._text import escape_controls
 from .analysis import Analysis, analyse
 from .exceptions import ClosureError, MechscrewError, OutputError
@@ -63,12 +64,17 @@ def _warn(model: ClosedLoopModel) -> None:
         _warning(str(warning))
 
 
-def _emit(text: str, end: str = "\n", file: TextIO | None = None) -> None:
-    """Print a result (stdout, or ``file``), after the warnings not yet printed (stderr)."""
+def _emit_warnings() -> None:
+    """Print the warnings not yet printed (stderr)."""
     for line, shown in _WARNED.items():
         if not shown:
             print(line, file=sys.stderr)
             _WARNED[line] = True
+
+
+def _emit(text: str, end: str = "\n", file: TextIO | None = None) -> None:
+    """Print a result (stdout, or ``file``), after the warnings not yet printed (stderr)."""
+    _emit_warnings()
     print(text, end=end, file=file or sys.stdout, flush=file is not None)
 
 
@@ -309,7 +315,12 @@ def _parser() -> argparse.ArgumentParser:
                       "given' where its loops or couplings are open")
     wmap.add_argument("--workers", type=int, default=0, metavar="N", help="run the chunks on a dask.distributed "
                       "LocalCluster of N processes (default 0: in this process; needs dask.distributed)")
-    wmap.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on an existing Dask scheduler")
+    wmap.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on an existing Dask scheduler "
+                      "(tcp:// or tls://); it runs code in this process by design: connect only to your own")
+    wmap.add_argument("--tls-ca-file", metavar="CA.pem", help="a tls:// scheduler's certificate authority "
+                      "(Dask's distributed.security.Security)")
+    wmap.add_argument("--tls-cert", metavar="CERT.pem", help="this client's certificate for a tls:// scheduler")
+    wmap.add_argument("--tls-key", metavar="KEY.pem", help="its private key (when not in --tls-cert)")
     wmap.add_argument("--connect-timeout", type=float, default=60.0, metavar="SECONDS",
                       help="seconds to wait for the Dask scheduler or cluster (default: 60)")
     wmap.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation count "
@@ -624,7 +635,7 @@ def _sample(args: argparse.Namespace) -> int:
 
 
 def _map(args: argparse.Namespace) -> int:
-    from . import workspace_map_dask, workspace_map_report
+    from . import dask_connect, workspace_map_dask, workspace_map_report
     from .workspace_map import parse_grid, workspace_map
 
     if args.samples is not None and (args.grid or args.random is not None):
@@ -637,6 +648,14 @@ def _map(args: argparse.Namespace) -> int:
         raise _BadInputError("--driven names the columns of --samples: with --grid the joints are named there")
     if args.workers and args.scheduler:
         raise _BadInputError("--workers and --scheduler: give one (a LocalCluster here, or an existing cluster)")
+    tls = None
+    if args.tls_ca_file is not None:
+        tls = dask_connect.TlsFiles(args.tls_ca_file, args.tls_cert, args.tls_key)
+    elif args.tls_cert is not None or args.tls_key is not None:
+        raise _BadInputError("--tls-cert, --tls-key: give the scheduler's certificate authority with --tls-ca-file")
+    if args.scheduler is not None and args.scheduler.startswith("tls://") and tls is None:
+        raise _BadInputError(f"--scheduler {args.scheduler}: a tls:// scheduler needs --tls-ca-file CA.pem "
+                             "(and --tls-cert, --tls-key when it asks for a client certificate)")
     grid = parse_grid(args.grid) if args.grid else {}
     if args.random is not None and not 1 <= args.random <= MAX_SCATTERED:
         raise _BadInputError(f"--random {args.random}: give a count from 1 to {MAX_SCATTERED:,}")
@@ -681,7 +700,7 @@ def _map(args: argparse.Namespace) -> int:
                            actuated=actuated, tolerance=_parse_tolerance(args.tolerance),
                            thresholds=_thresholds(args.rank_tol), chunk=args.chunk, output=args.output,
                            workers=args.workers, scheduler=args.scheduler, timeout=args.connect_timeout,
-                           progress=shown)
+                           progress=shown, tls=tls)
     if args.plot:
         try:
             workspace_map_report.plot(result, args.plot)  # atomically, never through a link
@@ -797,7 +816,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     _WARNED.clear()
     _paths.forget()
     try:
-        code = _main(argv)
+        with numerical_warnings(_warning):
+            code = _main(argv)
+        if code != 2:  # warnings after the last result (with an error, its one line says it all)
+            _emit_warnings()
         sys.stdout.flush()
     except BrokenPipeError:
         return _closed_stdout()
