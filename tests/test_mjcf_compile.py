@@ -145,3 +145,36 @@ def test_small_replicate_compiles(tmp_path: Path) -> None:
                                              '<body name="arm">').replace("</body>\n  </worldbody>",
                                                                           "</body></replicate>\n  </worldbody>")
     assert _compile(tmp_path, text).tree.nv == 3
+
+
+def test_user_attributes_are_not_compiled(tmp_path: Path) -> None:
+    """MuJoCo sizes ``nuser_body`` by the longest ``user`` attribute, for every body: one
+    body with 10⁵ numbers among 300 would cost 240 MB (1.1 GB peak measured). Kinematics
+    reads no user data, so the compiled copy has none, defaults' included."""
+    numbers = " ".join(["1"] * 100_000)
+    text = PENDULUM.format(extra="").replace('<body name="arm">', f'<body name="arm" user="{numbers}">').replace(
+        '<joint name="pin"', f'<joint name="pin" user="{numbers}"').replace(
+        '<default class="visual">', '<default class="visual"><site user="1 2 3"/>')
+    path = tmp_path / "m.xml"
+    path.write_text(text)
+    root = _xml.parse_file(path)
+    expand_includes(root, tmp_path, str(path), [tmp_path])
+    model = compile_mjcf(root, str(path)).model
+    assert (model.nuser_body, model.nuser_jnt, model.nuser_site) == (0, 0, 0)
+
+
+@pytest.mark.parametrize("value", ["100000000", "1e8", "2.5", "-7", "1 2"])
+def test_actdim_is_bounded(tmp_path: Path, capsys, value: str) -> None:
+    """``actdim="1e8"`` would make MuJoCo allocate gigabytes (1.7 GB peak measured): refused in
+    one line naming the element and the attribute."""
+    path = tmp_path / "m.xml"
+    path.write_text(PENDULUM.format(extra=f'<actuator><general joint="pin" dyntype="user" actdim="{value}"/>'
+                                          '</actuator>'))
+    line = _one_line(capsys, path)
+    assert str(path) in line and "<general>" in line and "actdim=" in line and "from -1 to 64" in line
+
+
+def test_a_small_actdim_compiles(tmp_path: Path) -> None:
+    path = tmp_path / "m.xml"
+    path.write_text(PENDULUM.format(extra='<actuator><general joint="pin" dyntype="user" actdim="2"/></actuator>'))
+    assert "pin" in urdf_ext.load(path).joint_names

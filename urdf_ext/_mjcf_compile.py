@@ -12,8 +12,11 @@ safe and asset-free first:
   inertia;
 - nothing may make MuJoCo read a file (every ``file`` attribute is gone once the
   includes are expanded and the assets removed), load a plugin, or allocate what the
-  file asks for (``<size memory>``, ``nuser_*``); ``<replicate>`` and ``<composite>``
-  counts are bounded;
+  file asks for: ``<size>`` (``memory``, ``nuser_*``, ``nconmax``…) is dropped, every
+  ``user`` attribute is removed (MuJoCo sizes ``nuser_*`` by the longest one, for every
+  element of the kind), and the sizes left that MuJoCo takes from the file (see
+  :data:`SIZE_ATTRIBUTES`) are bounded; ``<replicate>`` and ``<composite>`` counts are
+  bounded;
 - flexible bodies (``flex``, ``flexcomp``) and models attached from other files are
   refused with one line.
 
@@ -41,7 +44,8 @@ if TYPE_CHECKING:
 else:
     mujoco = lazy_module("mujoco")
 
-__all__ = ["BOUND_MASS", "MAX_MJCF_BODIES", "Compiled", "Origin", "compile_mjcf", "massless_bodies", "origin"]
+__all__ = ["BOUND_MASS", "MAX_MJCF_BODIES", "SIZE_ATTRIBUTES", "Compiled", "Origin", "compile_mjcf", "massless_bodies",
+           "origin"]
 
 #: Assets that read files and play no part in kinematics.
 _FILE_ASSETS = ("mesh", "texture", "hfield", "skin")
@@ -57,6 +61,9 @@ _REFUSED = {
 #: Sections that only size buffers, rendering or measurement, dropped from the copy (a sensor's
 #: ``dim`` would size MjData: 2.4 GB for a 4-line file).
 _DROPPED = ("size", "visual", "keyframe", "statistic", "sensor", "custom")
+#: Attributes from which MuJoCo sizes its arrays, with the largest value accepted: an
+#: actuator's activation dimension (``actdim="1e8"`` asks for gigabytes in MjData).
+SIZE_ATTRIBUTES = {"actdim": 64}
 #: Most bodies of an MJCF model once its replicates are expanded.
 MAX_MJCF_BODIES = 2000
 #: Least mass [kg] the compiler gives a body (``boundmass``): what a massless body weighs once compiled.
@@ -171,6 +178,28 @@ def _strip_assets(document: etree._Element) -> None:
                 parent.remove(element)
 
 
+def _bound_sizes(document: etree._Element, path: str) -> None:
+    """Remove ``user`` attributes and refuse a size attribute out of :data:`SIZE_ATTRIBUTES`'s range.
+
+    Kinematics reads no user data, and MuJoCo allocates ``nuser_*`` numbers for every
+    element of a kind (bodies, joints, geoms…) after the longest ``user`` attribute.
+    """
+    for element in document.iter():
+        if not isinstance(element.tag, str):
+            continue
+        element.attrib.pop("user", None)
+        for key, largest in SIZE_ATTRIBUTES.items():
+            text = element.get(key)
+            if text is None:
+                continue
+            where = origin(element, path)
+            values = _xml.numbers(text, where.source, element, key, 1e300)
+            if len(values) != 1 or values[0] != int(values[0]) or not -1 <= values[0] <= largest:
+                raise DescriptionError(where.source, where.element, f"{key}={_xml.shorten(text)} is out of range "
+                                       f"(MuJoCo allocates that many numbers per actuator)",
+                                       f"give {key} as an integer from -1 to {largest}", where.line)
+
+
 def _let_massless_through(document: etree._Element) -> None:
     compilers = document.findall("compiler")
     if not compilers:
@@ -222,6 +251,7 @@ def compile_mjcf(document: etree._Element, path: str) -> Compiled:
         if parent is not None:
             parent.remove(comment)
     _strip_assets(copy)
+    _bound_sizes(copy, path)
     _let_massless_through(copy)
     _files_left(copy, path)
     originals = [e for e in copy.iter() if isinstance(e.tag, str)]
