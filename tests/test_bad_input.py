@@ -141,3 +141,21 @@ def test_planar_joint_with_another_axis_is_refused_not_misread(tmp_path: Path, c
         good.write_text(body.format(joint=joint.format(axis=axis)))
         assert main(["check", str(good)]) == 0
         capsys.readouterr()
+
+
+def test_too_many_elements_are_refused_before_parsing(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    """Elements are counted on the bytes before lxml builds them (600,000 boxes, a 34 MB file
+    under the byte limit, took 1 GB and 10 s to parse): one line, exit 2 (the bound lowered
+    here to 1,000)."""
+    from urdf_ext import _xml
+
+    monkeypatch.setattr(_xml, "MAX_DOCUMENT_ELEMENTS", 1000)
+    boxes = '<visual><geometry><box size="1 1 1"/></geometry></visual>' * 400
+    path = _variant(tmp_path, GOOD.replace('<link name="coupler">', f'<link name="coupler">{boxes}', 1))
+    assert main(["check", str(path)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and len(captured.err.strip().splitlines()) == 1
+    assert str(path) in captured.err and "more than the limit of 1,000" in captured.err
+    monkeypatch.setattr(_xml, "MAX_DOCUMENT_ELEMENTS", 2000)
+    assert main(["check", str(path)]) == 0

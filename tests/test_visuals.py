@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import bz2
+import gzip
+import io
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -110,3 +114,97 @@ def test_sdf_visuals(tmp_path: Path) -> None:
 
 def test_bundled_models_have_no_visuals() -> None:
     assert read_visuals(urdf_ext.load(MODELS / "four_bar.urdf")).items == ()
+
+
+# --- bounds on what meshes cost (issue 25) ----------------------------------------------
+
+_FACET = b"facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
+
+
+def _zip(path: Path, members: dict[str, bytes]) -> None:
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED, compresslevel=9) as archive:
+        for name, data in members.items():
+            archive.writestr(name, data)
+
+
+@pytest.mark.parametrize("name", ["bomb.zip", "bomb.3mf", "bomb.zae", "bomb.stl.bz2", "bomb.stl.gz"])
+def test_compressed_meshes_are_bounded_once_decompressed(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                         name: str) -> None:
+    """A few kilobytes that expand past the mesh limit (here lowered to 1 MiB; the 1.5 MB zip of
+    the issue reached 3.9 GB in 46 s): decompression stops at the limit, and the mesh is a remark."""
+    monkeypatch.setattr(visuals_module, "MAX_MESH_BYTES", 1 << 20)
+    body = b"solid a\n" + _FACET * 40_000 + b"endsolid a\n"  # 3.4 MB of ASCII STL
+    if name.endswith(".bz2"):
+        (tmp_path / name).write_bytes(bz2.compress(body, 9))
+    elif name.endswith(".gz"):
+        (tmp_path / name).write_bytes(gzip.compress(body, 9))
+    else:
+        _zip(tmp_path / name, {"a.stl": body})
+    assert (tmp_path / name).stat().st_size < 100_000
+    found = read_visuals(_arm(tmp_path, f'<mesh filename="{name}"/>'))
+    assert found.items == ()
+    (remark,) = found.remarks
+    assert name in remark and "expands to more than 1,048,576 bytes" in remark
+
+
+@pytest.mark.parametrize("name", ["ball.zip", "ball.3mf", "ball.stl.bz2", "ball.stl.gz"])
+def test_small_compressed_meshes_are_read(tmp_path: Path, name: str) -> None:
+    ball = trimesh.creation.icosphere(subdivisions=1)
+    stl = ball.export(file_type="stl")
+    data = {"ball.zip": lambda: None, "ball.3mf": lambda: ball.export(file_type="3mf"),
+            "ball.stl.bz2": lambda: bz2.compress(stl), "ball.stl.gz": lambda: gzip.compress(stl)}[name]()
+    if data is None:
+        _zip(tmp_path / name, {"ball.stl": stl})
+    else:
+        (tmp_path / name).write_bytes(data)
+    found = read_visuals(_arm(tmp_path, f'<mesh filename="{name}"/>'))
+    (visual,) = found.items
+    assert len(visual.faces) == 80 and found.remarks == ()
+
+
+def test_an_archive_in_an_archive_is_refused(tmp_path: Path) -> None:
+    inner = io.BytesIO()
+    with zipfile.ZipFile(inner, "w") as archive:
+        archive.writestr("ball.stl", trimesh.creation.icosphere(subdivisions=1).export(file_type="stl"))
+    _zip(tmp_path / "outer.zip", {"inner.zip": inner.getvalue()})
+    found = read_visuals(_arm(tmp_path, '<mesh filename="outer.zip"/>'))
+    assert found.items == () and "holds another archive (inner.zip)" in found.remarks[0]
+
+
+def test_each_mesh_file_is_read_once(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Five visuals on one file (the issue's 30 MB STL took 142 s, read five times): one read,
+    one parse, one simplification; the five visuals are the same mesh."""
+    _stl(tmp_path / "ball.stl", subdivisions=5)
+    reads: list[object] = []
+    real = trimesh.load
+    monkeypatch.setattr(trimesh, "load", lambda *a, **k: reads.append(a) or real(*a, **k))
+    visual = '<mesh filename="ball.stl"/></geometry></visual><visual><geometry>'
+    found = read_visuals(_arm(tmp_path, visual * 4 + '<mesh filename="./ball.stl"/>'))
+    assert len(found.items) == 5 and len(reads) == 1
+    assert all(v.faces is found.items[0].faces for v in found.items)
+
+
+def test_mesh_bytes_are_bounded_in_all(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    _stl(tmp_path / "a.stl", subdivisions=2)
+    _stl(tmp_path / "b.stl", subdivisions=2)
+    size = (tmp_path / "a.stl").stat().st_size
+    monkeypatch.setattr(visuals_module, "MAX_TOTAL_MESH_BYTES", size + size // 2)
+    visual = '<mesh filename="a.stl"/></geometry></visual><visual><geometry><mesh filename="b.stl"/>'
+    found = read_visuals(_arm(tmp_path, visual))
+    assert len(found.items) == 1
+    (remark,) = found.remarks
+    assert "b.stl left out" in remark and "bytes of meshes read already" in remark
+
+
+def test_visuals_are_bounded_before_they_are_built(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """600,000 boxes took 1.5 GB because the bound was applied to the built list: no more
+    than the bound is ever built, and one remark says the rest is left out."""
+    monkeypatch.setattr(visuals_module, "MAX_VISUALS", 10)
+    built: list[object] = []
+    real = visuals_module.Visual
+    monkeypatch.setattr(visuals_module, "Visual", lambda *a, **k: built.append(a) or real(*a, **k))
+    box = '<box size="1 1 1"/></geometry></visual><visual><geometry>'
+    found = read_visuals(_arm(tmp_path, box * 49 + '<box size="1 1 1"/>'))
+    assert len(found.items) == 10 and len(built) == 10
+    (remark,) = found.remarks
+    assert "further visuals left out (at most 10 are drawn)" in remark

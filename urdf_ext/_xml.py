@@ -14,22 +14,36 @@ from .exceptions import DescriptionError, UnsafeXMLError
 
 #: Documents larger than this are refused before parsing [bytes].
 MAX_DOCUMENT_BYTES = 64 * 1024 * 1024
+#: Most elements of a document, counted before parsing (lxml takes about 400 bytes an element:
+#: 64 MiB of ``<box/>`` would be 2.5 million elements, 1 GB).
+MAX_DOCUMENT_ELEMENTS = 500_000
 
 
 def check_safe(data: bytes, path: str) -> None:
     """Refuse documents that are too large to parse (DTDs are refused on the parsed tree).
+
+    The elements are counted on the bytes, before lxml builds them: every ``<`` that does
+    not open an end tag (comments and processing instructions counted too, so an upper
+    bound).
 
     Args:
         data: Raw document bytes.
         path: File name used in error messages.
 
     Raises:
-        DescriptionError: The document is larger than :data:`MAX_DOCUMENT_BYTES`.
+        DescriptionError: The document is larger than :data:`MAX_DOCUMENT_BYTES` or has more
+            than :data:`MAX_DOCUMENT_ELEMENTS` elements.
     """
     if len(data) > MAX_DOCUMENT_BYTES:
         raise DescriptionError(
             path, "document", f"{len(data)} bytes is larger than the limit",
             f"keep descriptions under {MAX_DOCUMENT_BYTES} bytes",
+        )
+    elements = data.count(b"<") - data.count(b"</")
+    if elements > MAX_DOCUMENT_ELEMENTS:
+        raise DescriptionError(
+            path, "document", f"has about {elements:,} elements, more than the limit of {MAX_DOCUMENT_ELEMENTS:,}",
+            "split the description into smaller ones",
         )
 
 

@@ -9,15 +9,19 @@
 
 Meshes (STL, OBJ, PLY, and what else trimesh reads) are read like included files: only
 under the model's folder, the package folders and ``ROS_PACKAGE_PATH`` (``package://NAME``
-and ``model://NAME`` are looked up there), at most :data:`MAX_MESH_BYTES` a file, and
-simplified by vertex clustering to at most :data:`MAX_MESH_TRIANGLES` triangles each,
-:data:`MAX_TOTAL_TRIANGLES` in all. A mesh that cannot be read is a remark, and its link
+and ``model://NAME`` are looked up there), at most :data:`MAX_MESH_BYTES` a file (compressed
+containers, ``.zip``, ``.3mf``, ``.bz2``…, at most that much once decompressed:
+:mod:`urdf_ext._unpack`), :data:`MAX_TOTAL_MESH_BYTES` in all, each file once however many
+visuals refer to it, and simplified by vertex clustering to at most
+:data:`MAX_MESH_TRIANGLES` triangles each, :data:`MAX_TOTAL_TRIANGLES` in all. At most
+:data:`MAX_VISUALS` visuals are built. A mesh that cannot be read is a remark, and its link
 is drawn without it. Nothing here can fail the analysis.
 """
 
 from __future__ import annotations
 
 import io
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,17 +30,20 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from lxml import etree
 
-from . import _guard, _xml
+from . import _guard, _unpack, _xml
 from ._xacro import InputPolicy, expansion
 from .exceptions import UrdfExtError
 
 if TYPE_CHECKING:
     from ._model import ClosedLoopModel
 
-__all__ = ["MAX_MESH_BYTES", "MAX_MESH_TRIANGLES", "MAX_TOTAL_TRIANGLES", "Visual", "Visuals", "read_visuals"]
+__all__ = ["MAX_MESH_BYTES", "MAX_MESH_TRIANGLES", "MAX_TOTAL_MESH_BYTES", "MAX_TOTAL_TRIANGLES", "MAX_VISUALS",
+           "Visual", "Visuals", "read_visuals"]
 
-#: Largest mesh file read [bytes].
+#: Largest mesh file read, and largest a compressed one may expand to [bytes].
 MAX_MESH_BYTES = 32 << 20
+#: Most mesh bytes read in all, each file counted once, decompressed [bytes]; further meshes are left out.
+MAX_TOTAL_MESH_BYTES = 128 << 20
 #: Most triangles kept of one mesh (vertex clustering beyond).
 MAX_MESH_TRIANGLES = 4000
 #: Most triangles kept in all; further meshes are left out (their links drawn as capsules).
@@ -88,15 +95,21 @@ def _cluster(vertices: np.ndarray, faces: np.ndarray, limit: int) -> tuple[np.nd
     extent = float(np.max(high - low)) or 1.0
     cells = 64.0
     while True:
-        keys = np.floor((vertices - low) / (extent / cells)).astype(np.int64)
-        _, cluster, counts = np.unique(keys, axis=0, return_inverse=True, return_counts=True)
+        cell = np.clip(np.floor((vertices - low) / (extent / cells)).astype(np.int64), 0, 1 << 20)
+        keys = (cell[:, 0] << 42) | (cell[:, 1] << 21) | cell[:, 2]  # one integer per cell: a 1-D unique
+        _, cluster, counts = np.unique(keys, return_inverse=True, return_counts=True)
         cluster = cluster.ravel()
-        merged = np.zeros((len(counts), 3))
-        np.add.at(merged, cluster, vertices)
-        merged /= counts[:, None]
+        merged: np.ndarray = np.stack([np.bincount(cluster, weights=vertices[:, i], minlength=len(counts))
+                                       for i in range(3)], axis=1) / counts[:, None]
         mapped = cluster[faces]
         keep = (mapped[:, 0] != mapped[:, 1]) & (mapped[:, 1] != mapped[:, 2]) & (mapped[:, 0] != mapped[:, 2])
-        mapped = np.unique(np.sort(mapped[keep], axis=1), axis=0) if keep.any() else mapped[keep]
+        if keep.any():
+            ordered = np.sort(mapped[keep], axis=1)
+            n = np.int64(len(counts))
+            _, first = np.unique((ordered[:, 0] * n + ordered[:, 1]) * n + ordered[:, 2], return_index=True)
+            mapped = ordered[first]
+        else:
+            mapped = mapped[keep]
         if len(mapped) <= limit or cells <= 4:
             used, index = np.unique(mapped, return_inverse=True)
             return merged[used], index.reshape(-1, 3)
@@ -104,13 +117,31 @@ def _cluster(vertices: np.ndarray, faces: np.ndarray, limit: int) -> tuple[np.nd
 
 
 class _Reader:
-    """Resolves and reads meshes, within the bounds, keeping remarks."""
+    """Resolves and reads meshes, within the bounds, keeping remarks.
+
+    Each file is read, decompressed and parsed once per :func:`read_visuals`, however many
+    visuals refer to it (by its resolved path), and simplified once per scale.
+    """
 
     def __init__(self, model_file: Path, roots: Sequence[str | Path]) -> None:
         self.folder = model_file.resolve().parent
         self.roots = [Path(r).resolve() for r in roots]
         self.remarks: list[str] = []
         self.triangles = 0
+        self.bytes = 0
+        self.visuals = 0
+        self._parsed: dict[Path, tuple[np.ndarray, np.ndarray] | str] = {}
+        self._simplified: dict[tuple[Path, bytes], tuple[np.ndarray, np.ndarray]] = {}
+
+    def room(self, where: str) -> bool:
+        """Whether one more visual may be built (a remark, once, when not)."""
+        if self.visuals >= MAX_VISUALS:
+            if self.visuals == MAX_VISUALS:
+                self.remarks.append(f"{where}: and further visuals left out (at most {MAX_VISUALS:,} are drawn)")
+                self.visuals += 1
+            return False
+        self.visuals += 1
+        return True
 
     def locate(self, uri: str) -> Path | None:
         for scheme in ("package://", "model://"):
@@ -126,6 +157,39 @@ class _Reader:
         path = Path(uri)
         return path if path.is_absolute() else self.folder / path
 
+    def _parse(self, target: Path) -> tuple[np.ndarray, np.ndarray] | str:
+        """The file's vertices and faces, unscaled, or why it cannot be drawn (the tail of a remark)."""
+        budget = min(MAX_MESH_BYTES, MAX_TOTAL_MESH_BYTES - self.bytes)
+        if budget <= 0:
+            return f" left out ({MAX_TOTAL_MESH_BYTES:,} bytes of meshes read already)"
+        try:
+            data = _guard.read_confined(target, self.roots, budget, "mesh")
+        except _guard.FileRefused as err:
+            if budget < MAX_MESH_BYTES and "limit" in err.reason:
+                return f" left out ({MAX_TOTAL_MESH_BYTES:,} bytes of meshes read already)"
+            return f": {err.reason}; drawn without it"
+        try:
+            unpacked = _unpack.unpack(data, target.name, budget)
+        except _unpack.UnpackRefused as err:
+            self.bytes += len(data)
+            return f": {err.reason}; drawn without it"
+        self.bytes += max(len(data), len(unpacked.data))
+        del data
+        try:
+            import trimesh  # lazily: only drawings read meshes
+        except ImportError:
+            return " not read: meshes need trimesh (pip install 'mechscrew[view]')"
+        try:
+            loaded: Any = trimesh.load(io.BytesIO(unpacked.data), file_type=unpacked.file_type, force="mesh",
+                                       process=False)
+            vertices = np.asarray(loaded.vertices, dtype=np.float64)
+            faces = np.asarray(loaded.faces, dtype=np.int64)
+        except Exception as err:  # noqa: BLE001 - any reader failure is a remark, never a crash
+            return f" cannot be read ({type(err).__name__}); drawn without it"
+        if not len(faces) or not np.all(np.isfinite(vertices)):
+            return " has no usable triangles; drawn without it"
+        return vertices, faces
+
     def mesh(self, uri: str, scale: np.ndarray, where: str) -> tuple[np.ndarray, np.ndarray] | None:
         target = self.locate(uri)
         if target is None:
@@ -134,28 +198,18 @@ class _Reader:
         if self.triangles >= MAX_TOTAL_TRIANGLES:
             self.remarks.append(f"{where}: mesh {uri} left out ({MAX_TOTAL_TRIANGLES:,} triangles drawn already)")
             return None
-        try:
-            data = _guard.read_confined(target, self.roots, MAX_MESH_BYTES, "mesh")
-        except _guard.FileRefused as err:
-            self.remarks.append(f"{where}: mesh {uri}: {err.reason}; drawn without it")
+        key = Path(os.path.abspath(target)).resolve()
+        if key not in self._parsed:
+            self._parsed[key] = self._parse(target)
+        parsed = self._parsed[key]
+        if isinstance(parsed, str):
+            self.remarks.append(f"{where}: mesh {uri}{parsed}")
             return None
-        try:
-            import trimesh  # lazily: only drawings read meshes
-        except ImportError:
-            self.remarks.append(f"{where}: mesh {uri} not read: meshes need trimesh (pip install 'mechscrew[view]')")
-            return None
-        try:
-            loaded: Any = trimesh.load(io.BytesIO(data), file_type=target.suffix.lstrip(".").lower(), force="mesh",
-                                       process=False)
-            vertices = np.asarray(loaded.vertices, dtype=np.float64) * scale
-            faces = np.asarray(loaded.faces, dtype=np.int64)
-        except Exception as err:  # noqa: BLE001 - any reader failure is a remark, never a crash
-            self.remarks.append(f"{where}: mesh {uri} cannot be read ({type(err).__name__}); drawn without it")
-            return None
-        if not len(faces) or not np.all(np.isfinite(vertices)):
-            self.remarks.append(f"{where}: mesh {uri} has no usable triangles; drawn without it")
-            return None
-        vertices, faces = _cluster(vertices, faces, MAX_MESH_TRIANGLES)
+        simplified = (key, scale.tobytes())
+        if simplified not in self._simplified:
+            vertices, faces = parsed
+            self._simplified[simplified] = _cluster(vertices * scale, faces, MAX_MESH_TRIANGLES)
+        vertices, faces = self._simplified[simplified]
         self.triangles += len(faces)
         return vertices, faces
 
@@ -180,6 +234,8 @@ def _urdf_visuals(root: etree._Element, path: str, reader: _Reader) -> list[Visu
         name = link.get("name") or ""
         for visual in link.findall("visual"):
             where = f"{path}:{visual.sourceline}: <link name=\"{name}\"> <visual>"
+            if not reader.room(where):
+                return out
             try:
                 placement = _xml.origin(visual.find("origin"), path)
             except UrdfExtError:
@@ -250,6 +306,8 @@ def _sdf_visuals(root: etree._Element, path: str, reader: _Reader) -> list[Visua
         name = link.get("name") or ""
         for visual in link.findall("visual"):
             where = f"{path}:{visual.sourceline}: <link name=\"{name}\"> <visual>"
+            if not reader.room(where):
+                return out
             placement = _sdf_pose(visual.find("pose"))
             geometry = visual.find("geometry")
             shape = next((g for g in geometry if isinstance(g.tag, str)), None) if geometry is not None else None
@@ -258,7 +316,7 @@ def _sdf_visuals(root: etree._Element, path: str, reader: _Reader) -> list[Visua
     return out
 
 
-def _mjcf_visuals(root: etree._Element, file: Path, roots: Sequence[str | Path]) -> list[Visual]:
+def _mjcf_visuals(root: etree._Element, file: Path, roots: Sequence[str | Path], reader: _Reader) -> list[Visual]:
     from ._mjcf_compile import compile_mjcf
     from ._mjcf_include import expand_includes
     from ._mjcf_tree import body_names, mujoco, quaternion_matrix
@@ -275,6 +333,8 @@ def _mjcf_visuals(root: etree._Element, file: Path, roots: Sequence[str | Path])
         shape = kinds.get(int(m.geom_type[g]))
         if body == 0 or shape is None or float(m.geom_rgba[g][3]) == 0.0:  # the world's, planes, stand-ins
             continue
+        if not reader.room(f"{file}: <geom> {g}"):
+            break
         size = np.asarray(m.geom_size[g], dtype=float)
         sizes = {"box": tuple(2 * size), "sphere": (float(size[0]),), "ellipsoid": tuple(size),
                  "capsule": (float(size[0]), 2 * float(size[1])), "cylinder": (float(size[0]), 2 * float(size[1]))}
@@ -308,11 +368,11 @@ def read_visuals(model: ClosedLoopModel, policy: InputPolicy | None = None,
             root = _xml.parse_file(file)
         tag = _xml.local_name(root)
         if tag == "mujoco":
-            items = _mjcf_visuals(root, file, roots)
+            items = _mjcf_visuals(root, file, roots, reader)
         elif tag == "sdf":
             items = _sdf_visuals(root, str(file), reader)
         else:
             items = _urdf_visuals(root, str(file), reader)
     except UrdfExtError as err:
         return Visuals((), (f"{file}: visuals not read ({err})",))
-    return Visuals(tuple(items[:MAX_VISUALS]), tuple(reader.remarks))
+    return Visuals(tuple(items), tuple(reader.remarks))
