@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import glob
 import site
 import sys
 from dataclasses import replace
@@ -11,7 +10,7 @@ from pathlib import Path
 import urdf_ext
 from urdf_ext import ClosedLoopModel
 
-from . import _paths
+from . import _glob, _paths
 from ._robots import ROBOTS, Robot
 from .exceptions import ModelNotFoundError
 
@@ -72,11 +71,15 @@ def expand(pattern: str, root: Path | None = None) -> list[str]:
 
     Returns:
         The matching paths, empty when a glob matches nothing.
+
+    Raises:
+        PatternError: The glob matches or visits too much (:mod:`mechscrew._glob`; links
+            to folders are not followed).
     """
     base = Path(".") if root is None else root
-    if not any(c in pattern for c in "*?[") or (base / pattern).exists():
+    if not _glob.is_pattern(pattern) or (base / pattern).exists():
         return [pattern]
-    return sorted(glob.glob(pattern, root_dir=base, recursive=True))
+    return _glob.matches(pattern, base)
 
 
 def resolve(name: str) -> tuple[Path, bool | None]:

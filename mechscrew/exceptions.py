@@ -14,6 +14,7 @@ __all__ = [
     "ModelNotFoundError",
     "ModelSizeError",
     "OutputError",
+    "PatternError",
     "PlanarityError",
     "TrajectoryError",
 ]
@@ -66,6 +67,22 @@ class ModelSizeError(MechscrewError):
     def __init__(self, source: str, problem: str, fix: str) -> None:
         self.source = source
         super().__init__(f"{source}: {problem}; {fix}")
+
+
+class PatternError(MechscrewError):
+    """A glob pattern that matches too much.
+
+    Attributes:
+        pattern: The pattern.
+        problem: What it does.
+        fix: What to do instead.
+    """
+
+    def __init__(self, pattern: str, problem: str, fix: str) -> None:
+        self.pattern = pattern
+        self.problem = problem
+        self.fix = fix
+        super().__init__(f"{pattern}: {problem}; {fix}")
 
 
 class ConfigurationError(MechscrewError):

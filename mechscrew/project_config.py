@@ -39,7 +39,7 @@ from urdf_ext import DescriptionError
 
 from ._registry import expand
 from ._text import escape_controls
-from .exceptions import ExpectationError
+from .exceptions import ExpectationError, PatternError
 from .expectations import normalise
 
 __all__ = ["FILES", "Entry", "ProjectConfig", "find", "read"]
@@ -217,7 +217,10 @@ class _Reader:
         options = self.options(element, raw)
         out: list[Entry] = []
         for pattern in patterns:
-            found = expand(pattern, self.root)
+            try:
+                found = expand(pattern, self.root)
+            except PatternError as err:
+                raise self.fail(f"{element} model", f"{escape_controls(pattern)} {err.problem}", err.fix) from err
             if not found:
                 out.append(Entry(pattern, pattern, problem=f"{self.file.name}: {element}: {pattern}: matches no "
                                  "file; check the pattern (relative to the configuration file's folder)"))
