@@ -363,7 +363,7 @@ def _read_lazy(path: str | Path, schema: str, chunk: int, dask: Any, da: Any) ->
                                           name=f"mechscrew-map-{name}-{version}")
         workspace_map_io.check(path, meta, members)
         return LazyMap(columns=columns, **info)
-    groups = workspace_map_io.parquet_row_groups(path)
+    groups = workspace_map_io.parquet_row_groups(path, info["driven"])
     n = sum(groups)
     stored = workspace_map_io.stored_columns(path)
     first = {name: workspace_map_io.read_parquet_rows(path, 0, name, info["driven"]) if groups else None

@@ -36,7 +36,8 @@ import numpy as np
 from .exceptions import OutputError
 from .tolerance import DesignTolerance
 
-__all__ = ["ADDED", "COLUMNS", "FORMATS", "INT_COLUMNS", "METADATA_KEY", "ROW_GROUP", "check", "map_info", "metadata",
+__all__ = ["ADDED", "COLUMNS", "FORMATS", "INT_COLUMNS", "MAX_METADATA_BYTES", "MAX_READ_BYTES", "METADATA_KEY",
+           "ROW_GROUP", "check", "map_info", "metadata",
            "npz_members", "output_format", "parquet_metadata", "parquet_row_groups", "read", "read_parquet_rows",
            "require", "stored_columns", "with_added", "write"]
 
@@ -54,6 +55,11 @@ META_NAMES = ("schema", "model", "source", "driven", "shape", "class_names", "ge
 ROW_GROUP = 65_536
 #: Key of the map's metadata (JSON) in a Parquet file's key-value metadata.
 METADATA_KEY = b"mechscrew"
+#: Most memory a Parquet map's columns may take read eagerly, and one row group read lazily [bytes]
+#: (a 0.8 MB file of repeated rows expands to 20,000,000 rows, 1.6 GB).
+MAX_READ_BYTES = 512 << 20
+#: Largest JSON metadata of a Parquet map [bytes].
+MAX_METADATA_BYTES = 1 << 20
 #: Parquet columns that are not driven values (a driven joint may not be named so).
 _RESERVED = ("q", "closed", "net_freedom", "redundant_constraints", "idle", "locked_remaining", "rank", "distance",
              "code", "class", "residual")
@@ -230,8 +236,14 @@ def parquet_metadata(path: str | Path) -> dict[str, np.ndarray]:
         raise OutputError(str(path), f"cannot be read ({err})", "give a Parquet file written by mechscrew map") \
             from err
     raw = (schema.metadata or {}).get(METADATA_KEY)
+    if raw is not None and len(raw) > MAX_METADATA_BYTES:
+        raise OutputError(str(path), f"has {len(raw):,} bytes of map metadata, more than {MAX_METADATA_BYTES:,}",
+                          "give a Parquet file written by mechscrew map")
     try:
         return _meta_arrays(json.loads(raw)) if raw is not None else {}
+    except RecursionError as err:
+        raise OutputError(str(path), "has map metadata nested too deeply to be a mechscrew map's",
+                          "give a Parquet file written by mechscrew map") from err
     except (ValueError, KeyError, TypeError, AttributeError):
         return {}
 
@@ -264,11 +276,60 @@ def with_added(columns: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
-def parquet_row_groups(path: str | Path) -> list[int]:
-    """The number of rows of each row group of a Parquet map."""
+def _row_bytes(path: str | Path, schema: Any, names: Sequence[str]) -> int:
+    """Memory one row of the columns ``names`` takes once read [bytes], from the file's schema.
+
+    Raises:
+        OutputError: A column is missing or not of fixed width (no mechscrew map's is).
+    """
     pa = _pyarrow(path)
-    metadata = pa.parquet.ParquetFile(Path(path)).metadata
-    return [metadata.row_group(i).num_rows for i in range(metadata.num_row_groups)]
+    total = 0
+    for name in names:
+        index = schema.get_field_index(name)
+        kind = schema.field(index).type if index >= 0 else None
+        width = 1
+        while kind is not None and pa.types.is_fixed_size_list(kind):
+            width *= kind.list_size
+            kind = kind.value_type
+        if kind is None or not (pa.types.is_primitive(kind) and kind.bit_width > 0):
+            raise OutputError(str(path), f"is a damaged map (column {name} missing or not of fixed width)",
+                              "give a file written by mechscrew map")
+        total += width * max(1, kind.bit_width // 8)
+    return total
+
+
+def _read_columns(path: str | Path, schema: Any, driven: Sequence[str]) -> list[str]:
+    names = set(schema.names)
+    return [*driven, *(name for name in COLUMNS if name != "values" and name in names)]
+
+
+def parquet_row_groups(path: str | Path, driven: Sequence[str] = ()) -> list[int]:
+    """The number of rows of each row group of a Parquet map, each within :data:`MAX_READ_BYTES` once read.
+
+    Raises:
+        OutputError: A row group would take more than :data:`MAX_READ_BYTES` in memory.
+    """
+    pa = _pyarrow(path)
+    handle = pa.parquet.ParquetFile(Path(path))
+    metadata = handle.metadata
+    groups = [metadata.row_group(i).num_rows for i in range(metadata.num_row_groups)]
+    row = _row_bytes(path, handle.schema_arrow, _read_columns(path, handle.schema_arrow, driven))
+    if groups and max(groups) * row > MAX_READ_BYTES:
+        raise OutputError(str(path), f"has a row group of {max(groups):,} rows ({max(groups) * row:,} bytes once "
+                          f"read), more than {MAX_READ_BYTES:,}", "write the map with mechscrew map (row groups "
+                          f"of {ROW_GROUP:,} rows)")
+    return groups
+
+
+def _bound_eager(path: str | Path, driven: Sequence[str]) -> None:
+    """Refuse a Parquet map whose columns would take more than :data:`MAX_READ_BYTES` read eagerly."""
+    pa = _pyarrow(path)
+    handle = pa.parquet.ParquetFile(Path(path))
+    rows = handle.metadata.num_rows
+    size = rows * _row_bytes(path, handle.schema_arrow, _read_columns(path, handle.schema_arrow, driven))
+    if size > MAX_READ_BYTES:
+        raise OutputError(str(path), f"has {rows:,} rows, {size:,} bytes once read, more than {MAX_READ_BYTES:,} "
+                          "read at once", "read it lazily: read_map(path, lazy=True)")
 
 
 def read_parquet_rows(path: str | Path, group: int | None, name: str, driven: Sequence[str]) -> np.ndarray:
@@ -350,6 +411,7 @@ def read(path: str | Path, schema: str) -> tuple[dict[str, np.ndarray], dict[str
             driven = [str(x) for x in meta["driven"]]
             pa = _pyarrow(path)
             try:
+                _bound_eager(path, driven)
                 stored = stored_columns(path)
                 columns = {name: read_parquet_rows(path, None, name, driven) for name in COLUMNS if name in stored}
             except (OSError, pa.ArrowException) as err:
@@ -363,7 +425,7 @@ def read(path: str | Path, schema: str) -> tuple[dict[str, np.ndarray], dict[str
             columns = {name: members[name] for name in COLUMNS if name in members}
         columns = with_added(columns)
         check(path, meta, columns)
-    except (KeyError, ValueError, TypeError, AttributeError, IndexError, MemoryError) as err:
+    except (KeyError, ValueError, TypeError, AttributeError, IndexError, MemoryError, RecursionError) as err:
         raise OutputError(str(path), "cannot be read (" + " ".join(str(err).split()) + ")",
                           "give a file written by mechscrew map") from err
     return meta, columns

@@ -230,3 +230,56 @@ def test_a_file_written_before_the_residual_column_reads_it_as_nan(tsai: urdf_ex
         if importlib.util.find_spec("dask") is not None:
             lazy = read_map(tmp_path / name, lazy=True)
             assert np.all(np.isnan(lazy.residual.compute())) and lazy.counts() == whole.counts(), name
+
+
+# --- hostile map files (issue 25) -------------------------------------------------------
+
+
+def _repeated(tmp_path: Path, tsai: urdf_ext.ClosedLoopModel, rows: int, group: int | None = None) -> Path:
+    """A Parquet map of ``rows`` copies of one row, compressed (20,000,000 of them fit in 0.8 MB)."""
+    import pyarrow as pa
+
+    workspace_map(tsai, GRID, output=tmp_path / "one.parquet")
+    table = pq.read_table(tmp_path / "one.parquet").slice(0, 1)
+    meta = json.loads(table.schema.metadata[b"mechscrew"])
+    meta["shape"], meta["scattered"] = [rows], True
+    schema = table.schema.with_metadata({b"mechscrew": json.dumps(meta).encode()})
+    index = pa.array(np.zeros(rows, dtype=np.int64))
+    big = pa.Table.from_arrays([table.column(i).combine_chunks().take(index) for i in range(table.num_columns)],
+                               schema=schema)
+    path = tmp_path / "big.parquet"
+    pq.write_table(big, path, row_group_size=group or rows, compression="zstd")
+    return path
+
+
+def test_a_parquet_map_too_big_to_read_eagerly_is_refused(tsai: urdf_ext.ClosedLoopModel, tmp_path: Path,
+                                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    """The row count and the schema's widths bound what an eager read would allocate (a 0.8 MB
+    file expanded to 20,000,000 rows, 1.7 GB): refused before reading, with the lazy read as the
+    fix; lazily, no row group may exceed the bound either (the bound lowered here to 100 kB)."""
+    monkeypatch.setattr(workspace_map_io, "MAX_READ_BYTES", 100_000)
+    path = _repeated(tmp_path, tsai, 2000)  # 2,000 rows of 142 bytes (two driven joints, nq = 11): 284 kB
+    with pytest.raises(OutputError, match=r"has 2,000 rows, 284,000 bytes once read, more than 100,000 read at "
+                                          r"once; read it lazily: read_map\(path, lazy=True\)"):
+        read_map(path)
+    if importlib.util.find_spec("dask") is not None:
+        with pytest.raises(OutputError, match="has a row group of 2,000 rows"):
+            read_map(path, lazy=True)
+        path = _repeated(tmp_path, tsai, 2000, group=500)
+        assert len(read_map(path, lazy=True)) == 2000
+
+
+@pytest.mark.parametrize("lazy", [False, True])
+def test_deeply_nested_map_metadata_is_one_line(tmp_path: Path, lazy: bool) -> None:
+    """JSON nested 100,000 deep raised a builtin RecursionError in both modes."""
+    if lazy:
+        pytest.importorskip("dask")
+    workspace_map(urdf_ext.load(MODELS / "four_bar.urdf"), {"O": np.linspace(0, 1, 3)},
+                  output=tmp_path / "m.parquet")
+    table = pq.read_table(tmp_path / "m.parquet")
+    for raw in ('{"schema": "mechscrew.map/1", "driven": ' + "[" * 100_000 + "]" * 100_000 + "}",
+                json.dumps({"schema": "mechscrew.map/1", "x": "y" * (2 << 20)})):
+        pq.write_table(table.replace_schema_metadata({b"mechscrew": raw.encode()}), tmp_path / "deep.parquet")
+        with pytest.raises(OutputError) as caught:
+            read_map(tmp_path / "deep.parquet", lazy=lazy)
+        assert "deep.parquet" in str(caught.value) and "\n" not in str(caught.value)
