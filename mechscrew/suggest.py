@@ -20,6 +20,7 @@ mobility, unless contacts or loops reach the world).
 
 from __future__ import annotations
 
+import functools
 import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -223,11 +224,73 @@ class _Screen:
         """
         twists = self.js.twists[0]
         scaled = np.vstack([twists[:3], twists[3:] / self.length])
-        decomposition = decompose(self.graph, self.js.freedom_edge, self.couplings, 6)
+        self.decomposition = decompose(self.graph, self.js.freedom_edge, self.couplings, 6)
         m_n = motion(self.graph, scaled, self.js.freedom_edge, self.couplings).M_N
-        _, _, ranks = rank_blocks(m_n, decomposition, DEFAULT)
-        return [({int(e) for e in b.edges}, int(b.rows.size) - r) for b, r in zip(decomposition.blocks, ranks,
+        _, _, ranks = rank_blocks(m_n, self.decomposition, DEFAULT)
+        self._peaks = [float(np.linalg.norm(m_n[np.ix_(b.rows, b.freedoms)], 2)) if b.rows.size and b.freedoms.size
+                       else 0.0 for b in self.decomposition.blocks]
+        self._block_base: dict[int, tuple[int, int, int]] = {}
+        self._whole: tuple[int, int, int] | None = None
+        return [({int(e) for e in b.edges}, int(b.rows.size) - r) for b, r in zip(self.decomposition.blocks, ranks,
                                                                                     strict=True)]
+
+    def block_counts(self, k: int, replaced: dict[int, np.ndarray], idle_at: int | None = None
+                     ) -> tuple[int, int, int]:
+        """(F_N, C_N, idle) of the mechanism with joints of block ``k`` (of :meth:`blocks`) changed,
+        counted on that block alone: its loops' rows of ``M_N`` and its freedoms (the freedoms in
+        no loop too, for the idle search), every other joint held. The other blocks are unchanged,
+        so the mechanism's counts are its own (:meth:`counts` of nothing) plus the block's change.
+        The rank is decided against the largest singular value of the whole ``M_N``, as
+        :func:`~mechscrew.rank.rank_blocks` does.
+
+        Args:
+            k: The block.
+            replaced: New world twists of the changed joints (all in block ``k``).
+            idle_at: Count idle freedoms only when C_N is this (else idle is -1).
+        """
+        if k not in self._block_base:
+            self._block_base[k] = self._block(k, {}, True)
+        if self._whole is None:
+            self._whole = self.counts({})
+        base, whole = self._block_base[k], self._whole
+        f_n, c_n, _ = self._block(k, replaced, False)
+        f_n, c_n = whole[0] + f_n - base[0], whole[1] + c_n - base[1]
+        if idle_at is not None and c_n != idle_at:
+            return f_n, c_n, -1
+        idle = whole[2] + self._block(k, replaced, True)[2] - base[2]
+        return f_n, c_n, idle
+
+    def _block(self, k: int, replaced: dict[int, np.ndarray], with_idle: bool) -> tuple[int, int, int]:
+        """(F_N, C_N, idle) of block ``k`` alone (idle 0 unless ``with_idle``)."""
+        block = self.decomposition.blocks[k]
+        kept = set(block.edges.tolist()) | set(self.js.freedom_edge[self.decomposition.free].tolist())
+        columns, edges, coupling_cols = [], [], []
+        kinds = list(self.kinds)
+        for e in sorted(kept | set(replaced)):
+            if e in replaced:
+                twists = replaced[e]
+                coupling_cols.append(np.zeros((self.couplings.shape[0], twists.shape[1])))
+                kinds[e] = "changed"
+            else:
+                cols = np.flatnonzero(self.js.freedom_edge == e)
+                twists = self.js.twists[0][:, cols]
+                coupling_cols.append(self.couplings[:, cols])
+            columns.append(twists)
+            edges += [e] * twists.shape[1]
+        twists = np.hstack(columns) if columns else np.zeros((6, 0))
+        twists = np.vstack([twists[:3], twists[3:] / self.length])
+        couplings = np.hstack(coupling_cols) if coupling_cols else np.zeros((self.couplings.shape[0], 0))
+        freedom_edge = np.array(edges, dtype=int)
+        m_n = motion(self.graph, twists, freedom_edge, couplings).M_N[block.rows]
+        sigma = np.linalg.svd(m_n, compute_uv=False) if m_n.size else np.zeros(0)
+        others = max((p for i, p in enumerate(self._peaks) if i != k), default=0.0)
+        peak = max(float(sigma[0]) if sigma.size else 0.0, others)
+        m = int(np.sum(sigma / peak > DEFAULT.rank)) if peak > 0 else 0
+        f_n, c_n = twists.shape[1] - m, int(block.rows.size) - m
+        if not with_idle:
+            return f_n, c_n, 0
+        idle = int(IdleSearch(self.graph, freedom_edge, couplings, kinds).counts(twists[None])[0])
+        return f_n, c_n, idle
 
     def counts(self, replaced: dict[int, np.ndarray], idle_at: int | None = None) -> tuple[int, int, int]:
         """(F_N, C_N, idle) with edge → (6, f) world twists replaced.
@@ -263,10 +326,18 @@ class _Screen:
         return f_n, c_n, idle
 
 
+@functools.lru_cache(maxsize=65_536)
+def _change_twists(change: Change) -> np.ndarray:
+    """(6, f) world twists of a changed joint (read-only: the same change recurs in many sets)."""
+    twists = _freedoms(change.after, np.array(change.point), None if change.axis is None else np.array(change.axis),
+                       None if change.axis2 is None else np.array(change.axis2))
+    twists.setflags(write=False)
+    return twists
+
+
 def _replaced(index: dict[str, int], combo: Sequence[Change]) -> dict[int, np.ndarray]:
     """Edge → (6, f) world twists of the changed joints."""
-    return {index[c.joint]: _freedoms(c.after, np.array(c.point), None if c.axis is None else np.array(c.axis),
-                                      None if c.axis2 is None else np.array(c.axis2)) for c in combo}
+    return {index[c.joint]: _change_twists(c) for c in combo}
 
 
 def _order(entry: _Entry) -> tuple[int, int, int, list[str]]:
@@ -354,7 +425,8 @@ def suggest(
     blocks = screen.blocks()
     if sum(c for _, c in blocks) != c_n0:  # ranked apart, a block near a singularity decided otherwise
         blocks = [(set(range(len(edges))), c_n0)]
-    for block_edges, c_block in blocks:
+    apart = len(blocks) > 1  # each block screened on its own (the cost of one candidate: its block's)
+    for k, (block_edges, c_block) in enumerate(blocks):
         if c_block == 0:
             continue
         options: list[list[Change]] = []
@@ -375,7 +447,9 @@ def suggest(
                     if added < c_block:
                         continue
                     searched += 1
-                    f_n, c_n, idle = screen.counts(_replaced(index, combo), idle_at=target)
+                    replaced = _replaced(index, combo)
+                    f_n, c_n, idle = screen.block_counts(k, replaced, idle_at=target) if apart else \
+                        screen.counts(replaced, idle_at=target)
                     if c_n != target:
                         continue
                     entry = (added, size, combo, (f_n, c_n, idle))
