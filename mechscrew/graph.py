@@ -22,7 +22,7 @@ from .utils import readonly
 if TYPE_CHECKING:
     import networkx as nx
 
-__all__ = ["CouplingGraph", "coupling_graph"]
+__all__ = ["CouplingGraph", "contracted", "coupling_graph"]
 
 
 
@@ -191,4 +191,52 @@ def coupling_graph(model: ClosedLoopModel) -> CouplingGraph:
         edge_names=names,
         n_tree=k,
         circuit=readonly(circuit),
+    )
+
+
+def contracted(graph: CouplingGraph, kept: np.ndarray) -> CouplingGraph:
+    """The graph with every edge not in ``kept`` contracted: the links those edges join become one
+    node (the ground's node stays node 0), and the kept edges, in their order, join the nodes.
+
+    Used to count one independent block of ``M_N`` with every other joint held (welded): the
+    kept edges are the block's and the freedoms in no loop. Every chord kept must have its
+    whole fundamental circuit kept (the circuits are the original's, restricted).
+
+    Args:
+        graph: The coupling graph.
+        kept: Sorted edge indices kept (tree edges before chords, as in ``graph``).
+
+    Raises:
+        ValueError: The kept tree edges are not a spanning tree of the contracted nodes, or a
+            kept chord's circuit leaves the kept edges.
+    """
+    kept = np.asarray(kept, dtype=int)
+    n = len(graph.nodes)
+    parent = list(range(n))
+
+    def find(x: int) -> int:
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    held = np.ones(graph.edges.shape[0], dtype=bool)
+    held[kept] = False
+    for e in np.flatnonzero(held).tolist():
+        a, b = find(int(graph.edges[e, 0])), find(int(graph.edges[e, 1]))
+        if a != b:
+            parent[max(a, b)] = min(a, b)  # the smaller node leads: the ground (0) always does
+    roots = sorted({find(v) for v in range(n)})
+    position = {r: i for i, r in enumerate(roots)}
+    edges = np.array([[position[find(int(graph.edges[e, 0]))], position[find(int(graph.edges[e, 1]))]]
+                      for e in kept.tolist()], dtype=int).reshape(-1, 2)
+    n_tree = int(np.sum(kept < graph.n_tree))
+    chords = kept[n_tree:] - graph.n_tree
+    circuit = graph.circuit[chords] if chords.size else np.zeros((0, graph.edges.shape[0]))
+    if np.any(circuit[:, held] != 0):
+        raise ValueError("a kept chord's circuit leaves the kept edges")
+    return CouplingGraph(
+        nodes=tuple(graph.nodes[r] for r in roots), node_names=tuple(graph.node_names[r] for r in roots),
+        edges=readonly(edges, int), edge_names=tuple(graph.edge_names[e] for e in kept.tolist()), n_tree=n_tree,
+        circuit=readonly(circuit[:, kept]),
     )

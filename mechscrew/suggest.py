@@ -33,15 +33,10 @@ from urdf_ext.writer import to_urdfplus
 
 from . import kinematics
 from ._output import plan, safe_stem, write_all
+from ._screen import Screen
 from .analysis import Analysis, analyse
-from .decompose import decompose
-from .graph import coupling_graph
-from .idle import IdleSearch
-from .network import motion
-from .rank import rank, rank_blocks
 from .result import PoseResult
 from .rewrite import Change, JointGeometry, as_tuple, joint_geometry, rewritten_spec, unit
-from .utils import DEFAULT
 
 __all__ = ["Change", "Suggestion", "Suggestions", "suggest"]
 
@@ -202,130 +197,6 @@ _Entry = tuple[int, int, tuple[Change, ...], tuple[int, int, int]]
 """A change set as screened: (freedoms added, joints changed, changes, (F_N, C_N, idle))."""
 
 
-class _Screen:
-    """Counts of the mechanism with some joints' freedoms replaced, at the same pose.
-
-    The same definitions as the analysis itself: ``M_N`` ranked by SVD, and idle freedoms
-    by :class:`~mechscrew.idle.IdleSearch` on the modified joints.
-    """
-
-    def __init__(self, model: ClosedLoopModel, js: kinematics.JointScrews, order: int) -> None:
-        self.model, self.js, self.order = model, js, order
-        self.graph = coupling_graph(model)
-        self.length = js.length
-        self.couplings = kinematics.coupling_matrix(model)
-        self.kinds = [tj.kind for tj in model.tree_joints] + [lp.kind for lp in model.loops]
-
-    def blocks(self) -> list[tuple[set[int], int]]:
-        """Independent blocks of ``M_N`` (loops that share no freedom): their edges and C_N each.
-
-        A changed joint keeps its loops, so its new freedoms stay in its block: F_N and
-        C_N of the mechanism are sums over the blocks.
-        """
-        twists = self.js.twists[0]
-        scaled = np.vstack([twists[:3], twists[3:] / self.length])
-        self.decomposition = decompose(self.graph, self.js.freedom_edge, self.couplings, 6)
-        m_n = motion(self.graph, scaled, self.js.freedom_edge, self.couplings).M_N
-        _, _, ranks = rank_blocks(m_n, self.decomposition, DEFAULT)
-        self._peaks = [float(np.linalg.norm(m_n[np.ix_(b.rows, b.freedoms)], 2)) if b.rows.size and b.freedoms.size
-                       else 0.0 for b in self.decomposition.blocks]
-        self._block_base: dict[int, tuple[int, int, int]] = {}
-        self._whole: tuple[int, int, int] | None = None
-        return [({int(e) for e in b.edges}, int(b.rows.size) - r) for b, r in zip(self.decomposition.blocks, ranks,
-                                                                                    strict=True)]
-
-    def block_counts(self, k: int, replaced: dict[int, np.ndarray], idle_at: int | None = None
-                     ) -> tuple[int, int, int]:
-        """(F_N, C_N, idle) of the mechanism with joints of block ``k`` (of :meth:`blocks`) changed,
-        counted on that block alone: its loops' rows of ``M_N`` and its freedoms (the freedoms in
-        no loop too, for the idle search), every other joint held. The other blocks are unchanged,
-        so the mechanism's counts are its own (:meth:`counts` of nothing) plus the block's change.
-        The rank is decided against the largest singular value of the whole ``M_N``, as
-        :func:`~mechscrew.rank.rank_blocks` does.
-
-        Args:
-            k: The block.
-            replaced: New world twists of the changed joints (all in block ``k``).
-            idle_at: Count idle freedoms only when C_N is this (else idle is -1).
-        """
-        if k not in self._block_base:
-            self._block_base[k] = self._block(k, {}, True)
-        if self._whole is None:
-            self._whole = self.counts({})
-        base, whole = self._block_base[k], self._whole
-        f_n, c_n, _ = self._block(k, replaced, False)
-        f_n, c_n = whole[0] + f_n - base[0], whole[1] + c_n - base[1]
-        if idle_at is not None and c_n != idle_at:
-            return f_n, c_n, -1
-        idle = whole[2] + self._block(k, replaced, True)[2] - base[2]
-        return f_n, c_n, idle
-
-    def _block(self, k: int, replaced: dict[int, np.ndarray], with_idle: bool) -> tuple[int, int, int]:
-        """(F_N, C_N, idle) of block ``k`` alone (idle 0 unless ``with_idle``)."""
-        block = self.decomposition.blocks[k]
-        kept = set(block.edges.tolist()) | set(self.js.freedom_edge[self.decomposition.free].tolist())
-        columns, edges, coupling_cols = [], [], []
-        kinds = list(self.kinds)
-        for e in sorted(kept | set(replaced)):
-            if e in replaced:
-                twists = replaced[e]
-                coupling_cols.append(np.zeros((self.couplings.shape[0], twists.shape[1])))
-                kinds[e] = "changed"
-            else:
-                cols = np.flatnonzero(self.js.freedom_edge == e)
-                twists = self.js.twists[0][:, cols]
-                coupling_cols.append(self.couplings[:, cols])
-            columns.append(twists)
-            edges += [e] * twists.shape[1]
-        twists = np.hstack(columns) if columns else np.zeros((6, 0))
-        twists = np.vstack([twists[:3], twists[3:] / self.length])
-        couplings = np.hstack(coupling_cols) if coupling_cols else np.zeros((self.couplings.shape[0], 0))
-        freedom_edge = np.array(edges, dtype=int)
-        m_n = motion(self.graph, twists, freedom_edge, couplings).M_N[block.rows]
-        sigma = np.linalg.svd(m_n, compute_uv=False) if m_n.size else np.zeros(0)
-        others = max((p for i, p in enumerate(self._peaks) if i != k), default=0.0)
-        peak = max(float(sigma[0]) if sigma.size else 0.0, others)
-        m = int(np.sum(sigma / peak > DEFAULT.rank)) if peak > 0 else 0
-        f_n, c_n = twists.shape[1] - m, int(block.rows.size) - m
-        if not with_idle:
-            return f_n, c_n, 0
-        idle = int(IdleSearch(self.graph, freedom_edge, couplings, kinds).counts(twists[None])[0])
-        return f_n, c_n, idle
-
-    def counts(self, replaced: dict[int, np.ndarray], idle_at: int | None = None) -> tuple[int, int, int]:
-        """(F_N, C_N, idle) with edge → (6, f) world twists replaced.
-
-        Args:
-            replaced: New world twists of the changed joints.
-            idle_at: Count idle freedoms only when C_N is this (else idle is -1).
-        """
-        columns, edges, coupling_cols = [], [], []
-        kinds = list(self.kinds)
-        for e in range(len(self.graph.edge_names)):
-            if e in replaced:
-                twists = replaced[e]
-                coupling_cols.append(np.zeros((self.couplings.shape[0], twists.shape[1])))
-                kinds[e] = "changed"
-            else:
-                cols = np.flatnonzero(self.js.freedom_edge == e)
-                twists = self.js.twists[0][:, cols]
-                coupling_cols.append(self.couplings[:, cols])
-            columns.append(twists)
-            edges += [e] * twists.shape[1]
-        twists = np.hstack(columns) if columns else np.zeros((6, 0))
-        twists = np.vstack([twists[:3], twists[3:] / self.length])
-        couplings = np.hstack(coupling_cols) if coupling_cols else np.zeros((0, 0))
-        freedom_edge = np.array(edges, dtype=int)
-        m_n = motion(self.graph, twists, freedom_edge, couplings).M_N
-        m = rank(m_n).rank
-        f_n = twists.shape[1] - m
-        c_n = 6 * self.graph.n_loops + self.couplings.shape[0] - m
-        if idle_at is not None and c_n != idle_at:
-            return f_n, c_n, -1
-        idle = int(IdleSearch(self.graph, freedom_edge, couplings, kinds).counts(twists[None])[0])
-        return f_n, c_n, idle
-
-
 @functools.lru_cache(maxsize=65_536)
 def _change_twists(change: Change) -> np.ndarray:
     """(6, f) world twists of a changed joint (read-only: the same change recurs in many sets)."""
@@ -410,7 +281,7 @@ def suggest(
     q_pose = kinematics.set_joint_values(model, model.q_ref, dict(before.configuration))
     js = kinematics.screws(model, q_pose, centres=True)
     edges = joint_geometry(model, q_pose, js)
-    screen = _Screen(model, js, 6)
+    screen = Screen(model, js, 6)
     base = screen.counts({})
     local = before.local.counts
     target_mobility = local.mobility

@@ -31,3 +31,17 @@ def test_four_bar_circuit_by_hand() -> None:
     chord = graph.n_tree
     assert graph.circuit[0, chord] == 1.0
     assert np.count_nonzero(graph.circuit[0]) == 4
+
+
+def test_contracted_keeps_one_block(tmp_path) -> None:
+    """Two four-bars on one ground with the second's joints contracted: the first four-bar's graph."""
+    from mechscrew.graph import contracted
+
+    from .test_suggest import _four_bars
+
+    graph = coupling_graph(urdf_ext.load(_four_bars(tmp_path / "bars.urdf", 2)))
+    kept = np.array(sorted(i for i, name in enumerate(graph.edge_names) if name.endswith("0")))
+    sub = contracted(graph, kept)
+    assert sorted(sub.edge_names) == ["A0", "B0", "D0", "O0"] and len(sub.nodes) == 4 and sub.n_tree == 3
+    assert np.array_equal(sub.circuit, graph.circuit[[0]][:, kept])
+    assert sub.node_names[0] == graph.node_names[0]

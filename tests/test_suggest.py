@@ -600,3 +600,41 @@ def test_mjcf_export_never_locks_a_loop_freedom() -> None:
     assert abs(abs(float((b - a) @ axis) / np.linalg.norm(b - a)) - 1.0) < 1e-8  # along the pin's axis
     with pytest.raises(OutputError, match="'U' \\(universal\\)"):
         to_mjcf(urdf_ext.load(MODELS / "hooke_skew.urdf"))
+
+
+def _four_bars(path: Path, count: int) -> Path:
+    """``count`` independent four-bars on one ground, one above the other."""
+    text = (MODELS / "four_bar.urdf").read_text()
+    lines = [line for line in text.splitlines() if line.strip().startswith(("<link", "<joint", "<loop"))]
+    body = [line for line in lines if 'link name="ground"' in line]
+    for i in range(count):
+        for line in lines:
+            if 'link name="ground"' in line:
+                continue
+            for name in ("crank", "coupler", "rocker"):
+                line = line.replace(f'"{name}"', f'"{name}{i}"')
+            for name in ("O", "D", "A", "B"):
+                line = line.replace(f'name="{name}"', f'name="{name}{i}"')
+            body.append(line.replace('xyz="0 0 0" rpy', f'xyz="0 0 {i}" rpy').replace('xyz="4.0 0 0" rpy',
+                                                                                     f'xyz="4.0 0 {i}" rpy'))
+    path.write_text('<robot name="bars">\n' + "\n".join(body) + "\n</robot>\n")
+    return path
+
+
+def test_independent_loops_are_screened_apart(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each block of loops is screened on its own joints (20 independent four-bars took 130 s,
+    each change set counted on the whole mechanism; now 19 s, 40 in 38 s): the idle search of a
+    change set sees one four-bar's four joints, the whole mechanism only for the sets verified."""
+    from mechscrew import _screen as screen_module
+
+    seen: list[int] = []
+    real = screen_module.IdleSearch
+    monkeypatch.setattr(screen_module, "IdleSearch",
+                        lambda graph, *a, **k: seen.append(len(graph.edge_names)) or real(graph, *a, **k))
+    model = urdf_ext.load(_four_bars(tmp_path / "bars.urdf", 3))
+    found = suggest(model, limit=2)
+    assert len(seen) > 1000 and sum(size > 4 for size in seen) <= 4
+    best = found.suggestions[0]
+    assert best.self_aligning and best.after.local.counts.redundant_constraints == 0
+    assert best.after.local.counts.mobility == 3 and len(best.changes) == 3
+    assert sorted(c.joint[-1] for c in best.changes) == ["0", "1", "2"]
