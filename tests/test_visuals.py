@@ -208,3 +208,11 @@ def test_visuals_are_bounded_before_they_are_built(tmp_path: Path, monkeypatch: 
     assert len(found.items) == 10 and len(built) == 10
     (remark,) = found.remarks
     assert "further visuals left out (at most 10 are drawn)" in remark
+
+
+def test_a_zip_under_another_name_is_bounded_too(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """pycollada opens a ``.dae`` whose bytes are a ZIP archive as one: bounded as an archive."""
+    monkeypatch.setattr(visuals_module, "MAX_MESH_BYTES", 1 << 20)
+    _zip(tmp_path / "bomb.dae", {"a.dae": b"<COLLADA>" + b" " * (3 << 20) + b"</COLLADA>"})
+    found = read_visuals(_arm(tmp_path, '<mesh filename="bomb.dae"/>'))
+    assert found.items == () and "expands to more than 1,048,576 bytes" in found.remarks[0]

@@ -9,7 +9,8 @@ the bytes produced, so trimesh only ever gets plain data:
   most to the bound, all of them together too; an archive inside the archive is refused;
 - a ``.bz2``/``.gz`` file is decompressed to the bound, and read as the format its name
   gives without the suffix (``arm.stl.bz2`` is an STL);
-- any other file is returned as it is.
+- any other file is returned as it is, unless its bytes are a ZIP archive (pycollada opens a
+  ``.dae`` that is one as an archive): that is re-packed as above.
 
 Standard library only.
 """
@@ -125,7 +126,7 @@ def unpack(data: bytes, name: str, limit: int) -> Unpacked:
         UnpackRefused: The data expands beyond ``limit``, holds a nested archive or is corrupt.
     """
     kind = _file_type(name)
-    if kind in ARCHIVES:
+    if kind in ARCHIVES or data[:4] in (b"PK\x03\x04", b"PK\x05\x06"):
         return Unpacked(_archive(data, limit), kind)
     if kind in STREAMS:
         inner = name[: -len(kind) - 1]
