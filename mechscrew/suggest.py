@@ -20,6 +20,7 @@ mobility, unless contacts or loops reach the world).
 
 from __future__ import annotations
 
+import functools
 import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -32,15 +33,10 @@ from urdf_ext.writer import to_urdfplus
 
 from . import kinematics
 from ._output import plan, safe_stem, write_all
+from ._screen import Screen
 from .analysis import Analysis, analyse
-from .decompose import decompose
-from .graph import coupling_graph
-from .idle import IdleSearch
-from .network import motion
-from .rank import rank, rank_blocks
 from .result import PoseResult
 from .rewrite import Change, JointGeometry, as_tuple, joint_geometry, rewritten_spec, unit
-from .utils import DEFAULT
 
 __all__ = ["Change", "Suggestion", "Suggestions", "suggest"]
 
@@ -201,72 +197,18 @@ _Entry = tuple[int, int, tuple[Change, ...], tuple[int, int, int]]
 """A change set as screened: (freedoms added, joints changed, changes, (F_N, C_N, idle))."""
 
 
-class _Screen:
-    """Counts of the mechanism with some joints' freedoms replaced, at the same pose.
-
-    The same definitions as the analysis itself: ``M_N`` ranked by SVD, and idle freedoms
-    by :class:`~mechscrew.idle.IdleSearch` on the modified joints.
-    """
-
-    def __init__(self, model: ClosedLoopModel, js: kinematics.JointScrews, order: int) -> None:
-        self.model, self.js, self.order = model, js, order
-        self.graph = coupling_graph(model)
-        self.length = js.length
-        self.couplings = kinematics.coupling_matrix(model)
-        self.kinds = [tj.kind for tj in model.tree_joints] + [lp.kind for lp in model.loops]
-
-    def blocks(self) -> list[tuple[set[int], int]]:
-        """Independent blocks of ``M_N`` (loops that share no freedom): their edges and C_N each.
-
-        A changed joint keeps its loops, so its new freedoms stay in its block: F_N and
-        C_N of the mechanism are sums over the blocks.
-        """
-        twists = self.js.twists[0]
-        scaled = np.vstack([twists[:3], twists[3:] / self.length])
-        decomposition = decompose(self.graph, self.js.freedom_edge, self.couplings, 6)
-        m_n = motion(self.graph, scaled, self.js.freedom_edge, self.couplings).M_N
-        _, _, ranks = rank_blocks(m_n, decomposition, DEFAULT)
-        return [({int(e) for e in b.edges}, int(b.rows.size) - r) for b, r in zip(decomposition.blocks, ranks,
-                                                                                    strict=True)]
-
-    def counts(self, replaced: dict[int, np.ndarray], idle_at: int | None = None) -> tuple[int, int, int]:
-        """(F_N, C_N, idle) with edge → (6, f) world twists replaced.
-
-        Args:
-            replaced: New world twists of the changed joints.
-            idle_at: Count idle freedoms only when C_N is this (else idle is -1).
-        """
-        columns, edges, coupling_cols = [], [], []
-        kinds = list(self.kinds)
-        for e in range(len(self.graph.edge_names)):
-            if e in replaced:
-                twists = replaced[e]
-                coupling_cols.append(np.zeros((self.couplings.shape[0], twists.shape[1])))
-                kinds[e] = "changed"
-            else:
-                cols = np.flatnonzero(self.js.freedom_edge == e)
-                twists = self.js.twists[0][:, cols]
-                coupling_cols.append(self.couplings[:, cols])
-            columns.append(twists)
-            edges += [e] * twists.shape[1]
-        twists = np.hstack(columns) if columns else np.zeros((6, 0))
-        twists = np.vstack([twists[:3], twists[3:] / self.length])
-        couplings = np.hstack(coupling_cols) if coupling_cols else np.zeros((0, 0))
-        freedom_edge = np.array(edges, dtype=int)
-        m_n = motion(self.graph, twists, freedom_edge, couplings).M_N
-        m = rank(m_n).rank
-        f_n = twists.shape[1] - m
-        c_n = 6 * self.graph.n_loops + self.couplings.shape[0] - m
-        if idle_at is not None and c_n != idle_at:
-            return f_n, c_n, -1
-        idle = int(IdleSearch(self.graph, freedom_edge, couplings, kinds).counts(twists[None])[0])
-        return f_n, c_n, idle
+@functools.lru_cache(maxsize=65_536)
+def _change_twists(change: Change) -> np.ndarray:
+    """(6, f) world twists of a changed joint (read-only: the same change recurs in many sets)."""
+    twists = _freedoms(change.after, np.array(change.point), None if change.axis is None else np.array(change.axis),
+                       None if change.axis2 is None else np.array(change.axis2))
+    twists.setflags(write=False)
+    return twists
 
 
 def _replaced(index: dict[str, int], combo: Sequence[Change]) -> dict[int, np.ndarray]:
     """Edge → (6, f) world twists of the changed joints."""
-    return {index[c.joint]: _freedoms(c.after, np.array(c.point), None if c.axis is None else np.array(c.axis),
-                                      None if c.axis2 is None else np.array(c.axis2)) for c in combo}
+    return {index[c.joint]: _change_twists(c) for c in combo}
 
 
 def _order(entry: _Entry) -> tuple[int, int, int, list[str]]:
@@ -339,7 +281,7 @@ def suggest(
     q_pose = kinematics.set_joint_values(model, model.q_ref, dict(before.configuration))
     js = kinematics.screws(model, q_pose, centres=True)
     edges = joint_geometry(model, q_pose, js)
-    screen = _Screen(model, js, 6)
+    screen = Screen(model, js, 6)
     base = screen.counts({})
     local = before.local.counts
     target_mobility = local.mobility
@@ -354,7 +296,8 @@ def suggest(
     blocks = screen.blocks()
     if sum(c for _, c in blocks) != c_n0:  # ranked apart, a block near a singularity decided otherwise
         blocks = [(set(range(len(edges))), c_n0)]
-    for block_edges, c_block in blocks:
+    apart = len(blocks) > 1  # each block screened on its own (the cost of one candidate: its block's)
+    for k, (block_edges, c_block) in enumerate(blocks):
         if c_block == 0:
             continue
         options: list[list[Change]] = []
@@ -375,7 +318,9 @@ def suggest(
                     if added < c_block:
                         continue
                     searched += 1
-                    f_n, c_n, idle = screen.counts(_replaced(index, combo), idle_at=target)
+                    replaced = _replaced(index, combo)
+                    f_n, c_n, idle = screen.block_counts(k, replaced, idle_at=target) if apart else \
+                        screen.counts(replaced, idle_at=target)
                     if c_n != target:
                         continue
                     entry = (added, size, combo, (f_n, c_n, idle))
