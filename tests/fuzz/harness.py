@@ -48,7 +48,7 @@ class Seed:
     """A file of the corpus and how it is used on the command line."""
 
     path: Path
-    kind: str  # urdf, sdf, mjcf, toml, csv, npy
+    kind: str  # urdf, sdf, mjcf, toml, csv, npy, mesh
     model: str = ""  # the model a sidecar or trajectory belongs to
 
 
@@ -100,6 +100,7 @@ def corpus() -> list[Seed]:
         if robot in robots:
             seeds.append(Seed(path, "toml", robot))
     four_bar = ROOT / "models" / "four_bar.urdf"
+    seeds += [Seed(four_bar, "mesh")] * 4  # a link drawn with a mutated mesh (a seed drawn about one case in 12)
     seeds.append(Seed(four_bar, "csv", str(four_bar)))
     seeds.append(Seed(four_bar, "npy", str(four_bar)))
     return seeds
@@ -162,6 +163,16 @@ def make_case(seed_value: int, index: int, seeds: list[Seed]) -> Case:
     rng = random.Random(f"{seed_value}:{index}")
     seed = rng.choice(seeds)
     files: dict[str, bytes] = {}
+    if seed.kind == "mesh":
+        mesh, data = mutators.mutate_mesh(rng)
+        files[mesh] = data
+        files["fuzz.urdf"] = mutators.mesh_robot(mesh, rng)
+        argv = ["view", "fuzz.urdf", "-o", "page.html"] if rng.random() < 0.5 else \
+            ["check", "fuzz.urdf", "--html", "page.html"]
+        return Case(index, "mesh", "mesh", files, argv)
+    if seed.kind == "mjcf" and rng.random() < 0.5:
+        files["fuzz.xml"] = mutators.mutate_mjcf_sizes(seed.path.read_bytes(), rng)
+        return Case(index, str(seed.path.relative_to(ROOT)), "mjcf-sizes", files, _model_args(rng, seed, "fuzz.xml"))
     if seed.kind in ("urdf", "sdf", "mjcf"):
         data = seed.path.read_bytes()
         if rng.random() < 0.3:

@@ -33,7 +33,15 @@ def test_corpus_holds_every_bundled_model_and_dialect() -> None:
     names = {seed.path.name for seed in corpus()}
     assert {"four_bar.urdf", "four_bar.sdf", "four_bar_connect.xml", "knee_connect.xml", "table.urdf",
             "table_point.toml"} <= names
-    assert {seed.kind for seed in corpus()} >= {"urdf", "sdf", "mjcf", "toml", "csv", "npy"}
+    assert {seed.kind for seed in corpus()} >= {"urdf", "sdf", "mjcf", "toml", "csv", "npy", "mesh"}
+
+
+def test_cases_include_meshes_and_mjcf_sizes() -> None:
+    """Mesh files (mutated, bad face indices, containers and decompression bombs) drawn by view and
+    check --html, and MJCF files asking MuJoCo for huge arrays, are among the cases."""
+    seeds = corpus()
+    operators = {make_case(0, index, seeds).operator for index in range(400)}
+    assert {"mesh", "mjcf-sizes"} <= operators
 
 
 @pytest.mark.parametrize(("code", "err", "kind"), [
