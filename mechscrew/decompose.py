@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .graph import CouplingGraph
-from .utils import readonly
+from .utils import components, readonly
 
 __all__ = ["Block", "Decomposition", "decompose"]
 
@@ -54,24 +54,6 @@ class Decomposition:
         return max((b.freedoms.size for b in self.blocks), default=0)
 
 
-def _components(size: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Connected component of each of ``size`` nodes joined by edges (a_i, b_i): union–find,
-    each component labelled by its smallest node."""
-    parent = list(range(size))
-
-    def find(x: int) -> int:
-        while parent[x] != x:
-            parent[x] = parent[parent[x]]
-            x = parent[x]
-        return x
-
-    for x, y in zip(a.tolist(), b.tolist(), strict=True):
-        rx, ry = find(x), find(y)
-        if rx != ry:
-            parent[max(rx, ry)] = min(rx, ry)
-    return np.array([find(x) for x in range(size)], dtype=int)
-
-
 def decompose(
     graph: CouplingGraph, freedom_edge: np.ndarray, couplings: np.ndarray, order: int,
     loop_rows: list[int] | None = None,
@@ -95,7 +77,7 @@ def decompose(
     g_idx, f_idx = np.nonzero(incidence)
     # Bipartite graph: nodes 0..groups-1 are row groups, then freedoms; label each component
     # by its smallest node, so blocks come in the order of their first loop or coupling.
-    labels = _components(groups + n_free, g_idx, groups + f_idx)
+    labels = components(groups + n_free, g_idx, groups + f_idx)
     used = np.zeros(n_free, dtype=bool)
     blocks = []
     for label in sorted(set(labels[:groups].tolist())):

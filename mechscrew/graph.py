@@ -17,7 +17,7 @@ import numpy as np
 
 from urdf_ext import ClosedLoopModel
 
-from .utils import readonly
+from .utils import components, readonly
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -212,23 +212,13 @@ def contracted(graph: CouplingGraph, kept: np.ndarray) -> CouplingGraph:
     """
     kept = np.asarray(kept, dtype=int)
     n = len(graph.nodes)
-    parent = list(range(n))
-
-    def find(x: int) -> int:
-        while parent[x] != x:
-            parent[x] = parent[parent[x]]
-            x = parent[x]
-        return x
-
     held = np.ones(graph.edges.shape[0], dtype=bool)
     held[kept] = False
-    for e in np.flatnonzero(held).tolist():
-        a, b = find(int(graph.edges[e, 0])), find(int(graph.edges[e, 1]))
-        if a != b:
-            parent[max(a, b)] = min(a, b)  # the smaller node leads: the ground (0) always does
-    roots = sorted({find(v) for v in range(n)})
+    # The smaller node leads each merged set: the ground (0) always does.
+    label = components(n, graph.edges[held, 0], graph.edges[held, 1])
+    roots = sorted(set(label.tolist()))
     position = {r: i for i, r in enumerate(roots)}
-    edges = np.array([[position[find(int(graph.edges[e, 0]))], position[find(int(graph.edges[e, 1]))]]
+    edges = np.array([[position[int(label[graph.edges[e, 0]])], position[int(label[graph.edges[e, 1]])]]
                       for e in kept.tolist()], dtype=int).reshape(-1, 2)
     n_tree = int(np.sum(kept < graph.n_tree))
     chords = kept[n_tree:] - graph.n_tree

@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .graph import CouplingGraph
-from .utils import ground_node
+from .utils import components, ground_node
 
 __all__ = ["MAX_FAR_PAIRS", "MAX_PREFIXES", "MAX_TRIPLE_DEGREE", "REACH", "Candidate", "GroundReach",
            "candidate_groups"]
@@ -146,7 +146,8 @@ class GroundReach:
                     queue.append(w)
         self.members = members
         #: One representative link of each set of links welded together.
-        self.body = _welded(n, self.edges, np.zeros(len(self.edges), dtype=bool) if welds is None else welds)
+        weld = np.flatnonzero(np.zeros(len(self.edges), dtype=bool) if welds is None else welds)
+        self.body = components(n, self.edges[weld, 0], self.edges[weld, 1]).tolist()
 
     def _other(self, e: int, v: int) -> int:
         tail, head = int(self.edges[e, 0]), int(self.edges[e, 1])
@@ -488,21 +489,3 @@ def candidate_groups(graph: CouplingGraph, joint_freedoms: np.ndarray, order: in
             group = seed | reach_.pendant(seed)
             out[key] = Candidate(tuple(sorted(group)), key, tuple(signs), tuple(outside))
     return list(out.values()), reach_
-
-
-def _welded(n: int, edges: np.ndarray, weld: np.ndarray) -> list[int]:
-    """(n,) one representative link of each set of links welded together (by joints with no
-    freedom: a fixed loop joint; Pinocchio merges the links of a fixed tree joint already)."""
-    parent = list(range(n))
-
-    def find(v: int) -> int:
-        while parent[v] != v:
-            parent[v] = parent[parent[v]]
-            v = parent[v]
-        return v
-
-    for e in np.flatnonzero(weld).tolist():
-        a, b = find(int(edges[e, 0])), find(int(edges[e, 1]))
-        if a != b:
-            parent[max(a, b)] = min(a, b)
-    return [find(v) for v in range(n)]

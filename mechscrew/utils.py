@@ -18,8 +18,8 @@ import numpy as np
 if TYPE_CHECKING:
     from threadpoolctl import ThreadpoolController
 
-__all__ = ["CLOSURE_AIM", "CLOSURE_TOL", "DEFAULT", "RANK_TIE", "Tolerances", "cross", "ground_node", "one_thread",
-           "readonly"]
+__all__ = ["CLOSURE_AIM", "CLOSURE_TOL", "DEFAULT", "RANK_TIE", "Tolerances", "components", "cross", "ground_node",
+           "one_thread", "readonly"]
 
 
 @dataclass(frozen=True)
@@ -121,3 +121,22 @@ def cross(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray:
     a0, a1, a2 = np.moveaxis(a, axis, 0)
     b0, b1, b2 = np.moveaxis(b, axis, 0)
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=axis)
+
+
+def components(size: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(size,) connected component of each of ``size`` nodes joined by the edges (a_i, b_i):
+    union–find, each component labelled by its smallest node (so node 0, the ground, always
+    labels its own)."""
+    parent = list(range(size))
+
+    def find(x: int) -> int:
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    for x, y in zip(np.asarray(a, dtype=int).tolist(), np.asarray(b, dtype=int).tolist(), strict=True):
+        rx, ry = find(x), find(y)
+        if rx != ry:
+            parent[max(rx, ry)] = min(rx, ry)
+    return np.array([find(x) for x in range(size)], dtype=int)

@@ -31,3 +31,11 @@ def test_one_thread_limits_blas_and_restores_it() -> None:
     assert blas_threads() == before
     # The scan of loaded libraries is made once, not at every call.
     assert utils._controller() is utils._controller()
+
+
+def test_components_are_labelled_by_their_smallest_node() -> None:
+    from mechscrew.utils import components
+
+    labels = components(6, np.array([4, 3, 1]), np.array([3, 5, 2]))
+    assert labels.tolist() == [0, 1, 1, 3, 3, 3]
+    assert components(3, np.zeros(0, dtype=int), np.zeros(0, dtype=int)).tolist() == [0, 1, 2]
