@@ -171,6 +171,8 @@ class IdleSearch:
         reference: (1, λ, F) scaled twists at a closed configuration near the generic ones: a
             group whose joints share no motion there shares none near it (the dimension of an
             intersection only drops nearby), so it is dropped before the costlier tests.
+        decide: ``False`` leaves every candidate undecided (no rule (c), (d) or (e) yet): a base
+            that :meth:`decided` copies, near one pose or another, sharing the candidates.
 
     Attributes:
         candidates: Every group tried (rules (a), (b) and the bodies of (c)).
@@ -182,7 +184,7 @@ class IdleSearch:
                  joint_kinds: Sequence[str], locked: Sequence[int] | np.ndarray = (),
                  tol: Tolerances = DEFAULT, order: int = 6,
                  generic: np.ndarray | Callable[[], np.ndarray] | None = None,
-                 reference: np.ndarray | None = None) -> None:
+                 reference: np.ndarray | None = None, decide: bool = True) -> None:
         self.tol = tol
         self.order = order
         self.n_free = int(freedom_edge.size)
@@ -199,7 +201,10 @@ class IdleSearch:
                 groups.append(group)
         self.candidates: tuple[IdleGroup, ...] = tuple(groups)
         self._held: dict[int, bool] = {}  # rule (c) of each candidate, by position, once decided
-        self._decide(generic, reference)
+        if decide:
+            self._decide(generic, reference)
+        else:
+            self._index(self.candidates)
 
     def decided(self, generic: np.ndarray | Callable[[], np.ndarray], reference: np.ndarray | None = None
                 ) -> IdleSearch:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -160,18 +160,15 @@ class Pipeline:
             spatial = self.spatial(probe.twists)[0]
             self.basis = _plane(model, spatial, self.names)
             self.scaled(probe)  # every freedom in that plane, or PlanarityError
-        # Idle groups are decided by their structure, at generic configurations near the reference.
-        def generic() -> np.ndarray:
-            return self.scaled(kinematics.screws(model, generic_configurations(model)))
-
+        # Idle candidates now; their structure is decided on first use (:attr:`idle`), or near
+        # another pose (:meth:`idle_near`, which ``check`` uses: no closure near the reference then).
         errors = kinematics.loop_errors(model, probe)
-        closed = not errors.size or float(errors.max()) < CLOSURE_TOL
-        reference = self.scaled(probe) if closed else None
-        self.idle = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol, order, generic,
-                               reference)
-        self.idle_locked = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, self.actuated, tol,
-                                      order, generic, reference) \
-            if self.actuated.size else self.idle
+        self._reference = self.scaled(probe) if not errors.size or float(errors.max()) < CLOSURE_TOL else None
+        self._idle_base = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol, order,
+                                     decide=False)
+        self._idle_locked_base = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds,
+                                            self.actuated, tol, order, decide=False) \
+            if self.actuated.size else None
         self.decomposition: Decomposition = decompose(self.graph, self.freedom_edge, self.couplings, order)
         self.locked_decomposition: Decomposition = decompose(
             self.graph, self.freedom_edge[self.unlocked], self.couplings[:, self.unlocked], order) \
@@ -206,6 +203,30 @@ class Pipeline:
                 w = 10.0
             weights.append(w)
         self.preference = readonly(np.array(weights))
+
+    # -- idle search -----------------------------------------------------------------------
+    @cached_property
+    def idle(self) -> IdleSearch:
+        """The idle search decided at generic configurations near the model's reference pose."""
+        return self._idle_base.decided(self._generic_twists, self._reference)
+
+    @cached_property
+    def idle_locked(self) -> IdleSearch:
+        """The same with the actuated freedoms held still (:attr:`idle` when none is)."""
+        if self._idle_locked_base is None:
+            return self.idle
+        return self._idle_locked_base.decided(self._generic_twists, self._reference)
+
+    def _generic_twists(self) -> np.ndarray:
+        """(K, λ, F) scaled twists at the generic configurations near the reference pose."""
+        return self.scaled(kinematics.screws(self.model, generic_configurations(self.model)))
+
+    def idle_near(self, q: np.ndarray, nearby: np.ndarray) -> IdleSearch:
+        """The idle search with rules (d) and (e) decided near the closed configuration ``q`` (nq,),
+        at the closed configurations ``nearby`` (K, nq) around it (a pose on another assembly
+        branch than the reference's has its own structure)."""
+        return self._idle_base.decided(self.scaled(kinematics.screws(self.model, nearby)),
+                                       self.scaled(kinematics.screws(self.model, q)))
 
     # -- twists ---------------------------------------------------------------------------
     def spatial(self, twists: np.ndarray) -> np.ndarray:
@@ -279,13 +300,6 @@ class Pipeline:
         js = qs if isinstance(qs, kinematics.JointScrews) else kinematics.screws(self.model, qs)
         twists = self.scaled(js)
         return self._evaluate(js, twists, tol or self.tol, spectra, idle_search)
-
-    def idle_near(self, q: np.ndarray, nearby: np.ndarray) -> IdleSearch:
-        """The idle search with rules (d) and (e) decided near the closed configuration ``q`` (nq,),
-        at the closed configurations ``nearby`` (K, nq) around it (a pose on another assembly
-        branch than the reference's has its own structure)."""
-        return self.idle.decided(self.scaled(kinematics.screws(self.model, nearby)),
-                                 self.scaled(kinematics.screws(self.model, q)))
 
     def _evaluate(self, js: kinematics.JointScrews, twists: np.ndarray, tol: Tolerances | None = None,
                   spectra: bool = False, search: IdleSearch | None = None) -> StackResult:
