@@ -108,3 +108,17 @@ def mimic_pair(path: Path, multiplier: float | None = 2.0) -> urdf_ext.ClosedLoo
         for n, p, c, x, m in (("j1", "base", "a", 0, ""), ("j2", "a", "b", 1, mimic)))
     path.write_text(f'<robot name="mimic">{links}{joints}</robot>')
     return urdf_ext.load(path)
+
+
+def braced_sps() -> MechanismSpec:
+    """An S–P–S leg (cylinder, piston) from a ball on the ground to a ball on a top that slides
+    along the leg's axis (z), braced by a third ball on the cylinder, centred on the axis, to a
+    brace on another slide along z."""
+    return MechanismSpec("braced_sps", ("ground", "cylinder", "piston", "top", "brace"), (
+        JointSpec("S1", "spherical", "ground", "cylinder", (0.0, 0.0, 0.0)),
+        JointSpec("P", "prismatic", "cylinder", "piston", (0.0, 0.0, 0.5), Z),
+        JointSpec("S2", "spherical", "piston", "top", (0.0, 0.0, 1.0)),
+        JointSpec("top_slide", "prismatic", "ground", "top", (0.0, 0.0, 1.2), Z),
+        JointSpec("S3", "spherical", "cylinder", "brace", (0.0, 0.0, 0.3)),
+        JointSpec("brace_slide", "prismatic", "ground", "brace", (0.0, 0.0, 0.3), Z),
+    ))

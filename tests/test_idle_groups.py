@@ -17,7 +17,7 @@ from mechscrew import Pipeline
 from mechscrew.idle_groups import GroundReach, _bridges, candidate_groups
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
-from ._builders import _generate
+from ._builders import _generate, braced_sps
 from .conftest import MODELS
 
 Z = (0.0, 0.0, 1.0)
@@ -96,15 +96,7 @@ def test_a_floating_robot_is_held_through_its_free_joint() -> None:
 
 
 def test_a_braced_leg_is_tried_with_its_three_outside_links(tmp_path: Path) -> None:
-    spec = MechanismSpec("braced", ("ground", "cylinder", "piston", "top", "brace"), (
-        JointSpec("S1", "spherical", "ground", "cylinder", (0.0, 0.0, 0.0)),
-        JointSpec("P", "prismatic", "cylinder", "piston", (0.0, 0.0, 0.5), Z),
-        JointSpec("S2", "spherical", "piston", "top", (0.0, 0.0, 1.0)),
-        JointSpec("top_slide", "prismatic", "ground", "top", (0.0, 0.0, 1.2), Z),
-        JointSpec("S3", "spherical", "cylinder", "brace", (0.0, 0.0, 0.3)),
-        JointSpec("brace_slide", "prismatic", "ground", "brace", (0.0, 0.0, 0.3), Z),
-    ))
-    model = _load(tmp_path, spec)
+    model = _load(tmp_path, braced_sps())
     graph = mechscrew.graph.coupling_graph(model)
     sizes = np.bincount(Pipeline(model).freedom_edge, minlength=len(graph.edge_names))
     found, reach = candidate_groups(graph, sizes, 6)

@@ -28,7 +28,7 @@ import mechscrew
 import urdf_ext
 from urdf_ext.writer import MechanismSpec, to_urdfplus
 
-from ._builders import rigid_motion
+from ._builders import braced_sps, rigid_motion
 from .conftest import MODELS
 
 sys.path.insert(0, str(MODELS))
@@ -248,17 +248,7 @@ def test_braced_sps_leg_keeps_its_spin(tmp_path: Path) -> None:
     jointed to three links (ground, top, brace), its three ball centres collinear: it spins
     about z (idle). The top and the piston slide together (mobility). n 5, j 6, l 2, F 12,
     M 0; F_N 2, m 10, C_N 12 − 10 = 2; idle 1, mobility 1."""
-    from urdf_ext.writer import JointSpec
-
-    z = (0.0, 0.0, 1.0)
-    spec = MechanismSpec("braced_sps", ("ground", "cylinder", "piston", "top", "brace"), (
-        JointSpec("S1", "spherical", "ground", "cylinder", (0.0, 0.0, 0.0)),
-        JointSpec("P", "prismatic", "cylinder", "piston", (0.0, 0.0, 0.5), z),
-        JointSpec("S2", "spherical", "piston", "top", (0.0, 0.0, 1.0)),
-        JointSpec("top_slide", "prismatic", "ground", "top", (0.0, 0.0, 1.2), z),
-        JointSpec("S3", "spherical", "cylinder", "brace", (0.0, 0.0, 0.3)),
-        JointSpec("brace_slide", "prismatic", "ground", "brace", (0.0, 0.0, 0.3), z),
-    ))
+    spec = braced_sps()
     assert _spec_counts(tmp_path, spec) == (2, 2, 1, 1)
 
 
