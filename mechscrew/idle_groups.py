@@ -453,10 +453,7 @@ def candidate_groups(graph: CouplingGraph, joint_freedoms: np.ndarray, order: in
             for others in sides[i + 1:]:
                 seeds.extend({v} | part | other for part in parts for other in others)
     seeds.extend(_loop_segments(graph, ground, reach, freedoms))
-    around: list[list[int]] = [[] for _ in range(n)]
-    for e in np.flatnonzero(~loops_to_self).tolist():
-        around[int(edges[e, 0])].append(e)
-        around[int(edges[e, 1])].append(e)
+    around = reach_.around  # every joint but one from a link to itself, by link
     out: dict[tuple[int, ...], Candidate] = {}
     for seed in seeds:
         if ground in seed or not reach_.reaches(next(iter(seed))):
