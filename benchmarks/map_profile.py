@@ -33,8 +33,8 @@ from threadpoolctl import threadpool_limits
 import mechscrew
 import urdf_ext
 from mechscrew import kinematics
-from mechscrew.network import motion_stack
-from mechscrew.pipeline import pipeline_for
+from mechscrew.analysis.pipeline import pipeline_for
+from mechscrew.davies.network import motion_stack
 
 ROOT = Path(__file__).resolve().parent.parent
 MODEL = ROOT / "models" / "tsai_3upu_base_plane.urdf"

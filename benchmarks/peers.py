@@ -16,7 +16,7 @@ representation's own, not the mechanism's). Pinocchio's route selects the constr
 rows of a 6D constraint in the loop frame. Other loop types are refused (no benchmark
 model has them).
 
-The MJCF is written here from the Pinocchio tree (``mechscrew.export.to_mjcf`` writes the
+The MJCF is written here from the Pinocchio tree (``mechscrew.design.export.to_mjcf`` writes the
 ``<equality>`` block only, and only the minimal rows, which would hide the redundant
 constraints): one body per Pinocchio joint, placed by ``jointPlacements``, so that a
 MuJoCo ``qpos`` is the Pinocchio ``q`` (quaternions reordered); loops tie two sites, one

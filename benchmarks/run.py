@@ -65,7 +65,7 @@ SPREAD = 0.05  # random configurations: rotations by ~0.05 rad, translations by 
 
 # -- the mechscrew route ----------------------------------------------------------------------
 def mechscrew_route(model: urdf_ext.ClosedLoopModel, qs: np.ndarray, close: bool) -> dict[str, np.ndarray]:
-    """mechscrew on independent poses (``mechscrew.sample``, idle detection included): net freedom,
+    """mechscrew on independent poses (``mechscrew.analysis.sample``, idle detection included): net freedom,
     redundant constraints, idle, mobility per pose."""
     result = mechscrew.sample(model, qs, close=close)
     return {k: np.asarray(getattr(result, k)) for k in ("net_freedom", "redundant_constraints", "idle", "mobility")}
@@ -74,7 +74,7 @@ def mechscrew_route(model: urdf_ext.ClosedLoopModel, qs: np.ndarray, close: bool
 def _svds(blocks: list[np.ndarray]) -> Callable[[], None]:
     """The cheapest exact spectrum of stacked blocks (N, r, c), blocks of one shape in one call: the
     eigenvalues of their Gram matrices (products included), what mechscrew's ranks cost on
-    well-conditioned blocks (``mechscrew.rank.singular_values``)."""
+    well-conditioned blocks (``mechscrew.davies.rank.singular_values``)."""
     groups: dict[tuple[int, int], list[np.ndarray]] = {}
     for m in blocks:
         if m.shape[1] and m.shape[2]:
@@ -385,9 +385,9 @@ def main(argv: list[str] | None = None) -> int:
                     "blas_threads": 1, "load_average": list(os.getloadavg())},
         "method": "CPU time per pose (time.process_time), best of 3–5 repeats, BLAS one thread, one process; "
                   "the same closed poses for every route; start-up is subprocess wall time",
-        "mechscrew_route": "mechscrew.sample",
+        "mechscrew_route": "mechscrew.analysis.sample",
         "routes": {
-            "mechscrew": "mechscrew_route(model, qs, close): mechscrew.sample(model, qs, close=close) (idle "
+            "mechscrew": "mechscrew_route(model, qs, close): mechscrew.analysis.sample(model, qs, close=close) (idle "
                          "included; the model's pipeline is made once and cached, as for any user)",
             "mujoco": "MJCF written from the Pinocchio tree (benchmarks/peers.py); mj_forward, equality rows of the "
                       "dense efc_J, one SVD per pose; a spherical loop is one connect, a revolute loop two connects "

@@ -25,7 +25,7 @@ def startup() -> dict[str, Any]:
     """
     base = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     single = dict(base, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
-    command = [sys.executable, "-c", "import sys; from mechscrew.cli import main_entry; "
+    command = [sys.executable, "-c", "import sys; from mechscrew.cli.main import main_entry; "
                "sys.argv[0] = 'mechscrew'; sys.exit(main_entry())"]
 
     def wall(args: list[str], repeat: int, timeout: float, env: dict[str, str] = base) -> dict[str, Any]:

@@ -24,7 +24,7 @@ sys.path.insert(0, str(ROOT / "models"))
 
 from _generate import four_bar_chain, four_bar_chain_chords  # noqa: E402
 
-from mechscrew import browser  # noqa: E402
+from mechscrew.view import browser  # noqa: E402
 from urdf_ext.writer import to_urdfplus  # noqa: E402
 
 _FLAGS = [*(f for f in browser.FLAGS if not f.startswith("--virtual-time-budget")), "--dump-dom"]

@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parent.parent
 _CHILD = """
 import json, resource, sys, time
 import numpy as np, urdf_ext
-from mechscrew.workspace_map import workspace_map
+from mechscrew.analysis.map.workspace import workspace_map
 
 if __name__ == "__main__":
     lines, per_line, workers = int(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3])

@@ -12,7 +12,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from mechscrew import browser
+from mechscrew.view import browser
 
 HERE = Path(__file__).resolve().parent
 SHOTS = {"cassie": ["cassie"], "delta": ["models/delta.urdf"], "four_bar": ["models/four_bar.urdf"]}

@@ -12,12 +12,25 @@ or of scattered samples, serially or on Dask, into an NPZ or Parquet file; ``rea
 reads it back, in memory or (``lazy=True``) as dask arrays backed by the file.
 """
 
-from . import export, report, sample_report, schemas, suggest_report, sweep_report
-from ._registry import ROBOTS, Robot, bundled_models, installed_robots, load, robots_dir
-from .actuation import Actuation, check_actuation
-from .analysis import Analysis, analyse
-from .closure import Closure, close
-from .exceptions import (
+from mechscrew import report
+from mechscrew.analysis.actuation import Actuation, check_actuation
+from mechscrew.analysis.check import Analysis, analyse
+from mechscrew.analysis.map.workspace import LazyMap, WorkspaceMap, read_map, workspace_map
+from mechscrew.analysis.near import Decision, Nearness
+from mechscrew.analysis.pipeline import Pipeline, StackResult
+from mechscrew.analysis.sample import Samples, sample
+from mechscrew.analysis.sweep import Sweep, Transition, read_trajectory, sweep
+from mechscrew.analysis.tolerance import DesignTolerance
+from mechscrew.closure.pose import Closure, close
+from mechscrew.davies.graph import CouplingGraph, coupling_graph
+from mechscrew.davies.rank import Rank
+from mechscrew.davies.result import Counts, IdleFreedom, PoseResult, Redundancy
+from mechscrew.davies.screws import ScrewAxis
+from mechscrew.design import export
+from mechscrew.design.export import LoopRows, minimal_constraints, pinocchio_constraints
+from mechscrew.design.reshetov import ReshetovResult, reshetov
+from mechscrew.design.suggest import Change, Suggestion, Suggestions, suggest
+from mechscrew.exceptions import (
     ClosureError,
     ConfigurationError,
     IdentityError,
@@ -26,22 +39,14 @@ from .exceptions import (
     PlanarityError,
     TrajectoryError,
 )
-from .export import LoopRows, minimal_constraints, pinocchio_constraints
-from .from_pinocchio import from_pinocchio
-from .graph import CouplingGraph, coupling_graph
-from .kinematics import JointScrews, screws
-from .near import Decision, Nearness
-from .pipeline import Pipeline, StackResult
-from .rank import Rank
-from .reshetov import ReshetovResult, reshetov
-from .result import Counts, IdleFreedom, PoseResult, Redundancy
-from .sample import Samples, sample
-from .screws import ScrewAxis
-from .suggest import Change, Suggestion, Suggestions, suggest
-from .sweep import Sweep, Transition, read_trajectory, sweep
-from .tolerance import DesignTolerance
-from .utils import Tolerances
-from .workspace_map import LazyMap, WorkspaceMap, read_map, workspace_map
+from mechscrew.io.registry import ROBOTS, Robot, bundled_models, installed_robots, load, robots_dir
+from mechscrew.kinematics import JointScrews, screws
+from mechscrew.kinematics.from_pinocchio import from_pinocchio
+from mechscrew.report import sample as sample_report
+from mechscrew.report import schemas
+from mechscrew.report import suggest as suggest_report
+from mechscrew.report import sweep as sweep_report
+from mechscrew.utils import Tolerances
 
 #: ``mechscrew.map(model, grid, ...)``: the documented name of :func:`workspace_map` (kept out
 #: of ``__all__``, so that ``from mechscrew import *`` does not shadow the builtin ``map``).

@@ -19,12 +19,11 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import urdf_ext
+from mechscrew.analysis.check import Analysis, analyse
+from mechscrew.ci.expectations import CheckResult, check, normalise
+from mechscrew.io.registry import load
+from mechscrew.utils import DEFAULT, Tolerances
 from urdf_ext import ClosedLoopModel
-
-from ._registry import load
-from .analysis import Analysis, analyse
-from .expectations import CheckResult, check, normalise
-from .utils import DEFAULT, Tolerances
 
 __all__ = ["Checker", "ExpectationNotMetError", "assert_constraint"]
 

@@ -86,7 +86,7 @@ class Run:
 
 _MEASURE = """
 import json, resource, sys
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 code = main(sys.argv[1:])
 own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
 peak = max(own.ru_maxrss, children.ru_maxrss)

@@ -15,7 +15,7 @@ describes the same mechanism at the same pose in another way that robot descript
   chosen link on a ``floating`` joint from it, the ground welded to it by a ``fixed``
   loop), joints on the way reversed; every joint and link keeps its place in the world;
 - the mechanism as MJCF: bodies with MuJoCo's own joints (several joints in one body, a
-  ``ball``), loops as the ``connect``/``weld`` equalities that :func:`mechscrew.export.to_mjcf`
+  ``ball``), loops as the ``connect``/``weld`` equalities that :func:`mechscrew.design.export.to_mjcf`
   writes (a loop that is neither a ball nor a weld is moved into the tree and closed by
   welding two halves of one link).
 
@@ -33,7 +33,7 @@ import numpy as np
 from lxml import etree
 
 import urdf_ext
-from mechscrew.export import LoopRows, minimal_constraints, to_mjcf
+from mechscrew.design.export import LoopRows, minimal_constraints, to_mjcf
 
 from ._mechanism import (
     WORLD,
@@ -378,14 +378,14 @@ def _mjcf_document(mech: Mechanism, equality: str) -> tuple[str, dict[str, str]]
 
 
 def to_mjcf_text(mech: Mechanism, workdir: Path, exact: bool = True) -> Rewritten:
-    """The mechanism as MJCF, its loops written by :func:`mechscrew.export.to_mjcf`.
+    """The mechanism as MJCF, its loops written by :func:`mechscrew.design.export.to_mjcf`.
 
     ``to_mjcf`` writes ``connect`` for loops that keep only translations and ``weld``
     otherwise: exact for balls and welds only. With ``exact``, the other loops are first
     moved into the tree and closed by a weld between two halves of a link, and every
     constrained row is kept, so that every equality says exactly what the loop does.
     Without, the tree is the file's and the rows are ``to_mjcf``'s default (the independent
-    ones, :func:`mechscrew.export.minimal_constraints`): the export as a user runs it.
+    ones, :func:`mechscrew.design.export.minimal_constraints`): the export as a user runs it.
     """
     split = _split_loops(mech) if exact else mech
     # Link frames as write_urdfplus places them, so that to_mjcf's anchors (in link frames) match.

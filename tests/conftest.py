@@ -2,7 +2,7 @@
 
 Each test runs with the JSON writers (``report``, ``sweep_report``, ``sample_report``,
 ``suggest_report`` ``to_dict`` and ``export.to_pinocchio``) wrapped so that whatever they
-return is checked against the shipped JSON Schema (``mechscrew.schemas``): a field added
+return is checked against the shipped JSON Schema (``mechscrew.report.schemas``): a field added
 to an output without its schema, or a value of the wrong type, fails the test that made it.
 """
 
@@ -17,7 +17,12 @@ from typing import Any
 
 import pytest
 
-from mechscrew import export, report, sample_report, schemas, suggest_report, sweep_report
+from mechscrew.design import export
+from mechscrew.report import check as report
+from mechscrew.report import sample as sample_report
+from mechscrew.report import schemas
+from mechscrew.report import suggest as suggest_report
+from mechscrew.report import sweep as sweep_report
 
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = ROOT / "models"
@@ -27,12 +32,12 @@ URDFPLUS = SHARED / "data" / "urdfplus"
 
 def plugin_installed() -> bool:
     """Whether mechscrew's pytest plugin is registered by its entry point (an installed mechscrew)."""
-    return any(ep.value == "mechscrew.pytest_plugin" for ep in entry_points(group="pytest11"))
+    return any(ep.value == "mechscrew.ci.pytest_plugin" for ep in entry_points(group="pytest11"))
 
 
 # pytester runs the plugin on fake repositories; the plugin itself checks models/ (see
 # [tool.mechscrew] in pyproject.toml), registered here when mechscrew is not installed with it.
-pytest_plugins = ["pytester"] + ([] if plugin_installed() else ["mechscrew.pytest_plugin"])
+pytest_plugins = ["pytester"] + ([] if plugin_installed() else ["mechscrew.ci.pytest_plugin"])
 
 
 @pytest.fixture

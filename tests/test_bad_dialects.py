@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 
 from .conftest import MODELS, ROOT
 

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 import urdf_ext
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 from urdf_ext.exceptions import DescriptionError
 
 from .conftest import MODELS

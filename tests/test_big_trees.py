@@ -16,8 +16,9 @@ import pinocchio as pin
 import pytest
 
 import urdf_ext
-from mechscrew import cli, kinematics
-from mechscrew.graph import coupling_graph
+from mechscrew import kinematics
+from mechscrew.cli import main as cli
+from mechscrew.davies.graph import coupling_graph
 from urdf_ext import _tree, _urdfplus
 from urdf_ext.writer import to_urdfplus
 
@@ -173,7 +174,7 @@ def test_mjcf_deep_chain_loads_without_pinocchio_mjcf(tmp_path, monkeypatch, cap
 def test_network_block_too_big_is_refused(tmp_path, monkeypatch, capsys) -> None:
     """A_N is assembled block by block (loops sharing joints); a block above the bound is
     refused in one line, and a plain tree has no block at all."""
-    from mechscrew import pipeline as pipeline_module
+    from mechscrew.analysis import pipeline as pipeline_module
 
     tree = tmp_path / "chain_50.urdf"
     tree.write_text(_tree_urdf(50))

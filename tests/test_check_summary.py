@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from mechscrew.check_summary import Outcome, exit_code
-from mechscrew.cli import main
+from mechscrew.cli.main import main
+from mechscrew.report.summary import Outcome, exit_code
 
 from .conftest import MODELS
 

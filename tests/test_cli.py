@@ -14,8 +14,9 @@ from pathlib import Path
 
 import pytest
 
-from mechscrew import installed_robots, schemas
-from mechscrew.cli import _parser, main
+from mechscrew import installed_robots
+from mechscrew.cli.main import _parser, main
+from mechscrew.report import schemas
 
 from .conftest import MODELS, ROOT
 

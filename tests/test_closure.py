@@ -8,7 +8,7 @@ import pytest
 import mechscrew
 import urdf_ext
 from mechscrew import kinematics
-from mechscrew.closure import CLOSURE_TOL, close, residual_norm
+from mechscrew.closure.pose import CLOSURE_TOL, close, residual_norm
 from mechscrew.exceptions import ClosureError
 
 from .conftest import MODELS

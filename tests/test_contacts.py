@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 import mechscrew
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 
 from .conftest import MODELS, ROOT
 

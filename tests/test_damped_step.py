@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mechscrew.damped_step import FLOOR, MAX_RADIUS, RADIUS, damped_step, gain_ratio, next_radius, stages
+from mechscrew.closure.damped_step import FLOOR, MAX_RADIUS, RADIUS, damped_step, gain_ratio, next_radius, stages
 
 
 def _problems(n: int, rows: int, columns: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:

@@ -8,9 +8,9 @@ import numpy as np
 
 import urdf_ext
 from mechscrew import Pipeline, kinematics
-from mechscrew.decompose import decompose
-from mechscrew.network import motion
-from mechscrew.rank import rank, rank_blocks
+from mechscrew.davies.decompose import decompose
+from mechscrew.davies.network import motion
+from mechscrew.davies.rank import rank, rank_blocks
 from mechscrew.utils import DEFAULT
 
 from .conftest import MODELS

@@ -8,7 +8,7 @@ import pytest
 
 import mechscrew
 import urdf_ext
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 
 from .conftest import MODELS
 

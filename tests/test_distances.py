@@ -1,4 +1,4 @@
-"""First-order distances of M_N's singular values, for stacks of poses (mechscrew.distances)."""
+"""First-order distances of M_N's singular values, for stacks of poses (mechscrew.analysis.distances)."""
 
 from __future__ import annotations
 
@@ -10,9 +10,10 @@ from scipy.spatial.transform import Rotation
 
 import mechscrew
 import urdf_ext
-from mechscrew import distances, kinematics
-from mechscrew.pipeline import pipeline_for
-from mechscrew.tolerance import DesignTolerance
+from mechscrew import kinematics
+from mechscrew.analysis import distances
+from mechscrew.analysis.pipeline import pipeline_for
+from mechscrew.analysis.tolerance import DesignTolerance
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
 

@@ -13,7 +13,7 @@ import pytest
 
 import mechscrew
 import urdf_ext
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 from urdf_ext import DescriptionError
 
 from .conftest import SHARED

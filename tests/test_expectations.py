@@ -15,8 +15,8 @@ import pytest
 
 import mechscrew
 import urdf_ext
-from mechscrew import expectations
-from mechscrew.cli import main
+from mechscrew.ci import expectations
+from mechscrew.cli.main import main
 from mechscrew.exceptions import ExpectationError
 
 from .conftest import MODELS

@@ -8,8 +8,8 @@ import pytest
 
 import mechscrew
 from mechscrew import analyse, from_pinocchio, installed_robots, load, minimal_constraints, pinocchio_constraints
+from mechscrew.design.export import LABELS
 from mechscrew.exceptions import ConfigurationError
-from mechscrew.export import LABELS
 from mechscrew.kinematics import anchor_constraint
 
 from .conftest import MODELS

@@ -1,4 +1,4 @@
-"""Generic configurations near a pose (mechscrew.generic)."""
+"""Generic configurations near a pose (mechscrew.analysis.generic)."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import numpy as np
 import mechscrew
 import urdf_ext
 from mechscrew import kinematics
-from mechscrew.closure import CLOSURE_TOL, residual_norm
-from mechscrew.generic import GENERIC_SAMPLES, generic_configurations, nearby_configurations
+from mechscrew.analysis.generic import GENERIC_SAMPLES, generic_configurations, nearby_configurations
+from mechscrew.closure.pose import CLOSURE_TOL, residual_norm
 
 from .conftest import MODELS
 

@@ -1,4 +1,4 @@
-"""Glob patterns (mechscrew._glob): glob's answers on plain trees, bounded on hostile ones."""
+"""Glob patterns (mechscrew.io.patterns): glob's answers on plain trees, bounded on hostile ones."""
 
 from __future__ import annotations
 
@@ -9,11 +9,11 @@ from pathlib import Path
 
 import pytest
 
-from mechscrew import _glob
-from mechscrew._registry import expand
-from mechscrew.cli import main
+from mechscrew.ci.project_config import read
+from mechscrew.cli.main import main
 from mechscrew.exceptions import PatternError
-from mechscrew.project_config import read
+from mechscrew.io import patterns as _glob
+from mechscrew.io.registry import expand
 from urdf_ext import DescriptionError
 
 from .conftest import MODELS

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import urdf_ext
-from mechscrew.graph import coupling_graph
+from mechscrew.davies.graph import coupling_graph
 
 from .conftest import MODELS
 
@@ -35,7 +35,7 @@ def test_four_bar_circuit_by_hand() -> None:
 
 def test_contracted_keeps_one_block(tmp_path) -> None:
     """Two four-bars on one ground with the second's joints contracted: the first four-bar's graph."""
-    from mechscrew.graph import contracted
+    from mechscrew.davies.graph import contracted
 
     from .test_suggest import _four_bars
 

@@ -1,4 +1,4 @@
-"""Idle freedoms (mechscrew.idle): candidate groups, intersections, the span, locking."""
+"""Idle freedoms (mechscrew.davies.idle): candidate groups, intersections, the span, locking."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 
 import urdf_ext
 from mechscrew import Pipeline, kinematics
-from mechscrew.idle import IdleSearch, intersection_matrix
+from mechscrew.davies.idle import IdleSearch, intersection_matrix
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
 from .conftest import MODELS
@@ -139,7 +139,7 @@ def test_a_group_is_decided_on_its_own_joints(tmp_path: Path) -> None:
 def test_candidate_groups_are_linear_in_a_ring(tmp_path: Path) -> None:
     """A planar ring of revolutes: every pair of its joints lies on the same loop, but only
     pairs at most REACH tree joints apart are tried, so the groups grow linearly."""
-    from mechscrew.idle import REACH
+    from mechscrew.davies.idle import REACH
 
     counts = []
     for n in (40, 80):
@@ -181,7 +181,7 @@ def test_coaxial_shortcut_is_the_accurate_test_at_any_threshold() -> None:
     # The cheap "certainly not on one screw" bound must never decide otherwise than the
     # accurate ‖u_i ∓ u_1‖ test, whatever the rank threshold: pairs of twists at angles from
     # 1e-10 to 1 rad, sizes up to 10³ apart, and both orientations.
-    from mechscrew.idle import _coaxial
+    from mechscrew.davies.idle import _coaxial
 
     rng = np.random.default_rng(11)
     n, pairs = 64, 40
@@ -216,7 +216,7 @@ def _twist(direction: tuple[float, float, float], point: tuple[float, float, flo
 def test_spins_are_rotations_about_one_line() -> None:
     """Rule (e): a rotation about a line is a spin; a translation and a screw are not; rotations
     about one point are all spins (3); a cylindrical pair's space {turn, slide along} holds one."""
-    from mechscrew.idle import spin_basis
+    from mechscrew.davies.idle import spin_basis
 
     turn = _twist((0.2, 0.3, 1.0), (0.1, -0.4, 0.2), 0.0)
     screw = _twist((0.2, 0.3, 1.0), (0.1, -0.4, 0.2), 0.05)
@@ -243,7 +243,7 @@ def test_a_slide_along_the_turns_axis_is_no_part_of_a_spin() -> None:
     """{turn about z, slide along x, slide along z}: ω·v = (turn)(slide z), a form of rank 2
     whose zero set is the two planes {turn, slide x} (spins about lines parallel to z) and
     {slide x, slide z} (translations only): the spins span 2, not 3."""
-    from mechscrew.idle import spin_basis
+    from mechscrew.davies.idle import spin_basis
 
     turn = _twist(Z, (0.0, 0.0, 0.0), 0.0)
     slide_x = np.concatenate([np.zeros(3), X])

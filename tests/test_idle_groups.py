@@ -1,4 +1,4 @@
-"""Which groups are tried for idle freedoms (mechscrew.idle_groups): bridges, reaching the
+"""Which groups are tried for idle freedoms (mechscrew.davies.idle_groups): bridges, reaching the
 ground, parts that hang from a group, and the candidates of trees, loops and braced legs."""
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 import mechscrew
 import urdf_ext
 from mechscrew import Pipeline
-from mechscrew.idle_groups import GroundReach, _bridges, candidate_groups
+from mechscrew.davies.idle_groups import GroundReach, _bridges, candidate_groups
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
 from ._builders import _generate, braced_sps
@@ -97,7 +97,7 @@ def test_a_floating_robot_is_held_through_its_free_joint() -> None:
 
 def test_a_braced_leg_is_tried_with_its_three_outside_links(tmp_path: Path) -> None:
     model = _load(tmp_path, braced_sps())
-    graph = mechscrew.graph.coupling_graph(model)
+    graph = mechscrew.coupling_graph(model)
     sizes = np.bincount(Pipeline(model).freedom_edge, minlength=len(graph.edge_names))
     found, reach = candidate_groups(graph, sizes, 6)
     leg = [c for c in found if {graph.node_names[v] for v in c.nodes} == {"cylinder", "piston"}]
@@ -195,7 +195,7 @@ def test_reaching_the_ground_avoids_the_group(tmp_path: Path) -> None:
         JointSpec("R5", "revolute", "b", "d", (1.5, 1.0, 0.0), Z),
     ))
     model = _load(tmp_path, spec)
-    graph = mechscrew.graph.coupling_graph(model)
+    graph = mechscrew.coupling_graph(model)
     index = {name: k for k, name in enumerate(graph.node_names)}
     edge = {name: k for k, name in enumerate(graph.edge_names)}
     reach = GroundReach(graph, np.ones(len(graph.edge_names), dtype=bool))

@@ -6,7 +6,7 @@ import numpy as np
 
 import mechscrew
 import urdf_ext
-from mechscrew.inputs import independent_inputs
+from mechscrew.davies.inputs import independent_inputs
 
 from .conftest import MODELS
 

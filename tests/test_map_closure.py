@@ -1,4 +1,4 @@
-"""Closure of a map's configurations by continuation (mechscrew.map_closure)."""
+"""Closure of a map's configurations by continuation (mechscrew.closure.grid)."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import urdf_ext
-from mechscrew.closure import close
-from mechscrew.workspace_map import workspace_map
+from mechscrew.analysis.map.workspace import workspace_map
+from mechscrew.closure.pose import close
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
 
@@ -19,7 +19,7 @@ def test_the_first_column_closed_in_pieces_changes_nothing_but_rounding(monkeypa
     """A 2-D map's first column is closed a piece at a time (so the first chunks start early):
     pieces of 2 points give the counts of one piece, configurations within the closure's
     tolerance, and bit for bit the same map whatever the chunk size."""
-    module = importlib.import_module("mechscrew.map_closure")
+    module = importlib.import_module("mechscrew.closure.grid")
     model = urdf_ext.load(MODELS / "tsai_3upu_base_plane.urdf")
     grid = {"UA0_r0": np.linspace(-0.25, 0.25, 9), "P0": np.linspace(-0.125, 0.125, 3)}
     whole = workspace_map(model, grid)

@@ -36,8 +36,8 @@ import pytest
 
 import mechscrew
 import urdf_ext
-from mechscrew.cli import main
-from mechscrew.result import Counts
+from mechscrew.cli.main import main
+from mechscrew.davies.result import Counts
 from urdf_ext import _xml
 from urdf_ext._mjcf_include import expand_includes
 from urdf_ext.exceptions import UrdfExtError

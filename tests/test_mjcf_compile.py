@@ -8,7 +8,7 @@ import pytest
 from lxml import etree
 
 import urdf_ext
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 from urdf_ext import _xml
 from urdf_ext._mjcf_compile import compile_mjcf
 from urdf_ext._mjcf_include import expand_includes

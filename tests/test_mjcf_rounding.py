@@ -16,7 +16,7 @@ import pytest
 
 import mechscrew
 import urdf_ext
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 from urdf_ext import _xml
 from urdf_ext._mjcf_rounding import site_loop_rounding
 

@@ -24,10 +24,11 @@ from scipy.spatial.transform import Rotation
 
 import mechscrew
 import urdf_ext
-from mechscrew import kinematics, near
-from mechscrew.cli import main
-from mechscrew.near import DesignTolerance
-from mechscrew.pipeline import Pipeline, pipeline_for
+from mechscrew import kinematics
+from mechscrew.analysis import near
+from mechscrew.analysis.near import DesignTolerance
+from mechscrew.analysis.pipeline import Pipeline, pipeline_for
+from mechscrew.cli.main import main
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
 _LINKS = {"O": ("ground", "crank"), "A": ("crank", "coupler"), "B": ("coupler", "rocker"), "D": ("rocker", "ground")}
@@ -339,7 +340,7 @@ def test_sweep_reports_near_singular_stretches(tmp_path: Path, capsys: pytest.Ca
 def test_a_tolerance_beyond_first_order_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
     """Distances are searched up to 0.3 rad (FAR_DISTANCE): a larger tolerance would claim
     that nothing changes within it without having looked, so it is refused in one line."""
-    from mechscrew.cli import main
+    from mechscrew.cli.main import main
 
     assert main(["check", "five_bar", "--lambda", "3", "--tolerance", "0.5"]) == 2
     err = capsys.readouterr().err.strip().splitlines()

@@ -10,9 +10,9 @@ import pytest
 
 import urdf_ext
 from mechscrew import Pipeline, kinematics
-from mechscrew.graph import coupling_graph
-from mechscrew.network import ReducedNetwork, action, motion, motion_stack
-from mechscrew.rank import rank, rank_matrices
+from mechscrew.davies.graph import coupling_graph
+from mechscrew.davies.network import ReducedNetwork, action, motion, motion_stack
+from mechscrew.davies.rank import rank, rank_matrices
 from mechscrew.utils import DEFAULT
 from urdf_ext.writer import to_urdfplus
 

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import pytest
 
-from mechscrew import _output
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 from mechscrew.exceptions import OutputError
+from mechscrew.io import output as _output
 
 from ._hostile import one_error_line
 from .conftest import MODELS

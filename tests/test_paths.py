@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from mechscrew import _paths, bundled_models, installed_robots, load, robots_dir
+from mechscrew import bundled_models, installed_robots, load, robots_dir
+from mechscrew.io import names as _paths
 
 
 @pytest.fixture(autouse=True)

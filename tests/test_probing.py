@@ -13,7 +13,7 @@ import pytest
 import trimesh
 
 import urdf_ext
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 from urdf_ext.visuals import read_visuals
 
 from ._hostile import XACRO_NS, one_error_line, write, xacro_robot

@@ -9,8 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from mechscrew import cli, project_config
-from mechscrew.cli import main
+from mechscrew.ci import project_config
+from mechscrew.cli import main as cli
+from mechscrew.cli.main import main
 from urdf_ext import DescriptionError
 
 from .conftest import MODELS, ROOT

@@ -14,13 +14,13 @@ import tomllib
 
 import pytest
 
-from mechscrew import cli
+from mechscrew.cli import main as cli
 
 from .conftest import MODELS
 
 # Inner runs load only the plugin under test (not every installed plugin: faster, and the
 # plugin is then registered once whether or not mechscrew is installed with its entry point).
-PLUGIN = ["-p", "mechscrew.pytest_plugin", "-p", "no:cacheprovider"]
+PLUGIN = ["-p", "mechscrew.ci.pytest_plugin", "-p", "no:cacheprovider"]
 FOUR_BAR = (MODELS / "four_bar.urdf").read_text()
 FIVE_BAR = (MODELS / "five_bar.urdf").read_text()
 
@@ -158,7 +158,7 @@ def test_by_hand():
 
 def test_project_suite_checks_models_and_robots(pytestconfig: pytest.Config) -> None:
     """The project's own [tool.mechscrew] (pyproject.toml) lists every bundled model and the robots."""
-    from mechscrew import project_config
+    from mechscrew.ci import project_config
 
     config = project_config.read(MODELS.parent / "pyproject.toml")
     assert config is not None
@@ -167,8 +167,8 @@ def test_project_suite_checks_models_and_robots(pytestconfig: pytest.Config) -> 
     assert {"ur5", "cassie", "solo12", "talos", "models/four_bar.urdf[lambda=3]"} <= set(names)
     # Registered through the pytest11 entry point, and running in this very suite.
     declared = tomllib.loads((MODELS.parent / "pyproject.toml").read_text())["project"]["entry-points"]["pytest11"]
-    assert declared == {"mechscrew": "mechscrew.pytest_plugin"}
-    assert any(getattr(p, "__name__", "") == "mechscrew.pytest_plugin"
+    assert declared == {"mechscrew": "mechscrew.ci.pytest_plugin"}
+    assert any(getattr(p, "__name__", "") == "mechscrew.ci.pytest_plugin"
                for p in pytestconfig.pluginmanager.get_plugins())
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mechscrew.rank import GRAM_RATIO, rank, rank_and_null_space, rank_matrices, singular_values, svd_stack
+from mechscrew.davies.rank import GRAM_RATIO, rank, rank_and_null_space, rank_matrices, singular_values, svd_stack
 from mechscrew.utils import DEFAULT, Tolerances
 
 

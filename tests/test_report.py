@@ -9,9 +9,10 @@ from pathlib import Path
 
 import pytest
 
-from mechscrew import analyse, load, report
-from mechscrew.cli import main
-from mechscrew.result import Counts
+from mechscrew import analyse, load
+from mechscrew.cli.main import main
+from mechscrew.davies.result import Counts
+from mechscrew.report import check as report
 
 
 def _counts(loops: int, mobility: int, redundant: int) -> Counts:
@@ -83,8 +84,8 @@ def test_singular_line_names_every_field_that_differs_and_only_those() -> None:
 
 
 def test_idle_motions_are_worded_as_spins_screws_or_slides() -> None:
-    from mechscrew.result import IdleFreedom
-    from mechscrew.screws import ScrewAxis
+    from mechscrew.davies.result import IdleFreedom
+    from mechscrew.davies.screws import ScrewAxis
 
     spin = IdleFreedom("rod", ("S1", "S2"), ScrewAxis((1.0, 0.0, 0.0), (0.0, 0.5, 0.0), 0.0))
     assert report.describe_idle(spin) == "rod turns alone about the line through (0, 0.5, 0) along (1, 0, 0) (S1, S2)"

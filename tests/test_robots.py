@@ -7,7 +7,7 @@ import glob
 import pytest
 
 import mechscrew
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 
 ROBOTS_DIR = mechscrew.robots_dir()
 NAMES = sorted(mechscrew.ROBOTS)

@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mechscrew import validate
-from mechscrew.cli import main
+from mechscrew.cli.main import main
+from mechscrew.io import validate
 
 from .conftest import MODELS, ROOT
 

@@ -1,4 +1,4 @@
-"""Independent configurations (mechscrew.sample) and paths that are not paths (sweep)."""
+"""Independent configurations (mechscrew.analysis.sample) and paths that are not paths (sweep)."""
 
 from __future__ import annotations
 
@@ -87,7 +87,7 @@ def test_sweep_over_unrelated_samples_says_they_are_not_a_path() -> None:
 
 
 def test_cli_sweep_notes_a_trajectory_that_is_not_a_path(tmp_path, capsys) -> None:
-    from mechscrew.cli import main
+    from mechscrew.cli.main import main
 
     model = urdf_ext.load(MODELS / "delta.urdf")
     rng = np.random.default_rng(2)

@@ -9,7 +9,7 @@ import pytest
 
 import urdf_ext
 from mechscrew import kinematics
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 
 from .conftest import MODELS
 
@@ -47,7 +47,8 @@ def test_unclosed_configurations_are_null_and_empty(tmp_path) -> None:
     """A four-bar whose coupler is 10 m too short for its rocker closes nowhere: every count null, every cell empty."""
     import numpy as np
 
-    from mechscrew import load, sample, sample_report
+    from mechscrew import load, sample
+    from mechscrew.report import sample as sample_report
 
     text = (MODELS / "four_bar.urdf").read_text().replace(
         '<successor link="rocker"><origin xyz="0.38167563200882704', '<successor link="rocker"><origin xyz="10.38')
@@ -65,7 +66,7 @@ def test_unclosed_configurations_are_null_and_empty(tmp_path) -> None:
 def test_open_poses_are_marked_and_said(tmp_path, capsys) -> None:
     """Without --close, a four-bar's crank turned alone leaves pin B apart: closed 0 with its residual in the
     CSV and the JSON (valid against mechscrew.sample/1), and the text says how many are open and how far."""
-    from mechscrew import schemas
+    from mechscrew.report import schemas
 
     model = urdf_ext.load(MODELS / "four_bar.urdf")
     qs = np.stack([model.q_ref] + [kinematics.set_joint_values(model, model.q_ref, {"O": a}) for a in (0.1, 0.4)])

@@ -9,11 +9,14 @@ from importlib import resources
 import jsonschema
 import pytest
 
-from mechscrew import analyse, load, report, schemas, sweep_report
+from mechscrew import analyse, load
+from mechscrew.report import check as report
+from mechscrew.report import schemas
+from mechscrew.report import sweep as sweep_report
 
 
 def test_every_contract_has_a_valid_schema_beside_the_package() -> None:
-    folder = resources.files("mechscrew.schemas")
+    folder = resources.files("mechscrew.report.schemas")
     for name, file in schemas.FILES.items():
         document = json.loads(folder.joinpath(file).read_text(encoding="utf-8"))
         jsonschema.Draft202012Validator.check_schema(document)

@@ -17,7 +17,7 @@ import pytest
 import mechscrew
 import urdf_ext
 from mechscrew import kinematics
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 
 from .conftest import SHARED
 

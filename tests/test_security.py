@@ -17,9 +17,9 @@ import pytest
 from lxml import etree
 
 import urdf_ext
-from mechscrew._output import safe_stem
-from mechscrew._text import escape_controls
-from mechscrew.cli import main
+from mechscrew.cli.main import main
+from mechscrew.io.output import safe_stem
+from mechscrew.io.text import escape_controls
 from urdf_ext import _safe_eval
 from urdf_ext._xacro import _sandbox_environment, expand
 

@@ -8,9 +8,9 @@ import pytest
 import mechscrew
 import urdf_ext
 from mechscrew import kinematics
-from mechscrew.closure import CLOSURE_TOL, residual_norm
-from mechscrew.pipeline import pipeline_for
-from mechscrew.stack_closure import close_stack
+from mechscrew.analysis.pipeline import pipeline_for
+from mechscrew.closure.pose import CLOSURE_TOL, residual_norm
+from mechscrew.closure.stack import close_stack
 
 from .conftest import MODELS
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 import urdf_ext
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 from urdf_ext.exceptions import DescriptionError
 
 _URDF_WITH_GAZEBO_LOOP = """<robot name="q">
@@ -43,7 +43,7 @@ def test_a_numerical_warning_is_one_line_of_mechscrews(monkeypatch: pytest.Monke
     now it is one 'mechscrew: warning:' line before the result, and none with an error line."""
     import numpy as np
 
-    from mechscrew import cli
+    from mechscrew.cli import main as cli
 
     from .conftest import MODELS
 
@@ -72,7 +72,7 @@ def test_ball_centres_stay_finite_without_a_warning_for_a_degenerate_axis() -> N
     'invalid value encountered in divide' on stderr. The centre is then marked invalid."""
     import numpy as np
 
-    from mechscrew.idle import _ball_centres
+    from mechscrew.davies.idle import _ball_centres
 
     twists = np.zeros((1, 6, 3))
     twists[0, 0, 0] = 1.0  # one rotation about x through the origin; the other two axes are zero

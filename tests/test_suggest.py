@@ -14,12 +14,12 @@ from lxml import etree
 import mechscrew
 import urdf_ext
 from mechscrew import kinematics
-from mechscrew.cli import main
+from mechscrew.cli.main import main
+from mechscrew.design.export import minimal_constraints, pinocchio_constraints, to_mjcf, to_urdfplus_text
+from mechscrew.design.reshetov import reshetov
+from mechscrew.design.suggest import Suggestion, suggest
 from mechscrew.exceptions import OutputError
-from mechscrew.export import minimal_constraints, pinocchio_constraints, to_mjcf, to_urdfplus_text
-from mechscrew.reshetov import reshetov
-from mechscrew.suggest import Suggestion, suggest
-from mechscrew.suggest_report import to_text
+from mechscrew.report.suggest import to_text
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
 from ._builders import block_on_table
@@ -240,7 +240,7 @@ def _counts(model: urdf_ext.ClosedLoopModel) -> tuple[int, ...]:
 
 def _rewritten(model: urdf_ext.ClosedLoopModel, path: Path) -> urdf_ext.ClosedLoopModel:
     """The model written back unchanged by the rewriter (suggest's and export's path) and read again."""
-    from mechscrew.rewrite import joint_geometry, rewritten_spec
+    from mechscrew.design.rewrite import joint_geometry, rewritten_spec
 
     js = kinematics.screws(model, model.q_ref, centres=True)
     path.write_text(to_urdfplus(rewritten_spec(model, joint_geometry(model, model.q_ref, js), (), (-1, -1, -1))))
@@ -492,8 +492,8 @@ def test_every_upgrade_contains_the_pair(kind: str) -> None:
     sphere-in-cylinder → point contact a normal across its axis, E → point contact E's normal."""
     from types import SimpleNamespace
 
-    from mechscrew.rewrite import FREEDOMS, JointGeometry
-    from mechscrew.suggest import UPGRADES, _freedoms, _options
+    from mechscrew.design.rewrite import FREEDOMS, JointGeometry
+    from mechscrew.design.suggest import UPGRADES, _freedoms, _options
 
     point, axis = np.array([0.3, -0.2, 0.5]), np.array([0.0, 0.6, 0.8])
     axis2 = np.array([1.0, 0.0, 0.0]) if kind == "universal" else None
@@ -557,9 +557,10 @@ def test_each_headline_agrees_with_its_table(name: str) -> None:
     """The headline's F and C before → after are the table's; removals say constraints released, not freedoms."""
     import re
 
-    from mechscrew import load, suggest_report
-    from mechscrew.reshetov import reshetov
-    from mechscrew.suggest import suggest
+    from mechscrew import load
+    from mechscrew.design.reshetov import reshetov
+    from mechscrew.design.suggest import suggest
+    from mechscrew.report import suggest as suggest_report
 
     model = load(name)
     result = suggest(model, limit=3)
@@ -625,7 +626,7 @@ def test_independent_loops_are_screened_apart(tmp_path: Path, monkeypatch: pytes
     """Each block of loops is screened on its own joints (20 independent four-bars took 130 s,
     each change set counted on the whole mechanism; now 19 s, 40 in 38 s): the idle search of a
     change set sees one four-bar's four joints, the whole mechanism only for the sets verified."""
-    from mechscrew import _screen as screen_module
+    from mechscrew.design import screen as screen_module
 
     seen: list[int] = []
     real = screen_module.IdleSearch

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 from urdf_ext.writer import to_urdfplus
 
 from ._builders import _generate
@@ -86,7 +86,8 @@ def test_bad_plot_suffix(capsys) -> None:
 
 def test_unclosed_samples_are_null_in_json_and_empty_in_csv(capsys) -> None:
     """four_bar's rocker D cannot turn round: of 30 samples over a turn, 18 do not close (never -1)."""
-    from mechscrew import load, sweep, sweep_report
+    from mechscrew import load, sweep
+    from mechscrew.report import sweep as sweep_report
 
     result = sweep(load("four_bar"), {"D": np.linspace(0.0, 6.28, 30)})
     data = sweep_report.to_dict(result)
@@ -148,7 +149,9 @@ def test_a_four_bar_swept_as_given_far_from_assembly_is_open(capsys) -> None:
     """Without closure the crank turned alone from 0.5 to 1.5 rad leaves pin B apart at every sample: none
     is closed, each keeps its residual (the closed form of the gap), none has counts or a transition; closed
     by continuation, every sample closes and has the four-bar's counts."""
-    from mechscrew import load, schemas, sweep, sweep_report
+    from mechscrew import load, sweep
+    from mechscrew.report import schemas
+    from mechscrew.report import sweep as sweep_report
 
     model = load("four_bar")
     turns = np.linspace(0.5, 1.5, 5)
@@ -212,7 +215,8 @@ def test_assembled_sweeps_as_given_are_unchanged(build: str, tmp_path: Path) -> 
     """Where the poses close as given (a joint outside the four-bar's loop driven, an open tree), a sweep
     without closure reports exactly what one with closure does: the same JSON, CSV and text, no sample
     open and no note."""
-    from mechscrew import sweep, sweep_report
+    from mechscrew import sweep
+    from mechscrew.report import sweep as sweep_report
 
     from ._builders import four_bar_with_tip, mimic_pair
 

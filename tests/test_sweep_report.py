@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 import urdf_ext
-from mechscrew import kinematics, sweep, sweep_report
+from mechscrew import kinematics, sweep
+from mechscrew.report import sweep as sweep_report
 
 from .conftest import MODELS
 

@@ -9,8 +9,8 @@ import pytest
 
 import mechscrew
 import urdf_ext
-from mechscrew import view
-from mechscrew.cli import main
+from mechscrew.cli.main import main
+from mechscrew.view import html as view
 
 from .conftest import MODELS
 

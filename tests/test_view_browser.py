@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mechscrew import browser
-from mechscrew.cli import main
+from mechscrew.cli.main import main
+from mechscrew.view import browser
 
 from .conftest import MODELS
 

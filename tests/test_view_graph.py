@@ -10,7 +10,7 @@ import pytest
 
 import mechscrew
 import urdf_ext
-from mechscrew.view_graph import draw_graph
+from mechscrew.view.graph import draw_graph
 from urdf_ext.writer import to_urdfplus
 
 from ._builders import _generate, block_on_table
@@ -44,7 +44,7 @@ def test_forty_loop_chain_is_drawn_block_by_block(tmp_path: Path) -> None:
     drawing = _drawing(model)
     assert (drawing.nodes, drawing.edges, drawing.blocks) == (121, 160, 40)
     if importlib.util.find_spec("meshcat") is not None:
-        from mechscrew.view import page
+        from mechscrew.view.html import page
 
         assert len(page(mechscrew.analyse(model), model).html.encode()) < 20e6
 

@@ -8,7 +8,7 @@ import numpy as np
 
 import mechscrew
 import urdf_ext
-from mechscrew.view_scene import scene
+from mechscrew.view.scene import scene
 
 from ._builders import four_bar
 from .conftest import MODELS

@@ -15,10 +15,10 @@ import pytest
 import mechscrew
 import urdf_ext
 from mechscrew import kinematics
-from mechscrew.cli import main
-from mechscrew.closure import CLOSURE_TOL, residual_norm
+from mechscrew.analysis.map.workspace import CLASSES, parse_grid, read_map, workspace_map
+from mechscrew.cli.main import main
+from mechscrew.closure.pose import CLOSURE_TOL, residual_norm
 from mechscrew.exceptions import OutputError, TrajectoryError
-from mechscrew.workspace_map import CLASSES, parse_grid, read_map, workspace_map
 
 from ._builders import four_bar
 
@@ -187,7 +187,7 @@ def test_a_parquet_column_name_is_refused_before_any_work(tmp_path: Path, monkey
     text = (MODELS / "four_bar.urdf").read_text().replace('"O"', '"code"')
     (tmp_path / "m.urdf").write_text(text)
     model = urdf_ext.load(tmp_path / "m.urdf")
-    monkeypatch.setattr(sys.modules["mechscrew.workspace_map"], "_run", lambda *a: pytest.fail("computed"))
+    monkeypatch.setattr(sys.modules["mechscrew.analysis.map.workspace"], "_run", lambda *a: pytest.fail("computed"))
     with pytest.raises(OutputError, match="'code' has the name of a Parquet column"):
         workspace_map(model, {"code": np.linspace(0, 1, 5)}, output=tmp_path / "m.parquet")
     assert list(tmp_path.iterdir()) == [tmp_path / "m.urdf"]
@@ -195,7 +195,7 @@ def test_a_parquet_column_name_is_refused_before_any_work(tmp_path: Path, monkey
 
 _SERIAL_AND_PARALLEL = """
 import numpy as np, urdf_ext
-from mechscrew.workspace_map import workspace_map
+from mechscrew.analysis.map.workspace import workspace_map
 
 if __name__ == "__main__":
     model = urdf_ext.load({model!r})
@@ -242,7 +242,7 @@ def test_scattered_samples_closed_by_chains_of_neighbours_as_if_alone(monkeypatc
     """150 crank angles in random order, 10 chains of 16 neighbours (Morton order): the same counts and
     configurations as each sample closed alone from the reference pose, written back in the given
     order, and bit for bit the same whatever the chunk size."""
-    module = importlib.import_module("mechscrew.workspace_map")  # the module (the package's name is the function)
+    module = importlib.import_module("mechscrew.analysis.map.workspace")
     model = urdf_ext.load(MODELS / "four_bar.urdf")
     crank = np.random.default_rng(5).uniform(-0.5, 0.5, 150)
     chained = workspace_map(model, samples={"O": crank})
@@ -263,7 +263,7 @@ def test_scattered_samples_closed_by_chains_of_neighbours_as_if_alone(monkeypatc
 
 
 def test_morton_order_puts_neighbours_together() -> None:
-    from mechscrew.sample_order import morton_order
+    from mechscrew.analysis.map.order import morton_order
 
     points = np.array([[0.0, 0.0], [1.0, 1.0], [0.0, 1.0], [1.0, 0.0], [0.1, 0.1]])
     assert morton_order(points).tolist() == [0, 4, 3, 2, 1]  # x in the lower bit of each pair: (1, 0) before (0, 1)
@@ -314,7 +314,8 @@ def test_a_broken_coupling_is_open_on_a_map(tmp_path: Path) -> None:
 def test_an_assembled_map_as_given_is_unchanged(tmp_path: Path) -> None:
     """A joint outside the four-bar's loop driven: every cell closes as given, and the map without closure
     holds exactly the columns and summary of the map with closure (no class or note added)."""
-    from mechscrew import workspace_map_io, workspace_map_report
+    from mechscrew.analysis.map import files as workspace_map_io
+    from mechscrew.report import map as workspace_map_report
 
     from ._builders import four_bar_with_tip
 

@@ -14,10 +14,10 @@ import pytest
 
 import mechscrew
 import urdf_ext
-from mechscrew import workspace_map_dask
-from mechscrew.cli import main
+from mechscrew.analysis.map import cluster as workspace_map_dask
+from mechscrew.analysis.map.workspace import read_map, workspace_map
+from mechscrew.cli.main import main
 from mechscrew.exceptions import ConfigurationError
-from mechscrew.workspace_map import read_map, workspace_map
 
 distributed = pytest.importorskip("distributed")
 da = pytest.importorskip("dask.array")
@@ -120,7 +120,7 @@ def test_a_lazy_map_is_backed_by_the_file(tsai: urdf_ext.ClosedLoopModel, tmp_pa
                                           monkeypatch: pytest.MonkeyPatch) -> None:
     if suffix == ".parquet":
         pytest.importorskip("pyarrow")
-        from mechscrew import workspace_map_io
+        from mechscrew.analysis.map import files as workspace_map_io
 
         monkeypatch.setattr(workspace_map_io, "ROW_GROUP", 6)
     whole = workspace_map(tsai, GRID, output=tmp_path / f"m{suffix}")

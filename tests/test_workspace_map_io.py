@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 
 import urdf_ext
-from mechscrew import workspace_map_io
-from mechscrew.cli import main
+from mechscrew.analysis.map import files as workspace_map_io
+from mechscrew.analysis.map.workspace import CLASSES, SCHEMA, read_map, workspace_map
+from mechscrew.cli.main import main
 from mechscrew.exceptions import OutputError
-from mechscrew.workspace_map import CLASSES, SCHEMA, read_map, workspace_map
 
 pq = pytest.importorskip("pyarrow.parquet")
 

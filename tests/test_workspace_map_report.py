@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 import urdf_ext
-from mechscrew import kinematics, workspace_map_report
-from mechscrew.workspace_map import workspace_map
+from mechscrew import kinematics
+from mechscrew.analysis.map.workspace import workspace_map
+from mechscrew.report import map as workspace_map_report
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
 PNG = b"\x89PNG\r\n\x1a\n"

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 from urdf_ext import _safe_eval, _xacro_sandbox
 
 from ._hostile import one_error_line, run_cli, write, xacro_robot

@@ -8,7 +8,7 @@ import pytest
 from lxml import etree
 
 import urdf_ext
-from mechscrew.cli import main
+from mechscrew.cli.main import main
 from urdf_ext._xacro_origins import SourceLines
 
 NS = 'xmlns:xacro="http://ros.org/wiki/xacro"'

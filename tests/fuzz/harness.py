@@ -92,7 +92,7 @@ def corpus() -> list[Seed]:
             seeds.append(Seed(path, "urdf"))
         elif path.suffix == ".toml":
             seeds.append(Seed(path, "toml", str(table)))
-    from mechscrew._registry import installed_robots
+    from mechscrew.io.registry import installed_robots
 
     robots = installed_robots()
     for path in sorted((ROOT / "models" / "contacts").glob("*.toml")):
@@ -113,7 +113,7 @@ def _trajectory_csv() -> bytes:
 
 def _trajectory_array() -> np.ndarray:
     import urdf_ext
-    from mechscrew import closure
+    from mechscrew.closure import pose as closure
 
     model = urdf_ext.load(ROOT / "models" / "four_bar.urdf")
     return np.array([closure.close(model, model.q_ref).q for _ in range(4)], dtype=float)
@@ -265,7 +265,7 @@ def _classify(code: int | None, out: str, err: str, c_out: str, c_err: str) -> t
 
 def run_case(case: Case, directory: Path, time_limit: float = DEFAULT_TIME_LIMIT) -> Outcome:
     """Write the case's files in ``directory`` and run the CLI on them in-process."""
-    from mechscrew.cli import main
+    from mechscrew.cli.main import main
 
     for name, data in case.files.items():
         (directory / name).write_bytes(data)

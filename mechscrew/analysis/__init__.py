@@ -1,0 +1,1 @@
+"""The analysis: the one pipeline, the check at a pose, nearness, actuation, samples, sweeps, transitions, maps."""

@@ -1,0 +1,379 @@
+"""Configuration sweeps and trajectories: the state of constraint along a motion.
+
+:func:`sweep` treats its samples as a **path**: it analyses them through the one
+pipeline (:class:`~mechscrew.analysis.pipeline.Pipeline`), closes each from the previous one when
+asked (continuation, the driven joints held), and locates the **transitions** between
+neighbours (:mod:`mechscrew.analysis.transitions`): where a rank changes between two samples
+(bisection), where a rank margin dips to zero between samples (an isolated singular
+pose: golden-section search on the smallest kept singular value), and where closure is
+lost (the end of the driven joint's range, by bisection). Each is classified:
+
+- ``constraint singularity``: F_N or C_N of the whole mechanism changes (bifurcation);
+- ``actuation singularity``: with the actuated (by default the driven) joints locked,
+  the rest is no longer rigid;
+- ``idle change``: the number of idle freedoms changes;
+
+and, at singular poses, the extra freedom is called **finite** when stepping along it
+and re-closing keeps the rank (a continuous motion exists), **instantaneous** otherwise.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from mechscrew import kinematics
+from mechscrew.analysis.actuation import actuated_freedoms, declared_actuated
+from mechscrew.analysis.distances import stack_distances
+from mechscrew.analysis.pipeline import pipeline_for
+from mechscrew.analysis.tolerance import DEFAULT_TOLERANCE, DesignTolerance
+from mechscrew.analysis.transitions import KEYS, Runner, Transition, locate
+from mechscrew.closure.as_given import given_closure, open_poses
+from mechscrew.exceptions import ClosureError, ConfigurationError, TrajectoryError
+from mechscrew.io import validate
+from mechscrew.io.trajectory import read_trajectory
+from mechscrew.utils import DEFAULT, Tolerances, one_thread, readonly
+from urdf_ext import ClosedLoopModel
+
+__all__ = ["PATH_STEP", "SCHEMA", "Stretch", "Sweep", "Transition", "read_trajectory", "sweep"]
+
+SCHEMA = "mechscrew.sweep/1"
+#: Largest step between neighbouring samples of a path [rad, lengths scaled by the model's size].
+PATH_STEP = 0.5
+
+
+@dataclass(frozen=True)
+class Stretch:
+    """A near-singular stretch: consecutive samples where a decision is within the tolerance.
+
+    Attributes:
+        first: First sample of the stretch.
+        last: Last sample of the stretch.
+        start: Fractional sample index where it begins, located by bisection between the
+            samples on either side (as transitions are; interpolated in log distance where
+            closure fails or beyond the first 64 ends); the first sample when it starts there.
+        stop: Fractional sample index where it ends.
+        closest: Smallest distance along it [rad, lengths / L].
+        at: Sample of the smallest distance.
+    """
+
+    first: int
+    last: int
+    start: float
+    stop: float
+    closest: float
+    at: int
+
+
+#: Most stretch ends located by bisection; further ones are interpolated in log distance.
+_LOCATED = 64
+
+
+def _stretches(distance: np.ndarray, near: np.ndarray, limit: float,
+               edge: Callable[[int, int], float | None] | None = None) -> tuple[Stretch, ...]:
+    """Runs of near samples, each end located between the samples on either side: by ``edge(a, b)``
+    (a bisection from the far sample a to the near sample b, giving the fractional index, or
+    ``None``), else where the log distance crosses ``limit``."""
+    out = []
+    n = near.size
+    located = 0
+
+    def cross(a: int, b: int) -> float:
+        nonlocal located
+        if edge is not None and located < _LOCATED:
+            located += 1
+            found = edge(a, b)
+            if found is not None:
+                return found
+        da, db = distance[a], distance[b]
+        if not (np.isfinite(da) and np.isfinite(db) and da > 0 and db > 0 and da != db):
+            return float(b)
+        t = (np.log(limit) - np.log(da)) / (np.log(db) - np.log(da))
+        return float(a + min(max(t, 0.0), 1.0) * (b - a))
+
+    k = 0
+    while k < n:
+        if not near[k]:
+            k += 1
+            continue
+        first = k
+        while k + 1 < n and near[k + 1]:
+            k += 1
+        last = k
+        start = cross(first - 1, first) if first > 0 else float(first)
+        stop = cross(last + 1, last) if last + 1 < n else float(last)
+        finite = np.where(np.isfinite(distance[first:last + 1]), distance[first:last + 1], np.inf)
+        at = first + int(np.argmin(finite))
+        out.append(Stretch(first, last, start, stop, float(distance[at]), at))
+        k += 1
+    return tuple(out)
+
+
+def _edge_finder(runner: Runner, values: np.ndarray, full: np.ndarray | None, q: np.ndarray, closed: np.ndarray,
+                 gaps: np.ndarray, tolerance: DesignTolerance) -> Callable[[int, int], float | None]:
+    """Bisection of where a decision comes within the tolerance, between a far and a near sample."""
+    pipeline, model = runner.pipeline, runner.model
+
+    def is_near(q_at: np.ndarray) -> bool:
+        js = kinematics.screws(model, q_at[None], centres=True)
+        result = pipeline.evaluate(js, spectra=True)
+        return bool(stack_distances(pipeline, js, np.asarray(result.motion.blocks), tolerance, result.spectra)[2][0]
+                    != 0)
+
+    def edge(a: int, b: int) -> float | None:
+        lo_k = min(a, b)
+        if not (closed[a] and closed[b]) or gaps[lo_k]:
+            return None
+        span = float(np.max(np.abs(values[lo_k + 1] - values[lo_k]))) if full is None else 1.0
+        tol_s = validate.location_tol(runner.tol, span, values)
+        far, close_, q_far = 0.0, 1.0, q[a]  # s from a (far) towards b (near)
+        while close_ - far > tol_s:
+            mid = 0.5 * (far + close_)
+            s = mid if b > a else 1.0 - mid  # position between lo_k and lo_k + 1
+            v = values[lo_k] + s * (values[lo_k + 1] - values[lo_k]) if full is None else None
+            target = None if full is None else kinematics.interpolate(model, full[lo_k], full[lo_k + 1], s)
+            try:
+                q_mid = runner.configure(q_far, v, target)
+            except ClosureError:
+                return None
+            if is_near(q_mid):
+                close_ = mid
+            else:
+                far, q_far = mid, q_mid
+        return float(a + close_ * (b - a))
+
+    return edge
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """Result of :func:`sweep`: arrays with one entry per sample, and the transitions.
+
+    Counts of samples that are not closed are −1, their margins NaN: those that could not be
+    closed, and those analysed as given (``close=False``) whose loops or couplings are open
+    (:attr:`open`, :func:`mechscrew.closure.as_given.given_closure`), which keep their residual. ``gaps`` lists
+    the samples k whose successor k + 1 is too far away (more than :data:`PATH_STEP` rad,
+    lengths scaled by the model's size) for the samples to be a path: no transition is
+    searched between them (analyse independent configurations with :func:`mechscrew.analysis.sample`).
+    """
+
+    model: str
+    source: str
+    driven: tuple[str, ...]
+    actuated: tuple[str, ...]
+    values: np.ndarray
+    q: np.ndarray
+    closed: np.ndarray
+    net_freedom: np.ndarray
+    redundant_constraints: np.ndarray
+    idle: np.ndarray
+    locked_remaining: np.ndarray
+    margin: np.ndarray
+    locked_margin: np.ndarray
+    residual: np.ndarray
+    singular: np.ndarray
+    transitions: tuple[Transition, ...]
+    gaps: tuple[int, ...] = ()
+    distance: np.ndarray | None = None
+    near: np.ndarray | None = None
+    stretches: tuple[Stretch, ...] = ()
+    tolerance: DesignTolerance = DEFAULT_TOLERANCE
+
+    @property
+    def is_path(self) -> bool:
+        """Whether every pair of neighbouring samples is close enough to search between."""
+        return not self.gaps
+
+    @property
+    def open(self) -> np.ndarray:
+        """(N,) samples analysed as given whose loops or couplings are open (not closed, a finite
+        residual); those that could not be closed are not among them."""
+        return open_poses(self.closed, self.residual)
+
+    def __len__(self) -> int:
+        return int(self.q.shape[0])
+
+
+def _gaps(model: ClosedLoopModel, q: np.ndarray, measured: np.ndarray, driven: tuple[str, ...], values: np.ndarray,
+          length: float) -> np.ndarray:
+    """(N − 1,) whether sample k + 1 is too far from sample k for the two to be a path.
+
+    Driven sweeps are measured in the driven values, given configurations in the joint
+    motion between them where ``measured`` (closed, or taken as given: samples that could not
+    be closed are measured by their driven values only, so the end of the closed range is
+    still searched).
+    """
+    out = np.zeros(max(q.shape[0] - 1, 0), dtype=bool)
+    if driven:
+        scale = np.array([1.0 if kinematics.is_revolute(model, j) else 1.0 / length for j in driven])
+        steps = np.max(np.abs(np.diff(values, axis=0)) * scale, axis=1) if out.size else np.zeros(0)
+        return steps > PATH_STEP
+    for k in range(out.size):
+        if measured[k] and measured[k + 1]:
+            out[k] = kinematics.scaled_step(model, q[k], q[k + 1], length) > PATH_STEP
+    return out
+
+
+def sweep(
+    model: ClosedLoopModel,
+    qs: np.ndarray | str | Path | Mapping[str, Sequence[float]] | Mapping[str, np.ndarray],
+    *,
+    close: bool = True,
+    order: int = 6,
+    actuated: Sequence[str] | None = None,
+    tol: float = 1e-7,
+    thresholds: Tolerances = DEFAULT,
+    progress: Callable[[int], None] | None = None,
+    tolerance: DesignTolerance | None = None,
+) -> Sweep:
+    """Analyse a mechanism along a motion and locate its transitions.
+
+    Args:
+        model: The mechanism.
+        qs: An (N, nq) array of configurations, a trajectory file (CSV with a header
+            of joint names, or .npy), or a mapping joint → N values [rad or m] of
+            driven joints moved together.
+        close: Close every sample from the previous one (continuation), holding the
+            driven joints; without it the samples are analysed as given, and those whose
+            loops or couplings are open there are not closed (their residual kept).
+        order: λ, 6 or 3.
+        actuated: Joints locked for the actuation test (default: the driven joints,
+            or the joints the file declares actuated for full configurations).
+        tol: Location tolerance of transitions in the driven coordinate [rad or m]
+            (in the fractional sample index for full configurations).
+        thresholds: Rank thresholds.
+        progress: Called with the number of samples done, when given.
+        tolerance: Design tolerance of the near-singular stretches (default 1e-9 rad).
+
+    Raises:
+        TrajectoryError: A trajectory file or mapping is malformed.
+        ConfigurationError: A joint name is unknown.
+        PlanarityError: ``order == 3`` for a mechanism that is not planar.
+    """
+    with one_thread():
+        return _sweep(model, qs, close, order, actuated, tol, thresholds, progress, tolerance or DesignTolerance())
+
+
+def _sweep(
+    model: ClosedLoopModel,
+    qs: np.ndarray | str | Path | Mapping[str, Sequence[float]] | Mapping[str, np.ndarray],
+    close: bool,
+    order: int,
+    actuated: Sequence[str] | None,
+    tol: float,
+    thresholds: Tolerances,
+    progress: Callable[[int], None] | None,
+    tolerance: DesignTolerance,
+) -> Sweep:
+    if isinstance(qs, (str, Path)):
+        qs = read_trajectory(qs, model)  # type: ignore[assignment]
+    nq, _ = kinematics.sizes(model)
+    driven: tuple[str, ...] = ()
+    values: np.ndarray
+    full: np.ndarray | None = None
+    if isinstance(qs, Mapping):
+        driven = tuple(qs)
+        columns = [np.asarray(qs[j], dtype=float).reshape(-1) for j in driven]
+        if not columns or len({c.size for c in columns}) != 1 or columns[0].size < 2:
+            raise TrajectoryError("drive", None, "driven joints need the same number (≥ 2) of values",
+                                  "give every --drive the same count, at least 2")
+        for joint in driven:
+            if not kinematics.is_joint(model, joint) or kinematics.joint_freedoms(model, joint) != 1:
+                raise ConfigurationError(model.source, joint, "is not a one-freedom joint of the tree",
+                                         "drive a revolute or prismatic <joint> of the file", option="--drive")
+        values = validate.samples(np.stack(columns, axis=1), "drive", "driven values")
+    else:
+        full = validate.samples(np.atleast_2d(np.asarray(qs, dtype=float)), "configurations")
+        if full.shape[1] != nq or full.shape[0] < 2:
+            raise TrajectoryError("configurations", None, f"have shape {full.shape}",
+                                  f"give an (N, {nq}) array with N ≥ 2")
+        values = np.arange(full.shape[0], dtype=float)[:, None]
+    if actuated is None:
+        actuated = list(driven) if driven else list(declared_actuated(model))
+    names = pipeline_for(model, order, thresholds).names  # made once, cached
+    locked = actuated_freedoms(model, actuated, names) if actuated else []
+    pipeline = pipeline_for(model, order, thresholds, tuple(locked))
+    runner = Runner(model, driven, actuated, pipeline, tol, close)
+
+    n = values.shape[0]
+    q = np.empty((n, nq))
+    closed = np.zeros(n, dtype=bool)
+    previous = np.array(model.q_ref)
+    if full is not None and not close:  # configurations analysed as given: nothing to do per sample
+        q[:], closed[:] = full, True
+        if progress is not None:
+            progress(n)
+    for k in range(n if (full is None or close) else 0):
+        target = None if full is None else full[k]
+        start = previous
+        if close and driven and k >= 2 and closed[k - 1] and closed[k - 2]:
+            # Secant predictor: continue the last step, so Gauss–Newton starts on the curve.
+            start = kinematics.integrate(model, q[k - 1], kinematics.difference(model, q[k - 2], q[k - 1]))
+        try:
+            try:
+                q[k] = runner.configure(start, values[k] if driven else None, target)
+            except ClosureError:
+                if start is previous:
+                    raise
+                q[k] = runner.configure(previous, values[k] if driven else None, target)
+            closed[k] = True
+            previous = q[k]
+        except ClosureError:
+            q[k] = kinematics.set_joint_values(model, previous, dict(zip(driven, values[k], strict=True))) \
+                if target is None else target
+        if progress is not None:
+            progress(k + 1)
+    js = kinematics.screws(model, q[closed], centres=True) if closed.any() else None
+    margin, locked_margin, residual = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
+    if js is not None and not close and (model.loops or model.couplings):
+        # As given: the samples whose loops or couplings are open are no poses of the mechanism.
+        rows = np.flatnonzero(closed)
+        residual[rows], given = given_closure(model, q[rows], kinematics.loop_residual(model, js))
+        closed[rows[~given]] = False
+        js = None if not given.any() else js if given.all() else js.select(given)
+    result = pipeline.evaluate(js, spectra=True) if js is not None else None
+    arrays = {key: np.full(n, -1, dtype=int) for key in KEYS}
+    if result is not None:
+        for key in KEYS:
+            arrays[key][closed] = getattr(result, key)
+        margin[closed], locked_margin[closed] = result.margin, result.locked_margin
+        if close or not model.couplings:  # as given with couplings: the larger error, kept above
+            residual[closed] = result.residual
+    distance, near = np.full(n, np.nan), np.zeros(n, dtype=bool)
+    if result is not None and js is not None:
+        kept, dropped, change = stack_distances(pipeline, js, np.asarray(result.motion.blocks), tolerance,
+                                                result.spectra)
+        rank = np.asarray(result.motion.rank)
+        # The distance to the nearest other state: of the nearest kept decision at generic samples, of
+        # the farthest dropped one at samples of lower rank (a singular sample is at its singular state).
+        distance[closed] = np.where(rank < rank.max(), dropped, kept)
+        # An isolated sample of lower rank sits on the singular state itself: within any tolerance of it.
+        lower = np.zeros(rank.size, dtype=bool)
+        if rank.size >= 3:
+            lower[1:-1] = (rank[1:-1] < rank[:-2]) & (rank[1:-1] < rank[2:])
+        near[closed] = (change != 0) | lower
+    generic = {key: int(arrays[key][closed].min()) if closed.any() else -1 for key in KEYS}
+    singular = closed & ((arrays["net_freedom"] > generic["net_freedom"])
+                         | (arrays["locked_remaining"] > generic["locked_remaining"]))
+    if result is not None:
+        ambiguous = np.zeros(n, dtype=bool)
+        ambiguous[closed] = result.ambiguous
+        singular |= ambiguous
+    # Given configurations are measured whether or not their loops are open as given: the path is theirs.
+    gaps = _gaps(model, q, closed | open_poses(closed, residual), driven, values, pipeline.length)
+    transitions = locate(runner, values, q, closed, arrays, margin, locked_margin, full, gaps)
+    return Sweep(
+        model=model.name, source=model.source, driven=driven, actuated=tuple(actuated), values=readonly(values),
+        q=readonly(q), closed=readonly(closed, bool), net_freedom=readonly(arrays["net_freedom"], int),
+        redundant_constraints=readonly(arrays["redundant_constraints"], int), idle=readonly(arrays["idle"], int),
+        locked_remaining=readonly(arrays["locked_remaining"], int), margin=readonly(margin),
+        locked_margin=readonly(locked_margin), residual=readonly(residual), singular=readonly(singular, bool),
+        transitions=tuple(transitions), gaps=tuple(int(k) for k in np.flatnonzero(gaps)),
+        distance=readonly(distance), near=readonly(near, bool),
+        stretches=_stretches(distance, near, tolerance.angle,
+                             _edge_finder(runner, values, full, q, closed, gaps, tolerance)),
+        tolerance=tolerance,
+    )

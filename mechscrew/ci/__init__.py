@@ -1,0 +1,1 @@
+"""Checks in continuous integration: expectations, the project's model list and the pytest plugin."""

@@ -1,0 +1,5 @@
+"""``python -m mechscrew.cli``: the command line (:func:`mechscrew.cli.main.main_entry`)."""
+
+from mechscrew.cli.main import main_entry
+
+main_entry()

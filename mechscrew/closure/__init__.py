@@ -1,0 +1,1 @@
+"""Loop closure: one damped step rule for one pose, stacks of poses and continuation along paths and grid lines."""

@@ -1,0 +1,1 @@
+"""The Davies method on plain arrays (numpy and networkx only): graph, networks, ranks, idle freedoms, self-stresses."""
