@@ -2,8 +2,8 @@
 #
 # In a description repository's .pre-commit-config.yaml:
 #
-#   - repo: https://github.com/OWNER/mechscrew
-#     rev: v0.1.0
+#   - repo: <mechscrew's git URL>
+#     rev: <commit>   # a full commit hash
 #     hooks:
 #       - id: mechscrew-check
 #

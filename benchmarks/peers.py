@@ -161,7 +161,14 @@ def _length(model: ClosedLoopModel) -> float:
 
 @dataclass
 class MujocoRoute:
-    """MuJoCo: ``mj_forward`` at the pose, the equality rows of ``efc_J``, one SVD."""
+    """MuJoCo the lean way: ``mj_kinematics``, ``mj_comPos``, ``mj_makeConstraint``, the equality
+    rows of the dense ``efc_J``, one SVD (:meth:`ranks`).
+
+    That is what a careful MuJoCo user calls for a constraint Jacobian: the body poses, the
+    joint axes in the centre-of-mass frame (``cdof``, which the Jacobians read) and the
+    constraint rows; no inertia, actuation or constraint solve. :meth:`ranks_forward` runs
+    ``mj_forward`` instead (all of it), kept as a labelled second line.
+"""
 
     model: ClosedLoopModel
 
@@ -201,6 +208,21 @@ class MujocoRoute:
 
     def ranks(self, qpos: np.ndarray) -> np.ndarray:
         """Rank of the equality-constraint Jacobian at each pose (N,), poses as ``qpos`` (see :meth:`prepare`)."""
+        mj, data, nv = self.mj, self.data, self.nv
+        kinematics, com, constraints = mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_makeConstraint
+        equality = int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)
+        out = np.empty(len(qpos), dtype=int)
+        for k, q in enumerate(qpos):
+            data.qpos[:] = q
+            kinematics(mj, data)
+            com(mj, data)
+            constraints(mj, data)
+            jac = data.efc_J.reshape(data.nefc, nv)[data.efc_type == equality]
+            out[k] = rank_of(np.linalg.svd(jac, compute_uv=False))
+        return out
+
+    def ranks_forward(self, qpos: np.ndarray) -> np.ndarray:
+        """:meth:`ranks` through ``mj_forward`` (inertia, actuation and the constraint solve included)."""
         mj, data, nv = self.mj, self.data, self.nv
         equality = int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)
         out = np.empty(len(qpos), dtype=int)

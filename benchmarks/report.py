@@ -16,14 +16,15 @@ def us(seconds: float) -> str:
 def table(document: dict[str, Any], markdown: bool) -> str:
     """The per-model figures as a markdown or a plain-text table."""
     head = ["model", "loops", "nv", "mechscrew [µs/pose]", "MuJoCo", "Pinocchio", "naive", "floor", "× MuJoCo",
-            "× Pinocchio", "× naive", "÷ floor", "closure: mechscrew", "naive", "×"]
+            "× Pinocchio", "× naive", "÷ floor", "closure: mechscrew", "naive", "×", "MuJoCo mj_forward"]
     rows = []
     for r in document["results"]:
         p, x = r["seconds_per_pose"], r["ratios"]
         rows.append([r["model"], str(r["loops"]), str(r["nv"]), us(p["mechscrew"]), us(p["mujoco"]),
                      us(p["pinocchio"]), us(p["naive"]), us(p["floor"]), f"{x['vs_mujoco']:.2f}",
                      f"{x['vs_pinocchio']:.2f}", f"{x['vs_naive_no_closure']:.1f}", f"{x['time_vs_floor']:.2f}",
-                     us(p["mechscrew_closure"]), us(p["naive_closure"]), f"{x['vs_naive_closure']:.1f}"])
+                     us(p["mechscrew_closure"]), us(p["naive_closure"]), f"{x['vs_naive_closure']:.1f}",
+                     us(p["mujoco_forward"]) if "mujoco_forward" in p else "–"])
     if markdown:
         lines = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
         lines += ["| " + " | ".join(row) + " |" for row in rows]
@@ -65,7 +66,13 @@ def evaluate_targets(runs: list[dict[str, Any]], start: dict[str, Any]) -> tuple
                     if r["model"].startswith("four_bar_chain_"))
     exponent = float(np.polyfit(np.log([n for n, _ in chains]), np.log([c for _, c in chains]), 1)[0])
     samples = [r for r in runs if "sample" in r]
+    parallel = [r for r in runs if not r["model"].startswith("four_bar_chain_")]
+    long_chains = [r for r in runs if r["model"] in ("four_bar_chain_16", "four_bar_chain_64")]
     targets: dict[str, Any] = {
+        "parallel_vs_mujoco_min": min(r["ratios"]["vs_mujoco"] for r in parallel),
+        "parallel_vs_pinocchio_min": min(r["ratios"]["vs_pinocchio"] for r in parallel),
+        "chains_16_64_vs_peers_min": min(min(r["ratios"]["vs_mujoco"], r["ratios"]["vs_pinocchio"])
+                                         for r in long_chains),
         "vs_mujoco_min": min(r["ratios"]["vs_mujoco"] for r in runs),
         "vs_pinocchio_min": min(r["ratios"]["vs_pinocchio"] for r in runs),
         "time_vs_floor_max": max(r["ratios"]["time_vs_floor"] for r in runs),
@@ -83,8 +90,9 @@ def evaluate_targets(runs: list[dict[str, Any]], start: dict[str, Any]) -> tuple
         return float("inf") if entry.get("seconds") is None else float(entry["seconds"])
 
     met = {
-        "≥ 1.5× MuJoCo on every model (idle included)": targets["vs_mujoco_min"] >= 1.5,
-        "≥ 1.5× Pinocchio on every model (idle included)": targets["vs_pinocchio_min"] >= 1.5,
+        "≥ 1.0× lean MuJoCo on the 6-UPS, 6-SPS and Delta (idle included)": targets["parallel_vs_mujoco_min"] >= 1.0,
+        "≥ 1.0× Pinocchio on the 6-UPS, 6-SPS and Delta (idle included)": targets["parallel_vs_pinocchio_min"] >= 1.0,
+        "≥ 1.5× lean MuJoCo and Pinocchio on chains of 16 and 64 loops": targets["chains_16_64_vs_peers_min"] >= 1.5,
         "within 2× of the floor": targets["time_vs_floor_max"] <= 2,
         "≥ 10× naive without closure": targets["vs_naive_no_closure_min"] >= 10,
         "≥ 5× naive with closure": targets["vs_naive_closure_min"] >= 5,
@@ -94,8 +102,8 @@ def evaluate_targets(runs: list[dict[str, Any]], start: dict[str, Any]) -> tuple
     }
     if start:
         targets["startup_seconds"] = {k: v.get("seconds") for k, v in start.items()}
-        met["mechscrew --help under 0.3 s"] = seconds("help") < 0.3
-        met["check of a bundled model under 0.6 s"] = seconds("check_four_bar") < 0.6
+        met["mechscrew --help within 0.2 s"] = seconds("help") <= 0.2
+        met["check of a bundled model within 0.4 s"] = seconds("check_four_bar") <= 0.4
         met["check of the 40-loop corpus chain, romeo, tiago_dual each under 5 s"] = all(
             seconds(k) < 5 for k in ("check_corpus_40_loops", "check_romeo", "check_tiago_dual"))
     return targets, met

@@ -193,7 +193,8 @@ def measure(name: str, model: urdf_ext.ClosedLoopModel, source: str, n_poses: in
     routes: dict[str, Callable[[], Any]] = {
         "mechscrew": lambda: mechscrew_route(model, qs, close=False),
         "mechscrew_one_pose_call": lambda: mechscrew_route(model, qs[:1], close=False),
-        "mujoco": lambda: mj.ranks(qpos), "pinocchio": lambda: pr.ranks(qs), "naive": lambda: naive.ranks(qs),
+        "mujoco": lambda: mj.ranks(qpos), "mujoco_forward": lambda: mj.ranks_forward(qpos),
+        "pinocchio": lambda: pr.ranks(qs), "naive": lambda: naive.ranks(qs),
         "floor": floor,
     }
     # Repeats interleaved, so that every route sees the same machine load; the best of each is kept.
@@ -208,6 +209,7 @@ def measure(name: str, model: urdf_ext.ClosedLoopModel, source: str, n_poses: in
     agree(name, "closed poses", {
         "mechscrew": (ms["net_freedom"], ms["redundant_constraints"]),
         "mujoco": (mj.nv - mj_rank, mj.rows - mj_rank),
+        "mujoco_forward": (mj.nv - outputs["mujoco_forward"], mj.rows - outputs["mujoco_forward"]),
         "pinocchio": (pr.nv - pin_rank, pr.rows - pin_rank),
         "naive": nv_answers,
     })
@@ -228,6 +230,7 @@ def measure(name: str, model: urdf_ext.ClosedLoopModel, source: str, n_poses: in
         "seconds_per_pose": per,
         "ratios": {
             "vs_mujoco": per["mujoco"] / per["mechscrew"],
+            "vs_mujoco_forward": per["mujoco_forward"] / per["mechscrew"],
             "vs_pinocchio": per["pinocchio"] / per["mechscrew"],
             "vs_naive_no_closure": per["naive"] / per["mechscrew"],
             "vs_naive_closure": per["naive_closure"] / per["mechscrew_closure"],
@@ -389,9 +392,11 @@ def main(argv: list[str] | None = None) -> int:
         "routes": {
             "mechscrew": "mechscrew_route(model, qs, close): mechscrew.analysis.sample(model, qs, close=close) (idle "
                          "included; the model's pipeline is made once and cached, as for any user)",
-            "mujoco": "MJCF written from the Pinocchio tree (benchmarks/peers.py); mj_forward, equality rows of the "
-                      "dense efc_J, one SVD per pose; a spherical loop is one connect, a revolute loop two connects "
-                      "on its axis (6 rows, 5 constraints)",
+            "mujoco": "MJCF written from the Pinocchio tree (benchmarks/peers.py); the lean route: mj_kinematics, "
+                      "mj_comPos, mj_makeConstraint, equality rows of the dense efc_J, one SVD per pose; a spherical "
+                      "loop is one connect, a revolute loop two connects on its axis (6 rows, 5 constraints)",
+            "mujoco_forward": "the same with mj_forward in place of the three calls (inertia, actuation and the "
+                              "constraint solve included): a second line, not the peer",
             "pinocchio": "RigidConstraintModel per loop (CONTACT_3D for spherical, else CONTACT_6D with the "
                          "constrained rows selected), computeJointJacobians, getConstraintsJacobian, one SVD per pose",
             "naive": "benchmarks/naive.py: per pose computeJointJacobians, cached loop-frame joints, M_N assembled "

@@ -427,18 +427,23 @@ def mutate_mesh(rng: random.Random) -> tuple[str, bytes]:
     payload = _ZEROS[0] if rng.random() < 0.4 else data
     container = rng.choice(("zip", "3mf", "zae", "bz2", "gz", "nested"))
     if container in ("bz2", "gz"):
-        packed = bz2.compress(payload, 1) if container == "bz2" else gzip.compress(payload, 1)
+        packed = bz2.compress(payload, 1) if container == "bz2" else gzip.compress(payload, 1, mtime=0)
         return f"mesh.{kind}.{container}", packed
+    def entry(name: str) -> zipfile.ZipInfo:  # a fixed date: the same seed gives the same bytes
+        info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
+        info.compress_type = zipfile.ZIP_DEFLATED
+        return info
+
     buffer = io.BytesIO()
     with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
         if container == "nested":
             inner = io.BytesIO()
             with zipfile.ZipFile(inner, "w", zipfile.ZIP_DEFLATED) as nested:
-                nested.writestr(f"mesh.{kind}", payload)
-            archive.writestr("inner.zip", inner.getvalue())
+                nested.writestr(entry(f"mesh.{kind}"), payload)
+            archive.writestr(entry("inner.zip"), inner.getvalue())
         else:
             for k in range(rng.choice((1, 1, 300))):
-                archive.writestr(f"m{k}.{kind}", payload if k == 0 else data)
+                archive.writestr(entry(f"m{k}.{kind}"), payload if k == 0 else data)
     return (f"mesh.{container}" if container != "nested" else "mesh.zip"), buffer.getvalue()
 
 
