@@ -19,6 +19,7 @@ import numpy as np
 
 from mechscrew import kinematics
 from mechscrew.analysis.generic import generic_configurations
+from mechscrew.analysis.results import COUNTS, CountColumns
 from mechscrew.davies.decompose import Block, Decomposition, decompose
 from mechscrew.davies.graph import CouplingGraph, coupling_graph
 from mechscrew.davies.idle import IdleSearch
@@ -39,18 +40,14 @@ __all__ = ["MAX_BLOCK_BYTES", "Pipeline", "StackResult", "pipeline_for"]
 MAX_BLOCK_BYTES = 512 * 2**20
 
 
-@dataclass(frozen=True)
-class StackResult:
-    """Counts at each of N configurations (arrays of length N).
+@dataclass(frozen=True, kw_only=True)
+class StackResult(CountColumns):
+    """Counts at each of N configurations (arrays of length N): the count columns
+    (:class:`~mechscrew.analysis.results.CountColumns`: ``net_freedom``, ``redundant_constraints``,
+    ``idle``, ``mobility``, ``locked_remaining``) and the following.
 
     Attributes:
         motion: Rank of ``M_N`` with its margin, per configuration.
-        net_freedom: F_N = F − m.
-        redundant_constraints: C_N = λl + couplings − m.
-        idle: Idle freedoms.
-        mobility: F_N − idle.
-        locked_remaining: Non-idle motions left with the actuated freedoms locked
-            (equal to ``mobility`` when nothing is actuated).
         locked_rank: Rank of ``M_N`` with the actuated freedoms' columns removed.
         margin: Smallest kept singular value of the ranked network, relative [-].
         locked_margin: The same with the actuated freedoms locked [-].
@@ -62,11 +59,6 @@ class StackResult:
     """
 
     motion: BatchedRanks
-    net_freedom: np.ndarray
-    redundant_constraints: np.ndarray
-    idle: np.ndarray
-    mobility: np.ndarray
-    locked_remaining: np.ndarray
     locked_rank: np.ndarray
     margin: np.ndarray
     locked_margin: np.ndarray
@@ -78,9 +70,8 @@ class StackResult:
         return int(self.net_freedom.shape[0])
 
     def counts(self, k: int) -> dict[str, int]:
-        """The integer results of configuration ``k`` by name."""
-        return {"net_freedom": int(self.net_freedom[k]), "redundant_constraints": int(self.redundant_constraints[k]),
-                "idle": int(self.idle[k]), "locked_remaining": int(self.locked_remaining[k])}
+        """The counts of configuration ``k`` by name (:data:`~mechscrew.analysis.results.COUNTS`)."""
+        return {key: int(getattr(self, key)[k]) for key in COUNTS}
 
 
 def _plane(model: ClosedLoopModel, twists: np.ndarray, names: Sequence[str]) -> np.ndarray:
@@ -315,7 +306,7 @@ class Pipeline:
             locked, remaining = motion_ranks, net - idle
         residual = kinematics.loop_residual(self.model, js)
         return StackResult(
-            motion=motion_ranks, net_freedom=net, redundant_constraints=redundant, idle=idle, mobility=net - idle,
+            motion=motion_ranks, net_freedom=net, redundant_constraints=redundant, idle=idle,
             locked_remaining=remaining, locked_rank=locked.rank, margin=motion_ranks.smallest_kept,
             locked_margin=locked.smallest_kept,
             residual=residual, ambiguous=motion_ranks.ambiguous | locked.ambiguous, spectra=kept,

@@ -13,29 +13,27 @@ and the reports (:mod:`mechscrew.report.sample`) neither count them nor give the
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from mechscrew import kinematics
-from mechscrew.analysis.actuation import actuated_freedoms
-from mechscrew.analysis.pipeline import pipeline_for
-from mechscrew.closure.as_given import given_closure, open_poses
+from mechscrew.analysis import driver
+from mechscrew.analysis.driver import CHUNK
+from mechscrew.analysis.results import COUNTS, ConfiguredColumns
 from mechscrew.closure.pose import close as close_loops
 from mechscrew.closure.stack import close_stack
 from mechscrew.exceptions import ClosureError, TrajectoryError
+from mechscrew.io.progress import progress_bar
 from mechscrew.utils import DEFAULT, Tolerances, one_thread, readonly
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["CHUNK", "Samples", "sample"]
 
-#: Configurations analysed per stack (bounds the memory of one call).
-CHUNK = 4096
-
 
 @dataclass(frozen=True)
-class Samples:
+class Samples(ConfiguredColumns):
     """Result of :func:`sample`: one entry per configuration.
 
     Counts of configurations that could not be closed are −1, their margins and residuals
@@ -43,43 +41,21 @@ class Samples:
     either (:attr:`open`), but keeps its residual and the counts of the network as given at
     it (not a pose of the mechanism: the reports leave them out).
 
+    Besides the columns of :class:`~mechscrew.analysis.results.ConfiguredColumns` (``q``,
+    ``closed``, ``residual``; the counts ``net_freedom``, ``redundant_constraints``, ``idle``,
+    ``mobility``, ``locked_remaining``):
+
     Attributes:
         model: Model name.
         source: File it was read from.
-        q: (N, nq) configurations analysed (closed when asked).
-        closed: (N,) whether each closed (was closed, or is closed as given).
-        net_freedom: F_N.
-        redundant_constraints: C_N.
-        idle: Idle freedoms.
-        mobility: F_N − idle.
-        locked_remaining: Non-idle motions left with the actuated joints locked.
         margin: Smallest kept singular value of the ranked network, relative [-].
-        residual: Largest first-order loop-closure error (scaled) [-], or coupling error
-            [rad or m], whichever is larger.
         ambiguous: A rank decision was too close to call.
     """
 
     model: str
     source: str
-    q: np.ndarray
-    closed: np.ndarray
-    net_freedom: np.ndarray
-    redundant_constraints: np.ndarray
-    idle: np.ndarray
-    mobility: np.ndarray
-    locked_remaining: np.ndarray
     margin: np.ndarray
-    residual: np.ndarray
     ambiguous: np.ndarray
-
-    def __len__(self) -> int:
-        return int(self.q.shape[0])
-
-    @property
-    def open(self) -> np.ndarray:
-        """(N,) configurations analysed as given whose loops or couplings are open (a finite
-        residual above the closure tolerance); those that could not be closed are not among them."""
-        return open_poses(self.closed, self.residual)
 
 
 def sample(
@@ -90,7 +66,7 @@ def sample(
     order: int = 6,
     actuated: Sequence[str] = (),
     thresholds: Tolerances = DEFAULT,
-    progress: Callable[[int], None] | None = None,
+    progress: bool = False,
 ) -> Samples:
     """Analyse independent configurations.
 
@@ -103,7 +79,8 @@ def sample(
         order: λ, 6 or 3.
         actuated: Joints locked for the actuation count (``locked_remaining``).
         thresholds: Rank thresholds.
-        progress: Called with the number of configurations done, when given.
+        progress: Draw a progress bar on stderr when it is a terminal
+            (:func:`mechscrew.io.progress.progress_bar`).
 
     Raises:
         TrajectoryError: ``qs`` is not an (N, nq) array of finite values.
@@ -115,14 +92,13 @@ def sample(
         raise TrajectoryError("configurations", None, f"have shape {stack.shape}", f"give an (N, {nq}) array")
     if not np.all(np.isfinite(stack)):
         raise TrajectoryError("configurations", None, "contain NaN or inf", "give finite configurations")
+    closes = close and bool(model.loops or model.couplings)
     with one_thread():
-        names = pipeline_for(model, order, thresholds).names  # made once, cached
-        locked = actuated_freedoms(model, actuated, names) if actuated else []
-        pipeline = pipeline_for(model, order, thresholds, tuple(locked))
+        pipeline = driver.Setup(model, order, thresholds, tuple(actuated)).pipeline()
         n = stack.shape[0]
         q = np.array(stack)
         closed = np.ones(n, dtype=bool)
-        if close and (model.loops or model.couplings):
+        if closes:
             # All at once first; whatever that leaves open, one by one (damped).
             q, closed, _ = close_stack(pipeline, stack)
             for k in np.flatnonzero(~closed):
@@ -131,28 +107,10 @@ def sample(
                     closed[k] = True
                 except ClosureError:
                     closed[k] = False
-        ints = {key: np.full(n, -1, dtype=int) for key in
-                ("net_freedom", "redundant_constraints", "idle", "mobility", "locked_remaining")}
-        margin, residual = np.full(n, np.nan), np.full(n, np.nan)
-        ambiguous = np.zeros(n, dtype=bool)
-        rows = np.flatnonzero(closed)
-        for start in range(0, rows.size, CHUNK):
-            chunk = rows[start:start + CHUNK]
-            result = pipeline.evaluate(q[chunk])
-            for key, array in ints.items():
-                array[chunk] = getattr(result, key)
-            margin[chunk], residual[chunk], ambiguous[chunk] = result.margin, result.residual, result.ambiguous
-            if progress is not None:
-                progress(int(min(start + CHUNK, rows.size)))
-        if not close and (model.loops or model.couplings):
-            residual, given = given_closure(model, q, residual)
-            closed &= given
+        with progress_bar(n, progress, "analysing", "configuration") as advance:
+            found = driver.evaluate(pipeline, q, closed, as_given=not close, open_counts=True, progress=advance)
     return Samples(
-        model=model.name, source=model.source, q=readonly(q), closed=readonly(closed, bool),
-        net_freedom=readonly(ints["net_freedom"], int),
-        redundant_constraints=readonly(ints["redundant_constraints"], int),
-        idle=readonly(ints["idle"], int), mobility=readonly(ints["mobility"], int),
-        locked_remaining=readonly(ints["locked_remaining"], int), margin=readonly(margin),
-        residual=readonly(residual), ambiguous=readonly(ambiguous, bool),
+        model=model.name, source=model.source, q=readonly(q), closed=found.closed,
+        **{key: getattr(found, key) for key in COUNTS}, margin=found.margin, residual=found.residual,
+        ambiguous=found.ambiguous,
     )
-

@@ -26,14 +26,16 @@ from pathlib import Path
 import numpy as np
 
 from mechscrew import kinematics
-from mechscrew.analysis.actuation import actuated_freedoms, declared_actuated
+from mechscrew.analysis import driver
+from mechscrew.analysis.actuation import declared_actuated
 from mechscrew.analysis.distances import stack_distances
-from mechscrew.analysis.pipeline import pipeline_for
+from mechscrew.analysis.results import COUNTS, ConfiguredColumns
 from mechscrew.analysis.tolerance import DEFAULT_TOLERANCE, DesignTolerance
-from mechscrew.analysis.transitions import KEYS, Runner, Transition, locate
-from mechscrew.closure.as_given import given_closure, open_poses
+from mechscrew.analysis.transitions import Runner, Transition, locate
+from mechscrew.closure.as_given import open_poses
 from mechscrew.exceptions import ClosureError, ConfigurationError, TrajectoryError
 from mechscrew.io import validate
+from mechscrew.io.progress import progress_bar
 from mechscrew.io.trajectory import read_trajectory
 from mechscrew.utils import DEFAULT, Tolerances, one_thread, readonly
 from urdf_ext import ClosedLoopModel
@@ -73,10 +75,11 @@ _LOCATED = 64
 
 
 def _stretches(distance: np.ndarray, near: np.ndarray, limit: float,
-               edge: Callable[[int, int], float | None] | None = None) -> tuple[Stretch, ...]:
+               edge: Callable[[int, int], float | None] | None = None,
+               advance: Callable[[int], None] | None = None) -> tuple[Stretch, ...]:
     """Runs of near samples, each end located between the samples on either side: by ``edge(a, b)``
     (a bisection from the far sample a to the near sample b, giving the fractional index, or
-    ``None``), else where the log distance crosses ``limit``."""
+    ``None``), else where the log distance crosses ``limit``. ``advance``: the samples passed."""
     out = []
     n = near.size
     located = 0
@@ -109,6 +112,8 @@ def _stretches(distance: np.ndarray, near: np.ndarray, limit: float,
         at = first + int(np.argmin(finite))
         out.append(Stretch(first, last, start, stop, float(distance[at]), at))
         k += 1
+        if advance is not None:
+            advance(k)
     return tuple(out)
 
 
@@ -149,7 +154,7 @@ def _edge_finder(runner: Runner, values: np.ndarray, full: np.ndarray | None, q:
 
 
 @dataclass(frozen=True)
-class Sweep:
+class Sweep(ConfiguredColumns):
     """Result of :func:`sweep`: arrays with one entry per sample, and the transitions.
 
     Counts of samples that are not closed are −1, their margins NaN: those that could not be
@@ -158,6 +163,8 @@ class Sweep:
     the samples k whose successor k + 1 is too far away (more than :data:`PATH_STEP` rad,
     lengths scaled by the model's size) for the samples to be a path: no transition is
     searched between them (analyse independent configurations with :func:`mechscrew.analysis.sample`).
+    The columns ``q``, ``closed``, ``residual`` and the counts are those of
+    :class:`~mechscrew.analysis.results.ConfiguredColumns`.
     """
 
     model: str
@@ -165,15 +172,8 @@ class Sweep:
     driven: tuple[str, ...]
     actuated: tuple[str, ...]
     values: np.ndarray
-    q: np.ndarray
-    closed: np.ndarray
-    net_freedom: np.ndarray
-    redundant_constraints: np.ndarray
-    idle: np.ndarray
-    locked_remaining: np.ndarray
     margin: np.ndarray
     locked_margin: np.ndarray
-    residual: np.ndarray
     singular: np.ndarray
     transitions: tuple[Transition, ...]
     gaps: tuple[int, ...] = ()
@@ -187,14 +187,6 @@ class Sweep:
         """Whether every pair of neighbouring samples is close enough to search between."""
         return not self.gaps
 
-    @property
-    def open(self) -> np.ndarray:
-        """(N,) samples analysed as given whose loops or couplings are open (not closed, a finite
-        residual); those that could not be closed are not among them."""
-        return open_poses(self.closed, self.residual)
-
-    def __len__(self) -> int:
-        return int(self.q.shape[0])
 
 
 def _gaps(model: ClosedLoopModel, q: np.ndarray, measured: np.ndarray, driven: tuple[str, ...], values: np.ndarray,
@@ -217,6 +209,38 @@ def _gaps(model: ClosedLoopModel, q: np.ndarray, measured: np.ndarray, driven: t
     return out
 
 
+def _close_path(runner: Runner, values: np.ndarray, full: np.ndarray | None, advance: Callable[[int], None]
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """The samples closed one after the other, each from the last closed one (a secant predictor
+    when driven), and whether each closed; a sample that does not close keeps the driven values
+    on the last closed configuration (or its given configuration). ``advance``: the samples done."""
+    model, driven = runner.model, runner.driven
+    n = values.shape[0]
+    q = np.empty((n, kinematics.sizes(model)[0]))
+    closed = np.zeros(n, dtype=bool)
+    previous = np.array(model.q_ref)
+    for k in range(n):
+        target = None if full is None else full[k]
+        start = previous
+        if runner.do_close and driven and k >= 2 and closed[k - 1] and closed[k - 2]:
+            # Secant predictor: continue the last step, so Gauss–Newton starts on the curve.
+            start = kinematics.integrate(model, q[k - 1], kinematics.difference(model, q[k - 2], q[k - 1]))
+        try:
+            try:
+                q[k] = runner.configure(start, values[k] if driven else None, target)
+            except ClosureError:
+                if start is previous:
+                    raise
+                q[k] = runner.configure(previous, values[k] if driven else None, target)
+            closed[k] = True
+            previous = q[k]
+        except ClosureError:
+            q[k] = kinematics.set_joint_values(model, previous, dict(zip(driven, values[k], strict=True))) \
+                if target is None else target
+        advance(k + 1)
+    return q, closed
+
+
 def sweep(
     model: ClosedLoopModel,
     qs: np.ndarray | str | Path | Mapping[str, Sequence[float]] | Mapping[str, np.ndarray],
@@ -226,7 +250,7 @@ def sweep(
     actuated: Sequence[str] | None = None,
     tol: float = 1e-7,
     thresholds: Tolerances = DEFAULT,
-    progress: Callable[[int], None] | None = None,
+    progress: bool = False,
     tolerance: DesignTolerance | None = None,
 ) -> Sweep:
     """Analyse a mechanism along a motion and locate its transitions.
@@ -245,7 +269,9 @@ def sweep(
         tol: Location tolerance of transitions in the driven coordinate [rad or m]
             (in the fractional sample index for full configurations).
         thresholds: Rank thresholds.
-        progress: Called with the number of samples done, when given.
+        progress: Draw a progress bar of each phase (closing, analysing, locating the
+            transitions and the stretches) on stderr when it is a terminal
+            (:func:`mechscrew.io.progress.progress_bar`).
         tolerance: Design tolerance of the near-singular stretches (default 1e-9 rad).
 
     Raises:
@@ -265,7 +291,7 @@ def _sweep(
     actuated: Sequence[str] | None,
     tol: float,
     thresholds: Tolerances,
-    progress: Callable[[int], None] | None,
+    progress: bool,
     tolerance: DesignTolerance,
 ) -> Sweep:
     if isinstance(qs, (str, Path)):
@@ -293,87 +319,46 @@ def _sweep(
         values = np.arange(full.shape[0], dtype=float)[:, None]
     if actuated is None:
         actuated = list(driven) if driven else list(declared_actuated(model))
-    names = pipeline_for(model, order, thresholds).names  # made once, cached
-    locked = actuated_freedoms(model, actuated, names) if actuated else []
-    pipeline = pipeline_for(model, order, thresholds, tuple(locked))
+    pipeline = driver.Setup(model, order, thresholds, tuple(actuated)).pipeline()
     runner = Runner(model, driven, actuated, pipeline, tol, close)
 
     n = values.shape[0]
-    q = np.empty((n, nq))
-    closed = np.zeros(n, dtype=bool)
-    previous = np.array(model.q_ref)
     if full is not None and not close:  # configurations analysed as given: nothing to do per sample
-        q[:], closed[:] = full, True
-        if progress is not None:
-            progress(n)
-    for k in range(n if (full is None or close) else 0):
-        target = None if full is None else full[k]
-        start = previous
-        if close and driven and k >= 2 and closed[k - 1] and closed[k - 2]:
-            # Secant predictor: continue the last step, so Gauss–Newton starts on the curve.
-            start = kinematics.integrate(model, q[k - 1], kinematics.difference(model, q[k - 2], q[k - 1]))
-        try:
-            try:
-                q[k] = runner.configure(start, values[k] if driven else None, target)
-            except ClosureError:
-                if start is previous:
-                    raise
-                q[k] = runner.configure(previous, values[k] if driven else None, target)
-            closed[k] = True
-            previous = q[k]
-        except ClosureError:
-            q[k] = kinematics.set_joint_values(model, previous, dict(zip(driven, values[k], strict=True))) \
-                if target is None else target
-        if progress is not None:
-            progress(k + 1)
-    js = kinematics.screws(model, q[closed], centres=True) if closed.any() else None
-    margin, locked_margin, residual = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
-    if js is not None and not close and (model.loops or model.couplings):
-        # As given: the samples whose loops or couplings are open are no poses of the mechanism.
-        rows = np.flatnonzero(closed)
-        residual[rows], given = given_closure(model, q[rows], kinematics.loop_residual(model, js))
-        closed[rows[~given]] = False
-        js = None if not given.any() else js if given.all() else js.select(given)
-    result = pipeline.evaluate(js, spectra=True) if js is not None else None
-    arrays = {key: np.full(n, -1, dtype=int) for key in KEYS}
-    if result is not None:
-        for key in KEYS:
-            arrays[key][closed] = getattr(result, key)
-        margin[closed], locked_margin[closed] = result.margin, result.locked_margin
-        if close or not model.couplings:  # as given with couplings: the larger error, kept above
-            residual[closed] = result.residual
+        q, closed = np.array(full), np.ones(n, dtype=bool)
+    else:
+        with progress_bar(n, progress, "closing") as advance:
+            q, closed = _close_path(runner, values, full, advance)
+    with progress_bar(n, progress, "analysing") as advance:
+        found = driver.evaluate(pipeline, q, closed, tolerance=tolerance, as_given=not close, progress=advance)
+    closed = found.closed
+    arrays = {key: np.asarray(getattr(found, key)) for key in COUNTS}
     distance, near = np.full(n, np.nan), np.zeros(n, dtype=bool)
-    if result is not None and js is not None:
-        kept, dropped, change = stack_distances(pipeline, js, np.asarray(result.motion.blocks), tolerance,
-                                                result.spectra)
-        rank = np.asarray(result.motion.rank)
+    if closed.any():
+        rank = found.rank[closed]
         # The distance to the nearest other state: of the nearest kept decision at generic samples, of
         # the farthest dropped one at samples of lower rank (a singular sample is at its singular state).
-        distance[closed] = np.where(rank < rank.max(), dropped, kept)
+        distance[closed] = np.where(rank < rank.max(), found.dropped[closed], found.kept[closed])
         # An isolated sample of lower rank sits on the singular state itself: within any tolerance of it.
         lower = np.zeros(rank.size, dtype=bool)
         if rank.size >= 3:
             lower[1:-1] = (rank[1:-1] < rank[:-2]) & (rank[1:-1] < rank[2:])
-        near[closed] = (change != 0) | lower
-    generic = {key: int(arrays[key][closed].min()) if closed.any() else -1 for key in KEYS}
+        near[closed] = (found.change[closed] != 0) | lower
+    generic = {key: int(arrays[key][closed].min()) if closed.any() else -1 for key in COUNTS}
     singular = closed & ((arrays["net_freedom"] > generic["net_freedom"])
-                         | (arrays["locked_remaining"] > generic["locked_remaining"]))
-    if result is not None:
-        ambiguous = np.zeros(n, dtype=bool)
-        ambiguous[closed] = result.ambiguous
-        singular |= ambiguous
+                         | (arrays["locked_remaining"] > generic["locked_remaining"]) | found.ambiguous)
+    margin, locked_margin, residual = found.margin, found.locked_margin, found.residual
     # Given configurations are measured whether or not their loops are open as given: the path is theirs.
     gaps = _gaps(model, q, closed | open_poses(closed, residual), driven, values, pipeline.length)
-    transitions = locate(runner, values, q, closed, arrays, margin, locked_margin, full, gaps)
+    with progress_bar(n - 1, progress, "transitions", "step") as advance:
+        transitions = locate(runner, values, q, closed, arrays, margin, locked_margin, full, gaps, advance)
+    with progress_bar(n, progress, "stretches") as advance:
+        stretches = _stretches(distance, near, tolerance.angle,
+                               _edge_finder(runner, values, full, q, closed, gaps, tolerance), advance)
     return Sweep(
         model=model.name, source=model.source, driven=driven, actuated=tuple(actuated), values=readonly(values),
-        q=readonly(q), closed=readonly(closed, bool), net_freedom=readonly(arrays["net_freedom"], int),
-        redundant_constraints=readonly(arrays["redundant_constraints"], int), idle=readonly(arrays["idle"], int),
-        locked_remaining=readonly(arrays["locked_remaining"], int), margin=readonly(margin),
-        locked_margin=readonly(locked_margin), residual=readonly(residual), singular=readonly(singular, bool),
+        q=readonly(q), closed=closed, **{key: getattr(found, key) for key in COUNTS}, margin=margin,
+        locked_margin=locked_margin, residual=residual, singular=readonly(singular, bool),
         transitions=tuple(transitions), gaps=tuple(int(k) for k in np.flatnonzero(gaps)),
-        distance=readonly(distance), near=readonly(near, bool),
-        stretches=_stretches(distance, near, tolerance.angle,
-                             _edge_finder(runner, values, full, q, closed, gaps, tolerance)),
+        distance=readonly(distance), near=readonly(near, bool), stretches=stretches,
         tolerance=tolerance,
     )

@@ -19,6 +19,7 @@ import numpy as np
 
 from mechscrew import kinematics
 from mechscrew.analysis.pipeline import Pipeline, StackResult
+from mechscrew.analysis.results import COUNTS
 from mechscrew.closure.pose import CLOSURE_TOL, close
 from mechscrew.exceptions import ClosureError
 from mechscrew.io import validate
@@ -32,8 +33,8 @@ _DIP = 1e-2  # a margin that falls below this fraction of its neighbours' is a s
 _LOCAL_TOL = 1e-4  # rank threshold at a located singular pose, at most [-]
 _REFINE_TOL = 1e-12  # closure tolerance of the refinement points [-]
 _SAME = 1e-3  # two transitions closer than this fraction of a sample apart are one
-#: The integer results compared between samples.
-KEYS = ("net_freedom", "redundant_constraints", "idle", "locked_remaining")
+#: The counts compared between samples (:data:`mechscrew.analysis.results.COUNTS`).
+KEYS = COUNTS
 
 
 @dataclass(frozen=True)
@@ -180,6 +181,7 @@ def _golden(f: Callable[[float], float], lo: float, hi: float, tol: float) -> tu
 def locate(
     runner: Runner, values: np.ndarray, q: np.ndarray, closed: np.ndarray, arrays: Mapping[str, np.ndarray],
     margin: np.ndarray, locked_margin: np.ndarray, full: np.ndarray | None, gaps: np.ndarray,
+    advance: Callable[[int], None] | None = None,
 ) -> list[Transition]:
     """Locate and classify the transitions between neighbouring samples of a path.
 
@@ -193,6 +195,7 @@ def locate(
         locked_margin: (N,) the same with the actuated joints locked [-].
         full: The given configurations, for sweeps without driven joints.
         gaps: (N − 1,) neighbours too far apart to search between.
+        advance: Called with the number of neighbouring pairs searched so far.
     """
     n = values.shape[0]
     pipeline = runner.pipeline
@@ -240,6 +243,8 @@ def locate(
         if k_next < k:
             continue
         k = k_next
+        if advance is not None:
+            advance(k)
         if closed[k] and closed[k + 1] and counts(k) != counts(k + 1):
             # An isolated singular sample: the rank changes at k + 1 and back at k + 2.
             if k + 2 < n and closed[k + 2] and counts(k + 2) == counts(k):
@@ -310,4 +315,6 @@ def locate(
             base, s = (k - 1, t_star) if t_star < 1.0 else (k, t_star - 1.0)
             record(base, s, best[t_star], counts(k), counts(k), False, q[k], value)
     out.sort(key=lambda tr: tr.parameter)
+    if advance is not None:
+        advance(n - 1)
     return out

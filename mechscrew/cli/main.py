@@ -18,7 +18,7 @@ import math
 import os
 import signal
 import sys
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import NoReturn, TextIO
 
@@ -570,6 +570,10 @@ def _parse_drive(items: Sequence[str]) -> dict[str, np.ndarray]:
     return drives
 
 
+def _shows_progress(args: argparse.Namespace) -> bool:  # a progress bar: text output on a terminal only
+    return getattr(args, "format", "text") == "text" and sys.stderr.isatty()
+
+
 def _sweep(args: argparse.Namespace) -> int:
     if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg"):
         raise _BadInputError(f"--plot {args.plot}: write the plot as .png or .svg")
@@ -586,16 +590,8 @@ def _sweep(args: argparse.Namespace) -> int:
     actuated = None
     if args.actuated is not None:
         actuated = [a.strip() for a in args.actuated.split(",") if a.strip()]
-    total = len(next(iter(qs.values()))) if isinstance(qs, dict) else len(qs)
-    from tqdm import tqdm
-
-    with tqdm(total=total, disable=not sys.stderr.isatty() or total < 50, file=sys.stderr, unit="pose",
-              leave=False) as bar:
-        def advance(done: int) -> None:
-            bar.update(done - bar.n)
-
-        result = sweep(model, qs, close=args.close, order=args.order, actuated=actuated, tol=args.tol,
-                       thresholds=_thresholds(args.rank_tol), progress=advance, tolerance=tolerance)
+    result = sweep(model, qs, close=args.close, order=args.order, actuated=actuated, tol=args.tol,
+                   thresholds=_thresholds(args.rank_tol), progress=_shows_progress(args), tolerance=tolerance)
     text = {"json": sweep_report.to_json, "csv": sweep_report.to_csv, "text": sweep_report.to_text}[args.format](
         result)
     if args.plot:
@@ -631,7 +627,7 @@ def _sample(args: argparse.Namespace) -> int:
         qs = np.stack([kinematics.perturb(model, model.q_ref, rng, args.spread) for _ in range(args.random)])
     else:
         qs = validate.npy_trajectory(Path(args.configurations), kinematics.sizes(model)[0], args.configurations)
-    result = sample(model, qs, close=args.close, order=args.order)
+    result = sample(model, qs, close=args.close, order=args.order, progress=_shows_progress(args))
     _emit({"json": sample_report.to_json, "csv": sample_report.to_csv, "text": sample_report.to_text}[args.format](
         result), end="" if args.format == "csv" else "\n")
     note = sample_report.open_note(result)
@@ -641,7 +637,6 @@ def _sample(args: argparse.Namespace) -> int:
 
 
 def _map(args: argparse.Namespace) -> int:
-    from mechscrew.analysis.map import cluster as workspace_map_dask
     from mechscrew.analysis.map import connect as dask_connect
     from mechscrew.analysis.map.workspace import parse_grid, workspace_map
     from mechscrew.report import map as workspace_map_report
@@ -693,22 +688,11 @@ def _map(args: argparse.Namespace) -> int:
         rng = np.random.default_rng(args.seed)
         samples = {name: rng.uniform(axis[0], axis[-1], args.random) for name, axis in grid.items()}
     actuated = None if args.actuated is None else [a.strip() for a in args.actuated.split(",") if a.strip()]
-    total = len(next(iter(samples.values()))) if samples else int(np.prod([len(a) for a in grid.values()]))
-
-    def progress(done: int) -> None:  # on a terminal only: configurations done, on one line of stderr
-        print(f"\rmechscrew map: {done:,} of {total:,} configurations", end="\n" if done >= total else "",
-              file=sys.stderr, flush=True)
-
-    shown: Callable[[int], None] | None = progress if sys.stderr.isatty() else None
-    if shown is not None and (args.workers or args.scheduler):  # on Dask: distributed's text progress bar
-        with contextlib.suppress(ImportError):  # without distributed, workspace_map refuses in one line
-            shown = workspace_map_dask.TerminalBar(total)
-
     result = workspace_map(model, None if samples else grid, samples=samples, close=args.close, order=args.order,
                            actuated=actuated, tolerance=_parse_tolerance(args.tolerance),
                            thresholds=_thresholds(args.rank_tol), chunk=args.chunk, output=args.output,
                            workers=args.workers, scheduler=args.scheduler, timeout=args.connect_timeout,
-                           progress=shown, tls=tls)
+                           progress=_shows_progress(args), tls=tls)
     if args.plot:
         try:
             workspace_map_report.plot(result, args.plot)  # atomically, never through a link

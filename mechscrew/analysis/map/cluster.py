@@ -29,6 +29,7 @@ import numpy as np
 
 from mechscrew.analysis.map import connect as dask_connect
 from mechscrew.analysis.map import files as workspace_map_io
+from mechscrew.analysis.results import mobility_of
 from mechscrew.analysis.tolerance import DEFAULT_TOLERANCE, DesignTolerance
 from mechscrew.exceptions import ConfigurationError, OutputError
 
@@ -260,7 +261,9 @@ class LazyMap:
         shape: The grid's shape, or ``(N,)`` for scattered samples.
         columns: ``values`` (N, d) [rad or m], ``q`` (N, nq), ``closed``, the counts
             (``net_freedom``, ``redundant_constraints``, ``idle``, ``locked_remaining``,
-            ``rank``), ``distance`` [rad, lengths / L], ``code``, ``residual`` [-] → dask array.
+            ``rank``), ``distance`` [rad, lengths / L], ``code``, ``residual`` [-] → dask array;
+            each is an attribute too, as is ``mobility``
+            (:func:`mechscrew.analysis.results.mobility_of`).
         generic: The generic counts.
         actuated: Joints locked for the actuation count.
         tolerance: Design tolerance of the near-singular class.
@@ -286,6 +289,8 @@ class LazyMap:
         columns = object.__getattribute__(self, "columns")
         if name in columns:
             return columns[name]
+        if name == "mobility" and "net_freedom" in columns:  # as every per-configuration result has it
+            return mobility_of(columns["net_freedom"], columns["idle"])
         raise AttributeError(name)
 
     def counts(self) -> dict[str, int]:

@@ -10,18 +10,10 @@ state generic (the summary of :mod:`mechscrew.report.map` says so): choose the g
 so that generic configurations are the majority. Each grid axis runs one way (strictly
 increasing or decreasing): the continuation walks it in the order given.
 
-Classes (:data:`CLASSES`, the code is the index):
-
-- ``generic``: the generic counts, no decision within the tolerance;
-- ``near-singular``: the generic counts, but a rank decision within the design tolerance
-  (:func:`mechscrew.analysis.distances.stack_distances`, as sweeps measure it), or one too close to call;
-- ``constraint singular``: F_N or C_N differs from the generic counts;
-- ``actuation singular``: only the motions left with the actuated joints locked differ;
-- ``idle change``: only the number of idle freedoms differs;
-- ``not closable``: the loops cannot be closed there (out of reach);
-- ``open as given``: without closure (``close=False``), the loops or couplings are open at the
-  reference pose with the driven values (:func:`mechscrew.closure.as_given.given_closure`, the
-  tolerance ``check`` holds a pose to): no pose of the mechanism, so no counts, its residual kept.
+Each configuration's class (``generic``, ``near-singular``, ``constraint singular``, ``actuation
+singular``, ``idle change``, ``not closable``, ``open as given``) is described in
+:mod:`mechscrew.analysis.map.classes` (:data:`CLASSES`, the code is the index); its counts come
+from the one driver (:func:`mechscrew.analysis.driver.evaluate`).
 
 The closure (:mod:`mechscrew.closure.grid`) is, on a grid, a **continuation along the grid
 lines**: the first point of each line (along the last axis longer than 1) is closed by
@@ -56,189 +48,48 @@ from typing import Any, Literal, overload
 import numpy as np
 
 from mechscrew import kinematics
-from mechscrew.analysis.actuation import actuated_freedoms
-from mechscrew.analysis.distances import stack_distances
+from mechscrew.analysis import driver
 from mechscrew.analysis.map import cluster as workspace_map_dask
 from mechscrew.analysis.map import files as workspace_map_io
+from mechscrew.analysis.map.classes import CLASSES, INT_COLUMNS, classify, tally_chunk
 from mechscrew.analysis.map.cluster import LazyMap
 from mechscrew.analysis.map.connect import TlsFiles
+from mechscrew.analysis.map.grid import MAX_SCATTERED, check_driven, driven_values, parse_grid, row_values
 from mechscrew.analysis.map.order import morton_order
-from mechscrew.analysis.pipeline import Pipeline, pipeline_for
-from mechscrew.analysis.tolerance import DEFAULT_TOLERANCE, DesignTolerance
-from mechscrew.analysis.transitions import KEYS
-from mechscrew.closure.as_given import given_closure, open_poses
+from mechscrew.analysis.map.result import CHUNK, WorkspaceMap
+from mechscrew.analysis.map.schema import SCHEMA, metadata_of
+from mechscrew.analysis.pipeline import Pipeline
+from mechscrew.analysis.tolerance import DesignTolerance
 from mechscrew.closure.grid import CHAIN, Closer, close_chains, close_lines, first_column
-from mechscrew.exceptions import ConfigurationError, OutputError, TrajectoryError
+from mechscrew.exceptions import OutputError, TrajectoryError
 from mechscrew.io import output as _output
-from mechscrew.io import validate
-from mechscrew.utils import DEFAULT, Tolerances, one_thread, readonly
+from mechscrew.io.progress import progress_bar
+from mechscrew.utils import DEFAULT, Tolerances, one_thread
 from urdf_ext import ClosedLoopModel
 
-__all__ = ["CHUNK", "CLASSES", "SCHEMA", "LazyMap", "WorkspaceMap", "parse_grid", "read_map", "workspace_map"]
+__all__ = ["CHUNK", "CLASSES", "MAX_CONFIGURATIONS", "MAX_SCATTERED", "SCHEMA", "LazyMap", "WorkspaceMap",
+           "parse_grid", "read_map", "workspace_map"]
 
-SCHEMA = "mechscrew.map/1"
-#: Class names; a configuration's ``code`` is the index.
-CLASSES = ("generic", "near-singular", "constraint singular", "actuation singular", "idle change", "not closable",
-           "open as given")
-#: Configurations per chunk (whole grid lines: at least one line).
-CHUNK = 32768
-#: Configurations analysed at once (a chunk is closed whole, then analysed in parts of this size).
-_ANALYSED = 4096
-#: Most scattered samples in one map (a grid goes to MAX_CONFIGURATIONS).
-MAX_SCATTERED = 10_000_000
 #: Most configurations in one map.
 MAX_CONFIGURATIONS = 100_000_000
-
-
-@dataclass(frozen=True)
-class WorkspaceMap:
-    """Result of :func:`workspace_map`: one row per configuration (C order over the grid).
-
-    Counts of configurations that are not closed are −1, their distances NaN: those that could
-    not be closed, and those taken as given whose loops or couplings are open (:attr:`open`).
-
-    Attributes:
-        model: Model name.
-        source: File it was read from.
-        driven: The driven joints, one column of ``values`` each.
-        shape: The grid's shape, or ``(N,)`` for scattered samples.
-        values: (N, d) driven values [rad or m].
-        q: (N, nq) configurations analysed (closed where ``closed``).
-        closed: (N,) whether the loops closed (were closed, or are closed as given).
-        net_freedom: F_N.
-        redundant_constraints: C_N.
-        idle: Idle freedoms.
-        locked_remaining: Non-idle motions left with the actuated joints locked.
-        rank: Rank of ``M_N``.
-        distance: First-order distance to the nearest other state of constraint [rad,
-            lengths / L]: of the nearest kept decision, or of the farthest dropped one where
-            the rank is below the generic rank.
-        residual: Largest loop-closure error (scaled) [-] or, taken as given, coupling error
-            [rad or m], whichever is larger; NaN where the loops could not be closed (and in
-            files written before the column was added).
-        code: (N,) class code, an index into :data:`CLASSES`.
-        generic: The generic counts (``KEYS`` → count); −1 when nothing closed.
-        actuated: Joints locked for the actuation count.
-        tolerance: Design tolerance of the near-singular class.
-        scattered: The rows are scattered samples, not a grid.
-    """
-
-    model: str
-    source: str
-    driven: tuple[str, ...]
-    shape: tuple[int, ...]
-    values: np.ndarray
-    q: np.ndarray
-    closed: np.ndarray
-    net_freedom: np.ndarray
-    redundant_constraints: np.ndarray
-    idle: np.ndarray
-    locked_remaining: np.ndarray
-    rank: np.ndarray
-    distance: np.ndarray
-    residual: np.ndarray
-    code: np.ndarray
-    generic: Mapping[str, int]
-    actuated: tuple[str, ...]
-    tolerance: DesignTolerance = DEFAULT_TOLERANCE
-    scattered: bool = False
-
-    def __len__(self) -> int:
-        return int(self.code.shape[0])
-
-    @property
-    def open(self) -> np.ndarray:
-        """(N,) configurations taken as given whose loops or couplings are open (not closed, a
-        finite residual); those that could not be closed are not among them."""
-        return open_poses(self.closed, self.residual)
-
-    def counts(self) -> dict[str, int]:
-        """Number of configurations of each class (every class listed)."""
-        found = np.bincount(np.asarray(self.code, dtype=int), minlength=len(CLASSES))
-        return {name: int(n) for name, n in zip(CLASSES, found, strict=True)}
-
-    @classmethod
-    def from_columns(cls, info: Mapping[str, Any], columns: Mapping[str, np.ndarray]) -> WorkspaceMap:
-        """A map from its fields (:func:`mechscrew.analysis.map.files.map_info`; ``class_names``
-        ignored) and its columns (:data:`mechscrew.analysis.map.files.COLUMNS`), read-only and
-        copied only where their type differs (a memory-mapped file's stay mapped)."""
-        def ints(key: str) -> np.ndarray:  # as stored: no copy of a mapped file
-            return readonly(np.asarray(columns[key]), None)
-
-        return cls(
-            model=info["model"], source=info["source"], driven=tuple(info["driven"]), shape=tuple(info["shape"]),
-            values=readonly(np.asarray(columns["values"], dtype=float)),
-            q=readonly(np.asarray(columns["q"], dtype=float)), closed=readonly(np.asarray(columns["closed"]), bool),
-            net_freedom=ints("net_freedom"), redundant_constraints=ints("redundant_constraints"), idle=ints("idle"),
-            locked_remaining=ints("locked_remaining"), rank=ints("rank"),
-            distance=readonly(np.asarray(columns["distance"], dtype=float)),
-            residual=readonly(np.asarray(columns["residual"], dtype=float)),
-            code=readonly(np.asarray(columns["code"], dtype=np.int8), np.int8), generic=dict(info["generic"]),
-            actuated=tuple(info["actuated"]), tolerance=info["tolerance"], scattered=bool(info["scattered"]))
-
-    def to_dask(self, chunk: int = CHUNK) -> LazyMap:
-        """The columns as dask arrays of ``chunk`` rows a chunk (:func:`read_map` with ``lazy=True``
-        gives the same backed by the file instead of memory)."""
-        return workspace_map_dask.from_arrays(self, chunk)
-
-
-def parse_grid(spec: str | Sequence[str], source: str = "--grid") -> dict[str, np.ndarray]:
-    """``NAME=a:b:n[,NAME=a:b:n...]`` → joint → n values from a to b [rad or m].
-
-    Raises:
-        TrajectoryError: The text is malformed, a count is below 2 or a joint given twice.
-    """
-    items = [part.strip() for text in ([spec] if isinstance(spec, str) else spec) for part in text.split(",")]
-    out: dict[str, np.ndarray] = {}
-    for item in items:
-        name, _, rest = item.partition("=")
-        fields = rest.split(":")
-        if not name.strip() or len(fields) != 3:
-            raise TrajectoryError(source, None, f"{item!r} is not NAME=START:STOP:COUNT",
-                                  "give e.g. --grid O=0:3.14:50,D=-1:1:20")
-        try:
-            a, b, n = float(fields[0]), float(fields[1]), int(fields[2])
-        except ValueError:
-            raise TrajectoryError(source, None, f"{item!r}: START and STOP are numbers [rad or m], COUNT an integer",
-                                  "give e.g. O=0:3.14:50") from None
-        a = validate.value(a, source, "START")
-        b = validate.value(b, source, "STOP")
-        if not 2 <= n <= validate.MAX_SAMPLES:
-            raise TrajectoryError(source, None, f"{item!r}: COUNT must lie in [2, {validate.MAX_SAMPLES}]",
-                                  "give a count of grid values per joint")
-        if name.strip() in out:
-            raise TrajectoryError(source, None, f"{name.strip()} is given twice", "give each joint once")
-        if a == b:
-            raise TrajectoryError(source, None, f"{item!r}: START and STOP are equal",
-                                  "give an axis of some width (or leave the joint out of the grid)")
-        out[name.strip()] = np.linspace(a, b, n)
-    return out
-
-
-def _check_driven(model: ClosedLoopModel, names: Sequence[str], option: str) -> None:
-    for joint in names:
-        if not kinematics.is_joint(model, joint) or kinematics.joint_freedoms(model, joint) != 1:
-            raise ConfigurationError(model.source, joint, "is not a one-freedom joint of the tree",
-                                     f"give a revolute or prismatic <joint> of the file to {option}", option=option)
 
 
 @dataclass(frozen=True)
 class _Setup:
     """What a chunk needs besides its rows: small and picklable (the model pickles as its text)."""
 
-    model: ClosedLoopModel
-    order: int
-    thresholds: Tolerances
-    actuated: tuple[str, ...]
+    counting: driver.Setup
     driven: tuple[str, ...]
     close: bool
     tolerance: DesignTolerance
 
+    @property
+    def model(self) -> ClosedLoopModel:
+        return self.counting.model
+
     def tools(self) -> tuple[Pipeline, Closer]:
         """The pipeline (made once per process and model: :func:`pipeline_for` caches it) and the closer."""
-        names = pipeline_for(self.model, self.order, self.thresholds).names
-        locked = actuated_freedoms(self.model, self.actuated, names) if self.actuated else []
-        pipeline = pipeline_for(self.model, self.order, self.thresholds, tuple(locked))
+        pipeline = self.counting.pipeline()
         return pipeline, Closer(self.model, pipeline, self.driven, self.close)
 
 
@@ -286,7 +137,7 @@ def _jobs(closer: Closer, grid: list[np.ndarray] | None, scattered: np.ndarray |
             q, closed = next(column)
             first[have:have + q.shape[0]], first_closed[have:have + q.shape[0]] = q, closed
             have += q.shape[0]
-        values = _row_values(grid, np.arange(line * n, stop * n)).reshape(stop - line, n, len(grid))
+        values = row_values(grid, np.arange(line * n, stop * n)).reshape(stop - line, n, len(grid))
         yield _Job(line * n, values, first[line:stop], first_closed[line:stop])
 
 
@@ -305,23 +156,15 @@ def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
             values = job.values.reshape(-1, job.values.shape[-1])
         out = _columns(values.shape[0], values.shape[1], q.shape[1], None)
         out["values"][:], out["q"][:], out["closed"][:] = values, q, closed
-        for start in range(0, q.shape[0], _ANALYSED):  # the analysis's temporaries stay in cache
-            rows = slice(start, start + _ANALYSED)
-            _analyse(pipeline, js.select(rows), closed[rows], setup.tolerance, out, rows, not setup.close)
+        _analyse(pipeline, js, closed, setup.tolerance, out, slice(None), not setup.close)
     del out["distance"], out["code"]  # set once the generic counts are known
     return job.start, out
-
-
-def _row_values(axes: Sequence[np.ndarray], rows: np.ndarray) -> np.ndarray:
-    """(len(rows), d) grid values of the given C-order rows."""
-    index = np.unravel_index(rows, tuple(a.size for a in axes))
-    return np.stack([a[i] for a, i in zip(axes, index, strict=True)], axis=1)
 
 
 def _columns(n: int, d: int, nq: int, folder: Path | None) -> dict[str, np.ndarray]:
     specs: dict[str, tuple[tuple[int, ...], Any]] = {
         "values": ((n, d), float), "q": ((n, nq), float), "closed": ((n,), bool),
-        **{key: ((n,), np.int32) for key in workspace_map_io.INT_COLUMNS},
+        **{key: ((n,), np.int32) for key in INT_COLUMNS},
         "kept": ((n,), float), "dropped": ((n,), float), "change": ((n,), np.int32), "ambiguous": ((n,), bool),
         "distance": ((n,), float), "code": ((n,), np.int8), "residual": ((n,), float),
     }
@@ -334,68 +177,30 @@ def _columns(n: int, d: int, nq: int, folder: Path | None) -> dict[str, np.ndarr
 def _analyse(pipeline: Pipeline, screws: kinematics.JointScrews, closed: np.ndarray, tolerance: DesignTolerance,
              out: dict[str, np.ndarray], rows: slice, as_given: bool = False) -> None:
     """Counts, distances and residuals of one chunk (the screws, with centres, of its configurations),
-    written into the columns' rows. ``as_given``: the configurations were not closed, and those whose
-    loops or couplings are open (by the residual the analysis computes) are not closed either."""
-    n = len(screws)
-    ints = {key: np.full(n, -1, dtype=np.int32) for key in workspace_map_io.INT_COLUMNS}
-    kept, dropped, change = np.full(n, np.nan), np.full(n, np.nan), np.zeros(n, dtype=np.int32)
-    ambiguous, residual = np.zeros(n, dtype=bool), np.full(n, np.nan)
-    ok = np.array(closed, dtype=bool)
-    if ok.any():
-        js = screws if ok.all() else screws.select(ok)
-        result = pipeline.evaluate(js, spectra=True)
-        residual[ok] = result.residual
-        distances = stack_distances(pipeline, js, np.asarray(result.motion.blocks), tolerance, result.spectra)
-        given: np.ndarray | slice = slice(None)  # of the analysed configurations, those closed
-        model = pipeline.model
-        if as_given and (model.loops or model.couplings):
-            residual[ok], given = given_closure(model, np.asarray(out["q"][rows])[ok], result.residual)
-            ok[ok] = given
-        for key in KEYS:
-            ints[key][ok] = np.asarray(getattr(result, key))[given]
-        ints["rank"][ok] = np.asarray(result.motion.rank)[given]
-        kept[ok], dropped[ok], change[ok] = (np.asarray(d)[given] for d in distances)
-        ambiguous[ok] = np.asarray(result.ambiguous)[given]
-    for key, array in ints.items():
-        out[key][rows] = array
-    out["kept"][rows], out["dropped"][rows], out["change"][rows] = kept, dropped, change
-    out["ambiguous"][rows], out["residual"][rows], out["closed"][rows] = ambiguous, residual, ok
+    written into the columns' rows (:func:`mechscrew.analysis.driver.evaluate`). ``as_given``: the
+    configurations were not closed, and those whose loops or couplings are open are not closed either."""
+    found = driver.evaluate(pipeline, np.asarray(out["q"][rows]), closed, screws=screws, tolerance=tolerance,
+                            as_given=as_given)
+    for key in (*INT_COLUMNS, "kept", "dropped", "change", "ambiguous", "residual", "closed"):
+        out[key][rows] = getattr(found, key)
 
 
-def _tally(part: Mapping[str, np.ndarray], tally: Counter[tuple[int, ...]]) -> None:
-    """Add a chunk's closed rows to the tally of their counts (F_N, C_N, idle, locked, rank)."""
-    ok = np.asarray(part["closed"])
-    if ok.any():
-        stacked = np.stack([np.asarray(part[key])[ok] for key in (*KEYS, "rank")], axis=1)
-        rows, counts = np.unique(stacked, axis=0, return_counts=True)
-        tally.update({tuple(int(x) for x in r): int(c) for r, c in zip(rows, counts, strict=True)})
-
-
-def _classify(out: dict[str, np.ndarray], chunk: int, tally: Counter[tuple[int, ...]]) -> dict[str, int]:
-    """The generic counts (the most common in the tally of the closed rows), then each row's class
-    and distance."""
-    n = out["code"].shape[0]
-    if not tally:
-        generic = dict.fromkeys((*KEYS, "rank"), -1)
-    else:
-        best = max(tally.values())
-        generic = dict(zip((*KEYS, "rank"), min(key for key, c in tally.items() if c == best), strict=True))
-    for start in range(0, n, chunk):
-        part = slice(start, start + chunk)
-        ok = np.asarray(out["closed"][part])
-        col = {key: np.asarray(out[key][part])
-               for key in (*KEYS, "rank", "change", "ambiguous", "kept", "dropped", "residual")}
-        code = np.zeros(ok.size, dtype=np.int8)
-        code[(col["change"] != 0) | col["ambiguous"]] = 1
-        code[col["idle"] != generic["idle"]] = 4
-        code[col["locked_remaining"] != generic["locked_remaining"]] = 3
-        code[(col["net_freedom"] != generic["net_freedom"])
-             | (col["redundant_constraints"] != generic["redundant_constraints"])] = 2
-        code[~ok] = 5
-        code[open_poses(ok, col["residual"])] = 6
-        out["code"][part] = code
-        out["distance"][part] = np.where(col["rank"] < generic["rank"], col["dropped"], col["kept"])
-    return {key: int(generic[key]) for key in KEYS}
+def _gather(parts: Iterator[tuple[int, dict[str, np.ndarray]]], out: dict[str, np.ndarray],
+            sequence: np.ndarray | None, advance: Callable[[int], None]) -> Counter[tuple[int, ...]]:
+    """Write the chunks' columns into the map's as they arrive (``sequence``: the rows' places in the
+    user's order), and tally their closed rows' counts; ``advance``: the configurations done."""
+    done = 0
+    tally: Counter[tuple[int, ...]] = Counter()
+    for start, part in parts:
+        tally_chunk(part, tally)  # as the chunks arrive (on workers, while the others run)
+        rows: slice | np.ndarray = slice(start, start + part["closed"].shape[0])
+        if sequence is not None:  # back in the user's order
+            rows = sequence[rows]
+        for key, array in part.items():
+            out[key][rows] = array
+        done += part["closed"].shape[0]
+        advance(done)
+    return tally
 
 
 def _writable(path: Path, driven: Sequence[str]) -> None:
@@ -418,7 +223,7 @@ def workspace_map(
     thresholds: Tolerances = DEFAULT,
     chunk: int = CHUNK,
     output: str | Path | None = None,
-    progress: Callable[[int], None] | None = None,
+    progress: bool = False,
     workers: int = 0,
     scheduler: str | None = None,
     timeout: float = 60.0,
@@ -441,7 +246,8 @@ def workspace_map(
         chunk: Configurations per chunk (whole grid lines); bounds the memory.
         output: An .npz or .parquet file (:mod:`mechscrew.analysis.map.files`) the columns are
             streamed to; the map returned is then read back from it (:func:`read_map`).
-        progress: Called with the number of configurations done, when given.
+        progress: Draw a progress bar on stderr when it is a terminal
+            (:func:`mechscrew.io.progress.progress_bar`).
         workers: Run the chunks on a ``dask.distributed`` ``LocalCluster`` of this many
             worker processes (one thread each; 0: in this process). The result is the
             serial one, bit for bit: every chunk starts from the same first column.
@@ -459,29 +265,11 @@ def workspace_map(
     """
     if workers < 0:
         raise TrajectoryError("map", None, f"workers {workers}", "give 0 (this process) or more worker processes")
-    if (grid is None) == (samples is None):
-        raise TrajectoryError("map", None, "give a grid or samples", "give exactly one of grid and samples")
-    given = grid if grid is not None else samples
-    assert given is not None
-    driven = tuple(given)
-    limit = MAX_SCATTERED if samples is not None else validate.MAX_SAMPLES
-    columns = [validate.samples(np.asarray(given[j], dtype=float).reshape(-1, 1), "map", "driven values", limit,
-                                "split the samples into several maps")[:, 0] for j in driven]
-    if not driven or any(c.size < 1 for c in columns):
-        raise TrajectoryError("map", None, "no driven values", "give at least one joint with values")
-    if samples is not None and len({c.size for c in columns}) != 1:
-        raise TrajectoryError("samples", None, "the driven joints have different numbers of values",
-                              "give every joint the same count")
-    if grid is not None:  # continuation walks each axis in the order given: it must be a path
-        for joint, axis in zip(driven, columns, strict=True):
-            steps = np.diff(axis)
-            if axis.size > 1 and not (np.all(steps > 0) or np.all(steps < 0)):
-                raise TrajectoryError("map", None, f"the grid values of {joint} are not strictly increasing or "
-                                      "decreasing", "give each axis sorted, without repeated values (np.linspace)")
+    driven, columns = driven_values(grid, samples)
     if workers and scheduler:
         raise TrajectoryError("map", None, "both workers and a scheduler given",
                               "give workers (a LocalCluster here) or a scheduler address, not both")
-    _check_driven(model, driven, "--grid")
+    check_driven(model, driven, "--grid")
     shape = tuple(c.size for c in columns) if grid is not None else (columns[0].size,)
     n = int(np.prod(shape, dtype=np.int64))
     if n > MAX_CONFIGURATIONS:
@@ -503,7 +291,7 @@ def workspace_map(
                               "give a file in an existing, writable folder") from err
     cluster = None
     try:
-        setup = _Setup(model, order, thresholds, actuated, driven, close, tolerance)
+        setup = _Setup(driver.Setup(model, order, thresholds, actuated), driven, close, tolerance)
         # The workers start (and make their pipelines) while this process closes the first column.
         cluster = workspace_map_dask.Cluster(model.source, workers, scheduler, timeout, setup, tls) \
             if workers or scheduler else None
@@ -521,20 +309,10 @@ def workspace_map(
             jobs = _jobs(closer, grid_axes, scattered, reference, chunk, max(workers, 2) if cluster else 0)
             parts = workspace_map_dask.run_chunks(cluster, _run, jobs) if cluster is not None else \
                 (_run(setup, job) for job in jobs)
-            done = 0
-            tally: Counter[tuple[int, ...]] = Counter()
-            for start, part in parts:
-                _tally(part, tally)  # as the chunks arrive (on workers, while the others run)
-                rows: slice | np.ndarray = slice(start, start + part["closed"].shape[0])
-                if sequence is not None:  # back in the user's order
-                    rows = sequence[rows]
-                for key, array in part.items():
-                    out[key][rows] = array
-                done += part["closed"].shape[0]
-                if progress is not None:
-                    progress(done)
-            generic = _classify(out, max(chunk, CHUNK), tally)
-        meta = _metadata(model, driven, shape, generic, actuated, tolerance, samples is not None)
+            with progress_bar(n, progress, "mapping", "configuration") as advance:
+                tally = _gather(parts, out, sequence, advance)
+            generic = classify(out, max(chunk, CHUNK), tally)
+        meta = metadata_of(model, driven, shape, generic, actuated, tolerance, samples is not None)
         if target is None:
             return WorkspaceMap.from_columns(workspace_map_io.map_info(meta), out)
         workspace_map_io.write(out, meta, folder, target)  # type: ignore[arg-type]
@@ -544,19 +322,6 @@ def workspace_map(
         if folder is not None:
             shutil.rmtree(folder, ignore_errors=True)
     return read_map(target)
-
-
-def _metadata(model: ClosedLoopModel, driven: tuple[str, ...], shape: tuple[int, ...], generic: Mapping[str, int],
-              actuated: tuple[str, ...], tolerance: DesignTolerance, scattered: bool) -> dict[str, np.ndarray]:
-    return {
-        "schema": np.array(SCHEMA), "model": np.array(model.name), "source": np.array(model.source),
-        "driven": np.array(driven, dtype=str), "shape": np.array(shape, dtype=np.int64),
-        "class_names": np.array(CLASSES, dtype=str), "generic_keys": np.array(KEYS, dtype=str),
-        "generic": np.array([generic[k] for k in KEYS], dtype=np.int64),
-        "actuated": np.array(actuated, dtype=str),
-        "scattered": np.array(len(shape) != len(driven) or scattered),
-        "tolerance": np.array([tolerance.angle, np.nan if tolerance.length is None else tolerance.length]),
-    }
 
 
 @overload
