@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -105,3 +107,15 @@ def test_cli_sweep_notes_a_trajectory_that_is_not_a_path(tmp_path, capsys) -> No
     assert line.startswith("mechscrew: note:") and "not a path" in line
     assert opened.startswith("mechscrew: note: 4 of 4 samples are not closed: their loops are open as given")
     assert [s["closed"] for s in report["samples"]] == [False] * 4
+
+
+@pytest.mark.parametrize("extra", [[], ["--format", "csv"]])
+def test_on_a_terminal_sampling_shows_one_bar(extra: list[str], capsys: pytest.CaptureFixture[str],
+                                              monkeypatch: pytest.MonkeyPatch) -> None:
+    """Text output on a terminal: one bar of the configurations analysed; CSV on stdout: none."""
+    from mechscrew.cli.main import main
+
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    assert main(["sample", str(MODELS / "four_bar.urdf"), "--random", "30", *extra]) == 0
+    err = capsys.readouterr().err
+    assert ("analysing:" in err and "configuration/s" in err) == (not extra)

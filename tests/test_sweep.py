@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import re
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -228,3 +229,17 @@ def test_assembled_sweeps_as_given_are_unchanged(build: str, tmp_path: Path) -> 
     assert sweep_report.open_note(given) == ""
     for write in (sweep_report.to_json, sweep_report.to_csv, sweep_report.to_text):
         assert write(given) == write(closed)
+
+
+@pytest.mark.parametrize("extra", [[], ["--format", "json"]])
+def test_on_a_terminal_each_phase_of_a_sweep_shows_a_bar(extra: list[str], capsys: pytest.CaptureFixture[str],
+                                                         monkeypatch: pytest.MonkeyPatch) -> None:
+    """Text output on a terminal: one bar a phase (closing, analysing, transitions, stretches) on stderr;
+    JSON on stdout: none."""
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    assert main(["sweep", str(MODELS / "four_bar.urdf"), "--drive", "O=0:1:20", *extra]) == 0
+    err = capsys.readouterr().err
+    for phase in ("closing", "analysing", "transitions", "stretches"):
+        assert (f"{phase}:" in err) == (not extra), phase
+    if not extra:
+        assert "pose/s" in err

@@ -329,3 +329,16 @@ def test_an_assembled_map_as_given_is_unchanged(tmp_path: Path) -> None:
     assert text == workspace_map_report.to_text(closed) and "open" not in text and "note" not in text
     assert [line.split()[0] for line in text.splitlines()[2:]] == ["generic", "near-singular", "constraint",
                                                                    "actuation", "idle", "not"]
+
+
+def test_on_a_terminal_a_map_shows_one_bar(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    """On a terminal the map's configurations advance one tqdm bar (a rate, no hand-made counter); to a
+    pipe nothing is drawn."""
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    assert main(["map", str(MODELS / "four_bar.urdf"), "--grid", "O=0:1:6", "-o", str(tmp_path / "m.npz")]) == 0
+    err = capsys.readouterr().err
+    assert "mapping:" in err and "configuration/s" in err and "of 6 configurations" not in err
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: False)
+    assert main(["map", str(MODELS / "four_bar.urdf"), "--grid", "O=0:1:6", "-o", str(tmp_path / "n.npz")]) == 0
+    assert capsys.readouterr().err == ""

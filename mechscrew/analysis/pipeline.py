@@ -12,14 +12,13 @@ freedoms, independent inputs, self-stress states. ``check``, ``sample``, ``sweep
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
 import numpy as np
 
 from mechscrew import kinematics
 from mechscrew.analysis.generic import generic_configurations
-from mechscrew.analysis.results import COUNTS, CountColumns
+from mechscrew.analysis.results import StackResult
 from mechscrew.davies.decompose import Block, Decomposition, decompose
 from mechscrew.davies.graph import CouplingGraph, coupling_graph
 from mechscrew.davies.idle import IdleSearch
@@ -38,40 +37,6 @@ __all__ = ["MAX_BLOCK_BYTES", "Pipeline", "StackResult", "pipeline_for"]
 #: Largest block of a network assembled densely [bytes]: loops that share joints are one
 #: block (a chain of independent loops is many small ones, a plain tree none).
 MAX_BLOCK_BYTES = 512 * 2**20
-
-
-@dataclass(frozen=True, kw_only=True)
-class StackResult(CountColumns):
-    """Counts at each of N configurations (arrays of length N): the count columns
-    (:class:`~mechscrew.analysis.results.CountColumns`: ``net_freedom``, ``redundant_constraints``,
-    ``idle``, ``mobility``, ``locked_remaining``) and the following.
-
-    Attributes:
-        motion: Rank of ``M_N`` with its margin, per configuration.
-        locked_rank: Rank of ``M_N`` with the actuated freedoms' columns removed.
-        margin: Smallest kept singular value of the ranked network, relative [-].
-        locked_margin: The same with the actuated freedoms locked [-].
-        residual: Largest first-order loop-closure error (scaled) [-].
-        ambiguous: A rank decision had too small a gap to trust.
-        spectra: The SVD of each block of ``M_N`` (length-normalised, as ranked), when asked
-            for (:meth:`Pipeline.evaluate` with ``spectra``) and ranked whole (no reduced
-            network); else empty.
-    """
-
-    motion: BatchedRanks
-    locked_rank: np.ndarray
-    margin: np.ndarray
-    locked_margin: np.ndarray
-    residual: np.ndarray
-    ambiguous: np.ndarray
-    spectra: tuple[Spectrum | None, ...] = ()
-
-    def __len__(self) -> int:
-        return int(self.net_freedom.shape[0])
-
-    def counts(self, k: int) -> dict[str, int]:
-        """The counts of configuration ``k`` by name (:data:`~mechscrew.analysis.results.COUNTS`)."""
-        return {key: int(getattr(self, key)[k]) for key in COUNTS}
 
 
 def _plane(model: ClosedLoopModel, twists: np.ndarray, names: Sequence[str]) -> np.ndarray:

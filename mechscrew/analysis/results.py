@@ -1,8 +1,9 @@
-"""The columns every per-configuration result shares: the counts, and the configurations they are of.
+"""The results with one row per configuration, and the columns they share.
 
 :class:`CountColumns` holds the integer counts of N configurations (one entry each), and is
 the base of every result with one row per configuration:
-:class:`~mechscrew.analysis.pipeline.StackResult`, :class:`~mechscrew.analysis.sample.Samples`,
+:class:`StackResult` (what :meth:`~mechscrew.analysis.pipeline.Pipeline.evaluate` gives),
+:class:`~mechscrew.analysis.sample.Samples`,
 :class:`~mechscrew.analysis.sweep.Sweep` and :class:`~mechscrew.analysis.map.workspace.WorkspaceMap`
 (:class:`~mechscrew.analysis.map.cluster.LazyMap` holds the same columns as dask arrays, by
 these names). :class:`ConfiguredColumns` adds the configurations themselves, whether each is
@@ -20,15 +21,14 @@ from typing import Any
 import numpy as np
 
 from mechscrew.closure.as_given import open_poses
+from mechscrew.davies.rank import BatchedRanks, Spectrum
 from mechscrew.utils import readonly
 
-__all__ = ["COUNTS", "COUNT_COLUMNS", "CountColumns", "ConfiguredColumns", "mobility_of"]
+__all__ = ["COUNTS", "ConfiguredColumns", "CountColumns", "StackResult", "mobility_of"]
 
 #: The counts that make a state of constraint (F_N, C_N, idle, locked): a transition is a change of
 #: one of them, and a map's generic counts are these (with the rank of ``M_N``).
 COUNTS = ("net_freedom", "redundant_constraints", "idle", "locked_remaining")
-#: Every count column of a per-configuration result: :data:`COUNTS` and ``mobility`` (F_N − idle).
-COUNT_COLUMNS = ("net_freedom", "redundant_constraints", "idle", "mobility", "locked_remaining")
 
 
 def mobility_of(net_freedom: Any, idle: Any) -> Any:
@@ -84,3 +84,37 @@ class ConfiguredColumns(CountColumns):
         """(N,) configurations analysed as given whose loops or couplings are open (not closed, a
         finite residual); those that could not be closed are not among them."""
         return open_poses(self.closed, self.residual)
+
+
+@dataclass(frozen=True, kw_only=True)
+class StackResult(CountColumns):
+    """Counts at each of N configurations (arrays of length N): the count columns
+    (:class:`CountColumns`: ``net_freedom``, ``redundant_constraints``,
+    ``idle``, ``mobility``, ``locked_remaining``) and the following.
+
+    Attributes:
+        motion: Rank of ``M_N`` with its margin, per configuration.
+        locked_rank: Rank of ``M_N`` with the actuated freedoms' columns removed.
+        margin: Smallest kept singular value of the ranked network, relative [-].
+        locked_margin: The same with the actuated freedoms locked [-].
+        residual: Largest first-order loop-closure error (scaled) [-].
+        ambiguous: A rank decision had too small a gap to trust.
+        spectra: The SVD of each block of ``M_N`` (length-normalised, as ranked), when asked
+            for (:meth:`~mechscrew.analysis.pipeline.Pipeline.evaluate` with ``spectra``) and ranked whole (no reduced
+            network); else empty.
+    """
+
+    motion: BatchedRanks
+    locked_rank: np.ndarray
+    margin: np.ndarray
+    locked_margin: np.ndarray
+    residual: np.ndarray
+    ambiguous: np.ndarray
+    spectra: tuple[Spectrum | None, ...] = ()
+
+    def __len__(self) -> int:
+        return int(self.net_freedom.shape[0])
+
+    def counts(self, k: int) -> dict[str, int]:
+        """The counts of configuration ``k`` by name (:data:`COUNTS`)."""
+        return {key: int(getattr(self, key)[k]) for key in COUNTS}

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from mechscrew.analysis.results import COUNTS
 from mechscrew.analysis.sweep import PATH_STEP, SCHEMA, Stretch, Sweep, Transition
 from mechscrew.analysis.tolerance import FAR_DISTANCE
 from mechscrew.closure import as_given
@@ -24,13 +25,10 @@ def _number(x: float) -> float | None:
     return None if not math.isfinite(float(x)) else float(x)
 
 
-_COUNTS = ("net_freedom", "redundant_constraints", "idle", "locked_remaining")
-
-
 def _counts(sweep: Sweep, k: int) -> dict[str, int | None]:
     """Sample ``k``'s counts; ``None`` for a sample that did not close (no analysis)."""
     closed = bool(sweep.closed[k])
-    return {key: int(getattr(sweep, key)[k]) if closed else None for key in _COUNTS}
+    return {key: int(getattr(sweep, key)[k]) if closed else None for key in COUNTS}
 
 
 def _cell(value: float | int | None, spec: str = "") -> str:
@@ -125,14 +123,14 @@ def to_csv(sweep: Sweep) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     head = list(sweep.driven) or ["sample"]
-    writer.writerow([*map(escape_controls, head), "closed", "net_freedom", "redundant_constraints", "idle",
-                     "locked_remaining", "rank_margin", "closure_residual", "singular", "distance_rad", "near"])
+    writer.writerow([*map(escape_controls, head), "closed", *COUNTS, "rank_margin", "closure_residual", "singular",
+                     "distance_rad", "near"])
     for k in range(len(sweep)):
         at = _sample_at(sweep, k)
         counts = _counts(sweep, k)
         distance = float(sweep.distance[k]) if sweep.distance is not None else math.nan
         writer.writerow([*(f"{at[h]:.12g}" for h in head), int(sweep.closed[k]),
-                         *(_cell(counts[key]) for key in _COUNTS), _cell(float(sweep.margin[k]), ".6g"),
+                         *(_cell(counts[key]) for key in COUNTS), _cell(float(sweep.margin[k]), ".6g"),
                          _cell(float(sweep.residual[k]), ".3g"), int(sweep.singular[k]), _cell(distance, ".3g"),
                          int(sweep.near[k]) if sweep.near is not None else 0])
     return buffer.getvalue()
