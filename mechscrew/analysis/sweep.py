@@ -283,20 +283,13 @@ def sweep(
         return _sweep(model, qs, close, order, actuated, tol, thresholds, progress, tolerance or DesignTolerance())
 
 
-def _sweep(
-    model: ClosedLoopModel,
-    qs: np.ndarray | str | Path | Mapping[str, Sequence[float]] | Mapping[str, np.ndarray],
-    close: bool,
-    order: int,
-    actuated: Sequence[str] | None,
-    tol: float,
-    thresholds: Tolerances,
-    progress: bool,
-    tolerance: DesignTolerance,
-) -> Sweep:
+def _path(model: ClosedLoopModel,
+          qs: np.ndarray | str | Path | Mapping[str, Sequence[float]] | Mapping[str, np.ndarray]
+          ) -> tuple[tuple[str, ...], np.ndarray, np.ndarray | None]:
+    """The driven joints, the (N, d) driven values (the sample index for given configurations) and
+    the given (N, nq) configurations (``None`` when driven), checked."""
     if isinstance(qs, (str, Path)):
         qs = read_trajectory(qs, model)  # type: ignore[assignment]
-    nq, _ = kinematics.sizes(model)
     driven: tuple[str, ...] = ()
     values: np.ndarray
     full: np.ndarray | None = None
@@ -313,10 +306,26 @@ def _sweep(
         values = validate.samples(np.stack(columns, axis=1), "drive", "driven values")
     else:
         full = validate.samples(np.atleast_2d(np.asarray(qs, dtype=float)), "configurations")
+        nq, _ = kinematics.sizes(model)
         if full.shape[1] != nq or full.shape[0] < 2:
             raise TrajectoryError("configurations", None, f"have shape {full.shape}",
                                   f"give an (N, {nq}) array with N ≥ 2")
         values = np.arange(full.shape[0], dtype=float)[:, None]
+    return driven, values, full
+
+
+def _sweep(
+    model: ClosedLoopModel,
+    qs: np.ndarray | str | Path | Mapping[str, Sequence[float]] | Mapping[str, np.ndarray],
+    close: bool,
+    order: int,
+    actuated: Sequence[str] | None,
+    tol: float,
+    thresholds: Tolerances,
+    progress: bool,
+    tolerance: DesignTolerance,
+) -> Sweep:
+    driven, values, full = _path(model, qs)
     if actuated is None:
         actuated = list(driven) if driven else list(declared_actuated(model))
     pipeline = driver.Setup(model, order, thresholds, tuple(actuated)).pipeline()

@@ -18,7 +18,8 @@ Two formats, chosen by the suffix (:data:`FORMATS`):
 
 Columns are only ever added, at the end (:data:`ADDED`): a file written before one was added
 reads it as NaN. Both are written to a temporary file in the target's folder and replaced atomically.
-The metadata is passed around as the NPZ holds it: name → small numpy array.
+The metadata is passed around as the NPZ holds it: name → small numpy array. The columns, the
+metadata items and the check that a file's agree are :mod:`mechscrew.analysis.map.schema`'s.
 """
 
 from __future__ import annotations

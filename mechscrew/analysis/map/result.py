@@ -29,9 +29,9 @@ class WorkspaceMap(ConfiguredColumns):
     Counts of configurations that are not closed are −1, their distances NaN: those that could
     not be closed, and those taken as given whose loops or couplings are open (:attr:`open`).
 
-    Besides the columns of :class:`~mechscrew.analysis.results.ConfiguredColumns` (``q``,
-    ``closed``, ``residual``; the counts ``net_freedom``, ``redundant_constraints``, ``idle``,
-    ``mobility``, ``locked_remaining``):
+    The configurations (``q``), whether each closed, their residuals and counts (F_N, C_N, idle,
+    mobility, locked) are the columns every per-configuration result has
+    (:class:`~mechscrew.analysis.results.ConfiguredColumns`); a map has besides:
 
     Attributes:
         model: Model name.
