@@ -155,8 +155,11 @@ def _run(setup: _Setup, job: _Job) -> tuple[int, dict[str, np.ndarray]]:
             js = lines_js if lines_js is not None else kinematics.screws(setup.model, q, centres=True)
             values = job.values.reshape(-1, job.values.shape[-1])
         out = _columns(values.shape[0], values.shape[1], q.shape[1], None)
-        out["values"][:], out["q"][:], out["closed"][:] = values, q, closed
-        _analyse(pipeline, js, closed, setup.tolerance, out, slice(None), not setup.close)
+        out["values"][:], out["q"][:] = values, q
+        # Counts, distances and residuals (taken as given: those whose loops or couplings are open are not closed).
+        found = driver.evaluate(pipeline, q, closed, screws=js, tolerance=setup.tolerance, as_given=not setup.close)
+        for key in (*INT_COLUMNS, "kept", "dropped", "change", "ambiguous", "residual", "closed"):
+            out[key][:] = getattr(found, key)
     del out["distance"], out["code"]  # set once the generic counts are known
     return job.start, out
 
@@ -172,17 +175,6 @@ def _columns(n: int, d: int, nq: int, folder: Path | None) -> dict[str, np.ndarr
         return {name: np.zeros(shape, dtype=dtype) for name, (shape, dtype) in specs.items()}
     return {name: np.lib.format.open_memmap(folder / f"{name}.npy", mode="w+", dtype=dtype, shape=shape)
             for name, (shape, dtype) in specs.items()}
-
-
-def _analyse(pipeline: Pipeline, screws: kinematics.JointScrews, closed: np.ndarray, tolerance: DesignTolerance,
-             out: dict[str, np.ndarray], rows: slice, as_given: bool = False) -> None:
-    """Counts, distances and residuals of one chunk (the screws, with centres, of its configurations),
-    written into the columns' rows (:func:`mechscrew.analysis.driver.evaluate`). ``as_given``: the
-    configurations were not closed, and those whose loops or couplings are open are not closed either."""
-    found = driver.evaluate(pipeline, np.asarray(out["q"][rows]), closed, screws=screws, tolerance=tolerance,
-                            as_given=as_given)
-    for key in (*INT_COLUMNS, "kept", "dropped", "change", "ambiguous", "residual", "closed"):
-        out[key][rows] = getattr(found, key)
 
 
 def _gather(parts: Iterator[tuple[int, dict[str, np.ndarray]]], out: dict[str, np.ndarray],
