@@ -12,13 +12,13 @@ freedoms, independent inputs, self-stress states. ``check``, ``sample``, ``sweep
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
 import numpy as np
 
 from mechscrew import kinematics
 from mechscrew.analysis.generic import generic_configurations
+from mechscrew.analysis.results import StackResult
 from mechscrew.davies.decompose import Block, Decomposition, decompose
 from mechscrew.davies.graph import CouplingGraph, coupling_graph
 from mechscrew.davies.idle import IdleSearch
@@ -37,50 +37,6 @@ __all__ = ["MAX_BLOCK_BYTES", "Pipeline", "StackResult", "pipeline_for"]
 #: Largest block of a network assembled densely [bytes]: loops that share joints are one
 #: block (a chain of independent loops is many small ones, a plain tree none).
 MAX_BLOCK_BYTES = 512 * 2**20
-
-
-@dataclass(frozen=True)
-class StackResult:
-    """Counts at each of N configurations (arrays of length N).
-
-    Attributes:
-        motion: Rank of ``M_N`` with its margin, per configuration.
-        net_freedom: F_N = F − m.
-        redundant_constraints: C_N = λl + couplings − m.
-        idle: Idle freedoms.
-        mobility: F_N − idle.
-        locked_remaining: Non-idle motions left with the actuated freedoms locked
-            (equal to ``mobility`` when nothing is actuated).
-        locked_rank: Rank of ``M_N`` with the actuated freedoms' columns removed.
-        margin: Smallest kept singular value of the ranked network, relative [-].
-        locked_margin: The same with the actuated freedoms locked [-].
-        residual: Largest first-order loop-closure error (scaled) [-].
-        ambiguous: A rank decision had too small a gap to trust.
-        spectra: The SVD of each block of ``M_N`` (length-normalised, as ranked), when asked
-            for (:meth:`Pipeline.evaluate` with ``spectra``) and ranked whole (no reduced
-            network); else empty.
-    """
-
-    motion: BatchedRanks
-    net_freedom: np.ndarray
-    redundant_constraints: np.ndarray
-    idle: np.ndarray
-    mobility: np.ndarray
-    locked_remaining: np.ndarray
-    locked_rank: np.ndarray
-    margin: np.ndarray
-    locked_margin: np.ndarray
-    residual: np.ndarray
-    ambiguous: np.ndarray
-    spectra: tuple[Spectrum | None, ...] = ()
-
-    def __len__(self) -> int:
-        return int(self.net_freedom.shape[0])
-
-    def counts(self, k: int) -> dict[str, int]:
-        """The integer results of configuration ``k`` by name."""
-        return {"net_freedom": int(self.net_freedom[k]), "redundant_constraints": int(self.redundant_constraints[k]),
-                "idle": int(self.idle[k]), "locked_remaining": int(self.locked_remaining[k])}
 
 
 def _plane(model: ClosedLoopModel, twists: np.ndarray, names: Sequence[str]) -> np.ndarray:
@@ -315,7 +271,7 @@ class Pipeline:
             locked, remaining = motion_ranks, net - idle
         residual = kinematics.loop_residual(self.model, js)
         return StackResult(
-            motion=motion_ranks, net_freedom=net, redundant_constraints=redundant, idle=idle, mobility=net - idle,
+            motion=motion_ranks, net_freedom=net, redundant_constraints=redundant, idle=idle,
             locked_remaining=remaining, locked_rank=locked.rank, margin=motion_ranks.smallest_kept,
             locked_margin=locked.smallest_kept,
             residual=residual, ambiguous=motion_ranks.ambiguous | locked.ambiguous, spectra=kept,
