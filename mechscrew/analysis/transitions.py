@@ -19,6 +19,7 @@ import numpy as np
 
 from mechscrew import kinematics
 from mechscrew.analysis.pipeline import Pipeline, StackResult
+from mechscrew.closure.continuation import Closer
 from mechscrew.closure.pose import CLOSURE_TOL, close
 from mechscrew.exceptions import ClosureError
 from mechscrew.io import validate
@@ -68,31 +69,32 @@ class Transition:
 
 
 class Runner:
-    """State shared by the sweep and the refinement of its transitions."""
+    """State shared by the sweep and the refinement of its transitions: the path's continuation
+    (:class:`~mechscrew.closure.continuation.Closer`) and the location tolerance."""
 
     def __init__(self, model: ClosedLoopModel, driven: tuple[str, ...], actuated: Sequence[str], pipeline: Pipeline,
                  tol: float, do_close: bool) -> None:
         self.model, self.driven, self.pipeline, self.tol, self.do_close = model, driven, pipeline, tol, do_close
         self.actuated = tuple(actuated)
+        self.closer = Closer(model, pipeline, driven, do_close)
 
     def configure(self, q_from: np.ndarray, values: np.ndarray | None, q_target: np.ndarray | None,
                   tol: float = CLOSURE_TOL) -> np.ndarray:
-        """A configuration with the driven values (or near ``q_target``), closed if asked.
+        """A configuration with the driven values (from ``q_from``), or near ``q_target``, closed if asked.
 
         Raises:
             ClosureError: The loops cannot be closed there.
         """
         if values is not None:
-            fixed = dict(zip(self.driven, (float(v) for v in values), strict=True))
-            guess = kinematics.set_joint_values(self.model, q_from, fixed)
-            if not self.do_close:
-                return guess
-            return np.array(close(self.model, guess, fixed, tol=tol, restarts=0, max_iterations=100).q)
+            return self.closer.close_one((q_from,), values, tol)
         assert q_target is not None
-        if not self.do_close:
-            return q_target
-        return np.array(close(self.model, q_target, tol=tol, restarts=0, max_iterations=100).q)
+        return self.closer.close_one((q_target,), None, tol)
 
+    def path(self, values: np.ndarray, full: np.ndarray | None = None,
+             progress: Callable[[int], None] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The path's samples closed by continuation (:meth:`mechscrew.closure.continuation.Closer.path`):
+        (N, nq) configurations and (N,) whether each closed."""
+        return self.closer.path(values, full, progress)
 
 
 def _interpolate(values: np.ndarray, full: np.ndarray | None, model: ClosedLoopModel, k: int, s: float

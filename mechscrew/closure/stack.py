@@ -14,17 +14,14 @@ from __future__ import annotations
 
 import weakref
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mechscrew import kinematics
 from mechscrew.analysis.pipeline import Pipeline
 from mechscrew.closure import damped_step
+from mechscrew.closure.solve import Linear, solve
 from mechscrew.utils import CLOSURE_TOL, readonly
-
-if TYPE_CHECKING:
-    from urdf_ext import ClosedLoopModel
 
 __all__ = ["close_stack"]
 
@@ -57,76 +54,28 @@ def _circuits_of(pipeline: Pipeline) -> np.ndarray:
     return readonly(out)
 
 
-class _Trust:
-    """Each configuration's trust region across the iterations of a stacked closure.
+class _Points:
+    """Universal and spherical loop joints on the residuals of :func:`mechscrew.kinematics.loop_residuals`
+    (centres apart / L, a1·R a2 − a1·a2), with a Jacobian stacked from the tree's twists: the
+    :class:`~mechscrew.closure.solve.Residuals` of :func:`close_stack` when the pipeline has no
+    reduced network (a universal loop joint's constrained rows turn with it)."""
 
-    A configuration stepped in the last iteration is judged on the residual norm read at the
-    start of this one (:func:`mechscrew.closure.damped_step.kept`): kept, or taken back to where it was
-    (and linearised there again in the next iteration); the radius follows the step's gain.
-    """
+    def __init__(self, pipeline: Pipeline, tol: float, held: Sequence[int], centres: bool,
+                 found: list[tuple[np.ndarray, kinematics.JointScrews]]) -> None:
+        self.pipeline, self.tol, self.centres, self.found = pipeline, tol, centres, found
+        nq, self.nv = kinematics.sizes(pipeline.model)
+        self.vector_space = nq == self.nv
+        self.free = np.ones(self.nv, dtype=bool)
+        self.free[np.asarray(held, dtype=int)] = False
+        self.js: kinematics.JointScrews | None = None
+        self.r, self.jac = np.zeros((0, 0)), np.zeros((0, 0, 0))
 
-    def __init__(self, q: np.ndarray) -> None:
+    def linearise(self, q: np.ndarray, iteration: int) -> Linear:
+        model, nv = self.pipeline.model, self.nv
+        circuits = _circuits(self.pipeline)
+        columns = self.pipeline.tree_columns
+        self.js = js = kinematics.screws(model, q, centres=self.centres and iteration > 0)
         n = q.shape[0]
-        self.q = q  # the stack's configurations, stepped in place
-        self.previous = np.array(q)  # where each configuration was stepped from
-        self.radius = np.full(n, damped_step.RADIUS)
-        self.before = np.full(n, np.inf)  # residual norm where the last step was taken [-]
-        self.least = np.full(n, np.inf)  # least residual norm reached [-]
-        self.predicted = np.zeros(n)  # the norm its linear model predicted [-]
-        self.length = np.zeros(n)  # its norm [scaled units]
-        self.stepped = np.zeros(n, dtype=bool)  # whether q was stepped since its norm was last read
-
-    def judge(self, open_: np.ndarray, norm: np.ndarray) -> np.ndarray:
-        """Judge the steps of the open configurations on their residual norms ``norm`` (n,) read
-        now; returns (n,) which were taken back (they take no step in this iteration)."""
-        stepped = self.stepped[open_]
-        if not stepped.any():
-            return stepped
-        rows = open_[stepped]
-        after = norm[stepped]
-        before = self.before[rows]
-        accepted = damped_step.kept(before, after, self.least[rows])
-        ratio = damped_step.gain_ratio(before, after, self.predicted[rows])
-        self.radius[rows] = damped_step.next_radius(self.radius[rows], ratio, self.length[rows], after < before)
-        back = rows[~accepted]
-        self.q[back] = self.previous[back]
-        self.least[rows[accepted]] = np.minimum(self.least[rows[accepted]], after[accepted])
-        self.stepped[open_] = False
-        rejected = np.zeros(open_.size, dtype=bool)
-        rejected[np.flatnonzero(stepped)[~accepted]] = True
-        return rejected
-
-    def record(self, moving: np.ndarray, norm: np.ndarray, predicted: np.ndarray, length: np.ndarray) -> None:
-        """Remember where the configurations ``moving`` are stepped from, before they are stepped."""
-        self.previous[moving] = self.q[moving]
-        self.before[moving], self.predicted[moving], self.length[moving] = norm, predicted, length
-        self.least[moving] = np.minimum(self.least[moving], norm)
-        self.stepped[moving] = True
-
-    def exhausted(self, open_: np.ndarray) -> np.ndarray:
-        """(n,) open configurations whose radius has collapsed: no step lowers their residual."""
-        return self.radius[open_] < damped_step.MIN_RADIUS
-
-
-def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations: int, held: Sequence[int],
-                  centres: bool) -> tuple[np.ndarray, np.ndarray, list[tuple[np.ndarray, kinematics.JointScrews]]]:
-    """Gauss–Newton on stacks for universal and spherical loop joints, on the residuals of
-    :func:`mechscrew.kinematics.loop_residuals` (centres apart / L, a1·R a2 − a1·a2)."""
-    model = pipeline.model
-    nq, nv = kinematics.sizes(model)
-    closed = np.zeros(q.shape[0], dtype=bool)
-    circuits = _circuits(pipeline)
-    columns = pipeline.tree_columns
-    free = np.ones(nv, dtype=bool)
-    free[np.asarray(held, dtype=int)] = False
-    open_ = np.arange(q.shape[0])
-    found: list[tuple[np.ndarray, kinematics.JointScrews]] = []
-    trust = _Trust(q)
-    for iteration in range(max_iterations + 1):
-        if open_.size == 0:
-            break
-        js = kinematics.screws(model, q[open_], centres=centres and iteration > 0)
-        n = open_.size
         twists = np.zeros((n, 6, nv))
         twists[:, :, columns] = js.twists[:, :, :columns.size]
         residuals, rows = [], []
@@ -149,29 +98,79 @@ def _close_points(pipeline: Pipeline, q: np.ndarray, tol: float, max_iterations:
                 # d(a1·a2) = (ω_s − ω_p)·(a2 × a1)
                 normal = np.cross(a2, a1)
                 rows.append(np.einsum("ni,nij->nj", normal, omega)[:, None, :])
-        r = np.concatenate(residuals, axis=1)
-        jac = np.concatenate(rows, axis=1) * free[None, None, :]
-        norm = np.linalg.norm(r, axis=1)
-        back = trust.judge(open_, norm)
-        done = (norm < tol) & ~back
-        _settle(closed, found, open_, done, js, iteration, centres)
-        if np.all(done):
-            break
-        going = ~done & ~trust.exhausted(open_)
-        keep = going & ~back
-        step = damped_step.damped_step(jac[keep], -r[keep], trust.radius[open_[keep]])
-        moving = open_[keep]
-        trust.record(moving, norm[keep], step.predicted, step.norm)
-        _advance(model, q, moving, step.dx, nq == nv)
-        open_ = open_[going]
-    return q, closed, found
+        self.r = np.concatenate(residuals, axis=1)
+        self.jac = np.concatenate(rows, axis=1) * self.free[None, None, :]
+        norm = np.linalg.norm(self.r, axis=1)
+        return Linear(norm, norm < self.tol)
+
+    def settle(self, rows: np.ndarray, done: np.ndarray, iteration: int) -> None:
+        assert self.js is not None
+        _settle(self.found, rows, done, self.js, iteration, self.centres)
+
+    def step(self, keep: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        step = damped_step.damped_step(self.jac[keep], -self.r[keep], radius)
+        return step.dx, step.predicted, step.norm
 
 
-def _settle(closed: np.ndarray, found: list[tuple[np.ndarray, kinematics.JointScrews]], open_: np.ndarray,
-            done: np.ndarray, js: kinematics.JointScrews, iteration: int, centres: bool) -> None:
-    """Mark the open configurations found closed, and keep their screws (taken at exactly them);
-    with ``centres``, not from the first iteration, which read none."""
-    closed[open_[done]] = True
+class _Reduced:
+    """Subgroup loop joints (R, P, C, S, planar, helical, weld) on each loop's constrained placement
+    error, in the rows of the pipeline's reduced network (the loop-closure Jacobian), solved block
+    by block of loops that share joints: the :class:`~mechscrew.closure.solve.Residuals` of
+    :func:`close_stack` when the pipeline has a reduced network."""
+
+    def __init__(self, pipeline: Pipeline, tol: float, held: Sequence[int], centres: bool,
+                 found: list[tuple[np.ndarray, kinematics.JointScrews]]) -> None:
+        self.pipeline, self.tol, self.centres, self.found = pipeline, tol, centres, found
+        assert pipeline.reduced is not None
+        self.reduced = reduced = pipeline.reduced
+        nq, self.nv = kinematics.sizes(pipeline.model)
+        self.vector_space = nq == self.nv  # no quaternion or (cos, sin) coordinates
+        self.scale = pipeline.column_scale[reduced.columns]
+        # per reduced column: whether it moves (held columns take no part in the step)
+        self.free = ~np.isin(pipeline.tree_columns[reduced.columns], np.asarray(held, dtype=int))
+        self.js: kinematics.JointScrews | None = None
+        self.errors: list[np.ndarray] = []
+
+    def linearise(self, q: np.ndarray, iteration: int) -> Linear:
+        self.js = js = kinematics.screws(self.pipeline.model, q, centres=self.centres and iteration > 0)
+        self.errors = errors = _errors(self.pipeline, js)
+        n = q.shape[0]
+        worst = np.max([np.abs(e).max(axis=1) for e in errors], axis=0) if errors else np.zeros(n)
+        norm = np.sqrt(sum(np.einsum("ni,ni->n", e, e) for e in errors)) if errors else np.zeros(n)
+        # A first-order error: a margin below the exact residual's tolerance.
+        return Linear(norm, worst < 0.1 * self.tol)
+
+    def settle(self, rows: np.ndarray, done: np.ndarray, iteration: int) -> None:
+        assert self.js is not None
+        _settle(self.found, rows, done, self.js, iteration, self.centres)
+
+    def step(self, keep: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        pipeline, reduced, js, errors = self.pipeline, self.reduced, self.js, self.errors
+        assert js is not None
+        twists = pipeline.scaled(js)[keep]
+        blocks = reduced.blocks(twists, js.predecessor_frames[keep], pipeline.length, pipeline.centre)
+        k = int(np.count_nonzero(keep))
+        step = np.zeros((k, reduced.columns.size))
+        predicted, length = np.zeros(k), np.zeros(k)
+        for block, rows in zip(reduced.decomposition.blocks, blocks, strict=True):
+            if rows.size == 0:
+                continue
+            rows = rows * self.free[block.freedoms]  # held columns take no part in the step
+            rhs = np.concatenate([errors[i][keep] for i in block.loops if reduced.complements[i].shape[0]], axis=1)
+            # The rows are the tree's part of each circuit: minus the loop joint's relative velocity.
+            taken = damped_step.damped_step(rows, rhs, radius)
+            step[:, block.freedoms] = taken.dx
+            predicted += taken.predicted**2
+            length += taken.norm**2
+        dv = np.zeros((k, self.nv))
+        dv[:, pipeline.tree_columns[reduced.columns]] = step * self.scale[None, :]
+        return dv, np.sqrt(predicted), np.sqrt(length)
+
+
+def _settle(found: list[tuple[np.ndarray, kinematics.JointScrews]], open_: np.ndarray, done: np.ndarray,
+            js: kinematics.JointScrews, iteration: int, centres: bool) -> None:
+    """Keep the screws of the open configurations found closed (taken at exactly them); with
+    ``centres``, not from the first iteration, which read none."""
     if iteration > 0 or not centres:
         found.append((open_[done], js.select(done)))
 
@@ -183,15 +182,6 @@ def _errors(pipeline: Pipeline, js: kinematics.JointScrews) -> list[np.ndarray]:
     angle = kinematics.rotation_vector(relative)
     error = np.concatenate([angle, position], axis=-1)  # [θ; p/L], the order of the twists' [ω; v/L]
     return [error[:, i] @ complement.T for i, complement in enumerate(pipeline.reduced.complements)]
-
-
-def _advance(model: ClosedLoopModel, q: np.ndarray, moving: np.ndarray, dv: np.ndarray, vector_space: bool) -> None:
-    """Step the configurations ``q[moving]`` by the velocities ``dv`` (in place)."""
-    if vector_space:  # revolute and prismatic coordinates: integrating is adding
-        q[moving] += dv
-    else:
-        for k, index in enumerate(moving):
-            q[index] = kinematics.integrate(model, q[index], dv[k])
 
 
 def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, max_iterations: int = 25,
@@ -219,52 +209,14 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
     """
     model, reduced = pipeline.model, pipeline.reduced
     q = np.array(qs, dtype=float)
-    closed = np.zeros(q.shape[0], dtype=bool)
+    found: list[tuple[np.ndarray, kinematics.JointScrews]] = []
+    residuals: _Points | _Reduced
     # The error read on the loop's constrained rows vanishes exactly when a subgroup joint
     # (R, P, C, S, planar, helical, weld) closes; the other kinds are left to mechscrew.close.
     if reduced is None and not model.couplings and model.loops and all(loop.kind in _POINT for loop in model.loops):
-        return _close_points(pipeline, q, tol, max_iterations, held, centres)
-    found: list[tuple[np.ndarray, kinematics.JointScrews]] = []
-    if reduced is None or model.couplings or any(loop.kind not in kinematics.SUBGROUP for loop in model.loops):
-        return q, closed, found
-    open_ = np.arange(q.shape[0])
-    nq, nv = kinematics.sizes(model)
-    vector_space = nq == nv  # no quaternion or (cos, sin) coordinates
-    scale = pipeline.column_scale[reduced.columns]
-    free = ~np.isin(pipeline.tree_columns[reduced.columns], np.asarray(held, dtype=int))  # per reduced column
-    trust = _Trust(q)
-    for iteration in range(max_iterations + 1):
-        if open_.size == 0:
-            break
-        js = kinematics.screws(model, q[open_], centres=centres and iteration > 0)
-        errors = _errors(pipeline, js)
-        worst = np.max([np.abs(e).max(axis=1) for e in errors], axis=0) if errors else np.zeros(open_.size)
-        norm = np.sqrt(sum(np.einsum("ni,ni->n", e, e) for e in errors)) if errors else np.zeros(open_.size)
-        back = trust.judge(open_, norm)
-        done = (worst < 0.1 * tol) & ~back  # a first-order error: a margin below the exact residual's tolerance
-        _settle(closed, found, open_, done, js, iteration, centres)
-        if np.all(done):
-            break
-        going = ~done & ~trust.exhausted(open_)
-        keep = going & ~back
-        moving = open_[keep]
-        twists = pipeline.scaled(js)[keep]
-        blocks = reduced.blocks(twists, js.predecessor_frames[keep], pipeline.length, pipeline.centre)
-        step = np.zeros((moving.size, reduced.columns.size))
-        predicted, length = np.zeros(moving.size), np.zeros(moving.size)
-        for block, rows in zip(reduced.decomposition.blocks, blocks, strict=True):
-            if rows.size == 0:
-                continue
-            rows = rows * free[block.freedoms]  # held columns take no part in the step
-            rhs = np.concatenate([errors[i][keep] for i in block.loops if reduced.complements[i].shape[0]], axis=1)
-            # The rows are the tree's part of each circuit: minus the loop joint's relative velocity.
-            taken = damped_step.damped_step(rows, rhs, trust.radius[moving])
-            step[:, block.freedoms] = taken.dx
-            predicted += taken.predicted**2
-            length += taken.norm**2
-        trust.record(moving, norm[keep], np.sqrt(predicted), np.sqrt(length))
-        dv = np.zeros((step.shape[0], nv))
-        dv[:, pipeline.tree_columns[reduced.columns]] = step * scale[None, :]
-        _advance(model, q, moving, dv, vector_space)
-        open_ = open_[going]
-    return q, closed, found
+        residuals = _Points(pipeline, tol, held, centres, found)
+    elif reduced is None or model.couplings or any(loop.kind not in kinematics.SUBGROUP for loop in model.loops):
+        return q, np.zeros(q.shape[0], dtype=bool), found
+    else:
+        residuals = _Reduced(pipeline, tol, held, centres, found)
+    return q, solve(model, residuals, q, max_iterations), found
