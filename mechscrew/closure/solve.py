@@ -1,13 +1,17 @@
-"""The one loop-closure solver: damped minimum-norm steps in each configuration's trust region.
+"""The stacked loop-closure solver: damped minimum-norm steps in each configuration's trust region.
 
-Every closure runs :func:`solve`, of one pose (:func:`mechscrew.closure.pose.close`, a stack of
-one on the loops' exact residuals) and of many (:func:`mechscrew.closure.stack.close_stack`, on
-stacked residuals). Each iteration linearises the loops at the configurations still open, all
-in one call (a :class:`Residuals` model); judges the steps taken in the last iteration on the
-residual norms read now (:class:`TrustRegion`: kept, or taken back to where they were and
-linearised there again in the next iteration); and takes the damped step of
+:func:`solve` closes a stack of configurations at once (:func:`mechscrew.closure.stack.close_stack`
+gives it the stacked residuals). Each iteration linearises the loops at the configurations still
+open, all in one kinematics call (a :class:`Residuals` model); judges the steps taken in the last
+iteration on the residual norms read now (:class:`TrustRegion`: kept, or taken back to where
+they were and linearised there again in the next iteration); and takes the damped step of
 :mod:`mechscrew.closure.damped_step` from each configuration that is neither closed nor stuck.
-When a configuration counts as closed, and when it stops, is the :class:`Rule`.
+
+One configuration is closed by :func:`mechscrew.closure.pose.close` with the same step rule
+(:func:`~mechscrew.closure.damped_step.damped_step`, :func:`~mechscrew.closure.damped_step.kept`,
+:func:`~mechscrew.closure.damped_step.gain_ratio`, :func:`~mechscrew.closure.damped_step.next_radius`)
+on plain numbers: a stack of one here costs ~40 µs of bookkeeping an iteration, about a third
+of a four-bar's whole iteration (and a sweep is nearly all closure).
 """
 
 from __future__ import annotations
