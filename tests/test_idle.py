@@ -181,7 +181,7 @@ def test_coaxial_shortcut_is_the_accurate_test_at_any_threshold() -> None:
     # The cheap "certainly not on one screw" bound must never decide otherwise than the
     # accurate ‖u_i ∓ u_1‖ test, whatever the rank threshold: pairs of twists at angles from
     # 1e-10 to 1 rad, sizes up to 10³ apart, and both orientations.
-    from mechscrew.davies.idle import _coaxial
+    from mechscrew.davies.common_motion import coaxial
 
     rng = np.random.default_rng(11)
     n, pairs = 64, 40
@@ -196,7 +196,7 @@ def test_coaxial_shortcut_is_the_accurate_test_at_any_threshold() -> None:
     index = np.stack([np.arange(pairs), pairs + np.arange(pairs)], axis=1)
     both = 0
     for rank_tol in (1e-12, 1e-8, 1e-4, 1e-1, 0.5):
-        got = _coaxial(units, norms, index, rank_tol)
+        got = coaxial(units, norms, index, rank_tol)
         a, b = units[:, index[:, 0]], units[:, index[:, 1]]
         sign = np.sign(np.sum(a * b, axis=-1, keepdims=True))
         apart = np.linalg.norm(b - np.where(sign == 0, 1.0, sign) * a, axis=-1)

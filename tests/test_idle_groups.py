@@ -14,7 +14,8 @@ from hypothesis import strategies as st
 import mechscrew
 import urdf_ext
 from mechscrew import Pipeline
-from mechscrew.davies.idle_groups import GroundReach, _bridges, candidate_groups
+from mechscrew.davies.ground_reach import GroundReach, bridges
+from mechscrew.davies.idle_groups import candidate_groups
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
 from ._builders import _generate, braced_sps
@@ -46,7 +47,7 @@ def test_bridges_are_networkx_bridges(graph: tuple[int, list[tuple[int, int]]]) 
     for e, (a, b) in enumerate(pairs):
         around[a].append(e)
         around[b].append(e)
-    got = {tuple(sorted(pairs[e])) for e in np.flatnonzero(_bridges(n, edges, around))}
+    got = {tuple(sorted(pairs[e])) for e in np.flatnonzero(bridges(n, edges, around))}
     simple = nx.Graph()
     simple.add_nodes_from(range(n))
     counts: dict[tuple[int, int], int] = {}

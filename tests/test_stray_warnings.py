@@ -72,11 +72,11 @@ def test_ball_centres_stay_finite_without_a_warning_for_a_degenerate_axis() -> N
     'invalid value encountered in divide' on stderr. The centre is then marked invalid."""
     import numpy as np
 
-    from mechscrew.davies.idle import _ball_centres
+    from mechscrew.davies.common_motion import ball_centres
 
     twists = np.zeros((1, 6, 3))
     twists[0, 0, 0] = 1.0  # one rotation about x through the origin; the other two axes are zero
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        centres, valid = _ball_centres(twists, np.array([[0, 1, 2]]))
+        centres, valid = ball_centres(twists, np.array([[0, 1, 2]]))
     assert np.all(np.isfinite(centres)) and not valid.any()

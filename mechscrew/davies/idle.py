@@ -41,9 +41,11 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from mechscrew.davies.common_motion import ball_centres, coaxial, common_rotations, intersection_matrix
 from mechscrew.davies.graph import CouplingGraph
 from mechscrew.davies.idle_groups import REACH, Candidate, candidate_groups
-from mechscrew.utils import DEFAULT, Tolerances, cross
+from mechscrew.davies.spin import spin_basis
+from mechscrew.utils import DEFAULT, Tolerances
 
 __all__ = ["REACH", "IdleGroup", "IdleSearch", "intersection_matrix", "spin_basis"]
 
@@ -79,78 +81,6 @@ class IdleGroup:
     def freedoms(self) -> np.ndarray:
         """All freedom indices of the boundary joints."""
         return np.concatenate(self.spans)
-
-
-def spin_basis(body: np.ndarray, order: int, tol: float) -> np.ndarray:
-    """Orthonormal basis (λ, s) of the span of the spins in a space of rigid-body twists.
-
-    A spin is a twist with a rotation and no pitch (ω ≠ 0, ω·v = 0): a rotation about one line.
-    In the plane (λ = 3: ω_z, v_x, v_y) every twist that rotates is one, about a point. In space
-    the spins of the space S are the zeros, off the translations, of the Klein form
-    K(t, t) = 2 ω·v restricted to S: their span is the radical of K when K is semidefinite, the
-    sum of K's two zero hyperplanes that rotate when it is indefinite of rank 2 (a cylindrical
-    pair's {turn, slide along}: the turn), and S when it is indefinite of higher rank.
-
-    Args:
-        body: (λ, d) twists spanning S, scaled (lengths divided by the model's size).
-        order: λ, 6 or 3.
-        tol: Relative threshold of a zero singular value and of a zero pitch.
-    """
-    if body.size == 0:
-        return np.zeros((order, 0))
-    u, sigma, _ = np.linalg.svd(body, full_matrices=False)
-    basis = u[:, : int(np.sum(sigma > tol * max(float(sigma[0]), 1e-300)))]  # orthonormal basis of S
-    rot = 1 if order == 3 else 3
-
-    def rotates(b: np.ndarray) -> bool:
-        return bool(b.size and np.linalg.norm(b[:rot], axis=0).max() > tol)
-
-    if basis.shape[1] == 0 or not rotates(basis):
-        return np.zeros((order, 0))  # translations only
-    if order == 3:
-        return basis
-    w, v = basis[:3], basis[3:]
-    klein = w.T @ v + v.T @ w  # (d, d)
-    values, vectors = np.linalg.eigh(klein)
-    zero = np.abs(values) <= tol
-    positive, negative = values > tol, values < -tol
-    if positive.any() and negative.any():
-        if int(positive.sum() + negative.sum()) >= 3:
-            return basis  # an indefinite form of rank 3 or more: its cone of lines spans the space
-        # Rank 2: K(x, x) = e₁(q₁·x)² + e₂(q₂·x)² vanishes on two hyperplanes, (√e₁ q₁ ∓ √−e₂ q₂)·x = 0;
-        # each holds spins unless it holds translations only (a cylindrical pair's slide).
-        e1, q1 = float(values[positive][0]), vectors[:, positive][:, 0]
-        e2, q2 = float(values[negative][0]), vectors[:, negative][:, 0]
-        parts = []
-        for sign in (1.0, -1.0):
-            normal = np.sqrt(e1) * q1 - sign * np.sqrt(-e2) * q2
-            plane = basis @ np.linalg.svd(normal[None, :])[2][1:].T  # (λ, d − 1)
-            if rotates(plane):
-                parts.append(plane)
-        if not parts:
-            return np.zeros((order, 0))
-        u, sigma, _ = np.linalg.svd(np.hstack(parts), full_matrices=False)
-        return u[:, : int(np.sum(sigma > tol * float(sigma[0])))]
-    radical = basis @ vectors[:, zero]
-    return radical if rotates(radical) else np.zeros((order, 0))
-
-
-def intersection_matrix(spans: Sequence[np.ndarray]) -> np.ndarray:
-    """(N, λ(k − 1), Σ f_i) matrix of ``T_1 x_1 = T_2 x_2 = … = T_k x_k`` for stacked joint spaces.
-
-    Its nullity is the dimension of the intersection of the k joints' twist spaces (plus
-    the joints' own dependent freedoms, when a joint is at a singular pose).
-    """
-    n, order = spans[0].shape[0], spans[0].shape[1]
-    widths = [s.shape[2] for s in spans]
-    matrix = np.zeros((n, order * (len(spans) - 1), sum(widths)))
-    offset = widths[0]
-    for r, other in enumerate(spans[1:]):
-        rows = slice(r * order, (r + 1) * order)
-        matrix[:, rows, :widths[0]] = spans[0]
-        matrix[:, rows, offset:offset + other.shape[2]] = -other
-        offset += other.shape[2]
-    return matrix
 
 
 class IdleSearch:
@@ -372,9 +302,9 @@ class IdleSearch:
         # Each group's rank is decided against the size of its own joints' twists, so that
         # links elsewhere in the model change no decision.
         if self._ball_groups:
-            centres, valid_joint = _ball_centres(twists, self._ball_spans)
+            centres, valid_joint = ball_centres(twists, self._ball_spans)
             for balls, joints in self._ball_groups:
-                out[:, balls] = _common_rotations(centres[:, joints], tol.joint)
+                out[:, balls] = common_rotations(centres[:, joints], tol.joint)
                 held = np.all(valid_joint[:, joints], axis=2)  # (N, m) the closed form holds
                 for i, valid in zip(balls.tolist(), held.T, strict=True):
                     if valid.all():
@@ -391,7 +321,7 @@ class IdleSearch:
             units = lines / np.maximum(norms, 1e-300)[..., None]
         for widths, members in self._shapes.items():
             if widths in self._line_shapes:
-                out[:, members] = _coaxial(units, norms, self._line_index[widths], tol.rank)
+                out[:, members] = coaxial(units, norms, self._line_index[widths], tol.rank)
                 continue
             matrices = self._matrices(twists, members)  # (N, m, rows, w)
             threshold = tol.rank * np.maximum(np.linalg.norm(matrices, axis=2).max(axis=2), 1e-300)  # (N, m)
@@ -469,80 +399,3 @@ class IdleSearch:
         stacked = np.hstack([m for _, m, _ in found])
         u, sigma, _ = np.linalg.svd(stacked, full_matrices=False)
         return u[:, : int(np.sum(sigma > 1e-6 * sigma[0]))]
-
-
-def _coaxial(units: np.ndarray, norms: np.ndarray, index: np.ndarray, rank_tol: float) -> np.ndarray:
-    """(N, m) idle count of groups bounded by one-freedom joints only: 1 where all their twists
-    lie on one screw (coaxial revolutes), 0 otherwise. ``‖u_i ∓ u_1‖`` of the unit twists is
-    the angle between them, accurate to rounding (1 − cos would square it).
-
-    Args:
-        units: (N, U, λ) unit twists of the freedoms the groups take.
-        norms: (N, U) their sizes before normalising.
-        index: (m, k) positions in ``units`` of each group's k boundary freedoms.
-        rank_tol: Relative rank threshold.
-    """
-    first = units[:, index[:, 0]][:, :, None, :]  # (N, m, 1, λ)
-    others = units[:, index[:, 1:]]  # (N, m, k − 1, λ)
-    sizes = norms[:, index]  # (N, m, k)
-    shortest = np.maximum(sizes.min(axis=2), 1e-300)
-    largest = sizes.max(axis=2)
-    # ‖u_i ∓ u_1‖² = 2 − 2 |u_i · u_1| for unit twists: a lower bound of the angle, less a margin
-    # for rounding, that clears the test below by a factor 2 decides "not on one screw" (nearly
-    # every group, nearly always); only the rest, and groups with a zero twist, take the accurate form.
-    dots = np.abs(np.einsum("nmkl,nmol->nmk", others, first))
-    lower = np.sqrt(np.maximum(2.0 - 2.0 * dots - 1e-12, 0.0)).max(axis=2)  # (N, m)
-    near = np.flatnonzero(((lower * shortest <= 2.0 * np.sqrt(2.0) * rank_tol * largest)
-                           | (sizes.min(axis=2) <= 0.0)).reshape(-1))
-    out = np.zeros(largest.shape, dtype=int)
-    if near.size:
-        pose, group = np.unravel_index(near, largest.shape)
-        a, b = first[pose, group], others[pose, group]  # (c, 1, λ), (c, k − 1, λ)
-        sign = np.sign(np.sum(b * a, axis=-1, keepdims=True))
-        apart = np.linalg.norm(b - np.where(sign == 0, 1.0, sign) * a, axis=-1).max(axis=1)  # (c,)
-        # [t_1, −t_2] has σ_min ≈ ‖t‖ · angle / √2: the angle that the rank threshold (relative to
-        # the group's largest twist) allows.
-        out[pose, group] = apart * shortest[pose, group] <= np.sqrt(2.0) * rank_tol * largest[pose, group]
-    return out
-
-
-def _ball_centres(twists: np.ndarray, spans: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Centre (N, J, 3) of each of J ball joints (lengths scaled), from its three twists, and
-    whether its three axes are independent there (N, J) (a ball folded from three revolutes may
-    be at gimbal lock, where the closed form does not hold).
-
-    Args:
-        twists: (N, λ, F) scaled twists.
-        spans: (J, 3) the freedoms of each ball joint.
-    """
-    omega = np.moveaxis(twists[:, :3][:, :, spans], 1, 2)  # (N, J, 3, 3): axes through the centre, by column
-    v = np.moveaxis(twists[:, 3:][:, :, spans], 1, 2)
-    axes = [omega[..., i] for i in range(3)]
-    valid = np.abs(np.sum(axes[0] * cross(axes[1], axes[2]), axis=-1)) > 1e-6  # |det ω| > 0
-    # The centre is where two of the axis lines meet (v_i = c × ω_i); take the pair of axes
-    # farthest from parallel, so a ball folded from revolutes near gimbal lock still works.
-    crosses = np.stack([cross(axes[i], axes[j]) for i, j in ((0, 1), (0, 2), (1, 2))], axis=2)  # (N, J, 3, 3)
-    best = np.argmax(np.linalg.norm(crosses, axis=3), axis=2)  # (N, J)
-    pose, joint = np.indices(best.shape)
-    first, second = np.array([0, 0, 1])[best], np.array([1, 2, 2])[best]
-    d1, d2 = omega[pose, joint, :, first], omega[pose, joint, :, second]  # (N, J, 3)
-    # (an axis of zero length has no line: the guard keeps its centre finite, and ``valid`` false)
-    a1 = cross(d1, v[pose, joint, :, first]) / np.maximum(np.sum(d1 * d1, axis=-1), 1e-300)[..., None]
-    a2 = cross(d2, v[pose, joint, :, second]) / np.maximum(np.sum(d2 * d2, axis=-1), 1e-300)[..., None]
-    n12 = crosses[pose, joint, best]
-    t = np.sum(cross(a2 - a1, d2) * n12, axis=-1) / np.maximum(np.sum(n12 * n12, axis=-1), 1e-300)
-    return a1 + t[..., None] * d1, valid
-
-
-def _common_rotations(points: np.ndarray, tol: float) -> np.ndarray:
-    """(N, m) dimension of the rotations common to the k ball joints of each of m groups, their
-    centres (N, m, k, 3) given: every rotation if the centres coincide, those about their line if
-    they are collinear, none otherwise (``tol``: the scaled distance that is zero)."""
-    offsets = points[:, :, 1:] - points[:, :, :1]
-    lengths = np.linalg.norm(offsets, axis=3)  # (N, m, k − 1)
-    far = np.argmax(lengths, axis=2)
-    reach = np.take_along_axis(lengths, far[..., None], axis=2)[..., 0]
-    direction = np.take_along_axis(offsets, far[..., None, None], axis=2)[:, :, 0] / \
-        np.maximum(reach, 1e-300)[..., None]
-    off_line = np.linalg.norm(cross(offsets, direction[:, :, None, :]), axis=3).max(axis=2)
-    return np.where(reach <= tol, 3, np.where(off_line <= tol, 1, 0)).astype(int)
