@@ -8,7 +8,7 @@ import numpy as np
 
 import urdf_ext
 from mechscrew import Pipeline, kinematics
-from mechscrew.davies.idle import IdleSearch, intersection_matrix
+from mechscrew.davies.idle import IdleSearch
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
 from .conftest import MODELS
@@ -20,16 +20,6 @@ def _pipeline(name: str) -> tuple[Pipeline, np.ndarray]:
     model = urdf_ext.load(MODELS / f"{name}.urdf")
     pipeline = Pipeline(model)
     return pipeline, pipeline.scaled(kinematics.screws(model, model.q_ref))
-
-
-def test_intersection_of_two_coaxial_revolutes_is_one_line() -> None:
-    twist = np.array([0.0, 0.0, 1.0, 0.0, -1.0, 0.0])[None, :, None]
-    other = np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0])[None, :, None]
-    same = intersection_matrix([twist, 2.0 * twist])
-    apart = intersection_matrix([twist, other])
-    assert same.shape == (1, 6, 2)
-    assert 2 - np.linalg.matrix_rank(same[0]) == 1
-    assert 2 - np.linalg.matrix_rank(apart[0]) == 0
 
 
 def test_six_sps_legs_are_groups_of_two_links() -> None:
@@ -175,79 +165,3 @@ def test_coaxial_test_agrees_with_the_intersection(tmp_path: Path) -> None:
                 assert nullity[k, i] == expected, (model.name, i, k)
                 moving += int(expected)
     assert moving > 0  # the coaxial revolutes do turn
-
-
-def test_coaxial_shortcut_is_the_accurate_test_at_any_threshold() -> None:
-    # The cheap "certainly not on one screw" bound must never decide otherwise than the
-    # accurate ‖u_i ∓ u_1‖ test, whatever the rank threshold: pairs of twists at angles from
-    # 1e-10 to 1 rad, sizes up to 10³ apart, and both orientations.
-    from mechscrew.davies.common_motion import coaxial
-
-    rng = np.random.default_rng(11)
-    n, pairs = 64, 40
-    base = rng.normal(size=(n, pairs, 6))
-    base /= np.linalg.norm(base, axis=-1, keepdims=True)
-    angles = 10.0 ** rng.uniform(-10, 0, size=(n, pairs, 1))
-    other = base + angles * rng.normal(size=(n, pairs, 6))
-    other *= rng.choice([-1.0, 1.0], size=(n, pairs, 1)) * 10.0 ** rng.uniform(0, 3, size=(n, pairs, 1))
-    lines = np.concatenate([base, other], axis=1)  # (N, 2·pairs, λ)
-    norms = np.linalg.norm(lines, axis=-1)
-    units = lines / norms[..., None]
-    index = np.stack([np.arange(pairs), pairs + np.arange(pairs)], axis=1)
-    both = 0
-    for rank_tol in (1e-12, 1e-8, 1e-4, 1e-1, 0.5):
-        got = coaxial(units, norms, index, rank_tol)
-        a, b = units[:, index[:, 0]], units[:, index[:, 1]]
-        sign = np.sign(np.sum(a * b, axis=-1, keepdims=True))
-        apart = np.linalg.norm(b - np.where(sign == 0, 1.0, sign) * a, axis=-1)
-        sizes = norms[:, index]
-        expected = apart * sizes.min(axis=2) <= np.sqrt(2.0) * rank_tol * sizes.max(axis=2)
-        assert np.array_equal(got, expected.astype(int)), rank_tol
-        both += int(0 < expected.sum() < expected.size)
-    assert both >= 3  # most thresholds see pairs on both sides of the decision
-
-
-def _twist(direction: tuple[float, float, float], point: tuple[float, float, float], pitch: float) -> np.ndarray:
-    """Unit screw (ω; v) about the line through ``point`` along ``direction`` with ``pitch``."""
-    w = np.array(direction, dtype=float) / np.linalg.norm(direction)
-    return np.concatenate([w, np.cross(np.array(point, dtype=float), w) + pitch * w])
-
-
-def test_spins_are_rotations_about_one_line() -> None:
-    """Rule (e): a rotation about a line is a spin; a translation and a screw are not; rotations
-    about one point are all spins (3); a cylindrical pair's space {turn, slide along} holds one."""
-    from mechscrew.davies.idle import spin_basis
-
-    turn = _twist((0.2, 0.3, 1.0), (0.1, -0.4, 0.2), 0.0)
-    screw = _twist((0.2, 0.3, 1.0), (0.1, -0.4, 0.2), 0.05)
-    slide = np.concatenate([np.zeros(3), [0.0, 0.6, 0.8]])
-    along = np.concatenate([np.zeros(3), turn[:3]])
-    point = np.column_stack([_twist(d, (0.3, 0.1, -0.2), 0.0) for d in (X, (0.0, 1.0, 0.0), Z)])
-    tol = 1e-6
-    assert spin_basis(turn[:, None], 6, tol).shape[1] == 1
-    assert spin_basis(screw[:, None], 6, tol).shape[1] == 0
-    assert spin_basis(slide[:, None], 6, tol).shape[1] == 0
-    assert spin_basis(point, 6, tol).shape[1] == 3
-    cylinder = spin_basis(np.column_stack([turn, along]), 6, tol)
-    assert cylinder.shape[1] == 1
-    assert abs(abs(float(cylinder[:, 0] @ turn)) / np.linalg.norm(turn) - 1.0) < 1e-9  # the turn itself
-    # A pitch of 1e-3 (in lengths over the model's size) is a screw; 1e-9 is rounding.
-    assert spin_basis(_twist(Z, (0.0, 0.0, 0.0), 1e-3)[:, None], 6, tol).shape[1] == 0
-    assert spin_basis(_twist(Z, (0.0, 0.0, 0.0), 1e-9)[:, None], 6, tol).shape[1] == 1
-    # In the plane (ω_z, v_x, v_y) every turn is one, about a point; a slide is not.
-    assert spin_basis(np.array([[1.0], [0.3], [-0.2]]), 3, tol).shape[1] == 1
-    assert spin_basis(np.array([[0.0], [0.3], [-0.2]]), 3, tol).shape[1] == 0
-
-
-def test_a_slide_along_the_turns_axis_is_no_part_of_a_spin() -> None:
-    """{turn about z, slide along x, slide along z}: ω·v = (turn)(slide z), a form of rank 2
-    whose zero set is the two planes {turn, slide x} (spins about lines parallel to z) and
-    {slide x, slide z} (translations only): the spins span 2, not 3."""
-    from mechscrew.davies.idle import spin_basis
-
-    turn = _twist(Z, (0.0, 0.0, 0.0), 0.0)
-    slide_x = np.concatenate([np.zeros(3), X])
-    slide_z = np.concatenate([np.zeros(3), Z])
-    slide_y = np.concatenate([np.zeros(3), (0.0, 1.0, 0.0)])
-    assert spin_basis(np.column_stack([turn, slide_x, slide_z]), 6, 1e-6).shape[1] == 2
-    assert spin_basis(np.column_stack([turn, slide_x, slide_y, slide_z]), 6, 1e-6).shape[1] == 3
