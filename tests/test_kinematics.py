@@ -8,6 +8,7 @@ import pytest
 
 import urdf_ext
 from mechscrew import kinematics
+from mechscrew.kinematics import context
 
 from .conftest import MODELS
 
@@ -64,7 +65,7 @@ def test_characteristic_length_scales_with_units(tmp_path) -> None:
 def test_loop_frames_and_centres_are_pinocchios_placements(monkeypatch: pytest.MonkeyPatch, copied: bool) -> None:
     # Both ways of reading joint placements out of Pinocchio (all copied at once, or the needed
     # ones indexed) give each loop frame as its link's placement times the frame's offset.
-    monkeypatch.setattr(kinematics, "_READS_PER_COPY", 10**6 if copied else 0)
+    monkeypatch.setattr(context, "READS_PER_COPY", 10**6 if copied else 0)
     model = urdf_ext.load(MODELS / "gough_stewart_6sps.urdf")
     rng = np.random.default_rng(7)
     qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.2) for _ in range(3)])
@@ -103,3 +104,71 @@ def test_coupling_errors_of_a_stack_are_those_of_the_loop_residuals(kind: str, t
     assert errors[:, 0] == pytest.approx([kinematics.loop_residuals(model, q).per_owner()[name] for q in qs],
                                          abs=1e-12)
     assert errors[:, 0] == pytest.approx(np.abs(pairs[:, 1] - 2.0 * pairs[:, 0]), abs=1e-12)
+
+
+def test_threads_share_a_model_and_get_the_serial_screws() -> None:
+    """Two threads taking screws of one model at once (each its own Pinocchio Data) give exactly the
+    answers of one thread taking them in turn."""
+    import threading
+
+    model = urdf_ext.load(MODELS / "gough_stewart_6sps.urdf")
+    rng = np.random.default_rng(11)
+    stacks = [np.stack([kinematics.perturb(model, model.q_ref, rng, 0.3) for _ in range(40)]) for _ in range(2)]
+    serial = [[kinematics.screws(model, q) for q in stack] for stack in stacks]
+    found: list[list[kinematics.JointScrews]] = [[], []]
+    datas: list[object] = [None, None]
+    start = threading.Barrier(2)
+
+    def work(k: int) -> None:
+        start.wait()
+        datas[k] = kinematics.workspace(model)
+        for _ in range(5):  # many interleaved Pinocchio calls on both threads
+            found[k] = [kinematics.screws(model, q) for q in stacks[k]]
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert datas[0] is not datas[1]  # one Data per thread
+    for k in range(2):
+        for one, other in zip(found[k], serial[k], strict=True):
+            assert np.array_equal(one.twists, other.twists)
+            assert np.array_equal(one.predecessor_frames, other.predecessor_frames)
+
+
+def test_context_is_made_once_per_thread_and_copies_keep_the_tables() -> None:
+    import pickle
+
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    first = kinematics.context_of(model)
+    assert kinematics.context_of(model) is first
+    copy = first.copy()
+    assert copy.data is not first.data and copy.layout is first.layout and copy.length == first.length
+    # Pickled (to a Dask worker) it travels as its model and is read back as a context of that model.
+    again = pickle.loads(pickle.dumps(first))
+    assert again.length == first.length and np.array_equal(again.centre, first.centre)
+    assert again.model.tree.nq == model.tree.nq
+
+
+def test_joint_slots_follow_pinocchios_layout(tmp_path) -> None:
+    """Every joint's slot is Pinocchio's idx_q/nq/idx_v/nv; a continuous joint has nq = 2 and nv = 1,
+    and its value is the angle of its (cos, sin) pair."""
+    from ._builders import mimic_pair
+
+    path = tmp_path / "mimic.urdf"
+    mimic_pair(path)
+    path.write_text(path.read_text().replace('type="revolute"', 'type="continuous"'))
+    model = urdf_ext.load(path)
+    tree = model.tree
+    slots = kinematics.context_of(model).joints
+    assert list(slots) == list(tree.names)
+    for name, slot in slots.items():
+        joint = tree.joints[tree.getJointId(name)]
+        assert (slot.idx_q, slot.nq, slot.idx_v, slot.nv) == (joint.idx_q, joint.nq, joint.idx_v, joint.nv)
+    assert (slots["j1"].nq, slots["j1"].nv) == (2, 1)
+    q = kinematics.set_joint_values(model, model.q_ref, {"j1": 0.7})
+    assert kinematics.joint_values(model, q)["j1"] == pytest.approx(0.7, abs=1e-12)
+    assert kinematics.velocity_indices(model, ["j1"]) == [slots["j1"].idx_v]
+    with pytest.raises(KeyError):
+        kinematics.velocity_indices(model, ["no_such_joint"])
