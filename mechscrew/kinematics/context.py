@@ -11,6 +11,7 @@ context pickled to another process (a Dask worker) arrives as a fresh one built 
 
 from __future__ import annotations
 
+import ctypes
 import operator
 import threading
 from collections import OrderedDict
@@ -41,6 +42,9 @@ SUBGROUP = frozenset({"fixed", "revolute", "continuous", "prismatic", "helical",
 #: Reading one joint placement by index from Pinocchio's ``data.oMi`` costs about as much as
 #: copying this many of them out at once (``tolist``): the cheaper of the two is taken.
 READS_PER_COPY = 15
+
+#: Doubles of one ``pin.SE3`` in Pinocchio's ``data.oMi``: its rotation (column-major), then its translation.
+SE3_DOUBLES = 12
 
 #: Contexts kept per thread (the least recently used beyond this are dropped).
 CACHED_MODELS = 64
@@ -112,6 +116,9 @@ class Context:
         centre: Centroid of the joint centres at the reference pose [m].
         translational: (nv,) whether each velocity coordinate is a translation (it turns nothing).
         rows: Each loop's constrained rows and the couplings' equations.
+        placement_view: (njoints, 12) a live view of ``data.oMi``'s memory (each joint's rotation,
+            column-major, then its translation), or None where Pinocchio's layout is not the one
+            checked for (:func:`placement_view`; the placements are then read joint by joint).
     """
 
     model: ClosedLoopModel
@@ -122,6 +129,7 @@ class Context:
     centre: np.ndarray
     translational: np.ndarray
     rows: LoopRows
+    placement_view: np.ndarray | None
 
     @classmethod
     def build(cls, model: ClosedLoopModel) -> Context:
@@ -132,13 +140,15 @@ class Context:
         q_ref = np.asarray(model.q_ref, dtype=float)
         jacobian = np.array(pin.computeJointJacobians(tree, data, q_ref)).reshape(6, -1)
         translational = readonly(np.linalg.norm(jacobian[3:], axis=0) < 1e-12, bool)
-        length, centre = _size(tree, data, layout, q_ref)
+        view = placement_view(tree, data, q_ref)
+        length, centre = _size(tree, data, view, layout, q_ref)
         return cls(model, data, joint_slots(tree), layout, length, centre, translational,
-                   _loop_rows(model, length))
+                   _loop_rows(model, length), view)
 
     def copy(self) -> Context:
         """The same tables with a new Pinocchio ``Data`` (for another thread)."""
-        return replace(self, data=self.model.tree.createData())
+        data = self.model.tree.createData()
+        return replace(self, data=data, placement_view=placement_view(self.tree, data, np.asarray(self.model.q_ref)))
 
     def __reduce__(self) -> tuple[Any, tuple[ClosedLoopModel]]:
         """Pickled as its model: read back (in a Dask worker, say) as that process's own context."""
@@ -171,13 +181,61 @@ class Context:
 
         The placements are read as Python objects, the dearest part of a small model's analysis:
         all joints copied out at once when that is cheaper than indexing the few that are needed
-        (:data:`READS_PER_COPY`).
+        (:data:`READS_PER_COPY`), or, through :attr:`placement_view`, copied out of Pinocchio's
+        memory in one step per pose.
         """
-        return _placements(self.tree, self.data, qs, joints)
+        return _placements(self.tree, self.data, self.placement_view, qs, joints)
 
 
-def _placements(tree: Any, data: Any, qs: np.ndarray, joints: list[int]) -> tuple[np.ndarray, np.ndarray]:
+def placement_view(tree: Any, data: Any, q: np.ndarray) -> np.ndarray | None:
+    """(njoints, 12) a view of the memory of ``data.oMi`` (Pinocchio's joint placements, stored
+    one after the other: each rotation column-major, then its translation), or None.
+
+    Pinocchio's bindings give each placement's rotation as a view into that memory. The view is
+    taken only where that layout is found (12 doubles per joint, the rotation column-major) and
+    checked live: after ``computeJointJacobians`` at ``q`` and at a configuration moved from it, it
+    holds exactly each joint's ``homogeneous``. It stays valid while ``data`` lives (Pinocchio never
+    resizes it), so the context that holds the Data holds the view.
+    """
+    n = int(tree.njoints)
+    if n < 2:
+        return None
+    first, second = data.oMi[0].rotation, data.oMi[1].rotation
+    if first.dtype != np.float64 or first.shape != (3, 3) or first.strides != (8, 24):
+        return None
+    address = int(first.__array_interface__["data"][0])
+    if int(second.__array_interface__["data"][0]) - address != 8 * SE3_DOUBLES:
+        return None
+    view = np.ctypeslib.as_array((ctypes.c_double * (SE3_DOUBLES * n)).from_address(address)).reshape(n, SE3_DOUBLES)
+    moved = pin.integrate(tree, q, np.full(tree.nv, 0.1))
+    states = []
+    for config in (moved, q):
+        pin.computeJointJacobians(tree, data, np.asarray(config, dtype=float))
+        expected = np.array([placement.homogeneous for placement in data.oMi.tolist()])
+        if _homogeneous(view[None])[0].tobytes() != expected.tobytes():
+            return None
+        states.append(expected)
+    return view if not np.array_equal(states[0], states[1]) else None
+
+
+#: The identity placement as a row of :func:`placement_view`.
+_IDENTITY = np.array([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+
+
+def _homogeneous(raw: np.ndarray) -> np.ndarray:
+    """(N, P, 4, 4) placements of (N, P, 12) rows of :func:`placement_view`."""
+    out = np.zeros((*raw.shape[:2], 4, 4))
+    out[..., :3, :3] = np.swapaxes(raw[..., :9].reshape(*raw.shape[:2], 3, 3), -1, -2)
+    out[..., :3, 3] = raw[..., 9:]
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def _placements(tree: Any, data: Any, view: np.ndarray | None, qs: np.ndarray, joints: list[int]
+                ) -> tuple[np.ndarray, np.ndarray]:
     n = qs.shape[0]
+    if view is not None:
+        return _viewed(tree, data, view, qs, joints)
     jac = np.empty((n, 6, tree.nv))
     flat = tree.nv == 1
     compute = pin.computeJointJacobians
@@ -195,6 +253,24 @@ def _placements(tree: Any, data: Any, qs: np.ndarray, joints: list[int]) -> tupl
     return jac, np.array(read).reshape(n, len(joints) + 1, 4, 4)
 
 
+def _viewed(tree: Any, data: Any, view: np.ndarray, qs: np.ndarray, joints: list[int]
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_placements` through the view: each pose's placements copied out in one ``take``."""
+    n = qs.shape[0]
+    jac = np.empty((n, 6, tree.nv))
+    flat = tree.nv == 1
+    compute = pin.computeJointJacobians
+    index = np.array(joints, dtype=np.intp)
+    raw = np.empty((n, index.size + 1, SE3_DOUBLES))
+    raw[:, -1] = _IDENTITY  # the universe's
+    take = np.take
+    for k in range(n):
+        j = compute(tree, data, qs[k])
+        jac[k] = j.reshape(6, 1) if flat else j
+        take(view, index, axis=0, out=raw[k, :-1])
+    return jac, _homogeneous(raw)
+
+
 def loop_frames(layout: ScrewLayout, table: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Each loop's frames (N, L, 4, 4) on its predecessor and successor sides [m], from the placements
     :meth:`Context.placements` read of ``layout.placement_joints`` (first) and the identity (last):
@@ -203,12 +279,13 @@ def loop_frames(layout: ScrewLayout, table: np.ndarray) -> tuple[np.ndarray, np.
             table[:, layout.successor_slot] @ layout.successor_offset)
 
 
-def _size(tree: Any, data: Any, layout: ScrewLayout, q_ref: np.ndarray) -> tuple[float, np.ndarray]:
+def _size(tree: Any, data: Any, view: np.ndarray | None, layout: ScrewLayout, q_ref: np.ndarray
+          ) -> tuple[float, np.ndarray]:
     """The characteristic length [m] and centre [m]: the RMS distance of the joint centres (each tree
     joint's origin, each loop's predecessor frame) from their centroid, at the reference pose."""
     placed = layout.placement_joints
     joints = [int(j) for j in placed] + [int(j) for j in layout.centre_joints]
-    _, table = _placements(tree, data, q_ref[None, :], joints)
+    _, table = _placements(tree, data, view, q_ref[None, :], joints)
     pred, _ = loop_frames(layout, table)
     centres = np.concatenate([table[:, placed.size:-1, :3, 3], pred[:, :, :3, 3]], axis=1)[0]
     if centres.shape[0] < 1:
