@@ -263,11 +263,11 @@ def _viewed(tree: Any, data: Any, view: np.ndarray, qs: np.ndarray, joints: list
     index = np.array(joints, dtype=np.intp)
     raw = np.empty((n, index.size + 1, SE3_DOUBLES))
     raw[:, -1] = _IDENTITY  # the universe's
-    take = np.take
+    take = view.take
     for k in range(n):
         j = compute(tree, data, qs[k])
         jac[k] = j.reshape(6, 1) if flat else j
-        take(view, index, axis=0, out=raw[k, :-1])
+        take(index, 0, raw[k, :-1])
     return jac, _homogeneous(raw)
 
 

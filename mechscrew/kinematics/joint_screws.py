@@ -88,8 +88,12 @@ def _stack(context: Context, qs: np.ndarray, with_centres: bool) -> JointScrews:
     pred, succ = loop_frames(layout, table)
     n_tree = layout.tree_columns.size
     twists = np.empty((n, 6, layout.freedom_edge.size))
-    twists[:, :3, :n_tree] = jac[:, 3:, layout.tree_columns]
-    twists[:, 3:, :n_tree] = jac[:, :3, layout.tree_columns]
+    if layout.tree_columns_in_order:  # every velocity coordinate a tree freedom, in order: no gather
+        twists[:, :3, :n_tree] = jac[:, 3:]
+        twists[:, 3:, :n_tree] = jac[:, :3]
+    else:
+        twists[:, :3, :n_tree] = jac[:, 3:, layout.tree_columns]
+        twists[:, 3:, :n_tree] = jac[:, :3, layout.tree_columns]
     for loops, columns, local in layout.loop_widths:  # loops of one width at once
         frames = pred[:, loops]
         rotation, position = frames[..., :3, :3], frames[..., :3, 3]  # (N, m, 3, 3), (N, m, 3)

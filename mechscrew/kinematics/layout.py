@@ -70,6 +70,7 @@ class ScrewLayout:
         freedom_edge: (F,) edge position (tree joints then loops) of each freedom.
         freedom_names: Name of each freedom.
         loop_local: Each loop joint's local unit twists (6, f), ``[ω; v]`` in its frame.
+        tree_columns_in_order: Whether ``tree_columns`` is every velocity index in order (0, 1, …, nv − 1).
     """
 
     tree_columns: np.ndarray
@@ -84,6 +85,7 @@ class ScrewLayout:
     freedom_edge: np.ndarray
     freedom_names: tuple[str, ...]
     loop_local: tuple[np.ndarray, ...]
+    tree_columns_in_order: bool
 
 
 def screw_layout(model: ClosedLoopModel) -> ScrewLayout:
@@ -142,4 +144,5 @@ def screw_layout(model: ClosedLoopModel) -> ScrewLayout:
         freedom_edge=readonly(np.array(edges, dtype=int), int),
         freedom_names=tuple(names),
         loop_local=tuple(readonly(lp.local_freedoms) for lp in model.loops),
+        tree_columns_in_order=columns == list(range(int(tree.nv))),
     )
