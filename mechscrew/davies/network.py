@@ -445,6 +445,8 @@ class ReducedNetwork:
                 doubtful = ~(bound > (BAND * threshold[:, None]) ** 2)  # (N, m)
                 if not doubtful.any():
                     sigma = np.linalg.svd(a, compute_uv=False)
+                elif doubtful.all():  # (a Delta's legs at every pose) the same SVDs, without masked copies
+                    u, sigma, _ = np.linalg.svd(a, full_matrices=True)
                 else:
                     sigma, u = np.empty((n, len(members), r)), np.zeros((n, len(members), r, r))
                     sigma[~doubtful] = np.linalg.svd(a[~doubtful], compute_uv=False)
