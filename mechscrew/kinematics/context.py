@@ -264,10 +264,10 @@ def _viewed(tree: Any, data: Any, view: np.ndarray, qs: np.ndarray, joints: list
     raw = np.empty((n, index.size + 1, SE3_DOUBLES))
     raw[:, -1] = _IDENTITY  # the universe's
     take = view.take
-    for k in range(n):
-        j = compute(tree, data, qs[k])
-        jac[k] = j.reshape(6, 1) if flat else j
-        take(index, 0, raw[k, :-1])
+    for q, jac_k, raw_k in zip(qs, jac, raw[:, :-1], strict=True):
+        j = compute(tree, data, q)
+        jac_k[...] = j.reshape(6, 1) if flat else j
+        take(index, 0, raw_k)
     return jac, _homogeneous(raw)
 
 
