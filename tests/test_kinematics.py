@@ -61,11 +61,9 @@ def test_characteristic_length_scales_with_units(tmp_path) -> None:
     assert "<loop" in text
 
 
-@pytest.mark.parametrize("copied", [True, False], ids=["copied", "indexed"])
-def test_loop_frames_and_centres_are_pinocchios_placements(monkeypatch: pytest.MonkeyPatch, copied: bool) -> None:
-    # Both ways of reading joint placements out of Pinocchio (all copied at once, or the needed
-    # ones indexed) give each loop frame as its link's placement times the frame's offset.
-    monkeypatch.setattr(context, "READS_PER_COPY", 10**6 if copied else 0)
+def test_loop_frames_and_centres_are_pinocchios_placements() -> None:
+    # Each loop frame is its link's placement times the frame's offset; each tree joint's centre is
+    # its last Pinocchio joint's origin.
     model = urdf_ext.load(MODELS / "gough_stewart_6sps.urdf")
     rng = np.random.default_rng(7)
     qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.2) for _ in range(3)])
@@ -80,8 +78,30 @@ def test_loop_frames_and_centres_are_pinocchios_placements(monkeypatch: pytest.M
                 placement = np.eye(4) if link == "universe" else \
                     data.oMf[tree.getFrameId(link, pin.FrameType.BODY)].homogeneous
                 assert np.allclose(frames[k, i], placement @ offset, atol=1e-12)
-        for e, tj in enumerate(model.tree_joints):  # a tree joint's centre: its last Pinocchio joint's origin
+        for e, tj in enumerate(model.tree_joints):
             assert np.allclose(js.centres[k, e], data.oMi[tj.joints[-1]].translation, atol=1e-12)
+
+
+@pytest.mark.parametrize("copied", [True, False], ids=["copied", "indexed"])
+def test_placements_through_the_view_are_those_read_joint_by_joint(monkeypatch: pytest.MonkeyPatch,
+                                                                     copied: bool) -> None:
+    # The placements copied out of the live view of data.oMi equal, to the bit, those read one
+    # joint at a time through the bindings (all copied at once, or the needed ones indexed).
+    monkeypatch.setattr(context, "READS_PER_COPY", 10**6 if copied else 0)
+    from dataclasses import replace
+
+    model = urdf_ext.load(MODELS / "delta.urdf")
+    found = kinematics.context_of(model)
+    assert found.placement_view is not None  # Pinocchio's layout is the one checked for
+    by_joint = replace(found, placement_view=None)
+    rng = np.random.default_rng(5)
+    qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.3) for _ in range(4)])
+    joints = list(range(1, model.tree.njoints))
+    jac, table = found.placements(qs, joints)
+    jac_read, table_read = by_joint.placements(qs, joints)
+    assert table.shape == (4, len(joints) + 1, 4, 4) and table.tobytes() == table_read.tobytes()
+    assert jac.tobytes() == jac_read.tobytes()
+    assert np.array_equal(table[:, -1], np.broadcast_to(np.eye(4), (4, 4, 4)))  # the universe, last
 
 
 @pytest.mark.parametrize("kind", ["revolute", "continuous"])
