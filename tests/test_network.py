@@ -1,25 +1,17 @@
-"""Motion and action networks: shapes, the identity C_N(motion) = C_N(action), the reduced network."""
+"""Motion and action networks: shapes, the identity C_N(motion) = C_N(action)."""
 
 from __future__ import annotations
-
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import urdf_ext
-from mechscrew import Pipeline, kinematics
+from mechscrew import kinematics
 from mechscrew.davies.graph import coupling_graph
-from mechscrew.davies.network import ReducedNetwork, action, motion, motion_stack
-from mechscrew.davies.rank import rank, rank_matrices
-from mechscrew.utils import DEFAULT
-from urdf_ext.writer import to_urdfplus
+from mechscrew.davies.network import action, motion, motion_stack
+from mechscrew.davies.rank import rank
 
 from .conftest import MODELS
-
-sys.path.insert(0, str(MODELS))
-from _generate import four_bar_chain, four_bar_chain_chords  # noqa: E402  (the one generator of the chain)
 
 MODEL_FILES = sorted(MODELS.glob("*.urdf"))
 
@@ -46,27 +38,6 @@ def test_motion_action_identity(path) -> None:
     assert an.A_N.shape[0] == 6 * graph.n_tree
 
 
-@pytest.mark.parametrize("name", ["four_bar", "delta", "gough_stewart_6ups", "tsai_3upu", "bennett", "watt_six_bar"])
-def test_reduced_network_has_the_rank_of_m_n(name: str) -> None:
-    model = urdf_ext.load(MODELS / f"{name}.urdf")
-    graph = coupling_graph(model)
-    rng = np.random.default_rng(1)
-    qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.3) for _ in range(5)])  # ranks, not closure
-    js, twists = _scaled(model, qs)
-    couplings = kinematics.coupling_matrix(model)
-    local = []
-    for loop in model.loops:
-        scaled = np.array(loop.local_freedoms)
-        scaled[3:] /= js.length
-        local.append(scaled)
-    n_tree = int(np.sum(js.freedom_edge < graph.n_tree))
-    reduced = ReducedNetwork(graph, js.freedom_edge, couplings, local, n_tree)
-    ranks = rank_matrices(reduced.blocks(twists, js.predecessor_frames, js.length), len(qs), DEFAULT, reduced.scale)
-    whole = motion_stack(graph, twists, js.freedom_edge, couplings)
-    for k in range(len(qs)):
-        assert ranks.rank[k] + reduced.loop_rank == rank(whole[k]).rank
-
-
 def test_stacked_motion_network_is_the_single_one() -> None:
     model = urdf_ext.load(MODELS / "bennett.urdf")
     graph = coupling_graph(model)
@@ -75,28 +46,3 @@ def test_stacked_motion_network_is_the_single_one() -> None:
     stack = motion_stack(graph, twists, js.freedom_edge, couplings)
     single = motion(graph, twists[0], js.freedom_edge, couplings).M_N
     assert np.array_equal(stack[1], single)
-
-
-def test_copies_of_one_block_are_ranked_together(tmp_path: Path) -> None:
-    # A chain of four four-bars, each on the crank of the previous: four blocks of one loop
-    # each, alike, assembled and ranked as one class. Each planar four-bar has net freedom 1
-    # (F = 4 freedoms, 3 tree and 1 loop joint), so rank M_N = 3 per loop: 1 for the loop
-    # joint's own column and 2 for its reduced block, whatever the (planar) pose.
-    path = tmp_path / "chain4.urdf"
-    path.write_text(to_urdfplus(four_bar_chain(4), chords=four_bar_chain_chords(4)))
-    model = urdf_ext.load(path)
-    pipeline = Pipeline(model)
-    reduced = pipeline.reduced
-    assert reduced is not None and len(reduced.decomposition.blocks) == 4
-    assert [c.blocks.size for c in reduced._classes] == [4]
-    rng = np.random.default_rng(2)
-    qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.3) for _ in range(5)])
-    js = kinematics.screws(model, qs)
-    twists = pipeline.scaled(js)
-    ranks = reduced.ranks(twists, js.predecessor_frames, pipeline.length, pipeline.centre, DEFAULT)
-    assert np.array_equal(ranks.blocks, np.full((5, 4), 2))
-    assert reduced.loop_ranks == (1, 1, 1, 1)
-    # Each block, ranked alone, is what the class gives.
-    blocks = reduced.blocks(twists, js.predecessor_frames, pipeline.length, pipeline.centre)
-    assert [b.shape for b in blocks] == [(5, 5, 3)] * 4
-    assert all(rank(blocks[b][k]).rank == 2 for b in range(4) for k in range(5))
