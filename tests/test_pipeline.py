@@ -119,3 +119,34 @@ def test_closed_universal_loops_report_no_residual() -> None:
     qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.05) for _ in range(4)])
     result = mechscrew.sample(model, qs, close=True)
     assert result.closed.all() and float(result.residual.max()) < 1e-9
+
+
+def test_a_long_stack_is_evaluated_in_runs_with_the_counts_of_one_stack(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Above EVALUATION_CHUNK poses the stack goes in near-equal runs; every column (margins to the
+    bit) is what one stack of all the poses gives."""
+    import dataclasses
+
+    from mechscrew.analysis import pipeline as module
+
+    model = urdf_ext.load(MODELS / "gough_stewart_6sps.urdf")
+    rng = np.random.default_rng(8)
+    qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.3) for _ in range(13)])
+    pipeline = Pipeline(model)
+    assert pipeline.reduced is not None and pipeline.reduced.stack_independent
+    whole = pipeline.evaluate(qs)
+    monkeypatch.setattr(module, "EVALUATION_CHUNK", 4)  # runs of 3 or 4 poses
+    sizes: list[int] = []
+    run_one = Pipeline._evaluate
+    monkeypatch.setattr(Pipeline, "_evaluate",
+                        lambda self, js, *args: sizes.append(len(js)) or run_one(self, js, *args))
+    for given in (qs, kinematics.screws(model, qs)):
+        sizes.clear()
+        runs = pipeline.evaluate(given)
+        assert sizes == [3, 3, 4, 3]
+        for field in dataclasses.fields(module.StackResult):
+            a, b = getattr(whole, field.name), getattr(runs, field.name)
+            if isinstance(a, np.ndarray):
+                assert a.tobytes() == b.tobytes(), field.name
+        for field in dataclasses.fields(whole.motion):
+            assert getattr(whole.motion, field.name).tobytes() == getattr(runs.motion, field.name).tobytes()
+        assert len(runs) == 13

@@ -74,3 +74,14 @@ def test_copies_of_one_block_are_ranked_together(tmp_path: Path) -> None:
     blocks = reduced.blocks(twists, js.predecessor_frames, pipeline.length, pipeline.centre)
     assert [b.shape for b in blocks] == [(5, 5, 3)] * 4
     assert all(rank(blocks[b][k]).rank == 2 for b in range(4) for k in range(5))
+
+
+@pytest.mark.parametrize(("name", "alone"), [("gough_stewart_6sps", True), ("delta", True), ("shaft_3r", False),
+                                             ("watt_six_bar", False)])
+def test_stack_independence_is_read_off_the_blocks_plans(name: str, alone: bool) -> None:
+    """A platform's legs (each at most as many constrained rows as private columns) leave nothing else in
+    the shared rest, so a pose's ranks never depend on the poses beside it; a block whose rest also holds
+    loops without private columns or taller legs (three coaxial shafts, the Watt six-bar) is not so."""
+    pipeline = Pipeline(urdf_ext.load(MODELS / f"{name}.urdf"))
+    assert pipeline.reduced is not None
+    assert pipeline.reduced.stack_independent is alone

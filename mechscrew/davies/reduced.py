@@ -116,6 +116,12 @@ class ReducedNetwork:
             graph, freedom_edge[self.columns], self.couplings, 6, [c.shape[0] for c in complements])
         self._plans = [self._plan(block) for block in self.decomposition.blocks]
         self._classes = self._classes_of()
+        #: Whether each pose's ranks are the same whatever other poses share its stack. A block whose
+        #: legs have at most as many rows as private columns carries their left null spaces on to the
+        #: shared rest only in stacks where some leg loses a rank (:meth:`_eliminated`): zero rows for
+        #: every other pose, which change nothing unless the rest has other rows (couplings, loops
+        #: without private columns, taller legs) whose SVD they would join.
+        self.stack_independent = all(self._alone(plan) for plan in self._plans)
 
     def _plan(self, block: Block) -> tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice]:
         """Row range and private columns of each loop of a block, the shared columns, the coupling rows.
@@ -226,6 +232,15 @@ class ReducedNetwork:
         small = np.where(np.isfinite(small), small, 1.0)
         large = largest.max(axis=1, initial=0.0)
         return BatchedRanks(per_block.sum(axis=1), small, large, large > tol.gap * small, per_block)
+
+    @staticmethod
+    def _alone(plan: tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice]) -> bool:
+        """Whether a block's shared rest holds nothing but its legs' carried rows (see :attr:`stack_independent`)."""
+        groups, shared, coupling_rows = plan
+        if not shared.size:
+            return True
+        return coupling_rows.stop == coupling_rows.start and all(
+            rows.stop - rows.start <= private.size for rows, private in groups if rows.stop > rows.start)
 
     def _eliminated(self, matrix: np.ndarray, plan: tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice],
                     threshold: np.ndarray) -> list[np.ndarray]:
