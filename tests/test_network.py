@@ -1,4 +1,4 @@
-"""Motion and action networks: shapes, the identity C_N(motion) = C_N(action), stacks."""
+"""Motion and action networks: shapes, the identity C_N(motion) = C_N(action)."""
 
 from __future__ import annotations
 

@@ -4,7 +4,9 @@ Motion side: ``M_D`` (λ × F) holds one unit twist per freedom; ``M_N`` (λl ×
 them by the circuit matrix B, and coupling equations add one row each.
 Action side: ``A_D`` (λ × C) holds one unit wrench per joint constraint; ``A_N`` (λk × C)
 places them by the cutset matrix Q, and each coupling adds one column (the generalized
-force it transmits between its two joints).
+force it transmits between its two joints). The reduced motion network, ranked in place of
+``M_N`` where every loop freedom can be eliminated, is :mod:`mechscrew.davies.reduced`
+(its names are re-exported here).
 """
 
 from __future__ import annotations

@@ -1,9 +1,8 @@
-"""The reduced motion network: ``M_N`` with each loop's rows projected off its own loop joint's freedoms.
+"""The reduced Davies network: ``M_N`` with each loop's rows projected off its own loop joint's freedoms.
 
-``M_N`` = [tree columns | one diagonal block of loop-joint columns per loop]; its rank is Σ f_loop
-plus the rank of the tree columns in each loop's frame, projected onto the complement of that
-loop joint's freedoms (:class:`ReducedNetwork`, the loop-closure Jacobian), assembled and ranked
-block by block of loops that share joints, copies of a block together.
+Its rank is that of ``M_N`` less the loop joints' own freedoms: the loop-closure constraint
+Jacobian, assembled block by block (loops that share no tree freedom apart) and ranked with
+each loop's private columns eliminated first (:class:`ReducedNetwork`).
 """
 
 from __future__ import annotations
@@ -117,6 +116,12 @@ class ReducedNetwork:
             graph, freedom_edge[self.columns], self.couplings, 6, [c.shape[0] for c in complements])
         self._plans = [self._plan(block) for block in self.decomposition.blocks]
         self._classes = self._classes_of()
+        #: Whether each pose's ranks are the same whatever other poses share its stack. A block whose
+        #: legs have at most as many rows as private columns carries their left null spaces on to the
+        #: shared rest only in stacks where some leg loses a rank (:meth:`_eliminated`): zero rows for
+        #: every other pose, which change nothing unless the rest has other rows (couplings, loops
+        #: without private columns, taller legs) whose SVD they would join.
+        self.stack_independent = all(self._alone(plan) for plan in self._plans)
 
     def _plan(self, block: Block) -> tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice]:
         """Row range and private columns of each loop of a block, the shared columns, the coupling rows.
@@ -228,6 +233,15 @@ class ReducedNetwork:
         large = largest.max(axis=1, initial=0.0)
         return BatchedRanks(per_block.sum(axis=1), small, large, large > tol.gap * small, per_block)
 
+    @staticmethod
+    def _alone(plan: tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice]) -> bool:
+        """Whether a block's shared rest holds nothing but its legs' carried rows (see :attr:`stack_independent`)."""
+        groups, shared, coupling_rows = plan
+        if not shared.size:
+            return True
+        return coupling_rows.stop == coupling_rows.start and all(
+            rows.stop - rows.start <= private.size for rows, private in groups if rows.stop > rows.start)
+
     def _eliminated(self, matrix: np.ndarray, plan: tuple[list[tuple[slice, np.ndarray]], np.ndarray, slice],
                     threshold: np.ndarray) -> list[np.ndarray]:
         """Singular values of a block, loops' private columns eliminated first: (N, k) arrays."""
@@ -260,6 +274,8 @@ class ReducedNetwork:
                 doubtful = ~(bound > (BAND * threshold[:, None]) ** 2)  # (N, m)
                 if not doubtful.any():
                     sigma = np.linalg.svd(a, compute_uv=False)
+                elif doubtful.all():  # (a Delta's legs at every pose) the same SVDs, without masked copies
+                    u, sigma, _ = np.linalg.svd(a, full_matrices=True)
                 else:
                     sigma, u = np.empty((n, len(members), r)), np.zeros((n, len(members), r, r))
                     sigma[~doubtful] = np.linalg.svd(a[~doubtful], compute_uv=False)
