@@ -203,7 +203,14 @@ def test_models_and_robots_as_json(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = _run(["models", "--format", "json"], capsys)
     rows = json.loads(out)
     schemas.validate(rows, "mechscrew.models/1")
-    assert code == 0 and {"model": "four_bar", "file": "four_bar.urdf"} in rows
+    by_file = {r["file"]: r for r in rows}
+    four_bar = by_file["four_bar.urdf"]
+    assert code == 0 and four_bar["model"] == "four_bar" and four_bar["loops"] == 1
+    assert "four-bar" in str(four_bar["description"])
+    # The dialect examples too, each with the loop count of its URDF+ equivalent.
+    for dialect in ("four_bar_connect", "knee_connect"):
+        assert by_file[f"dialects/{dialect}.xml"]["loops"] == by_file[f"dialects/{dialect}.urdf"]["loops"] > 0
+    assert all(r["description"] for r in rows)
     if installed_robots():
         code, out, _ = _run(["robots", "--format", "json"], capsys)
         rows = json.loads(out)

@@ -39,13 +39,13 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from mechscrew.ci.expectations import normalise
 from mechscrew.exceptions import ExpectationError, PatternError
-from mechscrew.io.registry import expand
 from mechscrew.io.text import escape_controls
-from urdf_ext import DescriptionError
+
+if TYPE_CHECKING:
+    from mechscrew.ci.request import CheckRequest, ModelOptions
 
 __all__ = ["FILES", "Entry", "ProjectConfig", "find", "read"]
 
@@ -124,6 +124,27 @@ class Entry:
             out.append("--trust-xacro")
         return out
 
+    def model_options(self, config: ProjectConfig) -> ModelOptions:
+        """How this entry's model is read and posed (with the configuration's package folders)."""
+        from mechscrew.ci.request import ModelOptions
+
+        return ModelOptions(xacro_args=self.args, contacts=self.contacts, floating=self.floating,
+                            package_paths=config.package_paths, trust_xacro=config.trust_xacro, order=self.order,
+                            q=self.q, close=self.close)
+
+    def request(self, config: ProjectConfig) -> CheckRequest:
+        """The check of this entry (:func:`mechscrew.ci.request.run` runs it).
+
+        Raises:
+            mechscrew.ci.request.ToleranceTextError: A ``tolerance`` that is not ANGLE[,LENGTH].
+        """
+        from mechscrew.ci.request import CheckRequest, parse_tolerance
+
+        return CheckRequest(self.model, self.model_options(config), expect=self.expect,
+                            file_expect=not self.no_expect, actuated=self.actuated,
+                            tolerance=None if self.tolerance is None else parse_tolerance(self.tolerance),
+                            name=self.name, origin=config.display)
+
 
 @dataclass(frozen=True)
 class ProjectConfig:
@@ -144,14 +165,31 @@ class ProjectConfig:
     package_paths: Mapping[str, str] = field(default_factory=dict)
     trust_xacro: bool = False
 
+    def model_options(self, file: Path) -> ModelOptions:
+        """How ``file`` is read when it is checked on its own (the pre-commit hook): the options of
+        the first entry that names it, else the configuration's package folders."""
+        from mechscrew.ci.request import ModelOptions
+
+        target = Path(file).resolve()
+        for entry in self.entries:
+            if not entry.problem and Path(entry.model).exists() and Path(entry.model).resolve() == target:
+                return entry.model_options(self)
+        return ModelOptions(package_paths=self.package_paths, trust_xacro=self.trust_xacro)
+
+
+def _description_error(*args: Any) -> Exception:
+    from urdf_ext import DescriptionError  # urdf_ext only once a configuration file is read
+
+    return DescriptionError(*args)
+
 
 def _table(path: Path) -> dict[str, Any] | None:
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError) as err:
-        raise DescriptionError(path.name, "file", f"cannot be read ({err})", "give a UTF-8 TOML file") from err
+        raise _description_error(path.name, "file", f"cannot be read ({err})", "give a UTF-8 TOML file") from err
     except tomllib.TOMLDecodeError as err:
-        raise DescriptionError(path.name, "file", f"is not valid TOML ({err})", "fix the TOML syntax") from err
+        raise _description_error(path.name, "file", f"is not valid TOML ({err})", "fix the TOML syntax") from err
     if path.name == "mechscrew.toml":
         return data
     tool = data.get("tool")
@@ -196,8 +234,8 @@ class _Reader:
         self.trust = trust_xacro
         self.where = "[tool.mechscrew]" if file.name == "pyproject.toml" else "mechscrew.toml"
 
-    def fail(self, element: str, problem: str, fix: str) -> DescriptionError:
-        return DescriptionError(self.file.name, element, problem, fix)
+    def fail(self, element: str, problem: str, fix: str) -> Exception:
+        return _description_error(self.file.name, element, problem, fix)
 
     def kind(self, element: str, value: object, kinds: type | tuple[type, ...], what: str) -> Any:
         allowed = kinds if isinstance(kinds, tuple) else (kinds,)
@@ -226,6 +264,8 @@ class _Reader:
             raise self.fail(element, f"unknown key {escape_controls(unknown[0])!r}", "use " + ", ".join(_ENTRY_KEYS))
         if "model" not in raw:
             raise self.fail(element, "has no model", 'add model = "path, glob or robot name"')
+        from mechscrew.io.registry import expand
+
         patterns = self.strings(f"{element} model", raw["model"])
         options = self.options(element, raw)
         out: list[Entry] = []
@@ -254,6 +294,8 @@ class _Reader:
     def options(self, element: str, raw: Mapping[str, Any]) -> dict[str, Any]:
         out: dict[str, Any] = {}
         if "expect" in raw:
+            from mechscrew.ci.expectations import normalise
+
             table = self.kind(f"{element} expect", raw["expect"], dict, "a table of field = value")
             try:
                 out["expect"] = MappingProxyType(normalise(table, "expect"))

@@ -17,24 +17,27 @@ under ``DIR``.
 A model that does not meet its expectations fails with the check's failure text: the
 unmet fields first, then the verdict, the counts and the redundancies. A model that
 cannot be read or analysed fails with its one-line error.
+
+Each model is a :class:`~mechscrew.ci.request.CheckRequest` (the one ``mechscrew check``
+builds from its arguments), run through the library. The plugin costs nothing where it is
+not used: mechscrew's analysis (numpy, Pinocchio) is imported only once a configuration
+file is found and its models run.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pytest
 
-import urdf_ext
 from mechscrew.ci import project_config
 from mechscrew.ci.project_config import Entry, ProjectConfig
-from mechscrew.cli import main as cli
 from mechscrew.exceptions import MechscrewError
-from mechscrew.io import validate
-from mechscrew.testing import Checker, ExpectationNotMetError
-from urdf_ext import DescriptionError
+
+if TYPE_CHECKING:
+    from mechscrew.testing import Checker
 
 __all__ = ["ModelCheckError", "ConfigFile", "ModelItem", "mechscrew_check"]
 
@@ -50,6 +53,18 @@ def _folders(config: pytest.Config) -> list[Path]:
     if config.rootpath not in folders:
         folders.append(config.rootpath)
     return folders
+
+
+def _one_line(text: str) -> str:
+    from mechscrew.io import validate
+
+    return validate.one_line(text)
+
+
+def _description_error() -> type[Exception]:
+    from urdf_ext import DescriptionError
+
+    return DescriptionError
 
 
 def _covers(arg: str, file: Path, base: Path) -> bool:
@@ -80,8 +95,10 @@ def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line("markers", "mechscrew: a model of [tool.mechscrew] checked by mechscrew")
     try:
         file = project_config.find(*_folders(config))
-    except DescriptionError as err:
-        raise pytest.UsageError(f"mechscrew: {validate.one_line(str(err))}") from err
+    except Exception as err:  # urdf_ext's DescriptionError: imported once a pyproject.toml is not TOML
+        if not isinstance(err, _description_error()):
+            raise
+        raise pytest.UsageError(f"mechscrew: {_one_line(str(err))}") from err
     file = file.resolve() if file is not None else None
     config.stash[_FILE] = file
     if file is not None and config.args_source == pytest.Config.ArgsSource.TESTPATHS:
@@ -104,8 +121,8 @@ class ConfigFile(pytest.File):
     def collect(self) -> Iterator[ModelItem]:
         try:
             project = _read(self.config, self.path)
-        except DescriptionError as err:
-            raise self.CollectError(f"mechscrew: {validate.one_line(str(err))}") from err
+        except _description_error() as err:
+            raise self.CollectError(f"mechscrew: {_one_line(str(err))}") from err
         if project is None:
             return
         for entry in project.entries:
@@ -123,21 +140,26 @@ class ModelItem(pytest.Item):
 
     def runtest(self) -> None:
         """Check the model; raise :class:`ExpectationNotMetError` or :class:`ModelCheckError`."""
+        import urdf_ext
+        from mechscrew.ci.request import run
+        from mechscrew.testing import ExpectationNotMetError
+
         if self.entry.problem:
             raise ModelCheckError(self.entry.problem)
         try:
-            argv = self.entry.argv(self.project)
-            model, result = cli.check_result(argv, name=self.entry.name, origin=self.project.display)
+            done = run(self.entry.request(self.project))
         except (MechscrewError, urdf_ext.UrdfExtError) as err:
-            raise ModelCheckError(validate.one_line(str(err))) from None
-        if model.warnings:
-            self.add_report_section("call", "mechscrew warnings",
-                                    "\n".join(validate.one_line(str(w)) for w in model.warnings))
-        if not result.met:
-            raise ExpectationNotMetError(result)
+            raise ModelCheckError(_one_line(str(err))) from None
+        warnings = [*(f"q: {item}" for item in done.outside), *done.model.warnings]
+        if warnings:
+            self.add_report_section("call", "mechscrew warnings", "\n".join(_one_line(str(w)) for w in warnings))
+        if not done.result.met:
+            raise ExpectationNotMetError(done.result)
 
     def repr_failure(self, excinfo: pytest.ExceptionInfo[BaseException], style: Any = None) -> Any:
         """The failure text, or the one-line error, instead of a traceback."""
+        from mechscrew.testing import ExpectationNotMetError
+
         if isinstance(excinfo.value, ExpectationNotMetError | ModelCheckError):
             return str(excinfo.value)
         return super().repr_failure(excinfo, style=style)
@@ -155,13 +177,16 @@ def mechscrew_check(request: pytest.FixtureRequest) -> Checker:
     or fails with the check's failure text; the configuration's ``package_paths`` and
     ``trust_xacro`` apply.
     """
+    import urdf_ext
+    from mechscrew.testing import Checker
+
     file = request.config.stash.get(_FILE, None)
     if file is None:
         return Checker(request.config.rootpath)
     try:
         project = _read(request.config, file)
-    except DescriptionError as err:
-        pytest.fail(f"mechscrew: {validate.one_line(str(err))}", pytrace=False)
+    except urdf_ext.DescriptionError as err:
+        pytest.fail(f"mechscrew: {_one_line(str(err))}", pytrace=False)
     policy = None
     if project is not None:
         policy = urdf_ext.InputPolicy(trust_xacro=project.trust_xacro, package_paths=dict(project.package_paths))
