@@ -86,12 +86,24 @@ class PatternError(MechscrewError):
 
 
 class ConfigurationError(MechscrewError):
-    """A configuration names an unknown joint or gives a bad value."""
+    """A configuration names an unknown joint or gives a bad value.
+
+    Attributes:
+        source: The model (or file) at fault.
+        joint: The joint (or value) at fault; the option itself when the option is at fault.
+        option: Where it was given; named once.
+        problem: What is wrong.
+        fix: What to do instead.
+    """
 
     def __init__(self, source: str, joint: str, problem: str, fix: str, option: str = "--q") -> None:
         self.source = source
         self.joint = joint
-        super().__init__(f"{source}: {option} {joint}: {problem}; {fix}")
+        self.option = option
+        self.problem = problem
+        self.fix = fix
+        subject = option if joint in ("", option) else f"{option} {joint}"
+        super().__init__(f"{source}: {subject}: {problem}; {fix}")
 
 
 class ClosureError(MechscrewError):

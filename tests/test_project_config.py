@@ -3,6 +3,7 @@ and the pre-commit hook that runs check on changed descriptions."""
 
 from __future__ import annotations
 
+import json
 import re
 from dataclasses import replace
 from pathlib import Path
@@ -149,3 +150,55 @@ def test_trust_xacro_only_from_the_command_line(tmp_path: Path) -> None:
     assert "--trust-xacro" not in config.entries[0].argv(config)
     config = project_config.read(file, trust_xacro=True)
     assert config is not None and "--trust-xacro" in config.entries[0].argv(config)
+
+
+def test_an_entry_is_the_request_check_builds_from_its_arguments(tmp_path: Path,
+                                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    """The plugin's request of an entry and the command line's of the same options are one value."""
+    from mechscrew.cli import check
+    from mechscrew.cli.main import parser
+
+    monkeypatch.chdir(tmp_path)
+    file = _write(tmp_path, '[tool.mechscrew]\npackage_paths = { robots_pkg = "robots" }\nmodels = [\n'
+                            '  { model = "robots/four_bar.urdf", lambda = 3, q = { O = 0.25 }, '
+                            'tolerance = [1e-3, 1e-4], expect = { C_N = 0 }, no_expect = true, close = true, '
+                            'floating = false, actuated = ["O"], args = { scale = 2 } },\n'
+                            '  "robots/five_bar.urdf",\n]\n')
+    config = project_config.read(file)
+    assert config is not None
+    for entry in config.entries:
+        args = parser().parse_args(["check", *entry.argv(config)])
+        built = check.request(args, entry.model, label=entry.name, origin=config.display)
+        assert entry.request(config) == built
+    planar = config.entries[0].request(config)
+    assert planar.options.order == 3 and dict(planar.options.q) == {"O": 0.25} and planar.actuated == ("O",)
+    assert planar.tolerance is not None and planar.tolerance.angle == 1e-3 and not planar.file_expect
+
+
+def test_a_file_checked_alone_takes_its_first_entrys_options(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    file = _write(tmp_path, '[tool.mechscrew]\npackage_paths = { robots_pkg = "robots" }\nmodels = [\n'
+                            '  { model = "robots/four_bar.urdf", lambda = 3 },\n  "robots/*.urdf",\n]\n')
+    config = project_config.read(file)
+    assert config is not None
+    assert config.model_options(tmp_path / "robots" / "four_bar.urdf").order == 3
+    five = config.model_options(Path("robots/five_bar.urdf"))
+    assert five.order == 6 and dict(five.package_paths) == {"robots_pkg": str((tmp_path / "robots").resolve())}
+    (tmp_path / "other.urdf").write_text("")
+    alone = config.model_options(tmp_path / "other.urdf")
+    assert alone.order == 6 and dict(alone.package_paths) == dict(five.package_paths)
+
+
+def test_pre_commit_hook_reads_the_projects_configuration(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                           capsys: pytest.CaptureFixture[str]) -> None:
+    """As ruff reads its own: run from the repository with changed files, the hook checks each at the
+    λ its entry gives (the planar four-bar meets its λ = 3 expectation, C_N 0, only so)."""
+    yaml = pytest.importorskip("yaml")
+    (hook,) = yaml.safe_load((ROOT / ".pre-commit-hooks.yaml").read_text())
+    command = hook["entry"].split()[1:]
+    monkeypatch.chdir(tmp_path)
+    _write(tmp_path, '[tool.mechscrew]\nmodels = [{ model = "robots/four_bar.urdf", lambda = 3 }]\n')
+    assert main([*command, "robots/four_bar.urdf", "robots/five_bar.urdf", "--expect", "C_N=0",
+                 "--format", "json"]) == 1
+    reports = json.loads(capsys.readouterr().out)
+    assert [(r["lambda"], r["redundant_constraints"]) for r in reports] == [(3, 0), (6, 3)]

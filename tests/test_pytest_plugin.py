@@ -230,3 +230,28 @@ def test_configuration_cannot_widen_what_xacro_reads(pytester: pytest.Pytester) 
     result = pytester.runpytest(*PLUGIN, "mechscrew.toml")
     result.assert_outcomes(errors=1)
     result.stdout.fnmatch_lines(["*trust_xacro: cannot be set in the configuration file*"])
+
+
+def test_importing_the_plugin_imports_no_analysis() -> None:
+    """Installed, the plugin is imported by every pytest run of the environment: until a
+    configuration is found it imports neither numpy nor Pinocchio (nor the rest of mechscrew)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, mechscrew.ci.pytest_plugin\n"
+            "print(' '.join(sorted(m for m in sys.modules if m.split('.')[0] in "
+            "('numpy', 'pinocchio', 'scipy', 'networkx', 'urdf_ext') or m.startswith('mechscrew.analysis'))))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.split() == []
+
+
+def test_a_model_runs_through_the_library_not_the_command_line(pytester: pytest.Pytester) -> None:
+    """The items run their entry's request: a planar entry is analysed at λ = 3 without mechscrew.cli."""
+    _repository(pytester, '[tool.mechscrew]\nmodels = [{ model = "robots/four_bar.urdf", lambda = 3, '
+                          'expect = { redundant_constraints = 0 } }]\n')
+    (pytester.path / "conftest.py").write_text(
+        "import sys\n\ndef pytest_sessionfinish(session):\n"
+        "    print('CLI IMPORTED' if 'mechscrew.cli.main' in sys.modules else 'NO CLI')\n")
+    result = pytester.runpytest_subprocess(*PLUGIN, "-s")
+    result.assert_outcomes(passed=1)
+    assert "NO CLI" in result.stdout.str()

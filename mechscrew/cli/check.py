@@ -32,10 +32,13 @@ if TYPE_CHECKING:
 __all__ = ["add", "check_result", "main", "models", "project", "request", "run_check"]
 
 
+#: The model checked when none is given: :data:`mechscrew.io.registry.DEFAULT_MODEL`, written here
+#: so that the parser does not import the registry (tests/test_cli_options.py holds them equal).
+DEFAULT_MODEL = "slider_crank_rrrp"
+
+
 def add(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """The ``check`` subcommand's parser."""
-    from mechscrew.io.registry import DEFAULT_MODEL
-
     check = sub.add_parser("check", help="analyse mobility, idle freedoms and redundant constraints")
     check.add_argument("model", nargs="*", metavar="MODEL",
                        help=f"file (.urdf, .xacro, .sdf, MJCF .xml), glob, bundled model or example-robot-data "
@@ -107,7 +110,7 @@ def _unmet(result: expectations.CheckResult) -> None:
 
 def models(items: Sequence[str]) -> list[tuple[str, str]]:
     """The models named on the command line, globs expanded: (name, problem) pairs."""
-    from mechscrew.io.registry import DEFAULT_MODEL, expand
+    from mechscrew.io.registry import expand
     from mechscrew.io.text import escape_controls
 
     out: list[tuple[str, str]] = []

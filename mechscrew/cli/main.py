@@ -170,9 +170,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     return code
 
 
-def _main(argv: Sequence[str] | None) -> int:
-    import urdf_ext
+def _input_error(error: Exception) -> bool:
+    """Whether ``error`` is bad input: one line and exit code 2 (urdf_ext's only once it is imported)."""
+    if isinstance(error, BadInputError | MechscrewError):
+        return True
+    urdf_ext = sys.modules.get("urdf_ext")
+    return urdf_ext is not None and isinstance(error, urdf_ext.UrdfExtError)
 
+
+def _main(argv: Sequence[str] | None) -> int:
     args = _parse(argv)
     runs: dict[str, Callable[[argparse.Namespace], int]] = {
         "check": _check, "view": _view, "sweep": _sweep, "sample": _sample, "map": _map, "suggest": _suggest,
@@ -180,7 +186,9 @@ def _main(argv: Sequence[str] | None) -> int:
     }
     try:
         return runs[args.command](args)
-    except (BadInputError, MechscrewError, urdf_ext.UrdfExtError) as error:
+    except Exception as error:
+        if not _input_error(error):
+            raise
         print(f"mechscrew: error: {_one_line(message(error))}", file=sys.stderr)
         return 2
 
