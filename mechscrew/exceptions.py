@@ -91,12 +91,13 @@ class ConfigurationError(MechscrewError):
     Attributes:
         source: The model (or file) at fault.
         joint: The joint (or value) at fault; the option itself when the option is at fault.
-        option: Where it was given; named once.
+        option: Where it was given, named once: the library's parameter (``q``, the default;
+            the command line words it as its flag, ``--q``), or an option of the command line.
         problem: What is wrong.
         fix: What to do instead.
     """
 
-    def __init__(self, source: str, joint: str, problem: str, fix: str, option: str = "--q") -> None:
+    def __init__(self, source: str, joint: str, problem: str, fix: str, option: str = "q") -> None:
         self.source = source
         self.joint = joint
         self.option = option
@@ -110,24 +111,42 @@ class ClosureError(MechscrewError):
     """A loop cannot be closed from the given configuration.
 
     Attributes:
+        source: The model.
         loop: Name of the loop (or coupling) with the largest residual.
         residual: Its residual norm after the last iteration (scaled, [-]).
+        fix: What to do, in the library's terms.
+        cause: :attr:`AT_REFERENCE` (the file's pose does not close and no closure was asked
+            for), :attr:`SOLVE` (the solver did not close it), or empty.
     """
 
-    def __init__(self, source: str, loop: str, residual: float, fix: str) -> None:
+    #: The file's reference pose does not close, and closure was not asked for.
+    AT_REFERENCE = "reference"
+    #: The closure solver did not reach a closed configuration.
+    SOLVE = "solve"
+
+    def __init__(self, source: str, loop: str, residual: float, fix: str, cause: str = "") -> None:
         self.source = source
         self.loop = loop
         self.residual = residual
+        self.fix = fix
+        self.cause = cause
         super().__init__(f"{source}: loop {loop!r} does not close (residual {residual:.3g}); {fix}")
 
 
 class PlanarityError(MechscrewError):
-    """A planar analysis (λ = 3) was asked for a mechanism that is not planar."""
+    """A planar analysis (λ = 3) was asked for a mechanism that is not planar.
+
+    Attributes:
+        source: The model.
+        joint: The joint that leaves the plane.
+        problem: How.
+    """
 
     def __init__(self, source: str, joint: str, problem: str) -> None:
         self.source = source
         self.joint = joint
-        super().__init__(f"{source}: joint {joint!r} {problem}; analyse it with --lambda 6")
+        self.problem = problem
+        super().__init__(f"{source}: joint {joint!r} {problem}; analyse it at λ = 6")
 
 
 class ExpectationError(MechscrewError):

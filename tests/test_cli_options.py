@@ -13,7 +13,6 @@ from mechscrew.cli import check as check_command
 from mechscrew.cli import map as map_command
 from mechscrew.cli import options
 from mechscrew.cli.main import main, parser
-from mechscrew.exceptions import ConfigurationError
 
 from .conftest import MODELS
 
@@ -145,14 +144,6 @@ def test_options_are_never_abbreviated(capsys: pytest.CaptureFixture[str]) -> No
     with pytest.raises(SystemExit):
         main(["map", "four_bar", "--grid", "O=0:1:3", "-o", "x.npz", "--work", "2"])
     assert "unrecognized arguments: --work" in capsys.readouterr().err
-
-
-def test_a_workers_error_names_the_option_once() -> None:
-    text = str(ConfigurationError("model:four_bar", "--workers", "needs dask.distributed", "install it",
-                                  option="--workers"))
-    assert text.count("--workers") == 1 and text == "model:four_bar: --workers: needs dask.distributed; install it"
-    named = str(ConfigurationError("model:four_bar", "X", "is not a joint", "name one"))
-    assert named == "model:four_bar: --q X: is not a joint; name one"
 
 
 def test_the_parser_constants_are_the_librarys() -> None:

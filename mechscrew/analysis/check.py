@@ -174,7 +174,7 @@ def _analyse(
     else:
         raise ClosureError(
             model.source, loop, residual,
-            "fix the file's reference pose, or pass --close to solve closure from it",
+            "fix the file's reference pose, or solve closure from it", ClosureError.AT_REFERENCE,
         )
     residual, _ = residual_norm(model, q_closed)
     closure = kinematics.loop_residuals(model, q_closed).per_owner()

@@ -167,5 +167,5 @@ def _close_once(
     worst_name = max(result.per_owner().items(), key=lambda kv: kv[1])
     raise ClosureError(
         model.source, worst_name[0], worst_name[1],
-        "check the loop's frames and axes, or start from another configuration with --q",
+        "check the loop's frames and axes, or start from another configuration", ClosureError.SOLVE,
     )
