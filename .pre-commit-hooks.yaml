@@ -1,17 +1,21 @@
 # pre-commit hooks of mechscrew: https://pre-commit.com
 #
-# In a description repository's .pre-commit-config.yaml:
+# In a description repository's .pre-commit-config.yaml (rev: a commit or tag of mechscrew's
+# repository):
 #
 #   - repo: https://github.com/OWNER/mechscrew
-#     rev: v0.1.0
+#     rev: COMMIT
 #     hooks:
 #       - id: mechscrew-check
 #
 # Each changed description is checked against its own <mechscrew:expect> (exit 1 when one
 # is not met, 2 when a file cannot be read); several files give one verdict line each and
-# a summary table. Narrow `files:` to the top-level descriptions when the repository also
-# holds xacro macro files that are not robots, and add `args: [--package-path, NAME=DIR]`
-# for $(find NAME).
+# a summary table. Like ruff, the hook reads the repository's configuration: mechscrew.toml,
+# or [tool.mechscrew] in pyproject.toml, in the folder it runs in or above it, gives the
+# package folders for $(find NAME) (package_paths) and, for a file that an entry of `models`
+# names, that entry's lambda, q, contacts, close, floating and xacro args; what `args:` gives
+# wins (`args: [--isolated]` ignores the configuration). Narrow `files:` to the top-level
+# descriptions when the repository also holds xacro macro files that are not robots.
 - id: mechscrew-check
   name: mechscrew check
   description: Overconstraint check of changed robot descriptions against their <mechscrew:expect>

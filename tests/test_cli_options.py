@@ -86,7 +86,7 @@ def test_the_model_options_reach_the_loader(command: str, tmp_path: Path, monkey
     class StopError(Exception):
         pass
 
-    def loader(model: str, given: ModelOptions) -> None:
+    def loader(model: str, given: ModelOptions, *_: object) -> None:
         seen.append((model, given))
         raise StopError
 

@@ -12,11 +12,6 @@ from mechscrew import bundled_models, installed_robots, load, robots_dir
 from mechscrew.io import names as _paths
 
 
-@pytest.fixture(autouse=True)
-def _afresh() -> None:
-    _paths.forget()
-
-
 def test_bundled_models_and_robots_by_name() -> None:
     four_bar = bundled_models()["four_bar"]
     assert _paths.scrub(f"{four_bar}:12: <joint>") == "model:four_bar:12: <joint>"
@@ -49,8 +44,10 @@ def test_folders_the_user_named(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
     work.mkdir()
     other.mkdir()
     monkeypatch.chdir(work)
-    _paths.alias(other, "../elsewhere")
-    assert _paths.scrub(f"{other}/part.xacro:3: <link>") == "../elsewhere/part.xacro:3: <link>"
+    naming = _paths.Naming()
+    naming.alias(other, "../elsewhere")
+    assert naming.scrub(f"{other}/part.xacro:3: <link>") == "../elsewhere/part.xacro:3: <link>"
+    assert _paths.scrub(f"{other}/part.xacro") != "../elsewhere/part.xacro"  # only in that naming
 
 
 def test_a_loaded_model_names_its_source_as_given(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -64,9 +61,13 @@ def test_a_loaded_model_names_its_source_as_given(tmp_path: Path, monkeypatch: p
 
 
 def test_an_absolute_path_the_user_wrote_is_shown_as_written() -> None:
+    """In the naming the caller passes to load; nothing is remembered anywhere else."""
     four_bar = str(bundled_models()["four_bar"])
+    naming = _paths.Naming()
+    assert load(four_bar, naming=naming).source == four_bar
+    assert naming.scrub(f"{four_bar}: 1 mobility") == f"{four_bar}: 1 mobility"
     assert load(four_bar).source == four_bar
-    assert _paths.scrub(f"{four_bar}: 1 mobility") == f"{four_bar}: 1 mobility"
+    assert _paths.scrub(f"{four_bar}: 1 mobility") == "model:four_bar: 1 mobility"  # no table filled by load
 
 
 def test_a_closing_tag_is_no_path(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -74,6 +75,5 @@ def test_a_closing_tag_is_no_path(monkeypatch: pytest.MonkeyPatch) -> None:
     text, and a path under the folder is still named relative to it."""
     for folder, tag in (("/code", "code"), ("/b", "b")):
         monkeypatch.setattr(os, "getcwd", lambda folder=folder: folder)
-        _paths.forget()
         text = f"<p>Run <{tag}>x</{tag}></p>; read {folder}/models/a.urdf"
         assert _paths.scrub(text) == f"<p>Run <{tag}>x</{tag}></p>; read models/a.urdf"

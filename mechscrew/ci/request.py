@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from mechscrew.analysis.check import Analysis
     from mechscrew.analysis.tolerance import DesignTolerance
     from mechscrew.ci.expectations import CheckResult
+    from mechscrew.io.names import Naming
     from mechscrew.utils import Tolerances
     from urdf_ext import ClosedLoopModel
 
@@ -65,12 +66,13 @@ class ModelOptions:
         return urdf_ext.InputPolicy(trust_xacro=self.trust_xacro, package_paths=dict(self.package_paths))
 
 
-def load_model(model: str, options: ModelOptions) -> ClosedLoopModel:
-    """Read ``model`` (a path, bundled model or robot name) as ``options`` say (:func:`mechscrew.load`)."""
+def load_model(model: str, options: ModelOptions, naming: Naming | None = None) -> ClosedLoopModel:
+    """Read ``model`` (a path, bundled model or robot name) as ``options`` say (:func:`mechscrew.load`;
+    ``naming``: how the caller names files to the user)."""
     from mechscrew.io.registry import load
 
     return load(model, contacts=options.contacts, floating=options.floating, policy=options.policy(),
-                model_name=options.model_name, **options.xacro_args)
+                model_name=options.model_name, naming=naming, **options.xacro_args)
 
 
 class ToleranceTextError(MechscrewError):
@@ -191,8 +193,10 @@ class CheckRun:
     outside: tuple[OutsideLimit, ...] = ()
 
 
-def analysed(request: CheckRequest) -> tuple[ClosedLoopModel, Analysis, tuple[OutsideLimit, ...]]:
-    """Load the request's model and analyse it at its pose (no expectations).
+def analysed(request: CheckRequest,
+             naming: Naming | None = None) -> tuple[ClosedLoopModel, Analysis, tuple[OutsideLimit, ...]]:
+    """Load the request's model and analyse it at its pose (no expectations; ``naming``: how the
+    caller names files to the user).
 
     Raises:
         ClosureOutsideLimitsError: The loops do not close and an override is outside its limits.
@@ -204,7 +208,7 @@ def analysed(request: CheckRequest) -> tuple[ClosedLoopModel, Analysis, tuple[Ou
     from mechscrew.exceptions import ClosureError
 
     options = request.options
-    model = load_model(request.model, options)
+    model = load_model(request.model, options, naming)
     q = dict(options.q)
     outside = tuple(OutsideLimit(joint, value, lower, upper)
                     for joint, value, lower, upper in kinematics.outside_limits(model, q))
@@ -219,8 +223,9 @@ def analysed(request: CheckRequest) -> tuple[ClosedLoopModel, Analysis, tuple[Ou
     return model, analysis, outside
 
 
-def run(request: CheckRequest) -> CheckRun:
-    """Load, analyse and check the request's model; nothing is printed.
+def run(request: CheckRequest, naming: Naming | None = None) -> CheckRun:
+    """Load, analyse and check the request's model; nothing is printed (``naming``: how the caller
+    names files to the user).
 
     Raises:
         ClosureOutsideLimitsError: The loops do not close and an override is outside its limits.
@@ -229,7 +234,7 @@ def run(request: CheckRequest) -> CheckRun:
     """
     from mechscrew.ci import expectations
 
-    model, analysis, outside = analysed(request)
+    model, analysis, outside = analysed(request, naming)
     result = expectations.check(request.name or request.model, analysis, model, request.expect, request.origin,
                                 request.file_expect)
     return CheckRun(model, result, outside)

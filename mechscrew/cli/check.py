@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 
 from mechscrew.ci.request import CheckRequest, CheckRun, ModelOptions, run
 from mechscrew.cli import options
-from mechscrew.cli.console import BadInputError, emit, warn, warning
+from mechscrew.cli.console import BadInputError, emit, naming, warn, warning
 from mechscrew.cli.hints import message
 
 if TYPE_CHECKING:
@@ -97,7 +97,7 @@ def request(args: argparse.Namespace, name: str, config: ProjectConfig | None = 
 
 def run_check(checked: CheckRequest) -> CheckRun:
     """Run one request; its overrides outside their limits are warnings."""
-    done = run(checked)
+    done = run(checked, naming())
     for item in done.outside:
         warning(f"--q {item}")
     return done

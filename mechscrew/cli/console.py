@@ -18,7 +18,7 @@ from mechscrew.io.text import escape_controls
 if TYPE_CHECKING:
     from urdf_ext import ClosedLoopModel
 
-__all__ = ["BadInputError", "Scrubbed", "closed_stdout", "emit", "emit_warnings", "forget_warnings", "note",
+__all__ = ["BadInputError", "Scrubbed", "closed_stdout", "emit", "emit_warnings", "naming", "note", "start_run",
            "warn", "warning"]
 
 
@@ -29,11 +29,19 @@ class BadInputError(MechscrewError):
 #: Warnings of this run, each distinct one once, in order; printed with the result (:func:`emit`),
 #: never beside the one line of an error.
 _WARNED: dict[str, bool] = {}
+#: How this run names files: the paths and folders the user wrote on its command line.
+_NAMING = [names.Naming()]
 
 
-def forget_warnings() -> None:
-    """A new run: no warning printed or pending."""
+def start_run() -> None:
+    """A new run: no warning printed or pending, no file named yet."""
     _WARNED.clear()
+    _NAMING[0] = names.Naming()
+
+
+def naming() -> names.Naming:
+    """How this run names files (what it prints, and the models it reads, are named so)."""
+    return _NAMING[0]
 
 
 def warning(text: str) -> None:
@@ -73,7 +81,7 @@ class Scrubbed(io.TextIOBase):
         self._stream = stream
 
     def write(self, text: str) -> int:  # type: ignore[override]
-        self._stream.write(names.scrub(text))
+        self._stream.write(naming().scrub(text))
         return len(text)
 
     def flush(self) -> None:

@@ -35,12 +35,11 @@ from mechscrew.cli.console import (
     Scrubbed,
     closed_stdout,
     emit_warnings,
-    forget_warnings,
+    start_run,
     warning,
 )
 from mechscrew.cli.hints import message
 from mechscrew.exceptions import MechscrewError
-from mechscrew.io import names
 
 __all__ = ["check_result", "main", "main_entry", "parser"]
 
@@ -155,8 +154,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     out, err = sys.stdout, sys.stderr
     sys.stdout, sys.stderr = Scrubbed(out), Scrubbed(err)  # type: ignore[assignment]
-    forget_warnings()
-    names.forget()
+    start_run()
     try:
         with numerical_warnings(warning):
             code = _main(argv)

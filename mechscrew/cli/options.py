@@ -18,8 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from mechscrew.ci.request import ModelOptions, ToleranceTextError, load_model, parse_tolerance
-from mechscrew.cli.console import BadInputError, warn
-from mechscrew.io import names
+from mechscrew.cli.console import BadInputError, naming, warn
 from mechscrew.io.text import escape_controls
 
 if TYPE_CHECKING:
@@ -125,7 +124,7 @@ def _packages(items: Sequence[str]) -> dict[str, str]:
         if not Path(folder).is_dir():
             raise BadInputError(f"--package-path {escape_controls(item)}: {escape_controls(folder)} is not a folder")
         packages[name] = str(Path(folder).resolve())
-        names.alias(packages[name], folder)
+        naming().alias(packages[name], folder)
     return packages
 
 
@@ -171,7 +170,7 @@ def refuse(args: argparse.Namespace, options: ModelOptions, command: str, *, q: 
 
 def load(model: str, options: ModelOptions) -> ClosedLoopModel:
     """Read the model with its options; its warnings go with the next result."""
-    loaded = load_model(model, options)
+    loaded = load_model(model, options, naming())
     warn(loaded)
     return loaded
 

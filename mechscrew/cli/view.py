@@ -6,7 +6,7 @@ import argparse
 from typing import TYPE_CHECKING
 
 from mechscrew.cli import options
-from mechscrew.cli.console import emit, warn
+from mechscrew.cli.console import emit, naming, warn
 
 if TYPE_CHECKING:
     import numpy as np
@@ -67,7 +67,7 @@ def main(args: argparse.Namespace) -> int:
     output.writable(args.output, "--output")
     drives = parse_drive(args.drive) if args.drive else None
     asked = request(args, args.model)
-    model, analysis, outside = analysed(asked)
+    model, analysis, outside = analysed(asked, naming())
     for item in outside:
         warning(f"--q {item}")
     warn(model)

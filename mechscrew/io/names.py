@@ -8,7 +8,8 @@ user named (a model's folder, a ``--package-path``), or starts at ``~`` for the 
 folder; the Python environment's own folders become ``site-packages:`` and ``python:``.
 
 :func:`scrub` applies these names to any text (a warning, an error, a report); the
-command line passes everything it prints through it.
+command line passes everything it prints through it. The paths and folders the user wrote
+are those of an explicit :class:`Naming`, one for each run: nothing is kept between runs.
 """
 
 from __future__ import annotations
@@ -22,41 +23,52 @@ from contextlib import suppress
 from functools import lru_cache
 from pathlib import Path
 
-__all__ = ["alias", "forget", "keep", "scrub", "shown"]
+__all__ = ["Naming", "scrub", "shown"]
 
-#: Folders the user named (resolved → as given), most recent last; bounded.
-_ALIASES: dict[str, str] = {}
+#: At most this many paths and folders are remembered by one :class:`Naming`.
 _MAX_ALIASES = 256
 #: A character that may continue a path: a file name shown ends before any other.
 _PATH_CHAR = r"[\w.+~@%=/-]"
 
 
-#: Absolute paths the user wrote themselves, shown as written.
-_KEPT: dict[str, None] = {}
+class Naming:
+    """The paths and folders the user wrote in one run (a command line, a check), shown as written.
 
+    Nothing is remembered between runs: whoever names files to the user (the command line, for
+    everything it prints) makes one and passes it where models are read
+    (:func:`mechscrew.load`'s ``naming``), which adds the files the user gave.
+    """
 
-def keep(given: str) -> None:
-    """Show the absolute path ``given``, which the user wrote, as written (not as ``model:NAME`` or relative)."""
-    if Path(given).is_absolute() and len(given) > 1:
-        if len(_KEPT) >= _MAX_ALIASES:
-            _KEPT.pop(next(iter(_KEPT)))
-        _KEPT[given] = None
+    def __init__(self) -> None:
+        #: Absolute paths the user wrote themselves, shown as written.
+        self.kept: dict[str, None] = {}
+        #: Folders the user named (resolved → as given), most recent last; bounded.
+        self.aliases: dict[str, str] = {}
 
+    def keep(self, given: str) -> None:
+        """Show the absolute path ``given``, which the user wrote, as written (not as ``model:NAME`` or relative)."""
+        if Path(given).is_absolute() and len(given) > 1:
+            if len(self.kept) >= _MAX_ALIASES:
+                self.kept.pop(next(iter(self.kept)))
+            self.kept[given] = None
 
-def forget() -> None:
-    """Forget the paths and folders the user named (a new command-line run starts afresh)."""
-    _KEPT.clear()
-    _ALIASES.clear()
+    def alias(self, folder: str | Path, given: str) -> None:
+        """Name the folder ``folder`` (any form) as ``given`` (the user's own spelling) in messages."""
+        resolved = _real(folder)
+        if resolved is None or given in ("", "."):
+            return
+        if len(self.aliases) >= _MAX_ALIASES:
+            self.aliases.pop(next(iter(self.aliases)))
+        self.aliases[resolved] = given.rstrip("/") or "/"
 
+    def given_file(self, path: str | Path, given: str) -> None:
+        """The user gave the file ``path`` as ``given``: show it, and files beside it, their way."""
+        self.keep(given)
+        self.alias(Path(path).parent, str(Path(given).parent))
 
-def alias(folder: str | Path, given: str) -> None:
-    """Name the folder ``folder`` (any form) as ``given`` (the user's own spelling) in messages."""
-    resolved = _real(folder)
-    if resolved is None or given in ("", "."):
-        return
-    if len(_ALIASES) >= _MAX_ALIASES:
-        _ALIASES.pop(next(iter(_ALIASES)))
-    _ALIASES[resolved] = given.rstrip("/") or "/"
+    def scrub(self, text: str) -> str:
+        """:func:`scrub` with this run's names."""
+        return scrub(text, self)
 
 
 def _real(path: str | Path) -> str | None:
@@ -90,10 +102,11 @@ def _environment() -> Iterator[tuple[str, str, bool]]:
         yield folder, "python:", True
 
 
-def _table() -> list[tuple[str, str, bool]]:
+def _table(naming: Naming | None) -> list[tuple[str, str, bool]]:
     rows = list(_libraries())
-    rows += [(given, given, False) for given in _KEPT]  # after the libraries: the user's spelling wins
-    rows += [(folder, given, True) for folder, given in _ALIASES.items()]
+    if naming is not None:
+        rows += [(given, given, False) for given in naming.kept]  # after the libraries: the user's spelling wins
+        rows += [(folder, given, True) for folder, given in naming.aliases.items()]
     rows += list(_environment())
     with suppress(OSError):
         cwd = os.getcwd()
@@ -118,11 +131,12 @@ def _join(prefix: str, rest: str) -> str:
     return prefix + rest
 
 
-def scrub(text: str) -> str:
-    """``text`` with every absolute path of this machine given its user-facing name."""
+def scrub(text: str, naming: Naming | None = None) -> str:
+    """``text`` with every absolute path of this machine given its user-facing name (with the
+    paths and folders the user wrote in ``naming``)."""
     if "/" not in text:
         return text
-    pattern, exact, folders = _compiled(tuple(_table()))
+    pattern, exact, folders = _compiled(tuple(_table(naming)))
 
     def name(match: re.Match[str]) -> str:
         head, rest = match.group(1), match.group(2)
@@ -150,8 +164,8 @@ def _compiled(rows: tuple[tuple[str, str, bool], ...]) -> tuple[re.Pattern[str],
     return pattern, exact, folders
 
 
-def shown(path: str | Path, given: str | None = None) -> str:
+def shown(path: str | Path, given: str | None = None, naming: Naming | None = None) -> str:
     """The name of the file ``path`` in messages: ``given`` when the user wrote a path, else its scrubbed form."""
     if given is not None:
         return given
-    return scrub(str(path))
+    return scrub(str(path), naming)

@@ -122,6 +122,7 @@ def load(
     floating: bool | None = None,
     policy: urdf_ext.InputPolicy | None = None,
     model_name: str | None = None,
+    naming: _paths.Naming | None = None,
     **xacro_args: str,
 ) -> ClosedLoopModel:
     """Read a model given as a file, a bundled model name or an example-robot-data robot.
@@ -135,6 +136,8 @@ def load(
             floats).
         policy: xacro trust and package folders (default: safe mode).
         model_name: The model to analyse in an SDFormat world of several.
+        naming: How the caller names files to the user (:class:`mechscrew.io.names.Naming`); the
+            model's file is added to it when given as a path. Default: a naming of this model only.
         xacro_args: xacro arguments.
 
     Returns:
@@ -146,9 +149,9 @@ def load(
         urdf_ext.DescriptionError: The file is malformed or inconsistent.
     """
     path, default_floating, shown = _resolve(str(model))
+    naming = naming if naming is not None else _paths.Naming()
     if shown == str(model):
-        _paths.keep(shown)
-        _paths.alias(path.parent, str(Path(shown).parent))
+        naming.given_file(path, shown)
     sidecar = None
     if contacts is not None:
         sidecar = Path(contacts)
@@ -162,5 +165,5 @@ def load(
         path, floating=default_floating if floating is None else floating, sidecar=sidecar, policy=policy,
         model=model_name, **xacro_args,
     )
-    warnings = tuple(dict.fromkeys(_paths.scrub(w) for w in loaded.warnings))
+    warnings = tuple(dict.fromkeys(naming.scrub(w) for w in loaded.warnings))
     return replace(loaded, source=shown, file=str(path), warnings=warnings)
