@@ -136,6 +136,16 @@ def test_an_unknown_option_gets_did_you_mean(capsys: pytest.CaptureFixture[str])
     assert "--lamda: did you mean --lambda?" in err and "mechscrew check --help" in err
 
 
+@pytest.mark.parametrize(("argv", "hint"), [
+    (["chek", "four_bar"], "did you mean check?"), (["check", "four_bar", "--format", "jsn"], "did you mean json?"),
+])
+def test_a_misspelt_choice_gets_did_you_mean(argv: list[str], hint: str, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as stop:
+        main(argv)
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and len(err.splitlines()) == 1 and hint in err
+
+
 def test_options_are_never_abbreviated(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as stop:
         main(["check", "four_bar", "--lamb", "3"])

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import re
 import signal
 import sys
 from collections.abc import Callable, Sequence
@@ -73,6 +74,20 @@ def _one_line(text: str) -> str:
     return validate.one_line(text)
 
 
+#: argparse's refusal of a value not among an option's choices.
+_INVALID_CHOICE = re.compile(r"invalid choice: '(?P<given>[^']*)' \(choose from (?P<choices>.*)\)$")
+
+
+def _with_close_choice(message: str) -> str:
+    """An invalid choice with the closest valid ones (did you mean)."""
+    found = _INVALID_CHOICE.search(message)
+    if found is None:
+        return message
+    choices = re.findall(r"'([^']*)'", found["choices"])
+    close = difflib.get_close_matches(found["given"], choices, n=2, cutoff=0.6)
+    return f"{message}: did you mean {' or '.join(close)}?" if close else message
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse with its errors on one line (no usage block), exit code 2, and no abbreviations."""
 
@@ -81,7 +96,7 @@ class _Parser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
-        self.exit(2, f"mechscrew: error: {_one_line(message)}; see {self.prog} --help\n")
+        self.exit(2, f"mechscrew: error: {_one_line(_with_close_choice(message))}; see {self.prog} --help\n")
 
 
 def _version() -> str:
