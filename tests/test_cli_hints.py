@@ -40,6 +40,9 @@ def test_a_configuration_error_names_its_option_once() -> None:
     joint = ConfigurationError("model:four_bar", "X", "is not a joint", "name one")
     assert str(joint) == "model:four_bar: q X: is not a joint; name one"
     assert message(joint) == "model:four_bar: --q X: is not a joint; name one"
+    actuated = ConfigurationError("m", "elbow", "is not a joint", "name one", option="actuated")
+    assert str(actuated) == "m: actuated elbow: is not a joint; name one"
+    assert message(actuated) == "m: --actuated elbow: is not a joint; name one"
     workers = ConfigurationError("model:four_bar", "--workers", "needs dask.distributed", "install it",
                                  option="--workers")
     assert message(workers) == str(workers) == "model:four_bar: --workers: needs dask.distributed; install it"
@@ -49,6 +52,7 @@ def test_a_configuration_error_names_its_option_once() -> None:
     (["check", str(MODELS / "four_bar.urdf"), "--q", "X=0.1"], ": --q X: is not a joint of the tree"),
     (["check", str(MODELS / "four_bar.urdf"), "--q", "D=20"], "with --q (note: --q D=20 is outside"),
     (["check", str(MODELS / "rssr.urdf"), "--lambda", "3"], "; analyse it with --lambda 6"),
+    (["check", str(MODELS / "four_bar.urdf"), "--actuated", "O,elbow"], ": --actuated elbow: is not a joint"),
 ])
 def test_the_printed_line_has_the_flags(argv: list[str], line: str, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(argv) == 2

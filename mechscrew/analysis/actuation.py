@@ -74,7 +74,7 @@ def actuated_freedoms(model: ClosedLoopModel, names: Sequence[str], freedom_name
             raise ConfigurationError(
                 model.source, name, "is not a joint of the model",
                 "name actuated joints as the file does, for example " + ", ".join(list(freedom_names)[:4]),
-                option="--actuated",
+                option="actuated",
             )
         out.extend(f for f in found if f not in out)
     return out

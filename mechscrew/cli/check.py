@@ -28,6 +28,7 @@ from mechscrew.cli.hints import message
 if TYPE_CHECKING:
     from mechscrew.ci import expectations
     from mechscrew.ci.project_config import ProjectConfig
+    from urdf_ext import ClosedLoopModel
 
 __all__ = ["add", "check_result", "main", "models", "project", "request", "run_check"]
 
@@ -192,7 +193,7 @@ def main(args: argparse.Namespace) -> int:
 
 
 def check_result(argv: Sequence[str], name: str | None = None,
-                 origin: str = "--expect") -> tuple[object, expectations.CheckResult]:
+                 origin: str = "--expect") -> tuple[ClosedLoopModel, expectations.CheckResult]:
     """Run ``mechscrew check`` on one model in-process and return the model and its check.
 
     Args:

@@ -26,7 +26,7 @@ def main(args: argparse.Namespace) -> int:
     from mechscrew.design.export import minimal_constraints, to_mjcf, to_pinocchio, to_urdfplus_text
 
     given = options.model_options(args)
-    options.refuse(args, given, "export", order=True)
+    options.refuse(given, "export", order=True)
     model = options.load(args.model, given)
     rows = minimal_constraints(model, options.pose(model, given))
     writer = {"pinocchio": to_pinocchio, "mjcf": to_mjcf, "urdfplus": to_urdfplus_text}[args.to]

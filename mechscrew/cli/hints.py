@@ -14,7 +14,7 @@ from mechscrew.exceptions import ClosureError, ConfigurationError, PlanarityErro
 __all__ = ["CLOSURE_FIXES", "FLAGS", "message"]
 
 #: A library parameter → the command line's option that gives it.
-FLAGS = {"q": "--q"}
+FLAGS = {"q": "--q", "actuated": "--actuated"}
 
 #: What to do when a loop does not close (:attr:`ClosureError.cause`), with the flags.
 CLOSURE_FIXES = {

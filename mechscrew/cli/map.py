@@ -102,7 +102,7 @@ def main(args: argparse.Namespace) -> int:
     if args.plot:
         output.writable(args.plot, "--plot")  # before the map is computed
     given = options.model_options(args)
-    options.refuse(args, given, "map", q=True)
+    options.refuse(given, "map", q=True)
     model = options.load(args.model, given)
     samples = None
     if args.samples is not None:

@@ -151,13 +151,11 @@ def model_options(args: argparse.Namespace, defaults: ModelOptions | None = None
     )
 
 
-def refuse(args: argparse.Namespace, options: ModelOptions, command: str, *, q: bool = False,
-           order: bool = False) -> None:
+def refuse(options: ModelOptions, command: str, *, q: bool = False, order: bool = False) -> None:
     """Refuse, in one line naming it, a model option that ``command`` cannot honour yet.
 
     Args:
-        args: The parsed arguments.
-        options: Their model options.
+        options: The model options given.
         command: The subcommand, named in the line.
         q: Refuse ``--q``.
         order: Refuse a ``--lambda`` other than 6.

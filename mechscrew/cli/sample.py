@@ -42,7 +42,7 @@ def main(args: argparse.Namespace) -> int:
     if not (math.isfinite(args.spread) and 0 <= args.spread <= 3.2):
         raise BadInputError(f"--spread {args.spread}: give a perturbation from 0 to 3.2 rad")
     given = options.model_options(args)
-    options.refuse(args, given, "sample", q=True)
+    options.refuse(given, "sample", q=True)
     model = options.load(args.model, given)
     if args.random is not None:
         rng = np.random.default_rng(args.seed)

@@ -53,7 +53,7 @@ def main(args: argparse.Namespace) -> int:
         raise BadInputError(f"--write {args.write}: its folder {Path(args.write).parent} does not exist; make it "
                             "first, or give a directory in an existing folder")
     given = options.model_options(args)
-    options.refuse(args, given, "suggest", order=True)
+    options.refuse(given, "suggest", order=True)
     model = options.load(args.model, given)
     q = options.pose(model, given)
     try:

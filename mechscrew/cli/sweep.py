@@ -87,7 +87,7 @@ def main(args: argparse.Namespace) -> int:
     drives = parse_drive(args.drive) if args.drive else None
     tolerance = options.tolerance(args.tolerance)
     given = options.model_options(args)
-    options.refuse(args, given, "sweep", q=True)
+    options.refuse(given, "sweep", q=True)
     model = options.load(args.model, given)
     qs = drives if drives is not None else read_trajectory(args.trajectory, model)
     actuated = options.actuated(args.actuated)
