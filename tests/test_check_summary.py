@@ -43,10 +43,12 @@ def test_many_models_verdicts_table_and_worst_code(tmp_path: Path, capsys) -> No
     assert code == 2  # the error outweighs the unmet expectation
     captured = capsys.readouterr()
     lines = captured.out.splitlines()
-    assert lines[0] == f"{FOUR_BAR}: 1 mobility, 3 redundant constraints: over-constrained (RedCD)"
-    assert lines[1] == (f"{bad}: 2 mobilities, 3 redundant constraints: over-constrained (RedCD) "
-                        "[expectation not met: redundant_constraints]")
-    assert lines[2].startswith(f"{MODELS / 'rssr.urdf'}: 1 mobility, 0 redundant constraints, 1 idle freedom")
+    assert lines[0] == (f"{FOUR_BAR}: 1 independent motion and 3 redundant constraints: D, O, A and B must be "
+                        "parallel to z and agree in position along z, or the mechanism binds (over-constrained).")
+    assert lines[1].startswith(f"{bad}: 2 independent motions and 3 redundant constraints: ")
+    assert lines[1].endswith("(over-constrained). [expectation not met: redundant_constraints]")
+    assert lines[2].startswith(f"{MODELS / 'rssr.urdf'}: 1 independent motion (and 1 idle spin) and no redundant "
+                               "constraint: ")
     assert lines[3] == "no_such_model: error, not analysed"
     table = _table(captured.out)
     assert table[0] == ["model", "mobility", "redundant", "idle", "F_N", "singular", "result"]
@@ -101,7 +103,7 @@ def test_json_is_a_list_of_reports(capsys) -> None:
 def test_markdown_summary(tmp_path: Path, capsys) -> None:
     assert main(["check", str(FOUR_BAR), str(_unmet_five_bar(tmp_path)), "--format", "markdown"]) == 1
     out = capsys.readouterr().out.splitlines()
-    assert out[0] == f"- {FOUR_BAR}: 1 mobility, 3 redundant constraints: over-constrained (RedCD)"
+    assert out[0].startswith(f"- {FOUR_BAR}: 1 independent motion and 3 redundant constraints: D, O, A and B must ")
     assert "| model | mobility | redundant | idle | F_N | singular | result |" in out
     assert f"| {FOUR_BAR} | 1 | 3 | 0 | 1 | no | ok |" in out
 
@@ -129,4 +131,5 @@ def test_a_singular_verdict_line_names_the_counts_that_differ(capsys) -> None:
         pytest.skip("the shared URDF+ corpus is not here")
     assert main(["check", str(folded), str(FOUR_BAR)]) == 0
     (line,) = [x for x in capsys.readouterr().out.splitlines() if "singular pose" in x]
-    assert line.endswith("(singular pose; at nearby generic poses F_N 1, C_N 3, mobility 1)")
+    assert line.startswith(f"{folded}: 2 independent motions and 4 redundant constraints: ")
+    assert line.endswith("; at this singular pose only: nearby, 1 independent motion and 3 redundant constraints.")

@@ -190,8 +190,9 @@ def test_ambiguous_when_near_at_the_default(tmp_path: Path, capsys: pytest.Captu
     assert analysis.ambiguous
     assert main(["check", str(path)]) == 0
     out = capsys.readouterr().out.splitlines()
-    assert out[0].endswith("(ambiguous)")
-    assert out[1] == "Ambiguous: a decision is within the default tolerance (1e-9 rad) of the other state."
+    assert "; ambiguous: a rank decision here is too close to call" in out[0]
+    assert out[1].endswith("(ambiguous)")
+    assert out[2] == "Ambiguous: a decision is within the default tolerance (1e-9 rad) of the other state."
     # A clean planar four-bar is not ambiguous.
     assert not mechscrew.analyse(_tilted(tmp_path / "flat.urdf", 0.0)).ambiguous
 

@@ -99,5 +99,5 @@ def test_idle_motions_are_worded_as_spins_screws_or_slides() -> None:
 def test_an_idle_spin_is_printed_about_its_line(tmp_path: Path) -> None:
     """The RSSR's rod spins about the line through its two ball centres."""
     text = report.to_text(analyse(load("rssr")))
-    (line,) = [x for x in text.splitlines() if "alone" in x]
+    (line,) = [x for x in text.splitlines() if x.startswith("  ") and "alone" in x]
     assert " turns alone about the line through (" in line and ") along (" in line and "about about" not in line

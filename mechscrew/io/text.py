@@ -18,7 +18,7 @@ import re
 import unicodedata
 from collections.abc import Iterable
 
-__all__ = ["escape_controls", "escape_markdown", "join_lines"]
+__all__ = ["escape_controls", "escape_markdown", "join_lines", "plural"]
 
 #: Unicode categories shown escaped: control, format (bidirectional overrides, zero
 #: width), line and paragraph separators.
@@ -70,3 +70,21 @@ def escape_markdown(text: str) -> str:
     text = text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
     text = _MARKUP.sub(lambda m: "\\" + m.group(), text)
     return escape_controls(_LEADING.sub(lambda m: f"{m.group(1)}\\{m.group(2)}", text, count=1))
+
+
+def plural(count: int, word: str, many: str | None = None) -> str:
+    """``1 joint``, ``3 joints``, ``2 mobilities``: ``count`` and ``word`` in the number it takes.
+
+    ``many`` is the plural when it is not ``word`` + ``s`` (or ``-y`` → ``-ies`` after a
+    consonant); only the last word of ``word`` is inflected (``1 redundant constraint``).
+    """
+    if count == 1:
+        return f"{count} {word}"
+    if many is None:
+        if word.endswith("y") and word[-2:-1] not in ("a", "e", "o", "u"):
+            many = word[:-1] + "ies"
+        elif word.endswith(("s", "x", "ch", "sh")):
+            many = word + "es"
+        else:
+            many = word + "s"
+    return f"{count} {many}"

@@ -9,9 +9,12 @@ from typing import Any
 from mechscrew.analysis.actuation import Actuation
 from mechscrew.analysis.check import Analysis
 from mechscrew.analysis.near import Decision, Nearness
+from mechscrew.analysis.tolerance import DEFAULT_TOLERANCE
 from mechscrew.davies.result import Counts, IdleFreedom, PoseResult
 from mechscrew.davies.screws import ScrewAxis
-from mechscrew.io.text import escape_markdown, join_lines
+from mechscrew.io.text import escape_markdown, join_lines, plural
+from mechscrew.report.legend import legend_lines
+from mechscrew.report.opening import opening
 
 __all__ = ["SCHEMA", "actuation_line", "describe_axis", "describe_idle", "singular_differences", "singular_line",
            "to_dict", "to_json", "to_markdown", "to_text", "verdict"]
@@ -135,24 +138,21 @@ def actuation_line(actuation: Actuation) -> str:
     """``actuation: determinate | under-actuated (...) | redundant (...)``."""
     details = []
     if actuation.remaining:
-        details.append(f"under-actuated, {actuation.remaining} motion(s) remain with the actuators locked "
+        remain = "remains" if actuation.remaining == 1 else "remain"
+        details.append(f"under-actuated, {plural(actuation.remaining, 'motion')} {remain} with the actuators locked "
                        f"({_names(actuation.remaining_motions, ', ')})")
     if actuation.redundant:
-        details.append(f"redundant, {actuation.redundant} of {len(actuation.actuated)} actuators only load the "
-                       f"mechanism internally ({_names(actuation.fighting, ' ↔ ')})")
+        load = "loads" if actuation.redundant == 1 else "load"
+        details.append(f"redundant, {actuation.redundant} of {plural(len(actuation.actuated), 'actuator')} only {load} "
+                       f"the mechanism internally ({_names(actuation.fighting, ' ↔ ')})")
     if not details:
-        return f"actuation: determinate ({len(actuation.actuated)} actuated joints lock every motion)"
+        lock = "locks" if len(actuation.actuated) == 1 else "lock"
+        return f"actuation: determinate ({plural(len(actuation.actuated), 'actuated joint')} {lock} every motion)"
     return "actuation: " + "; ".join(details)
 
 def to_json(analysis: Analysis) -> str:
     """The report as JSON text."""
     return json.dumps(to_dict(analysis), indent=2)
-
-
-def _plural(n: int, word: str) -> str:
-    if n == 1:
-        return f"{n} {word}"
-    return f"{n} {word[:-1]}ies" if word.endswith("y") else f"{n} {word}s"
 
 
 def verdict(counts: Counts) -> str:
@@ -169,9 +169,9 @@ def verdict(counts: Counts) -> str:
         state = "exactly constrained, rigid (MinCD)"
     else:
         state = "exactly constrained (MinCD), self-aligning"
-    text = f"{_plural(counts.mobility, 'mobility')}, {_plural(counts.redundant_constraints, 'redundant constraint')}"
+    text = f"{plural(counts.mobility, 'mobility')}, {plural(counts.redundant_constraints, 'redundant constraint')}"
     if counts.idle:
-        text += f", {_plural(counts.idle, 'idle freedom')}"
+        text += f", {plural(counts.idle, 'idle freedom')}"
     return f"{text}: {state}"
 
 
@@ -246,11 +246,11 @@ def _summary(result: PoseResult, near: Nearness | None) -> tuple[list[str], int]
         size = len(loops[b]) if 0 <= b < len(loops) else 0
         groups.setdefault((size, joints, len(members)), []).append(b)
     total = len(result.redundancies)
-    parts = [f"{c_n} per block of {n_loops} loop{'s' if n_loops != 1 else ''} and {joints} joints "
-             f"({len(bs)} block{'s' if len(bs) != 1 else ''})"
+    parts = [f"{c_n} per block of {plural(n_loops, 'loop')} and {plural(joints, 'joint')} "
+             f"({plural(len(bs), 'block')})"
              for (n_loops, joints, c_n), bs in sorted(groups.items(), key=lambda kv: -len(kv[1]))]
     n_loops = result.counts.loops
-    head = f"{n_loops} loops, {total} redundant constraints: " + "; ".join(parts)
+    head = f"{plural(n_loops, 'loop')}, {plural(total, 'redundant constraint')}: " + "; ".join(parts)
     first = per_block[min(per_block)] if per_block else []
     return [head, f"The states of the first block follow; --verbose (or JSON) lists all {total}."], len(first)
 
@@ -302,8 +302,10 @@ def _distance(d: Decision) -> str:
     return " or ".join(parts) if parts else f"{d.distance:.2g} (rotation and displacement / L)"
 
 
-def _near_lines(near: Nearness, c: Counts, markdown: bool) -> list[str]:
-    """The tolerance verdict, the nearest decisions and each near one with its fix."""
+def _near_lines(near: Nearness, c: Counts, markdown: bool, full: bool) -> list[str]:
+    """The tolerance verdict, the nearest decisions and each near one with its fix; unless ``full``
+    (no tolerance given, no decision near), only the distances of the decisions within first-order
+    reach (none when every one is far)."""
     lines = [""]
     tol = near.tolerance.describe(near.length)
     kept, dropped = near.nearest_kept, near.farthest_dropped
@@ -314,9 +316,12 @@ def _near_lines(near: Nearness, c: Counts, markdown: bool) -> list[str]:
         margin.append("every kept decision far from dropping (no change of one joint below 0.3 rad or 0.3 L)")
     if dropped is not None and dropped.distance > 1e-12:
         margin.append(f"farthest dropped one {_distance(dropped)} from exact")
-    if margin:
+    finite = (kept is not None and math.isfinite(kept.distance)) or (dropped is not None and dropped.distance > 1e-12)
+    if margin and (full or finite):
         lines.append(("- " if markdown else "") + _shown("Distances (axis rotation, or displacement): "
                                                          + "; ".join(margin), markdown))
+    if not full:
+        return lines if len(lines) > 1 else []
     w = near.within()
     if not near.near:
         lines.append(("- " if markdown else "") + _shown(f"Within {tol} no decision changes: F_N {w['net_freedom']}, "
@@ -332,13 +337,25 @@ def _near_lines(near: Nearness, c: Counts, markdown: bool) -> list[str]:
     return lines
 
 
-def _body(analysis: Analysis, markdown: bool, verbose: bool = False) -> str:
+def _tolerance_shown(analysis: Analysis, tolerance_given: bool | None) -> bool:
+    """Whether the tolerance lines print: a tolerance was given (``None``: one other than the
+    default), or a decision is near."""
+    near = analysis.near
+    if near is None:
+        return False
+    if tolerance_given is None:
+        tolerance_given = near.tolerance != DEFAULT_TOLERANCE
+    return tolerance_given or bool(near.near)
+
+
+def _body(analysis: Analysis, markdown: bool, verbose: bool = False, explain: bool = False,
+          tolerance_given: bool | None = None) -> str:
     c = analysis.local.counts
     lines = []
-    head = f"{analysis.model}: {verdict(c)}"
-    if analysis.ambiguous:
-        head += " (ambiguous)"
+    head = opening(analysis)
     lines.append(f"**{escape_markdown(head)}**" if markdown else head)
+    davies = f"In Davies' terms: {verdict(c)}" + (" (ambiguous)" if analysis.ambiguous else "")
+    lines.append(_shown(davies, markdown))
     if analysis.singular:
         lines.append(f"{'> ' if markdown else ''}{_shown(singular_line(c, analysis.generic.counts), markdown)}")
     if analysis.ambiguous:
@@ -363,9 +380,11 @@ def _body(analysis: Analysis, markdown: bool, verbose: bool = False) -> str:
         lines += ["| quantity | value |", "|---|---|"] + [f"| {k} | {v} |" for k, v in rows]
     else:
         lines += [f"  {k:<20} {v}" for k, v in rows]
+    if explain:
+        lines += legend_lines(markdown)
     lines += _table(analysis.local, markdown, verbose, analysis.near)
     if analysis.near is not None:
-        lines += _near_lines(analysis.near, c, markdown)
+        lines += _near_lines(analysis.near, c, markdown, _tolerance_shown(analysis, tolerance_given))
     lines += [_shown(line, markdown) for line in _tail(analysis)]
     return join_lines(lines)  # names escaped: a control character cannot add a line
 
@@ -395,11 +414,22 @@ def _tail(analysis: Analysis) -> list[str]:
     return lines
 
 
-def to_text(analysis: Analysis, verbose: bool = False) -> str:
-    """Report for a person at a terminal (``verbose``: every self-stress state, however many)."""
-    return _body(analysis, markdown=False, verbose=verbose)
+def to_text(analysis: Analysis, verbose: bool = False, explain: bool = False,
+            tolerance_given: bool | None = None) -> str:
+    """Report for a person at a terminal.
+
+    Args:
+        analysis: The check.
+        verbose: Every self-stress state, however many.
+        explain: A legend of the table's symbols and terms under it (:mod:`~mechscrew.report.legend`).
+        tolerance_given: Whether the user gave a design tolerance: the distances of the decisions
+            and the counts within the tolerance print only then, or when a decision is near
+            (``None``: when the analysis' tolerance is not the default 1e-9 rad).
+    """
+    return _body(analysis, markdown=False, verbose=verbose, explain=explain, tolerance_given=tolerance_given)
 
 
-def to_markdown(analysis: Analysis, verbose: bool = False) -> str:
-    """Report as Markdown (for CI summaries and pull requests)."""
-    return _body(analysis, markdown=True, verbose=verbose)
+def to_markdown(analysis: Analysis, verbose: bool = False, explain: bool = False,
+                tolerance_given: bool | None = None) -> str:
+    """Report as Markdown (for CI summaries and pull requests); arguments as :func:`to_text`."""
+    return _body(analysis, markdown=True, verbose=verbose, explain=explain, tolerance_given=tolerance_given)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from mechscrew.ci.expectations import CheckResult
 from mechscrew.io.text import escape_controls, escape_markdown, join_lines
-from mechscrew.report.check import singular_differences, verdict
+from mechscrew.report.opening import sentence
 
 __all__ = ["Outcome", "exit_code", "to_markdown", "to_text", "verdict_line"]
 
@@ -54,16 +54,13 @@ def exit_code(outcomes: Sequence[Outcome]) -> int:
 
 
 def verdict_line(outcome: Outcome) -> str:
-    """``robots/arm.urdf: 6 mobilities, 0 redundant constraints: ...``; a singular pose says so, with
-    the counts that differ at the generic poses nearby (``at nearby generic poses idle 0, mobility 8``)."""
+    """``robots/arm.urdf: 6 independent motions and no redundant constraint: ...``, the report's opening
+    sentence (:func:`~mechscrew.report.opening.sentence`: a singular pose says so, with the counts at
+    the generic poses nearby), and the expectations not met."""
     if outcome.result is None:
         return escape_controls(f"{outcome.name}: error, not analysed")
     analysis = outcome.result.analysis
-    text = f"{outcome.name}: {verdict(analysis.local.counts)}"
-    if analysis.singular:
-        differ = singular_differences(analysis.local.counts, analysis.generic.counts)
-        nearby = ", ".join(f"{name} {there}" for name, _, there in differ)
-        text += f" (singular pose; at nearby generic poses {nearby})" if nearby else " (singular pose)"
+    text = f"{outcome.name}: {sentence(analysis)}"
     if not outcome.result.met:
         text += f" [expectation not met: {', '.join(u.field for u in outcome.result.unmet)}]"
     return escape_controls(text)
