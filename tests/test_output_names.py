@@ -122,8 +122,9 @@ def test_markdown_names_are_text(several: bool, tmp_path: Path, capsys: pytest.C
         else:
             assert cells == header, line
     if not several:  # the verdict stays after the escaped name, inside the one bold span
-        first = out.splitlines()[0]
-        assert first.startswith("**x \\| 0 \\| 0") and first.endswith("(RedCD)**"), first
+        first, second = out.splitlines()[:2]
+        assert first.startswith("**x \\| 0 \\| 0") and first.endswith("(over-constrained).**"), first
+        assert second.endswith("(RedCD)"), second
 
 
 def _xml(text: str) -> str:

@@ -101,3 +101,23 @@ def test_an_idle_spin_is_printed_about_its_line(tmp_path: Path) -> None:
     text = report.to_text(analyse(load("rssr")))
     (line,) = [x for x in text.splitlines() if x.startswith("  ") and "alone" in x]
     assert " turns alone about the line through (" in line and ") along (" in line and "about about" not in line
+
+
+def test_the_tolerance_lines_print_for_a_given_tolerance_or_a_near_decision() -> None:
+    """The bundled four-bar's decisions are all far: at the default tolerance neither the distances nor the
+    counts within it print; given a tolerance (told, or other than the default) both do."""
+    from mechscrew.analysis.tolerance import DesignTolerance
+
+    four_bar = analyse(load("four_bar"))
+    quiet = report.to_text(four_bar)
+    assert "Distances" not in quiet and "Within " not in quiet
+    told = report.to_text(four_bar, tolerance_given=True)
+    assert "Distances (axis rotation, or displacement): every kept decision far" in told
+    assert "Within 1e-09 rad no decision changes: F_N 1, C_N 3." in told
+    wider = report.to_markdown(analyse(load("four_bar"), tolerance=DesignTolerance(1e-3)))
+    assert "- Within 0.001 rad no decision changes: F_N 1, C_N 3." in wider
+
+
+def test_actuation_line_agrees_in_number() -> None:
+    one = analyse(load("four_bar"), actuated=("O",)).actuation
+    assert one is not None and report.actuation_line(one) == "actuation: determinate (1 actuated joint locks every motion)"

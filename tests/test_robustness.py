@@ -259,7 +259,7 @@ def test_tiny_tolerance_ends(tol: str, capfd: pytest.CaptureFixture[str]) -> Non
     start = time.perf_counter()
     assert main(["sweep", str(MODELS / "parallelogram.urdf"), "--drive", "O=0:6.283:20", "--tol", tol]) == 0
     assert time.perf_counter() - start < 60
-    assert "2 transition(s)" in capfd.readouterr().out
+    assert "2 transitions" in capfd.readouterr().out
 
 
 def test_location_tolerance_is_never_below_float_spacing() -> None:

@@ -46,7 +46,7 @@ def test_the_text_says_which_samples_are_open_as_given() -> None:
     model = urdf_ext.load(MODELS / "four_bar.urdf")
     result = sweep(model, {"O": np.linspace(0.0, 1.0, 5)}, close=False)
     lines = sweep_report.to_text(result).splitlines()
-    assert lines[0] == "four_bar: 5 samples along O (1 closed), 0 transition(s)"
+    assert lines[0] == "four_bar: 5 samples along O (1 closed), 0 transitions"
     assert lines[4].split() == ["0", "1", "3", "0", "0", "yes"]
     assert lines[5].split() == ["1–4", "-", "-", "-", "-", "no", "(open", "as", "given)"]
     assert (f"4 of 5 samples are not closed: their loops are open as given (largest closure residual "

@@ -11,7 +11,7 @@ from typing import Any
 
 from mechscrew.analysis.sample import Samples
 from mechscrew.closure import as_given
-from mechscrew.io.text import join_lines
+from mechscrew.io.text import join_lines, plural
 
 __all__ = ["SCHEMA", "open_note", "to_csv", "to_dict", "to_json", "to_text"]
 
@@ -77,7 +77,8 @@ def open_note(samples: Samples) -> str:
     parts = [note] if note else []
     failed = int((~samples.closed & ~is_open).sum())
     if failed:
-        parts.append(f"{failed} of {n} configurations could not be closed and have no counts")
+        parts.append(f"{failed} of {plural(n, 'configuration')} could not be closed and "
+                     f"{'has' if failed == 1 else 'have'} no counts")
     return "; ".join(parts)
 
 
@@ -85,7 +86,7 @@ def to_text(samples: Samples) -> str:
     """How the configurations divide into states of constraint, most common first, and what is
     not counted (:func:`open_note`)."""
     n, closed = len(samples), int(samples.closed.sum())
-    lines = [f"{samples.model}: {n} configurations"
+    lines = [f"{samples.model}: {plural(n, 'configuration')}"
              + (f", {closed} closed" if closed != n else "")]
     if closed:
         lines += ["", f"  {'F_N':>5} {'C_N':>5} {'idle':>5} {'mobility':>8} {'configurations':>15}"]
@@ -96,5 +97,6 @@ def to_text(samples: Samples) -> str:
         lines += ["", note[0].upper() + note[1:] + "."]
     ambiguous = int((samples.ambiguous & samples.closed).sum())
     if ambiguous:
-        lines += ["", f"{ambiguous} configurations have a rank margin too small to trust."]
+        lines += ["", f"{plural(ambiguous, 'configuration')} {'has' if ambiguous == 1 else 'have'} a rank margin "
+                      "too small to trust."]
     return join_lines(lines)  # names escaped: a control character cannot add a line

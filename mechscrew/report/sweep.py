@@ -12,12 +12,12 @@ from typing import Any
 import numpy as np
 
 from mechscrew.analysis.sweep import PATH_STEP, SCHEMA, Stretch, Sweep, Transition
-from mechscrew.analysis.tolerance import FAR_DISTANCE
+from mechscrew.analysis.tolerance import DEFAULT_TOLERANCE, FAR_DISTANCE
 from mechscrew.closure import as_given
 from mechscrew.io import output as _output
-from mechscrew.io.text import escape_controls, join_lines
+from mechscrew.io.text import escape_controls, join_lines, plural
 
-__all__ = ["gap_note", "open_note", "plot", "to_csv", "to_dict", "to_json", "to_text"]
+__all__ = ["gap_note", "open_note", "plot", "to_csv", "to_dict", "to_json", "to_text", "transition_counts"]
 
 
 def _number(x: float) -> float | None:
@@ -102,7 +102,8 @@ def gap_note(sweep: Sweep) -> str | None:
     if sweep.is_path:
         return None
     k = sweep.gaps[0]
-    return (f"{len(sweep.gaps)} neighbouring sample pair(s) are more than {PATH_STEP:g} rad apart (first samples {k} "
+    verb = "is" if len(sweep.gaps) == 1 else "are"
+    return (f"{plural(len(sweep.gaps), 'neighbouring sample pair')} {verb} more than {PATH_STEP:g} rad apart (first samples {k} "
             f"and {k + 1}): not a path, so no transition is searched between them; use mechscrew.analysis.sample for "
             "independent configurations")
 
@@ -144,12 +145,40 @@ def _fmt_at(at: dict[str, float] | Any) -> str:
     return shown + (f", ... ({len(items)} joints)" if len(items) > 3 else "")
 
 
-def to_text(sweep: Sweep) -> str:
-    """Summary for a person at a terminal: runs of equal counts, then the transitions."""
+#: The counts a transition is told by: key and the name printed.
+_TRANSITION_FIELDS = (("net_freedom", "F_N"), ("redundant_constraints", "C_N"), ("idle", "idle"),
+                      ("locked_remaining", "locked"))
+
+
+def transition_counts(tr: Transition) -> str:
+    """The counts at a transition that differ from the samples on either side of it, and how:
+    ``F_N 2 (1 around), C_N 4 (3 around)``, ``idle 1 (0 before, 1 after)``; F_N and C_N when none differs."""
+    s, before, after = dict(tr.singular), dict(tr.before), dict(tr.after)
+    parts = []
+    for key, name in _TRANSITION_FIELDS:
+        here, b, a = s[key], before[key], after[key]
+        if here == b == a:
+            continue
+        parts.append(f"{name} {here} ({b} around)" if b == a else f"{name} {here} ({b} before, {a} after)")
+    return ", ".join(parts) or f"F_N {s['net_freedom']}, C_N {s['redundant_constraints']} (as around)"
+
+
+def to_text(sweep: Sweep, tolerance_given: bool | None = None) -> str:
+    """Summary for a person at a terminal: runs of equal counts, then the transitions.
+
+    Args:
+        sweep: The sweep.
+        tolerance_given: Whether the user gave a design tolerance: the nearest decision along
+            the path prints only then, or when a stretch is near (``None``: when the sweep's
+            tolerance is not the default 1e-9 rad).
+    """
+    if tolerance_given is None:
+        tolerance_given = sweep.tolerance != DEFAULT_TOLERANCE
     lines = []
     n, closed = len(sweep), int(np.sum(sweep.closed))
     what = ", ".join(sweep.driven) if sweep.driven else "the trajectory"
-    lines.append(f"{sweep.model}: {n} samples along {what} ({closed} closed), {len(sweep.transitions)} transition(s)")
+    lines.append(f"{sweep.model}: {plural(n, 'sample')} along {what} ({closed} closed), "
+                 f"{plural(len(sweep.transitions), 'transition')}")
     if sweep.actuated:
         shown = ", ".join(sweep.actuated[:6]) + (", ..." if len(sweep.actuated) > 6 else "")
         lines.append(f"actuated (locked for the actuation test): {shown}")
@@ -176,19 +205,17 @@ def to_text(sweep: Sweep) -> str:
         lines.append("")
         lines.append("Transitions:")
         for tr in sweep.transitions:
-            s = dict(tr.singular)
             finite = {True: "finite", False: "instantaneous", None: "-"}[tr.finite]
             limit = ", end of range" if tr.limit else ""
-            lines.append(f"  {tr.kind} at {_fmt_at(tr.at)}{limit}: F_N {s['net_freedom']}, C_N "
-                         f"{s['redundant_constraints']}, idle {s['idle']}, locked {s['locked_remaining']} "
-                         f"(around: F_N {tr.before['net_freedom']}, C_N {tr.before['redundant_constraints']}); "
-                         f"extra freedom {finite}")
-    if not sweep.stretches and sweep.distance is not None and np.isfinite(sweep.distance).any():
+            lines.append(f"  {tr.kind} at {_fmt_at(tr.at)}{limit}: {transition_counts(tr)}; extra freedom {finite}")
+    # The nearest decision along the path prints for a given tolerance; near stretches always do.
+    nearest = tolerance_given and not sweep.stretches
+    if nearest and sweep.distance is not None and np.isfinite(sweep.distance).any():
         k = int(np.nanargmin(np.where(np.isfinite(sweep.distance), sweep.distance, np.nan)))
         lines.append("")
         lines.append(f"No decision comes within {sweep.tolerance.angle:.3g} rad along the path (nearest: "
                      f"{sweep.distance[k]:.2g} rad at {_fmt_at(_sample_at(sweep, k))}).")
-    elif not sweep.stretches and closed:  # (nothing closed: no decision was measured)
+    elif nearest and closed:  # (nothing closed: no decision was measured)
         lines.append("")
         lines.append(f"No decision comes within {sweep.tolerance.angle:.3g} rad along the path (every one is far).")
     if sweep.stretches:
