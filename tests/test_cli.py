@@ -218,7 +218,8 @@ def test_models_and_robots_as_json(capsys: pytest.CaptureFixture[str]) -> None:
 def test_tree_robots_are_open_chains_with_no_closure_line(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = _run(["check", "ur5"], capsys)
     assert code == 0 and "self-aligning" not in out and "Closure residual" not in out
-    assert out.splitlines()[0] == "ur5: 6 independent motions and no redundant constraint: an open chain, nothing to align."
+    assert out.splitlines()[0] == ("ur5: 6 independent motions and no redundant constraint: an open chain, "
+                                   "nothing to align.")
     assert out.splitlines()[1] == "In Davies' terms: 6 mobilities, 0 redundant constraints: open chain, no loops"
     # pr2's grippers are mimic couplings, no loop: never named as the worst loop.
     _, out, _ = _run(["check", "pr2"], capsys)

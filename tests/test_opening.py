@@ -50,7 +50,8 @@ def test_the_words_follow_the_states_not_the_model(four_bar: Analysis) -> None:
     asks, contacts = requirements(replace(four_bar.local, redundancies=turned))
     assert asks == "D, O, A and B must be parallel to y and be in line along y" and not contacts
     one = (_couple("B", pins[:2], (0.0, -0.6, 0.8)),)
-    assert requirements(replace(four_bar.local, redundancies=one))[0] == "D and O must hold their angle about (0, 0.6, -0.8)"
+    assert requirements(replace(four_bar.local, redundancies=one))[0] == \
+        "D and O must hold their angle about (0, 0.6, -0.8)"
     three = tuple(_couple("B", pins, d) for d in ((1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0)))
     assert requirements(replace(four_bar.local, redundancies=three))[0] == \
         "D, O, A and B must hold their relative orientation"
@@ -98,7 +99,8 @@ def test_an_open_chain_and_a_singular_pose(four_bar: Analysis) -> None:
     tree = replace(four_bar.local.counts, loops=0, redundant_constraints=0, mobility=6, net_freedom=6)
     assert counts_phrase(tree) == "6 independent motions and no redundant constraint"
     arm = replace(four_bar, local=replace(four_bar.local, counts=tree, redundancies=()))
-    assert opening(arm) == "four_bar: 6 independent motions and no redundant constraint: an open chain, nothing to align."
+    assert opening(arm) == ("four_bar: 6 independent motions and no redundant constraint: an open chain, "
+                            "nothing to align.")
     flat = analyse(load("parallelogram_flat"))
     assert flat.singular
     assert opening(flat).endswith("; at this singular pose only: nearby, 1 independent motion and 3 redundant "

@@ -120,4 +120,5 @@ def test_the_tolerance_lines_print_for_a_given_tolerance_or_a_near_decision() ->
 
 def test_actuation_line_agrees_in_number() -> None:
     one = analyse(load("four_bar"), actuated=("O",)).actuation
-    assert one is not None and report.actuation_line(one) == "actuation: determinate (1 actuated joint locks every motion)"
+    assert one is not None
+    assert report.actuation_line(one) == "actuation: determinate (1 actuated joint locks every motion)"
