@@ -104,8 +104,8 @@ def gap_note(sweep: Sweep) -> str | None:
     k = sweep.gaps[0]
     verb = "is" if len(sweep.gaps) == 1 else "are"
     return (f"{plural(len(sweep.gaps), 'neighbouring sample pair')} {verb} more than {PATH_STEP:g} rad apart "
-            f"(first samples {k} and {k + 1}): not a path, so no transition is searched between them; use mechscrew.analysis.sample for "
-            "independent configurations")
+            f"(first samples {k} and {k + 1}): not a path, so no transition is searched between them; use "
+            "mechscrew.analysis.sample for independent configurations")
 
 
 def open_note(sweep: Sweep) -> str:
