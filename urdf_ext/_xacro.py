@@ -21,6 +21,7 @@ from pathlib import Path
 
 from . import _xml
 from ._xacro_dirname import with_dirname
+from ._xacro_find import PackageNotFoundError, ament_prefixes, hint, trusted_find
 from ._xacro_origins import shown_path
 from .exceptions import DescriptionError, UnsafeXacroError
 
@@ -83,26 +84,58 @@ class Expansion:
     origins: tuple[str, ...] = ()
 
 
-def _trusted(path: Path, arguments: Mapping[str, str]) -> bytes:
+def _unknown_package(err: BaseException) -> PackageNotFoundError | None:
+    """The package not found behind an error xacro raised (it wraps some in its own), if any."""
+    while err is not None:
+        if isinstance(err, PackageNotFoundError):
+            return err
+        err = err.__cause__ or err.__context__  # type: ignore[assignment]
+    return None
+
+
+def _trusted(path: Path, arguments: Mapping[str, str], policy: InputPolicy) -> bytes:
+    """Full xacro in this process; ``$(find PKG)`` resolved in the packages given, ``ROS_PACKAGE_PATH``
+    and the ament index (:mod:`urdf_ext._xacro_find`), never through ``ament_index_python`` alone."""
     import xacro  # imported lazily: only xacro files need it
+    import xacro.substitution_args
 
     original = xacro.eval_extension
     xacro.eval_extension = with_dirname(xacro, original)
+    packages = {k: str(Path(v).resolve()) for k, v in policy.package_paths.items()}
     try:
-        document = xacro.process_file(str(path), mappings=dict(arguments))
+        with trusted_find(xacro.substitution_args, packages, policy.search_path(), ament_prefixes(os.environ)):
+            document = xacro.process_file(str(path), mappings=dict(arguments))
+    except Exception as err:
+        missing = _unknown_package(err)
+        if missing is None:
+            raise
+        raise DescriptionError(str(path), f"$(find {missing.package})",
+                               f"names a package found in none of {missing.searched}", hint(missing.package)) from err
+    finally:
+        xacro.eval_extension = original
+    return _utf8(document.toxml(), path)
+
+
+def _run_trusted(path: Path, arguments: Mapping[str, str], policy: InputPolicy) -> bytes:
+    """:func:`_trusted`, xacro's own failures as one line naming the file."""
+    import xacro
+
+    try:
+        return _trusted(path, arguments, policy)
+    except DescriptionError:
+        raise
     except xacro.XacroException as err:
         raise DescriptionError(
             str(path), "xacro", f"xacro failed ({' '.join(str(err).split())})",
             "fix the macro or pass its arguments as name:=value",
         ) from err
     except Exception as err:  # xacro raises plain exceptions for XML and evaluation errors
+        fix = "fix the macro or pass its arguments as name:=value"
+        if isinstance(err, ImportError):  # a module the macro or xacro imports, not the macro's fault
+            fix = f"install the Python module {err.name or 'named'} in mechscrew's environment"
         raise DescriptionError(
-            str(path), "xacro", f"xacro failed ({type(err).__name__}: {' '.join(str(err).split())})",
-            "fix the macro or pass its arguments as name:=value",
+            str(path), "xacro", f"xacro failed ({type(err).__name__}: {' '.join(str(err).split())})", fix,
         ) from err
-    finally:
-        xacro.eval_extension = original
-    return _utf8(document.toxml(), path)
 
 
 def _utf8(xml: str, path: Path) -> bytes:
@@ -177,7 +210,7 @@ def expansion(path: Path, arguments: Mapping[str, str], policy: InputPolicy | No
     _xml.parse_file(path)  # the main file itself: regular, no DTD, well-formed
     _check_arguments(path, arguments)
     if policy.trust_xacro:
-        return Expansion(_trusted(path, arguments))
+        return Expansion(_run_trusted(path, arguments, policy))
     request = {
         "path": str(path.resolve()), "mappings": dict(arguments), "roots": policy.roots(path),
         "packages": {k: str(Path(v).resolve()) for k, v in policy.package_paths.items()},

@@ -37,11 +37,13 @@ from typing import Any
 try:
     from . import _guard, _safe_eval
     from ._xacro_dirname import with_dirname
+    from ._xacro_find import PackageNotFoundError, find_package
 except ImportError:  # run as a script inside the sandbox: the package is not imported
     sys.path.append(os.path.dirname(os.path.abspath(__file__)))  # last: never shadows a library
     import _guard  # type: ignore[no-redef]
     import _safe_eval  # type: ignore[no-redef]
     from _xacro_dirname import with_dirname  # type: ignore[no-redef]
+    from _xacro_find import PackageNotFoundError, find_package  # type: ignore[no-redef]
 
 __all__ = ["LIMITS", "ORIGIN", "FileRefusal", "Sandbox", "main", "run", "set_limits"]
 
@@ -330,16 +332,11 @@ class Sandbox:
 
     def find(self, package: str) -> str:
         """Replacement of ``$(find PKG)``: only the folders the user gave."""
-        if package in self.packages:
-            return self.packages[package]
-        for root in self.package_path:
-            candidate = os.path.join(root, package)
-            if os.path.isdir(candidate):
-                return candidate
-            if os.path.basename(os.path.normpath(root)) == package and os.path.isdir(root):
-                return root
-        raise Refused(f"$(find {package})", "names a package mechscrew was not given",
-                      f"pass --package-path {package}=DIR (or set ROS_PACKAGE_PATH)")
+        try:
+            return find_package(package, self.packages, self.package_path)
+        except PackageNotFoundError as err:
+            raise Refused(f"$(find {package})", "names a package mechscrew was not given",
+                          f"pass --package-path {package}=DIR (or set ROS_PACKAGE_PATH)") from err
 
     # --- files --------------------------------------------------------------------------
 
