@@ -8,14 +8,12 @@ import json
 from pathlib import Path
 
 import pytest
+import xacro.substitution_args
 
 from mechscrew.cli.main import main
 from urdf_ext import _xacro_find
 
 from ._hostile import FOUR_BAR, XACRO_NS, one_error_line, write
-
-xacro = pytest.importorskip("xacro")
-import xacro.substitution_args  # noqa: E402  (after the skip: xacro is optional)
 
 
 def _robot(tmp_path: Path, find: str = "$(find my_pkg)") -> Path:
