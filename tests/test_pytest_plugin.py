@@ -61,7 +61,7 @@ models = [
     # The unmet field first (mobility 2 is met), then the verdict and the redundancies; no traceback.
     first = out.index("robots/five_bar.urdf: expectation not met")
     unmet = out.index("redundant_constraints is 3, expected 0 (pyproject.toml)")
-    verdict = out.index("five_bar: 2 mobilities, 3 redundant constraints: over-constrained (RedCD)")
+    verdict = out.index("five_bar: 2 independent motions and 3 redundant constraints: ")
     assert first < unmet < verdict < out.index("Redundant constraints (self-stress states):")
     assert "mobility is" not in out
     assert "Traceback" not in out and "pytest_plugin.py" not in out

@@ -34,7 +34,8 @@ def test_message_names_the_unmet_fields_first() -> None:
     assert lines[:3] == [f"{FOUR_BAR}: expectation not met",
                          "  redundant_constraints is 3, expected 0 (assert_constraint)",
                          "  generic.net_freedom is 1, expected 2 (assert_constraint)"]
-    assert lines[4] == "four_bar: 1 mobility, 3 redundant constraints: over-constrained (RedCD)"
+    assert lines[4].startswith("four_bar: 1 independent motion and 3 redundant constraints: D, O, A and B must ")
+    assert lines[5] == "In Davies' terms: 1 mobility, 3 redundant constraints: over-constrained (RedCD)"
     assert "Redundant constraints (self-stress states):" in lines
     assert [u.field for u in info.value.result.unmet] == ["redundant_constraints", "generic.net_freedom"]
 
