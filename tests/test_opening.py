@@ -65,7 +65,7 @@ def test_groups_asked_alike_are_said_once_and_many_groups_are_counted(four_bar: 
     different = tuple(_force(j[0], j, d) for j, d in zip(legs, ((1.0, 0, 0), (0, 1.0, 0), (0, 0, 1.0), (0.6, 0.8, 0)),
                                                          strict=True))
     asks = requirements(replace(four_bar.local, redundancies=different))[0]
-    assert asks.endswith("; 2 more groups of joints as listed below") and asks.count("must") == 2
+    assert asks.endswith("; 2 more groups of joints must match too") and asks.count("must") == 3
 
 
 def test_contacts_share_a_load_the_model_cannot_determine(four_bar: Analysis) -> None:

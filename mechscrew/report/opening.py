@@ -108,8 +108,8 @@ def requirements(result: PoseResult) -> tuple[str, bool]:
         likewise = f" (and likewise {'; '.join(_joints(j) for j in sets[1:])})" if len(sets) > 1 else ""
         parts.append(f"{_joints(sets[0])}{likewise} must {asks}")
     if len(parts) > _GROUPS_SHOWN:
-        parts = parts[:_GROUPS_SHOWN] + [f"{plural(len(parts) - _GROUPS_SHOWN, 'more group')} of joints as listed "
-                                         "below"]
+        parts = parts[:_GROUPS_SHOWN] + [f"{plural(len(parts) - _GROUPS_SHOWN, 'more group')} of joints must match "
+                                         "too"]
     if contacts:
         parts.append(f"the load shared by contacts {_and(contacts)} is not determined by the model "
                      "(statically indeterminate)")
