@@ -132,9 +132,8 @@ def test_readme_sample_is_what_the_tool_prints(sample: Sample, tmp_path: Path, m
     (tmp_path / "written").mkdir()
     monkeypatch.chdir(tmp_path)
     out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        with contextlib.suppress(SystemExit):
-            main(_argv(sample, tmp_path))
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), contextlib.suppress(SystemExit):
+        main(_argv(sample, tmp_path))
     printed = _normalised(out.getvalue(), tmp_path) + _normalised(err.getvalue(), tmp_path)
     shown = tuple(_DURATION.sub("T s", line.rstrip()) for line in sample.shown)
     assert matches(shown, printed), "\n".join(["README shows:", *shown, "", "the tool prints:", *printed])
