@@ -122,7 +122,7 @@ def test_markdown_names_are_text(several: bool, tmp_path: Path, capsys: pytest.C
         else:
             assert cells == header, line
     if not several:  # the verdict stays after the escaped name, inside the one bold span
-        first, second = out.splitlines()[:2]
+        first, second = [line for line in out.splitlines() if line][:2]
         assert first.startswith("**x \\| 0 \\| 0") and first.endswith("(over-constrained).**"), first
         assert second.endswith("(RedCD)"), second
 

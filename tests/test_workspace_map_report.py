@@ -59,7 +59,7 @@ def test_a_map_lying_in_a_singular_set_says_so(tsai: urdf_ext.ClosedLoopModel) -
     samples = {"UA0_r0": np.array([0.0, 0.0, 0.0, 0.2]), "P0": np.array([-0.1, 0.0, 0.1, 0.0])}
     mostly = workspace_map(tsai, samples=samples)
     assert mostly.generic["net_freedom"] == 4 and list(mostly.code) == [0, 0, 0, 2]
-    assert "1 configurations have fewer freedoms than the generic counts" in workspace_map_report.to_text(mostly)
+    assert "1 configuration has fewer freedoms than the generic counts" in workspace_map_report.to_text(mostly)
     wide = workspace_map(tsai, samples={"UA0_r0": np.array([0.0, 0.1, 0.2, 0.3]), "P0": np.zeros(4)})
     assert wide.generic["net_freedom"] == 3 and "fewer freedoms" not in workspace_map_report.to_text(wide)
 

@@ -353,7 +353,7 @@ def _body(analysis: Analysis, markdown: bool, verbose: bool = False, explain: bo
     c = analysis.local.counts
     lines = []
     head = opening(analysis)
-    lines.append(f"**{escape_markdown(head)}**" if markdown else head)
+    lines += [f"**{escape_markdown(head)}**", ""] if markdown else [head]  # (a paragraph of its own)
     davies = f"In Davies' terms: {verdict(c)}" + (" (ambiguous)" if analysis.ambiguous else "")
     lines.append(_shown(davies, markdown))
     if analysis.singular:

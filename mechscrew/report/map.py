@@ -35,8 +35,9 @@ def to_text(result: WorkspaceMap) -> str:
     fewer = int(np.count_nonzero(np.asarray(result.closed)
                                  & (np.asarray(result.net_freedom) < result.generic["net_freedom"])))
     if fewer:  # the most common state has more freedoms than some configurations: it is itself singular
-        lines.append(f"note: {fewer:,} configurations have fewer freedoms than the generic counts: the map lies "
-                     "mostly in a singular set; widen the grid so that generic configurations are the majority")
+        lines.append(f"note: {fewer:,} configuration{' has' if fewer == 1 else 's have'} fewer freedoms than the "
+                     "generic counts: the map lies mostly in a singular set; widen the grid so that generic "
+                     "configurations are the majority")
     note = open_note(result)
     if note:
         lines.append(f"note: {note}")
