@@ -93,7 +93,8 @@ def test_check_result_and_failure_text(tmp_path: Path) -> None:
                          "  redundant_constraints is 3, expected 0 (<mechscrew:expect> in the file)",
                          "  idle is 0, expected 1 (<mechscrew:expect> in the file)",
                          "  mobility is 1, expected 2 (--expect)"]
-    assert lines[5].startswith("four_bar: 1 mobility, 3 redundant constraints: over-constrained")
+    assert lines[5].startswith("four_bar: 1 independent motion and 3 redundant constraints: ")
+    assert lines[6].startswith("In Davies' terms: 1 mobility, 3 redundant constraints: over-constrained")
     assert text.index("expected 0") < text.index("Redundant constraints (self-stress states):")
     # Given values replace the file's for the same field; without the file only they count.
     assert expectations.check("x", analysis, model, {"redundant_constraints": 3, "idle": 0}).met

@@ -334,7 +334,10 @@ def test_sweep_reports_near_singular_stretches(tmp_path: Path, capsys: pytest.Ca
     assert distance[1] == pytest.approx(0.5 * distance[0], rel=0.05)
     assert distance[2] < 1e-4 and rows[3][-1] == "1"
     assert main(["sweep", "parallelogram", "--drive", "O=1.8:2.4:61"]) == 0
-    assert "No decision comes within 1e-09 rad along the path (nearest: 0.0042 rad at O=2.09)" in \
+    out = capsys.readouterr().out  # no tolerance given: the nearest decision, not the default tolerance
+    assert "Nearest decision along the path: 0.0042 rad at O=2.09." in out and "1e-09" not in out
+    assert main(["sweep", "parallelogram", "--drive", "O=1.8:2.4:61", "--tolerance", "1e-3"]) == 0
+    assert "No decision comes within 0.001 rad along the path (nearest: 0.0042 rad at O=2.09)." in \
         capsys.readouterr().out
 
 

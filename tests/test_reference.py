@@ -114,4 +114,4 @@ def test_default_model_runs_from_console_script() -> None:
     result = subprocess.run([sys.executable, "-m", "mechscrew.cli", "check"], capture_output=True, text=True,
                             check=False)
     assert result.returncode == 0, result.stderr
-    assert result.stdout.startswith("slider_crank_rrrp: 1 mobility, 3 redundant constraints: over-constrained")
+    assert result.stdout.startswith("slider_crank_rrrp: 1 independent motion and 3 redundant constraints: ")

@@ -208,16 +208,17 @@ def to_text(sweep: Sweep, tolerance_given: bool | None = None) -> str:
             finite = {True: "finite", False: "instantaneous", None: "-"}[tr.finite]
             limit = ", end of range" if tr.limit else ""
             lines.append(f"  {tr.kind} at {_fmt_at(tr.at)}{limit}: {transition_counts(tr)}; extra freedom {finite}")
-    # The nearest decision along the path prints for a given tolerance; near stretches always do.
-    nearest = tolerance_given and not sweep.stretches
-    if nearest and sweep.distance is not None and np.isfinite(sweep.distance).any():
+    # Without near stretches: the nearest decision along the path (when one is within first-order reach),
+    # and the tolerance it was held to when one was given.
+    finite = sweep.distance is not None and bool(np.isfinite(sweep.distance).any())
+    if not sweep.stretches and finite:
+        assert sweep.distance is not None
         k = int(np.nanargmin(np.where(np.isfinite(sweep.distance), sweep.distance, np.nan)))
-        lines.append("")
-        lines.append(f"No decision comes within {sweep.tolerance.angle:.3g} rad along the path (nearest: "
-                     f"{sweep.distance[k]:.2g} rad at {_fmt_at(_sample_at(sweep, k))}).")
-    elif nearest and closed:  # (nothing closed: no decision was measured)
-        lines.append("")
-        lines.append(f"No decision comes within {sweep.tolerance.angle:.3g} rad along the path (every one is far).")
+        at = f"{sweep.distance[k]:.2g} rad at {_fmt_at(_sample_at(sweep, k))}"
+        lines += ["", f"No decision comes within {sweep.tolerance.angle:.3g} rad along the path (nearest: {at})."
+                  if tolerance_given else f"Nearest decision along the path: {at}."]
+    elif not sweep.stretches and closed and tolerance_given:  # (nothing closed: no decision was measured)
+        lines += ["", f"No decision comes within {sweep.tolerance.angle:.3g} rad along the path (every one is far)."]
     if sweep.stretches:
         lines.append("")
         tol = f"{sweep.tolerance.angle:.3g} rad"
