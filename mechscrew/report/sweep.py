@@ -210,8 +210,8 @@ def to_text(sweep: Sweep, tolerance_given: bool | None = None) -> str:
             lines.append(f"  {tr.kind} at {_fmt_at(tr.at)}{limit}: {transition_counts(tr)}; extra freedom {finite}")
     # Without near stretches: the nearest decision along the path (when one is within first-order reach),
     # and the tolerance it was held to when one was given.
-    finite = sweep.distance is not None and bool(np.isfinite(sweep.distance).any())
-    if not sweep.stretches and finite:
+    measured = sweep.distance is not None and bool(np.isfinite(sweep.distance).any())
+    if not sweep.stretches and measured:
         assert sweep.distance is not None
         k = int(np.nanargmin(np.where(np.isfinite(sweep.distance), sweep.distance, np.nan)))
         at = f"{sweep.distance[k]:.2g} rad at {_fmt_at(_sample_at(sweep, k))}"
