@@ -105,7 +105,7 @@ def test_file_expectation_not_met_exits_1_with_one_line_per_field(tmp_path: Path
     path = _four_bar(tmp_path, 'lambda="6" loops="1" net_freedom="1" mobility="2" redundant_constraints="0"')
     assert main(["check", str(path)]) == 1
     captured = capsys.readouterr()
-    assert captured.out.startswith("four_bar: 1 mobility, 3 redundant constraints")
+    assert captured.out.startswith("four_bar: 1 independent motion and 3 redundant constraints: ")
     lines = captured.err.splitlines()
     assert lines == [
         f"mechscrew: expectation not met: {path}: redundant_constraints is 3, expected 0 "
