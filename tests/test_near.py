@@ -190,8 +190,9 @@ def test_ambiguous_when_near_at_the_default(tmp_path: Path, capsys: pytest.Captu
     assert analysis.ambiguous
     assert main(["check", str(path)]) == 0
     out = capsys.readouterr().out.splitlines()
-    assert out[0].endswith("(ambiguous)")
-    assert out[1] == "Ambiguous: a decision is within the default tolerance (1e-9 rad) of the other state."
+    assert "; ambiguous: a rank decision here is too close to call" in out[0]
+    assert out[1].endswith("(ambiguous)")
+    assert out[2] == "Ambiguous: a decision is within the default tolerance (1e-9 rad) of the other state."
     # A clean planar four-bar is not ambiguous.
     assert not mechscrew.analyse(_tilted(tmp_path / "flat.urdf", 0.0)).ambiguous
 
@@ -333,7 +334,10 @@ def test_sweep_reports_near_singular_stretches(tmp_path: Path, capsys: pytest.Ca
     assert distance[1] == pytest.approx(0.5 * distance[0], rel=0.05)
     assert distance[2] < 1e-4 and rows[3][-1] == "1"
     assert main(["sweep", "parallelogram", "--drive", "O=1.8:2.4:61"]) == 0
-    assert "No decision comes within 1e-09 rad along the path (nearest: 0.0042 rad at O=2.09)" in \
+    out = capsys.readouterr().out  # no tolerance given: the nearest decision, not the default tolerance
+    assert "Nearest decision along the path: 0.0042 rad at O=2.09." in out and "1e-09" not in out
+    assert main(["sweep", "parallelogram", "--drive", "O=1.8:2.4:61", "--tolerance", "1e-3"]) == 0
+    assert "No decision comes within 0.001 rad along the path (nearest: 0.0042 rad at O=2.09)." in \
         capsys.readouterr().out
 
 
