@@ -22,9 +22,8 @@ from mechscrew import kinematics
 from mechscrew.analysis import driver
 from mechscrew.analysis.driver import CHUNK
 from mechscrew.analysis.results import COUNTS, ConfiguredColumns
-from mechscrew.closure.pose import close as close_loops
-from mechscrew.closure.stack import close_stack
-from mechscrew.exceptions import ClosureError, TrajectoryError
+from mechscrew.closure.continuation import Closer
+from mechscrew.exceptions import TrajectoryError
 from mechscrew.io.progress import progress_bar
 from mechscrew.utils import DEFAULT, Tolerances, one_thread, readonly
 from urdf_ext import ClosedLoopModel
@@ -100,13 +99,7 @@ def sample(
         closed = np.ones(n, dtype=bool)
         if closes:
             # All at once first; whatever that leaves open, one by one (damped).
-            q, closed, _ = close_stack(pipeline, stack)
-            for k in np.flatnonzero(~closed):
-                try:
-                    q[k] = close_loops(model, stack[k], restarts=0).q
-                    closed[k] = True
-                except ClosureError:
-                    closed[k] = False
+            q, closed = Closer(model, pipeline, (), True).each(stack)
         with progress_bar(n, progress, "analysing", "configuration") as advance:
             found = driver.evaluate(pipeline, q, closed, as_given=not close, open_counts=True, progress=advance)
     return Samples(

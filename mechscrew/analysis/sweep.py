@@ -209,38 +209,6 @@ def _gaps(model: ClosedLoopModel, q: np.ndarray, measured: np.ndarray, driven: t
     return out
 
 
-def _close_path(runner: Runner, values: np.ndarray, full: np.ndarray | None, advance: Callable[[int], None]
-                ) -> tuple[np.ndarray, np.ndarray]:
-    """The samples closed one after the other, each from the last closed one (a secant predictor
-    when driven), and whether each closed; a sample that does not close keeps the driven values
-    on the last closed configuration (or its given configuration). ``advance``: the samples done."""
-    model, driven = runner.model, runner.driven
-    n = values.shape[0]
-    q = np.empty((n, kinematics.sizes(model)[0]))
-    closed = np.zeros(n, dtype=bool)
-    previous = np.array(model.q_ref)
-    for k in range(n):
-        target = None if full is None else full[k]
-        start = previous
-        if runner.do_close and driven and k >= 2 and closed[k - 1] and closed[k - 2]:
-            # Secant predictor: continue the last step, so Gauss–Newton starts on the curve.
-            start = kinematics.integrate(model, q[k - 1], kinematics.difference(model, q[k - 2], q[k - 1]))
-        try:
-            try:
-                q[k] = runner.configure(start, values[k] if driven else None, target)
-            except ClosureError:
-                if start is previous:
-                    raise
-                q[k] = runner.configure(previous, values[k] if driven else None, target)
-            closed[k] = True
-            previous = q[k]
-        except ClosureError:
-            q[k] = kinematics.set_joint_values(model, previous, dict(zip(driven, values[k], strict=True))) \
-                if target is None else target
-        advance(k + 1)
-    return q, closed
-
-
 def sweep(
     model: ClosedLoopModel,
     qs: np.ndarray | str | Path | Mapping[str, Sequence[float]] | Mapping[str, np.ndarray],
@@ -336,7 +304,7 @@ def _sweep(
         q, closed = np.array(full), np.ones(n, dtype=bool)
     else:
         with progress_bar(n, progress, "closing") as advance:
-            q, closed = _close_path(runner, values, full, advance)
+            q, closed = runner.path(values, full, advance)
     with progress_bar(n, progress, "analysing") as advance:
         found = driver.evaluate(pipeline, q, closed, tolerance=tolerance, as_given=not close, progress=advance)
     closed = found.closed

@@ -57,6 +57,8 @@ def add(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                        "...), generic.FIELD for generic poses nearby, aliases redundant, C_N, F_N, gruebler")
     check.add_argument("--no-expect", dest="file_expect", action="store_false",
                        help="do not check the file's <mechscrew:expect> (--expect is still checked)")
+    check.add_argument("--explain", action="store_true",
+                       help="a legend of the report's symbols and terms (λ, F_N, C_N, MinCD, RedCD...) under the table")
     check.add_argument("--verbose", action="store_true",
                        help="list every self-stress state (large mechanisms get a per-block summary)")
     check.add_argument("--html", metavar="FILE.html", help="also write the report as a page (see mechscrew view)")
@@ -137,9 +139,11 @@ def _one(args: argparse.Namespace, name: str, config: ProjectConfig | None) -> i
     if args.format == "json":
         text = report.to_json(result.analysis)
     elif args.format == "markdown":
-        text = report.to_markdown(result.analysis, verbose=args.verbose)
+        text = report.to_markdown(result.analysis, verbose=args.verbose, explain=args.explain,
+                                  tolerance_given=args.tolerance is not None)
     else:
-        text = report.to_text(result.analysis, verbose=args.verbose)
+        text = report.to_text(result.analysis, verbose=args.verbose, explain=args.explain,
+                              tolerance_given=args.tolerance is not None)
     warn(done.model)
     if args.html:
         write_page(result.analysis, done.model, asked.options, args.html, "--html")

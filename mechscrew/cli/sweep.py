@@ -92,8 +92,9 @@ def main(args: argparse.Namespace) -> int:
                    actuated=None if actuated is None else list(actuated), tol=args.tol,
                    thresholds=options.thresholds(args.rank_tol), progress=console.shows_progress(args),
                    tolerance=tolerance)
-    text = {"json": sweep_report.to_json, "csv": sweep_report.to_csv, "text": sweep_report.to_text}[args.format](
-        result)
+    given_tolerance = args.tolerance is not None
+    text = {"json": sweep_report.to_json, "csv": sweep_report.to_csv,
+            "text": lambda s: sweep_report.to_text(s, tolerance_given=given_tolerance)}[args.format](result)
     if args.plot:
         unit = kinematics.coordinate_unit(model, result.driven[0]) if result.driven else None
         try:
