@@ -40,8 +40,10 @@ def test_the_test_extra_holds_no_lint_tool() -> None:
 def test_every_dependency_is_used() -> None:
     """Each declared package is imported (or, for example-robot-data, its files read) by the code."""
     code = "\n".join(p.read_text() for folder in ("mechscrew", "urdf_ext") for p in (ROOT / folder).rglob("*.py"))
-    # pin is imported as pinocchio; example-robot-data's files are read, trimesh reads .dae meshes with pycollada.
-    modules = {"pin": "pinocchio", "example-robot-data": "example-robot-data", "pycollada": "trimesh"}
+    # pin is imported as pinocchio and mujoco-core as mujoco; example-robot-data's files are read, trimesh reads
+    # .dae meshes with pycollada.
+    modules = {"pin": "pinocchio", "mujoco-core": "import mujoco", "example-robot-data": "example-robot-data",
+               "pycollada": "trimesh"}
     for text in PROJECT["dependencies"]:
         name = _normal(Requirement(text).name)
         module = modules.get(name, name.replace("-", "_"))
