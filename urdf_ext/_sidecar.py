@@ -46,7 +46,7 @@ MAX_SIDECAR_BYTES = 1024 * 1024
 #: Most contacts (and, separately, loops and actuated joints) in one sidecar file.
 MAX_SIDECAR_ENTRIES = 256
 
-_TOP_KEYS = {"floating_base", "actuated", "contact", "loop"}
+_TOP_KEYS = {"floating_base", "actuated", "contact", "loop", "tolerance"}  # [tolerance]: read by mechscrew assemble
 _CONTACT_KEYS = {"link", "type", "name", "point", "normal", "edge"}
 _LOOP_KEYS = {"name", "type", "predecessor", "successor", "xyz", "rpy", "axis", "axis2", "pitch"}
 

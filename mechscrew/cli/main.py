@@ -31,6 +31,7 @@ from mechscrew.analysis.map.workspace import CHUNK, MAX_SCATTERED
 from mechscrew.analysis.sweep import read_trajectory, sweep
 from mechscrew.analysis.tolerance import DesignTolerance
 from mechscrew.ci import expectations
+from mechscrew.cli import assemble as assemble_cli
 from mechscrew.exceptions import ClosureError, MechscrewError, OutputError
 from mechscrew.io import names as _paths
 from mechscrew.io import output as _output
@@ -364,6 +365,7 @@ def _parser() -> argparse.ArgumentParser:
                      "urdfplus: the model rewritten with loops of exactly the kept rows")
     _input_options(exp)
     _base_options(exp)
+    assemble_cli.add_parser(sub)
     listing = {"models": "list the bundled mechanism models", "robots": "list example-robot-data's robots with "
                "their loop counts"}
     for name, text in listing.items():
@@ -855,6 +857,8 @@ def _main(argv: Sequence[str] | None) -> int:
             return _view(args)
         if args.command == "export":
             return _export(args)
+        if args.command == "assemble":
+            return assemble_cli.run(args)
         return _check(args)
     except (_BadInputError, MechscrewError, urdf_ext.UrdfExtError) as err:
         print(f"mechscrew: error: {validate.one_line(str(err))}", file=sys.stderr)

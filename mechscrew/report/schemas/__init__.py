@@ -2,7 +2,7 @@
 
 ``mechscrew.report/1`` (``check --format json``), ``mechscrew.sweep/1``,
 ``mechscrew.suggest/1``, ``mechscrew.sample/1``, ``mechscrew.export/1`` (``export --to
-pinocchio``) and the listings of ``robots`` and ``models`` (``--format json``). The files
+pinocchio``), ``mechscrew.assemble/1`` and the listings of ``robots`` and ``models`` (``--format json``). The files
 sit beside this module (``mechscrew/schemas/report-1.json``, …); :func:`schema` reads one,
 :func:`validate` checks data against it with the ``jsonschema`` package (not a dependency
 of mechscrew: ``pip install jsonschema``).
@@ -24,6 +24,7 @@ FILES: dict[str, str] = {
     "mechscrew.suggest/1": "suggest-1.json",
     "mechscrew.sample/1": "sample-1.json",
     "mechscrew.export/1": "export-1.json",
+    "mechscrew.assemble/1": "assemble-1.json",
     "mechscrew.robots/1": "robots-1.json",
     "mechscrew.models/1": "models-1.json",
 }
