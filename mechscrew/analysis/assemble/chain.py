@@ -19,8 +19,9 @@ mechanism and its derivatives:
 
 Residuals are scaled as the closure's everywhere (``[θ; p / L]``, L the characteristic length),
 and so are coordinates (prismatic ones divided by L): the least squares do not depend on units.
-Only one-freedom tree joints (revolute, continuous, prismatic, helical) are read; models are
-built from them (compound joints are chains of them), couplings are refused.
+Tree joints are read when their motion is stepped so: one-freedom joints (revolute, continuous,
+prismatic, helical; compound joints are chains of them) and Pinocchio's spherical, free-flyer,
+planar and translation joints; couplings are refused.
 """
 
 from __future__ import annotations
@@ -72,6 +73,11 @@ class State:
         return State(self.motion[rows], self.factors[rows])
 
 
+#: Pinocchio joints of several freedoms whose motion is stepped by right multiplication with the
+#: exponential of their local twist (as Pinocchio integrates them).
+_LIE_JOINTS = frozenset({"JointModelSpherical", "JointModelFreeFlyer", "JointModelPlanar", "JointModelTranslation"})
+
+
 def _refuse(model: ClosedLoopModel, where: str, problem: str, fix: str) -> ConfigurationError:
     return ConfigurationError(model.source, where, problem, fix, option="assemble:")
 
@@ -98,32 +104,41 @@ class Chain:
         placements = np.array([np.asarray(m.homogeneous) for m in tree.jointPlacements])
         js = kinematics.screws(model, np.asarray(q, dtype=float))
         twists = js.twists[0]
-        unit = np.zeros((self.n_joints, 6))
         nominal = np.tile(np.eye(4), (self.n_joints, 1, 1))
-        column_of = np.zeros(self.n_joints, dtype=int)
         world = np.tile(np.eye(4), (self.n_joints, 1, 1))
-        order = [j for tj in model.tree_joints for j in tj.joints]
-        where = {j: k for k, j in enumerate(order)}
+        column_joint = [j for tj in model.tree_joints for j in tj.joints for _ in range(int(tree.joints[j].nv))]
+        first = {j: column_joint.index(j) for j in set(column_joint)}
+        unit = np.zeros((len(column_joint), 6))
+        bodies = {b.index: b.name for b in model.bodies}
+        multiple = []
         for j in range(1, self.n_joints):
             joint = tree.joints[j]
-            if int(joint.nv) != 1 or int(joint.nq) not in (1, 2):
-                raise _refuse(model, str(tree.names[j]), f"is a Pinocchio {joint.shortname()} ({joint.nv} "
-                              "freedoms)", "describe it as a chain of revolute and prismatic joints")
-            column_of[j] = where[j]
+            nv, columns = int(joint.nv), np.arange(first[j], first[j] + int(joint.nv))
             frame = world[parents[j]] @ placements[j]
-            unit[j] = rigid.adjoint(rigid.inverse(frame), twists[:, where[j], None])[:, 0]
-            value = q[joint.idx_q] if int(joint.nq) == 1 else np.arctan2(q[joint.idx_q + 1], q[joint.idx_q])
-            nominal[j] = rigid.screw_motion(unit[j] * float(value))
+            if nv == 1 and int(joint.nq) in (1, 2):  # revolute, continuous, prismatic, helical
+                unit[columns] = rigid.adjoint(rigid.inverse(frame), twists[:, columns])[..., :].T
+                value = q[joint.idx_q] if int(joint.nq) == 1 else np.arctan2(q[joint.idx_q + 1], q[joint.idx_q])
+                nominal[j] = rigid.screw_motion(unit[columns[0]] * float(value))
+            elif joint.shortname() in _LIE_JOINTS and j in bodies:  # stepped by right multiplication, as Pinocchio
+                placed = kinematics.link_placements(model, q, [bodies[j]])[bodies[j]]
+                unit[columns] = rigid.adjoint(rigid.inverse(placed), twists[:, columns]).T
+                nominal[j] = rigid.inverse(frame) @ placed
+                multiple.append((j, columns))
+            else:
+                raise _refuse(model, str(tree.names[j]), f"is a Pinocchio {joint.shortname()} ({nv} freedoms)",
+                              "describe it as a chain of revolute and prismatic joints")
             world[j] = frame @ nominal[j]
         self.parents, self.placements = readonly(parents, int), readonly(placements)
-        self.unit, self.nominal, self.column_of = readonly(unit), readonly(nominal), readonly(column_of, int)
+        self.unit, self.nominal = readonly(unit), readonly(nominal)
         self.world = readonly(world)  # nominal joint frames (after their motion) [m]
-        self.n_tree = len(order)
-        self.tree_order = np.array(order, dtype=int)
+        self.n_tree = len(column_joint)
+        self.tree_order = np.array(column_joint, dtype=int)  # the Pinocchio joint of each tree column
+        self._multiple = tuple(multiple)
+        self._single = np.array([c for c, j in enumerate(column_joint) if all(j != m for m, _ in multiple)], dtype=int)
         self._loops(model, js)
         self._features(model, world)
         self.translational = readonly(np.concatenate([
-            np.array([np.linalg.norm(unit[j, :3]) < 1e-12 for j in order], dtype=bool),
+            np.linalg.norm(unit[:, :3], axis=1) < 1e-12,
             np.concatenate([np.linalg.norm(s[:3], axis=0) < 1e-12 for s in self.factor_units])
             if self.factor_units else np.zeros(0, dtype=bool)]), bool)
         #: Scale of each coordinate: L for translations, 1 for rotations (coordinates are stepped scaled).
@@ -144,12 +159,12 @@ class Chain:
             np.zeros(self.n_loops, dtype=int)
         firsts = {int(i): int(np.flatnonzero(self.factor_loop == i)[0]) for i in np.flatnonzero(counts)}
         self._one = np.flatnonzero(counts == 1)
-        self._single = np.array([firsts[int(i)] for i in self._one], dtype=int)
+        self._one_factor = np.array([firsts[int(i)] for i in self._one], dtype=int)
         self._two = np.flatnonzero(counts == 2)
         self._second = np.array([firsts[int(i)] + 1 for i in self._two], dtype=int)
         self._last = np.array([int(np.flatnonzero(self.factor_loop == i)[-1]) for i in np.flatnonzero(counts)],
                               dtype=int)
-        units = self.unit[self.tree_order]
+        units = self.unit[self._single]
         w, v = units[:, :3], units[:, 3:]
         k = rigid.skew(w)
         kk = k @ k
@@ -267,7 +282,7 @@ class Chain:
         if self._two.size:
             a[:, self._two] = a[:, self._two] @ (state.factors[:, self._second - 1] @ state.factors[:, self._second])
         if self._one.size:
-            a[:, self._one] = a[:, self._one] @ state.factors[:, self._single]
+            a[:, self._one] = a[:, self._one] @ state.factors[:, self._one_factor]
         return joint, a, rigid.inverse(a) @ b, remainder
 
     def residual(self, error: np.ndarray) -> np.ndarray:
@@ -279,8 +294,7 @@ class Chain:
         """(N, 6L, n) derivatives of the scaled residuals with respect to the scaled coordinates."""
         n = joint.shape[0]
         eta = np.zeros((n, self.n_loops, 6, self.n_columns))  # each loop's error twist per coordinate
-        order = self.tree_order
-        world = rigid.adjoint(joint[:, order], self.unit[order][:, :, None])[..., 0]  # (N, n_tree, 6)
+        world = rigid.adjoint(joint[:, self.tree_order], self.unit[:, :, None])[..., 0]  # (N, n_tree, 6)
         signed = np.swapaxes(world, 1, 2)[:, None] * self.tree_signs[None, :, None, :]  # (N, L, 6, n_tree)
         eta[..., :self.n_tree] = rigid.adjoint(rigid.inverse(a), signed)
         for f, columns in enumerate(self.factor_columns):
@@ -297,8 +311,8 @@ class Chain:
     def step(self, state: State, rows: np.ndarray, dx: np.ndarray) -> None:
         """Step the samples ``rows`` by scaled coordinate changes ``dx`` (len(rows), n), in place."""
         physical = dx * self.scale[None, :]
-        order = self.tree_order
-        angle = physical[:, :self.n_tree]  # (n, n_tree) [rad or m]
+        single = self._single
+        angle = physical[:, single]  # (n, columns of one-freedom joints) [rad or m]
         sin, cos = np.sin(angle)[..., None, None], np.cos(angle)[..., None, None]
         k, kk, v, kv, kkv, turns = self._screws
         motion = np.zeros((*angle.shape, 4, 4))
@@ -306,9 +320,13 @@ class Chain:
         t = angle[..., None]
         motion[..., :3, 3] = t * v + np.where(turns[..., 0], (1.0 - cos[..., 0]) * kv + (t - sin[..., 0]) * kkv, 0.0)
         motion[..., 3, 3] = 1.0
-        state.motion[rows[:, None], order[None, :]] = state.motion[rows][:, order] @ motion
+        joints = self.tree_order[single]
+        state.motion[rows[:, None], joints[None, :]] = state.motion[rows][:, joints] @ motion
+        for j, columns in self._multiple:
+            twist = rigid.per_row(physical[:, columns], self.unit[columns])
+            state.motion[rows, j] = state.motion[rows, j] @ rigid.screw_motion(twist)
         for f, columns in enumerate(self.factor_columns):
-            twist = physical[:, columns] @ self.factor_units[f].T
+            twist = rigid.per_row(physical[:, columns], self.factor_units[f].T)
             state.factors[rows, f] = state.factors[rows, f] @ rigid.screw_motion(twist)
 
     def feature_jacobian(self) -> np.ndarray:
@@ -328,14 +346,13 @@ class Chain:
         for k, j in self.child_features:
             for i in np.flatnonzero(self.signs[:, j]):
                 out[i, :, k] = -self.signs[i, j] * rigid.adjoint(a_inv[i] @ joint[0, j], eye)
-        for i in range(self.n_loops):
-            first = self.loop_feature + 2 * i
-            motion = self.factor_nominal[self.factor_loop == i]
+        for index in range(self.n_loops):
+            first = self.loop_feature + 2 * index
             loop = np.eye(4)
-            for f in motion:
+            for f in self.factor_nominal[self.factor_loop == index]:
                 loop = loop @ f
-            out[i, :, first] = -rigid.adjoint(rigid.inverse(loop), eye)
-            out[i, :, first + 1] = eye
+            out[index, :, first] = -rigid.adjoint(rigid.inverse(loop), eye)
+            out[index, :, first + 1] = eye
         out[:, 3:] /= self.length
         return out.reshape(6 * self.n_loops, n_features * 6)
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mechscrew.analysis.assemble import rigid
 from mechscrew.analysis.assemble.chain import Chain
 from mechscrew.utils import DEFAULT, Tolerances, readonly
 
@@ -132,7 +133,7 @@ def assemble_stack(chain: Chain, split: Nominal, errors: np.ndarray) -> Misfit:
         if open_.size == 0:
             break
         if iteration == 0:
-            dz = -(r @ split.chord.T)
+            dz = -rigid.per_row(r, split.chord.T)
         else:
             jac = chain.jacobian(joint[keep], a[keep], error[keep], remainder[keep]) @ basis  # (n, 6L, m)
             jac_t = np.swapaxes(jac, 1, 2)
@@ -143,7 +144,7 @@ def assemble_stack(chain: Chain, split: Nominal, errors: np.ndarray) -> Misfit:
         going = open_[~small]
         dz = dz[~small]
         travelled[going] += dz
-        chain.step(state, going, dz @ basis.T)
+        chain.step(state, going, rigid.per_row(dz, basis.T))
         iterations[going] += 1
         if iteration > 0:
             settled[going] = size[~small] < SETTLE

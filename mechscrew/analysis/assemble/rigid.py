@@ -12,8 +12,15 @@ import numpy as np
 from mechscrew.kinematics import rotation_vector
 from mechscrew.utils import cross
 
-__all__ = ["adjoint", "displacement", "inverse", "log_jacobian_inverse", "relative_error", "rotation", "screw_motion",
-           "skew"]
+__all__ = ["adjoint", "displacement", "inverse", "log_jacobian_inverse", "per_row", "relative_error", "rotation",
+           "screw_motion", "skew"]
+
+
+def per_row(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a @ b`` for a stack of rows ``a`` (N, k) and one matrix ``b`` (k, m), row by row: each
+    row's arithmetic is the same whatever N (one matrix product of the whole stack is blocked
+    differently for different N, and its last bits with it)."""
+    return (a[:, None, :] @ b)[:, 0, :]
 
 
 def skew(w: np.ndarray) -> np.ndarray:

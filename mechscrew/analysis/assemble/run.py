@@ -99,9 +99,9 @@ def _feature_map(first: Chain, other: Chain, source: str) -> tuple[np.ndarray, n
     keys = {(f.joint, f.body): k for k, f in enumerate(first.features)}
     mine = {f.joint for f in first.features}
     theirs = {f.joint for f in other.features}
-    if mine != theirs:
-        missing = sorted(mine ^ theirs)
-        raise ConfigurationError(source, missing[0], f"is a joint of one model only ({len(missing)} differ)",
+    if not theirs <= mine or not theirs:  # the same joints, or fewer (suggest may remove a support)
+        extra = sorted(theirs - mine) or sorted(mine)
+        raise ConfigurationError(source, extra[0], f"is not a joint of {first.source} ({len(theirs - mine)} such)",
                                  "compare models with the same joints (the file suggest --write made)", option="--with")
     index, rotation = [], []
     for f in other.features:
@@ -216,8 +216,9 @@ def assemble(
         clearance: A joint clearance (length [m], angle [rad]; the angle defaults to the length
             divided by the characteristic length): the fraction of builds whose every loop's
             misfit fits within it is reported.
-        compare: Another model with the same joints (the file ``suggest --write`` made): the same
-            builds (the same physical feature errors) are assembled on it too.
+        compare: Another model with the same joints, or some of them (the file ``suggest --write``
+            made, which may remove a support): the same builds (the same physical feature errors)
+            are assembled on it too.
         workers: Dask worker processes (0: this process); the numbers are the same bit for bit.
         on_step: Called as ``on_step(done, total)`` after each block of builds.
 
