@@ -216,10 +216,16 @@ def plot(result: Assembly, path: str | Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    panels = [("translation misfit", result.lengths, result.first_order_weights[0], 1e-6, "µm",
+    top = result.misfit.length_m.max or 0.0
+    unit, label = next(((size, name) for name, size in (("m", 1.0), ("mm", 1e-3), ("µm", 1e-6)) if top >= size),
+                       (1e-9, "nm"))
+    panels = [("translation misfit", result.lengths, result.first_order_weights[0], unit, label,
                None if result.compared is None else result.compared.lengths)]
     if result.misfit.angle_rad.max and result.misfit.angle_rad.max * result.length > _floor(result):
-        panels.append(("rotation misfit", result.angles, result.first_order_weights[1], 1e-3, "mrad",
+        top = result.misfit.angle_rad.max
+        unit, label = next(((size, name) for name, size in (("rad", 1.0), ("mrad", 1e-3), ("µrad", 1e-6))
+                            if top >= size), (1e-9, "nrad"))
+        panels.append(("rotation misfit", result.angles, result.first_order_weights[1], unit, label,
                        None if result.compared is None else result.compared.angles))
     fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 3.8), squeeze=False)
     for ax, (title, values, weights, unit, label, other) in zip(axes[0], panels, strict=True):
@@ -235,7 +241,7 @@ def plot(result: Assembly, path: str | Path) -> None:
             ax.axvline(float(np.percentile(kept, 95)) if kept.size else 0.0, color="#238b45", lw=2.0,
                        label=f"{result.compared.model if result.compared else ''}: p95")
         ax.set_xlabel(f"{title} [{label}]")
-        ax.set_ylabel("density")
+        ax.set_ylabel(f"density [1/{label}]")
         ax.legend(fontsize=8)
     angle, length = result.tolerance
     fig.suptitle(f"{result.model}: misfit of the best assembly, tolerance {angle:.3g} rad, {length:.3g} m "
