@@ -30,7 +30,6 @@ import shutil
 import subprocess
 import sys
 import time
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -39,9 +38,8 @@ import pinocchio as pin
 from scipy.optimize import least_squares
 
 from mechscrew import kinematics, load
-from mechscrew.analysis.assemble import AssemblyTolerance, assemble
+from mechscrew.analysis.assemble import AssemblyTolerance, assemble, rigid
 from mechscrew.analysis.assemble import errors as draws
-from mechscrew.analysis.assemble import rigid
 from mechscrew.analysis.assemble.chain import Chain
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -14,6 +14,7 @@ reads it back, in memory or (``lazy=True``) as dask arrays backed by the file.
 
 from mechscrew import report
 from mechscrew.analysis.actuation import Actuation, check_actuation
+from mechscrew.analysis.assemble import assemble
 from mechscrew.analysis.check import Analysis, analyse
 from mechscrew.analysis.map.workspace import LazyMap, WorkspaceMap, read_map, workspace_map
 from mechscrew.analysis.near import Decision, Nearness
@@ -90,6 +91,7 @@ __all__ = [
     "Transition",
     "WorkspaceMap",
     "analyse",
+    "assemble",
     "bundled_models",
     "check_actuation",
     "close",

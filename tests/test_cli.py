@@ -124,8 +124,8 @@ def test_every_option_has_help_and_the_exit_codes_are_in_the_top_level_help(
         capsys: pytest.CaptureFixture[str]) -> None:
     parser = _parser()
     subcommands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    assert set(subcommands.choices) == {"check", "view", "sweep", "sample", "map", "suggest", "export", "models",
-                                        "robots"}
+    assert set(subcommands.choices) == {"check", "view", "sweep", "sample", "map", "suggest", "export", "assemble",
+                                        "models", "robots"}
     missing = []
     for name, sub in [("mechscrew", parser), *subcommands.choices.items()]:
         for action in sub._actions:
