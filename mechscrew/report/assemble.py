@@ -163,7 +163,9 @@ def to_text(result: Assembly, with_file: str | None = None) -> str:
         if taken:
             lines += ["", "  Where it goes (share of the misfit per self-stress state):"]
             for r in taken:
-                lines.append(f"    {100 * r.share:5.1f} %  {r.kind} along ({_vector(r.axis.direction)}) at {r.joint}, "
+                where = f" through ({_vector(r.axis.point)})" if r.kind != "couple" and r.axis.point is not None else ""
+                lines.append(f"    {100 * r.share:5.1f} %  {r.kind} {'about' if r.kind == 'couple' else 'along'} "
+                             f"({_vector(r.axis.direction)}){where} at {r.joint}, "
                              f"carried by {', '.join(r.joints)} (p95 {length_text(r.p95_length_m, floor)}, "
                              f"{angle_text(r.p95_angle_rad, floor / result.length)})")
         shown = [s for s in result.sensitivity if s.share >= 0.005][:_SHOWN]

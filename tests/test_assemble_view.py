@@ -1,0 +1,25 @@
+"""The page's assembly panel: the verdict, the histogram, the largest share highlighted."""
+
+from __future__ import annotations
+
+import html
+from xml.etree import ElementTree
+
+from mechscrew import load
+from mechscrew.analysis.assemble import assemble
+from mechscrew.view.assemble import BINS, assemble_panel
+
+
+def test_the_panel_of_an_over_constrained_model_highlights_the_largest_share() -> None:
+    result = assemble(load("four_bar"), (1e-4, 1e-5), samples=300, seed=1)
+    panel = assemble_panel(result)
+    ElementTree.fromstring(panel)  # well-formed
+    assert html.escape("does not assemble without force") in panel and panel.count("<rect") == BINS
+    top = panel.split('<tr class="top">')[1].split("</tr>")[0]
+    assert f"{100 * result.per_redundancy[0].share:.1f} %" in top and panel.count('class="top"') == 1
+    assert result.sensitivity[0].joint in panel.split("Which tolerances matter")[1]
+
+
+def test_an_exactly_constrained_model_has_its_verdict_and_no_histogram() -> None:
+    panel = assemble_panel(assemble(load("rssr"), 1e-4, samples=20))
+    assert "assembles without force" in panel and "<svg" not in panel and "<table" not in panel
