@@ -23,7 +23,7 @@ def test_the_text_starts_with_the_verdict_in_words(capsys: pytest.CaptureFixture
     first = out.splitlines()[0]
     assert code == 0 and first.startswith("four_bar: does not assemble without force.")
     assert "3 redundant constraints" in first and "µm" in first
-    assert "force along (0, 0, 1) at B" in out
+    assert "force along (0, 0, 1) through (4.38, 2.98, 0) at B" in out
 
 
 def test_an_exactly_constrained_model_assembles_without_force(capsys: pytest.CaptureFixture[str]) -> None:
@@ -88,3 +88,10 @@ def test_per_joint_tolerances_in_the_sidecar(tmp_path: Path, capsys: pytest.Capt
     data = json.loads(out)
     assert code == 0 and data["first_order"]["length_m"]["rms"] == pytest.approx(math.sqrt(6) * 1e-5)
     assert {s["share"] for s in data["sensitivity"] if s["joint"] == "B"} == {0.0}
+
+
+def test_a_bad_tolerance_table_is_refused_naming_it(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    sidecar = tmp_path / "tolerances.toml"
+    sidecar.write_text("[tolerance]\nangle = -1.0\n")
+    code, out, err = _run(["assemble", "four_bar", "--contacts", str(sidecar)], capsys)
+    assert code == 2 and out == "" and "[tolerance]" in err and "≥ 0" in err and len(err.splitlines()) == 1

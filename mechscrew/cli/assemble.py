@@ -66,7 +66,7 @@ def _tolerance(args: argparse.Namespace) -> AssemblyTolerance:
     if args.tolerance is not None:
         values = _numbers(args.tolerance, "--tolerance", "ANGLE[,LENGTH] [rad, m]")
         base = AssemblyTolerance(values[0], values[1] if len(values) == 2 else None)
-    if args.contacts is not None and Path(args.contacts).is_file():
+    if args.contacts is not None and Path(args.contacts).exists():
         base = read_tolerances(args.contacts, base)
     if base is None:
         raise AssembleInputError("assemble: give --tolerance ANGLE[,LENGTH] [rad, m] (or angle and length in the "

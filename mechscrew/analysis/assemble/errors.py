@@ -34,12 +34,14 @@ import numpy as np
 
 from mechscrew.exceptions import ConfigurationError
 
-__all__ = ["BLOCK", "MAX_SAMPLES", "AssemblyTolerance", "draw", "read_tolerances", "sigmas"]
+__all__ = ["BLOCK", "MAX_FILE_BYTES", "MAX_SAMPLES", "AssemblyTolerance", "draw", "read_tolerances", "sigmas"]
 
 #: Samples drawn from one generator [-].
 BLOCK = 1024
 #: Most samples of one assessment [-].
 MAX_SAMPLES = 10_000_000
+#: Largest sidecar file read for its tolerances [bytes] (as urdf_ext reads sidecars).
+MAX_FILE_BYTES = 1024 * 1024
 
 
 def _length(value: Any, what: str) -> float:
@@ -115,10 +117,13 @@ def read_tolerances(path: str | Path, base: AssemblyTolerance | None) -> Assembl
     name = str(path)
 
     def refuse(where: str, problem: str, fix: str) -> ConfigurationError:
-        return ConfigurationError(name, where, problem, fix, option="")
+        return ConfigurationError(name, where, problem, fix, option="sidecar")
 
+    file = Path(path)
+    if not file.is_file() or file.stat().st_size > MAX_FILE_BYTES:
+        raise refuse("file", f"is not a regular file of at most {MAX_FILE_BYTES:,} bytes", "give the sidecar TOML file")
     try:
-        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+        data = tomllib.loads(file.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as err:
         raise refuse("document", f"cannot be read as TOML ({' '.join(str(err).split())[:120]})",
                      "give a readable TOML file") from err
