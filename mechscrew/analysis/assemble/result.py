@@ -106,9 +106,11 @@ class FeatureShare:
     share: float
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Assembly:
     """Will it assemble? The misfit of a mechanism's builds under manufacturing tolerances.
+
+    Compared by identity (it holds arrays): compare its fields (``misfit``, ``lengths``, …).
 
     Attributes:
         model: Model name.
