@@ -83,7 +83,8 @@ def test_every_exactly_constrained_bundled_model_assembles_with_zero_misfit(path
     assert result.first_order.length_m.rms == 0.0 and not result.per_redundancy
 
 
-@pytest.mark.parametrize("name", ["four_bar", "slider_crank_rrrp", "shaft_2r"])
+@pytest.mark.parametrize("name", ["four_bar", "slider_crank_rrrp", "shaft_2r", "bennett", "hooke_skew", "shaft_3s",
+                                  "table_point_feet", "kinematic_coupling_parallel_vees"])
 def test_every_self_aligning_file_suggest_writes_assembles_with_zero_misfit(name: str, tmp_path: Path,
                                                                             capsys: pytest.CaptureFixture[str]
                                                                             ) -> None:
@@ -199,3 +200,10 @@ def test_per_joint_tolerances_from_the_sidecar(tmp_path: Path) -> None:
     assert result.first_order.length_m.rms == pytest.approx(math.sqrt(6.0) * 1e-5, rel=1e-9)  # A's two are exact
     shares = {(s.joint, s.kind): s.share for s in result.sensitivity if s.feature in ("parent", "predecessor")}
     assert shares[("A", "length")] == 0.0 and shares[("O", "length")] == pytest.approx(1 / 6)
+
+
+def test_the_progress_callback_counts_every_build_once() -> None:
+    seen: list[tuple[int, int]] = []
+    assemble(load("four_bar"), 1e-4, samples=2 * draws.BLOCK + 3, on_step=lambda done, total: seen.append((done, total)))
+    assert seen == [(draws.BLOCK, 2 * draws.BLOCK + 3), (2 * draws.BLOCK, 2 * draws.BLOCK + 3),
+                    (2 * draws.BLOCK + 3, 2 * draws.BLOCK + 3)]
