@@ -127,9 +127,20 @@ def _norms(chain: Chain, residual: np.ndarray, reached: np.ndarray) -> tuple[np.
     return lengths, angles, per_loop
 
 
-def _summary(model: ClosedLoopModel, chain: Chain, split: Nominal, scale: np.ndarray, residual: np.ndarray,
-             reached: np.ndarray, seed: int, tolerance: tuple[float, float],
-             clearance: tuple[float, float] | None) -> Assembly:
+@dataclass(frozen=True)
+class _Asked:
+    """What every model's summary is asked for: the seed, the resolved tolerance and clearance."""
+
+    seed: int
+    tolerance: tuple[float, float]
+    clearance: tuple[float, float] | None
+
+
+def _summary(model: ClosedLoopModel, chain: Chain, split: Nominal, scale: np.ndarray,
+             outcome: tuple[np.ndarray, np.ndarray], asked: _Asked) -> Assembly:
+    """One model's result from its builds' residuals and whether each was reached."""
+    residual, reached = outcome
+    seed, tolerance, clearance = asked.seed, asked.tolerance, asked.clearance
     lengths, angles, per_loop = _norms(chain, residual, reached)
     good = residual[reached]
     prediction = predict(chain.feature_jacobian(), split.stresses, scale, chain.length)
@@ -256,8 +267,8 @@ def assemble(
     summaries = []
     for k, (m, chain) in enumerate(zip(models, chains, strict=True)):
         own_scale = scale if k == 0 else scale[maps[k][0]]
-        summaries.append(_summary(m, chain, splits[k], own_scale, residuals[k], reached[k], seed, (angle, length),
-                                  resolved_clearance))
+        summaries.append(_summary(m, chain, splits[k], own_scale, (residuals[k], reached[k]),
+                                  _Asked(int(seed), (angle, length), resolved_clearance)))
     result = summaries[0]
     if len(summaries) > 1:
         from dataclasses import replace
