@@ -204,6 +204,6 @@ def test_per_joint_tolerances_from_the_sidecar(tmp_path: Path) -> None:
 
 def test_the_progress_callback_counts_every_build_once() -> None:
     seen: list[tuple[int, int]] = []
-    assemble(load("four_bar"), 1e-4, samples=2 * draws.BLOCK + 3, on_step=lambda done, total: seen.append((done, total)))
-    assert seen == [(draws.BLOCK, 2 * draws.BLOCK + 3), (2 * draws.BLOCK, 2 * draws.BLOCK + 3),
-                    (2 * draws.BLOCK + 3, 2 * draws.BLOCK + 3)]
+    total = 2 * draws.BLOCK + 3
+    assemble(load("four_bar"), 1e-4, samples=total, on_step=lambda done, of: seen.append((done, of)))
+    assert seen == [(draws.BLOCK, total), (2 * draws.BLOCK, total), (total, total)]
