@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from mechscrew import report
     from mechscrew.analysis.actuation import Actuation, check_actuation
+    from mechscrew.analysis.assemble import assemble
     from mechscrew.analysis.check import Analysis, analyse
     from mechscrew.analysis.map.workspace import LazyMap, WorkspaceMap, read_map, workspace_map
     from mechscrew.analysis.near import Decision, Nearness
@@ -102,6 +103,7 @@ _LAZY: dict[str, tuple[str, str]] = {
     "Transition": ("mechscrew.analysis.sweep", "Transition"),
     "WorkspaceMap": ("mechscrew.analysis.map.workspace", "WorkspaceMap"),
     "analyse": ("mechscrew.analysis.check", "analyse"),
+    "assemble": ("mechscrew.analysis.assemble", "assemble"),
     "bundled_models": ("mechscrew.io.registry", "bundled_models"),
     "check_actuation": ("mechscrew.analysis.actuation", "check_actuation"),
     "close": ("mechscrew.closure.pose", "close"),
@@ -167,6 +169,7 @@ __all__ = [
     "Transition",
     "WorkspaceMap",
     "analyse",
+    "assemble",
     "bundled_models",
     "check_actuation",
     "close",

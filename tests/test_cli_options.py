@@ -39,7 +39,7 @@ def _commands(out: Path) -> dict[str, list[str]]:
     return {
         "check": [], "view": ["-o", str(out / "page.html")], "sweep": ["--drive", "ja=0:0.5:3"],
         "sample": ["--random", "2"], "map": ["--grid", "ja=0:0.5:3", "-o", str(out / "map.npz")],
-        "suggest": [], "export": ["--to", "urdfplus"],
+        "suggest": [], "export": ["--to", "urdfplus"], "assemble": ["--tolerance", "0,1e-5", "--samples", "5"],
     }
 
 

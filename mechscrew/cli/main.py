@@ -22,6 +22,7 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
+from mechscrew.cli import assemble as assemble_command
 from mechscrew.cli import check as check_command
 from mechscrew.cli import export as export_command
 from mechscrew.cli import map as map_command
@@ -54,7 +55,7 @@ _EXIT_CODES = """exit codes:
 
 #: The subcommands, in the order of the help.
 _COMMANDS = (check_command, view_command, sweep_command, sample_command, map_command, suggest_command,
-             export_command, models_command, robots_command)
+             assemble_command, export_command, models_command, robots_command)
 
 # Each subcommand's run; module names, so that a test may replace one.
 _check = check_command.main
@@ -64,6 +65,7 @@ _sample = sample_command.main
 _map = map_command.main
 _suggest = suggest_command.main
 _export = export_command.main
+_assemble = assemble_command.main
 _models = models_command.main
 _robots = robots_command.main
 
@@ -195,7 +197,7 @@ def _main(argv: Sequence[str] | None) -> int:
     args = _parse(argv)
     runs: dict[str, Callable[[argparse.Namespace], int]] = {
         "check": _check, "view": _view, "sweep": _sweep, "sample": _sample, "map": _map, "suggest": _suggest,
-        "export": _export, "models": _models, "robots": _robots,
+        "export": _export, "models": _models, "robots": _robots, "assemble": _assemble,
     }
     try:
         return runs[args.command](args)
