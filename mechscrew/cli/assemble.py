@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +14,7 @@ from mechscrew.analysis.assemble import MAX_SAMPLES, AssemblyTolerance, assemble
 from mechscrew.cli import console, options
 from mechscrew.exceptions import MechscrewError, OutputError
 from mechscrew.io import output as _output
+from mechscrew.io.progress import progress_bar
 from mechscrew.report import assemble as report
 
 __all__ = ["AssembleInputError", "add", "add_parser", "main", "run"]
@@ -75,22 +75,6 @@ def _tolerance(args: argparse.Namespace) -> AssemblyTolerance:
     return base
 
 
-def _progress(args: argparse.Namespace) -> Any:
-    """A tqdm bar on a terminal, for text output only; else ``None``."""
-    if not console.shows_progress(args):
-        return None
-    from tqdm import tqdm
-
-    bar = tqdm(total=args.samples, unit="build", file=sys.stderr, leave=False)
-
-    def step(done: int, total: int) -> None:
-        bar.update(done - bar.n)
-        if done >= total:
-            bar.close()
-
-    return step
-
-
 def run(args: argparse.Namespace) -> int:
     """Run ``assemble`` with parsed options; returns the exit code."""
     tolerance = _tolerance(args)
@@ -111,8 +95,9 @@ def run(args: argparse.Namespace) -> int:
     model = options.load(args.model, given)
     other = options.load(args.compare, given) if args.compare else None
     try:
-        result = assemble(model, tolerance, args.samples, args.seed, clearance=clearance, compare=other,
-                          workers=args.workers, on_step=_progress(args))
+        with progress_bar(args.samples, console.shows_progress(args), "assembling", "build") as advance:
+            result = assemble(model, tolerance, args.samples, args.seed, clearance=clearance, compare=other,
+                              workers=args.workers, on_step=lambda done, total: advance(done))
     except ValueError as err:
         raise AssembleInputError(f"assemble: {err}") from err
     if args.plot:
