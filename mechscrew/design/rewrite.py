@@ -44,6 +44,7 @@ class Change:
             needs none).
         axis2: Second axis (universal).
         point: Joint centre [m].
+        order: λ of the analysis the change was searched at (a removed support frees λ motions).
     """
 
     joint: str
@@ -52,11 +53,13 @@ class Change:
     axis: tuple[float, float, float] | None
     axis2: tuple[float, float, float] | None
     point: tuple[float, float, float]
+    order: int = 6
 
     @property
     def added_freedoms(self) -> int:
-        """Freedoms the change adds."""
-        return FREEDOMS[self.after] - FREEDOMS[self.before]
+        """Freedoms the change adds (for a removed support: the constraints it imposed)."""
+        after = self.order if self.after == "removed" else FREEDOMS[self.after]
+        return after - FREEDOMS[self.before]
 
 @dataclass(frozen=True)
 class JointGeometry:
@@ -161,8 +164,8 @@ def as_tuple(v: np.ndarray) -> tuple[float, float, float]:
 
 
 def rewritten_spec(model: ClosedLoopModel, edges: list[JointGeometry], changes: Sequence[Change],
-                   counts: tuple[int, int, int]) -> MechanismSpec:
-    """The mechanism with ``changes`` applied, expecting ``counts`` (F_N, C_N, idle).
+                   counts: tuple[int, int, int], order: int = 6) -> MechanismSpec:
+    """The mechanism with ``changes`` applied, expecting ``counts`` (F_N, C_N, idle) at λ = ``order``.
 
     A floating model's ground (Pinocchio's ``universe``, which holds no link of the
     file) is written as a link named :data:`WORLD` (with a suffix if a link has that
@@ -206,7 +209,7 @@ def rewritten_spec(model: ClosedLoopModel, edges: list[JointGeometry], changes: 
                                      option="coupling")
         couplings.append(CouplingSpec(c.name, ends[0], ends[1], c.ratio))
     note = "; ".join(f"{c.joint}: {c.before} -> {c.after}" for c in changes) or "unchanged"
-    expectation = {"lambda": "6", "net_freedom": str(counts[0]), "redundant_constraints": str(counts[1]),
+    expectation = {"lambda": str(order), "net_freedom": str(counts[0]), "redundant_constraints": str(counts[1]),
                    "idle": str(counts[2]), "note": f"mechscrew suggest: {note}"}
     return MechanismSpec(model.name + ("_self_aligned" if changes else ""), tuple(links), tuple(joints),
                          (expectation,), tuple(couplings))

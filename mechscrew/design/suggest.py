@@ -2,14 +2,18 @@
 
 Reshetov's rule: add a freedom where it removes a redundant constraint, never where it
 gives local mobility. :func:`suggest` searches joint upgrades (each joint to a pair
-with more freedoms that contains its own: R → C, U, S, E (planar, normal along the axis);
-P → C, E (normal across the axis); C → sphere-in-cylinder; U → S; S → sphere-in-cylinder;
-E → point contact (the same normal); a weld → R, P, S, E; any support removed altogether) for
-the smallest sets of changes (fewest added freedoms, then fewest joints) that bring C_N
-to 0 while keeping the mobility (F_N − idle) and adding no idle freedom. Only joints
+with more freedoms that contains its own: R → C, U, S, E (planar, normal along the axis),
+sphere-in-cylinder, point contact; P → C, E (normal across the axis); C → sphere-in-cylinder;
+U → S; S → sphere-in-cylinder, point contact; E → point contact (the same normal); a weld →
+R, P, S, E; any support removed altogether) for the sets of changes that bring C_N to 0
+while keeping the mobility (F_N − idle) and adding no idle freedom, best first
+(:mod:`mechscrew.design.rank`: those that keep every support before removals, then the
+fewest freedoms added and joints changed, each with the reason of its place). Only joints
 that carry a self-stress can relieve one, so only they are changed, and new axes are
 taken from the wrenches they carry. Candidates are screened on the joint screws at the
-pose (ranks only), then the best are rebuilt as mechanisms and checked by the full
+pose as the analysis pipeline counts them, at its λ and thresholds
+(:class:`~mechscrew.design.screen.Screen`; a planar screen keeps the changes that stay in
+the plane), then the best are rebuilt as mechanisms, read back and checked by the full
 analysis, locally and at generic nearby poses.
 
 A floating base is the world of the mechanism: its free joint constrains nothing, so it
@@ -20,20 +24,25 @@ mobility, unless contacts or loops reach the world).
 
 from __future__ import annotations
 
-import functools
 import itertools
-from collections.abc import Sequence
+import tempfile
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
+import urdf_ext
 from mechscrew import kinematics
 from mechscrew.analysis.check import Analysis, analyse
+from mechscrew.analysis.pipeline import pipeline_for
 from mechscrew.davies.result import PoseResult
+from mechscrew.design.candidates import BlockSearch, Entry, Option, Target
+from mechscrew.design.rank import constraints, reason, sort_key, standing
 from mechscrew.design.rewrite import Change, JointGeometry, as_tuple, joint_geometry, rewritten_spec, unit
 from mechscrew.design.screen import Screen
 from mechscrew.io.output import plan, safe_stem, write_all
+from mechscrew.utils import DEFAULT, Tolerances
 from urdf_ext import ClosedLoopModel
 from urdf_ext.writer import to_urdfplus
 
@@ -41,12 +50,12 @@ __all__ = ["Change", "Suggestion", "Suggestions", "suggest"]
 
 #: Upgrades of each joint kind (kinds of :data:`urdf_ext.LOOP_TYPES`, plus ``removed``).
 UPGRADES: dict[str, tuple[str, ...]] = {
-    "revolute": ("cylindrical", "universal", "spherical", "planar", "sphere_cylinder"),
-    "continuous": ("cylindrical", "universal", "spherical", "planar", "sphere_cylinder"),
+    "revolute": ("cylindrical", "universal", "spherical", "planar", "sphere_cylinder", "point_contact"),
+    "continuous": ("cylindrical", "universal", "spherical", "planar", "sphere_cylinder", "point_contact"),
     "prismatic": ("cylindrical", "planar"),
     "cylindrical": ("sphere_cylinder",),
     "universal": ("spherical",),
-    "spherical": ("sphere_cylinder",),
+    "spherical": ("sphere_cylinder", "point_contact"),
     "fixed": ("revolute", "prismatic", "spherical", "planar"),
     "sphere_cylinder": ("point_contact",),
     "point_contact": (),
@@ -66,6 +75,7 @@ class Suggestion:
         added_motion: For a compromise, the freedoms of the motion it adds.
         document: The changed mechanism as URDF+ text.
         file: Where it was written, when it was.
+        reason: Why it stands where it does in its list (:func:`mechscrew.design.rank.reason`).
     """
 
     changes: tuple[Change, ...]
@@ -74,6 +84,7 @@ class Suggestion:
     added_motion: tuple[str, ...]
     document: str
     file: str | None = None
+    reason: str = ""
 
     @property
     def added_freedoms(self) -> int:
@@ -92,7 +103,8 @@ class Suggestions:
             freedoms (a rod that can spin), offered only as such.
         compromises: When there are no alternatives: the best sets that remove the
             redundancy but add mobility (the motion they add is named).
-        searched: Number of change sets screened.
+        searched: Number of change sets considered (listed in rank order; they are counted in
+            that order only as far as the answers need).
         free_joints: Free joints of a floating base: never changed, their six freedoms
             each are part of the mobility kept.
     """
@@ -182,8 +194,10 @@ def _options(edge: JointGeometry, result: PoseResult, allow_removal: bool) -> li
             # The plane holds the slide: its normal is across the axis (taken from the wrenches carried).
             out += [Change(edge.name, edge.kind, kind, as_tuple(normal), None, point)
                     for normal in _across(edge.axis, directions, 2)]
-        elif (kind == "sphere_cylinder" and edge.kind == "spherical") or (
-                kind in ("revolute", "prismatic", "planar") and edge.kind == "fixed"):
+        elif (kind in ("sphere_cylinder", "point_contact") and edge.kind == "spherical") or (
+                kind in ("revolute", "prismatic", "planar") and edge.kind == "fixed") or (
+                kind == "point_contact" and edge.kind in ("revolute", "continuous")):
+            # A slide's axis, a contact's normal or a new pin's axis: along the wrenches carried.
             out += [Change(edge.name, edge.kind, kind, as_tuple(d), None, point) for d in directions[:3]]
         else:  # the new pair's axis (a planar pair's or a point contact's normal) is the joint's own
             out.append(Change(edge.name, edge.kind, kind, as_tuple(edge.axis), None, point))
@@ -192,35 +206,20 @@ def _options(edge: JointGeometry, result: PoseResult, allow_removal: bool) -> li
     return out
 
 
-_Entry = tuple[int, int, tuple[Change, ...], tuple[int, int, int]]
-"""A change set as screened: (freedoms added, joints changed, changes, (F_N, C_N, idle))."""
-
-
-@functools.lru_cache(maxsize=65_536)
-def _change_twists(change: Change) -> np.ndarray:
-    """(6, f) world twists of a changed joint (read-only: the same change recurs in many sets)."""
-    twists = _freedoms(change.after, np.array(change.point), None if change.axis is None else np.array(change.axis),
-                       None if change.axis2 is None else np.array(change.axis2))
-    twists.setflags(write=False)
-    return twists
-
-
-def _replaced(index: dict[str, int], combo: Sequence[Change]) -> dict[int, np.ndarray]:
-    """Edge → (6, f) world twists of the changed joints."""
-    return {index[c.joint]: _change_twists(c) for c in combo}
-
-
-def _order(entry: _Entry) -> tuple[int, int, int, list[str]]:
-    """Fewest freedoms added, then fewest joints changed, then fewest supports removed."""
-    return entry[0], entry[1], sum(c.after == "removed" for c in entry[2]), [c.joint for c in entry[2]]
+def _change_twists(change: Change) -> np.ndarray | None:
+    """(6, f) world twists of a changed joint (``None`` for a removed support: every motion)."""
+    if change.after == "removed":
+        return None
+    return _freedoms(change.after, np.array(change.point), None if change.axis is None else np.array(change.axis),
+                     None if change.axis2 is None else np.array(change.axis2))
 
 
 #: Most combinations of the blocks' answers looked at (per list), when several blocks are redundant.
 _COMBINED = 10_000
 
 
-def _combine(parts: Sequence[Sequence[tuple[_Entry, bool]]], base: tuple[int, int, int], fresh_only: bool
-             ) -> list[_Entry]:
+def _combine(parts: Sequence[Sequence[tuple[Entry, bool]]], base: tuple[int, int, int], fresh_only: bool
+             ) -> list[Entry]:
     """Change sets of several independent blocks joined: the union of one set per block.
 
     F_N, C_N and idle add up block by block (each entry counts the mechanism with only its
@@ -230,7 +229,7 @@ def _combine(parts: Sequence[Sequence[tuple[_Entry, bool]]], base: tuple[int, in
     if not parts or any(not p for p in parts):
         return []
     each = max(1, int(_COMBINED ** (1.0 / len(parts))))
-    out: list[_Entry] = []
+    out: list[Entry] = []
     for chosen in itertools.product(*(p[:each] for p in parts)):
         if fresh_only and not any(fresh for _, fresh in chosen):
             continue
@@ -243,16 +242,19 @@ def _combine(parts: Sequence[Sequence[tuple[_Entry, bool]]], base: tuple[int, in
 
 def suggest(
     model: ClosedLoopModel,
-    q: np.ndarray | None = None,
+    q: Mapping[str, float] | np.ndarray | None = None,
     *,
+    order: int = 6,
+    tol: Tolerances = DEFAULT,
     max_changes: int = 3,
     allowed: Sequence[str] | None = None,
     accept_idle: bool = False,
     limit: int = 10,
     write: str | Path | None = None,
     force: bool = False,
+    on_step: Callable[[int, int], None] | None = None,
 ) -> Suggestions:
-    """Search the smallest joint changes that make a mechanism self-aligning.
+    """Search the joint changes that make a mechanism self-aligning, best first.
 
     Loops that share no freedom (the independent blocks of ``M_N``, such as the two legs
     of a biped) are searched apart and their answers joined: F_N and C_N are sums over
@@ -261,7 +263,11 @@ def suggest(
     Args:
         model: The mechanism (R, P, C, U, S, E joints, loops and contacts; a floating base
             is kept as the world of the mechanism).
-        q: A closed configuration (default: the reference pose).
+        q: The configuration, as :func:`~mechscrew.analysis.check.analyse` takes it: a full
+            configuration, or joint → value overrides of the reference pose [rad or m] (the
+            loops are closed holding them), or ``None`` for the reference pose.
+        order: λ, 6 (spatial) or 3 (planar: only changes whose freedoms stay in the plane).
+        tol: Rank thresholds, of the screen and of the analyses.
         max_changes: Most joints changed in one independent block of loops.
         allowed: Kinds the joints may become (default: every upgrade and removal).
         accept_idle: Accept suggestions that add idle freedoms.
@@ -269,131 +275,137 @@ def suggest(
         write: Directory where each alternative is written as URDF+ (created if needed),
             under a sanitised file name; nothing is written outside it or through a link.
         force: Overwrite files that already exist in ``write``.
+        on_step: Called as the change sets are counted, with (sets done, sets considered); the
+            search stops counting once it has its answers, and its last call has done = total.
 
     Raises:
         ConfigurationError: The model has joints suggestions cannot rewrite (compound
-            tree joints, or a coupling of a joint folded into a chain).
+            tree joints, or a coupling of a joint folded into a chain), or ``q`` names an
+            unknown joint.
+        ClosureError: The configuration does not close and cannot be closed.
+        PlanarityError: ``order == 3`` for a mechanism whose joints do not share a plane.
         OutputError: A file to write exists (without ``force``), is a link or cannot be
             written; then nothing is written.
     """
-    before = analyse(model, q, close_reference=True)
+    before = analyse(model, q, order=order, tol=tol, close_reference=True)
     q_pose = kinematics.set_joint_values(model, model.q_ref, dict(before.configuration))
     js = kinematics.screws(model, q_pose, centres=True)
     edges = joint_geometry(model, q_pose, js)
-    screen = Screen(model, js, 6)
-    base = screen.counts({})
+    screen = Screen(pipeline_for(model, order, tol), q_pose)
+    base = (screen.net_freedom, screen.redundant, screen.idle)
     local = before.local.counts
-    target_mobility = local.mobility
     allow_removal = allowed is None or "removed" in allowed
     carriers = {j for r in before.local.redundancies for j in r.joints}
     coupled = {kinematics.joint_name(model, j) for c in model.couplings
                for j in (c.predecessor_joint, c.successor_joint)}
-    index = {edge.name: e for e, edge in enumerate(edges)}
+    now = {edge.name: constraints(edge.kind, order) for edge in edges}
+    histogram = [sum(v == h for v in now.values()) for h in range(7)]
+
+    def order_of(combo: Sequence[Change]) -> tuple[object, ...]:
+        return sort_key(combo, histogram, now, order)
+
     c_n0 = base[1]
-    searched = 0
-    per_block: list[tuple[list[_Entry], list[_Entry], list[_Entry]]] = []
-    blocks = screen.blocks()
-    if sum(c for _, c in blocks) != c_n0:  # ranked apart, a block near a singularity decided otherwise
-        blocks = [(set(range(len(edges))), c_n0)]
-    apart = len(blocks) > 1  # each block screened on its own (the cost of one candidate: its block's)
+    blocks = screen.blocks()  # their C_N add up to the mechanism's: one rank decision over the blocks
+    searches: list[BlockSearch] = []
     for k, (block_edges, c_block) in enumerate(blocks):
         if c_block == 0:
             continue
-        options: list[list[Change]] = []
+        joints: list[int] = []
+        options: list[list[Option]] = []
         for e, edge in enumerate(edges):
             if e not in block_edges or edge.name not in carriers or edge.name in coupled:
                 continue
-            choices = [c for c in _options(edge, before.local, allow_removal) if allowed is None or c.after in allowed]
+            choices = []
+            for c in _options(edge, before.local, allow_removal):
+                twists = screen.columns(_change_twists(c)) if allowed is None or c.after in allowed else None
+                if twists is not None:  # (at λ = 3, the changes that stay in the plane)
+                    choices.append(Option(replace(c, order=order), twists))
             if choices:
+                joints.append(e)
                 options.append(choices)
-        found: list[_Entry] = []
-        with_idle: list[_Entry] = []
-        compromises: list[_Entry] = []
-        target = c_n0 - c_block  # this block's redundancy removed, the other blocks' left
-        for size in range(1, max_changes + 1):
-            for joints in itertools.combinations(range(len(options)), size):
-                for combo in itertools.product(*(options[j] for j in joints)):
-                    added = sum(c.added_freedoms for c in combo)
-                    if added < c_block:
-                        continue
-                    searched += 1
-                    replaced = _replaced(index, combo)
-                    f_n, c_n, idle = screen.block_counts(k, replaced, idle_at=target) if apart else \
-                        screen.counts(replaced, idle_at=target)
-                    if c_n != target:
-                        continue
-                    entry = (added, size, combo, (f_n, c_n, idle))
-                    if f_n - idle == target_mobility and (accept_idle or idle <= local.idle):
-                        found.append(entry)
-                    elif f_n - idle == target_mobility:
-                        with_idle.append(entry)
-                    else:
-                        compromises.append(entry)
-        found.sort(key=_order)
-        with_idle.sort(key=_order)
-        compromises.sort(key=lambda e: (e[3][0] - e[3][2] - target_mobility, e[3][2], e[0], e[1]))
-        per_block.append((found, with_idle, compromises))
-    if len(per_block) == 1:
-        found, with_idle, compromises = per_block[0]
-    else:  # several redundant blocks: each needs its own changes
-        found = sorted(_combine([[(e, False) for e in b[0]] for b in per_block], base, False), key=_order)
-        either = [sorted([(e, False) for e in b[0]] + [(e, True) for e in b[1]], key=lambda x: _order(x[0]))
-                  for b in per_block]
-        with_idle = sorted(_combine(either, base, True), key=_order)
-        anything = [[(e, False) for e in b[0]] + [(e, True) for e in b[1] + b[2]] for b in per_block]
-        compromises = sorted(_combine(anything, base, True),
-                             key=lambda e: (e[3][0] - e[3][2] - target_mobility, e[3][2], e[0], e[1]))
+        target = Target(c_n0 - c_block, c_block, local.mobility, local.idle, accept_idle)
+        searches.append(BlockSearch(screen, k, joints, options, target, max_changes, order_of))
+    total = sum(b.considered for b in searches)
+
+    def step() -> None:
+        if on_step is not None:
+            on_step(sum(b.counted for b in searches), total)
+
     out_dir = Path(write) if write is not None else None
     stem = safe_stem(model.name)
+    target_mobility = local.mobility
+    with tempfile.TemporaryDirectory(prefix="mechscrew-suggest-") as scratch:
 
-    def verify(entry: _Entry, k: int, good: bool, kind: str = "suggestion") -> Suggestion | None:
-        _, _, combo, counts = entry
-        if len(per_block) > 1:  # the blocks' sums, counted once more on the whole changed mechanism
-            counts = screen.counts(_replaced(index, combo))
-        try:
-            document = to_urdfplus(rewritten_spec(model, edges, combo, counts))
-        except (KeyError, ValueError):
-            return None  # a removal that disconnects a body
-        from urdf_ext._urdfplus import parse_urdfplus
-        from urdf_ext._xml import parse_bytes
+        def verify(entry: Entry, k: int, good: bool, kind: str = "suggestion") -> Suggestion | None:
+            _, _, combo, counts = entry
+            try:
+                document = to_urdfplus(rewritten_spec(model, edges, combo, counts, order))
+            except (KeyError, ValueError):
+                return None  # a removal that disconnects a body
+            path = Path(scratch) / f"{kind}_{k}.urdf"
+            path.write_text(document, encoding="utf-8")
+            changed = replace(urdf_ext.load(path), source=f"{model.name} suggestion {k}")
+            after = analyse(changed, order=order, tol=tol, close_reference=True)
+            c = after.local.counts
+            g = after.generic.counts
+            aligned = (c.redundant_constraints == 0 and g.redundant_constraints == 0
+                       and c.mobility == target_mobility and (accept_idle or c.idle <= local.idle))
+            if good and not aligned:
+                return None
+            if kind == "idle" and not (c.redundant_constraints == 0 and c.mobility == target_mobility):
+                return None
+            if (c.net_freedom, c.redundant_constraints, c.idle) != counts:  # the file expects what it gives
+                document = to_urdfplus(rewritten_spec(model, edges, combo,
+                                                      (c.net_freedom, c.redundant_constraints, c.idle), order))
+            motion_names: tuple[str, ...] = ()
+            if not aligned:
+                motion_names = tuple(after.local.independent_freedoms)
+            file = None
+            if out_dir is not None:
+                file = f"{stem}_{kind}_{k}.urdf"  # a sanitised name, placed in out_dir when all are known
+            return Suggestion(combo, after, aligned, motion_names, document, file)
 
-        changed = parse_urdfplus(parse_bytes(document.encode(), f"{model.name} suggestion"),
-                                 f"{model.name} suggestion {k}", model.name)
-        after = analyse(changed, close_reference=True)
-        c = after.local.counts
-        g = after.generic.counts
-        aligned = (c.redundant_constraints == 0 and g.redundant_constraints == 0 and c.mobility == target_mobility
-                   and (accept_idle or c.idle <= local.idle))
-        if good and not aligned:
-            return None
-        if kind == "idle" and not (c.redundant_constraints == 0 and c.mobility == target_mobility):
-            return None
-        motion_names: tuple[str, ...] = ()
-        if not aligned:
-            motion_names = tuple(after.local.independent_freedoms)
-        file = None
-        if out_dir is not None:
-            file = f"{stem}_{kind}_{k}.urdf"  # a sanitised name, placed in out_dir when all are known
-        return Suggestion(combo, after, aligned, motion_names, document, file)
+        def verified(entries: Iterator[Entry], kind: str, good: bool) -> list[Suggestion]:
+            out: list[Suggestion] = []
+            for entry in entries:
+                if len(out) >= limit:
+                    break
+                result = verify(entry, len(out) + 1, good, kind)
+                if result is not None:
+                    out.append(result)
+            return _explained(out, now, order)
 
-    suggestions: list[Suggestion] = []
-    for entry in found:
-        if len(suggestions) >= limit:
-            break
-        result = verify(entry, len(suggestions) + 1, True)
-        if result is not None:
-            suggestions.append(result)
-    idle_adding: list[Suggestion] = []
-    for entry in with_idle[:limit]:
-        result = verify(entry, len(idle_adding) + 1, False, "idle")
-        if result is not None:
-            idle_adding.append(result)
-    best_compromises: list[Suggestion] = []
-    if not suggestions:
-        for entry in compromises[:limit]:
-            result = verify(entry, len(best_compromises) + 1, False, "compromise")
-            if result is not None:
-                best_compromises.append(result)
+        if len(searches) == 1:
+            only = searches[0]
+            suggestions = verified(_lazy(only, "found", step), "suggestion", True)
+            idle_adding = verified(iter(only.take("with_idle", limit, step)), "idle", False)
+            best_compromises: list[Suggestion] = []
+            if not suggestions:
+                entries = sorted(only.take("compromises", None, step),
+                                 key=lambda e: (e[3][0] - e[3][2] - target_mobility, e[3][2], e[0], e[1]))
+                best_compromises = verified(iter(entries[:limit]), "compromise", False)
+        else:  # several redundant blocks: each needs its own changes
+            each = max(1, int(_COMBINED ** (1.0 / max(1, len(searches)))))
+            firsts = [b.take("found", each, step) for b in searches]
+            idles = [b.take("with_idle", each, step) for b in searches]
+            found = sorted(_combine([[(e, False) for e in f] for f in firsts], base, False),
+                           key=lambda e: order_of(e[2]))
+            either = [sorted([(e, False) for e in f] + [(e, True) for e in w], key=lambda x: order_of(x[0][2]))
+                      for f, w in zip(firsts, idles, strict=True)]
+            with_idle = sorted(_combine(either, base, True), key=lambda e: order_of(e[2]))
+            suggestions = verified(iter(found), "suggestion", True)
+            idle_adding = verified(iter(with_idle[:limit]), "idle", False)
+            best_compromises = []
+            if not suggestions:
+                anything = []
+                for b, f in zip(searches, firsts, strict=True):
+                    rest = b.take("compromises", None, step) if len(f) < each else []
+                    anything.append([(e, False) for e in f] + [(e, True) for e in b.with_idle + rest])
+                compromises = sorted(_combine(anything, base, True),
+                                     key=lambda e: (e[3][0] - e[3][2] - target_mobility, e[3][2], e[0], e[1]))
+                best_compromises = verified(iter(compromises[:limit]), "compromise", False)
+    if on_step is not None:
+        on_step(total, total)
     groups = [suggestions, idle_adding, best_compromises]
     if out_dir is not None:
         names = [str(item.file) for group in groups for item in group]
@@ -401,4 +413,26 @@ def suggest(
         groups = [[replace(item, file=str(next(targets))) for item in group] for group in groups]
         write_all([(Path(str(item.file)), item.document) for group in groups for item in group], force)
     free = tuple(edge.name for edge in edges if edge.kind == "floating")
-    return Suggestions(before, tuple(groups[0]), tuple(groups[1]), tuple(groups[2]), searched, free)
+    return Suggestions(before, tuple(groups[0]), tuple(groups[1]), tuple(groups[2]), total, free)
+
+
+def _lazy(search: BlockSearch, which: str, step: Callable[[], None]) -> Iterator[Entry]:
+    """A block's entries of one class in rank order, counted as they are asked for."""
+    n = 0
+    while True:
+        entries = search.take(which, n + 1, step)
+        if len(entries) <= n:
+            return
+        yield entries[n]
+        n += 1
+
+
+def _explained(items: list[Suggestion], now: Mapping[str, int], order: int) -> list[Suggestion]:
+    """The suggestions with the reason of each one's place in its list."""
+    out: list[Suggestion] = []
+    previous = None
+    for place, item in enumerate(items, 1):
+        this = standing(item.changes, now, order)
+        out.append(replace(item, reason=reason(this, previous, place)))
+        previous = this
+    return out

@@ -23,7 +23,7 @@ def _change(c: Change) -> dict[str, Any]:
 def _suggestion(s: Suggestion) -> dict[str, Any]:
     return {"changes": [_change(c) for c in s.changes], "added_freedoms": s.added_freedoms,
             "self_aligning": s.self_aligning, "added_motion": list(s.added_motion),
-            "after": report.to_dict(s.after), "file": s.file}
+            "after": report.to_dict(s.after), "file": s.file, "reason": s.reason}
 
 
 def _reshetov(r: ReshetovResult | None) -> dict[str, Any] | None:
@@ -96,6 +96,8 @@ def _block(title: str, items: tuple[Suggestion, ...], before: Any) -> list[str]:
     lines = ["", title]
     for i, s in enumerate(items, 1):
         lines.append(f"  {i}. {_headline(s, before)}" + (f" — written to {s.file}" if s.file else ""))
+        if s.reason:
+            lines.append(f"     why here: {s.reason}")
         lines += [f"     {_describe(c)}" for c in s.changes]
         lines += _table(before, s.after)
         extra_idle = s.after.local.idle_freedoms[len(before.local.idle_freedoms):]
@@ -119,7 +121,7 @@ def to_text(result: Suggestions, reshetov: ReshetovResult | None = None) -> str:
     elif result.suggestions:
         only_removal = all(any(ch.after == "removed" for ch in s.changes) for s in result.suggestions)
         lines += _block(f"Self-aligning alternatives (C_N → 0, mobility {c.mobility} kept, no new idle freedom; "
-                        f"{result.searched} change sets screened):", result.suggestions, before)
+                        f"{result.searched} change sets considered):", result.suggestions, before)
         if only_removal:
             lines.append("")
             lines.append("No upgrade of a joint removes the redundancy without adding mobility: only removing a "
