@@ -128,9 +128,10 @@ def reason(this: Standing, previous: Standing | None, place: int) -> str:
     """Why a set stands where it does: what it keeps and changes, and, after the first, the first
     criterion on which it gives way to the one before it (number ``place − 1``)."""
     kept = "keeps every support" if not this.removed else f"removes {_plural(this.removed, 'support')}"
-    held = this.held[0] if this.held else 0
-    text = (f"{kept}; {_plural(this.joints, 'joint')} changed in all, {_plural(this.added, 'constraint')} released; "
-            f"{this.strongest} holds the most ({_plural(held, 'constraint')}); new pairs: {this.pairs}")
+    text = f"{kept}; changes {_plural(this.joints, 'joint')}, releasing {_plural(this.added, 'constraint')}"
+    if len(this.held) > 1 and this.held[0] > this.held[1]:
+        text += f"; {this.strongest} holds the most ({_plural(this.held[0], 'constraint')}), the others less"
+    text += f"; new pairs: {this.pairs}"
     if previous is None:
         return f"{text}; ranked first"
     before = place - 1
