@@ -52,7 +52,8 @@ class Standing:
         rarity: Sum of the new pairs' :data:`RARITY`.
         names: The changed joints' names.
         strongest: The joint that holds the most constraints after the change.
-        pairs: The new pairs, in words, with their counts (``spherical, point contact ×2``).
+        pairs: The new pairs, in words, with their counts (``spherical, point contact ×2``; empty
+            when every change removes a support).
     """
 
     removed: int
@@ -87,8 +88,9 @@ def standing(changes: Sequence[Change], now: Mapping[str, int], order: int) -> S
     strongest = max(after, key=lambda name: after[name]) if after else ""
     counted: dict[str, int] = {}
     for c in changes:
-        word = _WORDS.get(c.after, c.after)
-        counted[word] = counted.get(word, 0) + 1
+        if c.after != "removed":
+            word = _WORDS.get(c.after, c.after)
+            counted[word] = counted.get(word, 0) + 1
     pairs = ", ".join(word if n == 1 else f"{word} ×{n}" for word, n in counted.items())
     return Standing(sum(c.after == "removed" for c in changes), sum(c.added_freedoms for c in changes), len(changes),
                     tuple(sorted(after.values(), reverse=True)), sum(RARITY.get(c.after, 4) for c in changes),
@@ -131,7 +133,8 @@ def reason(this: Standing, previous: Standing | None, place: int) -> str:
     text = f"{kept}; changes {_plural(this.joints, 'joint')}, releasing {_plural(this.added, 'constraint')}"
     if len(this.held) > 1 and this.held[0] > this.held[1]:
         text += f"; {this.strongest} holds the most ({_plural(this.held[0], 'constraint')}), the others less"
-    text += f"; new pairs: {this.pairs}"
+    if this.pairs:
+        text += f"; new pairs: {this.pairs}"
     if previous is None:
         return f"{text}; ranked first"
     before = place - 1
