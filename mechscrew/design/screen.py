@@ -164,16 +164,15 @@ class Screen:
         """
         frame = self._frame(layout)
         twists = self._fill(frame, new)
-        values = list(self._values)
         n = twists.shape[0]
         ranked = frame.ranked
-        values = [np.broadcast_to(v, (n, v.shape[1])) for v in values]
+        values = [np.broadcast_to(v, (n, v.shape[1])) for v in self._values]  # the other blocks: as they are
         values[layout.block] = self._block_values(layout.block, twists[:, :, ranked], frame.edge_whole[ranked],
                                                   frame.couplings[:, ranked])
         m = rank_values(values, n, self.tol).rank
         p = self.pipeline
-        removed = sum(int(np.sum(p.freedom_edge == e)) for e in layout.edges)
-        f_n = p.n_free - removed + sum(layout.widths) - m
+        replaced = sum(int(np.sum(p.freedom_edge == e)) for e in layout.edges)  # the changed joints' own freedoms
+        f_n = p.n_free - replaced + sum(layout.widths) - m
         c_n = self.order * p.graph.n_loops + p.couplings.shape[0] - m
         return f_n.astype(int), c_n.astype(int)
 
