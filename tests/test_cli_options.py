@@ -102,7 +102,8 @@ def test_the_model_options_reach_the_loader(command: str, tmp_path: Path, monkey
 
 @pytest.mark.parametrize(("command", "flags", "named"), [
     ("sweep", ["--q", "O=0.1"], "--q"), ("sample", ["--q", "O=0.1"], "--q"), ("map", ["--q", "O=0.1"], "--q"),
-    ("suggest", ["--lambda", "3"], "--lambda 3"), ("export", ["--lambda", "3"], "--lambda 3"),
+    ("export", ["--lambda", "3"], "--lambda 3"), ("assemble", ["--lambda", "3"], "--lambda 3"),
+    ("assemble", ["--q", "O=0.1"], "--q"),
 ])
 def test_an_option_a_command_cannot_honour_yet_is_refused_in_one_line(
         command: str, flags: list[str], named: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -1,16 +1,18 @@
 """``mechscrew suggest MODEL``: joint changes that make the mechanism self-aligning.
 
-Model options it cannot honour yet are refused in one line: ``--lambda 3`` (the search
-analyses at λ = 6). ``--q`` is passed on: the search starts from that configuration.
+``--lambda`` is the order the changes are screened at; ``--q`` the pose the search starts from.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+from collections.abc import Callable
 from pathlib import Path
 
-from mechscrew.cli import options
+from mechscrew.cli import console, options
 from mechscrew.cli.console import BadInputError, emit
+from mechscrew.io.progress import progress_bar
 
 __all__ = ["add", "main"]
 
@@ -53,12 +55,21 @@ def main(args: argparse.Namespace) -> int:
         raise BadInputError(f"--write {args.write}: its folder {Path(args.write).parent} does not exist; make it "
                             "first, or give a directory in an existing folder")
     given = options.model_options(args)
-    options.refuse(given, "suggest", order=True)
     model = options.load(args.model, given)
     q = options.pose(model, given)
     try:
-        result = suggest(model, q, max_changes=args.max_changes, allowed=allowed, accept_idle=args.accept_idle,
-                         limit=args.limit, write=args.write, force=args.force)
+        with contextlib.ExitStack() as bars:
+            advances: list[Callable[[int], None]] = []
+
+            def step(done: int, total: int) -> None:  # the bar opens once the search knows its size
+                if not advances:
+                    advances.append(bars.enter_context(
+                        progress_bar(total, console.shows_progress(args), "screening", "change set")))
+                advances[0](done)
+
+            result = suggest(model, q, order=given.order, max_changes=args.max_changes, allowed=allowed,
+                             accept_idle=args.accept_idle, limit=args.limit, write=args.write, force=args.force,
+                             on_step=step)
     except OSError as err:
         raise BadInputError(f"--write {args.write}: cannot be written ({err.strerror or err}: "
                             f"{err.filename or args.write})") from err

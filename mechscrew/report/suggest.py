@@ -7,8 +7,9 @@ from typing import Any
 
 from mechscrew.design.reshetov import ReshetovResult
 from mechscrew.design.suggest import Change, Suggestion, Suggestions
-from mechscrew.io.text import join_lines
+from mechscrew.io.text import join_lines, plural
 from mechscrew.report import check as report
+from mechscrew.report.opening import opening
 
 __all__ = ["SCHEMA", "to_dict", "to_json", "to_text"]
 
@@ -112,7 +113,7 @@ def to_text(result: Suggestions, reshetov: ReshetovResult | None = None) -> str:
     """Ranked alternatives with before/after tables, then Reshetov's cross-check."""
     before = result.before
     c = before.local.counts
-    lines = [f"{before.model}: {report.verdict(c)}"]
+    lines = [opening(before), f"In Davies' terms: {report.verdict(c)}"]
     if result.free_joints:
         lines.append(f"Floating base ({', '.join(result.free_joints)}): the world of the mechanism, never changed; "
                      f"its {6 * len(result.free_joints)} freedoms are part of the mobility kept.")
@@ -128,8 +129,8 @@ def to_text(result: Suggestions, reshetov: ReshetovResult | None = None) -> str:
                          "support does.")
     else:
         lines.append("")
-        lines.append(f"No set of at most the allowed changes removes the {c.redundant_constraints} redundant "
-                     "constraint(s) without adding mobility.")
+        redundant = plural(c.redundant_constraints, "redundant constraint")
+        lines.append(f"No set of at most the allowed changes removes the {redundant} without adding mobility.")
         if result.compromises:
             lines += _block("Best compromises (they add the motion named):", result.compromises, before)
     if result.idle_adding:
