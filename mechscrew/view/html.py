@@ -4,7 +4,8 @@ The page works offline: its only script besides a few lines of glue is MeshCat's
 bundle (three.js inside), read from the installed ``meshcat`` package (the viewer
 Pinocchio's ``MeshcatVisualizer`` uses) and inlined; no CDN, no network, no file beside
 the page. Selecting (or hovering) a self-stress colours the joints that carry it in the
-graph, marks the joint that relieves it, and leaves only its wrench drawn in 3D; each 3D
+graph, marks the joint that relieves it, and leaves only its wrench drawn in 3D (a click on a
+joint in 3D selects its self-stress; pointing at a joint or link names it); each 3D
 layer (links, joints, axes, each self-stress, each idle axis) is toggled in MeshCat's
 "Open Controls" panel.
 
@@ -12,6 +13,8 @@ The root element ``<main id="mechscrew">`` exposes what is drawn, for tests and 
 ``data-redundancies`` (self-stresses drawn), ``data-idle-axes``, ``data-nodes``,
 ``data-edges``, the counts, ``data-samples`` / ``data-transitions`` of a sweep,
 ``data-shown`` (``analysed`` or the sample shown; ``page.html#sample=K`` opens on sample K),
+``data-selected`` (the self-stress selected; ``page.html#joint=NAME`` selects that joint's, as a
+click on it in 3D does), ``data-scene-radius`` (what the camera frames, in scene units),
 and ``data-ready`` / ``data-errors`` (uncaught errors and ``console.error`` messages) /
 ``data-ready-ms`` (milliseconds from navigation start) once the scripts ran.
 """
@@ -29,8 +32,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from mechscrew import kinematics
+from mechscrew.analysis.tolerance import DesignTolerance
 from mechscrew.exceptions import MechscrewError
 from mechscrew.report import check as report
+from mechscrew.view.assets import GLUE, STYLE
 from mechscrew.view.graph import draw_graph
 from mechscrew.view.scene import scene
 from mechscrew.view.sweep import sweep_panel
@@ -50,120 +55,6 @@ _COUNTS = (
     ("net freedom F_N", "net_freedom"), ("redundant C_N", "redundant_constraints"), ("idle", "idle"),
     ("mobility", "mobility"),
 )
-
-_STYLE = """
-body{font:14px/1.4 system-ui,sans-serif;margin:0;color:#222;background:#fafafa}
-main{display:grid;grid-template-columns:minmax(320px,1fr) 2fr;gap:12px;padding:12px}
-header{grid-column:1/3}h1{font-size:20px;margin:0}h2{font-size:15px;margin:12px 0 4px}
-.verdict{font-size:16px;font-weight:600;margin:4px 0}.note{color:#8a5300}.source{color:#666;font-size:12px}
-table{border-collapse:collapse}td{padding:1px 10px 1px 0}td.n{text-align:right;font-variant-numeric:tabular-nums}
-ol{padding-left:22px;margin:0}li{cursor:pointer;padding:2px 4px;border-radius:3px}
-li:hover,li.selected{background:#fde2e2}li.idle:hover{background:#e0f3e0}li[data-near]:hover{background:#fdf3d0}
-th{text-align:right;font-weight:600;padding-right:10px}
-#scene{position:relative;width:100%;height:460px;border:1px solid #ccc;background:#fff;overflow:hidden}
-#scene canvas{width:100%!important;height:100%!important;display:block}
-.graph{width:100%;height:auto;border:1px solid #ccc;background:#fff}
-.graph .edge path{fill:none;stroke:#777;stroke-width:2}.graph .edge.loop path{stroke:#f28e2b;stroke-dasharray:6 4}
-.graph .edge text{font-size:10px;fill:#333;text-anchor:middle;dominant-baseline:middle;paint-order:stroke;
-stroke:#fff;stroke-width:3px}
-.graph .edge.carry path{stroke:#e15759;stroke-width:4}.graph .edge.relief path{stroke:#b00020;stroke-width:6}
-.graph .node circle{fill:#4e79a7}.graph .node.ground rect{fill:#333}
-.graph .node text{font-size:10px;text-anchor:middle;fill:#222}
-.graph .block{fill:#eef2f7;stroke:#d5dde8}.graph .idle{fill:none;stroke:#2ca02c;stroke-width:2;stroke-dasharray:4 3}
-.legend{font-size:12px;color:#555}
-.sweep{width:100%;height:auto;border:1px solid #ccc;background:#fff}.sweep .series{fill:none;stroke-width:2}
-.sweep .frame{stroke:#999}.sweep text{font-size:10px;fill:#333}.sweep .tick.end{text-anchor:end}
-.sweep .label{text-anchor:middle}.sweep .key{font-size:11px;font-weight:600}
-.sweep .transition line{stroke:#555;stroke-dasharray:2 3}.sweep .sample{fill:#aaa;cursor:pointer}
-.sweep .sample.selected{fill:#e15759}.sweep .singular{fill:#fff;stroke-width:2}button{font:inherit;margin:4px 0}
-"""
-
-_GLUE = r"""
-(function () {
-  var root = document.getElementById("mechscrew");
-  var errors = [];
-  function record(message) { errors.push(String(message)); root.dataset.errors = errors.join("; "); }
-  window.addEventListener("error", function (e) { record(e.message); });
-  var consoleError = console.error;
-  console.error = function () {  // what a script logs as an error counts as one
-    record(Array.prototype.join.call(arguments, " "));
-    consoleError.apply(console, arguments);
-  };
-  var viewer = null;
-  try {
-    viewer = new MeshCat.Viewer(document.getElementById("scene"));
-    var commands = JSON.parse(document.getElementById("scene-data").textContent);
-    for (var i = 0; i < commands.length; i++) { viewer.handle_command(commands[i]); }
-    viewer.handle_command({type: "set_property", path: "/Cameras/default/rotated/<object>", property: "position",
-                           value: [2.0, 1.4, 1.7]});
-    viewer.handle_command({type: "set_property", path: "/Grid", property: "visible", value: false});
-  } catch (e) { record(e); }
-  var stresses = document.querySelectorAll("li[data-stress]");
-  document.querySelectorAll("li[data-near]").forEach(function (item) {
-    var joints = JSON.parse(item.dataset.joints);
-    item.addEventListener("mouseenter", function () {
-      edges.forEach(function (edge) {
-        edge.classList.toggle("carry", joints.indexOf(edge.dataset.joint) >= 0);
-        edge.classList.toggle("relief", edge.dataset.joint === item.dataset.relief);
-      });
-    });
-    item.addEventListener("mouseleave", function () { show(selected); });
-  });
-  var edges = document.querySelectorAll(".graph .edge");
-  function show(k) {
-    var item = k ? document.querySelector('li[data-stress="' + k + '"]') : null;
-    var carry = item ? JSON.parse(item.dataset.joints) : [];
-    var relief = item ? item.dataset.relief : null;
-    edges.forEach(function (edge) {
-      edge.classList.toggle("carry", carry.indexOf(edge.dataset.joint) >= 0);
-      edge.classList.toggle("relief", edge.dataset.joint === relief);
-    });
-    stresses.forEach(function (other) {
-      other.classList.toggle("selected", other === item);
-      if (viewer) {
-        viewer.handle_command({type: "set_property", path: "/meshcat/redundancies/" + other.dataset.stress,
-                               property: "visible", value: !item || other === item});
-      }
-    });
-  }
-  var selected = null;
-  stresses.forEach(function (item) {
-    item.addEventListener("mouseenter", function () { show(item.dataset.stress); });
-    item.addEventListener("mouseleave", function () { show(selected); });
-    item.addEventListener("click", function () {
-      selected = selected === item.dataset.stress ? null : item.dataset.stress; show(selected);
-    });
-  });
-  var layers = ["links", "joints", "axes", "redundancies", "idle"];
-  var samples = document.querySelectorAll(".sweep .sample");
-  var shown = null;
-  function pose(k) {
-    if (!viewer) { return; }
-    layers.forEach(function (layer) {
-      viewer.handle_command({type: "set_property", path: "/meshcat/" + layer, property: "visible", value: k === null});
-    });
-    if (shown !== null) {
-      viewer.handle_command({type: "set_property", path: "/meshcat/samples/" + shown, property: "visible",
-                             value: false});
-    }
-    if (k !== null) {
-      viewer.handle_command({type: "set_property", path: "/meshcat/samples/" + k, property: "visible", value: true});
-    }
-    shown = k;
-    samples.forEach(function (c) { c.classList.toggle("selected", c.dataset.sample === k); });
-    root.dataset.shown = k === null ? "analysed" : k;
-  }
-  samples.forEach(function (c) { c.addEventListener("click", function () { pose(c.dataset.sample); }); });
-  var back = document.getElementById("analysed-pose");
-  if (back) { back.addEventListener("click", function () { pose(null); }); }
-  var wanted = /^#sample=(\d+)$/.exec(window.location.hash);  // a link to one sample's pose
-  if (wanted && document.querySelector('.sweep .sample[data-sample="' + wanted[1] + '"]')) { pose(wanted[1]); }
-  root.dataset.errors = errors.join("; ");
-  root.dataset.readyMs = String(Math.round(performance.now()));  // from navigation start to here
-  root.dataset.ready = "1";
-})();
-"""
-
 
 @dataclass(frozen=True)
 class Page:
@@ -209,8 +100,8 @@ def _stress_items(analysis: Analysis) -> list[str]:
     items = []
     for k, stress in enumerate(analysis.local.redundancies, start=1):
         carried = stress.description or ", ".join(stress.joints)
-        text = (f"<b>{html.escape(stress.kind)}</b> {html.escape(report.describe_axis(stress.axis))} "
-                f"at <b>{html.escape(stress.joint)}</b>; carried by {html.escape(carried)}")
+        text = (f"<b>{html.escape(stress.kind)}</b> {html.escape(report.describe_axis(stress.axis))}, "
+                f"relieved at <b>{html.escape(stress.joint)}</b>; carried by {html.escape(carried)}")
         items.append(f'<li data-stress="{k}" data-relief="{html.escape(stress.joint, quote=True)}" '
                      f"data-joints='{html.escape(json.dumps(list(stress.joints)), quote=True)}'>{text}</li>")
     return items
@@ -261,13 +152,14 @@ def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
         notes.append("Ambiguous: a rank margin is too small to trust the counts.")
     if analysis.base != "fixed":
         notes.append(f"Base: {analysis.base}")
-    within = analysis.near.within() if analysis.near is not None else {}
+    given = analysis.near is not None and analysis.near.tolerance != DesignTolerance()
+    within = analysis.near.within() if analysis.near is not None and given else {}
     head = ("<tr><th></th><th>here</th><th>within the tolerance</th></tr>" if within else "")
     rows = head + "".join(
         f'<tr><td>{html.escape(label)}</td><td class="n">{fields[key]}</td>'
         + (f'<td class="n">{within[key]}</td>' if key in within else ("<td></td>" if within else "")) + "</tr>"
         for label, key in _COUNTS)
-    if analysis.near is not None:
+    if analysis.near is not None and (given or near):
         tolerance = analysis.near.tolerance.describe(analysis.near.length)
         w = within
         notes.append(f"Within {tolerance}: F_N {w['net_freedom']}, C_N {w['redundant_constraints']}"
@@ -281,28 +173,31 @@ def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
         "data-redundant-constraints": counts.redundant_constraints, "data-idle": counts.idle,
         "data-mobility": counts.mobility, "data-samples": panel.samples if panel else 0,
         "data-transitions": panel.transitions if panel else 0, "data-shown": "analysed", "data-errors": "",
-        "data-ready": "0",
+        "data-ready": "0", "data-selected": "", "data-scene-radius": f"{drawn.radius:.4g}",
     }
     root = " ".join(f'{key}="{html.escape(str(value), quote=True)}"' for key, value in attributes.items())
     title = html.escape(analysis.model)
     body = [
         "<!doctype html>", '<html lang="en"><head><meta charset="utf-8">',
-        f"<title>mechscrew: {title}</title><style>{_STYLE}</style></head><body>",
+        f"<title>mechscrew: {title}</title><style>{STYLE}</style></head><body>",
         f'<main id="mechscrew" {root}>',
         f'<header><h1>{title}</h1><p class="verdict">{html.escape(report.verdict(counts))}</p>',
         *(f'<p class="note">{html.escape(n)}</p>' for n in notes),
         f'<p class="source">{html.escape(analysis.source)} · λ = {fields["lambda"]}</p></header>',
         '<section class="report"><h2>Counts</h2><table>', rows, "</table>",
         "<h2>Redundant constraints (self-stresses)</h2>",
-        f"<ol>{''.join(stresses)}</ol>" if stresses else "<p>none</p>",
-        "<p class=\"legend\">Select one: the joints that carry it turn red in the graph, the joint that relieves "
-        "it (where a freedom would remove it) dark red, and only its wrench stays drawn in 3D.</p>",
+        *([f"<ol>{''.join(stresses)}</ol>",
+           "<p class=\"legend\">Select one (or click its joint in 3D): the joints that carry it turn red in the "
+           "graph, the joint that relieves it (where a freedom would remove it) dark red, and only its wrench stays "
+           "drawn in 3D; a red ball marks the point its force line passes through.</p>"] if stresses
+          else ["<p>none</p>"]),
         "<h2>Idle freedoms</h2>", f"<ol>{''.join(idle)}</ol>" if idle else "<p>none</p>",
         *([] if not near else ["<h2>Near the tolerance</h2>", f"<ol>{''.join(_near_items(near))}</ol>",
                                '<p class="legend">Gold arrows in 3D: the change that makes each exact.</p>']),
         "</section>",
-        '<section class="pictures"><div id="scene"></div>',
-        '<p class="legend">Drag to rotate, scroll to zoom. Grey: links; spheres: joints (orange: loop joints); '
+        '<section class="pictures"><div id="scene"><div id="scene-tip" hidden></div></div>',
+        '<p class="legend">Drag to rotate, scroll to zoom; point at a joint or link for its name. Grey: links; '
+        "spheres: joints (orange: loop joints); "
         "light grey: the description's visuals; "
         "blue/green: rotation/translation axes; red: force lines; purple: couples; green arrows: idle spin axes. "
         "Layers: Open Controls → Scene → meshcat.</p>",
@@ -310,11 +205,14 @@ def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
             "<h2>Along the sweep</h2>", panel.svg,
             '<p class="legend">Select a sample (the dots under the axis) to see its pose in 3D; '
             '<button id="analysed-pose" type="button">back to the analysed pose</button></p>']),
-        "<h2>Coupling graph</h2>", graph.svg,
-        '<p class="legend">Square: the ground. Solid: tree joints; dashed orange: loop joints; letters: joint types; '
-        "shaded: blocks of loops; dashed green: idle groups.</p></section></main>",
+        "</section>",
+        '<section class="graph-box"><h2>Coupling graph</h2>', graph.svg,
+        '<p class="legend">Links are nodes (square: the ground), joints are edges, named with their type in '
+        "brackets. Solid: tree joints; dashed orange: loop joints; shaded: blocks of loops; dashed green: idle "
+        "groups.</p></section></main>",
         f"<script>{bundle}</script>",
         f'<script id="scene-data" type="application/json">{_script_json(commands)}</script>',
-        f"<script>{_GLUE}</script></body></html>",
+        f'<script id="scene-marks" type="application/json">{_script_json(list(drawn.marks))}</script>',
+        f"<script>{GLUE}</script></body></html>",
     ]
     return Page("\n".join(body), drawn.redundancies, drawn.idle_axes, graph.nodes, graph.edges)

@@ -7,14 +7,17 @@ Layers (MeshCat paths, each toggled in the page's scene controls):
   joint centres) to each of its joint centres; the ground as small blocks at its joints;
 - ``joints``: a sphere at each joint centre, tree joints grey, loop joints orange;
 - ``axes``: each freedom's screw axis near its joint (rotations blue, translations green);
-- ``redundancies/K``: self-stress K as its force line (red) through the point nearest
-  the joint that relieves it, or as a couple arrow (purple) at that joint;
+- ``redundancies/K``: self-stress K as its force line (red), clipped to the mechanism's
+  bounds (:func:`clip`), with a ball at the point the page's text says it passes through;
+  or as a couple arrow (purple) at the joint that relieves it;
 - ``idle/K``: idle freedom K as its spin axis (green) through the spinning group;
 - ``near/K``: near decision K (with ``--tolerance``) as the change that makes it exact
   (gold), at the joint it changes.
 
 Lengths are scaled so that the mechanism spans about two scene units: the scene is the
-same whatever the file's units.
+same whatever the file's units. :attr:`Scene.radius` (the bounds' half diagonal, in scene
+units) lets the page frame it whatever the window's shape, and :attr:`Scene.marks` (each
+joint's and link's name and place) lets it name what the pointer is over.
 """
 
 from __future__ import annotations
@@ -36,7 +39,10 @@ if TYPE_CHECKING:
     from urdf_ext import ClosedLoopModel
     from urdf_ext.visuals import Visual
 
-__all__ = ["Scene", "scene", "skeletons"]
+__all__ = ["MARGIN", "Scene", "bounds", "clip", "scene", "skeletons"]
+
+#: How far lines may run past the joints' bounding box, per side [fraction of the span].
+MARGIN = 0.25
 
 _GREY, _ORANGE, _BLUE, _GREEN, _RED, _PURPLE, _IDLE, _VISUAL, _NEAR = (
     0x8C96A0, 0xF28E2B, 0x4E79A7, 0x59A14F, 0xE15759, 0xB07AA1, 0x2CA02C, 0xB8C4D0, 0xEDC948)
@@ -52,6 +58,9 @@ class Scene:
         idle_axes: Number of idle spin axes drawn.
         size: Span of the mechanism [m] (before the scene's scaling).
         near: Near decisions drawn.
+        radius: Half diagonal of the joints' bounding box, in scene units (after scaling).
+        marks: Each joint (``kind`` ``joint``, its type, whether it closes a loop) and link
+            (``kind`` ``link``) with its place ``at`` [m, before the scene's scaling].
     """
 
     commands: tuple[dict[str, Any], ...]
@@ -59,6 +68,31 @@ class Scene:
     idle_axes: int
     size: float
     near: int = 0
+    radius: float = 1.0
+    marks: tuple[dict[str, Any], ...] = ()
+
+
+def bounds(centres: np.ndarray, size: float) -> tuple[np.ndarray, np.ndarray]:
+    """The box lines are clipped to: the joint centres' box grown by :data:`MARGIN` × ``size`` [m]."""
+    pad = MARGIN * size
+    return centres.min(axis=0) - pad, centres.max(axis=0) + pad
+
+
+def clip(start: np.ndarray, end: np.ndarray, low: np.ndarray, high: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """The part of the segment ``start``–``end`` inside the box ``low``–``high``, or ``None``
+    when it misses the box (Liang–Barsky)."""
+    direction = end - start
+    enter, leave = 0.0, 1.0
+    for k in range(len(start)):
+        if abs(float(direction[k])) < 1e-15:
+            if not low[k] <= start[k] <= high[k]:
+                return None
+            continue
+        t1, t2 = (low[k] - start[k]) / direction[k], (high[k] - start[k]) / direction[k]
+        enter, leave = max(enter, float(min(t1, t2))), min(leave, float(max(t1, t2)))
+        if enter >= leave:
+            return None
+    return start + enter * direction, start + leave * direction
 
 
 class _Builder:
@@ -282,15 +316,21 @@ def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Se
         half = direction * 0.06 * size
         commands.extend(_set(f"axes/{f}", _rod(b, point - half, point + half, 0.4 * radius, color)))
     index = {name: e for e, name in enumerate(names)}
+    low, high = bounds(centres, size)
     for k, stress in enumerate(result.redundancies, start=1):
         at = centres[index[stress.joint]] if stress.joint in index else centres.mean(axis=0)
         direction, point = _nearest(stress.axis, at)
         if stress.kind == "couple":
             commands.extend(_arrow(b, f"redundancies/{k}", at, at + direction * 0.25 * size, 0.5 * radius,
                                    _PURPLE, heads=2))
-        else:
-            half = direction * 0.6 * size
-            commands.extend(_arrow(b, f"redundancies/{k}", point - half, point + half, 0.5 * radius, _RED))
+            continue
+        through = np.asarray(stress.axis.point, dtype=float)  # the point the text names
+        reach = float(np.linalg.norm(high - low))
+        inside = clip(through - direction * reach, through + direction * reach, low, high)
+        start, end = inside if inside is not None else (through - direction * MARGIN * size,
+                                                        through + direction * MARGIN * size)
+        commands.extend(_arrow(b, f"redundancies/{k}", start, end, 0.5 * radius, _RED))
+        commands.extend(_set(f"redundancies/{k}/through", _ball(b, through, 1.6 * radius, _RED)))
     body_of = {b_.name: b_.index for b_ in model.bodies}
     for k, idle in enumerate(result.idle_freedoms, start=1):
         group = [body_of[n] for n in idle.link.split("+") if n in body_of]
@@ -316,4 +356,19 @@ def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Se
     root[3, 3] = 1.0
     root[:3, 3] = -scale * centre
     commands.append({"type": "set_transform", "path": "/meshcat", "matrix": [float(x) for x in root.T.ravel()]})
-    return Scene(tuple(commands), len(result.redundancies), len(result.idle_freedoms), size, drawn_near)
+    marks = _marks(model, centres)
+    return Scene(tuple(commands), len(result.redundancies), len(result.idle_freedoms), size, drawn_near,
+                 float(np.linalg.norm(np.ptp(centres, axis=0))) / 2 * scale if len(centres) else 1.0, marks)
+
+
+def _marks(model: ClosedLoopModel, centres: np.ndarray) -> tuple[dict[str, Any], ...]:
+    """Each joint at its centre and each link at its hub (the mean of its joints' centres)."""
+    n_tree = len(model.tree_joints)
+    kinds = [tj.kind for tj in model.tree_joints] + [lp.kind for lp in model.loops]
+    marks = [{"kind": "joint", "name": name, "type": kinds[e], "loop": e >= n_tree,
+              "at": [round(float(x), 6) for x in centres[e]]} for e, name in enumerate(model.joint_names)]
+    name_of = {body.index: body.name for body in model.bodies}
+    for body, touching in sorted(_touching(model).items()):
+        marks.append({"kind": "link", "name": name_of[body],
+                      "at": [round(float(x), 6) for x in centres[touching].mean(axis=0)]})
+    return tuple(marks)
