@@ -8,7 +8,7 @@ import numpy as np
 
 import mechscrew
 import urdf_ext
-from mechscrew.view.scene import scene
+from mechscrew.view.scene import MARGIN, bounds, clip, scene
 
 from ._builders import four_bar
 from .conftest import MODELS
@@ -61,3 +61,53 @@ def test_scene_is_the_same_in_millimetres(tmp_path: Path) -> None:
     assert set(a) == set(b)
     for path in a:
         assert np.allclose((root_a @ a[path])[:3, 3], (root_b @ b[path])[:3, 3], atol=1e-9), path
+
+
+def test_clip_keeps_the_part_inside_the_box() -> None:
+    low, high = np.zeros(3), np.ones(3)
+    start, end = clip(np.array([-1.0, 0.5, 0.5]), np.array([3.0, 0.5, 0.5]), low, high)
+    assert np.allclose(start, [0.0, 0.5, 0.5]) and np.allclose(end, [1.0, 0.5, 0.5])
+    assert clip(np.array([-1.0, 2.0, 0.5]), np.array([3.0, 2.0, 0.5]), low, high) is None  # passes above
+    inside = (np.array([0.2, 0.2, 0.2]), np.array([0.8, 0.7, 0.6]))
+    assert all(np.allclose(a, b) for a, b in zip(clip(*inside, low, high), inside, strict=True))
+
+
+def _force_shafts(model: urdf_ext.ClosedLoopModel) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Each force line's two ends and its marked point, in the model's frame [m]."""
+    analysis = mechscrew.analyse(model)
+    drawn = scene(model, np.asarray(model.q_ref), analysis.local)
+    objects = {c["path"]: c["object"] for c in drawn.commands if c["type"] == "set_object"}
+    out = []
+    for k, stress in enumerate(analysis.local.redundancies, start=1):
+        if stress.kind == "couple":
+            continue
+        shaft = objects[f"/meshcat/redundancies/{k}/shaft"]
+        frame = np.array(shaft["object"]["matrix"]).reshape(4, 4).T
+        half = frame[:3, 1] * shaft["geometries"][0]["height"] / 2
+        mark = np.array(objects[f"/meshcat/redundancies/{k}/through"]["object"]["matrix"]).reshape(4, 4).T[:3, 3]
+        out.append((frame[:3, 3] - half, frame[:3, 3] + half, mark))
+    return out
+
+
+def test_force_lines_stay_within_the_bounds_and_pass_where_the_text_says() -> None:
+    """Cassie's force lines end inside the joints' box grown by the margin; each passes through
+    the point its text names, marked by a ball there."""
+    from mechscrew.io.registry import load
+    from mechscrew.kinematics import screws
+
+    model = load("cassie")
+    analysis = mechscrew.analyse(model)
+    centres = np.asarray(screws(model, np.asarray(model.q_ref)[None], centres=True).centres[0])
+    size = float(np.ptp(centres, axis=0).max())
+    low, high = bounds(centres, size)
+    assert np.allclose(low, centres.min(axis=0) - MARGIN * size)
+    forces = [s for s in analysis.local.redundancies if s.kind != "couple"]
+    shafts = _force_shafts(model)
+    assert len(shafts) == len(forces) >= 2
+    for (start, end, mark), stress in zip(shafts, forces, strict=True):
+        for point in (start, end):
+            assert np.all(point >= low - 1e-9) and np.all(point <= high + 1e-9)
+        through = np.asarray(stress.axis.point)
+        assert np.allclose(mark, through)
+        line = (end - start) / np.linalg.norm(end - start)
+        assert np.linalg.norm(np.cross(through - start, line)) < 1e-9 * size  # on the drawn line

@@ -33,11 +33,9 @@ stroke-width:3px;stroke-linejoin:round}.graph .edge-label{font-size:10px;fill:#4
 .graph .node circle{fill:#4e79a7}.graph .node.ground rect{fill:#333}
 .graph .block{fill:#eef2f7;stroke:#d5dde8}.graph .idle{fill:none;stroke:#2ca02c;stroke-width:2;stroke-dasharray:4 3}
 .legend{font-size:12px;color:#555}
-.sweep{width:100%;height:auto;border:1px solid #ccc;background:#fff}.sweep .series{fill:none;stroke-width:2}
-.sweep .frame{stroke:#999}.sweep text{font-size:10px;fill:#333}.sweep .tick.end{text-anchor:end}
-.sweep .label{text-anchor:middle}.sweep .key{font-size:11px;font-weight:600}
-.sweep .transition line{stroke:#555;stroke-dasharray:2 3}.sweep .sample{fill:#aaa;cursor:pointer}
-.sweep .sample.selected{fill:#e15759}.sweep .singular{fill:#fff;stroke-width:2}button{font:inherit;margin:4px 0}
+.sweep{display:block;width:100%;height:auto;border:1px solid #ccc;background:#fff}
+.sweep .sample{cursor:pointer}.sweep .sample.selected use,.sweep .sample.selected path{fill:#e15759!important;
+stroke:#e15759!important}button{font:inherit;margin:4px 0}
 """.replace("FONT", FONT)
 
 GLUE = r"""
