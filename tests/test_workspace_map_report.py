@@ -89,3 +89,20 @@ def test_the_summary_says_how_many_configurations_are_open_as_given(tmp_path: Pa
     assert "open as given (8)" in (tmp_path / "open.svg").read_text()
     assert "open as given" not in (tmp_path / "closed.svg").read_text()
     assert "open" not in workspace_map_report.to_text(workspace_map(model, grid))
+
+
+def test_axes_carry_their_units(tsai: urdf_ext.ClosedLoopModel, tmp_path: Path) -> None:
+    """A heat map over a turn and a slide: each axis names its joint and unit (from the joint's type);
+    without units given, the axis says it is one or the other."""
+    import matplotlib
+
+    grid = {"UA0_r0": np.array([-0.25, 0.0, 0.25]), "P0": np.array([0.0, 0.1])}
+    result = workspace_map(tsai, grid)
+    units = {name: kinematics.coordinate_unit(tsai, name) for name in result.driven}
+    assert units == {"UA0_r0": "rad", "P0": "m"}
+    with matplotlib.rc_context({"svg.fonttype": "none"}):
+        workspace_map_report.plot(result, tmp_path / "map.svg", units)
+        workspace_map_report.plot(result, tmp_path / "bare.svg")
+    text = (tmp_path / "map.svg").read_text()
+    assert "UA0_r0 [rad]" in text and "P0 [m]" in text
+    assert "P0 [rad or m]" in (tmp_path / "bare.svg").read_text()

@@ -711,7 +711,8 @@ def _map(args: argparse.Namespace) -> int:
                            progress=shown, tls=tls)
     if args.plot:
         try:
-            workspace_map_report.plot(result, args.plot)  # atomically, never through a link
+            workspace_map_report.plot(result, args.plot,  # atomically, never through a link
+                                      {name: kinematics.coordinate_unit(model, name) for name in result.driven})
         except OutputError as err:
             raise _BadInputError(f"--plot {err}") from err
     _emit(workspace_map_report.to_text(result))

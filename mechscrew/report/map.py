@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -50,9 +51,15 @@ def open_note(result: WorkspaceMap) -> str:
                               "drop --no-close to close each by continuation first")
 
 
-def plot(result: WorkspaceMap, path: str | Path) -> None:
+def plot(result: WorkspaceMap, path: str | Path, units: Mapping[str, str] | None = None) -> None:
     """The classes over the driven coordinates: a strip for 1, a heat map for 2, slices along
     the third for more (later coordinates at their middle value).
+
+    Args:
+        result: The map.
+        path: The picture's file (.png or .svg).
+        units: Each driven joint's unit (``rad`` or ``m``, :func:`mechscrew.kinematics.coordinate_unit`),
+            written on its axis; a joint without one is written ``[rad or m]``.
 
     Raises:
         ValueError: The file suffix is not .png or .svg, or the map is not a grid.
@@ -69,6 +76,14 @@ def plot(result: WorkspaceMap, path: str | Path) -> None:
     from matplotlib.colors import BoundaryNorm, ListedColormap
     from matplotlib.patches import Patch
 
+    given = dict(units or {})
+
+    def unit_of(name: str) -> str:
+        return given.get(name, "rad or m")
+
+    def label(name: str) -> str:
+        return f"{name} [{unit_of(name)}]"
+
     shape = result.shape
     code = np.asarray(result.code).reshape(shape)
     axes = [np.asarray(result.values[:, i]).reshape(shape).transpose(
@@ -84,15 +99,15 @@ def plot(result: WorkspaceMap, path: str | Path) -> None:
         middle = int(np.ravel_multi_index(tuple(s // 2 for s in shape[3:]), shape[3:])) if len(shape) > 3 else 0
         picks = np.unique(np.linspace(0, shape[2] - 1, min(MAX_SLICES, shape[2])).round().astype(int))
         panels = [code[:, :, int(p)].reshape(shape[0], shape[1], -1)[:, :, middle] for p in picks]
-        titles = [f"{result.driven[2]} = {axes[2][p]:.4g}" for p in picks]
+        titles = [f"{result.driven[2]} = {axes[2][p]:.4g} {unit_of(result.driven[2])}" for p in picks]
     fig, grid = plt.subplots(1, len(panels), figsize=(4.2 * len(panels) + 2.2, 4.2), squeeze=False)
     x = axes[1] if code.ndim >= 2 else axes[0]
     y = axes[0] if code.ndim >= 2 else np.array([0.0])
     for ax, panel, title in zip(grid[0], panels, titles, strict=True):
         ax.pcolormesh(_edges(x), _edges(y), panel, cmap=cmap, norm=norm, shading="flat")
-        ax.set_xlabel(result.driven[1] if code.ndim >= 2 else result.driven[0])
+        ax.set_xlabel(label(result.driven[1] if code.ndim >= 2 else result.driven[0]))
         if code.ndim >= 2:
-            ax.set_ylabel(result.driven[0])
+            ax.set_ylabel(label(result.driven[0]))
         else:
             ax.set_yticks([])
         ax.set_title(title, fontsize=9)
