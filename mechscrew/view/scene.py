@@ -58,7 +58,8 @@ class Scene:
         idle_axes: Number of idle spin axes drawn.
         size: Span of the mechanism [m] (before the scene's scaling).
         near: Near decisions drawn.
-        radius: Half diagonal of the joints' bounding box, in scene units (after scaling).
+        radius: How far the joints and visuals reach from the scene's centre, in scene units
+            (after scaling): what the camera frames.
         marks: Each joint (``kind`` ``joint``, its type, whether it closes a loop) and link
             (``kind`` ``link``) with its place ``at`` [m, before the scene's scaling].
     """
@@ -295,12 +296,14 @@ def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Se
     owner = {name: body.index for body in model.bodies for name in body.links}
     commands: list[dict[str, Any]] = []
     shown: set[int] = set()
+    extent = [centres]  # what the camera frames: the joints and the visuals' corners
     for k, visual in enumerate(visuals):
         if visual.link in placements and visual.link in owner:
             obj = _visual_object(b, visual, placements[visual.link])
             if obj is not None:
                 commands.extend(_set(f"visuals/{visual.link}/{k}", obj))
                 shown.add(owner[visual.link])
+                extent.append(_corners(visual, placements[visual.link]))
     commands += _skeleton(b, model, centres, size, "", frozenset(shown))
     by_body = _touching(model)
     for f in range(twists.shape[1]):
@@ -358,7 +361,25 @@ def scene(model: ClosedLoopModel, q: np.ndarray, result: PoseResult, visuals: Se
     commands.append({"type": "set_transform", "path": "/meshcat", "matrix": [float(x) for x in root.T.ravel()]})
     marks = _marks(model, centres)
     return Scene(tuple(commands), len(result.redundancies), len(result.idle_freedoms), size, drawn_near,
-                 float(np.linalg.norm(np.ptp(centres, axis=0))) / 2 * scale if len(centres) else 1.0, marks)
+                 _reach(np.concatenate(extent), centre) * scale, marks)
+
+
+def _corners(visual: Visual, world: np.ndarray) -> np.ndarray:
+    """The corners of a visual's bounding box, placed by ``world`` (its link's placement) [m]."""
+    if visual.shape == "mesh" and len(visual.vertices):
+        low, high = visual.vertices.min(axis=0), visual.vertices.max(axis=0)
+    else:
+        size = np.asarray(visual.size, dtype=float)
+        half = size / 2 if visual.shape == "box" else np.full(3, float(np.max(size)))
+        low, high = -half, half
+    corners = np.array([[x, y, z, 1.0] for x in (low[0], high[0]) for y in (low[1], high[1])
+                        for z in (low[2], high[2])])
+    return (corners @ (world @ visual.placement).T)[:, :3]
+
+
+def _reach(points: np.ndarray, centre: np.ndarray) -> float:
+    """The largest distance of ``points`` from ``centre`` [m] (1 without points)."""
+    return float(np.max(np.linalg.norm(points - centre, axis=1))) if len(points) else 1.0
 
 
 def _marks(model: ClosedLoopModel, centres: np.ndarray) -> tuple[dict[str, Any], ...]:
