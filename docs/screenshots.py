@@ -15,7 +15,9 @@ from pathlib import Path
 from mechscrew.view import browser
 
 HERE = Path(__file__).resolve().parent
-SHOTS = {"cassie": ["cassie"], "delta": ["models/delta.urdf"], "four_bar": ["models/four_bar.urdf"]}
+#: Picture name → the ``mechscrew view`` arguments and the window (width, height) [px].
+SHOTS = {"cassie": (["cassie"], (1400, 900)), "cassie_page": (["cassie"], (1400, 1250)),
+         "delta": (["models/delta.urdf"], (1400, 900)), "four_bar": (["models/four_bar.urdf"], (1400, 900))}
 
 
 def main() -> int:
@@ -24,10 +26,10 @@ def main() -> int:
         return 2
     mechscrew = str(Path(sys.executable).with_name("mechscrew"))
     with tempfile.TemporaryDirectory() as scratch:
-        for name, args in SHOTS.items():
+        for name, (args, (width, height)) in SHOTS.items():
             page = Path(scratch) / f"{name}.html"
             subprocess.run([mechscrew, "view", *args, "-o", str(page)], check=True, cwd=HERE.parent)
-            browser.screenshot(page, HERE / f"{name}.png")
+            browser.screenshot(page, HERE / f"{name}.png", width, height)
             print(HERE / f"{name}.png")
     return 0
 

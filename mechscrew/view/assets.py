@@ -24,7 +24,8 @@ th{text-align:right;font-weight:600;padding-right:10px}
 #scene-tip{position:absolute;z-index:2;pointer-events:none;background:#222;color:#fff;font-size:12px;
 padding:2px 6px;border-radius:3px;white-space:nowrap}#scene-tip[hidden]{display:none}
 #scene canvas{width:100%!important;height:100%!important;display:block}
-.graph-box{grid-column:1/3;overflow:auto}.graph{display:block;height:auto;border:1px solid #ccc;background:#fff}
+.graph-box{grid-column:1/3}.graph-scroll{overflow:auto}
+.graph{display:block;height:auto;border:1px solid #ccc;background:#fff}
 .graph .edge path{fill:none;stroke:#777;stroke-width:2}.graph .edge.loop path{stroke:#f28e2b;stroke-dasharray:6 4}
 .graph text{font-family:FONT;text-anchor:middle;dominant-baseline:central;paint-order:stroke;stroke:#fff;
 stroke-width:3px;stroke-linejoin:round}.graph .edge-label{font-size:10px;fill:#444}.graph .kind{fill:#888}

@@ -63,6 +63,7 @@ class GraphDrawing:
         edges: Joints drawn.
         blocks: Blocks of loops shaded.
         labels: The labels' boxes [px, in the SVG's frame]: each link's, then each joint's.
+        width: Width it is shown at [px].
     """
 
     svg: str
@@ -70,6 +71,7 @@ class GraphDrawing:
     edges: int
     blocks: int
     labels: tuple[Box, ...] = ()
+    width: float = 0.0
 
 
 def _blocks(n: int, pairs: list[tuple[int, int]]) -> list[set[int]]:
@@ -155,9 +157,9 @@ def _labels(xy: np.ndarray, pairs: list[tuple[int, int]], orders: list[int], nod
         p, q = xy[a], xy[b]
         c, normal = _curve(p, q, order)
         w, h = text_width(text, _EDGE_FONT), _EDGE_FONT * _LINE
-        places = [_on_curve(p, c, q, t) for t in _ALONG]
-        places += [_on_curve(p, c, q, t) + side * (h / 2 + 3) * normal for t in _ALONG for side in (1, -1)]
-        out.append(Label(text, w, h, np.array(places)))
+        along = [_on_curve(p, c, q, t) for t in _ALONG]
+        along += [_on_curve(p, c, q, t) + side * (h / 2 + 3) * normal for t in _ALONG for side in (1, -1)]
+        out.append(Label(text, w, h, np.array(along)))
     return out
 
 
@@ -176,7 +178,8 @@ def _spread(xy: np.ndarray, pairs: list[tuple[int, int]], orders: list[int], nod
         if boxes is not None:
             return points, boxes[len(labels) - n:] + boxes[:len(labels) - n]
         scale *= 1.1
-    return points, [Box(*label.places[0], label.width, label.height) for label in labels]
+    return points, [Box(float(label.places[0][0]), float(label.places[0][1]), label.width, label.height)
+                    for label in labels]
 
 
 def _oriented(xy: np.ndarray) -> np.ndarray:
@@ -219,8 +222,9 @@ def draw_graph(model: ClosedLoopModel, result: PoseResult) -> GraphDrawing:
     width, height = extent[:, 2:].max(axis=0) - low + _PAD
     xy = xy - low
     boxes = [Box(b.x - float(low[0]), b.y - float(low[1]), b.width, b.height) for b in boxes]
+    shown = max(width, min(1.5 * width, 480.0))  # a small graph a little enlarged
     parts: list[str] = [f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {width:.0f} {height:.0f}" '
-                        f'style="width:{max(width, min(1.5 * width, 480.0)):.0f}px" class="graph" role="img" '
+                        f'style="width:{shown:.0f}px" class="graph" role="img" '
                         'aria-label="coupling graph">']
     blocks = _blocks(n, pairs)
     for k, block in enumerate(blocks):
@@ -257,4 +261,4 @@ def draw_graph(model: ClosedLoopModel, result: PoseResult) -> GraphDrawing:
                      f"{_text(name, boxes[i])}</text>")
     parts += texts  # above every edge and node
     parts.append("</svg>")
-    return GraphDrawing("".join(parts), n, len(pairs), len(blocks), tuple(boxes))
+    return GraphDrawing("".join(parts), n, len(pairs), len(blocks), tuple(boxes), float(shown))

@@ -75,6 +75,10 @@ class Page:
     edges: int
 
 
+#: Widest graph drawn beside the report, under the 3D view [px]; a wider one spans the page.
+_BESIDE = 640.0
+
+
 def meshcat_bundle() -> Path:
     """The MeshCat viewer bundle (``meshcat/viewer/dist/main.min.js``) of the installed package.
 
@@ -205,8 +209,8 @@ def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
             "<h2>Along the sweep</h2>", panel.svg,
             '<p class="legend">Select a sample (the dots under the axis) to see its pose in 3D; '
             '<button id="analysed-pose" type="button">back to the analysed pose</button></p>']),
-        "</section>",
-        '<section class="graph-box"><h2>Coupling graph</h2>', graph.svg,
+        *([] if graph.width <= _BESIDE else ['</section><section class="graph-box">']),
+        '<h2>Coupling graph</h2><div class="graph-scroll">', graph.svg, "</div>",
         '<p class="legend">Links are nodes (square: the ground), joints are edges, named with their type in '
         "brackets. Solid: tree joints; dashed orange: loop joints; shaded: blocks of loops; dashed green: idle "
         "groups.</p></section></main>",

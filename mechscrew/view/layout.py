@@ -1,16 +1,15 @@
 """Where the coupling graph's links go: a drawing without crossings wherever the graph is planar.
 
-The graph's straight-line drawing is the one of a few candidates with the fewest edge
-crossings, tried in turn until one has none:
-
-1. Kamada–Kawai (networkx) started from a planar embedding (:func:`networkx.planar_layout`),
-   when the graph is planar: a cycle comes out a convex polygon, a chain of four-bars a row
-   of quadrilaterals;
-2. Kamada–Kawai from its default (circular) start;
-3. the planar embedding itself (straight lines, never a crossing, but less even).
+1. Kamada–Kawai (networkx), started from a planar embedding (:func:`networkx.planar_layout`)
+   when the graph is planar: a cycle comes out a convex polygon, a chain of four-bars a row of
+   quadrilaterals; taken when it has no crossing.
+2. Otherwise, for a planar graph, the embedding moved as far towards that even drawing as it
+   goes without a crossing (a straight-line planar embedding is never crossed, but uneven).
+3. A graph that is not planar: Kamada–Kawai from the embedding's or its default (circular)
+   start, whichever crosses less.
 
 Above :data:`MAX_KAMADA_KAWAI` links, a spring layout alone (the others take too long).
-Positions are in layout units (about one per edge); the drawing scales them.
+Positions are in layout units; the drawing scales them.
 """
 
 from __future__ import annotations
@@ -47,6 +46,27 @@ def crossings(xy: np.ndarray, pairs: Sequence[tuple[int, int]]) -> int:
     return int(np.count_nonzero(cross))
 
 
+def _normalised(xy: np.ndarray, pairs: Sequence[tuple[int, int]]) -> np.ndarray:
+    """``xy`` centred, its median edge of length 1."""
+    lengths = [float(np.hypot(*(xy[a] - xy[b]))) for a, b in pairs if a != b]
+    unit = float(np.median(lengths)) if lengths else 1.0
+    return (xy - xy.mean(axis=0)) / (unit or 1.0)
+
+
+def _blend(planar: np.ndarray, even: np.ndarray, pairs: Sequence[tuple[int, int]], steps: int = 8) -> np.ndarray:
+    """The point of the way from the planar drawing to the even one that goes farthest without a
+    crossing (bisection on the share of the way)."""
+    a, b = _normalised(planar, pairs), _normalised(even, pairs)
+    low, high = 0.0, 1.0
+    for _ in range(steps):
+        middle = (low + high) / 2
+        if crossings((1 - middle) * a + middle * b, pairs) == 0:
+            low = middle
+        else:
+            high = middle
+    return (1 - low) * a + low * b
+
+
 def positions(n: int, pairs: Sequence[tuple[int, int]]) -> np.ndarray:
     """(n, 2) positions of ``n`` nodes joined by ``pairs``, with as few crossings as found."""
     import networkx as nx  # lazily: only the drawing needs a layout
@@ -64,18 +84,11 @@ def positions(n: int, pairs: Sequence[tuple[int, int]]) -> np.ndarray:
         return array(nx.spring_layout(graph, seed=0))
     planar, _ = nx.check_planarity(graph)
     embedding = array(nx.planar_layout(graph)) if planar else None
-    candidates = []
-    if embedding is not None:
-        candidates.append(lambda: array(nx.kamada_kawai_layout(graph, pos=dict(enumerate(embedding)))))
-    candidates.append(lambda: array(nx.kamada_kawai_layout(graph)))
-    if embedding is not None:
-        candidates.append(lambda: embedding)
-    best, fewest = np.zeros((n, 2)), -1
-    for make in candidates:
-        xy = make()
-        count = crossings(xy, pairs)
-        if fewest < 0 or count < fewest:
-            best, fewest = xy, count
-        if count == 0:
-            break
-    return best
+    start = dict(enumerate(embedding)) if embedding is not None else None
+    even = array(nx.kamada_kawai_layout(graph, pos=start))
+    if crossings(even, pairs) == 0:
+        return even
+    if embedding is not None:  # as far towards the even drawing as planarity allows
+        return _blend(embedding, even, pairs)
+    default = array(nx.kamada_kawai_layout(graph))
+    return default if crossings(default, pairs) < crossings(even, pairs) else even
