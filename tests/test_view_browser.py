@@ -116,7 +116,7 @@ def test_four_bar_graph_in_chromium(tmp_path: Path) -> None:
     import urdf_ext
 
     page = _page(tmp_path, str(MODELS / "four_bar.urdf"))
-    dom = browser.dump_dom(page)
+    dom = browser.dump_dom(page, "#geometry")
     edges, boxes = _graph_geometry(dom)
     model = urdf_ext.load(MODELS / "four_bar.urdf")
     assert sorted(edges) == sorted(model.joint_names)
@@ -155,7 +155,7 @@ def test_cassies_graph_labels_in_chromium(tmp_path: Path) -> None:
     from mechscrew.io.registry import load
 
     graph = coupling_graph(load("cassie"))
-    _, boxes = _graph_geometry(browser.dump_dom(_page(tmp_path, "cassie")))
+    _, boxes = _graph_geometry(browser.dump_dom(_page(tmp_path, "cassie"), "#geometry"))
     assert len(boxes) == len(graph.node_names) + len(graph.edge_names)  # no two labels alike
     assert {text.split(" (")[0] for text in boxes} == {*graph.node_names, *graph.edge_names}
     drawn = list(boxes.values())

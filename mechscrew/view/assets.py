@@ -3,8 +3,9 @@
 The script draws the MeshCat commands; frames the camera on the mechanism whatever the pane's
 shape; links each self-stress in the list to the graph's joints and the 3D layers; names the
 joint or link under the pointer in 3D and selects a joint's self-stress on a click (or on
-``#joint=NAME`` in the URL); shows a sweep sample's pose on a click (or ``#sample=K``); and writes
-the graph's drawn geometry (``data-box`` on each label, ``data-points`` on each edge) for tests.
+``#joint=NAME`` in the URL); shows a sweep sample's pose on a click (or ``#sample=K``); and, on
+``#geometry``, writes the graph's drawn geometry (``data-box`` on each label, ``data-points`` on
+each edge) for tests.
 """
 
 from mechscrew.view.labels import FONT
@@ -185,18 +186,20 @@ GLUE = r"""
   if (back) { back.addEventListener("click", function () { pose(null); }); }
   var wanted = /^#sample=(\d+)$/.exec(window.location.hash);  // a link to one sample's pose
   if (wanted && document.querySelector('.sweep .sample[data-sample="' + wanted[1] + '"]')) { pose(wanted[1]); }
-  document.querySelectorAll(".graph text").forEach(function (text) {  // the drawn geometry, for tests
-    var b = text.getBBox();
-    text.dataset.box = [b.x, b.y, b.width, b.height].map(function (v) { return v.toFixed(1); }).join(" ");
-  });
-  edges.forEach(function (edge) {
-    var path = edge.querySelector("path"), length = path.getTotalLength(), points = [];
-    for (var i = 0; i <= 8; i++) {
-      var p = path.getPointAtLength(length * i / 8);
-      points.push(p.x.toFixed(1), p.y.toFixed(1));
-    }
-    edge.dataset.points = points.join(" ");
-  });
+  if (window.location.hash === "#geometry") {  // the graph's drawn geometry, for tests (it costs a layout)
+    document.querySelectorAll(".graph text").forEach(function (text) {
+      var b = text.getBBox();
+      text.dataset.box = [b.x, b.y, b.width, b.height].map(function (v) { return v.toFixed(1); }).join(" ");
+    });
+    edges.forEach(function (edge) {
+      var path = edge.querySelector("path"), length = path.getTotalLength(), points = [];
+      for (var i = 0; i <= 8; i++) {
+        var p = path.getPointAtLength(length * i / 8);
+        points.push(p.x.toFixed(1), p.y.toFixed(1));
+      }
+      edge.dataset.points = points.join(" ");
+    });
+  }
   root.dataset.errors = errors.join("; ");
   root.dataset.readyMs = String(Math.round(performance.now()));  // from navigation start to here
   root.dataset.ready = "1";
