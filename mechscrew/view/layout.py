@@ -4,7 +4,8 @@
    when the graph is planar: a cycle comes out a convex polygon, a chain of four-bars a row of
    quadrilaterals; taken when it has no crossing.
 2. Otherwise, for a planar graph, the embedding moved as far towards that even drawing as it
-   goes without a crossing (a straight-line planar embedding is never crossed, but uneven).
+   goes without a crossing (a straight-line planar embedding is never crossed, but uneven),
+   then evened out by spring forces node by node, each step kept only if it adds no crossing.
 3. A graph that is not planar: Kamada–Kawai from the embedding's or its default (circular)
    start, whichever crosses less.
 
@@ -18,10 +19,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["MAX_KAMADA_KAWAI", "crossings", "positions"]
+__all__ = ["MAX_KAMADA_KAWAI", "MAX_RELAXED", "crossings", "positions"]
 
 #: Most links laid out by Kamada–Kawai; a spring layout above.
 MAX_KAMADA_KAWAI = 300
+#: Most links whose crossing-free blend is evened out, and the rounds of it.
+MAX_RELAXED, _RELAX_ROUNDS = 60, 60
 
 
 def crossings(xy: np.ndarray, pairs: Sequence[tuple[int, int]]) -> int:
@@ -67,6 +70,59 @@ def _blend(planar: np.ndarray, even: np.ndarray, pairs: Sequence[tuple[int, int]
     return (1 - low) * a + low * b
 
 
+def _segments_cross(p: np.ndarray, r: np.ndarray, q: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Whether segments p→p+r cross segments q→q+t, element by element (inside both, not at an end)."""
+    denominator = r[:, 0] * t[:, 1] - r[:, 1] * t[:, 0]
+    gap = q - p
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = (gap[:, 0] * t[:, 1] - gap[:, 1] * t[:, 0]) / denominator
+        v = (gap[:, 0] * r[:, 1] - gap[:, 1] * r[:, 0]) / denominator
+    eps = 1e-9
+    return (np.abs(denominator) > 1e-12) & (u > eps) & (u < 1 - eps) & (v > eps) & (v < 1 - eps)
+
+
+def _relax(xy: np.ndarray, pairs: Sequence[tuple[int, int]], rounds: int = _RELAX_ROUNDS) -> np.ndarray:
+    """``xy`` (no crossing, median edge 1) evened out: node by node, a capped step along the spring
+    forces (edges pull towards length 1; nodes, and edges not at the node, push away), kept only
+    when none of the node's edges then crosses another."""
+    ends = np.asarray(sorted({(min(a, b), max(a, b)) for a, b in pairs if a != b}), dtype=int).reshape(-1, 2)
+    xy = xy.copy()
+    n = len(xy)
+    if not len(ends):
+        return xy
+    for round_ in range(rounds):
+        step = 0.08 * (1.0 - round_ / rounds) + 0.005
+        for i in range(n):
+            gap = xy[i] - xy
+            distance = np.maximum(np.linalg.norm(gap, axis=1), 1e-3)
+            force = (gap / distance[:, None] ** 2).sum(axis=0) * 0.3
+            mine = (ends[:, 0] == i) | (ends[:, 1] == i)
+            others = xy[np.where(ends[mine, 0] == i, ends[mine, 1], ends[mine, 0])]
+            along = others - xy[i]
+            length = np.maximum(np.linalg.norm(along, axis=1), 1e-9)[:, None]
+            force += (along * (length - 1.0) / length).sum(axis=0)
+            start, end = xy[ends[~mine, 0]], xy[ends[~mine, 1]]  # edges elsewhere push the node off
+            span = end - start
+            t = np.clip(((xy[i] - start) * span).sum(axis=1) / np.maximum((span * span).sum(axis=1), 1e-12), 0, 1)
+            off = xy[i] - (start + t[:, None] * span)
+            d = np.maximum(np.linalg.norm(off, axis=1), 1e-3)[:, None]
+            force += (off / d**2 * (d < 0.6)).sum(axis=0) * 0.2
+            size = float(np.linalg.norm(force))
+            if size < 1e-9:
+                continue
+            moved = xy.copy()
+            moved[i] = xy[i] + force / size * min(size, step)
+            own, rest = ends[mine], ends[~mine]
+            if len(rest) and len(own):
+                a, b = np.repeat(own, len(rest), axis=0), np.tile(rest, (len(own), 1))
+                shared = (a[:, :1] == b).any(axis=1) | (a[:, 1:] == b).any(axis=1)
+                p, q = moved[a[:, 0]], moved[b[:, 0]]
+                if np.any(_segments_cross(p, moved[a[:, 1]] - p, q, moved[b[:, 1]] - q) & ~shared):
+                    continue
+            xy = moved
+    return xy
+
+
 def positions(n: int, pairs: Sequence[tuple[int, int]]) -> np.ndarray:
     """(n, 2) positions of ``n`` nodes joined by ``pairs``, with as few crossings as found."""
     import networkx as nx  # lazily: only the drawing needs a layout
@@ -88,7 +144,8 @@ def positions(n: int, pairs: Sequence[tuple[int, int]]) -> np.ndarray:
     even = array(nx.kamada_kawai_layout(graph, pos=start))
     if crossings(even, pairs) == 0:
         return even
-    if embedding is not None:  # as far towards the even drawing as planarity allows
-        return _blend(embedding, even, pairs)
+    if embedding is not None:  # as far towards the even drawing as planarity allows, then evened out
+        blend = _blend(embedding, even, pairs)
+        return _relax(blend, pairs) if n <= MAX_RELAXED else blend
     default = array(nx.kamada_kawai_layout(graph))
     return default if crossings(default, pairs) < crossings(even, pairs) else even
