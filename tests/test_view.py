@@ -93,3 +93,34 @@ def test_near_decisions_are_listed_and_drawn(tmp_path: Path) -> None:
     assert root["data-near"] == "2"
     assert text.count("<li data-near=") == 2 and "shin-spring-joint&#x27;s axis" in text
     assert "within the tolerance" in text and "Within 0.001 rad: F_N 18, C_N 10" in text
+
+
+def test_tolerance_column_and_selection_hint_only_where_they_apply() -> None:
+    """The four-bar without a tolerance: no "within the tolerance" column nor line; with one given,
+    both. The delta (no self-stress): "none" and no hint about selecting one; the four-bar has it."""
+    from mechscrew.analysis.tolerance import DesignTolerance
+
+    four_bar = urdf_ext.load(MODELS / "four_bar.urdf")
+    bare = view.page(mechscrew.analyse(four_bar), four_bar).html
+    assert "within the tolerance" not in bare and "Within " not in bare
+    given = view.page(mechscrew.analyse(four_bar, tolerance=DesignTolerance(1e-3)), four_bar).html
+    assert "<th>within the tolerance</th>" in given and "Within 0.001 rad" in given
+    assert "Select one" in bare
+    delta = urdf_ext.load(MODELS / "delta.urdf")
+    text = view.page(mechscrew.analyse(delta), delta).html
+    section = text.split("Redundant constraints (self-stresses)</h2>")[1].split("<h2>")[0]
+    assert "<p>none</p>" in section and "Select one" not in section
+
+
+def test_the_3d_view_names_every_joint_and_link() -> None:
+    """The marks the page names on hover: each joint (type, whether it closes a loop) and each link,
+    at its joint's centre or its link's hub; the four-bar's loop joint is B."""
+    import json
+
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    text = view.page(mechscrew.analyse(model), model).html
+    marks = json.loads(text.split('<script id="scene-marks" type="application/json">')[1].split("</script>")[0])
+    joints = {m["name"]: m for m in marks if m["kind"] == "joint"}
+    assert sorted(joints) == sorted(model.joint_names)
+    assert [name for name, m in joints.items() if m["loop"]] == [lp.name for lp in model.loops]
+    assert sorted(m["name"] for m in marks if m["kind"] == "link") == sorted(b.name for b in model.bodies)
