@@ -73,7 +73,7 @@ GLUE = r"""
       viewer.set_dirty();
     };
     viewer.set_3d_pane_size = frame;  // MeshCat's own sizes the view by the window's height
-    frame();
+    // MeshCat calls it on its first animation frame and on every resize: no layout is forced here
   } catch (e) { record(e); }
   var stresses = document.querySelectorAll("li[data-stress]");
   document.querySelectorAll("li[data-near]").forEach(function (item) {
