@@ -47,6 +47,8 @@ _PAD, _HULL, _BEND = 8.0, 26.0, 22.0
 _NODE_FONT, _EDGE_FONT, _LINE = 11.0, 10.0, 1.3
 #: Median edge length to start from [px]; times the layout is spread (×1.2) to free the labels.
 _EDGE_PX, _SPREADS = 90.0, 30
+#: Least scale a graph is shown at to fit its column (below it, the column scrolls) [-].
+_SHRINK = 0.85
 #: Widest drawing laid out across [px]: a wider one is turned upright (a page scrolls down).
 _MAX_WIDTH = 1200.0
 #: Where along an edge its label may sit (curve parameter), best first.
@@ -224,7 +226,8 @@ def draw_graph(model: ClosedLoopModel, result: PoseResult) -> GraphDrawing:
     boxes = [Box(b.x - float(low[0]), b.y - float(low[1]), b.width, b.height) for b in boxes]
     shown = max(width, min(1.5 * width, 480.0))  # a small graph a little enlarged
     parts: list[str] = [f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {width:.0f} {height:.0f}" '
-                        f'style="width:{shown:.0f}px" class="graph" role="img" '
+                        f'style="width:{shown:.0f}px;max-width:100%;min-width:{_SHRINK * shown:.0f}px" '
+                        'class="graph" role="img" '
                         'aria-label="coupling graph">']
     blocks = _blocks(n, pairs)
     for k, block in enumerate(blocks):

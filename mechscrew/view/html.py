@@ -75,8 +75,9 @@ class Page:
     edges: int
 
 
-#: Widest graph drawn beside the report, under the 3D view [px]; a wider one spans the page.
-_BESIDE = 640.0
+#: Widest graph drawn beside the report, under the 3D view [px] (shrunk a little to fit, or
+#: scrolled); a wider one spans the page.
+_BESIDE = 1100.0
 
 
 def meshcat_bundle() -> Path:
