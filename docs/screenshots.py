@@ -1,4 +1,5 @@
-"""Remake the README's screenshots: ``mechscrew view`` pages shot by headless Chromium.
+"""Remake the README's screenshots: ``mechscrew view`` pages shot by headless Chromium
+(``cassie_page.png``, the README's opening, in a taller window than the others).
 
     python docs/screenshots.py
 

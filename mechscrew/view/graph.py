@@ -12,8 +12,10 @@
 
 The links' places come from :mod:`mechscrew.view.layout` (no crossing wherever the graph is
 planar); the labels from :mod:`mechscrew.view.labels`: no two labels overlap (the drawing is
-spread until each finds a free place), and none is shortened. The SVG is drawn at its natural
-size [px]: a large graph scrolls rather than shrinks its text.
+spread until each finds a free place), and none is shortened. The SVG is shown at its natural
+size [px] (a small one enlarged up to 1.5 times), shrunk to fit its column to 85 % at most: a
+larger graph scrolls rather than shrinks its text further. A drawing wider than 1200 px is
+turned upright.
 """
 
 from __future__ import annotations
