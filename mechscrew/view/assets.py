@@ -155,7 +155,10 @@ GLUE = r"""
       tip.hidden = false;
     });
     pane.addEventListener("mouseleave", function () { tip.hidden = true; });
+    var pressed = null;  // a drag (turning the view) is no click
+    pane.addEventListener("mousedown", function (event) { pressed = [event.clientX, event.clientY]; });
     pane.addEventListener("click", function (event) {
+      if (pressed && Math.hypot(event.clientX - pressed[0], event.clientY - pressed[1]) > 4) { return; }
       var mark = under(event);
       if (mark && mark.kind === "joint" && stressOf(mark.name)) { choose(stressOf(mark.name)); }
     });
