@@ -65,6 +65,7 @@ def main(args: argparse.Namespace) -> int:
     """``mechscrew map``: the exit code."""
     import numpy as np
 
+    from mechscrew import kinematics
     from mechscrew.analysis.map import connect as dask_connect
     from mechscrew.analysis.map.workspace import CHUNK as DEFAULT_CHUNK
     from mechscrew.analysis.map.workspace import MAX_SCATTERED, parse_grid, workspace_map
@@ -118,7 +119,8 @@ def main(args: argparse.Namespace) -> int:
                            timeout=args.connect_timeout, progress=console.shows_progress(args), tls=tls)
     if args.plot:
         try:
-            workspace_map_report.plot(result, args.plot)  # atomically, never through a link
+            units = {name: kinematics.coordinate_unit(model, name) for name in result.driven}
+            workspace_map_report.plot(result, args.plot, units)  # atomically, never through a link
         except OutputError as err:
             raise BadInputError(f"--plot {err}") from err
     emit(workspace_map_report.to_text(result))
