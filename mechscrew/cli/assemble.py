@@ -17,7 +17,7 @@ from mechscrew.io import output as _output
 from mechscrew.io.progress import progress_bar
 from mechscrew.report import assemble as report
 
-__all__ = ["AssembleInputError", "add", "add_parser", "main", "run"]
+__all__ = ["AssembleInputError", "add", "add_parser", "main", "page_tolerance", "run"]
 
 
 class AssembleInputError(MechscrewError):
@@ -60,6 +60,15 @@ def _numbers(text: str, option: str, form: str) -> list[float]:
     if len(values) not in (1, 2) or not all(math.isfinite(v) and v >= 0.0 for v in values):
         raise AssembleInputError(f"{option} {text}: expected {form}, finite numbers ≥ 0")
     return values
+
+
+def page_tolerance(text: str | None, option: str = "--assemble") -> AssemblyTolerance | None:
+    """``--assemble ANGLE[,LENGTH]`` of ``view`` and ``check --html``: the tolerance of the page's
+    assembly panel [rad, m] (``None`` when not given)."""
+    if text is None:
+        return None
+    values = _numbers(text, option, "ANGLE[,LENGTH] [rad, m]")
+    return AssemblyTolerance(values[0], values[1] if len(values) == 2 else None)
 
 
 def _tolerance(args: argparse.Namespace) -> AssemblyTolerance:

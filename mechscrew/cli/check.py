@@ -24,6 +24,7 @@ from mechscrew.ci.request import CheckRequest, CheckRun, ModelOptions, run
 from mechscrew.cli import options
 from mechscrew.cli.console import BadInputError, emit, naming, warn, warning
 from mechscrew.cli.hints import message
+from mechscrew.cli.view import add_assemble_option
 
 if TYPE_CHECKING:
     from mechscrew.ci import expectations
@@ -62,6 +63,7 @@ def add(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     check.add_argument("--verbose", action="store_true",
                        help="list every self-stress state (large mechanisms get a per-block summary)")
     check.add_argument("--html", metavar="FILE.html", help="also write the report as a page (see mechscrew view)")
+    add_assemble_option(check)
     check.add_argument("--isolated", action="store_true",
                        help="ignore the project's mechscrew.toml or [tool.mechscrew] (read from the current "
                        "folder or above it for the files given)")
@@ -146,7 +148,7 @@ def _one(args: argparse.Namespace, name: str, config: ProjectConfig | None) -> i
                               tolerance_given=args.tolerance is not None)
     warn(done.model)
     if args.html:
-        write_page(result.analysis, done.model, asked.options, args.html, "--html")
+        write_page(result.analysis, done.model, asked.options, args.html, "--html", assemble_text=args.assemble)
     emit(text)
     _unmet(result)
     return 0 if result.met else 1
@@ -161,6 +163,8 @@ def main(args: argparse.Namespace) -> int:
     from mechscrew.report import summary
 
     names = models(args.model)
+    if args.assemble is not None and not args.html:
+        raise BadInputError(f"--assemble {args.assemble}: the assembly panel is part of the page; add --html FILE.html")
     if args.html and len(names) != 1:
         raise BadInputError(f"--html {args.html}: a page shows one model; give one model, or drop --html")
     config = project(args)

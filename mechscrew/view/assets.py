@@ -16,6 +16,7 @@ STYLE = """
 body{font:14px/1.4 system-ui,sans-serif;margin:0;color:#222;background:#fafafa}
 main{display:grid;grid-template-columns:minmax(320px,1fr) 2fr;gap:12px;padding:12px}
 header{grid-column:1/3}h1{font-size:20px;margin:0}h2{font-size:15px;margin:12px 0 4px}
+.assembly .verdict{font-size:14px;font-weight:600}.assembly tr.top td{font-weight:600;background:#fde0dd}
 .verdict{font-size:16px;font-weight:600;margin:4px 0}.note{color:#8a5300}.source{color:#666;font-size:12px}
 table{border-collapse:collapse}td{padding:1px 10px 1px 0}td.n{text-align:right;font-variant-numeric:tabular-nums}
 ol{padding-left:22px;margin:0}li{cursor:pointer;padding:2px 4px;border-radius:3px}

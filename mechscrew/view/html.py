@@ -35,12 +35,15 @@ from mechscrew import kinematics
 from mechscrew.analysis.tolerance import DesignTolerance
 from mechscrew.exceptions import MechscrewError
 from mechscrew.report import check as report
+from mechscrew.report.opening import sentence
+from mechscrew.view.assemble import assemble_panel
 from mechscrew.view.assets import GLUE, STYLE
 from mechscrew.view.graph import draw_graph
 from mechscrew.view.scene import scene
 from mechscrew.view.sweep import sweep_panel
 
 if TYPE_CHECKING:
+    from mechscrew.analysis.assemble import Assembly
     from mechscrew.analysis.check import Analysis
     from mechscrew.analysis.near import Decision
     from mechscrew.analysis.sweep import Sweep
@@ -132,13 +135,15 @@ def _near_items(near: Sequence[Decision]) -> list[str]:
 
 
 def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
-         visuals: Sequence[Visual] = ()) -> Page:
+         visuals: Sequence[Visual] = (), assembly: Assembly | None = None) -> Page:
     """The page of ``analysis`` (of ``model``), at its analysed configuration.
 
     Args:
         analysis: The check's result.
         model: The mechanism.
         sweep: A sweep of the same model: its chart, and each sample selectable in 3D.
+        assembly: An assembly assessment of the same model (:func:`mechscrew.assemble`): its
+            misfit histogram and the redundancies that take the misfit, the largest highlighted.
         visuals: The description's link geometry (:func:`urdf_ext.visuals.read_visuals`).
     """
     bundle = meshcat_bundle().read_text(encoding="utf-8")
@@ -186,7 +191,8 @@ def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
         "<!doctype html>", '<html lang="en"><head><meta charset="utf-8">',
         f"<title>mechscrew: {title}</title><style>{STYLE}</style></head><body>",
         f'<main id="mechscrew" {root}>',
-        f'<header><h1>{title}</h1><p class="verdict">{html.escape(report.verdict(counts))}</p>',
+        f'<header><h1>{title}</h1><p class="verdict">{html.escape(sentence(analysis))}</p>',
+        f'<p class="note">In Davies\' terms: {html.escape(report.verdict(counts))}</p>',
         *(f'<p class="note">{html.escape(n)}</p>' for n in notes),
         f'<p class="source">{html.escape(analysis.source)} · λ = {fields["lambda"]}</p></header>',
         '<section class="report"><h2>Counts</h2><table>', rows, "</table>",
@@ -197,6 +203,7 @@ def page(analysis: Analysis, model: ClosedLoopModel, sweep: Sweep | None = None,
            "drawn in 3D; a red ball marks the point its force line passes through.</p>"] if stresses
           else ["<p>none</p>"]),
         "<h2>Idle freedoms</h2>", f"<ol>{''.join(idle)}</ol>" if idle else "<p>none</p>",
+        *([] if assembly is None else [assemble_panel(assembly)]),
         *([] if not near else ["<h2>Near the tolerance</h2>", f"<ol>{''.join(_near_items(near))}</ol>",
                                '<p class="legend">Gold arrows in 3D: the change that makes each exact.</p>']),
         "</section>",
