@@ -117,6 +117,7 @@ def test_sixty_four_loop_chain(tmp_path) -> None:
     assert np.max(np.abs(residuals.residual)) < 1e-9
 
 
+@pytest.mark.slow
 def test_deeper_than_the_native_stack(tmp_path) -> None:
     """4,000 levels crash Pinocchio's recursive URDF builder on an 8 MB stack; the loader's thread has room."""
     path = tmp_path / "chain_4000.urdf"

@@ -41,6 +41,7 @@ def _run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str,
 
 
 @needs_robots
+@pytest.mark.slow
 def test_no_output_of_the_whole_cli_shows_a_path_of_this_machine(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
     """Every command, format, warning and error, run from another folder: names as the user gave them."""

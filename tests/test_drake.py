@@ -196,6 +196,7 @@ def _strandbeest() -> Path:
     return path
 
 
+@pytest.mark.slow
 def test_strandbeest_counts() -> None:
     """Drake's Strandbeest: 6 leg pairs on one crank, closed by 36 ball constraints, free over a welded floor.
 
@@ -228,6 +229,7 @@ def test_strandbeest_counts() -> None:
     assert (c.gruebler_mobility, c.mobility, c.redundant_constraints, c.idle) == (-29, 7, 36, 0)
 
 
+@pytest.mark.slow
 def test_strandbeest_check_close_cli(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["check", "--close", "--format", "json", str(_strandbeest())]) in (0, 1)
     out = capsys.readouterr().out

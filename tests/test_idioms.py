@@ -125,6 +125,7 @@ def workdir(tmp_path_factory: pytest.TempPathFactory) -> Path:
 @settings(max_examples=24, deadline=None, derandomize=True, database=None, phases=[Phase.explicit, Phase.generate],
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(data=st.data())
+@pytest.mark.slow
 def test_idiom_invariance(kind: str, data: st.DataObject, workdir: Path) -> None:
     """A model rewritten by ``kind`` composed with up to two other rewritings keeps its answers."""
     model = data.draw(st.sampled_from(_applicable(kind)), label="model")
@@ -146,6 +147,7 @@ def test_idiom_invariance(kind: str, data: st.DataObject, workdir: Path) -> None
 
 
 @pytest.mark.parametrize("kind", [_marked(k) for k in ALL_KINDS])
+@pytest.mark.slow
 def test_every_model(kind: str, workdir: Path) -> None:
     """Every bundled loop model the rewriting applies to, rewritten by it alone (three seeds), keeps its answers."""
     failures = []
@@ -306,6 +308,7 @@ def test_weld_is_one_body(chord: str, workdir: Path) -> None:
 NO_EQUALITY = {"prismatic", "cylindrical", "universal", "planar", "sphere_cylinder", "point_contact", "helical"}
 
 
+@pytest.mark.slow
 def test_default_mjcf_export_keeps_the_motion(workdir: Path) -> None:
     """``to_mjcf`` as a user runs it (the file's tree, the independent rows only) keeps F_N, or refuses.
 

@@ -107,6 +107,7 @@ def random_mechanisms(draw) -> MechanismSpec:
 
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(spec=random_mechanisms(), seed=st.integers(0, 10**6))
+@pytest.mark.slow
 def test_random_mechanisms_invariant(spec, seed, tmp_path) -> None:
     chords = [j.name for j in spec.joints[len(spec.links) - 1 :]]
     reference = _key(spec, tmp_path, chords=chords)

@@ -139,6 +139,7 @@ def _one_line_error(capfd: pytest.CaptureFixture[str], path: Path, *needles: str
     return lines[0]
 
 
+@pytest.mark.slow
 def test_corpus_present() -> None:
     if not FILES:
         pytest.skip(f"shared Menagerie corpus not found at {MENAGERIE}")

@@ -297,6 +297,7 @@ def test_cassie_reduced_plantar_loops() -> None:
     assert all(d.near for d in planarity(0.2))
 
 
+@pytest.mark.slow
 def test_sweep_reports_near_singular_stretches(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """The parallelogram folds flat at O = 2π/3 (and 5π/3 from its start): the distance to the singular
     state goes to zero there, and with a tolerance the stretch around it is reported and located."""

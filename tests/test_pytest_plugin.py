@@ -207,6 +207,7 @@ def test_xacro_description_with_package_paths_and_arguments(pytester: pytest.Pyt
     result.stdout.fnmatch_lines(["*names a package mechscrew was not given; pass --package-path arm_description=DIR*"])
 
 
+@pytest.mark.slow
 def test_configuration_cannot_widen_what_xacro_reads(pytester: pytest.Pytester) -> None:
     """``package_paths = { evil = "/" }`` is a collection error naming the fix; the command line's
     --mechscrew-allow-package-path allows a folder outside, and trust_xacro is the command line's only."""

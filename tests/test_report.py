@@ -49,6 +49,7 @@ CHAIN = Path(__file__).resolve().parents[2] / "shared/data/urdfplus/four_bar_cha
 
 
 @pytest.mark.skipif(not CHAIN.exists(), reason="the shared four-bar corpus is not here")
+@pytest.mark.slow
 def test_many_states_are_summarised_per_block(capsys: pytest.CaptureFixture[str]) -> None:
     """60 four-bars of one-freedom joints (a floating base) at a folded pose: the motion rank is 120 = 60 × 2
     (each loop's four twists span 2), so each loop has C_N = 6 − 2 = 4, 240 in all, printed as one

@@ -50,6 +50,7 @@ def test_robot_by_name(name: str) -> None:
     assert not analysis.singular
 
 
+@pytest.mark.slow
 def test_robots_command_lists_loops(capsys) -> None:
     assert main(["robots"]) == 0
     out = capsys.readouterr().out

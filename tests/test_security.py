@@ -146,6 +146,7 @@ BOMBS = {
 
 
 @pytest.mark.parametrize("name", sorted(BOMBS))
+@pytest.mark.slow
 def test_xacro_bombs_are_one_line_within_bounds(tmp_path: Path, name: str) -> None:
     path = BOMBS[name](tmp_path)
     run = run_cli("check", str(path))

@@ -33,6 +33,7 @@ def _kinds(s: Suggestion) -> dict[str, str]:
     return {c.joint: c.after for c in s.changes}
 
 
+@pytest.mark.slow
 def test_slider_crank_rrrp_suggestions() -> None:
     """RRRP (3 redundant): RSRC-type and RSUP-type answers with 3 added freedoms, each
     verified C_N = 0, mobility 1, no idle; RSSP only as one that adds an idle freedom."""
@@ -75,6 +76,7 @@ def test_table_on_frictionless_feet() -> None:
     assert "only removing a support does" in text
 
 
+@pytest.mark.slow
 def test_written_suggestions_recheck(tmp_path: Path) -> None:
     result = suggest(urdf_ext.load(MODELS / "slider_crank_rrrp.urdf"), limit=2, write=tmp_path)
     for s in result.suggestions:
@@ -86,6 +88,7 @@ def test_written_suggestions_recheck(tmp_path: Path) -> None:
         assert (c.redundant_constraints, c.mobility) == (0, 1)
 
 
+@pytest.mark.slow
 def test_cli_suggest_json(capsys) -> None:
     assert main(["suggest", str(MODELS / "slider_crank_rrrp.urdf"), "--format", "json", "--limit", "3"]) == 0
     data = json.loads(capsys.readouterr().out)
@@ -324,6 +327,7 @@ def _change_sets(result: mechscrew.Suggestions) -> list[list[tuple[str, str]]]:
     return [sorted((c.joint, c.after) for c in s.changes) for s in result.suggestions]
 
 
+@pytest.mark.slow
 def test_suggest_on_a_floating_base(tmp_path: Path) -> None:
     """The free base is the world of the mechanism: C_N 3 as with the base fixed, mobility
     1 + 6 = 7; the same change sets (the free joint is in no loop: it adds its 6 freedoms to
@@ -348,6 +352,7 @@ def test_suggest_on_a_floating_base(tmp_path: Path) -> None:
     assert "Floating base (free)" in to_text(floating)
 
 
+@pytest.mark.slow
 def test_cli_suggest_floating_and_fixed(capsys) -> None:
     """--floating gives a file's root a free-flyer (kept as the world), --fixed keeps it fixed:
     the same 3 redundancies and change sets, mobility 7 against 1."""
@@ -427,6 +432,7 @@ def test_suggest_changes_a_planar_pair(tmp_path: Path, writing: str) -> None:
     assert normal is not None and abs(abs(normal[2]) - 1.0) < 1e-12  # the point contact keeps E's normal
 
 
+@pytest.mark.slow
 def test_suggest_cassie_free_base_and_fixed(capsys) -> None:
     """example-robot-data's cassie (free-flyer pelvis, 6 loops, 10 gear couplings): C_N 8, mobility 16.
 
@@ -622,6 +628,7 @@ def _four_bars(path: Path, count: int) -> Path:
     return path
 
 
+@pytest.mark.slow
 def test_independent_loops_are_screened_apart(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Each block of loops is screened on its own joints (20 independent four-bars took 130 s,
     each change set counted on the whole mechanism; now 19 s, 40 in 38 s): the idle search of a

@@ -85,6 +85,7 @@ def test_bad_plot_suffix(capsys) -> None:
     assert ".png or .svg" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_unclosed_samples_are_null_in_json_and_empty_in_csv(capsys) -> None:
     """four_bar's rocker D cannot turn round: of 30 samples over a turn, 18 do not close (never -1)."""
     from mechscrew import load, sweep

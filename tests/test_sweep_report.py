@@ -57,6 +57,7 @@ def test_the_text_says_which_samples_are_open_as_given() -> None:
     assert [float(r[7]) for r in rows[1:]] == pytest.approx(list(result.residual[1:]), rel=1e-2)
 
 
+@pytest.mark.slow
 def test_a_sweep_that_cannot_close_is_not_called_open() -> None:
     """four_bar's rocker D cannot turn round: closed by continuation, the samples out of reach are 'closure
     fails', have no residual, and no sentence calls them open."""

@@ -22,7 +22,8 @@ from .conftest import MODELS
 pytest.importorskip("meshcat", reason="the page needs the view extra (meshcat)")
 if browser.chromium() is None and os.environ.get("MECHSCREW_REQUIRE_BROWSER"):
     pytest.fail("MECHSCREW_REQUIRE_BROWSER is set but no Chromium is installed", pytrace=False)
-pytestmark = pytest.mark.skipif(browser.chromium() is None, reason="no Chromium here (apt-get install chromium)")
+pytestmark = [pytest.mark.browser,
+              pytest.mark.skipif(browser.chromium() is None, reason="no Chromium here (apt-get install chromium)")]
 
 
 def _canvas(page: Path, tmp_path: Path) -> np.ndarray:

@@ -35,6 +35,7 @@ def test_delta_idle_groups_are_outlined() -> None:
     assert drawing.svg.count('class="edge loop"') == 5
 
 
+@pytest.mark.slow
 def test_forty_loop_chain_is_drawn_block_by_block(tmp_path: Path) -> None:
     """40 four-bars, each on the crank of the previous: 40 shaded blocks, every joint drawn,
     and the whole page (viewer bundle included) far under 20 MB."""

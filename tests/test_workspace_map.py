@@ -57,6 +57,7 @@ def test_four_bar_toggle_cells_are_actuation_singular_where_the_closed_form_puts
     assert np.allclose(np.sin(result.q), np.sin(line.q), atol=1e-7)
 
 
+@pytest.mark.slow
 def test_triple_rocker_crank_closes_exactly_within_its_dead_centres(tmp_path: Path) -> None:
     """Crank 1, coupler 1, rocker 1.2, ground 2 (not Grashof): the crank reaches |θ| ≤ θ*, where
     |AD|² = 1 + 4 − 4 cos θ* = (1 + 1.2)²; beyond, the configurations are not closable."""
@@ -209,6 +210,7 @@ if __name__ == "__main__":
 """
 
 
+@pytest.mark.slow
 def test_two_workers_give_the_serial_map_bit_for_bit(tmp_path: Path) -> None:
     """Five chunks of one grid line each on a 2-worker LocalCluster, in a child process with a
     time limit (a cluster that does not start cannot hang the suite)."""

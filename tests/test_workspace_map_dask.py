@@ -50,6 +50,7 @@ def _same(a: mechscrew.WorkspaceMap, b: mechscrew.WorkspaceMap) -> None:
     assert a.generic == b.generic and a.shape == b.shape and a.driven == b.driven
 
 
+@pytest.mark.slow
 def test_a_map_on_an_existing_scheduler_is_the_serial_one_bit_for_bit(tsai: urdf_ext.ClosedLoopModel,
                                                                       cluster: object, tmp_path: Path) -> None:
     address = cluster.scheduler_address  # type: ignore[attr-defined]
@@ -71,6 +72,7 @@ def _closed_port() -> int:
         return int(probe.getsockname()[1])
 
 
+@pytest.mark.slow
 def test_an_unreachable_scheduler_is_one_line_within_the_timeout(tsai: urdf_ext.ClosedLoopModel, tmp_path: Path,
                                                                  capsys: pytest.CaptureFixture[str]) -> None:
     address = f"tcp://127.0.0.1:{_closed_port()}"
@@ -92,6 +94,7 @@ def test_an_unreachable_scheduler_is_one_line_within_the_timeout(tsai: urdf_ext.
 
 
 @pytest.mark.parametrize("address", ["garbage", "unreachable"])
+@pytest.mark.slow
 def test_a_bad_scheduler_leaves_one_line_to_the_end_of_the_process(address: str, tmp_path: Path) -> None:
     """In a process of its own, to see what a half-made Client's finaliser prints at exit: nothing."""
     if address == "unreachable":
@@ -205,6 +208,7 @@ class _Loopback:
 
 @pytest.mark.parametrize("reply", [None, b"\xff" * 4096, (2**61).to_bytes(8, "little") * 64],
                          ids=["silent", "garbage", "huge-frame"])
+@pytest.mark.slow
 def test_a_server_that_is_no_scheduler_is_one_line_within_the_timeout(reply: bytes | None, tmp_path: Path) -> None:
     """distributed's own timeout bounds the TCP connection, not the handshake: a silent server
     kept mechscrew waiting 40-105 s; a garbage reply ended in a MemoryError traceback."""
@@ -241,6 +245,7 @@ def _certificates(folder: Path) -> None:
                  "-out", f"{name}.pem", "-days", "2", cwd=folder)
 
 
+@pytest.mark.slow
 def test_a_tls_scheduler_with_dasks_security(tsai: urdf_ext.ClosedLoopModel, tmp_path: Path,
                                              capsys: pytest.CaptureFixture[str]) -> None:
     import logging

@@ -75,6 +75,7 @@ def test_leaked_native_output_is_unclean() -> None:
     assert _classify(0, "out", "", " ** On entry to DLASCL parameter number 4", "")[0] == "unclean"
 
 
+@pytest.mark.slow
 def test_fuzz_outcomes_are_clean(request: pytest.FixtureRequest) -> None:
     budget = _budget(request.config)
     result = run_many(budget, seed_value=int(os.environ.get("MECHSCREW_FUZZ_SEED", "0")), time_limit=20.0)

@@ -1,0 +1,1 @@
+"""Tests of the urdf_ext modules, one file per module."""
