@@ -62,7 +62,8 @@ def test_the_jacobians_are_the_finite_differences_away_from_the_pose(name: str) 
 
 def test_a_planar_tree_joint_is_stepped_as_pinocchio_integrates_it(tmp_path: Path,
                                                                    capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["suggest", "slider_crank_rrrp", "--write", str(tmp_path)]) == 0
+    # The first 20 suggestions hold planar pairs among them.
+    assert main(["suggest", "slider_crank_rrrp", "--limit", "20", "--write", str(tmp_path)]) == 0
     capsys.readouterr()
     planar = [f for f in sorted(tmp_path.glob("*.urdf")) if 'type="planar"' in f.read_text()]
     assert planar

@@ -8,6 +8,8 @@ named by the Poinsot axis of the wrench it carries there.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from mechscrew.davies.decompose import Decomposition
@@ -18,7 +20,7 @@ from mechscrew.davies.result import Redundancy
 from mechscrew.davies.screws import ScrewAxis, screw_axis
 from urdf_ext import ClosedLoopModel
 
-__all__ = ["FAR", "physical_wrench", "readable_axis", "self_stresses"]
+__all__ = ["FAR", "physical_wrench", "pivoted_basis", "readable_axis", "self_stresses"]
 
 #: A wrench whose moment about the mechanism's centre exceeds FAR × L × its force is shown as the
 #: couple it nearly is (a huge pitch, or a force far away) [-].
@@ -52,8 +54,9 @@ def _rref_basis(null: np.ndarray, order: np.ndarray, tol: float = 1e-9) -> tuple
     return basis, pivots
 
 
-def _pivoted_basis(null: np.ndarray, order: np.ndarray, share: float = 0.1) -> np.ndarray:
-    """Reduced basis of a null space with well-conditioned pivots.
+def pivoted_basis(null: np.ndarray, order: Sequence[int] | np.ndarray, share: float = 0.1
+                  ) -> tuple[np.ndarray, list[int]]:
+    """Reduced basis of a null space with well-conditioned pivots, and the pivot rows.
 
     As :func:`_rref_basis`, each column gets 1 at its own pivot row and 0 at the others'.
     The pivot is the first row of ``order`` whose entry is at least ``share`` of the
@@ -61,6 +64,7 @@ def _pivoted_basis(null: np.ndarray, order: np.ndarray, share: float = 0.1) -> n
     geometry would turn it into a huge, unreadable wrench).
     """
     basis = null.copy()
+    pivots: list[int] = []
     k = 0
     while k < basis.shape[1]:
         free = basis[:, k:]
@@ -80,8 +84,9 @@ def _pivoted_basis(null: np.ndarray, order: np.ndarray, share: float = 0.1) -> n
         for other in range(basis.shape[1]):
             if other != k:
                 basis[:, other] -= basis[row, other] * basis[:, k]
+        pivots.append(row)
         k += 1
-    return basis
+    return basis, pivots
 
 
 def _canonical(wrenches: np.ndarray, owners: np.ndarray) -> np.ndarray:
@@ -157,7 +162,7 @@ def _localised(graph: CouplingGraph, block: object, matrix: np.ndarray, cols: np
             continue
         full = np.zeros((owners.size, null.shape[1]))
         full[cols[local]] = null
-        reduced = _pivoted_basis(full, search[np.isin(owners[search], edges)])
+        reduced, _ = pivoted_basis(full, search[np.isin(owners[search], edges)])
         candidates.append((int(edges.size), reduced))
     chosen: list[np.ndarray] = []
     for _, group in sorted(candidates, key=lambda item: item[0]):
@@ -172,7 +177,7 @@ def _localised(graph: CouplingGraph, block: object, matrix: np.ndarray, cols: np
             rest -= q @ (q.T @ rest)
         u, sigma, _ = np.linalg.svd(rest, full_matrices=False)
         rest = u[:, : c_n - len(chosen)]
-        reduced = _pivoted_basis(rest, search)
+        reduced, _ = pivoted_basis(rest, search)
         chosen += [reduced[:, k] for k in range(reduced.shape[1])]
     return chosen
 

@@ -21,7 +21,7 @@ import numpy as np
 
 from mechscrew.analysis.assemble.chain import Chain
 from mechscrew.davies.screws import ScrewAxis
-from mechscrew.davies.stresses import readable_axis
+from mechscrew.davies.stresses import pivoted_basis, readable_axis
 
 __all__ = ["StateBasis", "state_basis"]
 
@@ -55,30 +55,6 @@ class StateBasis:
         return np.asarray(solution.T)
 
 
-def _reduced(null: np.ndarray, share: float = 0.1) -> tuple[np.ndarray, list[int]]:
-    """Reduced basis of a column space: each column 1 at its pivot row, 0 at the others'; rows
-    searched per loop, translations first, the pivot the first row with at least ``share`` of the
-    largest entry left."""
-    basis = null.copy()
-    loops = basis.shape[0] // 6
-    order = [6 * i + c for i in range(loops) for c in (3, 4, 5, 0, 1, 2)]
-    pivots: list[int] = []
-    for k in range(basis.shape[1]):
-        rest = basis[:, k:]
-        largest = float(np.abs(rest[order]).max(initial=0.0))
-        chosen = next((row for row in order if row not in pivots and np.abs(rest[row]).max() >= share * largest), None)
-        if chosen is None or largest <= 0.0:
-            break
-        c = k + int(np.argmax(np.abs(rest[chosen])))
-        basis[:, [k, c]] = basis[:, [c, k]]
-        basis[:, k] /= basis[chosen, k]
-        for other in range(basis.shape[1]):
-            if other != k:
-                basis[:, other] -= basis[chosen, other] * basis[:, k]
-        pivots.append(chosen)
-    return basis, pivots
-
-
 def state_basis(chain: Chain, stresses: np.ndarray, tree_names: dict[int, str]) -> StateBasis:
     """The reduced self-stress basis of a nominal mechanism.
 
@@ -89,7 +65,8 @@ def state_basis(chain: Chain, stresses: np.ndarray, tree_names: dict[int, str]) 
     """
     if stresses.shape[1] == 0:
         return StateBasis(np.zeros((stresses.shape[0], 0)), (), (), (), ())
-    basis, pivots = _reduced(stresses)
+    loops = stresses.shape[0] // 6  # pivots searched per loop, translations first
+    basis, pivots = pivoted_basis(stresses, [6 * i + c for i in range(loops) for c in (3, 4, 5, 0, 1, 2)])
     basis = basis / np.linalg.norm(basis, axis=0)
     frames = chain.loop_frames()  # (L, 4, 4) loop-joint frames, nominal pose
     length = chain.length
