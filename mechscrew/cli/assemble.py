@@ -8,14 +8,14 @@ from __future__ import annotations
 import argparse
 import math
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from mechscrew.analysis.assemble import MAX_SAMPLES, AssemblyTolerance, assemble, read_tolerances
+from mechscrew.analysis.assemble.limits import MAX_SAMPLES
 from mechscrew.cli import console, options
-from mechscrew.exceptions import MechscrewError, OutputError
-from mechscrew.io import output as _output
-from mechscrew.io.progress import progress_bar
-from mechscrew.report import assemble as report
+from mechscrew.exceptions import MechscrewError
+
+if TYPE_CHECKING:
+    from mechscrew.analysis.assemble import AssemblyTolerance
 
 __all__ = ["AssembleInputError", "add", "add_parser", "main", "page_tolerance", "run"]
 
@@ -65,6 +65,8 @@ def _numbers(text: str, option: str, form: str) -> list[float]:
 def page_tolerance(text: str | None, option: str = "--assemble") -> AssemblyTolerance | None:
     """``--assemble ANGLE[,LENGTH]`` of ``view`` and ``check --html``: the tolerance of the page's
     assembly panel [rad, m] (``None`` when not given)."""
+    from mechscrew.analysis.assemble import AssemblyTolerance
+
     if text is None:
         return None
     values = _numbers(text, option, "ANGLE[,LENGTH] [rad, m]")
@@ -72,6 +74,8 @@ def page_tolerance(text: str | None, option: str = "--assemble") -> AssemblyTole
 
 
 def _tolerance(args: argparse.Namespace) -> AssemblyTolerance:
+    from mechscrew.analysis.assemble import AssemblyTolerance, read_tolerances
+
     base = None
     if args.tolerance is not None:
         values = _numbers(args.tolerance, "--tolerance", "ANGLE[,LENGTH] [rad, m]")
@@ -86,6 +90,12 @@ def _tolerance(args: argparse.Namespace) -> AssemblyTolerance:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``assemble`` with parsed options; returns the exit code."""
+    from mechscrew.analysis.assemble import assemble
+    from mechscrew.exceptions import OutputError
+    from mechscrew.io import output as _output
+    from mechscrew.io.progress import progress_bar
+    from mechscrew.report import assemble as report
+
     tolerance = _tolerance(args)
     if not 1 <= args.samples <= MAX_SAMPLES:
         raise AssembleInputError(f"--samples {args.samples}: give 1 to {MAX_SAMPLES:,} builds")

@@ -34,12 +34,10 @@ import numpy as np
 
 from mechscrew.exceptions import ConfigurationError
 
-__all__ = ["BLOCK", "MAX_FILE_BYTES", "MAX_SAMPLES", "AssemblyTolerance", "draw", "read_tolerances", "sigmas"]
+__all__ = ["BLOCK", "MAX_FILE_BYTES", "AssemblyTolerance", "draw", "read_tolerances", "sigmas"]
 
 #: Samples drawn from one generator [-].
 BLOCK = 1024
-#: Most samples of one assessment [-].
-MAX_SAMPLES = 10_000_000
 #: Largest sidecar file read for its tolerances [bytes] (as urdf_ext reads sidecars).
 MAX_FILE_BYTES = 1024 * 1024
 

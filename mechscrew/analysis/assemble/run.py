@@ -23,6 +23,7 @@ import numpy as np
 from mechscrew.analysis.assemble import errors as draws
 from mechscrew.analysis.assemble.chain import Chain
 from mechscrew.analysis.assemble.first_order import Prediction, predict
+from mechscrew.analysis.assemble.limits import MAX_SAMPLES
 from mechscrew.analysis.assemble.misfit import Nominal, assemble_stack, nominal
 from mechscrew.analysis.assemble.result import (
     Assembly,
@@ -238,8 +239,8 @@ def assemble(
         ConfigurationError: An unsupported joint, or ``compare`` with other joints.
     """
     tol = _tolerance(tolerance)
-    if isinstance(samples, bool) or not isinstance(samples, int) or not 1 <= samples <= draws.MAX_SAMPLES:
-        raise ValueError(f"samples {samples!r} must be a whole number from 1 to {draws.MAX_SAMPLES:,}")
+    if isinstance(samples, bool) or not isinstance(samples, int) or not 1 <= samples <= MAX_SAMPLES:
+        raise ValueError(f"samples {samples!r} must be a whole number from 1 to {MAX_SAMPLES:,}")
     models = [model] + ([compare] if compare is not None else [])
     chains = tuple(Chain(m, _pose(m)) for m in models)
     first = chains[0]
