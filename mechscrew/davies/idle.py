@@ -45,7 +45,7 @@ from mechscrew.davies.common_motion import ball_centres, coaxial, common_rotatio
 from mechscrew.davies.graph import CouplingGraph
 from mechscrew.davies.idle_groups import REACH, Candidate, candidate_groups
 from mechscrew.davies.spin import spin_basis
-from mechscrew.utils import DEFAULT, Tolerances
+from mechscrew.utils import DEFAULT, Tolerances, cross
 
 __all__ = ["REACH", "IdleGroup", "IdleSearch", "intersection_matrix", "spin_basis"]
 
@@ -208,6 +208,8 @@ class IdleSearch:
             [[joints[tuple(int(f) for f in span)] for span in self.groups[i].spans] for i in members], dtype=int))
             for members in by_size.values()]
         self._coupled = [self._coupling_rows(g) for g in self.groups]
+        self._pairs_capped = all(len(self.groups[i].spans) == 2 and self.groups[i].structural == 1
+                                 for i in self._balls)
         # Groups bounded by one-freedom joints only (and no coupling) are decided on their unit
         # twists: the freedoms they take, and each such group's (k,) positions among them.
         self._line_shapes = {widths for widths, members in shapes.items() if all(w == 1 for w in widths)
@@ -302,9 +304,14 @@ class IdleSearch:
         # Each group's rank is decided against the size of its own joints' twists, so that
         # links elsewhere in the model change no decision.
         if self._ball_groups:
-            centres, valid_joint = ball_centres(twists, self._ball_spans)
+            # Capped, a pair of balls with one structural spin counts it wherever both balls' axes are
+            # independent (centres apart: about their line; together: every rotation, capped to one),
+            # so the centres are needed only for uncapped counts.
+            lean = capped and self._pairs_capped and bool(np.isfinite(twists).all())
+            centres, valid_joint = (None, _independent_axes(twists, self._ball_spans)) if lean else \
+                ball_centres(twists, self._ball_spans)
             for balls, joints in self._ball_groups:
-                out[:, balls] = common_rotations(centres[:, joints], tol.joint)
+                out[:, balls] = 1 if centres is None else common_rotations(centres[:, joints], tol.joint)
                 held = np.all(valid_joint[:, joints], axis=2)  # (N, m) the closed form holds
                 for i, valid in zip(balls.tolist(), held.T, strict=True):
                     if valid.all():
@@ -344,11 +351,14 @@ class IdleSearch:
 
     def counts(self, twists: np.ndarray, tol: Tolerances | None = None) -> np.ndarray:
         """(N,) idle freedoms: the dimension of the span of every group's idle motions."""
-        raw = self.nullities(twists, tol, capped=False)
-        nullity = np.minimum(raw, self._caps[None, :])
+        raw: np.ndarray | None = None
         if self._local:  # rule (e) at each pose: the spins among the motions
+            raw = self.nullities(twists, tol, capped=False)
+            nullity = np.minimum(raw, self._caps[None, :])
             for k, i in zip(*np.nonzero(nullity), strict=True):
                 nullity[k, i] = min(self._spins(twists[k], int(i), int(raw[k, i]))[1], int(self._caps[i]))
+        else:
+            nullity = self.nullities(twists, tol)
         total = nullity.sum(axis=1)
         # Groups that share a boundary freedom may share motions ({a}, {b} and {a, b} on
         # three coaxial joints): where two such groups both move, take the span's rank.
@@ -362,8 +372,9 @@ class IdleSearch:
                 np.add.at(holders, (np.arange(rows.size)[:, None], self._member_freedom[None, :]),
                           active[rows][:, self._member_group].astype(np.int32))
                 clash[rows] = np.any(holders > 1, axis=1)
-        for k in np.flatnonzero(clash):
-            total[k] = self.basis(twists[k], raw[k]).shape[1]
+        for k in np.flatnonzero(clash):  # (the uncapped nullities, pose by pose: each pose's are its own)
+            exact = raw[k] if raw is not None else self.nullities(twists[k:k + 1], tol, capped=False)[0]
+            total[k] = self.basis(twists[k], exact).shape[1]
         return total
 
     def motions(self, twists: np.ndarray, nullity: np.ndarray | None = None
@@ -399,3 +410,11 @@ class IdleSearch:
         stacked = np.hstack([m for _, m, _ in found])
         u, sigma, _ = np.linalg.svd(stacked, full_matrices=False)
         return u[:, : int(np.sum(sigma > 1e-6 * sigma[0]))]
+
+
+def _independent_axes(twists: np.ndarray, spans: np.ndarray) -> np.ndarray:
+    """(N, J) whether each ball joint's three axes are independent (|det ω| > 0), as
+    :func:`~mechscrew.davies.common_motion.ball_centres` decides it, without the centres."""
+    omega = np.moveaxis(twists[:, :3][:, :, spans], 1, 2)  # (N, J, 3, 3)
+    axes = [omega[..., i] for i in range(3)]
+    return np.abs(np.sum(axes[0] * cross(axes[1], axes[2]), axis=-1)) > 1e-6
