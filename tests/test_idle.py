@@ -165,3 +165,21 @@ def test_coaxial_test_agrees_with_the_intersection(tmp_path: Path) -> None:
                 assert nullity[k, i] == expected, (model.name, i, k)
                 moving += int(expected)
     assert moving > 0  # the coaxial revolutes do turn
+
+
+def test_ball_pairs_count_as_their_centres_decide() -> None:
+    # Capped counts skip the centres of balls in pairs with one structural spin: the same count as
+    # the uncapped closed form, capped, at poses away from the reference too.
+    for name in ("delta", "gough_stewart_6sps"):
+        model = urdf_ext.load(MODELS / f"{name}.urdf")
+        pipeline = Pipeline(model)
+        rng = np.random.default_rng(3)
+        qs = np.stack([kinematics.perturb(model, model.q_ref, rng, 0.3) for _ in range(20)])
+        twists = pipeline.scaled(kinematics.screws(model, qs))
+        search = pipeline.idle
+        assert search._pairs_capped, name
+        uncapped = search.nullities(twists, capped=False)
+        assert set(np.unique(uncapped[:, search._balls]).tolist()) <= {1, 3}
+        expected = np.minimum(uncapped, search._caps[None, :])
+        assert np.array_equal(search.nullities(twists), expected), name
+        assert np.array_equal(search.counts(twists), expected.sum(axis=1)), name

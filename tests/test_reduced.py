@@ -85,3 +85,16 @@ def test_stack_independence_is_read_off_the_blocks_plans(name: str, alone: bool)
     pipeline = Pipeline(urdf_ext.load(MODELS / f"{name}.urdf"))
     assert pipeline.reduced is not None
     assert pipeline.reduced.stack_independent is alone
+
+
+def test_legs_of_full_row_rank_keep_the_svds_values() -> None:
+    # The 6-SPS's legs take their singular values from their Gram matrices where well conditioned:
+    # the same values as the SVD's to 1e-13 relative (the margins printed change in the last bits only).
+    from mechscrew.davies.reduced import GRAM_EXACT, _values
+    rng = np.random.default_rng(2)
+    a = rng.normal(size=(400, 5, 3, 4))
+    a[:7, 0, 2] = a[:7, 0, 1] * 1e-3 + a[:7, 0, 2] * 1e-4  # badly conditioned: through the SVD
+    sigma = _values(a, a @ np.swapaxes(a, -1, -2))
+    exact = np.linalg.svd(a, compute_uv=False)
+    assert np.all(np.abs(sigma - exact) <= 1e-13 * exact)
+    assert np.array_equal(sigma[:7, 0], exact[:7, 0]) and np.all(exact[:7, 0, -1] < GRAM_EXACT * exact[:7, 0, 0])

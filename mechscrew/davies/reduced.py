@@ -22,6 +22,23 @@ __all__ = ["BAND", "ReducedNetwork"]
 #: A singular value within this factor of the rank threshold is decided by a plain SVD.
 BAND = 1e4
 
+#: A loop's own block certified of full row rank whose smallest singular value is at least this fraction
+#: of its largest takes them from the eigenvalues of its Gram matrix: relative error about k·ε·(σ_max/σ)²
+#: ≤ 100·k·ε (under 1e-13 for k ≤ 4 rows), within the last bits of the SVD's; any other, from the SVD.
+GRAM_EXACT = 0.1
+
+
+def _values(a: np.ndarray, gram: np.ndarray) -> np.ndarray:
+    """(..., r) singular values of stacked (..., r, p) blocks of full row rank (r ≤ p), descending: from
+    the eigenvalues of their Gram matrices ``gram`` (A Aᵀ, (..., r, r)) where :data:`GRAM_EXACT` allows."""
+    r, p = a.shape[-2:]
+    eigenvalues = np.linalg.eigvalsh(gram.reshape(-1, r, r))
+    sigma = np.sqrt(np.maximum(eigenvalues[:, ::-1], 0.0))
+    other = ~((eigenvalues[:, 0] >= GRAM_EXACT * GRAM_EXACT * eigenvalues[:, -1]) & (eigenvalues[:, -1] > 0.0))
+    if other.any():
+        sigma[other] = np.linalg.svd(a.reshape(-1, r, p)[other], compute_uv=False)
+    return sigma.reshape(*a.shape[:-2], r)
+
 
 @dataclass(frozen=True, eq=False)
 class _Run:
@@ -273,12 +290,12 @@ class ReducedNetwork:
                 bound = np.linalg.det(gram) / np.maximum(np.trace(gram, axis1=-2, axis2=-1), 1e-300) ** (r - 1)
                 doubtful = ~(bound > (BAND * threshold[:, None]) ** 2)  # (N, m)
                 if not doubtful.any():
-                    sigma = np.linalg.svd(a, compute_uv=False)
+                    sigma = _values(a, gram)
                 elif doubtful.all():  # (a Delta's legs at every pose) the same SVDs, without masked copies
                     u, sigma, _ = np.linalg.svd(a, full_matrices=True)
                 else:
                     sigma, u = np.empty((n, len(members), r)), np.zeros((n, len(members), r, r))
-                    sigma[~doubtful] = np.linalg.svd(a[~doubtful], compute_uv=False)
+                    sigma[~doubtful] = _values(a[~doubtful], gram[~doubtful])
                     u[doubtful], sigma[doubtful], _ = np.linalg.svd(a[doubtful], full_matrices=True)
             else:
                 sigma = np.linalg.svd(a, compute_uv=False)
