@@ -40,6 +40,21 @@ def _values(a: np.ndarray, gram: np.ndarray) -> np.ndarray:
     return sigma.reshape(*a.shape[:-2], r)
 
 
+def _det(gram: np.ndarray) -> np.ndarray:
+    """(...,) determinants of stacked symmetric (..., r, r) matrices: by cofactors for r ≤ 3 (a
+    certificate's input, where LU's per-matrix calls cost more than the products), else by LU."""
+    r = gram.shape[-1]
+    if r == 1:
+        return gram[..., 0, 0]
+    if r == 2:
+        return gram[..., 0, 0] * gram[..., 1, 1] - gram[..., 0, 1] * gram[..., 0, 1]
+    if r == 3:
+        g = [[gram[..., i, j] for j in range(3)] for i in range(3)]
+        return (g[0][0] * (g[1][1] * g[2][2] - g[1][2] * g[1][2]) - g[0][1] * (g[0][1] * g[2][2] - g[1][2] * g[0][2])
+                + g[0][2] * (g[0][1] * g[1][2] - g[1][1] * g[0][2]))
+    return np.linalg.det(gram)
+
+
 @dataclass(frozen=True, eq=False)
 class _Run:
     """Consecutive loops of a class with as many constrained rows (k) and circuit columns (m).
@@ -287,7 +302,7 @@ class ReducedNetwork:
                 # threshold by the factor BAND; the others (a rod's spin makes a Delta's A_i lose a
                 # rank at every pose) need their left singular vectors, taken from one SVD.
                 gram = a @ np.swapaxes(a, -1, -2)
-                bound = np.linalg.det(gram) / np.maximum(np.trace(gram, axis1=-2, axis2=-1), 1e-300) ** (r - 1)
+                bound = _det(gram) / np.maximum(np.trace(gram, axis1=-2, axis2=-1), 1e-300) ** (r - 1)
                 doubtful = ~(bound > (BAND * threshold[:, None]) ** 2)  # (N, m)
                 if not doubtful.any():
                     sigma = _values(a, gram)
