@@ -98,3 +98,13 @@ def test_legs_of_full_row_rank_keep_the_svds_values() -> None:
     exact = np.linalg.svd(a, compute_uv=False)
     assert np.all(np.abs(sigma - exact) <= 1e-13 * exact)
     assert np.array_equal(sigma[:7, 0], exact[:7, 0]) and np.all(exact[:7, 0, -1] < GRAM_EXACT * exact[:7, 0, 0])
+
+
+@pytest.mark.parametrize("r", [1, 2, 3, 4])
+def test_certificate_determinants_are_lu_s(r: int) -> None:
+    from mechscrew.davies.reduced import _det
+    a = np.random.default_rng(r).normal(size=(50, 2, r, r + 1))
+    gram = a @ np.swapaxes(a, -1, -2)
+    gram[0, 0] = np.outer(gram[0, 0, 0], gram[0, 0, 0])  # rank one: a determinant near zero, both ways
+    exact = np.linalg.det(gram)
+    assert np.all(np.abs(_det(gram) - exact) <= 1e-12 * np.abs(gram).max(axis=(2, 3)) ** r)
