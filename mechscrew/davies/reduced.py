@@ -22,6 +22,38 @@ __all__ = ["BAND", "ReducedNetwork"]
 #: A singular value within this factor of the rank threshold is decided by a plain SVD.
 BAND = 1e4
 
+#: A loop's own block certified of full row rank whose smallest singular value is at least this fraction
+#: of its largest takes them from the eigenvalues of its Gram matrix: relative error about k·ε·(σ_max/σ)²
+#: ≤ 100·k·ε (under 1e-13 for k ≤ 4 rows), within the last bits of the SVD's; any other, from the SVD.
+GRAM_EXACT = 0.1
+
+
+def _values(a: np.ndarray, gram: np.ndarray) -> np.ndarray:
+    """(..., r) singular values of stacked (..., r, p) blocks of full row rank (r ≤ p), descending: from
+    the eigenvalues of their Gram matrices ``gram`` (A Aᵀ, (..., r, r)) where :data:`GRAM_EXACT` allows."""
+    r, p = a.shape[-2:]
+    eigenvalues = np.linalg.eigvalsh(gram.reshape(-1, r, r))
+    sigma = np.sqrt(np.maximum(eigenvalues[:, ::-1], 0.0))
+    other = ~((eigenvalues[:, 0] >= GRAM_EXACT * GRAM_EXACT * eigenvalues[:, -1]) & (eigenvalues[:, -1] > 0.0))
+    if other.any():
+        sigma[other] = np.linalg.svd(a.reshape(-1, r, p)[other], compute_uv=False)
+    return sigma.reshape(*a.shape[:-2], r)
+
+
+def _det(gram: np.ndarray) -> np.ndarray:
+    """(...,) determinants of stacked symmetric (..., r, r) matrices: by cofactors for r ≤ 3 (a
+    certificate's input, where LU's per-matrix calls cost more than the products), else by LU."""
+    r = gram.shape[-1]
+    if r == 1:
+        return gram[..., 0, 0]
+    if r == 2:
+        return gram[..., 0, 0] * gram[..., 1, 1] - gram[..., 0, 1] * gram[..., 0, 1]
+    if r == 3:
+        g = [[gram[..., i, j] for j in range(3)] for i in range(3)]
+        return (g[0][0] * (g[1][1] * g[2][2] - g[1][2] * g[1][2]) - g[0][1] * (g[0][1] * g[2][2] - g[1][2] * g[0][2])
+                + g[0][2] * (g[0][1] * g[1][2] - g[1][1] * g[0][2]))
+    return np.linalg.det(gram)
+
 
 @dataclass(frozen=True, eq=False)
 class _Run:
@@ -270,15 +302,15 @@ class ReducedNetwork:
                 # threshold by the factor BAND; the others (a rod's spin makes a Delta's A_i lose a
                 # rank at every pose) need their left singular vectors, taken from one SVD.
                 gram = a @ np.swapaxes(a, -1, -2)
-                bound = np.linalg.det(gram) / np.maximum(np.trace(gram, axis1=-2, axis2=-1), 1e-300) ** (r - 1)
+                bound = _det(gram) / np.maximum(np.trace(gram, axis1=-2, axis2=-1), 1e-300) ** (r - 1)
                 doubtful = ~(bound > (BAND * threshold[:, None]) ** 2)  # (N, m)
                 if not doubtful.any():
-                    sigma = np.linalg.svd(a, compute_uv=False)
+                    sigma = _values(a, gram)
                 elif doubtful.all():  # (a Delta's legs at every pose) the same SVDs, without masked copies
                     u, sigma, _ = np.linalg.svd(a, full_matrices=True)
                 else:
                     sigma, u = np.empty((n, len(members), r)), np.zeros((n, len(members), r, r))
-                    sigma[~doubtful] = np.linalg.svd(a[~doubtful], compute_uv=False)
+                    sigma[~doubtful] = _values(a[~doubtful], gram[~doubtful])
                     u[doubtful], sigma[doubtful], _ = np.linalg.svd(a[doubtful], full_matrices=True)
             else:
                 sigma = np.linalg.svd(a, compute_uv=False)
