@@ -72,17 +72,6 @@ def block_on_table(normal: tuple[float, float, float]) -> MechanismSpec:
     ))
 
 
-def rigid_motion(seed: int) -> np.ndarray:
-    """A random rigid placement (4 × 4): a proper rotation and a translation of a few metres."""
-    rng = np.random.default_rng(seed)
-    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
-    if np.linalg.det(q) < 0:
-        q[:, 0] *= -1
-    out = np.eye(4)
-    out[:3, :3], out[:3, 3] = q, rng.normal(scale=3.0, size=3)
-    return out
-
-
 _INERTIAL = '<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>'
 
 

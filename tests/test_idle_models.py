@@ -28,7 +28,8 @@ import mechscrew
 import urdf_ext
 from urdf_ext.writer import MechanismSpec, to_urdfplus
 
-from ._builders import braced_sps, rigid_motion
+from ._builders import braced_sps
+from ._variants import moved, renamed, rigid_motion, scaled, shuffled_text
 from .conftest import MODELS
 
 sys.path.insert(0, str(MODELS))
@@ -104,20 +105,23 @@ def _renamed(spec: MechanismSpec) -> dict[str, str]:
     return {n: f"x{i}_{n[::-1]}" for i, n in enumerate([*spec.links, *(j.name for j in spec.joints)])}
 
 
-def _variant(spec: MechanismSpec, variant: str) -> dict:
-    return {
-        "mm": {"scale": 1000.0},
-        "frame": {"transform": rigid_motion(5)},
-        "mm_and_frame": {"scale": 1000.0, "transform": rigid_motion(6)},
-        "names": {"rename": _renamed(spec)},
-        "order": {"shuffle": 11},
-        "tree": {"chords": CHORDS[spec.name]},
-    }[variant]
+def _variant(spec: MechanismSpec, variant: str) -> str:
+    """``spec`` written in one of :data:`VARIANTS`."""
+    if variant == "order":
+        return shuffled_text(spec, 11)
+    if variant == "tree":
+        return to_urdfplus(spec, chords=CHORDS[spec.name])
+    return to_urdfplus({
+        "mm": lambda: scaled(spec, 1000.0),
+        "frame": lambda: moved(spec, rigid_motion(5)),
+        "mm_and_frame": lambda: moved(scaled(spec, 1000.0), rigid_motion(6)),
+        "names": lambda: renamed(spec, _renamed(spec)),
+    }[variant]())
 
 
-def _write(tmp_path: Path, spec: MechanismSpec, tag: str, **kwargs) -> Path:
+def _write(tmp_path: Path, spec: MechanismSpec, tag: str, text: str) -> Path:
     path = tmp_path / f"{spec.name}-{tag}.urdf"
-    path.write_text(to_urdfplus(spec, **kwargs))
+    path.write_text(text)
     return path
 
 
@@ -133,7 +137,7 @@ VARIANTS = ["mm", "frame", "mm_and_frame", "names", "order", "tree"]
                          ids=[f"{n}-{v}" for n in INVARIANT for v in VARIANTS])
 def test_idle_count_invariant(name: str, variant: str, tmp_path: Path) -> None:
     spec = SPECS[name]
-    assert _counts(_write(tmp_path, spec, variant, **_variant(spec, variant))) == EXPECTED[name]
+    assert _counts(_write(tmp_path, spec, variant, _variant(spec, variant))) == EXPECTED[name]
 
 
 INVERSIONS = [
@@ -154,7 +158,7 @@ INVERSIONS = [
 @pytest.mark.parametrize(("name", "root", "expected"), INVERSIONS, ids=[f"{n}-{r}" for n, r, _ in INVERSIONS])
 def test_inversion(name: str, root: str, expected: tuple[int, int, int, int], tmp_path: Path) -> None:
     spec = SPECS[name]
-    assert _counts(_write(tmp_path, spec, f"root-{root}", root=root)) == expected
+    assert _counts(_write(tmp_path, spec, f"root-{root}", to_urdfplus(spec, root=root))) == expected
 
 
 def test_rssp_unfolded_gimbal_has_no_idle_spin(tmp_path: Path) -> None:
@@ -198,8 +202,8 @@ def test_continuous_joints_fold_as_revolute_ones(name: str, tmp_path: Path) -> N
     tuple (6-SPS: F_N 12, idle 6, mobility 6; RSSP: mobility 1, idle 1). Unfolded, the
     6-SPS gave mobility 12 and idle 0, the RSSP 2 and 0, the stool an idle top."""
     spec = SPECS[name]
-    revolute = _write(tmp_path, spec, "revolute")
-    continuous = _write(tmp_path, spec, "continuous", continuous=True)
+    revolute = _write(tmp_path, spec, "revolute", to_urdfplus(spec))
+    continuous = _write(tmp_path, spec, "continuous", to_urdfplus(spec, continuous=True))
     assert 'type="continuous"' in continuous.read_text() and 'type="continuous"' not in revolute.read_text()
     model = urdf_ext.load(continuous)
     assert model.tree.nq > model.tree.nv  # the continuous joints' (cos, sin) coordinates
@@ -238,7 +242,7 @@ def test_human_model() -> None:
 
 
 def _spec_counts(tmp_path: Path, spec: MechanismSpec, **kwargs) -> tuple[int, int, int, int]:
-    return _counts(_write(tmp_path, spec, "case", **kwargs))
+    return _counts(_write(tmp_path, spec, "case", to_urdfplus(spec, **kwargs)))
 
 
 def test_braced_sps_leg_keeps_its_spin(tmp_path: Path) -> None:

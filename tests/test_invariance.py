@@ -17,14 +17,14 @@ from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "models"))
 import _generate  # noqa: E402
 
-from ._builders import rigid_motion  # noqa: E402
+from ._variants import moved, renamed, rigid_motion, scaled, shuffled_text  # noqa: E402
 
 SPECS = {s.name: s for s in _generate.all_specs()}
 
 
-def _key(spec: MechanismSpec, tmp_path: Path, **kwargs) -> tuple[int, int, int, int]:
-    path = tmp_path / f"{spec.name}-{abs(hash(repr(sorted(kwargs.items(), key=str)))) % 10**8}.urdf"
-    path.write_text(to_urdfplus(spec, **kwargs))
+def _key(text: str, tmp_path: Path) -> tuple[int, int, int, int]:
+    path = tmp_path / f"{abs(hash(text)) % 10**8}.urdf"
+    path.write_text(text)
     analysis = mechscrew.analyse(urdf_ext.load(path))
     c = analysis.local.counts
     return c.net_freedom, c.redundant_constraints, c.idle, int(analysis.singular)
@@ -39,22 +39,22 @@ NAMES = ["four_bar", "rssr", "bennett", "delta", "gough_stewart_6ups", "tsai_3up
 @pytest.mark.parametrize("name", NAMES)
 def test_invariance(name, tmp_path) -> None:
     spec = SPECS[name]
-    reference = _key(spec, tmp_path)
-    assert _key(spec, tmp_path, scale=1000.0) == reference
-    assert _key(spec, tmp_path, transform=rigid_motion(1)) == reference
+    reference = _key(to_urdfplus(spec), tmp_path)
+    assert _key(to_urdfplus(scaled(spec, 1000.0)), tmp_path) == reference
+    assert _key(to_urdfplus(moved(spec, rigid_motion(1))), tmp_path) == reference
     rename = {n: f"x_{i}" for i, n in enumerate([*spec.links, *(j.name for j in spec.joints)])}
-    assert _key(spec, tmp_path, rename=rename, shuffle=7) == reference
+    assert _key(shuffled_text(renamed(spec, rename), 7), tmp_path) == reference
     # Another root is another fixed link (a kinematic inversion): F_N and C_N do not change, but
     # idle can, because the ground is never in an idle group (the RSSR rooted at its coupler
     # has no idle freedom: crank, ground and rocker turn together about S1-S2 as an output;
     # tests/test_idle_models.py checks inversions with their own counts).
     for root in spec.links[1:3]:
-        assert _key(spec, tmp_path, root=root, shuffle=3)[:2] == reference[:2]
+        assert _key(shuffled_text(spec, 3, root=root), tmp_path)[:2] == reference[:2]
 
 
-def _within(spec: MechanismSpec, tmp_path: Path, angle: float, **kwargs) -> tuple[int, int]:
-    path = tmp_path / f"{spec.name}-w-{abs(hash(repr(sorted(kwargs.items(), key=str)))) % 10**8}.urdf"
-    path.write_text(to_urdfplus(spec, **kwargs))
+def _within(text: str, tmp_path: Path, angle: float) -> tuple[int, int]:
+    path = tmp_path / f"w-{abs(hash(text)) % 10**8}.urdf"
+    path.write_text(text)
     near = mechscrew.analyse(urdf_ext.load(path), tolerance=mechscrew.DesignTolerance(angle)).near
     assert near is not None
     w = near.within()
@@ -66,11 +66,11 @@ def _within(spec: MechanismSpec, tmp_path: Path, angle: float, **kwargs) -> tupl
 def test_invariance_at_every_tolerance(name, angle, tmp_path) -> None:
     """The counts within a design tolerance do not depend on units, world frame, names or order either."""
     spec = SPECS[name]
-    reference = _within(spec, tmp_path, angle)
-    assert _within(spec, tmp_path, angle, scale=1000.0) == reference
-    assert _within(spec, tmp_path, angle, transform=rigid_motion(2)) == reference
+    reference = _within(to_urdfplus(spec), tmp_path, angle)
+    assert _within(to_urdfplus(scaled(spec, 1000.0)), tmp_path, angle) == reference
+    assert _within(to_urdfplus(moved(spec, rigid_motion(2))), tmp_path, angle) == reference
     rename = {n: f"x_{i}" for i, n in enumerate([*spec.links, *(j.name for j in spec.joints)])}
-    assert _within(spec, tmp_path, angle, rename=rename, shuffle=5) == reference
+    assert _within(shuffled_text(renamed(spec, rename), 5), tmp_path, angle) == reference
 
 
 @st.composite
@@ -110,7 +110,7 @@ def random_mechanisms(draw) -> MechanismSpec:
 @pytest.mark.slow
 def test_random_mechanisms_invariant(spec, seed, tmp_path) -> None:
     chords = [j.name for j in spec.joints[len(spec.links) - 1 :]]
-    reference = _key(spec, tmp_path, chords=chords)
-    assert _key(spec, tmp_path, chords=chords, scale=1000.0) == reference
-    assert _key(spec, tmp_path, chords=chords, transform=rigid_motion(seed)) == reference
-    assert _key(spec, tmp_path, chords=chords, shuffle=seed) == reference
+    reference = _key(to_urdfplus(spec, chords=chords), tmp_path)
+    assert _key(to_urdfplus(scaled(spec, 1000.0), chords=chords), tmp_path) == reference
+    assert _key(to_urdfplus(moved(spec, rigid_motion(seed)), chords=chords), tmp_path) == reference
+    assert _key(shuffled_text(spec, seed, chords=chords), tmp_path) == reference

@@ -84,16 +84,16 @@ def test_rank_margins_do_not_depend_on_units_or_world_frame(name: str, tmp_path)
 
     from urdf_ext.writer import to_urdfplus
 
-    from ._builders import rigid_motion
+    from ._variants import moved, rigid_motion, scaled
 
     sys.path.insert(0, str(MODELS))
     import _generate
 
     spec = {s.name: s for s in _generate.all_specs()}[name]
     margins = []
-    for k, variant in enumerate(({}, {"scale": 1000.0}, {"transform": rigid_motion(3)})):
+    for k, variant in enumerate((spec, scaled(spec, 1000.0), moved(spec, rigid_motion(3)))):
         path = tmp_path / f"{name}_{k}.urdf"
-        path.write_text(to_urdfplus(spec, **variant))
+        path.write_text(to_urdfplus(variant))
         model = urdf_ext.load(path)
         margins.append(Pipeline(model).pose(model.q_ref).motion_margin.smallest_kept)
     assert margins[1] == pytest.approx(margins[0], rel=1e-6)

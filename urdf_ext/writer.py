@@ -8,9 +8,8 @@ contact joints as chains of revolute and prismatic joints through massless links
 request revolutes as URDF ``continuous`` joints and planar joints as chains too), every
 other joint as a ``<loop>`` and every coupling as a ``<coupling>``. Floating and coupled
 joints are always tree joints (a free joint constrains nothing, and a coupling relates
-two tree coordinates). The same mechanism can be written scaled, moved, renamed,
-reordered or rooted elsewhere, which the tests use to prove that answers do not depend
-on those choices.
+two tree coordinates). The same mechanism can be rooted elsewhere or given other loops
+(``root``, ``chords``).
 
 Documents are serialised by :func:`xml_text`: a name's line and paragraph separators
 (U+0085, U+2028), controls and format characters (a bidirectional override) are written
@@ -19,7 +18,6 @@ as character references, so the same document, printed, has no line that a name 
 
 from __future__ import annotations
 
-import random
 import re
 import unicodedata
 from collections.abc import Mapping, Sequence
@@ -173,10 +171,6 @@ def to_urdfplus(
     spec: MechanismSpec,
     *,
     root: str | None = None,
-    scale: float = 1.0,
-    transform: np.ndarray | None = None,
-    rename: Mapping[str, str] | None = None,
-    shuffle: int | None = None,
     chords: Sequence[str] = (),
     continuous: bool = False,
     planar_chains: bool = False,
@@ -186,10 +180,6 @@ def to_urdfplus(
     Args:
         spec: The mechanism.
         root: Link at the root of the URDF tree (default the ground). The root is fixed.
-        scale: Factor applied to every length (positions and pitches).
-        transform: 4×4 rigid transform applied to the whole mechanism in the world.
-        rename: Old → new names of links and joints.
-        shuffle: Seed to shuffle the spanning-tree search and the element order.
         chords: Joints that must be loops (not tree joints).
         continuous: Write every revolute tree joint, alone or in a chain, as a URDF
             ``continuous`` joint (no ``<limit>``; Pinocchio's unbounded revolute, two
@@ -207,17 +197,7 @@ def to_urdfplus(
             coupled joint cannot be a tree joint, a coupling names an unknown joint or a
             joint of several freedoms, or a name holds characters XML cannot carry.
     """
-    names = dict(rename or {})
-
-    def n(x: str) -> str:
-        return names.get(x, x)
-
-    world = np.eye(4) if transform is None else np.asarray(transform, dtype=float)
-    rot = world[:3, :3]
-    rng = random.Random(shuffle) if shuffle is not None else None
-    joints = list(spec.joints)
-    if rng is not None:
-        rng.shuffle(joints)
+    joints = spec.joints
     root = root or spec.ground
     for joint in joints:
         if joint.kind not in LOOP_TYPES and joint.kind not in TREE_ONLY:
@@ -276,12 +256,11 @@ def to_urdfplus(
     def frame(position: Sequence[float], normal: Sequence[float] | None = None) -> np.ndarray:
         """World frame at a position; with ``normal``, its z along it (Pinocchio's planar plane is xy)."""
         out = np.eye(4)
-        out[:3, :3] = rot
         if normal is not None:
             a = _unit(normal)
             u, w = orthonormal_pair(a)
-            out[:3, :3] = rot @ np.column_stack([u, w, a])
-        out[:3, 3] = world[:3, :3] @ (np.asarray(position, dtype=float) * scale) + world[:3, 3]
+            out[:3, :3] = np.column_stack([u, w, a])
+        out[:3, 3] = position
         return out
 
     link_frame = {root: np.eye(4)}
@@ -301,11 +280,8 @@ def to_urdfplus(
     for expectation in spec.expectations:
         head.append(_element(f"{{{MECHSCREW_NS}}}expect", **{k: str(v) for k, v in expectation.items()}))
     body: list[etree._Element] = []
-    link_order = list(spec.links)
-    if rng is not None:
-        rng.shuffle(link_order)
-    for link in link_order:
-        body.append(_element("link", _inertial(), name=n(link)))
+    for link in spec.links:
+        body.append(_element("link", _inertial(), name=link))
     for link in order[1:]:
         joint, parent = parent_of[link]
         previous, previous_frame = parent, link_frame[parent]
@@ -314,31 +290,31 @@ def to_urdfplus(
         if joint.kind == "floating" or (joint.kind == "planar" and not planar_chains):
             # URDF's own types (a planar joint's plane: its frame's xy)
             extra = [_element("axis", xyz="0 0 1")] if joint.kind == "planar" else []
-            body.append(_element("joint", _element("parent", link=n(parent)), _element("child", link=n(link)),
-                                 origin, *extra, name=n(joint.name), type=joint.kind))
+            body.append(_element("joint", _element("parent", link=parent), _element("child", link=link),
+                                 origin, *extra, name=joint.name, type=joint.kind))
             continue
         chain = _chain(joint)
         if joint.parent != parent:  # traversed from its child: the chain starts at the other end
             chain = chain[::-1]
         if not chain:
             body.append(_element(
-                "joint", _element("parent", link=n(parent)), _element("child", link=n(link)),
-                origin, name=n(joint.name), type="fixed",
+                "joint", _element("parent", link=parent), _element("child", link=link),
+                origin, name=joint.name, type="fixed",
             ))
             continue
         labels = "xyz"
         for i, (kind, axis) in enumerate(chain):
             last = i == len(chain) - 1
             suffix = "" if len(chain) == 1 else f"_{kind}{labels[i % 3] if joint.kind in ('spherical', 'ball') else i}"
-            child = n(link) if last else f"{n(joint.name)}__{i}"
+            child = link if last else f"{joint.name}__{i}"
             if not last:
                 body.append(_element("link", name=child))
             kind_name = "prismatic" if kind == "p" else "continuous" if continuous else "revolute"
             limit = [] if kind_name == "continuous" else [_limit()]
             body.append(_element(
-                "joint", _element("parent", link=previous if i else n(previous)), _element("child", link=child),
+                "joint", _element("parent", link=previous), _element("child", link=child),
                 _origin(np.linalg.solve(previous_frame, joint_frame)), _element("axis", xyz=_xyz(axis)), *limit,
-                name=n(joint.name) + suffix, type=kind_name,
+                name=joint.name + suffix, type=kind_name,
             ))
             previous, previous_frame = child, joint_frame
     for joint in joints:
@@ -348,12 +324,12 @@ def to_urdfplus(
         pred = np.linalg.solve(link_frame[joint.parent], joint_frame)
         succ = np.linalg.solve(link_frame[joint.child], joint_frame)
         loop = _element(
-            "loop", _element("predecessor", _origin(pred), link=n(joint.parent)),
-            _element("successor", _origin(succ), link=n(joint.child)), _element("axis", xyz=_xyz(_unit(joint.axis))),
-            name=n(joint.name), type=joint.kind,
+            "loop", _element("predecessor", _origin(pred), link=joint.parent),
+            _element("successor", _origin(succ), link=joint.child), _element("axis", xyz=_xyz(_unit(joint.axis))),
+            name=joint.name, type=joint.kind,
         )
         if joint.kind == "helical":
-            loop.set("pitch", _num(joint.pitch * scale))
+            loop.set("pitch", _num(joint.pitch))
         if joint.axis2 is not None:
             loop.append(_element("axis2", xyz=_xyz(_unit(joint.axis2))))
         body.append(loop)
@@ -364,11 +340,9 @@ def to_urdfplus(
                 for link, (joint, _) in parent_of.items() if joint.name == side]
         (pred_link, pred_sign), (succ_link, succ_sign) = ends
         body.append(_element(
-            "coupling", _element("predecessor", link=n(pred_link)), _element("successor", link=n(succ_link)),
-            _element("ratio", value=_num(coupling.ratio * pred_sign * succ_sign)), name=n(coupling.name),
+            "coupling", _element("predecessor", link=pred_link), _element("successor", link=succ_link),
+            _element("ratio", value=_num(coupling.ratio * pred_sign * succ_sign)), name=coupling.name,
         ))
-    if rng is not None:
-        rng.shuffle(body)
     children = head + body
     robot.text = "\n  " if children else "\n"
     for k, child in enumerate(children):
