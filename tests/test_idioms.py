@@ -30,9 +30,10 @@ import mechscrew.exceptions
 import urdf_ext
 from urdf_ext.writer import JointSpec, MechanismSpec, to_urdfplus
 
-from . import _idioms
 from ._builders import block_on_table
-from ._idioms import KINDS, NotApplicableError, Rewritten, apply, canonical, parse
+from ._idioms import KINDS, NotApplicableError, apply
+from ._idioms_mjcf import to_mjcf_text
+from ._mechanism_text import Rewritten, canonical, parse
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
 LOOP_MODELS = tuple(sorted(p.stem for p in MODELS.glob("*.urdf") if "<loop" in p.read_text()))
@@ -94,7 +95,7 @@ def _applicable(kind: str) -> tuple[str, ...]:
     out = []
     for model in LOOP_MODELS:
         try:
-            _idioms.KINDS[kind](parse(_text(model)), random.Random(0))
+            KINDS[kind](parse(_text(model)), random.Random(0))
         except NotApplicableError:
             continue
         out.append(model)
@@ -321,7 +322,7 @@ def test_default_mjcf_export_keeps_the_motion(workdir: Path) -> None:
     exported, refused, failures = [], [], []
     for model in LOOP_MODELS:
         try:
-            rewritten = _idioms.to_mjcf_text(parse(_text(model)), workdir, exact=False)
+            rewritten = to_mjcf_text(parse(_text(model)), workdir, exact=False)
         except mechscrew.exceptions.OutputError as err:
             assert "MuJoCo has no equality" in str(err), model
             kinds = {lp.kind for lp in urdf_ext.load(MODELS / f"{model}.urdf").loops}
