@@ -114,3 +114,33 @@ def test_random_mechanisms_invariant(spec, seed, tmp_path) -> None:
     assert _key(to_urdfplus(scaled(spec, 1000.0), chords=chords), tmp_path) == reference
     assert _key(to_urdfplus(moved(spec, rigid_motion(seed)), chords=chords), tmp_path) == reference
     assert _key(shuffled_text(spec, seed, chords=chords), tmp_path) == reference
+
+
+def test_the_variations_change_the_document_and_only_what_they_say() -> None:
+    """The variations above are not the identity: millimetres multiply every joint position,
+    a rigid motion keeps the distances between joints and the angles between axes, names are
+    replaced everywhere, and another order keeps the elements but places them otherwise (and
+    for some seeds picks another spanning tree)."""
+    spec = SPECS["watt_six_bar"]
+    text = to_urdfplus(spec)
+    assert all(to_urdfplus(v) != text for v in (scaled(spec, 1000.0), moved(spec, rigid_motion(1))))
+    big = scaled(spec, 1000.0)
+    assert np.allclose([j.position for j in big.joints], [np.multiply(1000.0, j.position) for j in spec.joints])
+    placed = moved(spec, rigid_motion(1))
+    points = [np.array(j.position) for j in spec.joints]
+    placed_points = [np.array(j.position) for j in placed.joints]
+    assert np.allclose([np.linalg.norm(p - points[0]) for p in points],
+                       [np.linalg.norm(p - placed_points[0]) for p in placed_points])
+    assert np.allclose([np.dot(a.axis, spec.joints[0].axis) for a in spec.joints],
+                       [np.dot(a.axis, placed.joints[0].axis) for a in placed.joints])
+    assert not np.allclose(points, placed_points)
+    rename = {n: f"x_{i}" for i, n in enumerate([*spec.links, *(j.name for j in spec.joints)])}
+    renamed_text = to_urdfplus(renamed(spec, rename))
+    assert not any(f'"{n}"' in renamed_text for n in rename) and all(f'"{n}"' in renamed_text for n in rename.values())
+    shuffled = shuffled_text(spec, 7)
+    lines, shuffled_lines = text.splitlines(), shuffled.splitlines()
+    assert shuffled_lines != lines
+    tags = [line.split()[0] for line in lines]
+    assert [line.split()[0] for line in shuffled_lines] != tags
+    assert sorted(line.split()[0] for line in shuffled_lines) == sorted(tags)
+    assert any(sorted(shuffled_text(spec, seed).splitlines()) != sorted(lines) for seed in (3, 5, 7))  # another tree
