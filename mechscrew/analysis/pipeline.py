@@ -11,14 +11,13 @@ freedoms, independent inputs, self-stress states. ``check``, ``sample``, ``sweep
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
 from functools import cached_property, lru_cache
-from typing import Any
 
 import numpy as np
 
 from mechscrew import kinematics
+from mechscrew.analysis.chunks import EVALUATION_CHUNK, joined, runs
 from mechscrew.analysis.generic import generic_configurations
 from mechscrew.analysis.results import StackResult
 from mechscrew.davies.decompose import Block, Decomposition, decompose
@@ -35,11 +34,6 @@ from mechscrew.utils import CLOSURE_TOL, DEFAULT, RANK_TIE, Tolerances, cross, g
 from urdf_ext import ClosedLoopModel, orthonormal_pair
 
 __all__ = ["EVALUATION_CHUNK", "MAX_BLOCK_BYTES", "Pipeline", "StackResult", "pipeline_for"]
-
-#: Most poses :meth:`Pipeline.evaluate` runs through at once: a longer stack goes in near-equal runs,
-#: whose arrays stay in the processor's caches (measured: 17 % less time per pose on the Delta, 13 % on
-#: the 6-SPS, in runs of 250 than in one stack of 1,000).
-EVALUATION_CHUNK = 256
 
 #: Largest block of a network assembled densely [bytes]: loops that share joints are one
 #: block (a chain of independent loops is many small ones, a plain tree none).
@@ -264,10 +258,9 @@ class Pipeline:
         if n > EVALUATION_CHUNK and not spectra and all(
                 reduced is None or reduced.stack_independent for reduced in (self.reduced, self.reduced_locked)):
             # Near-equal runs of at most EVALUATION_CHUNK poses, each pose's counts those of the whole stack.
-            bounds = np.linspace(0, n, -(-n // EVALUATION_CHUNK) + 1).round().astype(int).tolist()
-            return _joined([self.evaluate(stack.select(slice(a, b)) if isinstance(stack, kinematics.JointScrews)
-                                          else stack[a:b], tol, idle_search=idle_search)
-                            for a, b in zip(bounds[:-1], bounds[1:], strict=True)])
+            return joined([self.evaluate(stack.select(slice(a, b)) if isinstance(stack, kinematics.JointScrews)
+                                         else stack[a:b], tol, idle_search=idle_search)
+                           for a, b in runs(n, EVALUATION_CHUNK)])
         js = stack if isinstance(stack, kinematics.JointScrews) else kinematics.screws(self.model, stack)
         twists = self.scaled(js)
         return self._evaluate(js, twists, tol or self.tol, spectra, idle_search)
@@ -441,21 +434,6 @@ class Pipeline:
                     f"{MAX_BLOCK_BYTES / 2**30:.1f} GB is assembled",
                     "analyse a smaller model, or a part of it",
                 )
-
-
-def _joined(parts: list[StackResult]) -> StackResult:
-    """One result of the results of consecutive runs of a stack (their arrays end to end; spectra none)."""
-    return _stacked(parts)
-
-
-def _stacked(items: list[Any]) -> Any:
-    first = items[0]
-    if isinstance(first, np.ndarray):
-        return np.concatenate(items)
-    if dataclasses.is_dataclass(first) and not isinstance(first, type):
-        return type(first)(**{f.name: _stacked([getattr(item, f.name) for item in items])
-                              for f in dataclasses.fields(first) if f.init})
-    return first
 
 
 def _block_rows(graph: CouplingGraph, twists: np.ndarray, freedom_edge: np.ndarray, couplings: np.ndarray,
