@@ -1,5 +1,17 @@
 """Shared helpers and the one home of numerical tolerances.
 
+Three kinds of tolerance, each under one name in the public API:
+
+- ``thresholds: Tolerances`` -- the rank decisions of the Davies count (relative, dimensionless);
+- ``closure_tol: float`` -- the bound on a closed loop's scaled residual [-] (lengths divided by the
+  model's characteristic length, rotations in rad), default :data:`CLOSURE_TOL`;
+- ``tolerance: DesignTolerance`` -- a design or manufacturing tolerance [rad, m]
+  (:class:`mechscrew.analysis.tolerance.DesignTolerance`, the command line's ``--tolerance``).
+
+A sweep's ``location_tol`` [rad or m] is how finely a transition is located along it
+(:data:`LOCATION_TOL`). Former keyword names (``tol``) still work, with a deprecation warning
+(:func:`renamed`). The fixed thresholds of the smaller decisions are the constants below.
+
 Every stage of the pipeline takes a :class:`Tolerances` value instead of loose keyword
 arguments; it is frozen, so a caller that wants another threshold makes a new one
 (``dataclasses.replace``) instead of swapping an attribute and restoring it.
@@ -8,18 +20,21 @@ arguments; it is frozen, so a caller that wants another threshold makes a new on
 from __future__ import annotations
 
 import contextlib
+import functools
 import sys
-from collections.abc import Iterator
+import warnings
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 import numpy as np
 
 if TYPE_CHECKING:
     from threadpoolctl import ThreadpoolController
 
-__all__ = ["CLOSURE_AIM", "CLOSURE_TOL", "DEFAULT", "RANK_TIE", "Tolerances", "components", "cross", "ground_node",
-           "one_thread", "readonly"]
+__all__ = ["CLOSURE_AIM", "CLOSURE_TOL", "DEFAULT", "LOCATION_TOL", "OUT_OF_PLANE", "PART", "PLANE_NORMAL", "RANK_TIE",
+           "ROUNDING", "SPAN_RANK", "TINY", "TRANSLATION", "Tolerances", "UNIT_RANK", "UNIT_ZERO", "components",
+           "cross", "ground_node", "one_thread", "readonly", "renamed"]
 
 
 @dataclass(frozen=True)
@@ -63,6 +78,56 @@ CLOSURE_TOL = 1e-9
 #: call and takes a residual of 1e-9 to rounding; next to a singular pose a residual r leaves
 #: the pose about √r off its branch, which would shift a located transition (1e-12: 1e-6 rad).
 CLOSURE_AIM = 1e-15
+
+#: Default location tolerance of a sweep's transitions in the driven coordinate [rad or m].
+LOCATION_TOL = 1e-7
+
+#: Rank threshold of a basis of unit-sized vectors (a joint's free directions, the twists of a
+#: reciprocal basis, pivoted inputs, a null-space basis): singular values or pivots below this
+#: (relative to the largest where they are not unit-sized) are zero [-].
+UNIT_RANK = 1e-9
+#: A norm of a unit-scaled vector (a twist part, a tree velocity, a basis row) below this is zero [-].
+UNIT_ZERO = 1e-9
+#: A unit vector adds to a span of unit vectors when the rank with it rises at this threshold [-].
+SPAN_RANK = 1e-6
+#: A component below this fraction of the largest (a freedom's rate in a motion, a part of a
+#: reaction) takes no part in it [-].
+PART = 1e-6
+#: A unit twist whose rotational part's norm is below this is a translation [-].
+TRANSLATION = 1e-12
+#: Values reported to 12 decimals: a magnitude below this is reported as zero [m, rad, -].
+ROUNDING = 1e-12
+#: Two unit translation directions span a plane when their cross product's norm exceeds this [-].
+PLANE_NORMAL = 1e-6
+#: A planar freedom moves out of its plane when its twist's out-of-plane part exceeds this fraction
+#: of the twist's norm [-].
+OUT_OF_PLANE = 1e-7
+#: Guard of a division by a norm or a largest value that may be zero (not a threshold: any positive
+#: value far below every real magnitude leaves the quotients of nonzero values unchanged).
+TINY = 1e-300
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def renamed(**former: str) -> Callable[[_F], _F]:
+    """Let a function's keyword arguments still be given under their former names
+    (``former``: old name → new name), with a :class:`DeprecationWarning`."""
+
+    def wrap(function: _F) -> _F:
+        @functools.wraps(function)
+        def call(*args: Any, **kwargs: Any) -> Any:
+            for old, new in former.items():
+                if old in kwargs:
+                    if new in kwargs:
+                        raise TypeError(f"{function.__qualname__}() got both {old!r} and {new!r}")
+                    warnings.warn(f"{function.__qualname__}({old}=...) is deprecated: pass {new}=",
+                                  DeprecationWarning, stacklevel=2)
+                    kwargs[new] = kwargs.pop(old)
+            return function(*args, **kwargs)
+
+        return cast(_F, call)
+
+    return wrap
 
 
 def readonly(array: np.ndarray, dtype: type | None = float) -> np.ndarray:

@@ -18,7 +18,7 @@ from mechscrew.analysis.pipeline import pipeline_for
 from mechscrew.davies.network import motion
 from mechscrew.davies.rank import rank_and_null_space
 from mechscrew.exceptions import ConfigurationError
-from mechscrew.utils import DEFAULT, Tolerances
+from mechscrew.utils import DEFAULT, PART, TINY, UNIT_RANK, Tolerances
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["Actuation", "actuated_freedoms", "check_actuation", "declared_actuated"]
@@ -86,7 +86,7 @@ def _groups(vectors: np.ndarray, names: Sequence[str]) -> tuple[tuple[str, ...],
         v = vectors[:, k]
         scale = float(np.abs(v).max()) if v.size else 0.0
         if scale > 0:
-            groups.append(tuple(names[int(i)] for i in np.flatnonzero(np.abs(v) > 1e-6 * scale)))
+            groups.append(tuple(names[int(i)] for i in np.flatnonzero(np.abs(v) > PART * scale)))
     return tuple(groups)
 
 
@@ -129,7 +129,7 @@ def check_actuation(
         _, left = rank_and_null_space(stacked.T, tol)
         on_actuators = left[m_n.shape[0]:]
         u, sigma, _ = np.linalg.svd(on_actuators, full_matrices=False)
-        keep = u[:, : int(np.sum(sigma > 1e-9 * max(float(sigma.max(initial=0.0)), 1e-300)))]
+        keep = u[:, : int(np.sum(sigma > UNIT_RANK * max(float(sigma.max(initial=0.0)), TINY)))]
         fighting = _groups(keep, [probe.names[f] for f in freedoms])
     motions: tuple[tuple[str, ...], ...] = ()
     if n_remaining > 0:

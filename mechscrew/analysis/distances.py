@@ -28,6 +28,9 @@ if TYPE_CHECKING:
 
 __all__ = ["BlockSpectrum", "Found", "block_rows", "block_spectrum", "solve", "stack_distances", "tolerance_scale"]
 
+#: Relative cutoff of the pseudo-inverse of a decision's first-order system [-].
+_PINV_RCOND = 1e-10
+
 #: Elements (N · k · f) of one gradient batch: sweeps are chunked under it.
 _CHUNK = 2_000_000
 #: Largest first-order change taken at its word [rad, / L] (beyond it a joint is far).
@@ -142,7 +145,7 @@ def _least(a: np.ndarray, sigma: np.ndarray, scale: np.ndarray | None = None) ->
             factor = np.divide(-sigma[:, None], square, out=np.zeros_like(square), where=square > 0.0)
             x = row * factor[..., None]
         else:  # −σ times the first column of each pseudo-inverse
-            x = -sigma[:, None, None] * np.linalg.pinv(a, rcond=1e-10)[..., 0]
+            x = -sigma[:, None, None] * np.linalg.pinv(a, rcond=_PINV_RCOND)[..., 0]
         residual = np.einsum("gemc,gec->gem", a, x)
         residual[..., 0] += sigma[:, None]
         norms = np.linalg.norm(x, axis=-1)

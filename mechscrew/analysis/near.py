@@ -62,6 +62,7 @@ from mechscrew.analysis.distances import (
     tolerance_scale,
 )
 from mechscrew.analysis.tolerance import DEFAULT_ANGLE, DEFAULT_TOLERANCE, FAR_DISTANCE, DesignTolerance
+from mechscrew.utils import TINY
 
 if TYPE_CHECKING:
     from mechscrew.analysis.pipeline import Pipeline
@@ -78,6 +79,9 @@ __all__ = [
     "nearness",
     "stack_distances",
 ]
+
+#: A direction's component below this prints as 0 (directions are printed to 4 digits) [-].
+_PRINTED_ZERO = 5e-5
 
 #: A joint takes part in a singular vector when its freedoms' rates reach this fraction of the largest.
 _SUPPORT = 1e-3
@@ -214,7 +218,7 @@ class Nearness:
 
 
 def _vec(v: Sequence[float]) -> str:
-    return "(" + ", ".join(f"{0.0 if abs(x) < 5e-5 else x:.4g}" for x in v) + ")"
+    return "(" + ", ".join(f"{0.0 if abs(x) < _PRINTED_ZERO else x:.4g}" for x in v) + ")"
 
 
 @dataclass(frozen=True)
@@ -277,7 +281,7 @@ def decisions(pipeline: Pipeline, js: kinematics.JointScrews, block_ranks: np.nd
         for i in range(raw.sigma.shape[1]):
             first = solve(raw, np.zeros(1, dtype=int), i, scale, alone=True)
             rates = np.abs(raw.vt[0, i])
-            on = np.flatnonzero(rates > _SUPPORT * max(float(rates.max()), 1e-300))
+            on = np.flatnonzero(rates > _SUPPORT * max(float(rates.max()), TINY))
             joints = tuple(dict.fromkeys(names[int(e)] for e in p.freedom_edge[freedoms[on]]))
             found = _verified(p, spatial, b, i, raw, first)
             fixes = tuple(_joint_fix(names[int(raw.edges[e])], change, length) for e, change in found.changes)

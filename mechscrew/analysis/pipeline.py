@@ -19,6 +19,7 @@ import numpy as np
 from mechscrew import kinematics
 from mechscrew.analysis.chunks import EVALUATION_CHUNK, joined, runs
 from mechscrew.analysis.generic import generic_configurations
+from mechscrew.analysis.plane import plane_basis
 from mechscrew.analysis.results import StackResult
 from mechscrew.davies.decompose import Block, Decomposition, decompose
 from mechscrew.davies.graph import CouplingGraph, coupling_graph
@@ -30,42 +31,27 @@ from mechscrew.davies.result import Counts, IdleFreedom, PoseResult
 from mechscrew.davies.screws import screw_axis
 from mechscrew.davies.stresses import self_stresses
 from mechscrew.exceptions import IdentityError, ModelSizeError, PlanarityError
-from mechscrew.utils import CLOSURE_TOL, DEFAULT, RANK_TIE, Tolerances, cross, ground_node, readonly
-from urdf_ext import ClosedLoopModel, orthonormal_pair
+from mechscrew.utils import (
+    CLOSURE_TOL,
+    DEFAULT,
+    OUT_OF_PLANE,
+    RANK_TIE,
+    SPAN_RANK,
+    TINY,
+    TRANSLATION,
+    UNIT_ZERO,
+    Tolerances,
+    cross,
+    ground_node,
+    readonly,
+)
+from urdf_ext import ClosedLoopModel
 
 __all__ = ["EVALUATION_CHUNK", "MAX_BLOCK_BYTES", "Pipeline", "StackResult", "pipeline_for"]
 
 #: Largest block of a network assembled densely [bytes]: loops that share joints are one
 #: block (a chain of independent loops is many small ones, a plain tree none).
 MAX_BLOCK_BYTES = 512 * 2**20
-
-
-def _plane(model: ClosedLoopModel, twists: np.ndarray, names: Sequence[str]) -> np.ndarray:
-    """(3, 6) projection of spatial twists (6, F) onto the plane's motions; raises if not planar."""
-    omegas = twists[:3]
-    norms = np.linalg.norm(omegas, axis=0)
-    normal: np.ndarray | None = None
-    if np.any(norms > 1e-9):
-        first = int(np.argmax(norms > 1e-9))
-        normal = omegas[:, first] / norms[first]
-    else:
-        vs = twists[3:]
-        for a in range(vs.shape[1]):
-            for b in range(a + 1, vs.shape[1]):
-                cross = np.cross(vs[:, a], vs[:, b])
-                if np.linalg.norm(cross) > 1e-6:
-                    normal = cross / np.linalg.norm(cross)
-                    break
-            if normal is not None:
-                break
-    if normal is None:
-        raise PlanarityError(model.source, names[0] if names else "-", "does not define a plane of motion")
-    u, w = orthonormal_pair(normal)
-    basis = np.zeros((3, 6))
-    basis[0, :3] = normal
-    basis[1, 3:] = u
-    basis[2, 3:] = w
-    return basis
 
 
 @lru_cache(maxsize=32)
@@ -102,7 +88,7 @@ class Pipeline:
         self.centre: np.ndarray = kinematics.characteristic_centre(model)
         # Translation freedoms (no rotation at the reference pose) are ranked with unit
         # columns: their rates are lengths per second, whose size depends on the units.
-        translational = np.linalg.norm(probe.twists[0, :3], axis=0) < 1e-12
+        translational = np.linalg.norm(probe.twists[0, :3], axis=0) < TRANSLATION
         self.column_scale = readonly(np.where(translational, self.length, 1.0))
         self.n_free = int(self.freedom_edge.size)
         self.n_tree = int(np.sum(self.freedom_edge < self.graph.n_tree))
@@ -114,7 +100,7 @@ class Pipeline:
         self.basis: np.ndarray | None = None
         if order == 3:
             spatial = self.spatial(probe.twists)[0]
-            self.basis = _plane(model, spatial, self.names)
+            self.basis = plane_basis(model, spatial, self.names)
             self.scaled(probe)  # every freedom in that plane, or PlanarityError
         # Idle candidates now; their structure is decided on first use (:attr:`idle`), or near
         # another pose (:meth:`idle_near`, which ``check`` uses: no closure near the reference then).
@@ -140,7 +126,7 @@ class Pipeline:
             for loop in model.loops:
                 scaled = np.array(loop.local_freedoms, dtype=float)
                 scaled[3:] /= self.length
-                scaled[:, np.linalg.norm(scaled[:3], axis=0) < 1e-12] *= self.length
+                scaled[:, np.linalg.norm(scaled[:3], axis=0) < TRANSLATION] *= self.length
                 local.append(scaled)
             self.reduced = ReducedNetwork(self.graph, self.freedom_edge, self.couplings, local, self.n_tree)
             self.reduced_locked = ReducedNetwork(self.graph, self.freedom_edge, self.couplings, local, self.n_tree,
@@ -207,7 +193,7 @@ class Pipeline:
         off = np.linalg.norm(spatial[:, :3] - normal[None, :, None] * np.einsum("i,nif->nf", normal,
                                                                                  spatial[:, :3])[:, None, :], axis=1)
         off += np.abs(np.einsum("i,nif->nf", normal, spatial[:, 3:]))
-        bad = off > 1e-7 * np.maximum(np.linalg.norm(spatial, axis=1), 1e-300)
+        bad = off > OUT_OF_PLANE * np.maximum(np.linalg.norm(spatial, axis=1), TINY)
         if np.any(bad):
             f = int(np.flatnonzero(bad.any(axis=0))[0])
             raise PlanarityError(
@@ -384,12 +370,12 @@ class Pipeline:
                 # Overlapping groups ({a}, {b}, {a, b} on coaxial joints) can repeat a motion:
                 # name only those that add to the span, as many as the idle count.
                 trial = np.column_stack([*kept, u])
-                if np.linalg.matrix_rank(trial, tol=1e-6) < trial.shape[1]:
+                if np.linalg.matrix_rank(trial, tol=SPAN_RANK) < trial.shape[1]:
                     continue
                 kept.append(u)
                 spatial = self.basis.T @ body[:, k] if self.basis is not None else body[:, k]
                 # One sign for the axis: the largest component of ω (of v for a translation) positive.
-                part = spatial[:3] if np.linalg.norm(spatial[:3]) > 1e-9 else spatial[3:]
+                part = spatial[:3] if np.linalg.norm(spatial[:3]) > UNIT_ZERO else spatial[3:]
                 if part[int(np.argmax(np.abs(part)))] < 0:
                     spatial, u = -spatial, -u
                 omega = spatial[:3]
@@ -397,7 +383,7 @@ class Pipeline:
                 involved = tuple(self.names[f] for f in np.flatnonzero(np.abs(u) > self.tol.support * np.abs(u).max()))
                 idle.append(IdleFreedom("+".join(graph.node_names[v] for v in search.links(group)), involved, axis))
         locked = tuple(self.names[int(f)] for freedoms, basis in null_blocks
-                       for f, norm in zip(freedoms, np.linalg.norm(basis, axis=1), strict=True) if norm < 1e-9)
+                       for f, norm in zip(freedoms, np.linalg.norm(basis, axis=1), strict=True) if norm < UNIT_ZERO)
         inputs = independent_inputs(null_blocks, self.decomposition.free, idle_basis, np.asarray(self.preference),
                                     self.names)
         blocks_c_n = [order * len(b.loops) + len(b.couplings) - int(stack.motion.blocks[0, i])

@@ -24,7 +24,7 @@ from mechscrew.closure.continuation import Closer
 from mechscrew.closure.pose import CLOSURE_TOL, close
 from mechscrew.exceptions import ClosureError
 from mechscrew.io import validate
-from mechscrew.utils import Tolerances
+from mechscrew.utils import UNIT_ZERO, Tolerances
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["KEYS", "Runner", "Transition", "locate"]
@@ -151,7 +151,7 @@ def _finite(runner: Runner, q_star: np.ndarray, q_generic: np.ndarray, kind: str
     for k in range(count):
         dv = pipeline.tree_velocity(u[:, k])
         norm = float(np.linalg.norm(dv))
-        if norm < 1e-9:
+        if norm < UNIT_ZERO:
             continue
         unit = dv / norm
         try:

@@ -25,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mechscrew.utils import TINY
+
 __all__ = ["FLOOR", "MAX_RADIUS", "MIN_RADIUS", "NONMONOTONE", "RADIUS", "Step", "damped_step", "gain_ratio", "kept",
            "next_radius", "stages"]
 
@@ -85,7 +87,7 @@ def damped_step(jac: np.ndarray, rhs: np.ndarray, radius: np.ndarray | float = n
     jac_t = np.swapaxes(jac, 1, 2)
     gram = jac @ jac_t
     diagonal = np.einsum("nii->ni", gram)  # a writable view
-    damping = FLOOR * diagonal.sum(axis=1) + 1e-300
+    damping = FLOOR * diagonal.sum(axis=1) + TINY
     diagonal += damping[:, None]  # G + μ I, in place
     dual = np.linalg.solve(gram, rhs[..., None])
     diagonal -= damping[:, None]  # J Jᵀ again, for the bounded steps

@@ -13,9 +13,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from mechscrew.utils import cross
+from mechscrew.utils import ROUNDING, TINY, cross
 
 __all__ = ["ball_centres", "coaxial", "common_rotations", "intersection_matrix"]
+
+#: Three unit rotation axes span space when the determinant of their directions exceeds this [-].
+_SPANS = 1e-6
 
 
 def intersection_matrix(spans: Sequence[np.ndarray]) -> np.ndarray:
@@ -50,13 +53,13 @@ def coaxial(units: np.ndarray, norms: np.ndarray, index: np.ndarray, rank_tol: f
     first = units[:, index[:, 0]][:, :, None, :]  # (N, m, 1, λ)
     others = units[:, index[:, 1:]]  # (N, m, k − 1, λ)
     sizes = norms[:, index]  # (N, m, k)
-    shortest = np.maximum(sizes.min(axis=2), 1e-300)
+    shortest = np.maximum(sizes.min(axis=2), TINY)
     largest = sizes.max(axis=2)
     # ‖u_i ∓ u_1‖² = 2 − 2 |u_i · u_1| for unit twists: a lower bound of the angle, less a margin
     # for rounding, that clears the test below by a factor 2 decides "not on one screw" (nearly
     # every group, nearly always); only the rest, and groups with a zero twist, take the accurate form.
     dots = np.abs(np.einsum("nmkl,nmol->nmk", others, first))
-    lower = np.sqrt(np.maximum(2.0 - 2.0 * dots - 1e-12, 0.0)).max(axis=2)  # (N, m)
+    lower = np.sqrt(np.maximum(2.0 - 2.0 * dots - ROUNDING, 0.0)).max(axis=2)  # (N, m)
     near = np.flatnonzero(((lower * shortest <= 2.0 * np.sqrt(2.0) * rank_tol * largest)
                            | (sizes.min(axis=2) <= 0.0)).reshape(-1))
     out = np.zeros(largest.shape, dtype=int)
@@ -83,7 +86,7 @@ def ball_centres(twists: np.ndarray, spans: np.ndarray) -> tuple[np.ndarray, np.
     omega = np.moveaxis(twists[:, :3][:, :, spans], 1, 2)  # (N, J, 3, 3): axes through the centre, by column
     v = np.moveaxis(twists[:, 3:][:, :, spans], 1, 2)
     axes = [omega[..., i] for i in range(3)]
-    valid = np.abs(np.sum(axes[0] * cross(axes[1], axes[2]), axis=-1)) > 1e-6  # |det ω| > 0
+    valid = np.abs(np.sum(axes[0] * cross(axes[1], axes[2]), axis=-1)) > _SPANS  # |det ω| > 0
     # The centre is where two of the axis lines meet (v_i = c × ω_i); take the pair of axes
     # farthest from parallel, so a ball folded from revolutes near gimbal lock still works.
     crosses = np.stack([cross(axes[i], axes[j]) for i, j in ((0, 1), (0, 2), (1, 2))], axis=2)  # (N, J, 3, 3)
@@ -92,10 +95,10 @@ def ball_centres(twists: np.ndarray, spans: np.ndarray) -> tuple[np.ndarray, np.
     first, second = np.array([0, 0, 1])[best], np.array([1, 2, 2])[best]
     d1, d2 = omega[pose, joint, :, first], omega[pose, joint, :, second]  # (N, J, 3)
     # (an axis of zero length has no line: the guard keeps its centre finite, and ``valid`` false)
-    a1 = cross(d1, v[pose, joint, :, first]) / np.maximum(np.sum(d1 * d1, axis=-1), 1e-300)[..., None]
-    a2 = cross(d2, v[pose, joint, :, second]) / np.maximum(np.sum(d2 * d2, axis=-1), 1e-300)[..., None]
+    a1 = cross(d1, v[pose, joint, :, first]) / np.maximum(np.sum(d1 * d1, axis=-1), TINY)[..., None]
+    a2 = cross(d2, v[pose, joint, :, second]) / np.maximum(np.sum(d2 * d2, axis=-1), TINY)[..., None]
     n12 = crosses[pose, joint, best]
-    t = np.sum(cross(a2 - a1, d2) * n12, axis=-1) / np.maximum(np.sum(n12 * n12, axis=-1), 1e-300)
+    t = np.sum(cross(a2 - a1, d2) * n12, axis=-1) / np.maximum(np.sum(n12 * n12, axis=-1), TINY)
     return a1 + t[..., None] * d1, valid
 
 
@@ -108,6 +111,6 @@ def common_rotations(points: np.ndarray, tol: float) -> np.ndarray:
     far = np.argmax(lengths, axis=2)
     reach = np.take_along_axis(lengths, far[..., None], axis=2)[..., 0]
     direction = np.take_along_axis(offsets, far[..., None, None], axis=2)[:, :, 0] / \
-        np.maximum(reach, 1e-300)[..., None]
+        np.maximum(reach, TINY)[..., None]
     off_line = np.linalg.norm(cross(offsets, direction[:, :, None, :]), axis=3).max(axis=2)
     return np.where(reach <= tol, 3, np.where(off_line <= tol, 1, 0)).astype(int)

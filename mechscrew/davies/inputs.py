@@ -12,6 +12,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from mechscrew.utils import PART, TINY, UNIT_RANK
+
 __all__ = ["independent_inputs"]
 
 
@@ -23,7 +25,7 @@ def _pivots(matrix: np.ndarray, count: int) -> list[int]:
 
     _, r, perm = qr(matrix, mode="economic", pivoting=True)
     diagonal = np.abs(np.diag(r))
-    kept = int(np.sum(diagonal > 1e-9 * max(float(diagonal.max(initial=0.0)), 1e-300)))
+    kept = int(np.sum(diagonal > UNIT_RANK * max(float(diagonal.max(initial=0.0)), TINY)))
     return [int(p) for p in perm[: min(count, kept)]]
 
 
@@ -47,7 +49,7 @@ def independent_inputs(
     Returns:
         ``mobility = F_N − idle`` freedom names, in freedom order.
     """
-    in_idle = np.linalg.norm(idle, axis=1) > 1e-6 if idle.size else np.zeros(len(names), dtype=bool)
+    in_idle = np.linalg.norm(idle, axis=1) > PART if idle.size else np.zeros(len(names), dtype=bool)
     free = np.asarray(free, dtype=int)
     # A free freedom outside every idle motion drives its own motion: an input, nothing to decide.
     chosen = [int(f) for f in free if not in_idle[f]]
@@ -78,13 +80,13 @@ def _reduced(motions: np.ndarray, idle: np.ndarray, preference: np.ndarray) -> l
     rest = motions - idle @ (idle.T @ motions) if idle.size else motions
     u, _, _ = np.linalg.svd(rest, full_matrices=False)
     quotient = u[:, :mobility]  # (F, mobility)
-    in_idle = np.linalg.norm(idle, axis=1) > 1e-6 if idle.size else np.zeros(motions.shape[0], dtype=bool)
+    in_idle = np.linalg.norm(idle, axis=1) > PART if idle.size else np.zeros(motions.shape[0], dtype=bool)
     for allowed in (~in_idle, np.ones(motions.shape[0], dtype=bool)):
         candidates = np.flatnonzero(allowed)
         if candidates.size < mobility:
             continue
         weighted = (quotient[candidates] * preference[candidates, None]).T  # (mobility, candidates)
         picked = [int(candidates[i]) for i in _pivots(weighted, mobility)]
-        if len(picked) == mobility and np.linalg.matrix_rank(quotient[picked], tol=1e-9) == mobility:
+        if len(picked) == mobility and np.linalg.matrix_rank(quotient[picked], tol=UNIT_RANK) == mobility:
             return picked
     raise AssertionError("no set of freedoms drives the non-idle motions")  # the null space spans them

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mechscrew.utils import ROUNDING, TINY, UNIT_RANK, UNIT_ZERO
+
 __all__ = [
     "ScrewAxis",
     "reciprocal_basis",
@@ -35,7 +37,7 @@ def scale_twists(twists: np.ndarray, length: float) -> np.ndarray:
     return out
 
 
-def reciprocal_basis(twists: np.ndarray, order: int, tol: float = 1e-9) -> np.ndarray:
+def reciprocal_basis(twists: np.ndarray, order: int, tol: float = UNIT_RANK) -> np.ndarray:
     """Orthonormal basis of the wrenches reciprocal to every column of ``twists``.
 
     Args:
@@ -50,7 +52,7 @@ def reciprocal_basis(twists: np.ndarray, order: int, tol: float = 1e-9) -> np.nd
         return np.eye(order)
     product = twists.T @ reciprocity(order)
     _, sigma, vt = np.linalg.svd(product)
-    rank = int(np.sum(sigma > tol * max(sigma.max(), 1e-300)))
+    rank = int(np.sum(sigma > tol * max(sigma.max(), TINY)))
     return np.ascontiguousarray(vt[rank:].T)
 
 
@@ -77,8 +79,8 @@ def screw_axis(primary: np.ndarray, secondary: np.ndarray) -> ScrewAxis:
     """
     norm = float(np.linalg.norm(primary))
     scale = norm + float(np.linalg.norm(secondary))
-    if norm <= 1e-9 * max(scale, 1e-300):
-        direction = secondary / max(float(np.linalg.norm(secondary)), 1e-300)
+    if norm <= UNIT_ZERO * max(scale, TINY):
+        direction = secondary / max(float(np.linalg.norm(secondary)), TINY)
         return ScrewAxis(_tuple(direction), None, float("inf"))
     direction = primary / norm
     pitch = float(primary @ secondary) / norm**2
@@ -87,7 +89,7 @@ def screw_axis(primary: np.ndarray, secondary: np.ndarray) -> ScrewAxis:
 
 
 def _clean(value: float) -> float:
-    return 0.0 if abs(value) < 1e-12 else round(value, 12)
+    return 0.0 if abs(value) < ROUNDING else round(value, 12)
 
 
 def _tuple(vector: np.ndarray) -> tuple[float, float, float]:

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from mechscrew.utils import TINY
+
 __all__ = ["spin_basis"]
 
 
@@ -26,7 +28,7 @@ def spin_basis(body: np.ndarray, order: int, tol: float) -> np.ndarray:
     if body.size == 0:
         return np.zeros((order, 0))
     u, sigma, _ = np.linalg.svd(body, full_matrices=False)
-    basis = u[:, : int(np.sum(sigma > tol * max(float(sigma[0]), 1e-300)))]  # orthonormal basis of S
+    basis = u[:, : int(np.sum(sigma > tol * max(float(sigma[0]), TINY)))]  # orthonormal basis of S
     rot = 1 if order == 3 else 3
 
     def rotates(b: np.ndarray) -> bool:

@@ -16,9 +16,17 @@ from mechscrew.davies.network import ActionNetwork
 from mechscrew.davies.rank import null_space
 from mechscrew.davies.result import Redundancy
 from mechscrew.davies.screws import ScrewAxis, screw_axis
+from mechscrew.utils import PART, ROUNDING, TINY, UNIT_RANK, UNIT_ZERO
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["FAR", "physical_wrench", "readable_axis", "self_stresses"]
+
+#: A basis column whose entries on the ordered rows are all below this is used up [-].
+_EXHAUSTED = 1e-12
+#: A self-stress adds to those chosen when the rank with it rises at this fraction of the largest entry [-].
+_INDEPENDENT = 1e-7
+#: A self-stress carries an edge's load when its norm on the edge's constraints exceeds this [-].
+_CARRIES = 1e-8
 
 #: A wrench whose moment about the mechanism's centre exceeds FAR × L × its force is shown as the
 #: couple it nearly is (a huge pitch, or a force far away) [-].
@@ -27,7 +35,7 @@ FAR = 100.0
 _LOCAL_RANK = 1e-8
 
 
-def _rref_basis(null: np.ndarray, order: np.ndarray, tol: float = 1e-9) -> tuple[np.ndarray, list[int]]:
+def _rref_basis(null: np.ndarray, order: np.ndarray, tol: float = UNIT_RANK) -> tuple[np.ndarray, list[int]]:
     """Reduced basis of a null space: each column has 1 at its own pivot row, 0 at the others.
 
     Rows are searched for pivots in the sequence ``order``.
@@ -65,7 +73,7 @@ def _pivoted_basis(null: np.ndarray, order: np.ndarray, share: float = 0.1) -> n
     while k < basis.shape[1]:
         free = basis[:, k:]
         overall = float(np.abs(free[order]).max(initial=0.0))
-        if overall <= 1e-12:
+        if overall <= _EXHAUSTED:
             break
         chosen = None
         for row in order:
@@ -127,14 +135,14 @@ def readable_axis(phys: np.ndarray, length: float, centre: np.ndarray | None) ->
         return "couple", axis
     pitch = float(force @ about) / f ** 2
     point = c + np.cross(force, about) / f ** 2
-    if abs(pitch) < 1e-9 * length:
+    if abs(pitch) < UNIT_ZERO * length:
         pitch = 0.0
     axis = screw_axis(force, np.cross(point, force) + pitch * force)
     return ("force" if pitch == 0.0 else "wrench"), ScrewAxis(axis.direction, _point(point), axis.pitch)
 
 
 def _point(p: np.ndarray) -> tuple[float, float, float]:
-    return tuple(0.0 if abs(float(x)) < 1e-12 else round(float(x), 12) for x in p)  # type: ignore[return-value]
+    return tuple(0.0 if abs(float(x)) < ROUNDING else round(float(x), 12) for x in p)  # type: ignore[return-value]
 
 
 def _localised(graph: CouplingGraph, block: object, matrix: np.ndarray, cols: np.ndarray, owners: np.ndarray,
@@ -151,7 +159,7 @@ def _localised(graph: CouplingGraph, block: object, matrix: np.ndarray, cols: np
             continue
         sub = matrix[:, local]
         _, sigma, vt = np.linalg.svd(sub)
-        rank = int(np.sum(sigma > _LOCAL_RANK * max(float(sigma.max(initial=0.0)), 1e-300)))
+        rank = int(np.sum(sigma > _LOCAL_RANK * max(float(sigma.max(initial=0.0)), TINY)))
         null = vt[rank:].T
         if null.shape[1] == 0:
             continue
@@ -163,7 +171,8 @@ def _localised(graph: CouplingGraph, block: object, matrix: np.ndarray, cols: np
     for _, group in sorted(candidates, key=lambda item: item[0]):
         for k in range(group.shape[1]):
             trial = np.column_stack([*chosen, group[:, k]])
-            if len(chosen) < c_n and np.linalg.matrix_rank(trial, tol=1e-7 * np.abs(trial).max()) == trial.shape[1]:
+            rank = np.linalg.matrix_rank(trial, tol=_INDEPENDENT * np.abs(trial).max())
+            if len(chosen) < c_n and rank == trial.shape[1]:
                 chosen.append(group[:, k] / np.abs(group[:, k]).max())
     if len(chosen) < c_n:
         rest = stresses.copy()
@@ -246,7 +255,7 @@ def self_stresses(
             carried = []
             for e in block.edges:
                 e_cols = np.flatnonzero(owners == e)
-                if e_cols.size and np.linalg.norm(state[e_cols]) > 1e-8:
+                if e_cols.size and np.linalg.norm(state[e_cols]) > _CARRIES:
                     carried.append(graph.edge_names[e])
             e_pivot = int(owners[pivot])
             p_cols = np.flatnonzero(owners == e_pivot) if e_pivot >= 0 else np.array([], dtype=int)
@@ -279,7 +288,7 @@ def _contact_text(
         if loop.role != "contact":
             continue
         cols = np.flatnonzero(owners == graph.n_tree + k)
-        if not cols.size or np.linalg.norm(state[cols]) < 1e-8:
+        if not cols.size or np.linalg.norm(state[cols]) < _CARRIES:
             continue
         phys = physical_wrench(wrenches[:, cols] @ state[cols], order, basis, length, origin)
         force, moment = phys[:3], phys[3:]
@@ -291,6 +300,6 @@ def _contact_text(
         m_c = float(np.linalg.norm(moment_at)) / length
         big = max(f_n, f_t, m_c)
         what = [label for label, value in (("normal force", f_n), ("tangential force", f_t), ("moment", m_c))
-                if value > 1e-6 * big]
+                if value > PART * big]
         parts.append(f"contact {loop.name} {' + '.join(what)}")
     return " ↔ ".join(parts)

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from mechscrew.kinematics.layout import JointSlot, ScrewLayout, joint_slots, screw_layout
-from mechscrew.utils import readonly
+from mechscrew.utils import TRANSLATION, UNIT_RANK, readonly
 from urdf_ext import ClosedLoopModel, LoopJoint, lazy_module
 
 if TYPE_CHECKING:
@@ -33,6 +33,9 @@ else:
 
 __all__ = ["CACHED_MODELS", "READS_PER_COPY", "SUBGROUP", "Context", "LoopRows", "characteristic_centre",
            "characteristic_length", "context_of", "pin", "workspace"]
+
+#: Joint centres spread less than this [m] give no characteristic length (1 m is taken instead).
+_NO_SIZE = 1e-12
 
 #: Loop kinds whose relative motions form a subgroup: closed exactly where log6 of the
 #: relative placement lies in their freedoms.
@@ -77,7 +80,7 @@ def _constrained_rows(loop: LoopJoint, length: float) -> np.ndarray:
     if free.shape[1] == 0:
         return np.eye(6)
     u, sigma, _ = np.linalg.svd(free)
-    r = int(np.sum(sigma > 1e-9))
+    r = int(np.sum(sigma > UNIT_RANK))
     return u[:, r:].T
 
 
@@ -139,7 +142,7 @@ class Context:
         layout = screw_layout(model)
         q_ref = np.asarray(model.q_ref, dtype=float)
         jacobian = np.array(pin.computeJointJacobians(tree, data, q_ref)).reshape(6, -1)
-        translational = readonly(np.linalg.norm(jacobian[3:], axis=0) < 1e-12, bool)
+        translational = readonly(np.linalg.norm(jacobian[3:], axis=0) < TRANSLATION, bool)
         view = placement_view(tree, data, q_ref)
         length, centre = _size(tree, data, view, layout, q_ref)
         return cls(model, data, joint_slots(tree), layout, length, centre, translational,
@@ -292,7 +295,7 @@ def _size(tree: Any, data: Any, view: np.ndarray | None, layout: ScrewLayout, q_
         return 1.0, readonly(np.zeros(3))
     centroid = centres.mean(axis=0)
     rms = float(np.sqrt(np.mean(np.sum((centres - centroid) ** 2, axis=1))))
-    return (rms if rms > 1e-12 else 1.0), readonly(centroid)
+    return (rms if rms > _NO_SIZE else 1.0), readonly(centroid)
 
 
 class _Entry:

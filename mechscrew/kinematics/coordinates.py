@@ -19,6 +19,10 @@ __all__ = ["coordinate_unit", "difference", "held_values", "integrate", "interpo
            "joint_freedoms", "joint_name", "joint_values", "outside_limits", "perturb", "scaled_step",
            "set_joint_values", "sizes", "velocity_indices", "velocity_scale"]
 
+#: A joint value beyond its limit by less than this fraction of the limits' size (at least 1)
+#: is within it [-]: rounding of the value read from the file.
+_LIMIT_SLACK = 1e-9
+
 
 def integrate(model: ClosedLoopModel, q: np.ndarray, dv: np.ndarray) -> np.ndarray:
     """Configuration reached from ``q`` by the velocity increment ``dv`` (Pinocchio's integrate)."""
@@ -206,7 +210,7 @@ def outside_limits(model: ClosedLoopModel, values: Mapping[str, float]) -> list[
         lower, upper = float(tree.lowerPositionLimit[slot.idx_q]), float(tree.upperPositionLimit[slot.idx_q])
         if not (np.isfinite(lower) and np.isfinite(upper)) or lower > upper or max(-lower, upper) > 1e300:
             continue
-        slack = 1e-9 * max(1.0, abs(lower), abs(upper))
+        slack = _LIMIT_SLACK * max(1.0, abs(lower), abs(upper))
         if value < lower - slack or value > upper + slack:
             out.append((name, float(value), lower, upper))
     return out

@@ -12,11 +12,14 @@ import numpy as np
 from mechscrew.kinematics.context import SUBGROUP, context_of, pin
 from mechscrew.kinematics.coordinates import difference
 from mechscrew.kinematics.joint_screws import JointScrews, link_pose
-from mechscrew.utils import cross
+from mechscrew.utils import TINY, cross
 from urdf_ext import ClosedLoopModel, orthonormal_pair
 
 __all__ = ["LoopResiduals", "coupling_errors", "coupling_matrix", "loop_errors", "loop_residual", "loop_residuals",
            "loop_velocities", "relative_placements", "rotation_vector"]
+
+#: Below this sine of the rotation angle [-] the factor angle / (2 sin) takes its limit, 1/2.
+_SMALL_SINE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -57,7 +60,7 @@ def rotation_vector(rotations: np.ndarray) -> np.ndarray:
     axis = np.stack([rotations[..., 2, 1] - rotations[..., 1, 2], rotations[..., 0, 2] - rotations[..., 2, 0],
                      rotations[..., 1, 0] - rotations[..., 0, 1]], axis=-1)
     sin = np.sin(angle)
-    factor = np.where(sin > 1e-9, angle / np.maximum(2.0 * sin, 1e-300), 0.5)
+    factor = np.where(sin > _SMALL_SINE, angle / np.maximum(2.0 * sin, TINY), 0.5)
     return axis * factor[..., None]
 
 

@@ -15,9 +15,13 @@ from mechscrew.davies.screws import ScrewAxis
 from mechscrew.io.text import escape_markdown, join_lines, plural
 from mechscrew.report.legend import legend_lines
 from mechscrew.report.opening import opening
+from mechscrew.utils import ROUNDING
 
 __all__ = ["SCHEMA", "actuation_line", "describe_axis", "describe_idle", "singular_differences", "singular_line",
            "to_dict", "to_json", "to_markdown", "to_text", "verdict"]
+
+#: A screw axis' pitch below this [m/rad] is not printed (a pure rotation).
+_NO_PITCH = 1e-9
 
 SCHEMA = "mechscrew.report/1"
 
@@ -180,7 +184,7 @@ def _coordinates(vector: tuple[float, float, float]) -> str:
 
 
 def _pitch(axis: ScrewAxis) -> str:
-    return "" if abs(axis.pitch) < 1e-9 else f", pitch {axis.pitch:.4g} m/rad"
+    return "" if abs(axis.pitch) < _NO_PITCH else f", pitch {axis.pitch:.4g} m/rad"
 
 
 def describe_axis(axis: ScrewAxis) -> str:
@@ -314,9 +318,10 @@ def _near_lines(near: Nearness, c: Counts, markdown: bool, full: bool) -> list[s
         margin.append(f"nearest kept decision {_distance(kept)} from dropping ({', '.join(kept.joints[:6])})")
     elif kept is not None:
         margin.append("every kept decision far from dropping (no change of one joint below 0.3 rad or 0.3 L)")
-    if dropped is not None and dropped.distance > 1e-12:
+    if dropped is not None and dropped.distance > ROUNDING:
         margin.append(f"farthest dropped one {_distance(dropped)} from exact")
-    finite = (kept is not None and math.isfinite(kept.distance)) or (dropped is not None and dropped.distance > 1e-12)
+    finite = ((kept is not None and math.isfinite(kept.distance))
+              or (dropped is not None and dropped.distance > ROUNDING))
     if margin and (full or finite):
         lines.append(("- " if markdown else "") + _shown("Distances (axis rotation, or displacement): "
                                                          + "; ".join(margin), markdown))

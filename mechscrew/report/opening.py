@@ -22,8 +22,13 @@ from mechscrew.analysis.actuation import Actuation
 from mechscrew.analysis.check import Analysis
 from mechscrew.davies.result import Counts, PoseResult, Redundancy
 from mechscrew.io.text import plural
+from mechscrew.utils import SPAN_RANK, TINY
 
 __all__ = ["counts_phrase", "opening", "requirements", "sentence"]
+
+#: A direction within this angle [rad] of a world axis is named by the axis; a component of a unit
+#: direction below it prints as 0 [-].
+_AXIS = 1e-3
 
 #: Joint groups whose requirement is spelled out; the others are counted ("2 more groups").
 _GROUPS_SHOWN = 2
@@ -36,19 +41,19 @@ _CONTACT = re.compile(r"contact (.+?) (?:normal force|tangential force|moment)")
 def _direction(vector: Sequence[float] | np.ndarray) -> str:
     """``z`` for a direction within 1e-3 of a world axis (either sense), else ``(0.86, 0.51, 0)``."""
     v = np.asarray(vector, dtype=float)
-    v = v / max(float(np.linalg.norm(v)), 1e-300)
+    v = v / max(float(np.linalg.norm(v)), TINY)
     k = int(np.argmax(np.abs(v)))
-    if abs(v[k]) > math.cos(1e-3):
+    if abs(v[k]) > math.cos(_AXIS):
         return _AXES[k]
-    v = v * (1.0 if v[np.flatnonzero(np.abs(v) > 1e-3)[0]] > 0 else -1.0)  # either sense: the first one positive
-    return "(" + ", ".join(f"{x:.2g}" if abs(x) > 1e-3 else "0" for x in v) + ")"
+    v = v * (1.0 if v[np.flatnonzero(np.abs(v) > _AXIS)[0]] > 0 else -1.0)  # either sense: the first one positive
+    return "(" + ", ".join(f"{x:.2g}" if abs(x) > _AXIS else "0" for x in v) + ")"
 
 
 def _spanned(directions: list[tuple[float, float, float]]) -> tuple[int, np.ndarray]:
     """Rank of the directions and the normal of their plane (rank 2) or the direction (rank 1)."""
     d = np.asarray(directions, dtype=float)
     _, s, vt = np.linalg.svd(d)
-    rank = int(np.sum(s > 1e-6 * max(float(s[0]), 1e-300)))
+    rank = int(np.sum(s > SPAN_RANK * max(float(s[0]), TINY)))
     return rank, (vt[0] if rank == 1 else vt[-1])
 
 

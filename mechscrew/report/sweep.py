@@ -20,6 +20,9 @@ from mechscrew.io.text import escape_controls, join_lines, plural
 
 __all__ = ["gap_note", "open_note", "plot", "to_csv", "to_dict", "to_json", "to_text", "transition_counts"]
 
+#: Smallest distance drawn on the logarithmic axis of the sweep chart [rad or -]: a zero distance is drawn there.
+_FLOOR = 1e-16
+
 
 def _number(x: float) -> float | None:
     return None if not math.isfinite(float(x)) else float(x)
@@ -266,7 +269,7 @@ def plot(sweep: Sweep, path: str | Path, unit: str | None = None) -> None:
     top.legend(loc="upper left", fontsize=8, framealpha=0.9)
     top.grid(alpha=0.3)
     distance = sweep.distance if sweep.distance is not None else sweep.margin
-    floor = 1e-16
+    floor = _FLOOR
     # Decisions farther than first order reaches are drawn at that reach (the dotted ceiling).
     shown = np.where(np.isinf(distance), FAR_DISTANCE, np.maximum(distance, floor))
     bottom.semilogy(x, np.where(ok, shown, np.nan), color="tab:purple", lw=1.2,
