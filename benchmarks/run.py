@@ -267,7 +267,7 @@ def stages(model: urdf_ext.ClosedLoopModel, qs: np.ndarray, repeat: int = 5) -> 
                    repeat)
         out["reduced blocks"] = t / n
         t, _ = cpu(lambda: pipeline.reduced.ranks(twists, js.predecessor_frames, pipeline.length, pipeline.centre,
-                                                  pipeline.tol), repeat)
+                                                  pipeline.thresholds), repeat)
         out["ranks (blocks, elimination, SVDs)"] = t / n
     out["  the floor (Gram eigenvalues of the blocks)"] = cpu(floor_route(model, qs)[0], repeat)[0] / n
     t, _ = cpu(lambda: pipeline.idle.counts(twists), repeat)

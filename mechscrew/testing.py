@@ -22,7 +22,7 @@ import urdf_ext
 from mechscrew.analysis.check import Analysis, analyse
 from mechscrew.ci.expectations import CheckResult, check, normalise
 from mechscrew.io.registry import load
-from mechscrew.utils import DEFAULT, Tolerances
+from mechscrew.utils import DEFAULT, Tolerances, renamed
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["Checker", "ExpectationNotMetError", "assert_constraint"]
@@ -40,6 +40,7 @@ class ExpectationNotMetError(AssertionError):
         super().__init__(result.failure_text())
 
 
+@renamed(tol="thresholds")
 def assert_constraint(
     model_or_path: ClosedLoopModel | str | Path,
     *,
@@ -58,7 +59,7 @@ def assert_constraint(
     actuated: Sequence[str] | None = None,
     file_expectations: bool = True,
     policy: urdf_ext.InputPolicy | None = None,
-    tol: Tolerances = DEFAULT,
+    thresholds: Tolerances = DEFAULT,
     name: str | None = None,
 ) -> Analysis:
     """Analyse a model and assert its counts.
@@ -81,7 +82,7 @@ def assert_constraint(
         file_expectations: Also check the file's ``<mechscrew:expect>`` for this λ; the
             values given here replace the file's for the same field.
         policy: xacro trust and package folders.
-        tol: Rank thresholds.
+        thresholds: Rank thresholds.
         name: The model's name in the failure message (default: the model's own, or the
             path as given).
 
@@ -106,7 +107,7 @@ def assert_constraint(
         model = load(model_or_path, contacts=contacts, floating=floating, policy=policy)
     if name is None:
         name = model.name if isinstance(model_or_path, ClosedLoopModel) else str(model_or_path)
-    analysis = analyse(model, q, order=order, close_reference=close, tol=tol, actuated=actuated)
+    analysis = analyse(model, q, order=order, close_reference=close, thresholds=thresholds, actuated=actuated)
     result = check(name, analysis, model, expected, "assert_constraint", file_expectations)
     if not result.met:
         raise ExpectationNotMetError(result)

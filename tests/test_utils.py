@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from threadpoolctl import threadpool_info
 
 from mechscrew import utils
@@ -39,3 +40,21 @@ def test_components_are_labelled_by_their_smallest_node() -> None:
     labels = components(6, np.array([4, 3, 1]), np.array([3, 5, 2]))
     assert labels.tolist() == [0, 1, 1, 3, 3, 3]
     assert components(3, np.zeros(0, dtype=int), np.zeros(0, dtype=int)).tolist() == [0, 1, 2]
+
+
+def test_a_renamed_keyword_still_works_with_a_warning() -> None:
+    import warnings
+
+    from mechscrew.utils import renamed
+
+    @renamed(tol="thresholds")
+    def f(x: int, thresholds: int = 1) -> int:
+        return x * thresholds
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert f(2, thresholds=3) == 6  # the new name: no warning
+    with pytest.warns(DeprecationWarning, match=r"f\(tol=\.\.\.\) is deprecated: pass thresholds="):
+        assert f(2, tol=5) == 10
+    with pytest.raises(TypeError, match="both 'tol' and 'thresholds'"):
+        f(2, tol=5, thresholds=3)

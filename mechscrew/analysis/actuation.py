@@ -18,7 +18,7 @@ from mechscrew.analysis.pipeline import pipeline_for
 from mechscrew.davies.network import motion
 from mechscrew.davies.rank import rank_and_null_space
 from mechscrew.exceptions import ConfigurationError
-from mechscrew.utils import DEFAULT, PART, TINY, UNIT_RANK, Tolerances
+from mechscrew.utils import DEFAULT, PART, TINY, UNIT_RANK, Tolerances, renamed
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["Actuation", "actuated_freedoms", "check_actuation", "declared_actuated"]
@@ -90,12 +90,13 @@ def _groups(vectors: np.ndarray, names: Sequence[str]) -> tuple[tuple[str, ...],
     return tuple(groups)
 
 
+@renamed(tol="thresholds")
 def check_actuation(
     model: ClosedLoopModel,
     q: np.ndarray,
     actuated: Sequence[str],
     order: int = 6,
-    tol: Tolerances = DEFAULT,
+    thresholds: Tolerances = DEFAULT,
 ) -> Actuation:
     """Check an actuated set at a closed configuration.
 
@@ -104,14 +105,14 @@ def check_actuation(
         q: A closed configuration.
         actuated: Names of the actuated joints.
         order: λ, 6 or 3.
-        tol: Rank thresholds.
+        thresholds: Rank thresholds.
 
     Raises:
         ConfigurationError: An actuated name is not a joint of the model.
     """
-    probe = pipeline_for(model, order, tol)
+    probe = pipeline_for(model, order, thresholds)
     freedoms = actuated_freedoms(model, actuated, probe.names)
-    pipeline = pipeline_for(model, order, tol, tuple(freedoms))
+    pipeline = pipeline_for(model, order, thresholds, tuple(freedoms))
     js = kinematics.screws(model, q)
     result = pipeline.evaluate(js)
     n_remaining = int(result.locked_remaining[0])
@@ -126,7 +127,7 @@ def check_actuation(
     fighting: tuple[tuple[str, ...], ...] = ()
     if redundant > 0:
         # Left null space of the stacked rows, read on the actuator rows.
-        _, left = rank_and_null_space(stacked.T, tol)
+        _, left = rank_and_null_space(stacked.T, thresholds)
         on_actuators = left[m_n.shape[0]:]
         u, sigma, _ = np.linalg.svd(on_actuators, full_matrices=False)
         keep = u[:, : int(np.sum(sigma > UNIT_RANK * max(float(sigma.max(initial=0.0)), TINY)))]

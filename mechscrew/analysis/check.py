@@ -17,7 +17,7 @@ from mechscrew.analysis.tolerance import DEFAULT_ANGLE, DesignTolerance
 from mechscrew.closure.pose import CLOSURE_TOL, close, residual_norm
 from mechscrew.davies.result import PoseResult
 from mechscrew.exceptions import ClosureError, ConfigurationError
-from mechscrew.utils import DEFAULT, Tolerances, one_thread
+from mechscrew.utils import DEFAULT, Tolerances, one_thread, renamed
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["Analysis", "analyse"]
@@ -102,6 +102,7 @@ def _key(result: PoseResult) -> tuple[int, int, int]:
     return (c.net_freedom, c.redundant_constraints, c.idle)
 
 
+@renamed(tol="thresholds")
 def analyse(
     model: ClosedLoopModel,
     q: Mapping[str, float] | np.ndarray | None = None,
@@ -109,7 +110,7 @@ def analyse(
     samples: int = 3,
     seed: int = 0,
     close_reference: bool = False,
-    tol: Tolerances = DEFAULT,
+    thresholds: Tolerances = DEFAULT,
     actuated: Sequence[str] | None = None,
     tolerance: DesignTolerance | None = None,
 ) -> Analysis:
@@ -125,7 +126,7 @@ def analyse(
         seed: Random seed of those samples.
         close_reference: Close the loops when the reference pose does not close,
             instead of refusing it.
-        tol: Rank thresholds.
+        thresholds: Rank thresholds.
         actuated: Actuated joints to check; ``None`` checks the ones the file
             declares (``independent``, ``<actuator>``, ``<transmission>``).
         tolerance: Design tolerance of the near decisions and of the counts within it
@@ -137,7 +138,7 @@ def analyse(
         PlanarityError: ``order == 3`` for a non-planar mechanism.
     """
     with one_thread():
-        return _analyse(model, q, order, samples, seed, close_reference, tol, actuated, tolerance)
+        return _analyse(model, q, order, samples, seed, close_reference, thresholds, actuated, tolerance)
 
 
 def _analyse(
@@ -147,7 +148,7 @@ def _analyse(
     samples: int,
     seed: int,
     close_reference: bool,
-    tol: Tolerances,
+    thresholds: Tolerances,
     actuated: Sequence[str] | None,
     tolerance: DesignTolerance | None = None,
 ) -> Analysis:
@@ -179,7 +180,7 @@ def _analyse(
     residual, _ = residual_norm(model, q_closed)
     closure = kinematics.loop_residuals(model, q_closed).per_owner()
     reference = kinematics.loop_residuals(model, model.q_ref).per_owner()
-    pipeline = pipeline_for(model, order, tol)
+    pipeline = pipeline_for(model, order, thresholds)
     rng = np.random.default_rng(seed)
     nearby = nearby_configurations(model, q_closed, samples, rng) if samples > 0 else []
     # Idle spins are decided structural near this pose (it may lie on another assembly branch
@@ -198,10 +199,10 @@ def _analyse(
             generic_q = nearby[best]
             generic = pipeline.pose(generic_q, search)
     chosen = tuple(actuated) if actuated is not None else declared_actuated(model)
-    actuation = check_actuation(model, q_closed, chosen, order, tol) if chosen else None
+    actuation = check_actuation(model, q_closed, chosen, order, thresholds) if chosen else None
     generic_actuation = actuation
     if chosen and generic is not local:
-        generic_actuation = check_actuation(model, generic_q, chosen, order, tol)
+        generic_actuation = check_actuation(model, generic_q, chosen, order, thresholds)
     return Analysis(
         model=model.name,
         source=model.source,

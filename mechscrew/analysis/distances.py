@@ -101,7 +101,7 @@ def block_spectrum(pipeline: Pipeline, spatial: np.ndarray, centres: np.ndarray,
         rows, weights = block_rows(p, spatial, b)
         if rows.shape[1] == 0:
             return None
-        u, sigma, vt = svd_stack(rows, gram_ratio(p.tol))
+        u, sigma, vt = svd_stack(rows, gram_ratio(p.thresholds))
     ul = u[:, : loops.size * order].reshape(n, loops.size, order, u.shape[1])
     edges, position = np.unique(edge_of, return_inverse=True)
     member = np.zeros((f.size, edges.size))

@@ -11,6 +11,7 @@ freedoms, independent inputs, self-stress states. ``check``, ``sample``, ``sweep
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from functools import cached_property, lru_cache
 
@@ -44,6 +45,7 @@ from mechscrew.utils import (
     cross,
     ground_node,
     readonly,
+    renamed,
 )
 from urdf_ext import ClosedLoopModel
 
@@ -54,12 +56,13 @@ __all__ = ["EVALUATION_CHUNK", "MAX_BLOCK_BYTES", "Pipeline", "StackResult", "pi
 MAX_BLOCK_BYTES = 512 * 2**20
 
 
+@renamed(tol="thresholds")
 @lru_cache(maxsize=32)
-def pipeline_for(model: ClosedLoopModel, order: int = 6, tol: Tolerances = DEFAULT,
+def pipeline_for(model: ClosedLoopModel, order: int = 6, thresholds: Tolerances = DEFAULT,
                  actuated: tuple[int, ...] = ()) -> Pipeline:
     """The pipeline of a model, made once per (model, λ, thresholds, actuated freedoms):
     models are immutable, so ``check``, ``sample`` and ``sweep`` calls on one model share it."""
-    return Pipeline(model, order, tol, actuated)
+    return Pipeline(model, order, thresholds, actuated)
 
 
 class Pipeline:
@@ -68,18 +71,19 @@ class Pipeline:
     Args:
         model: The mechanism.
         order: λ, 6 (spatial) or 3 (planar).
-        tol: Rank thresholds.
+        thresholds: Rank thresholds.
         actuated: Freedom indices locked for the actuation test (none by default).
 
     Raises:
         PlanarityError: ``order == 3`` for a mechanism whose joints do not share a plane.
     """
 
-    def __init__(self, model: ClosedLoopModel, order: int = 6, tol: Tolerances = DEFAULT,
+    @renamed(tol="thresholds")
+    def __init__(self, model: ClosedLoopModel, order: int = 6, thresholds: Tolerances = DEFAULT,
                  actuated: Sequence[int] = ()) -> None:
         if order not in (3, 6):
             raise ValueError(f"order must be 6 or 3, not {order}")
-        self.model, self.order, self.tol = model, order, tol
+        self.model, self.order, self.thresholds = model, order, thresholds
         self.graph: CouplingGraph = coupling_graph(model)
         probe = kinematics.screws(model, model.q_ref)
         self.freedom_edge: np.ndarray = probe.freedom_edge
@@ -106,10 +110,10 @@ class Pipeline:
         # another pose (:meth:`idle_near`, which ``check`` uses: no closure near the reference then).
         errors = kinematics.loop_errors(model, probe)
         self._reference = self.scaled(probe) if not errors.size or float(errors.max()) < CLOSURE_TOL else None
-        self._idle_base = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol, order,
+        self._idle_base = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), thresholds, order,
                                      decide=False)
         self._idle_locked_base = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds,
-                                            self.actuated, tol, order, decide=False) \
+                                            self.actuated, thresholds, order, decide=False) \
             if self.actuated.size else None
         self.decomposition: Decomposition = decompose(self.graph, self.freedom_edge, self.couplings, order)
         self.locked_decomposition: Decomposition = decompose(
@@ -147,6 +151,12 @@ class Pipeline:
         self.preference = readonly(np.array(weights))
 
     # -- idle search -----------------------------------------------------------------------
+    @property
+    def tol(self) -> Tolerances:
+        """Former name of :attr:`thresholds` (deprecated)."""
+        warnings.warn("Pipeline.tol is deprecated: use Pipeline.thresholds", DeprecationWarning, stacklevel=2)
+        return self.thresholds
+
     @cached_property
     def idle(self) -> IdleSearch:
         """The idle search decided at generic configurations near the model's reference pose."""
@@ -204,17 +214,17 @@ class Pipeline:
 
     # -- stacks ---------------------------------------------------------------------------
     def _motion_ranks(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool,
-                      tol: Tolerances | None = None) -> BatchedRanks:
+                      thresholds: Tolerances | None = None) -> BatchedRanks:
         """Rank of ``M_N`` (actuated freedoms removed when ``locked``) at each configuration,
         with the rank of each block of the full ``M_N``."""
-        return self._motion_spectra(js, twists, locked, tol or self.tol, False)[0]
+        return self._motion_spectra(js, twists, locked, thresholds or self.thresholds, False)[0]
 
-    def _motion_spectra(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances,
+    def _motion_spectra(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, thresholds: Tolerances,
                         spectra: bool) -> tuple[BatchedRanks, tuple[Spectrum | None, ...]]:
         """:meth:`_motion_ranks`, with each block's SVD when ``spectra`` and ``M_N`` is ranked whole."""
         reduced = self.reduced_locked if locked else self.reduced
         if reduced is not None:
-            ranks = reduced.ranks(twists, js.predecessor_frames, self.length, self.centre, tol)
+            ranks = reduced.ranks(twists, js.predecessor_frames, self.length, self.centre, thresholds)
             offsets = np.array([sum(reduced.loop_ranks[i] for i in block.loops)
                                 for block in reduced.decomposition.blocks], dtype=int)
             return BatchedRanks(ranks.rank + reduced.loop_rank, ranks.smallest_kept, ranks.largest_dropped,
@@ -224,16 +234,17 @@ class Pipeline:
                            self.couplings[:, columns])
         decomposition = self.locked_decomposition if locked else self.decomposition
         if spectra:
-            return spectra_batched(m_n, decomposition, tol)
-        return rank_blocks_batched(m_n, decomposition, tol), ()
+            return spectra_batched(m_n, decomposition, thresholds)
+        return rank_blocks_batched(m_n, decomposition, thresholds), ()
 
-    def evaluate(self, qs: np.ndarray | kinematics.JointScrews, tol: Tolerances | None = None, *,
+    @renamed(tol="thresholds")
+    def evaluate(self, qs: np.ndarray | kinematics.JointScrews, thresholds: Tolerances | None = None, *,
                  spectra: bool = False, idle_search: IdleSearch | None = None) -> StackResult:
         """Counts at each configuration of an (N, nq) stack (or of screws already taken).
 
         Args:
             qs: Configurations, or their screws.
-            tol: Thresholds for this call (default: the pipeline's).
+            thresholds: Thresholds for this call (default: the pipeline's).
             spectra: Keep the SVD of each block of ``M_N`` (``StackResult.spectra``, for
                 :func:`mechscrew.analysis.near.stack_distances`), where ``M_N`` is ranked whole.
             idle_search: The idle search to count with (default :attr:`idle`, decided near the model's
@@ -245,22 +256,22 @@ class Pipeline:
                 reduced is None or reduced.stack_independent for reduced in (self.reduced, self.reduced_locked)):
             # Near-equal runs of at most EVALUATION_CHUNK poses, each pose's counts those of the whole stack.
             return joined([self.evaluate(stack.select(slice(a, b)) if isinstance(stack, kinematics.JointScrews)
-                                         else stack[a:b], tol, idle_search=idle_search)
+                                         else stack[a:b], thresholds, idle_search=idle_search)
                            for a, b in runs(n, EVALUATION_CHUNK)])
         js = stack if isinstance(stack, kinematics.JointScrews) else kinematics.screws(self.model, stack)
         twists = self.scaled(js)
-        return self._evaluate(js, twists, tol or self.tol, spectra, idle_search)
+        return self._evaluate(js, twists, thresholds or self.thresholds, spectra, idle_search)
 
-    def _evaluate(self, js: kinematics.JointScrews, twists: np.ndarray, tol: Tolerances | None = None,
+    def _evaluate(self, js: kinematics.JointScrews, twists: np.ndarray, thresholds: Tolerances | None = None,
                   spectra: bool = False, search: IdleSearch | None = None) -> StackResult:
-        tol = tol or self.tol
-        motion_ranks, kept = self._motion_spectra(js, twists, False, tol, spectra)
+        thresholds = thresholds or self.thresholds
+        motion_ranks, kept = self._motion_spectra(js, twists, False, thresholds, spectra)
         net = self.n_free - motion_ranks.rank
         redundant = self.order * self.graph.n_loops + self.couplings.shape[0] - motion_ranks.rank
-        idle = (search or self.idle).counts(twists, tol)
+        idle = (search or self.idle).counts(twists, thresholds)
         if self.actuated.size:
-            locked = self._motion_ranks(js, twists, True, tol)
-            idle_locked = self.idle_locked.counts(twists, tol)
+            locked = self._motion_ranks(js, twists, True, thresholds)
+            idle_locked = self.idle_locked.counts(twists, thresholds)
             remaining = self.unlocked.size - locked.rank - idle_locked
         else:
             locked, remaining = motion_ranks, net - idle
@@ -280,20 +291,22 @@ class Pipeline:
         return out
 
     # -- one pose -------------------------------------------------------------------------
-    def null_space(self, q: np.ndarray, locked: bool = False, tol: Tolerances | None = None) -> np.ndarray:
+    @renamed(tol="thresholds")
+    def null_space(self, q: np.ndarray, locked: bool = False, thresholds: Tolerances | None = None) -> np.ndarray:
         """Orthonormal basis (F, d) of the null space of ``M_N`` at one configuration, in the
         joints' own rates [rad/s or m/s], its rank decided as :meth:`evaluate` decides it
         (actuated freedoms locked when ``locked``)."""
         js = kinematics.screws(self.model, q)
-        rates = self._null_space(js, self.scaled(js), locked, tol or self.tol) * self.column_scale[:, None]
+        rates = self._null_space(js, self.scaled(js), locked, thresholds or self.thresholds)
+        rates = rates * self.column_scale[:, None]
         return np.linalg.qr(rates)[0] if rates.size else rates  # orthonormal, in the joints' own rates
 
-    def _block_null_spaces(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances,
+    def _block_null_spaces(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, thresholds: Tolerances,
                            ranks: BatchedRanks | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
         """The null space of ``M_N`` at one pose, block by block: (freedom indices, orthonormal
         basis) of each block, with each block's rank as :meth:`evaluate` decides it (``ranks``,
         when already decided)."""
-        ranks = ranks if ranks is not None else self._motion_ranks(js, twists, locked, tol)
+        ranks = ranks if ranks is not None else self._motion_ranks(js, twists, locked, thresholds)
         columns = self.unlocked if locked else np.arange(self.n_free)
         decomposition = self.locked_decomposition if locked else self.decomposition
         t = twists[0][:, columns]
@@ -306,9 +319,9 @@ class Pipeline:
             out.append((columns[block.freedoms], np.ascontiguousarray(vt[r:].T)))
         return out
 
-    def _null_space(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances
+    def _null_space(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, thresholds: Tolerances
                     ) -> np.ndarray:
-        blocks = self._block_null_spaces(js, twists, locked, tol)
+        blocks = self._block_null_spaces(js, twists, locked, thresholds)
         columns = self.unlocked if locked else np.arange(self.n_free)
         decomposition = self.locked_decomposition if locked else self.decomposition
         free = columns[decomposition.free]
@@ -338,7 +351,7 @@ class Pipeline:
         an = action(graph, t, self.freedom_edge, self.couplings,
                     [(b.edges, b.couplings) for b in self.decomposition.blocks])
         # Joints alone in their cutsets have orthonormal (independent) constraint columns.
-        ranked = rank_matrices([b.matrix[None] for b in an.blocks], 1, self.tol, 1.0 if an.alone else 0.0)
+        ranked = rank_matrices([b.matrix[None] for b in an.blocks], 1, self.thresholds, 1.0 if an.alone else 0.0)
         action_margin = ranked.at(0)
         a_rank = Rank(action_margin.rank + an.alone, action_margin.smallest_kept, action_margin.largest_dropped,
                       action_margin.ambiguous)
@@ -352,13 +365,13 @@ class Pipeline:
             # reported as ambiguous with the motion side's counts); anywhere else it is a bug.
             smallest = min(margin.smallest_kept, action_margin.smallest_kept)
             largest = max(margin.largest_dropped, action_margin.largest_dropped)
-            if smallest >= RANK_TIE * self.tol.rank and largest <= self.tol.rank / RANK_TIE:
+            if smallest >= RANK_TIE * self.thresholds.rank and largest <= self.thresholds.rank / RANK_TIE:
                 raise IdentityError(
                     f"{self.model.source}: C_N from the motion side ({c_n}) differs from the action side ({c_n_action})"
                 )
             a_rank = Rank(an.n_columns - c_n, a_rank.smallest_kept, a_rank.largest_dropped, True)
             margin = Rank(margin.rank, margin.smallest_kept, margin.largest_dropped, True)
-        null_blocks = self._block_null_spaces(js, twists, False, self.tol, stack.motion)
+        null_blocks = self._block_null_spaces(js, twists, False, self.thresholds, stack.motion)
         idle_found = search.motions(t)
         idle_basis = search.basis(t, found=idle_found)
         idle_count = int(stack.idle[0])
@@ -380,7 +393,8 @@ class Pipeline:
                     spatial, u = -spatial, -u
                 omega = spatial[:3]
                 axis = screw_axis(omega, spatial[3:] * self.length - np.cross(omega, self.centre))
-                involved = tuple(self.names[f] for f in np.flatnonzero(np.abs(u) > self.tol.support * np.abs(u).max()))
+                on = np.flatnonzero(np.abs(u) > self.thresholds.support * np.abs(u).max())
+                involved = tuple(self.names[f] for f in on)
                 idle.append(IdleFreedom("+".join(graph.node_names[v] for v in search.links(group)), involved, axis))
         locked = tuple(self.names[int(f)] for freedoms, basis in null_blocks
                        for f, norm in zip(freedoms, np.linalg.norm(basis, axis=1), strict=True) if norm < UNIT_ZERO)

@@ -37,7 +37,7 @@ from mechscrew.exceptions import ClosureError, ConfigurationError, TrajectoryErr
 from mechscrew.io import validate
 from mechscrew.io.progress import progress_bar
 from mechscrew.io.trajectory import read_trajectory
-from mechscrew.utils import DEFAULT, Tolerances, one_thread, readonly
+from mechscrew.utils import DEFAULT, LOCATION_TOL, Tolerances, one_thread, readonly, renamed
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["PATH_STEP", "SCHEMA", "Stretch", "Sweep", "Transition", "read_trajectory", "sweep"]
@@ -133,7 +133,7 @@ def _edge_finder(runner: Runner, values: np.ndarray, full: np.ndarray | None, q:
         if not (closed[a] and closed[b]) or gaps[lo_k]:
             return None
         span = float(np.max(np.abs(values[lo_k + 1] - values[lo_k]))) if full is None else 1.0
-        tol_s = validate.location_tol(runner.tol, span, values)
+        tol_s = validate.location_tol(runner.location_tol, span, values)
         far, close_, q_far = 0.0, 1.0, q[a]  # s from a (far) towards b (near)
         while close_ - far > tol_s:
             mid = 0.5 * (far + close_)
@@ -209,6 +209,7 @@ def _gaps(model: ClosedLoopModel, q: np.ndarray, measured: np.ndarray, driven: t
     return out
 
 
+@renamed(tol="location_tol")
 def sweep(
     model: ClosedLoopModel,
     qs: np.ndarray | str | Path | Mapping[str, Sequence[float]] | Mapping[str, np.ndarray],
@@ -216,7 +217,7 @@ def sweep(
     close: bool = True,
     order: int = 6,
     actuated: Sequence[str] | None = None,
-    tol: float = 1e-7,
+    location_tol: float = LOCATION_TOL,
     thresholds: Tolerances = DEFAULT,
     progress: bool = False,
     tolerance: DesignTolerance | None = None,
@@ -234,7 +235,7 @@ def sweep(
         order: λ, 6 or 3.
         actuated: Joints locked for the actuation test (default: the driven joints,
             or the joints the file declares actuated for full configurations).
-        tol: Location tolerance of transitions in the driven coordinate [rad or m]
+        location_tol: Location tolerance of transitions in the driven coordinate [rad or m]
             (in the fractional sample index for full configurations).
         thresholds: Rank thresholds.
         progress: Draw a progress bar of each phase (closing, analysing, locating the
@@ -248,7 +249,8 @@ def sweep(
         PlanarityError: ``order == 3`` for a mechanism that is not planar.
     """
     with one_thread():
-        return _sweep(model, qs, close, order, actuated, tol, thresholds, progress, tolerance or DesignTolerance())
+        return _sweep(model, qs, close, order, actuated, location_tol, thresholds, progress,
+                      tolerance or DesignTolerance())
 
 
 def _path(model: ClosedLoopModel,
@@ -288,7 +290,7 @@ def _sweep(
     close: bool,
     order: int,
     actuated: Sequence[str] | None,
-    tol: float,
+    location_tol: float,
     thresholds: Tolerances,
     progress: bool,
     tolerance: DesignTolerance,
@@ -297,7 +299,7 @@ def _sweep(
     if actuated is None:
         actuated = list(driven) if driven else list(declared_actuated(model))
     pipeline = driver.Setup(model, order, thresholds, tuple(actuated)).pipeline()
-    runner = Runner(model, driven, actuated, pipeline, tol, close)
+    runner = Runner(model, driven, actuated, pipeline, location_tol, close)
 
     n = values.shape[0]
     if full is not None and not close:  # configurations analysed as given: nothing to do per sample

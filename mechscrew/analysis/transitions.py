@@ -74,22 +74,23 @@ class Runner:
     (:class:`~mechscrew.closure.continuation.Closer`) and the location tolerance."""
 
     def __init__(self, model: ClosedLoopModel, driven: tuple[str, ...], actuated: Sequence[str], pipeline: Pipeline,
-                 tol: float, do_close: bool) -> None:
-        self.model, self.driven, self.pipeline, self.tol, self.do_close = model, driven, pipeline, tol, do_close
+                 location_tol: float, do_close: bool) -> None:
+        self.model, self.driven, self.pipeline, self.do_close = model, driven, pipeline, do_close
+        self.location_tol = location_tol
         self.actuated = tuple(actuated)
         self.closer = Closer(model, pipeline, driven, do_close)
 
     def configure(self, q_from: np.ndarray, values: np.ndarray | None, q_target: np.ndarray | None,
-                  tol: float = CLOSURE_TOL) -> np.ndarray:
+                  closure_tol: float = CLOSURE_TOL) -> np.ndarray:
         """A configuration with the driven values (from ``q_from``), or near ``q_target``, closed if asked.
 
         Raises:
             ClosureError: The loops cannot be closed there.
         """
         if values is not None:
-            return self.closer.close_one((q_from,), values, tol)
+            return self.closer.close_one((q_from,), values, closure_tol)
         assert q_target is not None
-        return self.closer.close_one((q_target,), None, tol)
+        return self.closer.close_one((q_target,), None, closure_tol)
 
     def path(self, values: np.ndarray, full: np.ndarray | None = None,
              progress: Callable[[int], None] | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -133,18 +134,19 @@ def _classify(reference: Mapping[str, int], other: Mapping[str, int]) -> str:
     return "idle change"
 
 
-def _finite(runner: Runner, q_star: np.ndarray, q_generic: np.ndarray, kind: str, tol: Tolerances) -> bool | None:
+def _finite(runner: Runner, q_star: np.ndarray, q_generic: np.ndarray, kind: str,
+            thresholds: Tolerances) -> bool | None:
     """Step along the extra freedom at a singular pose, re-close, and see whether it stays."""
     pipeline, model = runner.pipeline, runner.model
     locked = kind == "actuation singularity" and bool(pipeline.actuated.size)
-    here = pipeline.null_space(q_star, locked, tol)
+    here = pipeline.null_space(q_star, locked, thresholds)
     there = pipeline.null_space(q_generic, locked)
     extra = here - there @ (there.T @ here)
     u, sigma, _ = np.linalg.svd(extra, full_matrices=False)
     count = int(np.sum(sigma > 0.5))
     if count == 0:
         return None
-    base = _key(pipeline.evaluate(q_star[None], tol))
+    base = _key(pipeline.evaluate(q_star[None], thresholds))
     values = kinematics.joint_values(model, q_star)
     held = {j: values[j] for j in runner.actuated if j in values} if locked else {}
     step = 0.02  # [rad], lengths scaled by the characteristic length
@@ -219,7 +221,7 @@ def locate(
         # A located singular pose is within the location tolerance of the exact one: its
         # vanishing singular value is small, not zero. Decide its rank just above it.
         small = dip if dip is not None else (m if limit else 0.0)
-        local_tol = replace(pipeline.tol, rank=max(pipeline.tol.rank, min(_LOCAL_TOL, 100.0 * small)))
+        local_tol = replace(pipeline.thresholds, rank=max(pipeline.thresholds.rank, min(_LOCAL_TOL, 100.0 * small)))
         at_pose = pipeline.evaluate(q_star[None], local_tol).counts(0)
         kind = _classify(before, at_pose) if at_pose != before else _classify(before, after)
         if limit and kind == "idle change" and at_pose == before:
@@ -254,7 +256,7 @@ def locate(
                 k += 2
                 continue
             lo, hi, q_lo = 0.0, 1.0, q[k]
-            tol_s = validate.location_tol(runner.tol, _span(values, full, k), values)
+            tol_s = validate.location_tol(runner.location_tol, _span(values, full, k), values)
             target = counts(k)
             while hi - lo > tol_s:
                 mid = 0.5 * (lo + hi)
@@ -274,7 +276,7 @@ def locate(
             # given, an open sample is no pose of the mechanism: there is no edge of its range to find).
             inside = k if closed[k] else k + 1
             good, bad, q_good = float(inside - k), float(k + 1 - inside), q[inside]
-            tol_s = validate.location_tol(runner.tol, _span(values, full, k), values)
+            tol_s = validate.location_tol(runner.location_tol, _span(values, full, k), values)
             while abs(bad - good) > tol_s:
                 mid = 0.5 * (good + bad)
                 try:
@@ -311,7 +313,7 @@ def locate(
                 return float(getattr(pipeline.evaluate(q_t[None]), name)[0])
 
             span = max(_span(values, full, k - 1), _span(values, full, k))
-            t_star, value = _golden(dip, 0.0, 2.0, validate.location_tol(runner.tol, span, values))
+            t_star, value = _golden(dip, 0.0, 2.0, validate.location_tol(runner.location_tol, span, values))
             if not value < _DIP * min(series[k - 1], series[k + 1]):
                 continue
             base, s = (k - 1, t_star) if t_star < 1.0 else (k, t_star - 1.0)

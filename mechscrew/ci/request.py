@@ -215,7 +215,7 @@ def analysed(request: CheckRequest,
     try:
         analysis = analyse(model, q or None, order=options.order, close_reference=bool(options.close),
                            actuated=None if request.actuated is None else list(request.actuated),
-                           tol=request.thresholds, tolerance=request.tolerance)
+                           thresholds=request.thresholds, tolerance=request.tolerance)
     except ClosureError as err:
         if not outside:
             raise

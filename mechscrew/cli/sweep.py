@@ -89,7 +89,7 @@ def main(args: argparse.Namespace) -> int:
     qs = drives if drives is not None else read_trajectory(args.trajectory, model)
     actuated = options.actuated(args.actuated)
     result = sweep(model, qs, close=bool(given.close), order=given.order,
-                   actuated=None if actuated is None else list(actuated), tol=args.tol,
+                   actuated=None if actuated is None else list(actuated), location_tol=args.tol,
                    thresholds=options.thresholds(args.rank_tol), progress=console.shows_progress(args),
                    tolerance=tolerance)
     given_tolerance = args.tolerance is not None

@@ -31,7 +31,7 @@ from mechscrew.closure.pose import close as close_loops
 from mechscrew.closure.predictor import secant
 from mechscrew.closure.stack import close_stack
 from mechscrew.exceptions import ClosureError
-from mechscrew.utils import CLOSURE_TOL
+from mechscrew.utils import CLOSURE_TOL, renamed
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["CHAIN", "ONE_ITERATIONS", "Closer", "close_chains", "close_lines"]
@@ -74,7 +74,8 @@ class Closer:
         :func:`~mechscrew.closure.predictor.secant`."""
         return secant(self.model, q1, q2)
 
-    def close_one(self, guesses: Sequence[np.ndarray], values: np.ndarray | None, tol: float = CLOSURE_TOL,
+    @renamed(tol="closure_tol")
+    def close_one(self, guesses: Sequence[np.ndarray], values: np.ndarray | None, closure_tol: float = CLOSURE_TOL,
                   max_iterations: int = ONE_ITERATIONS) -> np.ndarray:
         """One configuration closed from the first of ``guesses`` (each (nq,)) that closes, with the
         driven joints at ``values`` (d,), or, without values, nothing held (each guess as it is).
@@ -93,7 +94,7 @@ class Closer:
             if any(np.array_equal(start, other) for other in starts[:k]):
                 continue  # the same start closes the same way
             try:
-                return np.array(close_loops(self.model, start, fixed or None, tol=tol, restarts=0,
+                return np.array(close_loops(self.model, start, fixed or None, closure_tol=closure_tol, restarts=0,
                                             max_iterations=max_iterations).q)
             except ClosureError as err:
                 first = first or err

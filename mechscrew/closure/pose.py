@@ -16,7 +16,7 @@ import numpy as np
 from mechscrew import kinematics
 from mechscrew.closure import damped_step
 from mechscrew.exceptions import ClosureError, ConfigurationError
-from mechscrew.utils import CLOSURE_AIM, CLOSURE_TOL
+from mechscrew.utils import CLOSURE_AIM, CLOSURE_TOL, renamed
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["CLOSURE_TOL", "Closure", "close", "residual_norm"]
@@ -46,11 +46,12 @@ def residual_norm(model: ClosedLoopModel, q: np.ndarray) -> tuple[float, str]:
     return per_owner[name], name
 
 
+@renamed(tol="closure_tol")
 def close(
     model: ClosedLoopModel,
     q_guess: np.ndarray,
     fixed: Mapping[str, float] | None = None,
-    tol: float = CLOSURE_TOL,
+    closure_tol: float = CLOSURE_TOL,
     max_iterations: int = 60,
     restarts: int = 6,
 ) -> Closure:
@@ -58,7 +59,7 @@ def close(
 
     Each step is the damped minimum-norm step of :mod:`mechscrew.closure.damped_step` (the
     held joints held, the others moved as little as the linearised loops need), inside
-    a trust radius that gets the solve out of singular poses. Once below ``tol`` it goes
+    a trust radius that gets the solve out of singular poses. Once below ``closure_tol`` it goes
     on while the steps lower the residual, down to :data:`~mechscrew.utils.CLOSURE_AIM`. Where the loops
     are exactly at a fold (a four-bar with all pins collinear cannot lengthen to first
     order, and the residual's gradient vanishes there) no local step helps: the solve is
@@ -70,7 +71,7 @@ def close(
         model: The mechanism.
         q_guess: Starting configuration.
         fixed: Joint name → value [rad or m] of driven joints held fixed.
-        tol: Residual tolerance (lengths scaled by the characteristic length) [-].
+        closure_tol: Residual tolerance (lengths scaled by the characteristic length) [-].
         max_iterations: Iteration limit of one attempt.
         restarts: Number of perturbed restarts after a failed attempt.
 
@@ -80,50 +81,50 @@ def close(
     """
     rng = np.random.default_rng(12345)
     try:
-        return _close_continued(model, q_guess, fixed, tol, max_iterations)
+        return _close_continued(model, q_guess, fixed, closure_tol, max_iterations)
     except ClosureError as first:
         for attempt in range(restarts):
             start = kinematics.perturb(model, q_guess, rng, 0.2 * (attempt + 1))
             try:
-                return _close_once(model, start, fixed, tol, max_iterations)
+                return _close_once(model, start, fixed, closure_tol, max_iterations)
             except ClosureError:
                 continue
         raise first
 
 
-def _close_continued(model: ClosedLoopModel, q_guess: np.ndarray, fixed: Mapping[str, float] | None, tol: float,
+def _close_continued(model: ClosedLoopModel, q_guess: np.ndarray, fixed: Mapping[str, float] | None, closure_tol: float,
                      max_iterations: int) -> Closure:
     """:func:`_close_once`, with held joints far from ``q_guess`` moved there in stages, each closed
     from the last; if a stage fails, straight from ``q_guess``."""
     try:
         here, there, unit = kinematics.held_values(model, q_guess, dict(fixed or {}))
     except (KeyError, ValueError):
-        return _close_once(model, q_guess, fixed, tol, max_iterations)  # raises the configuration error
+        return _close_once(model, q_guess, fixed, closure_tol, max_iterations)  # raises the configuration error
     count = int(damped_step.stages(np.max(np.abs(there - here) / unit, initial=0.0)))
     names = list(fixed or {})
     q = np.asarray(q_guess, dtype=float)
     for stage in range(1, count):
         values = here + (stage / count) * (there - here)
         try:
-            q = _close_once(model, q, dict(zip(names, (float(v) for v in values), strict=True)), tol,
+            q = _close_once(model, q, dict(zip(names, (float(v) for v in values), strict=True)), closure_tol,
                             max_iterations).q
         except ClosureError:
             count = 1  # straight from q_guess instead
             q = np.asarray(q_guess, dtype=float)
             break
     try:
-        return _close_once(model, q, fixed, tol, max_iterations)
+        return _close_once(model, q, fixed, closure_tol, max_iterations)
     except ClosureError:
         if count == 1:
             raise
-        return _close_once(model, q_guess, fixed, tol, max_iterations)
+        return _close_once(model, q_guess, fixed, closure_tol, max_iterations)
 
 
 def _close_once(
     model: ClosedLoopModel,
     q_guess: np.ndarray,
     fixed: Mapping[str, float] | None = None,
-    tol: float = CLOSURE_TOL,
+    closure_tol: float = CLOSURE_TOL,
     max_iterations: int = 60,
 ) -> Closure:
     fixed = dict(fixed or {})
@@ -143,7 +144,7 @@ def _close_once(
     radius, least = damped_step.RADIUS, norm
     iteration = 0
     for iteration in range(max_iterations + 1):
-        if norm < min(tol, CLOSURE_AIM) or result.residual.size == 0:
+        if norm < min(closure_tol, CLOSURE_AIM) or result.residual.size == 0:
             break
         if iteration == max_iterations or free.size == 0 or radius < damped_step.MIN_RADIUS:
             break
@@ -153,14 +154,14 @@ def _close_once(
         candidate = kinematics.integrate(model, q, dv)
         trial = kinematics.loop_residuals(model, candidate)
         trial_norm = float(np.linalg.norm(trial.residual))
-        if norm < tol and not trial_norm < norm:  # closed, and no step lowers the residual further
+        if norm < closure_tol and not trial_norm < norm:  # closed, and no step lowers the residual further
             break
         ratio = damped_step.gain_ratio(norm, trial_norm, float(step.predicted[0]))
         radius = float(damped_step.next_radius(radius, ratio, float(step.norm[0]), trial_norm < norm))
         if damped_step.kept(norm, trial_norm, least):
             q, result, norm = candidate, trial, trial_norm
             least = min(least, norm)
-    if norm < tol or result.residual.size == 0:
+    if norm < closure_tol or result.residual.size == 0:
         worst = max(result.per_owner().values(), default=0.0)
         q.setflags(write=False)
         return Closure(q, worst, iteration)

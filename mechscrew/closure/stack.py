@@ -21,7 +21,7 @@ from mechscrew import kinematics
 from mechscrew.analysis.pipeline import Pipeline
 from mechscrew.closure import damped_step
 from mechscrew.closure.solve import Linear, solve
-from mechscrew.utils import CLOSURE_TOL, readonly
+from mechscrew.utils import CLOSURE_TOL, readonly, renamed
 
 __all__ = ["close_stack"]
 
@@ -60,9 +60,9 @@ class _Points:
     :class:`~mechscrew.closure.solve.Residuals` of :func:`close_stack` when the pipeline has no
     reduced network (a universal loop joint's constrained rows turn with it)."""
 
-    def __init__(self, pipeline: Pipeline, tol: float, held: Sequence[int], centres: bool,
+    def __init__(self, pipeline: Pipeline, closure_tol: float, held: Sequence[int], centres: bool,
                  found: list[tuple[np.ndarray, kinematics.JointScrews]]) -> None:
-        self.pipeline, self.tol, self.centres, self.found = pipeline, tol, centres, found
+        self.pipeline, self.closure_tol, self.centres, self.found = pipeline, closure_tol, centres, found
         nq, self.nv = kinematics.sizes(pipeline.model)
         self.vector_space = nq == self.nv
         self.free = np.ones(self.nv, dtype=bool)
@@ -101,7 +101,7 @@ class _Points:
         self.r = np.concatenate(residuals, axis=1)
         self.jac = np.concatenate(rows, axis=1) * self.free[None, None, :]
         norm = np.linalg.norm(self.r, axis=1)
-        return Linear(norm, norm < self.tol)
+        return Linear(norm, norm < self.closure_tol)
 
     def settle(self, rows: np.ndarray, done: np.ndarray, iteration: int) -> None:
         assert self.js is not None
@@ -118,9 +118,9 @@ class _Reduced:
     by block of loops that share joints: the :class:`~mechscrew.closure.solve.Residuals` of
     :func:`close_stack` when the pipeline has a reduced network."""
 
-    def __init__(self, pipeline: Pipeline, tol: float, held: Sequence[int], centres: bool,
+    def __init__(self, pipeline: Pipeline, closure_tol: float, held: Sequence[int], centres: bool,
                  found: list[tuple[np.ndarray, kinematics.JointScrews]]) -> None:
-        self.pipeline, self.tol, self.centres, self.found = pipeline, tol, centres, found
+        self.pipeline, self.closure_tol, self.centres, self.found = pipeline, closure_tol, centres, found
         assert pipeline.reduced is not None
         self.reduced = reduced = pipeline.reduced
         nq, self.nv = kinematics.sizes(pipeline.model)
@@ -138,7 +138,7 @@ class _Reduced:
         worst = np.max([np.abs(e).max(axis=1) for e in errors], axis=0) if errors else np.zeros(n)
         norm = np.sqrt(sum(np.einsum("ni,ni->n", e, e) for e in errors)) if errors else np.zeros(n)
         # A first-order error: a margin below the exact residual's tolerance.
-        return Linear(norm, worst < 0.1 * self.tol)
+        return Linear(norm, worst < 0.1 * self.closure_tol)
 
     def settle(self, rows: np.ndarray, done: np.ndarray, iteration: int) -> None:
         assert self.js is not None
@@ -184,7 +184,8 @@ def _errors(pipeline: Pipeline, js: kinematics.JointScrews) -> list[np.ndarray]:
     return [error[:, i] @ complement.T for i, complement in enumerate(pipeline.reduced.complements)]
 
 
-def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, max_iterations: int = 25,
+@renamed(tol="closure_tol")
+def close_stack(pipeline: Pipeline, qs: np.ndarray, closure_tol: float = CLOSURE_TOL, max_iterations: int = 25,
                 held: Sequence[int] = (), centres: bool = False
                 ) -> tuple[np.ndarray, np.ndarray, list[tuple[np.ndarray, kinematics.JointScrews]]]:
     """Close the loops of every configuration of an (N, nq) stack from itself.
@@ -193,7 +194,7 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
         pipeline: The model's pipeline (spatial, no actuated loop freedom, no couplings,
             loop joints of the subgroup kinds; otherwise nothing is closed here).
         qs: Starting configurations.
-        tol: Closure tolerance on the largest scaled loop error [-].
+        closure_tol: Closure tolerance on the largest scaled loop error [-].
         max_iterations: Gauss–Newton iterations at most.
         held: Velocity indices held at their starting values (driven joints): their
             columns are left out of every step.
@@ -214,9 +215,9 @@ def close_stack(pipeline: Pipeline, qs: np.ndarray, tol: float = CLOSURE_TOL, ma
     # The error read on the loop's constrained rows vanishes exactly when a subgroup joint
     # (R, P, C, S, planar, helical, weld) closes; the other kinds are left to mechscrew.close.
     if reduced is None and not model.couplings and model.loops and all(loop.kind in _POINT for loop in model.loops):
-        residuals = _Points(pipeline, tol, held, centres, found)
+        residuals = _Points(pipeline, closure_tol, held, centres, found)
     elif reduced is None or model.couplings or any(loop.kind not in kinematics.SUBGROUP for loop in model.loops):
         return q, np.zeros(q.shape[0], dtype=bool), found
     else:
-        residuals = _Reduced(pipeline, tol, held, centres, found)
+        residuals = _Reduced(pipeline, closure_tol, held, centres, found)
     return q, solve(model, residuals, q, max_iterations), found
