@@ -21,7 +21,14 @@ __all__ = [
 
 
 class MechscrewError(Exception):
-    """Base class of every error raised by :mod:`mechscrew`."""
+    """Base class of every error raised by :mod:`mechscrew`.
+
+    Attributes:
+        hint: Which fix the error proposes, for a front end that words it in its own terms (the
+            command line: :data:`mechscrew.cli.hints.FIXES`); ``""`` when its text is the same.
+    """
+
+    hint: str = ""
 
 
 class ModelNotFoundError(MechscrewError):
@@ -97,8 +104,9 @@ class ConfigurationError(MechscrewError):
         fix: What to do instead.
     """
 
-    def __init__(self, source: str, joint: str, problem: str, fix: str, option: str = "q") -> None:
+    def __init__(self, source: str, joint: str, problem: str, fix: str, option: str = "q", hint: str = "") -> None:
         self.source = source
+        self.hint = hint
         self.joint = joint
         self.option = option
         self.problem = problem
@@ -159,7 +167,8 @@ class ExpectationError(MechscrewError):
         fix: What to write instead.
     """
 
-    def __init__(self, origin: str, field: str, problem: str, fix: str) -> None:
+    def __init__(self, origin: str, field: str, problem: str, fix: str, hint: str = "") -> None:
+        self.hint = hint
         self.origin = origin
         self.field = field
         self.problem = problem
@@ -177,11 +186,16 @@ class TrajectoryError(MechscrewError):
     Attributes:
         source: File (or option) at fault.
         line: Line number in the file, when known.
+        problem: What is wrong.
+        fix: What to do instead.
     """
 
-    def __init__(self, source: str, line: int | None, problem: str, fix: str) -> None:
+    def __init__(self, source: str, line: int | None, problem: str, fix: str, hint: str = "") -> None:
         self.source = source
         self.line = line
+        self.problem = problem
+        self.fix = fix
+        self.hint = hint
         where = f"{source}:{line}" if line else source
         super().__init__(f"{where}: {problem}; {fix}")
 
@@ -191,8 +205,13 @@ class OutputError(MechscrewError):
 
     Attributes:
         path: The file at fault.
+        problem: What is wrong with it.
+        fix: What to do instead.
     """
 
-    def __init__(self, path: str, problem: str, fix: str) -> None:
+    def __init__(self, path: str, problem: str, fix: str, hint: str = "") -> None:
         self.path = path
+        self.problem = problem
+        self.fix = fix
+        self.hint = hint
         super().__init__(f"{path}: {problem}; {fix}")

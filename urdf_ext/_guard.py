@@ -37,12 +37,14 @@ class FileRefused(Exception):  # noqa: N818 - a refusal
         path: The file asked for.
         reason: Why it is refused.
         fix: What to do instead.
+        hint: Which fix it is (:attr:`~urdf_ext.DescriptionError.hint`), or ``""``.
     """
 
-    def __init__(self, path: str, reason: str, fix: str) -> None:
+    def __init__(self, path: str, reason: str, fix: str, hint: str = "") -> None:
         self.path = path
         self.reason = reason
         self.fix = fix
+        self.hint = hint
         super().__init__(f"{path}: {reason}; {fix}")
 
 
@@ -125,8 +127,8 @@ def read_confined(name: str | Path, roots: Sequence[str | Path], max_bytes: int,
     if found is None:  # decided on the path alone: the same answer whether the file exists or not
         shown = ", ".join(str(Path(r)) for r in roots) or "none"
         raise FileRefused(text, f"{what} resolves outside the allowed folders ({shown})",
-                          "keep included files under the model's folder, or allow a folder with "
-                          "--package-path NAME=DIR")
+                          "keep included files under the model's folder, or allow a folder as a package path",
+                          "package_path.allow")
     resolved = found
     try:
         info = os.stat(resolved)

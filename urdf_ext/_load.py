@@ -81,8 +81,9 @@ def load(
         except OSError as err:
             raise DescriptionError(str(path), "file", f"cannot be read ({err})", "check the path") from err
         if model is not None:
-            raise DescriptionError(str(path), "xacro", f"--model {model} chooses a model, but the file is not "
-                                   "SDFormat", "choose a model only in an SDFormat world")
+            raise DescriptionError(str(path), "xacro", f"model {model!r} is chosen, but the file is not "
+                                   "SDFormat", "choose a model only in an SDFormat world", hint="model.not_sdf",
+                                   value=model)
         root = _xml.parse_bytes(expanded.data, f"{path} (after xacro)")
         origins = SourceLines.attach(root, str(path), expanded.files, expanded.origins)
         try:
@@ -105,8 +106,8 @@ def load(
                          roots=(policy or InputPolicy()).roots(file), model=model)
     if model is not None:
         raise DescriptionError(
-            str(path), f"<{tag}>", f"--model {model} chooses a model, but the file is not SDFormat",
-            "choose a model only in an SDFormat world",
+            str(path), f"<{tag}>", f"model {model!r} is chosen, but the file is not SDFormat",
+            "choose a model only in an SDFormat world", hint="model.not_sdf", value=model,
         )
     if tag == "mujoco":
         return parse_mjcf(root, file, stem, mjcf_floating, extra, roots=(policy or InputPolicy()).roots(file))

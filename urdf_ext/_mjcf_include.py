@@ -70,7 +70,7 @@ def expand_includes(
             raise DescriptionError(path, where, f"{target} does not exist ({err.reason})",
                                    "give the included file's path relative to this file", include.sourceline) from err
         except _guard.FileRefused as err:
-            raise DescriptionError(path, where, err.reason, err.fix, include.sourceline) from err
+            raise DescriptionError(path, where, err.reason, err.fix, include.sourceline, hint=err.hint) from err
         budget.bytes += len(data)
         if budget.bytes > _xml.MAX_DOCUMENT_BYTES:
             raise DescriptionError(path, where, f"brings the included files over {_xml.MAX_DOCUMENT_BYTES} bytes",

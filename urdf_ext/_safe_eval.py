@@ -53,13 +53,16 @@ class Refused(BaseException):  # noqa: N818 - a refusal, not an error of the pro
         expression: The expression (or file) refused.
         reason: Why, in a few words.
         fix: What to write instead.
+        hint: Which fix it is (:attr:`~urdf_ext.DescriptionError.hint`), or ``""``.
+        value: The value the front end's wording of the fix names, or ``""``.
     """
 
-    def __init__(self, expression: str, reason: str, fix: str = "") -> None:
+    def __init__(self, expression: str, reason: str, fix: str = "", hint: str = "", value: str = "") -> None:
         self.expression = expression
         self.reason = reason
-        self.fix = fix or "write plain arithmetic on properties and arguments, or run with --trust-xacro " \
-                          "for a file you trust"
+        self.fix = fix or "write plain arithmetic on properties and arguments, or trust the file, for a file you trust"
+        self.hint = hint or ("" if fix else "trust_xacro.eval")
+        self.value = value
         super().__init__(f"{expression}: {reason}")
 
 

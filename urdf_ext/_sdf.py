@@ -121,7 +121,8 @@ def parse_sdf(
             what = "is a joint to the world" if world_joints else "is a static model"
             element = world_joints[0].element if world_joints else model_el
             raise DescriptionError(path, _xml.describe(element), what,
-                                   "a model fixed to the world cannot float; drop --floating", None)
+                                   "a model fixed to the world cannot float; do not ask for a floating base", None,
+                                   hint="floating.fixed")
         if static and not world_joints:
             collected.base_reason = "SDFormat: static model"
     elif floating is None:

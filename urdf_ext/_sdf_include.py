@@ -100,7 +100,7 @@ def _read_confined(target: Path, scope: Scope, where: str, include: etree._Eleme
         raise DescriptionError(scope.path, where, f"{target} cannot be read ({err.reason})",
                                "check the include's URI", include.sourceline) from err
     except _guard.FileRefused as err:
-        raise DescriptionError(scope.path, where, err.reason, err.fix, include.sourceline) from err
+        raise DescriptionError(scope.path, where, err.reason, err.fix, include.sourceline, hint=err.hint) from err
 
 
 def load_include(include: etree._Element, scope: Scope, roots: Sequence[str | Path], depth: int,

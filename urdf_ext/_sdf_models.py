@@ -209,8 +209,8 @@ def _choose(root: etree._Element, path: str, directory: Path | None, roots: Sequ
             if failed:
                 raise failed[0][1]
             raise DescriptionError(path, "<sdf>", f"has no model named {wanted!r} (models: "
-                                   f"{', '.join(repr(n) for n in names) or 'none'})", "give --model one of them",
-                                   root.sourceline)
+                                   f"{', '.join(repr(n) for n in names) or 'none'})", "choose one of them as the model",
+                                   root.sourceline, hint="model.one_of")
         for include, failure in failed:
             warnings.append(f"{path}:{include.sourceline}: <include> not read ({failure.problem})")
         return chosen[0]
@@ -225,7 +225,8 @@ def _choose(root: etree._Element, path: str, directory: Path | None, roots: Sequ
     if len(chosen) != 1:
         shown = ", ".join(repr(f[0]) for f in (jointed or movable))
         raise DescriptionError(path, "<sdf>", f"has {len(jointed or movable)} <model> elements that could be the "
-                               f"mechanism ({shown})", "choose one with --model NAME", root.sourceline)
+                               f"mechanism ({shown})", "choose one as the model, by its name",
+                               root.sourceline, hint="model.choose")
     return chosen[0]
 
 

@@ -166,7 +166,7 @@ def read_sidecar(path: str | Path) -> Sidecar:
     try:  # a regular file only (a FIFO would block), bounded in size
         raw = _guard.read_confined(path, ["/"], MAX_SIDECAR_BYTES, "sidecar file")
     except _guard.FileRefused as err:
-        raise DescriptionError(name, "file", err.reason, err.fix) from err
+        raise DescriptionError(name, "file", err.reason, err.fix, hint=err.hint) from err
     try:
         data = tomllib.loads(raw.decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:

@@ -110,7 +110,8 @@ def _trusted(path: Path, arguments: Mapping[str, str], policy: InputPolicy) -> b
         if missing is None:
             raise
         raise DescriptionError(str(path), f"$(find {missing.package})",
-                               f"names a package found in none of {missing.searched}", hint(missing.package)) from err
+                               f"names a package found in none of {missing.searched}", hint(missing.package),
+                               hint="package_path.trusted", value=missing.package) from err
     finally:
         xacro.eval_extension = original
     return _utf8(document.toxml(), path)
@@ -224,7 +225,8 @@ def expansion(path: Path, arguments: Mapping[str, str], policy: InputPolicy | No
         )
     except subprocess.TimeoutExpired as err:
         raise UnsafeXacroError(str(path), "xacro", f"expansion did not finish within {policy.wall_seconds:g} s",
-                               "expand fewer macros (or run with --trust-xacro for a file you trust)") from err
+                               "expand fewer macros (or trust the file, for a file you trust)",
+                               hint="trust_xacro.expand") from err
     if result.returncode != 0 or not result.stdout:
         code = result.returncode
         if code < 0 or code in (128 + 24, 128 + 9):
@@ -233,8 +235,8 @@ def expansion(path: Path, arguments: Mapping[str, str], policy: InputPolicy | No
         else:
             last = (result.stderr.decode("utf-8", "replace").strip().splitlines() or ["no message"])[-1]
             problem = f"the xacro sandbox failed (exit {code}: {_shown(last, 160)})"
-        raise UnsafeXacroError(str(path), "xacro", problem, "expand fewer macros (or run with --trust-xacro "
-                               "for a file you trust)")
+        raise UnsafeXacroError(str(path), "xacro", problem, "expand fewer macros (or trust the file, for a file "
+                               "you trust)", hint="trust_xacro.expand")
     answer = json.loads(result.stdout.decode("utf-8"))
     if "xml" in answer:
         return Expansion(_utf8(str(answer["xml"]), path), tuple(str(f) for f in answer.get("files", ())),
@@ -242,11 +244,12 @@ def expansion(path: Path, arguments: Mapping[str, str], policy: InputPolicy | No
     error = answer["error"]
     kind = error["kind"]
     line = error.get("line") if isinstance(error.get("line"), int) else None
+    told = {"hint": str(error.get("hint", "")), "value": str(error.get("value", ""))}
     where = shown_path(str(error["path"]), str(path))
     if kind == "xacro":
-        raise DescriptionError(where, "xacro", _shown(error["problem"], 300), error["fix"], line)
+        raise DescriptionError(where, "xacro", _shown(error["problem"], 300), error["fix"], line, **told)
     if kind == "file":
         raise UnsafeXacroError(_shown(where, 200), _shown(error["element"], 200), error["problem"],
-                               error["fix"], line)
+                               error["fix"], line, **told)
     element = f"expression {_shown(error['element'])}" if kind == "refused" else error["element"]
-    raise UnsafeXacroError(_shown(where, 200), element, _shown(error["problem"], 200), error["fix"], line)
+    raise UnsafeXacroError(_shown(where, 200), element, _shown(error["problem"], 200), error["fix"], line, **told)

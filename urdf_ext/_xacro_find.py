@@ -2,7 +2,7 @@
 
 xacro (2.1) resolves ``$(find PKG)`` through ``xacro.substitution_args._eval_find``, which
 imports ``ament_index_python`` (a ROS 2 installation) and fails without it. mechscrew
-replaces that hook with :func:`find_package`: the folders given with ``--package-path``
+replaces that hook with :func:`find_package`: the folders given as package paths
 first, then ``ROS_PACKAGE_PATH`` (a folder holding ``PKG``, or the package folder itself),
 then, in trusted mode only, the ament index of ``AMENT_PREFIX_PATH`` (``PREFIX/share/PKG``
 when ``PREFIX/share/ament_index/resource_index/packages/PKG`` exists, as
@@ -38,7 +38,7 @@ class PackageNotFoundError(LookupError):
 
 def hint(package: str) -> str:
     """The fix for a package not found: give its folder."""
-    return f"pass --package-path {package}=DIR (the folder of package {package}), or set ROS_PACKAGE_PATH"
+    return f"give the folder of package {package} as a package path, or set ROS_PACKAGE_PATH"
 
 
 def _in_search_path(package: str, search_path: Sequence[str]) -> str | None:

@@ -85,7 +85,7 @@ class SourceLines:
         if err.path != self.main:
             return err
         path, line = self.where(err.line)
-        return type(err)(path, err.element, err.problem, err.fix, line)
+        return type(err)(path, err.element, err.problem, err.fix, line, hint=err.hint, value=err.value)
 
     def remark(self, text: str) -> str:
         """A warning ``MAIN:LINE: ...`` pointing at the element's source instead."""

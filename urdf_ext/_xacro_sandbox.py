@@ -9,7 +9,7 @@ CPU time, address space and file writes, then replaces xacro's evaluation with
 * ``${...}`` and ``$(eval ...)``: evaluated by the safe interpreter (arithmetic, math
   functions, properties, arguments); anything else is refused, one refusal one line.
 * ``$(env ...)``, ``$(optenv ...)``, ``$(cwd)``: refused (and the environment is empty).
-* ``$(find PKG)``: the package folders given with ``--package-path`` or found in
+* ``$(find PKG)``: the package folders given (package paths) or found in
   ``ROS_PACKAGE_PATH``; nothing else.
 * ``xacro:include``, ``xacro.load_yaml``: regular files under the allowed folders only,
   each included document parsed by lxml and refused if it declares a DTD; YAML alias
@@ -219,7 +219,7 @@ class Sandbox:
         try:
             return _safe_eval.evaluate(expression, lookup, self.attribute, self.subscript)
         except Refused as refusal:
-            raise Refused(label, refusal.reason, refusal.fix) from None
+            raise Refused(label, refusal.reason, refusal.fix, refusal.hint, refusal.value) from None
 
     def attribute(self, value: Any, name: str) -> Any:
         """``value.name`` for property namespaces (their properties only) and YAML dictionaries."""
@@ -328,7 +328,7 @@ class Sandbox:
     def refuse_env(name: str, default: str = "") -> str:
         """Replacement of ``$(env NAME)`` and ``$(optenv NAME ...)``."""
         raise Refused(f"$(env {name})", "reads an environment variable, which safe mode refuses",
-                      f"pass the value as a xacro argument (--arg {name}:=VALUE)")
+                      f"pass the value as a xacro argument ({name}:=VALUE)", "arg.env", name)
 
     def find(self, package: str) -> str:
         """Replacement of ``$(find PKG)``: only the folders the user gave."""
@@ -336,7 +336,8 @@ class Sandbox:
             return find_package(package, self.packages, self.package_path)
         except PackageNotFoundError as err:
             raise Refused(f"$(find {package})", "names a package mechscrew was not given",
-                          f"pass --package-path {package}=DIR (or set ROS_PACKAGE_PATH)") from err
+                          f"give the folder of package {package} as a package path (or set ROS_PACKAGE_PATH)",
+                          "package_path.find", package) from err
 
     # --- files --------------------------------------------------------------------------
 
@@ -351,7 +352,7 @@ class Sandbox:
         except _guard.MissingFile:
             raise
         except _guard.FileRefused as err:
-            raise FileRefusal(name, err.reason, err.fix) from None
+            raise FileRefusal(name, err.reason, err.fix, err.hint) from None
         self.bytes += len(data)
         if self.bytes > LIMITS["bytes"]:
             raise FileRefusal(name, f"brings the files read to more than {LIMITS['bytes']} bytes", "include less")
@@ -368,8 +369,8 @@ class Sandbox:
         import glob as _glob
 
         refusal = FileRefusal(pattern, "include pattern looks outside the allowed folders",
-                              "keep included files under the model's folder, or allow a folder with "
-                              "--package-path NAME=DIR")
+                              "keep included files under the model's folder, or allow a folder as a package path",
+                              "package_path.allow")
         refusal.source = self.current_file()
         parts = pattern.split(os.sep)
         wild = next((i for i, part in enumerate(parts) if _glob.has_magic(part)), len(parts))
@@ -512,10 +513,12 @@ class Sandbox:
 
 
 def _error(kind: str, path: str, element: str, problem: str, fix: str,
-           at: tuple[str, int] | None = None) -> dict[str, Any]:
-    """One error answer; ``at`` (file, line) of the element being expanded replaces ``path``."""
+           at: tuple[str, int] | None = None, refusal: Refused | None = None) -> dict[str, Any]:
+    """One error answer; ``at`` (file, line) of the element being expanded replaces ``path``; the
+    ``refusal``'s hint and value go with it."""
     error: dict[str, Any] = {"kind": kind, "path": path, "element": element, "problem": problem, "fix": fix,
-                             "line": None}
+                             "line": None, "hint": refusal.hint if refusal else "",
+                             "value": refusal.value if refusal else ""}
     if at is not None:
         error["path"], error["line"] = at
     return {"error": error}
@@ -537,9 +540,9 @@ def run(request: Mapping[str, Any]) -> dict[str, Any]:
         if isinstance(refusal, FileRefusal):
             if refusal.source is not None:
                 return _error("file", refusal.source, f"<xacro:include> of {refusal.expression}", refusal.reason,
-                              refusal.fix, at)
-            return _error("file", refusal.expression, "file", refusal.reason, refusal.fix)
-        return _error("refused", where, refusal.expression, refusal.reason, refusal.fix, at)
+                              refusal.fix, at, refusal)
+            return _error("file", refusal.expression, "file", refusal.reason, refusal.fix, refusal=refusal)
+        return _error("refused", where, refusal.expression, refusal.reason, refusal.fix, at, refusal)
     except MemoryError:
         return _error("limit", main_file, "xacro", "expansion exceeded the memory limit", "expand less")
     except RecursionError:

@@ -101,7 +101,7 @@ def parse_file(path: str | Path) -> etree._Element:
     try:
         data = _guard.read_confined(path, ["/"], MAX_DOCUMENT_BYTES)
     except _guard.FileRefused as err:
-        raise DescriptionError(str(path), "file", err.reason, err.fix) from err
+        raise DescriptionError(str(path), "file", err.reason, err.fix, hint=err.hint) from err
     return parse_bytes(data, str(path))
 
 

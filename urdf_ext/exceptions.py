@@ -26,7 +26,10 @@ class DescriptionError(UrdfExtError):
         element: XML element (``<loop name="B">``) or other item at fault.
         line: Line number in the file, or ``None`` when unknown.
         problem: What is wrong.
-        fix: What to change to make it right.
+        fix: What to change to make it right, in the library's terms.
+        hint: Which fix it is, for a front end that words it with its own options (the command
+            line: ``mechscrew.cli.hints``); ``""`` when the fix names no option.
+        value: The value the front end's wording names (a package, an argument, a model), or ``""``.
     """
 
     def __init__(
@@ -36,7 +39,12 @@ class DescriptionError(UrdfExtError):
         problem: str,
         fix: str,
         line: int | None = None,
+        *,
+        hint: str = "",
+        value: str = "",
     ) -> None:
+        self.hint = hint
+        self.value = value
         self.path = str(path)
         self.element = element
         self.problem = problem
@@ -52,4 +60,4 @@ class UnsafeXMLError(DescriptionError):
 
 class UnsafeXacroError(DescriptionError):
     """Safe mode refused a xacro expression, an environment lookup or a file access, or the
-    expansion exceeded its limits (``--trust-xacro`` lifts these for trusted files)."""
+    expansion exceeded its limits (trusting the file lifts these)."""

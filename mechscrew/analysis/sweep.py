@@ -268,11 +268,11 @@ def _path(model: ClosedLoopModel,
         columns = [np.asarray(qs[j], dtype=float).reshape(-1) for j in driven]
         if not columns or len({c.size for c in columns}) != 1 or columns[0].size < 2:
             raise TrajectoryError("drive", None, "driven joints need the same number (≥ 2) of values",
-                                  "give every --drive the same count, at least 2")
+                                  "give every driven joint the same count, at least 2", hint="drive.count")
         for joint in driven:
             if not kinematics.is_joint(model, joint) or kinematics.joint_freedoms(model, joint) != 1:
                 raise ConfigurationError(model.source, joint, "is not a one-freedom joint of the tree",
-                                         "drive a revolute or prismatic <joint> of the file", option="--drive")
+                                         "drive a revolute or prismatic <joint> of the file", option="drive")
         values = validate.samples(np.stack(columns, axis=1), "drive", "driven values")
     else:
         full = validate.samples(np.atleast_2d(np.asarray(qs, dtype=float)), "configurations")

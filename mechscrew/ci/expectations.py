@@ -139,7 +139,7 @@ def normalise(values: Mapping[str, object], origin: str) -> dict[str, int | bool
     return out
 
 
-def parse(text: str | None, origin: str = "--expect") -> dict[str, int | bool]:
+def parse(text: str | None, origin: str = "expect") -> dict[str, int | bool]:
     """``FIELD=VALUE,...`` (the ``--expect`` syntax) as field → value.
 
     Raises:
@@ -152,7 +152,7 @@ def parse(text: str | None, origin: str = "--expect") -> dict[str, int | bool]:
         key, sep, value = item.partition("=")
         if not sep or not key.strip():
             raise ExpectationError(origin, escape_controls(item), "expected FIELD=VALUE",
-                                   "write for example --expect redundant_constraints=0,mobility=1")
+                                   "write for example redundant_constraints=0,mobility=1", hint="expect.example")
         if key.strip() in pairs:
             raise ExpectationError(origin, escape_controls(key.strip()), "is given twice",
                                    "give each field once")
@@ -226,7 +226,7 @@ def check(
     analysis: Analysis,
     model: ClosedLoopModel | None = None,
     given: Mapping[str, int | bool] | None = None,
-    origin: str = "--expect",
+    origin: str = "expect",
     file_expectations: bool = True,
 ) -> CheckResult:
     """Hold ``analysis`` to the expectations of its file and to ``given``.

@@ -61,6 +61,14 @@ def _one_line(text: str) -> str:
     return validate.one_line(text)
 
 
+def _worded(err: BaseException) -> str:
+    """``err`` worded as the command line words it (its fix with the options' flags): a project's
+    [tool.mechscrew] entries take the same options (:mod:`mechscrew.cli.hints`)."""
+    from mechscrew.cli.hints import message
+
+    return message(err)
+
+
 def _description_error() -> type[Exception]:
     from urdf_ext import DescriptionError
 
@@ -98,7 +106,7 @@ def pytest_configure(config: pytest.Config) -> None:
     except Exception as err:  # urdf_ext's DescriptionError: imported once a pyproject.toml is not TOML
         if not isinstance(err, _description_error()):
             raise
-        raise pytest.UsageError(f"mechscrew: {_one_line(str(err))}") from err
+        raise pytest.UsageError(f"mechscrew: {_one_line(_worded(err))}") from err
     file = file.resolve() if file is not None else None
     config.stash[_FILE] = file
     if file is not None and config.args_source == pytest.Config.ArgsSource.TESTPATHS:
@@ -122,7 +130,7 @@ class ConfigFile(pytest.File):
         try:
             project = _read(self.config, self.path)
         except _description_error() as err:
-            raise self.CollectError(f"mechscrew: {_one_line(str(err))}") from err
+            raise self.CollectError(f"mechscrew: {_one_line(_worded(err))}") from err
         if project is None:
             return
         for entry in project.entries:
@@ -149,7 +157,7 @@ class ModelItem(pytest.Item):
         try:
             done = run(self.entry.request(self.project))
         except (MechscrewError, urdf_ext.UrdfExtError) as err:
-            raise ModelCheckError(_one_line(str(err))) from None
+            raise ModelCheckError(_one_line(_worded(err))) from None
         warnings = [*(f"q: {item}" for item in done.outside), *done.model.warnings]
         if warnings:
             self.add_report_section("call", "mechscrew warnings", "\n".join(_one_line(str(w)) for w in warnings))
@@ -186,7 +194,7 @@ def mechscrew_check(request: pytest.FixtureRequest) -> Checker:
     try:
         project = _read(request.config, file)
     except urdf_ext.DescriptionError as err:
-        pytest.fail(f"mechscrew: {_one_line(str(err))}", pytrace=False)
+        pytest.fail(f"mechscrew: {_one_line(_worded(err))}", pytrace=False)
     policy = None
     if project is not None:
         policy = urdf_ext.InputPolicy(trust_xacro=project.trust_xacro, package_paths=dict(project.package_paths))

@@ -140,7 +140,7 @@ class CheckRequest:
     tolerance: DesignTolerance | None = None
     thresholds: Tolerances = field(default_factory=_default_thresholds)
     name: str | None = None
-    origin: str = "--expect"
+    origin: str = "expect"
 
 
 @dataclass(frozen=True)

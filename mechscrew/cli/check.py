@@ -92,7 +92,8 @@ def request(args: argparse.Namespace, name: str, config: ProjectConfig | None = 
 
     return CheckRequest(
         name, options.model_options(args, _defaults(name, config)),
-        expect=expectations.parse(getattr(args, "expect", None)), file_expect=getattr(args, "file_expect", True),
+        expect=expectations.parse(getattr(args, "expect", None), "--expect"),
+        file_expect=getattr(args, "file_expect", True),
         actuated=options.actuated(args.actuated, required=True), tolerance=options.tolerance(args.tolerance),
         thresholds=options.thresholds(args.rank_tol), name=label, origin=origin,
     )

@@ -68,6 +68,7 @@ def main(args: argparse.Namespace) -> int:
     from mechscrew.analysis.map import connect as dask_connect
     from mechscrew.analysis.map.workspace import CHUNK as DEFAULT_CHUNK
     from mechscrew.analysis.map.workspace import MAX_SCATTERED, parse_grid, workspace_map
+    from mechscrew.cli.hints import message
     from mechscrew.exceptions import OutputError
     from mechscrew.io import output, validate
     from mechscrew.report import map as workspace_map_report
@@ -82,7 +83,7 @@ def main(args: argparse.Namespace) -> int:
     if args.scheduler is not None and args.scheduler.startswith("tls://") and tls is None:
         raise BadInputError(f"--scheduler {args.scheduler}: a tls:// scheduler needs --tls-ca-file CA.pem "
                             "(and --tls-cert, --tls-key when it asks for a client certificate)")
-    grid = parse_grid(args.grid) if args.grid else {}
+    grid = parse_grid(args.grid, "--grid") if args.grid else {}
     if args.random is not None and not 1 <= args.random <= MAX_SCATTERED:
         raise BadInputError(f"--random {args.random}: give a count from 1 to {MAX_SCATTERED:,}")
     if chunk < 1:
@@ -120,6 +121,6 @@ def main(args: argparse.Namespace) -> int:
         try:
             workspace_map_report.plot(result, args.plot)  # atomically, never through a link
         except OutputError as err:
-            raise BadInputError(f"--plot {err}") from err
+            raise BadInputError(f"--plot {message(err)}") from err
     emit(workspace_map_report.to_text(result))
     return 0

@@ -71,6 +71,7 @@ def main(args: argparse.Namespace) -> int:
     """``mechscrew sweep``: the exit code."""
     from mechscrew import kinematics
     from mechscrew.analysis.sweep import read_trajectory, sweep
+    from mechscrew.cli.hints import message
     from mechscrew.exceptions import OutputError
     from mechscrew.io import output
     from mechscrew.report import sweep as sweep_report
@@ -100,7 +101,7 @@ def main(args: argparse.Namespace) -> int:
         try:
             sweep_report.plot(result, args.plot, unit)  # atomically, never through a link
         except OutputError as err:
-            raise BadInputError(f"--plot {err}") from err
+            raise BadInputError(f"--plot {message(err)}") from err
     emit(text, end="" if args.format == "csv" else "\n")
     gap = sweep_report.gap_note(result)
     if gap:

@@ -64,9 +64,9 @@ def plan(directory: str | Path, names: Sequence[str], force: bool = False) -> li
         base = folder.resolve(strict=True)
     except OSError as err:
         raise OutputError(str(directory), f"cannot make the folder ({err.strerror or err})",
-                          "give a writable folder to --write") from err
+                          "give a writable folder", hint="write.writable") from err
     if not base.is_dir():
-        raise OutputError(str(directory), "is not a folder", "give a folder to --write")
+        raise OutputError(str(directory), "is not a folder", "give a folder", hint="write.folder")
     targets = []
     for name in names:
         if name != safe_stem(name) or name in (".", ".."):
@@ -81,13 +81,14 @@ def plan(directory: str | Path, names: Sequence[str], force: bool = False) -> li
             continue
         except OSError as err:
             raise OutputError(str(target), f"cannot be checked ({err.strerror or err})",
-                              "give a writable folder to --write") from err
+                              "give a writable folder", hint="write.writable") from err
         if stat.S_ISLNK(info.st_mode):
             raise _link(str(target))
         if not stat.S_ISREG(info.st_mode):
             raise OutputError(str(target), "exists and is not a regular file", "write into another folder")
         if not force:
-            raise OutputError(str(target), "exists", "pass --force to overwrite, or write into another folder")
+            raise OutputError(str(target), "exists", "pass force=True to overwrite, or write into another folder",
+                              hint="write.force")
         targets.append(target)
     return targets
 
@@ -117,11 +118,12 @@ def write_all(files: Sequence[tuple[Path, str]], force: bool = False) -> None:
                 if temporary.exists():
                     os.unlink(temporary)
         except FileExistsError as err:
-            raise OutputError(str(target), "exists", "pass --force to overwrite, or write into another folder") \
+            raise OutputError(str(target), "exists", "pass force=True to overwrite, or write into another folder",
+                              hint="write.force") \
                 from err
         except OSError as err:
             raise OutputError(str(target), f"cannot be written ({err.strerror or err})",
-                              "give a writable folder to --write") from err
+                              "give a writable folder", hint="write.writable") from err
 
 
 def _link(shown: str) -> OutputError:

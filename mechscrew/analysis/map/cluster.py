@@ -75,7 +75,7 @@ class Cluster:
                  setup: Any = None, tls: dask_connect.TlsFiles | None = None) -> None:
         self.source, self.workers, self.scheduler, self.timeout = source, workers, scheduler, timeout
         self.setup, self.shared, self.tls = setup, None, tls
-        _check_distributed(source, "--scheduler" if scheduler else "--workers")
+        _check_distributed(source, "scheduler" if scheduler else "workers")
         if tls is not None:
             tls.check(source, scheduler)
         self._imported = threading.Event()
@@ -140,14 +140,15 @@ class Cluster:
             self._abandoned = True
         if self._client is None:
             where = self.scheduler or "a LocalCluster"
-            option = "--scheduler" if self.scheduler else "--workers"
+            option = "scheduler" if self.scheduler else "workers"
             if self._error is not None and self._error.address:
                 raise ConfigurationError(self.source, where, f"is not a scheduler address ({self._error.text})",
                                          "give tcp://HOST:PORT or tls://HOST:PORT", option=option)
             if self._error is not None and self._error.answered and self.scheduler is not None:
                 raise ConfigurationError(self.source, where, "answered, but not as a Dask scheduler "
                                          f"({self._error.text})", "check the address and the port (and tls:// "
-                                         "with --tls-ca-file for a TLS scheduler)", option=option)
+                                         "with a CA file for a TLS scheduler)", option=option,
+                                         hint="scheduler.answered")
             reason = f" ({self._error.text})" if self._error is not None else ""
             raise ConfigurationError(self.source, where, f"no Dask scheduler answered within {self.timeout:g} s"
                                      + reason, "start one or check the address (tcp://HOST:PORT)", option=option)

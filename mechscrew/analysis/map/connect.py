@@ -51,13 +51,13 @@ class TlsFiles:
         """
         if scheduler is None or not scheduler.startswith("tls://"):
             raise ConfigurationError(source, scheduler or "", "TLS files are given for a scheduler that is not "
-                                     "tls://", "give the scheduler as tls://HOST:PORT, or drop the --tls-* options",
-                                     option="--scheduler")
+                                     "tls://", "give the scheduler as tls://HOST:PORT, or drop the TLS files",
+                                     option="scheduler", hint="scheduler.tls")
         if self.key_file is not None and self.cert_file is None:
             raise ConfigurationError(source, self.key_file, "is a key without a certificate",
-                                     "give --tls-cert too", option="--tls-key")
-        for option, path in (("--tls-ca-file", self.ca_file), ("--tls-cert", self.cert_file),
-                             ("--tls-key", self.key_file)):
+                                     "give its certificate too", option="tls.key_file", hint="tls.cert")
+        for option, path in (("tls.ca_file", self.ca_file), ("tls.cert_file", self.cert_file),
+                             ("tls.key_file", self.key_file)):
             if path is not None and not os.path.isfile(path):
                 raise ConfigurationError(source, path, "is not a file", "give the PEM file", option=option)
 

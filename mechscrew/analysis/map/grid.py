@@ -17,7 +17,7 @@ __all__ = ["MAX_SCATTERED", "check_driven", "driven_values", "parse_grid", "row_
 MAX_SCATTERED = 10_000_000
 
 
-def parse_grid(spec: str | Sequence[str], source: str = "--grid") -> dict[str, np.ndarray]:
+def parse_grid(spec: str | Sequence[str], source: str = "grid") -> dict[str, np.ndarray]:
     """``NAME=a:b:n[,NAME=a:b:n...]`` → joint → n values from a to b [rad or m].
 
     Raises:
@@ -30,7 +30,7 @@ def parse_grid(spec: str | Sequence[str], source: str = "--grid") -> dict[str, n
         fields = rest.split(":")
         if not name.strip() or len(fields) != 3:
             raise TrajectoryError(source, None, f"{item!r} is not NAME=START:STOP:COUNT",
-                                  "give e.g. --grid O=0:3.14:50,D=-1:1:20")
+                                  "give e.g. O=0:3.14:50,D=-1:1:20", hint="grid.example")
         try:
             a, b, n = float(fields[0]), float(fields[1]), int(fields[2])
         except ValueError:
@@ -59,7 +59,8 @@ def check_driven(model: ClosedLoopModel, names: Sequence[str], option: str) -> N
     for joint in names:
         if not kinematics.is_joint(model, joint) or kinematics.joint_freedoms(model, joint) != 1:
             raise ConfigurationError(model.source, joint, "is not a one-freedom joint of the tree",
-                                     f"give a revolute or prismatic <joint> of the file to {option}", option=option)
+                                     "give a revolute or prismatic <joint> of the file to drive", option=option,
+                                     hint=f"{option}.joint")
 
 
 def row_values(axes: Sequence[np.ndarray], rows: np.ndarray) -> np.ndarray:

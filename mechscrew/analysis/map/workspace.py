@@ -261,7 +261,7 @@ def workspace_map(
     if workers and scheduler:
         raise TrajectoryError("map", None, "both workers and a scheduler given",
                               "give workers (a LocalCluster here) or a scheduler address, not both")
-    check_driven(model, driven, "--grid")
+    check_driven(model, driven, "grid")
     shape = tuple(c.size for c in columns) if grid is not None else (columns[0].size,)
     n = int(np.prod(shape, dtype=np.int64))
     if n > MAX_CONFIGURATIONS:
