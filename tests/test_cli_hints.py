@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from mechscrew.ci.request import ClosureOutsideLimitsError, OutsideLimit
@@ -58,3 +60,31 @@ def test_the_printed_line_has_the_flags(argv: list[str], line: str, capsys: pyte
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert len(err.splitlines()) == 1 and line in err
+
+
+def test_library_errors_name_no_flag_and_the_command_line_adds_them(tmp_path: Path) -> None:
+    """The writes, a sweep's drive, a map's grid and the file readers say what to do in the library's
+    terms; the command line's line names the flag (and the rest of the line is the library's)."""
+    import urdf_ext
+    from mechscrew.analysis.map.grid import parse_grid
+    from mechscrew.exceptions import OutputError, TrajectoryError
+    from mechscrew.io.output import plan
+
+    (tmp_path / "a.txt").write_text("x")
+    with pytest.raises(OutputError) as exists:
+        plan(tmp_path, ["a.txt"])
+    assert "--" not in str(exists.value) and str(exists.value).endswith("pass force=True to overwrite, or write "
+                                                                       "into another folder")
+    assert message(exists.value) == f"{tmp_path / 'a.txt'}: exists; pass --force to overwrite, or write into " \
+                                    "another folder"
+    with pytest.raises(TrajectoryError) as grid:
+        parse_grid("O=0:1")
+    assert "--" not in str(grid.value)
+    assert message(grid.value) == "grid: 'O=0:1' is not NAME=START:STOP:COUNT; give e.g. --grid O=0:3.14:50,D=-1:1:20"
+    urdf = tmp_path / "one.urdf"
+    urdf.write_text('<robot name="r"><link name="a"/></robot>')
+    with pytest.raises(urdf_ext.DescriptionError) as chosen:
+        urdf_ext.load(urdf, model="arm")
+    assert "--" not in str(chosen.value) and chosen.value.hint == "model.not_sdf" and chosen.value.value == "arm"
+    assert message(chosen.value) == (f"{urdf}: <robot>: --model arm chooses a model, but the file is not SDFormat; "
+                                     "choose a model only in an SDFormat world")

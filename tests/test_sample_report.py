@@ -97,3 +97,20 @@ def test_open_poses_are_marked_and_said(tmp_path, capsys) -> None:
     assert (f"2 of 3 configurations are not closed: their loops are open as given (largest closure residual "
             f"{expected[2]:.3g})") in captured.out and "--close" in captured.out
     assert captured.err == ""
+
+
+def test_the_open_note_says_the_fix_in_the_library_s_terms_and_the_cli_s() -> None:
+    """Configurations open as given: the library's note names ``close=True``, the command line's (given its
+    wording) names ``--close``; the rest of the line is the same."""
+    from mechscrew.analysis.sample import sample
+    from mechscrew.cli.hints import FIXES
+    from mechscrew.report import sample as sample_report
+
+    model = urdf_ext.load(MODELS / "four_bar.urdf")
+    q = kinematics.set_joint_values(model, model.q_ref, {"O": 0.7})  # the crank alone: the loop is open
+    result = sample(model, np.stack([model.q_ref, q]), close=False)
+    library, cli = sample_report.open_note(result), sample_report.open_note(result, FIXES)
+    assert library.startswith("1 of 2 configurations") and "--" not in library
+    assert library.endswith("; sample them with close=True to close each from itself first")
+    assert cli == library.replace("sample them with close=True", "give --close")
+    assert "give --close to close each" in sample_report.to_text(result, FIXES)

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 from mechscrew.ci.request import CheckRequest, CheckRun, ModelOptions, run
 from mechscrew.cli import options
 from mechscrew.cli.console import BadInputError, emit, naming, warn, warning
-from mechscrew.cli.hints import message
+from mechscrew.cli.hints import FIXES, message
 
 if TYPE_CHECKING:
     from mechscrew.ci import expectations
@@ -141,10 +141,10 @@ def _one(args: argparse.Namespace, name: str, config: ProjectConfig | None) -> i
         text = report.to_json(result.analysis)
     elif args.format == "markdown":
         text = report.to_markdown(result.analysis, verbose=args.verbose, explain=args.explain,
-                                  tolerance_given=args.tolerance is not None)
+                                  tolerance_given=args.tolerance is not None, fixes=FIXES)
     else:
         text = report.to_text(result.analysis, verbose=args.verbose, explain=args.explain,
-                              tolerance_given=args.tolerance is not None)
+                              tolerance_given=args.tolerance is not None, fixes=FIXES)
     warn(done.model)
     if args.html:
         write_page(result.analysis, done.model, asked.options, args.html, "--html")

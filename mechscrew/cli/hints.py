@@ -30,6 +30,8 @@ FIXES = {
     "scheduler.tls": "give the scheduler as tls://HOST:PORT, or drop the --tls-* options",
     "tls.cert": "give --tls-cert too",
     "scheduler.answered": "check the address and the port (and tls:// with --tls-ca-file for a TLS scheduler)",
+    "check.verbose": "--verbose (or JSON)",
+    "sample.close": "give --close to close each from itself first",
     "expect.example": "write for example --expect redundant_constraints=0,mobility=1",
     # urdf_ext's (DescriptionError.hint; ``value`` the package, argument or model named)
     "model.not_sdf": "choose a model only in an SDFormat world",

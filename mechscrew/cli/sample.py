@@ -34,6 +34,7 @@ def main(args: argparse.Namespace) -> int:
 
     from mechscrew import kinematics
     from mechscrew.analysis.sample import sample
+    from mechscrew.cli.hints import FIXES
     from mechscrew.io import validate
     from mechscrew.report import sample as sample_report
 
@@ -50,9 +51,10 @@ def main(args: argparse.Namespace) -> int:
     else:
         qs = validate.npy_trajectory(Path(args.configurations), kinematics.sizes(model)[0], args.configurations)
     result = sample(model, qs, close=bool(given.close), order=given.order, progress=console.shows_progress(args))
-    emit({"json": sample_report.to_json, "csv": sample_report.to_csv, "text": sample_report.to_text}[args.format](
-        result), end="" if args.format == "csv" else "\n")
-    opened = sample_report.open_note(result)
+    write = {"json": sample_report.to_json, "csv": sample_report.to_csv,
+             "text": lambda s: sample_report.to_text(s, FIXES)}[args.format]
+    emit(write(result), end="" if args.format == "csv" else "\n")
+    opened = sample_report.open_note(result, FIXES)
     if opened and args.format != "text":  # the text summary says it already
         note(opened)
     return 0

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Mapping
 from typing import Any
 
 from mechscrew.analysis.actuation import Actuation
@@ -238,7 +239,11 @@ def singular_line(here: Counts, generic: Counts) -> str:
 SUMMARY_LIMIT = 12
 
 
-def _summary(result: PoseResult, near: Nearness | None) -> tuple[list[str], int]:
+#: Where every self-stress state is listed; a front end words it itself (``fixes["check.verbose"]``).
+ALL_STATES = "the verbose report (or JSON)"
+
+
+def _summary(result: PoseResult, near: Nearness | None, fixes: Mapping[str, str]) -> tuple[list[str], int]:
     """Per-block summary of many self-stress states, and how many states to list after it."""
     per_block: dict[int, list[int]] = {}
     for i, r in enumerate(result.redundancies):
@@ -256,7 +261,8 @@ def _summary(result: PoseResult, near: Nearness | None) -> tuple[list[str], int]
     n_loops = result.counts.loops
     head = f"{plural(n_loops, 'loop')}, {plural(total, 'redundant constraint')}: " + "; ".join(parts)
     first = per_block[min(per_block)] if per_block else []
-    return [head, f"The states of the first block follow; --verbose (or JSON) lists all {total}."], len(first)
+    everything = fixes.get("check.verbose", ALL_STATES)
+    return [head, f"The states of the first block follow; {everything} lists all {total}."], len(first)
 
 
 def _shown(text: str, markdown: bool) -> str:
@@ -265,14 +271,15 @@ def _shown(text: str, markdown: bool) -> str:
     return escape_markdown(text) if markdown else text
 
 
-def _table(result: PoseResult, markdown: bool, verbose: bool = False, near: Nearness | None = None) -> list[str]:
+def _table(result: PoseResult, markdown: bool, verbose: bool = False, near: Nearness | None = None,
+           fixes: Mapping[str, str] | None = None) -> list[str]:
     lines: list[str] = []
     if result.redundancies:
         lines.append("")
         lines.append("Redundant constraints (self-stress states):" if not markdown else "**Redundant constraints**")
         shown = len(result.redundancies)
         if not verbose and shown > SUMMARY_LIMIT:
-            summary, shown = _summary(result, near)
+            summary, shown = _summary(result, near, fixes or {})
             lines += [_shown(line, markdown) for line in summary]
         if markdown:
             lines += ["", "| # | relieved at | kind | wrench axis | carried by |", "|---|---|---|---|---|"]
@@ -354,7 +361,7 @@ def _tolerance_shown(analysis: Analysis, tolerance_given: bool | None) -> bool:
 
 
 def _body(analysis: Analysis, markdown: bool, verbose: bool = False, explain: bool = False,
-          tolerance_given: bool | None = None) -> str:
+          tolerance_given: bool | None = None, fixes: Mapping[str, str] | None = None) -> str:
     c = analysis.local.counts
     lines = []
     head = opening(analysis)
@@ -387,7 +394,7 @@ def _body(analysis: Analysis, markdown: bool, verbose: bool = False, explain: bo
         lines += [f"  {k:<20} {v}" for k, v in rows]
     if explain:
         lines += legend_lines(markdown)
-    lines += _table(analysis.local, markdown, verbose, analysis.near)
+    lines += _table(analysis.local, markdown, verbose, analysis.near, fixes)
     if analysis.near is not None:
         lines += _near_lines(analysis.near, c, markdown, _tolerance_shown(analysis, tolerance_given))
     lines += [_shown(line, markdown) for line in _tail(analysis)]
@@ -420,7 +427,7 @@ def _tail(analysis: Analysis) -> list[str]:
 
 
 def to_text(analysis: Analysis, verbose: bool = False, explain: bool = False,
-            tolerance_given: bool | None = None) -> str:
+            tolerance_given: bool | None = None, fixes: Mapping[str, str] | None = None) -> str:
     """Report for a person at a terminal.
 
     Args:
@@ -430,11 +437,13 @@ def to_text(analysis: Analysis, verbose: bool = False, explain: bool = False,
         tolerance_given: Whether the user gave a design tolerance: the distances of the decisions
             and the counts within the tolerance print only then, or when a decision is near
             (``None``: when the analysis' tolerance is not the default 1e-9 rad).
+        fixes: A front end's wording of what to do (``"check.verbose"``: where every state is
+            listed, default :data:`ALL_STATES`).
     """
-    return _body(analysis, markdown=False, verbose=verbose, explain=explain, tolerance_given=tolerance_given)
+    return _body(analysis, False, verbose, explain, tolerance_given, fixes)
 
 
 def to_markdown(analysis: Analysis, verbose: bool = False, explain: bool = False,
-                tolerance_given: bool | None = None) -> str:
+                tolerance_given: bool | None = None, fixes: Mapping[str, str] | None = None) -> str:
     """Report as Markdown (for CI summaries and pull requests); arguments as :func:`to_text`."""
-    return _body(analysis, markdown=True, verbose=verbose, explain=explain, tolerance_given=tolerance_given)
+    return _body(analysis, True, verbose, explain, tolerance_given, fixes)

@@ -7,6 +7,7 @@ import io
 import json
 import math
 from collections import Counter
+from collections.abc import Mapping
 from typing import Any
 
 from mechscrew.analysis.sample import Samples
@@ -67,13 +68,18 @@ def to_csv(samples: Samples) -> str:
     return buffer.getvalue()
 
 
-def open_note(samples: Samples) -> str:
+#: What to do about configurations open as given, in the library's terms (a front end words it
+#: itself: ``fixes["sample.close"]``).
+CLOSE_FIX = "sample them with close=True to close each from itself first"
+
+
+def open_note(samples: Samples, fixes: Mapping[str, str] | None = None) -> str:
     """What is not counted and why, in one line: the configurations whose loops are open as given
-    (how many, the largest residual, and the fix) and those that could not be closed; ``""`` when
-    every configuration closed."""
+    (how many, the largest residual, and the fix, ``fixes["sample.close"]`` or :data:`CLOSE_FIX`)
+    and those that could not be closed; ``""`` when every configuration closed."""
     n, is_open = len(samples), samples.open
     note = as_given.open_note(is_open, samples.residual, "configurations",
-                              "give --close to close each from itself first")
+                              (fixes or {}).get("sample.close", CLOSE_FIX))
     parts = [note] if note else []
     failed = int((~samples.closed & ~is_open).sum())
     if failed:
@@ -82,9 +88,9 @@ def open_note(samples: Samples) -> str:
     return "; ".join(parts)
 
 
-def to_text(samples: Samples) -> str:
+def to_text(samples: Samples, fixes: Mapping[str, str] | None = None) -> str:
     """How the configurations divide into states of constraint, most common first, and what is
-    not counted (:func:`open_note`)."""
+    not counted (:func:`open_note`, with the front end's ``fixes``)."""
     n, closed = len(samples), int(samples.closed.sum())
     lines = [f"{samples.model}: {plural(n, 'configuration')}"
              + (f", {closed} closed" if closed != n else "")]
@@ -92,7 +98,7 @@ def to_text(samples: Samples) -> str:
         lines += ["", f"  {'F_N':>5} {'C_N':>5} {'idle':>5} {'mobility':>8} {'configurations':>15}"]
     for (f_n, c_n, idle, mobility), count in sorted(_states(samples).items(), key=lambda item: -item[1]):
         lines.append(f"  {f_n:>5} {c_n:>5} {idle:>5} {mobility:>8} {count:>8} ({100.0 * count / max(closed, 1):.1f} %)")
-    note = open_note(samples)
+    note = open_note(samples, fixes)
     if note:
         lines += ["", note[0].upper() + note[1:] + "."]
     ambiguous = int((samples.ambiguous & samples.closed).sum())
