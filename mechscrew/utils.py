@@ -32,9 +32,9 @@ import numpy as np
 if TYPE_CHECKING:
     from threadpoolctl import ThreadpoolController
 
-__all__ = ["CLOSURE_AIM", "CLOSURE_TOL", "DEFAULT", "LOCATION_TOL", "OUT_OF_PLANE", "PART", "PLANE_NORMAL", "RANK_TIE",
-           "ROUNDING", "SPAN_RANK", "TINY", "TRANSLATION", "Tolerances", "UNIT_RANK", "UNIT_ZERO", "components",
-           "cross", "ground_node", "one_thread", "readonly", "renamed"]
+__all__ = ["CLOSURE_AIM", "CLOSURE_TOL", "DEFAULT", "LOCATION_TOL", "OUT_OF_PLANE", "PART", "PLANE_NORMAL",
+           "RANK_TIE", "ROUNDING", "SMALLEST_THRESHOLD", "SPAN_RANK", "TINY", "TRANSLATION", "Tolerances",
+           "UNIT_RANK", "UNIT_ZERO", "components", "cross", "ground_node", "one_thread", "readonly", "renamed"]
 
 
 @dataclass(frozen=True)
@@ -59,9 +59,12 @@ class Tolerances:
     def __post_init__(self) -> None:
         for name in ("rank", "gap", "joint", "support", "pitch"):
             value = getattr(self, name)
-            if not (isinstance(value, float | int) and 1e-15 <= float(value) < 1.0):
-                raise ValueError(f"tolerance {name}={value!r} must lie in [1e-15, 1)")
+            if not (isinstance(value, float | int) and SMALLEST_THRESHOLD <= float(value) < 1.0):
+                raise ValueError(f"tolerance {name}={value!r} must lie in [{SMALLEST_THRESHOLD:g}, 1)")
 
+
+#: Smallest rank threshold a :class:`Tolerances` takes [-]: about rounding of unit-sized values.
+SMALLEST_THRESHOLD = 1e-15
 
 #: The default thresholds.
 DEFAULT = Tolerances()

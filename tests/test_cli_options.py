@@ -163,6 +163,16 @@ def test_the_parser_constants_are_the_librarys() -> None:
     assert map_command.CHUNK == CHUNK and check_command.DEFAULT_MODEL == DEFAULT_MODEL
 
 
+def test_the_sweep_s_default_location_tolerance_is_the_librarys() -> None:
+    import inspect
+
+    from mechscrew.analysis.sweep import sweep
+    from mechscrew.cli import sweep as sweep_command
+    from mechscrew.utils import LOCATION_TOL
+
+    assert sweep_command.LOCATION_TOL == LOCATION_TOL == inspect.signature(sweep).parameters["location_tol"].default
+
+
 def _project(tmp_path: Path, table: str) -> Path:
     (tmp_path / "robots").mkdir()
     (tmp_path / "robots" / "four_bar.urdf").write_text((MODELS / "four_bar.urdf").read_text())

@@ -122,3 +122,20 @@ def test_actuation_line_agrees_in_number() -> None:
     one = analyse(load("four_bar"), actuated=("O",)).actuation
     assert one is not None
     assert report.actuation_line(one) == "actuation: determinate (1 actuated joint locks every motion)"
+
+
+def test_the_summary_of_many_states_says_where_all_are_in_the_front_end_s_words(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Above SUMMARY_LIMIT states the text shows the first block's and says where every state is: the library in
+    its terms, the command line (given its wording) with ``--verbose``; verbose lists them all."""
+    from mechscrew.cli.hints import FIXES
+
+    analysis = analyse(load("watt_six_bar"))
+    total = len(analysis.local.redundancies)
+    monkeypatch.setattr(report, "SUMMARY_LIMIT", 1)
+    library, cli = report.to_text(analysis), report.to_text(analysis, fixes=FIXES)
+    assert f"The states of the first block follow; the verbose report (or JSON) lists all {total}." in library
+    assert "--" not in library
+    assert cli == library.replace("the verbose report (or JSON)", "--verbose (or JSON)")
+    assert "lists all" not in report.to_text(analysis, verbose=True)
+    assert "--verbose (or JSON)" in report.to_markdown(analysis, fixes=FIXES)

@@ -9,12 +9,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["DEFAULT_ANGLE", "DEFAULT_TOLERANCE", "FAR_DISTANCE", "DesignTolerance"]
+__all__ = ["DEFAULT_ANGLE", "DEFAULT_TOLERANCE", "FAR_DISTANCE", "SMALLEST_ANGLE", "DesignTolerance"]
 
 #: Default design tolerance [rad]: tight, so that only decisions within rounding error are near.
 DEFAULT_ANGLE = 1e-9
 #: Largest first-order change taken at its word [rad, / L]; larger ones are reported as infinite.
 FAR_DISTANCE = 0.3
+#: Smallest design tolerance taken [rad]: below it, rounding of the first-order distances dominates.
+SMALLEST_ANGLE = 1e-12
 
 @dataclass(frozen=True)
 class DesignTolerance:
@@ -31,9 +33,9 @@ class DesignTolerance:
 
     def __post_init__(self) -> None:
         # Up to the reach of the first-order distances: beyond it no decision is searched.
-        if not (isinstance(self.angle, float | int) and 1e-12 <= float(self.angle) <= FAR_DISTANCE):
-            raise ValueError(f"tolerance angle {self.angle!r} must lie in [1e-12, {FAR_DISTANCE}] rad (distances "
-                             "are first order up to there)")
+        if not (isinstance(self.angle, float | int) and SMALLEST_ANGLE <= float(self.angle) <= FAR_DISTANCE):
+            raise ValueError(f"tolerance angle {self.angle!r} must lie in [{SMALLEST_ANGLE:g}, {FAR_DISTANCE}] rad "
+                             "(distances are first order up to there)")
         if self.length is not None and not (isinstance(self.length, float | int) and float(self.length) > 0.0
                                             and math.isfinite(float(self.length))):
             raise ValueError(f"tolerance length {self.length!r} must be a positive length [m]")

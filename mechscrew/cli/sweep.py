@@ -17,6 +17,10 @@ if TYPE_CHECKING:
 __all__ = ["add", "main", "parse_drive"]
 
 
+#: Default location tolerance of a transition [rad or m]: :data:`mechscrew.utils.LOCATION_TOL`, written
+#: here so that the parser does not import numpy (tests/test_cli_options.py holds them equal).
+LOCATION_TOL = 1e-7
+
 def add(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """The ``sweep`` subcommand's parser."""
     sweep = sub.add_parser("sweep", help="the state of constraint along a motion, transitions located")
@@ -31,7 +35,7 @@ def add(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     sweep.add_argument("--plot", metavar="OUT.png|OUT.svg", help="plot F_N, C_N and the rank margin")
     sweep.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation test "
                        "(default: the driven joints)")
-    sweep.add_argument("--tol", type=float, default=1e-7,
+    sweep.add_argument("--tol", type=float, default=LOCATION_TOL,
                        help="location tolerance of a transition in the driven coordinate [rad or m] (default: 1e-7)")
     options.add_model_options(sweep, closes=True)
     options.add_near_options(sweep)
