@@ -102,10 +102,10 @@ def ball_centres(twists: np.ndarray, spans: np.ndarray) -> tuple[np.ndarray, np.
     return a1 + t[..., None] * d1, valid
 
 
-def common_rotations(points: np.ndarray, tol: float) -> np.ndarray:
+def common_rotations(points: np.ndarray, threshold: float) -> np.ndarray:
     """(N, m) dimension of the rotations common to the k ball joints of each of m groups, their
     centres (N, m, k, 3) given: every rotation if the centres coincide, those about their line if
-    they are collinear, none otherwise (``tol``: the scaled distance that is zero)."""
+    they are collinear, none otherwise (``threshold``: the scaled distance that is zero)."""
     offsets = points[:, :, 1:] - points[:, :, :1]
     lengths = np.linalg.norm(offsets, axis=3)  # (N, m, k − 1)
     far = np.argmax(lengths, axis=2)
@@ -113,4 +113,4 @@ def common_rotations(points: np.ndarray, tol: float) -> np.ndarray:
     direction = np.take_along_axis(offsets, far[..., None, None], axis=2)[:, :, 0] / \
         np.maximum(reach, TINY)[..., None]
     off_line = np.linalg.norm(cross(offsets, direction[:, :, None, :]), axis=3).max(axis=2)
-    return np.where(reach <= tol, 3, np.where(off_line <= tol, 1, 0)).astype(int)
+    return np.where(reach <= threshold, 3, np.where(off_line <= threshold, 1, 0)).astype(int)

@@ -37,13 +37,13 @@ def scale_twists(twists: np.ndarray, length: float) -> np.ndarray:
     return out
 
 
-def reciprocal_basis(twists: np.ndarray, order: int, tol: float = UNIT_RANK) -> np.ndarray:
+def reciprocal_basis(twists: np.ndarray, order: int, rank_threshold: float = UNIT_RANK) -> np.ndarray:
     """Orthonormal basis of the wrenches reciprocal to every column of ``twists``.
 
     Args:
         twists: (λ, f) twists of one joint's freedoms.
         order: λ, 6 or 3.
-        tol: Relative tolerance for the rank of ``twists``.
+        rank_threshold: Relative tolerance for the rank of ``twists``.
 
     Returns:
         (λ, λ − rank) wrenches.
@@ -52,7 +52,7 @@ def reciprocal_basis(twists: np.ndarray, order: int, tol: float = UNIT_RANK) -> 
         return np.eye(order)
     product = twists.T @ reciprocity(order)
     _, sigma, vt = np.linalg.svd(product)
-    rank = int(np.sum(sigma > tol * max(sigma.max(), TINY)))
+    rank = int(np.sum(sigma > rank_threshold * max(sigma.max(), TINY)))
     return np.ascontiguousarray(vt[rank:].T)
 
 

@@ -10,7 +10,7 @@ from mechscrew.utils import TINY
 __all__ = ["spin_basis"]
 
 
-def spin_basis(body: np.ndarray, order: int, tol: float) -> np.ndarray:
+def spin_basis(body: np.ndarray, order: int, threshold: float) -> np.ndarray:
     """Orthonormal basis (λ, s) of the span of the spins in a space of rigid-body twists.
 
     A spin is a twist with a rotation and no pitch (ω ≠ 0, ω·v = 0): a rotation about one line.
@@ -23,16 +23,16 @@ def spin_basis(body: np.ndarray, order: int, tol: float) -> np.ndarray:
     Args:
         body: (λ, d) twists spanning S, scaled (lengths divided by the model's size).
         order: λ, 6 or 3.
-        tol: Relative threshold of a zero singular value and of a zero pitch.
+        threshold: Relative threshold of a zero singular value and of a zero pitch.
     """
     if body.size == 0:
         return np.zeros((order, 0))
     u, sigma, _ = np.linalg.svd(body, full_matrices=False)
-    basis = u[:, : int(np.sum(sigma > tol * max(float(sigma[0]), TINY)))]  # orthonormal basis of S
+    basis = u[:, : int(np.sum(sigma > threshold * max(float(sigma[0]), TINY)))]  # orthonormal basis of S
     rot = 1 if order == 3 else 3
 
     def rotates(b: np.ndarray) -> bool:
-        return bool(b.size and np.linalg.norm(b[:rot], axis=0).max() > tol)
+        return bool(b.size and np.linalg.norm(b[:rot], axis=0).max() > threshold)
 
     if basis.shape[1] == 0 or not rotates(basis):
         return np.zeros((order, 0))  # translations only
@@ -41,8 +41,8 @@ def spin_basis(body: np.ndarray, order: int, tol: float) -> np.ndarray:
     w, v = basis[:3], basis[3:]
     klein = w.T @ v + v.T @ w  # (d, d)
     values, vectors = np.linalg.eigh(klein)
-    zero = np.abs(values) <= tol
-    positive, negative = values > tol, values < -tol
+    zero = np.abs(values) <= threshold
+    positive, negative = values > threshold, values < -threshold
     if positive.any() and negative.any():
         if int(positive.sum() + negative.sum()) >= 3:
             return basis  # an indefinite form of rank 3 or more: its cone of lines spans the space
@@ -59,6 +59,6 @@ def spin_basis(body: np.ndarray, order: int, tol: float) -> np.ndarray:
         if not parts:
             return np.zeros((order, 0))
         u, sigma, _ = np.linalg.svd(np.hstack(parts), full_matrices=False)
-        return u[:, : int(np.sum(sigma > tol * float(sigma[0])))]
+        return u[:, : int(np.sum(sigma > threshold * float(sigma[0])))]
     radical = basis @ vectors[:, zero]
     return radical if rotates(radical) else np.zeros((order, 0))

@@ -83,11 +83,11 @@ def samples(array: np.ndarray, source: str, what: str = "configuration values", 
     return array
 
 
-def location_tol(tol: float, span: float, values: np.ndarray | None = None) -> float:
+def location_tol(given: float, span: float, values: np.ndarray | None = None) -> float:
     """Bisection tolerance in the fractional sample index, never below float spacing.
 
     Args:
-        tol: Location tolerance in the driven coordinate [rad or m].
+        given: Location tolerance in the driven coordinate [rad or m].
         span: Change of the driven coordinate over one sample step [rad or m].
         values: Driven values, whose own spacing bounds the useful resolution.
 
@@ -98,9 +98,9 @@ def location_tol(tol: float, span: float, values: np.ndarray | None = None) -> f
     floor = 4.0 * float(np.spacing(2.0))
     if values is not None and values.size and span > 0:
         floor = max(floor, 4.0 * float(np.spacing(np.max(np.abs(values)))) / span)
-    if not (math.isfinite(tol) and math.isfinite(span)) or span <= 0:
+    if not (math.isfinite(given) and math.isfinite(span)) or span <= 0:
         return floor
-    return min(1.0, max(tol / span, floor))
+    return min(1.0, max(given / span, floor))
 
 
 def regular_file(file: Path, source: str) -> None:
