@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 import xacro.substitution_args
 
+import urdf_ext
 from mechscrew.cli.main import main
 from urdf_ext import _xacro_find
 
@@ -96,3 +97,22 @@ def test_find_package_order(tmp_path: Path) -> None:
     assert _xacro_find.find_package("p", {}, [str(tmp_path / "root" / "p")]) == str(tmp_path / "root" / "p")
     with pytest.raises(_xacro_find.PackageNotFoundError, match=r"ROS_PACKAGE_PATH \(not set\)"):
         _xacro_find.find_package("q", {}, [])
+
+
+def test_the_library_names_no_flag_and_the_command_line_does(tmp_path: Path,
+                                                              capsys: pytest.CaptureFixture[str]) -> None:
+    """Where the package was looked for and what to do, in the library's terms; the command line's line says the
+    same with its flags."""
+    from mechscrew.cli.hints import message
+
+    path = _robot(tmp_path)
+    with pytest.raises(urdf_ext.DescriptionError) as caught:
+        urdf_ext.load(path, policy=urdf_ext.InputPolicy(trust_xacro=True))
+    assert "--" not in str(caught.value)
+    assert "none of the package paths given, ROS_PACKAGE_PATH" in caught.value.problem
+    assert caught.value.fix.startswith("give the folder of package my_pkg as a package path")
+    assert main(["check", str(path), "--trust-xacro"]) == 2
+    line = one_error_line(capsys.readouterr().err)
+    assert line == f"mechscrew: error: {message(caught.value)}"
+    assert "none of the packages given with --package-path, ROS_PACKAGE_PATH" in line
+    assert line.endswith("pass --package-path my_pkg=DIR (the folder of package my_pkg), or set ROS_PACKAGE_PATH")

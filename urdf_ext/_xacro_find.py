@@ -76,7 +76,7 @@ def find_package(package: str, packages: Mapping[str, str], search_path: Sequenc
         return packages[package]
     found = _in_search_path(package, search_path) or _in_ament_index(package, ament)
     if found is None:
-        places = ["the packages given with --package-path"]
+        places = ["the package paths given"]
         places.append("ROS_PACKAGE_PATH" if search_path else "ROS_PACKAGE_PATH (not set)")
         if ament:
             places.append("the ament index of AMENT_PREFIX_PATH")

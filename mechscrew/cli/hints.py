@@ -49,10 +49,14 @@ FIXES = {
 }
 
 #: The problem an error names (its ``hint``) → how the command line words it, where the
-#: problem itself names an option.
+#: problem itself names an option (formatted with the error's attributes).
 PROBLEMS = {
     "model.not_sdf": "--model {value} chooses a model, but the file is not SDFormat",
+    "package_path.trusted": "{problem}",  # where the packages were looked for, in the command line's words
 }
+
+#: The library's words for where it looked for a package → the command line's.
+_GIVEN_PACKAGES = ("the package paths given", "the packages given with --package-path")
 
 #: What to do when a loop does not close (:attr:`ClosureError.cause`), with the flags.
 CLOSURE_FIXES = {
@@ -81,7 +85,8 @@ def message(err: BaseException) -> str:
     hint = getattr(err, "hint", "")
     if isinstance(problem, str) and isinstance(fix, str) and hint in {**FIXES, **PROBLEMS} \
             and text.endswith(f"{problem}; {fix}"):
-        worded_problem = PROBLEMS[hint].format_map(vars(err)) if hint in PROBLEMS else problem
+        fields = {**vars(err), "problem": problem.replace(*_GIVEN_PACKAGES, 1)}
+        worded_problem = PROBLEMS[hint].format_map(fields) if hint in PROBLEMS else problem
         return f"{text[:len(text) - len(problem) - len(fix) - 2]}{worded_problem}; {worded(err)}"
     return text
 
