@@ -89,7 +89,7 @@ def test_the_pose_and_thresholds_are_honoured(monkeypatch: pytest.MonkeyPatch) -
     monkeypatch.setattr(suggest_module, "pipeline_for", spy)
     model = urdf_ext.load(MODELS / "four_bar.urdf")
     tol = Tolerances(rank=1e-7)
-    result = suggest(model, {"O": 0.4}, tol=tol, limit=2)
+    result = suggest(model, {"O": 0.4}, thresholds=tol, limit=2)
     assert seen == [(6, tol)]
     assert result.before.configuration["O"] == pytest.approx(0.4)
     assert result.before.configuration["O"] != pytest.approx(float(kinematics.joint_values(model, model.q_ref)["O"]))

@@ -9,7 +9,7 @@ CPU time, address space and file writes, then replaces xacro's evaluation with
 * ``${...}`` and ``$(eval ...)``: evaluated by the safe interpreter (arithmetic, math
   functions, properties, arguments); anything else is refused, one refusal one line.
 * ``$(env ...)``, ``$(optenv ...)``, ``$(cwd)``: refused (and the environment is empty).
-* ``$(find PKG)``: the package folders given with ``--package-path`` or found in
+* ``$(find PKG)``: the package folders given (package paths) or found in
   ``ROS_PACKAGE_PATH``; nothing else.
 * ``xacro:include``, ``xacro.load_yaml``: regular files under the allowed folders only,
   each included document parsed by lxml and refused if it declares a DTD; YAML alias
@@ -226,10 +226,12 @@ class Sandbox:
 
 
 def _error(kind: str, path: str, element: str, problem: str, fix: str,
-           at: tuple[str, int] | None = None) -> dict[str, Any]:
-    """One error answer; ``at`` (file, line) of the element being expanded replaces ``path``."""
+           at: tuple[str, int] | None = None, refusal: Refused | None = None) -> dict[str, Any]:
+    """One error answer; ``at`` (file, line) of the element being expanded replaces ``path``; the
+    ``refusal``'s hint and value go with it."""
     error: dict[str, Any] = {"kind": kind, "path": path, "element": element, "problem": problem, "fix": fix,
-                             "line": None}
+                             "line": None, "hint": refusal.hint if refusal else "",
+                            "value": refusal.value if refusal else ""}
     if at is not None:
         error["path"], error["line"] = at
     return {"error": error}
@@ -251,9 +253,9 @@ def run(request: Mapping[str, Any]) -> dict[str, Any]:
         if isinstance(refusal, FileRefusal):
             if refusal.source is not None:
                 return _error("file", refusal.source, f"<xacro:include> of {refusal.expression}", refusal.reason,
-                              refusal.fix, at)
-            return _error("file", refusal.expression, "file", refusal.reason, refusal.fix)
-        return _error("refused", where, refusal.expression, refusal.reason, refusal.fix, at)
+                              refusal.fix, at, refusal)
+            return _error("file", refusal.expression, "file", refusal.reason, refusal.fix, refusal=refusal)
+        return _error("refused", where, refusal.expression, refusal.reason, refusal.fix, at, refusal)
     except MemoryError:
         return _error("limit", main_file, "xacro", "expansion exceeded the memory limit", "expand less")
     except RecursionError:

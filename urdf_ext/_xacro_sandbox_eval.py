@@ -96,7 +96,7 @@ class SafeEvaluation:
         try:
             return _safe_eval.evaluate(expression, lookup, self.attribute, self.subscript)
         except Refused as refusal:
-            raise Refused(label, refusal.reason, refusal.fix) from None
+            raise Refused(label, refusal.reason, refusal.fix, refusal.hint, refusal.value) from None
 
     def attribute(self, value: Any, name: str) -> Any:
         """``value.name`` for property namespaces (their properties only) and YAML dictionaries."""
@@ -142,7 +142,7 @@ class SafeEvaluation:
     def refuse_env(name: str, default: str = "") -> str:
         """Replacement of ``$(env NAME)`` and ``$(optenv NAME ...)``."""
         raise Refused(f"$(env {name})", "reads an environment variable, which safe mode refuses",
-                      f"pass the value as a xacro argument (--arg {name}:=VALUE)")
+                      f"pass the value as a xacro argument ({name}:=VALUE)", "arg.env", name)
 
     def find(self, package: str) -> str:
         """Replacement of ``$(find PKG)``: only the folders the user gave."""
@@ -150,4 +150,5 @@ class SafeEvaluation:
             return find_package(package, self.packages, self.package_path)
         except PackageNotFoundError as err:
             raise Refused(f"$(find {package})", "names a package mechscrew was not given",
-                          f"pass --package-path {package}=DIR (or set ROS_PACKAGE_PATH)") from err
+                          f"give the folder of package {package} as a package path (or set ROS_PACKAGE_PATH)",
+                          "package_path.find", package) from err

@@ -70,7 +70,7 @@ class ConfinedFiles:
         except _guard.MissingFile:
             raise
         except _guard.FileRefused as err:
-            raise FileRefusal(name, err.reason, err.fix) from None
+            raise FileRefusal(name, err.reason, err.fix, err.hint) from None
         self.bytes += len(data)
         if self.bytes > LIMITS["bytes"]:
             raise FileRefusal(name, f"brings the files read to more than {LIMITS['bytes']} bytes", "include less")
@@ -87,8 +87,8 @@ class ConfinedFiles:
         import glob as _glob
 
         refusal = FileRefusal(pattern, "include pattern looks outside the allowed folders",
-                              "keep included files under the model's folder, or allow a folder with "
-                              "--package-path NAME=DIR")
+                              "keep included files under the model's folder, or allow a folder as a package path",
+                              "package_path.allow")
         refusal.source = self.current_file()
         parts = pattern.split(os.sep)
         wild = next((i for i, part in enumerate(parts) if _glob.has_magic(part)), len(parts))

@@ -11,15 +11,16 @@ freedoms, independent inputs, self-stress states. ``check``, ``sample``, ``sweep
 
 from __future__ import annotations
 
-import dataclasses
+import warnings
 from collections.abc import Sequence
 from functools import cached_property, lru_cache
-from typing import Any
 
 import numpy as np
 
 from mechscrew import kinematics
+from mechscrew.analysis.chunks import EVALUATION_CHUNK, joined, runs
 from mechscrew.analysis.generic import generic_configurations
+from mechscrew.analysis.plane import plane_basis
 from mechscrew.analysis.results import StackResult
 from mechscrew.davies.decompose import Block, Decomposition, decompose
 from mechscrew.davies.graph import CouplingGraph, coupling_graph
@@ -31,55 +32,37 @@ from mechscrew.davies.result import Counts, IdleFreedom, PoseResult
 from mechscrew.davies.screws import screw_axis
 from mechscrew.davies.stresses import self_stresses
 from mechscrew.exceptions import IdentityError, ModelSizeError, PlanarityError
-from mechscrew.utils import CLOSURE_TOL, DEFAULT, RANK_TIE, Tolerances, cross, ground_node, readonly
-from urdf_ext import ClosedLoopModel, orthonormal_pair
+from mechscrew.utils import (
+    CLOSURE_TOL,
+    DEFAULT,
+    OUT_OF_PLANE,
+    RANK_TIE,
+    SPAN_RANK,
+    TINY,
+    TRANSLATION,
+    UNIT_ZERO,
+    Tolerances,
+    cross,
+    ground_node,
+    readonly,
+    renamed,
+)
+from urdf_ext import ClosedLoopModel
 
 __all__ = ["EVALUATION_CHUNK", "MAX_BLOCK_BYTES", "Pipeline", "StackResult", "pipeline_for"]
-
-#: Most poses :meth:`Pipeline.evaluate` runs through at once: a longer stack goes in near-equal runs,
-#: whose arrays stay in the processor's caches (measured: 17 % less time per pose on the Delta, 13 % on
-#: the 6-SPS, in runs of 250 than in one stack of 1,000).
-EVALUATION_CHUNK = 256
 
 #: Largest block of a network assembled densely [bytes]: loops that share joints are one
 #: block (a chain of independent loops is many small ones, a plain tree none).
 MAX_BLOCK_BYTES = 512 * 2**20
 
 
-def _plane(model: ClosedLoopModel, twists: np.ndarray, names: Sequence[str]) -> np.ndarray:
-    """(3, 6) projection of spatial twists (6, F) onto the plane's motions; raises if not planar."""
-    omegas = twists[:3]
-    norms = np.linalg.norm(omegas, axis=0)
-    normal: np.ndarray | None = None
-    if np.any(norms > 1e-9):
-        first = int(np.argmax(norms > 1e-9))
-        normal = omegas[:, first] / norms[first]
-    else:
-        vs = twists[3:]
-        for a in range(vs.shape[1]):
-            for b in range(a + 1, vs.shape[1]):
-                cross = np.cross(vs[:, a], vs[:, b])
-                if np.linalg.norm(cross) > 1e-6:
-                    normal = cross / np.linalg.norm(cross)
-                    break
-            if normal is not None:
-                break
-    if normal is None:
-        raise PlanarityError(model.source, names[0] if names else "-", "does not define a plane of motion")
-    u, w = orthonormal_pair(normal)
-    basis = np.zeros((3, 6))
-    basis[0, :3] = normal
-    basis[1, 3:] = u
-    basis[2, 3:] = w
-    return basis
-
-
+@renamed(tol="thresholds")
 @lru_cache(maxsize=32)
-def pipeline_for(model: ClosedLoopModel, order: int = 6, tol: Tolerances = DEFAULT,
+def pipeline_for(model: ClosedLoopModel, order: int = 6, thresholds: Tolerances = DEFAULT,
                  actuated: tuple[int, ...] = ()) -> Pipeline:
     """The pipeline of a model, made once per (model, λ, thresholds, actuated freedoms):
     models are immutable, so ``check``, ``sample`` and ``sweep`` calls on one model share it."""
-    return Pipeline(model, order, tol, actuated)
+    return Pipeline(model, order, thresholds, actuated)
 
 
 class Pipeline:
@@ -88,18 +71,19 @@ class Pipeline:
     Args:
         model: The mechanism.
         order: λ, 6 (spatial) or 3 (planar).
-        tol: Rank thresholds.
+        thresholds: Rank thresholds.
         actuated: Freedom indices locked for the actuation test (none by default).
 
     Raises:
         PlanarityError: ``order == 3`` for a mechanism whose joints do not share a plane.
     """
 
-    def __init__(self, model: ClosedLoopModel, order: int = 6, tol: Tolerances = DEFAULT,
+    @renamed(tol="thresholds")
+    def __init__(self, model: ClosedLoopModel, order: int = 6, thresholds: Tolerances = DEFAULT,
                  actuated: Sequence[int] = ()) -> None:
         if order not in (3, 6):
             raise ValueError(f"order must be 6 or 3, not {order}")
-        self.model, self.order, self.tol = model, order, tol
+        self.model, self.order, self.thresholds = model, order, thresholds
         self.graph: CouplingGraph = coupling_graph(model)
         probe = kinematics.screws(model, model.q_ref)
         self.freedom_edge: np.ndarray = probe.freedom_edge
@@ -108,7 +92,7 @@ class Pipeline:
         self.centre: np.ndarray = kinematics.characteristic_centre(model)
         # Translation freedoms (no rotation at the reference pose) are ranked with unit
         # columns: their rates are lengths per second, whose size depends on the units.
-        translational = np.linalg.norm(probe.twists[0, :3], axis=0) < 1e-12
+        translational = np.linalg.norm(probe.twists[0, :3], axis=0) < TRANSLATION
         self.column_scale = readonly(np.where(translational, self.length, 1.0))
         self.n_free = int(self.freedom_edge.size)
         self.n_tree = int(np.sum(self.freedom_edge < self.graph.n_tree))
@@ -120,16 +104,16 @@ class Pipeline:
         self.basis: np.ndarray | None = None
         if order == 3:
             spatial = self.spatial(probe.twists)[0]
-            self.basis = _plane(model, spatial, self.names)
+            self.basis = plane_basis(model, spatial, self.names)
             self.scaled(probe)  # every freedom in that plane, or PlanarityError
         # Idle candidates now; their structure is decided on first use (:attr:`idle`), or near
         # another pose (:meth:`idle_near`, which ``check`` uses: no closure near the reference then).
         errors = kinematics.loop_errors(model, probe)
         self._reference = self.scaled(probe) if not errors.size or float(errors.max()) < CLOSURE_TOL else None
-        self._idle_base = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), tol, order,
+        self._idle_base = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds, (), thresholds, order,
                                      decide=False)
         self._idle_locked_base = IdleSearch(self.graph, self.freedom_edge, self.couplings, self.kinds,
-                                            self.actuated, tol, order, decide=False) \
+                                            self.actuated, thresholds, order, decide=False) \
             if self.actuated.size else None
         self.decomposition: Decomposition = decompose(self.graph, self.freedom_edge, self.couplings, order)
         self.locked_decomposition: Decomposition = decompose(
@@ -146,7 +130,7 @@ class Pipeline:
             for loop in model.loops:
                 scaled = np.array(loop.local_freedoms, dtype=float)
                 scaled[3:] /= self.length
-                scaled[:, np.linalg.norm(scaled[:3], axis=0) < 1e-12] *= self.length
+                scaled[:, np.linalg.norm(scaled[:3], axis=0) < TRANSLATION] *= self.length
                 local.append(scaled)
             self.reduced = ReducedNetwork(self.graph, self.freedom_edge, self.couplings, local, self.n_tree)
             self.reduced_locked = ReducedNetwork(self.graph, self.freedom_edge, self.couplings, local, self.n_tree,
@@ -167,6 +151,12 @@ class Pipeline:
         self.preference = readonly(np.array(weights))
 
     # -- idle search -----------------------------------------------------------------------
+    @property
+    def tol(self) -> Tolerances:
+        """Former name of :attr:`thresholds` (deprecated)."""
+        warnings.warn("Pipeline.tol is deprecated: use Pipeline.thresholds", DeprecationWarning, stacklevel=2)
+        return self.thresholds
+
     @cached_property
     def idle(self) -> IdleSearch:
         """The idle search decided at generic configurations near the model's reference pose."""
@@ -213,7 +203,7 @@ class Pipeline:
         off = np.linalg.norm(spatial[:, :3] - normal[None, :, None] * np.einsum("i,nif->nf", normal,
                                                                                  spatial[:, :3])[:, None, :], axis=1)
         off += np.abs(np.einsum("i,nif->nf", normal, spatial[:, 3:]))
-        bad = off > 1e-7 * np.maximum(np.linalg.norm(spatial, axis=1), 1e-300)
+        bad = off > OUT_OF_PLANE * np.maximum(np.linalg.norm(spatial, axis=1), TINY)
         if np.any(bad):
             f = int(np.flatnonzero(bad.any(axis=0))[0])
             raise PlanarityError(
@@ -224,17 +214,17 @@ class Pipeline:
 
     # -- stacks ---------------------------------------------------------------------------
     def _motion_ranks(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool,
-                      tol: Tolerances | None = None) -> BatchedRanks:
+                      thresholds: Tolerances | None = None) -> BatchedRanks:
         """Rank of ``M_N`` (actuated freedoms removed when ``locked``) at each configuration,
         with the rank of each block of the full ``M_N``."""
-        return self._motion_spectra(js, twists, locked, tol or self.tol, False)[0]
+        return self._motion_spectra(js, twists, locked, thresholds or self.thresholds, False)[0]
 
-    def _motion_spectra(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances,
+    def _motion_spectra(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, thresholds: Tolerances,
                         spectra: bool) -> tuple[BatchedRanks, tuple[Spectrum | None, ...]]:
         """:meth:`_motion_ranks`, with each block's SVD when ``spectra`` and ``M_N`` is ranked whole."""
         reduced = self.reduced_locked if locked else self.reduced
         if reduced is not None:
-            ranks = reduced.ranks(twists, js.predecessor_frames, self.length, self.centre, tol)
+            ranks = reduced.ranks(twists, js.predecessor_frames, self.length, self.centre, thresholds)
             offsets = np.array([sum(reduced.loop_ranks[i] for i in block.loops)
                                 for block in reduced.decomposition.blocks], dtype=int)
             return BatchedRanks(ranks.rank + reduced.loop_rank, ranks.smallest_kept, ranks.largest_dropped,
@@ -244,16 +234,17 @@ class Pipeline:
                            self.couplings[:, columns])
         decomposition = self.locked_decomposition if locked else self.decomposition
         if spectra:
-            return spectra_batched(m_n, decomposition, tol)
-        return rank_blocks_batched(m_n, decomposition, tol), ()
+            return spectra_batched(m_n, decomposition, thresholds)
+        return rank_blocks_batched(m_n, decomposition, thresholds), ()
 
-    def evaluate(self, qs: np.ndarray | kinematics.JointScrews, tol: Tolerances | None = None, *,
+    @renamed(tol="thresholds")
+    def evaluate(self, qs: np.ndarray | kinematics.JointScrews, thresholds: Tolerances | None = None, *,
                  spectra: bool = False, idle_search: IdleSearch | None = None) -> StackResult:
         """Counts at each configuration of an (N, nq) stack (or of screws already taken).
 
         Args:
             qs: Configurations, or their screws.
-            tol: Thresholds for this call (default: the pipeline's).
+            thresholds: Thresholds for this call (default: the pipeline's).
             spectra: Keep the SVD of each block of ``M_N`` (``StackResult.spectra``, for
                 :func:`mechscrew.analysis.near.stack_distances`), where ``M_N`` is ranked whole.
             idle_search: The idle search to count with (default :attr:`idle`, decided near the model's
@@ -264,24 +255,23 @@ class Pipeline:
         if n > EVALUATION_CHUNK and not spectra and all(
                 reduced is None or reduced.stack_independent for reduced in (self.reduced, self.reduced_locked)):
             # Near-equal runs of at most EVALUATION_CHUNK poses, each pose's counts those of the whole stack.
-            bounds = np.linspace(0, n, -(-n // EVALUATION_CHUNK) + 1).round().astype(int).tolist()
-            return _joined([self.evaluate(stack.select(slice(a, b)) if isinstance(stack, kinematics.JointScrews)
-                                          else stack[a:b], tol, idle_search=idle_search)
-                            for a, b in zip(bounds[:-1], bounds[1:], strict=True)])
+            return joined([self.evaluate(stack.select(slice(a, b)) if isinstance(stack, kinematics.JointScrews)
+                                         else stack[a:b], thresholds, idle_search=idle_search)
+                           for a, b in runs(n, EVALUATION_CHUNK)])
         js = stack if isinstance(stack, kinematics.JointScrews) else kinematics.screws(self.model, stack)
         twists = self.scaled(js)
-        return self._evaluate(js, twists, tol or self.tol, spectra, idle_search)
+        return self._evaluate(js, twists, thresholds or self.thresholds, spectra, idle_search)
 
-    def _evaluate(self, js: kinematics.JointScrews, twists: np.ndarray, tol: Tolerances | None = None,
+    def _evaluate(self, js: kinematics.JointScrews, twists: np.ndarray, thresholds: Tolerances | None = None,
                   spectra: bool = False, search: IdleSearch | None = None) -> StackResult:
-        tol = tol or self.tol
-        motion_ranks, kept = self._motion_spectra(js, twists, False, tol, spectra)
+        thresholds = thresholds or self.thresholds
+        motion_ranks, kept = self._motion_spectra(js, twists, False, thresholds, spectra)
         net = self.n_free - motion_ranks.rank
         redundant = self.order * self.graph.n_loops + self.couplings.shape[0] - motion_ranks.rank
-        idle = (search or self.idle).counts(twists, tol)
+        idle = (search or self.idle).counts(twists, thresholds)
         if self.actuated.size:
-            locked = self._motion_ranks(js, twists, True, tol)
-            idle_locked = self.idle_locked.counts(twists, tol)
+            locked = self._motion_ranks(js, twists, True, thresholds)
+            idle_locked = self.idle_locked.counts(twists, thresholds)
             remaining = self.unlocked.size - locked.rank - idle_locked
         else:
             locked, remaining = motion_ranks, net - idle
@@ -301,20 +291,22 @@ class Pipeline:
         return out
 
     # -- one pose -------------------------------------------------------------------------
-    def null_space(self, q: np.ndarray, locked: bool = False, tol: Tolerances | None = None) -> np.ndarray:
+    @renamed(tol="thresholds")
+    def null_space(self, q: np.ndarray, locked: bool = False, thresholds: Tolerances | None = None) -> np.ndarray:
         """Orthonormal basis (F, d) of the null space of ``M_N`` at one configuration, in the
         joints' own rates [rad/s or m/s], its rank decided as :meth:`evaluate` decides it
         (actuated freedoms locked when ``locked``)."""
         js = kinematics.screws(self.model, q)
-        rates = self._null_space(js, self.scaled(js), locked, tol or self.tol) * self.column_scale[:, None]
+        rates = self._null_space(js, self.scaled(js), locked, thresholds or self.thresholds)
+        rates = rates * self.column_scale[:, None]
         return np.linalg.qr(rates)[0] if rates.size else rates  # orthonormal, in the joints' own rates
 
-    def _block_null_spaces(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances,
+    def _block_null_spaces(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, thresholds: Tolerances,
                            ranks: BatchedRanks | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
         """The null space of ``M_N`` at one pose, block by block: (freedom indices, orthonormal
         basis) of each block, with each block's rank as :meth:`evaluate` decides it (``ranks``,
         when already decided)."""
-        ranks = ranks if ranks is not None else self._motion_ranks(js, twists, locked, tol)
+        ranks = ranks if ranks is not None else self._motion_ranks(js, twists, locked, thresholds)
         columns = self.unlocked if locked else np.arange(self.n_free)
         decomposition = self.locked_decomposition if locked else self.decomposition
         t = twists[0][:, columns]
@@ -327,9 +319,9 @@ class Pipeline:
             out.append((columns[block.freedoms], np.ascontiguousarray(vt[r:].T)))
         return out
 
-    def _null_space(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, tol: Tolerances
+    def _null_space(self, js: kinematics.JointScrews, twists: np.ndarray, locked: bool, thresholds: Tolerances
                     ) -> np.ndarray:
-        blocks = self._block_null_spaces(js, twists, locked, tol)
+        blocks = self._block_null_spaces(js, twists, locked, thresholds)
         columns = self.unlocked if locked else np.arange(self.n_free)
         decomposition = self.locked_decomposition if locked else self.decomposition
         free = columns[decomposition.free]
@@ -359,7 +351,7 @@ class Pipeline:
         an = action(graph, t, self.freedom_edge, self.couplings,
                     [(b.edges, b.couplings) for b in self.decomposition.blocks])
         # Joints alone in their cutsets have orthonormal (independent) constraint columns.
-        ranked = rank_matrices([b.matrix[None] for b in an.blocks], 1, self.tol, 1.0 if an.alone else 0.0)
+        ranked = rank_matrices([b.matrix[None] for b in an.blocks], 1, self.thresholds, 1.0 if an.alone else 0.0)
         action_margin = ranked.at(0)
         a_rank = Rank(action_margin.rank + an.alone, action_margin.smallest_kept, action_margin.largest_dropped,
                       action_margin.ambiguous)
@@ -373,13 +365,13 @@ class Pipeline:
             # reported as ambiguous with the motion side's counts); anywhere else it is a bug.
             smallest = min(margin.smallest_kept, action_margin.smallest_kept)
             largest = max(margin.largest_dropped, action_margin.largest_dropped)
-            if smallest >= RANK_TIE * self.tol.rank and largest <= self.tol.rank / RANK_TIE:
+            if smallest >= RANK_TIE * self.thresholds.rank and largest <= self.thresholds.rank / RANK_TIE:
                 raise IdentityError(
                     f"{self.model.source}: C_N from the motion side ({c_n}) differs from the action side ({c_n_action})"
                 )
             a_rank = Rank(an.n_columns - c_n, a_rank.smallest_kept, a_rank.largest_dropped, True)
             margin = Rank(margin.rank, margin.smallest_kept, margin.largest_dropped, True)
-        null_blocks = self._block_null_spaces(js, twists, False, self.tol, stack.motion)
+        null_blocks = self._block_null_spaces(js, twists, False, self.thresholds, stack.motion)
         idle_found = search.motions(t)
         idle_basis = search.basis(t, found=idle_found)
         idle_count = int(stack.idle[0])
@@ -391,20 +383,21 @@ class Pipeline:
                 # Overlapping groups ({a}, {b}, {a, b} on coaxial joints) can repeat a motion:
                 # name only those that add to the span, as many as the idle count.
                 trial = np.column_stack([*kept, u])
-                if np.linalg.matrix_rank(trial, tol=1e-6) < trial.shape[1]:
+                if np.linalg.matrix_rank(trial, tol=SPAN_RANK) < trial.shape[1]:
                     continue
                 kept.append(u)
                 spatial = self.basis.T @ body[:, k] if self.basis is not None else body[:, k]
                 # One sign for the axis: the largest component of ω (of v for a translation) positive.
-                part = spatial[:3] if np.linalg.norm(spatial[:3]) > 1e-9 else spatial[3:]
+                part = spatial[:3] if np.linalg.norm(spatial[:3]) > UNIT_ZERO else spatial[3:]
                 if part[int(np.argmax(np.abs(part)))] < 0:
                     spatial, u = -spatial, -u
                 omega = spatial[:3]
                 axis = screw_axis(omega, spatial[3:] * self.length - np.cross(omega, self.centre))
-                involved = tuple(self.names[f] for f in np.flatnonzero(np.abs(u) > self.tol.support * np.abs(u).max()))
+                on = np.flatnonzero(np.abs(u) > self.thresholds.support * np.abs(u).max())
+                involved = tuple(self.names[f] for f in on)
                 idle.append(IdleFreedom("+".join(graph.node_names[v] for v in search.links(group)), involved, axis))
         locked = tuple(self.names[int(f)] for freedoms, basis in null_blocks
-                       for f, norm in zip(freedoms, np.linalg.norm(basis, axis=1), strict=True) if norm < 1e-9)
+                       for f, norm in zip(freedoms, np.linalg.norm(basis, axis=1), strict=True) if norm < UNIT_ZERO)
         inputs = independent_inputs(null_blocks, self.decomposition.free, idle_basis, np.asarray(self.preference),
                                     self.names)
         blocks_c_n = [order * len(b.loops) + len(b.couplings) - int(stack.motion.blocks[0, i])
@@ -441,21 +434,6 @@ class Pipeline:
                     f"{MAX_BLOCK_BYTES / 2**30:.1f} GB is assembled",
                     "analyse a smaller model, or a part of it",
                 )
-
-
-def _joined(parts: list[StackResult]) -> StackResult:
-    """One result of the results of consecutive runs of a stack (their arrays end to end; spectra none)."""
-    return _stacked(parts)
-
-
-def _stacked(items: list[Any]) -> Any:
-    first = items[0]
-    if isinstance(first, np.ndarray):
-        return np.concatenate(items)
-    if dataclasses.is_dataclass(first) and not isinstance(first, type):
-        return type(first)(**{f.name: _stacked([getattr(item, f.name) for item in items])
-                              for f in dataclasses.fields(first) if f.init})
-    return first
 
 
 def _block_rows(graph: CouplingGraph, twists: np.ndarray, freedom_edge: np.ndarray, couplings: np.ndarray,

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 from mechscrew.ci.request import CheckRequest, CheckRun, ModelOptions, run
 from mechscrew.cli import options
 from mechscrew.cli.console import BadInputError, emit, naming, warn, warning
-from mechscrew.cli.hints import message
+from mechscrew.cli.hints import FIXES, message
 from mechscrew.cli.view import add_assemble_option
 
 if TYPE_CHECKING:
@@ -94,7 +94,8 @@ def request(args: argparse.Namespace, name: str, config: ProjectConfig | None = 
 
     return CheckRequest(
         name, options.model_options(args, _defaults(name, config)),
-        expect=expectations.parse(getattr(args, "expect", None)), file_expect=getattr(args, "file_expect", True),
+        expect=expectations.parse(getattr(args, "expect", None), "--expect"),
+        file_expect=getattr(args, "file_expect", True),
         actuated=options.actuated(args.actuated, required=True), tolerance=options.tolerance(args.tolerance),
         thresholds=options.thresholds(args.rank_tol), name=label, origin=origin,
     )
@@ -142,10 +143,10 @@ def _one(args: argparse.Namespace, name: str, config: ProjectConfig | None) -> i
         text = report.to_json(result.analysis)
     elif args.format == "markdown":
         text = report.to_markdown(result.analysis, verbose=args.verbose, explain=args.explain,
-                                  tolerance_given=args.tolerance is not None)
+                                  tolerance_given=args.tolerance is not None, fixes=FIXES)
     else:
         text = report.to_text(result.analysis, verbose=args.verbose, explain=args.explain,
-                              tolerance_given=args.tolerance is not None)
+                              tolerance_given=args.tolerance is not None, fixes=FIXES)
     warn(done.model)
     if args.html:
         write_page(result.analysis, done.model, asked.options, args.html, "--html", assemble_text=args.assemble)

@@ -17,6 +17,10 @@ if TYPE_CHECKING:
 __all__ = ["add", "main", "parse_drive"]
 
 
+#: Default location tolerance of a transition [rad or m]: :data:`mechscrew.utils.LOCATION_TOL`, written
+#: here so that the parser does not import numpy (tests/test_cli_options.py holds them equal).
+LOCATION_TOL = 1e-7
+
 def add(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """The ``sweep`` subcommand's parser."""
     sweep = sub.add_parser("sweep", help="the state of constraint along a motion, transitions located")
@@ -31,7 +35,7 @@ def add(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     sweep.add_argument("--plot", metavar="OUT.png|OUT.svg", help="plot F_N, C_N and the rank margin")
     sweep.add_argument("--actuated", metavar="J1,J2,...", help="joints locked for the actuation test "
                        "(default: the driven joints)")
-    sweep.add_argument("--tol", type=float, default=1e-7,
+    sweep.add_argument("--tol", type=float, default=LOCATION_TOL,
                        help="location tolerance of a transition in the driven coordinate [rad or m] (default: 1e-7)")
     options.add_model_options(sweep, closes=True)
     options.add_near_options(sweep)
@@ -71,6 +75,7 @@ def main(args: argparse.Namespace) -> int:
     """``mechscrew sweep``: the exit code."""
     from mechscrew import kinematics
     from mechscrew.analysis.sweep import read_trajectory, sweep
+    from mechscrew.cli.hints import message
     from mechscrew.exceptions import OutputError
     from mechscrew.io import output
     from mechscrew.report import sweep as sweep_report
@@ -89,7 +94,7 @@ def main(args: argparse.Namespace) -> int:
     qs = drives if drives is not None else read_trajectory(args.trajectory, model)
     actuated = options.actuated(args.actuated)
     result = sweep(model, qs, close=bool(given.close), order=given.order,
-                   actuated=None if actuated is None else list(actuated), tol=args.tol,
+                   actuated=None if actuated is None else list(actuated), location_tol=args.tol,
                    thresholds=options.thresholds(args.rank_tol), progress=console.shows_progress(args),
                    tolerance=tolerance)
     given_tolerance = args.tolerance is not None
@@ -100,7 +105,7 @@ def main(args: argparse.Namespace) -> int:
         try:
             sweep_report.plot(result, args.plot, unit)  # atomically, never through a link
         except OutputError as err:
-            raise BadInputError(f"--plot {err}") from err
+            raise BadInputError(f"--plot {message(err)}") from err
     emit(text, end="" if args.format == "csv" else "\n")
     gap = sweep_report.gap_note(result)
     if gap:

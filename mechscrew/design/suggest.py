@@ -42,7 +42,7 @@ from mechscrew.design.rank import constraints, reason, sort_key, standing
 from mechscrew.design.rewrite import Change, JointGeometry, as_tuple, joint_geometry, rewritten_spec, unit
 from mechscrew.design.screen import Screen
 from mechscrew.io.output import plan, safe_stem, write_all
-from mechscrew.utils import DEFAULT, Tolerances
+from mechscrew.utils import DEFAULT, Tolerances, renamed
 from urdf_ext import ClosedLoopModel
 from urdf_ext.writer import to_urdfplus
 
@@ -240,12 +240,13 @@ def _combine(parts: Sequence[Sequence[tuple[Entry, bool]]], base: tuple[int, int
     return out
 
 
+@renamed(tol="thresholds")
 def suggest(
     model: ClosedLoopModel,
     q: Mapping[str, float] | np.ndarray | None = None,
     *,
     order: int = 6,
-    tol: Tolerances = DEFAULT,
+    thresholds: Tolerances = DEFAULT,
     max_changes: int = 3,
     allowed: Sequence[str] | None = None,
     accept_idle: bool = False,
@@ -267,7 +268,7 @@ def suggest(
             configuration, or joint → value overrides of the reference pose [rad or m] (the
             loops are closed holding them), or ``None`` for the reference pose.
         order: λ, 6 (spatial) or 3 (planar: only changes whose freedoms stay in the plane).
-        tol: Rank thresholds, of the screen and of the analyses.
+        thresholds: Rank thresholds, of the screen and of the analyses.
         max_changes: Most joints changed in one independent block of loops.
         allowed: Kinds the joints may become (default: every upgrade and removal).
         accept_idle: Accept suggestions that add idle freedoms.
@@ -287,11 +288,11 @@ def suggest(
         OutputError: A file to write exists (without ``force``), is a link or cannot be
             written; then nothing is written.
     """
-    before = analyse(model, q, order=order, tol=tol, close_reference=True)
+    before = analyse(model, q, order=order, thresholds=thresholds, close_reference=True)
     q_pose = kinematics.set_joint_values(model, model.q_ref, dict(before.configuration))
     js = kinematics.screws(model, q_pose, centres=True)
     edges = joint_geometry(model, q_pose, js)
-    screen = Screen(pipeline_for(model, order, tol), q_pose)
+    screen = Screen(pipeline_for(model, order, thresholds), q_pose)
     base = (screen.net_freedom, screen.redundant, screen.idle)
     local = before.local.counts
     allow_removal = allowed is None or "removed" in allowed
@@ -345,7 +346,7 @@ def suggest(
             path = Path(scratch) / f"{kind}_{k}.urdf"
             path.write_text(document, encoding="utf-8")
             changed = replace(urdf_ext.load(path), source=f"{model.name} suggestion {k}")
-            after = analyse(changed, order=order, tol=tol, close_reference=True)
+            after = analyse(changed, order=order, thresholds=thresholds, close_reference=True)
             c = after.local.counts
             g = after.generic.counts
             aligned = (c.redundant_constraints == 0 and g.redundant_constraints == 0
