@@ -49,7 +49,7 @@ def test_read_confined_reads_inside_and_refuses_outside_alike_whether_it_exists(
             read_confined(name, [allowed], 100, "included file")
         assert not isinstance(err.value, MissingFile)
         assert err.value.reason == f"included file resolves outside the allowed folders ({allowed})"
-        assert "--package-path NAME=DIR" in err.value.fix
+        assert err.value.fix.endswith("allow a folder as a package path") and err.value.hint == "package_path.allow"
         answers.append(err.value.reason)
     assert answers[0] == answers[1]
 

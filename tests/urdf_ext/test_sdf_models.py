@@ -49,7 +49,8 @@ def test_two_candidate_models_ask_for_model_and_a_wrong_name_lists_them() -> Non
     with pytest.raises(DescriptionError) as err:
         _read(text)
     assert err.value.problem == "has 2 <model> elements that could be the mechanism ('a', 'b')"
-    assert err.value.fix == "choose one with --model NAME" and err.value.element == "<sdf>"
+    assert err.value.fix == "choose one as the model, by its name" and err.value.element == "<sdf>"
+    assert err.value.hint == "model.choose"  # the front end words it (the CLI: --model NAME)
     assert _read(text, wanted="b")[0] == "b"
     with pytest.raises(DescriptionError, match=r"has no model named 'c' \(models: 'a', 'b'\)"):
         _read(text, wanted="c")

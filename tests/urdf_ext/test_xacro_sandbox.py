@@ -79,7 +79,8 @@ def test_environment_and_working_directory_are_refused_with_a_fix(tmp_path: Path
     main = _write(tmp_path / "m.urdf.xacro", _robot('<link name="$(env HOME)"/>'))
     error = _xacro_sandbox.run(_request(main, [tmp_path]))["error"]
     assert error["element"] == "$(env HOME)"
-    assert error["fix"] == "pass the value as a xacro argument (--arg HOME:=VALUE)"
+    assert error["fix"] == "pass the value as a xacro argument (HOME:=VALUE)"
+    assert error["hint"] == "arg.env" and error["value"] == "HOME"  # the CLI words it: --arg HOME:=VALUE
     main = _write(tmp_path / "c.urdf.xacro", _robot('<link name="$(cwd)"/>'))
     error = _xacro_sandbox.run(_request(main, [tmp_path]))["error"]
     assert error["element"] == "$(cwd)" and "$(dirname)" in error["fix"]
@@ -92,7 +93,8 @@ def test_find_knows_the_packages_given_only(tmp_path: Path) -> None:
     answer = _xacro_sandbox.run(_request(main, roots, packages={"arm": str(package.parent)}))
     assert '<link name="from_arm"/>' in answer["xml"]
     error = _xacro_sandbox.run(_request(main, roots))["error"]
-    assert error["element"] == "$(find arm)" and error["fix"].startswith("pass --package-path arm=DIR")
+    assert error["element"] == "$(find arm)" and error["fix"].startswith("give the folder of package arm as a package path")
+    assert error["hint"] == "package_path.find" and error["value"] == "arm"
 
 
 def test_an_include_outside_the_allowed_folders_is_refused_naming_the_including_file(tmp_path: Path) -> None:
