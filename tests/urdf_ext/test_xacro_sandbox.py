@@ -93,7 +93,8 @@ def test_find_knows_the_packages_given_only(tmp_path: Path) -> None:
     answer = _xacro_sandbox.run(_request(main, roots, packages={"arm": str(package.parent)}))
     assert '<link name="from_arm"/>' in answer["xml"]
     error = _xacro_sandbox.run(_request(main, roots))["error"]
-    assert error["element"] == "$(find arm)" and error["fix"].startswith("give the folder of package arm as a package path")
+    assert error["element"] == "$(find arm)"
+    assert error["fix"].startswith("give the folder of package arm as a package path")
     assert error["hint"] == "package_path.find" and error["value"] == "arm"
 
 
