@@ -56,13 +56,15 @@ def _shares(stats: pstats.Stats, pinocchio: float) -> tuple[dict[str, float], di
     total = 0.0
     for (filename, _, name), (_, _, tottime, cumtime, _) in raw.items():
         total += tottime
-        if name in ("_placements", "<method 'extend' of 'list' objects>", "<built-in method numpy.array>") or \
+        if name in ("_placements", "_viewed", "<method 'extend' of 'list' objects>",
+                    "<built-in method numpy.array>") or \
                 "homogeneous" in name or "tolist" in name:
             kinds["placements read"] += tottime
         elif filename.endswith("_linalg.py") and name in _LAPACK:
             kinds["LAPACK"] += tottime
         for stage, function in _STAGES.items():
-            if name == function and filename.endswith(("stack_closure.py", "pipeline.py", "distances.py")):
+            if name == function and filename.endswith(("closure/stack.py", "analysis/pipeline.py",
+                                                        "analysis/distances.py")):
                 stages[stage] += cumtime
     kinds["Pinocchio"] = min(pinocchio, kinds["placements read"])
     kinds["placements read"] -= kinds["Pinocchio"]
