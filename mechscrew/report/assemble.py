@@ -10,8 +10,8 @@ from typing import Any
 import numpy as np
 
 from mechscrew.analysis.assemble import Assembly, Misfits, Spread
-from mechscrew.io import output as _output
 from mechscrew.io.text import join_lines
+from mechscrew.report.figure import picture_target, pyplot, save
 
 __all__ = ["PRECISION", "SCHEMA", "ZERO", "angle_text", "is_zero", "length_text", "plot", "to_dict", "to_json",
            "to_text"]
@@ -210,13 +210,8 @@ def plot(result: Assembly, path: str | Path) -> None:
     Raises:
         ValueError: The file suffix is not .png or .svg.
     """
-    target = Path(path)
-    if target.suffix.lower() not in (".png", ".svg"):
-        raise ValueError(f"{path}: pictures are written as .png or .svg")
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    target = picture_target(path)
+    plt = pyplot()
 
     top = result.misfit.length_m.max or 0.0
     unit, label = next(((size, name) for name, size in (("m", 1.0), ("mm", 1e-3), ("µm", 1e-6)) if top >= size),
@@ -249,7 +244,4 @@ def plot(result: Assembly, path: str | Path) -> None:
     fig.suptitle(f"{result.model}: misfit of the best assembly, tolerance {angle:.3g} rad, {length:.3g} m "
                  "per feature", fontsize=10)
     fig.tight_layout()
-    try:
-        _output.write_with(target, lambda handle: fig.savefig(handle, format=target.suffix[1:].lower()))
-    finally:
-        plt.close(fig)
+    save(fig, target)

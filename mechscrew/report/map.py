@@ -9,8 +9,8 @@ import numpy as np
 
 from mechscrew.analysis.map.workspace import CLASSES, WorkspaceMap
 from mechscrew.closure import as_given
-from mechscrew.io import output as _output
 from mechscrew.io.text import join_lines
+from mechscrew.report.figure import picture_target, pyplot, save
 
 __all__ = ["COLOURS", "open_note", "plot", "to_text"]
 
@@ -65,15 +65,10 @@ def plot(result: WorkspaceMap, path: str | Path, units: Mapping[str, str] | None
     Raises:
         ValueError: The file suffix is not .png or .svg, or the map is not a grid.
     """
-    target = Path(path)
-    if target.suffix.lower() not in (".png", ".svg"):
-        raise ValueError(f"{path}: pictures are written as .png or .svg")
+    target = picture_target(path)
     if result.scattered:
         raise ValueError(f"{path}: only grid maps have a picture (scattered samples have no cells)")
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     from matplotlib.colors import BoundaryNorm, ListedColormap
     from matplotlib.patches import Patch
 
@@ -118,10 +113,7 @@ def plot(result: WorkspaceMap, path: str | Path, units: Mapping[str, str] | None
     fig.legend(handles=handles, loc="center right", fontsize=8, framealpha=0.9)
     fig.suptitle(f"{result.model}: workspace map ({len(result):,} configurations)", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1 - 2.0 / fig.get_figwidth(), 1))
-    try:
-        _output.write_with(target, lambda handle: fig.savefig(handle, format=target.suffix[1:].lower()))
-    finally:
-        plt.close(fig)
+    save(fig, target)
 
 
 def _edges(centres: np.ndarray) -> np.ndarray:

@@ -15,8 +15,8 @@ from mechscrew.analysis.results import COUNTS
 from mechscrew.analysis.sweep import PATH_STEP, SCHEMA, Stretch, Sweep, Transition
 from mechscrew.analysis.tolerance import DEFAULT_TOLERANCE, FAR_DISTANCE
 from mechscrew.closure import as_given
-from mechscrew.io import output as _output
 from mechscrew.io.text import escape_controls, join_lines, plural
+from mechscrew.report.figure import picture_target, pyplot, save
 
 __all__ = ["gap_note", "open_note", "plot", "to_csv", "to_dict", "to_json", "to_text", "transition_counts"]
 
@@ -246,13 +246,8 @@ def plot(sweep: Sweep, path: str | Path, unit: str | None = None) -> None:
     Raises:
         ValueError: The file suffix is not .png or .svg.
     """
-    target = Path(path)
-    if target.suffix.lower() not in (".png", ".svg"):
-        raise ValueError(f"{path}: plots are written as .png or .svg")
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    target = picture_target(path)
+    plt = pyplot()
 
     x = sweep.values[:, 0] if sweep.driven else np.arange(len(sweep), dtype=float)
     label = sweep.driven[0] + (" (and the other driven joints)" if len(sweep.driven) > 1 else "") \
@@ -301,7 +296,4 @@ def plot(sweep: Sweep, path: str | Path, unit: str | None = None) -> None:
                      fontsize=7, va="top", ha="right", color="0.2")
     fig.suptitle(f"{sweep.model}: state of constraint along {label}", fontsize=10)
     fig.tight_layout()
-    try:
-        _output.write_with(target, lambda handle: fig.savefig(handle, format=target.suffix[1:].lower()))
-    finally:
-        plt.close(fig)
+    save(fig, target)

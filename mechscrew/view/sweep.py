@@ -59,10 +59,9 @@ class SweepPanel:
 def _chart(result: Sweep, x: np.ndarray, label: str, drawn: np.ndarray) -> tuple[str, tuple[float, float],
                                                                                   tuple[float, float]]:
     """The SVG chart, the count axis's range and the markers' range."""
-    import matplotlib
+    from mechscrew.report.figure import pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     n = len(result)
     closed = np.asarray(result.closed, dtype=bool)
