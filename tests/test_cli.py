@@ -200,6 +200,19 @@ def test_a_folder_given_as_a_model_says_which_files_are_read(tmp_path: Path,
     assert "arm.urdf" in err and "notes.txt" not in err
 
 
+def test_every_model_listed_is_checked_by_the_name_listed(capsys: pytest.CaptureFixture[str],
+                                                          tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """``mechscrew models`` names each model as ``check`` takes it, the dialect examples too
+    (``dialects/FILE``), from any folder; a name that leaves the folder is no bundled model."""
+    code, out, _ = _run(["models", "--format", "json"], capsys)
+    monkeypatch.chdir(tmp_path)
+    names = [r["model"] for r in json.loads(out)]
+    assert code == 0 and "dialects/four_bar.sdf" in names
+    for name in names:
+        assert _run(["check", name, "--format", "json"], capsys)[0] in (0, 1), name
+    assert _run(["check", "dialects/../four_bar.urdf"], capsys)[0] == 2
+
+
 def test_models_and_robots_as_json(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = _run(["models", "--format", "json"], capsys)
     rows = json.loads(out)

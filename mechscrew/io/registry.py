@@ -97,6 +97,15 @@ def resolve(name: str) -> tuple[Path, bool | None]:
     return path, floating
 
 
+def _dialect(name: str) -> Path | None:
+    """A bundled dialect example by the name ``mechscrew models`` lists (``dialects/FILE``), if it is one."""
+    parts = Path(name).parts
+    if len(parts) != 2 or parts[0] != "dialects" or not parts[1].endswith(_READ):
+        return None
+    path = models_dir() / "dialects" / parts[1]
+    return path if path.is_file() else None
+
+
 def _resolve(name: str) -> tuple[Path, bool | None, str]:
     """``resolve``, and the name the file is shown by: the path as given, ``model:NAME`` or ``robot:NAME``."""
     path = Path(name)
@@ -108,6 +117,9 @@ def _resolve(name: str) -> tuple[Path, bool | None, str]:
     bundled = bundled_models()
     if name in bundled:
         return bundled[name], None, f"model:{name}"
+    dialect = _dialect(name)
+    if dialect is not None:
+        return dialect, None, f"model:{name}"
     robots = installed_robots()
     if name in robots:
         robot, file = robots[name]
