@@ -25,7 +25,7 @@ from types import FrameType
 
 import numpy as np
 
-from . import mutators
+from . import mutators, mutators_mesh
 
 __all__ = ["CLEAN", "Case", "Outcome", "corpus", "make_case", "run_case", "run_many"]
 
@@ -164,9 +164,9 @@ def make_case(seed_value: int, index: int, seeds: list[Seed]) -> Case:
     seed = rng.choice(seeds)
     files: dict[str, bytes] = {}
     if seed.kind == "mesh":
-        mesh, data = mutators.mutate_mesh(rng)
+        mesh, data = mutators_mesh.mutate_mesh(rng)
         files[mesh] = data
-        files["fuzz.urdf"] = mutators.mesh_robot(mesh, rng)
+        files["fuzz.urdf"] = mutators_mesh.mesh_robot(mesh, rng)
         argv = ["view", "fuzz.urdf", "-o", "page.html"] if rng.random() < 0.5 else \
             ["check", "fuzz.urdf", "--html", "page.html"]
         return Case(index, "mesh", "mesh", files, argv)
