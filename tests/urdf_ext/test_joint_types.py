@@ -21,7 +21,8 @@ X = np.array([1.0, 0.0, 0.0])
 def test_every_type_has_its_number_of_independent_freedoms_and_labels(kind: str) -> None:
     twists = local_freedoms(kind, Z, X if kind == "universal" else None, 0.01)
     assert twists.shape == (6, LOOP_TYPES[kind])
-    assert np.linalg.matrix_rank(twists) == LOOP_TYPES[kind]
+    # (numpy 2.0's matrix_rank refuses the 6 × 0 twists of a fixed joint: their rank is 0)
+    assert (np.linalg.matrix_rank(twists) if twists.size else 0) == LOOP_TYPES[kind]
     assert len(freedom_labels(kind)) == LOOP_TYPES[kind]
 
 
