@@ -10,8 +10,6 @@ standard library and xacro (given by the caller) are used here.
 
 from __future__ import annotations
 
-import os
-import sys
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -19,8 +17,7 @@ try:
     from . import _safe_eval
     from ._xacro_find import PackageNotFoundError, find_package
     from ._xacro_sandbox_limits import Refused
-except ImportError:  # run as a script inside the sandbox: the package is not imported
-    sys.path.append(os.path.dirname(os.path.abspath(__file__)))  # last: never shadows a library
+except ImportError:  # imported by the sandbox script, which put this folder on sys.path
     import _safe_eval  # type: ignore[no-redef]
     from _xacro_find import PackageNotFoundError, find_package  # type: ignore[no-redef]
     from _xacro_sandbox_limits import Refused  # type: ignore[no-redef]

@@ -13,15 +13,13 @@ imported here, and xacro is given by the caller.
 from __future__ import annotations
 
 import os
-import sys
 from collections.abc import Callable
 from typing import Any
 
 try:
     from . import _guard, _safe_eval
     from ._xacro_sandbox_limits import LIMITS, FileRefusal, Refused
-except ImportError:  # run as a script inside the sandbox: the package is not imported
-    sys.path.append(os.path.dirname(os.path.abspath(__file__)))  # last: never shadows a library
+except ImportError:  # imported by the sandbox script, which put this folder on sys.path
     import _guard  # type: ignore[no-redef]
     import _safe_eval  # type: ignore[no-redef]
     from _xacro_sandbox_limits import LIMITS, FileRefusal, Refused  # type: ignore[no-redef]

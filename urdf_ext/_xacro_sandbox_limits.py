@@ -6,13 +6,9 @@ only the standard library and :mod:`urdf_ext._safe_eval` are imported here.
 
 from __future__ import annotations
 
-import os
-import sys
-
 try:
     from . import _safe_eval
-except ImportError:  # run as a script inside the sandbox: the package is not imported
-    sys.path.append(os.path.dirname(os.path.abspath(__file__)))  # last: never shadows a library
+except ImportError:  # imported by the sandbox script, which put this folder on sys.path
     import _safe_eval  # type: ignore[no-redef]
 
 __all__ = ["LIMITS", "FileRefusal", "Refused", "set_limits"]
