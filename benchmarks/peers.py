@@ -26,7 +26,9 @@ and limits disabled: the only constraint rows are the loops'.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -208,27 +210,21 @@ class MujocoRoute:
 
     def ranks(self, qpos: np.ndarray) -> np.ndarray:
         """Rank of the equality-constraint Jacobian at each pose (N,), poses as ``qpos`` (see :meth:`prepare`)."""
-        mj, data, nv = self.mj, self.data, self.nv
-        kinematics, com, constraints = mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_makeConstraint
-        equality = int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)
-        out = np.empty(len(qpos), dtype=int)
-        for k, q in enumerate(qpos):
-            data.qpos[:] = q
-            kinematics(mj, data)
-            com(mj, data)
-            constraints(mj, data)
-            jac = data.efc_J.reshape(data.nefc, nv)[data.efc_type == equality]
-            out[k] = rank_of(np.linalg.svd(jac, compute_uv=False))
-        return out
+        return self._ranks(qpos, (mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_makeConstraint))
 
     def ranks_forward(self, qpos: np.ndarray) -> np.ndarray:
         """:meth:`ranks` through ``mj_forward`` (inertia, actuation and the constraint solve included)."""
+        return self._ranks(qpos, (mujoco.mj_forward,))
+
+    def _ranks(self, qpos: np.ndarray, steps: tuple[Callable[[Any, Any], None], ...]) -> np.ndarray:
+        """Rank of the equality rows of ``efc_J`` at each pose, after ``steps`` (MuJoCo functions) at it."""
         mj, data, nv = self.mj, self.data, self.nv
         equality = int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)
         out = np.empty(len(qpos), dtype=int)
         for k, q in enumerate(qpos):
             data.qpos[:] = q
-            mujoco.mj_forward(mj, data)
+            for step in steps:
+                step(mj, data)
             jac = data.efc_J.reshape(data.nefc, nv)[data.efc_type == equality]
             out[k] = rank_of(np.linalg.svd(jac, compute_uv=False))
         return out
