@@ -82,8 +82,8 @@ def is_drake(root: etree._Element) -> bool:
     return False
 
 
-def _quoted(names: list[str]) -> str:
-    return ", ".join(repr(n) for n in names[:4]) + (f" and {len(names) - 4} more" if len(names) > 4 else "")
+def _first_four(items: list[str]) -> str:
+    return ", ".join(items[:4]) + (f" and {len(items) - 4} more" if len(items) > 4 else "")
 
 
 def free_bodies(root: etree._Element, path: str, warnings: list[str], *, floating: bool,
@@ -134,10 +134,9 @@ def free_bodies(root: etree._Element, path: str, warnings: list[str], *, floatin
     if free and not drake and not floating:
         named = ([f"{DRAKE_WORLD!r} (named by a <parent>, not declared)"] if implicit else []) + \
             [repr(n) for n in roots]
-        more = f" and {len(named) - 4} more" if len(named) > 4 else ""
         raise DescriptionError(
-            path, "<robot>", f"has {len(named)} root links (links without a parent joint: {', '.join(named[:4])}"
-            f"{more}): a URDF is one tree, and urdfdom refuses this file",
+            path, "<robot>", f"has {len(named)} root links (links without a parent joint: {_first_four(named)}): "
+            "a URDF is one tree, and urdfdom refuses this file",
             "connect each to the tree with a <joint>, or pass --floating to float every root link (as Drake does "
             "in a file that declares xmlns:drake)", root.sourceline,
         )
@@ -147,8 +146,8 @@ def free_bodies(root: etree._Element, path: str, warnings: list[str], *, floatin
         etree.SubElement(joint, "parent", link=ground)
         etree.SubElement(joint, "child", link=name)
     if free:
-        several = len(free) > 1
-        warnings.append(f"{path}: {len(free)} link{'s' if several else ''} without a parent joint ({_quoted(free)}): "
+        several, shown = len(free) > 1, _first_four([repr(n) for n in free])
+        warnings.append(f"{path}: {len(free)} link{'s' if several else ''} without a parent joint ({shown}): "
                         f"{'each' if several else 'it'} is free, with a floating joint to the world, "
                         + ("as Drake reads it" if drake else "as the floating base asked for"))
     if floating and (drake or not free):
