@@ -133,7 +133,6 @@ class _Reader:
         self.visuals = 0
         self._parsed: dict[Path, tuple[np.ndarray, np.ndarray] | str] = {}
         self._simplified: dict[tuple[Path, bytes], tuple[np.ndarray, np.ndarray]] = {}
-        self._notes: dict[Path, str] = {}  # what trimesh logged while reading a file (a remark, once)
 
     def room(self, where: str) -> bool:
         """Whether one more visual may be built (a remark, once, when not)."""
@@ -166,8 +165,11 @@ class _Reader:
         path = Path(uri) if Path(uri).is_absolute() else self.folder / uri
         return path if _guard.confined(path, self.roots) is not None and path.is_file() else None
 
-    def _parse(self, target: Path) -> tuple[np.ndarray, np.ndarray] | str:
-        """The file's vertices and faces, unscaled, or why it cannot be drawn (the tail of a remark)."""
+    def _parse(self, target: Path, shown: str) -> tuple[np.ndarray, np.ndarray] | str:
+        """The file's vertices and faces, unscaled, or why it cannot be drawn (the tail of a remark).
+
+        What trimesh logs while reading it is a remark of its own, beginning with ``shown``.
+        """
         budget = min(MAX_MESH_BYTES, MAX_TOTAL_MESH_BYTES - self.bytes)
         if budget <= 0:
             return f" left out ({MAX_TOTAL_MESH_BYTES:,} bytes of meshes read already)"
@@ -198,7 +200,7 @@ class _Reader:
             return f" cannot be read ({type(err).__name__}); drawn without it"
         if log.messages:
             more = f" (and {len(log.messages) - 1} more)" if len(log.messages) > 1 else ""
-            self._notes[target] = f": trimesh: {log.messages[0][:120]}{more}"
+            self.remarks.append(f"{shown}: trimesh: {log.messages[0][:120]}{more}")
         if not len(faces) or faces.ndim != 2 or faces.shape[1] != 3 or vertices.ndim != 2 \
                 or vertices.shape[1:] != (3,) or not np.all(np.isfinite(vertices)):
             return " has no usable triangles; drawn without it"
@@ -216,14 +218,13 @@ class _Reader:
         if self.triangles >= MAX_TOTAL_TRIANGLES:
             self.remarks.append(f"{where}: mesh {uri} left out ({MAX_TOTAL_TRIANGLES:,} triangles drawn already)")
             return None
+        shown = f"{where}: mesh {uri}"
         key = Path(os.path.abspath(target)).resolve()
         if key not in self._parsed:
-            self._parsed[key] = self._parse(target)
-            if target in self._notes:
-                self.remarks.append(f"{where}: mesh {uri}{self._notes[target]}")
+            self._parsed[key] = self._parse(target, shown)
         parsed = self._parsed[key]
         if isinstance(parsed, str):
-            self.remarks.append(f"{where}: mesh {uri}{parsed}")
+            self.remarks.append(f"{shown}{parsed}")
             return None
         simplified = (key, scale.tobytes())
         if simplified not in self._simplified:
