@@ -59,10 +59,14 @@ class InputPolicy:
         text = os.environ.get("ROS_PACKAGE_PATH", "")
         return [str(Path(p).resolve()) for p in text.split(os.pathsep) if p.strip()]
 
+    def packages(self) -> dict[str, str]:
+        """Package name → folder (``package_paths``), absolute."""
+        return {name: str(Path(folder).resolve()) for name, folder in self.package_paths.items()}
+
     def roots(self, model: Path) -> list[str]:
         """Folders a model's included files may come from: its own, the packages', ROS_PACKAGE_PATH's."""
         folders = [str(model.resolve().parent)]
-        folders += [str(Path(d).resolve()) for d in self.package_paths.values()]
+        folders += self.packages().values()
         folders += self.search_path()
         return list(dict.fromkeys(folders))
 
@@ -101,9 +105,8 @@ def _trusted(path: Path, arguments: Mapping[str, str], policy: InputPolicy) -> b
 
     original = xacro.eval_extension
     xacro.eval_extension = with_dirname(xacro, original)
-    packages = {k: str(Path(v).resolve()) for k, v in policy.package_paths.items()}
     try:
-        with trusted_find(xacro.substitution_args, packages, policy.search_path(), ament_prefixes(os.environ)):
+        with trusted_find(xacro.substitution_args, policy.packages(), policy.search_path(), ament_prefixes(os.environ)):
             document = xacro.process_file(str(path), mappings=dict(arguments))
     except Exception as err:
         missing = _unknown_package(err)
@@ -214,7 +217,7 @@ def expansion(path: Path, arguments: Mapping[str, str], policy: InputPolicy | No
         return Expansion(_run_trusted(path, arguments, policy))
     request = {
         "path": str(path.resolve()), "mappings": dict(arguments), "roots": policy.roots(path),
-        "packages": {k: str(Path(v).resolve()) for k, v in policy.package_paths.items()},
+        "packages": policy.packages(),
         "package_path": policy.search_path(), "cpu_seconds": policy.cpu_seconds,
         "memory_bytes": policy.memory_bytes,
     }
