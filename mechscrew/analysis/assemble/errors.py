@@ -83,12 +83,6 @@ class AssemblyTolerance:
             length = length if own_length is None else own_length
         return angle, length
 
-    def describe(self, size: float) -> str:
-        """``1e-04 rad, 1e-05 m`` (and the number of per-joint overrides)."""
-        angle, length = self.resolved(size)
-        text = f"{angle:.3g} rad, {length:.3g} m"
-        return text + (f" ({len(self.joints)} joints overridden)" if self.joints else "")
-
 
 def sigmas(tolerance: AssemblyTolerance, size: float, joints: Sequence[str]) -> np.ndarray:
     """(features, 6) standard deviations ``[θ; t]`` [rad, m] of features of the joints ``joints``."""

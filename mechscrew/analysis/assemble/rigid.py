@@ -9,11 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from mechscrew.kinematics import rotation_vector
 from mechscrew.utils import cross
 
-__all__ = ["adjoint", "displacement", "inverse", "log_jacobian_inverse", "per_row", "relative_error", "rotation",
-           "screw_motion", "skew"]
+__all__ = ["adjoint", "displacement", "inverse", "log_jacobian_inverse", "per_row", "rotation", "screw_motion",
+           "skew"]
 
 
 def per_row(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -100,9 +99,3 @@ def log_jacobian_inverse(theta: np.ndarray) -> np.ndarray:
                            1.0 / safe**2 - (1.0 + np.cos(safe)) / (2.0 * safe * np.sin(np.where(small, 1.0, safe))))
     return np.eye(3) - 0.5 * k + coefficient * (k @ k)
 
-
-def relative_error(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The placement of ``b`` in ``a`` (…, 4, 4), its rotation vector (…, 3) [rad] and its
-    translation (…, 3) [m]."""
-    e = inverse(a) @ b
-    return e, rotation_vector(e[..., :3, :3]), e[..., :3, 3]
