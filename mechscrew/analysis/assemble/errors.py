@@ -34,7 +34,8 @@ import numpy as np
 
 from mechscrew.exceptions import ConfigurationError
 
-__all__ = ["BLOCK", "MAX_FILE_BYTES", "AssemblyTolerance", "draw", "read_tolerances", "sigmas"]
+__all__ = ["BLOCK", "MAX_FILE_BYTES", "AssemblyTolerance", "draw", "nonnegative", "read_tolerances",
+           "sigmas"]
 
 #: Samples drawn from one generator [-].
 BLOCK = 1024
@@ -42,7 +43,12 @@ BLOCK = 1024
 MAX_FILE_BYTES = 1024 * 1024
 
 
-def _length(value: Any, what: str) -> float:
+def nonnegative(value: Any, what: str) -> float:
+    """``value`` as a float, refused unless it is a finite number ≥ 0 (``what`` names it).
+
+    Raises:
+        ValueError: A bool, a non-number, a non-finite or a negative value.
+    """
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(float(value)) \
             or float(value) < 0.0:
         raise ValueError(f"{what} {value!r} must be a finite number ≥ 0")
@@ -64,13 +70,13 @@ class AssemblyTolerance:
     joints: Mapping[str, tuple[float | None, float | None]] = field(default_factory=lambda: MappingProxyType({}))
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "angle", _length(self.angle, "tolerance angle [rad]"))
+        object.__setattr__(self, "angle", nonnegative(self.angle, "tolerance angle [rad]"))
         if self.length is not None:
-            object.__setattr__(self, "length", _length(self.length, "tolerance length [m]"))
+            object.__setattr__(self, "length", nonnegative(self.length, "tolerance length [m]"))
         checked = {}
         for name, (angle, length) in dict(self.joints).items():
-            checked[str(name)] = (None if angle is None else _length(angle, f"joint {name} tolerance angle [rad]"),
-                                  None if length is None else _length(length, f"joint {name} tolerance length [m]"))
+            checked[str(name)] = (None if angle is None else nonnegative(angle, f"joint {name} tolerance angle [rad]"),
+                                  None if length is None else nonnegative(length, f"joint {name} tolerance length [m]"))
         object.__setattr__(self, "joints", MappingProxyType(checked))
 
     def resolved(self, size: float, joint: str | None = None) -> tuple[float, float]:
@@ -130,8 +136,8 @@ def read_tolerances(path: str | Path, base: AssemblyTolerance | None) -> Assembl
         if not isinstance(values, dict) or set(values) - {"angle", "length"}:
             raise refuse(where, "holds keys other than angle and length", "write angle = RAD, length = M")
         try:
-            angle = None if "angle" not in values else _length(values["angle"], "angle [rad]")
-            length = None if "length" not in values else _length(values["length"], "length [m]")
+            angle = None if "angle" not in values else nonnegative(values["angle"], "angle [rad]")
+            length = None if "length" not in values else nonnegative(values["length"], "length [m]")
         except ValueError as err:
             raise refuse(where, str(err), "give finite numbers ≥ 0") from err
         return angle, length

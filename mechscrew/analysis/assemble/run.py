@@ -283,9 +283,8 @@ def _clearance(clearance: float | tuple[float, float | None] | None, size: float
         return None
     length, angle = (clearance, None) if not isinstance(clearance, tuple) else clearance
     for value, what in ((length, "clearance length [m]"), (angle, "clearance angle [rad]")):
-        if value is not None and (isinstance(value, bool) or not isinstance(value, int | float)
-                                  or not math.isfinite(float(value)) or float(value) < 0.0):
-            raise ValueError(f"{what} {value!r} must be a finite number ≥ 0")
+        if value is not None:
+            draws.nonnegative(value, what)
     return float(length), float(angle) if angle is not None else float(length) / size
 
 
