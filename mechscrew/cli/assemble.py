@@ -63,8 +63,8 @@ def _numbers(text: str, option: str, form: str) -> list[float]:
 
 
 def page_tolerance(text: str | None, option: str = "--assemble") -> AssemblyTolerance | None:
-    """``--assemble ANGLE[,LENGTH]`` of ``view`` and ``check --html``: the tolerance of the page's
-    assembly panel [rad, m] (``None`` when not given)."""
+    """The tolerance of an ``ANGLE[,LENGTH]`` option [rad, m] (``None`` when not given): ``--tolerance``
+    here, ``--assemble`` of ``view`` and ``check --html`` (the page's assembly panel)."""
     from mechscrew.analysis.assemble import AssemblyTolerance
 
     if text is None:
@@ -74,12 +74,9 @@ def page_tolerance(text: str | None, option: str = "--assemble") -> AssemblyTole
 
 
 def _tolerance(args: argparse.Namespace) -> AssemblyTolerance:
-    from mechscrew.analysis.assemble import AssemblyTolerance, read_tolerances
+    from mechscrew.analysis.assemble import read_tolerances
 
-    base = None
-    if args.tolerance is not None:
-        values = _numbers(args.tolerance, "--tolerance", "ANGLE[,LENGTH] [rad, m]")
-        base = AssemblyTolerance(values[0], values[1] if len(values) == 2 else None)
+    base = page_tolerance(args.tolerance, "--tolerance")
     if args.contacts is not None and Path(args.contacts).exists():
         base = read_tolerances(args.contacts, base)
     if base is None:
