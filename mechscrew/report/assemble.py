@@ -13,8 +13,8 @@ from mechscrew.analysis.assemble import Assembly, Misfits, Spread
 from mechscrew.io.text import join_lines
 from mechscrew.report.figure import picture_target, pyplot, save
 
-__all__ = ["PRECISION", "SCHEMA", "ZERO", "angle_text", "is_zero", "length_text", "plot", "to_dict", "to_json",
-           "to_text"]
+__all__ = ["ANGLE_UNITS", "LENGTH_UNITS", "PRECISION", "SCHEMA", "ZERO", "angle_text", "is_zero", "length_text", "plot",
+           "to_dict", "to_json", "to_text", "unit"]
 
 SCHEMA = "mechscrew.assemble/1"
 #: A misfit below this fraction of the tolerance (length + angle × L) is zero [-] ...
@@ -38,24 +38,33 @@ def is_zero(result: Assembly) -> bool:
                 and result.misfit.angle_rad.max is not None and result.misfit.angle_rad.max * result.length <= floor)
 
 
-def length_text(value: float, floor: float = 0.0) -> str:
-    """``58 µm``, ``1.2 mm``, ``0`` (below ``floor``) [m]."""
+#: Units of a length and of an angle, largest first: (name, size [m or rad]).
+LENGTH_UNITS = (("m", 1.0), ("mm", 1e-3), ("µm", 1e-6), ("nm", 1e-9))
+ANGLE_UNITS = (("rad", 1.0), ("mrad", 1e-3), ("µrad", 1e-6), ("nrad", 1e-9))
+
+
+def unit(top: float, units: tuple[tuple[str, float], ...]) -> tuple[float, str]:
+    """(size, name) of the largest of ``units`` not above ``top`` (the smallest when all are)."""
+    return next(((size, name) for name, size in units if top >= size), (units[-1][1], units[-1][0]))
+
+
+def _text(value: float, floor: float, units: tuple[tuple[str, float], ...]) -> str:
     if value <= floor or value == 0.0:
         return "0"
-    for unit, size in (("m", 1.0), ("mm", 1e-3), ("µm", 1e-6), ("nm", 1e-9)):
+    for name, size in units:
         if value >= size:
-            return f"{value / size:.3g} {unit}"
-    return f"{value:.3g} m"
+            return f"{value / size:.3g} {name}"
+    return f"{value:.3g} {units[0][0]}"
+
+
+def length_text(value: float, floor: float = 0.0) -> str:
+    """``58 µm``, ``1.2 mm``, ``0`` (below ``floor``) [m]."""
+    return _text(value, floor, LENGTH_UNITS)
 
 
 def angle_text(value: float, floor: float = 0.0) -> str:
     """``1.1 mrad``, ``35 µrad``, ``0`` (below ``floor``) [rad]."""
-    if value <= floor or value == 0.0:
-        return "0"
-    for unit, size in (("rad", 1.0), ("mrad", 1e-3), ("µrad", 1e-6), ("nrad", 1e-9)):
-        if value >= size:
-            return f"{value / size:.3g} {unit}"
-    return f"{value:.3g} rad"
+    return _text(value, floor, ANGLE_UNITS)
 
 
 def _number(value: float | None) -> float | None:
@@ -214,27 +223,25 @@ def plot(result: Assembly, path: str | Path) -> None:
     plt = pyplot()
 
     top = result.misfit.length_m.max or 0.0
-    unit, label = next(((size, name) for name, size in (("m", 1.0), ("mm", 1e-3), ("µm", 1e-6)) if top >= size),
-                       (1e-9, "nm"))
-    panels = [("translation misfit", result.lengths, result.first_order_weights[0], unit, label,
+    size, label = unit(top, LENGTH_UNITS)
+    panels = [("translation misfit", result.lengths, result.first_order_weights[0], size, label,
                None if result.compared is None else result.compared.lengths)]
     if result.misfit.angle_rad.max and result.misfit.angle_rad.max * result.length > _floor(result):
         top = result.misfit.angle_rad.max
-        unit, label = next(((size, name) for name, size in (("rad", 1.0), ("mrad", 1e-3), ("µrad", 1e-6))
-                            if top >= size), (1e-9, "nrad"))
-        panels.append(("rotation misfit", result.angles, result.first_order_weights[1], unit, label,
+        size, label = unit(top, ANGLE_UNITS)
+        panels.append(("rotation misfit", result.angles, result.first_order_weights[1], size, label,
                        None if result.compared is None else result.compared.angles))
     fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 3.8), squeeze=False)
-    for ax, (title, values, weights, unit, label, other) in zip(axes[0], panels, strict=True):
-        shown = values[np.isfinite(values)] / unit
+    for ax, (title, values, weights, size, label, other) in zip(axes[0], panels, strict=True):
+        shown = values[np.isfinite(values)] / size
         top = float(max(shown.max(initial=0.0), 1e-300))
         edges = np.linspace(0.0, top * 1.02 if top > 0 else 1.0, 41)
         ax.hist(shown, bins=edges, density=True, color="#9ecae1", edgecolor="#4292c6",
                 label=f"{result.model} ({shown.size:,} builds)")
         centres = 0.5 * (edges[1:] + edges[:-1])
-        ax.plot(centres, _density(np.asarray(weights) / unit**2, edges), color="#d94801", lw=1.6, label="first order")
+        ax.plot(centres, _density(np.asarray(weights) / size**2, edges), color="#d94801", lw=1.6, label="first order")
         if other is not None:
-            kept = other[np.isfinite(other)] / unit
+            kept = other[np.isfinite(other)] / size
             ax.axvline(float(np.percentile(kept, 95)) if kept.size else 0.0, color="#238b45", lw=2.0,
                        label=f"{result.compared.model if result.compared else ''}: p95")
         ax.set_xlabel(f"{title} [{label}]")

@@ -24,11 +24,6 @@ _WIDTH, _HEIGHT, _LEFT, _RIGHT, _TOP, _BOTTOM = 480.0, 200.0, 40.0, 12.0, 12.0, 
 _SHOWN = 5
 
 
-def _unit(top: float) -> tuple[float, str]:
-    return next(((size, name) for name, size in (("m", 1.0), ("mm", 1e-3), ("µm", 1e-6)) if top >= size),
-                (1e-9, "nm"))
-
-
 def _histogram(result: Assembly) -> str:
     """An SVG histogram of the translation misfit with the first-order density curve."""
     values = np.asarray(result.lengths)
@@ -36,7 +31,7 @@ def _histogram(result: Assembly) -> str:
     top = float(values.max(initial=0.0))
     if top <= 0.0:
         return ""
-    size, label = _unit(top)
+    size, label = report.unit(top, report.LENGTH_UNITS)
     edges = np.linspace(0.0, top * 1.02, BINS + 1)
     counts, _ = np.histogram(values, bins=edges, density=True)
     weights = np.asarray(result.first_order_weights[0])
