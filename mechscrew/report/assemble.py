@@ -14,7 +14,7 @@ from mechscrew.io.text import join_lines
 from mechscrew.report.figure import picture_target, pyplot, save
 
 __all__ = ["ANGLE_UNITS", "LENGTH_UNITS", "PRECISION", "SCHEMA", "ZERO", "angle_text", "is_zero", "length_text", "plot",
-           "to_dict", "to_json", "to_text", "unit"]
+           "to_dict", "to_json", "to_text", "unit", "zero_floor"]
 
 SCHEMA = "mechscrew.assemble/1"
 #: A misfit below this fraction of the tolerance (length + angle × L) is zero [-] ...
@@ -25,7 +25,7 @@ PRECISION = 1e-11
 _SHOWN = 6
 
 
-def _floor(result: Assembly) -> float:
+def zero_floor(result: Assembly) -> float:
     """The translation misfit that counts as zero [m] (a rotation: this / L [rad])."""
     angle, length = result.tolerance
     return max(ZERO * (length + angle * result.length), PRECISION * result.length)
@@ -33,7 +33,7 @@ def _floor(result: Assembly) -> float:
 
 def is_zero(result: Assembly) -> bool:
     """Whether every build's misfit is zero within the solver's precision."""
-    floor = _floor(result)
+    floor = zero_floor(result)
     return bool(result.misfit.length_m.max is not None and result.misfit.length_m.max <= floor
                 and result.misfit.angle_rad.max is not None and result.misfit.angle_rad.max * result.length <= floor)
 
@@ -120,7 +120,7 @@ def to_json(result: Assembly, with_file: str | None = None) -> str:
 
 
 def _p95(result: Assembly) -> str:
-    floor = _floor(result)
+    floor = zero_floor(result)
     if is_zero(result):
         return "0"
     return (f"{length_text(result.misfit.length_m.p95, floor)} and "
@@ -144,7 +144,7 @@ def _verdict(result: Assembly) -> str:
 
 
 def _table(result: Assembly) -> list[str]:
-    floor = _floor(result)
+    floor = zero_floor(result)
     rows = [f"  {'misfit':<12} {'rms':>10} {'p50':>10} {'p95':>10} {'max':>10}   first order: "
             f"{'rms':>10} {'p50':>10} {'p95':>10}"]
     for label, sampled, predicted, text, own in (
@@ -162,7 +162,7 @@ def to_text(result: Assembly, with_file: str | None = None) -> str:
     tolerances matter, the clearance and the comparison."""
     lines = [_verdict(result), "", f"  {result.samples:,} builds (seed {result.seed}); misfit at each loop joint, "
              "root-sum-square over the loops", *_table(result)]
-    floor = _floor(result)
+    floor = zero_floor(result)
     if not is_zero(result):
         if len(result.loops) > 1:
             lines += ["", "  Per loop joint (p95):"]
@@ -226,7 +226,7 @@ def plot(result: Assembly, path: str | Path) -> None:
     size, label = unit(top, LENGTH_UNITS)
     panels = [("translation misfit", result.lengths, result.first_order_weights[0], size, label,
                None if result.compared is None else result.compared.lengths)]
-    if result.misfit.angle_rad.max and result.misfit.angle_rad.max * result.length > _floor(result):
+    if result.misfit.angle_rad.max and result.misfit.angle_rad.max * result.length > zero_floor(result):
         top = result.misfit.angle_rad.max
         size, label = unit(top, ANGLE_UNITS)
         panels.append(("rotation misfit", result.angles, result.first_order_weights[1], size, label,

@@ -63,8 +63,7 @@ def _histogram(result: Assembly) -> str:
 
 def assemble_panel(result: Assembly) -> str:
     """The page's panel of an assembly assessment (an HTML fragment, names escaped)."""
-    floor = max(report.ZERO * (result.tolerance[1] + result.tolerance[0] * result.length),
-                report.PRECISION * result.length)
+    floor = report.zero_floor(result)
     verdict = report.to_text(result).splitlines()[0]
     parts = ['<section class="assembly"><h2>Will it assemble?</h2>', f'<p class="verdict">{html.escape(verdict)}</p>']
     if not report.is_zero(result):
