@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from mechscrew.analysis.assemble import Assembly, Misfits, Spread
+from mechscrew.analysis.assemble.first_order import norm_draws
 from mechscrew.io.text import join_lines
 from mechscrew.report.figure import picture_target, pyplot, save
 
@@ -206,9 +207,7 @@ def _density(weights: np.ndarray, edges: np.ndarray) -> np.ndarray:
     """The first-order density of a norm √(Σ wᵢ zᵢ²) on histogram bins (from a fixed draw of it)."""
     if weights.size == 0:
         return np.zeros(edges.size - 1)
-    z = np.random.default_rng(0).standard_normal((1 << 18, weights.size))
-    values = np.sqrt((z * z) @ weights)
-    density, _ = np.histogram(values, bins=edges, density=True)
+    density, _ = np.histogram(norm_draws(weights), bins=edges, density=True)
     return density
 
 

@@ -13,6 +13,7 @@ import html
 import numpy as np
 
 from mechscrew.analysis.assemble import Assembly
+from mechscrew.analysis.assemble.first_order import norm_draws
 from mechscrew.report import assemble as report
 
 __all__ = ["BINS", "assemble_panel"]
@@ -35,8 +36,7 @@ def _histogram(result: Assembly) -> str:
     edges = np.linspace(0.0, top * 1.02, BINS + 1)
     counts, _ = np.histogram(values, bins=edges, density=True)
     weights = np.asarray(result.first_order_weights[0])
-    z = np.random.default_rng(0).standard_normal((1 << 16, max(weights.size, 1)))
-    curve, _ = np.histogram(np.sqrt((z * z) @ weights) if weights.size else np.zeros(1), bins=edges, density=True)
+    curve, _ = np.histogram(norm_draws(weights, 1 << 16) if weights.size else np.zeros(1), bins=edges, density=True)
     height = float(max(counts.max(initial=0.0), curve.max(initial=0.0))) or 1.0
     plot_w, plot_h = _WIDTH - _LEFT - _RIGHT, _HEIGHT - _TOP - _BOTTOM
 

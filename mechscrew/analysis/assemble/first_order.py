@@ -31,7 +31,7 @@ import numpy as np
 
 from mechscrew.utils import readonly
 
-__all__ = ["QUANTILE_DRAWS", "Prediction", "norm_quantiles", "predict"]
+__all__ = ["QUANTILE_DRAWS", "Prediction", "norm_draws", "norm_quantiles", "predict"]
 
 
 @dataclass(frozen=True)
@@ -61,6 +61,13 @@ class Prediction:
 QUANTILE_DRAWS = 1 << 18
 
 
+def norm_draws(weights: np.ndarray, count: int = QUANTILE_DRAWS) -> np.ndarray:
+    """(count,) draws of √(Σ wᵢ zᵢ²) for standard normal zᵢ, from a fixed generator (the same
+    weights, the same draws)."""
+    z = np.random.default_rng(0).standard_normal((count, weights.size))
+    return np.sqrt((z * z) @ weights)
+
+
 def norm_quantiles(weights: np.ndarray, levels: tuple[float, ...], floor: float = 0.0) -> tuple[float, ...]:
     """Quantiles at ``levels`` of √(Σ wᵢ zᵢ²) for standard normal zᵢ (weights ≥ 0, any units²).
 
@@ -76,9 +83,7 @@ def norm_quantiles(weights: np.ndarray, levels: tuple[float, ...], floor: float 
 
     if float(w.max() - w.min()) <= 1e-9 * float(w.max()):
         return tuple(float(math.sqrt(float(w.mean())) * chi.ppf(p, w.size)) for p in levels)
-    z = np.random.default_rng(0).standard_normal((QUANTILE_DRAWS, w.size))
-    values = np.sqrt((z * z) @ w)
-    return tuple(float(x) for x in np.percentile(values, [100.0 * p for p in levels]))
+    return tuple(float(x) for x in np.percentile(norm_draws(w), [100.0 * p for p in levels]))
 
 
 def _spread(block: np.ndarray, floor: float) -> tuple[tuple[float, float, float], np.ndarray]:
