@@ -22,6 +22,7 @@ import numpy as np
 from mechscrew.analysis.assemble.chain import Chain
 from mechscrew.davies.screws import ScrewAxis
 from mechscrew.davies.stresses import pivoted_basis, readable_axis
+from mechscrew.utils import readonly
 
 __all__ = ["StateBasis", "state_basis"]
 
@@ -91,6 +92,4 @@ def state_basis(chain: Chain, stresses: np.ndarray, tree_names: dict[int, str]) 
         carried.append(tuple(ordered))
         kinds.append(kind)
         axes.append(axis)
-    vectors = basis.copy()
-    vectors.setflags(write=False)
-    return StateBasis(vectors, tuple(names), tuple(carried), tuple(kinds), tuple(axes))
+    return StateBasis(readonly(basis), tuple(names), tuple(carried), tuple(kinds), tuple(axes))
