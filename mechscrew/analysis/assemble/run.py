@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -270,12 +270,7 @@ def assemble(
         own_scale = scale if k == 0 else scale[maps[k][0]]
         summaries.append(_summary(m, chain, splits[k], own_scale, (residuals[k], reached[k]),
                                   _Asked(int(seed), (angle, length), resolved_clearance)))
-    result = summaries[0]
-    if len(summaries) > 1:
-        from dataclasses import replace
-
-        result = replace(result, compared=summaries[1])
-    return result
+    return summaries[0] if len(summaries) == 1 else replace(summaries[0], compared=summaries[1])
 
 
 def _clearance(clearance: float | tuple[float, float | None] | None, size: float) -> tuple[float, float] | None:
