@@ -10,11 +10,12 @@ from typing import Any
 import numpy as np
 
 from mechscrew.analysis.assemble import Assembly, Misfits, Spread
+from mechscrew.analysis.assemble.first_order import norm_draws
 from mechscrew.io.text import join_lines
 from mechscrew.report.figure import picture_target, pyplot, save
 
-__all__ = ["PRECISION", "SCHEMA", "ZERO", "angle_text", "is_zero", "length_text", "plot", "to_dict", "to_json",
-           "to_text"]
+__all__ = ["ANGLE_UNITS", "LENGTH_UNITS", "PRECISION", "SCHEMA", "ZERO", "angle_text", "is_zero", "length_text", "plot",
+           "to_dict", "to_json", "to_text", "unit", "zero_floor"]
 
 SCHEMA = "mechscrew.assemble/1"
 #: A misfit below this fraction of the tolerance (length + angle × L) is zero [-] ...
@@ -25,7 +26,7 @@ PRECISION = 1e-11
 _SHOWN = 6
 
 
-def _floor(result: Assembly) -> float:
+def zero_floor(result: Assembly) -> float:
     """The translation misfit that counts as zero [m] (a rotation: this / L [rad])."""
     angle, length = result.tolerance
     return max(ZERO * (length + angle * result.length), PRECISION * result.length)
@@ -33,29 +34,38 @@ def _floor(result: Assembly) -> float:
 
 def is_zero(result: Assembly) -> bool:
     """Whether every build's misfit is zero within the solver's precision."""
-    floor = _floor(result)
+    floor = zero_floor(result)
     return bool(result.misfit.length_m.max is not None and result.misfit.length_m.max <= floor
                 and result.misfit.angle_rad.max is not None and result.misfit.angle_rad.max * result.length <= floor)
 
 
-def length_text(value: float, floor: float = 0.0) -> str:
-    """``58 µm``, ``1.2 mm``, ``0`` (below ``floor``) [m]."""
+#: Units of a length and of an angle, largest first: (name, size [m or rad]).
+LENGTH_UNITS = (("m", 1.0), ("mm", 1e-3), ("µm", 1e-6), ("nm", 1e-9))
+ANGLE_UNITS = (("rad", 1.0), ("mrad", 1e-3), ("µrad", 1e-6), ("nrad", 1e-9))
+
+
+def unit(top: float, units: tuple[tuple[str, float], ...]) -> tuple[float, str]:
+    """(size, name) of the largest of ``units`` not above ``top`` (the smallest when all are)."""
+    return next(((size, name) for name, size in units if top >= size), (units[-1][1], units[-1][0]))
+
+
+def _text(value: float, floor: float, units: tuple[tuple[str, float], ...]) -> str:
     if value <= floor or value == 0.0:
         return "0"
-    for unit, size in (("m", 1.0), ("mm", 1e-3), ("µm", 1e-6), ("nm", 1e-9)):
+    for name, size in units:
         if value >= size:
-            return f"{value / size:.3g} {unit}"
-    return f"{value:.3g} m"
+            return f"{value / size:.3g} {name}"
+    return f"{value:.3g} {units[0][0]}"
+
+
+def length_text(value: float, floor: float = 0.0) -> str:
+    """``58 µm``, ``1.2 mm``, ``0`` (below ``floor``) [m]."""
+    return _text(value, floor, LENGTH_UNITS)
 
 
 def angle_text(value: float, floor: float = 0.0) -> str:
     """``1.1 mrad``, ``35 µrad``, ``0`` (below ``floor``) [rad]."""
-    if value <= floor or value == 0.0:
-        return "0"
-    for unit, size in (("rad", 1.0), ("mrad", 1e-3), ("µrad", 1e-6), ("nrad", 1e-9)):
-        if value >= size:
-            return f"{value / size:.3g} {unit}"
-    return f"{value:.3g} rad"
+    return _text(value, floor, ANGLE_UNITS)
 
 
 def _number(value: float | None) -> float | None:
@@ -111,7 +121,7 @@ def to_json(result: Assembly, with_file: str | None = None) -> str:
 
 
 def _p95(result: Assembly) -> str:
-    floor = _floor(result)
+    floor = zero_floor(result)
     if is_zero(result):
         return "0"
     return (f"{length_text(result.misfit.length_m.p95, floor)} and "
@@ -135,7 +145,7 @@ def _verdict(result: Assembly) -> str:
 
 
 def _table(result: Assembly) -> list[str]:
-    floor = _floor(result)
+    floor = zero_floor(result)
     rows = [f"  {'misfit':<12} {'rms':>10} {'p50':>10} {'p95':>10} {'max':>10}   first order: "
             f"{'rms':>10} {'p50':>10} {'p95':>10}"]
     for label, sampled, predicted, text, own in (
@@ -153,7 +163,7 @@ def to_text(result: Assembly, with_file: str | None = None) -> str:
     tolerances matter, the clearance and the comparison."""
     lines = [_verdict(result), "", f"  {result.samples:,} builds (seed {result.seed}); misfit at each loop joint, "
              "root-sum-square over the loops", *_table(result)]
-    floor = _floor(result)
+    floor = zero_floor(result)
     if not is_zero(result):
         if len(result.loops) > 1:
             lines += ["", "  Per loop joint (p95):"]
@@ -197,9 +207,7 @@ def _density(weights: np.ndarray, edges: np.ndarray) -> np.ndarray:
     """The first-order density of a norm √(Σ wᵢ zᵢ²) on histogram bins (from a fixed draw of it)."""
     if weights.size == 0:
         return np.zeros(edges.size - 1)
-    z = np.random.default_rng(0).standard_normal((1 << 18, weights.size))
-    values = np.sqrt((z * z) @ weights)
-    density, _ = np.histogram(values, bins=edges, density=True)
+    density, _ = np.histogram(norm_draws(weights), bins=edges, density=True)
     return density
 
 
@@ -214,27 +222,25 @@ def plot(result: Assembly, path: str | Path) -> None:
     plt = pyplot()
 
     top = result.misfit.length_m.max or 0.0
-    unit, label = next(((size, name) for name, size in (("m", 1.0), ("mm", 1e-3), ("µm", 1e-6)) if top >= size),
-                       (1e-9, "nm"))
-    panels = [("translation misfit", result.lengths, result.first_order_weights[0], unit, label,
+    size, label = unit(top, LENGTH_UNITS)
+    panels = [("translation misfit", result.lengths, result.first_order_weights[0], size, label,
                None if result.compared is None else result.compared.lengths)]
-    if result.misfit.angle_rad.max and result.misfit.angle_rad.max * result.length > _floor(result):
+    if result.misfit.angle_rad.max and result.misfit.angle_rad.max * result.length > zero_floor(result):
         top = result.misfit.angle_rad.max
-        unit, label = next(((size, name) for name, size in (("rad", 1.0), ("mrad", 1e-3), ("µrad", 1e-6))
-                            if top >= size), (1e-9, "nrad"))
-        panels.append(("rotation misfit", result.angles, result.first_order_weights[1], unit, label,
+        size, label = unit(top, ANGLE_UNITS)
+        panels.append(("rotation misfit", result.angles, result.first_order_weights[1], size, label,
                        None if result.compared is None else result.compared.angles))
     fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 3.8), squeeze=False)
-    for ax, (title, values, weights, unit, label, other) in zip(axes[0], panels, strict=True):
-        shown = values[np.isfinite(values)] / unit
+    for ax, (title, values, weights, size, label, other) in zip(axes[0], panels, strict=True):
+        shown = values[np.isfinite(values)] / size
         top = float(max(shown.max(initial=0.0), 1e-300))
         edges = np.linspace(0.0, top * 1.02 if top > 0 else 1.0, 41)
         ax.hist(shown, bins=edges, density=True, color="#9ecae1", edgecolor="#4292c6",
                 label=f"{result.model} ({shown.size:,} builds)")
         centres = 0.5 * (edges[1:] + edges[:-1])
-        ax.plot(centres, _density(np.asarray(weights) / unit**2, edges), color="#d94801", lw=1.6, label="first order")
+        ax.plot(centres, _density(np.asarray(weights) / size**2, edges), color="#d94801", lw=1.6, label="first order")
         if other is not None:
-            kept = other[np.isfinite(other)] / unit
+            kept = other[np.isfinite(other)] / size
             ax.axvline(float(np.percentile(kept, 95)) if kept.size else 0.0, color="#238b45", lw=2.0,
                        label=f"{result.compared.model if result.compared else ''}: p95")
         ax.set_xlabel(f"{title} [{label}]")

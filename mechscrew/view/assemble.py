@@ -13,6 +13,7 @@ import html
 import numpy as np
 
 from mechscrew.analysis.assemble import Assembly
+from mechscrew.analysis.assemble.first_order import norm_draws
 from mechscrew.report import assemble as report
 
 __all__ = ["BINS", "assemble_panel"]
@@ -24,11 +25,6 @@ _WIDTH, _HEIGHT, _LEFT, _RIGHT, _TOP, _BOTTOM = 480.0, 200.0, 40.0, 12.0, 12.0, 
 _SHOWN = 5
 
 
-def _unit(top: float) -> tuple[float, str]:
-    return next(((size, name) for name, size in (("m", 1.0), ("mm", 1e-3), ("µm", 1e-6)) if top >= size),
-                (1e-9, "nm"))
-
-
 def _histogram(result: Assembly) -> str:
     """An SVG histogram of the translation misfit with the first-order density curve."""
     values = np.asarray(result.lengths)
@@ -36,12 +32,11 @@ def _histogram(result: Assembly) -> str:
     top = float(values.max(initial=0.0))
     if top <= 0.0:
         return ""
-    size, label = _unit(top)
+    size, label = report.unit(top, report.LENGTH_UNITS)
     edges = np.linspace(0.0, top * 1.02, BINS + 1)
     counts, _ = np.histogram(values, bins=edges, density=True)
     weights = np.asarray(result.first_order_weights[0])
-    z = np.random.default_rng(0).standard_normal((1 << 16, max(weights.size, 1)))
-    curve, _ = np.histogram(np.sqrt((z * z) @ weights) if weights.size else np.zeros(1), bins=edges, density=True)
+    curve, _ = np.histogram(norm_draws(weights, 1 << 16) if weights.size else np.zeros(1), bins=edges, density=True)
     height = float(max(counts.max(initial=0.0), curve.max(initial=0.0))) or 1.0
     plot_w, plot_h = _WIDTH - _LEFT - _RIGHT, _HEIGHT - _TOP - _BOTTOM
 
@@ -68,8 +63,7 @@ def _histogram(result: Assembly) -> str:
 
 def assemble_panel(result: Assembly) -> str:
     """The page's panel of an assembly assessment (an HTML fragment, names escaped)."""
-    floor = max(report.ZERO * (result.tolerance[1] + result.tolerance[0] * result.length),
-                report.PRECISION * result.length)
+    floor = report.zero_floor(result)
     verdict = report.to_text(result).splitlines()[0]
     parts = ['<section class="assembly"><h2>Will it assemble?</h2>', f'<p class="verdict">{html.escape(verdict)}</p>']
     if not report.is_zero(result):

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -270,12 +270,7 @@ def assemble(
         own_scale = scale if k == 0 else scale[maps[k][0]]
         summaries.append(_summary(m, chain, splits[k], own_scale, (residuals[k], reached[k]),
                                   _Asked(int(seed), (angle, length), resolved_clearance)))
-    result = summaries[0]
-    if len(summaries) > 1:
-        from dataclasses import replace
-
-        result = replace(result, compared=summaries[1])
-    return result
+    return summaries[0] if len(summaries) == 1 else replace(summaries[0], compared=summaries[1])
 
 
 def _clearance(clearance: float | tuple[float, float | None] | None, size: float) -> tuple[float, float] | None:
@@ -283,9 +278,8 @@ def _clearance(clearance: float | tuple[float, float | None] | None, size: float
         return None
     length, angle = (clearance, None) if not isinstance(clearance, tuple) else clearance
     for value, what in ((length, "clearance length [m]"), (angle, "clearance angle [rad]")):
-        if value is not None and (isinstance(value, bool) or not isinstance(value, int | float)
-                                  or not math.isfinite(float(value)) or float(value) < 0.0):
-            raise ValueError(f"{what} {value!r} must be a finite number ≥ 0")
+        if value is not None:
+            draws.nonnegative(value, what)
     return float(length), float(angle) if angle is not None else float(length) / size
 
 
