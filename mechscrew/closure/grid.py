@@ -5,7 +5,7 @@ along their axis; the lines' first points come from :func:`first_column` (in fix
 one line, or :func:`close_grid` by continuation along the other axes). Scattered samples, in
 Morton order, are closed along chains (:func:`~mechscrew.closure.continuation.close_chains`).
 The continuation itself, its :class:`~mechscrew.closure.continuation.Closer` and these two are
-:mod:`mechscrew.closure.continuation`'s, named here too for the map.
+:mod:`mechscrew.closure.continuation`'s.
 """
 
 from __future__ import annotations
@@ -14,10 +14,9 @@ from collections.abc import Iterator, Sequence
 
 import numpy as np
 
-from mechscrew.closure.continuation import CHAIN, Closer, close_chains, close_lines
+from mechscrew.closure.continuation import Closer, close_lines
 
-__all__ = ["CHAIN", "COLUMN_PIECE", "Closer", "close_chains", "close_grid", "close_lines", "first_column",
-           "grid_values"]
+__all__ = ["COLUMN_PIECE", "close_grid", "first_column", "grid_values"]
 
 
 def grid_values(axes: Sequence[np.ndarray]) -> np.ndarray:

@@ -60,7 +60,8 @@ from mechscrew.analysis.map.result import CHUNK, WorkspaceMap
 from mechscrew.analysis.map.schema import SCHEMA, metadata_of
 from mechscrew.analysis.pipeline import Pipeline
 from mechscrew.analysis.tolerance import DesignTolerance
-from mechscrew.closure.grid import CHAIN, Closer, close_chains, close_lines, first_column
+from mechscrew.closure.continuation import CHAIN, Closer, close_chains, close_lines
+from mechscrew.closure.grid import first_column
 from mechscrew.exceptions import OutputError, TrajectoryError
 from mechscrew.io import output as _output
 from mechscrew.io.progress import progress_bar
