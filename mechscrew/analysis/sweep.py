@@ -31,7 +31,7 @@ from mechscrew.analysis.actuation import declared_actuated
 from mechscrew.analysis.distances import stack_distances
 from mechscrew.analysis.results import COUNTS, ConfiguredColumns
 from mechscrew.analysis.tolerance import DEFAULT_TOLERANCE, DesignTolerance
-from mechscrew.analysis.transitions import Runner, Transition, locate
+from mechscrew.analysis.transitions import Runner, Transition, locate, sample_span
 from mechscrew.closure.as_given import open_poses
 from mechscrew.exceptions import ClosureError, ConfigurationError, TrajectoryError
 from mechscrew.io import validate
@@ -132,16 +132,13 @@ def _edge_finder(runner: Runner, values: np.ndarray, full: np.ndarray | None, q:
         lo_k = min(a, b)
         if not (closed[a] and closed[b]) or gaps[lo_k]:
             return None
-        span = float(np.max(np.abs(values[lo_k + 1] - values[lo_k]))) if full is None else 1.0
-        tol_s = validate.location_tol(runner.location_tol, span, values)
+        tol_s = validate.location_tol(runner.location_tol, sample_span(values, full, lo_k), values)
         far, close_, q_far = 0.0, 1.0, q[a]  # s from a (far) towards b (near)
         while close_ - far > tol_s:
             mid = 0.5 * (far + close_)
             s = mid if b > a else 1.0 - mid  # position between lo_k and lo_k + 1
-            v = values[lo_k] + s * (values[lo_k + 1] - values[lo_k]) if full is None else None
-            target = None if full is None else kinematics.interpolate(model, full[lo_k], full[lo_k + 1], s)
             try:
-                q_mid = runner.configure(q_far, v, target)
+                q_mid = runner.point(values, full, lo_k, s, q_far)
             except ClosureError:
                 return None
             if is_near(q_mid):
@@ -306,7 +303,7 @@ def _sweep(
         q, closed = np.array(full), np.ones(n, dtype=bool)
     else:
         with progress_bar(n, progress, "closing") as advance:
-            q, closed = runner.path(values, full, advance)
+            q, closed = runner.closer.path(values, full, advance)
     with progress_bar(n, progress, "analysing") as advance:
         found = driver.evaluate(pipeline, q, closed, tolerance=tolerance, as_given=not close, progress=advance)
     closed = found.closed

@@ -27,7 +27,7 @@ from mechscrew.io import validate
 from mechscrew.utils import UNIT_ZERO, Tolerances
 from urdf_ext import ClosedLoopModel
 
-__all__ = ["KEYS", "Runner", "Transition", "locate"]
+__all__ = ["KEYS", "Runner", "Transition", "locate", "sample_span"]
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 _DIP = 1e-2  # a margin that falls below this fraction of its neighbours' is a singular pose
@@ -80,31 +80,19 @@ class Runner:
         self.actuated = tuple(actuated)
         self.closer = Closer(model, pipeline, driven, do_close)
 
-    def configure(self, q_from: np.ndarray, values: np.ndarray | None, q_target: np.ndarray | None,
-                  closure_tol: float = CLOSURE_TOL) -> np.ndarray:
-        """A configuration with the driven values (from ``q_from``), or near ``q_target``, closed if asked.
+    def point(self, values: np.ndarray, full: np.ndarray | None, k: int, s: float, q_from: np.ndarray,
+              closure_tol: float = CLOSURE_TOL) -> np.ndarray:
+        """The path's configuration at fractional position k + s, closed if asked: with the driven
+        values interpolated (from ``q_from``), or near the given configurations interpolated
+        (``full``, nothing held).
 
         Raises:
             ClosureError: The loops cannot be closed there.
         """
-        if values is not None:
-            return self.closer.close_one((q_from,), values, closure_tol)
-        assert q_target is not None
-        return self.closer.close_one((q_target,), None, closure_tol)
-
-    def path(self, values: np.ndarray, full: np.ndarray | None = None,
-             progress: Callable[[int], None] | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """The path's samples closed by continuation (:meth:`mechscrew.closure.continuation.Closer.path`):
-        (N, nq) configurations and (N,) whether each closed."""
-        return self.closer.path(values, full, progress)
-
-
-def _interpolate(values: np.ndarray, full: np.ndarray | None, model: ClosedLoopModel, k: int, s: float
-                 ) -> tuple[np.ndarray | None, np.ndarray | None]:
-    """Driven values (or a full configuration) at fractional position k + s."""
-    if full is None:
-        return values[k] + s * (values[k + 1] - values[k]), None
-    return None, kinematics.interpolate(model, full[k], full[k + 1], s)
+        if full is None:
+            return self.closer.close_one((q_from,), values[k] + s * (values[k + 1] - values[k]), closure_tol)
+        return self.closer.close_one((kinematics.interpolate(self.model, full[k], full[k + 1], s),), None,
+                                     closure_tol)
 
 
 def _at(runner: Runner, values: np.ndarray, full: np.ndarray | None, k: int, s: float, q: np.ndarray
@@ -115,7 +103,8 @@ def _at(runner: Runner, values: np.ndarray, full: np.ndarray | None, k: int, s: 
     return kinematics.joint_values(runner.model, q)
 
 
-def _span(values: np.ndarray, full: np.ndarray | None, k: int) -> float:
+def sample_span(values: np.ndarray, full: np.ndarray | None, k: int) -> float:
+    """The largest step of the driven values from sample k to k + 1 (1 for given configurations)."""
     if full is None:
         return float(np.max(np.abs(values[k + 1] - values[k])))
     return 1.0
@@ -209,8 +198,7 @@ def locate(
         return {key: int(arrays[key][k]) for key in KEYS}
 
     def point(k: int, s: float, q_from: np.ndarray) -> np.ndarray:
-        v, target = _interpolate(values, full, runner.model, k, s)
-        return runner.configure(q_from, v, target, _REFINE_TOL)
+        return runner.point(values, full, k, s, q_from, _REFINE_TOL)
 
     def record(k: int, s: float, q_star: np.ndarray, before: dict[str, int], after: dict[str, int], limit: bool,
                q_generic: np.ndarray, dip: float | None = None) -> None:
@@ -256,7 +244,7 @@ def locate(
                 k += 2
                 continue
             lo, hi, q_lo = 0.0, 1.0, q[k]
-            tol_s = validate.location_tol(runner.location_tol, _span(values, full, k), values)
+            tol_s = validate.location_tol(runner.location_tol, sample_span(values, full, k), values)
             target = counts(k)
             while hi - lo > tol_s:
                 mid = 0.5 * (lo + hi)
@@ -276,7 +264,7 @@ def locate(
             # given, an open sample is no pose of the mechanism: there is no edge of its range to find).
             inside = k if closed[k] else k + 1
             good, bad, q_good = float(inside - k), float(k + 1 - inside), q[inside]
-            tol_s = validate.location_tol(runner.location_tol, _span(values, full, k), values)
+            tol_s = validate.location_tol(runner.location_tol, sample_span(values, full, k), values)
             while abs(bad - good) > tol_s:
                 mid = 0.5 * (good + bad)
                 try:
@@ -312,7 +300,7 @@ def locate(
                 q_from = best[t] = q_t
                 return float(getattr(pipeline.evaluate(q_t[None]), name)[0])
 
-            span = max(_span(values, full, k - 1), _span(values, full, k))
+            span = max(sample_span(values, full, k - 1), sample_span(values, full, k))
             t_star, value = _golden(dip, 0.0, 2.0, validate.location_tol(runner.location_tol, span, values))
             if not value < _DIP * min(series[k - 1], series[k + 1]):
                 continue
