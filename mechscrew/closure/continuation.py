@@ -31,7 +31,7 @@ from mechscrew.closure.pose import close as close_loops
 from mechscrew.closure.predictor import secant
 from mechscrew.closure.stack import close_stack
 from mechscrew.exceptions import ClosureError
-from mechscrew.utils import CLOSURE_TOL, renamed
+from mechscrew.utils import CLOSURE_TOL
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["CHAIN", "ONE_ITERATIONS", "Closer", "close_chains", "close_lines"]
@@ -74,7 +74,6 @@ class Closer:
         :func:`~mechscrew.closure.predictor.secant`."""
         return secant(self.model, q1, q2)
 
-    @renamed(tol="closure_tol")
     def close_one(self, guesses: Sequence[np.ndarray], values: np.ndarray | None, closure_tol: float = CLOSURE_TOL,
                   max_iterations: int = ONE_ITERATIONS) -> np.ndarray:
         """One configuration closed from the first of ``guesses`` (each (nq,)) that closes, with the
