@@ -173,11 +173,6 @@ class Closer:
         q = np.empty((n, self.model.tree.nq))
         closed = np.zeros(n, dtype=bool)
         previous = np.array(self.model.q_ref)
-        if full is not None and not self.do_close:  # configurations analysed as given: nothing to do per sample
-            q[:], closed[:] = full, True
-            if progress is not None:
-                progress(n)
-            return q, closed
         for k in range(n):
             guesses: tuple[np.ndarray, ...] = (previous,) if full is None else (full[k],)
             if self.do_close and self.driven and k >= 2 and closed[k - 1] and closed[k - 2]:
