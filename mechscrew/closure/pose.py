@@ -120,13 +120,9 @@ def _close_continued(model: ClosedLoopModel, q_guess: np.ndarray, fixed: Mapping
         return _close_once(model, q_guess, fixed, closure_tol, max_iterations)
 
 
-def _close_once(
-    model: ClosedLoopModel,
-    q_guess: np.ndarray,
-    fixed: Mapping[str, float] | None = None,
-    closure_tol: float = CLOSURE_TOL,
-    max_iterations: int = 60,
-) -> Closure:
+def _close_once(model: ClosedLoopModel, q_guess: np.ndarray, fixed: Mapping[str, float] | None, closure_tol: float,
+                max_iterations: int) -> Closure:
+    """One damped solve from ``q_guess`` (:func:`close` without stages or restarts; its arguments)."""
     fixed = dict(fixed or {})
     try:
         q = kinematics.set_joint_values(model, q_guess, fixed)
