@@ -109,3 +109,22 @@ def test_chains_close_every_sample_from_its_chain_s_last() -> None:
     assert closed.all() and np.array_equal(q[:, _crank(closer.model)], values[:, 0])
     fresh = kinematics.screws(closer.model, q, centres=True)
     assert np.allclose(js.twists, fresh.twists, rtol=0.0, atol=1e-12)
+
+
+def test_a_given_configuration_that_does_not_close_is_kept_as_given(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A path of given configurations (nothing driven): a sample that does not close keeps its given
+    configuration, not closed, and the path goes on from the last one closed."""
+    closer = _closer("four_bar", ())
+    reference = np.asarray(closer.model.q_ref, dtype=float)
+    full = np.stack([reference + 0.01 * k for k in range(4)])
+    closing = continuation.close_loops
+
+    def refuse_the_third(model: urdf_ext.ClosedLoopModel, q: np.ndarray, *args: object, **kwargs: object) -> object:
+        if np.array_equal(q, full[2]):
+            raise ClosureError(model.source, "loop", 1.0, "")
+        return closing(model, q, *args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(continuation, "close_loops", refuse_the_third)
+    q, closed = closer.path(np.arange(4.0)[:, None], full)
+    assert closed.tolist() == [True, True, False, True]
+    assert np.array_equal(q[2], full[2])

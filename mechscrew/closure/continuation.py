@@ -183,8 +183,8 @@ class Closer:
                 closed[k] = True
                 previous = q[k]
             except ClosureError:
-                held = dict(zip(self.driven, values[k], strict=True))
-                q[k] = kinematics.set_joint_values(self.model, previous, held) if full is None else full[k]
+                q[k] = kinematics.set_joint_values(self.model, previous, self.fixed(values[k])) if full is None \
+                    else full[k]
             if progress is not None:
                 progress(k + 1)
         return q, closed
