@@ -31,7 +31,7 @@ from mechscrew.closure.pose import close as close_loops
 from mechscrew.closure.predictor import secant
 from mechscrew.closure.stack import close_stack
 from mechscrew.exceptions import ClosureError
-from mechscrew.utils import CLOSURE_TOL, renamed
+from mechscrew.utils import CLOSURE_TOL
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["CHAIN", "ONE_ITERATIONS", "Closer", "close_chains", "close_lines"]
@@ -74,7 +74,6 @@ class Closer:
         :func:`~mechscrew.closure.predictor.secant`."""
         return secant(self.model, q1, q2)
 
-    @renamed(tol="closure_tol")
     def close_one(self, guesses: Sequence[np.ndarray], values: np.ndarray | None, closure_tol: float = CLOSURE_TOL,
                   max_iterations: int = ONE_ITERATIONS) -> np.ndarray:
         """One configuration closed from the first of ``guesses`` (each (nq,)) that closes, with the
@@ -174,11 +173,6 @@ class Closer:
         q = np.empty((n, self.model.tree.nq))
         closed = np.zeros(n, dtype=bool)
         previous = np.array(self.model.q_ref)
-        if full is not None and not self.do_close:  # configurations analysed as given: nothing to do per sample
-            q[:], closed[:] = full, True
-            if progress is not None:
-                progress(n)
-            return q, closed
         for k in range(n):
             guesses: tuple[np.ndarray, ...] = (previous,) if full is None else (full[k],)
             if self.do_close and self.driven and k >= 2 and closed[k - 1] and closed[k - 2]:
@@ -189,8 +183,8 @@ class Closer:
                 closed[k] = True
                 previous = q[k]
             except ClosureError:
-                held = dict(zip(self.driven, values[k], strict=True))
-                q[k] = kinematics.set_joint_values(self.model, previous, held) if full is None else full[k]
+                q[k] = kinematics.set_joint_values(self.model, previous, self.fixed(values[k])) if full is None \
+                    else full[k]
             if progress is not None:
                 progress(k + 1)
         return q, closed
