@@ -65,8 +65,9 @@ def emit_warnings() -> None:
 
 
 def shows_progress(args: argparse.Namespace) -> bool:
-    """Whether a command draws progress bars: text output, with stderr on a terminal."""
-    return getattr(args, "format", "text") == "text" and sys.stderr.isatty()
+    """Whether a command draws progress bars: with text output (the bar itself is drawn only on a
+    terminal, :func:`mechscrew.io.progress.progress_bar`)."""
+    return getattr(args, "format", "text") == "text"
 
 
 def emit(text: str, end: str = "\n", file: TextIO | None = None) -> None:
