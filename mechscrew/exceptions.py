@@ -148,13 +148,15 @@ class PlanarityError(MechscrewError):
         source: The model.
         joint: The joint that leaves the plane.
         problem: How.
+        fix: What to do, in the library's terms (analyse it at λ = 6).
     """
 
     def __init__(self, source: str, joint: str, problem: str) -> None:
         self.source = source
         self.joint = joint
         self.problem = problem
-        super().__init__(f"{source}: joint {joint!r} {problem}; analyse it at λ = 6")
+        self.fix = "analyse it at λ = 6"
+        super().__init__(f"{source}: joint {joint!r} {problem}; {self.fix}")
 
 
 class ExpectationError(MechscrewError):

@@ -73,10 +73,9 @@ def message(err: BaseException) -> str:
     if isinstance(err, ClosureOutsideLimitsError):
         return f"{message(err.error)} (note: --q {err.outside})"
     if isinstance(err, ClosureError) and err.cause in CLOSURE_FIXES:
-        return (f"{err.source}: loop {err.loop!r} does not close (residual {err.residual:.3g}); "
-                f"{CLOSURE_FIXES[err.cause]}")
+        return f"{str(err).removesuffix(err.fix)}{CLOSURE_FIXES[err.cause]}"
     if isinstance(err, PlanarityError):
-        return f"{err.source}: joint {err.joint!r} {err.problem}; {PLANARITY_FIX}"
+        return f"{str(err).removesuffix(err.fix)}{PLANARITY_FIX}"
     if isinstance(err, ConfigurationError) and err.option in FLAGS:
         subject = f"{FLAGS[err.option]} {err.joint}" if err.joint not in ("", err.option) else FLAGS[err.option]
         return f"{err.source}: {subject}: {err.problem}; {worded(err)}"
