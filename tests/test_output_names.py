@@ -83,7 +83,7 @@ def test_exported_xml_keeps_the_names(tmp_path: Path, capsys: pytest.CaptureFixt
 
 
 def test_one_line_errors_escape_as_names_do() -> None:
-    from mechscrew.io.validate import one_line
+    from mechscrew.io.text import one_line
 
     assert one_line(FORGED) == escape_controls(FORGED)
     assert len(one_line(FORGED).splitlines()) == 1

@@ -35,6 +35,7 @@ import pytest
 from mechscrew.ci import project_config
 from mechscrew.ci.project_config import Entry, ProjectConfig
 from mechscrew.exceptions import MechscrewError
+from mechscrew.io.text import one_line
 
 if TYPE_CHECKING:
     from mechscrew.testing import Checker
@@ -53,12 +54,6 @@ def _folders(config: pytest.Config) -> list[Path]:
     if config.rootpath not in folders:
         folders.append(config.rootpath)
     return folders
-
-
-def _one_line(text: str) -> str:
-    from mechscrew.io import validate
-
-    return validate.one_line(text)
 
 
 def _worded(err: BaseException) -> str:
@@ -106,7 +101,7 @@ def pytest_configure(config: pytest.Config) -> None:
     except Exception as err:  # urdf_ext's DescriptionError: imported once a pyproject.toml is not TOML
         if not isinstance(err, _description_error()):
             raise
-        raise pytest.UsageError(f"mechscrew: {_one_line(_worded(err))}") from err
+        raise pytest.UsageError(f"mechscrew: {one_line(_worded(err))}") from err
     file = file.resolve() if file is not None else None
     config.stash[_FILE] = file
     if file is not None and config.args_source == pytest.Config.ArgsSource.TESTPATHS:
@@ -130,7 +125,7 @@ class ConfigFile(pytest.File):
         try:
             project = _read(self.config, self.path)
         except _description_error() as err:
-            raise self.CollectError(f"mechscrew: {_one_line(_worded(err))}") from err
+            raise self.CollectError(f"mechscrew: {one_line(_worded(err))}") from err
         if project is None:
             return
         for entry in project.entries:
@@ -157,10 +152,10 @@ class ModelItem(pytest.Item):
         try:
             done = run(self.entry.request(self.project))
         except (MechscrewError, urdf_ext.UrdfExtError) as err:
-            raise ModelCheckError(_one_line(_worded(err))) from None
+            raise ModelCheckError(one_line(_worded(err))) from None
         warnings = [*(f"q: {item}" for item in done.outside), *done.model.warnings]
         if warnings:
-            self.add_report_section("call", "mechscrew warnings", "\n".join(_one_line(str(w)) for w in warnings))
+            self.add_report_section("call", "mechscrew warnings", "\n".join(one_line(str(w)) for w in warnings))
         if not done.result.met:
             raise ExpectationNotMetError(done.result)
 
@@ -194,7 +189,7 @@ def mechscrew_check(request: pytest.FixtureRequest) -> Checker:
     try:
         project = _read(request.config, file)
     except urdf_ext.DescriptionError as err:
-        pytest.fail(f"mechscrew: {_one_line(_worded(err))}", pytrace=False)
+        pytest.fail(f"mechscrew: {one_line(_worded(err))}", pytrace=False)
     policy = None
     if project is not None:
         policy = urdf_ext.InputPolicy(trust_xacro=project.trust_xacro, package_paths=dict(project.package_paths))

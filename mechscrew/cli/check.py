@@ -159,7 +159,7 @@ def main(args: argparse.Namespace) -> int:
     """``mechscrew check``: the exit code."""
     import urdf_ext
     from mechscrew.exceptions import MechscrewError
-    from mechscrew.io import validate
+    from mechscrew.io.text import one_line
     from mechscrew.report import check as report
     from mechscrew.report import summary
 
@@ -181,7 +181,7 @@ def main(args: argparse.Namespace) -> int:
                 raise BadInputError(problem)
             done = run_check(request(args, name, config))
         except (MechscrewError, urdf_ext.UrdfExtError) as err:
-            outcomes.append(summary.Outcome(name, error=validate.one_line(message(err))))
+            outcomes.append(summary.Outcome(name, error=one_line(message(err))))
         else:
             warn(done.model)
             outcomes.append(summary.Outcome(name, done.result))

@@ -42,6 +42,7 @@ from mechscrew.cli.console import (
 )
 from mechscrew.cli.hints import message
 from mechscrew.exceptions import MechscrewError
+from mechscrew.io.text import one_line
 
 __all__ = ["check_result", "main", "main_entry", "parser"]
 
@@ -70,12 +71,6 @@ _models = models_command.main
 _robots = robots_command.main
 
 
-def _one_line(text: str) -> str:
-    from mechscrew.io import validate
-
-    return validate.one_line(text)
-
-
 #: argparse's refusal of a value not among an option's choices.
 _INVALID_CHOICE = re.compile(r"invalid choice: '(?P<given>[^']*)' \(choose from (?P<choices>.*)\)$")
 
@@ -98,7 +93,7 @@ class _Parser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
-        self.exit(2, f"mechscrew: error: {_one_line(_with_close_choice(message))}; see {self.prog} --help\n")
+        self.exit(2, f"mechscrew: error: {one_line(_with_close_choice(message))}; see {self.prog} --help\n")
 
 
 def _version() -> str:
@@ -204,7 +199,7 @@ def _main(argv: Sequence[str] | None) -> int:
     except Exception as error:
         if not _input_error(error):
             raise
-        print(f"mechscrew: error: {_one_line(message(error))}", file=sys.stderr)
+        print(f"mechscrew: error: {one_line(message(error))}", file=sys.stderr)
         return 2
 
 

@@ -18,7 +18,7 @@ import re
 import unicodedata
 from collections.abc import Iterable
 
-__all__ = ["escape_controls", "escape_markdown", "join_lines", "plural"]
+__all__ = ["MAX_MESSAGE", "escape_controls", "escape_markdown", "join_lines", "one_line", "plural"]
 
 #: Unicode categories shown escaped: control, format (bidirectional overrides, zero
 #: width), line and paragraph separators.
@@ -51,6 +51,21 @@ def escape_controls(text: str) -> str:
     return "".join(
         _escape(c) if c != "\t" and unicodedata.category(c) in _ESCAPED else c for c in text
     )
+
+
+#: Longest message printed; the middle of a longer one (a huge name) is cut [characters].
+MAX_MESSAGE = 1000
+
+
+def one_line(text: str) -> str:
+    """``text`` with line breaks and control characters escaped (by :func:`escape_controls`, as
+    every name printed) and its middle cut when longer than :data:`MAX_MESSAGE`, so it prints as
+    one readable line."""
+    text = escape_controls(text)
+    if len(text) > MAX_MESSAGE:
+        cut = len(text) - MAX_MESSAGE + 40
+        text = f"{text[:600]} [... {cut} characters ...] {text[600 + cut:]}"
+    return text
 
 
 def join_lines(lines: Iterable[str]) -> str:

@@ -27,10 +27,10 @@ from pathlib import Path
 import numpy as np
 
 from mechscrew.exceptions import TrajectoryError
-from mechscrew.io.text import escape_controls
+from mechscrew.io.text import one_line
 
-__all__ = ["MAX_MESSAGE", "MAX_SAMPLES", "MAX_TRAJECTORY_BYTES", "MAX_VALUE", "csv_rows", "location_tol",
-           "npy_trajectory", "one_line", "regular_file", "samples", "value"]
+__all__ = ["MAX_SAMPLES", "MAX_TRAJECTORY_BYTES", "MAX_VALUE", "csv_rows", "location_tol", "npy_trajectory",
+           "regular_file", "samples", "value"]
 
 #: Most samples in one sweep (trajectory rows or ``--drive`` COUNT).
 MAX_SAMPLES = 100_000
@@ -38,20 +38,6 @@ MAX_SAMPLES = 100_000
 MAX_VALUE = 1e6
 #: Largest trajectory file read [bytes].
 MAX_TRAJECTORY_BYTES = 256 * 1024 * 1024
-
-#: Longest message printed; the middle of a longer one (a huge name) is cut [characters].
-MAX_MESSAGE = 1000
-
-
-def one_line(text: str) -> str:
-    """``text`` with line breaks and control characters escaped (by
-    :func:`~mechscrew.io.text.escape_controls`, as every name printed) and its middle cut when
-    longer than :data:`MAX_MESSAGE`, so it prints as one readable line."""
-    text = escape_controls(text)
-    if len(text) > MAX_MESSAGE:
-        cut = len(text) - MAX_MESSAGE + 40
-        text = f"{text[:600]} [... {cut} characters ...] {text[600 + cut:]}"
-    return text
 
 
 def value(number: float, source: str, what: str, fix: str = "give finite values within ±1e6 [rad or m]") -> float:
