@@ -15,7 +15,7 @@ from mechscrew.io.robots import ROBOTS, Robot
 from urdf_ext import ClosedLoopModel
 
 __all__ = ["DEFAULT_MODEL", "ROBOTS", "Robot", "bundled_models", "expand", "installed_robots", "load", "models_dir",
-           "resolve", "robots_dir"]
+           "robots_dir"]
 
 DEFAULT_MODEL = "slider_crank_rrrp"
 _SUFFIXES = (".urdf", ".urdf.xacro", ".xacro")
@@ -83,20 +83,6 @@ def expand(pattern: str, root: Path | None = None) -> list[str]:
     return _glob.matches(pattern, base)
 
 
-def resolve(name: str) -> tuple[Path, bool | None]:
-    """File of a model given as a path, a bundled model name or an example-robot-data robot.
-
-    Returns:
-        The file, and whether it is a robot that example-robot-data loads with a
-        free-flyer root (``None`` for files and bundled models: the file decides).
-
-    Raises:
-        ModelNotFoundError: Nothing of that name (with the closest names), or a folder.
-    """
-    path, floating, _ = _resolve(name)
-    return path, floating
-
-
 def _dialect(name: str) -> Path | None:
     """A bundled dialect example by the name ``mechscrew models`` lists (``dialects/FILE``), if it is one."""
     parts = Path(name).parts
@@ -107,7 +93,16 @@ def _dialect(name: str) -> Path | None:
 
 
 def _resolve(name: str) -> tuple[Path, bool | None, str]:
-    """``resolve``, and the name the file is shown by: the path as given, ``model:NAME`` or ``robot:NAME``."""
+    """File of a model given as a path, a bundled model name or an example-robot-data robot.
+
+    Returns:
+        The file; whether it is a robot that example-robot-data loads with a free-flyer root
+        (``None`` for files and bundled models: the file decides); the name the file is shown
+        by: the path as given, ``model:NAME`` or ``robot:NAME``.
+
+    Raises:
+        ModelNotFoundError: Nothing of that name (with the closest names), or a folder.
+    """
     path = Path(name)
     if path.is_dir():
         files = sorted(p.name for p in path.iterdir() if p.name.endswith(_READ) and p.is_file())
