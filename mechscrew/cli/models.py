@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import tomllib
 from pathlib import Path
 
 __all__ = ["add", "main", "rows"]
@@ -27,6 +26,8 @@ def add(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def _descriptions(folder: Path) -> dict[str, str]:
+    import tomllib  # only when the models are listed: not on every command's start
+
     try:
         table = tomllib.loads((folder / INDEX).read_text(encoding="utf-8"))
     except (OSError, tomllib.TOMLDecodeError):
