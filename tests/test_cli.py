@@ -15,7 +15,8 @@ from pathlib import Path
 import pytest
 
 from mechscrew import installed_robots
-from mechscrew.cli.main import _parser, main
+from mechscrew.cli.main import main
+from mechscrew.cli.main import parser as _parser
 from mechscrew.report import schemas
 
 from .conftest import MODELS, ROOT

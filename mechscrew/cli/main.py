@@ -54,21 +54,11 @@ _EXIT_CODES = """exit codes:
   2    bad input: one line on stderr naming the file, element and fix
   141  standard output closed before the end (| head): stopped quietly"""
 
-#: The subcommands, in the order of the help.
-_COMMANDS = (check_command, view_command, sweep_command, sample_command, map_command, suggest_command,
-             assemble_command, export_command, models_command, robots_command)
-
-# Each subcommand's run; module names, so that a test may replace one.
-_check = check_command.main
-_view = view_command.main
-_sweep = sweep_command.main
-_sample = sample_command.main
-_map = map_command.main
-_suggest = suggest_command.main
-_export = export_command.main
-_assemble = assemble_command.main
-_models = models_command.main
-_robots = robots_command.main
+#: The subcommands by name, in the order of the help: each module's ``add`` makes its parser,
+#: its ``main`` runs it.
+_COMMANDS = {"check": check_command, "view": view_command, "sweep": sweep_command, "sample": sample_command,
+             "map": map_command, "suggest": suggest_command, "assemble": assemble_command,
+             "export": export_command, "models": models_command, "robots": robots_command}
 
 
 #: argparse's refusal of a value not among an option's choices.
@@ -125,12 +115,9 @@ def parser() -> argparse.ArgumentParser:
     )
     top.add_argument("--version", action=_Version, nargs=0, help="print the version and exit")
     sub = top.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for command in _COMMANDS:
+    for command in _COMMANDS.values():
         command.add(sub)
     return top
-
-
-_parser = parser
 
 
 def _subparser(top: argparse.ArgumentParser, command: str | None) -> argparse.ArgumentParser | None:
@@ -190,12 +177,9 @@ def _input_error(error: Exception) -> bool:
 
 def _main(argv: Sequence[str] | None) -> int:
     args = _parse(argv)
-    runs: dict[str, Callable[[argparse.Namespace], int]] = {
-        "check": _check, "view": _view, "sweep": _sweep, "sample": _sample, "map": _map, "suggest": _suggest,
-        "export": _export, "models": _models, "robots": _robots, "assemble": _assemble,
-    }
     try:
-        return runs[args.command](args)
+        run: Callable[[argparse.Namespace], int] = _COMMANDS[args.command].main
+        return run(args)
     except Exception as error:
         if not _input_error(error):
             raise
