@@ -23,7 +23,7 @@ from contextlib import suppress
 from functools import lru_cache
 from pathlib import Path
 
-__all__ = ["Naming", "scrub", "shown"]
+__all__ = ["Naming", "scrub"]
 
 #: At most this many paths and folders are remembered by one :class:`Naming`.
 _MAX_ALIASES = 256
@@ -162,10 +162,3 @@ def _compiled(rows: tuple[tuple[str, str, bool], ...]) -> tuple[re.Pattern[str],
     # Nor after "<": a closing tag (</code>) is no path, whatever the working folder is called.
     pattern = re.compile(rf"(?<!{_PATH_CHAR})(?<!<)({alternatives})((?:/{_PATH_CHAR}*)?)(?![\w+~@%=/-])(?!\.\w)")
     return pattern, exact, folders
-
-
-def shown(path: str | Path, given: str | None = None, naming: Naming | None = None) -> str:
-    """The name of the file ``path`` in messages: ``given`` when the user wrote a path, else its scrubbed form."""
-    if given is not None:
-        return given
-    return scrub(str(path), naming)
