@@ -40,3 +40,23 @@ def test_star_import_gives_every_public_name() -> None:
     names: dict[str, object] = {}
     exec("from mechscrew import *", names)  # noqa: S102
     assert set(mechscrew.__all__) <= set(names)
+
+
+def test_the_typed_imports_the_lazy_table_and_all_name_the_same_objects() -> None:
+    """The three lists of ``mechscrew/__init__.py`` (imports for type checkers, the lazy table,
+    ``__all__``) cannot be derived from one another at no cost: they are held equal here."""
+    import ast
+    import importlib
+    from pathlib import Path
+
+    tree = ast.parse(Path(mechscrew.__file__).read_text(encoding="utf-8"))
+    block = next(node for node in tree.body if isinstance(node, ast.If))
+    typed = set()
+    for node in block.body:
+        if isinstance(node, ast.ImportFrom) and node.module is not None:
+            for alias in node.names:
+                name = alias.asname or alias.name
+                assert getattr(mechscrew, name) is getattr(importlib.import_module(node.module), alias.name), name
+                typed.add(name)
+    assert typed | {"map"} == set(mechscrew._LAZY)
+    assert sorted(mechscrew.__all__) == sorted(set(mechscrew._LAZY) - {"map"})
