@@ -29,14 +29,9 @@ from mechscrew.davies.graph import CouplingGraph, contracted
 from mechscrew.davies.idle import IdleSearch
 from mechscrew.davies.network import motion_stack
 from mechscrew.davies.rank import gram_ratio, rank_values, singular_values
+from mechscrew.utils import OUT_OF_PLANE, TRANSLATION
 
 __all__ = ["Layout", "Screen"]
-
-#: A new twist whose rotation is below this is a translation (its column is made unit) [-].
-_TRANSLATION = 1e-12
-
-#: A new freedom leaves the plane of a planar screen when its off-plane part exceeds this fraction of its size.
-_OFF_PLANE = 1e-7
 
 
 @dataclass(frozen=True)
@@ -92,7 +87,7 @@ class Screen:
 
     def __init__(self, pipeline: Pipeline, q: np.ndarray) -> None:
         self.pipeline = pipeline
-        self.order, self.tol = pipeline.order, pipeline.tol
+        self.order, self.tol = pipeline.order, pipeline.thresholds
         self.decomposition = pipeline.decomposition
         self.twists = pipeline.scaled(kinematics.screws(pipeline.model, q))[0]  # (λ, F)
         self._values = [self._block_values(k, self.twists[None, :, b.freedoms], pipeline.freedom_edge[b.freedoms],
@@ -145,12 +140,12 @@ class Screen:
         out = np.array(world, dtype=float)
         out[3:] += np.cross(out[:3].T, p.centre).T
         out[3:] /= p.length
-        out[:, np.linalg.norm(world[:3], axis=0) < _TRANSLATION] *= p.length
+        out[:, np.linalg.norm(world[:3], axis=0) < TRANSLATION] *= p.length
         if p.basis is None:
             return out
         normal = p.basis[0, :3]
         off = np.linalg.norm(out[:3] - np.outer(normal, normal @ out[:3]), axis=0) + np.abs(normal @ out[3:])
-        if np.any(off > _OFF_PLANE * np.linalg.norm(out, axis=0)):
+        if np.any(off > OUT_OF_PLANE * np.linalg.norm(out, axis=0)):
             return None
         return p.basis @ out
 
