@@ -39,14 +39,7 @@ def crossings(xy: np.ndarray, pairs: Sequence[tuple[int, int]]) -> int:
     p, r = xy[ends[:, 0]], xy[ends[:, 1]] - xy[ends[:, 0]]
     i, j = np.triu_indices(len(unique), k=1)
     shared = ((ends[i, 0, None] == ends[j]) | (ends[i, 1, None] == ends[j])).any(axis=1)
-    denominator = r[i, 0] * r[j, 1] - r[i, 1] * r[j, 0]
-    gap = p[j] - p[i]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (gap[:, 0] * r[j, 1] - gap[:, 1] * r[j, 0]) / denominator
-        u = (gap[:, 0] * r[i, 1] - gap[:, 1] * r[i, 0]) / denominator
-    eps = 1e-9
-    cross = (np.abs(denominator) > 1e-12) & (t > eps) & (t < 1 - eps) & (u > eps) & (u < 1 - eps) & ~shared
-    return int(np.count_nonzero(cross))
+    return int(np.count_nonzero(_segments_cross(p[i], r[i], p[j], r[j]) & ~shared))
 
 
 def _normalised(xy: np.ndarray, pairs: Sequence[tuple[int, int]]) -> np.ndarray:
