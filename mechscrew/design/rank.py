@@ -22,6 +22,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from mechscrew.design.rewrite import FREEDOMS, Change
+from mechscrew.io.text import plural
 
 __all__ = ["RARITY", "Standing", "constraints", "reason", "sort_key", "standing"]
 
@@ -122,17 +123,13 @@ def sort_key(changes: Sequence[Change], histogram: Sequence[int], now: Mapping[s
             tuple(c.joint for c in changes))
 
 
-def _plural(n: int, word: str) -> str:
-    return f"{n} {word}" + ("" if n == 1 else "s")
-
-
 def reason(this: Standing, previous: Standing | None, place: int) -> str:
     """Why a set stands where it does: what it keeps and changes, and, after the first, the first
     criterion on which it gives way to the one before it (number ``place − 1``)."""
-    kept = "keeps every support" if not this.removed else f"removes {_plural(this.removed, 'support')}"
-    text = f"{kept}; changes {_plural(this.joints, 'joint')}, releasing {_plural(this.added, 'constraint')}"
+    kept = "keeps every support" if not this.removed else f"removes {plural(this.removed, 'support')}"
+    text = f"{kept}; changes {plural(this.joints, 'joint')}, releasing {plural(this.added, 'constraint')}"
     if len(this.held) > 1 and this.held[0] > this.held[1]:
-        text += f"; {this.strongest} holds the most ({_plural(this.held[0], 'constraint')}), the others less"
+        text += f"; {this.strongest} holds the most ({plural(this.held[0], 'constraint')}), the others less"
     if this.pairs:
         text += f"; new pairs: {this.pairs}"
     if previous is None:

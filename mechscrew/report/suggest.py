@@ -58,14 +58,10 @@ def _fmt(v: tuple[float, float, float] | None) -> str:
 def _describe(c: Change) -> str:
     where = f" at {_fmt(c.point)}"
     if c.after == "removed":
-        return f"{c.joint}: remove this {c.before} support{where} ({_count(c.added_freedoms, 'constraint')} released)"
+        return f"{c.joint}: remove this {c.before} support{where} ({plural(c.added_freedoms, 'constraint')} released)"
     axis = f", axis {_fmt(c.axis)}" if c.after not in ("spherical",) and c.axis is not None else ""
     axis2 = f", second axis {_fmt(c.axis2)}" if c.axis2 is not None else ""
-    return f"{c.joint}: {c.before} → {c.after}{axis}{axis2}{where} (+{_count(c.added_freedoms, 'freedom')})"
-
-
-def _count(n: int, word: str) -> str:
-    return f"{n} {word}" + ("" if n == 1 else "s")
+    return f"{c.joint}: {c.before} → {c.after}{axis}{axis2}{where} (+{plural(c.added_freedoms, 'freedom')})"
 
 
 def _headline(s: Suggestion, before: Any) -> str:
@@ -73,10 +69,10 @@ def _headline(s: Suggestion, before: Any) -> str:
     b, a = before.local.counts, s.after.local.counts
     removed = sum(ch.after == "removed" for ch in s.changes)
     changed = len(s.changes) - removed
-    what = ", ".join(part for part in (f"{_count(changed, 'joint')} changed" if changed else "",
-                                       f"{_count(removed, 'support')} removed" if removed else "") if part)
+    what = ", ".join(part for part in (f"{plural(changed, 'joint')} changed" if changed else "",
+                                       f"{plural(removed, 'support')} removed" if removed else "") if part)
     return (f"{what}: F {b.gross_freedom} → {a.gross_freedom}, C {b.gross_constraint} → {a.gross_constraint} "
-            f"({_count(b.gross_constraint - a.gross_constraint, 'constraint')} released)")
+            f"({plural(b.gross_constraint - a.gross_constraint, 'constraint')} released)")
 
 
 def _table(before: Any, after: Any) -> list[str]:
