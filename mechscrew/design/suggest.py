@@ -117,37 +117,16 @@ class Suggestions:
     free_joints: tuple[str, ...] = ()
 
 
-def _rot(a: np.ndarray, p: np.ndarray) -> np.ndarray:
-    return np.concatenate([a, np.cross(p, a)])
-
-
-def _tra(d: np.ndarray) -> np.ndarray:
-    return np.concatenate([np.zeros(3), d])
-
-
 def _freedoms(kind: str, point: np.ndarray, axis: np.ndarray | None, axis2: np.ndarray | None) -> np.ndarray:
-    """(6, f) world twists [ω; v] of a pair."""
-    eye = np.eye(3)
+    """(6, f) world twists [ω; v] of a pair centred at ``point`` [m]: its freedoms
+    (:func:`urdf_ext.local_freedoms`) with each rotation's line moved to ``point`` (v = point × ω)."""
     if kind == "removed":
         return np.eye(6)
     assert axis is not None
-    cols = {
-        "revolute": [_rot(axis, point)],
-        "prismatic": [_tra(axis)],
-        "cylindrical": [_rot(axis, point), _tra(axis)],
-        "universal": [_rot(axis, point), _rot(axis2 if axis2 is not None else axis, point)],
-        "spherical": [_rot(e, point) for e in eye],
-        "planar": [_rot(axis, point), *(_tra(d) for d in _perpendicular(axis))],
-        "sphere_cylinder": [*(_rot(e, point) for e in eye), _tra(axis)],
-        "point_contact": [*(_rot(e, point) for e in eye), *(_tra(d) for d in _perpendicular(axis))],
-    }[kind]
-    return np.stack(cols, axis=1)
-
-
-def _perpendicular(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    helper = np.eye(3)[int(np.argmin(np.abs(a)))]
-    u = unit(np.cross(a, helper))
-    return u, np.cross(a, u)
+    twists = urdf_ext.local_freedoms(kind, axis, axis2 if axis2 is not None else axis)
+    turning = np.linalg.norm(twists[:3], axis=0) > 0
+    twists[3:, turning] = np.cross(point, twists[:3, turning].T).T
+    return twists
 
 
 def _directions(result: PoseResult, joint: str) -> list[np.ndarray]:
