@@ -35,9 +35,8 @@ _WORDS = {"sphere_cylinder": "sphere in a cylinder", "point_contact": "point con
 
 
 def constraints(kind: str, order: int) -> int:
-    """Constraints a joint of ``kind`` imposes at λ = ``order`` (a removed support none)."""
-    if kind == "removed":
-        return 0
+    """Constraints a joint of ``kind`` imposes at λ = ``order`` (a removed support, with all six
+    freedoms in :data:`~mechscrew.design.rewrite.FREEDOMS`, none)."""
     return max(0, order - FREEDOMS.get(kind, order))
 
 
