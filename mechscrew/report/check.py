@@ -18,13 +18,23 @@ from mechscrew.report.legend import legend_lines
 from mechscrew.report.opening import opening
 from mechscrew.utils import ROUNDING
 
-__all__ = ["SCHEMA", "actuation_line", "describe_axis", "describe_idle", "singular_differences", "singular_line",
-           "to_dict", "to_json", "to_markdown", "to_text", "verdict"]
+__all__ = ["SCHEMA", "TABLE", "actuation_line", "describe_axis", "describe_idle", "singular_differences",
+           "singular_line", "to_dict", "to_json", "to_markdown", "to_text", "verdict"]
 
 #: A screw axis' pitch below this [m/rad] is not printed (a pure rotation).
 _NO_PITCH = 1e-9
 
 SCHEMA = "mechscrew.report/1"
+
+
+#: The table of counts: each row's label and its report field (:func:`to_dict`).
+TABLE: tuple[tuple[str, str], ...] = (
+    ("λ", "lambda"), ("links n", "links"), ("joints j", "joints"), ("loops l", "loops"),
+    ("gross freedom F", "gross_freedom"), ("gross constraint C", "gross_constraint"),
+    ("Grübler M", "gruebler_mobility"), ("motion rank m", "motion_rank"), ("action rank a", "action_rank"),
+    ("net freedom F_N", "net_freedom"), ("redundant C_N", "redundant_constraints"), ("idle", "idle"),
+    ("mobility", "mobility"),
+)
 
 
 def _counts(counts: Counts) -> dict[str, int]:
@@ -381,13 +391,8 @@ def _body(analysis: Analysis, markdown: bool, verbose: bool = False, explain: bo
     if analysis.base != "fixed":
         lines.append(_shown(f"Base: {analysis.base}", markdown))
     lines.append("")
-    rows = [
-        ("λ", c.order), ("links n", c.links), ("joints j", c.joints), ("loops l", c.loops),
-        ("gross freedom F", c.gross_freedom), ("gross constraint C", c.gross_constraint),
-        ("Grübler M", c.gruebler_mobility), ("motion rank m", c.motion_rank), ("action rank a", c.action_rank),
-        ("net freedom F_N", c.net_freedom), ("redundant C_N", c.redundant_constraints),
-        ("idle", c.idle), ("mobility", c.mobility),
-    ]
+    fields = _counts(c)
+    rows = [(label, fields[key]) for label, key in TABLE]
     if markdown:
         lines += ["| quantity | value |", "|---|---|"] + [f"| {k} | {v} |" for k, v in rows]
     else:

@@ -52,12 +52,8 @@ if TYPE_CHECKING:
 
 __all__ = ["Page", "meshcat_bundle", "page"]
 
-_COUNTS = (
-    ("links n", "links"), ("joints j", "joints"), ("loops l", "loops"), ("gross freedom F", "gross_freedom"),
-    ("gross constraint C", "gross_constraint"), ("Grübler M", "gruebler_mobility"),
-    ("net freedom F_N", "net_freedom"), ("redundant C_N", "redundant_constraints"), ("idle", "idle"),
-    ("mobility", "mobility"),
-)
+#: The rows of the report's table of counts the page shows (λ is in the source line; no ranks).
+_COUNTS = tuple((label, key) for label, key in report.TABLE if key not in ("lambda", "motion_rank", "action_rank"))
 
 @dataclass(frozen=True)
 class Page:
