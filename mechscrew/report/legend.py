@@ -1,6 +1,6 @@
 """The legend printed under a check's table (``explain``): every symbol and term of the report in words.
 
-The same words as the README's glossary (docs/glossary.md), one line each.
+The short form of the README's glossary (its section Glossary), one line a term.
 """
 
 from __future__ import annotations
