@@ -8,7 +8,7 @@ joint or link under the pointer in 3D and selects a joint's self-stress on a cli
 each edge) for tests.
 """
 
-from mechscrew.view.labels import FONT
+from mechscrew.view.labels import EDGE_FONT, FONT, NODE_FONT
 
 __all__ = ["GLUE", "STYLE"]
 
@@ -30,8 +30,8 @@ padding:2px 6px;border-radius:3px;white-space:nowrap}#scene-tip[hidden]{display:
 .graph{display:block;height:auto;border:1px solid #ccc;background:#fff}
 .graph .edge path{fill:none;stroke:#777;stroke-width:2}.graph .edge.loop path{stroke:#f28e2b;stroke-dasharray:6 4}
 .graph text{font-family:FONT;text-anchor:middle;dominant-baseline:central;paint-order:stroke;stroke:#fff;
-stroke-width:3px;stroke-linejoin:round}.graph .edge-label{font-size:10px;fill:#444}.graph .kind{fill:#888}
-.graph .node-label{font-size:11px;fill:#111}
+stroke-width:3px;stroke-linejoin:round}.graph .edge-label{font-size:EDGE_SIZEpx;fill:#444}.graph .kind{fill:#888}
+.graph .node-label{font-size:NODE_SIZEpx;fill:#111}
 .graph .edge.carry path{stroke:#e15759;stroke-width:4}.graph .edge.relief path{stroke:#b00020;stroke-width:6}
 .graph .node circle{fill:#4e79a7}.graph .node.ground rect{fill:#333}
 .graph .block{fill:#eef2f7;stroke:#d5dde8}.graph .idle{fill:none;stroke:#2ca02c;stroke-width:2;stroke-dasharray:4 3}
@@ -39,7 +39,7 @@ stroke-width:3px;stroke-linejoin:round}.graph .edge-label{font-size:10px;fill:#4
 .sweep{display:block;width:100%;height:auto;border:1px solid #ccc;background:#fff}
 .sweep .sample{cursor:pointer}.sweep .sample.selected use,.sweep .sample.selected path{fill:#e15759!important;
 stroke:#e15759!important}button{font:inherit;margin:4px 0}
-""".replace("FONT", FONT)
+""".replace("FONT", FONT).replace("EDGE_SIZE", f"{EDGE_FONT:g}").replace("NODE_SIZE", f"{NODE_FONT:g}")
 
 GLUE = r"""
 (function () {

@@ -30,7 +30,7 @@ import numpy as np
 from mechscrew.davies.graph import coupling_graph
 from mechscrew.davies.result import PoseResult
 from mechscrew.utils import ground_node
-from mechscrew.view.labels import Box, Label, place, text_width
+from mechscrew.view.labels import EDGE_FONT, NODE_FONT, Box, Label, place, text_width
 from mechscrew.view.layout import positions
 
 if TYPE_CHECKING:
@@ -45,8 +45,8 @@ LETTERS = {
     "sphere_cylinder": "SC", "point_contact": "PC",
 }
 _PAD, _HULL, _BEND = 8.0, 26.0, 22.0
-#: Font sizes of node and edge labels [px], and a line's height [em].
-_NODE_FONT, _EDGE_FONT, _LINE = 11.0, 10.0, 1.3
+#: A line's height [em].
+_LINE = 1.3
 #: Median edge length to start from [px]; times the layout is spread (×1.2) to free the labels.
 _EDGE_PX, _SPREADS = 90.0, 30
 #: Least scale a graph is shown at to fit its column (below it, the column scrolls) [-].
@@ -150,7 +150,7 @@ def _labels(xy: np.ndarray, pairs: list[tuple[int, int]], orders: list[int], nod
     out = []
     for (x, y), text in zip(xy, node_texts, strict=True):
         lines = _lines(text)
-        w, h = max(text_width(line, _NODE_FONT) for line in lines), _NODE_FONT * _LINE * len(lines)
+        w, h = max(text_width(line, NODE_FONT) for line in lines), NODE_FONT * _LINE * len(lines)
         dx, dy = 10 + w / 2, 10 + h / 2
         places = [(x, y - dy), (x, y + dy), (x + dx, y), (x - dx, y), (x + dx, y - dy), (x - dx, y - dy),
                   (x + dx, y + dy), (x - dx, y + dy)]
@@ -160,7 +160,7 @@ def _labels(xy: np.ndarray, pairs: list[tuple[int, int]], orders: list[int], nod
     for (a, b), order, text in zip(pairs, orders, edge_texts, strict=True):
         p, q = xy[a], xy[b]
         c, normal = _curve(p, q, order)
-        w, h = text_width(text, _EDGE_FONT), _EDGE_FONT * _LINE
+        w, h = text_width(text, EDGE_FONT), EDGE_FONT * _LINE
         along = [_on_curve(p, c, q, t) for t in _ALONG]
         along += [_on_curve(p, c, q, t) + side * (h / 2 + 3) * normal for t in _ALONG for side in (1, -1)]
         out.append(Label(text, w, h, np.array(along)))

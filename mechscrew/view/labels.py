@@ -15,10 +15,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["FONT", "Box", "Label", "overlapping", "place", "text_width"]
+__all__ = ["EDGE_FONT", "FONT", "NODE_FONT", "Box", "Label", "overlapping", "place", "text_width"]
 
 #: The labels' font (CSS ``font-family``): DejaVu Sans, whose widths :func:`text_width` knows.
 FONT = "'DejaVu Sans', Verdana, sans-serif"
+#: Font sizes of a link's label and of a joint's label [px] (the page's style sheet sets the same).
+NODE_FONT, EDGE_FONT = 11.0, 10.0
 
 #: DejaVu Sans advance widths of the printable ASCII characters (space to ``~``) [em].
 _WIDTHS = (
