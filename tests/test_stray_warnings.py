@@ -43,11 +43,11 @@ def test_a_numerical_warning_is_one_line_of_mechscrews(monkeypatch: pytest.Monke
     now it is one 'mechscrew: warning:' line before the result, and none with an error line."""
     import numpy as np
 
-    from mechscrew.cli import main as cli
+    from mechscrew.cli import check as check_command
 
     from .conftest import MODELS
 
-    real = cli._check
+    real = check_command.main
 
     def noisy(args: object) -> int:
         with warnings.catch_warnings():
@@ -55,7 +55,7 @@ def test_a_numerical_warning_is_one_line_of_mechscrews(monkeypatch: pytest.Monke
             np.log(np.zeros(1))  # divide by zero encountered in log
         return real(args)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(cli, "_check", noisy)
+    monkeypatch.setattr(check_command, "main", noisy)  # what the command line runs for check
     assert main(["check", str(MODELS / "four_bar.urdf")]) == 0
     captured = capsys.readouterr()
     (line,) = captured.err.splitlines()
