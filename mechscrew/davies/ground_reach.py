@@ -45,24 +45,12 @@ class GroundReach:
         #: The links jointed to each link on a loop (across joints that are no bridges).
         self.ring: list[list[int]] = [[self._other(e, v) for e in self.around[v] if not self.bridge[e]]
                                       for v in range(n)]
-        # Two-edge-connected components, and the tree they form, rooted at the ground's.
-        self.component = np.full(n, -1, dtype=int)
-        count = 0
-        for start in range(n):
-            if self.component[start] >= 0:
-                continue
-            self.component[start] = count
-            stack = [start]
-            while stack:
-                v = stack.pop()
-                for e in self.around[v]:
-                    if self.bridge[e]:
-                        continue
-                    w = self._other(e, v)
-                    if self.component[w] < 0:
-                        self.component[w] = count
-                        stack.append(w)
-            count += 1
+        # Two-edge-connected components (numbered in the order of their smallest link), and the
+        # tree they form, rooted at the ground's.
+        loop = self.connects & ~self.bridge
+        roots, self.component = np.unique(components(n, self.edges[loop, 0], self.edges[loop, 1]),
+                                          return_inverse=True)
+        count = roots.size
         ground = ground_node()
         #: The link of each component where it hangs from its parent component (the ground for its own);
         #: -1 for components that do not reach the ground at all.
