@@ -15,7 +15,7 @@ import numpy as np
 
 from mechscrew.utils import ROUNDING, TINY, cross
 
-__all__ = ["ball_centres", "coaxial", "common_rotations", "intersection_matrix"]
+__all__ = ["ball_centres", "coaxial", "common_rotations", "independent_axes", "intersection_matrix"]
 
 #: Three unit rotation axes span space when the determinant of their directions exceeds this [-].
 _SPANS = 1e-6
@@ -74,6 +74,22 @@ def coaxial(units: np.ndarray, norms: np.ndarray, index: np.ndarray, rank_tol: f
     return out
 
 
+def _ball_axes(twists: np.ndarray, spans: np.ndarray) -> np.ndarray:
+    """(N, J, 3, 3) the rotation axes of each of J ball joints (spans (J, 3)), by column."""
+    return np.moveaxis(twists[:, :3][:, :, spans], 1, 2)
+
+
+def _spanning(omega: np.ndarray) -> np.ndarray:
+    """(N, J) whether each ball joint's three axes (N, J, 3, 3) are independent (|det ω| > 0)."""
+    return np.abs(np.sum(omega[..., 0] * cross(omega[..., 1], omega[..., 2]), axis=-1)) > _SPANS
+
+
+def independent_axes(twists: np.ndarray, spans: np.ndarray) -> np.ndarray:
+    """(N, J) whether each ball joint's three axes are independent, as :func:`ball_centres`
+    decides it, without the centres."""
+    return _spanning(_ball_axes(twists, spans))
+
+
 def ball_centres(twists: np.ndarray, spans: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Centre (N, J, 3) of each of J ball joints (lengths scaled), from its three twists, and
     whether its three axes are independent there (N, J) (a ball folded from three revolutes may
@@ -83,10 +99,10 @@ def ball_centres(twists: np.ndarray, spans: np.ndarray) -> tuple[np.ndarray, np.
         twists: (N, λ, F) scaled twists.
         spans: (J, 3) the freedoms of each ball joint.
     """
-    omega = np.moveaxis(twists[:, :3][:, :, spans], 1, 2)  # (N, J, 3, 3): axes through the centre, by column
+    omega = _ball_axes(twists, spans)  # (N, J, 3, 3): axes through the centre, by column
     v = np.moveaxis(twists[:, 3:][:, :, spans], 1, 2)
     axes = [omega[..., i] for i in range(3)]
-    valid = np.abs(np.sum(axes[0] * cross(axes[1], axes[2]), axis=-1)) > _SPANS  # |det ω| > 0
+    valid = _spanning(omega)
     # The centre is where two of the axis lines meet (v_i = c × ω_i); take the pair of axes
     # farthest from parallel, so a ball folded from revolutes near gimbal lock still works.
     crosses = np.stack([cross(axes[i], axes[j]) for i, j in ((0, 1), (0, 2), (1, 2))], axis=2)  # (N, J, 3, 3)

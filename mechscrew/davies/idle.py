@@ -41,11 +41,17 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from mechscrew.davies.common_motion import ball_centres, coaxial, common_rotations, intersection_matrix
+from mechscrew.davies.common_motion import (
+    ball_centres,
+    coaxial,
+    common_rotations,
+    independent_axes,
+    intersection_matrix,
+)
 from mechscrew.davies.graph import CouplingGraph
 from mechscrew.davies.idle_groups import REACH, Candidate, candidate_groups
 from mechscrew.davies.spin import spin_basis
-from mechscrew.utils import DEFAULT, Tolerances, cross
+from mechscrew.utils import DEFAULT, Tolerances
 
 __all__ = ["REACH", "IdleGroup", "IdleSearch", "intersection_matrix", "spin_basis"]
 
@@ -308,7 +314,7 @@ class IdleSearch:
             # independent (centres apart: about their line; together: every rotation, capped to one),
             # so the centres are needed only for uncapped counts.
             lean = capped and self._pairs_capped and bool(np.isfinite(twists).all())
-            centres, valid_joint = (None, _independent_axes(twists, self._ball_spans)) if lean else \
+            centres, valid_joint = (None, independent_axes(twists, self._ball_spans)) if lean else \
                 ball_centres(twists, self._ball_spans)
             for balls, joints in self._ball_groups:
                 out[:, balls] = 1 if centres is None else common_rotations(centres[:, joints], tol.joint)
@@ -411,10 +417,3 @@ class IdleSearch:
         u, sigma, _ = np.linalg.svd(stacked, full_matrices=False)
         return u[:, : int(np.sum(sigma > 1e-6 * sigma[0]))]
 
-
-def _independent_axes(twists: np.ndarray, spans: np.ndarray) -> np.ndarray:
-    """(N, J) whether each ball joint's three axes are independent (|det ω| > 0), as
-    :func:`~mechscrew.davies.common_motion.ball_centres` decides it, without the centres."""
-    omega = np.moveaxis(twists[:, :3][:, :, spans], 1, 2)  # (N, J, 3, 3)
-    axes = [omega[..., i] for i in range(3)]
-    return np.abs(np.sum(axes[0] * cross(axes[1], axes[2]), axis=-1)) > 1e-6
