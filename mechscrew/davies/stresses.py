@@ -51,15 +51,19 @@ def _rref_basis(null: np.ndarray, order: np.ndarray, tol: float = UNIT_RANK) -> 
         values = basis[row, free]
         if values.size == 0 or np.max(np.abs(values)) <= tol:
             continue
-        c = free[int(np.argmax(np.abs(values)))]
-        k = len(pivots)
-        basis[:, [k, c]] = basis[:, [c, k]]
-        basis[:, k] /= basis[row, k]
-        for other in range(basis.shape[1]):
-            if other != k:
-                basis[:, other] -= basis[row, other] * basis[:, k]
+        _pivot(basis, len(pivots), int(row), free[int(np.argmax(np.abs(values)))])
         pivots.append(row)
     return basis, pivots
+
+
+def _pivot(basis: np.ndarray, k: int, row: int, c: int) -> None:
+    """One step of the reduced form, in place: column ``c`` moved to ``k``, scaled to 1 at ``row``,
+    and cleared from every other column at ``row``."""
+    basis[:, [k, c]] = basis[:, [c, k]]
+    basis[:, k] /= basis[row, k]
+    for other in range(basis.shape[1]):
+        if other != k:
+            basis[:, other] -= basis[row, other] * basis[:, k]
 
 
 def pivoted_basis(null: np.ndarray, order: Sequence[int] | np.ndarray, share: float = 0.1
@@ -87,11 +91,7 @@ def pivoted_basis(null: np.ndarray, order: Sequence[int] | np.ndarray, share: fl
                 break
         assert chosen is not None
         row, c = chosen
-        basis[:, [k, c]] = basis[:, [c, k]]
-        basis[:, k] /= basis[row, k]
-        for other in range(basis.shape[1]):
-            if other != k:
-                basis[:, other] -= basis[row, other] * basis[:, k]
+        _pivot(basis, k, row, c)
         pivots.append(row)
         k += 1
     return basis, pivots
