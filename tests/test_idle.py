@@ -129,7 +129,7 @@ def test_a_group_is_decided_on_its_own_joints(tmp_path: Path) -> None:
 def test_candidate_groups_are_linear_in_a_ring(tmp_path: Path) -> None:
     """A planar ring of revolutes: every pair of its joints lies on the same loop, but only
     pairs at most REACH tree joints apart are tried, so the groups grow linearly."""
-    from mechscrew.davies.idle import REACH
+    from mechscrew.davies.idle_groups import REACH
 
     counts = []
     for n in (40, 80):

@@ -49,11 +49,11 @@ from mechscrew.davies.common_motion import (
     intersection_matrix,
 )
 from mechscrew.davies.graph import CouplingGraph
-from mechscrew.davies.idle_groups import REACH, Candidate, candidate_groups
+from mechscrew.davies.idle_groups import Candidate, candidate_groups
 from mechscrew.davies.spin import spin_basis
 from mechscrew.utils import DEFAULT, Tolerances
 
-__all__ = ["REACH", "IdleGroup", "IdleSearch", "intersection_matrix", "spin_basis"]
+__all__ = ["IdleGroup", "IdleSearch"]
 
 #: Joints whose every motion is a translation, and joints whose every motion is a rotation
 #: about an axis through a fixed point (zero pitch): a group bounded by one of each never moves.

@@ -38,8 +38,7 @@ from mechscrew.davies.graph import CouplingGraph
 from mechscrew.davies.ground_reach import GroundReach
 from mechscrew.utils import ground_node
 
-__all__ = ["MAX_FAR_PAIRS", "MAX_PREFIXES", "MAX_TRIPLE_DEGREE", "REACH", "Candidate", "GroundReach",
-           "candidate_groups"]
+__all__ = ["MAX_FAR_PAIRS", "MAX_PREFIXES", "MAX_TRIPLE_DEGREE", "REACH", "Candidate", "candidate_groups"]
 
 #: Two one-freedom joints that bound a segment of a loop are tried up to this many tree joints apart.
 REACH = 8
