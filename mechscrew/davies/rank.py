@@ -51,13 +51,14 @@ def _exact(eigenvalues: np.ndarray, ratio: float) -> np.ndarray:
     return (eigenvalues[:, 0] >= ratio * ratio * eigenvalues[:, -1]) & (eigenvalues[:, -1] > 0.0)
 
 
-def singular_values(stack: np.ndarray, ratio: float = GRAM_RATIO) -> np.ndarray:
+def singular_values(stack: np.ndarray, ratio: float = GRAM_RATIO, gram: np.ndarray | None = None) -> np.ndarray:
     """(N, min(R, C)) singular values of an (N, R, C) stack, descending: from the Gram matrix's
-    eigenvalues where the smallest is at least ``ratio`` of the largest, by SVD elsewhere."""
+    eigenvalues where the smallest is at least ``ratio`` of the largest, by SVD elsewhere
+    (``gram``: the stack's Gram matrices (N, k, k), M Mᵀ or Mᵀ M, when already made)."""
     n, r, c = stack.shape
     if min(r, c) == 0:
         return np.zeros((n, 0))
-    eigenvalues = np.linalg.eigvalsh(_gram(stack))
+    eigenvalues = np.linalg.eigvalsh(_gram(stack) if gram is None else gram)
     sigma = np.sqrt(np.maximum(eigenvalues[:, ::-1], 0.0))
     other = ~_exact(eigenvalues, ratio)
     if other.any():

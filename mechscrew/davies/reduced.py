@@ -13,7 +13,7 @@ import numpy as np
 
 from mechscrew.davies.decompose import Block, Decomposition, decompose
 from mechscrew.davies.graph import CouplingGraph
-from mechscrew.davies.rank import BatchedRanks
+from mechscrew.davies.rank import BatchedRanks, singular_values
 from mechscrew.utils import Tolerances, cross
 
 __all__ = ["BAND", "ReducedNetwork"]
@@ -30,14 +30,10 @@ GRAM_EXACT = 0.1
 
 def _values(a: np.ndarray, gram: np.ndarray) -> np.ndarray:
     """(..., r) singular values of stacked (..., r, p) blocks of full row rank (r ≤ p), descending: from
-    the eigenvalues of their Gram matrices ``gram`` (A Aᵀ, (..., r, r)) where :data:`GRAM_EXACT` allows."""
+    the eigenvalues of their Gram matrices ``gram`` (A Aᵀ, (..., r, r)) where :data:`GRAM_EXACT` allows
+    (:func:`~mechscrew.davies.rank.singular_values` at that ratio)."""
     r, p = a.shape[-2:]
-    eigenvalues = np.linalg.eigvalsh(gram.reshape(-1, r, r))
-    sigma = np.sqrt(np.maximum(eigenvalues[:, ::-1], 0.0))
-    other = ~((eigenvalues[:, 0] >= GRAM_EXACT * GRAM_EXACT * eigenvalues[:, -1]) & (eigenvalues[:, -1] > 0.0))
-    if other.any():
-        sigma[other] = np.linalg.svd(a.reshape(-1, r, p)[other], compute_uv=False)
-    return sigma.reshape(*a.shape[:-2], r)
+    return singular_values(a.reshape(-1, r, p), GRAM_EXACT, gram.reshape(-1, r, r)).reshape(*a.shape[:-2], r)
 
 
 def _det(gram: np.ndarray) -> np.ndarray:
