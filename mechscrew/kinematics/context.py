@@ -282,6 +282,13 @@ def loop_frames(layout: ScrewLayout, table: np.ndarray) -> tuple[np.ndarray, np.
             table[:, layout.successor_slot] @ layout.successor_offset)
 
 
+def joint_centres(layout: ScrewLayout, table: np.ndarray, predecessor: np.ndarray) -> np.ndarray:
+    """(N, E, 3) a point of each joint [m]: each tree joint's origin, from the placements
+    :meth:`Context.placements` read of ``layout.placement_joints``, then ``layout.centre_joints``
+    (and the identity, last), and each loop's predecessor frame origin (``predecessor``, :func:`loop_frames`)."""
+    return np.concatenate([table[:, layout.placement_joints.size:-1, :3, 3], predecessor[:, :, :3, 3]], axis=1)
+
+
 def _size(tree: Any, data: Any, view: np.ndarray | None, layout: ScrewLayout, q_ref: np.ndarray
           ) -> tuple[float, np.ndarray]:
     """The characteristic length [m] and centre [m]: the RMS distance of the joint centres (each tree
@@ -290,7 +297,7 @@ def _size(tree: Any, data: Any, view: np.ndarray | None, layout: ScrewLayout, q_
     joints = [int(j) for j in placed] + [int(j) for j in layout.centre_joints]
     _, table = _placements(tree, data, view, q_ref[None, :], joints)
     pred, _ = loop_frames(layout, table)
-    centres = np.concatenate([table[:, placed.size:-1, :3, 3], pred[:, :, :3, 3]], axis=1)[0]
+    centres = joint_centres(layout, table, pred)[0]
     if centres.shape[0] < 1:
         return 1.0, readonly(np.zeros(3))
     centroid = centres.mean(axis=0)

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mechscrew.kinematics.context import Context, context_of, loop_frames, pin
+from mechscrew.kinematics.context import Context, context_of, joint_centres, loop_frames, pin
 from mechscrew.utils import cross, readonly
 from urdf_ext import ClosedLoopModel
 
@@ -106,8 +106,7 @@ def _stack(context: Context, qs: np.ndarray, with_centres: bool) -> JointScrews:
         omega2 = succ[:, i, :3, :3] @ layout.loop_local[i][:3, 1]
         twists[:, :3, column] = omega2
         twists[:, 3:, column] = cross(succ[:, i, :3, 3], omega2, axis=-1)
-    centres = np.concatenate([table[:, placed.size:-1, :3, 3], pred[:, :, :3, 3]], axis=1) if with_centres \
-        else np.zeros((n, 0, 3))
+    centres = joint_centres(layout, table, pred) if with_centres else np.zeros((n, 0, 3))
     return JointScrews(readonly(twists), layout.freedom_edge, layout.freedom_names, context.length, readonly(pred),
                        readonly(succ), readonly(centres))
 
