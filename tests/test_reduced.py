@@ -18,16 +18,10 @@ from mechscrew.utils import DEFAULT
 from urdf_ext.writer import to_urdfplus
 
 from .conftest import MODELS
+from .test_network import _scaled
 
 sys.path.insert(0, str(MODELS))
 from _generate import four_bar_chain, four_bar_chain_chords  # noqa: E402  (the one generator of the chain)
-
-
-def _scaled(model: urdf_ext.ClosedLoopModel, q: np.ndarray) -> tuple[kinematics.JointScrews, np.ndarray]:
-    js = kinematics.screws(model, q)
-    twists = np.array(js.twists)
-    twists[:, 3:] /= js.length
-    return js, twists
 
 
 @pytest.mark.parametrize("name", ["four_bar", "delta", "gough_stewart_6ups", "tsai_3upu", "bennett", "watt_six_bar"])
