@@ -97,19 +97,12 @@ def loop_residual(model: ClosedLoopModel, js: JointScrews) -> np.ndarray:
 
 
 def coupling_matrix(model: ClosedLoopModel) -> np.ndarray:
-    """(c, F) coupling equations ``q̇_s − ratio · q̇_p = 0`` on the freedom rates."""
-    column_of: dict[int, int] = {}
-    f = 0
-    for tj in model.tree_joints:
-        for j in tj.joints:
-            if model.tree.joints[j].nv == 1:
-                column_of[j] = f
-            f += model.tree.joints[j].nv
-    f += sum(loop.local_freedoms.shape[1] for loop in model.loops)
-    rows = np.zeros((len(model.couplings), f))
-    for r, coupling in enumerate(model.couplings):
-        rows[r, column_of[coupling.successor_joint]] += 1.0
-        rows[r, column_of[coupling.predecessor_joint]] -= coupling.ratio
+    """(c, F) coupling equations ``q̇_s − ratio · q̇_p = 0`` on the freedom rates: the context's
+    equations on the tree velocity (:attr:`LoopRows.couplings`) read at each tree freedom's column."""
+    context = context_of(model)
+    layout = context.layout
+    rows = np.zeros((len(model.couplings), layout.freedom_edge.size))
+    rows[:, :layout.tree_columns.size] = context.rows.couplings[:, layout.tree_columns]
     return rows
 
 
