@@ -60,14 +60,12 @@ class LoopRows:
     Attributes:
         projectors: Per loop, orthonormal rows on Pinocchio's ``[v; ω]`` spanning its
             constrained motions, lengths scaled by the characteristic length (``[v/L; ω]``).
-        unit: The same rows unscaled, in ``[p; θ]`` order.
         subgroup_classes: The loops of the subgroup kinds by number of constrained rows c:
-            (loops (m,), their unit rows (m, c, 6)).
+            (loops (m,), their rows unscaled (m, c, 6), in ``[p; θ]`` order).
         couplings: (K, nv) each coupling's equation on the tree velocity: successor − ratio · predecessor.
     """
 
     projectors: tuple[np.ndarray, ...]
-    unit: tuple[np.ndarray, ...]
     subgroup_classes: tuple[tuple[np.ndarray, np.ndarray], ...]
     couplings: np.ndarray
 
@@ -87,11 +85,11 @@ def _constrained_rows(loop: LoopJoint, length: float) -> np.ndarray:
 def _loop_rows(model: ClosedLoopModel, length: float) -> LoopRows:
     scale = np.diag([1 / length] * 3 + [1.0] * 3)
     projectors = tuple(_constrained_rows(loop, length) @ scale for loop in model.loops)
-    unit = tuple(_constrained_rows(loop, 1.0) for loop in model.loops)  # [v; ω] order, matching [p; θ]
+    unit = {i: _constrained_rows(loop, 1.0) for i, loop in enumerate(model.loops)  # [v; ω] order, matching [p; θ]
+            if loop.kind in SUBGROUP}
     classes: dict[int, list[int]] = {}
-    for i, loop in enumerate(model.loops):
-        if loop.kind in SUBGROUP:
-            classes.setdefault(unit[i].shape[0], []).append(i)
+    for i, rows in unit.items():
+        classes.setdefault(rows.shape[0], []).append(i)
     subgroup = tuple((readonly(np.array(loops, dtype=int), int), readonly(np.stack([unit[i] for i in loops])))
                      for loops in classes.values())
     tree = model.tree
@@ -99,7 +97,7 @@ def _loop_rows(model: ClosedLoopModel, length: float) -> LoopRows:
     for k, coupling in enumerate(model.couplings):
         couplings[k, tree.joints[coupling.successor_joint].idx_v] = 1.0
         couplings[k, tree.joints[coupling.predecessor_joint].idx_v] -= coupling.ratio
-    return LoopRows(projectors, unit, subgroup, readonly(couplings))
+    return LoopRows(projectors, subgroup, readonly(couplings))
 
 
 @dataclass(frozen=True, eq=False)
