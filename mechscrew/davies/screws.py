@@ -18,7 +18,6 @@ __all__ = [
     "reciprocal_basis",
     "reciprocity",
     "screw_axis",
-    "scale_twists",
 ]
 
 _P6 = np.block([[np.zeros((3, 3)), np.eye(3)], [np.eye(3), np.zeros((3, 3))]])
@@ -28,13 +27,6 @@ _P3 = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
 def reciprocity(order: int) -> np.ndarray:
     """Matrix P with ``twistᵀ P wrench`` the reciprocal product (λ = 6 or 3)."""
     return _P6 if order == 6 else _P3
-
-
-def scale_twists(twists: np.ndarray, length: float) -> np.ndarray:
-    """Divide the linear rows of spatial twists (6, ...) by a characteristic length [m]."""
-    out = np.array(twists, dtype=float, copy=True)
-    out[3:] /= length
-    return out
 
 
 def reciprocal_basis(twists: np.ndarray, order: int, rank_threshold: float = UNIT_RANK) -> np.ndarray:
