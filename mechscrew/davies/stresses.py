@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from mechscrew.davies.decompose import Decomposition
+from mechscrew.davies.decompose import Block, Decomposition
 from mechscrew.davies.graph import CouplingGraph
 from mechscrew.davies.network import ActionNetwork
 from mechscrew.davies.rank import null_space
@@ -150,14 +150,14 @@ def _point(p: np.ndarray) -> tuple[float, float, float]:
     return tuple(0.0 if abs(float(x)) < ROUNDING else round(float(x), 12) for x in p)  # type: ignore[return-value]
 
 
-def _localised(graph: CouplingGraph, block: object, matrix: np.ndarray, cols: np.ndarray, owners: np.ndarray,
+def _localised(graph: CouplingGraph, block: Block, matrix: np.ndarray, cols: np.ndarray, owners: np.ndarray,
                stresses: np.ndarray, search: np.ndarray) -> list[np.ndarray]:
     """A basis of a block's self-stresses, localised: states carried by the joints of one loop
     first (fewest joints first), each group in reduced form (one state per joint constraint
     direction, relieved at its own pivot), then the rest of the space, reduced in turn."""
     c_n = stresses.shape[1]
     candidates: list[tuple[int, np.ndarray]] = []
-    for loop in getattr(block, "loops", ()):
+    for loop in block.loops:
         edges = np.flatnonzero(graph.circuit[loop] != 0)
         local = np.flatnonzero(np.isin(owners[cols], edges))
         if local.size == 0 or local.size == cols.size:
