@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from mechscrew.davies.decompose import Decomposition
+from mechscrew.davies.decompose import Block, Decomposition
 from mechscrew.davies.graph import CouplingGraph
 from mechscrew.davies.network import ActionNetwork
 from mechscrew.davies.rank import null_space
@@ -51,15 +51,19 @@ def _rref_basis(null: np.ndarray, order: np.ndarray, tol: float = UNIT_RANK) -> 
         values = basis[row, free]
         if values.size == 0 or np.max(np.abs(values)) <= tol:
             continue
-        c = free[int(np.argmax(np.abs(values)))]
-        k = len(pivots)
-        basis[:, [k, c]] = basis[:, [c, k]]
-        basis[:, k] /= basis[row, k]
-        for other in range(basis.shape[1]):
-            if other != k:
-                basis[:, other] -= basis[row, other] * basis[:, k]
+        _pivot(basis, len(pivots), int(row), free[int(np.argmax(np.abs(values)))])
         pivots.append(row)
     return basis, pivots
+
+
+def _pivot(basis: np.ndarray, k: int, row: int, c: int) -> None:
+    """One step of the reduced form, in place: column ``c`` moved to ``k``, scaled to 1 at ``row``,
+    and cleared from every other column at ``row``."""
+    basis[:, [k, c]] = basis[:, [c, k]]
+    basis[:, k] /= basis[row, k]
+    for other in range(basis.shape[1]):
+        if other != k:
+            basis[:, other] -= basis[row, other] * basis[:, k]
 
 
 def pivoted_basis(null: np.ndarray, order: Sequence[int] | np.ndarray, share: float = 0.1
@@ -87,11 +91,7 @@ def pivoted_basis(null: np.ndarray, order: Sequence[int] | np.ndarray, share: fl
                 break
         assert chosen is not None
         row, c = chosen
-        basis[:, [k, c]] = basis[:, [c, k]]
-        basis[:, k] /= basis[row, k]
-        for other in range(basis.shape[1]):
-            if other != k:
-                basis[:, other] -= basis[row, other] * basis[:, k]
+        _pivot(basis, k, row, c)
         pivots.append(row)
         k += 1
     return basis, pivots
@@ -150,14 +150,14 @@ def _point(p: np.ndarray) -> tuple[float, float, float]:
     return tuple(0.0 if abs(float(x)) < ROUNDING else round(float(x), 12) for x in p)  # type: ignore[return-value]
 
 
-def _localised(graph: CouplingGraph, block: object, matrix: np.ndarray, cols: np.ndarray, owners: np.ndarray,
+def _localised(graph: CouplingGraph, block: Block, matrix: np.ndarray, cols: np.ndarray, owners: np.ndarray,
                stresses: np.ndarray, search: np.ndarray) -> list[np.ndarray]:
     """A basis of a block's self-stresses, localised: states carried by the joints of one loop
     first (fewest joints first), each group in reduced form (one state per joint constraint
     direction, relieved at its own pivot), then the rest of the space, reduced in turn."""
     c_n = stresses.shape[1]
     candidates: list[tuple[int, np.ndarray]] = []
-    for loop in getattr(block, "loops", ()):
+    for loop in block.loops:
         edges = np.flatnonzero(graph.circuit[loop] != 0)
         local = np.flatnonzero(np.isin(owners[cols], edges))
         if local.size == 0 or local.size == cols.size:

@@ -60,14 +60,12 @@ class LoopRows:
     Attributes:
         projectors: Per loop, orthonormal rows on Pinocchio's ``[v; ω]`` spanning its
             constrained motions, lengths scaled by the characteristic length (``[v/L; ω]``).
-        unit: The same rows unscaled, in ``[p; θ]`` order.
         subgroup_classes: The loops of the subgroup kinds by number of constrained rows c:
-            (loops (m,), their unit rows (m, c, 6)).
+            (loops (m,), their rows unscaled (m, c, 6), in ``[p; θ]`` order).
         couplings: (K, nv) each coupling's equation on the tree velocity: successor − ratio · predecessor.
     """
 
     projectors: tuple[np.ndarray, ...]
-    unit: tuple[np.ndarray, ...]
     subgroup_classes: tuple[tuple[np.ndarray, np.ndarray], ...]
     couplings: np.ndarray
 
@@ -87,11 +85,11 @@ def _constrained_rows(loop: LoopJoint, length: float) -> np.ndarray:
 def _loop_rows(model: ClosedLoopModel, length: float) -> LoopRows:
     scale = np.diag([1 / length] * 3 + [1.0] * 3)
     projectors = tuple(_constrained_rows(loop, length) @ scale for loop in model.loops)
-    unit = tuple(_constrained_rows(loop, 1.0) for loop in model.loops)  # [v; ω] order, matching [p; θ]
+    unit = {i: _constrained_rows(loop, 1.0) for i, loop in enumerate(model.loops)  # [v; ω] order, matching [p; θ]
+            if loop.kind in SUBGROUP}
     classes: dict[int, list[int]] = {}
-    for i, loop in enumerate(model.loops):
-        if loop.kind in SUBGROUP:
-            classes.setdefault(unit[i].shape[0], []).append(i)
+    for i, rows in unit.items():
+        classes.setdefault(rows.shape[0], []).append(i)
     subgroup = tuple((readonly(np.array(loops, dtype=int), int), readonly(np.stack([unit[i] for i in loops])))
                      for loops in classes.values())
     tree = model.tree
@@ -99,7 +97,7 @@ def _loop_rows(model: ClosedLoopModel, length: float) -> LoopRows:
     for k, coupling in enumerate(model.couplings):
         couplings[k, tree.joints[coupling.successor_joint].idx_v] = 1.0
         couplings[k, tree.joints[coupling.predecessor_joint].idx_v] -= coupling.ratio
-    return LoopRows(projectors, unit, subgroup, readonly(couplings))
+    return LoopRows(projectors, subgroup, readonly(couplings))
 
 
 @dataclass(frozen=True, eq=False)
@@ -282,6 +280,13 @@ def loop_frames(layout: ScrewLayout, table: np.ndarray) -> tuple[np.ndarray, np.
             table[:, layout.successor_slot] @ layout.successor_offset)
 
 
+def joint_centres(layout: ScrewLayout, table: np.ndarray, predecessor: np.ndarray) -> np.ndarray:
+    """(N, E, 3) a point of each joint [m]: each tree joint's origin, from the placements
+    :meth:`Context.placements` read of ``layout.placement_joints``, then ``layout.centre_joints``
+    (and the identity, last), and each loop's predecessor frame origin (``predecessor``, :func:`loop_frames`)."""
+    return np.concatenate([table[:, layout.placement_joints.size:-1, :3, 3], predecessor[:, :, :3, 3]], axis=1)
+
+
 def _size(tree: Any, data: Any, view: np.ndarray | None, layout: ScrewLayout, q_ref: np.ndarray
           ) -> tuple[float, np.ndarray]:
     """The characteristic length [m] and centre [m]: the RMS distance of the joint centres (each tree
@@ -290,7 +295,7 @@ def _size(tree: Any, data: Any, view: np.ndarray | None, layout: ScrewLayout, q_
     joints = [int(j) for j in placed] + [int(j) for j in layout.centre_joints]
     _, table = _placements(tree, data, view, q_ref[None, :], joints)
     pred, _ = loop_frames(layout, table)
-    centres = np.concatenate([table[:, placed.size:-1, :3, 3], pred[:, :, :3, 3]], axis=1)[0]
+    centres = joint_centres(layout, table, pred)[0]
     if centres.shape[0] < 1:
         return 1.0, readonly(np.zeros(3))
     centroid = centres.mean(axis=0)
