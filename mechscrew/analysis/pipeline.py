@@ -26,8 +26,9 @@ from mechscrew.davies.decompose import Block, Decomposition, decompose
 from mechscrew.davies.graph import CouplingGraph, coupling_graph
 from mechscrew.davies.idle import IdleSearch
 from mechscrew.davies.inputs import independent_inputs
-from mechscrew.davies.network import ReducedNetwork, action, motion_stack
+from mechscrew.davies.network import action, motion_stack
 from mechscrew.davies.rank import BatchedRanks, Rank, Spectrum, rank_blocks_batched, rank_matrices, spectra_batched
+from mechscrew.davies.reduced import ReducedNetwork
 from mechscrew.davies.result import Counts, IdleFreedom, PoseResult
 from mechscrew.davies.screws import screw_axis
 from mechscrew.davies.stresses import self_stresses

@@ -5,8 +5,7 @@ them by the circuit matrix B, and coupling equations add one row each.
 Action side: ``A_D`` (λ × C) holds one unit wrench per joint constraint; ``A_N`` (λk × C)
 places them by the cutset matrix Q, and each coupling adds one column (the generalized
 force it transmits between its two joints). The reduced motion network, ranked in place of
-``M_N`` where every loop freedom can be eliminated, is :mod:`mechscrew.davies.reduced`
-(its names are re-exported here).
+``M_N`` where every loop freedom can be eliminated, is :mod:`mechscrew.davies.reduced`.
 """
 
 from __future__ import annotations
@@ -16,12 +15,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from mechscrew.davies.graph import CouplingGraph
-from mechscrew.davies.reduced import BAND, ReducedNetwork
 from mechscrew.davies.screws import reciprocal_basis, reciprocity
 from mechscrew.utils import readonly
 
-__all__ = ["BAND", "ActionBlock", "ActionNetwork", "MotionNetwork", "ReducedNetwork", "action", "constraint_wrenches",
-           "motion", "motion_stack"]
+__all__ = ["ActionBlock", "ActionNetwork", "MotionNetwork", "action", "constraint_wrenches", "motion", "motion_stack"]
 
 
 @dataclass(frozen=True)
